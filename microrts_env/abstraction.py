@@ -1,0 +1,241 @@
+"""The AbstractionLayerAI machinery (``src/ai/abstraction/``, RULES.md section 7) and the scripted policies.
+
+Each unit has at most one abstract action (Attack a unit, Idle, or MoveNear a unit), kept in insertion order as
+``AbstractionLayerAI.actions`` (a LinkedHashMap) does: giving a unit a new abstract action keeps its place, an entry
+deleted because its target died is re-inserted at the end. ``translate_actions`` turns them into the player's
+PlayerAction every cycle, and idle units without an order get NONE(10).
+
+Policies (``layout.P_*``): ``rush`` = every idle Light/Heavy/Ranged attacks the closest enemy (Manhattan distance,
+first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for the same units
+(attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``external`` = abstract actions
+set by the caller (the env), then translated.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._jit import kernel
+from .engine import move_target
+from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_AA_SEQ, G_H,
+                     G_N, G_PA_N, G_PF, G_W, GR_FREE, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
+                     NONE_DURATION, P_HOLD, P_IDLE, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y,
+                     T_CAN_ATTACK, T_CAN_HARVEST, T_RANGE, U_A_PARAM, U_A_TYPE, U_AA_RANGE, U_AA_SEQ,
+                     U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_MARK, U_PLAYER, U_TYPE, U_X, U_Y)
+from .pathfinding import find_path
+
+
+@kernel
+def set_abstract_action(units: np.ndarray, glob: np.ndarray, u: int, aa: int, target: int, sq_range: int) -> None:
+    """``actions.put(u, new AbstractAction(...))``: a unit without an entry goes to the end of the order.
+    ``target`` is a unit index (-1 for Idle); ``sq_range`` the squared goal range of a MoveNear."""
+    if units[u, U_AA_TYPE] == AA_NONE:
+        units[u, U_AA_SEQ] = glob[G_AA_SEQ]
+        glob[G_AA_SEQ] += 1
+    units[u, U_AA_TYPE] = aa
+    units[u, U_AA_TARGET] = target
+    units[u, U_AA_RANGE] = sq_range
+
+
+@kernel
+def closest_enemy(units: np.ndarray, glob: np.ndarray, u: int, kind: int) -> int:
+    """The enemy unit closest to ``u`` by Manhattan distance, first in unit-list order on ties (strict ``<``),
+    or -1. ``kind``: 0 any enemy (LightRush), 1 mobile units only, 2 buildings (immobile, non-Resource) only."""
+    best = -1
+    best_d = 1 << 30
+    p = units[u, U_PLAYER]
+    for v in range(glob[G_N]):
+        if units[v, U_ALIVE] == 0 or units[v, U_PLAYER] < 0 or units[v, U_PLAYER] == p:
+            continue
+        building = is_building(units[v, U_TYPE])
+        if (kind == 1 and building) or (kind == 2 and not building):
+            continue
+        d = abs(units[v, U_X] - units[u, U_X]) + abs(units[v, U_Y] - units[u, U_Y])
+        if d < best_d:
+            best_d = d
+            best = v
+    return best
+
+
+@kernel
+def is_building(t: int) -> bool:
+    """Base (1) and Barracks (2) are the combat subset's buildings."""
+    return t == 1 or t == 2
+
+
+@kernel
+def _compute_free(units: np.ndarray, grid: np.ndarray, glob: np.ndarray) -> None:
+    """``GR_FREE`` = ``GameState.free`` of every cell; ``GR_RESERVED`` = cells of in-progress moves;
+    ``GR_RU`` cleared."""
+    cells = glob[G_W] * glob[G_H]
+    for c in range(cells):
+        grid[GR_FREE, c] = 1 if grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0 else 0
+        grid[GR_RESERVED, c] = 0
+        grid[GR_RU, c] = 0
+    for v in range(glob[G_N]):
+        if units[v, U_ALIVE] == 1 and units[v, U_A_TYPE] == A_MOVE:
+            c = move_target(units, glob, v, units[v, U_A_PARAM])
+            grid[GR_FREE, c] = 0
+            grid[GR_RESERVED, c] = 1
+
+
+@kernel
+def _move_allowed(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, u: int, direction: int) -> bool:
+    """``GameState.isUnitActionAllowed`` for a move: destination inside, no wall, no unit, not reserved."""
+    c = move_target(units, glob, u, direction)
+    return c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0 and grid[GR_RESERVED, c] == 0
+
+
+@kernel
+def _approach(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, u: int, target: int, sq_range: int) -> int:
+    """One pathfinder step of ``u`` towards a cell within ``sq_range`` of ``target``'s cell, if allowed, else -1."""
+    d = find_path(grid, glob[G_PF], glob[G_W], glob[G_H], units[u, U_X], units[u, U_Y], units[target, U_X],
+                  units[target, U_Y], sq_range)
+    if d >= 0 and _move_allowed(units, grid, glob, u, d):
+        return d
+    return -1
+
+
+@kernel
+def _execute_abstract(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int) -> tuple:
+    """``AbstractAction.execute`` for an idle unit: (action type, param, x, y), type -1 for null (-> NONE(10))."""
+    aa = units[u, U_AA_TYPE]
+    t = units[u, U_TYPE]
+    if aa == AA_ATTACK:
+        v = units[u, U_AA_TARGET]
+        dx = units[v, U_X] - units[u, U_X]
+        dy = units[v, U_Y] - units[u, U_Y]
+        r = utt[t, T_RANGE]
+        if dx * dx + dy * dy <= r * r:
+            return A_ATTACK, 0, units[v, U_X], units[v, U_Y]
+        d = _approach(units, grid, glob, u, v, r * r)
+        if d >= 0:
+            return A_MOVE, d, 0, 0
+    elif aa == AA_IDLE:
+        if utt[t, T_CAN_ATTACK] == 1:
+            r = utt[t, T_RANGE]
+            p = units[u, U_PLAYER]
+            for v in range(glob[G_N]):
+                if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
+                    dx = units[v, U_X] - units[u, U_X]
+                    dy = units[v, U_Y] - units[u, U_Y]
+                    if dx * dx + dy * dy <= r * r:
+                        return A_ATTACK, 0, units[v, U_X], units[v, U_Y]
+    elif aa == AA_MOVE_NEAR:
+        d = _approach(units, grid, glob, u, units[u, U_AA_TARGET], units[u, U_AA_RANGE])
+        if d >= 0:
+            return A_MOVE, d, 0, 0
+    return -1, 0, 0, 0
+
+
+@kernel
+def _abstract_completed(units: np.ndarray, u: int) -> bool:
+    """``AbstractAction.completed``: an Attack or MoveNear whose target unit is gone; Idle never completes."""
+    aa = units[u, U_AA_TYPE]
+    if aa == AA_ATTACK or aa == AA_MOVE_NEAR:
+        return units[units[u, U_AA_TARGET], U_ALIVE] == 0
+    return False
+
+
+@kernel
+def fill_with_nones(units: np.ndarray, glob: np.ndarray, pa: np.ndarray, p: int) -> None:
+    """``PlayerAction.fillWithNones(gs, p, 10)``: every idle unit of ``p`` without an order gets NONE(10)."""
+    n = glob[G_PA_N + p]
+    for k in range(n):
+        units[pa[p, k, PA_UNIT], U_MARK] = 1
+    for u in range(glob[G_N]):
+        if units[u, U_ALIVE] == 1 and units[u, U_PLAYER] == p and units[u, U_A_TYPE] == A_IDLE:
+            if units[u, U_MARK] == 0:
+                pa[p, n, PA_UNIT] = u
+                pa[p, n, PA_TYPE] = A_NONE
+                pa[p, n, PA_PARAM] = NONE_DURATION
+                pa[p, n, PA_X] = 0
+                pa[p, n, PA_Y] = 0
+                n += 1
+        units[u, U_MARK] = 0
+    glob[G_PA_N + p] = n
+
+
+@kernel
+def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
+                      p: int) -> None:
+    """``AbstractionLayerAI.translateActions`` (AbstractionLayerAI.java:58-113) into ``pa[p]``."""
+    _compute_free(units, grid, glob)
+    order = grid[GR_ORDER]
+    n = 0
+    for u in range(glob[G_N]):
+        if units[u, U_PLAYER] != p or units[u, U_AA_TYPE] == AA_NONE:
+            continue
+        if units[u, U_ALIVE] == 0:
+            units[u, U_AA_TYPE] = AA_NONE  # the unit is dead: delete its entry
+            continue
+        j = n
+        while j > 0 and units[order[j - 1], U_AA_SEQ] > units[u, U_AA_SEQ]:
+            order[j] = order[j - 1]
+            j -= 1
+        order[j] = u
+        n += 1
+    n_desires = 0
+    for k in range(n):
+        u = order[k]
+        if _abstract_completed(units, u):
+            units[u, U_AA_TYPE] = AA_NONE
+            continue
+        if units[u, U_A_TYPE] != A_IDLE:
+            continue
+        atype, param, x, y = _execute_abstract(units, grid, glob, utt, u)
+        if atype < 0:
+            continue
+        pa[p, n_desires, PA_UNIT] = u
+        pa[p, n_desires, PA_TYPE] = atype
+        pa[p, n_desires, PA_PARAM] = param
+        pa[p, n_desires, PA_X] = x
+        pa[p, n_desires, PA_Y] = y
+        n_desires += 1
+        if atype == A_MOVE:
+            grid[GR_RU, move_target(units, glob, u, param)] = 1
+    # compose desires that are consistent with the in-progress reservations and each other
+    kept = 0
+    for k in range(n_desires):
+        if pa[p, k, PA_TYPE] == A_MOVE:
+            c = move_target(units, glob, pa[p, k, PA_UNIT], pa[p, k, PA_PARAM])
+            if grid[GR_RESERVED, c] == 1:
+                continue
+            grid[GR_RESERVED, c] = 1
+        for f in range(5):
+            pa[p, kept, f] = pa[p, k, f]
+        kept += 1
+    glob[G_PA_N + p] = kept
+    fill_with_nones(units, glob, pa, p)
+
+
+@kernel
+def scripted_orders(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int, policy: int) -> None:
+    """Give abstract actions to player ``p``'s idle Light/Heavy/Ranged units as ``policy`` dictates."""
+    if policy != P_RUSH and policy != P_HOLD:
+        return
+    for u in range(glob[G_N]):
+        if units[u, U_ALIVE] == 0 or units[u, U_PLAYER] != p or units[u, U_A_TYPE] != A_IDLE:
+            continue
+        t = units[u, U_TYPE]
+        if utt[t, T_CAN_ATTACK] == 0 or utt[t, T_CAN_HARVEST] == 1:
+            continue
+        if policy == P_HOLD:
+            set_abstract_action(units, glob, u, AA_IDLE, -1, 0)
+        else:
+            v = closest_enemy(units, glob, u, 0)
+            if v >= 0:
+                set_abstract_action(units, glob, u, AA_ATTACK, v, 0)
+
+
+@kernel
+def player_action(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p: int,
+                  policy: int) -> None:
+    """``ai.getAction(p, gs)``: the PlayerAction of player ``p`` under ``policy`` into ``pa[p]``."""
+    if policy == P_IDLE:
+        glob[G_PA_N + p] = 0
+        fill_with_nones(units, glob, pa, p)
+        return
+    scripted_orders(units, glob, utt, p, policy)
+    translate_actions(units, grid, glob, utt, pa, p)
+

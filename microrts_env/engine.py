@@ -1,0 +1,307 @@
+"""The MicroRTS game cycle: ``issueSafe`` / ``issue`` / ``cycle`` and game over (RULES.md sections 3-5).
+
+Plain functions over the packed arrays of :mod:`microrts_env.layout`, written in the subset of Python that numba
+compiles. Each function cites the Java it mirrors (Farama-Foundation/MicroRTS, ``src/rts/GameState.java`` and
+``src/rts/UnitAction.java``). Times are game cycles.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ._jit import kernel
+from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, DX, DY, E_ATTACKER_ALIVE, E_BY, E_DMG, E_HP_AFTER,
+                     E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER, G_CANCELLED, G_CONFLICT,
+                     G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS, G_ILLEGAL, G_KILLS, G_N,
+                     G_N_EVENTS, G_PA_N, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER, GR_TERRAIN, PA_PARAM, PA_TYPE,
+                     PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME, T_CAN_ATTACK, T_CAN_MOVE,
+                     T_MAX_DMG, T_MIN_DMG, T_MOVE_TIME, T_RANGE, U_A_PARAM, U_A_SEQ, U_A_START, U_A_TYPE, U_A_X,
+                     U_A_Y, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON, U_I_TIME, U_I_TYPE, U_I_X, U_I_Y, U_PLAYER,
+                     U_TYPE, U_X, U_Y)
+
+
+@kernel
+def action_eta(units: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int) -> int:
+    """``UnitAction.ETA``: cycles from issue to effect (NONE(d) -> d, MOVE -> moveTime, ATTACK -> attackTime)."""
+    if atype == A_MOVE:
+        return utt[units[u, U_TYPE], T_MOVE_TIME]
+    if atype == A_ATTACK:
+        return utt[units[u, U_TYPE], T_ATTACK_TIME]
+    return param
+
+
+@kernel
+def move_target(units: np.ndarray, glob: np.ndarray, u: int, direction: int) -> int:
+    """Cell index one step from unit ``u`` in ``direction``, or -1 when that leaves the map."""
+    x = units[u, U_X] + DX[direction]
+    y = units[u, U_Y] + DY[direction]
+    if x < 0 or y < 0 or x >= glob[G_W] or y >= glob[G_H]:
+        return -1
+    return x + y * glob[G_W]
+
+
+@kernel
+def reserved_cell(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int) -> int:
+    """``UnitAction.resourceUsage``: the cell a MOVE reserves (its destination), else -1."""
+    if atype == A_MOVE:
+        return move_target(units, glob, u, param)
+    return -1
+
+
+@kernel
+def in_attack_range(units: np.ndarray, utt: np.ndarray, u: int, x: int, y: int) -> bool:
+    """Whether cell (x, y) is in unit ``u``'s attack range: orthogonal neighbours for range 1, squared
+    Euclidean distance ``<= range**2`` otherwise (``Unit.getUnitActions``, Unit.java:409-436)."""
+    dx = x - units[u, U_X]
+    dy = y - units[u, U_Y]
+    r = utt[units[u, U_TYPE], T_RANGE]
+    if r == 1:
+        return abs(dx) + abs(dy) == 1
+    return dx * dx + dy * dy <= r * r
+
+
+@kernel
+def can_execute(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: int,
+                param: int, x: int, y: int) -> bool:
+    """``Unit.canExecuteAction``: is the action among the unit's legal actions in the current state?"""
+    t = units[u, U_TYPE]
+    if atype == A_NONE:
+        return True
+    if atype == A_MOVE:
+        if utt[t, T_CAN_MOVE] == 0 or param < 0 or param > 3:
+            return False
+        c = move_target(units, glob, u, param)
+        return c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
+    if atype == A_ATTACK:
+        if utt[t, T_CAN_ATTACK] == 0 or x < 0 or y < 0 or x >= glob[G_W] or y >= glob[G_H]:
+            return False
+        v = grid[GR_OCC, x + y * glob[G_W]]
+        if v < 0 or units[v, U_PLAYER] < 0 or units[v, U_PLAYER] == units[u, U_PLAYER]:
+            return False
+        return in_attack_range(units, utt, u, x, y)
+    return False
+
+
+@kernel
+def _assign(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int, x: int, y: int) -> None:
+    """``unitActions.put(u, new UnitActionAssignment(u, action, time))``: a new key goes to the end of the
+    insertion order, an existing key keeps its place."""
+    if units[u, U_A_TYPE] == A_IDLE:
+        units[u, U_A_SEQ] = glob[G_SEQ]
+        glob[G_SEQ] += 1
+    units[u, U_A_TYPE] = atype
+    units[u, U_A_PARAM] = param
+    units[u, U_A_X] = x
+    units[u, U_A_Y] = y
+    units[u, U_A_START] = glob[G_TIME]
+
+
+@kernel
+def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int, x: int, y: int,
+          rng: np.random.Generator) -> None:
+    """``GameState.issue`` for one (unit, action) pair (GameState.java:249-328).
+
+    A move into a cell that another move reserves is a conflict. Both issued this cycle: resolved by the
+    move-conflict policy, the loser(s) getting NONE(min ETA) (CANCEL_BOTH cancels both). Against an older
+    in-progress move (only a buggy controller does that): the new order becomes NONE(-1), done next cycle.
+    """
+    cell = reserved_cell(units, glob, u, atype, param)
+    units[u, U_I_TIME] = -1
+    if cell >= 0:
+        # Java compares the new action's original usage with every assignment (the loop does not stop).
+        n = glob[G_N]
+        for v in range(n):
+            if v == u or units[v, U_ALIVE] == 0 or units[v, U_A_TYPE] == A_IDLE:
+                continue
+            if reserved_cell(units, glob, v, units[v, U_A_TYPE], units[v, U_A_PARAM]) != cell:
+                continue
+            if units[v, U_A_START] == glob[G_TIME]:
+                policy = glob[G_CONFLICT]
+                cancel_old = True
+                cancel_new = True
+                if policy == 2:
+                    if rng.integers(0, 2) == 0:
+                        cancel_old = False
+                    else:
+                        cancel_new = False
+                elif policy == 3:
+                    if glob[G_CANCEL_COUNTER] % 2 == 0:
+                        cancel_old = False
+                    else:
+                        cancel_new = False
+                    glob[G_CANCEL_COUNTER] += 1
+                d_old = action_eta(units, utt, v, units[v, U_A_TYPE], units[v, U_A_PARAM])
+                d_new = action_eta(units, utt, u, atype, param)
+                d = min(d_old, d_new)
+                if cancel_old:
+                    _assign_intent(units, glob, v, units[v, U_A_TYPE], units[v, U_A_PARAM], units[v, U_A_X],
+                                   units[v, U_A_Y], R_CONFLICT)
+                    units[v, U_A_TYPE] = A_NONE
+                    units[v, U_A_PARAM] = d
+                if cancel_new:
+                    if atype != A_NONE:
+                        _assign_intent(units, glob, u, atype, param, x, y, R_CONFLICT)
+                    atype = A_NONE
+                    param = d
+            else:
+                if atype != A_NONE:
+                    _assign_intent(units, glob, u, atype, param, x, y, R_ILLEGAL)
+                atype = A_NONE
+                param = -1
+    _assign(units, glob, u, atype, param, x, y)
+
+
+@kernel
+def _assign_intent(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int, x: int, y: int,
+                   reason: int) -> None:
+    """Record that the proposed (atype, param, x, y) of unit ``u`` was replaced this cycle for ``reason``."""
+    units[u, U_I_TYPE] = atype
+    units[u, U_I_PARAM] = param
+    units[u, U_I_X] = x
+    units[u, U_I_Y] = y
+    units[u, U_I_REASON] = reason
+    units[u, U_I_TIME] = glob[G_TIME]
+    if reason == R_CONFLICT:
+        glob[G_CANCELLED + units[u, U_PLAYER]] += 1
+    else:
+        glob[G_ILLEGAL + units[u, U_PLAYER]] += 1
+
+
+@kernel
+def issue_safe(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p: int,
+               rng: np.random.Generator) -> None:
+    """``GameState.issueSafe`` of player ``p``'s PlayerAction (GameState.java:338-408): an action the unit cannot
+    execute becomes NONE of the same duration, then every pair is issued in list order."""
+    for k in range(glob[G_PA_N + p]):
+        u = pa[p, k, PA_UNIT]
+        atype = pa[p, k, PA_TYPE]
+        param = pa[p, k, PA_PARAM]
+        x = pa[p, k, PA_X]
+        y = pa[p, k, PA_Y]
+        if not can_execute(units, grid, glob, utt, u, atype, param, x, y):
+            d = action_eta(units, utt, u, atype, param)
+            issue(units, glob, utt, u, A_NONE, d, x, y, rng)
+            _assign_intent(units, glob, u, atype, param, x, y, R_ILLEGAL)
+        else:
+            issue(units, glob, utt, u, atype, param, x, y, rng)
+
+
+@kernel
+def _kill(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, v: int) -> None:
+    """``GameState.removeUnit``: the unit leaves the board and loses its pending action (a due action that was
+    already collected by ``cycle`` still executes)."""
+    units[v, U_ALIVE] = 0
+    grid[GR_OCC, units[v, U_X] + units[v, U_Y] * glob[G_W]] = -1
+
+
+@kernel
+def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray,
+                    u: int, x: int, y: int, rng: np.random.Generator) -> None:
+    """``UnitAction.execute`` for ATTACK_LOCATION (UnitAction.java:360-376): whoever stands in the target cell now
+    takes the damage (a miss if nobody); v3 draws ``min + U{0..max-min}`` from the engine's Generator."""
+    p = units[u, U_PLAYER]
+    v = grid[GR_OCC, x + y * glob[G_W]]
+    k = glob[G_N_EVENTS]
+    glob[G_N_EVENTS] = k + 1
+    events[k, E_BY] = u
+    events[k, E_X] = x
+    events[k, E_Y] = y
+    events[k, E_ATTACKER_ALIVE] = units[u, U_ALIVE]
+    events[k, E_VICTIM] = v
+    glob[G_ATTACKS + p] += 1
+    if units[u, U_ALIVE] == 0:
+        glob[G_DEAD_ATTACKS + p] += 1
+    if v < 0:
+        return
+    t = units[u, U_TYPE]
+    lo = utt[t, T_MIN_DMG]
+    hi = utt[t, T_MAX_DMG]
+    dmg = lo
+    if hi != lo:
+        dmg = lo + rng.integers(0, hi - lo + 1)
+    before = units[v, U_HP]
+    units[v, U_HP] = before - dmg
+    events[k, E_HP_BEFORE] = before
+    events[k, E_HP_AFTER] = before - dmg
+    events[k, E_DMG] = dmg
+    glob[G_HITS + p] += 1
+    if units[v, U_PLAYER] == p:
+        glob[G_FRIENDLY + p] += 1
+    else:
+        glob[G_DAMAGE_RAW + p] += dmg
+        glob[G_DAMAGE + p] += min(dmg, before)
+    if before - dmg <= 0:
+        if units[v, U_PLAYER] != p:
+            glob[G_KILLS + p] += 1
+        _kill(units, grid, glob, v)
+
+
+@kernel
+def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray,
+          rng: np.random.Generator) -> bool:
+    """``GameState.cycle`` (GameState.java:553-571): advance time by one, then execute every assignment with
+    ``start + ETA <= time`` in issue order, even those of units killed earlier in the same cycle.
+    Records attack executions in ``events``; returns whether the game is over."""
+    glob[G_TIME] += 1
+    time = glob[G_TIME]
+    glob[G_N_EVENTS] = 0
+    n = glob[G_N]
+    order = grid[GR_ORDER]
+    n_ready = 0
+    for u in range(n):
+        if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] == A_IDLE:
+            continue
+        if units[u, U_A_START] + action_eta(units, utt, u, units[u, U_A_TYPE], units[u, U_A_PARAM]) <= time:
+            # insertion sort by issue stamp (LinkedHashMap order)
+            j = n_ready
+            while j > 0 and units[order[j - 1], U_A_SEQ] > units[u, U_A_SEQ]:
+                order[j] = order[j - 1]
+                j -= 1
+            order[j] = u
+            n_ready += 1
+    for k in range(n_ready):
+        u = order[k]
+        atype = units[u, U_A_TYPE]
+        units[u, U_A_TYPE] = A_IDLE
+        if atype == A_MOVE:
+            if units[u, U_ALIVE] == 1:
+                w = glob[G_W]
+                grid[GR_OCC, units[u, U_X] + units[u, U_Y] * w] = -1
+                units[u, U_X] += DX[units[u, U_A_PARAM]]
+                units[u, U_Y] += DY[units[u, U_A_PARAM]]
+                grid[GR_OCC, units[u, U_X] + units[u, U_Y] * w] = u
+        elif atype == A_ATTACK:
+            _execute_attack(units, grid, glob, utt, events, u, units[u, U_A_X], units[u, U_A_Y], rng)
+    return game_over(units, glob)
+
+
+@kernel
+def _alive_counts(units: np.ndarray, glob: np.ndarray) -> tuple:
+    """Number of units owned by player 0 and player 1 (Resources excluded, buildings included)."""
+    c0 = 0
+    c1 = 0
+    for u in range(glob[G_N]):
+        if units[u, U_ALIVE] == 1:
+            if units[u, U_PLAYER] == 0:
+                c0 += 1
+            elif units[u, U_PLAYER] == 1:
+                c1 += 1
+    return c0, c1
+
+
+@kernel
+def game_over(units: np.ndarray, glob: np.ndarray) -> bool:
+    """``PhysicalGameState.gameover``: nobody, or only one player, owns units."""
+    c0, c1 = _alive_counts(units, glob)
+    return c0 == 0 or c1 == 0
+
+
+@kernel
+def winner(units: np.ndarray, glob: np.ndarray) -> int:
+    """``PhysicalGameState.winner``: the only player that still owns units, else -1 (draw or time-out)."""
+    c0, c1 = _alive_counts(units, glob)
+    if c0 > 0 and c1 == 0:
+        return 0
+    if c1 > 0 and c0 == 0:
+        return 1
+    return -1

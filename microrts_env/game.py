@@ -1,0 +1,97 @@
+"""The standard MicroRTS game loop (``rts.Game.start``, RULES.md section 5.1) over a :class:`GameState`.
+
+Every cycle both players decide on the *same* state, then player 0's orders are issued, then player 1's, then
+``cycle()`` runs. :func:`play` is the same loop fused into one kernel (no Python between cycles).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from . import layout as L
+from ._jit import kernel
+from .abstraction import player_action
+from .engine import cycle, game_over, issue_safe, winner
+from .scenario import Scenario
+from .state import GameState
+
+
+def policy_id(name: str) -> int:
+    """The ``layout.P_*`` code of a scripted policy name (``rush``, ``hold``, ``idle``, ``external``)."""
+    try:
+        return L.POLICY_NAMES.index(name)
+    except ValueError:
+        raise ValueError(f"unknown policy {name!r}; expected one of {', '.join(L.POLICY_NAMES)}") from None
+
+
+@kernel
+def give_orders(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p0: int,
+                p1: int, rng: np.random.Generator) -> None:
+    """``pa0 = ai0.getAction(0, gs); pa1 = ai1.getAction(1, gs); gs.issueSafe(pa0); gs.issueSafe(pa1)``."""
+    player_action(units, grid, glob, utt, pa, 0, p0)
+    player_action(units, grid, glob, utt, pa, 1, p1)
+    issue_safe(units, grid, glob, utt, pa, 0, rng)
+    issue_safe(units, grid, glob, utt, pa, 1, rng)
+
+
+@kernel
+def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
+         events: np.ndarray, p0: int, p1: int, max_cycles: int, rng: np.random.Generator) -> bool:
+    """Run the loop until game over or ``time == max_cycles``; returns whether the game ended by game over."""
+    over = False
+    while not over and glob[L.G_TIME] < max_cycles:
+        give_orders(units, grid, glob, utt, pa, p0, p1, rng)
+        over = cycle(units, grid, glob, utt, events, rng)
+    return over
+
+
+class Game:
+    """One game between two scripted policies (or an external controller for a player).
+
+    Args:
+        scenario: the layout.
+        p0, p1: policy names (``rush``, ``hold``, ``idle``, or ``external`` for abstract actions set by the caller).
+        max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1).
+        seed: seed of the engine's Generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.
+        pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
+    """
+
+    def __init__(self, scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: int = 3000,
+                 seed: int | None = None, pathfinder: str = "astar") -> None:
+        if not isinstance(max_cycles, int) or max_cycles < 0:
+            raise ValueError(f"max_cycles must be a non-negative integer, got {max_cycles!r}")
+        self.policies = (policy_id(p0), policy_id(p1))
+        self.max_cycles = max_cycles
+        self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder)
+        self.over = False
+
+    @property
+    def done(self) -> bool:
+        """Game over, or the cycle cap reached."""
+        return self.over or self.state.time >= self.max_cycles
+
+    def give_orders(self) -> None:
+        """Both players decide on the current state and their orders are issued (no time passes)."""
+        s = self.state
+        give_orders(s.units, s.grid, s.glob, s.utt, s.pa, self.policies[0], self.policies[1], s.rng)
+
+    def cycle(self) -> bool:
+        """Advance one cycle; returns game over."""
+        s = self.state
+        self.over = bool(cycle(s.units, s.grid, s.glob, s.utt, s.events, s.rng))
+        return self.over
+
+    def run(self) -> "Game":
+        """Play to the end in one compiled call."""
+        s = self.state
+        self.over = bool(play(s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.policies[0], self.policies[1],
+                              self.max_cycles, s.rng))
+        return self
+
+    def winner(self) -> int:
+        """0 or 1, or -1 for a draw or a time-out (also while the game is running)."""
+        return int(winner(self.state.units, self.state.glob))
+
+    def game_over(self) -> bool:
+        """Whether at most one player owns units."""
+        return bool(game_over(self.state.units, self.state.glob))

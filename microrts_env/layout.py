@@ -1,0 +1,96 @@
+"""Packed-array layout of the game state.
+
+The whole MicroRTS state lives in a handful of integer numpy arrays so that the engine functions can run either
+interpreted (the readable reference) or compiled by numba (the fast path) from one source. This module names
+every row and column of those arrays; nothing here allocates.
+
+Arrays (see :class:`microrts_env.state.GameState`):
+
+* ``units``   int32 ``[n_units, U_FIELDS]``: one row per unit in MicroRTS unit-list order (map-file order).
+* ``grid``    int32 ``[GRID_ROWS, width*height]``: per-cell planes, cell index ``x + y*width``.
+* ``glob``    int64 ``[G_FIELDS]``: scalars (time, counters, per-player tallies).
+* ``utt``     int32 ``[N_TYPES, T_FIELDS]``: the unit-type table.
+* ``pa``      int32 ``[2, n_units, PA_FIELDS]``: the two players' PlayerActions of the current cycle.
+* ``events``  int32 ``[max_events, E_FIELDS]``: attack executions of the last ``cycle()`` in engine order.
+"""
+
+# ---- unit types (ids in MicroRTS creation order, UnitTypeTable.java:295-298) ----------------------------------
+RESOURCE, BASE, BARRACKS, WORKER, LIGHT, HEAVY, RANGED = 0, 1, 2, 3, 4, 5, 6
+N_TYPES = 7
+TYPE_NAMES = ("Resource", "Base", "Barracks", "Worker", "Light", "Heavy", "Ranged")
+
+# ---- unit-type table columns ---------------------------------------------------------------------------------
+(T_HP, T_MIN_DMG, T_MAX_DMG, T_RANGE, T_MOVE_TIME, T_ATTACK_TIME, T_SIGHT, T_CAN_MOVE, T_CAN_ATTACK,
+ T_CAN_HARVEST, T_IS_RESOURCE, T_IS_STOCKPILE, T_COST, T_PRODUCE_TIME) = range(14)
+T_FIELDS = 14
+
+# ---- unit action types (UnitAction.java:29-59) and directions (:68-100) --------------------------------------
+A_IDLE = -1  # no assignment (the unit is idle and may take an order)
+A_NONE, A_MOVE, A_HARVEST, A_RETURN, A_PRODUCE, A_ATTACK = 0, 1, 2, 3, 4, 5
+ACTION_NAMES = ("wait", "move", "harvest", "return", "produce", "attack_location")
+UP, RIGHT, DOWN, LEFT = 0, 1, 2, 3
+DIRECTION_NAMES = ("up", "right", "down", "left")
+DX = (0, 1, 0, -1)
+DY = (-1, 0, 1, 0)
+
+# ---- abstract actions of the AbstractionLayerAI ---------------------------------------------------------------
+AA_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR = 0, 1, 2, 3
+AA_NAMES = (None, "Attack", "Idle", "MoveNear")
+
+# ---- why an order was replaced by the engine -------------------------------------------------------------------
+R_NONE, R_CONFLICT, R_ILLEGAL = 0, 1, 2
+REPLACED_NAMES = (None, "conflict", "illegal")
+
+# ---- unit columns -----------------------------------------------------------------------------------------------
+(U_ID, U_PLAYER, U_TYPE, U_X, U_Y, U_HP, U_ALIVE, U_HP0,
+ U_A_TYPE, U_A_PARAM, U_A_X, U_A_Y, U_A_START, U_A_SEQ,
+ U_AA_TYPE, U_AA_TARGET, U_AA_RANGE, U_AA_SEQ,
+ U_I_TYPE, U_I_PARAM, U_I_X, U_I_Y, U_I_REASON, U_I_TIME, U_MARK) = range(25)
+U_FIELDS = 25
+
+# ---- grid planes ------------------------------------------------------------------------------------------------
+GR_TERRAIN = 0  # 0 free, 1 wall
+GR_OCC = 1  # index of the unit in the cell, -1 if empty
+GR_FREE = 2  # scratch: GameState.free(x,y) of the current decision
+GR_RU = 3  # scratch: cells claimed by earlier desires of the deciding player (AbstractionLayerAI ru)
+GR_RESERVED = 4  # scratch: in-progress reservations plus accepted desires (PlayerAction resource usage)
+GR_OPEN, GR_HEUR, GR_PARENT, GR_CLOSED, GR_COST, GR_SEEN = 5, 6, 7, 8, 9, 10  # pathfinder work arrays
+GR_ORDER = 11  # scratch: unit indices sorted by abstract-action insertion order / ready-to-execute order
+GRID_ROWS = 12
+
+# ---- scalars ---------------------------------------------------------------------------------------------------
+G_TIME = 0
+G_SEQ = 1  # next GameState.unitActions insertion stamp
+G_AA_SEQ = 2  # next AbstractionLayerAI.actions insertion stamp
+G_W, G_H, G_N = 3, 4, 5
+G_CONFLICT = 6  # 1 CANCEL_BOTH, 2 CANCEL_RANDOM, 3 CANCEL_ALTERNATING
+G_CANCEL_COUNTER = 7
+G_PF = 8  # pathfinder: 0 A*, 1 BFS
+G_N_EVENTS = 9
+G_PA_N = 10  # [10, 11]: number of entries in each player's PlayerAction
+# per-player tallies, each a pair [player 0, player 1]
+G_DAMAGE = 12  # hp actually removed from enemies (capped at the victim's remaining hp)
+G_DAMAGE_RAW = 14  # damage including overkill
+G_ATTACKS = 16  # attacks completed (hits and misses)
+G_HITS = 18
+G_DEAD_ATTACKS = 20  # attacks that landed although the attacker died earlier in the same cycle
+G_KILLS = 22
+G_FRIENDLY = 24
+G_CANCELLED = 26  # orders cancelled by a same-cycle conflict
+G_ILLEGAL = 28  # orders replaced by issueSafe because they were not executable
+G_FIELDS = 30
+
+# ---- PlayerAction entries ---------------------------------------------------------------------------------------
+PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)
+PA_FIELDS = 5
+
+# ---- attack events ------------------------------------------------------------------------------------------------
+(E_BY, E_X, E_Y, E_ATTACKER_ALIVE, E_VICTIM, E_HP_BEFORE, E_HP_AFTER, E_DMG) = range(8)
+E_FIELDS = 8
+
+# ---- policies -------------------------------------------------------------------------------------------------------
+P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL = 0, 1, 2, 3
+POLICY_NAMES = ("rush", "hold", "idle", "external")
+PF_ASTAR, PF_BFS = 0, 1
+PF_NAMES = ("astar", "bfs")
+NONE_DURATION = 10  # AbstractionLayerAI / PassiveAI fillWithNones duration

@@ -1,0 +1,322 @@
+"""Scenarios: the initial layout of a tactical MicroRTS game.
+
+A :class:`Scenario` is a plain, validated, immutable record (map size, unit-type table, units in unit-list order,
+walls). It can be built from a dict or JSON file, from a MicroRTS XML map (``PhysicalGameState`` format, plain or
+run-length terrain, hit points from the file as MicroRTS does), or from the header line of a reference trace.
+Malformed input raises :class:`ScenarioError` naming the problem.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Iterable, Mapping, Union
+
+from . import layout as L
+from .utt import check_version, type_id, unit_type_table
+
+CONFLICT_POLICIES = {1: "CANCEL_BOTH", 2: "CANCEL_RANDOM", 3: "CANCEL_ALTERNATING"}
+
+
+class ScenarioError(ValueError):
+    """A scenario description is malformed (the message names the problem and where)."""
+
+
+@dataclass(frozen=True)
+class UnitSpec:
+    """One unit of a scenario: owner (-1 neutral, 0 Blue, 1 Red), type name, cell, optional hp and id.
+
+    ``hp=None`` means the type's full hit points; ``id=None`` means the position in the unit list.
+    """
+
+    player: int
+    type: str
+    x: int
+    y: int
+    hp: int | None = None
+    id: int | None = None
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A tactical MicroRTS layout. Cell ``(x, y)`` has index ``x + y*width``; ``y`` grows downwards.
+
+    Attributes:
+        width, height: board size in cells.
+        units: the units in MicroRTS unit-list order (this order breaks every tie in scans and AI decisions).
+        walls: wall cells ``(x, y)``.
+        utt_version: unit-type table version (1 original, 2 fine-tuned, 3 random damage).
+        conflict: move-conflict policy (1 CANCEL_BOTH, 2 CANCEL_RANDOM, 3 CANCEL_ALTERNATING).
+        map_file: the MicroRTS map the layout came from, if any (recorded in trace headers).
+    """
+
+    width: int
+    height: int
+    units: tuple[UnitSpec, ...]
+    walls: tuple[tuple[int, int], ...] = ()
+    utt_version: int = 1
+    conflict: int = 1
+    map_file: str | None = field(default=None, compare=False)
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "units", tuple(self.units))
+        object.__setattr__(self, "walls", tuple(sorted({(int(x), int(y)) for x, y in self.walls},
+                                                      key=lambda c: (c[1], c[0]))))
+        self._validate()
+
+    # ---- validation --------------------------------------------------------------------------------------------
+    def _validate(self) -> None:
+        for name in ("width", "height"):
+            value = getattr(self, name)
+            if not isinstance(value, int) or isinstance(value, bool) or value < 1:
+                raise ScenarioError(f"{name} must be a positive integer, got {value!r}")
+        try:
+            check_version(self.utt_version)
+        except ValueError as e:
+            raise ScenarioError(str(e)) from None
+        if self.conflict not in CONFLICT_POLICIES:
+            raise ScenarioError(f"unknown move-conflict policy {self.conflict!r}; expected one of "
+                                f"{sorted(CONFLICT_POLICIES)} ({', '.join(CONFLICT_POLICIES.values())})")
+        for x, y in self.walls:
+            if not (0 <= x < self.width and 0 <= y < self.height):
+                raise ScenarioError(f"wall ({x},{y}) is off the {self.width}x{self.height} map")
+        walls = set(self.walls)
+        taken: dict[tuple[int, int], int] = {}
+        ids: set[int] = set()
+        if not self.units:
+            raise ScenarioError("a scenario needs at least one unit")
+        for i, u in enumerate(self.units):
+            where = f"unit {i} ({u.type} at {u.x},{u.y})"
+            try:
+                t = type_id(u.type)
+            except ValueError as e:
+                raise ScenarioError(f"{where}: {e}") from None
+            for name in ("player", "x", "y"):
+                value = getattr(u, name)
+                if not isinstance(value, int) or isinstance(value, bool):
+                    raise ScenarioError(f"{where}: {name} must be an integer, got {value!r}")
+            if t == L.RESOURCE and u.player != -1:
+                raise ScenarioError(f"{where}: Resources are neutral (player -1), got player {u.player}")
+            if t != L.RESOURCE and u.player not in (0, 1):
+                raise ScenarioError(f"{where}: player must be 0 or 1, got {u.player}")
+            if not (0 <= u.x < self.width and 0 <= u.y < self.height):
+                raise ScenarioError(f"{where} is off the {self.width}x{self.height} map")
+            if (u.x, u.y) in walls:
+                raise ScenarioError(f"{where} stands on a wall")
+            if (u.x, u.y) in taken:
+                raise ScenarioError(f"{where} shares its cell with unit {taken[(u.x, u.y)]}")
+            taken[(u.x, u.y)] = i
+            if u.hp is not None and (not isinstance(u.hp, int) or isinstance(u.hp, bool) or u.hp < 1):
+                raise ScenarioError(f"{where}: hp must be a positive integer, got {u.hp!r}")
+            uid = i if u.id is None else u.id
+            if not isinstance(uid, int) or isinstance(uid, bool) or uid in ids:
+                raise ScenarioError(f"{where}: id {uid!r} is not a unique integer")
+            ids.add(uid)
+
+    # ---- derived ---------------------------------------------------------------------------------------------------
+    def unit_ids(self) -> list[int]:
+        """Engine ids of the units (the file's ids, or list positions)."""
+        return [i if u.id is None else u.id for i, u in enumerate(self.units)]
+
+    def unit_hp(self) -> list[int]:
+        """Initial hit points of the units (the given hp, or the type's full hp)."""
+        table = unit_type_table(self.utt_version)
+        return [int(table[type_id(u.type), L.T_HP]) if u.hp is None else u.hp for u in self.units]
+
+    # ---- constructors ---------------------------------------------------------------------------------------------
+    @classmethod
+    def default(cls) -> "Scenario":
+        """The paper scenario of DESIGN.md: 16x16 plain, Blue Heavy (3,3) + Ranged (2,2), 4 Red Lights, a Red Base."""
+        return cls.default_layout()
+
+    @classmethod
+    def default_layout(cls, width: int = 16, height: int = 16, lights: int = 4, base: bool = True,
+                       utt_version: int = 1) -> "Scenario":
+        """The reference-trace layout: Blue Heavy (3,3) and Ranged (2,2); Red Lights at ``x = W-3 - i//4``,
+        ``y = H-6 + i%4``; optionally a Red Base at ``(W-2, H-2)`` (TRACE_FORMAT.md, "Default layout")."""
+        if lights < 0:
+            raise ScenarioError(f"lights must be >= 0, got {lights}")
+        units = [UnitSpec(0, "Heavy", 3, 3), UnitSpec(0, "Ranged", 2, 2)]
+        units += [UnitSpec(1, "Light", width - 3 - i // 4, height - 6 + i % 4) for i in range(lights)]
+        if base:
+            units.append(UnitSpec(1, "Base", width - 2, height - 2))
+        return cls(width, height, tuple(units), utt_version=utt_version)
+
+    @classmethod
+    def from_dict(cls, d: Mapping[str, Any]) -> "Scenario":
+        """Build from ``{"width", "height", "units": [{"player", "type", "x", "y", "hp"?, "id"?}], "walls"?,
+        "utt_version"?, "conflict"?, "map_file"?}`` (the format of :meth:`to_dict`)."""
+        if not isinstance(d, Mapping):
+            raise ScenarioError(f"a scenario must be a mapping, got {type(d).__name__}")
+        allowed = {"width", "height", "units", "walls", "utt_version", "conflict", "map_file"}
+        _check_keys(d, allowed, {"width", "height", "units"}, "scenario")
+        units = d["units"]
+        if not isinstance(units, list):
+            raise ScenarioError("scenario 'units' must be a list")
+        specs = []
+        for i, u in enumerate(units):
+            if not isinstance(u, Mapping):
+                raise ScenarioError(f"unit {i} must be a mapping, got {type(u).__name__}")
+            _check_keys(u, {"player", "type", "x", "y", "hp", "id"}, {"player", "type", "x", "y"}, f"unit {i}")
+            specs.append(UnitSpec(u["player"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id")))
+        return cls(d["width"], d["height"], tuple(specs), _walls(d.get("walls", ())),
+                   d.get("utt_version", 1), d.get("conflict", 1), d.get("map_file"))
+
+    @classmethod
+    def from_json(cls, path: Union[str, os.PathLike]) -> "Scenario":
+        """Read a scenario JSON file (the :meth:`to_dict` format)."""
+        try:
+            data = json.loads(Path(path).read_text())
+        except json.JSONDecodeError as e:
+            raise ScenarioError(f"{path}: not valid JSON ({e})") from None
+        return cls.from_dict(data)
+
+    @classmethod
+    def from_xml(cls, path: Union[str, os.PathLike], utt_version: int = 1) -> "Scenario":
+        """Read a MicroRTS ``PhysicalGameState`` XML map. Unit hit points come from the file (as
+        ``Unit.fromXML`` does), so the shipped melee maps give 4-hp Heavies under every table version."""
+        try:
+            root = ET.parse(path).getroot()
+        except ET.ParseError as e:
+            raise ScenarioError(f"{path}: bad XML ({e})") from None
+        if root.tag != "rts.PhysicalGameState":
+            raise ScenarioError(f"{path}: root element is <{root.tag}>, expected <rts.PhysicalGameState>")
+        width, height = _int_attr(root, "width", path), _int_attr(root, "height", path)
+        terrain_el = root.find("terrain")
+        if terrain_el is None or terrain_el.text is None:
+            raise ScenarioError(f"{path}: missing <terrain>")
+        terrain = decode_terrain(terrain_el.text.strip(), width * height, str(path))
+        walls = [(i % width, i // width) for i, c in enumerate(terrain) if c == "1"]
+        units_el = root.find("units")
+        specs = []
+        for el in [] if units_el is None else units_el:
+            specs.append(UnitSpec(_int_attr(el, "player", path), el.get("type", "?"), _int_attr(el, "x", path),
+                                  _int_attr(el, "y", path), _int_attr(el, "hitpoints", path),
+                                  _int_attr(el, "ID", path)))
+        return cls(width, height, tuple(specs), tuple(walls), utt_version, 1, str(path))
+
+    @classmethod
+    def from_trace(cls, path: Union[str, os.PathLike]) -> "Scenario":
+        """Read the scenario from the header line of a reference trace (TRACE_FORMAT.md)."""
+        return cls.from_trace_header(read_trace_header(path))
+
+    @classmethod
+    def from_trace_header(cls, header: Mapping[str, Any]) -> "Scenario":
+        """Build from a trace header's ``"scenario"`` object."""
+        try:
+            specs = tuple(UnitSpec(u["p"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id"))
+                          for u in header["units"])
+            return cls(header["w"], header["h"], specs, _walls(header.get("walls", ())), header.get("utt", 1),
+                       header.get("conflict", 1), header.get("map"))
+        except (KeyError, TypeError) as e:
+            raise ScenarioError(f"malformed trace header: missing or bad field {e}") from None
+
+    @classmethod
+    def load(cls, source: Union["Scenario", Mapping[str, Any], str, os.PathLike, None]) -> "Scenario":
+        """Accept a Scenario, a dict, ``None`` (the default), or a path to a ``.json`` scenario, a ``.xml`` map or
+        a ``.jsonl`` trace."""
+        if source is None:
+            return cls.default()
+        if isinstance(source, Scenario):
+            return source
+        if isinstance(source, Mapping):
+            return cls.from_dict(source)
+        if isinstance(source, (str, os.PathLike)):
+            path = Path(source)
+            if not path.is_file():
+                raise ScenarioError(f"scenario file not found: {path}")
+            suffix = path.suffix.lower()
+            if suffix == ".xml":
+                return cls.from_xml(path)
+            if suffix == ".jsonl":
+                return cls.from_trace(path)
+            if suffix == ".json":
+                return cls.from_json(path)
+            raise ScenarioError(f"{path}: unknown scenario file type {suffix!r} (expected .json, .xml or .jsonl)")
+        raise ScenarioError(f"cannot make a scenario from {type(source).__name__}")
+
+    # ---- export ------------------------------------------------------------------------------------------------
+    def to_dict(self) -> dict[str, Any]:
+        """The JSON-ready form read back by :meth:`from_dict`."""
+        units = []
+        for u in self.units:
+            d: dict[str, Any] = {"player": u.player, "type": u.type, "x": u.x, "y": u.y}
+            if u.hp is not None:
+                d["hp"] = u.hp
+            if u.id is not None:
+                d["id"] = u.id
+            units.append(d)
+        out: dict[str, Any] = {"width": self.width, "height": self.height, "utt_version": self.utt_version,
+                               "conflict": self.conflict, "units": units, "walls": [list(w) for w in self.walls]}
+        if self.map_file is not None:
+            out["map_file"] = self.map_file
+        return out
+
+    def with_utt(self, utt_version: int) -> "Scenario":
+        """The same layout under another unit-type table (given hit points are kept, as MicroRTS does)."""
+        return Scenario(self.width, self.height, self.units, self.walls, utt_version, self.conflict, self.map_file)
+
+
+def read_trace_header(path: Union[str, os.PathLike]) -> dict[str, Any]:
+    """The ``"scenario"`` object of a trace file's first line."""
+    with open(path) as f:
+        first = f.readline()
+    try:
+        header = json.loads(first)["scenario"]
+    except (json.JSONDecodeError, KeyError, TypeError):
+        raise ScenarioError(f"{path}: first line is not a trace header {{\"scenario\": ...}}") from None
+    if not isinstance(header, dict):
+        raise ScenarioError(f"{path}: trace header 'scenario' must be an object")
+    return header
+
+
+def decode_terrain(text: str, cells: int, where: str = "terrain") -> str:
+    """Expand MicroRTS terrain text to one ``'0'``/``'1'`` char per cell. Run-length form (``A`` = 0,
+    ``B`` = 1, each optionally followed by a repeat count) is detected by the presence of ``A`` or ``B``."""
+    if "A" in text or "B" in text:
+        out, i = [], 0
+        while i < len(text):
+            c = text[i]
+            if c not in "AB":
+                raise ScenarioError(f"{where}: bad run-length terrain character {c!r} at {i}")
+            j = i + 1
+            while j < len(text) and text[j].isdigit():
+                j += 1
+            out.append(("0" if c == "A" else "1") * (int(text[i + 1:j]) if j > i + 1 else 1))
+            i = j
+        text = "".join(out)
+    if len(text) != cells:
+        raise ScenarioError(f"{where}: terrain has {len(text)} cells, expected width*height = {cells}")
+    bad = set(text) - {"0", "1"}
+    if bad:
+        raise ScenarioError(f"{where}: terrain may only contain 0 and 1, found {sorted(bad)}")
+    return text
+
+
+def _check_keys(d: Mapping[str, Any], allowed: set[str], required: set[str], what: str) -> None:
+    unknown = set(d) - allowed
+    if unknown:
+        raise ScenarioError(f"{what}: unknown key(s) {sorted(unknown)}; allowed: {sorted(allowed)}")
+    missing = required - set(d)
+    if missing:
+        raise ScenarioError(f"{what}: missing key(s) {sorted(missing)}")
+
+
+def _walls(walls: Iterable[Any]) -> tuple[tuple[int, int], ...]:
+    out = []
+    for w in walls:
+        if not (isinstance(w, (list, tuple)) and len(w) == 2 and all(isinstance(c, int) for c in w)):
+            raise ScenarioError(f"a wall must be [x, y] with integer coordinates, got {w!r}")
+        out.append((w[0], w[1]))
+    return tuple(out)
+
+
+def _int_attr(el: ET.Element, name: str, path: Any) -> int:
+    value = el.get(name)
+    try:
+        return int(value)  # type: ignore[arg-type]
+    except (TypeError, ValueError):
+        raise ScenarioError(f"{path}: <{el.tag}> attribute {name}={value!r} is not an integer") from None

@@ -1,0 +1,83 @@
+"""The game state: a :class:`Scenario` laid out in the packed arrays of :mod:`microrts_env.layout`."""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import layout as L
+from .scenario import Scenario
+from .utt import type_id, unit_type_table
+
+
+@dataclass
+class GameState:
+    """All mutable state of one game (MicroRTS ``GameState`` + ``PhysicalGameState``) as numpy arrays.
+
+    ``units[i]`` is the i-th unit of the unit list (scenario order); ``grid[GR_*]`` are per-cell planes;
+    ``glob[G_*]`` the scalars; ``utt`` the unit-type table; ``pa`` the current PlayerActions; ``events`` the
+    attacks executed by the last cycle; ``rng`` the seeded Generator for v3 damage and CANCEL_RANDOM.
+    """
+
+    scenario: Scenario
+    units: np.ndarray
+    grid: np.ndarray
+    glob: np.ndarray
+    utt: np.ndarray
+    pa: np.ndarray
+    events: np.ndarray
+    rng: np.random.Generator
+
+    @classmethod
+    def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar") -> "GameState":
+        """A fresh state at time 0. ``seed`` seeds the engine's ``numpy.random.Generator``."""
+        if pathfinder not in L.PF_NAMES:
+            raise ValueError(f"unknown pathfinder {pathfinder!r}; expected one of {L.PF_NAMES}")
+        w, h, n = scenario.width, scenario.height, len(scenario.units)
+        units = np.zeros((n, L.U_FIELDS), dtype=np.int32)
+        grid = np.zeros((L.GRID_ROWS, max(w * h, n) + 1), dtype=np.int32)
+        grid[L.GR_OCC, :] = -1
+        for x, y in scenario.walls:
+            grid[L.GR_TERRAIN, x + y * w] = 1
+        for i, (spec, uid, hp) in enumerate(zip(scenario.units, scenario.unit_ids(), scenario.unit_hp())):
+            units[i, L.U_ID] = uid
+            units[i, L.U_PLAYER] = spec.player
+            units[i, L.U_TYPE] = type_id(spec.type)
+            units[i, L.U_X] = spec.x
+            units[i, L.U_Y] = spec.y
+            units[i, L.U_HP] = hp
+            units[i, L.U_HP0] = hp
+            units[i, L.U_ALIVE] = 1
+            grid[L.GR_OCC, spec.x + spec.y * w] = i
+        units[:, L.U_A_TYPE] = L.A_IDLE
+        units[:, L.U_AA_TARGET] = -1
+        units[:, L.U_I_TIME] = -1
+        glob = np.zeros(L.G_FIELDS, dtype=np.int64)
+        glob[L.G_W], glob[L.G_H], glob[L.G_N] = w, h, n
+        glob[L.G_CONFLICT] = scenario.conflict
+        glob[L.G_PF] = L.PF_NAMES.index(pathfinder)
+        utt = np.array(unit_type_table(scenario.utt_version))
+        pa = np.zeros((2, n, L.PA_FIELDS), dtype=np.int32)
+        # at most one attack per unit completes in a cycle
+        events = np.zeros((n, L.E_FIELDS), dtype=np.int32)
+        return cls(scenario, units, grid, glob, utt, pa, events, np.random.default_rng(seed))
+
+    # ---- read-only views used by the trace writer, the envs and tests -------------------------------------------
+    @property
+    def time(self) -> int:
+        """The current game cycle."""
+        return int(self.glob[L.G_TIME])
+
+    def alive(self) -> np.ndarray:
+        """Indices of the units on the board, in unit-list order."""
+        return np.flatnonzero(self.units[:, L.U_ALIVE] == 1)
+
+    def team_hp(self, player: int) -> int:
+        """Total hit points of ``player``'s units on the board."""
+        u = self.units
+        return int(u[(u[:, L.U_ALIVE] == 1) & (u[:, L.U_PLAYER] == player), L.U_HP].sum())
+
+    def tally(self, base: int) -> list[int]:
+        """A per-player tally ``[player 0, player 1]`` from ``glob`` (``base`` is a ``G_*`` pair offset)."""
+        return [int(self.glob[base]), int(self.glob[base + 1])]
