@@ -8,7 +8,7 @@ PlayerAction every cycle, and idle units without an order get NONE(10).
 Policies (``layout.P_*``): ``rush`` = every idle Light/Heavy/Ranged attacks the closest enemy (Manhattan distance,
 first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for the same units
 (attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``external`` = abstract actions
-set by the caller (the env), then translated.
+set by the caller (the env), then translated; ``raw`` = unit actions set by the caller.
 """
 
 from __future__ import annotations
@@ -19,7 +19,7 @@ from ._jit import kernel
 from .engine import move_target
 from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_AA_SEQ, G_H,
                      G_N, G_PA_N, G_PF, G_W, GR_FREE, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
-                     NONE_DURATION, P_HOLD, P_IDLE, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y,
+                     NONE_DURATION, P_HOLD, P_RAW, P_IDLE, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y,
                      T_CAN_ATTACK, T_CAN_HARVEST, T_RANGE, U_A_PARAM, U_A_TYPE, U_AA_RANGE, U_AA_SEQ,
                      U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_MARK, U_PLAYER, U_TYPE, U_X, U_Y)
 from .pathfinding import find_path
@@ -231,7 +231,10 @@ def scripted_orders(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int
 @kernel
 def player_action(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p: int,
                   policy: int) -> None:
-    """``ai.getAction(p, gs)``: the PlayerAction of player ``p`` under ``policy`` into ``pa[p]``."""
+    """``ai.getAction(p, gs)``: the PlayerAction of player ``p`` under ``policy`` into ``pa[p]`` (a ``raw``
+    player's PlayerAction was set by the caller and is left as it is)."""
+    if policy == P_RAW:
+        return
     if policy == P_IDLE:
         glob[G_PA_N + p] = 0
         fill_with_nones(units, glob, pa, p)

@@ -17,7 +17,7 @@ from .state import GameState
 
 
 def policy_id(name: str) -> int:
-    """The ``layout.P_*`` code of a scripted policy name (``rush``, ``hold``, ``idle``, ``external``)."""
+    """The ``layout.P_*`` code of a policy name (``rush``, ``hold``, ``idle``, ``external``, ``raw``)."""
     try:
         return L.POLICY_NAMES.index(name)
     except ValueError:
@@ -50,7 +50,8 @@ class Game:
 
     Args:
         scenario: the layout.
-        p0, p1: policy names (``rush``, ``hold``, ``idle``, or ``external`` for abstract actions set by the caller).
+        p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``external`` (abstract actions set by the caller, then
+            translated by the abstraction layer) or ``raw`` (unit actions set with :meth:`set_actions`).
         max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1).
         seed: seed of the engine's Generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.
         pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
@@ -64,6 +65,27 @@ class Game:
         self.max_cycles = max_cycles
         self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder)
         self.over = False
+
+    def reset(self, seed: int | None = None) -> "Game":
+        """Restart from the scenario's initial state with a fresh seed."""
+        self.state.reset(seed)
+        self.over = False
+        return self
+
+    def set_actions(self, player: int, actions: "list[tuple[int, int, int, int, int]]") -> None:
+        """Set the PlayerAction of a ``raw`` player for the next :meth:`give_orders`: tuples ``(unit index,
+        action type, param, x, y)`` with ``layout.A_*`` types (``param`` = direction or wait duration, ``x, y`` =
+        attacked cell). Units left out stay idle; ``issueSafe`` replaces illegal actions by NONE."""
+        s = self.state
+        if player not in (0, 1):
+            raise ValueError(f"player must be 0 or 1, got {player!r}")
+        for k, (u, atype, param, x, y) in enumerate(actions):
+            if not 0 <= u < len(s.units) or s.units[u, L.U_PLAYER] != player:
+                raise ValueError(f"unit {u} is not a unit of player {player}")
+            if atype not in (L.A_NONE, L.A_MOVE, L.A_ATTACK):
+                raise ValueError(f"action type {atype} is not one of NONE(0), MOVE(1), ATTACK_LOCATION(5)")
+            s.pa[player, k] = (u, atype, param, x, y)
+        s.glob[L.G_PA_N + player] = len(actions)
 
     @property
     def done(self) -> bool:

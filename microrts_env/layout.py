@@ -89,8 +89,9 @@ PA_FIELDS = 5
 E_FIELDS = 8
 
 # ---- policies -------------------------------------------------------------------------------------------------------
-P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL = 0, 1, 2, 3
-POLICY_NAMES = ("rush", "hold", "idle", "external")
+P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL, P_RAW = 0, 1, 2, 3, 4
+POLICY_NAMES = ("rush", "hold", "idle", "external", "raw")
+SCRIPTED_POLICIES = ("rush", "hold", "idle")
 PF_ASTAR, PF_BFS = 0, 1
 PF_NAMES = ("astar", "bfs")
 NONE_DURATION = 10  # AbstractionLayerAI / PassiveAI fillWithNones duration

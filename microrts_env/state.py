@@ -29,6 +29,17 @@ class GameState:
     events: np.ndarray
     rng: np.random.Generator
 
+    def __post_init__(self) -> None:
+        self._initial = (self.units.copy(), self.grid.copy(), self.glob.copy())
+
+    def reset(self, seed: int | None = None) -> None:
+        """Return to the initial state of the scenario (time 0) and reseed the Generator; no allocation."""
+        units, grid, glob = self._initial
+        np.copyto(self.units, units)
+        np.copyto(self.grid, grid)
+        np.copyto(self.glob, glob)
+        self.rng = np.random.default_rng(seed)
+
     @classmethod
     def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar") -> "GameState":
         """A fresh state at time 0. ``seed`` seeds the engine's ``numpy.random.Generator``."""

@@ -19,6 +19,7 @@ from typing import IO, Any, Iterator
 import numpy as np
 
 from . import layout as L
+from .engine import action_eta
 from .game import Game
 from .scenario import Scenario, ScenarioError, read_trace_header
 
@@ -45,7 +46,7 @@ class TraceWriter:
     def __init__(self, game: Game, header: dict[str, Any]) -> None:
         self.game = game
         self.header = header
-        self.abstraction = tuple(p != L.P_IDLE for p in game.policies)
+        self.abstraction = tuple(p in (L.P_RUSH, L.P_HOLD, L.P_EXTERNAL) for p in game.policies)
         self._positions = self._snapshot()
         self._events: list[dict[str, Any]] = []
 
@@ -65,13 +66,12 @@ class TraceWriter:
         else:
             d.update(_action_fields(atype, int(u[L.U_A_PARAM]), int(u[L.U_A_X]), int(u[L.U_A_Y])))
             start = int(u[L.U_A_START])
-            eta = atype == L.A_NONE and int(u[L.U_A_PARAM]) or int(s.utt[u[L.U_TYPE], L.T_MOVE_TIME
-                                                                      if atype == L.A_MOVE else L.T_ATTACK_TIME])
-            d["start"], d["end"] = start, start + eta
+            d["start"] = start
+            d["end"] = start + int(action_eta(s.units, s.utt, i, atype, int(u[L.U_A_PARAM])))
         if not final and u[L.U_I_TIME] == s.time:
             d["intent"] = _action_fields(int(u[L.U_I_TYPE]), int(u[L.U_I_PARAM]), int(u[L.U_I_X]), int(u[L.U_I_Y]))
             d["replaced"] = L.REPLACED_NAMES[u[L.U_I_REASON]]
-        if self.abstraction[u[L.U_PLAYER]] if u[L.U_PLAYER] >= 0 else False:
+        if u[L.U_PLAYER] >= 0 and self.abstraction[u[L.U_PLAYER]]:
             aa = int(u[L.U_AA_TYPE])
             d["aa"] = L.AA_NAMES[aa]
             if aa in (L.AA_ATTACK, L.AA_MOVE_NEAR):
@@ -171,8 +171,8 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m microrts_env.trace``."""
     ap = argparse.ArgumentParser(prog="python -m microrts_env.trace", description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario", help="scenario .json, MicroRTS .xml map, reference trace .jsonl, or 'default'")
-    ap.add_argument("--p0", choices=[n for n in L.POLICY_NAMES if n != "external"], help="player 0 policy")
-    ap.add_argument("--p1", choices=[n for n in L.POLICY_NAMES if n != "external"], help="player 1 policy")
+    ap.add_argument("--p0", choices=L.SCRIPTED_POLICIES, help="player 0 policy (default rush)")
+    ap.add_argument("--p1", choices=L.SCRIPTED_POLICIES, help="player 1 policy (default rush)")
     ap.add_argument("--max-cycles", type=int, help="cycle cap (default 3000)")
     ap.add_argument("--utt", type=int, choices=(1, 2, 3), help="unit-type table version")
     ap.add_argument("--seed", type=int, help="engine seed (v3 damage, CANCEL_RANDOM); -1 for none")

@@ -1,0 +1,44 @@
+"""Shared helpers: reference traces and tiny hand-built games."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from microrts_env import Game, Scenario, UnitSpec
+
+DATA = Path(__file__).parent / "data"
+TRACES = sorted(DATA.glob("*.jsonl"))
+
+
+def read_jsonl(path: Path) -> list[dict]:
+    return [json.loads(line) for line in path.read_text().splitlines()]
+
+
+def assert_same_trace(ours: list[dict], ref: list[dict], name: str) -> None:
+    """Compare parsed trace objects line by line; fail on the first differing line with both versions."""
+    for i, (a, b) in enumerate(zip(ours, ref)):
+        if a != b:
+            pytest.fail(f"{name}: first difference at line {i + 1}\n ours: {json.dumps(a)}\n  ref: {json.dumps(b)}")
+    assert len(ours) == len(ref), f"{name}: {len(ours)} lines, reference has {len(ref)}"
+
+
+def tiny(width: int, height: int, *units: tuple, walls=(), utt_version: int = 1, conflict: int = 1) -> Scenario:
+    """A scenario from ``(player, type, x, y[, hp])`` tuples."""
+    return Scenario(width, height, tuple(UnitSpec(*u) for u in units), tuple(walls), utt_version, conflict)
+
+
+def raw_game(scenario: Scenario, **kw) -> Game:
+    """A game where both players are driven with :meth:`Game.set_actions`."""
+    return Game(scenario, "raw", "raw", **kw)
+
+
+def advance(game: Game, cycles: int) -> None:
+    """Run ``cycles`` cycles issuing nothing new."""
+    for _ in range(cycles):
+        game.set_actions(0, [])
+        game.set_actions(1, [])
+        game.give_orders()
+        game.cycle()
