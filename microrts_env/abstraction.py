@@ -160,7 +160,6 @@ def fill_with_nones(units: np.ndarray, glob: np.ndarray, pa: np.ndarray, p: int)
 def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
                       p: int) -> None:
     """``AbstractionLayerAI.translateActions`` (AbstractionLayerAI.java:58-113) into ``pa[p]``."""
-    _compute_free(units, grid, glob)
     order = grid[GR_ORDER]
     n = 0
     for u in range(glob[G_N]):
@@ -176,6 +175,7 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
         order[j] = u
         n += 1
     n_desires = 0
+    free_ready = False
     for k in range(n):
         u = order[k]
         if _abstract_completed(units, u):
@@ -183,6 +183,9 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
             continue
         if units[u, U_A_TYPE] != A_IDLE:
             continue
+        if not free_ready:  # the board planes are needed only once some unit decides
+            _compute_free(units, grid, glob)
+            free_ready = True
         atype, param, x, y = _execute_abstract(units, grid, glob, utt, u)
         if atype < 0:
             continue

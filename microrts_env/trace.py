@@ -14,6 +14,7 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from pathlib import Path
 from typing import IO, Any, Iterator
 
 import numpy as np
@@ -198,6 +199,7 @@ def main(argv: list[str] | None = None) -> int:
     seed = None if opts["seed"] == -1 else opts["seed"]
     lines = record(scenario, opts["p0"], opts["p1"], opts["max_cycles"], seed, opts["pf"])
     if args.out:
+        Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         with open(args.out, "w") as f:
             write_trace(lines, f)
     else:

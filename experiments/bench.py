@@ -1,0 +1,57 @@
+"""Benchmarks: ``python -m experiments bench [--quick]`` prints one JSON object per line,
+``{"name": ..., "value": ..., "unit": ...}``, every figure measured in that run.
+
+Figures so far (default scenario, rush vs rush, one core):
+``engine_games_per_s`` / ``engine_cycles_per_s`` for the compiled engine (``Game.run``, one fused call per game)
+and ``engine_reference_games_per_s`` / ``engine_reference_cycles_per_s`` for the same source interpreted
+(``MICRORTS_JIT=0``, measured in a subprocess so both run side by side).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import time
+
+from microrts_env import Game, Scenario
+
+
+def engine_rate(seconds: float) -> tuple[float, float]:
+    """(games/s, cycles/s) of the default scenario rush vs rush, replaying from reset for ``seconds``."""
+    game = Game(Scenario.default(), "rush", "rush", max_cycles=3000, seed=0)
+    game.run()  # compile / warm up
+    games = cycles = 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        game.reset(seed=games).run()
+        games += 1
+        cycles += game.state.time
+    elapsed = time.perf_counter() - start
+    return games / elapsed, cycles / elapsed
+
+
+def _emit(name: str, value: float, unit: str) -> None:
+    print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}), flush=True)
+
+
+def main(argv: list[str] | None = None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m experiments bench", description=__doc__.split("\n\n")[0])
+    ap.add_argument("--quick", action="store_true", help="short measurements (about 5 s in all)")
+    ap.add_argument("--engine-only", action="store_true", help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    seconds = 1.0 if args.quick else 5.0
+    games, cycles = engine_rate(seconds)
+    _emit("engine_games_per_s", games, "games/s")
+    _emit("engine_cycles_per_s", cycles, "cycles/s")
+    if args.engine_only:
+        return 0
+    env = dict(os.environ, MICRORTS_JIT="0")
+    cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only"] + (["--quick"] if args.quick else [])
+    out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        row = json.loads(line)
+        _emit(row["name"].replace("engine_", "engine_reference_"), row["value"], row["unit"])
+    return 0
