@@ -1,7 +1,33 @@
-"""MicroRTS-faithful tactical combat: the engine, scenarios, and trace recording."""
+"""MicroRTS-faithful tactical combat: the engine, scenarios, traces, and the PettingZoo / Gymnasium envs.
+
+``import microrts_env`` registers the Gymnasium id ``MicroRTS/Tactical-v0``.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import gymnasium
+from pettingzoo.utils import parallel_to_aec, wrappers
 
 from .game import Game
+from .parallel import TacticalParallelEnv
 from .scenario import Scenario, ScenarioError, UnitSpec
 from .state import GameState
 
-__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "UnitSpec"]
+__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "TacticalParallelEnv", "UnitSpec", "env",
+           "parallel_env"]
+
+
+def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
+    """The tactical scenario as a PettingZoo ``ParallelEnv`` (keywords: see :class:`TacticalParallelEnv`)."""
+    return TacticalParallelEnv(**kwargs)
+
+
+def env(**kwargs: Any):
+    """The AEC form of :func:`parallel_env` (PettingZoo's ``parallel_to_aec`` plus the order-enforcing wrapper)."""
+    return wrappers.OrderEnforcingWrapper(parallel_to_aec(parallel_env(**kwargs)))
+
+
+if "MicroRTS/Tactical-v0" not in gymnasium.registry:
+    gymnasium.register(id="MicroRTS/Tactical-v0", entry_point="microrts_env.gym_env:TacticalEnv")

@@ -10,7 +10,7 @@ import numpy as np
 
 from . import layout as L
 from ._jit import kernel
-from .abstraction import player_action
+from .abstraction import player_action, set_abstract_action
 from .engine import cycle, game_over, issue_safe, winner
 from .scenario import Scenario
 from .state import GameState
@@ -86,6 +86,20 @@ class Game:
                 raise ValueError(f"action type {atype} is not one of NONE(0), MOVE(1), ATTACK_LOCATION(5)")
             s.pa[player, k] = (u, atype, param, x, y)
         s.glob[L.G_PA_N + player] = len(actions)
+
+    # ---- abstract actions for ``external`` players (AbstractionLayerAI.attack / idle / move) -------------------
+    def attack(self, u: int, target: int) -> None:
+        """Give unit ``u`` the abstract action Attack(``target``) (both unit indices)."""
+        set_abstract_action(self.state.units, self.state.glob, u, L.AA_ATTACK, target, 0)
+
+    def idle(self, u: int) -> None:
+        """Give unit ``u`` MicroRTS's Idle abstract action (attack an enemy in range, never move)."""
+        set_abstract_action(self.state.units, self.state.glob, u, L.AA_IDLE, -1, 0)
+
+    def move_near(self, u: int, target: int, sq_range: int = 1) -> None:
+        """Give unit ``u`` the abstract action MoveNear(``target``): path to a cell within ``sq_range`` (squared
+        Euclidean distance) of the target's cell, one step per idle decision."""
+        set_abstract_action(self.state.units, self.state.glob, u, L.AA_MOVE_NEAR, target, sq_range)
 
     @property
     def done(self) -> bool:

@@ -13,10 +13,13 @@ import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Iterable, Mapping, Union
+from typing import TYPE_CHECKING, Any, Iterable, Mapping, Union
 
 from . import layout as L
 from .utt import check_version, type_id, unit_type_table
+
+if TYPE_CHECKING:
+    import numpy as np
 
 CONFLICT_POLICIES = {1: "CANCEL_BOTH", 2: "CANCEL_RANDOM", 3: "CANCEL_ALTERNATING"}
 
@@ -254,6 +257,25 @@ class Scenario:
         if self.map_file is not None:
             out["map_file"] = self.map_file
         return out
+
+    def jittered(self, rng: "np.random.Generator", radius: int = 2) -> "Scenario":
+        """The same units, each moved (in unit-list order) to a random free cell within Chebyshev distance
+        ``radius`` of its position (its own cell included), drawn from ``rng``; walls and sizes unchanged."""
+        if radius < 0:
+            raise ScenarioError(f"jitter radius must be >= 0, got {radius}")
+        walls = set(self.walls)
+        taken = {(u.x, u.y) for u in self.units}
+        moved = []
+        for u in self.units:
+            taken.discard((u.x, u.y))
+            options = [(x, y) for y in range(max(0, u.y - radius), min(self.height, u.y + radius + 1))
+                       for x in range(max(0, u.x - radius), min(self.width, u.x + radius + 1))
+                       if (x, y) not in walls and (x, y) not in taken]
+            x, y = options[int(rng.integers(len(options)))]  # never empty: the unit's own cell is free
+            taken.add((x, y))
+            moved.append(UnitSpec(u.player, u.type, x, y, u.hp, u.id))
+        return Scenario(self.width, self.height, tuple(moved), self.walls, self.utt_version, self.conflict,
+                        self.map_file)
 
     def with_utt(self, utt_version: int) -> "Scenario":
         """The same layout under another unit-type table (given hit points are kept, as MicroRTS does)."""

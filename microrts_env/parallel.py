@@ -1,0 +1,356 @@
+"""The tactical scenario as a PettingZoo ``ParallelEnv`` with one agent per Blue (player 0) mobile unit."""
+
+from __future__ import annotations
+
+import os
+from typing import Any, Callable, Mapping, Union
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+from pettingzoo import ParallelEnv
+
+from . import layout as L
+from . import render as viewer
+from . import tactical as T
+from .engine import can_execute
+from .game import Game
+from .scenario import Scenario
+from .trace import TraceWriter, trace_header
+
+ScriptedPolicy = Callable[[Game, int], None]
+"""A custom opponent: called once per cycle with the game and its player before orders are translated; it gives
+abstract actions to its idle units with ``game.attack(u, target)``, ``game.idle(u)`` or ``game.move_near(u, ally)``
+(units without one wait NONE(10)), exactly as a MicroRTS AbstractionLayerAI script does."""
+
+N_PRIMITIVE = 1 + 4 + 49  # no-op, move up/right/down/left, attack a cell of the 7x7 window
+_WINDOW = 3  # attack window half-width (2 * maxAttackRange + 1 = 7)
+GRID_PLANES = ("hp_0", "hp_1", "hp_2", "hp_3", "hp_4plus", "owner_none", "owner_self", "owner_enemy",
+               "type_none", "type_resource", "type_base", "type_barracks", "type_worker", "type_light",
+               "type_heavy", "type_ranged", "action_idle", "action_move", "action_wait", "action_attack",
+               "wall", "this_unit")
+
+
+class TacticalParallelEnv(ParallelEnv):
+    """MicroRTS tactical combat: Blue units (agents) against a scripted Red team.
+
+    ## Description
+    The scenario of *Hybrid GP and Q-Learning for Behavior Tree Evolution in MicroRTS Tactical Scenarios*: by
+    default a 16x16 plain map, Blue Heavy (3,3) and Ranged (2,2) against four Red Lights that rush them and a Red
+    Base. The simulator follows MicroRTS exactly (durative actions, CANCEL_BOTH move conflicts, cell-targeted attacks,
+    A* pathfinding), and one ``step`` is one game cycle.
+
+    ## Action Space
+    ``action_mode="tactical"`` (default): ``Discrete(4)`` per agent, the paper's actuators, executed through the
+    MicroRTS abstraction layer (A* steps, attack when in range, NONE(10) when nothing applies):
+
+    | id | name | meaning |
+    |----|------|---------|
+    | 0  | ACE  | attack the closest enemy non-building unit |
+    | 1  | ACB  | attack the closest enemy building |
+    | 2  | MTCA | move toward the closest ally (to a cell within range 1 of it) |
+    | 3  | IDLE | MicroRTS Idle: attack an enemy in range, else wait |
+
+    ``action_mode="primitive"``: ``Discrete(54)``: 0 no-op (NONE(1)), 1-4 move up/right/down/left, ``5 + (dy+3)*7 +
+    (dx+3)`` attack the cell at offset (dx, dy) of the 7x7 window. A unit takes an order only when it is idle;
+    actions for busy units are ignored. Every action of the space is accepted: one that cannot apply leaves the unit
+    waiting (the info's ``action_result`` says so; a primitive action MicroRTS finds illegal becomes a wait of the
+    same length). ``action_mask`` marks what applies now (all zero while the unit is busy).
+
+    ## Observation Space
+    ``Dict(observation=..., action_mask=Box(0, 1, (n_actions,), int8))``. ``obs_type="vector"`` (default):
+    ``Box((30,), float32)`` with the features ``tactical.FEATURE_NAMES`` (own type one-hot, hp ratio, position / board
+    size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
+    dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
+    sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
+    style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell).
+
+    ## Rewards
+    Per agent per cycle, the paper's Table 2 terms (``tactical.COMPONENT_NAMES``) with ``DEFAULT_REWARD_WEIGHTS``
+    (local damage +1.0 per hp removed by this unit, team damage +0.25 per hp removed by its allies, self damage -1.0
+    per hp lost, spacing +0.05 with an ally at Manhattan distance 1-2, formation +0.05 when the Ranged is farther
+    than the Heavy from the enemy closest to the Ranged, idle -0.05 while waiting with enemies alive, kill +0.5 per
+    enemy destroyed within distance 3, time pressure -0.0005 per enemy alive), overridable with ``reward_weights``.
+    ``info["reward_components"]`` holds the weighted terms (they sum to the reward); ``info["episode"]`` the running
+    tallies ``cycle``, ``hp`` [Blue, Red], ``damage_dealt`` [Blue, Red] (hp actually removed), ``kills``, ``winner``
+    (None while running, then 0, 1 or -1 for a draw or time-out), so ``F_base = (hp[0] - hp[1]) + (damage_dealt[0] -
+    damage_dealt[1])``.
+
+    ## Starting State
+    The scenario's layout; with ``random_start=True`` each unit is moved to a random free cell within Chebyshev
+    distance ``start_jitter`` of its position, drawn from the reset seed.
+
+    ## Episode End
+    An agent is terminated in the step its unit dies and then leaves ``agents``. All are terminated at game over
+    (at most one player owns units) and truncated when the cycle reaches ``max_cycles``.
+
+    ## Arguments
+    ``scenario`` (a :class:`Scenario`, a dict, or a path to a scenario JSON / MicroRTS XML map / trace; default the
+    paper scenario), ``opponent`` (``"rush"``, ``"hold"``, ``"idle"`` or a :data:`ScriptedPolicy` callable),
+    ``max_cycles`` (3000), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``reward_weights`` (a partial dict of
+    component weights), ``render_mode`` (``"ansi"`` / ``"rgb_array"``), ``obs_type`` (``"vector"`` / ``"grid"``),
+    ``random_start`` (False), ``start_jitter`` (2), ``pathfinder`` (``"astar"`` / ``"bfs"``), ``record_trace``
+    (keep a TRACE_FORMAT.md trace of the current episode, see :meth:`trace_lines`).
+
+    ## Version History
+    * v0: initial version.
+    """
+
+    metadata = {"render_modes": ["ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
+                "is_parallelizable": True}
+
+    def __init__(self, scenario: Union[Scenario, Mapping[str, Any], str, os.PathLike, None] = None,
+                 opponent: Union[str, ScriptedPolicy] = "rush", max_cycles: int = 3000,
+                 action_mode: str = "tactical", reward_weights: Mapping[str, float] | None = None,
+                 render_mode: str | None = None, obs_type: str = "vector", random_start: bool = False,
+                 start_jitter: int = 2, pathfinder: str = "astar", record_trace: bool = False) -> None:
+        self.scenario = Scenario.load(scenario)
+        if callable(opponent):
+            self._opponent_fn: ScriptedPolicy | None = opponent
+            self._opponent = "external"
+        elif opponent in L.SCRIPTED_POLICIES:
+            self._opponent_fn, self._opponent = None, opponent
+        else:
+            raise ValueError(f"unknown opponent {opponent!r}; expected one of {L.SCRIPTED_POLICIES} "
+                             "or a callable (game, player) -> None")
+        if action_mode not in ("tactical", "primitive"):
+            raise ValueError(f"unknown action_mode {action_mode!r}; expected 'tactical' or 'primitive'")
+        if obs_type not in ("vector", "grid"):
+            raise ValueError(f"unknown obs_type {obs_type!r}; expected 'vector' or 'grid'")
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
+        if not isinstance(max_cycles, (int, np.integer)) or max_cycles < 1:
+            raise ValueError(f"max_cycles must be a positive integer, got {max_cycles!r}")
+        self.max_cycles = int(max_cycles)
+        self.action_mode, self.obs_type, self.render_mode = action_mode, obs_type, render_mode
+        self.random_start, self.start_jitter, self.pathfinder = random_start, start_jitter, pathfinder
+        self.record_trace = record_trace
+        self.reward_weights = dict(T.DEFAULT_REWARD_WEIGHTS)
+        for k, v in (reward_weights or {}).items():
+            if k not in self.reward_weights:
+                raise ValueError(f"unknown reward component {k!r}; expected some of {list(self.reward_weights)}")
+            self.reward_weights[k] = float(v)
+        self._weights = np.array([self.reward_weights[k] for k in T.COMPONENT_NAMES], dtype=np.float64)
+
+        self.game = Game(self.scenario, "external" if action_mode == "tactical" else "raw", self._opponent,
+                         self.max_cycles, None, pathfinder)
+        units = self.game.state.units
+        self._agent_unit: dict[str, int] = {}
+        counts: dict[str, int] = {}
+        for i, spec in enumerate(self.scenario.units):
+            if spec.player == 0 and self.game.state.utt[units[i, L.U_TYPE], L.T_CAN_MOVE]:
+                k = counts.get(spec.type, 0)
+                counts[spec.type] = k + 1
+                self._agent_unit[f"{spec.type.lower()}_{k}"] = i
+        if not self._agent_unit:
+            raise ValueError("the scenario gives Blue (player 0) no mobile unit to control")
+        self.possible_agents = list(self._agent_unit)
+        self.agents: list[str] = []
+        n_actions = T.N_TACTICAL if action_mode == "tactical" else N_PRIMITIVE
+        self._action_spaces = {a: spaces.Discrete(n_actions) for a in self.possible_agents}
+        self._observation_spaces = {a: self._make_observation_space(n_actions) for a in self.possible_agents}
+        self._n_enemy0 = sum(1 for u in self.scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
+        self._n_ally0 = len(self.possible_agents)
+        self._hp = np.zeros(len(units), dtype=np.int64)
+        self._waiting = np.zeros(len(units), dtype=np.int64)
+        self._components = np.zeros((len(units), T.N_COMPONENTS), dtype=np.float64)
+        self._np_random, _ = seeding.np_random(None)
+        self._writer: TraceWriter | None = None
+        self._trace: list[dict[str, Any]] = []
+
+    # ---- spaces --------------------------------------------------------------------------------------------------
+    def _make_observation_space(self, n_actions: int) -> spaces.Dict:
+        if self.obs_type == "grid":
+            obs = spaces.Box(0.0, 1.0, (self.scenario.height, self.scenario.width, len(GRID_PLANES)), np.float32)
+        else:
+            table = self.game.state.utt
+            ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
+                                 for u, h in zip(self.scenario.units, self.scenario.unit_hp())])
+            low = np.full(T.N_FEATURES, -1.0, dtype=np.float32)
+            high = np.ones(T.N_FEATURES, dtype=np.float32)
+            for i, name in enumerate(T.FEATURE_NAMES):
+                if name.endswith("hp_ratio"):
+                    high[i] = ratio
+                if not name.endswith(("_dx", "_dy")):
+                    low[i] = 0.0
+            obs = spaces.Box(low, high, dtype=np.float32)
+        return spaces.Dict({"observation": obs, "action_mask": spaces.Box(0, 1, (n_actions,), np.int8)})
+
+    def observation_space(self, agent: str) -> spaces.Dict:
+        """The (cached) observation space of ``agent``."""
+        return self._observation_spaces[agent]
+
+    def action_space(self, agent: str) -> spaces.Discrete:
+        """The (cached) action space of ``agent``."""
+        return self._action_spaces[agent]
+
+    # ---- API -------------------------------------------------------------------------------------------------------
+    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
+        """Start a new episode; ``seed`` seeds the start positions (``random_start``) and the engine's Generator."""
+        if seed is not None:
+            self._np_random, _ = seeding.np_random(seed)
+        engine_seed = int(self._np_random.integers(2**63 - 1))
+        if self.random_start:
+            scenario = self.scenario.jittered(self._np_random, self.start_jitter)
+            self.game = Game(scenario, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.max_cycles,
+                             engine_seed, self.pathfinder)
+        else:
+            self.game.reset(engine_seed)
+        self.agents = list(self.possible_agents)
+        self._components[:] = 0.0
+        self._results = {a: None for a in self.agents}
+        if self.record_trace:
+            s = self.game.state.scenario
+            header = trace_header(s, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.pathfinder,
+                                  self.max_cycles, engine_seed)
+            self._writer = TraceWriter(self.game, header)
+            self._trace = [header]
+        return self._observations(self.agents), self._infos(self.agents)
+
+    def step(self, actions: Mapping[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+        """Advance one game cycle with the given actions of (some of) the live agents."""
+        if not self.agents:
+            raise RuntimeError("step() called on a finished episode; call reset() first")
+        s = self.game.state
+        raw: list[tuple[int, int, int, int, int]] = []
+        self._results = {a: None for a in self.agents}
+        for agent, action in actions.items():
+            if agent not in self._agent_unit:
+                raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
+            if agent not in self.agents:
+                raise ValueError(f"agent {agent!r} is no longer in the episode")
+            if not self._action_spaces[agent].contains(action):
+                raise ValueError(f"action {action!r} of agent {agent!r} is outside {self._action_spaces[agent]}")
+            self._results[agent] = self._apply(self._agent_unit[agent], int(action), raw)
+        if self.action_mode == "primitive":
+            self.game.set_actions(0, raw)
+        if self._opponent_fn is not None:
+            self._opponent_fn(self.game, 1)
+        self.game.give_orders()
+        if self._writer is not None:
+            self._trace.append(self._writer.cycle_line())
+        T.snapshot_tick(s.units, s.glob, self._hp, self._waiting)
+        over = self.game.cycle()
+        if self._writer is not None:
+            self._writer.after_cycle()
+        T.tick_rewards(s.units, s.glob, s.events, self._hp, self._waiting, 0, self._weights, self._components)
+        truncated = not over and s.time >= self.max_cycles
+        agents = self.agents
+        rewards = {a: float(self._components[self._agent_unit[a]].sum()) for a in agents}
+        terminations = {a: bool(over or s.units[self._agent_unit[a], L.U_ALIVE] == 0) for a in agents}
+        truncations = {a: truncated for a in agents}
+        observations = self._observations(agents)
+        infos = self._infos(agents)
+        self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
+        if self._writer is not None and not self.agents:
+            self._trace += [self._writer.cycle_line(final=True), self._writer.summary()]
+        return observations, rewards, terminations, truncations, infos
+
+    def _apply(self, u: int, action: int, raw: list) -> str:
+        s = self.game.state
+        if self.action_mode == "tactical":
+            return T.RESULT_NAMES[T.apply_tactical(s.units, s.glob, s.utt, u, action)]
+        if s.units[u, L.U_A_TYPE] != L.A_IDLE:
+            return "ignored_busy"
+        if action == 0:
+            raw.append((u, L.A_NONE, 1, 0, 0))
+        elif action <= 4:
+            raw.append((u, L.A_MOVE, action - 1, 0, 0))
+        else:
+            k = action - 5
+            dx, dy = k % 7 - _WINDOW, k // 7 - _WINDOW
+            raw.append((u, L.A_ATTACK, 0, int(s.units[u, L.U_X]) + dx, int(s.units[u, L.U_Y]) + dy))
+        return "issued"
+
+    # ---- observations and infos ------------------------------------------------------------------------------------
+    def _mask(self, u: int) -> np.ndarray:
+        s = self.game.state
+        if self.action_mode == "tactical":
+            mask = np.zeros(T.N_TACTICAL, dtype=np.int8)
+            T.tactical_mask(s.units, s.glob, s.utt, u, mask)
+            return mask
+        mask = np.zeros(N_PRIMITIVE, dtype=np.int8)
+        if s.units[u, L.U_ALIVE] == 0 or s.units[u, L.U_A_TYPE] != L.A_IDLE:
+            return mask
+        mask[0] = 1
+        for d in range(4):
+            mask[1 + d] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_MOVE, d, 0, 0)
+        ux, uy = int(s.units[u, L.U_X]), int(s.units[u, L.U_Y])
+        for k in range(49):
+            dx, dy = k % 7 - _WINDOW, k // 7 - _WINDOW
+            mask[5 + k] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_ATTACK, 0, ux + dx, uy + dy)
+        return mask
+
+    def _features(self, u: int) -> np.ndarray:
+        s = self.game.state
+        if self.obs_type == "grid":
+            return self._grid(u)
+        out = np.zeros(T.N_FEATURES, dtype=np.float32)
+        T.unit_features(s.units, s.glob, s.utt, u, self.scenario.width, self.scenario.height, self._n_enemy0,
+                        self._n_ally0, self.max_cycles, out)
+        return out
+
+    def _grid(self, u: int | None) -> np.ndarray:
+        s = self.game.state
+        w, h = self.scenario.width, self.scenario.height
+        planes = np.zeros((h, w, len(GRID_PLANES)), dtype=np.float32)
+        planes[..., 5] = 1.0
+        planes[..., 8] = 1.0
+        planes[..., 20] = s.grid[L.GR_TERRAIN, : w * h].reshape(h, w)
+        for i in s.alive():
+            x, y, p = s.units[i, L.U_X], s.units[i, L.U_Y], s.units[i, L.U_PLAYER]
+            cellp = planes[y, x]
+            cellp[min(max(int(s.units[i, L.U_HP]), 0), 4)] = 1.0
+            cellp[5] = 0.0
+            cellp[5 + (0 if p < 0 else 1 if p == 0 else 2)] = 1.0
+            cellp[8] = 0.0
+            cellp[9 + int(s.units[i, L.U_TYPE])] = 1.0
+            a = int(s.units[i, L.U_A_TYPE])
+            cellp[16 + {L.A_IDLE: 0, L.A_MOVE: 1, L.A_NONE: 2, L.A_ATTACK: 3}.get(a, 2)] = 1.0
+        if u is not None and s.units[u, L.U_ALIVE]:
+            planes[s.units[u, L.U_Y], s.units[u, L.U_X], 21] = 1.0
+        return planes
+
+    def _observations(self, agents: list[str]) -> dict[str, dict[str, np.ndarray]]:
+        return {a: {"observation": self._features(self._agent_unit[a]), "action_mask": self._mask(self._agent_unit[a])}
+                for a in agents}
+
+    def episode_tallies(self) -> dict[str, Any]:
+        """Running tallies of the episode: cycle, hp / damage_dealt / kills per team [Blue, Red], winner."""
+        s = self.game.state
+        done = self.game.over or s.time >= self.max_cycles
+        return {"cycle": s.time, "hp": [s.team_hp(0), s.team_hp(1)], "damage_dealt": s.tally(L.G_DAMAGE),
+                "kills": s.tally(L.G_KILLS), "winner": self.game.winner() if done else None}
+
+    def _infos(self, agents: list[str]) -> dict[str, dict[str, Any]]:
+        episode = self.episode_tallies()
+        infos = {}
+        for a in agents:
+            u = self._agent_unit[a]
+            infos[a] = {"unit_id": int(self.game.state.units[u, L.U_ID]),
+                        "reward_components": dict(zip(T.COMPONENT_NAMES, self._components[u].tolist())),
+                        "action_result": self._results.get(a), "episode": dict(episode)}
+        return infos
+
+    # ---- rendering, traces, state ---------------------------------------------------------------------------------
+    def render(self) -> str | np.ndarray | None:
+        """``ansi``: the board as text; ``rgb_array``: an RGB frame (16 px per cell)."""
+        if self.render_mode == "ansi":
+            return viewer.ansi(self.game.state)
+        if self.render_mode == "rgb_array":
+            return viewer.rgb_array(self.game.state)
+        return None
+
+    def state(self) -> np.ndarray:
+        """A global view: the grid observation planes of the whole board (no agent cell marked)."""
+        return self._grid(None)
+
+    def trace_lines(self) -> list[dict[str, Any]]:
+        """The current episode in TRACE_FORMAT.md (``record_trace=True``): header, a line per cycle, and once the
+        episode ended the final line and the summary. Write them with :func:`microrts_env.trace.write_trace`."""
+        if not self.record_trace:
+            raise RuntimeError("trace_lines() needs record_trace=True")
+        return list(self._trace)
+
+    def close(self) -> None:
+        """Nothing to release."""
