@@ -4,7 +4,8 @@
 Figures so far (default scenario, rush vs rush, one core):
 ``engine_games_per_s`` / ``engine_cycles_per_s`` for the compiled engine (``Game.run``, one fused call per game)
 and ``engine_reference_games_per_s`` / ``engine_reference_cycles_per_s`` for the same source interpreted
-(``MICRORTS_JIT=0``, measured in a subprocess so both run side by side).
+(``MICRORTS_JIT=0``, measured in a subprocess so both run side by side); ``env_steps_per_s`` for the PettingZoo
+parallel env with random actions.
 """
 
 from __future__ import annotations
@@ -15,6 +16,8 @@ import os
 import subprocess
 import sys
 import time
+
+import numpy as np
 
 from microrts_env import Game, Scenario
 
@@ -33,6 +36,24 @@ def engine_rate(seconds: float) -> tuple[float, float]:
     return games / elapsed, cycles / elapsed
 
 
+def env_rate(seconds: float) -> float:
+    """Parallel-env steps/s with uniformly random actions (every action valid by construction) on the default
+    scenario, resetting when an episode ends."""
+    import microrts_env
+
+    env = microrts_env.parallel_env()
+    env.reset(seed=0)
+    rng = np.random.default_rng(0)
+    steps = 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        if not env.agents:
+            env.reset()
+        env.step({a: int(rng.integers(4)) for a in env.agents})
+        steps += 1
+    return steps / (time.perf_counter() - start)
+
+
 def _emit(name: str, value: float, unit: str) -> None:
     print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}), flush=True)
 
@@ -48,6 +69,7 @@ def main(argv: list[str] | None = None) -> int:
     _emit("engine_cycles_per_s", cycles, "cycles/s")
     if args.engine_only:
         return 0
+    _emit("env_steps_per_s", env_rate(seconds), "steps/s")
     env = dict(os.environ, MICRORTS_JIT="0")
     cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only"] + (["--quick"] if args.quick else [])
     out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout

@@ -53,7 +53,8 @@ class TacticalParallelEnv(ParallelEnv):
 
     ``action_mode="primitive"``: ``Discrete(54)``: 0 no-op (NONE(1)), 1-4 move up/right/down/left, ``5 + (dy+3)*7 +
     (dx+3)`` attack the cell at offset (dx, dy) of the 7x7 window. A unit takes an order only when it is idle;
-    actions for busy units are ignored. Every action of the space is accepted: one that cannot apply leaves the unit
+    actions for busy units are ignored, and an idle agent left out of the action dict gets no order (it waits
+    NONE(10), as a MicroRTS unit without an order does). Every action of the space is accepted: one that cannot apply leaves the unit
     waiting (the info's ``action_result`` says so; a primitive action MicroRTS finds illegal becomes a wait of the
     same length). ``action_mask`` marks what applies now (all zero while the unit is busy).
 
@@ -224,6 +225,12 @@ class TacticalParallelEnv(ParallelEnv):
             self._results[agent] = self._apply(self._agent_unit[agent], int(action), raw)
         if self.action_mode == "primitive":
             self.game.set_actions(0, raw)
+        else:
+            for agent in self.agents:  # an idle agent without an action gets no order: it waits NONE(10)
+                u = self._agent_unit[agent]
+                if agent not in actions and s.units[u, L.U_A_TYPE] == L.A_IDLE:
+                    s.units[u, L.U_AA_TYPE] = L.AA_NONE
+                    self._results[agent] = "no_action"
         if self._opponent_fn is not None:
             self._opponent_fn(self.game, 1)
         self.game.give_orders()
