@@ -1,14 +1,14 @@
 """``python -m experiments COMMAND ...``: the application entry point.
 
-Commands: ``bench`` (speed figures). Further commands (evolve, reproduce, replicate, sweep, report, replay) arrive
-with the GP and experiment issues.
+Commands: ``evolve`` (one evolution run), ``bench`` (speed figures). Further commands (reproduce, replicate, sweep,
+report, replay) arrive with the experiments issue.
 """
 
 from __future__ import annotations
 
 import sys
 
-COMMANDS = {"bench": "experiments.bench"}
+COMMANDS = {"bench": "experiments.bench", "evolve": "experiments.evolve"}
 
 
 def main(argv: list[str] | None = None) -> int:

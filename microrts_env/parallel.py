@@ -335,6 +335,7 @@ class TacticalParallelEnv(ParallelEnv):
         for a in agents:
             u = self._agent_unit[a]
             infos[a] = {"unit_id": int(self.game.state.units[u, L.U_ID]),
+                        "alive": bool(self.game.state.units[u, L.U_ALIVE]),
                         "reward_components": dict(zip(T.COMPONENT_NAMES, self._components[u].tolist())),
                         "action_result": self._results.get(a), "episode": dict(episode)}
         return infos

@@ -1,0 +1,70 @@
+"""Evaluation backends: ``serial``, ``process`` (a process pool, all cores by default) and ``ray``.
+
+Each maps :func:`bt_gp.fitness.evaluate_job` over jobs ``(tree, config, seed)``; since an evaluation depends only
+on its job, every backend returns the same results in the same order.
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor
+from typing import Callable, Sequence
+
+from .config import Config, ConfigError
+from .fitness import evaluate_job
+
+Job = tuple  # (tree string, Config, seed)
+
+
+class SerialBackend:
+    """Evaluate in this process."""
+
+    def map(self, jobs: Sequence[Job]) -> list[dict]:
+        return [evaluate_job(j) for j in jobs]
+
+    def close(self) -> None:
+        pass
+
+
+class ProcessBackend:
+    """A pool of worker processes (each builds its env once and reuses it)."""
+
+    def __init__(self, workers: int = 0) -> None:
+        self.workers = workers or os.cpu_count() or 1
+        self.pool = ProcessPoolExecutor(max_workers=self.workers)
+
+    def map(self, jobs: Sequence[Job]) -> list[dict]:
+        chunk = max(1, len(jobs) // (4 * self.workers))
+        return list(self.pool.map(evaluate_job, jobs, chunksize=chunk))
+
+    def close(self) -> None:
+        self.pool.shutdown()
+
+
+class RayBackend:
+    """Ray tasks, on a cluster (``ray_address``) or a local Ray started on demand."""
+
+    def __init__(self, address: str = "") -> None:
+        try:
+            import ray
+        except ImportError:
+            raise ConfigError("backend 'ray' needs Ray: pip install 'ray>=2'") from None
+        self.ray = ray
+        if not ray.is_initialized():
+            ray.init(address=address or None, include_dashboard=False, log_to_driver=False)
+        self.task: Callable = ray.remote(evaluate_job)
+
+    def map(self, jobs: Sequence[Job]) -> list[dict]:
+        return self.ray.get([self.task.remote(j) for j in jobs])
+
+    def close(self) -> None:
+        pass
+
+
+def make_backend(config: Config):
+    """The backend named by ``config.backend``."""
+    if config.backend == "serial":
+        return SerialBackend()
+    if config.backend == "process":
+        return ProcessBackend(config.workers)
+    return RayBackend(config.ray_address)

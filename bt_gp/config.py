@@ -1,0 +1,243 @@
+"""Evolution configuration: defaults = the paper's Table 3, read from TOML, overridden with dotted ``--set`` keys,
+validated with messages that name the key.
+
+```toml
+population = 100        # N
+generations = 2000      # G
+lam = 0.3               # lambda in F = F_base + lambda * totalReward
+[rl]
+enabled = true          # the Q-learning gate (false + lam 0 = GP-only)
+```
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import math
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Mapping
+
+from microrts_env import layout as L
+from microrts_env.tactical import COMPONENT_NAMES
+
+from .gate import THRESHOLDS
+from .shim import GateConfig
+
+
+class ConfigError(ValueError):
+    """A configuration is invalid (the message names the key)."""
+
+
+@dataclass(frozen=True)
+class EnvConfig:
+    """The episode: ``scenario`` ("default" or a path to a scenario JSON / XML map / trace), ``opponent``,
+    ``max_cycles`` (the paper's cap, 3000), ``utt`` (0 = the scenario's own table), ``random_start`` /
+    ``start_jitter`` (start positions drawn per episode), ``reward_weights`` (Table 2 overrides)."""
+
+    scenario: str = "default"
+    opponent: str = "rush"
+    max_cycles: int = 3000
+    utt: int = 0
+    random_start: bool = False
+    start_jitter: int = 2
+    reward_weights: dict = field(default_factory=dict)
+
+    def env_kwargs(self) -> dict[str, Any]:
+        """Keywords for ``microrts_env.parallel_env``."""
+        from microrts_env import Scenario
+
+        scenario = Scenario.load(None if self.scenario == "default" else self.scenario)
+        if self.utt:
+            scenario = scenario.with_utt(self.utt)
+        return {"scenario": scenario, "opponent": self.opponent, "max_cycles": self.max_cycles,
+                "random_start": self.random_start, "start_jitter": self.start_jitter,
+                "reward_weights": dict(self.reward_weights)}
+
+
+@dataclass(frozen=True)
+class Config:
+    """One evolution run. Defaults reproduce the paper (Table 3): N 100, G 2000, pc 0.6, pm 0.4, 10 elites, tree
+    height limit 6, lambda 0.3 with the gate on.
+
+    ``init_min``/``init_max``: heights of ramped half-and-half; ``mut_max``: height of the subtrees subtree mutation
+    grows; ``episodes``: episodes per evaluation (their mean is the fitness); ``reevaluate_elites``: evaluate
+    elites again each generation (fresh seeds) instead of keeping their fitness; ``size_penalty``: F is reduced by
+    this much per node (bloat control); ``max_size``: a static size limit on offspring (0 = none);
+    ``checkpoint_every``: generations between checkpoints; ``backend``: ``serial``, ``process`` or ``ray``;
+    ``workers``: processes for ``process`` (0 = all cores); ``ray_address``: cluster for ``ray`` ("" = local).
+    """
+
+    population: int = 100
+    generations: int = 2000
+    lam: float = 0.3
+    seed: int = 0
+    crossover: float = 0.6
+    mutation: float = 0.4
+    elites: int = 10
+    height_limit: int = 6
+    init_min: int = 1
+    init_max: int = 4
+    mut_max: int = 2
+    episodes: int = 1
+    reevaluate_elites: bool = False
+    size_penalty: float = 0.0
+    max_size: int = 0
+    checkpoint_every: int = 10
+    backend: str = "process"
+    workers: int = 0
+    ray_address: str = ""
+    env: EnvConfig = field(default_factory=EnvConfig)
+    rl: GateConfig = field(default_factory=GateConfig)
+
+    def __post_init__(self) -> None:
+        _validate(self)
+
+    # ---- I/O ---------------------------------------------------------------------------------------------------
+    @classmethod
+    def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Config":
+        """Read a TOML file, then apply ``key=value`` overrides (dotted keys for tables: ``rl.epsilon=0.05``)."""
+        try:
+            data = tomllib.loads(Path(path).read_text())
+        except FileNotFoundError:
+            raise ConfigError(f"config file not found: {path}") from None
+        except tomllib.TOMLDecodeError as e:
+            raise ConfigError(f"{path}: invalid TOML ({e})") from None
+        for item in overrides or []:
+            _set_dotted(data, item)
+        return cls.from_dict(data)
+
+    @classmethod
+    def from_dict(cls, data: Mapping[str, Any]) -> "Config":
+        """Build from nested dicts; unknown keys and wrong types raise :class:`ConfigError`."""
+        return _build(cls, data, "")
+
+    def to_dict(self) -> dict[str, Any]:
+        """Nested plain dicts (the resolved configuration)."""
+        return dataclasses.asdict(self)
+
+    def to_toml(self) -> str:
+        """The resolved configuration as TOML (top-level keys, then ``[env]``, ``[env.reward_weights]``, ``[rl]``)."""
+        return _to_toml(self.to_dict())
+
+    def replace(self, **changes: Any) -> "Config":
+        """A copy with top-level fields changed (validated)."""
+        return dataclasses.replace(self, **changes)
+
+
+def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
+    if not isinstance(data, Mapping):
+        raise ConfigError(f"{prefix.rstrip('.') or 'config'} must be a table, got {data!r}")
+    fields = {f.name: f for f in dataclasses.fields(cls)}
+    unknown = sorted(set(data) - set(fields))
+    if unknown:
+        raise ConfigError(f"unknown config key(s) {', '.join(prefix + k for k in unknown)}; "
+                          f"valid keys{' in [' + prefix.rstrip('.') + ']' if prefix else ''}: {', '.join(fields)}")
+    kwargs = {}
+    for name, value in data.items():
+        f = fields[name]
+        key = prefix + name
+        factory = f.default_factory
+        if factory is not dataclasses.MISSING and dataclasses.is_dataclass(factory):
+            kwargs[name] = _build(factory, value, key + ".")
+            continue
+        kwargs[name] = _coerce(key, value, f)
+    try:
+        return cls(**kwargs)
+    except TypeError as e:
+        raise ConfigError(str(e)) from None
+
+
+def _coerce(key: str, value: Any, f: dataclasses.Field) -> Any:
+    default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+    kind = type(default)
+    if kind is bool:
+        if isinstance(value, bool):
+            return value
+    elif kind is int:
+        if isinstance(value, int) and not isinstance(value, bool):
+            return value
+    elif kind is float:
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            return float(value)
+    elif kind is str:
+        if isinstance(value, str):
+            return value
+    elif kind is dict:
+        if isinstance(value, Mapping):
+            return dict(value)
+    raise ConfigError(f"{key} must be {kind.__name__}, got {value!r}")
+
+
+def _set_dotted(data: dict, item: str) -> None:
+    if "=" not in item:
+        raise ConfigError(f"--set expects key=value, got {item!r}")
+    key, raw = item.split("=", 1)
+    parts = key.strip().split(".")
+    try:
+        value = tomllib.loads(f"v = {raw}")["v"]
+    except tomllib.TOMLDecodeError:
+        value = raw  # a bare word is a string
+    node = data
+    for p in parts[:-1]:
+        node = node.setdefault(p, {})
+        if not isinstance(node, dict):
+            raise ConfigError(f"--set {key}: {p} is not a table")
+    node[parts[-1]] = value
+
+
+def _check(ok: bool, message: str) -> None:
+    if not ok:
+        raise ConfigError(message)
+
+
+def _validate(c: Config) -> None:
+    _check(c.population >= 2, f"population must be >= 2, got {c.population}")
+    _check(c.generations >= 0, f"generations must be >= 0, got {c.generations}")
+    _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be >= 0, got {c.lam}")
+    _check(0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,
+           f"crossover and mutation must be probabilities summing to <= 1, got {c.crossover} + {c.mutation}")
+    _check(0 <= c.elites < c.population, f"elites must be in [0, population), got {c.elites}")
+    _check(c.height_limit >= 1, f"height_limit must be >= 1, got {c.height_limit}")
+    _check(1 <= c.init_min <= c.init_max <= c.height_limit,
+           f"need 1 <= init_min <= init_max <= height_limit, got {c.init_min}, {c.init_max}, {c.height_limit}")
+    _check(0 <= c.mut_max <= c.height_limit, f"mut_max must be in [0, height_limit], got {c.mut_max}")
+    _check(c.episodes >= 1, f"episodes must be >= 1, got {c.episodes}")
+    _check(c.size_penalty >= 0, f"size_penalty must be >= 0, got {c.size_penalty}")
+    _check(c.max_size >= 0, f"max_size must be >= 0 (0 = no limit), got {c.max_size}")
+    _check(c.checkpoint_every >= 1, f"checkpoint_every must be >= 1, got {c.checkpoint_every}")
+    _check(c.backend in ("serial", "process", "ray"), f"backend must be serial, process or ray, got {c.backend!r}")
+    _check(c.workers >= 0, f"workers must be >= 0 (0 = all cores), got {c.workers}")
+    e = c.env
+    _check(e.opponent in L.SCRIPTED_POLICIES, f"env.opponent must be one of {L.SCRIPTED_POLICIES}, got {e.opponent!r}")
+    _check(e.max_cycles >= 1, f"env.max_cycles must be >= 1, got {e.max_cycles}")
+    _check(e.utt in (0, 1, 2, 3), f"env.utt must be 0 (the scenario's), 1, 2 or 3, got {e.utt}")
+    _check(e.start_jitter >= 0, f"env.start_jitter must be >= 0, got {e.start_jitter}")
+    unknown = sorted(set(e.reward_weights) - set(COMPONENT_NAMES))
+    _check(not unknown, f"unknown env.reward_weights key(s) {unknown}; valid: {', '.join(COMPONENT_NAMES)}")
+    r = c.rl
+    _check(0 <= r.alpha <= 1, f"rl.alpha must be in [0, 1], got {r.alpha}")
+    _check(0 <= r.gamma <= 1, f"rl.gamma must be in [0, 1], got {r.gamma}")
+    _check(0 <= r.epsilon <= 1, f"rl.epsilon must be in [0, 1], got {r.epsilon}")
+    _check(0 <= r.theta_factor <= 1, f"rl.theta_factor must be in [0, 1], got {r.theta_factor}")
+    _check(r.threshold in THRESHOLDS, f"rl.threshold must be one of {THRESHOLDS}, got {r.threshold!r}")
+
+
+def _toml_value(v: Any) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, (int, float)):
+        return repr(v)
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    raise TypeError(f"cannot write {v!r} as TOML")
+
+
+def _to_toml(d: Mapping[str, Any], prefix: str = "") -> str:
+    lines = [f"{k} = {_toml_value(v)}" for k, v in d.items() if not isinstance(v, Mapping)]
+    out = "\n".join(lines) + ("\n" if lines else "")
+    for k, v in d.items():
+        if isinstance(v, Mapping):
+            out += f"\n[{prefix}{k}]\n" + _to_toml(v, f"{prefix}{k}.")
+    return out

@@ -1,0 +1,58 @@
+"""``bt_gp.toolbox(config)``: everything a DEAP script needs to evolve BTs.
+
+Registered: ``expr`` (ramped half-and-half), ``individual``, ``population``, ``mate`` (subtree crossover),
+``expr_mut`` / ``mutate`` (subtree mutation), both under the static height limit (and size limit, if any),
+``select`` (stochastic universal sampling on fitness shifted to be positive), ``evaluate``
+(``toolbox.evaluate(individual, seed=0) -> (F,)``, which also stores the full scores in
+``individual.evaluation``), and ``compile`` (the BT string of an individual).
+"""
+
+from __future__ import annotations
+
+import operator
+
+from deap import base, gp, tools
+
+from .config import Config
+from .fitness import evaluate_tree
+from .primitives import ensure_creator_classes, make_pset
+
+SHIFT_EPSILON = 1e-6  # the worst individual's shifted fitness
+
+
+def sel_sus_shifted(individuals: list, k: int) -> list:
+    """SUS (``tools.selStochasticUniversalSampling``) on ``F - min F + 1e-6``, so negative fitness works."""
+    fitness_cls, _ = ensure_creator_classes()
+    low = min(ind.fitness.values[0] for ind in individuals)
+    for ind in individuals:
+        ind.shifted_fitness = fitness_cls((ind.fitness.values[0] - low + SHIFT_EPSILON,))
+    return tools.selStochasticUniversalSampling(individuals, k, fit_attr="shifted_fitness")
+
+
+def toolbox(config: Config | None = None) -> base.Toolbox:
+    """A DEAP toolbox for ``config`` (default: the paper's settings)."""
+    config = config or Config()
+    pset = make_pset()
+    _, individual_cls = ensure_creator_classes()
+    tb = base.Toolbox()
+    tb.pset = pset
+    tb.register("expr", gp.genHalfAndHalf, pset=pset, min_=config.init_min, max_=config.init_max)
+    tb.register("individual", tools.initIterate, individual_cls, tb.expr)
+    tb.register("population", tools.initRepeat, list, tb.individual)
+    tb.register("compile", gp.compile, pset=pset)
+    tb.register("mate", gp.cxOnePoint)
+    tb.register("expr_mut", gp.genFull, min_=0, max_=config.mut_max)
+    tb.register("mutate", gp.mutUniform, expr=tb.expr_mut, pset=pset)
+    for op in ("mate", "mutate"):
+        tb.decorate(op, gp.staticLimit(key=operator.attrgetter("height"), max_value=config.height_limit))
+        if config.max_size:
+            tb.decorate(op, gp.staticLimit(key=len, max_value=config.max_size))
+    tb.register("select", sel_sus_shifted)
+
+    def evaluate(individual: gp.PrimitiveTree, seed: int = 0) -> tuple[float]:
+        result = evaluate_tree(str(individual), config, seed)
+        individual.evaluation = result.to_dict()
+        return (result.fitness,)
+
+    tb.register("evaluate", evaluate)
+    return tb

@@ -1,0 +1,239 @@
+"""The paper's evolution loop with run-directory logs, atomic JSON checkpoints and exact resume.
+
+Generation 0 is the evaluated initial population; generations 1..G each keep ``elites`` best individuals and fill
+the rest with SUS-selected parents varied by subtree crossover (``crossover``) or subtree mutation (``mutation``),
+as ``deap.algorithms.varOr`` does. Python's ``random`` (DEAP's source of randomness) is reseeded from
+``(seed, generation)`` before each generation's variation, and each evaluation is seeded from ``(seed, generation,
+index)``, so a run is a pure function of its config: the backend, the worker count and interruptions change
+nothing but ``wall_s``.
+
+Run directory: ``config.toml`` (resolved), ``generations.jsonl`` and ``generations.csv`` (one row per generation),
+``best.json`` (best individual so far), ``checkpoint.json`` (every ``checkpoint_every`` generations, at the end,
+and on Ctrl-C).
+"""
+
+from __future__ import annotations
+
+import csv
+import io
+import json
+import math
+import os
+import random
+import sys
+import time
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any, Callable
+
+from deap import algorithms, gp, tools
+
+from .backends import make_backend
+from .config import Config, ConfigError
+from .deap_tools import toolbox as make_toolbox
+from .fitness import derive_seed
+from .primitives import ensure_creator_classes
+
+CHECKPOINT_VERSION = 1
+LOG_KEYS = ("gen", "best_fitness", "mean_fitness", "std_fitness", "min_fitness", "best_f_base", "mean_f_base",
+            "mean_total_reward", "best_total_reward", "max_total_reward", "mean_size", "max_size", "mean_height",
+            "max_height", "mean_length", "best_wins", "evaluations", "wall_s", "best_tree")
+_INIT, _VARY = 0, 1  # stream tags for derive_seed
+
+
+@dataclass
+class RunResult:
+    """The outcome of :func:`run`: the final population (individuals carry ``.evaluation``), the best individual
+    seen and its generation, and the log rows."""
+
+    population: list
+    best: Any
+    best_gen: int
+    rows: list[dict[str, Any]]
+
+
+def write_atomic(path: Path, text: str) -> None:
+    """Write ``text`` to ``path`` via a temporary file, fsync and rename: readers see the old or the new file."""
+    tmp = path.with_name(path.name + ".tmp")
+    with open(tmp, "w") as f:
+        f.write(text)
+        f.flush()
+        os.fsync(f.fileno())
+    os.replace(tmp, path)
+
+
+def _row(gen: int, pop: list, evaluations: int, wall: float) -> dict[str, Any]:
+    fits = [ind.fitness.values[0] for ind in pop]
+    n = len(pop)
+    mean = sum(fits) / n
+    best = max(pop, key=lambda ind: ind.fitness.values[0])
+    ev = [ind.evaluation for ind in pop]
+    return {"gen": gen, "best_fitness": best.fitness.values[0], "mean_fitness": mean,
+            "std_fitness": math.sqrt(sum((f - mean) ** 2 for f in fits) / n), "min_fitness": min(fits),
+            "best_f_base": best.evaluation["f_base"], "mean_f_base": sum(e["f_base"] for e in ev) / n,
+            "mean_total_reward": sum(e["total_reward"] for e in ev) / n,
+            "best_total_reward": best.evaluation["total_reward"],
+            "max_total_reward": max(e["total_reward"] for e in ev),
+            "mean_size": sum(len(ind) for ind in pop) / n, "max_size": max(len(ind) for ind in pop),
+            "mean_height": sum(ind.height for ind in pop) / n, "max_height": max(ind.height for ind in pop),
+            "mean_length": sum(e["length"] for e in ev) / n, "best_wins": best.evaluation["wins"],
+            "evaluations": evaluations, "wall_s": round(wall, 3), "best_tree": str(best)}
+
+
+class _Logs:
+    """Appends rows to ``generations.jsonl`` / ``generations.csv`` (truncated to a checkpoint on resume)."""
+
+    def __init__(self, out: Path, keep_until: int | None) -> None:
+        self.jsonl, self.csv = out / "generations.jsonl", out / "generations.csv"
+        rows: list[dict[str, Any]] = []
+        if keep_until is not None and self.jsonl.exists():
+            rows = [json.loads(line) for line in self.jsonl.read_text().splitlines() if line.strip()]
+            rows = [r for r in rows if r["gen"] <= keep_until]
+        self.rows = rows
+        write_atomic(self.jsonl, "".join(json.dumps(r) + "\n" for r in rows))
+        buf = io.StringIO()
+        writer = csv.DictWriter(buf, fieldnames=LOG_KEYS, lineterminator="\n")
+        writer.writeheader()
+        writer.writerows(rows)
+        write_atomic(self.csv, buf.getvalue())
+
+    def append(self, row: dict[str, Any]) -> None:
+        self.rows.append(row)
+        with open(self.jsonl, "a") as f:
+            f.write(json.dumps(row) + "\n")
+        with open(self.csv, "a") as f:
+            csv.DictWriter(f, fieldnames=LOG_KEYS, lineterminator="\n").writerow(row)
+
+
+def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet) -> Any:
+    _, cls = ensure_creator_classes()
+    ind = cls.from_string(tree, pset)
+    ind.fitness.values = (evaluation["fitness"],)
+    ind.evaluation = evaluation
+    return ind
+
+
+def _evaluate(pop: list, gen: int, config: Config, backend: Any) -> int:
+    todo = [i for i, ind in enumerate(pop) if not ind.fitness.valid]
+    results = backend.map([(str(pop[i]), config, derive_seed(config.seed, gen, i)) for i in todo])
+    for i, ev in zip(todo, results):
+        pop[i].fitness.values = (ev["fitness"],)
+        pop[i].evaluation = ev
+    return len(todo)
+
+
+def _checkpoint(out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float) -> None:
+    data = {"version": CHECKPOINT_VERSION, "generation": gen, "evaluations": evaluations, "wall_s": wall,
+            "population": [{"tree": str(ind), "evaluation": ind.evaluation} for ind in pop],
+            "best": {"tree": str(best), "generation": best_gen, "evaluation": best.evaluation}}
+    write_atomic(out / "checkpoint.json", json.dumps(data))
+
+
+def _write_best(out: Path, best: Any, best_gen: int) -> None:
+    from .nodes import to_mermaid, to_text
+
+    tree = str(best)
+    write_atomic(out / "best.json", json.dumps({"tree": tree, "generation": best_gen, **best.evaluation,
+                                                "size": len(best), "height": best.height, "text": to_text(tree),
+                                                "mermaid": to_mermaid(tree)}, indent=2))
+
+
+def _load_checkpoint(out: Path) -> dict[str, Any]:
+    path = out / "checkpoint.json"
+    try:
+        data = json.loads(path.read_text())
+    except FileNotFoundError:
+        raise ConfigError(f"nothing to resume: {path} does not exist") from None
+    except json.JSONDecodeError as e:
+        raise ConfigError(f"{path} is not valid JSON ({e})") from None
+    if data.get("version") != CHECKPOINT_VERSION:
+        raise ConfigError(f"{path}: unsupported checkpoint version {data.get('version')!r}")
+    return data
+
+
+def run(config: Config, out: str | Path, resume: bool = False,
+        progress: Callable[[dict[str, Any], int], None] | None = None) -> RunResult:
+    """Evolve under ``config`` into run directory ``out``; with ``resume`` continue from its checkpoint (the
+    directory's ``config.toml`` must match ``config``). ``progress(row, total_generations)`` is called per
+    generation. Ctrl-C writes a checkpoint of the last finished generation before re-raising."""
+    out = Path(out)
+    tb = make_toolbox(config)
+    if resume:
+        data = _load_checkpoint(out)
+        saved = Config.from_toml(out / "config.toml")
+        if saved.replace(backend=config.backend, workers=config.workers, ray_address=config.ray_address) != config:
+            raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
+        start = data["generation"]
+        pop = [_individual(p["tree"], p["evaluation"], tb.pset) for p in data["population"]]
+        best = _individual(data["best"]["tree"], data["best"]["evaluation"], tb.pset)
+        best_gen, evaluations, wall0 = data["best"]["generation"], data["evaluations"], data["wall_s"]
+        logs = _Logs(out, keep_until=start)
+    else:
+        out.mkdir(parents=True, exist_ok=True)
+        if (out / "checkpoint.json").exists():
+            raise ConfigError(f"{out} already holds a run; use --resume {out} or another --out")
+        write_atomic(out / "config.toml", config.to_toml())
+        logs = _Logs(out, keep_until=None)
+        start = -1
+        best, best_gen, evaluations, wall0 = None, 0, 0, 0.0
+        pop = []
+    backend = make_backend(config)
+    t0 = time.perf_counter() - wall0
+    done_gen = checkpointed = start
+    try:
+        for gen in range(start + 1, config.generations + 1):
+            random.seed(derive_seed(config.seed, gen, _INIT if gen == 0 else _VARY))
+            if gen == 0:
+                new = tb.population(config.population)
+            else:
+                elites = [tb.clone(ind) for ind in tools.selBest(pop, config.elites)]
+                if config.reevaluate_elites:
+                    for ind in elites:
+                        del ind.fitness.values
+                parents = tb.select(pop, config.population - config.elites)
+                new = elites + algorithms.varOr(parents, tb, config.population - config.elites, config.crossover,
+                                                config.mutation)
+            n_evals = evaluations + _evaluate(new, gen, config, backend)
+            champion = max(new, key=lambda ind: ind.fitness.values[0])
+            if best is None or champion.fitness.values[0] > best.fitness.values[0]:
+                best, best_gen = tb.clone(champion), gen
+            row = _row(gen, new, n_evals, time.perf_counter() - t0)
+            pop, evaluations = new, n_evals
+            logs.append(row)
+            _write_best(out, best, best_gen)
+            if gen % config.checkpoint_every == 0 or gen == config.generations:
+                _checkpoint(out, gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
+                checkpointed = gen
+            done_gen = gen
+            if progress:
+                progress(row, config.generations)
+    except KeyboardInterrupt:
+        if done_gen > checkpointed:  # keep every finished generation
+            _checkpoint(out, done_gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
+        raise
+    finally:
+        backend.close()
+    return RunResult(pop, best, best_gen, logs.rows)
+
+
+def progress_bar(stream: Any = sys.stderr) -> Callable[[dict[str, Any], int], None]:
+    """A one-line progress display: generation, best and mean fitness, evaluations/s, ETA."""
+    state: dict[str, float] = {}
+
+    def show(row: dict[str, Any], total: int) -> None:
+        gen, wall = row["gen"], row["wall_s"]
+        state.setdefault("gen0", gen)
+        state.setdefault("wall0", wall)
+        done = gen - state["gen0"]
+        per_gen = (wall - state["wall0"]) / done if done else 0.0
+        eta = per_gen * (total - gen)
+        width = 24
+        filled = int(width * (gen + 1) / (total + 1))
+        bar = "#" * filled + "-" * (width - filled)
+        stream.write(f"\r[{bar}] gen {gen}/{total} best {row['best_fitness']:.2f} mean {row['mean_fitness']:.2f} "
+                     f"evals {row['evaluations']} ETA {int(eta // 60)}m{int(eta % 60):02d}s ")
+        if gen == total:
+            stream.write("\n")
+        stream.flush()
+
+    return show

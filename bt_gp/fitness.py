@@ -1,0 +1,55 @@
+"""Fitness of a BT: ``F = F_base + lambda * totalReward`` (paper Eq. 8-9), averaged over the evaluation's
+episodes, minus an optional size penalty. Every evaluation is a pure function of (tree, config, seed)."""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass
+
+import numpy as np
+
+from .config import Config
+from .nodes import size_and_height
+from .shim import BTController, GateConfig, make_env
+
+
+def derive_seed(*parts: int) -> int:
+    """A 63-bit seed from integers (run seed, generation, index, ...) via ``numpy.random.SeedSequence``."""
+    return int(np.random.SeedSequence([int(p) for p in parts]).generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+@dataclass
+class Evaluation:
+    """The scores of one evaluation (means over its episodes): ``fitness`` (what selection sees), ``f_base``,
+    ``total_reward``, reward ``components``, episode ``length`` in cycles, ``wins`` (fraction won by Blue)."""
+
+    fitness: float
+    f_base: float
+    total_reward: float
+    components: dict
+    length: float
+    wins: float
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+
+def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
+    """Play ``config.episodes`` episodes of ``tree`` (episode k reset with ``derive_seed(seed, k)``) and score it.
+    GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``."""
+    env = make_env(config.env.env_kwargs())
+    gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
+    controller = BTController(tree, gate)
+    results = [controller.play(env, derive_seed(seed, k)) for k in range(config.episodes)]
+    n = len(results)
+    f_base = sum(r.f_base for r in results) / n
+    total = sum(r.total_reward for r in results) / n
+    components = {k: sum(r.components[k] for r in results) / n for k in results[0].components}
+    fitness = f_base + config.lam * total - config.size_penalty * size_and_height(tree)[0]
+    return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
+                      sum(r.winner == 0 for r in results) / n)
+
+
+def evaluate_job(job: tuple[str, Config, int]) -> dict:
+    """Backend entry point: ``(tree, config, seed) -> Evaluation.to_dict()`` (plain data crosses processes)."""
+    tree, config, seed = job
+    return evaluate_tree(tree, config, seed).to_dict()

@@ -1,0 +1,201 @@
+"""Behaviour-tree nodes, the compiled (prefix int array) form, DEAP-string parsing and export.
+
+Node codes (prefix order, one int per node):
+
+| code | name | kind | arity |
+|---|---|---|---|
+| 0-3 | ACE, ACB, MTCA, IDLE | actuators (= the env's tactical action ids) | 0 |
+| 4-6 | CFE, CFA, CFB | conditions | 0 |
+| 7, 8 | Selector2, Selector3 | control: first child that does not fail | 2, 3 |
+| 9, 10 | Sequence2, Sequence3 | control: first child that does not succeed | 2, 3 |
+
+A tree is written as its DEAP string, e.g. ``Selector2(Sequence2(CFE, ACE), MTCA)``.
+"""
+
+from __future__ import annotations
+
+import re
+
+import numpy as np
+
+ACE, ACB, MTCA, IDLE, CFE, CFA, CFB, SEL2, SEL3, SEQ2, SEQ3 = range(11)
+NAMES = ("ACE", "ACB", "MTCA", "IDLE", "CFE", "CFA", "CFB", "Selector2", "Selector3", "Sequence2", "Sequence3")
+ARITY = (0, 0, 0, 0, 0, 0, 0, 2, 3, 2, 3)
+ACTUATORS = ("ACE", "ACB", "MTCA", "IDLE")
+CONDITIONS = ("CFE", "CFA", "CFB")
+TERMINALS = ACTUATORS + CONDITIONS
+CONTROLS = ("Selector2", "Selector3", "Sequence2", "Sequence3")
+DESCRIPTIONS = {
+    "ACE": "attack the closest enemy unit", "ACB": "attack the closest enemy building",
+    "MTCA": "move toward the closest ally", "IDLE": "idle (attack an enemy in range)",
+    "CFE": "an enemy unit exists?", "CFA": "an ally within distance 2?", "CFB": "an enemy building exists?",
+}
+# Q-learning keys in the paper's Table 1 order (the gate's action set)
+KEYS = ("ACE", "ACB", "MTCA", "CFE", "CFA", "CFB", "IDLE")
+KEY_OF_CODE = np.array([0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1], dtype=np.int64)  # node code -> key, -1 for controls
+
+_TOKEN = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*|\(|\)|,)")
+
+
+class BTSyntaxError(ValueError):
+    """A behaviour-tree string is malformed (the message says where)."""
+
+
+def parse(text: str) -> list[int]:
+    """Node codes, in prefix order, of a DEAP-style BT string (``Selector2(CFE, ACE)``)."""
+    if not isinstance(text, str):
+        raise BTSyntaxError(f"a BT string is required, got {type(text).__name__}")
+    tokens: list[tuple[str, int]] = []
+    pos = 0
+    while pos < len(text):
+        m = _TOKEN.match(text, pos)
+        if not m:
+            if text[pos:].strip() == "":
+                break
+            raise BTSyntaxError(f"unexpected character {text[pos]!r} at position {pos} in {text!r}")
+        tokens.append((m.group(1), m.start(1)))
+        pos = m.end()
+    codes: list[int] = []
+
+    def node(i: int) -> int:
+        if i >= len(tokens):
+            raise BTSyntaxError(f"unexpected end of BT string {text!r}")
+        name, at = tokens[i]
+        if name not in NAMES:
+            raise BTSyntaxError(f"unknown BT node {name!r} at position {at}; expected one of {', '.join(NAMES)}")
+        code = NAMES.index(name)
+        codes.append(code)
+        i += 1
+        if ARITY[code] == 0:
+            return i
+        if i >= len(tokens) or tokens[i][0] != "(":
+            raise BTSyntaxError(f"{name} at position {at} needs {ARITY[code]} children in parentheses")
+        i += 1
+        for k in range(ARITY[code]):
+            if k:
+                if i >= len(tokens) or tokens[i][0] != ",":
+                    raise BTSyntaxError(f"{name} at position {at} needs {ARITY[code]} children, "
+                                        f"found {k} in {text!r}")
+                i += 1
+            i = node(i)
+        if i >= len(tokens) or tokens[i][0] != ")":
+            raise BTSyntaxError(f"{name} at position {at} takes exactly {ARITY[code]} children in {text!r}")
+        return i + 1
+
+    end = node(0)
+    if end != len(tokens):
+        raise BTSyntaxError(f"trailing text after the tree at position {tokens[end][1]} in {text!r}")
+    return codes
+
+
+def compile_tree(text: str) -> np.ndarray:
+    """The compiled form ``int64[2, n]``: row 0 node codes in prefix order, row 1 the index just past each node's
+    subtree (so a control node's children start at ``i + 1`` and follow each other via row 1)."""
+    codes = parse(text)
+    ends = [0] * len(codes)
+
+    def walk(i: int) -> int:
+        j = i + 1
+        for _ in range(ARITY[codes[i]]):
+            j = walk(j)
+        ends[i] = j
+        return j
+
+    walk(0)
+    return np.array([codes, ends], dtype=np.int64)
+
+
+def to_string(codes: list[int]) -> str:
+    """The DEAP string of a prefix code list (inverse of :func:`parse`)."""
+    out: list[str] = []
+
+    def walk(i: int) -> int:
+        out.append(NAMES[codes[i]])
+        j = i + 1
+        if ARITY[codes[i]]:
+            out.append("(")
+            for k in range(ARITY[codes[i]]):
+                if k:
+                    out.append(", ")
+                j = walk(j)
+            out.append(")")
+        return j
+
+    walk(0)
+    return "".join(out)
+
+
+def _edges(codes: list[int]) -> list[tuple[int, int]]:
+    edges: list[tuple[int, int]] = []
+
+    def walk(i: int) -> int:
+        j = i + 1
+        for _ in range(ARITY[codes[i]]):
+            edges.append((i, j))
+            j = walk(j)
+        return j
+
+    walk(0)
+    return edges
+
+
+def _label(code: int) -> str:
+    name = NAMES[code]
+    if name.startswith("Selector"):
+        return "? Selector"
+    if name.startswith("Sequence"):
+        return "-> Sequence"
+    return f"{name}: {DESCRIPTIONS[name]}"
+
+
+def to_text(text: str) -> str:
+    """An indented outline of the tree, one node per line (``?`` Selector, ``->`` Sequence)."""
+    codes = parse(text)
+    lines: list[str] = []
+
+    def walk(i: int, depth: int) -> int:
+        lines.append("  " * depth + _label(codes[i]))
+        j = i + 1
+        for _ in range(ARITY[codes[i]]):
+            j = walk(j, depth + 1)
+        return j
+
+    walk(0, 0)
+    return "\n".join(lines)
+
+
+def to_dot(text: str, name: str = "BT") -> str:
+    """Graphviz DOT source of the tree (controls as boxes, conditions as ellipses, actuators as rounded boxes)."""
+    codes = parse(text)
+    lines = [f"digraph {name} {{", "  node [fontname=Helvetica];"]
+    for i, c in enumerate(codes):
+        shape = "box" if ARITY[c] else ("ellipse" if NAMES[c] in CONDITIONS else "box, style=rounded")
+        lines.append(f'  n{i} [label="{_label(c)}", shape={shape}];')
+    lines += [f"  n{a} -> n{b};" for a, b in _edges(codes)]
+    lines.append("}")
+    return "\n".join(lines)
+
+
+def to_mermaid(text: str) -> str:
+    """Mermaid ``flowchart TD`` source of the tree."""
+    codes = parse(text)
+    lines = ["flowchart TD"]
+    for i, c in enumerate(codes):
+        label = _label(c).replace('"', "'")
+        lines.append(f'  n{i}["{label}"]' if ARITY[c] or NAMES[c] in ACTUATORS else f'  n{i}{{"{label}"}}')
+    lines += [f"  n{a} --> n{b}" for a, b in _edges(codes)]
+    return "\n".join(lines)
+
+
+def size_and_height(text: str) -> tuple[int, int]:
+    """Number of nodes and height (a lone terminal has height 0, as DEAP counts)."""
+    codes = parse(text)
+
+    def walk(i: int) -> tuple[int, int]:
+        j, h = i + 1, 0
+        for _ in range(ARITY[codes[i]]):
+            j, hc = walk(j)
+            h = max(h, hc + 1)
+        return j, h
+
+    return len(codes), walk(0)[1]

@@ -1,0 +1,40 @@
+"""The DEAP primitive set of behaviour trees and the ``creator`` classes.
+
+``gp.compile(tree, make_pset())`` of an individual returns its BT string (the primitives build strings), which is
+what the simulator-side code (``bt_gp.nodes``) runs; ``gp.PrimitiveTree.from_string(text, pset)`` reads one back.
+"""
+
+from __future__ import annotations
+
+from deap import base, creator, gp
+
+from .nodes import ARITY, CONTROLS, NAMES, TERMINALS
+
+
+def _control(name: str, arity: int):
+    def build(*children: str) -> str:
+        return f"{name}({', '.join(children)})"
+
+    build.__name__ = name
+    build.__doc__ = f"{name}: {'first child that does not fail' if 'Selector' in name else 'first child that does not succeed'}"
+    return build
+
+
+def make_pset() -> gp.PrimitiveSet:
+    """Selector2/3 and Sequence2/3 as primitives; ACE, ACB, MTCA, IDLE, CFE, CFA, CFB as terminals."""
+    pset = gp.PrimitiveSet("BT", 0)
+    for name in CONTROLS:
+        arity = ARITY[NAMES.index(name)]
+        pset.addPrimitive(_control(name, arity), arity, name=name)
+    for name in TERMINALS:
+        pset.addTerminal(name, name=name)
+    return pset
+
+
+def ensure_creator_classes() -> tuple[type, type]:
+    """``creator.FitnessBT`` (maximise one value) and ``creator.BTIndividual`` (a PrimitiveTree with it)."""
+    if not hasattr(creator, "FitnessBT"):
+        creator.create("FitnessBT", base.Fitness, weights=(1.0,))
+    if not hasattr(creator, "BTIndividual"):
+        creator.create("BTIndividual", gp.PrimitiveTree, fitness=creator.FitnessBT, evaluation=None)
+    return creator.FitnessBT, creator.BTIndividual

@@ -1,0 +1,118 @@
+"""The Baldwinian shim: plays one BT per Blue agent through ``microrts_env.parallel_env`` with a per-episode
+Q-table gate, and returns the episode's fitness ingredients.
+
+Per tick, in this order: every living Blue unit's Q-value of its previous (state, key) pair is updated with the
+reward it just received (TD(0)); every idle unit ticks the BT (gated by Algorithm 1 when the gate is on), the
+order it issues (if any) is sent as the agent's tactical action and its deciding terminal becomes the unit's key;
+then the env advances one cycle. The Q-table is shared by the team and zeroed at every episode start (Baldwinian)
+unless ``carry_q`` keeps it across the episodes of one evaluation (a Lamarckian-style ablation).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+import microrts_env
+from microrts_env.tactical import COMPONENT_NAMES
+
+from .gate import CX_IDLE, CX_STATE, N_CONTEXT, N_KEYS, N_STATES, THRESHOLDS, context_from_features, td_update, tick
+from .nodes import compile_tree
+
+
+@dataclass(frozen=True)
+class GateConfig:
+    """The Q-learning gate: ``enabled`` (GP+RL) or off (GP-only), TD(0) ``alpha``/``gamma``, exploration
+    ``epsilon``, ``theta_factor`` (0.78), ``threshold`` (``"paper"`` = factor * q_max, ``"relative"`` =
+    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes)."""
+
+    enabled: bool = True
+    alpha: float = 0.1
+    gamma: float = 0.9
+    epsilon: float = 0.1
+    theta_factor: float = 0.78
+    threshold: str = "paper"
+    carry_q: bool = False
+
+
+@dataclass
+class EpisodeResult:
+    """What one episode says about a BT: ``f_base = (hp_blue - hp_red) + (damage_blue - damage_red)``,
+    ``total_reward`` (summed over units and ticks), per-component sums, length in cycles, winner (-1 draw)."""
+
+    f_base: float
+    total_reward: float
+    components: dict[str, float]
+    length: int
+    winner: int
+
+    def fitness(self, lam: float) -> float:
+        """The paper's Eq. 8: ``F = F_base + lambda * totalReward``."""
+        return self.f_base + lam * self.total_reward
+
+
+@dataclass
+class BTController:
+    """Ticks one compiled BT for every Blue agent of a parallel env, with the gate's Q-table."""
+
+    tree: str
+    gate: GateConfig = field(default_factory=GateConfig)
+
+    def __post_init__(self) -> None:
+        self.compiled = compile_tree(self.tree)
+        self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
+        self._mode = THRESHOLDS.index(self.gate.threshold)
+        self._ctx = np.zeros(N_CONTEXT, dtype=np.int64)
+
+    def reset(self) -> None:
+        """Zero the Q-table (Baldwinian: nothing learned is kept), unless ``carry_q``."""
+        if not self.gate.carry_q:
+            self.q[:] = 0.0
+
+    def play(self, env: Any, seed: int) -> EpisodeResult:
+        """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
+        from a Generator seeded with ``[seed, 1]``."""
+        self.reset()
+        rng = np.random.default_rng([seed, 1])
+        w, h = env.scenario.width, env.scenario.height
+        g = self.gate
+        ctx = self._ctx
+        obs, _ = env.reset(seed=seed)
+        prev_state: dict[str, int] = {}
+        prev_key: dict[str, int] = {a: -1 for a in env.possible_agents}
+        totals = np.zeros(len(COMPONENT_NAMES))
+        infos: dict[str, Any] = {}
+        while env.agents:
+            actions = {}
+            for agent in env.agents:
+                context_from_features(obs[agent]["observation"], w, h, ctx)
+                if ctx[CX_IDLE] == 1:
+                    action, key = tick(self.compiled, ctx, self.q, g.enabled, g.epsilon, g.theta_factor,
+                                       self._mode, rng)
+                    prev_key[agent] = int(key) if action >= 0 else -1
+                    if action >= 0:
+                        actions[agent] = int(action)
+                prev_state[agent] = int(ctx[CX_STATE])
+            obs, rewards, terminations, _, infos = env.step(actions)
+            for agent, r in rewards.items():
+                totals += [infos[agent]["reward_components"][c] for c in COMPONENT_NAMES]
+                if g.enabled and prev_key[agent] >= 0 and infos[agent]["alive"]:
+                    context_from_features(obs[agent]["observation"], w, h, ctx)
+                    td_update(self.q, prev_state[agent], prev_key[agent], r, int(ctx[CX_STATE]), g.alpha, g.gamma)
+        ep = next(iter(infos.values()))["episode"]
+        f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
+        return EpisodeResult(float(f_base), float(totals.sum()), dict(zip(COMPONENT_NAMES, totals.tolist())),
+                             int(ep["cycle"]), int(ep["winner"]))
+
+
+_ENVS: dict[tuple, Any] = {}
+
+
+def make_env(env_kwargs: dict[str, Any]) -> Any:
+    """A cached parallel env per distinct keyword set (built once per process, reset per episode)."""
+    key = tuple(sorted((k, repr(v)) for k, v in env_kwargs.items()))
+    if key not in _ENVS:
+        _ENVS[key] = microrts_env.parallel_env(**env_kwargs)
+    return _ENVS[key]
