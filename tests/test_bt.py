@@ -1,0 +1,173 @@
+"""Behaviour trees: parsing and export, tick semantics, Algorithm 1 on hand-set Q-tables, the TD(0) update."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from deap import gp
+
+from bt_gp import BTSyntaxError
+from bt_gp.gate import (CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IDLE, CX_IN_RANGE, CX_MTCA, CX_STATE,
+                        FAILURE, MTCA_ADJACENT, MTCA_GO, MTCA_NO_ALLY, N_CONTEXT, N_KEYS, N_STATES, RUNNING,
+                        SUCCESS, context_from_features, gated_terminal, td_update, threshold, tick)
+from bt_gp.nodes import KEYS, compile_tree, parse, size_and_height, to_dot, to_mermaid, to_string, to_text
+from bt_gp.primitives import make_pset
+from microrts_env.tactical import ACB, ACE, FEATURE_NAMES, IDLE, MTCA
+
+K = {name: i for i, name in enumerate(KEYS)}
+
+
+def ctx(enemy=1, ally2=0, building=1, mtca=MTCA_GO, detected=0, in_range=0, state=0):
+    c = np.zeros(N_CONTEXT, dtype=np.int64)
+    c[CX_STATE], c[CX_ENEMY], c[CX_ALLY2], c[CX_BUILDING] = state, enemy, ally2, building
+    c[CX_MTCA], c[CX_DETECTED], c[CX_IN_RANGE], c[CX_IDLE] = mtca, detected, in_range, 1
+    return c
+
+
+def run(tree, c, q=None, gate=False, epsilon=0.0, seed=0, mode=0):
+    q = np.zeros((N_STATES, N_KEYS)) if q is None else q
+    a, k = tick(compile_tree(tree), c, q, gate, epsilon, 0.78, mode, np.random.default_rng(seed))
+    return int(a), int(k)
+
+
+# ---- strings ------------------------------------------------------------------------------------------------------
+def test_deap_strings_round_trip():
+    pset = make_pset()
+    text = "Selector2(Sequence2(CFE, ACE), Selector3(ACB, MTCA, IDLE))"
+    tree = gp.PrimitiveTree.from_string(text, pset)
+    assert str(tree) == text == gp.compile(tree, pset) == to_string(parse(text))
+    assert size_and_height(text) == (len(tree), tree.height) == (8, 2)
+
+
+@pytest.mark.parametrize("text,message", [
+    ("Selector2(ACE)", "Selector2 at position 0 needs 2 children"),
+    ("Selector2(ACE, ACB, MTCA)", "takes exactly 2 children"),
+    ("Attack(ACE, ACB)", "unknown BT node 'Attack'"),
+    ("ACE ACB", "trailing text"),
+    ("Sequence3(ACE, CFE", "needs 3 children"),
+    ("", "unexpected end"),
+    ("ACE; rm", "unexpected character ';'"),
+])
+def test_malformed_strings_are_rejected(text, message):
+    with pytest.raises(BTSyntaxError, match=message):
+        parse(text)
+
+
+def test_exports():
+    text = "Selector2(Sequence2(CFE, ACE), MTCA)"
+    assert to_text(text).splitlines() == ["? Selector", "  -> Sequence", "    CFE: an enemy unit exists?",
+                                          "    ACE: attack the closest enemy unit",
+                                          "  MTCA: move toward the closest ally"]
+    dot = to_dot(text)
+    assert dot.startswith("digraph BT {") and dot.count(" -> n") == 4
+    assert "n0 -> n1;" in dot and "n0 -> n4;" in dot
+    mermaid = to_mermaid(text)
+    assert mermaid.startswith("flowchart TD") and "n1 --> n3" in mermaid and 'n2{"CFE' in mermaid
+
+
+# ---- tick semantics (gate off) ---------------------------------------------------------------------------------------
+@pytest.mark.parametrize("tree,c,expected", [
+    ("ACE", ctx(), (ACE, K["ACE"])),
+    ("ACE", ctx(enemy=0), (-1, -1)),  # cannot apply: FAILURE, no order
+    ("Selector2(ACE, ACB)", ctx(enemy=0), (ACB, K["ACB"])),
+    ("Selector2(ACE, ACB)", ctx(enemy=0, building=0), (-1, -1)),
+    ("Sequence2(CFE, ACE)", ctx(enemy=0), (-1, -1)),
+    ("Sequence2(CFA, ACE)", ctx(ally2=1), (ACE, K["ACE"])),
+    ("Sequence2(CFA, ACE)", ctx(ally2=0), (-1, -1)),
+    ("Sequence2(MTCA, ACE)", ctx(mtca=MTCA_ADJACENT), (ACE, K["ACE"])),  # next to the ally: SUCCESS, go on
+    ("Sequence2(MTCA, ACE)", ctx(mtca=MTCA_GO), (MTCA, K["MTCA"])),  # RUNNING ends the tick
+    ("Selector2(MTCA, IDLE)", ctx(mtca=MTCA_NO_ALLY), (IDLE, K["IDLE"])),
+    ("Selector2(MTCA, IDLE)", ctx(mtca=MTCA_ADJACENT), (-1, -1)),  # SUCCESS without an order: the unit waits
+    ("Sequence3(CFE, CFB, Selector2(CFA, ACB))", ctx(), (ACB, K["ACB"])),
+    ("Selector3(Sequence2(CFB, CFE), ACE, ACB)", ctx(), (-1, -1)),  # the first child succeeds with no order
+    ("Selector3(Sequence3(CFB, CFA, ACE), Sequence2(CFE, IDLE), ACB)", ctx(), (IDLE, K["IDLE"])),
+])
+def test_tick_semantics(tree, c, expected):
+    assert run(tree, c) == expected
+
+
+# ---- Algorithm 1 ---------------------------------------------------------------------------------------------------------
+def q_table(state, **values):
+    q = np.zeros((N_STATES, N_KEYS))
+    for name, v in values.items():
+        q[state, K[name]] = v
+    return q
+
+
+def test_gate_passes_when_q_sel_reaches_theta():
+    q = q_table(5, ACE=1.0, ACB=0.8)  # theta = 0.78: ACB (0.8) passes
+    assert run("ACB", ctx(state=5), q, gate=True) == (ACB, K["ACB"])
+
+
+def test_gate_blocks_without_enemy_detected():
+    q = q_table(5, ACE=1.0, ACB=0.5)  # 0.5 < 0.78: cancelled, no enemy in sight -> FAILURE
+    assert run("ACB", ctx(state=5, detected=0), q, gate=True) == (-1, -1)
+    assert run("Selector2(ACB, IDLE)", ctx(state=5, detected=0), q_table(5, ACE=1.0, IDLE=0.9), gate=True) == \
+        (IDLE, K["IDLE"])
+
+
+@pytest.mark.parametrize("in_range,expected", [(1, (ACE, K["ACE"])), (0, (MTCA, K["MTCA"]))])
+def test_gate_blocks_then_deterministic_fallback(in_range, expected):
+    q = q_table(5, ACE=1.0, ACB=0.5)
+    assert run("ACB", ctx(state=5, detected=1, in_range=in_range), q, gate=True) == expected
+
+
+def test_fallback_also_follows_a_failing_terminal():
+    """Algorithm 1 line 11 tests the status, so a condition that executes and fails also triggers it."""
+    assert run("Sequence2(CFA, ACB)", ctx(ally2=0, detected=1, in_range=1), gate=True) == (ACE, K["ACE"])
+    assert run("Sequence2(CFA, ACB)", ctx(ally2=0, detected=1, in_range=1), gate=False) == (-1, -1)
+
+
+def test_exploration_runs_a_blocked_terminal():
+    q = q_table(5, ACE=1.0, ACB=0.5)
+    assert run("ACB", ctx(state=5), q, gate=True, epsilon=1.0) == (ACB, K["ACB"])
+    draws = np.random.default_rng(3).random(200)
+    hits = [run("ACB", ctx(state=5), q, gate=True, epsilon=0.3, seed=3 + 1000 * i) == (ACB, K["ACB"])
+            for i in range(200)]
+    assert 0.15 < np.mean(hits) < 0.45 and len(draws) == 200
+
+
+def test_all_negative_q_quirk_and_relative_threshold():
+    q = q_table(5, ACE=-1.0, ACB=-2.0, MTCA=-1.5, CFE=-1, CFA=-1, CFB=-1, IDLE=-1)
+    # paper: theta = 0.78 * (-1) = -0.78 > q_max, nothing passes without exploration
+    assert threshold(-1.0, 0.78, 0) == pytest.approx(-0.78)
+    assert run("ACE", ctx(state=5), q, gate=True) == (-1, -1)
+    # relative: theta = q_max - 0.22 |q_max| = -1.22, so the best key passes
+    assert threshold(-1.0, 0.78, 1) == pytest.approx(-1.22)
+    assert run("ACE", ctx(state=5), q, gate=True, mode=1) == (ACE, K["ACE"])
+    assert run("ACB", ctx(state=5), q, gate=True, mode=1) == (-1, -1)
+
+
+def test_gated_terminal_statuses():
+    q = np.zeros((N_STATES, N_KEYS))
+    rng = np.random.default_rng(0)
+    assert gated_terminal(4, ctx(enemy=1), q, True, 0.0, 0.78, 0, rng)[0] == SUCCESS  # CFE
+    assert gated_terminal(5, ctx(ally2=0), q, True, 0.0, 0.78, 0, rng)[0] == FAILURE  # CFA
+    assert gated_terminal(0, ctx(), q, True, 0.0, 0.78, 0, rng)[0] == RUNNING  # ACE
+
+
+def test_td_update_by_hand():
+    q = np.zeros((N_STATES, N_KEYS))
+    q[7, 2] = 0.5
+    q[9, :] = [0.1, 0.4, -0.2, 0.0, 0.3, 0.2, -1.0]
+    td_update(q, 7, 2, 1.5, 9, 0.1, 0.9)
+    assert q[7, 2] == pytest.approx(0.5 + 0.1 * (1.5 + 0.9 * 0.4 - 0.5))
+
+
+def test_context_from_features():
+    f = np.zeros(len(FEATURE_NAMES), dtype=np.float32)
+    names = {n: i for i, n in enumerate(FEATURE_NAMES)}
+    f[names["hp_ratio"]] = 0.5
+    f[names["enemy0_exists"]] = 1
+    f[names["enemy0_in_range"]] = 1
+    f[names["ally_exists"]] = 1
+    f[names["ally_dx"]] = np.float32(-3 / 16)
+    f[names["ally_dy"]] = np.float32(1 / 16)
+    f[names["building_exists"]] = 1
+    f[names["enemy_in_sight"]] = 1
+    c = np.zeros(N_CONTEXT, dtype=np.int64)
+    context_from_features(f, 16, 16, c)
+    # b_hp 1, b_enemy 1, b_inRange 1, b_allyDist 1 (distance 4), b_base 1
+    assert c[CX_STATE] == (((1 * 2 + 1) * 2 + 1) * 3 + 1) * 2 + 1
+    assert (c[CX_ENEMY], c[CX_ALLY2], c[CX_BUILDING], c[CX_MTCA], c[CX_DETECTED], c[CX_IN_RANGE], c[CX_IDLE]) == \
+        (1, 0, 1, MTCA_GO, 1, 1, 1)

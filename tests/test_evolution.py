@@ -1,0 +1,222 @@
+"""The Baldwinian shim, fitness, the evolution loop, backends, checkpoints and resume, and config errors."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import bt_gp
+import microrts_env
+from bt_gp import BTController, Config, ConfigError, GateConfig, evaluate_tree
+from bt_gp.evolution import run
+from conftest import DATA, read_jsonl
+
+SMALL = {"population": 8, "generations": 4, "elites": 2, "seed": 3, "checkpoint_every": 2, "backend": "serial",
+         "env": {"max_cycles": 400}}
+
+
+def small(**over) -> Config:
+    d = json.loads(json.dumps(SMALL))
+    for k, v in over.items():
+        d[k] = v
+    return Config.from_dict(d)
+
+
+def rows(path):
+    return [{k: v for k, v in r.items() if k != "wall_s"} for r in read_jsonl(path / "generations.jsonl")]
+
+
+def test_rush_equivalent_tree_scores_the_reference_f_base():
+    """Selector2(ACE, ACB) with the gate off plays exactly the reference rush (trace s0): F_base = (2-0)+(26-3)."""
+    s = read_jsonl(DATA / "s0_paper_default_utt1.jsonl")[-1]
+    ev = evaluate_tree("Selector2(ACE, ACB)", Config(lam=0.0, rl=GateConfig(enabled=False)), seed=1)
+    assert ev.f_base == (s["hp"][0] - s["hp"][1]) + (s["damage_dealt"][0] - s["damage_dealt"][1]) == 25
+    assert ev.length == s["cycles"] and ev.wins == 1.0 and ev.fitness == 25
+
+
+def test_fitness_is_f_base_plus_lambda_total_reward_from_env_infos():
+    tree = "Selector2(Sequence2(CFE, ACE), Selector2(ACB, MTCA))"
+    ev = evaluate_tree(tree, Config(lam=0.3), seed=5)
+    assert ev.fitness == pytest.approx(ev.f_base + 0.3 * ev.total_reward)
+    assert ev.total_reward == pytest.approx(sum(ev.components.values()))
+    # recompute totalReward and F_base from the env API alone, replaying the same gated controller
+    env = microrts_env.parallel_env()
+    controller = BTController(tree, GateConfig())
+    from bt_gp.fitness import derive_seed
+
+    r = controller.play(env, derive_seed(5, 0))
+    assert (r.f_base, r.total_reward) == (ev.f_base, ev.total_reward)
+
+
+def test_q_table_is_zero_at_each_episode_start():
+    env = microrts_env.parallel_env()
+    c = BTController("Selector2(Sequence2(CFE, ACE), Selector2(ACB, MTCA))", GateConfig())
+    first = c.play(env, seed=9)
+    assert np.abs(c.q).sum() > 0  # something was learned during the episode
+    again = c.play(env, seed=9)  # starts from zero again: the same episode
+    assert (again.f_base, again.total_reward) == (first.f_base, first.total_reward)
+    carried = BTController(c.tree, GateConfig(carry_q=True))
+    carried.play(env, seed=9)
+    learned = carried.q.copy()
+    carried.reset()
+    assert (carried.q == learned).all()  # the Lamarckian ablation keeps it
+    c.reset()
+    assert not c.q.any()
+
+
+def test_gp_only_and_gp_rl_differ_only_through_the_gate():
+    tree = "Selector2(Sequence2(CFE, ACE), Selector2(ACB, MTCA))"
+    gp_only = evaluate_tree(tree, Config(lam=0.0, rl=GateConfig(enabled=False)), seed=2)
+    assert gp_only.fitness == gp_only.f_base
+    assert gp_only == evaluate_tree(tree, Config(lam=0.0, rl=GateConfig(enabled=False)), seed=99)  # no randomness
+
+
+def test_evolution_improves_on_the_initial_best(tmp_path):
+    result = run(small(generations=8, population=12), tmp_path / "r")
+    log = rows(tmp_path / "r")
+    assert len(log) == 9 and log[0]["gen"] == 0
+    assert max(r["best_fitness"] for r in log) > log[0]["best_fitness"]
+    best = json.loads((tmp_path / "r" / "best.json").read_text())
+    assert best["tree"] == str(result.best) and best["fitness"] == max(r["best_fitness"] for r in log)
+    assert (tmp_path / "r" / "generations.csv").read_text().count("\n") == 10
+    assert Config.from_toml(tmp_path / "r" / "config.toml") == small(generations=8, population=12)
+
+
+def test_log_rows_have_the_documented_keys(tmp_path):
+    run(small(generations=1), tmp_path / "r")
+    keys = {"gen", "best_fitness", "mean_fitness", "std_fitness", "min_fitness", "best_f_base", "mean_f_base",
+            "mean_total_reward", "best_total_reward", "mean_size", "max_size", "mean_height", "evaluations",
+            "wall_s", "best_tree"}
+    for r in read_jsonl(tmp_path / "r" / "generations.jsonl"):
+        assert keys <= set(r)
+
+
+def _backends():
+    out = ["serial", "process"]
+    try:
+        import ray  # noqa: F401
+
+        out.append("ray")
+    except ImportError:
+        pass
+    return out
+
+
+def test_backends_give_identical_logs(tmp_path):
+    logs = {}
+    for b in _backends():
+        run(small(backend=b, workers=2), tmp_path / b)
+        logs[b] = rows(tmp_path / b)
+    first = logs["serial"]
+    for b, log in logs.items():
+        assert log == first, f"backend {b} differs from serial"
+
+
+def test_interrupt_and_resume_equals_uninterrupted(tmp_path):
+    cfg = small(generations=5)
+    run(cfg, tmp_path / "full")
+
+    def stop_at_3(row, total):
+        if row["gen"] == 3:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run(cfg, tmp_path / "cut", progress=stop_at_3)
+    assert json.loads((tmp_path / "cut" / "checkpoint.json").read_text())["generation"] == 3
+    run(cfg, tmp_path / "cut", resume=True)
+    assert rows(tmp_path / "cut") == rows(tmp_path / "full")
+    a = json.loads((tmp_path / "cut" / "best.json").read_text())
+    b = json.loads((tmp_path / "full" / "best.json").read_text())
+    assert a == b
+
+
+def test_hard_kill_and_cli_resume_equals_uninterrupted(tmp_path):
+    """SIGKILL the CLI mid-run (no handler runs), resume from the last periodic checkpoint."""
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(small(generations=6, checkpoint_every=1).to_toml())
+    cmd = [sys.executable, "-m", "experiments", "evolve", "--config", str(cfg), "--no-progress"]
+    subprocess.run(cmd + ["--out", str(tmp_path / "full")], check=True, capture_output=True)
+    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "cut")], stdout=subprocess.DEVNULL,
+                            stderr=subprocess.DEVNULL)
+    log = tmp_path / "cut" / "generations.jsonl"
+    deadline = time.time() + 120
+    while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 3):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGKILL)
+    proc.wait()
+    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--resume", str(tmp_path / "cut"),
+                        "--no-progress"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert rows(tmp_path / "cut") == rows(tmp_path / "full")
+
+
+def test_sigint_on_the_cli_checkpoints(tmp_path):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(small(generations=40, checkpoint_every=100).to_toml())
+    proc = subprocess.Popen([sys.executable, "-m", "experiments", "evolve", "--config", str(cfg), "--out",
+                             str(tmp_path / "r"), "--no-progress"], stderr=subprocess.PIPE, text=True,
+                            env=dict(os.environ))
+    log = tmp_path / "r" / "generations.jsonl"
+    deadline = time.time() + 120
+    while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 2):
+        time.sleep(0.02)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130 and "--resume" in err
+    done = read_jsonl(log)[-1]["gen"]
+    assert json.loads((tmp_path / "r" / "checkpoint.json").read_text())["generation"] == done
+
+
+@pytest.mark.parametrize("over,message", [
+    ({"populaton": 10}, "unknown config key(s) populaton"),
+    ({"population": -5}, "population must be >= 2"),
+    ({"rl": {"epsilon": 1.5}}, "rl.epsilon must be in [0, 1]"),
+    ({"rl": {"threshold": "median"}}, "rl.threshold must be one of"),
+    ({"rl": {"eps": 0.1}}, "unknown config key(s) rl.eps"),
+    ({"lam": "big"}, "lam must be float"),
+    ({"crossover": 0.8, "mutation": 0.4}, "summing to <= 1"),
+    ({"env": {"opponent": "kite"}}, "env.opponent must be one of"),
+    ({"env": {"reward_weights": {"greed": 1}}}, "unknown env.reward_weights key(s) ['greed']"),
+    ({"backend": "gpu"}, "backend must be serial, process or ray"),
+])
+def test_bad_configs_are_rejected(over, message):
+    with pytest.raises(ConfigError) as e:
+        Config.from_dict(over)
+    assert message in str(e.value)
+
+
+def test_cli_reports_bad_config_without_traceback(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--config", "experiments/configs/quick.toml",
+                        "--set", "population=-1", "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    assert r.returncode == 2 and "population must be >= 2" in r.stderr and "Traceback" not in r.stderr
+    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--config", "experiments/configs/quick.toml",
+                        "--set", "rl.alhpa=0.2", "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    assert r.returncode == 2 and "rl.alhpa" in r.stderr
+
+
+def test_toolbox_supports_a_plain_deap_loop():
+    import random
+
+    from deap import algorithms
+
+    tb = bt_gp.toolbox(small())
+    random.seed(0)
+    pop = tb.population(6)
+    for ind in pop:
+        ind.fitness.values = tb.evaluate(ind)
+    offspring = algorithms.varOr(pop, tb, 6, 0.6, 0.4)
+    assert all(ind.height <= 6 for ind in offspring)
+    assert len(tb.select(pop, 4)) == 4
+
+
+def test_deap_example_script_runs():
+    r = subprocess.run([sys.executable, "-m", "experiments.deap_example", "2", "8"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert "best F =" in r.stdout and "gen" in r.stdout
