@@ -154,7 +154,8 @@ def _load_checkpoint(out: Path) -> dict[str, Any]:
 def run(config: Config, out: str | Path, resume: bool = False,
         progress: Callable[[dict[str, Any], int], None] | None = None) -> RunResult:
     """Evolve under ``config`` into run directory ``out``; with ``resume`` continue from its checkpoint (the
-    directory's ``config.toml`` must match ``config``). ``progress(row, total_generations)`` is called per
+    directory's ``config.toml`` must match ``config``; a directory that already holds this very run is resumed
+    without asking, so repeating a command finishes or just reports it). ``progress(row, total_generations)`` is called per
     generation. Ctrl-C writes a checkpoint of the last finished generation before re-raising."""
     out = Path(out)
     tb = make_toolbox(config)
@@ -171,7 +172,11 @@ def run(config: Config, out: str | Path, resume: bool = False,
     else:
         out.mkdir(parents=True, exist_ok=True)
         if (out / "checkpoint.json").exists():
-            raise ConfigError(f"{out} already holds a run; use --resume {out} or another --out")
+            same = (out / "config.toml").exists() and Config.from_toml(out / "config.toml").replace(
+                backend=config.backend, workers=config.workers, ray_address=config.ray_address) == config
+            if not same:
+                raise ConfigError(f"{out} already holds a run with another config; use another --out")
+            return run(config, out, resume=True, progress=progress)  # the same run: continue (or just report) it
         write_atomic(out / "config.toml", config.to_toml())
         logs = _Logs(out, keep_until=None)
         start = -1
