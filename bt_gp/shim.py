@@ -103,7 +103,8 @@ class BTController:
                     td_update(self.q, prev_state[agent], prev_key[agent], r, int(ctx[CX_STATE]), g.alpha, g.gamma)
         ep = next(iter(infos.values()))["episode"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
-        return EpisodeResult(float(f_base), float(totals.sum()), dict(zip(COMPONENT_NAMES, totals.tolist())),
+        sums = totals.tolist()
+        return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums)),
                              int(ep["cycle"]), int(ep["winner"]))
 
 

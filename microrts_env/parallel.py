@@ -243,7 +243,7 @@ class TacticalParallelEnv(ParallelEnv):
         T.tick_rewards(s.units, s.glob, s.events, self._hp, self._waiting, 0, self._weights, self._components)
         truncated = not over and s.time >= self.max_cycles
         agents = self.agents
-        rewards = {a: float(self._components[self._agent_unit[a]].sum()) for a in agents}
+        rewards = {a: float(T.unit_reward(self._components, self._agent_unit[a])) for a in agents}
         terminations = {a: bool(over or s.units[self._agent_unit[a], L.U_ALIVE] == 0) for a in agents}
         truncations = {a: truncated for a in agents}
         observations = self._observations(agents)

@@ -295,3 +295,13 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, events: np.ndarray, hp: np
             out[u, RC_IDLE] = 1.0 if waiting[u] == 1 and enemies_before > 0 else 0.0
         for c in range(N_COMPONENTS):
             out[u, c] *= weights[c]
+
+
+@kernel
+def unit_reward(components: np.ndarray, u: int) -> float:
+    """The reward of unit ``u``: its weighted components summed in ``COMPONENT_NAMES`` order (left to right, so
+    every path that scores an episode adds them up identically)."""
+    total = 0.0
+    for c in range(N_COMPONENTS):
+        total += components[u, c]
+    return total

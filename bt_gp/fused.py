@@ -1,0 +1,159 @@
+"""The fused fast path: one compiled call plays a whole BT episode (engine cycle, A*, the scripted opponent, BT
+ticking, the Q-gate, TD updates and the reward tally) and returns what the env-API shim returns.
+
+It runs the very kernels the env and the shim use (``microrts_env`` engine / tactical kernels, ``bt_gp.gate``),
+in the same order, so for the same tree, config and seed it gives exactly the shim's F_base, totalReward and
+components (the tests check this on many random trees, GP-only and GP+RL). Custom Python opponents need the env
+path.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from gymnasium.utils import seeding
+
+from microrts_env import layout as L
+from microrts_env import tactical as T
+from microrts_env._jit import kernel
+from microrts_env.engine import cycle, winner
+from microrts_env.game import give_orders, policy_id
+from microrts_env.scenario import Scenario
+from microrts_env.state import GameState
+
+from .gate import CX_IDLE, CX_STATE, N_CONTEXT, N_KEYS, N_STATES, THRESHOLDS, context_from_features, td_update, tick
+from .nodes import compile_tree
+from .shim import EpisodeResult, GateConfig
+
+
+@kernel
+def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
+                 events: np.ndarray, engine_rng: np.random.Generator, opponent: int, max_cycles: int,
+                 agents: np.ndarray, n_enemy0: int, n_ally0: int, weights: np.ndarray, tree: np.ndarray,
+                 gate: bool, epsilon: float, factor: float, mode: int, alpha: float, gamma: float,
+                 gate_rng: np.random.Generator, q: np.ndarray, totals: np.ndarray) -> tuple:
+    """Play one episode from the state given (time 0) to its end; component sums go to ``totals``.
+    Returns (f_base, total_reward, cycles, winner)."""
+    n = glob[L.G_N]
+    w = glob[L.G_W]
+    h = glob[L.G_H]
+    n_agents = agents.shape[0]
+    active = np.ones(n_agents, dtype=np.int64)
+    actions = np.full(n_agents, -1, dtype=np.int64)
+    prev_state = np.zeros(n_agents, dtype=np.int64)
+    prev_key = np.full(n_agents, -1, dtype=np.int64)
+    feat = np.zeros(T.N_FEATURES, dtype=np.float32)
+    ctx = np.zeros(N_CONTEXT, dtype=np.int64)
+    hp = np.zeros(n, dtype=np.int64)
+    waiting = np.zeros(n, dtype=np.int64)
+    comps = np.zeros((n, T.N_COMPONENTS), dtype=np.float64)
+    for c in range(T.N_COMPONENTS):
+        totals[c] = 0.0
+    over = False
+    remaining = n_agents
+    while remaining > 0:
+        for i in range(n_agents):  # every live agent's unit decides (the shim's loop over env.agents)
+            actions[i] = -1
+            if active[i] == 0:
+                continue
+            u = agents[i]
+            T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
+            context_from_features(feat, w, h, ctx)
+            if ctx[CX_IDLE] == 1:
+                a, k = tick(tree, ctx, q, gate, epsilon, factor, mode, gate_rng)
+                prev_key[i] = k if a >= 0 else -1
+                actions[i] = a
+            prev_state[i] = ctx[CX_STATE]
+        for i in range(n_agents):  # env.step: apply the actions ...
+            if active[i] == 1 and actions[i] >= 0:
+                T.apply_tactical(units, glob, utt, agents[i], actions[i])
+        for i in range(n_agents):  # ... and idle agents without one get no order
+            u = agents[i]
+            if active[i] == 1 and actions[i] < 0 and units[u, L.U_A_TYPE] == L.A_IDLE:
+                units[u, L.U_AA_TYPE] = L.AA_NONE
+        give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent, engine_rng)
+        T.snapshot_tick(units, glob, hp, waiting)
+        over = cycle(units, grid, glob, utt, events, engine_rng)
+        T.tick_rewards(units, glob, events, hp, waiting, 0, weights, comps)
+        truncated = (not over) and glob[L.G_TIME] >= max_cycles
+        for i in range(n_agents):
+            if active[i] == 0:
+                continue
+            u = agents[i]
+            r = T.unit_reward(comps, u)
+            for c in range(T.N_COMPONENTS):
+                totals[c] += comps[u, c]
+            alive = units[u, L.U_ALIVE] == 1
+            if gate and prev_key[i] >= 0 and alive:
+                T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
+                context_from_features(feat, w, h, ctx)
+                td_update(q, prev_state[i], prev_key[i], r, ctx[CX_STATE], alpha, gamma)
+        for i in range(n_agents):
+            if active[i] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
+                active[i] = 0
+                remaining -= 1
+    hp0 = 0
+    hp1 = 0
+    for u in range(n):
+        if units[u, L.U_ALIVE] == 1:
+            if units[u, L.U_PLAYER] == 0:
+                hp0 += units[u, L.U_HP]
+            elif units[u, L.U_PLAYER] == 1:
+                hp1 += units[u, L.U_HP]
+    f_base = (hp0 - hp1) + (glob[L.G_DAMAGE] - glob[L.G_DAMAGE + 1])
+    total = 0.0
+    for c in range(T.N_COMPONENTS):
+        total += totals[c]
+    return float(f_base), total, glob[L.G_TIME], winner(units, glob)
+
+
+class FusedEvaluator:
+    """Plays BT episodes with :func:`play_episode` for one env configuration (the keywords of
+    ``microrts_env.parallel_env``: scenario, opponent (a scripted name), max_cycles, reward_weights,
+    random_start, start_jitter)."""
+
+    def __init__(self, env_kwargs: dict[str, Any]) -> None:
+        kw = dict(env_kwargs)
+        self.scenario = Scenario.load(kw.pop("scenario", None))
+        self.opponent = policy_id(kw.pop("opponent", "rush"))
+        if self.opponent not in (L.P_RUSH, L.P_HOLD, L.P_IDLE):
+            raise ValueError("the fused path needs a scripted opponent (rush, hold or idle)")
+        self.max_cycles = int(kw.pop("max_cycles", 3000))
+        self.random_start = bool(kw.pop("random_start", False))
+        self.start_jitter = int(kw.pop("start_jitter", 2))
+        weights = dict(T.DEFAULT_REWARD_WEIGHTS)
+        weights.update(kw.pop("reward_weights", None) or {})
+        if kw:
+            raise ValueError(f"the fused path does not support {sorted(kw)}")
+        self.weights = np.array([weights[k] for k in T.COMPONENT_NAMES], dtype=np.float64)
+        self.state = GameState.from_scenario(self.scenario)
+        units = self.state.units
+        self.agents = np.array([i for i, u in enumerate(self.scenario.units)
+                                if u.player == 0 and self.state.utt[units[i, L.U_TYPE], L.T_CAN_MOVE]],
+                               dtype=np.int64)
+        self.n_enemy0 = sum(1 for u in self.scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
+        self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
+        self.totals = np.zeros(T.N_COMPONENTS, dtype=np.float64)
+
+    def play(self, tree: str | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True) -> EpisodeResult:
+        """One episode, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the same)."""
+        compiled = compile_tree(tree) if isinstance(tree, str) else tree
+        np_random, _ = seeding.np_random(seed)
+        engine_seed = int(np_random.integers(2**63 - 1))
+        if self.random_start:
+            state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter), seed=engine_seed)
+        else:
+            state = self.state
+            state.reset(engine_seed)
+        if reset_q:
+            self.q[:] = 0.0
+        s = state
+        f_base, total, length, winner = play_episode(
+            s.units, s.grid, s.glob, s.utt, s.pa, s.events, s.rng, self.opponent, self.max_cycles, self.agents,
+            self.n_enemy0, len(self.agents), self.weights, compiled, gate.enabled, gate.epsilon, gate.theta_factor,
+            THRESHOLDS.index(gate.threshold), gate.alpha, gate.gamma, np.random.default_rng([seed, 1]), self.q,
+            self.totals)
+        sums = self.totals.tolist()
+        return EpisodeResult(float(f_base), float(total), dict(zip(T.COMPONENT_NAMES, sums)), int(length),
+                             int(winner))
