@@ -65,7 +65,8 @@ class Config:
     grows; ``episodes``: episodes per evaluation (their mean is the fitness); ``reevaluate_elites``: evaluate
     elites again each generation (fresh seeds) instead of keeping their fitness; ``size_penalty``: F is reduced by
     this much per node (bloat control); ``max_size``: a static size limit on offspring (0 = none);
-    ``checkpoint_every``: generations between checkpoints; ``backend``: ``serial``, ``process`` or ``ray``;
+    ``checkpoint_every``: generations between checkpoints; ``fused``: evaluate on the compiled one-call episode
+    path (same results as the env API, much faster; false = through ``microrts_env.parallel_env``); ``backend``: ``serial``, ``process`` or ``ray``;
     ``workers``: processes for ``process`` (0 = all cores); ``ray_address``: cluster for ``ray`` ("" = local).
     """
 
@@ -85,6 +86,7 @@ class Config:
     size_penalty: float = 0.0
     max_size: int = 0
     checkpoint_every: int = 10
+    fused: bool = True
     backend: str = "process"
     workers: int = 0
     ray_address: str = ""

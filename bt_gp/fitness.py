@@ -7,8 +7,9 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from .config import Config
-from .nodes import size_and_height
+from .config import Config, EnvConfig
+from .fused import FusedEvaluator
+from .nodes import compile_tree, size_and_height
 from .shim import BTController, GateConfig, make_env
 
 
@@ -33,13 +34,31 @@ class Evaluation:
         return asdict(self)
 
 
+_FUSED: dict[str, FusedEvaluator] = {}
+
+
+def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
+    """A cached :class:`FusedEvaluator` per env configuration (built once per process)."""
+    key = repr(env)
+    if key not in _FUSED:
+        _FUSED[key] = FusedEvaluator(env.env_kwargs())
+    return _FUSED[key]
+
+
 def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
-    """Play ``config.episodes`` episodes of ``tree`` (episode k reset with ``derive_seed(seed, k)``) and score it.
+    """Play ``config.episodes`` episodes of ``tree`` (episode k reset with ``derive_seed(seed, k)``) and score it,
+    on the fused compiled path (``config.fused``, default) or through the env API; both give the same numbers.
     GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``."""
-    env = make_env(config.env.env_kwargs())
     gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
-    controller = BTController(tree, gate)
-    results = [controller.play(env, derive_seed(seed, k)) for k in range(config.episodes)]
+    seeds = [derive_seed(seed, k) for k in range(config.episodes)]
+    if config.fused:
+        fused = fused_evaluator(config.env)
+        compiled = compile_tree(tree)
+        results = [fused.play(compiled, gate, s, reset_q=(k == 0 or not gate.carry_q)) for k, s in enumerate(seeds)]
+    else:
+        controller = BTController(tree, gate)
+        env = make_env(config.env.env_kwargs())
+        results = [controller.play(env, s) for s in seeds]
     n = len(results)
     f_base = sum(r.f_base for r in results) / n
     total = sum(r.total_reward for r in results) / n

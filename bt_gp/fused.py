@@ -17,7 +17,7 @@ from gymnasium.utils import seeding
 from microrts_env import layout as L
 from microrts_env import tactical as T
 from microrts_env._jit import kernel
-from microrts_env.engine import cycle, winner
+from microrts_env.engine import cycle, next_event_time, winner
 from microrts_env.game import give_orders, policy_id
 from microrts_env.scenario import Scenario
 from microrts_env.state import GameState
@@ -65,6 +65,25 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
                 prev_key[i] = k if a >= 0 else -1
                 actions[i] = a
             prev_state[i] = ctx[CX_STATE]
+        t = glob[L.G_TIME]
+        t_next = next_event_time(units, glob, utt)
+        if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
+            end = min(t_next - 1, max_cycles)
+            T.snapshot_tick(units, glob, hp, waiting)
+            glob[L.G_N_EVENTS] = 0
+            T.tick_rewards(units, glob, events, hp, waiting, 0, weights, comps)
+            for _ in range(end - t):
+                for i in range(n_agents):
+                    if active[i] == 1:
+                        r = T.unit_reward(comps, agents[i])
+                        for c in range(T.N_COMPONENTS):
+                            totals[c] += comps[agents[i], c]
+                        if gate and prev_key[i] >= 0:
+                            td_update(q, prev_state[i], prev_key[i], r, prev_state[i], alpha, gamma)
+            glob[L.G_TIME] = end
+            if end >= max_cycles:
+                break
+            continue
         for i in range(n_agents):  # env.step: apply the actions ...
             if active[i] == 1 and actions[i] >= 0:
                 T.apply_tactical(units, glob, utt, agents[i], actions[i])

@@ -7,8 +7,9 @@ and ``engine_reference_games_per_s`` / ``engine_reference_cycles_per_s`` for the
 (``MICRORTS_JIT=0``, measured in a subprocess so both run side by side); ``env_steps_per_s`` for the PettingZoo
 parallel env with random actions; ``eval_gp_api_per_s`` / ``eval_gprl_api_per_s`` BT evaluations/s (GP-only and
 GP+RL, one episode of the paper's default scenario each, the initial population of the paper's run as workload)
-through the env API, serially and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the
-wall time of one generation (N 100, GP+RL) with the default process backend.
+through the env API, and ``eval_gp_fused_per_s`` / ``eval_gprl_fused_per_s`` on the fused compiled path, serially
+and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the wall time of one generation
+(N 100, GP+RL, fused) with the default process backend.
 """
 
 from __future__ import annotations
@@ -67,13 +68,14 @@ def initial_trees(n: int, seed: int = 0) -> list[str]:
     return [str(ind) for ind in bt_gp.toolbox().population(n)]
 
 
-def eval_rate(trees: list[str], gate: bool, backend: str) -> tuple[float, float]:
-    """(evaluations/s, wall seconds) of scoring ``trees`` through the env API (GP+RL if ``gate``) on ``backend``."""
+def eval_rate(trees: list[str], gate: bool, backend: str, fused: bool) -> tuple[float, float]:
+    """(evaluations/s, wall seconds) of scoring ``trees`` (GP+RL if ``gate``) on ``backend``, on the fused path or
+    through the env API."""
     from bt_gp.backends import make_backend
     from bt_gp.config import Config
     from bt_gp.shim import GateConfig
 
-    config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate), backend=backend)
+    config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate), backend=backend, fused=fused)
     pool = make_backend(config)
     pool.map([(trees[0], config, 0)] * (2 if backend != "serial" else 1))  # start workers, compile
     start = time.perf_counter()
@@ -102,13 +104,14 @@ def main(argv: list[str] | None = None) -> int:
     _emit("env_steps_per_s", env_rate(seconds), "steps/s")
     trees = initial_trees(20 if args.quick else 100)
     backends = ["serial", "process"] + (["ray"] if args.ray else [])
-    for backend in backends:
-        suffix = "" if backend == "serial" else f"_{backend}"
-        for gate, label in ((False, "gp"), (True, "gprl")):
-            rate, wall = eval_rate(trees, gate, backend)
-            _emit(f"eval_{label}_api{suffix}_per_s", rate, "evaluations/s")
-            if backend == "process" and gate:
-                _emit("generation_wall_s", wall * 100 / len(trees), "s")
+    for path, fused, pool in (("fused", True, trees * (1 if args.quick else 5)), ("api", False, trees)):
+        for backend in backends:
+            suffix = "" if backend == "serial" else f"_{backend}"
+            for gate, label in ((False, "gp"), (True, "gprl")):
+                rate, wall = eval_rate(pool, gate, backend, fused)
+                _emit(f"eval_{label}_{path}{suffix}_per_s", rate, "evaluations/s")
+                if backend == "process" and gate and fused:
+                    _emit("generation_wall_s", wall * 100 / len(pool), "s")
     env = dict(os.environ, MICRORTS_JIT="0")
     cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only"] + (["--quick"] if args.quick else [])
     out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout

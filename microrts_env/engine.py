@@ -10,13 +10,13 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel
-from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, DX, DY, E_ATTACKER_ALIVE, E_BY, E_DMG, E_HP_AFTER,
+from .layout import (AA_ATTACK, AA_MOVE_NEAR, A_ATTACK, A_IDLE, A_MOVE, A_NONE, DX, DY, E_ATTACKER_ALIVE, E_BY, E_DMG, E_HP_AFTER,
                      E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER, G_CANCELLED, G_CONFLICT,
                      G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS, G_ILLEGAL, G_KILLS, G_N,
                      G_N_EVENTS, G_PA_N, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER, GR_TERRAIN, PA_PARAM, PA_TYPE,
                      PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME, T_CAN_ATTACK, T_CAN_MOVE,
                      T_MAX_DMG, T_MIN_DMG, T_MOVE_TIME, T_RANGE, U_A_PARAM, U_A_SEQ, U_A_START, U_A_TYPE, U_A_X,
-                     U_A_Y, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON, U_I_TIME, U_I_TYPE, U_I_X, U_I_Y, U_PLAYER,
+                     U_A_Y, U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON, U_I_TIME, U_I_TYPE, U_I_X, U_I_Y, U_PLAYER,
                      U_TYPE, U_X, U_Y)
 
 
@@ -273,6 +273,29 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
         elif atype == A_ATTACK:
             _execute_attack(units, grid, glob, utt, events, u, units[u, U_A_X], units[u, U_A_Y], rng)
     return game_over(units, glob)
+
+
+@kernel
+def next_event_time(units: np.ndarray, glob: np.ndarray, utt: np.ndarray) -> int:
+    """When no player could act now, the time at which the first pending action completes; else -1.
+
+    "Could act" means a unit owned by a player is idle (it would get an order, even a NONE) or an abstract action
+    waits to be deleted because its target died (translateActions would change the insertion order). Until that
+    time every cycle is a no-op apart from ``time++``, so a loop may jump to the cycle before it.
+    """
+    t_next = -1
+    for u in range(glob[G_N]):
+        if units[u, U_ALIVE] == 0 or units[u, U_PLAYER] < 0:
+            continue
+        if units[u, U_A_TYPE] == A_IDLE:
+            return -1
+        aa = units[u, U_AA_TYPE]
+        if (aa == AA_ATTACK or aa == AA_MOVE_NEAR) and units[units[u, U_AA_TARGET], U_ALIVE] == 0:
+            return -1
+        t = units[u, U_A_START] + action_eta(units, utt, u, units[u, U_A_TYPE], units[u, U_A_PARAM])
+        if t_next < 0 or t < t_next:
+            t_next = t
+    return t_next
 
 
 @kernel

@@ -11,7 +11,7 @@ import numpy as np
 from . import layout as L
 from ._jit import kernel
 from .abstraction import player_action, set_abstract_action
-from .engine import cycle, game_over, issue_safe, winner
+from .engine import cycle, game_over, issue_safe, next_event_time, winner
 from .scenario import Scenario
 from .state import GameState
 
@@ -37,9 +37,15 @@ def give_orders(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.n
 @kernel
 def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
          events: np.ndarray, p0: int, p1: int, max_cycles: int, rng: np.random.Generator) -> bool:
-    """Run the loop until game over or ``time == max_cycles``; returns whether the game ended by game over."""
+    """Run the loop until game over or ``time == max_cycles``; returns whether the game ended by game over.
+    Stretches of cycles in which nobody can act and nothing completes are jumped over (they change nothing)."""
     over = False
     while not over and glob[L.G_TIME] < max_cycles:
+        t_next = next_event_time(units, glob, utt)
+        if t_next > glob[L.G_TIME] + 1:
+            glob[L.G_TIME] = min(t_next - 1, max_cycles)
+            glob[L.G_N_EVENTS] = 0
+            continue
         give_orders(units, grid, glob, utt, pa, p0, p1, rng)
         over = cycle(units, grid, glob, utt, events, rng)
     return over

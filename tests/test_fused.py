@@ -1,0 +1,63 @@
+"""The fused compiled path gives exactly what the env-API path gives (same tree, config, seed)."""
+
+from __future__ import annotations
+
+import random
+
+import pytest
+
+import bt_gp
+from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree
+from bt_gp.fused import FusedEvaluator
+from bt_gp.shim import BTController, make_env
+from conftest import TRACES, read_jsonl
+from microrts_env import Game, Scenario
+from microrts_env import layout as L
+from microrts_env.scenario import read_trace_header
+
+ENVS = {
+    "default": {},
+    "v3-random-start-hold": {"scenario": Scenario.default().with_utt(3), "opponent": "hold", "random_start": True},
+    "walls": {"scenario": Scenario.from_trace(next(p for p in TRACES if p.name.startswith("s10"))),
+              "max_cycles": 600},
+    "weights": {"reward_weights": {"idle": -0.5, "kill": 2.0}, "max_cycles": 800},
+}
+
+
+def random_trees(n: int, seed: int) -> list[str]:
+    random.seed(seed)
+    return [str(ind) for ind in bt_gp.toolbox().population(n)]
+
+
+@pytest.mark.parametrize("env_name", list(ENVS))
+@pytest.mark.parametrize("gate", [GateConfig(enabled=False), GateConfig(), GateConfig(threshold="relative",
+                                                                                      epsilon=0.3)],
+                         ids=["gp", "gprl", "gprl-relative"])
+def test_fused_equals_env_api_on_random_trees(env_name, gate):
+    kwargs = ENVS[env_name]
+    env = make_env(kwargs)
+    fused = FusedEvaluator(kwargs)
+    for i, tree in enumerate(random_trees(12, seed=len(env_name))):
+        a = BTController(tree, gate).play(env, seed=1000 + i)
+        b = fused.play(tree, gate, seed=1000 + i)
+        assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == \
+            (a.f_base, a.total_reward, a.components, a.length, a.winner), tree
+
+
+def test_evaluate_tree_same_on_both_paths():
+    for tree in random_trees(6, seed=11):
+        for rl in (GateConfig(enabled=False), GateConfig(), GateConfig(carry_q=True)):
+            c = Config(lam=0.3, episodes=2, rl=rl, env=EnvConfig(max_cycles=1000))
+            assert evaluate_tree(tree, c, 5) == evaluate_tree(tree, c.replace(fused=False), 5)
+
+
+@pytest.mark.parametrize("path", TRACES, ids=[p.stem for p in TRACES])
+def test_reference_traces_through_the_fused_engine(path):
+    """``Game.run`` (one compiled call, skipping idle stretches) ends where the Java game ended."""
+    h = read_trace_header(path)
+    summary = read_jsonl(path)[-1]
+    g = Game(Scenario.from_trace(path), h["p0"], h["p1"], h["max_cycles"]).run()
+    s = g.state
+    assert (s.time, g.over, g.winner()) == (summary["cycles"], summary["gameover"], summary["winner"])
+    assert [s.team_hp(0), s.team_hp(1)] == summary["hp"]
+    assert s.tally(L.G_DAMAGE) == summary["damage_dealt"] and s.tally(L.G_KILLS) == summary["kills"]
