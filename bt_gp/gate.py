@@ -13,7 +13,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from microrts_env._jit import kernel
+from microrts_env._jit import kernel, leaf_kernel
 
 from .nodes import ACB, ACE, ARITY, CFA, CFB, CFE, IDLE, KEY_OF_CODE, MTCA, SEL2, SEL3
 
@@ -57,7 +57,7 @@ def context_from_features(f: np.ndarray, w: int, h: int, out: np.ndarray) -> Non
     out[CX_IDLE] = 1 if f[_F_BUSY] < 0.5 else 0
 
 
-@kernel
+@leaf_kernel
 def execute_terminal(code: int, ctx: np.ndarray) -> tuple:
     """(status, tactical action or -1) of a terminal: actuators that issue an order return RUNNING, ones that
     cannot apply FAILURE, MTCA next to the ally SUCCESS; conditions SUCCESS or FAILURE."""
@@ -81,7 +81,7 @@ def execute_terminal(code: int, ctx: np.ndarray) -> tuple:
     return (SUCCESS, -1) if flag == 1 else (FAILURE, -1)
 
 
-@kernel
+@leaf_kernel
 def threshold(q_max: float, factor: float, mode: int) -> float:
     """Algorithm 1's theta: ``factor * q_max`` (paper; above q_max when every Q is negative), or with
     ``relative`` mode ``q_max - (1 - factor) * |q_max|`` (equal for q_max >= 0, and below q_max otherwise)."""
@@ -164,7 +164,7 @@ def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilon: 
     return -1, -1
 
 
-@kernel
+@leaf_kernel
 def td_update(q: np.ndarray, s_prev: int, k_prev: int, reward: float, s_now: int, alpha: float,
               gamma: float) -> None:
     """``Q(s,a) += alpha * (r + gamma * max_a' Q(s',a') - Q(s,a))`` (the paper's Eq. 7)."""

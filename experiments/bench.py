@@ -47,6 +47,8 @@ def env_rate(seconds: float) -> float:
 
     env = microrts_env.parallel_env()
     env.reset(seed=0)
+    env.step({a: 0 for a in env.agents})  # compile / warm up
+    env.reset(seed=0)
     rng = np.random.default_rng(0)
     steps = 0
     start = time.perf_counter()

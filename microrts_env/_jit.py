@@ -7,7 +7,9 @@ reference; compiled, the fast path. Set ``MICRORTS_JIT=0`` in the environment (b
 
 from __future__ import annotations
 
+import hashlib
 import os
+from pathlib import Path
 from typing import Callable, TypeVar
 
 F = TypeVar("F", bound=Callable)
@@ -16,8 +18,31 @@ _setting = os.environ.get("MICRORTS_JIT", "auto").strip().lower()
 if _setting not in ("auto", "0", "1"):
     raise ValueError(f"MICRORTS_JIT must be 0, 1 or auto, got {_setting!r}")
 
+
+
+def _source_digest() -> str:
+    """A hash of every module that defines kernels. numba's on-disk cache does not notice when a *called*
+    kernel in another file changes, so compiled code is cached per source version instead."""
+    h = hashlib.sha256()
+    root = Path(__file__).resolve().parent.parent
+    for package in ("microrts_env", "bt_gp"):
+        for path in sorted((root / package).glob("*.py")):
+            h.update(path.name.encode())
+            h.update(path.read_bytes())
+    return h.hexdigest()[:16]
+
+
+def _cache_dir() -> str:
+    base = os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache")
+    return os.path.join(base, "microrts-bt-gp", f"numba-{_source_digest()}")
+
+
 try:
     import numba as _numba
+    import numba.core.config as _numba_config
+
+    if "NUMBA_CACHE_DIR" not in os.environ:  # an explicit user setting wins
+        _numba_config.CACHE_DIR = _cache_dir()
 except ImportError:  # pragma: no cover - numba is a declared dependency
     _numba = None
     if _setting == "1":
@@ -26,8 +51,19 @@ except ImportError:  # pragma: no cover - numba is a declared dependency
 JIT_ENABLED: bool = _numba is not None and _setting != "0"
 
 
+_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
+
+
 def kernel(fn: F) -> F:
     """Compile ``fn`` with ``numba.njit(cache=True)`` when JIT is enabled, else return it unchanged."""
     if JIT_ENABLED:
-        return _numba.njit(cache=True, nogil=True)(fn)  # type: ignore[return-value]
+        return _numba.njit(**_OPTIONS)(fn)  # type: ignore[return-value]
+    return fn
+
+
+def leaf_kernel(fn: F) -> F:
+    """:func:`kernel` for a small helper called in inner loops: compiled inline into its callers, which spares
+    the reference-count updates of passing arrays to a call (measured as the largest cost of the engine)."""
+    if JIT_ENABLED:
+        return _numba.njit(inline="always", **_OPTIONS)(fn)  # type: ignore[return-value]
     return fn

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel
+from ._jit import kernel, leaf_kernel
 from .engine import move_target
 from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_AA_SEQ, G_H,
                      G_N, G_PA_N, G_PF, G_W, GR_FREE, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
@@ -25,7 +25,7 @@ from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MO
 from .pathfinding import find_path
 
 
-@kernel
+@leaf_kernel
 def set_abstract_action(units: np.ndarray, glob: np.ndarray, u: int, aa: int, target: int, sq_range: int) -> None:
     """``actions.put(u, new AbstractAction(...))``: a unit without an entry goes to the end of the order.
     ``target`` is a unit index (-1 for Idle); ``sq_range`` the squared goal range of a MoveNear."""
@@ -57,7 +57,7 @@ def closest_enemy(units: np.ndarray, glob: np.ndarray, u: int, kind: int) -> int
     return best
 
 
-@kernel
+@leaf_kernel
 def is_building(t: int) -> bool:
     """Base (1) and Barracks (2) are the combat subset's buildings."""
     return t == 1 or t == 2
@@ -79,7 +79,7 @@ def _compute_free(units: np.ndarray, grid: np.ndarray, glob: np.ndarray) -> None
             grid[GR_RESERVED, c] = 1
 
 
-@kernel
+@leaf_kernel
 def _move_allowed(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, u: int, direction: int) -> bool:
     """``GameState.isUnitActionAllowed`` for a move: destination inside, no wall, no unit, not reserved."""
     c = move_target(units, glob, u, direction)
@@ -128,7 +128,7 @@ def _execute_abstract(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
     return -1, 0, 0, 0
 
 
-@kernel
+@leaf_kernel
 def _abstract_completed(units: np.ndarray, u: int) -> bool:
     """``AbstractAction.completed``: an Attack or MoveNear whose target unit is gone; Idle never completes."""
     aa = units[u, U_AA_TYPE]
@@ -160,7 +160,6 @@ def fill_with_nones(units: np.ndarray, glob: np.ndarray, pa: np.ndarray, p: int)
 def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
                       p: int) -> None:
     """``AbstractionLayerAI.translateActions`` (AbstractionLayerAI.java:58-113) into ``pa[p]``."""
-    order = grid[GR_ORDER]
     n = 0
     for u in range(glob[G_N]):
         if units[u, U_PLAYER] != p or units[u, U_AA_TYPE] == AA_NONE:
@@ -169,15 +168,15 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
             units[u, U_AA_TYPE] = AA_NONE  # the unit is dead: delete its entry
             continue
         j = n
-        while j > 0 and units[order[j - 1], U_AA_SEQ] > units[u, U_AA_SEQ]:
-            order[j] = order[j - 1]
+        while j > 0 and units[grid[GR_ORDER, j - 1], U_AA_SEQ] > units[u, U_AA_SEQ]:
+            grid[GR_ORDER, j] = grid[GR_ORDER, j - 1]
             j -= 1
-        order[j] = u
+        grid[GR_ORDER, j] = u
         n += 1
     n_desires = 0
     free_ready = False
     for k in range(n):
-        u = order[k]
+        u = grid[GR_ORDER, k]
         if _abstract_completed(units, u):
             units[u, U_AA_TYPE] = AA_NONE
             continue

@@ -9,7 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel
+from ._jit import kernel, leaf_kernel
 from .layout import (AA_ATTACK, AA_MOVE_NEAR, A_ATTACK, A_IDLE, A_MOVE, A_NONE, DX, DY, E_ATTACKER_ALIVE, E_BY, E_DMG, E_HP_AFTER,
                      E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER, G_CANCELLED, G_CONFLICT,
                      G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS, G_ILLEGAL, G_KILLS, G_N,
@@ -20,7 +20,7 @@ from .layout import (AA_ATTACK, AA_MOVE_NEAR, A_ATTACK, A_IDLE, A_MOVE, A_NONE, 
                      U_TYPE, U_X, U_Y)
 
 
-@kernel
+@leaf_kernel
 def action_eta(units: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int) -> int:
     """``UnitAction.ETA``: cycles from issue to effect (NONE(d) -> d, MOVE -> moveTime, ATTACK -> attackTime)."""
     if atype == A_MOVE:
@@ -30,7 +30,7 @@ def action_eta(units: np.ndarray, utt: np.ndarray, u: int, atype: int, param: in
     return param
 
 
-@kernel
+@leaf_kernel
 def move_target(units: np.ndarray, glob: np.ndarray, u: int, direction: int) -> int:
     """Cell index one step from unit ``u`` in ``direction``, or -1 when that leaves the map."""
     x = units[u, U_X] + DX[direction]
@@ -40,7 +40,7 @@ def move_target(units: np.ndarray, glob: np.ndarray, u: int, direction: int) -> 
     return x + y * glob[G_W]
 
 
-@kernel
+@leaf_kernel
 def reserved_cell(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int) -> int:
     """``UnitAction.resourceUsage``: the cell a MOVE reserves (its destination), else -1."""
     if atype == A_MOVE:
@@ -48,7 +48,7 @@ def reserved_cell(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param
     return -1
 
 
-@kernel
+@leaf_kernel
 def in_attack_range(units: np.ndarray, utt: np.ndarray, u: int, x: int, y: int) -> bool:
     """Whether cell (x, y) is in unit ``u``'s attack range: orthogonal neighbours for range 1, squared
     Euclidean distance ``<= range**2`` otherwise (``Unit.getUnitActions``, Unit.java:409-436)."""
@@ -82,7 +82,7 @@ def can_execute(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.n
     return False
 
 
-@kernel
+@leaf_kernel
 def _assign(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int, x: int, y: int) -> None:
     """``unitActions.put(u, new UnitActionAssignment(u, action, time))``: a new key goes to the end of the
     insertion order, an existing key keeps its place."""
@@ -151,7 +151,7 @@ def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: i
     _assign(units, glob, u, atype, param, x, y)
 
 
-@kernel
+@leaf_kernel
 def _assign_intent(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int, x: int, y: int,
                    reason: int) -> None:
     """Record that the proposed (atype, param, x, y) of unit ``u`` was replaced this cycle for ``reason``."""
@@ -186,7 +186,7 @@ def issue_safe(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.nd
             issue(units, glob, utt, u, atype, param, x, y, rng)
 
 
-@kernel
+@leaf_kernel
 def _kill(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, v: int) -> None:
     """``GameState.removeUnit``: the unit leaves the board and loses its pending action (a due action that was
     already collected by ``cycle`` still executes)."""
@@ -246,7 +246,6 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
     time = glob[G_TIME]
     glob[G_N_EVENTS] = 0
     n = glob[G_N]
-    order = grid[GR_ORDER]
     n_ready = 0
     for u in range(n):
         if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] == A_IDLE:
@@ -254,13 +253,13 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
         if units[u, U_A_START] + action_eta(units, utt, u, units[u, U_A_TYPE], units[u, U_A_PARAM]) <= time:
             # insertion sort by issue stamp (LinkedHashMap order)
             j = n_ready
-            while j > 0 and units[order[j - 1], U_A_SEQ] > units[u, U_A_SEQ]:
-                order[j] = order[j - 1]
+            while j > 0 and units[grid[GR_ORDER, j - 1], U_A_SEQ] > units[u, U_A_SEQ]:
+                grid[GR_ORDER, j] = grid[GR_ORDER, j - 1]
                 j -= 1
-            order[j] = u
+            grid[GR_ORDER, j] = u
             n_ready += 1
     for k in range(n_ready):
-        u = order[k]
+        u = grid[GR_ORDER, k]
         atype = units[u, U_A_TYPE]
         units[u, U_A_TYPE] = A_IDLE
         if atype == A_MOVE:
@@ -298,7 +297,7 @@ def next_event_time(units: np.ndarray, glob: np.ndarray, utt: np.ndarray) -> int
     return t_next
 
 
-@kernel
+@leaf_kernel
 def _alive_counts(units: np.ndarray, glob: np.ndarray) -> tuple:
     """Number of units owned by player 0 and player 1 (Resources excluded, buildings included)."""
     c0 = 0

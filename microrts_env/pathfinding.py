@@ -3,7 +3,8 @@
 Both search the 4-connected grid from the unit's cell for the first *popped* cell within squared Euclidean
 distance ``range**2`` of the target cell, expanding neighbours in the order up, right, down, left, and return the
 direction of the first step (-1 when no cell in range is reachable or the start is already in range).
-A cell is passable when ``GR_FREE`` (``GameState.free``: no wall, no unit, no in-progress move into it) is set
+(Rows of ``grid`` are indexed directly, never taken as views: in compiled code every view costs two atomic
+reference-count updates, which made these inner loops several times slower.) A cell is passable when ``GR_FREE`` (``GameState.free``: no wall, no unit, no in-progress move into it) is set
 and ``GR_RU`` (cells claimed by the deciding player's earlier desires this cycle) is not.
 """
 
@@ -11,27 +12,26 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel
+from ._jit import kernel, leaf_kernel
 from .layout import (DOWN, GR_CLOSED, GR_COST, GR_FREE, GR_HEUR, GR_OPEN, GR_PARENT, GR_RU, GR_SEEN, LEFT, PF_BFS,
                      RIGHT, UP)
 
 
-@kernel
+@leaf_kernel
 def _passable(grid: np.ndarray, c: int) -> bool:
     return grid[GR_FREE, c] == 1 and grid[GR_RU, c] == 0
 
 
-@kernel
+@leaf_kernel
 def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
     """Walk the parent links back from ``goal`` and return the direction of the path's first step."""
-    closed = grid[GR_CLOSED]
     pos = goal
-    parent = closed[pos]
+    parent = grid[GR_CLOSED, pos]
     last = pos
     while parent != pos:
         last = pos
         pos = parent
-        parent = closed[pos]
+        parent = grid[GR_CLOSED, pos]
     if last == pos + w:
         return DOWN
     if last == pos - 1:
@@ -43,28 +43,24 @@ def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
     return -1
 
 
-@kernel
+@leaf_kernel
 def _astar_add(grid: np.ndarray, n_open: int, new_pos: int, old_pos: int, h: int) -> int:
     """``AStarPathFinding.addToOpen``: insert just after the last element whose f >= the new f (so the array stays
     sorted by decreasing f and ties pop LIFO); returns the new open-list length."""
-    open_ = grid[GR_OPEN]
-    heur = grid[GR_HEUR]
-    parents = grid[GR_PARENT]
-    cost = grid[GR_COST]
-    cost[new_pos] = cost[old_pos] + 1
-    f = h + cost[new_pos]
+    grid[GR_COST, new_pos] = grid[GR_COST, old_pos] + 1
+    f = h + grid[GR_COST, new_pos]
     at = 0
     for i in range(n_open - 1, -1, -1):
-        if heur[i] + cost[open_[i]] >= f:
+        if grid[GR_HEUR, i] + grid[GR_COST, grid[GR_OPEN, i]] >= f:
             at = i + 1
             break
     for j in range(n_open, at, -1):
-        open_[j] = open_[j - 1]
-        heur[j] = heur[j - 1]
-        parents[j] = parents[j - 1]
-    open_[at] = new_pos
-    heur[at] = h
-    parents[at] = old_pos
+        grid[GR_OPEN, j] = grid[GR_OPEN, j - 1]
+        grid[GR_HEUR, j] = grid[GR_HEUR, j - 1]
+        grid[GR_PARENT, j] = grid[GR_PARENT, j - 1]
+    grid[GR_OPEN, at] = new_pos
+    grid[GR_HEUR, at] = h
+    grid[GR_PARENT, at] = old_pos
     grid[GR_SEEN, new_pos] = 1
     return n_open + 1
 
@@ -73,44 +69,39 @@ def _astar_add(grid: np.ndarray, n_open: int, new_pos: int, old_pos: int, h: int
 def astar(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
     """``AStarPathFinding.findPathToPositionInRange`` (AStarPathFinding.java:52-79, runAStar :175-295)."""
     cells = w * h
-    closed = grid[GR_CLOSED]
-    seen = grid[GR_SEEN]
     for i in range(cells):
-        closed[i] = -1
-        seen[i] = 0
-    open_ = grid[GR_OPEN]
-    heur = grid[GR_HEUR]
-    parents = grid[GR_PARENT]
+        grid[GR_CLOSED, i] = -1
+        grid[GR_SEEN, i] = 0
     start = sx + sy * w
-    open_[0] = start
-    heur[0] = abs(sx - tx) + abs(sy - ty)
-    parents[0] = start
-    seen[start] = 1
+    grid[GR_OPEN, 0] = start
+    grid[GR_HEUR, 0] = abs(sx - tx) + abs(sy - ty)
+    grid[GR_PARENT, 0] = start
+    grid[GR_SEEN, start] = 1
     grid[GR_COST, start] = 0
     n_open = 1
     while n_open > 0:
         n_open -= 1
-        pos = open_[n_open]
-        parent = parents[n_open]
-        if closed[pos] != -1:
+        pos = grid[GR_OPEN, n_open]
+        parent = grid[GR_PARENT, n_open]
+        if grid[GR_CLOSED, pos] != -1:
             continue
-        closed[pos] = parent
+        grid[GR_CLOSED, pos] = parent
         x = pos % w
         y = pos // w
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             return _first_step(grid, w, pos)
-        if y > 0 and seen[pos - w] == 0 and _passable(grid, pos - w):
+        if y > 0 and grid[GR_SEEN, pos - w] == 0 and _passable(grid, pos - w):
             n_open = _astar_add(grid, n_open, pos - w, pos, abs(x - tx) + abs(y - 1 - ty))
-        if x < w - 1 and seen[pos + 1] == 0 and _passable(grid, pos + 1):
+        if x < w - 1 and grid[GR_SEEN, pos + 1] == 0 and _passable(grid, pos + 1):
             n_open = _astar_add(grid, n_open, pos + 1, pos, abs(x + 1 - tx) + abs(y - ty))
-        if y < h - 1 and seen[pos + w] == 0 and _passable(grid, pos + w):
+        if y < h - 1 and grid[GR_SEEN, pos + w] == 0 and _passable(grid, pos + w):
             n_open = _astar_add(grid, n_open, pos + w, pos, abs(x - tx) + abs(y + 1 - ty))
-        if x > 0 and seen[pos - 1] == 0 and _passable(grid, pos - 1):
+        if x > 0 and grid[GR_SEEN, pos - 1] == 0 and _passable(grid, pos - 1):
             n_open = _astar_add(grid, n_open, pos - 1, pos, abs(x - 1 - tx) + abs(y - ty))
     return -1
 
 
-@kernel
+@leaf_kernel
 def _bfs_push(grid: np.ndarray, tail: int, pos: int, parent: int) -> int:
     grid[GR_OPEN, tail] = pos
     grid[GR_PARENT, tail] = parent
@@ -122,11 +113,9 @@ def _bfs_push(grid: np.ndarray, tail: int, pos: int, parent: int) -> int:
 def bfs(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
     """``BFSPathFinding``: FIFO breadth-first search with the same neighbour order and goal test as A*."""
     cells = w * h
-    closed = grid[GR_CLOSED]
-    seen = grid[GR_SEEN]
     for i in range(cells):
-        closed[i] = -1
-        seen[i] = 0
+        grid[GR_CLOSED, i] = -1
+        grid[GR_SEEN, i] = 0
     start = sx + sy * w
     tail = _bfs_push(grid, 0, start, start)
     head = 0
@@ -134,20 +123,20 @@ def bfs(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq
         pos = grid[GR_OPEN, head]
         parent = grid[GR_PARENT, head]
         head += 1
-        if closed[pos] != -1:
+        if grid[GR_CLOSED, pos] != -1:
             continue
-        closed[pos] = parent
+        grid[GR_CLOSED, pos] = parent
         x = pos % w
         y = pos // w
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             return _first_step(grid, w, pos)
-        if y > 0 and seen[pos - w] == 0 and _passable(grid, pos - w):
+        if y > 0 and grid[GR_SEEN, pos - w] == 0 and _passable(grid, pos - w):
             tail = _bfs_push(grid, tail, pos - w, pos)
-        if x < w - 1 and seen[pos + 1] == 0 and _passable(grid, pos + 1):
+        if x < w - 1 and grid[GR_SEEN, pos + 1] == 0 and _passable(grid, pos + 1):
             tail = _bfs_push(grid, tail, pos + 1, pos)
-        if y < h - 1 and seen[pos + w] == 0 and _passable(grid, pos + w):
+        if y < h - 1 and grid[GR_SEEN, pos + w] == 0 and _passable(grid, pos + w):
             tail = _bfs_push(grid, tail, pos + w, pos)
-        if x > 0 and seen[pos - 1] == 0 and _passable(grid, pos - 1):
+        if x > 0 and grid[GR_SEEN, pos - 1] == 0 and _passable(grid, pos - 1):
             tail = _bfs_push(grid, tail, pos - 1, pos)
     return -1
 

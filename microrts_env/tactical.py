@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel
+from ._jit import kernel, leaf_kernel
 from .abstraction import closest_enemy, is_building, set_abstract_action
 from .layout import (A_IDLE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, E_BY, E_DMG,
                      E_HP_BEFORE, E_VICTIM, G_N, G_N_EVENTS, G_TIME, HEAVY, LIGHT, RANGED, T_CAN_MOVE, T_HP,
@@ -45,7 +45,7 @@ FEATURE_NAMES = (
 )
 
 
-@kernel
+@leaf_kernel
 def manhattan(units: np.ndarray, a: int, b: int) -> int:
     """Manhattan distance between units ``a`` and ``b`` in cells."""
     return abs(units[a, U_X] - units[b, U_X]) + abs(units[a, U_Y] - units[b, U_Y])
@@ -114,7 +114,7 @@ def tactical_mask(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
     out[IDLE] = 1
 
 
-@kernel
+@leaf_kernel
 def _relative(units: np.ndarray, utt: np.ndarray, u: int, v: int, w: int, h: int, out: np.ndarray, k: int) -> None:
     """exists, dx/W, dy/H, hp ratio of unit ``v`` seen from ``u`` into ``out[k:k+4]`` (zeros when v < 0)."""
     if v < 0:
@@ -127,7 +127,7 @@ def _relative(units: np.ndarray, utt: np.ndarray, u: int, v: int, w: int, h: int
     out[k + 3] = units[v, U_HP] / utt[units[v, U_TYPE], T_HP]
 
 
-@kernel
+@leaf_kernel
 def in_range_of(units: np.ndarray, utt: np.ndarray, u: int, v: int) -> bool:
     """Whether unit ``v`` is within ``u``'s attack range (the abstraction layer's Euclidean test)."""
     dx = units[v, U_X] - units[u, U_X]
@@ -215,7 +215,7 @@ def snapshot_tick(units: np.ndarray, glob: np.ndarray, hp: np.ndarray, waiting: 
         waiting[u] = 1 if units[u, U_ALIVE] == 1 and units[u, U_A_TYPE] == A_NONE else 0
 
 
-@kernel
+@leaf_kernel
 def _enemies_alive(units: np.ndarray, glob: np.ndarray, p: int) -> int:
     n = 0
     for v in range(glob[G_N]):
@@ -297,7 +297,7 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, events: np.ndarray, hp: np
             out[u, c] *= weights[c]
 
 
-@kernel
+@leaf_kernel
 def unit_reward(components: np.ndarray, u: int) -> float:
     """The reward of unit ``u``: its weighted components summed in ``COMPONENT_NAMES`` order (left to right, so
     every path that scores an episode adds them up identically)."""
