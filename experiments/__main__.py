@@ -1,14 +1,17 @@
 """``python -m experiments COMMAND ...``: the application entry point.
 
-Commands: ``evolve`` (one evolution run), ``bench`` (speed figures). Further commands (reproduce, replicate, sweep,
-report, replay) arrive with the experiments issue.
+Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comparison, then the report),
+``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``report`` (Table 4, figures, statistics from run
+logs), ``replay`` (watch a run's best BT: GIF and trace), ``bench`` (speed figures).
 """
 
 from __future__ import annotations
 
 import sys
 
-COMMANDS = {"bench": "experiments.bench", "evolve": "experiments.evolve"}
+COMMANDS = {"evolve": "experiments.evolve", "reproduce": "experiments.campaigns:reproduce",
+            "replicate": "experiments.campaigns:replicate", "sweep": "experiments.campaigns:sweep",
+            "report": "experiments.report", "replay": "experiments.replay", "bench": "experiments.bench"}
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -22,7 +25,8 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     import importlib
 
-    return importlib.import_module(COMMANDS[argv[0]]).main(argv[1:])
+    module, _, func = COMMANDS[argv[0]].partition(":")
+    return getattr(importlib.import_module(module), func or "main")(argv[1:])
 
 
 if __name__ == "__main__":

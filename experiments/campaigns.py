@@ -1,0 +1,112 @@
+"""``python -m experiments reproduce | replicate | sweep``: many runs, resumable, then the report.
+
+    python -m experiments reproduce [--quick] [--seeds K] [--out DIR] [--backend B]
+    python -m experiments replicate --config C --seeds 1..10 [--set key=value ...] [--out DIR] [--backend B]
+    python -m experiments sweep [--config C] --lambdas 0,0.1,0.2,0.3,0.5 --seeds 1..3 [--set ...] [--out DIR]
+
+``reproduce`` runs the paper's comparison, GP-only (``paper_gp_only.toml``) and GP+RL lambda 0.3 (``paper.toml``), for
+seeds 1..K (or the one-minute ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
+lambda with the gate on (lambda 0 then measures the gate alone). Finished runs are skipped and interrupted ones
+resumed, so re-running a command continues it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from bt_gp.config import Config, ConfigError
+
+from .report import write_report
+from .runs import RunSpec, parse_floats, parse_seeds, run_all
+
+CONFIGS = Path(__file__).parent / "configs"
+
+
+def _common(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--backend", choices=("serial", "process", "ray"), help="evaluation backend")
+    ap.add_argument("--out", help="campaign directory")
+    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+
+
+def _overrides(args: argparse.Namespace, extra: list[str] | None = None) -> list[str]:
+    out = list(getattr(args, "set", []) or []) + list(extra or [])
+    if args.backend:
+        out.append(f'backend="{args.backend}"')
+    return out
+
+
+def _finish(specs: list[RunSpec], out: Path, progress: bool) -> int:
+    try:
+        run_all(specs, progress=progress)
+    except KeyboardInterrupt:
+        print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
+        return 130
+    report = write_report([out])
+    print(f"report: {report}")
+    return 0
+
+
+def reproduce(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="python -m experiments reproduce",
+                                 description="GP-only vs GP+RL (lambda 0.3), then the report.")
+    ap.add_argument("--quick", action="store_true", help="the one-minute quick.toml protocol instead of the paper's")
+    ap.add_argument("--seeds", type=int, default=1, help="number of seeds (1..K), default 1")
+    _common(ap)
+    args = ap.parse_args(argv)
+    if args.seeds < 1:
+        ap.error(f"--seeds must be >= 1, got {args.seeds}")
+    out = Path(args.out or ("runs/reproduce_quick" if args.quick else "runs/reproduce"))
+    if args.quick:
+        gp_rl = (CONFIGS / "quick.toml", [])
+        gp_only = (CONFIGS / "quick.toml", ["lam=0.0", "rl.enabled=false"])
+    else:
+        gp_rl = (CONFIGS / "paper.toml", [])
+        gp_only = (CONFIGS / "paper_gp_only.toml", [])
+    specs = []
+    try:
+        for seed in range(1, args.seeds + 1):
+            for name, (path, sets) in (("gp_only", gp_only), ("gp_rl", gp_rl)):
+                cfg = Config.from_toml(path, sets + [f"seed={seed}"] + _overrides(args))
+                specs.append(RunSpec(f"{name} seed {seed}", cfg, out / f"{name}_s{seed}"))
+    except ConfigError as e:
+        ap.error(str(e))
+    return _finish(specs, out, not args.no_progress)
+
+
+def replicate(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="python -m experiments replicate", description="One config over many seeds.")
+    ap.add_argument("--config", required=True, help="TOML config")
+    ap.add_argument("--seeds", default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
+    _common(ap)
+    args = ap.parse_args(argv)
+    stem = Path(args.config).stem
+    out = Path(args.out or f"runs/replicate_{stem}")
+    try:
+        specs = [RunSpec(f"{stem} seed {s}", Config.from_toml(args.config, _overrides(args, [f"seed={s}"])),
+                         out / f"{stem}_s{s}") for s in parse_seeds(args.seeds)]
+    except ConfigError as e:
+        ap.error(str(e))
+    return _finish(specs, out, not args.no_progress)
+
+
+def sweep(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="python -m experiments sweep", description="A lambda sweep over seeds.")
+    ap.add_argument("--config", default=str(CONFIGS / "paper.toml"), help="base TOML config (gate on)")
+    ap.add_argument("--lambdas", default="0,0.1,0.2,0.3,0.5", help="comma-separated lambda values")
+    ap.add_argument("--seeds", default="1..3", help="seeds: A..B, a comma list or one integer (default 1..3)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
+    _common(ap)
+    args = ap.parse_args(argv)
+    out = Path(args.out or f"runs/sweep_{Path(args.config).stem}")
+    try:
+        specs = [RunSpec(f"lambda {lam:g} seed {s}",
+                         Config.from_toml(args.config, _overrides(args, [f"lam={lam}", "rl.enabled=true",
+                                                                         f"seed={s}"])),
+                         out / f"lam{lam:g}_s{s}")
+                 for lam in parse_floats(args.lambdas) for s in parse_seeds(args.seeds)]
+    except ConfigError as e:
+        ap.error(str(e))
+    return _finish(specs, out, not args.no_progress)

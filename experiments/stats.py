@@ -1,0 +1,109 @@
+"""Statistics of evolution logs: the paper's Table 4 measures and the cross-seed comparisons it calls for.
+
+All functions are pure and work on plain sequences; ``generations`` are the rows of ``generations.jsonl``.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Sequence
+
+import numpy as np
+from scipy import stats as sps
+
+
+def slope(ys: Sequence[float], xs: Sequence[float] | None = None) -> float:
+    """Least-squares slope of ``ys`` against ``xs`` (default 0, 1, 2, ...), in y units per x unit."""
+    y = np.asarray(ys, dtype=float)
+    x = np.arange(len(y), dtype=float) if xs is None else np.asarray(xs, dtype=float)
+    if len(y) < 2:
+        return float("nan")
+    xc = x - x.mean()
+    return float((xc * (y - y.mean())).sum() / (xc * xc).sum())
+
+
+def rolling_std(ys: Sequence[float], window: int = 20) -> np.ndarray:
+    """Population std of every full window of ``window`` consecutive values (length ``len(ys) - window + 1``)."""
+    y = np.asarray(ys, dtype=float)
+    if len(y) < window:
+        return np.array([])
+    windows = np.lib.stride_tricks.sliding_window_view(y, window)
+    return windows.std(axis=1)
+
+
+def pearson(a: Sequence[float], b: Sequence[float]) -> float:
+    """Pearson correlation coefficient (nan when either series is constant)."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    if len(x) < 2 or x.std() == 0 or y.std() == 0:
+        return float("nan")
+    return float(np.corrcoef(x, y)[0, 1])
+
+
+def vargha_delaney_a12(a: Sequence[float], b: Sequence[float]) -> float:
+    """P(X > Y) + 0.5 P(X = Y) for X from ``a`` and Y from ``b`` (0.5 = no effect; 0.71+ a large effect)."""
+    x, y = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    greater = (x[:, None] > y[None, :]).sum()
+    equal = (x[:, None] == y[None, :]).sum()
+    return float((greater + 0.5 * equal) / (len(x) * len(y)))
+
+
+def mann_whitney(a: Sequence[float], b: Sequence[float]) -> tuple[float, float]:
+    """Two-sided Mann-Whitney U test of ``a`` vs ``b``: (U of ``a``, p-value) (scipy's exact/asymptotic choice)."""
+    if len(a) == 0 or len(b) == 0:
+        return float("nan"), float("nan")
+    r = sps.mannwhitneyu(a, b, alternative="two-sided")
+    return float(r.statistic), float(r.pvalue)
+
+
+def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float, float]:
+    """(mean, low, high): Student-t confidence interval of the mean (low = high = mean for one value)."""
+    v = np.asarray(values, dtype=float)
+    m = float(v.mean())
+    if len(v) < 2:
+        return m, m, m
+    half = float(sps.t.ppf(0.5 + level / 2, len(v) - 1) * v.std(ddof=1) / math.sqrt(len(v)))
+    return m, m - half, m + half
+
+
+def bootstrap_relative_improvement(treated: Sequence[float], baseline: Sequence[float], n: int = 10_000,
+                                   level: float = 0.95, seed: int = 0) -> tuple[float, float, float]:
+    """(estimate, low, high) of ``mean(treated) / mean(baseline) - 1`` with a percentile bootstrap that resamples
+    both groups (``seed`` fixes the resampling)."""
+    t, b = np.asarray(treated, dtype=float), np.asarray(baseline, dtype=float)
+    est = float(t.mean() / b.mean() - 1)
+    rng = np.random.default_rng(seed)
+    ts = rng.choice(t, size=(n, len(t))).mean(axis=1)
+    bs = rng.choice(b, size=(n, len(b))).mean(axis=1)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        rel = ts / bs - 1
+    rel = rel[np.isfinite(rel)]
+    lo, hi = np.quantile(rel, [(1 - level) / 2, (1 + level) / 2])
+    return est, float(lo), float(hi)
+
+
+def table4(generations: list[dict]) -> dict[str, float]:
+    """The paper's Table 4 for one run, plus the Figure 3/4 figures.
+
+    Over the best-fitness trajectory (one value per generation, generation 0 = the initial population included):
+    peak, final, mean and std, peak generation (first), population-mean F_base at the peak generation, slope
+    over generations 1-50, the mean rolling std (window 20); the correlation of AvgRL (population mean
+    totalReward) with the best and with the mean fitness; the mean over generations of the population mean
+    fitness and of its per-generation std.
+    """
+    best = [g["best_fitness"] for g in generations]
+    gens = [g["gen"] for g in generations]
+    peak_i = int(np.argmax(best))
+    early = [(g["gen"], g["best_fitness"]) for g in generations if 1 <= g["gen"] <= 50]
+    avg_rl = [g["mean_total_reward"] for g in generations]
+    mean_fit = [g["mean_fitness"] for g in generations]
+    rs = rolling_std(best, 20)
+    return {
+        "peak": best[peak_i], "final": best[-1], "mean": float(np.mean(best)), "std": float(np.std(best)),
+        "peak_gen": gens[peak_i], "f_base_at_peak": generations[peak_i]["mean_f_base"],
+        "slope_1_50": slope([y for _, y in early], [x for x, _ in early]) if len(early) >= 2 else float("nan"),
+        "rolling_std_20": float(rs.mean()) if len(rs) else float("nan"),
+        "corr_rl_best": pearson(avg_rl, best), "corr_rl_mean": pearson(avg_rl, mean_fit),
+        "mean_population_fitness": float(np.mean(mean_fit)),
+        "mean_population_std": float(np.mean([g["std_fitness"] for g in generations])),
+        "generations": gens[-1],
+    }
