@@ -21,7 +21,8 @@ def derive_seed(*parts: int) -> int:
 @dataclass
 class Evaluation:
     """The scores of one evaluation (means over its episodes): ``fitness`` (what selection sees), ``f_base``,
-    ``total_reward``, reward ``components``, episode ``length`` in cycles, ``wins`` (fraction won by Blue)."""
+    ``total_reward``, reward ``components``, episode ``length`` in cycles, ``wins`` (fraction won by Blue), and the
+    evaluation ``seed`` (episode k was reset with ``derive_seed(seed, k)``, so it can be replayed exactly)."""
 
     fitness: float
     f_base: float
@@ -29,6 +30,7 @@ class Evaluation:
     components: dict
     length: float
     wins: float
+    seed: int = 0
 
     def to_dict(self) -> dict:
         return asdict(self)
@@ -65,7 +67,7 @@ def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
     components = {k: sum(r.components[k] for r in results) / n for k in results[0].components}
     fitness = f_base + config.lam * total - config.size_penalty * size_and_height(tree)[0]
     return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
-                      sum(r.winner == 0 for r in results) / n)
+                      sum(r.winner == 0 for r in results) / n, seed)
 
 
 def evaluate_job(job: tuple[str, Config, int]) -> dict:

@@ -11,7 +11,7 @@ unless ``carry_q`` keeps it across the episodes of one evaluation (a Lamarckian-
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -71,15 +71,17 @@ class BTController:
         if not self.gate.carry_q:
             self.q[:] = 0.0
 
-    def play(self, env: Any, seed: int) -> EpisodeResult:
+    def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
-        from a Generator seeded with ``[seed, 1]``."""
+        from a Generator seeded with ``[seed, 1]``. ``observer(env)`` is called after the reset and every step."""
         self.reset()
         rng = np.random.default_rng([seed, 1])
         w, h = env.scenario.width, env.scenario.height
         g = self.gate
         ctx = self._ctx
         obs, _ = env.reset(seed=seed)
+        if observer:
+            observer(env)
         prev_state: dict[str, int] = {}
         prev_key: dict[str, int] = {a: -1 for a in env.possible_agents}
         totals = np.zeros(len(COMPONENT_NAMES))
@@ -96,6 +98,8 @@ class BTController:
                         actions[agent] = int(action)
                 prev_state[agent] = int(ctx[CX_STATE])
             obs, rewards, terminations, _, infos = env.step(actions)
+            if observer:
+                observer(env)
             for agent, r in rewards.items():
                 totals += [infos[agent]["reward_components"][c] for c in COMPONENT_NAMES]
                 if g.enabled and prev_key[agent] >= 0 and infos[agent]["alive"]:
