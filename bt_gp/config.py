@@ -32,9 +32,10 @@ class ConfigError(ValueError):
 
 @dataclass(frozen=True)
 class EnvConfig:
-    """The episode: ``scenario`` ("default" or a path to a scenario JSON / XML map / trace), ``opponent``,
-    ``max_cycles`` (the paper's cap, 3000), ``utt`` (0 = the scenario's own table), ``random_start`` /
-    ``start_jitter`` (start positions drawn per episode), ``reward_weights`` (Table 2 overrides)."""
+    """The episode: ``scenario`` (``default``, a shipped name such as ``walls``, or a path to a scenario JSON /
+    XML map / trace), ``opponent`` (``rush``, ``hold``, ``idle``, ``focus``), ``max_cycles`` (the paper's cap,
+    3000), ``utt`` (0 = the scenario's own table), ``random_start`` / ``start_jitter`` (start positions drawn per
+    episode), ``partial_obs`` (Blue sees only within its sight radii), ``reward_weights`` (Table 2 overrides)."""
 
     scenario: str = "default"
     opponent: str = "rush"
@@ -42,18 +43,19 @@ class EnvConfig:
     utt: int = 0
     random_start: bool = False
     start_jitter: int = 2
+    partial_obs: bool = False
     reward_weights: dict = field(default_factory=dict)
 
     def env_kwargs(self) -> dict[str, Any]:
         """Keywords for ``microrts_env.parallel_env``."""
         from microrts_env import Scenario
 
-        scenario = Scenario.load(None if self.scenario == "default" else self.scenario)
+        scenario = Scenario.load(self.scenario)
         if self.utt:
             scenario = scenario.with_utt(self.utt)
         return {"scenario": scenario, "opponent": self.opponent, "max_cycles": self.max_cycles,
                 "random_start": self.random_start, "start_jitter": self.start_jitter,
-                "reward_weights": dict(self.reward_weights)}
+                "partial_obs": self.partial_obs, "reward_weights": dict(self.reward_weights)}
 
 
 @dataclass(frozen=True)
@@ -62,11 +64,11 @@ class Config:
     height limit 6, lambda 0.3 with the gate on.
 
     ``init_min``/``init_max``: heights of ramped half-and-half; ``mut_max``: height of the subtrees subtree mutation
-    grows; ``episodes``: episodes per evaluation (their mean is the fitness); ``reevaluate_elites``: evaluate
-    elites again each generation (fresh seeds) instead of keeping their fitness; ``size_penalty``: F is reduced by
-    this much per node (bloat control); ``max_size``: a static size limit on offspring (0 = none);
-    ``checkpoint_every``: generations between checkpoints; ``fused``: evaluate on the compiled one-call episode
-    path (same results as the env API, much faster; false = through ``microrts_env.parallel_env``); ``backend``: ``serial``, ``process`` or ``ray``;
+    grows; ``episodes``: episodes per evaluation (their mean is the fitness); ``reevaluate_elites``: evaluate elites
+    again each generation (fresh seeds) instead of keeping their fitness; ``size_penalty``: F is reduced by this much
+    per node (bloat control); ``max_size``: a static size limit on offspring (0 = none); ``checkpoint_every``:
+    generations between checkpoints; ``fused``: evaluate on the compiled one-call episode path (same results as the env
+    API, much faster; false = through ``microrts_env.parallel_env``); ``backend``: ``serial``, ``process`` or ``ray``;
     ``workers``: processes for ``process`` (0 = all cores); ``ray_address``: cluster for ``ray`` ("" = local).
     """
 

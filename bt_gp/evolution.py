@@ -154,8 +154,8 @@ def _load_checkpoint(out: Path) -> dict[str, Any]:
 def run(config: Config, out: str | Path, resume: bool = False,
         progress: Callable[[dict[str, Any], int], None] | None = None) -> RunResult:
     """Evolve under ``config`` into run directory ``out``; with ``resume`` continue from its checkpoint (the
-    directory's ``config.toml`` must match ``config``; a directory that already holds this very run is resumed
-    without asking, so repeating a command finishes or just reports it). ``progress(row, total_generations)`` is called per
+    directory's ``config.toml`` must match ``config``; a directory that already holds this very run is resumed without
+    asking, so repeating a command finishes or just reports it). ``progress(row, total_generations)`` is called per
     generation. Ctrl-C writes a checkpoint of the last finished generation before re-raising."""
     out = Path(out)
     tb = make_toolbox(config)

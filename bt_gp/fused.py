@@ -71,7 +71,7 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             end = min(t_next - 1, max_cycles)
             T.snapshot_tick(units, glob, hp, waiting)
             glob[L.G_N_EVENTS] = 0
-            T.tick_rewards(units, glob, events, hp, waiting, 0, weights, comps)
+            T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
             for _ in range(end - t):
                 for i in range(n_agents):
                     if active[i] == 1:
@@ -94,7 +94,7 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
         give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent, engine_rng)
         T.snapshot_tick(units, glob, hp, waiting)
         over = cycle(units, grid, glob, utt, events, engine_rng)
-        T.tick_rewards(units, glob, events, hp, waiting, 0, weights, comps)
+        T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
         truncated = (not over) and glob[L.G_TIME] >= max_cycles
         for i in range(n_agents):
             if active[i] == 0:
@@ -130,7 +130,7 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
 class FusedEvaluator:
     """Plays BT episodes with :func:`play_episode` for one env configuration (the keywords of
     ``microrts_env.parallel_env``: scenario, opponent (a scripted name), max_cycles, reward_weights,
-    random_start, start_jitter)."""
+    random_start, start_jitter, partial_obs)."""
 
     def __init__(self, env_kwargs: dict[str, Any]) -> None:
         kw = dict(env_kwargs)
@@ -141,12 +141,13 @@ class FusedEvaluator:
         self.max_cycles = int(kw.pop("max_cycles", 3000))
         self.random_start = bool(kw.pop("random_start", False))
         self.start_jitter = int(kw.pop("start_jitter", 2))
+        self.fog = bool(kw.pop("partial_obs", False))
         weights = dict(T.DEFAULT_REWARD_WEIGHTS)
         weights.update(kw.pop("reward_weights", None) or {})
         if kw:
             raise ValueError(f"the fused path does not support {sorted(kw)}")
         self.weights = np.array([weights[k] for k in T.COMPONENT_NAMES], dtype=np.float64)
-        self.state = GameState.from_scenario(self.scenario)
+        self.state = GameState.from_scenario(self.scenario, fog=self.fog)
         units = self.state.units
         self.agents = np.array([i for i, u in enumerate(self.scenario.units)
                                 if u.player == 0 and self.state.utt[units[i, L.U_TYPE], L.T_CAN_MOVE]],
@@ -161,7 +162,8 @@ class FusedEvaluator:
         np_random, _ = seeding.np_random(seed)
         engine_seed = int(np_random.integers(2**63 - 1))
         if self.random_start:
-            state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter), seed=engine_seed)
+            state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter), seed=engine_seed,
+                                            fog=self.fog)
         else:
             state = self.state
             state.reset(engine_seed)

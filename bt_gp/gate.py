@@ -15,7 +15,7 @@ import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
 
-from .nodes import ACB, ACE, ARITY, CFA, CFB, CFE, IDLE, KEY_OF_CODE, MTCA, SEL2, SEL3
+from .nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, MTCA, SEL2, SEL3
 
 N_STATES = 72
 N_KEYS = 7

@@ -16,7 +16,8 @@ def _control(name: str, arity: int):
         return f"{name}({', '.join(children)})"
 
     build.__name__ = name
-    build.__doc__ = f"{name}: {'first child that does not fail' if 'Selector' in name else 'first child that does not succeed'}"
+    rule = "first child that does not fail" if "Selector" in name else "first child that does not succeed"
+    build.__doc__ = f"{name}: returns its {rule}"
     return build
 
 

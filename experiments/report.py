@@ -59,7 +59,7 @@ def label(config: Config) -> str:
         extras.append(Path(e.scenario).stem)
     if e.opponent != "rush":
         extras.append(f"vs {e.opponent}")
-    if e.partial_obs if hasattr(e, "partial_obs") else False:
+    if e.partial_obs:
         extras.append("partial obs.")
     return name + (f" [{', '.join(extras)}]" if extras else "")
 

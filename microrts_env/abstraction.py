@@ -7,7 +7,9 @@ PlayerAction every cycle, and idle units without an order get NONE(10).
 
 Policies (``layout.P_*``): ``rush`` = every idle Light/Heavy/Ranged attacks the closest enemy (Manhattan distance,
 first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for the same units
-(attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``external`` = abstract actions
+(attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``focus`` = focus fire
+(every idle Light/Heavy/Ranged attacks the weakest enemy unit, closest on ties; buildings when no unit is left,
+not a MicroRTS script); ``external`` = abstract actions
 set by the caller (the env), then translated; ``raw`` = unit actions set by the caller.
 """
 
@@ -18,9 +20,9 @@ import numpy as np
 from ._jit import kernel, leaf_kernel
 from .engine import move_target
 from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_AA_SEQ, G_H,
-                     G_N, G_PA_N, G_PF, G_W, GR_FREE, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
-                     NONE_DURATION, P_HOLD, P_RAW, P_IDLE, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y,
-                     T_CAN_ATTACK, T_CAN_HARVEST, T_RANGE, U_A_PARAM, U_A_TYPE, U_AA_RANGE, U_AA_SEQ,
+                     G_FOG, G_N, G_PA_N, G_PF, G_W, GR_FREE, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
+                     NONE_DURATION, P_FOCUS, P_HOLD, P_RAW, P_IDLE, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y,
+                     T_CAN_ATTACK, T_CAN_HARVEST, T_RANGE, T_SIGHT, U_A_PARAM, U_HP, U_A_TYPE, U_AA_RANGE, U_AA_SEQ,
                      U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_MARK, U_PLAYER, U_TYPE, U_X, U_Y)
 from .pathfinding import find_path
 
@@ -38,12 +40,28 @@ def set_abstract_action(units: np.ndarray, glob: np.ndarray, u: int, aa: int, ta
 
 
 @kernel
-def closest_enemy(units: np.ndarray, glob: np.ndarray, u: int, kind: int) -> int:
+def visible_to(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int, v: int) -> bool:
+    """Whether unit ``v`` is within the sight radius (squared Euclidean) of some unit of player ``p``, as in
+    MicroRTS's ``PartiallyObservableGameState``."""
+    for w in range(glob[G_N]):
+        if units[w, U_ALIVE] == 1 and units[w, U_PLAYER] == p:
+            r = utt[units[w, U_TYPE], T_SIGHT]
+            dx = units[v, U_X] - units[w, U_X]
+            dy = units[v, U_Y] - units[w, U_Y]
+            if dx * dx + dy * dy <= r * r:
+                return True
+    return False
+
+
+@kernel
+def closest_enemy(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, kind: int, fog: bool) -> int:
     """The enemy unit closest to ``u`` by Manhattan distance, first in unit-list order on ties (strict ``<``),
-    or -1. ``kind``: 0 any enemy (LightRush), 1 mobile units only, 2 buildings (immobile, non-Resource) only."""
+    or -1. ``kind``: 0 any enemy (LightRush), 1 mobile units only, 2 buildings (immobile, non-Resource) only.
+    With ``fog`` and partial observability on (``G_FOG``) player 0 only considers enemies it can see."""
     best = -1
     best_d = 1 << 30
     p = units[u, U_PLAYER]
+    hidden = fog and glob[G_FOG] == 1 and p == 0
     for v in range(glob[G_N]):
         if units[v, U_ALIVE] == 0 or units[v, U_PLAYER] < 0 or units[v, U_PLAYER] == p:
             continue
@@ -51,9 +69,30 @@ def closest_enemy(units: np.ndarray, glob: np.ndarray, u: int, kind: int) -> int
         if (kind == 1 and building) or (kind == 2 and not building):
             continue
         d = abs(units[v, U_X] - units[u, U_X]) + abs(units[v, U_Y] - units[u, U_Y])
-        if d < best_d:
+        if d < best_d and not (hidden and not visible_to(units, glob, utt, p, v)):
             best_d = d
             best = v
+    return best
+
+
+@kernel
+def weakest_enemy(units: np.ndarray, glob: np.ndarray, u: int) -> int:
+    """Focus fire: the enemy non-building unit with the fewest hit points, then the closest (Manhattan), then the
+    first in unit-list order; or -1."""
+    best = -1
+    p = units[u, U_PLAYER]
+    for v in range(glob[G_N]):
+        if units[v, U_ALIVE] == 0 or units[v, U_PLAYER] < 0 or units[v, U_PLAYER] == p:
+            continue
+        if is_building(units[v, U_TYPE]):
+            continue
+        if best < 0 or units[v, U_HP] < units[best, U_HP]:
+            best = v
+        elif units[v, U_HP] == units[best, U_HP]:
+            dv = abs(units[v, U_X] - units[u, U_X]) + abs(units[v, U_Y] - units[u, U_Y])
+            db = abs(units[best, U_X] - units[u, U_X]) + abs(units[best, U_Y] - units[u, U_Y])
+            if dv < db:
+                best = v
     return best
 
 
@@ -214,7 +253,7 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
 @kernel
 def scripted_orders(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int, policy: int) -> None:
     """Give abstract actions to player ``p``'s idle Light/Heavy/Ranged units as ``policy`` dictates."""
-    if policy != P_RUSH and policy != P_HOLD:
+    if policy != P_RUSH and policy != P_HOLD and policy != P_FOCUS:
         return
     for u in range(glob[G_N]):
         if units[u, U_ALIVE] == 0 or units[u, U_PLAYER] != p or units[u, U_A_TYPE] != A_IDLE:
@@ -224,10 +263,14 @@ def scripted_orders(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int
             continue
         if policy == P_HOLD:
             set_abstract_action(units, glob, u, AA_IDLE, -1, 0)
-        else:
-            v = closest_enemy(units, glob, u, 0)
-            if v >= 0:
-                set_abstract_action(units, glob, u, AA_ATTACK, v, 0)
+            continue
+        v = -1
+        if policy == P_FOCUS:
+            v = weakest_enemy(units, glob, u)
+        if v < 0:
+            v = closest_enemy(units, glob, utt, u, 0, False)
+        if v >= 0:
+            set_abstract_action(units, glob, u, AA_ATTACK, v, 0)
 
 
 @kernel

@@ -61,15 +61,16 @@ class Game:
         max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1).
         seed: seed of the engine's Generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.
         pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
+        fog: partial observability for player 0's targeting and features (see ``GameState.from_scenario``).
     """
 
     def __init__(self, scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: int = 3000,
-                 seed: int | None = None, pathfinder: str = "astar") -> None:
+                 seed: int | None = None, pathfinder: str = "astar", fog: bool = False) -> None:
         if not isinstance(max_cycles, int) or max_cycles < 0:
             raise ValueError(f"max_cycles must be a non-negative integer, got {max_cycles!r}")
         self.policies = (policy_id(p0), policy_id(p1))
         self.max_cycles = max_cycles
-        self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder)
+        self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder, fog=fog)
         self.over = False
 
     def reset(self, seed: int | None = None) -> "Game":

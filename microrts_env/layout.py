@@ -78,7 +78,8 @@ G_KILLS = 22
 G_FRIENDLY = 24
 G_CANCELLED = 26  # orders cancelled by a same-cycle conflict
 G_ILLEGAL = 28  # orders replaced by issueSafe because they were not executable
-G_FIELDS = 30
+G_FOG = 30  # 1: player 0's queries (targets, features) see only enemies within its units' sight radii
+G_FIELDS = 31
 
 # ---- PlayerAction entries ---------------------------------------------------------------------------------------
 PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)
@@ -89,9 +90,9 @@ PA_FIELDS = 5
 E_FIELDS = 8
 
 # ---- policies -------------------------------------------------------------------------------------------------------
-P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL, P_RAW = 0, 1, 2, 3, 4
-POLICY_NAMES = ("rush", "hold", "idle", "external", "raw")
-SCRIPTED_POLICIES = ("rush", "hold", "idle")
+P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL, P_RAW, P_FOCUS = 0, 1, 2, 3, 4, 5
+POLICY_NAMES = ("rush", "hold", "idle", "external", "raw", "focus")
+SCRIPTED_POLICIES = ("rush", "hold", "idle", "focus")
 PF_ASTAR, PF_BFS = 0, 1
 PF_NAMES = ("astar", "bfs")
 NONE_DURATION = 10  # AbstractionLayerAI / PassiveAI fillWithNones duration

@@ -52,11 +52,11 @@ class TacticalParallelEnv(ParallelEnv):
     | 3  | IDLE | MicroRTS Idle: attack an enemy in range, else wait |
 
     ``action_mode="primitive"``: ``Discrete(54)``: 0 no-op (NONE(1)), 1-4 move up/right/down/left, ``5 + (dy+3)*7 +
-    (dx+3)`` attack the cell at offset (dx, dy) of the 7x7 window. A unit takes an order only when it is idle;
-    actions for busy units are ignored, and an idle agent left out of the action dict gets no order (it waits
-    NONE(10), as a MicroRTS unit without an order does). Every action of the space is accepted: one that cannot apply leaves the unit
-    waiting (the info's ``action_result`` says so; a primitive action MicroRTS finds illegal becomes a wait of the
-    same length). ``action_mask`` marks what applies now (all zero while the unit is busy).
+    (dx+3)`` attack the cell at offset (dx, dy) of the 7x7 window. A unit takes an order only when it is idle; actions
+    for busy units are ignored, and an idle agent left out of the action dict gets no order (it waits NONE(10), as a
+    MicroRTS unit without an order does). Every action of the space is accepted: one that cannot apply leaves the unit
+    waiting (the info's ``action_result`` says so; a primitive action MicroRTS finds illegal becomes a wait of the same
+    length). ``action_mask`` marks what applies now (all zero while the unit is busy).
 
     ## Observation Space
     ``Dict(observation=..., action_mask=Box(0, 1, (n_actions,), int8))``. ``obs_type="vector"`` (default):
@@ -86,12 +86,16 @@ class TacticalParallelEnv(ParallelEnv):
     (at most one player owns units) and truncated when the cycle reaches ``max_cycles``.
 
     ## Arguments
-    ``scenario`` (a :class:`Scenario`, a dict, or a path to a scenario JSON / MicroRTS XML map / trace; default the
-    paper scenario), ``opponent`` (``"rush"``, ``"hold"``, ``"idle"`` or a :data:`ScriptedPolicy` callable),
+    ``scenario`` (a :class:`Scenario`, a dict, a path to a scenario JSON / MicroRTS XML map / trace, or a shipped
+    scenario's name: ``default`` (the paper scenario), ``walls``, ``walls12``, ``melee8x8``), ``opponent``
+    (``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` (focus fire on the weakest Blue unit) or a
+    :data:`ScriptedPolicy` callable),
     ``max_cycles`` (3000), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``reward_weights`` (a partial dict of
     component weights), ``render_mode`` (``"ansi"`` / ``"rgb_array"``), ``obs_type`` (``"vector"`` / ``"grid"``),
     ``random_start`` (False), ``start_jitter`` (2), ``pathfinder`` (``"astar"`` / ``"bfs"``), ``record_trace``
-    (keep a TRACE_FORMAT.md trace of the current episode, see :meth:`trace_lines`).
+    (keep a TRACE_FORMAT.md trace of the current episode, see :meth:`trace_lines`), ``partial_obs`` (Blue sees,
+    targets and observes only enemies within its units' sight radii, as MicroRTS partial observability; the
+    scripted Red team and the reward terms keep the full state).
 
     ## Version History
     * v0: initial version.
@@ -104,7 +108,8 @@ class TacticalParallelEnv(ParallelEnv):
                  opponent: Union[str, ScriptedPolicy] = "rush", max_cycles: int = 3000,
                  action_mode: str = "tactical", reward_weights: Mapping[str, float] | None = None,
                  render_mode: str | None = None, obs_type: str = "vector", random_start: bool = False,
-                 start_jitter: int = 2, pathfinder: str = "astar", record_trace: bool = False) -> None:
+                 start_jitter: int = 2, pathfinder: str = "astar", record_trace: bool = False,
+                 partial_obs: bool = False) -> None:
         self.scenario = Scenario.load(scenario)
         if callable(opponent):
             self._opponent_fn: ScriptedPolicy | None = opponent
@@ -126,6 +131,7 @@ class TacticalParallelEnv(ParallelEnv):
         self.action_mode, self.obs_type, self.render_mode = action_mode, obs_type, render_mode
         self.random_start, self.start_jitter, self.pathfinder = random_start, start_jitter, pathfinder
         self.record_trace = record_trace
+        self.partial_obs = bool(partial_obs)
         self.reward_weights = dict(T.DEFAULT_REWARD_WEIGHTS)
         for k, v in (reward_weights or {}).items():
             if k not in self.reward_weights:
@@ -134,7 +140,7 @@ class TacticalParallelEnv(ParallelEnv):
         self._weights = np.array([self.reward_weights[k] for k in T.COMPONENT_NAMES], dtype=np.float64)
 
         self.game = Game(self.scenario, "external" if action_mode == "tactical" else "raw", self._opponent,
-                         self.max_cycles, None, pathfinder)
+                         self.max_cycles, None, pathfinder, self.partial_obs)
         units = self.game.state.units
         self._agent_unit: dict[str, int] = {}
         counts: dict[str, int] = {}
@@ -194,7 +200,7 @@ class TacticalParallelEnv(ParallelEnv):
         if self.random_start:
             scenario = self.scenario.jittered(self._np_random, self.start_jitter)
             self.game = Game(scenario, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.max_cycles,
-                             engine_seed, self.pathfinder)
+                             engine_seed, self.pathfinder, self.partial_obs)
         else:
             self.game.reset(engine_seed)
         self.agents = list(self.possible_agents)
@@ -240,7 +246,7 @@ class TacticalParallelEnv(ParallelEnv):
         over = self.game.cycle()
         if self._writer is not None:
             self._writer.after_cycle()
-        T.tick_rewards(s.units, s.glob, s.events, self._hp, self._waiting, 0, self._weights, self._components)
+        T.tick_rewards(s.units, s.glob, s.utt, s.events, self._hp, self._waiting, 0, self._weights, self._components)
         truncated = not over and s.time >= self.max_cycles
         agents = self.agents
         rewards = {a: float(T.unit_reward(self._components, self._agent_unit[a])) for a in agents}

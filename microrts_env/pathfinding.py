@@ -1,11 +1,12 @@
 """MicroRTS pathfinders: the exact ``AStarPathFinding`` (RULES.md section 7.3) and ``BFSPathFinding``.
 
-Both search the 4-connected grid from the unit's cell for the first *popped* cell within squared Euclidean
-distance ``range**2`` of the target cell, expanding neighbours in the order up, right, down, left, and return the
-direction of the first step (-1 when no cell in range is reachable or the start is already in range).
-(Rows of ``grid`` are indexed directly, never taken as views: in compiled code every view costs two atomic
-reference-count updates, which made these inner loops several times slower.) A cell is passable when ``GR_FREE`` (``GameState.free``: no wall, no unit, no in-progress move into it) is set
-and ``GR_RU`` (cells claimed by the deciding player's earlier desires this cycle) is not.
+Both search the 4-connected grid from the unit's cell for the first *popped* cell within squared Euclidean distance
+``range**2`` of the target cell, expanding neighbours in the order up, right, down, left, and return the direction of
+the first step (-1 when no cell in range is reachable or the start is already in range). (Rows of ``grid`` are indexed
+directly, never taken as views: in compiled code every view costs two atomic reference-count updates, which made these
+inner loops several times slower.) A cell is passable when ``GR_FREE`` (``GameState.free``: no wall, no unit, no
+in-progress move into it) is set and ``GR_RU`` (cells claimed by the deciding player's earlier desires this cycle) is
+not.
 """
 
 from __future__ import annotations

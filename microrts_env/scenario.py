@@ -12,6 +12,7 @@ import json
 import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, field
+from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Iterable, Mapping, Union
 
@@ -22,6 +23,8 @@ if TYPE_CHECKING:
     import numpy as np
 
 CONFLICT_POLICIES = {1: "CANCEL_BOTH", 2: "CANCEL_RANDOM", 3: "CANCEL_ALTERNATING"}
+NAMED_SCENARIOS = {"walls": "scenarios/walls16.json", "walls12": "scenarios/walls12.json",
+                   "melee8x8": "melee8x8Mixed6.xml"}
 
 
 class ScenarioError(ValueError):
@@ -218,15 +221,31 @@ class Scenario:
             raise ScenarioError(f"malformed trace header: missing or bad field {e}") from None
 
     @classmethod
+    def named(cls, name: str) -> "Scenario":
+        """A shipped scenario by name (``NAMED_SCENARIOS``): ``default`` (the paper's), ``walls`` (the default
+        units with a wall across the middle of the map and a two-cell gap), ``walls12`` (12x12, 6 wall cells,
+        Heavy+Ranged vs 3 Lights: reference trace s10), ``melee8x8`` (MicroRTS ``melee8x8Mixed6.xml``, 6 v 6)."""
+        if name == "default":
+            return cls.default()
+        if name not in NAMED_SCENARIOS:
+            raise ScenarioError(f"unknown scenario name {name!r}; expected a file path or one of "
+                                f"{', '.join(['default', *NAMED_SCENARIOS])}")
+        path = resources.files(__package__).joinpath("data", *NAMED_SCENARIOS[name].split("/"))
+        with resources.as_file(path) as p:
+            return cls.load(p)
+
+    @classmethod
     def load(cls, source: Union["Scenario", Mapping[str, Any], str, os.PathLike, None]) -> "Scenario":
-        """Accept a Scenario, a dict, ``None`` (the default), or a path to a ``.json`` scenario, a ``.xml`` map or
-        a ``.jsonl`` trace."""
+        """Accept a Scenario, a dict, ``None`` (the default), a shipped scenario's name (:meth:`named`), or a path
+        to a ``.json`` scenario, a ``.xml`` map or a ``.jsonl`` trace."""
         if source is None:
             return cls.default()
         if isinstance(source, Scenario):
             return source
         if isinstance(source, Mapping):
             return cls.from_dict(source)
+        if isinstance(source, str) and (source == "default" or source in NAMED_SCENARIOS):
+            return cls.named(source)
         if isinstance(source, (str, os.PathLike)):
             path = Path(source)
             if not path.is_file():

@@ -41,8 +41,10 @@ class GameState:
         self.rng = np.random.default_rng(seed)
 
     @classmethod
-    def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar") -> "GameState":
-        """A fresh state at time 0. ``seed`` seeds the engine's ``numpy.random.Generator``."""
+    def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar",
+                      fog: bool = False) -> "GameState":
+        """A fresh state at time 0. ``seed`` seeds the engine's ``numpy.random.Generator``; ``fog`` limits player
+        0's targeting and features to the enemies its units can see (partial observability)."""
         if pathfinder not in L.PF_NAMES:
             raise ValueError(f"unknown pathfinder {pathfinder!r}; expected one of {L.PF_NAMES}")
         w, h, n = scenario.width, scenario.height, len(scenario.units)
@@ -68,6 +70,7 @@ class GameState:
         glob[L.G_W], glob[L.G_H], glob[L.G_N] = w, h, n
         glob[L.G_CONFLICT] = scenario.conflict
         glob[L.G_PF] = L.PF_NAMES.index(pathfinder)
+        glob[L.G_FOG] = 1 if fog else 0
         utt = np.array(unit_type_table(scenario.utt_version))
         pa = np.zeros((2, n, L.PA_FIELDS), dtype=np.int32)
         # at most one attack per unit completes in a cycle

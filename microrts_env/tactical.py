@@ -9,9 +9,9 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel, leaf_kernel
-from .abstraction import closest_enemy, is_building, set_abstract_action
+from .abstraction import closest_enemy, is_building, set_abstract_action, visible_to
 from .layout import (A_IDLE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, E_BY, E_DMG,
-                     E_HP_BEFORE, E_VICTIM, G_N, G_N_EVENTS, G_TIME, HEAVY, LIGHT, RANGED, T_CAN_MOVE, T_HP,
+                     E_HP_BEFORE, E_VICTIM, G_FOG, G_N, G_N_EVENTS, G_TIME, HEAVY, LIGHT, RANGED, T_CAN_MOVE, T_HP,
                      T_RANGE, T_SIGHT, U_A_TYPE, U_AA_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
 
 # ---- tactical actions (ids fixed by DESIGN.md) -----------------------------------------------------------------
@@ -80,9 +80,9 @@ def apply_tactical(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int,
         return IGNORED_BUSY
     target = -1
     if action == ACE:
-        target = closest_enemy(units, glob, u, 1)
+        target = closest_enemy(units, glob, utt, u, 1, True)
     elif action == ACB:
-        target = closest_enemy(units, glob, u, 2)
+        target = closest_enemy(units, glob, utt, u, 2, True)
     elif action == MTCA:
         target = closest_ally(units, glob, utt, u)
         if target >= 0 and manhattan(units, u, target) <= 1:
@@ -108,8 +108,8 @@ def tactical_mask(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
         out[a] = 0
     if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] != A_IDLE:
         return
-    out[ACE] = 1 if closest_enemy(units, glob, u, 1) >= 0 else 0
-    out[ACB] = 1 if closest_enemy(units, glob, u, 2) >= 0 else 0
+    out[ACE] = 1 if closest_enemy(units, glob, utt, u, 1, True) >= 0 else 0
+    out[ACB] = 1 if closest_enemy(units, glob, utt, u, 2, True) >= 0 else 0
     out[MTCA] = 1 if closest_ally(units, glob, utt, u) >= 0 else 0
     out[IDLE] = 1
 
@@ -171,8 +171,9 @@ def unit_features(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
     out[5] = units[u, U_X] / max(w - 1, 1)
     out[6] = units[u, U_Y] / max(h - 1, 1)
     out[7] = 0.0 if units[u, U_A_TYPE] == A_IDLE else 1.0
-    # two nearest enemy units
+    # two nearest enemy units (only visible ones under partial observability)
     p = units[u, U_PLAYER]
+    fog = glob[G_FOG] == 1 and p == 0
     e0 = -1
     e1 = -1
     d0 = 1 << 30
@@ -186,7 +187,7 @@ def unit_features(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
             if utt[units[v, U_TYPE], T_CAN_MOVE] == 1:
                 n_ally += 1
             continue
-        if is_building(units[v, U_TYPE]):
+        if is_building(units[v, U_TYPE]) or (fog and not visible_to(units, glob, utt, p, v)):
             continue
         n_enemy += 1
         d = manhattan(units, u, v)
@@ -200,7 +201,7 @@ def unit_features(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
     _relative(units, utt, u, e1, w, h, out, 13)
     out[17] = 1.0 if e1 >= 0 and in_range_of(units, utt, u, e1) else 0.0
     _relative(units, utt, u, closest_ally(units, glob, utt, u), w, h, out, 18)
-    _relative(units, utt, u, closest_enemy(units, glob, u, 2), w, h, out, 22)
+    _relative(units, utt, u, closest_enemy(units, glob, utt, u, 2, True), w, h, out, 22)
     out[26] = n_enemy / max(n_enemy0, 1)
     out[27] = n_ally / max(n_ally0, 1)
     out[28] = glob[G_TIME] / max(max_cycles, 1)
@@ -225,7 +226,7 @@ def _enemies_alive(units: np.ndarray, glob: np.ndarray, p: int) -> int:
 
 
 @kernel
-def _formation(units: np.ndarray, glob: np.ndarray, p: int) -> bool:
+def _formation(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int) -> bool:
     """The Ranged is farther than the Heavy from the enemy closest to the Ranged (first alive Heavy/Ranged)."""
     heavy = -1
     ranged = -1
@@ -237,15 +238,15 @@ def _formation(units: np.ndarray, glob: np.ndarray, p: int) -> bool:
                 ranged = v
     if heavy < 0 or ranged < 0:
         return False
-    e = closest_enemy(units, glob, ranged, 0)
+    e = closest_enemy(units, glob, utt, ranged, 0, False)
     if e < 0:
         return False
     return manhattan(units, ranged, e) > manhattan(units, heavy, e)
 
 
 @kernel
-def tick_rewards(units: np.ndarray, glob: np.ndarray, events: np.ndarray, hp: np.ndarray, waiting: np.ndarray,
-                 p: int, weights: np.ndarray, out: np.ndarray) -> None:
+def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray, hp: np.ndarray,
+                 waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray) -> None:
     """Weighted Table 2 components of the tick that just ran, for every unit of player ``p`` that was alive when
     it started (``hp[u] > 0`` in the :func:`snapshot_tick` taken before ``cycle()``), into ``out[u, RC_*]``.
 
@@ -271,7 +272,7 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, events: np.ndarray, hp: np
         if hp[v] > 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
             enemies_before += 1
     enemies_now = _enemies_alive(units, glob, p)
-    formation = _formation(units, glob, p)
+    formation = _formation(units, glob, utt, p)
     for u in range(n):
         if units[u, U_PLAYER] != p or hp[u] <= 0:
             continue

@@ -86,7 +86,7 @@ def test_tick_semantics(tree, c, expected):
     assert run(tree, c) == expected
 
 
-# ---- Algorithm 1 ---------------------------------------------------------------------------------------------------------
+# ---- Algorithm 1 ----------------------------------------------------------------------------------------------
 def q_table(state, **values):
     q = np.zeros((N_STATES, N_KEYS))
     for name, v in values.items():

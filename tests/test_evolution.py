@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import os
 import signal
@@ -75,7 +76,8 @@ def test_gp_only_and_gp_rl_differ_only_through_the_gate():
     tree = "Selector2(Sequence2(CFE, ACE), Selector2(ACB, MTCA))"
     gp_only = evaluate_tree(tree, Config(lam=0.0, rl=GateConfig(enabled=False)), seed=2)
     assert gp_only.fitness == gp_only.f_base
-    assert gp_only == evaluate_tree(tree, Config(lam=0.0, rl=GateConfig(enabled=False)), seed=99)  # no randomness
+    other = evaluate_tree(tree, Config(lam=0.0, rl=GateConfig(enabled=False)), seed=99)
+    assert dataclasses.replace(other, seed=2) == gp_only  # nothing random without the gate (v1, CANCEL_BOTH)
 
 
 def test_evolution_improves_on_the_initial_best(tmp_path):
