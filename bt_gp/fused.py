@@ -136,8 +136,8 @@ class FusedEvaluator:
         kw = dict(env_kwargs)
         self.scenario = Scenario.load(kw.pop("scenario", None))
         self.opponent = policy_id(kw.pop("opponent", "rush"))
-        if self.opponent not in (L.P_RUSH, L.P_HOLD, L.P_IDLE):
-            raise ValueError("the fused path needs a scripted opponent (rush, hold or idle)")
+        if L.POLICY_NAMES[self.opponent] not in L.SCRIPTED_POLICIES:
+            raise ValueError(f"the fused path needs a scripted opponent ({', '.join(L.SCRIPTED_POLICIES)})")
         self.max_cycles = int(kw.pop("max_cycles", 3000))
         self.random_start = bool(kw.pop("random_start", False))
         self.start_jitter = int(kw.pop("start_jitter", 2))

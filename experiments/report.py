@@ -96,6 +96,11 @@ def _fmt(key: str, fmt: str, v: Any) -> str:
     return fmt.format(int(v)) if fmt == "{:d}" else fmt.format(v)
 
 
+def _nanmean(values: list[float]) -> float:
+    finite = [v for v in values if not math.isnan(v)]
+    return sum(finite) / len(finite) if finite else float("nan")
+
+
 def _table4_md(groups: dict[str, list[Run]]) -> str:
     head = "| Variant | Seed | " + " | ".join(c[1] for c in T4_COLUMNS) + " |"
     lines = [head, "|" + "---|" * (len(T4_COLUMNS) + 2)]
@@ -104,7 +109,7 @@ def _table4_md(groups: dict[str, list[Run]]) -> str:
             lines.append(f"| {name} | {r.config.seed} | " +
                          " | ".join(_fmt(k, f, r.metrics[k]) for k, _, f in T4_COLUMNS) + " |")
         if len(runs) > 1:
-            means = {k: float(np.nanmean([r.metrics[k] for r in runs])) for k, _, _ in T4_COLUMNS}
+            means = {k: _nanmean([r.metrics[k] for r in runs]) for k, _, _ in T4_COLUMNS}
             lines.append(f"| **{name}** | mean of {len(runs)} | " +
                          " | ".join(_fmt(k, f if f != "{:d}" else "{:.0f}", means[k]) for k, _, f in T4_COLUMNS) +
                          " |")

@@ -47,7 +47,7 @@ class TraceWriter:
     def __init__(self, game: Game, header: dict[str, Any]) -> None:
         self.game = game
         self.header = header
-        self.abstraction = tuple(p in (L.P_RUSH, L.P_HOLD, L.P_EXTERNAL) for p in game.policies)
+        self.abstraction = tuple(p in (L.P_RUSH, L.P_HOLD, L.P_FOCUS, L.P_EXTERNAL) for p in game.policies)
         self._positions = self._snapshot()
         self._events: list[dict[str, Any]] = []
 

@@ -217,3 +217,39 @@ def test_bad_actions():
     g.reset(seed=0)
     with pytest.raises(ValueError, match="outside MultiDiscrete"):
         g.step(np.array([0, 9]))
+
+
+def test_named_scenarios():
+    for name, (w, n_units, n_walls) in {"default": (16, 7, 0), "walls": (16, 7, 12), "walls12": (12, 5, 6),
+                                         "melee8x8": (8, 12, 0)}.items():
+        env = microrts_env.parallel_env(scenario=name)
+        assert (env.scenario.width, len(env.scenario.units), len(env.scenario.walls)) == (w, n_units, n_walls)
+    assert microrts_env.parallel_env(scenario="melee8x8").possible_agents == [
+        "light_0", "light_1", "heavy_0", "heavy_1", "ranged_0", "ranged_1"]
+    with pytest.raises(microrts_env.ScenarioError, match="scenario file not found"):
+        microrts_env.parallel_env(scenario="mountains")
+
+
+def test_partial_observability_hides_enemies_out_of_sight():
+    """Default start: the nearest Light (13,10) is far outside the Heavy's and Ranged's sight (2 and 3)."""
+    full = microrts_env.parallel_env()
+    fog = microrts_env.parallel_env(partial_obs=True)
+    a, _ = full.reset(seed=0)
+    b, _ = fog.reset(seed=0)
+    assert a["heavy_0"]["action_mask"].tolist() == [1, 1, 1, 1]
+    assert b["heavy_0"]["action_mask"].tolist() == [0, 0, 1, 1]  # no visible enemy unit or building
+    assert a["heavy_0"]["observation"][8] == 1 and b["heavy_0"]["observation"][8] == 0
+    _, _, _, _, infos = fog.step({"heavy_0": 0, "ranged_0": 0})  # ACE cannot apply: the units wait
+    assert infos["heavy_0"]["action_result"] == "not_applicable"
+    sc = tiny(6, 1, (0, "Heavy", 0, 0), (1, "Light", 2, 0), (1, "Light", 5, 0))
+    near, _ = microrts_env.parallel_env(scenario=sc, partial_obs=True).reset(seed=0)
+    f = near["heavy_0"]["observation"]
+    assert f[8] == 1 and f[13] == 0 and f[26] == pytest.approx(0.5)  # sees the Light at distance 2 only
+
+
+def test_focus_opponent_targets_the_weakest_unit():
+    env = microrts_env.parallel_env(opponent="focus", record_trace=True)
+    env.reset(seed=0)
+    env.step({a: 3 for a in env.agents})
+    lights = [u for u in env.trace_lines()[1]["units"] if u["type"] == "Light"]
+    assert lights and all(u["tgt"] == 1 for u in lights)  # the 1-hp Ranged (id 1), not the closer Heavy

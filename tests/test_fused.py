@@ -21,6 +21,7 @@ ENVS = {
     "walls": {"scenario": Scenario.from_trace(next(p for p in TRACES if p.name.startswith("s10"))),
               "max_cycles": 600},
     "weights": {"reward_weights": {"idle": -0.5, "kill": 2.0}, "max_cycles": 800},
+    "walls-focus-fog": {"scenario": "walls", "opponent": "focus", "partial_obs": True, "max_cycles": 1500},
 }
 
 

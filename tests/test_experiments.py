@@ -1,0 +1,161 @@
+"""Experiments: statistics on synthetic logs with known answers, figures, the campaign commands, replay."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from scipy import stats as sps
+
+from experiments.report import find_runs, write_report
+from experiments.runs import RunSpec, finished, parse_seeds, run_all
+from experiments.stats import (bootstrap_relative_improvement, mann_whitney, mean_ci, pearson, rolling_std, slope,
+                               table4, vargha_delaney_a12)
+
+PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
+
+
+def test_slope_of_a_line_and_of_noise_free_quadratic():
+    assert slope([1, 3, 5, 7]) == pytest.approx(2.0)
+    assert slope([10, 10, 10]) == 0.0
+    assert slope([0, 1, 4, 9], xs=[0, 1, 2, 3]) == pytest.approx(3.0)  # least squares: cov(x, x^2) / var(x)
+
+
+def test_rolling_std_by_hand():
+    rs = rolling_std([0, 0, 2, 2], window=2)
+    assert rs.tolist() == [0.0, 1.0, 0.0]
+    assert len(rolling_std([1, 2], window=20)) == 0
+
+
+def test_pearson_known_values():
+    assert pearson([1, 2, 3], [2, 4, 6]) == pytest.approx(1.0)
+    assert pearson([1, 2, 3], [3, 2, 1]) == pytest.approx(-1.0)
+    assert pearson([1, 2, 3, 4], [1, 3, 2, 4]) == pytest.approx(0.8)
+    assert np.isnan(pearson([1, 1, 1], [1, 2, 3]))
+
+
+def test_a12_known_values():
+    assert vargha_delaney_a12([3, 4], [1, 2]) == 1.0
+    assert vargha_delaney_a12([1, 2], [3, 4]) == 0.0
+    assert vargha_delaney_a12([1, 2], [1, 2]) == 0.5
+    assert vargha_delaney_a12([2, 3], [1, 3]) == pytest.approx((1 + 0 + 1 + 0.5) / 4)  # 2>1, 2<3, 3>1, 3=3
+
+
+def test_mann_whitney_by_hand():
+    u, p = mann_whitney([6, 7, 8, 9, 10], [1, 2, 3, 4, 5])
+    assert u == 25.0  # every treated value exceeds every baseline value: U = n1 * n2
+    assert p == pytest.approx(2 / 252)  # exact: 2 of the C(10, 5) = 252 rank splits are this extreme
+    u, p = mann_whitney([1, 4], [2, 3])
+    assert u == 2.0 and p == pytest.approx(1.0)
+
+
+def test_mean_ci_and_bootstrap():
+    m, lo, hi = mean_ci([1.0, 2.0, 3.0])
+    half = sps.t.ppf(0.975, 2) * 1.0 / np.sqrt(3)
+    assert (m, lo, hi) == pytest.approx((2.0, 2.0 - half, 2.0 + half))
+    est, lo, hi = bootstrap_relative_improvement([12, 12, 12], [10, 10, 10])
+    assert (est, lo, hi) == pytest.approx((0.2, 0.2, 0.2))
+    est, lo, hi = bootstrap_relative_improvement([11, 12, 13], [9, 10, 11])
+    assert est == pytest.approx(0.2) and lo < 0.2 < hi
+
+
+def _rows(best, mean_tr=None):
+    return [{"gen": g, "best_fitness": b, "mean_fitness": b - 5, "std_fitness": 2.0, "mean_f_base": 10.0 + g,
+             "mean_total_reward": (mean_tr or best)[g]} for g, b in enumerate(best)]
+
+
+def test_table4_on_a_synthetic_log():
+    best = [0.5 * g for g in range(60)] + [29.5] * 40  # rises to 29.5 at generation 59, then flat
+    t = table4(_rows(best))
+    assert (t["peak"], t["final"], t["peak_gen"], t["f_base_at_peak"]) == (29.5, 29.5, 59, 69.0)
+    assert t["slope_1_50"] == pytest.approx(0.5)
+    assert t["mean"] == pytest.approx(np.mean(best)) and t["std"] == pytest.approx(np.std(best))
+    assert t["corr_rl_best"] == pytest.approx(1.0) and t["mean_population_std"] == 2.0
+    assert t["rolling_std_20"] == pytest.approx(rolling_std(best, 20).mean())
+
+
+def _fake_run(path, lam, rl, seed, best):
+    from bt_gp import Config
+
+    path.mkdir(parents=True)
+    cfg = Config.from_dict({"lam": lam, "seed": seed, "generations": len(best) - 1, "rl": {"enabled": rl}})
+    (path / "config.toml").write_text(cfg.to_toml())
+    rows = [dict(r, min_fitness=0, best_f_base=0, best_total_reward=0, mean_size=3, max_size=3, mean_height=1,
+                 evaluations=g, wall_s=0, best_tree="ACE") for g, r in enumerate(_rows(best))]
+    (path / "generations.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    (path / "best.json").write_text(json.dumps({"tree": "Selector2(ACE, ACB)", "fitness": max(best), "f_base": 1,
+                                                "total_reward": 2, "generation": 1, "size": 3, "height": 1}))
+
+
+def test_report_groups_seeds_and_compares_with_gp_only(tmp_path):
+    for s in (1, 2, 3):
+        _fake_run(tmp_path / f"gp_only_s{s}", 0.0, False, s, [10.0 + s] * 30)
+        _fake_run(tmp_path / f"gp_rl_s{s}", 0.3, True, s, [12.0 + s] * 30)
+    md = write_report([tmp_path]).read_text()
+    stats = json.loads((tmp_path / "stats.json").read_text())
+    assert set(stats["groups"]) == {"GP-only", "GP+RL (lambda=0.3)"}
+    comp = stats["comparisons"]["GP+RL (lambda=0.3) vs GP-only"]["peak"]
+    assert comp["relative_improvement"] == pytest.approx(14 / 12 - 1)
+    # peaks 13, 14, 15 vs 11, 12, 13: 8 of 9 pairs greater, one tie
+    assert comp["A12"] == pytest.approx(8.5 / 9) and comp["U"] == 8.5
+    assert "```mermaid" in md and "Selector2(ACE, ACB)" in md
+    for name in ("fig2_best.png", "fig3_mean.png", "fig4_rl.png"):
+        assert (tmp_path / name).read_bytes()[:8] == PNG_MAGIC
+    assert (tmp_path / "table4.md").read_text().count("| GP-only |") == 3
+    assert len(find_runs([tmp_path])) == 6
+
+
+def test_parse_seeds():
+    assert parse_seeds("1..4") == [1, 2, 3, 4] and parse_seeds("2,5") == [2, 5] and parse_seeds("7") == [7]
+    from bt_gp import ConfigError
+
+    with pytest.raises(ConfigError, match="bad seed list"):
+        parse_seeds("5..1")
+
+
+def test_replicate_skips_finished_seeds(tmp_path):
+    from bt_gp import Config
+
+    cfg = {"population": 6, "generations": 2, "elites": 1, "backend": "serial", "env": {"max_cycles": 300}}
+    specs = [RunSpec(f"s{s}", Config.from_dict(dict(cfg, seed=s)), tmp_path / f"r{s}") for s in (1, 2)]
+    run_all(specs[:1], progress=False)
+    assert finished(specs[0]) and not finished(specs[1])
+    before = (tmp_path / "r1" / "generations.jsonl").stat().st_mtime_ns
+    run_all(specs, progress=False)
+    assert (tmp_path / "r1" / "generations.jsonl").stat().st_mtime_ns == before  # untouched
+    assert finished(specs[1])
+    r = subprocess.run([sys.executable, "-m", "experiments", "replicate", "--config",
+                        str(tmp_path / "r1" / "config.toml"), "--seeds", "1..2", "--out", str(tmp_path / "rep"),
+                        "--no-progress"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    r2 = subprocess.run([sys.executable, "-m", "experiments", "replicate", "--config",
+                         str(tmp_path / "r1" / "config.toml"), "--seeds", "1..2", "--out", str(tmp_path / "rep")],
+                        capture_output=True, text=True)
+    assert r2.stderr.count("already finished, skipped") == 2
+
+
+def test_reproduce_quick_end_to_end_and_replay(tmp_path):
+    out = tmp_path / "rq"
+    r = subprocess.run([sys.executable, "-m", "experiments", "reproduce", "--quick", "--out", str(out),
+                        "--no-progress"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    assert {p.name for p in out.iterdir()} >= {"gp_only_s1", "gp_rl_s1", "report.md", "table4.md", "stats.json",
+                                              "fig2_best.png", "fig3_mean.png", "fig4_rl.png"}
+    report = (out / "report.md").read_text()
+    assert "GP-only" in report and "GP+RL (lambda=0.3)" in report and "## Table 4" in report
+    gif = tmp_path / "best.gif"
+    r = subprocess.run([sys.executable, "-m", "experiments", "replay", str(out / "gp_rl_s1"), "--gif", str(gif),
+                        "--trace", str(tmp_path / "t.jsonl")], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert gif.read_bytes()[:6] == b"GIF89a"
+    from PIL import Image
+
+    assert Image.open(gif).n_frames > 5
+    lines = [json.loads(x) for x in (tmp_path / "t.jsonl").read_text().splitlines()]
+    best = json.loads((out / "gp_rl_s1" / "best.json").read_text())
+    # the replay is exactly the logged evaluation's episode (quick.toml: one episode per evaluation)
+    s = lines[-1]
+    assert (s["hp"][0] - s["hp"][1]) + (s["damage_dealt"][0] - s["damage_dealt"][1]) == best["f_base"]
