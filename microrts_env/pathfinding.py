@@ -66,42 +66,6 @@ def _astar_add(grid: np.ndarray, n_open: int, new_pos: int, old_pos: int, h: int
     return n_open + 1
 
 
-@kernel
-def astar(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
-    """``AStarPathFinding.findPathToPositionInRange`` (AStarPathFinding.java:52-79, runAStar :175-295)."""
-    cells = w * h
-    for i in range(cells):
-        grid[GR_CLOSED, i] = -1
-        grid[GR_SEEN, i] = 0
-    start = sx + sy * w
-    grid[GR_OPEN, 0] = start
-    grid[GR_HEUR, 0] = abs(sx - tx) + abs(sy - ty)
-    grid[GR_PARENT, 0] = start
-    grid[GR_SEEN, start] = 1
-    grid[GR_COST, start] = 0
-    n_open = 1
-    while n_open > 0:
-        n_open -= 1
-        pos = grid[GR_OPEN, n_open]
-        parent = grid[GR_PARENT, n_open]
-        if grid[GR_CLOSED, pos] != -1:
-            continue
-        grid[GR_CLOSED, pos] = parent
-        x = pos % w
-        y = pos // w
-        if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
-            return _first_step(grid, w, pos)
-        if y > 0 and grid[GR_SEEN, pos - w] == 0 and _passable(grid, pos - w):
-            n_open = _astar_add(grid, n_open, pos - w, pos, abs(x - tx) + abs(y - 1 - ty))
-        if x < w - 1 and grid[GR_SEEN, pos + 1] == 0 and _passable(grid, pos + 1):
-            n_open = _astar_add(grid, n_open, pos + 1, pos, abs(x + 1 - tx) + abs(y - ty))
-        if y < h - 1 and grid[GR_SEEN, pos + w] == 0 and _passable(grid, pos + w):
-            n_open = _astar_add(grid, n_open, pos + w, pos, abs(x - tx) + abs(y + 1 - ty))
-        if x > 0 and grid[GR_SEEN, pos - 1] == 0 and _passable(grid, pos - 1):
-            n_open = _astar_add(grid, n_open, pos - 1, pos, abs(x - 1 - tx) + abs(y - ty))
-    return -1
-
-
 @leaf_kernel
 def _bfs_push(grid: np.ndarray, tail: int, pos: int, parent: int) -> int:
     grid[GR_OPEN, tail] = pos
@@ -110,20 +74,38 @@ def _bfs_push(grid: np.ndarray, tail: int, pos: int, parent: int) -> int:
     return tail + 1
 
 
+@leaf_kernel
+def _push(grid: np.ndarray, fifo: bool, n: int, pos: int, parent: int, h: int) -> int:
+    """Open ``pos`` (reached from ``parent``, heuristic ``h``): appended for BFS, f-ordered insert for A*."""
+    if fifo:
+        return _bfs_push(grid, n, pos, parent)
+    return _astar_add(grid, n, pos, parent, h)
+
+
 @kernel
-def bfs(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
-    """``BFSPathFinding``: FIFO breadth-first search with the same neighbour order and goal test as A*."""
-    cells = w * h
-    for i in range(cells):
+def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int,
+            sq_range: int) -> int:
+    """The shared search loop: A* pops the open list's end (smallest f, LIFO ties), BFS its head (FIFO)."""
+    for i in range(w * h):
         grid[GR_CLOSED, i] = -1
         grid[GR_SEEN, i] = 0
     start = sx + sy * w
-    tail = _bfs_push(grid, 0, start, start)
-    head = 0
-    while head < tail:
-        pos = grid[GR_OPEN, head]
-        parent = grid[GR_PARENT, head]
-        head += 1
+    grid[GR_OPEN, 0] = start
+    grid[GR_HEUR, 0] = abs(sx - tx) + abs(sy - ty)
+    grid[GR_PARENT, 0] = start
+    grid[GR_SEEN, start] = 1
+    grid[GR_COST, start] = 0
+    head = 0  # BFS: next to pop; A*: always 0 (the array's live part is [0, n))
+    n = 1
+    while n > head:
+        if fifo:
+            k = head
+            head += 1
+        else:
+            n -= 1
+            k = n
+        pos = grid[GR_OPEN, k]
+        parent = grid[GR_PARENT, k]
         if grid[GR_CLOSED, pos] != -1:
             continue
         grid[GR_CLOSED, pos] = parent
@@ -132,14 +114,26 @@ def bfs(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             return _first_step(grid, w, pos)
         if y > 0 and grid[GR_SEEN, pos - w] == 0 and _passable(grid, pos - w):
-            tail = _bfs_push(grid, tail, pos - w, pos)
+            n = _push(grid, fifo, n, pos - w, pos, abs(x - tx) + abs(y - 1 - ty))
         if x < w - 1 and grid[GR_SEEN, pos + 1] == 0 and _passable(grid, pos + 1):
-            tail = _bfs_push(grid, tail, pos + 1, pos)
+            n = _push(grid, fifo, n, pos + 1, pos, abs(x + 1 - tx) + abs(y - ty))
         if y < h - 1 and grid[GR_SEEN, pos + w] == 0 and _passable(grid, pos + w):
-            tail = _bfs_push(grid, tail, pos + w, pos)
+            n = _push(grid, fifo, n, pos + w, pos, abs(x - tx) + abs(y + 1 - ty))
         if x > 0 and grid[GR_SEEN, pos - 1] == 0 and _passable(grid, pos - 1):
-            tail = _bfs_push(grid, tail, pos - 1, pos)
+            n = _push(grid, fifo, n, pos - 1, pos, abs(x - 1 - tx) + abs(y - ty))
     return -1
+
+
+@kernel
+def astar(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
+    """``AStarPathFinding.findPathToPositionInRange`` (AStarPathFinding.java:52-79, runAStar :175-295)."""
+    return _search(grid, False, w, h, sx, sy, tx, ty, sq_range)
+
+
+@kernel
+def bfs(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
+    """``BFSPathFinding``: FIFO breadth-first search with the same neighbour order and goal test as A*."""
+    return _search(grid, True, w, h, sx, sy, tx, ty, sq_range)
 
 
 @kernel
