@@ -159,3 +159,15 @@ def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     # the replay is exactly the logged evaluation's episode (quick.toml: one episode per evaluation)
     s = lines[-1]
     assert (s["hp"][0] - s["hp"][1]) + (s["damage_dealt"][0] - s["damage_dealt"][1]) == best["f_base"]
+
+
+def test_bench_quick_prints_every_documented_figure():
+    r = subprocess.run([sys.executable, "-m", "experiments", "bench", "--quick"], capture_output=True, text=True,
+                       timeout=600)
+    assert r.returncode == 0, r.stderr
+    rows = [json.loads(line) for line in r.stdout.splitlines()]
+    names = {row["name"] for row in rows}
+    assert names >= {"engine_games_per_s", "engine_cycles_per_s", "env_steps_per_s", "eval_gp_api_per_s",
+                     "eval_gprl_api_per_s", "eval_gp_fused_per_s", "eval_gprl_fused_per_s", "generation_wall_s",
+                     "engine_reference_games_per_s"}
+    assert all(row["value"] > 0 and isinstance(row["unit"], str) for row in rows)
