@@ -27,13 +27,15 @@ PAPER = {"GP-only": {"peak": 22.00, "final": 20.00, "mean": 19.98, "std": 0.26, 
                      "f_base_at_peak": 13.94, "slope_1_50": 0.0139},
          "GP+RL (lambda=0.3)": {"peak": 26.44, "final": 24.62, "mean": 23.52, "std": 1.37, "peak_gen": 1977,
                                 "f_base_at_peak": 14.63, "slope_1_50": 0.0203}}
+COMPARED = ("peak", "final", "mean", "final_best_f_base")
 T4_COLUMNS = [("peak", "Peak", "{:.2f}"), ("final", "Final", "{:.2f}"), ("mean", "Mean", "{:.2f}"),
               ("std", "Std", "{:.2f}"), ("peak_gen", "Peak gen.", "{:d}"),
               ("f_base_at_peak", "Avg. F_base at peak", "{:.2f}"), ("slope_1_50", "Slope (gen. 1-50)", "{:+.4f}"),
               ("rolling_std_20", "Rolling std (w=20)", "{:.4f}"), ("corr_rl_best", "r(AvgRL, best)", "{:.2f}"),
               ("corr_rl_mean", "r(AvgRL, mean)", "{:.2f}"), ("mean_population_fitness", "Mean pop. fitness",
                                                              "{:.2f}"),
-              ("mean_population_std", "Mean pop. std", "{:.2f}")]
+              ("mean_population_std", "Mean pop. std", "{:.2f}"),
+              ("final_best_f_base", "F_base of final best", "{:.2f}")]
 
 
 @dataclass
@@ -206,7 +208,7 @@ def cross_seed(groups: dict[str, list[Run]]) -> dict[str, Any]:
     out: dict[str, Any] = {"groups": {}, "comparisons": {}}
     for name, runs in groups.items():
         out["groups"][name] = {"seeds": [r.config.seed for r in runs]}
-        for k in ("peak", "final", "mean"):
+        for k in COMPARED:
             m, lo, hi = mean_ci([r.metrics[k] for r in runs])
             out["groups"][name][k] = {"mean": m, "ci95": [lo, hi], "values": [r.metrics[k] for r in runs]}
     base = next((n for n in groups if n.startswith("GP-only")), None)
@@ -216,7 +218,7 @@ def cross_seed(groups: dict[str, list[Run]]) -> dict[str, Any]:
         if name == base:
             continue
         comp = {}
-        for k in ("peak", "final", "mean"):
+        for k in COMPARED:
             a = [r.metrics[k] for r in runs]
             b = [r.metrics[k] for r in groups[base]]
             u, p = mann_whitney(a, b)
@@ -228,21 +230,23 @@ def cross_seed(groups: dict[str, list[Run]]) -> dict[str, Any]:
 
 
 def _cross_md(stats: dict[str, Any]) -> str:
-    lines = ["| Variant | seeds | peak: mean [95% CI] | final: mean [95% CI] | mean best: mean [95% CI] |",
-             "|---|---|---|---|---|"]
+    lines = ["| Variant | seeds | peak: mean [95% CI] | final: mean [95% CI] | mean best: mean [95% CI] | "
+             "F_base of final best: mean [95% CI] |", "|---|---|---|---|---|---|"]
     for name, g in stats["groups"].items():
-        cells = [f"{g[k]['mean']:.2f} [{g[k]['ci95'][0]:.2f}, {g[k]['ci95'][1]:.2f}]" for k in ("peak", "final",
-                                                                                               "mean")]
+        cells = [f"{g[k]['mean']:.2f} [{g[k]['ci95'][0]:.2f}, {g[k]['ci95'][1]:.2f}]" for k in COMPARED]
         lines.append(f"| {name} | {len(g['seeds'])} | " + " | ".join(cells) + " |")
     for title, comp in stats["comparisons"].items():
         lines += ["", f"**{title}**", "",
                   "| measure | relative improvement [bootstrap 95% CI] | Mann-Whitney U | p | A12 |",
                   "|---|---|---|---|---|"]
-        paper = {"peak": "+20.2%", "mean": "+17.8%", "final": "+23.1%"}
+        paper = {"peak": "peak best fitness (paper: +20.2%)", "mean": "mean best fitness (paper: +17.8%)",
+                 "final": "final best fitness (paper: +23.1%)",
+                 "final_best_f_base": "F_base (combat score) of the final best"}
         for k, c in comp.items():
             lo, hi = c["relative_improvement_ci95"]
-            lines.append(f"| {k} best fitness (paper: {paper[k]}) | {100 * c['relative_improvement']:+.1f}% "
-                         f"[{100 * lo:+.1f}%, {100 * hi:+.1f}%] | {c['U']:.1f} | {c['p']:.3g} | {c['A12']:.2f} |")
+            rel = (f"{100 * c['relative_improvement']:+.1f}% [{100 * lo:+.1f}%, {100 * hi:+.1f}%]"
+                   if not math.isnan(c["relative_improvement"]) else "n/a (zero baseline)")
+            lines.append(f"| {paper[k]} | {rel} | {c['U']:.1f} | {c['p']:.3g} | {c['A12']:.2f} |")
     return "\n".join(lines) + "\n"
 
 

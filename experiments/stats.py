@@ -70,6 +70,8 @@ def bootstrap_relative_improvement(treated: Sequence[float], baseline: Sequence[
     """(estimate, low, high) of ``mean(treated) / mean(baseline) - 1`` with a percentile bootstrap that resamples
     both groups (``seed`` fixes the resampling)."""
     t, b = np.asarray(treated, dtype=float), np.asarray(baseline, dtype=float)
+    if len(t) == 0 or len(b) == 0 or b.mean() == 0:
+        return float("nan"), float("nan"), float("nan")  # undefined against a zero baseline
     est = float(t.mean() / b.mean() - 1)
     rng = np.random.default_rng(seed)
     ts = rng.choice(t, size=(n, len(t))).mean(axis=1)
@@ -77,6 +79,8 @@ def bootstrap_relative_improvement(treated: Sequence[float], baseline: Sequence[
     with np.errstate(divide="ignore", invalid="ignore"):
         rel = ts / bs - 1
     rel = rel[np.isfinite(rel)]
+    if len(rel) == 0:
+        return est, float("nan"), float("nan")
     lo, hi = np.quantile(rel, [(1 - level) / 2, (1 + level) / 2])
     return est, float(lo), float(hi)
 
@@ -88,7 +92,8 @@ def table4(generations: list[dict]) -> dict[str, float]:
     peak, final, mean and std, peak generation (first), population-mean F_base at the peak generation, slope
     over generations 1-50, the mean rolling std (window 20); the correlation of AvgRL (population mean
     totalReward) with the best and with the mean fitness; the mean over generations of the population mean
-    fitness and of its per-generation std.
+    fitness and of its per-generation std; the combat score F_base of the best individual at the last and at
+    the peak generation (so composite-fitness gains can be told apart from reward inflation).
     """
     best = [g["best_fitness"] for g in generations]
     gens = [g["gen"] for g in generations]
@@ -105,5 +110,6 @@ def table4(generations: list[dict]) -> dict[str, float]:
         "corr_rl_best": pearson(avg_rl, best), "corr_rl_mean": pearson(avg_rl, mean_fit),
         "mean_population_fitness": float(np.mean(mean_fit)),
         "mean_population_std": float(np.mean([g["std_fitness"] for g in generations])),
+        "final_best_f_base": generations[-1]["best_f_base"], "peak_best_f_base": generations[peak_i]["best_f_base"],
         "generations": gens[-1],
     }

@@ -171,3 +171,8 @@ def test_bench_quick_prints_every_documented_figure():
                      "eval_gprl_api_per_s", "eval_gp_fused_per_s", "eval_gprl_fused_per_s", "generation_wall_s",
                      "engine_reference_games_per_s"}
     assert all(row["value"] > 0 and isinstance(row["unit"], str) for row in rows)
+
+
+def test_relative_improvement_against_a_zero_baseline_is_undefined():
+    est, lo, hi = bootstrap_relative_improvement([1, 2], [0, 0])
+    assert np.isnan(est) and np.isnan(lo) and np.isnan(hi)
