@@ -18,9 +18,9 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel, leaf_kernel
-from .engine import move_target
+from .engine import mark, marked, move_target, new_round
 from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_AA_SEQ, G_H,
-                     G_FOG, G_N, G_PA_N, G_PF, G_W, GR_FREE, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
+                     G_FOG, G_N, G_PA_N, G_PF, G_W, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
                      NONE_DURATION, P_FOCUS, P_HOLD, P_RAW, P_IDLE, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y,
                      T_CAN_ATTACK, T_CAN_HARVEST, T_RANGE, T_SIGHT, U_A_PARAM, U_HP, U_A_TYPE, U_AA_RANGE, U_AA_SEQ,
                      U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_MARK, U_PLAYER, U_TYPE, U_X, U_Y)
@@ -103,26 +103,23 @@ def is_building(t: int) -> bool:
 
 
 @kernel
-def _compute_free(units: np.ndarray, grid: np.ndarray, glob: np.ndarray) -> None:
-    """``GR_FREE`` = ``GameState.free`` of every cell; ``GR_RESERVED`` = cells of in-progress moves;
-    ``GR_RU`` cleared."""
+def _begin_decision(units: np.ndarray, grid: np.ndarray, glob: np.ndarray) -> None:
+    """Before a player's first abstract action executes: ``GR_RESERVED`` = the cells of in-progress moves,
+    ``GR_RU`` empty."""
     cells = glob[G_W] * glob[G_H]
-    for c in range(cells):
-        grid[GR_FREE, c] = 1 if grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0 else 0
-        grid[GR_RESERVED, c] = 0
-        grid[GR_RU, c] = 0
+    new_round(grid, GR_RESERVED, cells)
+    new_round(grid, GR_RU, cells)
     for v in range(glob[G_N]):
         if units[v, U_ALIVE] == 1 and units[v, U_A_TYPE] == A_MOVE:
-            c = move_target(units, glob, v, units[v, U_A_PARAM])
-            grid[GR_FREE, c] = 0
-            grid[GR_RESERVED, c] = 1
+            mark(grid, GR_RESERVED, cells, move_target(units, glob, v, units[v, U_A_PARAM]))
 
 
 @leaf_kernel
 def _move_allowed(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, u: int, direction: int) -> bool:
     """``GameState.isUnitActionAllowed`` for a move: destination inside, no wall, no unit, not reserved."""
     c = move_target(units, glob, u, direction)
-    return c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0 and grid[GR_RESERVED, c] == 0
+    return (c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
+            and not marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c))
 
 
 @kernel
@@ -221,8 +218,8 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
             continue
         if units[u, U_A_TYPE] != A_IDLE:
             continue
-        if not free_ready:  # the board planes are needed only once some unit decides
-            _compute_free(units, grid, glob)
+        if not free_ready:  # the reservation planes are needed only once some unit decides
+            _begin_decision(units, grid, glob)
             free_ready = True
         atype, param, x, y = _execute_abstract(units, grid, glob, utt, u)
         if atype < 0:
@@ -234,15 +231,15 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
         pa[p, n_desires, PA_Y] = y
         n_desires += 1
         if atype == A_MOVE:
-            grid[GR_RU, move_target(units, glob, u, param)] = 1
+            mark(grid, GR_RU, glob[G_W] * glob[G_H], move_target(units, glob, u, param))
     # compose desires that are consistent with the in-progress reservations and each other
     kept = 0
     for k in range(n_desires):
         if pa[p, k, PA_TYPE] == A_MOVE:
             c = move_target(units, glob, pa[p, k, PA_UNIT], pa[p, k, PA_PARAM])
-            if grid[GR_RESERVED, c] == 1:
+            if marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c):
                 continue
-            grid[GR_RESERVED, c] = 1
+            mark(grid, GR_RESERVED, glob[G_W] * glob[G_H], c)
         for f in range(5):
             pa[p, kept, f] = pa[p, k, f]
         kept += 1

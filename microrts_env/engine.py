@@ -21,6 +21,27 @@ from .layout import (AA_ATTACK, AA_MOVE_NEAR, A_ATTACK, A_IDLE, A_MOVE, A_NONE, 
 
 
 @leaf_kernel
+def new_round(grid: np.ndarray, row: int, cells: int) -> None:
+    """Start a new marking round of stamp plane ``row`` (every cell becomes unmarked)."""
+    if grid[row, cells] >= 1 << 30:  # keep stamps far from int32 overflow
+        for c in range(cells + 1):
+            grid[row, c] = 0
+    grid[row, cells] += 1
+
+
+@leaf_kernel
+def marked(grid: np.ndarray, row: int, cells: int, c: int) -> bool:
+    """Whether cell ``c`` of stamp plane ``row`` is marked in the current round."""
+    return grid[row, c] == grid[row, cells]
+
+
+@leaf_kernel
+def mark(grid: np.ndarray, row: int, cells: int, c: int) -> None:
+    """Mark cell ``c`` of stamp plane ``row`` in the current round."""
+    grid[row, c] = grid[row, cells]
+
+
+@leaf_kernel
 def action_eta(units: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int) -> int:
     """``UnitAction.ETA``: cycles from issue to effect (NONE(d) -> d, MOVE -> moveTime, ATTACK -> attackTime)."""
     if atype == A_MOVE:

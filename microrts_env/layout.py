@@ -49,12 +49,15 @@ REPLACED_NAMES = (None, "conflict", "illegal")
 U_FIELDS = 25
 
 # ---- grid planes ------------------------------------------------------------------------------------------------
+# Scratch planes marked with stamps: a cell is marked iff ``grid[row, c] == grid[row, width*height]`` (the current
+# stamp, kept just past the board); starting a new marking round is one increment, not a clear of every cell.
 GR_TERRAIN = 0  # 0 free, 1 wall
 GR_OCC = 1  # index of the unit in the cell, -1 if empty
-GR_FREE = 2  # scratch: GameState.free(x,y) of the current decision
-GR_RU = 3  # scratch: cells claimed by earlier desires of the deciding player (AbstractionLayerAI ru)
-GR_RESERVED = 4  # scratch: in-progress reservations plus accepted desires (PlayerAction resource usage)
-GR_OPEN, GR_HEUR, GR_PARENT, GR_CLOSED, GR_COST, GR_SEEN = 5, 6, 7, 8, 9, 10  # pathfinder work arrays
+GR_CLOSED_AT = 2  # stamp plane: cells the current pathfinder search has closed
+GR_RU = 3  # stamp plane: cells claimed by earlier desires of the deciding player (AbstractionLayerAI ru)
+GR_RESERVED = 4  # stamp plane: in-progress move reservations plus accepted desires (PlayerAction resource usage)
+GR_OPEN, GR_HEUR, GR_PARENT, GR_CLOSED, GR_COST = 5, 6, 7, 8, 9  # pathfinder work arrays (GR_CLOSED: parents)
+GR_SEEN = 10  # stamp plane: cells the current search has opened or closed
 GR_ORDER = 11  # scratch: unit indices sorted by abstract-action insertion order / ready-to-execute order
 GRID_ROWS = 12
 

@@ -4,9 +4,9 @@ Both search the 4-connected grid from the unit's cell for the first *popped* cel
 ``range**2`` of the target cell, expanding neighbours in the order up, right, down, left, and return the direction of
 the first step (-1 when no cell in range is reachable or the start is already in range). (Rows of ``grid`` are indexed
 directly, never taken as views: in compiled code every view costs two atomic reference-count updates, which made these
-inner loops several times slower.) A cell is passable when ``GR_FREE`` (``GameState.free``: no wall, no unit, no
-in-progress move into it) is set and ``GR_RU`` (cells claimed by the deciding player's earlier desires this cycle) is
-not.
+inner loops several times slower.) A cell is passable when it is ``GameState.free`` (no wall, no unit, not reserved
+by an in-progress move: ``GR_RESERVED``) and not claimed by the deciding player's earlier desires this cycle
+(``GR_RU``). Opened and closed cells are stamp marks, so a search starts without clearing the board.
 """
 
 from __future__ import annotations
@@ -14,13 +14,16 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel, leaf_kernel
-from .layout import (DOWN, GR_CLOSED, GR_COST, GR_FREE, GR_HEUR, GR_OPEN, GR_PARENT, GR_RU, GR_SEEN, LEFT, PF_BFS,
-                     RIGHT, UP)
+from .engine import mark, marked, new_round
+from .layout import (DOWN, GR_CLOSED, GR_CLOSED_AT, GR_COST, GR_HEUR, GR_OCC, GR_OPEN, GR_PARENT, GR_RESERVED, GR_RU,
+                     GR_SEEN, GR_TERRAIN, LEFT, PF_BFS, RIGHT, UP)
 
 
 @leaf_kernel
-def _passable(grid: np.ndarray, c: int) -> bool:
-    return grid[GR_FREE, c] == 1 and grid[GR_RU, c] == 0
+def passable(grid: np.ndarray, cells: int, c: int) -> bool:
+    """``GameState.free(c)`` and not claimed by an earlier desire of the deciding player."""
+    return (grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0 and not marked(grid, GR_RESERVED, cells, c)
+            and not marked(grid, GR_RU, cells, c))
 
 
 @leaf_kernel
@@ -45,7 +48,7 @@ def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
 
 
 @leaf_kernel
-def _astar_add(grid: np.ndarray, n_open: int, new_pos: int, old_pos: int, h: int) -> int:
+def _astar_add(grid: np.ndarray, cells: int, n_open: int, new_pos: int, old_pos: int, h: int) -> int:
     """``AStarPathFinding.addToOpen``: insert just after the last element whose f >= the new f (so the array stays
     sorted by decreasing f and ties pop LIFO); returns the new open-list length."""
     grid[GR_COST, new_pos] = grid[GR_COST, old_pos] + 1
@@ -62,38 +65,38 @@ def _astar_add(grid: np.ndarray, n_open: int, new_pos: int, old_pos: int, h: int
     grid[GR_OPEN, at] = new_pos
     grid[GR_HEUR, at] = h
     grid[GR_PARENT, at] = old_pos
-    grid[GR_SEEN, new_pos] = 1
+    mark(grid, GR_SEEN, cells, new_pos)
     return n_open + 1
 
 
 @leaf_kernel
-def _bfs_push(grid: np.ndarray, tail: int, pos: int, parent: int) -> int:
+def _bfs_push(grid: np.ndarray, cells: int, tail: int, pos: int, parent: int) -> int:
     grid[GR_OPEN, tail] = pos
     grid[GR_PARENT, tail] = parent
-    grid[GR_SEEN, pos] = 1
+    mark(grid, GR_SEEN, cells, pos)
     return tail + 1
 
 
 @leaf_kernel
-def _push(grid: np.ndarray, fifo: bool, n: int, pos: int, parent: int, h: int) -> int:
+def _push(grid: np.ndarray, cells: int, fifo: bool, n: int, pos: int, parent: int, h: int) -> int:
     """Open ``pos`` (reached from ``parent``, heuristic ``h``): appended for BFS, f-ordered insert for A*."""
     if fifo:
-        return _bfs_push(grid, n, pos, parent)
-    return _astar_add(grid, n, pos, parent, h)
+        return _bfs_push(grid, cells, n, pos, parent)
+    return _astar_add(grid, cells, n, pos, parent, h)
 
 
 @kernel
 def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int,
             sq_range: int) -> int:
     """The shared search loop: A* pops the open list's end (smallest f, LIFO ties), BFS its head (FIFO)."""
-    for i in range(w * h):
-        grid[GR_CLOSED, i] = -1
-        grid[GR_SEEN, i] = 0
+    cells = w * h
+    new_round(grid, GR_SEEN, cells)
+    new_round(grid, GR_CLOSED_AT, cells)
     start = sx + sy * w
     grid[GR_OPEN, 0] = start
     grid[GR_HEUR, 0] = abs(sx - tx) + abs(sy - ty)
     grid[GR_PARENT, 0] = start
-    grid[GR_SEEN, start] = 1
+    mark(grid, GR_SEEN, cells, start)
     grid[GR_COST, start] = 0
     head = 0  # BFS: next to pop; A*: always 0 (the array's live part is [0, n))
     n = 1
@@ -106,21 +109,22 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
             k = n
         pos = grid[GR_OPEN, k]
         parent = grid[GR_PARENT, k]
-        if grid[GR_CLOSED, pos] != -1:
+        if marked(grid, GR_CLOSED_AT, cells, pos):
             continue
         grid[GR_CLOSED, pos] = parent
+        mark(grid, GR_CLOSED_AT, cells, pos)
         x = pos % w
         y = pos // w
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             return _first_step(grid, w, pos)
-        if y > 0 and grid[GR_SEEN, pos - w] == 0 and _passable(grid, pos - w):
-            n = _push(grid, fifo, n, pos - w, pos, abs(x - tx) + abs(y - 1 - ty))
-        if x < w - 1 and grid[GR_SEEN, pos + 1] == 0 and _passable(grid, pos + 1):
-            n = _push(grid, fifo, n, pos + 1, pos, abs(x + 1 - tx) + abs(y - ty))
-        if y < h - 1 and grid[GR_SEEN, pos + w] == 0 and _passable(grid, pos + w):
-            n = _push(grid, fifo, n, pos + w, pos, abs(x - tx) + abs(y + 1 - ty))
-        if x > 0 and grid[GR_SEEN, pos - 1] == 0 and _passable(grid, pos - 1):
-            n = _push(grid, fifo, n, pos - 1, pos, abs(x - 1 - tx) + abs(y - ty))
+        if y > 0 and not marked(grid, GR_SEEN, cells, pos - w) and passable(grid, cells, pos - w):
+            n = _push(grid, cells, fifo, n, pos - w, pos, abs(x - tx) + abs(y - 1 - ty))
+        if x < w - 1 and not marked(grid, GR_SEEN, cells, pos + 1) and passable(grid, cells, pos + 1):
+            n = _push(grid, cells, fifo, n, pos + 1, pos, abs(x + 1 - tx) + abs(y - ty))
+        if y < h - 1 and not marked(grid, GR_SEEN, cells, pos + w) and passable(grid, cells, pos + w):
+            n = _push(grid, cells, fifo, n, pos + w, pos, abs(x - tx) + abs(y + 1 - ty))
+        if x > 0 and not marked(grid, GR_SEEN, cells, pos - 1) and passable(grid, cells, pos - 1):
+            n = _push(grid, cells, fifo, n, pos - 1, pos, abs(x - 1 - tx) + abs(y - ty))
     return -1
 
 

@@ -64,7 +64,7 @@ def test_mean_ci_and_bootstrap():
 
 def _rows(best, mean_tr=None):
     return [{"gen": g, "best_fitness": b, "mean_fitness": b - 5, "std_fitness": 2.0, "mean_f_base": 10.0 + g,
-             "mean_total_reward": (mean_tr or best)[g]} for g, b in enumerate(best)]
+             "best_f_base": b - 1, "mean_total_reward": (mean_tr or best)[g]} for g, b in enumerate(best)]
 
 
 def test_table4_on_a_synthetic_log():
@@ -75,6 +75,7 @@ def test_table4_on_a_synthetic_log():
     assert t["mean"] == pytest.approx(np.mean(best)) and t["std"] == pytest.approx(np.std(best))
     assert t["corr_rl_best"] == pytest.approx(1.0) and t["mean_population_std"] == 2.0
     assert t["rolling_std_20"] == pytest.approx(rolling_std(best, 20).mean())
+    assert (t["final_best_f_base"], t["peak_best_f_base"]) == (28.5, 28.5)
 
 
 def _fake_run(path, lam, rl, seed, best):
@@ -83,7 +84,7 @@ def _fake_run(path, lam, rl, seed, best):
     path.mkdir(parents=True)
     cfg = Config.from_dict({"lam": lam, "seed": seed, "generations": len(best) - 1, "rl": {"enabled": rl}})
     (path / "config.toml").write_text(cfg.to_toml())
-    rows = [dict(r, min_fitness=0, best_f_base=0, best_total_reward=0, mean_size=3, max_size=3, mean_height=1,
+    rows = [dict(r, min_fitness=0, best_total_reward=0, mean_size=3, max_size=3, mean_height=1,
                  evaluations=g, wall_s=0, best_tree="ACE") for g, r in enumerate(_rows(best))]
     (path / "generations.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     (path / "best.json").write_text(json.dumps({"tree": "Selector2(ACE, ACB)", "fitness": max(best), "f_base": 1,
