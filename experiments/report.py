@@ -145,60 +145,51 @@ def figures(groups: dict[str, list[Run]], out: Path) -> list[Path]:
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    written = []
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    written = []
 
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for i, (name, runs) in enumerate(groups.items()):
+    def figure(name: str, title: str, ylabel: str, draw) -> None:
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        for i, (group, runs) in enumerate(groups.items()):
+            draw(ax, group, runs, colours[i % len(colours)])
+        ax.set(xlabel="generation", ylabel=ylabel, title=title)
+        if ax.lines:
+            ax.legend()
+        fig.tight_layout()
+        written.append(out / name)
+        fig.savefig(written[-1], dpi=110)
+        plt.close(fig)
+
+    def best(ax, group: str, runs: list[Run], colour: str) -> None:
         gens, v = _curves(runs, "best_fitness")
         m, lo, hi = _band(v)
-        ax.plot(gens, m, color=colours[i % 10], label=f"{name} ({len(runs)} seed{'s' if len(runs) > 1 else ''})")
+        ax.plot(gens, m, color=colour, label=f"{group} ({len(runs)} seed{'s' if len(runs) > 1 else ''})")
         if len(runs) > 1:
-            ax.fill_between(gens, lo, hi, color=colours[i % 10], alpha=0.2)
-    ax.set(xlabel="generation", ylabel="best fitness", title="Figure 2: best fitness per generation")
-    ax.legend()
-    fig.tight_layout()
-    written.append(out / "fig2_best.png")
-    fig.savefig(written[-1], dpi=110)
-    plt.close(fig)
+            ax.fill_between(gens, lo, hi, color=colour, alpha=0.2)
 
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for i, (name, runs) in enumerate(groups.items()):
+    def mean(ax, group: str, runs: list[Run], colour: str) -> None:
         gens, v = _curves(runs, "mean_fitness")
-        _, s = _curves(runs, "std_fitness")
+        sd = _curves(runs, "std_fitness")[1].mean(axis=0)
         m, lo, hi = _band(v)
-        sd = s.mean(axis=0)
-        ax.plot(gens, m, color=colours[i % 10], label=f"{name}")
-        ax.fill_between(gens, m - sd, m + sd, color=colours[i % 10], alpha=0.12)
+        ax.plot(gens, m, color=colour, label=group)
+        ax.fill_between(gens, m - sd, m + sd, color=colour, alpha=0.12)
         if len(runs) > 1:
-            ax.fill_between(gens, lo, hi, color=colours[i % 10], alpha=0.3)
-    ax.set(xlabel="generation", ylabel="mean population fitness",
-           title="Figure 3: mean fitness, +-1 std (light) and 95% band over seeds (dark)")
-    ax.legend()
-    fig.tight_layout()
-    written.append(out / "fig3_mean.png")
-    fig.savefig(written[-1], dpi=110)
-    plt.close(fig)
+            ax.fill_between(gens, lo, hi, color=colour, alpha=0.3)
 
-    fig, ax = plt.subplots(figsize=(8, 4.5))
-    for i, (name, runs) in enumerate(groups.items()):
+    def rl(ax, group: str, runs: list[Run], colour: str) -> None:
         if not runs[0].config.rl.enabled:
-            continue
-        lam = runs[0].config.lam
+            return
         gens, v = _curves(runs, "mean_total_reward")
         m, lo, hi = _band(v)
-        ax.plot(gens, m, color=colours[i % 10], label=f"AvgRL, {name}")
-        ax.plot(gens, lam * m, color=colours[i % 10], linestyle="--", label=f"lambda*AvgRL, {name}")
+        ax.plot(gens, m, color=colour, label=f"AvgRL, {group}")
+        ax.plot(gens, runs[0].config.lam * m, color=colour, linestyle="--", label=f"lambda*AvgRL, {group}")
         if len(runs) > 1:
-            ax.fill_between(gens, lo, hi, color=colours[i % 10], alpha=0.2)
-    ax.set(xlabel="generation", ylabel="population mean totalReward",
-           title="Figure 4: AvgRL and lambda*AvgRL")
-    if ax.lines:
-        ax.legend()
-    fig.tight_layout()
-    written.append(out / "fig4_rl.png")
-    fig.savefig(written[-1], dpi=110)
-    plt.close(fig)
+            ax.fill_between(gens, lo, hi, color=colour, alpha=0.2)
+
+    figure("fig2_best.png", "Figure 2: best fitness per generation", "best fitness", best)
+    figure("fig3_mean.png", "Figure 3: mean fitness, +-1 std (light) and 95% band over seeds (dark)",
+           "mean population fitness", mean)
+    figure("fig4_rl.png", "Figure 4: AvgRL and lambda*AvgRL", "population mean totalReward", rl)
     return written
 
 
