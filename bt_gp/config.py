@@ -63,7 +63,10 @@ class Config:
     """One evolution run. Defaults reproduce the paper (Table 3): N 100, G 2000, pc 0.6, pm 0.4, 10 elites, tree
     height limit 6, lambda 0.3 with the gate on.
 
-    ``init_min``/``init_max``: heights of ramped half-and-half; ``mut_max``: height of the subtrees subtree mutation
+    ``total_reward``: what lambda multiplies, ``"sum"`` (the paper: the episode's reward summed over units and
+    ticks) or ``"per_tick"`` (that sum divided by the episode's length in cycles, so a BT cannot raise its fitness
+    by prolonging the game to farm per-tick cohesion bonuses); ``init_min``/``init_max``: heights of ramped
+    half-and-half; ``mut_max``: height of the subtrees subtree mutation
     grows; ``episodes``: episodes per evaluation (their mean is the fitness); ``reevaluate_elites``: evaluate elites
     again each generation (fresh seeds) instead of keeping their fitness; ``size_penalty``: F is reduced by this much
     per node (bloat control); ``max_size``: a static size limit on offspring (0 = none); ``checkpoint_every``:
@@ -75,6 +78,7 @@ class Config:
     population: int = 100
     generations: int = 2000
     lam: float = 0.3
+    total_reward: str = "sum"
     seed: int = 0
     crossover: float = 0.6
     mutation: float = 0.4
@@ -199,6 +203,7 @@ def _check(ok: bool, message: str) -> None:
 def _validate(c: Config) -> None:
     _check(c.population >= 2, f"population must be >= 2, got {c.population}")
     _check(c.generations >= 0, f"generations must be >= 0, got {c.generations}")
+    _check(c.total_reward in ("sum", "per_tick"), f"total_reward must be 'sum' or 'per_tick', got {c.total_reward!r}")
     _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be >= 0, got {c.lam}")
     _check(0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,
            f"crossover and mutation must be probabilities summing to <= 1, got {c.crossover} + {c.mutation}")

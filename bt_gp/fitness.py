@@ -48,7 +48,8 @@ def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
 
 
 def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
-    """Play ``config.episodes`` episodes of ``tree`` (episode k reset with ``derive_seed(seed, k)``) and score it,
+    """Play ``config.episodes`` episodes of ``tree`` (episode k reset with ``derive_seed(seed, k)``) and score it
+    (``fitness = F_base + lam * totalReward`` with totalReward per tick if ``config.total_reward == "per_tick"``),
     on the fused compiled path (``config.fused``, default) or through the env API; both give the same numbers.
     GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``."""
     gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
@@ -65,7 +66,10 @@ def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
     f_base = sum(r.f_base for r in results) / n
     total = sum(r.total_reward for r in results) / n
     components = {k: sum(r.components[k] for r in results) / n for k in results[0].components}
-    fitness = f_base + config.lam * total - config.size_penalty * size_and_height(tree)[0]
+    shaped = total
+    if config.total_reward == "per_tick":
+        shaped = sum(r.total_reward / max(r.length, 1) for r in results) / n
+    fitness = f_base + config.lam * shaped - config.size_penalty * size_and_height(tree)[0]
     return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
                       sum(r.winner == 0 for r in results) / n, seed)
 

@@ -56,6 +56,8 @@ def label(config: Config) -> str:
     else:
         name = f"lambda={config.lam:g}, gate off"
     extras = []
+    if config.total_reward != "sum":
+        extras.append(f"reward {config.total_reward}")
     e = config.env
     if e.scenario != "default":
         extras.append(Path(e.scenario).stem)

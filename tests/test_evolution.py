@@ -222,3 +222,13 @@ def test_deap_example_script_runs():
     r = subprocess.run([sys.executable, "-m", "experiments.deap_example", "2", "8"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert "best F =" in r.stdout and "gen" in r.stdout
+
+
+def test_per_tick_total_reward_option():
+    tree = "Selector2(Sequence2(CFE, ACE), Selector2(ACB, MTCA))"
+    summed = evaluate_tree(tree, Config(lam=0.3), seed=4)
+    per_tick = evaluate_tree(tree, Config(lam=0.3, total_reward="per_tick"), seed=4)
+    assert per_tick.total_reward == summed.total_reward  # the logged sum is the same episode's
+    assert per_tick.fitness == pytest.approx(summed.f_base + 0.3 * summed.total_reward / summed.length)
+    with pytest.raises(ConfigError, match="total_reward must be 'sum' or 'per_tick'"):
+        Config(total_reward="mean")
