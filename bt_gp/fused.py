@@ -45,6 +45,10 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
     prev_key = np.full(n_agents, -1, dtype=np.int64)
     feat = np.zeros(T.N_FEATURES, dtype=np.float32)
     ctx = np.zeros(N_CONTEXT, dtype=np.int64)
+    # each agent's context as of the last cycle: the state does not change between a cycle and the next decisions
+    # (quiet stretches included), so the one computed for the TD update is the one the next tick needs
+    ctxs = np.zeros((n_agents, N_CONTEXT), dtype=np.int64)
+    fresh = np.zeros(n_agents, dtype=np.int64)
     hp = np.zeros(n, dtype=np.int64)
     waiting = np.zeros(n, dtype=np.int64)
     comps = np.zeros((n, T.N_COMPONENTS), dtype=np.float64)
@@ -58,8 +62,12 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             if active[i] == 0:
                 continue
             u = agents[i]
-            T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
-            context_from_features(feat, w, h, ctx)
+            if fresh[i] == 1:
+                for f in range(N_CONTEXT):
+                    ctx[f] = ctxs[i, f]
+            else:
+                T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
+                context_from_features(feat, w, h, ctx)
             if ctx[CX_IDLE] == 1:
                 a, k = tick(tree, ctx, q, gate, epsilon, factor, mode, gate_rng)
                 prev_key[i] = k if a >= 0 else -1
@@ -103,11 +111,15 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             r = T.unit_reward(comps, u)
             for c in range(T.N_COMPONENTS):
                 totals[c] += comps[u, c]
-            alive = units[u, L.U_ALIVE] == 1
-            if gate and prev_key[i] >= 0 and alive:
+            fresh[i] = 0
+            if units[u, L.U_ALIVE] == 1:
                 T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
                 context_from_features(feat, w, h, ctx)
-                td_update(q, prev_state[i], prev_key[i], r, ctx[CX_STATE], alpha, gamma)
+                for f in range(N_CONTEXT):
+                    ctxs[i, f] = ctx[f]
+                fresh[i] = 1
+                if gate and prev_key[i] >= 0:
+                    td_update(q, prev_state[i], prev_key[i], r, ctx[CX_STATE], alpha, gamma)
         for i in range(n_agents):
             if active[i] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
                 active[i] = 0
