@@ -7,6 +7,7 @@ on its job, every backend returns the same results in the same order.
 from __future__ import annotations
 
 import os
+import signal
 from concurrent.futures import ProcessPoolExecutor
 from typing import Callable, Sequence
 
@@ -26,12 +27,17 @@ class SerialBackend:
         pass
 
 
+def _ignore_sigint() -> None:
+    """Workers leave Ctrl-C to the driver, which stops cleanly after the current generation."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
 class ProcessBackend:
     """A pool of worker processes (each builds its env once and reuses it)."""
 
     def __init__(self, workers: int = 0) -> None:
         self.workers = workers or os.cpu_count() or 1
-        self.pool = ProcessPoolExecutor(max_workers=self.workers)
+        self.pool = ProcessPoolExecutor(max_workers=self.workers, initializer=_ignore_sigint)
 
     def map(self, jobs: Sequence[Job]) -> list[dict]:
         chunk = max(1, len(jobs) // (4 * self.workers))

@@ -20,7 +20,9 @@ import json
 import math
 import os
 import random
+import signal
 import sys
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -156,7 +158,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
     """Evolve under ``config`` into run directory ``out``; with ``resume`` continue from its checkpoint (the
     directory's ``config.toml`` must match ``config``; a directory that already holds this very run is resumed without
     asking, so repeating a command finishes or just reports it). ``progress(row, total_generations)`` is called per
-    generation. Ctrl-C writes a checkpoint of the last finished generation before re-raising."""
+    generation. Ctrl-C lets the generation in hand finish, writes its checkpoint and raises KeyboardInterrupt."""
     out = Path(out)
     tb = make_toolbox(config)
     if resume:
@@ -185,6 +187,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
     backend = make_backend(config)
     t0 = time.perf_counter() - wall0
     done_gen = checkpointed = start
+    stop = _DeferredInterrupt()
     try:
         for gen in range(start + 1, config.generations + 1):
             random.seed(derive_seed(config.seed, gen, _INIT if gen == 0 else _VARY))
@@ -212,13 +215,35 @@ def run(config: Config, out: str | Path, resume: bool = False,
             done_gen = gen
             if progress:
                 progress(row, config.generations)
+            if stop.requested:
+                raise KeyboardInterrupt
     except KeyboardInterrupt:
         if done_gen > checkpointed:  # keep every finished generation
             _checkpoint(out, done_gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
         raise
     finally:
+        stop.restore()
         backend.close()
     return RunResult(pop, best, best_gen, logs.rows)
+
+
+class _DeferredInterrupt:
+    """While a run is in the main thread, Ctrl-C (SIGINT) only sets a flag; the loop then stops after the
+    generation in hand is logged, so the checkpoint always matches the last logged generation."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._old = None
+        if threading.current_thread() is threading.main_thread():
+            self._old = signal.signal(signal.SIGINT, self._handler)
+
+    def _handler(self, signum: int, frame: Any) -> None:
+        self.requested = True
+
+    def restore(self) -> None:
+        if self._old is not None:
+            signal.signal(signal.SIGINT, self._old)
+            self._old = None
 
 
 def progress_bar(stream: Any = sys.stderr) -> Callable[[dict[str, Any], int], None]:
