@@ -19,10 +19,10 @@ from typing import IO, Any, Iterator
 
 import numpy as np
 
-from . import layout as L
-from .engine import action_eta
-from .game import Game
-from .scenario import Scenario, ScenarioError, read_trace_header
+from .. import layout as L
+from ..engine import action_eta
+from ..game import Game
+from ..scenario import Scenario, ScenarioError, read_trace_header
 
 
 def _dumps(obj: Any) -> str:
@@ -206,6 +206,3 @@ def main(argv: list[str] | None = None) -> int:
         write_trace(lines, sys.stdout)
     return 0
 
-
-if __name__ == "__main__":
-    raise SystemExit(main())
