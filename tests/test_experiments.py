@@ -177,3 +177,21 @@ def test_bench_quick_prints_every_documented_figure():
 def test_relative_improvement_against_a_zero_baseline_is_undefined():
     est, lo, hi = bootstrap_relative_improvement([1, 2], [0, 0])
     assert np.isnan(est) and np.isnan(lo) and np.isnan(hi)
+
+
+def test_sweep_runs_each_lambda_and_reports(tmp_path):
+    from bt_gp import Config
+
+    base = tmp_path / "base.toml"
+    base.write_text(Config.from_dict({"population": 6, "generations": 2, "elites": 1, "backend": "serial",
+                                      "env": {"max_cycles": 300}}).to_toml())
+    out = tmp_path / "sweep"
+    r = subprocess.run([sys.executable, "-m", "experiments", "sweep", "--config", str(base), "--lambdas", "0,0.5",
+                        "--seeds", "1", "--out", str(out), "--no-progress"], capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    assert {p.name for p in out.iterdir() if p.is_dir()} == {"lam0_s1", "lam0.5_s1"}
+    groups = json.loads((out / "stats.json").read_text())["groups"]
+    assert set(groups) == {"GP+RL (lambda=0)", "GP+RL (lambda=0.5)"}  # the sweep keeps the gate on
+    bad = subprocess.run([sys.executable, "-m", "experiments", "sweep", "--lambdas", "0,x"], capture_output=True,
+                         text=True)
+    assert bad.returncode == 2 and "bad number list" in bad.stderr
