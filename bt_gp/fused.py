@@ -99,7 +99,11 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             u = agents[i]
             if active[i] == 1 and actions[i] < 0 and units[u, L.U_A_TYPE] == L.A_IDLE:
                 units[u, L.U_AA_TYPE] = L.AA_NONE
-        give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent, engine_rng)
+        if t_next < 0:
+            give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent, engine_rng)
+        else:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
+            glob[L.G_PA_N] = 0
+            glob[L.G_PA_N + 1] = 0
         T.snapshot_tick(units, glob, hp, waiting)
         over = cycle(units, grid, glob, utt, events, engine_rng)
         T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)

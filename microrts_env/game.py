@@ -46,7 +46,11 @@ def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray,
             glob[L.G_TIME] = min(t_next - 1, max_cycles)
             glob[L.G_N_EVENTS] = 0
             continue
-        give_orders(units, grid, glob, utt, pa, p0, p1, rng)
+        if t_next < 0:
+            give_orders(units, grid, glob, utt, pa, p0, p1, rng)
+        else:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
+            glob[L.G_PA_N] = 0
+            glob[L.G_PA_N + 1] = 0
         over = cycle(units, grid, glob, utt, events, rng)
     return over
 
