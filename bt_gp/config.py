@@ -133,6 +133,15 @@ class Config:
         """A copy with top-level fields changed (validated)."""
         return dataclasses.replace(self, **changes)
 
+    def run_identity(self) -> "Config":
+        """This config with the settings that only say *where* it is evaluated (``backend``, ``workers``,
+        ``ray_address``) reset: they never change a run's results."""
+        return dataclasses.replace(self, backend="serial", workers=0, ray_address="")
+
+    def same_run(self, other: "Config") -> bool:
+        """Whether ``other`` describes the same run (it may be evaluated elsewhere)."""
+        return self.run_identity() == other.run_identity()
+
 
 def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
     if not isinstance(data, Mapping):

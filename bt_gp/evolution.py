@@ -164,7 +164,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
     if resume:
         data = _load_checkpoint(out)
         saved = Config.from_toml(out / "config.toml")
-        if saved.replace(backend=config.backend, workers=config.workers, ray_address=config.ray_address) != config:
+        if not saved.same_run(config):
             raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
         start = data["generation"]
         pop = [_individual(p["tree"], p["evaluation"], tb.pset) for p in data["population"]]
@@ -174,8 +174,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
     else:
         out.mkdir(parents=True, exist_ok=True)
         if (out / "checkpoint.json").exists():
-            same = (out / "config.toml").exists() and Config.from_toml(out / "config.toml").replace(
-                backend=config.backend, workers=config.workers, ray_address=config.ray_address) == config
+            same = (out / "config.toml").exists() and Config.from_toml(out / "config.toml").same_run(config)
             if not same:
                 raise ConfigError(f"{out} already holds a run with another config; use another --out")
             return run(config, out, resume=True, progress=progress)  # the same run: continue (or just report) it

@@ -70,7 +70,7 @@ def label(config: Config) -> str:
 
 def group_key(config: Config) -> str:
     """Configurations that differ only in seed or evaluation backend are the same experiment."""
-    d = config.replace(seed=0, backend="serial", workers=0, ray_address="").to_dict()
+    d = config.replace(seed=0).run_identity().to_dict()
     return json.dumps(d, sort_keys=True)
 
 

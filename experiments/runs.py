@@ -52,8 +52,7 @@ def finished(spec: RunSpec) -> bool:
         gen = json.loads(ckpt.read_text())["generation"]
     except (ConfigError, ValueError, KeyError):
         return False
-    same = saved.replace(backend=spec.config.backend, workers=spec.config.workers,
-                         ray_address=spec.config.ray_address) == spec.config
+    same = saved.same_run(spec.config)
     return same and gen == spec.config.generations
 
 
