@@ -39,17 +39,22 @@ def set_abstract_action(units: np.ndarray, glob: np.ndarray, u: int, aa: int, ta
     units[u, U_AA_RANGE] = sq_range
 
 
+@leaf_kernel
+def in_sight(units: np.ndarray, utt: np.ndarray, w: int, v: int) -> bool:
+    """Whether unit ``v`` is within unit ``w``'s sight radius (squared Euclidean, as MicroRTS's
+    ``PartiallyObservableGameState``)."""
+    r = utt[units[w, U_TYPE], T_SIGHT]
+    dx = units[v, U_X] - units[w, U_X]
+    dy = units[v, U_Y] - units[w, U_Y]
+    return dx * dx + dy * dy <= r * r
+
+
 @kernel
 def visible_to(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int, v: int) -> bool:
-    """Whether unit ``v`` is within the sight radius (squared Euclidean) of some unit of player ``p``, as in
-    MicroRTS's ``PartiallyObservableGameState``."""
+    """Whether unit ``v`` is in sight of some unit of player ``p``."""
     for w in range(glob[G_N]):
-        if units[w, U_ALIVE] == 1 and units[w, U_PLAYER] == p:
-            r = utt[units[w, U_TYPE], T_SIGHT]
-            dx = units[v, U_X] - units[w, U_X]
-            dy = units[v, U_Y] - units[w, U_Y]
-            if dx * dx + dy * dy <= r * r:
-                return True
+        if units[w, U_ALIVE] == 1 and units[w, U_PLAYER] == p and in_sight(units, utt, w, v):
+            return True
     return False
 
 

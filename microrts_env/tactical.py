@@ -9,10 +9,10 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel, leaf_kernel
-from .abstraction import closest_enemy, is_building, set_abstract_action, visible_to
+from .abstraction import closest_enemy, in_sight, is_building, set_abstract_action, visible_to
 from .layout import (A_IDLE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, E_BY, E_DMG,
                      E_HP_BEFORE, E_VICTIM, G_FOG, G_N, G_N_EVENTS, G_TIME, HEAVY, LIGHT, RANGED, T_CAN_MOVE, T_HP,
-                     T_RANGE, T_SIGHT, U_A_TYPE, U_AA_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
+                     T_RANGE, U_A_TYPE, U_AA_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
 
 # ---- tactical actions (ids fixed by DESIGN.md) -----------------------------------------------------------------
 ACE, ACB, MTCA, IDLE = 0, 1, 2, 3
@@ -138,15 +138,11 @@ def in_range_of(units: np.ndarray, utt: np.ndarray, u: int, v: int) -> bool:
 
 @kernel
 def enemy_in_sight(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int) -> bool:
-    """An enemy non-building unit within ``u``'s sight radius (squared Euclidean, as MicroRTS partial obs.)."""
-    r = utt[units[u, U_TYPE], T_SIGHT]
+    """An enemy non-building unit within ``u``'s sight radius."""
     for v in range(glob[G_N]):
         if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]:
-            if not is_building(units[v, U_TYPE]):
-                dx = units[v, U_X] - units[u, U_X]
-                dy = units[v, U_Y] - units[u, U_Y]
-                if dx * dx + dy * dy <= r * r:
-                    return True
+            if not is_building(units[v, U_TYPE]) and in_sight(units, utt, u, v):
+                return True
     return False
 
 
