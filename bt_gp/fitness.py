@@ -69,7 +69,9 @@ def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
     shaped = total
     if config.total_reward == "per_tick":
         shaped = sum(r.total_reward / max(r.length, 1) for r in results) / n
-    fitness = f_base + config.lam * shaped - config.size_penalty * size_and_height(tree)[0]
+    fitness = f_base + config.lam * shaped
+    if config.size_penalty:
+        fitness -= config.size_penalty * size_and_height(tree)[0]
     return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
                       sum(r.winner == 0 for r in results) / n, seed)
 

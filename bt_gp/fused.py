@@ -19,6 +19,7 @@ from microrts_env import tactical as T
 from microrts_env._jit import kernel
 from microrts_env.engine import cycle, next_event_time, winner
 from microrts_env.game import give_orders, policy_id
+from microrts_env.prng import seed_words
 from microrts_env.scenario import Scenario
 from microrts_env.state import GameState
 
@@ -27,42 +28,45 @@ from .nodes import compile_tree
 from .shim import EpisodeResult, GateConfig
 
 
+W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEY, W_FRESH = range(5)  # columns of play_episode's ``work``
+W_FIELDS = 5
+
+
 @kernel
 def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
-                 events: np.ndarray, engine_rng: np.random.Generator, opponent: int, max_cycles: int,
-                 agents: np.ndarray, n_enemy0: int, n_ally0: int, weights: np.ndarray, tree: np.ndarray,
-                 gate: bool, epsilon: float, factor: float, mode: int, alpha: float, gamma: float,
-                 gate_rng: np.random.Generator, q: np.ndarray, totals: np.ndarray) -> tuple:
+                 events: np.ndarray, opponent: int, max_cycles: int, agents: np.ndarray, n_enemy0: int,
+                 n_ally0: int, weights: np.ndarray, tree: np.ndarray, gate: bool, epsilon: float, factor: float,
+                 mode: int, alpha: float, gamma: float, gate_rng: np.ndarray, q: np.ndarray, totals: np.ndarray,
+                 work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray, hp: np.ndarray, waiting: np.ndarray,
+                 comps: np.ndarray, feat: np.ndarray) -> tuple:
     """Play one episode from the state given (time 0) to its end; component sums go to ``totals``.
-    Returns (f_base, total_reward, cycles, winner)."""
+    Returns (f_base, total_reward, cycles, winner).
+
+    Scratch (overwritten, so the kernel allocates nothing): ``work`` int64[n_agents, W_FIELDS] per-agent loop
+    state, ``ctxs`` int64[n_agents, N_CONTEXT] (agent i's context as of the last cycle), ``ctx`` int64[N_CONTEXT]
+    (the context being built), ``hp`` / ``waiting`` int64[n_units] (``tactical.snapshot_tick``), ``comps``
+    float64[n_units, N_COMPONENTS] (``tactical.tick_rewards``), ``feat`` float32[N_FEATURES]."""
     n = glob[L.G_N]
     w = glob[L.G_W]
     h = glob[L.G_H]
     n_agents = agents.shape[0]
-    active = np.ones(n_agents, dtype=np.int64)
-    actions = np.full(n_agents, -1, dtype=np.int64)
-    prev_state = np.zeros(n_agents, dtype=np.int64)
-    prev_key = np.full(n_agents, -1, dtype=np.int64)
-    feat = np.zeros(T.N_FEATURES, dtype=np.float32)
-    ctx = np.zeros(N_CONTEXT, dtype=np.int64)
-    # each agent's context as of the last cycle: the state does not change between a cycle and the next decisions
-    # (quiet stretches included), so the one computed for the TD update is the one the next tick needs
-    ctxs = np.zeros((n_agents, N_CONTEXT), dtype=np.int64)
-    fresh = np.zeros(n_agents, dtype=np.int64)
-    hp = np.zeros(n, dtype=np.int64)
-    waiting = np.zeros(n, dtype=np.int64)
-    comps = np.zeros((n, T.N_COMPONENTS), dtype=np.float64)
+    for i in range(n_agents):
+        work[i, W_ACTIVE] = 1
+        work[i, W_ACTION] = -1
+        work[i, W_PREV_STATE] = 0
+        work[i, W_PREV_KEY] = -1
+        work[i, W_FRESH] = 0
     for c in range(T.N_COMPONENTS):
         totals[c] = 0.0
     over = False
     remaining = n_agents
     while remaining > 0:
         for i in range(n_agents):  # every live agent's unit decides (the shim's loop over env.agents)
-            actions[i] = -1
-            if active[i] == 0:
+            work[i, W_ACTION] = -1
+            if work[i, W_ACTIVE] == 0:
                 continue
             u = agents[i]
-            if fresh[i] == 1:
+            if work[i, W_FRESH] == 1:
                 for f in range(N_CONTEXT):
                     ctx[f] = ctxs[i, f]
             else:
@@ -70,9 +74,9 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
                 context_from_features(feat, w, h, ctx)
             if ctx[CX_IDLE] == 1:
                 a, k = tick(tree, ctx, q, gate, epsilon, factor, mode, gate_rng)
-                prev_key[i] = k if a >= 0 else -1
-                actions[i] = a
-            prev_state[i] = ctx[CX_STATE]
+                work[i, W_PREV_KEY] = k if a >= 0 else -1
+                work[i, W_ACTION] = a
+            work[i, W_PREV_STATE] = ctx[CX_STATE]
         t = glob[L.G_TIME]
         t_next = next_event_time(units, glob, utt)
         if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
@@ -82,51 +86,51 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
             for _ in range(end - t):
                 for i in range(n_agents):
-                    if active[i] == 1:
+                    if work[i, W_ACTIVE] == 1:
                         r = T.unit_reward(comps, agents[i])
                         for c in range(T.N_COMPONENTS):
                             totals[c] += comps[agents[i], c]
-                        if gate and prev_key[i] >= 0:
-                            td_update(q, prev_state[i], prev_key[i], r, prev_state[i], alpha, gamma)
+                        if gate and work[i, W_PREV_KEY] >= 0:
+                            td_update(q, work[i, W_PREV_STATE], work[i, W_PREV_KEY], r, work[i, W_PREV_STATE], alpha, gamma)
             glob[L.G_TIME] = end
             if end >= max_cycles:
                 break
             continue
         for i in range(n_agents):  # env.step: apply the actions ...
-            if active[i] == 1 and actions[i] >= 0:
-                T.apply_tactical(units, glob, utt, agents[i], actions[i])
+            if work[i, W_ACTIVE] == 1 and work[i, W_ACTION] >= 0:
+                T.apply_tactical(units, glob, utt, agents[i], work[i, W_ACTION])
         for i in range(n_agents):  # ... and idle agents without one get no order
             u = agents[i]
-            if active[i] == 1 and actions[i] < 0 and units[u, L.U_A_TYPE] == L.A_IDLE:
+            if work[i, W_ACTIVE] == 1 and work[i, W_ACTION] < 0 and units[u, L.U_A_TYPE] == L.A_IDLE:
                 units[u, L.U_AA_TYPE] = L.AA_NONE
         if t_next < 0:
-            give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent, engine_rng)
+            give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent)
         else:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
             glob[L.G_PA_N] = 0
             glob[L.G_PA_N + 1] = 0
         T.snapshot_tick(units, glob, hp, waiting)
-        over = cycle(units, grid, glob, utt, events, engine_rng)
+        over = cycle(units, grid, glob, utt, events)
         T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
         truncated = (not over) and glob[L.G_TIME] >= max_cycles
         for i in range(n_agents):
-            if active[i] == 0:
+            if work[i, W_ACTIVE] == 0:
                 continue
             u = agents[i]
             r = T.unit_reward(comps, u)
             for c in range(T.N_COMPONENTS):
                 totals[c] += comps[u, c]
-            fresh[i] = 0
+            work[i, W_FRESH] = 0
             if units[u, L.U_ALIVE] == 1:
                 T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
                 context_from_features(feat, w, h, ctx)
                 for f in range(N_CONTEXT):
                     ctxs[i, f] = ctx[f]
-                fresh[i] = 1
-                if gate and prev_key[i] >= 0:
-                    td_update(q, prev_state[i], prev_key[i], r, ctx[CX_STATE], alpha, gamma)
+                work[i, W_FRESH] = 1
+                if gate and work[i, W_PREV_KEY] >= 0:
+                    td_update(q, work[i, W_PREV_STATE], work[i, W_PREV_KEY], r, ctx[CX_STATE], alpha, gamma)
         for i in range(n_agents):
-            if active[i] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
-                active[i] = 0
+            if work[i, W_ACTIVE] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
+                work[i, W_ACTIVE] = 0
                 remaining -= 1
     hp0 = 0
     hp1 = 0
@@ -171,6 +175,14 @@ class FusedEvaluator:
         self.n_enemy0 = sum(1 for u in self.scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self.totals = np.zeros(T.N_COMPONENTS, dtype=np.float64)
+        n_units, n_agents = len(self.scenario.units), len(self.agents)
+        self._scratch = (np.zeros((n_agents, W_FIELDS), dtype=np.int64),
+                         np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
+                         np.zeros(N_CONTEXT, dtype=np.int64),
+                         np.zeros(n_units, dtype=np.int64),
+                         np.zeros(n_units, dtype=np.int64),
+                         np.zeros((n_units, T.N_COMPONENTS), dtype=np.float64),
+                         np.zeros(T.N_FEATURES, dtype=np.float32))
 
     def play(self, tree: str | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True) -> EpisodeResult:
         """One episode, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the same)."""
@@ -187,10 +199,10 @@ class FusedEvaluator:
             self.q[:] = 0.0
         s = state
         f_base, total, length, winner = play_episode(
-            s.units, s.grid, s.glob, s.utt, s.pa, s.events, s.rng, self.opponent, self.max_cycles, self.agents,
+            s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent, self.max_cycles, self.agents,
             self.n_enemy0, len(self.agents), self.weights, compiled, gate.enabled, gate.epsilon, gate.theta_factor,
-            THRESHOLDS.index(gate.threshold), gate.alpha, gate.gamma, np.random.default_rng([seed, 1]), self.q,
-            self.totals)
+            THRESHOLDS.index(gate.threshold), gate.alpha, gate.gamma, seed_words([seed, 1]), self.q,
+            self.totals, *self._scratch)
         sums = self.totals.tolist()
         return EpisodeResult(float(f_base), float(total), dict(zip(T.COMPONENT_NAMES, sums)), int(length),
                              int(winner))

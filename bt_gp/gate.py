@@ -14,8 +14,9 @@ from __future__ import annotations
 import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
+from microrts_env.prng import uniform
 
-from .nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, MTCA, SEL2, SEL3
+from .nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, LEFT, MTCA, NEXT, NODE, SEL2, SEL3
 
 N_STATES = 72
 N_KEYS = 7
@@ -92,7 +93,7 @@ def threshold(q_max: float, factor: float, mode: int) -> float:
 
 @kernel
 def gated_terminal(code: int, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilon: float, factor: float,
-                   mode: int, rng: np.random.Generator) -> tuple:
+                   mode: int, rng: np.ndarray) -> tuple:
     """Algorithm 1 for a BT-nominated terminal: (status, action, deciding key). Without the gate the terminal
     simply executes. With it, the terminal runs if ``rand() < epsilon`` or ``Q(s, a*) >= theta``; on FAILURE with an
     enemy detected the fallback ACE (enemy in range) or MTCA runs instead."""
@@ -105,7 +106,7 @@ def gated_terminal(code: int, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilo
     for k in range(1, N_KEYS):
         if q[s, k] > q_max:
             q_max = q[s, k]
-    explore = rng.random() < epsilon
+    explore = uniform(rng, 0) < epsilon
     status = FAILURE
     action = -1
     if explore or q[s, key] >= threshold(q_max, factor, mode):
@@ -119,14 +120,11 @@ def gated_terminal(code: int, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilo
 
 @kernel
 def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilon: float, factor: float, mode: int,
-         rng: np.random.Generator) -> tuple:
+         rng: np.ndarray) -> tuple:
     """Tick a compiled tree (``nodes.compile_tree``) once for an idle unit: (tactical action or -1, deciding key or
     -1). Selector returns its first child that does not fail, Sequence its first child that does not succeed;
-    RUNNING (an issued order) ends the tick."""
-    n = tree.shape[1]
-    node = np.empty(n, dtype=np.int64)  # explicit stack: node index, next child index, children left
-    nxt = np.empty(n, dtype=np.int64)
-    left = np.empty(n, dtype=np.int64)
+    RUNNING (an issued order) ends the tick. ``rng`` holds the gate's PRNG words (``microrts_env.prng``)."""
+    # explicit stack in the tree's scratch rows: NODE node index, NEXT next child index, LEFT children left
     sp = 0
     ret = -1
     action = -1
@@ -135,30 +133,30 @@ def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilon: 
     if ARITY[code] == 0:
         status, action, key = gated_terminal(code, ctx, q, gate, epsilon, factor, mode, rng)
         return (action, key) if status == RUNNING else (-1, -1)
-    node[0] = 0
-    nxt[0] = 1
-    left[0] = ARITY[code]
+    tree[NODE, 0] = 0
+    tree[NEXT, 0] = 1
+    tree[LEFT, 0] = ARITY[code]
     sp = 1
     while sp > 0:
         top = sp - 1
-        code = tree[0, node[top]]
+        code = tree[0, tree[NODE, top]]
         if ret >= 0:
             selector = code == SEL2 or code == SEL3
-            left[top] -= 1
-            if (selector and ret != FAILURE) or (not selector and ret != SUCCESS) or left[top] == 0:
+            tree[LEFT, top] -= 1
+            if (selector and ret != FAILURE) or (not selector and ret != SUCCESS) or tree[LEFT, top] == 0:
                 sp -= 1  # this node returns ret (its last child's status when all were tried)
                 continue
-        c = nxt[top]
-        nxt[top] = tree[1, c]
+        c = tree[NEXT, top]
+        tree[NEXT, top] = tree[1, c]
         child = tree[0, c]
         if ARITY[child] == 0:
             ret, action, key = gated_terminal(child, ctx, q, gate, epsilon, factor, mode, rng)
             if ret == RUNNING:
                 return action, key
         else:
-            node[sp] = c
-            nxt[sp] = c + 1
-            left[sp] = ARITY[child]
+            tree[NODE, sp] = c
+            tree[NEXT, sp] = c + 1
+            tree[LEFT, sp] = ARITY[child]
             sp += 1
             ret = -1
     return -1, -1

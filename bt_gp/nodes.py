@@ -34,7 +34,8 @@ DESCRIPTIONS = {
 KEYS = ("ACE", "ACB", "MTCA", "CFE", "CFA", "CFB", "IDLE")
 KEY_OF_CODE = np.array([0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1], dtype=np.int64)  # node code -> key, -1 for controls
 
-_TOKEN = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_]*|\(|\)|,)")
+_TOKEN = re.compile(r"\s*(?:([A-Za-z_][A-Za-z0-9_]*|[(),])|(\S))")  # a token, or (group 2) a bad character
+_CODE_OF = {name: code for code, name in enumerate(NAMES)}
 
 
 class BTSyntaxError(ValueError):
@@ -46,24 +47,20 @@ def parse(text: str) -> list[int]:
     if not isinstance(text, str):
         raise BTSyntaxError(f"a BT string is required, got {type(text).__name__}")
     tokens: list[tuple[str, int]] = []
-    pos = 0
-    while pos < len(text):
-        m = _TOKEN.match(text, pos)
-        if not m:
-            if text[pos:].strip() == "":
-                break
-            raise BTSyntaxError(f"unexpected character {text[pos]!r} at position {pos} in {text!r}")
-        tokens.append((m.group(1), m.start(1)))
-        pos = m.end()
+    for m in _TOKEN.finditer(text):
+        token, bad = m.groups()
+        if bad is not None:
+            raise BTSyntaxError(f"unexpected character {bad!r} at position {m.start(2)} in {text!r}")
+        tokens.append((token, m.start(1)))
     codes: list[int] = []
 
     def node(i: int) -> int:
         if i >= len(tokens):
             raise BTSyntaxError(f"unexpected end of BT string {text!r}")
         name, at = tokens[i]
-        if name not in NAMES:
+        code = _CODE_OF.get(name)
+        if code is None:
             raise BTSyntaxError(f"unknown BT node {name!r} at position {at}; expected one of {', '.join(NAMES)}")
-        code = NAMES.index(name)
         codes.append(code)
         i += 1
         if ARITY[code] == 0:
@@ -88,9 +85,13 @@ def parse(text: str) -> list[int]:
     return codes
 
 
+NODE, NEXT, LEFT = 2, 3, 4  # compiled-tree rows of the tick's scratch stack
+
+
 def compile_tree(text: str) -> np.ndarray:
-    """The compiled form ``int64[2, n]``: row 0 node codes in prefix order, row 1 the index just past each node's
-    subtree (so a control node's children start at ``i + 1`` and follow each other via row 1)."""
+    """The compiled form ``int64[5, n]``: row 0 node codes in prefix order, row 1 the index just past each node's
+    subtree (so a control node's children start at ``i + 1`` and follow each other via row 1); rows 2-4 are the
+    scratch stack of ``gate.tick`` (kept in the tree so that ticking allocates nothing)."""
     codes = parse(text)
     ends = [0] * len(codes)
 
@@ -102,7 +103,8 @@ def compile_tree(text: str) -> np.ndarray:
         return j
 
     walk(0)
-    return np.array([codes, ends], dtype=np.int64)
+    zeros = [0] * len(codes)
+    return np.array([codes, ends, zeros, zeros, zeros], dtype=np.int64)
 
 
 def to_string(codes: list[int]) -> str:

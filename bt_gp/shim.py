@@ -16,6 +16,7 @@ from typing import Any, Callable
 import numpy as np
 
 import microrts_env
+from microrts_env.prng import seed_words
 from microrts_env.tactical import COMPONENT_NAMES
 
 from .gate import CX_IDLE, CX_STATE, N_CONTEXT, N_KEYS, N_STATES, THRESHOLDS, context_from_features, td_update, tick
@@ -73,9 +74,9 @@ class BTController:
 
     def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
-        from a Generator seeded with ``[seed, 1]``. ``observer(env)`` is called after the reset and every step."""
+        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.prng.seed_words``). ``observer(env)`` is called after the reset and every step."""
         self.reset()
-        rng = np.random.default_rng([seed, 1])
+        rng = seed_words([seed, 1])
         w, h = env.scenario.width, env.scenario.height
         g = self.gate
         ctx = self._ctx

@@ -19,7 +19,6 @@ if _setting not in ("auto", "0", "1"):
     raise ValueError(f"MICRORTS_JIT must be 0, 1 or auto, got {_setting!r}")
 
 
-
 def _source_digest() -> str:
     """A hash of every module that defines kernels. numba's on-disk cache does not notice when a *called*
     kernel in another file changes, so compiled code is cached per source version instead."""
@@ -51,7 +50,10 @@ except ImportError:  # pragma: no cover - numba is a declared dependency
 JIT_ENABLED: bool = _numba is not None and _setting != "0"
 
 
-_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy"}
+# ``_nrt=False``: no reference-counting runtime. Kernels never allocate (callers pass scratch arrays) and never
+# raise, so they need none, and without it passing an array to a compiled call costs no atomic increments
+# (measured: 4,050 -> 12,000 games/s of the default scenario).
+_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
 
 
 def kernel(fn: F) -> F:
@@ -62,8 +64,7 @@ def kernel(fn: F) -> F:
 
 
 def leaf_kernel(fn: F) -> F:
-    """:func:`kernel` for a small helper called in inner loops: compiled inline into its callers, which spares
-    the reference-count updates of passing arrays to a call (measured as the largest cost of the engine)."""
+    """:func:`kernel` for a small helper called in inner loops: inlined into its callers at numba-IR level."""
     if JIT_ENABLED:
         return _numba.njit(inline="always", **_OPTIONS)(fn)  # type: ignore[return-value]
     return fn

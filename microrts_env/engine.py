@@ -13,11 +13,12 @@ from ._jit import kernel, leaf_kernel
 from .layout import (AA_ATTACK, AA_MOVE_NEAR, AA_NONE, A_ATTACK, A_IDLE, A_MOVE, A_NONE, DX, DY, E_ATTACKER_ALIVE, E_BY,
                      E_DMG, E_HP_AFTER, E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER, G_CANCELLED,
                      G_CONFLICT, G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS, G_ILLEGAL, G_KILLS,
-                     G_N, G_N_EVENTS, G_PA_N, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER, GR_TERRAIN, PA_PARAM, PA_TYPE,
+                     G_N, G_N_EVENTS, G_PA_N, G_RNG, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER, GR_TERRAIN, PA_PARAM, PA_TYPE,
                      PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME, T_CAN_ATTACK, T_CAN_MOVE, T_MAX_DMG,
                      T_MIN_DMG, T_MOVE_TIME, T_RANGE, U_A_PARAM, U_A_SEQ, U_A_START, U_A_TYPE, U_A_X, U_A_Y,
                      U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON, U_I_TIME, U_I_TYPE, U_I_X, U_I_Y,
                      U_PLAYER, U_TYPE, U_X, U_Y)
+from .prng import integers
 
 
 @leaf_kernel
@@ -118,8 +119,7 @@ def _assign(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int,
 
 
 @kernel
-def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int, x: int, y: int,
-          rng: np.random.Generator) -> None:
+def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int, x: int, y: int) -> None:
     """``GameState.issue`` for one (unit, action) pair (GameState.java:249-328).
 
     A move into a cell that another move reserves is a conflict. Both issued this cycle: resolved by the
@@ -141,7 +141,7 @@ def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: i
                 cancel_old = True
                 cancel_new = True
                 if policy == 2:
-                    if rng.integers(0, 2) == 0:
+                    if integers(glob, G_RNG, 2) == 0:
                         cancel_old = False
                     else:
                         cancel_new = False
@@ -189,8 +189,7 @@ def _assign_intent(units: np.ndarray, glob: np.ndarray, u: int, atype: int, para
 
 
 @kernel
-def issue_safe(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p: int,
-               rng: np.random.Generator) -> None:
+def issue_safe(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p: int) -> None:
     """``GameState.issueSafe`` of player ``p``'s PlayerAction (GameState.java:338-408): an action the unit cannot
     execute becomes NONE of the same duration, then every pair is issued in list order."""
     for k in range(glob[G_PA_N + p]):
@@ -201,10 +200,10 @@ def issue_safe(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.nd
         y = pa[p, k, PA_Y]
         if not can_execute(units, grid, glob, utt, u, atype, param, x, y):
             d = action_eta(units, utt, u, atype, param)
-            issue(units, glob, utt, u, A_NONE, d, x, y, rng)
+            issue(units, glob, utt, u, A_NONE, d, x, y)
             _assign_intent(units, glob, u, atype, param, x, y, R_ILLEGAL)
         else:
-            issue(units, glob, utt, u, atype, param, x, y, rng)
+            issue(units, glob, utt, u, atype, param, x, y)
 
 
 @leaf_kernel
@@ -217,9 +216,9 @@ def _kill(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, v: int) -> None
 
 @kernel
 def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray,
-                    u: int, x: int, y: int, rng: np.random.Generator) -> None:
+                    u: int, x: int, y: int) -> None:
     """``UnitAction.execute`` for ATTACK_LOCATION (UnitAction.java:360-376): whoever stands in the target cell now
-    takes the damage (a miss if nobody); v3 draws ``min + U{0..max-min}`` from the engine's Generator."""
+    takes the damage (a miss if nobody); v3 draws ``min + U{0..max-min}`` from the engine's PRNG (``glob[G_RNG:]``)."""
     p = units[u, U_PLAYER]
     v = grid[GR_OCC, x + y * glob[G_W]]
     k = glob[G_N_EVENTS]
@@ -239,7 +238,7 @@ def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: 
     hi = utt[t, T_MAX_DMG]
     dmg = lo
     if hi != lo:
-        dmg = lo + rng.integers(0, hi - lo + 1)
+        dmg = lo + integers(glob, G_RNG, hi - lo + 1)
     before = units[v, U_HP]
     units[v, U_HP] = before - dmg
     events[k, E_HP_BEFORE] = before
@@ -258,8 +257,7 @@ def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: 
 
 
 @kernel
-def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray,
-          rng: np.random.Generator) -> bool:
+def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray) -> bool:
     """``GameState.cycle`` (GameState.java:553-571): advance time by one, then execute every assignment with
     ``start + ETA <= time`` in issue order, even those of units killed earlier in the same cycle.
     Records attack executions in ``events``; returns whether the game is over."""
@@ -291,7 +289,7 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
                 units[u, U_Y] += DY[units[u, U_A_PARAM]]
                 grid[GR_OCC, units[u, U_X] + units[u, U_Y] * w] = u
         elif atype == A_ATTACK:
-            _execute_attack(units, grid, glob, utt, events, u, units[u, U_A_X], units[u, U_A_Y], rng)
+            _execute_attack(units, grid, glob, utt, events, u, units[u, U_A_X], units[u, U_A_Y])
     return game_over(units, glob)
 
 

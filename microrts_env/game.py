@@ -26,17 +26,17 @@ def policy_id(name: str) -> int:
 
 @kernel
 def give_orders(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p0: int,
-                p1: int, rng: np.random.Generator) -> None:
+                p1: int) -> None:
     """``pa0 = ai0.getAction(0, gs); pa1 = ai1.getAction(1, gs); gs.issueSafe(pa0); gs.issueSafe(pa1)``."""
     player_action(units, grid, glob, utt, pa, 0, p0)
     player_action(units, grid, glob, utt, pa, 1, p1)
-    issue_safe(units, grid, glob, utt, pa, 0, rng)
-    issue_safe(units, grid, glob, utt, pa, 1, rng)
+    issue_safe(units, grid, glob, utt, pa, 0)
+    issue_safe(units, grid, glob, utt, pa, 1)
 
 
 @kernel
 def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
-         events: np.ndarray, p0: int, p1: int, max_cycles: int, rng: np.random.Generator) -> bool:
+         events: np.ndarray, p0: int, p1: int, max_cycles: int) -> bool:
     """Run the loop until game over or ``time == max_cycles``; returns whether the game ended by game over.
     Stretches of cycles in which nobody can act and nothing completes are jumped over (they change nothing)."""
     over = False
@@ -47,11 +47,11 @@ def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray,
             glob[L.G_N_EVENTS] = 0
             continue
         if t_next < 0:
-            give_orders(units, grid, glob, utt, pa, p0, p1, rng)
+            give_orders(units, grid, glob, utt, pa, p0, p1)
         else:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
             glob[L.G_PA_N] = 0
             glob[L.G_PA_N + 1] = 0
-        over = cycle(units, grid, glob, utt, events, rng)
+        over = cycle(units, grid, glob, utt, events)
     return over
 
 
@@ -63,7 +63,8 @@ class Game:
         p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``external`` (abstract actions set by the caller, then
             translated by the abstraction layer) or ``raw`` (unit actions set with :meth:`set_actions`).
         max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1).
-        seed: seed of the engine's Generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.
+        seed: seed of the engine's PRNG (v3 damage, CANCEL_RANDOM; see ``microrts_env.prng``); ``None`` for fresh
+            entropy.
         pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
         fog: partial observability for player 0's targeting and features (see ``GameState.from_scenario``).
     """
@@ -120,19 +121,19 @@ class Game:
     def give_orders(self) -> None:
         """Both players decide on the current state and their orders are issued (no time passes)."""
         s = self.state
-        give_orders(s.units, s.grid, s.glob, s.utt, s.pa, self.policies[0], self.policies[1], s.rng)
+        give_orders(s.units, s.grid, s.glob, s.utt, s.pa, self.policies[0], self.policies[1])
 
     def cycle(self) -> bool:
         """Advance one cycle; returns game over."""
         s = self.state
-        self.over = bool(cycle(s.units, s.grid, s.glob, s.utt, s.events, s.rng))
+        self.over = bool(cycle(s.units, s.grid, s.glob, s.utt, s.events))
         return self.over
 
     def run(self) -> "Game":
         """Play to the end in one compiled call."""
         s = self.state
         self.over = bool(play(s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.policies[0], self.policies[1],
-                              self.max_cycles, s.rng))
+                              self.max_cycles))
         return self
 
     def winner(self) -> int:

@@ -193,7 +193,7 @@ class TacticalParallelEnv(ParallelEnv):
 
     # ---- API -------------------------------------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
-        """Start a new episode; ``seed`` seeds the start positions (``random_start``) and the engine's Generator."""
+        """Start a new episode; ``seed`` seeds the start positions (``random_start``) and the engine's PRNG."""
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
         engine_seed = int(self._np_random.integers(2**63 - 1))

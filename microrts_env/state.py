@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import layout as L
+from .prng import N_WORDS, seed_words
 from .scenario import Scenario
 from .utt import type_id, unit_type_table
 
@@ -16,8 +17,8 @@ class GameState:
     """All mutable state of one game (MicroRTS ``GameState`` + ``PhysicalGameState``) as numpy arrays.
 
     ``units[i]`` is the i-th unit of the unit list (scenario order); ``grid[GR_*]`` are per-cell planes;
-    ``glob[G_*]`` the scalars; ``utt`` the unit-type table; ``pa`` the current PlayerActions; ``events`` the
-    attacks executed by the last cycle; ``rng`` the seeded Generator for v3 damage and CANCEL_RANDOM.
+    ``glob[G_*]`` the scalars (``glob[G_RNG:G_RNG+4]`` the seeded PRNG of v3 damage and CANCEL_RANDOM); ``utt`` the
+    unit-type table; ``pa`` the current PlayerActions; ``events`` the attacks executed by the last cycle.
     """
 
     scenario: Scenario
@@ -27,23 +28,26 @@ class GameState:
     utt: np.ndarray
     pa: np.ndarray
     events: np.ndarray
-    rng: np.random.Generator
 
     def __post_init__(self) -> None:
         self._initial = (self.units.copy(), self.grid.copy(), self.glob.copy())
 
     def reset(self, seed: int | None = None) -> None:
-        """Return to the initial state of the scenario (time 0) and reseed the Generator; no allocation."""
+        """Return to the initial state of the scenario (time 0) and reseed the engine's PRNG."""
         units, grid, glob = self._initial
         np.copyto(self.units, units)
         np.copyto(self.grid, grid)
         np.copyto(self.glob, glob)
-        self.rng = np.random.default_rng(seed)
+        self.seed(seed)
+
+    def seed(self, seed: int | None) -> None:
+        """Seed the engine's PRNG (``microrts_env.prng.seed_words``; ``None``: fresh OS entropy)."""
+        self.glob[L.G_RNG:L.G_RNG + N_WORDS] = seed_words(seed)
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar",
                       fog: bool = False) -> "GameState":
-        """A fresh state at time 0. ``seed`` seeds the engine's ``numpy.random.Generator``; ``fog`` limits player
+        """A fresh state at time 0. ``seed`` seeds the engine's PRNG; ``fog`` limits player
         0's targeting and features to the enemies its units can see (partial observability)."""
         if pathfinder not in L.PF_NAMES:
             raise ValueError(f"unknown pathfinder {pathfinder!r}; expected one of {L.PF_NAMES}")
@@ -75,7 +79,8 @@ class GameState:
         pa = np.zeros((2, n, L.PA_FIELDS), dtype=np.int32)
         # at most one attack per unit completes in a cycle
         events = np.zeros((n, L.E_FIELDS), dtype=np.int32)
-        return cls(scenario, units, grid, glob, utt, pa, events, np.random.default_rng(seed))
+        glob[L.G_RNG:L.G_RNG + N_WORDS] = seed_words(seed)
+        return cls(scenario, units, grid, glob, utt, pa, events)
 
     # ---- read-only views used by the trace writer, the envs and tests -------------------------------------------
     @property

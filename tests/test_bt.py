@@ -12,6 +12,7 @@ from bt_gp.gate import (CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IDLE, C
                         SUCCESS, context_from_features, gated_terminal, td_update, threshold, tick)
 from bt_gp.nodes import KEYS, compile_tree, parse, size_and_height, to_dot, to_mermaid, to_string, to_text
 from bt_gp.primitives import make_pset
+from microrts_env.prng import seed_words
 from microrts_env.tactical import ACB, ACE, FEATURE_NAMES, IDLE, MTCA
 
 K = {name: i for i, name in enumerate(KEYS)}
@@ -26,7 +27,7 @@ def ctx(enemy=1, ally2=0, building=1, mtca=MTCA_GO, detected=0, in_range=0, stat
 
 def run(tree, c, q=None, gate=False, epsilon=0.0, seed=0, mode=0):
     q = np.zeros((N_STATES, N_KEYS)) if q is None else q
-    a, k = tick(compile_tree(tree), c, q, gate, epsilon, 0.78, mode, np.random.default_rng(seed))
+    a, k = tick(compile_tree(tree), c, q, gate, epsilon, 0.78, mode, seed_words(seed))
     return int(a), int(k)
 
 
@@ -121,10 +122,9 @@ def test_fallback_also_follows_a_failing_terminal():
 def test_exploration_runs_a_blocked_terminal():
     q = q_table(5, ACE=1.0, ACB=0.5)
     assert run("ACB", ctx(state=5), q, gate=True, epsilon=1.0) == (ACB, K["ACB"])
-    draws = np.random.default_rng(3).random(200)
     hits = [run("ACB", ctx(state=5), q, gate=True, epsilon=0.3, seed=3 + 1000 * i) == (ACB, K["ACB"])
             for i in range(200)]
-    assert 0.15 < np.mean(hits) < 0.45 and len(draws) == 200
+    assert 0.15 < np.mean(hits) < 0.45
 
 
 def test_all_negative_q_quirk_and_relative_threshold():
@@ -140,7 +140,7 @@ def test_all_negative_q_quirk_and_relative_threshold():
 
 def test_gated_terminal_statuses():
     q = np.zeros((N_STATES, N_KEYS))
-    rng = np.random.default_rng(0)
+    rng = seed_words(0)
     assert gated_terminal(4, ctx(enemy=1), q, True, 0.0, 0.78, 0, rng)[0] == SUCCESS  # CFE
     assert gated_terminal(5, ctx(ally2=0), q, True, 0.0, 0.78, 0, rng)[0] == FAILURE  # CFA
     assert gated_terminal(0, ctx(), q, True, 0.0, 0.78, 0, rng)[0] == RUNNING  # ACE
