@@ -204,10 +204,10 @@ def run(config: Config, out: str | Path, resume: bool = False,
             champion = max(new, key=lambda ind: ind.fitness.values[0])
             if best is None or champion.fitness.values[0] > best.fitness.values[0]:
                 best, best_gen = tb.clone(champion), gen
+                _write_best(out, best, best_gen)
             row = _row(gen, new, n_evals, time.perf_counter() - t0)
             pop, evaluations = new, n_evals
             logs.append(row)
-            _write_best(out, best, best_gen)
             if gen % config.checkpoint_every == 0 or gen == config.generations:
                 _checkpoint(out, gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
                 checkpointed = gen

@@ -3,7 +3,7 @@ episodes, minus an optional size penalty. Every evaluation is a pure function of
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,7 +33,7 @@ class Evaluation:
     seed: int = 0
 
     def to_dict(self) -> dict:
-        return asdict(self)
+        return {**self.__dict__, "components": dict(self.components)}
 
 
 _FUSED: dict[str, FusedEvaluator] = {}

@@ -79,6 +79,9 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             work[i, W_PREV_STATE] = ctx[CX_STATE]
         t = glob[L.G_TIME]
         t_next = next_event_time(units, glob, utt)
+        if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
+            glob[L.G_PA_N] = 0
+            glob[L.G_PA_N + 1] = 0
         if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
             end = min(t_next - 1, max_cycles)
             T.snapshot_tick(units, glob, hp, waiting)
@@ -90,8 +93,9 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
                         r = T.unit_reward(comps, agents[i])
                         for c in range(T.N_COMPONENTS):
                             totals[c] += comps[agents[i], c]
+                        s_prev = work[i, W_PREV_STATE]
                         if gate and work[i, W_PREV_KEY] >= 0:
-                            td_update(q, work[i, W_PREV_STATE], work[i, W_PREV_KEY], r, work[i, W_PREV_STATE], alpha, gamma)
+                            td_update(q, s_prev, work[i, W_PREV_KEY], r, s_prev, alpha, gamma)
             glob[L.G_TIME] = end
             if end >= max_cycles:
                 break
@@ -105,9 +109,6 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
                 units[u, L.U_AA_TYPE] = L.AA_NONE
         if t_next < 0:
             give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent)
-        else:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
-            glob[L.G_PA_N] = 0
-            glob[L.G_PA_N + 1] = 0
         T.snapshot_tick(units, glob, hp, waiting)
         over = cycle(units, grid, glob, utt, events)
         T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)

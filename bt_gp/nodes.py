@@ -36,6 +36,7 @@ KEY_OF_CODE = np.array([0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1], dtype=np.int64)  #
 
 _TOKEN = re.compile(r"\s*(?:([A-Za-z_][A-Za-z0-9_]*|[(),])|(\S))")  # a token, or (group 2) a bad character
 _CODE_OF = {name: code for code, name in enumerate(NAMES)}
+_NODE, _OPEN, _AFTER_CHILD, _END = range(4)  # what the parser expects next: a node, "(", "," or ")", nothing
 
 
 class BTSyntaxError(ValueError):
@@ -43,46 +44,62 @@ class BTSyntaxError(ValueError):
 
 
 def parse(text: str) -> list[int]:
-    """Node codes, in prefix order, of a DEAP-style BT string (``Selector2(CFE, ACE)``)."""
+    """Node codes, in prefix order, of a DEAP-style BT string (``Selector2(CFE, ACE)``); one pass over the tokens
+    with an explicit stack of the open control nodes."""
     if not isinstance(text, str):
         raise BTSyntaxError(f"a BT string is required, got {type(text).__name__}")
-    tokens: list[tuple[str, int]] = []
+    codes: list[int] = []
+    open_nodes: list[list] = []  # [children still expected, name, position] per open control node
+    expect = _NODE
     for m in _TOKEN.finditer(text):
         token, bad = m.groups()
         if bad is not None:
             raise BTSyntaxError(f"unexpected character {bad!r} at position {m.start(2)} in {text!r}")
-        tokens.append((token, m.start(1)))
-    codes: list[int] = []
-
-    def node(i: int) -> int:
-        if i >= len(tokens):
+        at = m.start(1)
+        if expect == _OPEN:
+            if token != "(":
+                _, name, start = open_nodes[-1]
+                raise BTSyntaxError(f"{name} at position {start} needs {_arity(name)} children in parentheses")
+            expect = _NODE
+        elif expect == _NODE:
+            code = _CODE_OF.get(token)
+            if code is None:
+                if token in "(),":
+                    raise BTSyntaxError(f"expected a BT node at position {at}, found {token!r} in {text!r}")
+                raise BTSyntaxError(f"unknown BT node {token!r} at position {at}; expected one of {', '.join(NAMES)}")
+            codes.append(code)
+            if ARITY[code]:
+                open_nodes.append([ARITY[code], token, at])
+                expect = _OPEN
+            else:
+                expect = _AFTER_CHILD if open_nodes else _END
+        elif expect == _AFTER_CHILD:
+            node = open_nodes[-1]
+            node[0] -= 1
+            if token == "," and node[0] > 0:
+                expect = _NODE
+            elif token == ")" and node[0] == 0:
+                open_nodes.pop()
+                expect = _AFTER_CHILD if open_nodes else _END
+            elif token == ",":
+                raise BTSyntaxError(f"{node[1]} at position {node[2]} takes exactly {_arity(node[1])} children in "
+                                    f"{text!r}")
+            else:
+                raise BTSyntaxError(f"{node[1]} at position {node[2]} needs {_arity(node[1])} children, found "
+                                    f"{_arity(node[1]) - node[0]} in {text!r}")
+        else:
+            raise BTSyntaxError(f"trailing text after the tree at position {at} in {text!r}")
+    if expect != _END:
+        if not open_nodes:
             raise BTSyntaxError(f"unexpected end of BT string {text!r}")
-        name, at = tokens[i]
-        code = _CODE_OF.get(name)
-        if code is None:
-            raise BTSyntaxError(f"unknown BT node {name!r} at position {at}; expected one of {', '.join(NAMES)}")
-        codes.append(code)
-        i += 1
-        if ARITY[code] == 0:
-            return i
-        if i >= len(tokens) or tokens[i][0] != "(":
-            raise BTSyntaxError(f"{name} at position {at} needs {ARITY[code]} children in parentheses")
-        i += 1
-        for k in range(ARITY[code]):
-            if k:
-                if i >= len(tokens) or tokens[i][0] != ",":
-                    raise BTSyntaxError(f"{name} at position {at} needs {ARITY[code]} children, "
-                                        f"found {k} in {text!r}")
-                i += 1
-            i = node(i)
-        if i >= len(tokens) or tokens[i][0] != ")":
-            raise BTSyntaxError(f"{name} at position {at} takes exactly {ARITY[code]} children in {text!r}")
-        return i + 1
-
-    end = node(0)
-    if end != len(tokens):
-        raise BTSyntaxError(f"trailing text after the tree at position {tokens[end][1]} in {text!r}")
+        left, name, start = open_nodes[-1]
+        found = _arity(name) - left + (1 if expect == _AFTER_CHILD else 0)
+        raise BTSyntaxError(f"{name} at position {start} needs {_arity(name)} children, found {found} in {text!r}")
     return codes
+
+
+def _arity(name: str) -> int:
+    return ARITY[_CODE_OF[name]]
 
 
 NODE, NEXT, LEFT = 2, 3, 4  # compiled-tree rows of the tick's scratch stack
@@ -94,15 +111,13 @@ def compile_tree(text: str) -> np.ndarray:
     scratch stack of ``gate.tick`` (kept in the tree so that ticking allocates nothing)."""
     codes = parse(text)
     ends = [0] * len(codes)
-
-    def walk(i: int) -> int:
-        j = i + 1
+    stack: list[int] = []  # ends of the subtrees to the right, the nearest on top
+    for i in range(len(codes) - 1, -1, -1):
+        end = i + 1
         for _ in range(ARITY[codes[i]]):
-            j = walk(j)
-        ends[i] = j
-        return j
-
-    walk(0)
+            end = stack.pop()  # the last child's subtree ends where this node's does
+        ends[i] = end
+        stack.append(end)
     zeros = [0] * len(codes)
     return np.array([codes, ends, zeros, zeros, zeros], dtype=np.int64)
 

@@ -6,6 +6,9 @@ what the simulator-side code (``bt_gp.nodes``) runs; ``gp.PrimitiveTree.from_str
 
 from __future__ import annotations
 
+import copy
+from typing import Any
+
 from deap import base, creator, gp
 
 from .nodes import ARITY, CONTROLS, NAMES, TERMINALS
@@ -32,10 +35,22 @@ def make_pset() -> gp.PrimitiveSet:
     return pset
 
 
+class ScoredTree(gp.PrimitiveTree):
+    """A ``PrimitiveTree`` whose copies share its ``evaluation`` (a plain-data dict of scores that is replaced,
+    never mutated) instead of deep-copying it: DEAP clones individuals for every variation and inside
+    ``staticLimit``, and deep-copying the scores was the largest cost of a generation after the episodes."""
+
+    def __deepcopy__(self, memo: dict) -> Any:
+        new = self.__class__(self)  # nodes are immutable and shared, as in PrimitiveTree.__deepcopy__
+        for key, value in self.__dict__.items():
+            new.__dict__[key] = value if key == "evaluation" else copy.deepcopy(value, memo)
+        return new
+
+
 def ensure_creator_classes() -> tuple[type, type]:
-    """``creator.FitnessBT`` (maximise one value) and ``creator.BTIndividual`` (a PrimitiveTree with it)."""
+    """``creator.FitnessBT`` (maximise one value) and ``creator.BTIndividual`` (a :class:`ScoredTree` with it)."""
     if not hasattr(creator, "FitnessBT"):
         creator.create("FitnessBT", base.Fitness, weights=(1.0,))
     if not hasattr(creator, "BTIndividual"):
-        creator.create("BTIndividual", gp.PrimitiveTree, fitness=creator.FitnessBT, evaluation=None)
+        creator.create("BTIndividual", ScoredTree, fitness=creator.FitnessBT, evaluation=None)
     return creator.FitnessBT, creator.BTIndividual

@@ -74,7 +74,8 @@ class BTController:
 
     def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
-        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.prng.seed_words``). ``observer(env)`` is called after the reset and every step."""
+        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.prng.seed_words``). ``observer(env)`` is called after
+        the reset and every step."""
         self.reset()
         rng = seed_words([seed, 1])
         w, h = env.scenario.width, env.scenario.height

@@ -42,15 +42,15 @@ def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray,
     over = False
     while not over and glob[L.G_TIME] < max_cycles:
         t_next = next_event_time(units, glob, utt)
+        if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
+            glob[L.G_PA_N] = 0
+            glob[L.G_PA_N + 1] = 0
         if t_next > glob[L.G_TIME] + 1:
             glob[L.G_TIME] = min(t_next - 1, max_cycles)
             glob[L.G_N_EVENTS] = 0
             continue
         if t_next < 0:
             give_orders(units, grid, glob, utt, pa, p0, p1)
-        else:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
-            glob[L.G_PA_N] = 0
-            glob[L.G_PA_N + 1] = 0
         over = cycle(units, grid, glob, utt, events)
     return over
 
