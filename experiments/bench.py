@@ -10,6 +10,11 @@ GP+RL, one episode of the paper's default scenario each, the initial population 
 through the env API, and ``eval_gp_fused_per_s`` / ``eval_gprl_fused_per_s`` on the fused compiled path, serially
 and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the wall time of one generation
 (N 100, GP+RL, fused) with the default process backend.
+
+With ``--microrts-jar PATH`` (default: the ``MICRORTS_JAR`` environment variable), the real Java MicroRTS engine plays
+the same game (``experiments/java/MicroRTSBench.java``: LightRush vs LightRush, a JIT warm-up first):
+``java_engine_games_per_s`` / ``java_engine_cycles_per_s`` and ``engine_speedup_vs_java`` (our games/s over Java's),
+right after our engine figures; the bench fails if the Java game does not end at our cycle with our winner.
 """
 
 from __future__ import annotations
@@ -17,9 +22,12 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
+from pathlib import Path
 
 import numpy as np
 
@@ -38,6 +46,45 @@ def engine_rate(seconds: float) -> tuple[float, float]:
         cycles += game.state.time
     elapsed = time.perf_counter() - start
     return games / elapsed, cycles / elapsed
+
+
+JAVA_BENCH = Path(__file__).with_name("java") / "MicroRTSBench.java"
+
+
+def rush_game() -> tuple[int, int]:
+    """(end cycle, winner) of our engine's default scenario rush vs rush, max 3000 cycles."""
+    game = Game(Scenario.default(), "rush", "rush", max_cycles=3000, seed=0).run()
+    return int(game.state.time), int(game.winner())
+
+
+def java_engine_rate(jar: str | os.PathLike, seconds: float) -> dict:
+    """The Java engine on the same game: compiles ``MicroRTSBench.java`` against ``jar`` into a temp dir, runs it for
+    ``seconds`` (after its 2,000 warm-up games) and returns its JSON line, ``{"games_per_s": games/s, "cycles_per_s":
+    cycles/s, "cycles": end cycle of the first game, "winner": its winner}``.
+
+    Raises SystemExit with a one-line message if the jar is unreadable, ``javac``/``java`` are missing or fail."""
+    jar = Path(jar)
+    if not jar.is_file() or not os.access(jar, os.R_OK):
+        raise SystemExit(f"bench: MicroRTS jar {str(jar)!r} is not a readable file")
+    for tool in ("javac", "java"):
+        if shutil.which(tool) is None:
+            raise SystemExit(f"bench: {tool!r} not found on PATH (a JDK is needed for --microrts-jar)")
+    with tempfile.TemporaryDirectory(prefix="microrts_bench_") as out:
+        steps = ((["javac", "-cp", str(jar), "-d", out, str(JAVA_BENCH)], "compiling", 300),
+                 (["java", "-cp", os.pathsep.join([str(jar), out]), "MicroRTSBench", str(seconds)], "running",
+                  seconds + 300))
+        for cmd, what, timeout in steps:
+            try:
+                r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+            except subprocess.TimeoutExpired:
+                raise SystemExit(f"bench: {what} {JAVA_BENCH.name} timed out after {timeout:.0f} s") from None
+            if r.returncode != 0:
+                detail = (r.stderr.strip().splitlines() or [f"exit status {r.returncode}"])[0]
+                raise SystemExit(f"bench: {what} {JAVA_BENCH.name} against {str(jar)!r} failed: {detail}")
+    lines = [line for line in r.stdout.splitlines() if line.startswith("{")]
+    if not lines:
+        raise SystemExit(f"bench: {JAVA_BENCH.name} printed no JSON line: {r.stdout.strip()[:200]!r}")
+    return json.loads(lines[-1])
 
 
 def env_rate(seconds: float) -> float:
@@ -95,12 +142,23 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m experiments bench", description=__doc__.split("\n\n")[0])
     ap.add_argument("--quick", action="store_true", help="short measurements (about 5 s in all)")
     ap.add_argument("--ray", action="store_true", help="also measure the Ray backend (starts a local Ray)")
+    ap.add_argument("--microrts-jar", default=os.environ.get("MICRORTS_JAR"), metavar="PATH",
+                    help="also measure the Java engine of this microrts.jar (default: $MICRORTS_JAR)")
     ap.add_argument("--engine-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     seconds = 1.0 if args.quick else 5.0
     games, cycles = engine_rate(seconds)
     _emit("engine_games_per_s", games, "games/s")
     _emit("engine_cycles_per_s", cycles, "cycles/s")
+    if args.microrts_jar:
+        java = java_engine_rate(args.microrts_jar, seconds)
+        ours = rush_game()
+        if (java["cycles"], java["winner"]) != ours:
+            raise SystemExit(f"bench: the Java game ended at cycle {java['cycles']} with winner {java['winner']}, "
+                             f"ours at cycle {ours[0]} with winner {ours[1]}: not the same game")
+        _emit("java_engine_games_per_s", java["games_per_s"], "games/s")
+        _emit("java_engine_cycles_per_s", java["cycles_per_s"], "cycles/s")
+        _emit("engine_speedup_vs_java", games / java["games_per_s"], "x")
     if args.engine_only:
         return 0
     _emit("env_steps_per_s", env_rate(seconds), "steps/s")
@@ -115,7 +173,8 @@ def main(argv: list[str] | None = None) -> int:
                 if backend == "process" and gate and fused:
                     _emit("generation_wall_s", wall * 100 / len(pool), "s")
     env = dict(os.environ, MICRORTS_JIT="0")
-    cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only"] + (["--quick"] if args.quick else [])
+    cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only", "--microrts-jar="]  # no Java run there
+    cmd += ["--quick"] if args.quick else []
     out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
     for line in out.splitlines():
         row = json.loads(line)

@@ -1,13 +1,13 @@
 """``python -m experiments reproduce | replicate | sweep``: many runs, resumable, then the report.
 
-    python -m experiments reproduce [--quick] [--seeds K] [--out DIR] [--backend B]
+    python -m experiments reproduce [--quick] [--seeds K] [--out DIR] [--backend B] [--jobs J]
     python -m experiments replicate --config C --seeds 1..10 [--set key=value ...] [--out DIR] [--backend B]
     python -m experiments sweep [--config C] --lambdas 0,0.1,0.2,0.3,0.5 --seeds 1..3 [--set ...] [--out DIR]
 
 ``reproduce`` runs the paper's comparison, GP-only (``paper_gp_only.toml``) and GP+RL lambda 0.3 (``paper.toml``), for
 seeds 1..K (or the one-minute ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
 lambda with the gate on (lambda 0 then measures the gate alone). Finished runs are skipped and interrupted ones
-resumed, so re-running a command continues it.
+resumed, so re-running a command continues it. Runs are played side by side, one per core (``--jobs``).
 """
 
 from __future__ import annotations
@@ -24,10 +24,22 @@ from .runs import RunSpec, parse_floats, parse_seeds, run_all
 CONFIGS = Path(__file__).parent / "configs"
 
 
+def _jobs(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
+    return value
+
+
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--backend", choices=("serial", "process", "ray"), help="evaluation backend")
     ap.add_argument("--out", help="campaign directory")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    ap.add_argument("--jobs", type=_jobs, default=0,
+                    help="runs played at once (default: one per core with the process backend; 1: one by one)")
 
 
 def _overrides(args: argparse.Namespace, extra: list[str] | None = None) -> list[str]:
@@ -37,9 +49,9 @@ def _overrides(args: argparse.Namespace, extra: list[str] | None = None) -> list
     return out
 
 
-def _finish(specs: list[RunSpec], out: Path, progress: bool) -> int:
+def _finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
     try:
-        run_all(specs, progress=progress)
+        run_all(specs, progress=not args.no_progress, jobs=args.jobs)
     except KeyboardInterrupt:
         print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
         return 130
@@ -72,7 +84,7 @@ def reproduce(argv: list[str]) -> int:
                 specs.append(RunSpec(f"{name} seed {seed}", cfg, out / f"{name}_s{seed}"))
     except ConfigError as e:
         ap.error(str(e))
-    return _finish(specs, out, not args.no_progress)
+    return _finish(specs, out, args)
 
 
 def replicate(argv: list[str]) -> int:
@@ -89,7 +101,7 @@ def replicate(argv: list[str]) -> int:
                          out / f"{stem}_s{s}") for s in parse_seeds(args.seeds)]
     except ConfigError as e:
         ap.error(str(e))
-    return _finish(specs, out, not args.no_progress)
+    return _finish(specs, out, args)
 
 
 def sweep(argv: list[str]) -> int:
@@ -109,4 +121,4 @@ def sweep(argv: list[str]) -> int:
                  for lam in parse_floats(args.lambdas) for s in parse_seeds(args.seeds)]
     except ConfigError as e:
         ap.error(str(e))
-    return _finish(specs, out, not args.no_progress)
+    return _finish(specs, out, args)

@@ -2,9 +2,14 @@
 
 from __future__ import annotations
 
+import dataclasses
 import json
+import multiprocessing
+import os
+import signal
 import sys
 import time
+from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -57,44 +62,116 @@ def finished(spec: RunSpec) -> bool:
 
 
 class _Progress:
-    """One line over all runs: run i/n, its name, generation, best and mean fitness, overall ETA."""
+    """One line over all runs: how many are finished, each running run's generation and best fitness, and the
+    overall ETA (from the generations done in this session); a line per finished run."""
 
     def __init__(self, specs: list[RunSpec], stream: Any = sys.stderr) -> None:
         self.total = sum(s.config.generations + 1 for s in specs)
+        self.todo = self.total
         self.done = 0
+        self.finished = 0
+        self.n = len(specs)
+        self.running: dict[str, str] = {}
         self.start = time.perf_counter()
         self.stream = stream
-        self.n = len(specs)
 
-    def begin(self, i: int, spec: RunSpec, skipped: bool) -> None:
-        self.i, self.spec = i, spec
-        if skipped:
-            self.done += spec.config.generations + 1
-            self.stream.write(f"run {i}/{self.n} {spec.name}: already finished, skipped\n")
+    def skipped(self, spec: RunSpec) -> None:
+        self.finished += 1
+        self.todo -= spec.config.generations + 1
+        self.stream.write(f"{spec.name}: already finished, skipped\n")
 
-    def __call__(self, row: dict[str, Any], total: int) -> None:
+    def update(self, spec: RunSpec, row: dict[str, Any], total: int) -> None:
+        """A generation of ``spec`` was logged (``row`` as in generations.jsonl)."""
         self.done += 1
-        elapsed = time.perf_counter() - self.start
-        eta = elapsed / max(self.done, 1) * (self.total - self.done)
-        width = 24
-        filled = int(width * self.done / self.total)
-        self.stream.write(f"\r[{'#' * filled}{'-' * (width - filled)}] run {self.i}/{self.n} {self.spec.name} "
-                          f"gen {row['gen']}/{total} best {row['best_fitness']:.2f} mean {row['mean_fitness']:.2f} "
-                          f"ETA {int(eta // 60)}m{int(eta % 60):02d}s   ")
+        self.running[spec.name] = f"{spec.name} gen {row['gen']}/{total} best {row['best_fitness']:.2f}"
         if row["gen"] == total:
+            del self.running[spec.name]
+            self.finished += 1
+            self.stream.write(f"\r{spec.name}: finished, best {row['best_fitness']:.2f} "
+                              f"(F_base {row['best_f_base']:.2f})\033[K\n")
+        elapsed = time.perf_counter() - self.start
+        eta = elapsed / max(self.done, 1) * max(self.todo - self.done, 0)
+        width = 20
+        filled = int(width * (self.total - self.todo + self.done) / max(self.total, 1))
+        parts = [f"{self.finished}/{self.n} runs", *self.running.values(), f"ETA {int(eta // 60)}m{int(eta % 60):02d}s"]
+        self.stream.write(f"\r[{'#' * filled}{'-' * (width - filled)}] {' | '.join(parts)}\033[K")
+        if self.finished == self.n:
             self.stream.write("\n")
         self.stream.flush()
 
 
-def run_all(specs: list[RunSpec], progress: bool = True) -> list[Path]:
-    """Run every spec in order; finished runs are skipped, interrupted ones resumed from their checkpoints."""
+def default_jobs(specs: list[RunSpec]) -> int:
+    """How many runs to play at once: one per core when every run uses the default ``process`` backend (runs are
+    independent, so whole runs side by side use the cores better than one run's generations split across them:
+    variation, logging and dispatch run in parallel too), else 1 (the runs' own backend spreads the work)."""
+    if all(s.config.backend == "process" for s in specs):
+        return max(1, min(len(specs), os.cpu_count() or 1))
+    return 1
+
+
+_EVENTS: Any = None  # in a campaign worker: the queue its progress rows go to
+
+
+def _init_worker(events: Any) -> None:
+    """Campaign workers ignore Ctrl-C between runs; during one, ``run`` defers it to the end of the generation."""
+    global _EVENTS
+    _EVENTS = events
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def _run_in_worker(i: int, spec: RunSpec, resume: bool) -> None:
+    """One whole run in a campaign worker process, evaluated serially there (same results on every backend)."""
+    config = dataclasses.replace(spec.config, backend="serial")
+    run(config, spec.out, resume=resume, progress=lambda row, total: _EVENTS.put((i, row, total)))
+
+
+def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[Path]:
+    """Run every spec; finished runs are skipped, interrupted ones resumed from their checkpoints. ``jobs`` runs are
+    played at once in worker processes (0: :func:`default_jobs`; 1: one after the other in this process, each on
+    its own backend). Ctrl-C lets every running run finish its generation and checkpoint, then raises
+    KeyboardInterrupt; the same call continues the campaign."""
     bar = _Progress(specs) if progress else None
-    for i, spec in enumerate(specs, 1):
-        done = finished(spec)
-        if bar:
-            bar.begin(i, spec, done)
-        if done:
-            continue
-        resume = (spec.out / "checkpoint.json").exists()
-        run(spec.config, spec.out, resume=resume, progress=bar)
+    todo = []
+    for spec in specs:
+        if finished(spec):
+            if bar:
+                bar.skipped(spec)
+        else:
+            todo.append(spec)
+    jobs = jobs or default_jobs(todo)
+    if jobs <= 1 or len(todo) <= 1:
+        for spec in todo:
+            show = (lambda row, total, spec=spec: bar.update(spec, row, total)) if bar else None
+            run(spec.config, spec.out, resume=(spec.out / "checkpoint.json").exists(), progress=show)
+        return [s.out for s in specs]
+    events = multiprocessing.SimpleQueue()  # put() writes at once, so a run's rows arrive before its future ends
+    with ProcessPoolExecutor(max_workers=jobs, initializer=_init_worker, initargs=(events,)) as pool:
+        futures = [pool.submit(_run_in_worker, i, spec, (spec.out / "checkpoint.json").exists())
+                   for i, spec in enumerate(todo)]
+        try:
+            _wait_all(futures, events, todo, bar, raise_errors=True)
+        except BaseException:  # Ctrl-C (or a failed run): start no more runs, let the running ones end cleanly
+            for future in futures:
+                future.cancel()
+            _wait_all(futures, events, todo, bar, raise_errors=False)
+            raise
     return [s.out for s in specs]
+
+
+def _wait_all(futures: list, events: Any, todo: list[RunSpec], bar: _Progress | None, raise_errors: bool) -> None:
+    """Wait for ``futures`` while passing their progress rows on (a worker blocks when nobody reads them)."""
+    pending = set(futures)
+    while pending:
+        _drain(events, todo, bar)
+        done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
+        for future in done:
+            if raise_errors:
+                future.result()  # a failed run stops the campaign with its error
+    _drain(events, todo, bar)
+
+
+def _drain(events: Any, todo: list[RunSpec], bar: _Progress | None) -> None:
+    while not events.empty():
+        i, row, total = events.get()
+        if bar:
+            bar.update(todo[i], row, total)

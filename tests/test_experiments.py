@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import os
+import shutil
 import subprocess
 import sys
 
@@ -174,6 +176,23 @@ def test_bench_quick_prints_every_documented_figure():
     assert all(row["value"] > 0 and isinstance(row["unit"], str) for row in rows)
 
 
+@pytest.mark.skipif(shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
+                    reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)")
+def test_java_engine_plays_our_rush_game():
+    from experiments.bench import java_engine_rate, rush_game
+
+    java = java_engine_rate(os.environ["MICRORTS_JAR"], 0.2)
+    assert (java["cycles"], java["winner"]) == (314, 0) == rush_game()
+    assert java["games_per_s"] > 0 and java["cycles_per_s"] > 0
+
+
+def test_an_unreadable_microrts_jar_is_a_clear_error(tmp_path):
+    from experiments.bench import java_engine_rate
+
+    with pytest.raises(SystemExit, match="is not a readable file"):
+        java_engine_rate(tmp_path / "missing.jar", 0.1)
+
+
 def test_relative_improvement_against_a_zero_baseline_is_undefined():
     est, lo, hi = bootstrap_relative_improvement([1, 2], [0, 0])
     assert np.isnan(est) and np.isnan(lo) and np.isnan(hi)
@@ -195,3 +214,48 @@ def test_sweep_runs_each_lambda_and_reports(tmp_path):
     bad = subprocess.run([sys.executable, "-m", "experiments", "sweep", "--lambdas", "0,x"], capture_output=True,
                          text=True)
     assert bad.returncode == 2 and "bad number list" in bad.stderr
+
+
+def test_runs_side_by_side_equal_runs_one_by_one(tmp_path):
+    """``run_all`` with two worker processes writes exactly the logs of the sequential, in-process campaign."""
+    from bt_gp import Config
+
+    cfg = {"population": 6, "generations": 3, "elites": 1, "env": {"max_cycles": 300}}
+    for jobs in (1, 2):
+        specs = [RunSpec(f"s{s}", Config.from_dict(dict(cfg, seed=s, backend="process" if jobs == 2 else "serial")),
+                         tmp_path / f"j{jobs}" / f"r{s}") for s in (1, 2, 3)]
+        run_all(specs, progress=jobs == 2, jobs=jobs)
+    for s in (1, 2, 3):
+        logs = [[{k: v for k, v in json.loads(line).items() if k != "wall_s"}
+                 for line in (tmp_path / f"j{jobs}" / f"r{s}" / "generations.jsonl").read_text().splitlines()]
+                for jobs in (1, 2)]
+        assert logs[0] == logs[1] and len(logs[0]) == 4
+
+
+def test_bad_jobs_is_a_clear_error(tmp_path):
+    r = subprocess.run([sys.executable, "-m", "experiments", "reproduce", "--quick", "--jobs", "-2", "--out",
+                        str(tmp_path)], capture_output=True, text=True)
+    assert r.returncode == 2 and "--jobs: must be a non-negative integer" in r.stderr
+
+
+def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tmp_path):
+    """SIGINT to the process group (a terminal's Ctrl-C): each running run ends its generation and checkpoints it."""
+    import os
+    import signal
+    import time
+
+    cmd = [sys.executable, "-m", "experiments", "replicate", "--config", "experiments/configs/quick.toml", "--set",
+           "generations=2000", "--set", "population=10", "--set", "elites=1", "--seeds", "1..2", "--jobs", "2",
+           "--out", str(tmp_path), "--no-progress"]
+    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    logs = [tmp_path / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
+    deadline = time.time() + 120
+    while not all(log.exists() and log.read_text().count("\n") >= 3 for log in logs) and time.time() < deadline:
+        time.sleep(0.2)
+    os.killpg(p.pid, signal.SIGINT)
+    _, err = p.communicate(timeout=120)
+    assert p.returncode == 130 and "re-run the same command to continue" in err
+    for log in logs:
+        logged = log.read_text().count("\n")
+        assert 3 <= logged < 2001
+        assert json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
