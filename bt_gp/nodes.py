@@ -32,7 +32,7 @@ DESCRIPTIONS = {
 }
 # Q-learning keys in the paper's Table 1 order (the gate's action set)
 KEYS = ("ACE", "ACB", "MTCA", "CFE", "CFA", "CFB", "IDLE")
-KEY_OF_CODE = np.array([0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1], dtype=np.int64)  # node code -> key, -1 for controls
+KEY_OF_CODE = (0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1)  # node code -> key, -1 for controls
 
 _TOKEN = re.compile(r"\s*(?:([A-Za-z_][A-Za-z0-9_]*|[(),])|(\S))")  # a token, or (group 2) a bad character
 _CODE_OF = {name: code for code, name in enumerate(NAMES)}

@@ -7,10 +7,13 @@ reference; compiled, the fast path. Set ``MICRORTS_JIT=0`` in the environment (b
 
 from __future__ import annotations
 
+import functools
 import hashlib
 import os
 from pathlib import Path
-from typing import Callable, TypeVar
+from typing import Any, Callable, TypeVar
+
+import numpy as np
 
 F = TypeVar("F", bound=Callable)
 
@@ -56,11 +59,26 @@ JIT_ENABLED: bool = _numba is not None and _setting != "0"
 _OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
 
 
+def _on_buffers(fn: F) -> F:
+    """Interpreted, ``fn`` with every numpy-array argument replaced by a ``memoryview`` of the same memory.
+
+    Kernels read and write arrays one element at a time, numpy's slowest operation; a memoryview does it in about
+    half the time and hands out Python ints and floats, whose arithmetic is several times faster than numpy
+    scalars'. Kernels called from kernels already get memoryviews, so only the first check runs for them."""
+
+    @functools.wraps(fn)
+    def run(*args: Any) -> Any:
+        return fn(*[memoryview(a) if type(a) is np.ndarray else a for a in args])
+
+    return run  # type: ignore[return-value]
+
+
 def kernel(fn: F) -> F:
-    """Compile ``fn`` with ``numba.njit(cache=True)`` when JIT is enabled, else return it unchanged."""
+    """Compile ``fn`` with ``numba.njit(cache=True)`` when JIT is enabled, else run it interpreted on memoryviews
+    of its array arguments (:func:`_on_buffers`)."""
     if JIT_ENABLED:
         return _numba.njit(**_OPTIONS)(fn)  # type: ignore[return-value]
-    return fn
+    return _on_buffers(fn)
 
 
 def leaf_kernel(fn: F) -> F:

@@ -2,9 +2,7 @@
 
 Both search the 4-connected grid from the unit's cell for the first *popped* cell within squared Euclidean distance
 ``range**2`` of the target cell, expanding neighbours in the order up, right, down, left, and return the direction of
-the first step (-1 when no cell in range is reachable or the start is already in range). (Rows of ``grid`` are indexed
-directly, never taken as views: in compiled code every view costs two atomic reference-count updates, which made these
-inner loops several times slower.) A cell is passable when it is ``GameState.free`` (no wall, no unit, not reserved
+the first step (-1 when no cell in range is reachable or the start is already in range). A cell is passable when it is ``GameState.free`` (no wall, no unit, not reserved
 by an in-progress move: ``GR_RESERVED``) and not claimed by the deciding player's earlier desires this cycle
 (``GR_RU``). Opened and closed cells are stamp marks, so a search starts without clearing the board.
 """
@@ -14,16 +12,9 @@ from __future__ import annotations
 import numpy as np
 
 from ._jit import kernel, leaf_kernel
-from .engine import mark, marked, new_round
+from .engine import new_round
 from .layout import (DOWN, GR_CLOSED, GR_CLOSED_AT, GR_COST, GR_HEUR, GR_OCC, GR_OPEN, GR_PARENT, GR_RESERVED, GR_RU,
                      GR_SEEN, GR_TERRAIN, LEFT, PF_BFS, RIGHT, UP)
-
-
-@leaf_kernel
-def passable(grid: np.ndarray, cells: int, c: int) -> bool:
-    """``GameState.free(c)`` and not claimed by an earlier desire of the deciding player."""
-    return (grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0 and not marked(grid, GR_RESERVED, cells, c)
-            and not marked(grid, GR_RU, cells, c))
 
 
 @leaf_kernel
@@ -48,11 +39,12 @@ def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
 
 
 @leaf_kernel
-def _astar_add(grid: np.ndarray, cells: int, n_open: int, new_pos: int, old_pos: int, h: int) -> int:
+def _astar_add(grid: np.ndarray, n_open: int, new_pos: int, old_pos: int, h: int) -> int:
     """``AStarPathFinding.addToOpen``: insert just after the last element whose f >= the new f (so the array stays
     sorted by decreasing f and ties pop LIFO); returns the new open-list length."""
-    grid[GR_COST, new_pos] = grid[GR_COST, old_pos] + 1
-    f = h + grid[GR_COST, new_pos]
+    cost = grid[GR_COST, old_pos] + 1
+    grid[GR_COST, new_pos] = cost
+    f = h + cost
     at = 0
     for i in range(n_open - 1, -1, -1):
         if grid[GR_HEUR, i] + grid[GR_COST, grid[GR_OPEN, i]] >= f:
@@ -65,38 +57,29 @@ def _astar_add(grid: np.ndarray, cells: int, n_open: int, new_pos: int, old_pos:
     grid[GR_OPEN, at] = new_pos
     grid[GR_HEUR, at] = h
     grid[GR_PARENT, at] = old_pos
-    mark(grid, GR_SEEN, cells, new_pos)
     return n_open + 1
-
-
-@leaf_kernel
-def _bfs_push(grid: np.ndarray, cells: int, tail: int, pos: int, parent: int) -> int:
-    grid[GR_OPEN, tail] = pos
-    grid[GR_PARENT, tail] = parent
-    mark(grid, GR_SEEN, cells, pos)
-    return tail + 1
-
-
-@leaf_kernel
-def _push(grid: np.ndarray, cells: int, fifo: bool, n: int, pos: int, parent: int, h: int) -> int:
-    """Open ``pos`` (reached from ``parent``, heuristic ``h``): appended for BFS, f-ordered insert for A*."""
-    if fifo:
-        return _bfs_push(grid, cells, n, pos, parent)
-    return _astar_add(grid, cells, n, pos, parent, h)
 
 
 @kernel
 def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int,
             sq_range: int) -> int:
-    """The shared search loop: A* pops the open list's end (smallest f, LIFO ties), BFS its head (FIFO)."""
+    """The shared search loop: A* pops the open list's end (smallest f, LIFO ties), BFS its head (FIFO).
+
+    A neighbour is opened when it is on the board, not yet seen and passable. The stamp planes are compared with
+    their current stamps inline (the ``marked`` test of ``engine``, spelled out in this innermost loop: it is
+    most of the reference interpreter's time)."""
     cells = w * h
     new_round(grid, GR_SEEN, cells)
     new_round(grid, GR_CLOSED_AT, cells)
+    seen = grid[GR_SEEN, cells]
+    closed = grid[GR_CLOSED_AT, cells]
+    reserved = grid[GR_RESERVED, cells]
+    claimed = grid[GR_RU, cells]
     start = sx + sy * w
     grid[GR_OPEN, 0] = start
     grid[GR_HEUR, 0] = abs(sx - tx) + abs(sy - ty)
     grid[GR_PARENT, 0] = start
-    mark(grid, GR_SEEN, cells, start)
+    grid[GR_SEEN, start] = seen
     grid[GR_COST, start] = 0
     head = 0  # BFS: next to pop; A*: always 0 (the array's live part is [0, n))
     n = 1
@@ -108,23 +91,27 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
             n -= 1
             k = n
         pos = grid[GR_OPEN, k]
-        parent = grid[GR_PARENT, k]
-        if marked(grid, GR_CLOSED_AT, cells, pos):
+        if grid[GR_CLOSED_AT, pos] == closed:
             continue
-        grid[GR_CLOSED, pos] = parent
-        mark(grid, GR_CLOSED_AT, cells, pos)
+        grid[GR_CLOSED, pos] = grid[GR_PARENT, k]
+        grid[GR_CLOSED_AT, pos] = closed
         x = pos % w
         y = pos // w
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             return _first_step(grid, w, pos)
-        if y > 0 and not marked(grid, GR_SEEN, cells, pos - w) and passable(grid, cells, pos - w):
-            n = _push(grid, cells, fifo, n, pos - w, pos, abs(x - tx) + abs(y - 1 - ty))
-        if x < w - 1 and not marked(grid, GR_SEEN, cells, pos + 1) and passable(grid, cells, pos + 1):
-            n = _push(grid, cells, fifo, n, pos + 1, pos, abs(x + 1 - tx) + abs(y - ty))
-        if y < h - 1 and not marked(grid, GR_SEEN, cells, pos + w) and passable(grid, cells, pos + w):
-            n = _push(grid, cells, fifo, n, pos + w, pos, abs(x - tx) + abs(y + 1 - ty))
-        if x > 0 and not marked(grid, GR_SEEN, cells, pos - 1) and passable(grid, cells, pos - 1):
-            n = _push(grid, cells, fifo, n, pos - 1, pos, abs(x - 1 - tx) + abs(y - ty))
+        for c, ok, hc in ((pos - w, y > 0, abs(x - tx) + abs(y - 1 - ty)),
+                          (pos + 1, x < w - 1, abs(x + 1 - tx) + abs(y - ty)),
+                          (pos + w, y < h - 1, abs(x - tx) + abs(y + 1 - ty)),
+                          (pos - 1, x > 0, abs(x - 1 - tx) + abs(y - ty))):  # up, right, down, left
+            if (ok and grid[GR_SEEN, c] != seen and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
+                    and grid[GR_RESERVED, c] != reserved and grid[GR_RU, c] != claimed):
+                grid[GR_SEEN, c] = seen
+                if fifo:
+                    grid[GR_OPEN, n] = c
+                    grid[GR_PARENT, n] = pos
+                    n += 1
+                else:
+                    n = _astar_add(grid, n, c, pos, hc)
     return -1
 
 

@@ -62,3 +62,34 @@ def test_reference_traces_through_the_fused_engine(path):
     assert (s.time, g.over, g.winner()) == (summary["cycles"], summary["gameover"], summary["winner"])
     assert [s.team_hp(0), s.team_hp(1)] == summary["hp"]
     assert s.tally(L.G_DAMAGE) == summary["damage_dealt"] and s.tally(L.G_KILLS) == summary["kills"]
+
+
+_INTERPRETED_EPISODES = """
+import json, sys
+from bt_gp import GateConfig
+from bt_gp.fused import FusedEvaluator
+from microrts_env import Scenario
+trees = json.loads(sys.argv[1])
+out = []
+for env in ({}, {"scenario": Scenario.default().with_utt(3), "opponent": "focus", "partial_obs": True}):
+    fused = FusedEvaluator(dict(env, max_cycles=400))
+    for i, tree in enumerate(trees):
+        r = fused.play(tree, GateConfig(epsilon=0.3), seed=i)
+        out.append([r.f_base, r.total_reward, r.components, r.length, r.winner])
+print(json.dumps(out))
+"""
+
+
+def test_fused_episodes_are_the_same_compiled_and_interpreted():
+    """The whole fused episode (engine, v3 damage, fog, features, gate draws, TD updates, rewards) run by the
+    pure-Python reference interpreter gives exactly the compiled numbers."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    trees = random_trees(4, seed=5)
+    runs = [subprocess.run([sys.executable, "-c", _INTERPRETED_EPISODES, json.dumps(trees)], check=True,
+                           capture_output=True, text=True, env=dict(os.environ, MICRORTS_JIT=jit)).stdout
+            for jit in ("1", "0")]
+    assert json.loads(runs[0]) == json.loads(runs[1]) and len(json.loads(runs[0])) == 8
