@@ -66,9 +66,13 @@ def _on_buffers(fn: F) -> F:
     half the time and hands out Python ints and floats, whose arithmetic is several times faster than numpy
     scalars'. Kernels called from kernels already get memoryviews, so only the first check runs for them."""
 
+    ndarray = np.ndarray
+
     @functools.wraps(fn)
     def run(*args: Any) -> Any:
-        return fn(*[memoryview(a) if type(a) is np.ndarray else a for a in args])
+        if ndarray in map(type, args):
+            return fn(*[memoryview(a) if type(a) is ndarray else a for a in args])
+        return fn(*args)
 
     return run  # type: ignore[return-value]
 

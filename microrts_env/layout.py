@@ -7,7 +7,8 @@ every row and column of those arrays; nothing here allocates.
 Arrays (see :class:`microrts_env.state.GameState`):
 
 * ``units``   int32 ``[n_units, U_FIELDS]``: one row per unit in MicroRTS unit-list order (map-file order).
-* ``grid``    int32 ``[GRID_ROWS, width*height]``: per-cell planes, cell index ``x + y*width``.
+* ``grid``    int32 ``[GRID_ROWS, max(width*height + width + height, n_units) + 1]``: per-cell planes, cell index
+  ``x + y*width`` (the columns past the board hold stamps and A*'s per-f stacks).
 * ``glob``    int64 ``[G_FIELDS]``: scalars (time, counters, per-player tallies).
 * ``utt``     int32 ``[N_TYPES, T_FIELDS]``: the unit-type table.
 * ``pa``      int32 ``[2, n_units, PA_FIELDS]``: the two players' PlayerActions of the current cycle.
@@ -56,10 +57,13 @@ GR_OCC = 1  # index of the unit in the cell, -1 if empty
 GR_CLOSED_AT = 2  # stamp plane: cells the current pathfinder search has closed
 GR_RU = 3  # stamp plane: cells claimed by earlier desires of the deciding player (AbstractionLayerAI ru)
 GR_RESERVED = 4  # stamp plane: in-progress move reservations plus accepted desires (PlayerAction resource usage)
-GR_OPEN, GR_HEUR, GR_PARENT, GR_CLOSED, GR_COST = 5, 6, 7, 8, 9  # pathfinder work arrays (GR_CLOSED: parents)
+# pathfinder work arrays: GR_OPEN / GR_PARENT the opened entries (cell, parent), GR_BELOW the next entry down in
+# A*'s per-f stack, GR_CLOSED each closed cell's parent, GR_COST each opened cell's path cost, GR_BUCKET the top
+# entry of the stack of each f (indexed by f, up to cells + width + height)
+GR_OPEN, GR_BELOW, GR_PARENT, GR_CLOSED, GR_COST, GR_BUCKET = 5, 6, 7, 8, 9, 12
 GR_SEEN = 10  # stamp plane: cells the current search has opened or closed
 GR_ORDER = 11  # scratch: unit indices sorted by abstract-action insertion order / ready-to-execute order
-GRID_ROWS = 12
+GRID_ROWS = 13
 
 # ---- scalars ---------------------------------------------------------------------------------------------------
 G_TIME = 0

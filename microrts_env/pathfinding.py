@@ -13,8 +13,8 @@ import numpy as np
 
 from ._jit import kernel, leaf_kernel
 from .engine import new_round
-from .layout import (DOWN, GR_CLOSED, GR_CLOSED_AT, GR_COST, GR_HEUR, GR_OCC, GR_OPEN, GR_PARENT, GR_RESERVED, GR_RU,
-                     GR_SEEN, GR_TERRAIN, LEFT, PF_BFS, RIGHT, UP)
+from .layout import (DOWN, GR_BELOW, GR_BUCKET, GR_CLOSED, GR_CLOSED_AT, GR_COST, GR_OCC, GR_OPEN, GR_PARENT,
+                     GR_RESERVED, GR_RU, GR_SEEN, GR_TERRAIN, LEFT, PF_BFS, RIGHT, UP)
 
 
 @leaf_kernel
@@ -38,36 +38,22 @@ def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
     return -1
 
 
-@leaf_kernel
-def _astar_add(grid: np.ndarray, n_open: int, new_pos: int, old_pos: int, h: int) -> int:
-    """``AStarPathFinding.addToOpen``: insert just after the last element whose f >= the new f (so the array stays
-    sorted by decreasing f and ties pop LIFO); returns the new open-list length."""
-    cost = grid[GR_COST, old_pos] + 1
-    grid[GR_COST, new_pos] = cost
-    f = h + cost
-    at = 0
-    for i in range(n_open - 1, -1, -1):
-        if grid[GR_HEUR, i] + grid[GR_COST, grid[GR_OPEN, i]] >= f:
-            at = i + 1
-            break
-    for j in range(n_open, at, -1):
-        grid[GR_OPEN, j] = grid[GR_OPEN, j - 1]
-        grid[GR_HEUR, j] = grid[GR_HEUR, j - 1]
-        grid[GR_PARENT, j] = grid[GR_PARENT, j - 1]
-    grid[GR_OPEN, at] = new_pos
-    grid[GR_HEUR, at] = h
-    grid[GR_PARENT, at] = old_pos
-    return n_open + 1
-
-
 @kernel
 def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int,
             sq_range: int) -> int:
-    """The shared search loop: A* pops the open list's end (smallest f, LIFO ties), BFS its head (FIFO).
+    """The shared search loop over the open entries ``GR_OPEN`` / ``GR_PARENT`` (cell, parent cell), appended as
+    cells are opened (each cell at most once): BFS pops them in order (FIFO); A* pops what ``AStarPathFinding``'s
+    array pops.
+
+    Java keeps A*'s open list sorted by decreasing f = cost + Manhattan distance, inserts a cell just after the last
+    element whose f is >= its own and pops the end: so the smallest f goes first, and among equal f the cell opened
+    last (LIFO). That order is kept here with one LIFO stack per f (``GR_BUCKET[f]`` the top entry, ``GR_BELOW`` the
+    next one down): O(1) per push and pop instead of a scan and shift. The Manhattan heuristic is consistent, so no
+    cell is ever opened with an f below the one being expanded, and the lowest non-empty stack only moves up.
 
     A neighbour is opened when it is on the board, not yet seen and passable. The stamp planes are compared with
-    their current stamps inline (the ``marked`` test of ``engine``, spelled out in this innermost loop: it is
-    most of the reference interpreter's time)."""
+    their current stamps inline (the ``marked`` test of ``engine``, spelled out in this innermost loop: it is most
+    of the reference interpreter's time)."""
     cells = w * h
     new_round(grid, GR_SEEN, cells)
     new_round(grid, GR_CLOSED_AT, cells)
@@ -77,19 +63,28 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
     claimed = grid[GR_RU, cells]
     start = sx + sy * w
     grid[GR_OPEN, 0] = start
-    grid[GR_HEUR, 0] = abs(sx - tx) + abs(sy - ty)
     grid[GR_PARENT, 0] = start
     grid[GR_SEEN, start] = seen
     grid[GR_COST, start] = 0
-    head = 0  # BFS: next to pop; A*: always 0 (the array's live part is [0, n))
-    n = 1
-    while n > head:
+    f_min = abs(sx - tx) + abs(sy - ty)  # A*: the lowest f whose stack may be non-empty ...
+    f_max = f_min  # ... and the highest f whose stack is initialised
+    grid[GR_BUCKET, f_min] = 0
+    grid[GR_BELOW, 0] = -1
+    n = 1  # entries opened so far
+    head = 0  # BFS: the next entry to pop
+    while True:
         if fifo:
+            if head == n:
+                return -1
             k = head
             head += 1
         else:
-            n -= 1
-            k = n
+            while f_min <= f_max and grid[GR_BUCKET, f_min] < 0:
+                f_min += 1
+            if f_min > f_max:
+                return -1
+            k = grid[GR_BUCKET, f_min]
+            grid[GR_BUCKET, f_min] = grid[GR_BELOW, k]
         pos = grid[GR_OPEN, k]
         if grid[GR_CLOSED_AT, pos] == closed:
             continue
@@ -106,13 +101,18 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
             if (ok and grid[GR_SEEN, c] != seen and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
                     and grid[GR_RESERVED, c] != reserved and grid[GR_RU, c] != claimed):
                 grid[GR_SEEN, c] = seen
-                if fifo:
-                    grid[GR_OPEN, n] = c
-                    grid[GR_PARENT, n] = pos
-                    n += 1
-                else:
-                    n = _astar_add(grid, n, c, pos, hc)
-    return -1
+                grid[GR_OPEN, n] = c
+                grid[GR_PARENT, n] = pos
+                if not fifo:
+                    cost = grid[GR_COST, pos] + 1
+                    grid[GR_COST, c] = cost
+                    f = cost + hc
+                    while f_max < f:
+                        f_max += 1
+                        grid[GR_BUCKET, f_max] = -1
+                    grid[GR_BELOW, n] = grid[GR_BUCKET, f]
+                    grid[GR_BUCKET, f] = n
+                n += 1
 
 
 @kernel

@@ -53,7 +53,8 @@ class GameState:
             raise ValueError(f"unknown pathfinder {pathfinder!r}; expected one of {L.PF_NAMES}")
         w, h, n = scenario.width, scenario.height, len(scenario.units)
         units = np.zeros((n, L.U_FIELDS), dtype=np.int32)
-        grid = np.zeros((L.GRID_ROWS, max(w * h, n) + 1), dtype=np.int32)
+        # columns: the cells, then each stamp plane's current stamp (at index w*h); room for A*'s f up to w*h+w+h
+        grid = np.zeros((L.GRID_ROWS, max(w * h + w + h, n) + 1), dtype=np.int32)
         grid[L.GR_OCC, :] = -1
         for x, y in scenario.walls:
             grid[L.GR_TERRAIN, x + y * w] = 1
