@@ -69,9 +69,11 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             if work[i, W_FRESH] == 1:
                 for f in range(N_CONTEXT):
                     ctx[f] = ctxs[i, f]
-            else:
+            elif units[u, L.U_A_TYPE] == L.A_IDLE or (gate and work[i, W_PREV_KEY] >= 0):
                 T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
                 context_from_features(feat, w, h, ctx)
+            else:  # busy, and no TD update needs its state: the shim computes a context that nothing uses
+                continue
             if ctx[CX_IDLE] == 1:
                 a, k = tick(tree, ctx, q, gate, epsilon, factor, mode, gate_rng)
                 work[i, W_PREV_KEY] = k if a >= 0 else -1
@@ -121,13 +123,14 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             for c in range(T.N_COMPONENTS):
                 totals[c] += comps[u, c]
             work[i, W_FRESH] = 0
-            if units[u, L.U_ALIVE] == 1:
+            tracked = gate and work[i, W_PREV_KEY] >= 0  # the TD update needs the unit's new state
+            if units[u, L.U_ALIVE] == 1 and (tracked or units[u, L.U_A_TYPE] == L.A_IDLE):
                 T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
                 context_from_features(feat, w, h, ctx)
                 for f in range(N_CONTEXT):
                     ctxs[i, f] = ctx[f]
                 work[i, W_FRESH] = 1
-                if gate and work[i, W_PREV_KEY] >= 0:
+                if tracked:
                     td_update(q, work[i, W_PREV_STATE], work[i, W_PREV_KEY], r, ctx[CX_STATE], alpha, gamma)
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
