@@ -47,8 +47,14 @@ class ProcessBackend:
         self.pool.shutdown()
 
 
+def evaluate_jobs(jobs: Sequence[Job]) -> list[dict]:
+    """:func:`bt_gp.fitness.evaluate_job` over a batch (one remote task per batch, not per evaluation)."""
+    return [evaluate_job(j) for j in jobs]
+
+
 class RayBackend:
-    """Ray tasks, on a cluster (``ray_address``) or a local Ray started on demand."""
+    """Ray tasks, on a cluster (``ray_address``) or a local Ray started on demand. Jobs go out in batches, about
+    four per CPU of the cluster: one task per evaluation cost more in Ray's per-task overhead than the episode."""
 
     def __init__(self, address: str = "") -> None:
         try:
@@ -58,10 +64,13 @@ class RayBackend:
         self.ray = ray
         if not ray.is_initialized():
             ray.init(address=address or None, include_dashboard=False, log_to_driver=False)
-        self.task: Callable = ray.remote(evaluate_job)
+        self.task: Callable = ray.remote(evaluate_jobs)
+        self.batches = 4 * max(1, int(ray.cluster_resources().get("CPU", 1)))
 
     def map(self, jobs: Sequence[Job]) -> list[dict]:
-        return self.ray.get([self.task.remote(j) for j in jobs])
+        size = max(1, -(-len(jobs) // self.batches))
+        batches = [jobs[i:i + size] for i in range(0, len(jobs), size)]
+        return [r for batch in self.ray.get([self.task.remote(b) for b in batches]) for r in batch]
 
     def close(self) -> None:
         pass

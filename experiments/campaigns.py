@@ -5,7 +5,7 @@
     python -m experiments sweep [--config C] --lambdas 0,0.1,0.2,0.3,0.5 --seeds 1..3 [--set ...] [--out DIR]
 
 ``reproduce`` runs the paper's comparison, GP-only (``paper_gp_only.toml``) and GP+RL lambda 0.3 (``paper.toml``), for
-seeds 1..K (or the one-minute ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
+seeds 1..K (or the few-second ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
 lambda with the gate on (lambda 0 then measures the gate alone). Finished runs are skipped and interrupted ones
 resumed, so re-running a command continues it. Runs are played side by side, one per core (``--jobs``).
 """
@@ -63,7 +63,7 @@ def _finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
 def reproduce(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="python -m experiments reproduce",
                                  description="GP-only vs GP+RL (lambda 0.3), then the report.")
-    ap.add_argument("--quick", action="store_true", help="the one-minute quick.toml protocol instead of the paper's")
+    ap.add_argument("--quick", action="store_true", help="the few-second quick.toml protocol instead of the paper's")
     ap.add_argument("--seeds", type=int, default=1, help="number of seeds (1..K), default 1")
     _common(ap)
     args = ap.parse_args(argv)
