@@ -70,6 +70,7 @@ def _row(gen: int, pop: list, evaluations: int, wall: float) -> dict[str, Any]:
     mean = sum(fits) / n
     best = max(pop, key=lambda ind: ind.fitness.values[0])
     ev = [ind.evaluation for ind in pop]
+    heights = [ind.height for ind in pop]
     return {"gen": gen, "best_fitness": best.fitness.values[0], "mean_fitness": mean,
             "std_fitness": math.sqrt(sum((f - mean) ** 2 for f in fits) / n), "min_fitness": min(fits),
             "best_f_base": best.evaluation["f_base"], "mean_f_base": sum(e["f_base"] for e in ev) / n,
@@ -77,7 +78,7 @@ def _row(gen: int, pop: list, evaluations: int, wall: float) -> dict[str, Any]:
             "best_total_reward": best.evaluation["total_reward"],
             "max_total_reward": max(e["total_reward"] for e in ev),
             "mean_size": sum(len(ind) for ind in pop) / n, "max_size": max(len(ind) for ind in pop),
-            "mean_height": sum(ind.height for ind in pop) / n, "max_height": max(ind.height for ind in pop),
+            "mean_height": sum(heights) / n, "max_height": max(heights),
             "mean_length": sum(e["length"] for e in ev) / n, "best_wins": best.evaluation["wins"],
             "evaluations": evaluations, "wall_s": round(wall, 3), "best_tree": str(best)}
 
@@ -117,7 +118,7 @@ def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet) -> Any:
 
 def _evaluate(pop: list, gen: int, config: Config, backend: Any) -> int:
     todo = [i for i, ind in enumerate(pop) if not ind.fitness.valid]
-    results = backend.map([(str(pop[i]), config, derive_seed(config.seed, gen, i)) for i in todo])
+    results = backend.map([(pop[i].codes(), config, derive_seed(config.seed, gen, i)) for i in todo])
     for i, ev in zip(todo, results):
         pop[i].fitness.values = (ev["fitness"],)
         pop[i].evaluation = ev

@@ -4,12 +4,13 @@ episodes, minus an optional size penalty. Every evaluation is a pure function of
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Sequence
 
 import numpy as np
 
 from .config import Config, EnvConfig
 from .fused import FusedEvaluator
-from .nodes import compile_tree, size_and_height
+from .nodes import compile_tree, to_string
 from .shim import BTController, GateConfig, make_env
 
 
@@ -47,19 +48,20 @@ def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
     return _FUSED[key]
 
 
-def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
-    """Play ``config.episodes`` episodes of ``tree`` (episode k reset with ``derive_seed(seed, k)``) and score it
-    (``fitness = F_base + lam * totalReward`` with totalReward per tick if ``config.total_reward == "per_tick"``),
-    on the fused compiled path (``config.fused``, default) or through the env API; both give the same numbers.
-    GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``."""
+def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int) -> Evaluation:
+    """Play ``config.episodes`` episodes of ``tree`` (a BT string, or its prefix node codes as the evolution driver
+    sends them; episode k reset with ``derive_seed(seed, k)``) and score it (``fitness = F_base + lam *
+    totalReward`` with totalReward per tick if ``config.total_reward == "per_tick"``), on the fused compiled path
+    (``config.fused``, default) or through the env API; both give the same numbers. GP-only is
+    ``rl.enabled = false`` (the gate is off) with ``lam = 0``."""
     gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
     seeds = [derive_seed(seed, k) for k in range(config.episodes)]
+    compiled = compile_tree(tree)
     if config.fused:
         fused = fused_evaluator(config.env)
-        compiled = compile_tree(tree)
         results = [fused.play(compiled, gate, s, reset_q=(k == 0 or not gate.carry_q)) for k, s in enumerate(seeds)]
     else:
-        controller = BTController(tree, gate)
+        controller = BTController(to_string(compiled[0].tolist()), gate)
         env = make_env(config.env.env_kwargs())
         results = [controller.play(env, s) for s in seeds]
     n = len(results)
@@ -71,12 +73,13 @@ def evaluate_tree(tree: str, config: Config, seed: int) -> Evaluation:
         shaped = sum(r.total_reward / max(r.length, 1) for r in results) / n
     fitness = f_base + config.lam * shaped
     if config.size_penalty:
-        fitness -= config.size_penalty * size_and_height(tree)[0]
+        fitness -= config.size_penalty * compiled.shape[1]
     return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
                       sum(r.winner == 0 for r in results) / n, seed)
 
 
 def evaluate_job(job: tuple[str, Config, int]) -> dict:
-    """Backend entry point: ``(tree, config, seed) -> Evaluation.to_dict()`` (plain data crosses processes)."""
+    """Backend entry point: ``(tree string or node codes, config, seed) -> Evaluation.to_dict()`` (plain data
+    crosses processes)."""
     tree, config, seed = job
     return evaluate_tree(tree, config, seed).to_dict()

@@ -15,6 +15,7 @@ A tree is written as its DEAP string, e.g. ``Selector2(Sequence2(CFE, ACE), MTCA
 from __future__ import annotations
 
 import re
+from typing import Sequence
 
 import numpy as np
 
@@ -35,7 +36,7 @@ KEYS = ("ACE", "ACB", "MTCA", "CFE", "CFA", "CFB", "IDLE")
 KEY_OF_CODE = (0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1)  # node code -> key, -1 for controls
 
 _TOKEN = re.compile(r"\s*(?:([A-Za-z_][A-Za-z0-9_]*|[(),])|(\S))")  # a token, or (group 2) a bad character
-_CODE_OF = {name: code for code, name in enumerate(NAMES)}
+CODE_OF = {name: code for code, name in enumerate(NAMES)}
 _NODE, _OPEN, _AFTER_CHILD, _END = range(4)  # what the parser expects next: a node, "(", "," or ")", nothing
 
 
@@ -62,7 +63,7 @@ def parse(text: str) -> list[int]:
                 raise BTSyntaxError(f"{name} at position {start} needs {_arity(name)} children in parentheses")
             expect = _NODE
         elif expect == _NODE:
-            code = _CODE_OF.get(token)
+            code = CODE_OF.get(token)
             if code is None:
                 if token in "(),":
                     raise BTSyntaxError(f"expected a BT node at position {at}, found {token!r} in {text!r}")
@@ -99,25 +100,33 @@ def parse(text: str) -> list[int]:
 
 
 def _arity(name: str) -> int:
-    return ARITY[_CODE_OF[name]]
+    return ARITY[CODE_OF[name]]
 
 
 NODE, NEXT, LEFT = 2, 3, 4  # compiled-tree rows of the tick's scratch stack
 
 
-def compile_tree(text: str) -> np.ndarray:
-    """The compiled form ``int64[5, n]``: row 0 node codes in prefix order, row 1 the index just past each node's
-    subtree (so a control node's children start at ``i + 1`` and follow each other via row 1); rows 2-4 are the
-    scratch stack of ``gate.tick`` (kept in the tree so that ticking allocates nothing)."""
-    codes = parse(text)
+def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
+    """The compiled form ``int64[5, n]`` of a BT string or of its prefix node codes (:func:`parse`): row 0 node
+    codes in prefix order, row 1 the index just past each node's subtree (so a control node's children start at
+    ``i + 1`` and follow each other via row 1); rows 2-4 are the scratch stack of ``gate.tick`` (kept in the tree so
+    that ticking allocates nothing). A code list that is not exactly one tree raises BTSyntaxError."""
+    codes = parse(tree) if isinstance(tree, str) else list(tree)
     ends = [0] * len(codes)
     stack: list[int] = []  # ends of the subtrees to the right, the nearest on top
     for i in range(len(codes) - 1, -1, -1):
+        code = codes[i]
+        if not (isinstance(code, (int, np.integer)) and 0 <= code < len(NAMES)):
+            raise BTSyntaxError(f"node {i}: {code!r} is not a node code (0-{len(NAMES) - 1}) in {codes}")
         end = i + 1
-        for _ in range(ARITY[codes[i]]):
+        if len(stack) < ARITY[code]:
+            raise BTSyntaxError(f"node {i} ({NAMES[code]}) lacks children in the code list {codes}")
+        for _ in range(ARITY[code]):
             end = stack.pop()  # the last child's subtree ends where this node's does
         ends[i] = end
         stack.append(end)
+    if len(stack) != 1:
+        raise BTSyntaxError(f"the code list {codes} is not exactly one tree")
     zeros = [0] * len(codes)
     return np.array([codes, ends, zeros, zeros, zeros], dtype=np.int64)
 

@@ -11,7 +11,9 @@ from typing import Any
 
 from deap import base, creator, gp
 
-from .nodes import ARITY, CONTROLS, NAMES, TERMINALS
+from .nodes import ARITY, CODE_OF, CONTROLS, NAMES, TERMINALS
+
+_ARITY = {name: ARITY[code] for name, code in CODE_OF.items()}
 
 
 def _control(name: str, arity: int):
@@ -36,15 +38,34 @@ def make_pset() -> gp.PrimitiveSet:
 
 
 class ScoredTree(gp.PrimitiveTree):
-    """A ``PrimitiveTree`` whose copies share its ``evaluation`` (a plain-data dict of scores that is replaced,
-    never mutated) instead of deep-copying it: DEAP clones individuals for every variation and inside
-    ``staticLimit``, and deep-copying the scores was the largest cost of a generation after the episodes."""
+    """A ``PrimitiveTree`` made cheap for the evolution loop: copies share its ``evaluation`` (a plain-data dict of
+    scores that is replaced, never mutated) instead of deep-copying it (DEAP clones individuals for every variation
+    and inside ``staticLimit``), and ``height`` (which ``staticLimit`` asks of every parent and child) skips the
+    per-node builtin calls of DEAP's version; both were the largest costs of a generation after the episodes."""
 
     def __deepcopy__(self, memo: dict) -> Any:
         new = self.__class__(self)  # nodes are immutable and shared, as in PrimitiveTree.__deepcopy__
         for key, value in self.__dict__.items():
             new.__dict__[key] = value if key == "evaluation" else copy.deepcopy(value, memo)
         return new
+
+    @property
+    def height(self) -> int:
+        """Depth of the deepest node (a lone terminal: 0), as ``PrimitiveTree.height``."""
+        stack = [0]
+        top = 0
+        for node in self:
+            depth = stack.pop()
+            if depth > top:
+                top = depth
+            arity = _ARITY[node.name]
+            if arity:
+                stack.extend([depth + 1] * arity)
+        return top
+
+    def codes(self) -> list[int]:
+        """The prefix node codes of the tree (``nodes.parse(str(tree))``, without the string)."""
+        return [CODE_OF[node.name] for node in self]
 
 
 def ensure_creator_classes() -> tuple[type, type]:

@@ -171,3 +171,28 @@ def test_context_from_features():
     assert c[CX_STATE] == (((1 * 2 + 1) * 2 + 1) * 3 + 1) * 2 + 1
     assert (c[CX_ENEMY], c[CX_ALLY2], c[CX_BUILDING], c[CX_MTCA], c[CX_DETECTED], c[CX_IN_RANGE], c[CX_IDLE]) == \
         (1, 0, 1, MTCA_GO, 1, 1, 1)
+
+
+def test_scored_trees_height_and_codes_match_deap_and_the_parser():
+    import random
+
+    from bt_gp import toolbox
+    from bt_gp.primitives import ScoredTree
+
+    random.seed(3)
+    for ind in toolbox().population(60):
+        assert isinstance(ind, ScoredTree)
+        assert ind.height == gp.PrimitiveTree(ind).height
+        assert ind.codes() == parse(str(ind))
+        assert np.array_equal(compile_tree(ind.codes()), compile_tree(str(ind)))
+
+
+@pytest.mark.parametrize("codes,message", [
+    ([7, 0], "lacks children"),  # Selector2 with one child
+    ([0, 1], "not exactly one tree"),
+    ([11], "not a node code"),
+    ([], "not exactly one tree"),
+])
+def test_malformed_code_lists_are_rejected(codes, message):
+    with pytest.raises(BTSyntaxError, match=message):
+        compile_tree(codes)
