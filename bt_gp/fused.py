@@ -9,7 +9,7 @@ path.
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, Sequence
 
 import numpy as np
 from gymnasium.utils import seeding
@@ -188,9 +188,11 @@ class FusedEvaluator:
                          np.zeros((n_units, T.N_COMPONENTS), dtype=np.float64),
                          np.zeros(T.N_FEATURES, dtype=np.float32))
 
-    def play(self, tree: str | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True) -> EpisodeResult:
-        """One episode, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the same)."""
-        compiled = compile_tree(tree) if isinstance(tree, str) else tree
+    def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int,
+             reset_q: bool = True) -> EpisodeResult:
+        """One episode of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), seeded as
+        ``BTController.play(env, seed)`` seeds it (so the results are the same)."""
+        compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         np_random, _ = seeding.np_random(seed)
         engine_seed = int(np_random.integers(2**63 - 1))
         if self.random_start:
