@@ -111,13 +111,11 @@ def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
     codes in prefix order, row 1 the index just past each node's subtree (so a control node's children start at
     ``i + 1`` and follow each other via row 1); rows 2-4 are the scratch stack of ``gate.tick`` (kept in the tree so
     that ticking allocates nothing). A code list that is not exactly one tree raises BTSyntaxError."""
-    codes = parse(tree) if isinstance(tree, str) else list(tree)
+    codes = parse(tree) if isinstance(tree, str) else _checked_codes(tree)
     ends = [0] * len(codes)
     stack: list[int] = []  # ends of the subtrees to the right, the nearest on top
     for i in range(len(codes) - 1, -1, -1):
         code = codes[i]
-        if not (isinstance(code, (int, np.integer)) and 0 <= code < len(NAMES)):
-            raise BTSyntaxError(f"node {i}: {code!r} is not a node code (0-{len(NAMES) - 1}) in {codes}")
         end = i + 1
         if len(stack) < ARITY[code]:
             raise BTSyntaxError(f"node {i} ({NAMES[code]}) lacks children in the code list {codes}")
@@ -129,6 +127,16 @@ def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
         raise BTSyntaxError(f"the code list {codes} is not exactly one tree")
     zeros = [0] * len(codes)
     return np.array([codes, ends, zeros, zeros, zeros], dtype=np.int64)
+
+
+def _checked_codes(codes: Sequence[int]) -> list[int]:
+    """``codes`` as a list of Python ints, or BTSyntaxError unless it is a flat sequence of node codes."""
+    arr = np.asarray(codes)
+    if arr.size == 0:
+        return []
+    if arr.ndim != 1 or arr.dtype.kind not in "iu" or arr.min() < 0 or arr.max() >= len(NAMES):
+        raise BTSyntaxError(f"{codes!r} is not a list of node codes (integers 0-{len(NAMES) - 1})")
+    return arr.tolist()
 
 
 def to_string(codes: list[int]) -> str:

@@ -190,7 +190,9 @@ def test_scored_trees_height_and_codes_match_deap_and_the_parser():
 @pytest.mark.parametrize("codes,message", [
     ([7, 0], "lacks children"),  # Selector2 with one child
     ([0, 1], "not exactly one tree"),
-    ([11], "not a node code"),
+    ([11], "not a list of node codes"),
+    ([0.0], "not a list of node codes"),
+    ([[7, 0, 1]], "not a list of node codes"),
     ([], "not exactly one tree"),
 ])
 def test_malformed_code_lists_are_rejected(codes, message):
