@@ -50,7 +50,7 @@ def parse(text: str) -> list[int]:
     if not isinstance(text, str):
         raise BTSyntaxError(f"a BT string is required, got {type(text).__name__}")
     codes: list[int] = []
-    open_nodes: list[list] = []  # [children still expected, name, position] per open control node
+    open_nodes: list[list] = []  # [children still expected, code, position] per open control node
     expect = _NODE
     for m in _TOKEN.finditer(text):
         token, bad = m.groups()
@@ -59,8 +59,8 @@ def parse(text: str) -> list[int]:
         at = m.start(1)
         if expect == _OPEN:
             if token != "(":
-                _, name, start = open_nodes[-1]
-                raise BTSyntaxError(f"{name} at position {start} needs {_arity(name)} children in parentheses")
+                _, code, start = open_nodes[-1]
+                raise BTSyntaxError(f"{NAMES[code]} at position {start} needs {ARITY[code]} children in parentheses")
             expect = _NODE
         elif expect == _NODE:
             code = CODE_OF.get(token)
@@ -70,37 +70,35 @@ def parse(text: str) -> list[int]:
                 raise BTSyntaxError(f"unknown BT node {token!r} at position {at}; expected one of {', '.join(NAMES)}")
             codes.append(code)
             if ARITY[code]:
-                open_nodes.append([ARITY[code], token, at])
+                open_nodes.append([ARITY[code], code, at])
                 expect = _OPEN
             else:
                 expect = _AFTER_CHILD if open_nodes else _END
         elif expect == _AFTER_CHILD:
             node = open_nodes[-1]
             node[0] -= 1
-            if token == "," and node[0] > 0:
+            left, code, start = node
+            if token == "," and left > 0:
                 expect = _NODE
-            elif token == ")" and node[0] == 0:
+            elif token == ")" and left == 0:
                 open_nodes.pop()
                 expect = _AFTER_CHILD if open_nodes else _END
             elif token == ",":
-                raise BTSyntaxError(f"{node[1]} at position {node[2]} takes exactly {_arity(node[1])} children in "
+                raise BTSyntaxError(f"{NAMES[code]} at position {start} takes exactly {ARITY[code]} children in "
                                     f"{text!r}")
             else:
-                raise BTSyntaxError(f"{node[1]} at position {node[2]} needs {_arity(node[1])} children, found "
-                                    f"{_arity(node[1]) - node[0]} in {text!r}")
+                raise BTSyntaxError(f"{NAMES[code]} at position {start} needs {ARITY[code]} children, found "
+                                    f"{ARITY[code] - left} in {text!r}")
         else:
             raise BTSyntaxError(f"trailing text after the tree at position {at} in {text!r}")
     if expect != _END:
         if not open_nodes:
             raise BTSyntaxError(f"unexpected end of BT string {text!r}")
-        left, name, start = open_nodes[-1]
-        found = _arity(name) - left + (1 if expect == _AFTER_CHILD else 0)
-        raise BTSyntaxError(f"{name} at position {start} needs {_arity(name)} children, found {found} in {text!r}")
+        left, code, start = open_nodes[-1]
+        found = ARITY[code] - left + (1 if expect == _AFTER_CHILD else 0)
+        raise BTSyntaxError(f"{NAMES[code]} at position {start} needs {ARITY[code]} children, found {found} in "
+                            f"{text!r}")
     return codes
-
-
-def _arity(name: str) -> int:
-    return ARITY[CODE_OF[name]]
 
 
 NODE, NEXT, LEFT = 2, 3, 4  # compiled-tree rows of the tick's scratch stack

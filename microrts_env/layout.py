@@ -54,16 +54,15 @@ U_FIELDS = 25
 # stamp, kept just past the board); starting a new marking round is one increment, not a clear of every cell.
 GR_TERRAIN = 0  # 0 free, 1 wall
 GR_OCC = 1  # index of the unit in the cell, -1 if empty
-GR_CLOSED_AT = 2  # stamp plane: cells the current pathfinder search has closed
 GR_RU = 3  # stamp plane: cells claimed by earlier desires of the deciding player (AbstractionLayerAI ru)
 GR_RESERVED = 4  # stamp plane: in-progress move reservations plus accepted desires (PlayerAction resource usage)
 # pathfinder work arrays: GR_OPEN / GR_PARENT the opened entries (cell, parent), GR_BELOW the next entry down in
 # A*'s per-f stack, GR_CLOSED each closed cell's parent, GR_COST each opened cell's path cost, GR_BUCKET the top
 # entry of the stack of each f (indexed by f, up to cells + width + height)
-GR_OPEN, GR_BELOW, GR_PARENT, GR_CLOSED, GR_COST, GR_BUCKET = 5, 6, 7, 8, 9, 12
-GR_SEEN = 10  # stamp plane: cells the current search has opened or closed
+GR_BUCKET, GR_OPEN, GR_BELOW, GR_PARENT, GR_CLOSED, GR_COST = 2, 5, 6, 7, 8, 9
+GR_SEEN = 10  # stamp plane: cells the current search has opened
 GR_ORDER = 11  # scratch: unit indices sorted by abstract-action insertion order / ready-to-execute order
-GRID_ROWS = 13
+GRID_ROWS = 12
 
 # ---- scalars ---------------------------------------------------------------------------------------------------
 G_TIME = 0

@@ -2,9 +2,10 @@
 
 Both search the 4-connected grid from the unit's cell for the first *popped* cell within squared Euclidean distance
 ``range**2`` of the target cell, expanding neighbours in the order up, right, down, left, and return the direction of
-the first step (-1 when no cell in range is reachable or the start is already in range). A cell is passable when it is ``GameState.free`` (no wall, no unit, not reserved
-by an in-progress move: ``GR_RESERVED``) and not claimed by the deciding player's earlier desires this cycle
-(``GR_RU``). Opened and closed cells are stamp marks, so a search starts without clearing the board.
+the first step (-1 when no cell in range is reachable or the start is already in range). A cell is passable when it
+is ``GameState.free`` (no wall, no unit, not reserved by an in-progress move: ``GR_RESERVED``) and not claimed by
+the deciding player's earlier desires this cycle (``GR_RU``). Opened cells are stamp marks, so a search starts
+without clearing the board.
 """
 
 from __future__ import annotations
@@ -13,8 +14,8 @@ import numpy as np
 
 from ._jit import kernel, leaf_kernel
 from .engine import new_round
-from .layout import (DOWN, GR_BELOW, GR_BUCKET, GR_CLOSED, GR_CLOSED_AT, GR_COST, GR_OCC, GR_OPEN, GR_PARENT,
-                     GR_RESERVED, GR_RU, GR_SEEN, GR_TERRAIN, LEFT, PF_BFS, RIGHT, UP)
+from .layout import (DOWN, GR_BELOW, GR_BUCKET, GR_CLOSED, GR_COST, GR_OCC, GR_OPEN, GR_PARENT, GR_RESERVED,
+                     GR_RU, GR_SEEN, GR_TERRAIN, LEFT, PF_BFS, RIGHT, UP)
 
 
 @leaf_kernel
@@ -56,9 +57,7 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
     of the reference interpreter's time)."""
     cells = w * h
     new_round(grid, GR_SEEN, cells)
-    new_round(grid, GR_CLOSED_AT, cells)
     seen = grid[GR_SEEN, cells]
-    closed = grid[GR_CLOSED_AT, cells]
     reserved = grid[GR_RESERVED, cells]
     claimed = grid[GR_RU, cells]
     start = sx + sy * w
@@ -85,11 +84,8 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
                 return -1
             k = grid[GR_BUCKET, f_min]
             grid[GR_BUCKET, f_min] = grid[GR_BELOW, k]
-        pos = grid[GR_OPEN, k]
-        if grid[GR_CLOSED_AT, pos] == closed:
-            continue
+        pos = grid[GR_OPEN, k]  # popped once: a cell is opened at most once, so it is never closed twice
         grid[GR_CLOSED, pos] = grid[GR_PARENT, k]
-        grid[GR_CLOSED_AT, pos] = closed
         x = pos % w
         y = pos // w
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:

@@ -80,8 +80,9 @@ class GameState:
         pa = np.zeros((2, n, L.PA_FIELDS), dtype=np.int32)
         # at most one attack per unit completes in a cycle
         events = np.zeros((n, L.E_FIELDS), dtype=np.int32)
-        glob[L.G_RNG:L.G_RNG + N_WORDS] = seed_words(seed)
-        return cls(scenario, units, grid, glob, utt, pa, events)
+        state = cls(scenario, units, grid, glob, utt, pa, events)
+        state.seed(seed)
+        return state
 
     # ---- read-only views used by the trace writer, the envs and tests -------------------------------------------
     @property
