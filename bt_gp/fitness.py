@@ -14,9 +14,20 @@ from .nodes import compile_tree, to_string
 from .shim import BTController, GateConfig, make_env
 
 
+HELDOUT_STREAM = 0x7E57_5EED
+"""The tag of the held-out stream: evolution seeds come from ``derive_seed(run seed, generation, index)`` with
+generation < ``HELDOUT_STREAM`` (``Config`` enforces it), so held-out episodes are never episodes evolution saw."""
+
+
 def derive_seed(*parts: int) -> int:
     """A 63-bit seed from integers (run seed, generation, index, ...) via ``numpy.random.SeedSequence``."""
     return int(np.random.SeedSequence([int(p) for p in parts]).generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+def heldout_seed(run_seed: int, k: int) -> int:
+    """The seed of held-out episode ``k`` of a run seeded ``run_seed`` (an env ``reset(seed=...)`` seed, or the
+    ``seed`` of a one-episode ``evaluate_tree``), from a stream that evolution never uses."""
+    return derive_seed(run_seed, HELDOUT_STREAM, k)
 
 
 @dataclass
