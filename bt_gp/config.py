@@ -22,7 +22,7 @@ from typing import Any, Mapping
 from microrts_env import layout as L
 from microrts_env.tactical import COMPONENT_NAMES
 
-from .gate import THRESHOLDS
+from .gate import CREDITS, FALLBACKS, THRESHOLDS
 from .shim import GateConfig
 
 
@@ -240,6 +240,8 @@ def _validate(c: Config) -> None:
     _check(0 <= r.epsilon <= 1, f"rl.epsilon must be in [0, 1], got {r.epsilon}")
     _check(0 <= r.theta_factor <= 1, f"rl.theta_factor must be in [0, 1], got {r.theta_factor}")
     _check(r.threshold in THRESHOLDS, f"rl.threshold must be one of {THRESHOLDS}, got {r.threshold!r}")
+    _check(r.credit in CREDITS, f"rl.credit must be one of {CREDITS}, got {r.credit!r}")
+    _check(r.fallback in FALLBACKS, f"rl.fallback must be one of {FALLBACKS}, got {r.fallback!r}")
 
 
 def _toml_value(v: Any) -> str:

@@ -23,29 +23,34 @@ from microrts_env.prng import seed_words
 from microrts_env.scenario import Scenario
 from microrts_env.state import GameState
 
-from .gate import CX_IDLE, CX_STATE, N_CONTEXT, N_KEYS, N_STATES, THRESHOLDS, context_from_features, td_update, tick
+from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
+                   context_from_features, td_update_keys, tick)
 from .nodes import compile_tree
 from .shim import EpisodeResult, GateConfig
 
 
-W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEY, W_FRESH = range(5)  # columns of play_episode's ``work``
+W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_FRESH = range(5)  # columns of play_episode's ``work``
 W_FIELDS = 5
 
 
 @kernel
 def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
                  events: np.ndarray, opponent: int, max_cycles: int, agents: np.ndarray, n_enemy0: int,
-                 n_ally0: int, weights: np.ndarray, tree: np.ndarray, gate: bool, epsilon: float, factor: float,
-                 mode: int, alpha: float, gamma: float, gate_rng: np.ndarray, q: np.ndarray, totals: np.ndarray,
-                 work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray, hp: np.ndarray, waiting: np.ndarray,
-                 comps: np.ndarray, feat: np.ndarray) -> tuple:
-    """Play one episode from the state given (time 0) to its end; component sums go to ``totals``.
-    Returns (f_base, total_reward, cycles, winner).
+                 n_ally0: int, weights: np.ndarray, tree: np.ndarray, p: np.ndarray, gate_rng: np.ndarray,
+                 q: np.ndarray, totals: np.ndarray, work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray,
+                 hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray, feat: np.ndarray,
+                 no_log: np.ndarray) -> tuple:
+    """Play one episode from the state given (time 0) to its end with gate parameters ``p``
+    (``GateConfig.params()``); component sums go to ``totals``. Returns (f_base, total_reward, cycles, winner).
 
     Scratch (overwritten, so the kernel allocates nothing): ``work`` int64[n_agents, W_FIELDS] per-agent loop
     state, ``ctxs`` int64[n_agents, N_CONTEXT] (agent i's context as of the last cycle), ``ctx`` int64[N_CONTEXT]
     (the context being built), ``hp`` / ``waiting`` int64[n_units] (``tactical.snapshot_tick``), ``comps``
-    float64[n_units, N_COMPONENTS] (``tactical.tick_rewards``), ``feat`` float32[N_FEATURES]."""
+    float64[n_units, N_COMPONENTS] (``tactical.tick_rewards``), ``feat`` float32[N_FEATURES], ``no_log`` a
+    zero-row decision log (``gate.tick``)."""
+    gate = p[P_ENABLED] != 0.0
+    alpha = p[P_ALPHA]
+    gamma = p[P_GAMMA]
     n = glob[L.G_N]
     w = glob[L.G_W]
     h = glob[L.G_H]
@@ -54,7 +59,7 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
         work[i, W_ACTIVE] = 1
         work[i, W_ACTION] = -1
         work[i, W_PREV_STATE] = 0
-        work[i, W_PREV_KEY] = -1
+        work[i, W_PREV_KEYS] = 0
         work[i, W_FRESH] = 0
     for c in range(T.N_COMPONENTS):
         totals[c] = 0.0
@@ -69,14 +74,14 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             if work[i, W_FRESH] == 1:
                 for f in range(N_CONTEXT):
                     ctx[f] = ctxs[i, f]
-            elif units[u, L.U_A_TYPE] == L.A_IDLE or (gate and work[i, W_PREV_KEY] >= 0):
+            elif units[u, L.U_A_TYPE] == L.A_IDLE or (gate and work[i, W_PREV_KEYS] != 0):
                 T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
                 context_from_features(feat, w, h, ctx)
             else:  # busy, and no TD update needs its state: the shim computes a context that nothing uses
                 continue
             if ctx[CX_IDLE] == 1:
-                a, k = tick(tree, ctx, q, gate, epsilon, factor, mode, gate_rng)
-                work[i, W_PREV_KEY] = k if a >= 0 else -1
+                a, mask, _ = tick(tree, ctx, q, p, gate_rng, no_log)
+                work[i, W_PREV_KEYS] = mask
                 work[i, W_ACTION] = a
             work[i, W_PREV_STATE] = ctx[CX_STATE]
         t = glob[L.G_TIME]
@@ -96,8 +101,8 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
                         for c in range(T.N_COMPONENTS):
                             totals[c] += comps[agents[i], c]
                         s_prev = work[i, W_PREV_STATE]
-                        if gate and work[i, W_PREV_KEY] >= 0:
-                            td_update(q, s_prev, work[i, W_PREV_KEY], r, s_prev, alpha, gamma)
+                        if gate and work[i, W_PREV_KEYS] != 0:
+                            td_update_keys(q, s_prev, work[i, W_PREV_KEYS], r, s_prev, alpha, gamma, False)
             glob[L.G_TIME] = end
             if end >= max_cycles:
                 break
@@ -123,15 +128,19 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             for c in range(T.N_COMPONENTS):
                 totals[c] += comps[u, c]
             work[i, W_FRESH] = 0
-            tracked = gate and work[i, W_PREV_KEY] >= 0  # the TD update needs the unit's new state
-            if units[u, L.U_ALIVE] == 1 and (tracked or units[u, L.U_A_TYPE] == L.A_IDLE):
+            tracked = gate and work[i, W_PREV_KEYS] != 0  # a TD update is due
+            alive = units[u, L.U_ALIVE] == 1
+            if alive and not over and (tracked or units[u, L.U_A_TYPE] == L.A_IDLE):
                 T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
                 context_from_features(feat, w, h, ctx)
                 for f in range(N_CONTEXT):
                     ctxs[i, f] = ctx[f]
                 work[i, W_FRESH] = 1
                 if tracked:
-                    td_update(q, work[i, W_PREV_STATE], work[i, W_PREV_KEY], r, ctx[CX_STATE], alpha, gamma)
+                    td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, ctx[CX_STATE], alpha, gamma,
+                                   False)
+            elif tracked:  # the unit died or the game is over: a terminal update, no bootstrap
+                td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, alpha, gamma, True)
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
                 work[i, W_ACTIVE] = 0
@@ -186,7 +195,8 @@ class FusedEvaluator:
                          np.zeros(n_units, dtype=np.int64),
                          np.zeros(n_units, dtype=np.int64),
                          np.zeros((n_units, T.N_COMPONENTS), dtype=np.float64),
-                         np.zeros(T.N_FEATURES, dtype=np.float32))
+                         np.zeros(T.N_FEATURES, dtype=np.float32),
+                         np.zeros((0, LOG_FIELDS), dtype=np.float64))
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int,
              reset_q: bool = True) -> EpisodeResult:
@@ -206,8 +216,7 @@ class FusedEvaluator:
         s = state
         f_base, total, length, winner = play_episode(
             s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent, self.max_cycles, self.agents,
-            self.n_enemy0, len(self.agents), self.weights, compiled, gate.enabled, gate.epsilon, gate.theta_factor,
-            THRESHOLDS.index(gate.threshold), gate.alpha, gate.gamma, seed_words([seed, 1]), self.q,
+            self.n_enemy0, len(self.agents), self.weights, compiled, gate.params(), seed_words([seed, 1]), self.q,
             self.totals, *self._scratch)
         sums = self.totals.tolist()
         return EpisodeResult(float(f_base), float(total), dict(zip(T.COMPONENT_NAMES, sums)), int(length),

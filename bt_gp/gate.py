@@ -16,13 +16,30 @@ import numpy as np
 from microrts_env._jit import kernel, leaf_kernel
 from microrts_env.prng import uniform
 
-from .nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, LEFT, MTCA, NEXT, NODE, SEL2, SEL3
+from .nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, LEFT, LOGROW, MTCA, NEXT, NODE, SEL2, SEL3
 
 N_STATES = 72
 N_KEYS = 7
 SUCCESS, FAILURE, RUNNING = 0, 1, 2
+STATUS_NAMES = ("success", "failure", "running")
 THRESHOLD_PAPER, THRESHOLD_RELATIVE = 0, 1
 THRESHOLDS = ("paper", "relative")
+CREDIT_DECIDER, CREDIT_NOMINATED, CREDIT_LAST = 0, 1, 2
+CREDITS = ("decider", "nominated", "last")
+FALLBACK_FAILURE, FALLBACK_CANCEL = 0, 1
+FALLBACKS = ("failure", "cancel")
+
+# gate parameter vector (``GateConfig.params()``)
+P_ENABLED, P_EPSILON, P_FACTOR, P_THRESHOLD, P_CREDIT, P_GATE_CONDITIONS, P_FALLBACK, P_ALPHA, P_GAMMA = range(9)
+N_PARAMS = 9
+
+# decision log rows (``tick``'s ``log``): node index, status (-1 while a control node runs), gate key (-1 for
+# control nodes), outcome, q_sel and theta (0 unless judged)
+LG_NODE, LG_STATUS, LG_KEY, LG_OUTCOME, LG_Q_SEL, LG_THETA = range(6)
+LOG_FIELDS = 6
+OUT_UNGATED, OUT_EXPLORE, OUT_PASS, OUT_BLOCK, OUT_FALLBACK = -1, 0, 1, 2, 3
+OUTCOME_NAMES = {OUT_UNGATED: "ungated", OUT_EXPLORE: "explore", OUT_PASS: "pass", OUT_BLOCK: "block",
+                 OUT_FALLBACK: "fallback"}
 
 # context vector fields
 CX_STATE, CX_ENEMY, CX_ALLY2, CX_BUILDING, CX_MTCA, CX_DETECTED, CX_IN_RANGE, CX_IDLE = range(8)
@@ -85,89 +102,160 @@ def execute_terminal(code: int, ctx: np.ndarray) -> tuple:
 @leaf_kernel
 def threshold(q_max: float, factor: float, mode: int) -> float:
     """Algorithm 1's theta: ``factor * q_max`` (paper; above q_max when every Q is negative), or with
-    ``relative`` mode ``q_max - (1 - factor) * |q_max|`` (equal for q_max >= 0, and below q_max otherwise)."""
+    ``relative`` mode ``q_max - (1 - factor) * |q_max|`` (equal for q_max >= 0, and below q_max otherwise). All
+    Q-values of a state can be negative only where every key of it is credited (``credit = "nominated"``)."""
     if mode == THRESHOLD_RELATIVE:
         return q_max - (1.0 - factor) * abs(q_max)
     return factor * q_max
 
 
+@leaf_kernel
+def _log(log: np.ndarray, n: int, node: int, status: int, key: int, outcome: int, q_sel: float,
+         theta: float) -> int:
+    """Append one decision row to ``log`` (if it has room; a zero-row log records nothing); the new count."""
+    if n < log.shape[0]:
+        log[n, LG_NODE] = node
+        log[n, LG_STATUS] = status
+        log[n, LG_KEY] = key
+        log[n, LG_OUTCOME] = outcome
+        log[n, LG_Q_SEL] = q_sel
+        log[n, LG_THETA] = theta
+        return n + 1
+    return n
+
+
 @kernel
-def gated_terminal(code: int, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilon: float, factor: float,
-                   mode: int, rng: np.ndarray) -> tuple:
-    """Algorithm 1 for a BT-nominated terminal: (status, action, deciding key). Without the gate the terminal
-    simply executes. With it, the terminal runs if ``rand() < epsilon`` or ``Q(s, a*) >= theta``; on FAILURE with an
-    enemy detected the fallback ACE (enemy in range) or MTCA runs instead."""
+def gated_terminal(code: int, node: int, ctx: np.ndarray, q: np.ndarray, p: np.ndarray, rng: np.ndarray,
+                   log: np.ndarray, n_log: int) -> tuple:
+    """Algorithm 1 for the BT-nominated terminal ``code`` (node ``node`` of the tree): (status, action, deciding
+    key, whether the gate judged it, new log count). Without the gate (or for a condition when
+    ``gate_conditions`` is off) the terminal simply executes. With it, the terminal runs if ``rand() < epsilon``
+    or ``Q(s, a*) >= theta``; the fallback ACE (enemy in range) or MTCA runs instead when an enemy is detected and
+    the terminal FAILED (``fallback = "failure"``, Algorithm 1 lines 11-14) or the gate cancelled it
+    (``"cancel"``, the paper's prose). Each judgement and fallback is a row of ``log`` (``LOG_FIELDS``)."""
     key = KEY_OF_CODE[code]
-    if not gate:
+    if p[P_ENABLED] == 0.0 or (code >= CFE and p[P_GATE_CONDITIONS] == 0.0):
         status, action = execute_terminal(code, ctx)
-        return status, action, key
+        n_log = _log(log, n_log, node, status, key, OUT_UNGATED, 0.0, 0.0)
+        return status, action, key, False, n_log
     s = ctx[CX_STATE]
     q_max = q[s, 0]
     for k in range(1, N_KEYS):
         if q[s, k] > q_max:
             q_max = q[s, k]
-    explore = uniform(rng, 0) < epsilon
+    theta = threshold(q_max, p[P_FACTOR], int(p[P_THRESHOLD]))
+    q_sel = q[s, key]
+    explore = uniform(rng, 0) < p[P_EPSILON]
     status = FAILURE
     action = -1
-    if explore or q[s, key] >= threshold(q_max, factor, mode):
+    cancelled = not explore and q_sel < theta
+    if cancelled:
+        n_log = _log(log, n_log, node, status, key, OUT_BLOCK, q_sel, theta)
+    else:
         status, action = execute_terminal(code, ctx)
-    if status == FAILURE and ctx[CX_DETECTED] == 1:
+        n_log = _log(log, n_log, node, status, key, OUT_EXPLORE if explore else OUT_PASS, q_sel, theta)
+    fails = cancelled if p[P_FALLBACK] == FALLBACK_CANCEL else status == FAILURE
+    if fails and ctx[CX_DETECTED] == 1:
         fb = ACE if ctx[CX_IN_RANGE] == 1 else MTCA
         status, action = execute_terminal(fb, ctx)
         key = KEY_OF_CODE[fb]
-    return status, action, key
+        n_log = _log(log, n_log, node, status, key, OUT_FALLBACK, q_sel, theta)
+    return status, action, key, True, n_log
 
 
 @kernel
-def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, gate: bool, epsilon: float, factor: float, mode: int,
-         rng: np.ndarray) -> tuple:
-    """Tick a compiled tree (``nodes.compile_tree``) once for an idle unit: (tactical action or -1, deciding key or
-    -1). Selector returns its first child that does not fail, Sequence its first child that does not succeed;
-    RUNNING (an issued order) ends the tick. ``rng`` holds the gate's PRNG words (``microrts_env.prng``)."""
-    # explicit stack in the tree's scratch rows: NODE node index, NEXT next child index, LEFT children left
-    sp = 0
+def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, p: np.ndarray, rng: np.ndarray,
+         log: np.ndarray) -> tuple:
+    """Tick a compiled tree (``nodes.compile_tree``) once for an idle unit with gate parameters ``p``
+    (``GateConfig.params()``): (tactical action or -1, credit mask, rows written to ``log``). Selector returns its
+    first child that does not fail, Sequence its first child that does not succeed; RUNNING (an issued order) ends
+    the tick. The credit mask has bit k set for every gate key k that the next TD updates credit (``credit``:
+    ``decider`` = the key that issued the order, none without one; ``nominated`` = every terminal the gate judged
+    in this tick, and the decider; ``last`` = the last terminal the gate judged). ``rng`` holds the gate's PRNG
+    words (``microrts_env.prng``); ``log`` gets one row per node visited (control nodes on entry, their status
+    filled in when they return) and per gate judgement (``LOG_FIELDS``), a zero-row array logs nothing."""
+    # explicit stack in the tree's scratch rows: NODE node index, NEXT next child index, LEFT children left,
+    # LOGROW the node's log row
     ret = -1
     action = -1
     key = -1
+    nominated = 0
+    last = -1
+    n_log = 0
     code = tree[0, 0]
     if ARITY[code] == 0:
-        status, action, key = gated_terminal(code, ctx, q, gate, epsilon, factor, mode, rng)
-        return (action, key) if status == RUNNING else (-1, -1)
-    tree[NODE, 0] = 0
-    tree[NEXT, 0] = 1
-    tree[LEFT, 0] = ARITY[code]
-    sp = 1
-    while sp > 0:
-        top = sp - 1
-        code = tree[0, tree[NODE, top]]
-        if ret >= 0:
-            selector = code == SEL2 or code == SEL3
-            tree[LEFT, top] -= 1
-            if (selector and ret != FAILURE) or (not selector and ret != SUCCESS) or tree[LEFT, top] == 0:
-                sp -= 1  # this node returns ret (its last child's status when all were tried)
-                continue
-        c = tree[NEXT, top]
-        tree[NEXT, top] = tree[1, c]
-        child = tree[0, c]
-        if ARITY[child] == 0:
-            ret, action, key = gated_terminal(child, ctx, q, gate, epsilon, factor, mode, rng)
-            if ret == RUNNING:
-                return action, key
-        else:
-            tree[NODE, sp] = c
-            tree[NEXT, sp] = c + 1
-            tree[LEFT, sp] = ARITY[child]
-            sp += 1
-            ret = -1
-    return -1, -1
+        ret, action, key, judged, n_log = gated_terminal(code, 0, ctx, q, p, rng, log, n_log)
+        if judged:
+            nominated = 1 << KEY_OF_CODE[code]
+            last = KEY_OF_CODE[code]
+    else:
+        tree[NODE, 0] = 0
+        tree[NEXT, 0] = 1
+        tree[LEFT, 0] = ARITY[code]
+        tree[LOGROW, 0] = n_log
+        n_log = _log(log, n_log, 0, -1, -1, OUT_UNGATED, 0.0, 0.0)
+        sp = 1
+        while sp > 0:
+            top = sp - 1
+            code = tree[0, tree[NODE, top]]
+            if ret >= 0:
+                selector = code == SEL2 or code == SEL3
+                tree[LEFT, top] -= 1
+                if (selector and ret != FAILURE) or (not selector and ret != SUCCESS) or tree[LEFT, top] == 0:
+                    if tree[LOGROW, top] < log.shape[0]:
+                        log[tree[LOGROW, top], LG_STATUS] = ret
+                    sp -= 1  # this node returns ret (its last child's status when all were tried)
+                    continue
+            c = tree[NEXT, top]
+            tree[NEXT, top] = tree[1, c]
+            child = tree[0, c]
+            if ARITY[child] == 0:
+                ret, action, key, judged, n_log = gated_terminal(child, c, ctx, q, p, rng, log, n_log)
+                if judged:
+                    nominated |= 1 << KEY_OF_CODE[child]
+                    last = KEY_OF_CODE[child]
+                if ret == RUNNING:
+                    for j in range(sp):  # the order ends the tick: every open control node returns RUNNING
+                        if tree[LOGROW, j] < log.shape[0]:
+                            log[tree[LOGROW, j], LG_STATUS] = RUNNING
+                    break
+            else:
+                tree[NODE, sp] = c
+                tree[NEXT, sp] = c + 1
+                tree[LEFT, sp] = ARITY[child]
+                tree[LOGROW, sp] = n_log
+                n_log = _log(log, n_log, c, -1, -1, OUT_UNGATED, 0.0, 0.0)
+                sp += 1
+                ret = -1
+    if ret != RUNNING:
+        action = -1
+    credit = int(p[P_CREDIT])
+    mask = 0
+    if credit == CREDIT_LAST:
+        if last >= 0:
+            mask = 1 << last
+    elif action >= 0:
+        mask = 1 << key
+        if credit == CREDIT_NOMINATED:
+            mask |= nominated
+    elif credit == CREDIT_NOMINATED:
+        mask = nominated
+    return action, mask, n_log
 
 
 @leaf_kernel
-def td_update(q: np.ndarray, s_prev: int, k_prev: int, reward: float, s_now: int, alpha: float,
-              gamma: float) -> None:
-    """``Q(s,a) += alpha * (r + gamma * max_a' Q(s',a') - Q(s,a))`` (the paper's Eq. 7)."""
-    best = q[s_now, 0]
-    for k in range(1, N_KEYS):
-        if q[s_now, k] > best:
-            best = q[s_now, k]
-    q[s_prev, k_prev] += alpha * (reward + gamma * best - q[s_prev, k_prev])
+def td_update_keys(q: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, alpha: float,
+                   gamma: float, terminal: bool) -> None:
+    """Eq. 7 for every key whose bit is set in ``mask``, all against the same target ``r + gamma * max_a'
+    Q(s', a')`` (taken before any of them changes); ``terminal`` (the unit died, or the game is over): target
+    ``r``, no bootstrap."""
+    target = reward
+    if not terminal:
+        best = q[s_now, 0]
+        for k in range(1, N_KEYS):
+            if q[s_now, k] > best:
+                best = q[s_now, k]
+        target += gamma * best
+    for k in range(N_KEYS):
+        if (mask >> k) & 1:
+            q[s_prev, k] += alpha * (target - q[s_prev, k])

@@ -101,13 +101,13 @@ def parse(text: str) -> list[int]:
     return codes
 
 
-NODE, NEXT, LEFT = 2, 3, 4  # compiled-tree rows of the tick's scratch stack
+NODE, NEXT, LEFT, LOGROW = 2, 3, 4, 5  # compiled-tree rows of the tick's scratch stack
 
 
 def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
-    """The compiled form ``int64[5, n]`` of a BT string or of its prefix node codes (:func:`parse`): row 0 node
+    """The compiled form ``int64[6, n]`` of a BT string or of its prefix node codes (:func:`parse`): row 0 node
     codes in prefix order, row 1 the index just past each node's subtree (so a control node's children start at
-    ``i + 1`` and follow each other via row 1); rows 2-4 are the scratch stack of ``gate.tick`` (kept in the tree so
+    ``i + 1`` and follow each other via row 1); rows 2-5 are the scratch stack of ``gate.tick`` (kept in the tree so
     that ticking allocates nothing). A code list that is not exactly one tree raises BTSyntaxError."""
     codes = parse(tree) if isinstance(tree, str) else _checked_codes(tree)
     ends = [0] * len(codes)
@@ -124,7 +124,7 @@ def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
     if len(stack) != 1:
         raise BTSyntaxError(f"the code list {codes} is not exactly one tree")
     zeros = [0] * len(codes)
-    return np.array([codes, ends, zeros, zeros, zeros], dtype=np.int64)
+    return np.array([codes, ends, zeros, zeros, zeros, zeros], dtype=np.int64)
 
 
 def _checked_codes(codes: Sequence[int]) -> list[int]:

@@ -19,7 +19,9 @@ import microrts_env
 from microrts_env.prng import seed_words
 from microrts_env.tactical import COMPONENT_NAMES
 
-from .gate import CX_IDLE, CX_STATE, N_CONTEXT, N_KEYS, N_STATES, THRESHOLDS, context_from_features, td_update, tick
+from .gate import (CREDITS, CX_IDLE, CX_STATE, FALLBACKS, LOG_FIELDS, N_CONTEXT, N_KEYS, N_PARAMS, N_STATES,
+                   P_ALPHA, P_CREDIT, P_ENABLED, P_EPSILON, P_FACTOR, P_FALLBACK, P_GAMMA, P_GATE_CONDITIONS,
+                   P_THRESHOLD, THRESHOLDS, context_from_features, td_update_keys, tick)
 from .nodes import compile_tree
 
 
@@ -27,7 +29,14 @@ from .nodes import compile_tree
 class GateConfig:
     """The Q-learning gate: ``enabled`` (GP+RL) or off (GP-only), TD(0) ``alpha``/``gamma``, exploration
     ``epsilon``, ``theta_factor`` (0.78), ``threshold`` (``"paper"`` = factor * q_max, ``"relative"`` =
-    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes)."""
+    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes).
+
+    The readings of what the paper leaves open (``gate.tick``): ``credit``, the keys a unit's TD updates credit
+    after a tick (``"decider"``: the key whose terminal issued the order; ``"nominated"``: every terminal the gate
+    judged in the tick; ``"last"``: the last one it judged); ``gate_conditions`` (condition terminals go through
+    the gate, as the paper's 7-key table implies, or are plain predicates); ``fallback``, when lines 11-14 of
+    Algorithm 1 fire with an enemy detected (``"failure"``: on any FAILURE, as the pseudo-code; ``"cancel"``: only
+    when the gate cancelled the terminal, as the prose)."""
 
     enabled: bool = True
     alpha: float = 0.1
@@ -36,6 +45,23 @@ class GateConfig:
     theta_factor: float = 0.78
     threshold: str = "paper"
     carry_q: bool = False
+    credit: str = "nominated"
+    gate_conditions: bool = True
+    fallback: str = "failure"
+
+    def params(self) -> np.ndarray:
+        """The kernels' parameter vector (``gate.P_*`` indices)."""
+        p = np.zeros(N_PARAMS, dtype=np.float64)
+        p[P_ENABLED] = self.enabled
+        p[P_EPSILON] = self.epsilon
+        p[P_FACTOR] = self.theta_factor
+        p[P_THRESHOLD] = THRESHOLDS.index(self.threshold)
+        p[P_CREDIT] = CREDITS.index(self.credit)
+        p[P_GATE_CONDITIONS] = self.gate_conditions
+        p[P_FALLBACK] = FALLBACKS.index(self.fallback)
+        p[P_ALPHA] = self.alpha
+        p[P_GAMMA] = self.gamma
+        return p
 
 
 @dataclass
@@ -64,18 +90,21 @@ class BTController:
     def __post_init__(self) -> None:
         self.compiled = compile_tree(self.tree)
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
-        self._mode = THRESHOLDS.index(self.gate.threshold)
+        self._params = self.gate.params()
         self._ctx = np.zeros(N_CONTEXT, dtype=np.int64)
+        self._log = np.zeros((2 * self.compiled.shape[1], LOG_FIELDS), dtype=np.float64)
 
     def reset(self) -> None:
         """Zero the Q-table (Baldwinian: nothing learned is kept), unless ``carry_q``."""
         if not self.gate.carry_q:
             self.q[:] = 0.0
 
-    def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None) -> EpisodeResult:
+    def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None,
+             decisions: Callable[[str, np.ndarray], None] | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
         from a PRNG seeded with ``[seed, 1]`` (``microrts_env.prng.seed_words``). ``observer(env)`` is called after
-        the reset and every step."""
+        the reset and every step; ``decisions(agent, rows)`` after every tick of the tree, with the tick's decision
+        log (``gate.tick``: one row per node visited and per gate judgement, ``gate.LOG_FIELDS`` columns)."""
         self.reset()
         rng = seed_words([seed, 1])
         w, h = env.scenario.width, env.scenario.height
@@ -85,7 +114,7 @@ class BTController:
         if observer:
             observer(env)
         prev_state: dict[str, int] = {}
-        prev_key: dict[str, int] = {a: -1 for a in env.possible_agents}
+        prev_keys: dict[str, int] = {a: 0 for a in env.possible_agents}  # credit masks (gate.tick)
         totals = np.zeros(len(COMPONENT_NAMES))
         infos: dict[str, Any] = {}
         while env.agents:
@@ -93,20 +122,26 @@ class BTController:
             for agent in env.agents:
                 context_from_features(obs[agent]["observation"], w, h, ctx)
                 if ctx[CX_IDLE] == 1:
-                    action, key = tick(self.compiled, ctx, self.q, g.enabled, g.epsilon, g.theta_factor,
-                                       self._mode, rng)
-                    prev_key[agent] = int(key) if action >= 0 else -1
+                    action, mask, n_log = tick(self.compiled, ctx, self.q, self._params, rng, self._log)
+                    prev_keys[agent] = int(mask)
                     if action >= 0:
                         actions[agent] = int(action)
+                    if decisions:
+                        decisions(agent, self._log[:n_log].copy())
                 prev_state[agent] = int(ctx[CX_STATE])
             obs, rewards, terminations, _, infos = env.step(actions)
             if observer:
                 observer(env)
             for agent, r in rewards.items():
                 totals += [infos[agent]["reward_components"][c] for c in COMPONENT_NAMES]
-                if g.enabled and prev_key[agent] >= 0 and infos[agent]["alive"]:
-                    context_from_features(obs[agent]["observation"], w, h, ctx)
-                    td_update(self.q, prev_state[agent], prev_key[agent], r, int(ctx[CX_STATE]), g.alpha, g.gamma)
+                if g.enabled and prev_keys[agent]:
+                    terminal = bool(terminations[agent])  # died, or the game is over: nothing to bootstrap from
+                    s_now = 0
+                    if not terminal:
+                        context_from_features(obs[agent]["observation"], w, h, ctx)
+                        s_now = int(ctx[CX_STATE])
+                    td_update_keys(self.q, prev_state[agent], prev_keys[agent], r, s_now, g.alpha, g.gamma,
+                                   terminal)
         ep = next(iter(infos.values()))["episode"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
         sums = totals.tolist()

@@ -9,11 +9,14 @@ from deap import gp
 from bt_gp import BTSyntaxError
 from bt_gp.gate import (CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IDLE, CX_IN_RANGE, CX_MTCA, CX_STATE,
                         FAILURE, MTCA_ADJACENT, MTCA_GO, MTCA_NO_ALLY, N_CONTEXT, N_KEYS, N_STATES, RUNNING,
-                        SUCCESS, context_from_features, gated_terminal, td_update, threshold, tick)
+                        SUCCESS, context_from_features, gated_terminal, td_update_keys, threshold, tick)
 from bt_gp.nodes import KEYS, compile_tree, parse, size_and_height, to_dot, to_mermaid, to_string, to_text
 from bt_gp.primitives import make_pset
+from bt_gp.gate import LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, LOG_FIELDS, OUT_BLOCK, OUT_FALLBACK, \
+    OUT_UNGATED, THRESHOLDS
+from bt_gp.shim import BTController, GateConfig
 from microrts_env.prng import seed_words
-from microrts_env.tactical import ACB, ACE, FEATURE_NAMES, IDLE, MTCA
+from microrts_env.tactical import ACB, ACE, COMPONENT_NAMES, FEATURE_NAMES, IDLE, MTCA
 
 K = {name: i for i, name in enumerate(KEYS)}
 
@@ -25,10 +28,15 @@ def ctx(enemy=1, ally2=0, building=1, mtca=MTCA_GO, detected=0, in_range=0, stat
     return c
 
 
-def run(tree, c, q=None, gate=False, epsilon=0.0, seed=0, mode=0):
+def run(tree, c, q=None, gate=False, epsilon=0.0, seed=0, mode=0, **readings):
+    """(action, deciding key) of one tick; -1, -1 without an order."""
     q = np.zeros((N_STATES, N_KEYS)) if q is None else q
-    a, k = tick(compile_tree(tree), c, q, gate, epsilon, 0.78, mode, seed_words(seed))
-    return int(a), int(k)
+    readings.setdefault("credit", "decider")  # one key: the one that issued the order
+    params = GateConfig(enabled=gate, epsilon=epsilon, threshold=THRESHOLDS[mode], **readings).params()
+    a, mask, _ = tick(compile_tree(tree), c, q, params, seed_words(seed), np.zeros((0, LOG_FIELDS)))
+    if a < 0:
+        return -1, -1
+    return int(a), int(mask).bit_length() - 1
 
 
 # ---- strings ------------------------------------------------------------------------------------------------------
@@ -141,17 +149,28 @@ def test_all_negative_q_quirk_and_relative_threshold():
 def test_gated_terminal_statuses():
     q = np.zeros((N_STATES, N_KEYS))
     rng = seed_words(0)
-    assert gated_terminal(4, ctx(enemy=1), q, True, 0.0, 0.78, 0, rng)[0] == SUCCESS  # CFE
-    assert gated_terminal(5, ctx(ally2=0), q, True, 0.0, 0.78, 0, rng)[0] == FAILURE  # CFA
-    assert gated_terminal(0, ctx(), q, True, 0.0, 0.78, 0, rng)[0] == RUNNING  # ACE
+    p = GateConfig(epsilon=0.0).params()
+    log = np.zeros((0, LOG_FIELDS))
+    assert gated_terminal(4, 0, ctx(enemy=1), q, p, rng, log, 0)[0] == SUCCESS  # CFE
+    assert gated_terminal(5, 0, ctx(ally2=0), q, p, rng, log, 0)[0] == FAILURE  # CFA
+    assert gated_terminal(0, 0, ctx(), q, p, rng, log, 0)[0] == RUNNING  # ACE
 
 
 def test_td_update_by_hand():
     q = np.zeros((N_STATES, N_KEYS))
     q[7, 2] = 0.5
     q[9, :] = [0.1, 0.4, -0.2, 0.0, 0.3, 0.2, -1.0]
-    td_update(q, 7, 2, 1.5, 9, 0.1, 0.9)
+    td_update_keys(q, 7, 1 << 2, 1.5, 9, 0.1, 0.9, False)
     assert q[7, 2] == pytest.approx(0.5 + 0.1 * (1.5 + 0.9 * 0.4 - 0.5))
+    # two keys share one target, taken before either changes; a terminal update does not bootstrap
+    q[7, 0] = 0.2
+    before = q.copy()
+    td_update_keys(q, 9, 0b11, 1.0, 9, 0.1, 0.9, False)
+    target = 1.0 + 0.9 * 0.4
+    assert q[9, 0] == pytest.approx(0.1 + 0.1 * (target - 0.1)) and q[9, 1] == pytest.approx(0.4 + 0.1 * (target - 0.4))
+    td_update_keys(q, 7, 1 << 0, -2.0, 9, 0.1, 0.9, True)
+    assert q[7, 0] == pytest.approx(0.2 + 0.1 * (-2.0 - 0.2))
+    assert np.array_equal(np.delete(q, [0, 1], axis=1)[[7, 9]], np.delete(before, [0, 1], axis=1)[[7, 9]])
 
 
 def test_context_from_features():
@@ -198,3 +217,112 @@ def test_scored_trees_height_and_codes_match_deap_and_the_parser():
 def test_malformed_code_lists_are_rejected(codes, message):
     with pytest.raises(BTSyntaxError, match=message):
         compile_tree(codes)
+
+
+# ---- the gate's readings (GateConfig.credit / gate_conditions / fallback), worked by hand -----------------------
+GUARDED = "Selector2(Sequence2(CFE, ACE), ACB)"  # nodes: 0 Selector2, 1 Sequence2, 2 CFE, 3 ACE, 4 ACB
+
+
+def tick_mask(tree, c, q, **readings):
+    """(action, credit mask as key names, decision log rows) of one gated tick without exploration."""
+    log = np.zeros((2 * len(parse(tree)), LOG_FIELDS))
+    a, mask, n = tick(compile_tree(tree), c, q, GateConfig(epsilon=0.0, **readings).params(), seed_words(0), log)
+    return int(a), {KEYS[k] for k in range(N_KEYS) if (mask >> k) & 1}, log[:n]
+
+
+@pytest.mark.parametrize("credit,expected", [("decider", {"ACE"}), ("nominated", {"CFE", "ACE"}), ("last", {"ACE"})])
+def test_credit_readings_with_an_empty_table(credit, expected):
+    # q = 0: theta = 0, every judged terminal passes; CFE succeeds, ACE issues the order
+    assert tick_mask(GUARDED, ctx(state=5), q_table(5), credit=credit)[:2] == (ACE, expected)
+
+
+@pytest.mark.parametrize("credit,expected", [("decider", {"MTCA"}), ("nominated", {"CFE", "MTCA"}),
+                                             ("last", {"CFE"})])
+def test_credit_readings_when_the_fallback_decides(credit, expected):
+    # Q(s, ACE) = 1: theta 0.78 blocks CFE (q_sel 0); an enemy detected out of range: the fallback MTCA
+    q = q_table(5, ACE=1.0)
+    assert tick_mask(GUARDED, ctx(state=5, detected=1), q, credit=credit)[:2] == (MTCA, expected)
+
+
+@pytest.mark.parametrize("credit,expected", [("decider", set()), ("nominated", {"CFE", "ACB"}), ("last", {"ACB"})])
+def test_credit_readings_without_an_order(credit, expected):
+    # no enemy detected, so no fallback: CFE blocked, ACB blocked, the unit waits
+    q = q_table(5, ACE=1.0)
+    assert tick_mask(GUARDED, ctx(state=5), q, credit=credit)[:2] == (-1, expected)
+
+
+def test_ungated_conditions_are_plain_predicates():
+    q = q_table(5, ACE=1.0)  # would block CFE if it were gated
+    a, keys, log = tick_mask(GUARDED, ctx(state=5, detected=1), q, credit="nominated", gate_conditions=False)
+    assert (a, keys) == (ACE, {"ACE"})  # CFE succeeds unjudged; ACE passes (1 >= 0.78) and is the only key judged
+    assert [int(r[LG_OUTCOME]) for r in log if r[LG_NODE] == 2] == [OUT_UNGATED]
+
+
+@pytest.mark.parametrize("fallback,expected", [("failure", ACE), ("cancel", -1)])
+def test_fallback_on_failure_or_only_on_cancel(fallback, expected):
+    # ACB passes the gate (q = 0) but fails (no building); an enemy is detected in range
+    c = ctx(state=5, building=0, detected=1, in_range=1)
+    assert tick_mask("ACB", c, q_table(5), fallback=fallback)[0] == expected
+    # a cancelled terminal falls back under both readings
+    assert tick_mask("ACB", ctx(state=5, detected=1, in_range=1), q_table(5, ACE=1.0), fallback=fallback)[0] == ACE
+
+
+def test_decision_log_of_a_tick():
+    q = q_table(5, ACE=1.0)
+    _, _, log = tick_mask(GUARDED, ctx(state=5, detected=1), q)
+    rows = [(int(r[LG_NODE]), int(r[LG_STATUS]), int(r[LG_KEY]), int(r[LG_OUTCOME])) for r in log]
+    assert rows == [(0, RUNNING, -1, OUT_UNGATED),  # Selector2: returns RUNNING (the order ends the tick)
+                    (1, RUNNING, -1, OUT_UNGATED),  # Sequence2
+                    (2, FAILURE, K["CFE"], OUT_BLOCK),  # CFE judged: q_sel 0 < theta 0.78
+                    (2, RUNNING, K["MTCA"], OUT_FALLBACK)]  # the fallback MTCA issues the order
+    assert log[2, LG_Q_SEL] == 0.0 and log[2, LG_THETA] == pytest.approx(0.78)
+    # a tick without an order: the Sequence fails, the Selector tries ACB (blocked), both fail
+    _, _, log = tick_mask(GUARDED, ctx(state=5), q)
+    assert [(int(r[LG_NODE]), int(r[LG_STATUS])) for r in log] == [(0, FAILURE), (1, FAILURE), (2, FAILURE),
+                                                                   (4, FAILURE)]
+
+
+class _ScriptedEnv:
+    """A one-agent stand-in for the parallel env: an idle unit at reset, busy after its order, then it dies."""
+
+    possible_agents = ["heavy_0"]
+
+    def __init__(self, rewards):
+        self.rewards = list(rewards)
+        self.scenario = type("S", (), {"width": 16, "height": 16})()
+        self.agents = []
+
+    @staticmethod
+    def _obs(busy):
+        f = np.zeros(len(FEATURE_NAMES), dtype=np.float32)
+        names = {n: i for i, n in enumerate(FEATURE_NAMES)}
+        f[names["hp_ratio"]] = 1.0
+        f[names["busy"]] = float(busy)
+        f[names["enemy0_exists"]] = 1.0
+        return {"observation": f}
+
+    def reset(self, seed=None):
+        self.agents = list(self.possible_agents)
+        self.t = 0
+        return {"heavy_0": self._obs(False)}, {"heavy_0": {}}
+
+    def step(self, actions):
+        r = self.rewards[self.t]
+        self.t += 1
+        dead = self.t == len(self.rewards)
+        tally = {"cycle": self.t, "hp": [0, 1], "damage_dealt": [0, 4], "kills": [0, 1], "winner": 1}
+        info = {"reward_components": dict.fromkeys(COMPONENT_NAMES, 0.0) | {"self_damage": r},
+                "alive": not dead, "episode": tally, "game": tally}
+        if dead:
+            self.agents = []
+        return ({"heavy_0": self._obs(True)}, {"heavy_0": r}, {"heavy_0": dead}, {"heavy_0": False},
+                {"heavy_0": info})
+
+
+def test_a_dying_unit_gets_a_terminal_update():
+    controller = BTController("ACE", GateConfig(epsilon=0.0))
+    controller.play(_ScriptedEnv([1.0, -5.0]), seed=0)
+    s = int(np.flatnonzero(controller.q[:, K["ACE"]])[0])
+    # tick 1: Q = 0.1 * (1 + 0.9 * 0) = 0.1; tick 2 (death): Q += 0.1 * (-5 - Q), no bootstrap
+    assert controller.q[s, K["ACE"]] == pytest.approx(0.1 + 0.1 * (-5.0 - 0.1))
+    assert np.count_nonzero(controller.q) == 1

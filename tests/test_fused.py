@@ -32,8 +32,10 @@ def random_trees(n: int, seed: int) -> list[str]:
 
 @pytest.mark.parametrize("env_name", list(ENVS))
 @pytest.mark.parametrize("gate", [GateConfig(enabled=False), GateConfig(), GateConfig(threshold="relative",
-                                                                                      epsilon=0.3)],
-                         ids=["gp", "gprl", "gprl-relative"])
+                                                                                      epsilon=0.3),
+                                  GateConfig(credit="decider"), GateConfig(credit="last", gate_conditions=False,
+                                                                           fallback="cancel")],
+                         ids=["gp", "gprl", "gprl-relative", "gprl-decider", "gprl-last-ungated-cancel"])
 def test_fused_equals_env_api_on_random_trees(env_name, gate):
     kwargs = ENVS[env_name]
     env = make_env(kwargs)
