@@ -6,9 +6,9 @@ is the paper's loop with logs, checkpoints and backends.
 
 from .config import Config, ConfigError, EnvConfig
 from .deap_tools import toolbox
-from .fitness import Evaluation, evaluate_tree
+from .fitness import Evaluation, evaluate_tree, heldout_evaluations
 from .nodes import BTSyntaxError
 from .shim import BTController, EpisodeResult, GateConfig
 
 __all__ = ["BTController", "BTSyntaxError", "Config", "ConfigError", "EnvConfig", "EpisodeResult", "Evaluation",
-           "GateConfig", "evaluate_tree", "toolbox"]
+           "GateConfig", "evaluate_tree", "heldout_evaluations", "toolbox"]

@@ -20,10 +20,13 @@ from pathlib import Path
 from typing import Any, Mapping
 
 from microrts_env import layout as L
+from microrts_env.scenario import CONFLICT_POLICIES
 from microrts_env.tactical import COMPONENT_NAMES
 
 from .gate import CREDITS, FALLBACKS, THRESHOLDS
 from .shim import GateConfig
+
+CANCEL_RANDOM = next(k for k, v in CONFLICT_POLICIES.items() if v == "CANCEL_RANDOM")
 
 
 class ConfigError(ValueError):
@@ -46,13 +49,22 @@ class EnvConfig:
     partial_obs: bool = False
     reward_weights: dict = field(default_factory=dict)
 
-    def env_kwargs(self) -> dict[str, Any]:
-        """Keywords for ``microrts_env.parallel_env``."""
+    def load_scenario(self) -> Any:
+        """The ``microrts_env.Scenario`` of these settings (``utt`` applied)."""
         from microrts_env import Scenario
 
         scenario = Scenario.load(self.scenario)
-        if self.utt:
-            scenario = scenario.with_utt(self.utt)
+        return scenario.with_utt(self.utt) if self.utt else scenario
+
+    def deterministic(self) -> bool:
+        """Whether every episode of a BT is the same game whatever its seed, when the gate is off: no random
+        start, a unit table without random damage (v1/v2) and a move-conflict policy without draws."""
+        scenario = self.load_scenario()
+        return not self.random_start and scenario.utt_version != 3 and scenario.conflict != CANCEL_RANDOM
+
+    def env_kwargs(self) -> dict[str, Any]:
+        """Keywords for ``microrts_env.parallel_env``."""
+        scenario = self.load_scenario()
         return {"scenario": scenario, "opponent": self.opponent, "max_cycles": self.max_cycles,
                 "random_start": self.random_start, "start_jitter": self.start_jitter,
                 "partial_obs": self.partial_obs, "reward_weights": dict(self.reward_weights)}
@@ -137,6 +149,12 @@ class Config:
         """This config with the settings that only say *where* it is evaluated (``backend``, ``workers``,
         ``ray_address``) reset: they never change a run's results."""
         return dataclasses.replace(self, backend="serial", workers=0, ray_address="")
+
+    def deterministic(self) -> bool:
+        """Whether an evaluation depends on nothing but the tree: the gate is off (no exploration draws) and
+        every episode is the same game (:meth:`EnvConfig.deterministic`). Then one episode stands for any number
+        of them, and an identical tree need not be played again."""
+        return not self.rl.enabled and self.env.deterministic()
 
     def same_run(self, other: "Config") -> bool:
         """Whether ``other`` describes the same run (it may be evaluated elsewhere)."""

@@ -3,18 +3,22 @@
 Registered: ``expr`` (ramped half-and-half), ``individual``, ``population``, ``mate`` (subtree crossover),
 ``expr_mut`` / ``mutate`` (subtree mutation), both under the static height limit (and size limit, if any),
 ``select`` (stochastic universal sampling on fitness shifted to be positive), ``evaluate``
-(``toolbox.evaluate(individual, seed=0) -> (F,)``, which also stores the full scores in
-``individual.evaluation``), and ``compile`` (the BT string of an individual).
+(``toolbox.evaluate(individual, seed=None) -> (F,)``, which also stores the full scores, and the seed that
+replays them, in ``individual.evaluation``; without a seed every call plays fresh episodes, :func:`fresh_seed`),
+and ``compile`` (the BT string of an individual).
 """
 
 from __future__ import annotations
 
+import multiprocessing
 import operator
+import os
+import random
 
 from deap import base, gp, tools
 
 from .config import Config
-from .fitness import evaluate_tree
+from .fitness import derive_seed, evaluate_tree
 from .primitives import ensure_creator_classes, make_pset
 
 SHIFT_EPSILON = 1e-6  # the worst individual's shifted fitness
@@ -27,6 +31,16 @@ def sel_sus_shifted(individuals: list, k: int) -> list:
     for ind in individuals:
         ind.shifted_fitness = fitness_cls((ind.fitness.values[0] - low + SHIFT_EPSILON,))
     return tools.selStochasticUniversalSampling(individuals, k, fit_attr="shifted_fitness")
+
+
+def fresh_seed() -> int:
+    """A new episode seed from Python's ``random`` (so a script that calls ``random.seed`` is reproducible, as DEAP
+    scripts are); in a worker process of a pool the process id is mixed in, since forked workers start from the
+    same ``random`` state and would otherwise draw the same seeds."""
+    seed = random.getrandbits(63)
+    if multiprocessing.parent_process() is not None:
+        seed = derive_seed(seed, os.getpid())
+    return seed
 
 
 def toolbox(config: Config | None = None) -> base.Toolbox:
@@ -49,7 +63,9 @@ def toolbox(config: Config | None = None) -> base.Toolbox:
             tb.decorate(op, gp.staticLimit(key=len, max_value=config.max_size))
     tb.register("select", sel_sus_shifted)
 
-    def evaluate(individual: gp.PrimitiveTree, seed: int = 0) -> tuple[float]:
+    def evaluate(individual: gp.PrimitiveTree, seed: int | None = None) -> tuple[float]:
+        if seed is None:
+            seed = fresh_seed()
         result = evaluate_tree(str(individual), config, seed)
         individual.evaluation = result.to_dict()
         return (result.fitness,)

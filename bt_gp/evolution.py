@@ -39,7 +39,7 @@ from .primitives import ensure_creator_classes
 CHECKPOINT_VERSION = 1
 LOG_KEYS = ("gen", "best_fitness", "mean_fitness", "std_fitness", "min_fitness", "best_f_base", "mean_f_base",
             "mean_total_reward", "best_total_reward", "max_total_reward", "mean_size", "max_size", "mean_height",
-            "max_height", "mean_length", "best_wins", "evaluations", "wall_s", "best_tree")
+            "max_height", "mean_length", "best_wins", "evaluations", "cache_hits", "wall_s", "best_tree")
 _INIT, _VARY = 0, 1  # stream tags for derive_seed
 
 
@@ -116,13 +116,37 @@ def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet) -> Any:
     return ind
 
 
-def _evaluate(pop: list, gen: int, config: Config, backend: Any) -> int:
+def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list) -> tuple[int, int]:
+    """Evaluate the individuals of ``pop`` without a valid fitness, individual i seeded from ``(seed, gen, i)``;
+    (evaluations, how many of them the cache served).
+
+    When the evaluation is deterministic (:meth:`Config.deterministic`) a tree identical to one of the previous
+    generation (``previous``) or to an earlier one of this generation is not played again: it gets that
+    evaluation with its own seed, which is exactly what playing it would give. The cache spans two generations so
+    that a resumed run (whose checkpoint holds the previous generation) serves the same hits."""
     todo = [i for i, ind in enumerate(pop) if not ind.fitness.valid]
-    results = backend.map([(pop[i].codes(), config, derive_seed(config.seed, gen, i)) for i in todo])
-    for i, ev in zip(todo, results):
+    seeds = {i: derive_seed(config.seed, gen, i) for i in todo}
+    codes = {i: pop[i].codes() for i in todo}
+    first: dict[tuple, int] = {}  # tree -> the individual of this generation that plays it
+    known: dict[tuple, dict] = {}
+    play = todo
+    if config.deterministic():
+        known = {tuple(ind.codes()): ind.evaluation for ind in previous}
+        play = []
+        for i in todo:
+            key = tuple(codes[i])
+            if key not in known and key not in first:
+                first[key] = i
+                play.append(i)
+    results = dict(zip(play, backend.map([(codes[i], config, seeds[i]) for i in play])))
+    for i in todo:
+        ev = results.get(i)
+        if ev is None:
+            key = tuple(codes[i])
+            ev = dict(known[key] if key in known else results[first[key]], seed=seeds[i])
         pop[i].fitness.values = (ev["fitness"],)
         pop[i].evaluation = ev
-    return len(todo)
+    return len(todo), len(todo) - len(play)
 
 
 def _checkpoint(out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float) -> None:
@@ -201,12 +225,14 @@ def run(config: Config, out: str | Path, resume: bool = False,
                 parents = tb.select(pop, config.population - config.elites)
                 new = elites + algorithms.varOr(parents, tb, config.population - config.elites, config.crossover,
                                                 config.mutation)
-            n_evals = evaluations + _evaluate(new, gen, config, backend)
+            n_new, hits = _evaluate(new, gen, config, backend, pop)
+            n_evals = evaluations + n_new
             champion = max(new, key=lambda ind: ind.fitness.values[0])
             if best is None or champion.fitness.values[0] > best.fitness.values[0]:
                 best, best_gen = tb.clone(champion), gen
                 _write_best(out, best, best_gen)
             row = _row(gen, new, n_evals, time.perf_counter() - t0)
+            row["cache_hits"] = hits
             pop, evaluations = new, n_evals
             logs.append(row)
             if gen % config.checkpoint_every == 0 or gen == config.generations:

@@ -3,6 +3,7 @@ episodes, minus an optional size penalty. Every evaluation is a pure function of
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass
 from typing import Sequence
 
@@ -12,7 +13,6 @@ from .config import Config, EnvConfig
 from .fused import FusedEvaluator
 from .nodes import compile_tree, to_string
 from .shim import BTController, GateConfig, make_env
-
 
 HELDOUT_STREAM = 0x7E57_5EED
 """The tag of the held-out stream: evolution seeds come from ``derive_seed(run seed, generation, index)`` with
@@ -64,9 +64,13 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int) -> Evalu
     sends them; episode k reset with ``derive_seed(seed, k)``) and score it (``fitness = F_base + lam *
     totalReward`` with totalReward per tick if ``config.total_reward == "per_tick"``), on the fused compiled path
     (``config.fused``, default) or through the env API; both give the same numbers. GP-only is
-    ``rl.enabled = false`` (the gate is off) with ``lam = 0``."""
+    ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is deterministic
+    (:meth:`Config.deterministic`) one episode is played and stands for all ``config.episodes`` (the same
+    numbers, at a fraction of the cost)."""
     gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
-    seeds = [derive_seed(seed, k) for k in range(config.episodes)]
+    # a deterministic evaluation plays one episode: the others would be the same game
+    played = 1 if _deterministic(config) else config.episodes
+    seeds = [derive_seed(seed, k) for k in range(played)]
     compiled = compile_tree(tree)
     if config.fused:
         fused = fused_evaluator(config.env)
@@ -75,6 +79,7 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int) -> Evalu
         controller = BTController(to_string(compiled[0].tolist()), gate)
         env = make_env(config.env.env_kwargs())
         results = [controller.play(env, s) for s in seeds]
+    results = results * (config.episodes // played)
     n = len(results)
     f_base = sum(r.f_base for r in results) / n
     total = sum(r.total_reward for r in results) / n
@@ -87,6 +92,31 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int) -> Evalu
         fitness -= config.size_penalty * compiled.shape[1]
     return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
                       sum(r.winner == 0 for r in results) / n, seed)
+
+
+_DETERMINISTIC: dict[str, bool] = {}
+
+
+def _deterministic(config: Config) -> bool:
+    """``config.deterministic()``, cached per env configuration (it loads the scenario)."""
+    if config.rl.enabled:
+        return False
+    key = repr(config.env)
+    if key not in _DETERMINISTIC:
+        _DETERMINISTIC[key] = config.env.deterministic()
+    return _DETERMINISTIC[key]
+
+
+def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int,
+                        episodes: int = 100) -> list[Evaluation]:
+    """Score ``tree`` on ``episodes`` fresh episodes that evolution never saw: episode k is a one-episode
+    ``evaluate_tree(tree, config, heldout_seed(run_seed, k))`` (so any of them can be re-played with the public
+    API). A deterministic config (:meth:`Config.deterministic`) plays one and repeats it."""
+    one = config.replace(episodes=1)
+    if _deterministic(config):
+        first = evaluate_tree(tree, one, heldout_seed(run_seed, 0))
+        return [first] + [dataclasses.replace(first, seed=heldout_seed(run_seed, k)) for k in range(1, episodes)]
+    return [evaluate_tree(tree, one, heldout_seed(run_seed, k)) for k in range(episodes)]
 
 
 def evaluate_job(job: tuple[str, Config, int]) -> dict:

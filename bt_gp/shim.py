@@ -19,9 +19,30 @@ import microrts_env
 from microrts_env.prng import seed_words
 from microrts_env.tactical import COMPONENT_NAMES
 
-from .gate import (CREDITS, CX_IDLE, CX_STATE, FALLBACKS, LOG_FIELDS, N_CONTEXT, N_KEYS, N_PARAMS, N_STATES,
-                   P_ALPHA, P_CREDIT, P_ENABLED, P_EPSILON, P_FACTOR, P_FALLBACK, P_GAMMA, P_GATE_CONDITIONS,
-                   P_THRESHOLD, THRESHOLDS, context_from_features, td_update_keys, tick)
+from .gate import (
+    CREDITS,
+    CX_IDLE,
+    CX_STATE,
+    FALLBACKS,
+    LOG_FIELDS,
+    N_CONTEXT,
+    N_KEYS,
+    N_PARAMS,
+    N_STATES,
+    P_ALPHA,
+    P_CREDIT,
+    P_ENABLED,
+    P_EPSILON,
+    P_FACTOR,
+    P_FALLBACK,
+    P_GAMMA,
+    P_GATE_CONDITIONS,
+    P_THRESHOLD,
+    THRESHOLDS,
+    context_from_features,
+    td_update_keys,
+    tick,
+)
 from .nodes import compile_tree
 
 

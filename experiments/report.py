@@ -1,10 +1,16 @@
-"""``python -m experiments report DIR... [--out DIR]``: the paper's Table 4, Figures 2-4 and cross-seed statistics,
-computed from run logs alone (``config.toml``, ``generations.jsonl``, ``best.json`` of each run directory).
+"""``python -m experiments report DIR... [--out DIR] [--test-episodes M]``: held-out scores, the paper's Table 4,
+Figures 2-5 and cross-seed statistics.
+
+Training numbers come from the run logs (``config.toml``, ``generations.jsonl``, ``best.json``): they are what
+evolution saw, one noisy episode per evaluation, and the logged best is the best of many draws. Every reported
+comparison is made on held-out numbers instead: each run's final best tree re-played on M fresh episodes
+(``experiments.heldout``, written to ``heldout.json``), and Figure 2's dashed curves re-score the best of every K-th
+generation the same way.
 
 Runs are grouped by configuration (everything but the seed and the backend); a group's curves are the mean over
-its seeds with a 95% band. The GP-only group (lambda 0, gate off) is the baseline every other group is compared
-with: Mann-Whitney U, Vargha-Delaney A12 and the relative improvement (bootstrap 95% CI) of peak and mean best
-fitness, so a reader can see whether the paper's +20.2% / +17.8% hold.
+its seeds with a 95% band. Each group is compared with the GP-only group (lambda 0, gate off) of the same
+protocol, scenario, opponent and env settings: Mann-Whitney U, Vargha-Delaney A12, the difference of means and
+(only against a clearly positive baseline) the relative change, both with bootstrap 95% CIs.
 """
 
 from __future__ import annotations
@@ -20,14 +26,27 @@ import numpy as np
 
 from bt_gp.config import Config
 from bt_gp.nodes import to_mermaid, to_text
+from bt_gp.shim import GateConfig
 
-from .stats import bootstrap_relative_improvement, mann_whitney, mean_ci, table4, vargha_delaney_a12
+from .heldout import score_runs
+from .stats import (
+    bootstrap_difference,
+    bootstrap_relative_improvement,
+    mann_whitney,
+    mean_ci,
+    table4,
+    vargha_delaney_a12,
+)
 
 PAPER = {"GP-only": {"peak": 22.00, "final": 20.00, "mean": 19.98, "std": 0.26, "peak_gen": 1444,
                      "f_base_at_peak": 13.94, "slope_1_50": 0.0139},
          "GP+RL (lambda=0.3)": {"peak": 26.44, "final": 24.62, "mean": 23.52, "std": 1.37, "peak_gen": 1977,
                                 "f_base_at_peak": 14.63, "slope_1_50": 0.0203}}
-COMPARED = ("peak", "final", "mean", "final_best_f_base")
+TRAINING_MEASURES = {"peak": "peak best fitness (paper: +20.2%)", "final": "final best fitness (paper: +23.1%)",
+                     "mean": "mean best fitness (paper: +17.8%)",
+                     "final_best_f_base": "F_base of the final best, as logged"}
+HELDOUT_MEASURES = {"f_base_mean": "held-out F_base of the final best", "fitness_mean": "held-out F of the final best",
+                    "win_rate": "held-out win rate of the final best"}
 T4_COLUMNS = [("peak", "Peak", "{:.2f}"), ("final", "Final", "{:.2f}"), ("mean", "Mean", "{:.2f}"),
               ("std", "Std", "{:.2f}"), ("peak_gen", "Peak gen.", "{:d}"),
               ("f_base_at_peak", "Avg. F_base at peak", "{:.2f}"), ("slope_1_50", "Slope (gen. 1-50)", "{:+.4f}"),
@@ -45,17 +64,30 @@ class Run:
     rows: list[dict[str, Any]]
     best: dict[str, Any]
     metrics: dict[str, float] = field(default_factory=dict)
+    heldout: dict[str, Any] = field(default_factory=dict)
+
+    def value(self, measure: str) -> float:
+        """A held-out measure (``HELDOUT_MEASURES``) if scored, else a training one (``TRAINING_MEASURES``)."""
+        return self.heldout[measure] if measure in HELDOUT_MEASURES else self.metrics[measure]
 
 
 def label(config: Config) -> str:
     """A readable name of a configuration: GP-only, GP+RL (lambda=...), plus what differs from the paper."""
-    if not config.rl.enabled and config.lam == 0:
+    if is_gp_only(config):
         name = "GP-only"
     elif config.rl.enabled:
         name = f"GP+RL (lambda={config.lam:g})"
     else:
         name = f"lambda={config.lam:g}, gate off"
     extras = []
+    if config.episodes != 1:
+        extras.append(f"{config.episodes} episodes/eval.")
+    if config.reevaluate_elites:
+        extras.append("elites re-scored")
+    if config.rl.enabled:
+        defaults = GateConfig()
+        extras += [f"{k} {getattr(config.rl, k)}" for k in ("credit", "gate_conditions", "fallback", "threshold")
+                   if getattr(config.rl, k) != getattr(defaults, k)]
     if config.total_reward != "sum":
         extras.append(f"reward {config.total_reward}")
     e = config.env
@@ -72,6 +104,23 @@ def group_key(config: Config) -> str:
     """Configurations that differ only in seed or evaluation backend are the same experiment."""
     d = config.replace(seed=0).run_identity().to_dict()
     return json.dumps(d, sort_keys=True)
+
+
+def is_gp_only(config: Config) -> bool:
+    return not config.rl.enabled and config.lam == 0
+
+
+def baseline_key(config: Config) -> str:
+    """What a configuration is compared against: the same run with the gate off and lambda 0 (the GP-only arm
+    of the same protocol, scenario, opponent and env settings); gate and reward settings do not matter then."""
+    return group_key(config.replace(lam=0.0, total_reward="sum", rl=GateConfig(enabled=False)))
+
+
+def find_baseline(name: str, groups: dict[str, list[Run]]) -> str | None:
+    """The GP-only group to compare group ``name`` with (:func:`baseline_key`), or None."""
+    want = baseline_key(groups[name][0].config)
+    return next((g for g, rs in groups.items() if g != name and is_gp_only(rs[0].config)
+                 and baseline_key(rs[0].config) == want), None)
 
 
 def find_runs(paths: list[str | Path]) -> list[Run]:
@@ -165,9 +214,20 @@ def figures(groups: dict[str, list[Run]], out: Path) -> list[Path]:
     def best(ax, group: str, runs: list[Run], colour: str) -> None:
         gens, v = _curves(runs, "best_fitness")
         m, lo, hi = _band(v)
-        ax.plot(gens, m, color=colour, label=f"{group} ({len(runs)} seed{'s' if len(runs) > 1 else ''})")
+        ax.plot(gens, m, color=colour, label=f"{group}, training ({len(runs)} seed{'s' if len(runs) > 1 else ''})")
         if len(runs) > 1:
             ax.fill_between(gens, lo, hi, color=colour, alpha=0.2)
+        heldout_curve(ax, group, runs, colour, "fitness_mean")
+
+    def heldout_curve(ax, group: str, runs: list[Run], colour: str, key: str) -> None:
+        if not all(r.heldout.get("curve") for r in runs):
+            return
+        n = min(len(r.heldout["curve"]) for r in runs)
+        gens = [p["gen"] for p in runs[0].heldout["curve"][:n]]
+        m, lo, hi = _band(np.array([[p[key] for p in r.heldout["curve"][:n]] for r in runs], dtype=float))
+        ax.plot(gens, m, color=colour, linestyle="--", marker="o", markersize=3, label=f"{group}, held-out")
+        if len(runs) > 1:
+            ax.fill_between(gens, lo, hi, color=colour, alpha=0.1)
 
     def mean(ax, group: str, runs: list[Run], colour: str) -> None:
         gens, v = _curves(runs, "mean_fitness")
@@ -188,71 +248,121 @@ def figures(groups: dict[str, list[Run]], out: Path) -> list[Path]:
         if len(runs) > 1:
             ax.fill_between(gens, lo, hi, color=colour, alpha=0.2)
 
-    figure("fig2_best.png", "Figure 2: best fitness per generation", "best fitness", best)
+    figure("fig2_best.png", "Figure 2: best fitness per generation (dashed: re-scored on fresh episodes)",
+           "best fitness", best)
+    figure("fig5_heldout_f_base.png", "Figure 5: held-out F_base of each generation's best", "held-out F_base",
+           lambda ax, group, runs, colour: heldout_curve(ax, group, runs, colour, "f_base_mean"))
     figure("fig3_mean.png", "Figure 3: mean fitness, +-1 std (light) and 95% band over seeds (dark)",
            "mean population fitness", mean)
     figure("fig4_rl.png", "Figure 4: AvgRL and lambda*AvgRL", "population mean totalReward", rl)
     return written
 
 
-def cross_seed(groups: dict[str, list[Run]]) -> dict[str, Any]:
-    """Per group: mean and 95% CI of peak / final / mean best fitness; every group against the GP-only baseline:
-    Mann-Whitney U, A12 and the relative improvement with a bootstrap CI."""
+def cross_seed(groups: dict[str, list[Run]], measures: dict[str, str]) -> dict[str, Any]:
+    """Per group: the mean and 95% CI over seeds of each measure (``Run.value``); every group against its GP-only
+    baseline (:func:`find_baseline`): Mann-Whitney U, A12, the difference of means and the relative change (only
+    against a clearly positive baseline), both with bootstrap 95% CIs."""
     out: dict[str, Any] = {"groups": {}, "comparisons": {}}
     for name, runs in groups.items():
         out["groups"][name] = {"seeds": [r.config.seed for r in runs]}
-        for k in COMPARED:
-            m, lo, hi = mean_ci([r.metrics[k] for r in runs])
-            out["groups"][name][k] = {"mean": m, "ci95": [lo, hi], "values": [r.metrics[k] for r in runs]}
-    base = next((n for n in groups if n.startswith("GP-only")), None)
-    if base is None:
-        return out
+        for k in measures:
+            values = [r.value(k) for r in runs]
+            m, lo, hi = mean_ci(values)
+            out["groups"][name][k] = {"mean": m, "ci95": [lo, hi], "values": values}
     for name, runs in groups.items():
-        if name == base:
+        base = find_baseline(name, groups)
+        if base is None:
             continue
         comp = {}
-        for k in COMPARED:
-            a = [r.metrics[k] for r in runs]
-            b = [r.metrics[k] for r in groups[base]]
+        for k in measures:
+            a = [r.value(k) for r in runs]
+            b = [r.value(k) for r in groups[base]]
             u, p = mann_whitney(a, b)
-            est, lo, hi = bootstrap_relative_improvement(a, b)
-            comp[k] = {"U": u, "p": p, "A12": vargha_delaney_a12(a, b), "relative_improvement": est,
-                       "relative_improvement_ci95": [lo, hi], "n": [len(a), len(b)]}
-        out["comparisons"][f"{name} vs {base}"] = comp
+            diff, dlo, dhi = bootstrap_difference(a, b)
+            rel, lo, hi = bootstrap_relative_improvement(a, b)
+            comp[k] = {"U": u, "p": p, "A12": vargha_delaney_a12(a, b), "difference": diff,
+                       "difference_ci95": [dlo, dhi], "relative_change": rel, "relative_change_ci95": [lo, hi],
+                       "n": [len(a), len(b)]}
+        out["comparisons"][name] = {"baseline": base, "measures": comp}
     return out
 
 
-def _cross_md(stats: dict[str, Any]) -> str:
-    lines = ["| Variant | seeds | peak: mean [95% CI] | final: mean [95% CI] | mean best: mean [95% CI] | "
-             "F_base of final best: mean [95% CI] |", "|---|---|---|---|---|---|"]
+def _ci(v: dict[str, Any], fmt: str = "{:.2f}") -> str:
+    return f"{fmt.format(v['mean'])} [{fmt.format(v['ci95'][0])}, {fmt.format(v['ci95'][1])}]"
+
+
+def _cross_md(stats: dict[str, Any], measures: dict[str, str]) -> str:
+    lines = ["| Variant | seeds | " + " | ".join(f"{measures[k]}: mean [95% CI]" for k in measures) + " |",
+             "|---|---|" + "---|" * len(measures)]
     for name, g in stats["groups"].items():
-        cells = [f"{g[k]['mean']:.2f} [{g[k]['ci95'][0]:.2f}, {g[k]['ci95'][1]:.2f}]" for k in COMPARED]
-        lines.append(f"| {name} | {len(g['seeds'])} | " + " | ".join(cells) + " |")
-    for title, comp in stats["comparisons"].items():
-        lines += ["", f"**{title}**", "",
-                  "| measure | relative improvement [bootstrap 95% CI] | Mann-Whitney U | p | A12 |",
-                  "|---|---|---|---|---|"]
-        paper = {"peak": "peak best fitness (paper: +20.2%)", "mean": "mean best fitness (paper: +17.8%)",
-                 "final": "final best fitness (paper: +23.1%)",
-                 "final_best_f_base": "F_base (combat score) of the final best"}
-        for k, c in comp.items():
-            lo, hi = c["relative_improvement_ci95"]
-            rel = (f"{100 * c['relative_improvement']:+.1f}% [{100 * lo:+.1f}%, {100 * hi:+.1f}%]"
-                   if not math.isnan(c["relative_improvement"]) else "n/a (zero baseline)")
-            lines.append(f"| {paper[k]} | {rel} | {c['U']:.1f} | {c['p']:.3g} | {c['A12']:.2f} |")
+        lines.append(f"| {name} | {len(g['seeds'])} | " + " | ".join(_ci(g[k]) for k in measures) + " |")
+    for name, c in stats["comparisons"].items():
+        lines += ["", f"**{name} vs {c['baseline']}**", "",
+                  "| measure | difference of means [bootstrap 95% CI] | relative change [bootstrap 95% CI] | "
+                  "Mann-Whitney U | p | A12 |", "|---|---|---|---|---|---|"]
+        for k, m in c["measures"].items():
+            lo, hi = m["relative_change_ci95"]
+            rel = (f"{100 * m['relative_change']:+.1f}% [{100 * lo:+.1f}%, {100 * hi:+.1f}%]"
+                   if not math.isnan(m["relative_change"]) else "n/a (baseline not clearly positive)")
+            dlo, dhi = m["difference_ci95"]
+            lines.append(f"| {measures[k]} | {m['difference']:+.2f} [{dlo:+.2f}, {dhi:+.2f}] | {rel} | "
+                         f"{m['U']:.1f} | {m['p']:.3g} | {m['A12']:.2f} |")
     return "\n".join(lines) + "\n"
 
 
-def write_report(paths: list[str | Path], out: str | Path | None = None) -> Path:
-    """Compute everything from the runs under ``paths`` and write it to ``out`` (default: the first path)."""
-    runs = find_runs(paths)
-    if not runs:
-        raise SystemExit(f"no run directories (with generations.jsonl) under {', '.join(map(str, paths))}")
-    out = Path(out or paths[0])
-    out.mkdir(parents=True, exist_ok=True)
+def _verdict(name: str, c: dict[str, Any], groups: dict[str, list[Run]]) -> str:
+    """One plain sentence on the held-out F_base of group ``name`` against its baseline."""
+    m = c["measures"]["f_base_mean"]
+    a = np.mean([r.value("f_base_mean") for r in groups[name]])
+    b = np.mean([r.value("f_base_mean") for r in groups[c["baseline"]]])
+    lo, hi = m["difference_ci95"]
+    if lo > 0:
+        verb = "beats"
+    elif hi < 0:
+        verb = "loses to"
+    else:
+        verb = "is not distinguishable from"
+    return (f"On fresh episodes, {name} {verb} {c['baseline']}: held-out F_base {a:.2f} vs {b:.2f}, a difference "
+            f"of {m['difference']:+.2f} (bootstrap 95% CI [{lo:+.2f}, {hi:+.2f}]; Mann-Whitney p = {m['p']:.3g}, "
+            f"A12 = {m['A12']:.2f}, {m['n'][0]} vs {m['n'][1]} seeds).")
+
+
+def _heldout_md(groups: dict[str, list[Run]], episodes: int) -> str:
+    lines = [f"Every run's final best tree (the best of its last generation) re-played on {episodes} fresh "
+             "episodes (`heldout.json`), beside what evolution logged for it on its training episode.", "",
+             "| Variant | seed | logged F_base | held-out F_base [95% CI] | held-out F [95% CI] | win rate | "
+             "mean length |", "|---|---|---|---|---|---|---|"]
+    for name, runs in groups.items():
+        for r in runs:
+            h = r.heldout
+            lines.append(f"| {name} | {r.config.seed} | {h['train_f_base']:.2f} | "
+                         f"{h['f_base_mean']:.2f} [{h['f_base_ci95'][0]:.2f}, {h['f_base_ci95'][1]:.2f}] | "
+                         f"{h['fitness_mean']:.2f} [{h['fitness_ci95'][0]:.2f}, {h['fitness_ci95'][1]:.2f}] | "
+                         f"{h['win_rate']:.2f} | {h['length_mean']:.0f} |")
+    lines += ["", "**Selection bias** (what evolution logged for the final best, minus what it scores on fresh "
+              "episodes, mean over seeds):", ""]
+    for name, runs in groups.items():
+        logged = [r.heldout["train_f_base"] for r in runs]
+        held = [r.heldout["f_base_mean"] for r in runs]
+        gap, lo, hi = mean_ci([a - b for a, b in zip(logged, held)])
+        fit_gap = np.mean([r.heldout["train_fitness"] - r.heldout["fitness_mean"] for r in runs])
+        if abs(gap) < 1e-9 and abs(hi - lo) < 1e-9:
+            words = "no gap: the final bests score on fresh episodes exactly what was logged for them"
+        elif lo > 0:
+            words = (f"the logged score overstates the tree by {gap:.2f} F_base [95% CI {lo:.2f}, {hi:.2f}]: the "
+                     "training number is partly luck of the one episode it was selected on")
+        else:
+            words = f"no clear gap ({gap:+.2f} F_base, 95% CI [{lo:.2f}, {hi:.2f}])"
+        lines.append(f"- {name}: logged F_base {np.mean(logged):.2f}, held-out {np.mean(held):.2f}; {words} "
+                     f"(F: logged minus held-out {fit_gap:+.2f}).")
+    return "\n".join(lines) + "\n"
+
+
+def _groups(runs: list[Run]) -> dict[str, list[Run]]:
+    """Runs by configuration (:func:`group_key`), each group under a unique readable name."""
     groups: dict[str, list[Run]] = {}
     names: dict[str, str] = {}  # group key -> unique display name
-    for r in sorted(runs, key=lambda r: (r.config.lam, r.config.rl.enabled, r.config.seed)):
+    for r in sorted(runs, key=lambda r: (r.config.lam, r.config.rl.enabled, group_key(r.config), r.config.seed)):
         k = group_key(r.config)
         if k not in names:
             base, i = label(r.config), 2
@@ -261,34 +371,82 @@ def write_report(paths: list[str | Path], out: str | Path | None = None) -> Path
                 name, i = f"{base} #{i}", i + 1
             names[k] = name
         groups.setdefault(names[k], []).append(r)
+    return groups
+
+
+def _protocol_md(groups: dict[str, list[Run]]) -> str:
+    lines = []
+    for name, rs in groups.items():
+        c = rs[0].config
+        elites = "re-scored on fresh episodes every generation" if c.reevaluate_elites else \
+            "keep the fitness of the episodes they were first scored on"
+        gate = (f"gate on (credit {c.rl.credit}, conditions {'gated' if c.rl.gate_conditions else 'ungated'}, "
+                f"fallback on {c.rl.fallback})" if c.rl.enabled else "gate off")
+        lines.append(f"- {name}: N {c.population}, G {rs[0].rows[-1]['gen']}, lambda {c.lam:g}, {gate}, "
+                     f"{c.episodes} episode{'s' if c.episodes > 1 else ''} per evaluation, elites {elites}; "
+                     f"{c.env.scenario} scenario vs {c.env.opponent}, {c.env.max_cycles}-cycle cap.")
+    return "\n".join(lines) + "\n"
+
+
+def write_report(paths: list[str | Path], out: str | Path | None = None, test_episodes: int = 100,
+                 curve_points: int = 20, jobs: int = 0) -> Path:
+    """Compute everything from the runs under ``paths`` and write it to ``out`` (default: the first path):
+    ``heldout.json`` (each run's final best on ``test_episodes`` fresh episodes, and the best of every K-th
+    generation, ``curve_points`` of them), ``stats.json``, ``table4.md``, the figures and ``report.md``."""
+    runs = find_runs(paths)
+    if not runs:
+        raise SystemExit(f"no run directories (with generations.jsonl) under {', '.join(map(str, paths))}")
+    if test_episodes < 2:
+        raise SystemExit(f"--test-episodes must be >= 2 (a mean and its interval), got {test_episodes}")
+    out = Path(out or paths[0])
+    out.mkdir(parents=True, exist_ok=True)
+    groups = _groups(runs)
+    ordered = [(name, r) for name, rs in groups.items() for r in rs]
+    entries = score_runs([(r.path, r.config, r.rows) for _, r in ordered], out, [n for n, _ in ordered],
+                         test_episodes, curve_points, jobs)
+    for (_, r), entry in zip(ordered, entries):
+        r.heldout = entry
+    (out / "heldout.json").write_text(json.dumps(entries, indent=2))
     t4 = _table4_md(groups)
     (out / "table4.md").write_text(t4)
-    stats = cross_seed(groups)
-    stats["table4"] = {name: [dict(r.metrics, seed=r.config.seed, run=str(r.path)) for r in rs]
-                       for name, rs in groups.items()}
+    heldout_stats = cross_seed(groups, HELDOUT_MEASURES)
+    training_stats = cross_seed(groups, TRAINING_MEASURES)
+    stats = {"heldout": heldout_stats, "training": training_stats,
+             "table4": {name: [dict(r.metrics, seed=r.config.seed, run=str(r.path)) for r in rs]
+                        for name, rs in groups.items()}}
     (out / "stats.json").write_text(json.dumps(stats, indent=2))
     figs = figures(groups, out)
+    verdicts = [_verdict(name, c, groups) for name, c in heldout_stats["comparisons"].items()]
     md = ["# Report: GP-only vs GP+RL behaviour-tree evolution", "",
           f"Runs: {len(runs)} in {len(groups)} configuration(s): " +
           ", ".join(f"{n} ({len(rs)} seed{'s' if len(rs) > 1 else ''}, G={rs[0].rows[-1]['gen']}, "
                     f"N={rs[0].config.population})" for n, rs in groups.items()), "",
-          "## Table 4: best-fitness dynamics", "",
-          "Generation 0 is the initial population. Peak/Final/Mean/Std are over the best-fitness trajectory; "
-          "'Avg. F_base at peak' is the population mean F_base at the peak generation; the slope is a "
-          "least-squares fit over generations 1-50; the rolling std is the mean std of 20-generation windows.",
-          "", t4, "## Across seeds", "", _cross_md(stats), "## Figures", ""]
+          "## Protocol", "", _protocol_md(groups),
+          "Every comparison below is made on held-out numbers: the final best tree of each run re-played on "
+          f"{test_episodes} fresh episodes from a seed stream evolution never draws from "
+          "(`bt_gp.fitness.heldout_seed`). A training fitness is one episode (GP+RL episodes are noisy: the gate "
+          "explores), and the best of a generation is the best of a hundred such draws, so logged numbers "
+          "overstate what a tree does.", "",
+          "## Held-out results", "", *(v + "\n" for v in verdicts), _heldout_md(groups, test_episodes),
+          "### Across seeds (held-out)", "", _cross_md(heldout_stats, HELDOUT_MEASURES),
+          "## What evolution saw: Table 4 (training episodes)", "",
+          "Generation 0 is the initial population. Peak/Final/Mean/Std are over the best-fitness trajectory as "
+          "logged (training episodes); 'Avg. F_base at peak' is the population mean F_base at the peak "
+          "generation; the slope is a least-squares fit over generations 1-50; the rolling std is the mean std "
+          "of 20-generation windows.", "", t4,
+          "### Across seeds (training numbers, for comparison with the paper only)", "",
+          _cross_md(training_stats, TRAINING_MEASURES), "## Figures", ""]
     md += [f"![{f.stem}]({f.name})" for f in figs]
-    md += ["", "## Best behaviour tree of each configuration", ""]
+    md += ["", "## Best behaviour tree of each configuration (by held-out F_base of the final bests)", ""]
     for name, rs in groups.items():
-        best = max((r for r in rs if r.best), key=lambda r: r.best.get("fitness", -math.inf), default=None)
-        if best is None:
-            continue
-        b = best.best
+        best = max(rs, key=lambda r: r.heldout["f_base_mean"])
+        h = best.heldout
         md += [f"### {name}", "",
-               f"F = {b['fitness']:.2f} (F_base {b['f_base']:.1f}, totalReward {b['total_reward']:.2f}), "
-               f"generation {b['generation']}, seed {best.config.seed}, {b['size']} nodes, height {b['height']}.",
-               "", f"`{b['tree']}`", "", "```", to_text(b["tree"]), "```", "", "```mermaid",
-               to_mermaid(b["tree"]), "```", ""]
+               f"Held-out F_base {h['f_base_mean']:.2f} [95% CI {h['f_base_ci95'][0]:.2f}, {h['f_base_ci95'][1]:.2f}]"
+               f", F {h['fitness_mean']:.2f}, win rate {h['win_rate']:.2f} over {h['episodes']} fresh episodes "
+               f"(logged: F {h['train_fitness']:.2f}, F_base {h['train_f_base']:.2f}); seed {best.config.seed}, "
+               f"generation {h['generation']}.", "", f"`{h['tree']}`", "", "```", to_text(h["tree"]), "```", "",
+               "```mermaid", to_mermaid(h["tree"]), "```", ""]
     (out / "report.md").write_text("\n".join(md))
     return out / "report.md"
 
@@ -297,7 +455,15 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m experiments report", description=__doc__.split("\n\n")[0])
     ap.add_argument("dirs", nargs="+", help="run directories, or directories holding run directories")
     ap.add_argument("--out", help="where to write the report (default: the first DIR)")
+    ap.add_argument("--test-episodes", type=int, default=100, metavar="M",
+                    help="fresh episodes each final best is re-played on (default 100)")
+    ap.add_argument("--curve-points", type=int, default=20, metavar="P",
+                    help="generations re-scored for the held-out curves (every G/P-th; default 20)")
     args = ap.parse_args(argv)
-    path = write_report(args.dirs, args.out)
+    if args.test_episodes < 2:
+        ap.error(f"--test-episodes must be >= 2, got {args.test_episodes}")
+    if args.curve_points < 1:
+        ap.error(f"--curve-points must be >= 1, got {args.curve_points}")
+    path = write_report(args.dirs, args.out, args.test_episodes, args.curve_points)
     print(f"report written: {path}")
     return 0

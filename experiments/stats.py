@@ -65,23 +65,39 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float,
     return m, m - half, m + half
 
 
+def _bootstrap_means(treated: Sequence[float], baseline: Sequence[float], n: int,
+                     seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """``n`` bootstrap replicates of each group's mean (both groups resampled with replacement)."""
+    t, b = np.asarray(treated, dtype=float), np.asarray(baseline, dtype=float)
+    rng = np.random.default_rng(seed)
+    return rng.choice(t, size=(n, len(t))).mean(axis=1), rng.choice(b, size=(n, len(b))).mean(axis=1)
+
+
+def bootstrap_difference(treated: Sequence[float], baseline: Sequence[float], n: int = 10_000,
+                         level: float = 0.95, seed: int = 0) -> tuple[float, float, float]:
+    """(estimate, low, high) of ``mean(treated) - mean(baseline)``, in the values' own units, with a percentile
+    bootstrap that resamples both groups (``seed`` fixes the resampling). Defined for any baseline."""
+    if len(treated) == 0 or len(baseline) == 0:
+        return float("nan"), float("nan"), float("nan")
+    est = float(np.mean(treated) - np.mean(baseline))
+    ts, bs = _bootstrap_means(treated, baseline, n, seed)
+    lo, hi = np.quantile(ts - bs, [(1 - level) / 2, (1 + level) / 2])
+    return est, float(lo), float(hi)
+
+
 def bootstrap_relative_improvement(treated: Sequence[float], baseline: Sequence[float], n: int = 10_000,
                                    level: float = 0.95, seed: int = 0) -> tuple[float, float, float]:
     """(estimate, low, high) of ``mean(treated) / mean(baseline) - 1`` with a percentile bootstrap that resamples
-    both groups (``seed`` fixes the resampling)."""
-    t, b = np.asarray(treated, dtype=float), np.asarray(baseline, dtype=float)
-    if len(t) == 0 or len(b) == 0 or b.mean() == 0:
-        return float("nan"), float("nan"), float("nan")  # undefined against a zero baseline
-    est = float(t.mean() / b.mean() - 1)
-    rng = np.random.default_rng(seed)
-    ts = rng.choice(t, size=(n, len(t))).mean(axis=1)
-    bs = rng.choice(b, size=(n, len(b))).mean(axis=1)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        rel = ts / bs - 1
-    rel = rel[np.isfinite(rel)]
-    if len(rel) == 0:
-        return est, float("nan"), float("nan")
-    lo, hi = np.quantile(rel, [(1 - level) / 2, (1 + level) / 2])
+    both groups (``seed`` fixes the resampling). A ratio means something only against a clearly positive
+    baseline: unless every bootstrap replicate of the baseline mean is > 0 (so none is dropped), all three are nan
+    (see :func:`bootstrap_difference`, which is always defined)."""
+    if len(treated) == 0 or len(baseline) == 0:
+        return float("nan"), float("nan"), float("nan")
+    ts, bs = _bootstrap_means(treated, baseline, n, seed)
+    if np.mean(baseline) <= 0 or bs.min() <= 0:
+        return float("nan"), float("nan"), float("nan")
+    est = float(np.mean(treated) / np.mean(baseline) - 1)
+    lo, hi = np.quantile(ts / bs - 1, [(1 - level) / 2, (1 + level) / 2])
     return est, float(lo), float(hi)
 
 

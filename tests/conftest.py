@@ -42,3 +42,20 @@ def advance(game: Game, cycles: int) -> None:
         game.set_actions(1, [])
         game.give_orders()
         game.cycle()
+
+
+def confirm_heldout(heldout_json: Path, replays: int = 40) -> int:
+    """Re-play every tree of a ``heldout.json`` with the public API alone (``bt_gp.evaluate_tree`` with the run's
+    ``config.toml``, on seeds other than the held-out ones) and check that its F_base mean agrees with the
+    recorded one within sampling error (4 standard errors of the difference); returns how many were checked."""
+    import numpy as np
+
+    from bt_gp import Config, evaluate_tree
+
+    entries = json.loads(heldout_json.read_text())
+    for e in entries:
+        config = Config.from_toml(heldout_json.parent / e["run"] / "config.toml")
+        f_base = [evaluate_tree(e["tree"], config, 987_654_321 + k).f_base for k in range(replays)]
+        se = np.sqrt(np.var(f_base, ddof=1) / replays + e["f_base_std"] ** 2 / e["episodes"])
+        assert abs(np.mean(f_base) - e["f_base_mean"]) <= 4 * se + 1e-9, (e["run"], np.mean(f_base), e)
+    return len(entries)

@@ -12,12 +12,12 @@ import time
 
 import numpy as np
 import pytest
+from conftest import DATA, read_jsonl
 
 import bt_gp
 import microrts_env
 from bt_gp import BTController, Config, ConfigError, GateConfig, evaluate_tree
 from bt_gp.evolution import run
-from conftest import DATA, read_jsonl
 
 SMALL = {"population": 8, "generations": 4, "elites": 2, "seed": 3, "checkpoint_every": 2, "backend": "serial",
          "env": {"max_cycles": 400}}
@@ -232,3 +232,49 @@ def test_per_tick_total_reward_option():
     assert per_tick.fitness == pytest.approx(summed.f_base + 0.3 * summed.total_reward / summed.length)
     with pytest.raises(ConfigError, match="total_reward must be 'sum' or 'per_tick'"):
         Config(total_reward="mean")
+
+
+def test_deterministic_evaluations_are_cached_with_identical_results(tmp_path, monkeypatch):
+    """GP-only on v1 without a random start: identical trees are not played again, one episode stands for all of
+    an evaluation's, and the logs, best.json and checkpoint equal those of a run that plays everything."""
+    cfg = small(generations=6, population=16, episodes=2, lam=0.0, rl={"enabled": False})
+    assert cfg.deterministic() and not small().deterministic()  # small() has the gate on
+    run(cfg, tmp_path / "cached")
+    monkeypatch.setattr(bt_gp.EnvConfig, "deterministic", lambda self: False)
+    monkeypatch.setattr(bt_gp.fitness, "_DETERMINISTIC", {})
+    assert not cfg.deterministic()
+    run(cfg, tmp_path / "played")
+
+    def results(path):
+        return [{k: v for k, v in r.items() if k != "cache_hits"} for r in rows(path)]
+
+    assert results(tmp_path / "cached") == results(tmp_path / "played")
+    hits = [r["cache_hits"] for r in rows(tmp_path / "cached")]
+    assert hits[0] >= 0 and sum(hits) > 0 and all(r["cache_hits"] == 0 for r in rows(tmp_path / "played"))
+    assert all(h <= r["evaluations"] for h, r in zip(hits, rows(tmp_path / "cached")))
+    for name in ("best.json", "checkpoint.json"):
+        a, b = (json.loads((tmp_path / d / name).read_text()) for d in ("cached", "played"))
+        a.pop("wall_s", None), b.pop("wall_s", None)
+        assert a == b, name
+
+
+@pytest.mark.parametrize("change,random", [({}, False), ({"random_start": True}, True), ({"utt": 3}, True)])
+def test_which_env_settings_are_deterministic(change, random):
+    assert bt_gp.EnvConfig(**change).deterministic() is not random
+
+
+def test_toolbox_evaluate_plays_fresh_episodes_unless_given_a_seed():
+    import random as pyrandom
+
+    tb = bt_gp.toolbox(Config(lam=0.3, env=bt_gp.EnvConfig(max_cycles=300)))
+    ind = tb.individual()
+    pyrandom.seed(5)
+    tb.evaluate(ind)
+    first = ind.evaluation["seed"]
+    tb.evaluate(ind)
+    assert ind.evaluation["seed"] != first  # a fresh episode per call
+    pyrandom.seed(5)
+    tb.evaluate(ind)
+    assert ind.evaluation["seed"] == first  # random.seed makes a script reproducible
+    a = tb.evaluate(ind, seed=11)
+    assert tb.evaluate(ind, seed=11) == a and ind.evaluation["seed"] == 11

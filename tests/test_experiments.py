@@ -10,12 +10,22 @@ import sys
 
 import numpy as np
 import pytest
+from conftest import confirm_heldout
 from scipy import stats as sps
 
-from experiments.report import find_runs, write_report
+from experiments.report import _groups, find_baseline, find_runs, write_report
 from experiments.runs import RunSpec, finished, parse_seeds, run_all
-from experiments.stats import (bootstrap_relative_improvement, mann_whitney, mean_ci, pearson, rolling_std, slope,
-                               table4, vargha_delaney_a12)
+from experiments.stats import (
+    bootstrap_difference,
+    bootstrap_relative_improvement,
+    mann_whitney,
+    mean_ci,
+    pearson,
+    rolling_std,
+    slope,
+    table4,
+    vargha_delaney_a12,
+)
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -80,14 +90,15 @@ def test_table4_on_a_synthetic_log():
     assert (t["final_best_f_base"], t["peak_best_f_base"]) == (28.5, 28.5)
 
 
-def _fake_run(path, lam, rl, seed, best):
+def _fake_run(path, lam, rl, seed, best, **settings):
     from bt_gp import Config
 
     path.mkdir(parents=True)
-    cfg = Config.from_dict({"lam": lam, "seed": seed, "generations": len(best) - 1, "rl": {"enabled": rl}})
+    cfg = Config.from_dict({"lam": lam, "seed": seed, "generations": len(best) - 1, "rl": {"enabled": rl},
+                            **settings})
     (path / "config.toml").write_text(cfg.to_toml())
     rows = [dict(r, min_fitness=0, best_total_reward=0, mean_size=3, max_size=3, mean_height=1,
-                 evaluations=g, wall_s=0, best_tree="ACE") for g, r in enumerate(_rows(best))]
+                 evaluations=g, wall_s=0, best_tree="Selector2(ACE, ACB)") for g, r in enumerate(_rows(best))]
     (path / "generations.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
     (path / "best.json").write_text(json.dumps({"tree": "Selector2(ACE, ACB)", "fitness": max(best), "f_base": 1,
                                                 "total_reward": 2, "generation": 1, "size": 3, "height": 1}))
@@ -97,18 +108,49 @@ def test_report_groups_seeds_and_compares_with_gp_only(tmp_path):
     for s in (1, 2, 3):
         _fake_run(tmp_path / f"gp_only_s{s}", 0.0, False, s, [10.0 + s] * 30)
         _fake_run(tmp_path / f"gp_rl_s{s}", 0.3, True, s, [12.0 + s] * 30)
-    md = write_report([tmp_path]).read_text()
+    md = write_report([tmp_path], test_episodes=5, curve_points=3).read_text()
     stats = json.loads((tmp_path / "stats.json").read_text())
-    assert set(stats["groups"]) == {"GP-only", "GP+RL (lambda=0.3)"}
-    comp = stats["comparisons"]["GP+RL (lambda=0.3) vs GP-only"]["peak"]
-    assert comp["relative_improvement"] == pytest.approx(14 / 12 - 1)
+    assert set(stats["training"]["groups"]) == {"GP-only", "GP+RL (lambda=0.3)"}
+    comp = stats["training"]["comparisons"]["GP+RL (lambda=0.3)"]
+    assert comp["baseline"] == "GP-only"
+    peak = comp["measures"]["peak"]
+    assert peak["relative_change"] == pytest.approx(14 / 12 - 1) and peak["difference"] == pytest.approx(2.0)
     # peaks 13, 14, 15 vs 11, 12, 13: 8 of 9 pairs greater, one tie
-    assert comp["A12"] == pytest.approx(8.5 / 9) and comp["U"] == 8.5
+    assert peak["A12"] == pytest.approx(8.5 / 9) and peak["U"] == 8.5
+    # held-out: every run's final best is the rush, which (Java trace s1) wins in 314 cycles with F_base 25
+    held = json.loads((tmp_path / "heldout.json").read_text())
+    assert len(held) == 6 and {h["run"] for h in held} == {f"gp_{k}_s{s}" for k in ("only", "rl") for s in (1, 2, 3)}
+    for h in held:
+        assert {"run", "config", "seed", "tree", "episodes", "f_base_mean", "f_base_std", "fitness_mean",
+                "win_rate"} <= set(h)
+        assert (h["tree"], h["episodes"], h["f_base_mean"], h["f_base_std"], h["win_rate"]) == \
+            ("Selector2(ACE, ACB)", 5, 25.0, 0.0, 1.0)
+        assert [p["gen"] for p in h["curve"]] == [0, 9, 18, 27, 29]
+    only = [h for h in held if h["config"] == "GP-only"]
+    assert all(h["length_mean"] == 314 and h["fitness_mean"] == 25.0 for h in only)
+    diff = stats["heldout"]["comparisons"]["GP+RL (lambda=0.3)"]["measures"]["f_base_mean"]
+    assert (diff["difference"], diff["difference_ci95"]) == (0.0, [0.0, 0.0])
+    assert "is not distinguishable from GP-only: held-out F_base 25.00 vs 25.00" in md
     assert "```mermaid" in md and "Selector2(ACE, ACB)" in md
-    for name in ("fig2_best.png", "fig3_mean.png", "fig4_rl.png"):
+    for name in ("fig2_best.png", "fig3_mean.png", "fig4_rl.png", "fig5_heldout_f_base.png"):
         assert (tmp_path / name).read_bytes()[:8] == PNG_MAGIC
     assert (tmp_path / "table4.md").read_text().count("| GP-only |") == 3
     assert len(find_runs([tmp_path])) == 6
+
+
+def test_each_group_is_compared_with_the_gp_only_arm_of_its_own_protocol(tmp_path):
+    _fake_run(tmp_path / "only_k1", 0.0, False, 1, [10.0] * 3)
+    _fake_run(tmp_path / "only_k3", 0.0, False, 1, [11.0] * 3, episodes=3)
+    _fake_run(tmp_path / "only_walls", 0.0, False, 1, [9.0] * 3, env={"scenario": "walls"})
+    _fake_run(tmp_path / "rl_k3", 0.3, True, 1, [12.0] * 3, episodes=3)
+    _fake_run(tmp_path / "rl_walls", 0.3, True, 1, [12.0] * 3, env={"scenario": "walls"})
+    _fake_run(tmp_path / "rl_hold", 0.3, True, 1, [12.0] * 3, env={"opponent": "hold"})
+    groups = _groups(find_runs([tmp_path]))
+    by_run = {rs[0].path.name: name for name, rs in groups.items()}
+    assert find_baseline(by_run["rl_k3"], groups) == by_run["only_k3"]
+    assert find_baseline(by_run["rl_walls"], groups) == by_run["only_walls"]
+    assert find_baseline(by_run["rl_hold"], groups) is None  # no GP-only arm against hold
+    assert find_baseline(by_run["only_k1"], groups) is None
 
 
 def test_parse_seeds():
@@ -142,13 +184,16 @@ def test_replicate_skips_finished_seeds(tmp_path):
 
 def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     out = tmp_path / "rq"
-    r = subprocess.run([sys.executable, "-m", "experiments", "reproduce", "--quick", "--out", str(out),
-                        "--no-progress"], capture_output=True, text=True, timeout=600)
+    r = subprocess.run([sys.executable, "-m", "experiments", "reproduce", "--quick", "--seeds", "2", "--out",
+                        str(out), "--no-progress"], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr
-    assert {p.name for p in out.iterdir()} >= {"gp_only_s1", "gp_rl_s1", "report.md", "table4.md", "stats.json",
-                                              "fig2_best.png", "fig3_mean.png", "fig4_rl.png"}
+    assert {p.name for p in out.iterdir()} >= {"gp_only_s1", "gp_rl_s2", "report.md", "table4.md", "stats.json",
+                                              "heldout.json", "fig2_best.png", "fig3_mean.png", "fig4_rl.png",
+                                              "fig5_heldout_f_base.png"}
     report = (out / "report.md").read_text()
-    assert "GP-only" in report and "GP+RL (lambda=0.3)" in report and "## Table 4" in report
+    assert "GP-only" in report and "GP+RL (lambda=0.3)" in report and "## What evolution saw: Table 4" in report
+    assert "On fresh episodes, GP+RL (lambda=0.3)" in report
+    assert confirm_heldout(out / "heldout.json") == 4  # an independent re-play agrees with every held-out mean
     gif = tmp_path / "best.gif"
     r = subprocess.run([sys.executable, "-m", "experiments", "replay", str(out / "gp_rl_s1"), "--gif", str(gif),
                         "--trace", str(tmp_path / "t.jsonl")], capture_output=True, text=True)
@@ -193,9 +238,19 @@ def test_an_unreadable_microrts_jar_is_a_clear_error(tmp_path):
         java_engine_rate(tmp_path / "missing.jar", 0.1)
 
 
-def test_relative_improvement_against_a_zero_baseline_is_undefined():
-    est, lo, hi = bootstrap_relative_improvement([1, 2], [0, 0])
-    assert np.isnan(est) and np.isnan(lo) and np.isnan(hi)
+def test_relative_change_needs_a_clearly_positive_baseline():
+    for baseline in ([0, 0], [-3, -1], [-1, 5, 6]):  # zero, negative, and a mean > 0 whose resamples can be <= 0
+        est, lo, hi = bootstrap_relative_improvement([1, 2], baseline)
+        assert np.isnan(est) and np.isnan(lo) and np.isnan(hi)
+    est, lo, hi = bootstrap_relative_improvement([3, 3], [1, 2])
+    assert est == pytest.approx(1.0) and lo == pytest.approx(0.5) and hi == pytest.approx(2.0)
+
+
+def test_difference_of_means_by_hand():
+    assert bootstrap_difference([12, 12, 12], [10, 10, 10]) == (2.0, 2.0, 2.0)
+    est, lo, hi = bootstrap_difference([-4, -2], [1, 3])  # defined for a negative or zero baseline
+    # resampled means: treated in {-4, -3, -2}, baseline in {1, 2, 3}: differences span [-7, -3]
+    assert est == -5.0 and -7.0 <= lo < -5.0 < hi <= -3.0
 
 
 def test_sweep_runs_each_lambda_and_reports(tmp_path):
@@ -209,7 +264,7 @@ def test_sweep_runs_each_lambda_and_reports(tmp_path):
                         "--seeds", "1", "--out", str(out), "--no-progress"], capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert {p.name for p in out.iterdir() if p.is_dir()} == {"lam0_s1", "lam0.5_s1"}
-    groups = json.loads((out / "stats.json").read_text())["groups"]
+    groups = json.loads((out / "stats.json").read_text())["heldout"]["groups"]
     assert set(groups) == {"GP+RL (lambda=0)", "GP+RL (lambda=0.5)"}  # the sweep keeps the gate on
     bad = subprocess.run([sys.executable, "-m", "experiments", "sweep", "--lambdas", "0,x"], capture_output=True,
                          text=True)

@@ -5,12 +5,12 @@ from __future__ import annotations
 import random
 
 import pytest
+from conftest import TRACES, read_jsonl
 
 import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.fused import FusedEvaluator
 from bt_gp.shim import BTController, make_env
-from conftest import TRACES, read_jsonl
 from microrts_env import Game, Scenario
 from microrts_env import layout as L
 from microrts_env.scenario import read_trace_header

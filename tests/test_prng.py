@@ -10,8 +10,8 @@ import sys
 
 import numpy as np
 import pytest
-
 from conftest import TRACES
+
 from microrts_env.prng import integers, next_u32, seed_words, uniform
 
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from conftest import advance, raw_game, tiny
+
 from microrts_env import Game
 from microrts_env import layout as L
 from microrts_env.engine import can_execute

@@ -6,8 +6,8 @@ import json
 from pathlib import Path
 
 import pytest
-
 from conftest import TRACES
+
 from microrts_env import Scenario, ScenarioError
 from microrts_env.scenario import decode_terrain
 

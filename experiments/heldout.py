@@ -1,0 +1,83 @@
+"""Held-out scores of evolution runs: every run's final best tree, and the best of every K-th generation (for the
+curves), re-played on fresh episodes from the held-out stream (``bt_gp.fitness.heldout_seed``), which evolution
+never draws from. Training fitness is one noisy episode, and the logged best is the best of many such draws; these
+are the numbers a result is reported with.
+
+``heldout.json`` (written by ``python -m experiments report``) holds one object per run: ``run`` (the run folder,
+relative to the file's folder), ``config`` (the group label), ``seed``, ``tree``, ``episodes``, ``f_base_mean``,
+``f_base_std``, ``f_base_ci95``, ``fitness_mean``, ``fitness_ci95``, ``win_rate``, ``length_mean``,
+``total_reward_mean``, what evolution logged for the same tree (``train_f_base``, ``train_fitness``), and
+``curve`` (per re-scored generation: ``gen``, ``f_base_mean``, ``fitness_mean``, ``win_rate``).
+"""
+
+from __future__ import annotations
+
+import os
+from concurrent.futures import ProcessPoolExecutor
+from pathlib import Path
+from typing import Any, Sequence
+
+import numpy as np
+
+from bt_gp.config import Config
+from bt_gp.fitness import heldout_evaluations
+
+from .stats import mean_ci
+
+
+def curve_generations(last_gen: int, points: int = 20) -> list[int]:
+    """Generations 0, K, 2K, ..., ``last_gen`` with K = ``max(1, last_gen // points)`` (the last always included)."""
+    step = max(1, last_gen // max(points, 1))
+    gens = list(range(0, last_gen + 1, step))
+    return gens if gens[-1] == last_gen else gens + [last_gen]
+
+
+def score_tree(tree: str, config: Config, run_seed: int, episodes: int) -> dict[str, Any]:
+    """Held-out summary of ``tree`` over ``episodes`` fresh episodes: means, standard deviations and 95%
+    t-intervals of F_base and F, the win rate (Blue won) and the mean length in cycles."""
+    evs = heldout_evaluations(tree, config, run_seed, episodes)
+    f_base = [e.f_base for e in evs]
+    fitness = [e.fitness for e in evs]
+    m, lo, hi = mean_ci(f_base)
+    fm, flo, fhi = mean_ci(fitness)
+    return {"episodes": episodes, "f_base_mean": m, "f_base_std": float(np.std(f_base, ddof=1)) if episodes > 1
+            else 0.0, "f_base_ci95": [lo, hi], "fitness_mean": fm, "fitness_ci95": [flo, fhi],
+            "win_rate": float(np.mean([e.wins for e in evs])), "length_mean": float(np.mean([e.length for e in evs])),
+            "total_reward_mean": float(np.mean([e.total_reward for e in evs]))}
+
+
+def score_run(path: str, config: Config, rows: Sequence[dict], episodes: int, curve_points: int) -> dict[str, Any]:
+    """The held-out entry of one run (without ``run`` and ``config``, which the caller names): its final best
+    (the best tree of the last logged generation) and the curve of every K-th generation's best."""
+    last = rows[-1]
+    entry = {"seed": config.seed, "tree": last["best_tree"], "generation": last["gen"],
+             **score_tree(last["best_tree"], config, config.seed, episodes),
+             "train_f_base": last["best_f_base"], "train_fitness": last["best_fitness"]}
+    by_gen = {r["gen"]: r for r in rows}
+    curve = []
+    for g in curve_generations(last["gen"], curve_points):
+        if g in by_gen:
+            s = score_tree(by_gen[g]["best_tree"], config, config.seed, episodes)
+            curve.append({"gen": g, "f_base_mean": s["f_base_mean"], "fitness_mean": s["fitness_mean"],
+                          "win_rate": s["win_rate"], "train_fitness": by_gen[g]["best_fitness"]})
+    entry["curve"] = curve
+    return entry
+
+
+def _score(args: tuple) -> dict[str, Any]:
+    return score_run(*args)
+
+
+def score_runs(runs: Sequence[tuple[Path, Config, Sequence[dict]]], out: Path, labels: Sequence[str],
+               episodes: int = 100, curve_points: int = 20, jobs: int = 0) -> list[dict[str, Any]]:
+    """Held-out entries of ``runs`` (run folder, config, log rows), in order, named relative to ``out`` and by
+    ``labels``; the runs are scored side by side in ``jobs`` processes (0: one per core)."""
+    jobs = jobs or min(len(runs), os.cpu_count() or 1)
+    args = [(str(p), c, list(rows), episodes, curve_points) for p, c, rows in runs]
+    if jobs <= 1:
+        scored = [_score(a) for a in args]
+    else:
+        with ProcessPoolExecutor(max_workers=jobs) as pool:
+            scored = list(pool.map(_score, args))
+    return [{"run": os.path.relpath(p, out), "config": name, **entry}
+            for (p, _, _), name, entry in zip(runs, labels, scored)]
