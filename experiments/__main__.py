@@ -2,7 +2,8 @@
 
 Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comparison, then the report),
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``report`` (Table 4, figures, statistics from run
-logs), ``replay`` (watch a run's best BT: GIF and trace), ``bench`` (speed figures).
+logs), ``replay`` (watch a run's best BT: GIF and trace), ``bench`` (speed figures), ``gate-readings`` (the evidence
+behind the gate's default reading).
 """
 
 from __future__ import annotations
@@ -11,7 +12,8 @@ import sys
 
 COMMANDS = {"evolve": "experiments.evolve", "reproduce": "experiments.campaigns:reproduce",
             "replicate": "experiments.campaigns:replicate", "sweep": "experiments.campaigns:sweep",
-            "report": "experiments.report", "replay": "experiments.replay", "bench": "experiments.bench"}
+            "report": "experiments.report", "replay": "experiments.replay", "bench": "experiments.bench",
+            "gate-readings": "experiments.gate_readings"}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -9,7 +9,9 @@ parallel env with random actions; ``eval_gp_api_per_s`` / ``eval_gprl_api_per_s`
 GP+RL, one episode of the paper's default scenario each, the initial population of the paper's run as workload)
 through the env API, and ``eval_gp_fused_per_s`` / ``eval_gprl_fused_per_s`` on the fused compiled path, serially
 and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the wall time of one generation
-(N 100, GP+RL, fused) with the default process backend.
+(N 100, GP+RL, fused) with the default process backend; ``eval_gprl_evolved_cycles_per_s`` /
+``eval_gp_evolved_cycles_per_s`` game cycles/s of evaluations on the evolved trees of ``bench_workload.json``
+(one core), to set beside ``engine_cycles_per_s``.
 
 With ``--microrts-jar PATH`` (default: the ``MICRORTS_JAR`` environment variable), the real Java MicroRTS engine plays
 the same game (``experiments/java/MicroRTSBench.java``: LightRush vs LightRush, a JIT warm-up first):
@@ -134,6 +136,27 @@ def eval_rate(trees: list[str], gate: bool, backend: str, fused: bool) -> tuple[
     return len(trees) / elapsed, elapsed
 
 
+EVOLVED_WORKLOAD = Path(__file__).with_name("bench_workload.json")
+
+
+def evolved_rate(gate: bool, seconds: float) -> float:
+    """Game cycles/s of ``bt_gp.evaluate_tree`` (one core, fused path, one episode per call, fresh seeds) on the
+    evolved workload shipped with the bench (``bench_workload.json``: the best trees of a recorded paper campaign),
+    GP+RL (the paper's gate and lambda) or GP-only: the per-cycle cost of BT ticking, the gate, features and
+    rewards on trees evolution actually produces, to compare with ``engine_cycles_per_s``."""
+    from bt_gp import Config, GateConfig, evaluate_tree
+
+    trees = json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]
+    config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate))
+    evaluate_tree(trees[0], config, 0)  # compile / warm up
+    cycles = calls = 0
+    start = time.perf_counter()
+    while time.perf_counter() - start < seconds:
+        cycles += evaluate_tree(trees[calls % len(trees)], config, 1 + calls).length
+        calls += 1
+    return cycles / (time.perf_counter() - start)
+
+
 def _emit(name: str, value: float, unit: str) -> None:
     print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}), flush=True)
 
@@ -162,6 +185,8 @@ def main(argv: list[str] | None = None) -> int:
     if args.engine_only:
         return 0
     _emit("env_steps_per_s", env_rate(seconds), "steps/s")
+    for gate, label in ((True, "gprl"), (False, "gp")):
+        _emit(f"eval_{label}_evolved_cycles_per_s", evolved_rate(gate, seconds), "cycles/s")
     trees = initial_trees(20 if args.quick else 100)
     backends = ["serial", "process"] + (["ray"] if args.ray else [])
     for path, fused, pool in (("fused", True, trees * (1 if args.quick else 5)), ("api", False, trees)):

@@ -7,7 +7,8 @@
 ``reproduce`` runs the paper's comparison, GP-only (``paper_gp_only.toml``) and GP+RL lambda 0.3 (``paper.toml``), for
 seeds 1..K (or the few-second ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
 lambda with the gate on (lambda 0 then measures the gate alone). Finished runs are skipped and interrupted ones
-resumed, so re-running a command continues it. Runs are played side by side, one per core (``--jobs``).
+resumed, so re-running a command continues it. Runs are played side by side, one per core (``--jobs``). The
+report re-plays every run's final best on ``--test-episodes`` fresh episodes (``heldout.json``).
 """
 
 from __future__ import annotations
@@ -34,12 +35,21 @@ def _jobs(text: str) -> int:
     return value
 
 
+def _test_episodes(text: str) -> int:
+    value = _jobs(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"must be at least 2 (a mean and its interval), got {text!r}")
+    return value
+
+
 def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--backend", choices=("serial", "process", "ray"), help="evaluation backend")
     ap.add_argument("--out", help="campaign directory")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
     ap.add_argument("--jobs", type=_jobs, default=0,
                     help="runs played at once (default: one per core with the process backend; 1: one by one)")
+    ap.add_argument("--test-episodes", type=_test_episodes, default=100, metavar="M",
+                    help="fresh episodes each final best is re-played on in the report (default 100)")
 
 
 def _overrides(args: argparse.Namespace, extra: list[str] | None = None) -> list[str]:
@@ -55,7 +65,7 @@ def _finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
         return 130
-    report = write_report([out])
+    report = write_report([out], test_episodes=args.test_episodes)
     print(f"report: {report}")
     return 0
 
