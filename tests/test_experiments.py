@@ -7,6 +7,7 @@ import os
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -315,3 +316,12 @@ def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tm
         logged = log.read_text().count("\n")
         assert 3 <= logged < 2001
         assert json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
+
+
+RESULTS = sorted((Path(__file__).parent.parent / "docs" / "results").glob("**/heldout.json"))
+
+
+@pytest.mark.parametrize("path", RESULTS, ids=[str(p.parent.name) for p in RESULTS])
+def test_recorded_heldout_scores_are_confirmed_by_an_independent_replay(path):
+    """Every held-out table under docs/results: the public API re-plays each tree on other seeds and agrees."""
+    assert confirm_heldout(path, replays=20) >= 1
