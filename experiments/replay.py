@@ -1,39 +1,109 @@
-"""``python -m experiments replay RUN_DIR [--gif out.gif] [--trace out.jsonl] [--every N] [--seed S]``:
-play the best BT of a run (``best.json``) under the run's config and write an animated GIF and/or a trace in the
-engine's JSONL format, so the Heavy/Ranged roles can be watched."""
+"""``python -m experiments replay RUN_DIR [--gif out.gif] [--trace out.jsonl] [--html out.html] [--every N] [--seed S]``:
+play the best BT of a run (``best.json``) under the run's config and write an animated GIF, a trace in the
+engine's JSONL format and/or an interactive replay page (the board, the BT with the nodes each unit ticked and
+the gate's decisions, the reward terms), so the Heavy/Ranged roles can be watched and questioned."""
 
 from __future__ import annotations
 
 import argparse
 import json
 from pathlib import Path
+from typing import Any
+
+import numpy as np
 
 from bt_gp.config import Config
 from bt_gp.fitness import derive_seed
+from bt_gp.gate import (LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, OUT_FALLBACK, OUT_UNGATED,
+                        OUTCOME_NAMES, STATUS_NAMES)
+from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
 from bt_gp.shim import BTController, GateConfig
 from microrts_env import parallel_env
+from microrts_env.tactical import COMPONENT_NAMES
 from microrts_env.trace import write_trace
+from microrts_env.trace.page import replay_page
+
+
+class _InfoRecorder:
+    """A parallel env that keeps the infos of its last ``reset``/``step`` (``BTController.play``'s observer sees
+    only the env); everything else is the wrapped env's."""
+
+    def __init__(self, env: Any) -> None:
+        self.env = env
+        self.infos: dict[str, dict] = {}
+
+    def __getattr__(self, name: str) -> Any:
+        return getattr(self.env, name)
+
+    def reset(self, **kwargs: Any) -> tuple[dict, dict]:
+        obs, self.infos = self.env.reset(**kwargs)
+        return obs, self.infos
+
+    def step(self, actions: dict) -> tuple[dict, dict, dict, dict, dict]:
+        out = self.env.step(actions)
+        self.infos = out[4]
+        return out
+
+
+def tree_nodes(tree: str) -> list[dict[str, Any]]:
+    """The BT panel's nodes in prefix order (the positions of the decision log): ``to_text``'s label and depth and
+    the node's kind (``control`` / ``condition`` / ``actuator``)."""
+    lines = to_text(tree).split("\n")
+    return [{"label": line.strip(), "depth": (len(line) - len(line.lstrip())) // 2,
+             "kind": "control" if ARITY[code] else ("condition" if NAMES[code] in CONDITIONS else "actuator")}
+            for line, code in zip(lines, parse(tree))]
+
+
+def tick_decision(cycle: int, unit_id: int, rows: np.ndarray) -> dict[str, Any]:
+    """One tick's decision log (``gate.LOG_FIELDS`` rows) as the page's decision: the nodes visited in tick order
+    with the status each returned (a fallback's status is its nominated node's), and every gate judgement."""
+    nodes: list[int] = []
+    status: list[str] = []
+    gate: list[dict[str, Any]] = []
+    for row in rows:
+        node, st, outcome = int(row[LG_NODE]), STATUS_NAMES[int(row[LG_STATUS])], int(row[LG_OUTCOME])
+        if outcome == OUT_FALLBACK:
+            status[nodes.index(node)] = st
+        else:
+            nodes.append(node)
+            status.append(st)
+        if outcome != OUT_UNGATED:
+            gate.append({"node": node, "key": KEYS[int(row[LG_KEY])], "outcome": OUTCOME_NAMES[outcome],
+                         "q_sel": float(row[LG_Q_SEL]), "theta": float(row[LG_THETA]), "status": st})
+    return {"cycle": cycle, "unit_id": unit_id, "nodes": nodes, "status": status, "gate": gate}
 
 
 def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path | None = None, every: int = 2,
-           seed: int | None = None) -> dict:
+           seed: int | None = None, html: str | Path | None = None) -> dict:
     """Play the run's best tree once; returns the episode's scores. Frames are taken every ``every`` cycles.
     By default the episode is the first one of the logged evaluation (same seed), so it replays exactly what
     was scored; ``seed`` plays another."""
     run_dir = Path(run_dir)
     config = Config.from_toml(run_dir / "config.toml")
     best = json.loads((run_dir / "best.json").read_text())
-    env = parallel_env(**config.env.env_kwargs(), render_mode="rgb_array", record_trace=trace is not None)
+    record = trace is not None or html is not None
+    env = _InfoRecorder(parallel_env(**config.env.env_kwargs(), render_mode="rgb_array", record_trace=record))
     frames = []
+    unit_of: dict[str, int] = {}
+    terms: dict[str, dict[int, list[float]]] = {}
+    decided: list[dict[str, Any]] = []
 
-    def grab(e) -> None:
-        if gif is not None and (e.game.state.time % every == 0 or not e.agents):
+    def observe(e: _InfoRecorder) -> None:
+        now = e.game.state.time
+        if gif is not None and (now % every == 0 or not e.agents):
             frames.append(e.render())
+        for agent, info in e.infos.items():
+            unit_of.setdefault(agent, info["unit_id"])
+            terms.setdefault(agent, {})[now] = [info["reward_components"][c] for c in COMPONENT_NAMES]
+
+    def decisions(agent: str, rows: np.ndarray) -> None:
+        decided.append(tick_decision(env.game.state.time, unit_of[agent], rows))
 
     gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
     if seed is None:
         seed = derive_seed(best.get("seed", 0), 0)
-    result = BTController(best["tree"], gate).play(env, seed, observer=grab)
+    result = BTController(best["tree"], gate).play(env, seed, observer=observe,
+                                                   decisions=decisions if html is not None else None)
     if gif is not None:
         from PIL import Image
 
@@ -42,8 +112,35 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
     if trace is not None:
         with open(trace, "w") as f:
             write_trace(env.trace_lines(), f)
+    if html is not None:
+        zero = [0.0] * len(COMPONENT_NAMES)
+        rewards = {"names": list(COMPONENT_NAMES),
+                   "units": [{"unit_id": unit_of[a], "agent": a,
+                              "terms": [by_cycle.get(t, zero) for t in range(result.length + 1)]}
+                             for a, by_cycle in terms.items()]}
+        bt = {"tree": best["tree"], "gate": gate.enabled, "nodes": tree_nodes(best["tree"]), "decisions": decided}
+        page = replay_page(env.trace_lines(), bt=bt, rewards=rewards,
+                           title=f"{run_dir.name}: best BT, episode seed {seed}")
+        Path(html).write_text(page, encoding="utf-8")
     return {"tree": best["tree"], "f_base": result.f_base, "total_reward": result.total_reward,
-            "length": result.length, "winner": result.winner, "frames": len(frames)}
+            "length": result.length, "winner": result.winner, "frames": len(frames), "seed": seed}
+
+
+def _check_run_dir(ap: argparse.ArgumentParser, run_dir: Path) -> None:
+    """An argparse error naming what is missing or broken in ``run_dir``."""
+    if not (run_dir / "best.json").exists():
+        ap.error(f"{run_dir} has no best.json (not a run directory, or no generation finished yet)")
+    if not (run_dir / "config.toml").exists():
+        ap.error(f"{run_dir} has no config.toml (not a run directory)")
+    try:
+        best = json.loads((run_dir / "best.json").read_text())
+        parse(best["tree"])
+    except json.JSONDecodeError as e:
+        ap.error(f"{run_dir / 'best.json'} is not valid JSON ({e})")
+    except (KeyError, TypeError):
+        ap.error(f"{run_dir / 'best.json'} has no \"tree\" string")
+    except BTSyntaxError as e:
+        ap.error(f"{run_dir / 'best.json'}: bad tree: {e}")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -51,18 +148,21 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("run_dir", help="a run directory (with config.toml and best.json)")
     ap.add_argument("--gif", help="write an animated GIF here")
     ap.add_argument("--trace", help="write the episode as a JSONL trace here")
+    ap.add_argument("--html", help="write an interactive replay page (one self-contained HTML file) here")
     ap.add_argument("--every", type=int, default=2, help="cycles between GIF frames (default 2)")
-    ap.add_argument("--seed", type=int, help="episode seed (default: the logged evaluation's first episode)")
+    ap.add_argument("--seed", type=int, help="episode seed, >= 0 (default: the logged evaluation's first episode)")
     args = ap.parse_args(argv)
     run_dir = Path(args.run_dir)
-    if not (run_dir / "best.json").exists():
-        ap.error(f"{run_dir} has no best.json (not a run directory, or no generation finished yet)")
+    _check_run_dir(ap, run_dir)
     if args.every < 1:
         ap.error("--every must be >= 1")
-    gif = args.gif if (args.gif or args.trace) else str(run_dir / "replay.gif")
-    info = replay(run_dir, gif, args.trace, args.every, args.seed)
+    if args.seed is not None and args.seed < 0:
+        ap.error(f"--seed must be >= 0, got {args.seed}")
+    gif = args.gif if (args.gif or args.trace or args.html) else str(run_dir / "replay.gif")
+    info = replay(run_dir, gif, args.trace, args.every, args.seed, args.html)
+    outputs = [f"GIF {gif} ({info['frames']} frames)" if gif else "", f"trace {args.trace}" if args.trace else "",
+               f"page {args.html}" if args.html else ""]
     print(f"{info['tree']}\nF_base {info['f_base']:.1f}, totalReward {info['total_reward']:.2f}, "
-          f"{info['length']} cycles, winner {info['winner']}" + (f"; GIF {gif} ({info['frames']} frames)" if gif
-                                                                  else "") + (f"; trace {args.trace}" if args.trace
-                                                                              else ""))
+          f"{info['length']} cycles, winner {info['winner']}, seed {info['seed']}; "
+          + "; ".join(o for o in outputs if o))
     return 0

@@ -3,10 +3,12 @@
 Usage::
 
     python -m microrts_env.trace SCENARIO [--p0 POLICY] [--p1 POLICY] [--max-cycles N] [--utt V]
-                                 [--seed S] [--pf astar|bfs] [--out FILE]
+                                 [--seed S] [--pf astar|bfs] [--out FILE] [--html PAGE] [--as-is]
 
 SCENARIO is a scenario JSON, a MicroRTS XML map, a reference trace (its header supplies ``p0``, ``p1``,
-``max_cycles``, ``utt``, ``pf``, ``seed`` unless given), or ``default`` (the paper scenario).
+``max_cycles``, ``utt``, ``pf``, ``seed`` unless given), or ``default`` (the paper scenario). ``--html`` writes
+the game as an interactive replay page (:mod:`microrts_env.trace.page`); ``--as-is`` shows a trace file's own
+lines instead of re-playing its header (for a trace whose policies this engine does not have).
 """
 
 from __future__ import annotations
@@ -15,7 +17,7 @@ import argparse
 import json
 import sys
 from pathlib import Path
-from typing import IO, Any, Iterator
+from typing import IO, Any, Iterable, Iterator
 
 import numpy as np
 
@@ -168,6 +170,26 @@ def write_trace(lines: Iterator[dict[str, Any]], out: IO[str]) -> None:
         out.write(_dumps(obj) + "\n")
 
 
+def _read_trace(path: str, ap: argparse.ArgumentParser) -> list[dict[str, Any]]:
+    """The JSON objects of a trace file (an argparse error naming the line if one is not JSON)."""
+    try:
+        with open(path) as f:
+            return [json.loads(line) for line in f if line.strip()]
+    except (OSError, json.JSONDecodeError) as e:
+        ap.error(f"{path}: not a readable JSONL trace ({e})")
+
+
+def _write_page(path: str, lines: Iterable[dict[str, Any]], title: str, ap: argparse.ArgumentParser) -> None:
+    from .page import PageError, replay_page
+
+    try:
+        text = replay_page(lines, title=title)
+    except PageError as e:
+        ap.error(str(e))
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    Path(path).write_text(text, encoding="utf-8")
+
+
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m microrts_env.trace``."""
     ap = argparse.ArgumentParser(prog="python -m microrts_env.trace", description=__doc__.split("\n\n")[0])
@@ -178,8 +200,16 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--utt", type=int, choices=(1, 2, 3), help="unit-type table version")
     ap.add_argument("--seed", type=int, help="engine seed (v3 damage, CANCEL_RANDOM); -1 for none")
     ap.add_argument("--pf", choices=L.PF_NAMES, help="pathfinder (default astar)")
-    ap.add_argument("--out", help="output file (default stdout)")
+    ap.add_argument("--out", help="output file (default stdout, unless --html is given)")
+    ap.add_argument("--html", help="write an interactive replay page (one self-contained HTML file) here")
+    ap.add_argument("--as-is", action="store_true", help="with a .jsonl SCENARIO and --html: show that file's own "
+                    "lines, not a re-play of its header")
     args = ap.parse_args(argv)
+    if args.as_is:
+        if not (args.html and args.scenario.endswith(".jsonl")):
+            ap.error("--as-is needs a .jsonl trace as SCENARIO and --html")
+        _write_page(args.html, _read_trace(args.scenario, ap), Path(args.scenario).name, ap)
+        return 0
     defaults: dict[str, Any] = {"p0": "rush", "p1": "rush", "max_cycles": 3000, "seed": -1, "pf": "astar"}
     try:
         if args.scenario == "default":
@@ -197,7 +227,12 @@ def main(argv: list[str] | None = None) -> int:
     if opts["max_cycles"] < 0:
         ap.error(f"--max-cycles must be >= 0, got {opts['max_cycles']}")
     seed = None if opts["seed"] == -1 else opts["seed"]
-    lines = record(scenario, opts["p0"], opts["p1"], opts["max_cycles"], seed, opts["pf"])
+    lines: Iterable[dict[str, Any]] = record(scenario, opts["p0"], opts["p1"], opts["max_cycles"], seed, opts["pf"])
+    if args.html:
+        lines = list(lines)
+        _write_page(args.html, lines, f"{args.scenario}: {opts['p0']} vs {opts['p1']}", ap)
+        if not args.out:
+            return 0
     if args.out:
         Path(args.out).parent.mkdir(parents=True, exist_ok=True)
         with open(args.out, "w") as f:
