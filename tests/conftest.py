@@ -42,3 +42,28 @@ def advance(game: Game, cycles: int) -> None:
         game.set_actions(1, [])
         game.give_orders()
         game.cycle()
+
+
+def page_payload(page: str) -> dict:
+    """The data object embedded in a replay page (microrts_env.trace.page)."""
+    return json.loads(page.split('id="replay-data">', 1)[1].split("</script>", 1)[0])
+
+
+BT_TREE = "Selector3(Sequence2(CFE, ACE), Sequence2(CFA, IDLE), MTCA)"
+
+
+@pytest.fixture(scope="session")
+def bt_run(tmp_path_factory):
+    """A run directory of quick.toml (gate on) whose best.json holds ``BT_TREE`` scored by ``evaluate_tree`` (one
+    3000-cycle episode, a time-out), and its replay page: ``(run_dir, page path, best)``."""
+    from bt_gp import Config, evaluate_tree
+    from experiments.replay import replay
+
+    run_dir = tmp_path_factory.mktemp("bt_run")
+    config = Config.from_toml(Path(__file__).parents[1] / "experiments" / "configs" / "quick.toml")
+    best = {"tree": BT_TREE, **evaluate_tree(BT_TREE, config, 7).to_dict()}
+    (run_dir / "config.toml").write_text(config.to_toml())
+    (run_dir / "best.json").write_text(json.dumps(best))
+    page = run_dir / "replay.html"
+    replay(run_dir, html=page)
+    return run_dir, page, best

@@ -110,7 +110,7 @@ def _board(header: dict, cycles: list[Mapping]) -> dict:
             hit = e.get("victim") is not None
             attacks.append([e["by"], e["at"][0], e["at"][1], e["victim"] if hit else -1, e.get("dmg", 0) if hit else 0])
             if hit and e["vp"] != e["p"] and e["p"] in (0, 1):
-                damage[e["p"]] += e["hp_before"] - e["hp_after"]
+                damage[e["p"]] += e["hp_before"] - max(e["hp_after"], 0)  # hp actually removed
         if attacks:
             events.append([line["t"], attacks])
         hp = [0, 0]
