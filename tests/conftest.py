@@ -52,18 +52,22 @@ def page_payload(page: str) -> dict:
 BT_TREE = "Selector3(Sequence2(CFE, ACE), Sequence2(CFA, IDLE), MTCA)"
 
 
-@pytest.fixture(scope="session")
-def bt_run(tmp_path_factory):
-    """A run directory of quick.toml (gate on) whose best.json holds ``BT_TREE`` scored by ``evaluate_tree`` (one
-    3000-cycle episode, a time-out), and its replay page: ``(run_dir, page path, best)``."""
+def make_bt_run(run_dir: Path, tree: str, overrides: list[str] | None = None) -> tuple[Path, Path, dict]:
+    """A run directory of quick.toml (with ``overrides``) whose best.json holds ``tree`` scored by
+    ``evaluate_tree``, and its replay page: ``(run_dir, page path, best)``."""
     from bt_gp import Config, evaluate_tree
     from experiments.replay import replay
 
-    run_dir = tmp_path_factory.mktemp("bt_run")
-    config = Config.from_toml(Path(__file__).parents[1] / "experiments" / "configs" / "quick.toml")
-    best = {"tree": BT_TREE, **evaluate_tree(BT_TREE, config, 7).to_dict()}
+    config = Config.from_toml(Path(__file__).parents[1] / "experiments" / "configs" / "quick.toml", overrides)
+    best = {"tree": tree, **evaluate_tree(tree, config, 7).to_dict()}
     (run_dir / "config.toml").write_text(config.to_toml())
     (run_dir / "best.json").write_text(json.dumps(best))
     page = run_dir / "replay.html"
     replay(run_dir, html=page)
     return run_dir, page, best
+
+
+@pytest.fixture(scope="session")
+def bt_run(tmp_path_factory):
+    """``make_bt_run`` of ``BT_TREE`` with the gate on: one 3000-cycle episode (a time-out)."""
+    return make_bt_run(tmp_path_factory.mktemp("bt_run"), BT_TREE)

@@ -125,6 +125,10 @@ def test_bt_page_highlights_the_ticked_nodes_and_stays_fast(browser, bt_run, tmp
     assert view.page.locator("#bt-tree .gate").count() == len(mine[0]["gate"])
     assert view.page.locator("#bt-tree .node").count() == len(data["bt"]["nodes"])
     assert "totalReward" in view.page.inner_text("#scores")
+    view.page.keyboard.press("n")  # the next unit of the board, and back
+    assert view.js("window.replay.selected") == 1 and "unit 1 (Ranged)" in view.page.inner_text("#bt-who")
+    view.page.keyboard.press("p")
+    assert view.js("window.replay.selected") == 0
     shot = tmp_path / "replay.png"
     view.page.screenshot(path=str(shot))
     assert shot.stat().st_size > 1000

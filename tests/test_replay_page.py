@@ -10,7 +10,7 @@ import sys
 import numpy as np
 import pytest
 
-from conftest import BT_TREE, DATA, TRACES, page_payload, read_jsonl
+from conftest import BT_TREE, DATA, TRACES, make_bt_run, page_payload, read_jsonl
 from experiments.replay import tick_decision, tree_nodes
 from microrts_env.trace.page import PageError, page_data, replay_page
 
@@ -118,6 +118,13 @@ def test_bt_page_is_the_logged_episode(bt_run):
     assert {uid for _, uid, _, _ in ticks} == {0, 1}
     assert any(gate for *_, gate in ticks)  # the gate is on in quick.toml
     assert {u[0] for u in data["rewards"]["units"]} == {0, 1}
+
+
+def test_gp_only_page_has_ticks_but_no_gate_judgements(tmp_path):
+    _, page, best = make_bt_run(tmp_path, "Selector2(Sequence2(CFE, ACE), ACB)", ["rl.enabled=false", "lam=0"])
+    data = page_payload(page.read_text())
+    assert data["fbase"][-1] == best["f_base"] and not data["bt"]["gate"]
+    assert data["bt"]["ticks"] and all(gate == [] for *_, gate in data["bt"]["ticks"])
 
 
 def test_replay_cli_rejects_bad_input(tmp_path, bt_run):

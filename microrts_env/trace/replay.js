@@ -4,6 +4,7 @@
   const D = JSON.parse(document.getElementById("replay-data").textContent);
   const TB = D.tables;
   const $ = (id) => document.getElementById(id);
+  const esc = (v) => String(v).replace(/[&<>"]/g, (c) => ({ "&": "&amp;", "<": "&lt;", ">": "&gt;", '"': "&quot;" })[c]);
   const LETTER = { Resource: "$", Base: "B", Barracks: "K", Worker: "W", Light: "L", Heavy: "H", Ranged: "R" };
   const COLOUR = { "-1": "#c8a428", 0: "#2f66d8", 1: "#d8412c" };
   const TERM_COLOURS = ["#1f77b4", "#2ca02c", "#d62728", "#9467bd", "#8c564b", "#e377c2", "#ff7f0e", "#7f7f7f"];
@@ -185,8 +186,8 @@
       const u = UNIT.get(id), aa = TB.aas[s[AA]];
       const abs = aa === undefined ? "" : aa + (s[TGT] >= 0 ? " #" + s[TGT] : "");
       return `<tr data-id="${id}" class="${id === selected ? "sel" : ""}"><td>${id}</td>` +
-        `<td class="p${u.player < 0 ? "n" : u.player}">${u.type} p${u.player}</td><td>${s[X]},${s[Y]}</td>` +
-        `<td>${s[HP]}/${u.maxhp}</td><td>${describe(s)}</td><td>${abs}</td></tr>`;
+        `<td class="p${u.player < 0 ? "n" : u.player}">${esc(u.type)} p${u.player}</td><td>${s[X]},${s[Y]}</td>` +
+        `<td>${s[HP]}/${u.maxhp}</td><td>${esc(describe(s))}</td><td>${esc(abs)}</td></tr>`;
     });
     unitRows.innerHTML = rows.join("");
   }
@@ -286,7 +287,7 @@
     let sum = 0, sumNow = 0;
     const rows = D.rewards.names.map((name, j) => {
       sum += r.cum[j][t]; sumNow += r.value[j][t];
-      return `<tr><td><span class="sw" style="background:${TERM_COLOURS[j % TERM_COLOURS.length]}"></span>${name}</td>` +
+      return `<tr><td><span class="sw" style="background:${TERM_COLOURS[j % TERM_COLOURS.length]}"></span>${esc(name)}</td>` +
         `<td>${r.value[j][t].toFixed(4)}</td><td>${r.cum[j][t].toFixed(3)}</td></tr>`;
     });
     rows.push(`<tr><td><b>reward</b></td><td>${sumNow.toFixed(4)}</td><td><b>${sum.toFixed(3)}</b></td></tr>`);
@@ -402,6 +403,7 @@
     cycles: N, seek, play, pause, current, select,
     step: (n) => { pause(); return seek(t + (n === undefined ? 1 : n)); },
     get playing() { return playing; },
+    get selected() { return selected; },
     get speed() { return speed; },
     set speed(v) { speed = Number(v); },
   };
