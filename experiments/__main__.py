@@ -2,7 +2,7 @@
 
 Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comparison, then the report),
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``report`` (Table 4, figures, statistics from run
-logs), ``replay`` (watch a run's best BT: GIF and trace), ``bench`` (speed figures).
+logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page), ``bench`` (speed figures).
 """
 
 from __future__ import annotations

@@ -12,6 +12,7 @@ import numpy as np
 import pytest
 from scipy import stats as sps
 
+from conftest import page_payload
 from experiments.report import find_runs, write_report
 from experiments.runs import RunSpec, finished, parse_seeds, run_all
 from experiments.stats import (bootstrap_relative_improvement, mann_whitney, mean_ci, pearson, rolling_std, slope,
@@ -151,7 +152,8 @@ def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     assert "GP-only" in report and "GP+RL (lambda=0.3)" in report and "## Table 4" in report
     gif = tmp_path / "best.gif"
     r = subprocess.run([sys.executable, "-m", "experiments", "replay", str(out / "gp_rl_s1"), "--gif", str(gif),
-                        "--trace", str(tmp_path / "t.jsonl")], capture_output=True, text=True)
+                        "--trace", str(tmp_path / "t.jsonl"), "--html", str(tmp_path / "r.html")],
+                       capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     assert gif.read_bytes()[:6] == b"GIF89a"
     from PIL import Image
@@ -162,6 +164,8 @@ def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     # the replay is exactly the logged evaluation's episode (quick.toml: one episode per evaluation)
     s = lines[-1]
     assert (s["hp"][0] - s["hp"][1]) + (s["damage_dealt"][0] - s["damage_dealt"][1]) == best["f_base"]
+    page = page_payload((tmp_path / "r.html").read_text())  # the page shows that same episode
+    assert page["fbase"][-1] == best["f_base"] and page["cycles"] == s["cycles"] and page["bt"]["tree"] == best["tree"]
 
 
 def test_bench_quick_prints_every_documented_figure():

@@ -16,7 +16,6 @@ import time
 from pathlib import Path
 
 import pytest
-
 from conftest import DATA, page_payload, read_jsonl
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="needs Playwright (pip install -e '.[test]')")
@@ -105,7 +104,7 @@ def test_trace_page_seeks_plays_and_answers_keys(browser, trace_page, tmp_path):
 
 
 def test_bt_page_highlights_the_ticked_nodes_and_stays_fast(browser, bt_run, tmp_path):
-    run_dir, path, best = bt_run
+    _, path, best = bt_run
     data = page_payload(path.read_text())
     view = Opened(browser, path)
     n = view.js("window.replay.cycles")

@@ -9,8 +9,8 @@ import sys
 
 import numpy as np
 import pytest
-
 from conftest import BT_TREE, DATA, TRACES, make_bt_run, page_payload, read_jsonl
+
 from experiments.replay import tick_decision, tree_nodes
 from microrts_env.trace.page import PageError, page_data, replay_page
 
@@ -109,7 +109,7 @@ def test_tree_nodes_follow_to_text_in_prefix_order():
 
 
 def test_bt_page_is_the_logged_episode(bt_run):
-    run_dir, page, best = bt_run
+    _, page, best = bt_run
     data = page_payload(page.read_text())
     assert data["fbase"][-1] == best["f_base"]  # exactly the logged evaluation's episode
     assert data["cycles"] == best["length"]

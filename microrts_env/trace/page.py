@@ -28,8 +28,6 @@ import json
 from importlib import resources
 from typing import Any, Iterable, Mapping, Sequence
 
-_UNIT_FIELDS = ("x", "y", "hp")
-
 
 class PageError(ValueError):
     """The input of :func:`replay_page` is not a usable trace or panel payload (the message says why)."""
