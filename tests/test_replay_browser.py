@@ -90,6 +90,9 @@ def test_trace_page_seeks_plays_and_answers_keys(browser, trace_page, tmp_path):
     s = read_jsonl(REF)[-1]
     f_base = s["hp"][0] - s["hp"][1] + s["damage_dealt"][0] - s["damage_dealt"][1]
     assert "Blue wins" in view.page.inner_text("#scores") and f"F_base {f_base}" in view.page.inner_text("#scores")
+    box = view.page.locator("#timeline").bounding_box()  # a click on the timeline's middle seeks there
+    view.page.mouse.click(box["x"] + box["width"] / 2, box["y"] + box["height"] / 2)
+    assert abs(view.js("window.replay.current().cycle") - 143 / 2) <= 2
     view.js("window.replay.seek(0); window.replay.speed = 200")
     view.page.keyboard.press("Space")
     view.page.wait_for_function("window.replay.current().cycle > 20", timeout=5000)

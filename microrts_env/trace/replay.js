@@ -157,8 +157,10 @@
       ctx.strokeStyle = victim >= 0 ? "rgba(255,170,0,0.95)" : "rgba(120,120,120,0.8)";
       ctx.lineWidth = 3;
       ctx.beginPath(); ctx.moveTo(centre(s[X]), centre(s[Y])); ctx.lineTo(centre(ax), centre(ay)); ctx.stroke();
-      ctx.fillStyle = "#000"; ctx.font = `bold ${Math.round(cell * 0.38)}px sans-serif`;
-      ctx.fillText(victim >= 0 ? "-" + dmg : "miss", centre(ax), ay * cell + cell * 0.85);
+      const label = victim >= 0 ? "-" + dmg : "miss";
+      ctx.font = `bold ${Math.round(cell * 0.38)}px sans-serif`;
+      ctx.strokeStyle = "#fff"; ctx.lineWidth = 3; ctx.strokeText(label, centre(ax), ay * cell + cell * 0.85);
+      ctx.fillStyle = "#000"; ctx.fillText(label, centre(ax), ay * cell + cell * 0.85);
     }
   }
 
@@ -294,6 +296,34 @@
     rwBody.innerHTML = rows.join("");
   }
 
+  // timeline under the controls: a tick per cycle where an attack landed (orange) or a unit was lost (red)
+  const timeline = $("timeline");
+  timeline.width = D.w * cell;
+  const tlCtx = timeline.getContext("2d");
+  const tlX = (c) => 1 + (timeline.width - 3) * c / Math.max(1, N);
+  const tlImage = document.createElement("canvas");
+  tlImage.width = timeline.width; tlImage.height = timeline.height;
+  {
+    const c = tlImage.getContext("2d");
+    c.fillStyle = "#f0a020";
+    for (const [cy] of D.events) c.fillRect(Math.floor(tlX(cy)), 3, 1, 10);
+    c.fillStyle = "#d02020";
+    D.frames.forEach((f, cy) => { if (f.length > 1 && f[1].length) c.fillRect(Math.floor(tlX(cy)) - 1, 0, 3, 16); });
+  }
+  function drawTimeline() {
+    tlCtx.clearRect(0, 0, timeline.width, timeline.height);
+    tlCtx.drawImage(tlImage, 0, 0);
+    tlCtx.fillStyle = "#000";
+    tlCtx.fillRect(Math.round(tlX(t)) - 1, 0, 2, timeline.height);
+  }
+  function seekFromTimeline(e) {
+    const r = timeline.getBoundingClientRect();
+    pause();
+    seek((e.clientX - r.left - 1) / Math.max(1, r.width - 3) * N);
+  }
+  timeline.addEventListener("mousedown", (e) => { seekFromTimeline(e); });
+  timeline.addEventListener("mousemove", (e) => { if (e.buttons & 1) seekFromTimeline(e); });
+
   function outcome() {
     const s = D.summary;
     if (!s) return "";
@@ -309,7 +339,7 @@
   }
 
   function render() {
-    drawBoard(); drawUnits(); drawTree(); drawRewards(); drawScores();
+    drawBoard(); drawTimeline(); drawUnits(); drawTree(); drawRewards(); drawScores();
     $("scrub").value = t;
     $("b-play").textContent = playing ? "||" : "\u25B6";
   }
