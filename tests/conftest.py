@@ -59,3 +59,32 @@ def confirm_heldout(heldout_json: Path, replays: int = 40) -> int:
         se = np.sqrt(np.var(f_base, ddof=1) / replays + e["f_base_std"] ** 2 / e["episodes"])
         assert abs(np.mean(f_base) - e["f_base_mean"]) <= 4 * se + 1e-9, (e["run"], np.mean(f_base), e)
     return len(entries)
+
+
+def page_payload(page: str) -> dict:
+    """The data object embedded in a replay page (microrts_env.trace.page)."""
+    return json.loads(page.split('id="replay-data">', 1)[1].split("</script>", 1)[0])
+
+
+BT_TREE = "Selector3(Sequence2(CFE, ACE), Sequence2(CFA, IDLE), MTCA)"
+
+
+def make_bt_run(run_dir: Path, tree: str, overrides: list[str] | None = None) -> tuple[Path, Path, dict]:
+    """A run directory of quick.toml (with ``overrides``) whose best.json holds ``tree`` scored by
+    ``evaluate_tree``, and its replay page: ``(run_dir, page path, best)``."""
+    from bt_gp import Config, evaluate_tree
+    from experiments.replay import replay
+
+    config = Config.from_toml(Path(__file__).parents[1] / "experiments" / "configs" / "quick.toml", overrides)
+    best = {"tree": tree, **evaluate_tree(tree, config, 7).to_dict()}
+    (run_dir / "config.toml").write_text(config.to_toml())
+    (run_dir / "best.json").write_text(json.dumps(best))
+    page = run_dir / "replay.html"
+    replay(run_dir, html=page)
+    return run_dir, page, best
+
+
+@pytest.fixture(scope="session")
+def bt_run(tmp_path_factory):
+    """``make_bt_run`` of ``BT_TREE`` with the gate on: one 3000-cycle episode (a time-out)."""
+    return make_bt_run(tmp_path_factory.mktemp("bt_run"), BT_TREE)
