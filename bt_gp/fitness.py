@@ -49,6 +49,21 @@ class Evaluation:
 
 
 _FUSED: dict[str, FusedEvaluator] = {}
+_COMPILED: dict[object, np.ndarray] = {}
+_COMPILED_MAX = 4096
+
+
+def _compiled(tree: str | Sequence[int]) -> np.ndarray:
+    """``compile_tree(tree)``, cached per tree in this process (a population evaluates the same tree many
+    times). The array is shared: its scratch rows are only used during one tick, and a process ticks one tree at
+    a time."""
+    key = tree if isinstance(tree, str) else tuple(tree)
+    compiled = _COMPILED.get(key)
+    if compiled is None:
+        if len(_COMPILED) >= _COMPILED_MAX:
+            _COMPILED.clear()
+        compiled = _COMPILED[key] = compile_tree(tree)
+    return compiled
 
 
 def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
@@ -71,7 +86,7 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int) -> Evalu
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
     seeds = [derive_seed(seed, k) for k in range(played)]
-    compiled = compile_tree(tree)
+    compiled = _compiled(tree)
     if config.fused:
         fused = fused_evaluator(config.env)
         results = [fused.play(compiled, gate, s, reset_q=(k == 0 or not gate.carry_q)) for k, s in enumerate(seeds)]

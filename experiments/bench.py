@@ -146,7 +146,10 @@ def evolved_rate(gate: bool, seconds: float) -> float:
     rewards on trees evolution actually produces, to compare with ``engine_cycles_per_s``."""
     from bt_gp import Config, GateConfig, evaluate_tree
 
-    trees = json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]
+    from bt_gp.nodes import parse
+
+    # node codes, as the evolution driver sends its jobs
+    trees = [parse(t) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]
     config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate))
     evaluate_tree(trees[0], config, 0)  # compile / warm up
     cycles = calls = 0
