@@ -72,7 +72,9 @@ class Config:
     per node (bloat control); ``max_size``: a static size limit on offspring (0 = none); ``checkpoint_every``:
     generations between checkpoints; ``fused``: evaluate on the compiled one-call episode path (same results as the env
     API, much faster; false = through ``microrts_env.parallel_env``); ``backend``: ``serial``, ``process`` or ``ray``;
-    ``workers``: processes for ``process`` (0 = all cores); ``ray_address``: cluster for ``ray`` ("" = local).
+    ``workers``: processes for ``process`` (0 = all cores); ``ray_address``: cluster for ``ray`` ("" = local);
+    ``worker_retries``: how many times a job is played again after its worker died (``process`` and ``ray``; and a
+    campaign's run after its campaign worker died) before the run stops with an error naming it.
     """
 
     population: int = 100
@@ -96,6 +98,7 @@ class Config:
     backend: str = "process"
     workers: int = 0
     ray_address: str = ""
+    worker_retries: int = 3
     env: EnvConfig = field(default_factory=EnvConfig)
     rl: GateConfig = field(default_factory=GateConfig)
 
@@ -134,9 +137,9 @@ class Config:
         return dataclasses.replace(self, **changes)
 
     def run_identity(self) -> "Config":
-        """This config with the settings that only say *where* it is evaluated (``backend``, ``workers``,
-        ``ray_address``) reset: they never change a run's results."""
-        return dataclasses.replace(self, backend="serial", workers=0, ray_address="")
+        """This config with the settings that only say *where* and *how robustly* it is evaluated (``backend``,
+        ``workers``, ``ray_address``, ``worker_retries``) reset: they never change a run's results."""
+        return dataclasses.replace(self, backend="serial", workers=0, ray_address="", worker_retries=3)
 
     def same_run(self, other: "Config") -> bool:
         """Whether ``other`` describes the same run (it may be evaluated elsewhere)."""
@@ -227,6 +230,7 @@ def _validate(c: Config) -> None:
     _check(c.checkpoint_every >= 1, f"checkpoint_every must be >= 1, got {c.checkpoint_every}")
     _check(c.backend in ("serial", "process", "ray"), f"backend must be serial, process or ray, got {c.backend!r}")
     _check(c.workers >= 0, f"workers must be >= 0 (0 = all cores), got {c.workers}")
+    _check(c.worker_retries >= 0, f"worker_retries must be >= 0, got {c.worker_retries}")
     e = c.env
     _check(e.opponent in L.SCRIPTED_POLICIES, f"env.opponent must be one of {L.SCRIPTED_POLICIES}, got {e.opponent!r}")
     _check(e.max_cycles >= 1, f"env.max_cycles must be >= 1, got {e.max_cycles}")

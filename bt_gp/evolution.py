@@ -30,7 +30,7 @@ from typing import Any, Callable
 
 from deap import algorithms, gp, tools
 
-from .backends import make_backend
+from .backends import WorkerCrashError, make_backend
 from .config import Config, ConfigError
 from .deap_tools import toolbox as make_toolbox
 from .fitness import derive_seed
@@ -90,8 +90,8 @@ class _Logs:
         self.jsonl, self.csv = out / "generations.jsonl", out / "generations.csv"
         rows: list[dict[str, Any]] = []
         if keep_until is not None and self.jsonl.exists():
-            rows = [json.loads(line) for line in self.jsonl.read_text().splitlines() if line.strip()]
-            rows = [r for r in rows if r["gen"] <= keep_until]
+            # rows 0..keep_until; a line cut short by a killed process can only come after them
+            rows = [json.loads(line) for line in self.jsonl.read_text().splitlines()[:keep_until + 1]]
         self.rows = rows
         write_atomic(self.jsonl, "".join(json.dumps(r) + "\n" for r in rows))
         buf = io.StringIO()
@@ -159,7 +159,9 @@ def run(config: Config, out: str | Path, resume: bool = False,
     """Evolve under ``config`` into run directory ``out``; with ``resume`` continue from its checkpoint (the
     directory's ``config.toml`` must match ``config``; a directory that already holds this very run is resumed without
     asking, so repeating a command finishes or just reports it). ``progress(row, total_generations)`` is called per
-    generation. Ctrl-C lets the generation in hand finish, writes its checkpoint and raises KeyboardInterrupt."""
+    generation. Ctrl-C lets the generation in hand finish, writes its checkpoint and raises KeyboardInterrupt. A
+    job that kills its worker too often (``worker_retries``) raises the backend's :class:`WorkerCrashError` with
+    the checkpoint at the last finished generation."""
     out = Path(out)
     tb = make_toolbox(config)
     if resume:
@@ -217,7 +219,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
                 progress(row, config.generations)
             if stop.requested:
                 raise KeyboardInterrupt
-    except KeyboardInterrupt:
+    except (KeyboardInterrupt, WorkerCrashError):
         if done_gen > checkpointed:  # keep every finished generation
             _checkpoint(out, done_gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
         raise

@@ -10,6 +10,7 @@ import argparse
 import sys
 from pathlib import Path
 
+from bt_gp.backends import WorkerCrashError
 from bt_gp.config import Config, ConfigError
 from bt_gp.evolution import progress_bar, run
 
@@ -55,6 +56,9 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"\ninterrupted: checkpoint kept in {out}; continue with --resume {out}", file=sys.stderr)
         return 130
+    except WorkerCrashError as e:
+        print(f"\nerror: {e}; every finished generation is checkpointed in {out} (--resume {out})", file=sys.stderr)
+        return 1
     b = result.best.evaluation
     print(f"best F {b['fitness']:.3f} (F_base {b['f_base']:.1f}, totalReward {b['total_reward']:.2f}) at generation "
           f"{result.best_gen}: {result.best}\nrun directory: {out}")
