@@ -88,7 +88,8 @@ class _Worker:
 class WorkerPool:
     """``workers`` processes applying ``fn`` to items, survivors of their own deaths.
 
-    :meth:`map` sends the items in tasks of ``chunk`` consecutive items, at most two tasks queued per worker. When
+    :meth:`map` sends the items in tasks of ``chunk`` consecutive items, up to ``ahead`` tasks to a worker at once
+    (more than one hides the round trip between tasks; one keeps a task free until a worker can start it). When
     a worker dies, a new one takes its place and its unfinished tasks go out again; the item it had in hand is
     charged with the death, and an item charged more than ``retries`` times is given up: its slot in the result
     holds a :class:`WorkerCrashError`. ``fn`` must be deterministic for this to change nothing. Workers ignore
@@ -102,7 +103,8 @@ class WorkerPool:
         self._spawn = lambda: _Worker(self._ctx, fn, initializer, initargs)
         self._workers = [self._spawn() for _ in range(max(1, workers))]
 
-    def map(self, items: Sequence[Any], chunk: int = 1, poll: Callable[[], bool] | None = None) -> list[Any]:
+    def map(self, items: Sequence[Any], chunk: int = 1, ahead: int = 1, poll: Callable[[], bool] | None = None
+            ) -> list[Any]:
         """``[fn(item) for item in items]`` across the workers; an item whose ``fn`` raised holds the exception
         (with the worker's traceback as a note), one given up holds a :class:`WorkerCrashError`. ``poll()`` is
         called about every 0.2 s while waiting; once it returns true no task starts, the tasks in hand finish,
@@ -113,7 +115,7 @@ class WorkerPool:
         stopping = False
         while todo or any(w.tasks for w in self._workers):
             for w in self._workers:
-                while todo and not stopping and len(w.tasks) < 2 and w.proc.is_alive():
+                while todo and not stopping and len(w.tasks) < ahead and w.proc.is_alive():
                     start, stop = todo.popleft()
                     w.tasks.append((start, stop))
                     try:
@@ -194,7 +196,7 @@ class ProcessBackend:
         self.pool = WorkerPool(evaluate_job, self.workers, retries)
 
     def map(self, jobs: Sequence[Job]) -> list[dict]:
-        results = self.pool.map(jobs, chunk=max(1, len(jobs) // (4 * self.workers)))
+        results = self.pool.map(jobs, chunk=max(1, len(jobs) // (4 * self.workers)), ahead=2)
         for job, r in zip(jobs, results):
             if isinstance(r, WorkerCrashError):
                 raise WorkerCrashError(f"evaluating {_job_text(job)} {r}")

@@ -7,7 +7,9 @@
 ``reproduce`` runs the paper's comparison, GP-only (``paper_gp_only.toml``) and GP+RL lambda 0.3 (``paper.toml``), for
 seeds 1..K (or the few-second ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
 lambda with the gate on (lambda 0 then measures the gate alone). Finished runs are skipped and interrupted ones
-resumed, so re-running a command continues it. Runs are played side by side, one per core (``--jobs``).
+resumed, so re-running a command continues it. Runs are played side by side, one per core (``--jobs``). A run
+that fails does not stop the others; the campaign then lists the failed runs with the commands that resume them,
+writes no report and exits 1.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from pathlib import Path
 from bt_gp.config import Config, ConfigError
 
 from .report import write_report
-from .runs import RunSpec, parse_floats, parse_seeds, run_all
+from .runs import RunsFailed, RunSpec, parse_floats, parse_seeds, run_all
 
 CONFIGS = Path(__file__).parent / "configs"
 
@@ -55,6 +57,10 @@ def _finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
         return 130
+    except RunsFailed as e:  # the other runs finished
+        print(f"\n{e}\nre-run the same command to resume the failed runs and write the report ({out})",
+              file=sys.stderr)
+        return 1
     report = write_report([out])
     print(f"report: {report}")
     return 0

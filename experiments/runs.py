@@ -6,16 +6,16 @@ import dataclasses
 import json
 import multiprocessing
 import os
-import signal
+import shlex
 import sys
 import time
-from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
 from bt_gp.config import Config, ConfigError
-from bt_gp.evolution import run
+from bt_gp.backends import WorkerPool
+from bt_gp.evolution import _DeferredInterrupt, run
 
 
 @dataclass(frozen=True)
@@ -70,6 +70,7 @@ class _Progress:
         self.todo = self.total
         self.done = 0
         self.finished = 0
+        self.failed = 0
         self.n = len(specs)
         self.running: dict[str, str] = {}
         self.start = time.perf_counter()
@@ -79,6 +80,13 @@ class _Progress:
         self.finished += 1
         self.todo -= spec.config.generations + 1
         self.stream.write(f"{spec.name}: already finished, skipped\n")
+
+    def fail(self, spec: RunSpec, message: str) -> None:
+        """``spec`` stopped with an error (``message``, one line)."""
+        self.running.pop(spec.name, None)
+        self.failed += 1
+        self.stream.write(f"\r{spec.name}: failed: {message}\033[K\n")
+        self.stream.flush()
 
     def update(self, spec: RunSpec, row: dict[str, Any], total: int) -> None:
         """A generation of ``spec`` was logged (``row`` as in generations.jsonl)."""
@@ -93,9 +101,10 @@ class _Progress:
         eta = elapsed / max(self.done, 1) * max(self.todo - self.done, 0)
         width = 20
         filled = int(width * (self.total - self.todo + self.done) / max(self.total, 1))
-        parts = [f"{self.finished}/{self.n} runs", *self.running.values(), f"ETA {int(eta // 60)}m{int(eta % 60):02d}s"]
+        parts = [f"{self.finished}/{self.n} runs", *([f"{self.failed} failed"] if self.failed else []),
+                 *self.running.values(), f"ETA {int(eta // 60)}m{int(eta % 60):02d}s"]
         self.stream.write(f"\r[{'#' * filled}{'-' * (width - filled)}] {' | '.join(parts)}\033[K")
-        if self.finished == self.n:
+        if self.finished + self.failed == self.n:
             self.stream.write("\n")
         self.stream.flush()
 
@@ -109,27 +118,51 @@ def default_jobs(specs: list[RunSpec]) -> int:
     return 1
 
 
+class RunsFailed(RuntimeError):
+    """Some runs of a campaign stopped with an error (the others finished): ``failures`` holds ``(spec, message)``
+    pairs; the message lists them with the command that resumes each."""
+
+    def __init__(self, failures: list[tuple[RunSpec, str]]) -> None:
+        self.failures = failures
+        lines = [f"{len(failures)} run(s) failed:"]
+        for spec, message in failures:
+            lines += [f"  {spec.name} ({spec.out}): {message}",
+                      f"    resume it alone: python -m experiments evolve --resume {shlex.quote(str(spec.out))}"]
+        super().__init__("\n".join(lines))
+
+
+def _one_line(e: BaseException) -> str:
+    text = str(e).splitlines()
+    return f"{type(e).__name__}: {text[0] if text else ''}"
+
+
 _EVENTS: Any = None  # in a campaign worker: the queue its progress rows go to
 
 
 def _init_worker(events: Any) -> None:
-    """Campaign workers ignore Ctrl-C between runs; during one, ``run`` defers it to the end of the generation."""
+    """A campaign worker sends its runs' progress rows to ``events`` (Ctrl-C is deferred by ``run`` during a run,
+    ignored between runs)."""
     global _EVENTS
     _EVENTS = events
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
 
 
-def _run_in_worker(i: int, spec: RunSpec, resume: bool) -> None:
-    """One whole run in a campaign worker process, evaluated serially there (same results on every backend)."""
+def _run_in_worker(task: tuple[int, RunSpec]) -> None:
+    """One whole run in a campaign worker process, evaluated serially there (same results on every backend); it
+    resumes from its checkpoint if it has one (after a worker that died, too)."""
+    i, spec = task
     config = dataclasses.replace(spec.config, backend="serial")
-    run(config, spec.out, resume=resume, progress=lambda row, total: _EVENTS.put((i, row, total)))
+    run(config, spec.out, resume=(spec.out / "checkpoint.json").exists(),
+        progress=lambda row, total: _EVENTS.put((i, row, total)))
 
 
 def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[Path]:
     """Run every spec; finished runs are skipped, interrupted ones resumed from their checkpoints. ``jobs`` runs are
     played at once in worker processes (0: :func:`default_jobs`; 1: one after the other in this process, each on
-    its own backend). Ctrl-C lets every running run finish its generation and checkpoint, then raises
-    KeyboardInterrupt; the same call continues the campaign."""
+    its own backend). A run that fails does not stop the others: when all have ended, :class:`RunsFailed` lists the
+    failed ones. A campaign worker that dies (OOM killer, a stray signal) is replaced and its run resumed from its
+    checkpoint, up to the largest ``worker_retries`` of the runs; then that run has failed. Ctrl-C lets every
+    running run finish its generation and checkpoint, then raises KeyboardInterrupt; the same call continues the
+    campaign."""
     bar = _Progress(specs) if progress else None
     todo = []
     for spec in specs:
@@ -139,35 +172,37 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
         else:
             todo.append(spec)
     jobs = jobs or default_jobs(todo)
+    failures = []
     if jobs <= 1 or len(todo) <= 1:
         for spec in todo:
             show = (lambda row, total, spec=spec: bar.update(spec, row, total)) if bar else None
-            run(spec.config, spec.out, resume=(spec.out / "checkpoint.json").exists(), progress=show)
-        return [s.out for s in specs]
-    events = multiprocessing.SimpleQueue()  # put() writes at once, so a run's rows arrive before its future ends
-    with ProcessPoolExecutor(max_workers=jobs, initializer=_init_worker, initargs=(events,)) as pool:
-        futures = [pool.submit(_run_in_worker, i, spec, (spec.out / "checkpoint.json").exists())
-                   for i, spec in enumerate(todo)]
-        try:
-            _wait_all(futures, events, todo, bar, raise_errors=True)
-        except BaseException:  # Ctrl-C (or a failed run): start no more runs, let the running ones end cleanly
-            for future in futures:
-                future.cancel()
-            _wait_all(futures, events, todo, bar, raise_errors=False)
-            raise
+            try:
+                run(spec.config, spec.out, resume=(spec.out / "checkpoint.json").exists(), progress=show)
+            except Exception as e:  # noqa: BLE001 - listed at the end; Ctrl-C still stops the campaign
+                failures.append((spec, _one_line(e)))
+    else:
+        outcomes = _side_by_side(todo, jobs, bar)
+        failures = [(spec, _one_line(r)) for spec, r in zip(todo, outcomes) if isinstance(r, BaseException)]
+    if bar:
+        for spec, message in failures:
+            bar.fail(spec, message)
+    if failures:
+        raise RunsFailed(failures)
     return [s.out for s in specs]
 
 
-def _wait_all(futures: list, events: Any, todo: list[RunSpec], bar: _Progress | None, raise_errors: bool) -> None:
-    """Wait for ``futures`` while passing their progress rows on (a worker blocks when nobody reads them)."""
-    pending = set(futures)
-    while pending:
+def _side_by_side(todo: list[RunSpec], jobs: int, bar: _Progress | None) -> list[Any]:
+    """Play ``todo`` in a :class:`bt_gp.backends.WorkerPool` of ``jobs`` campaign workers, passing their progress
+    rows on (a worker blocks when nobody reads them); each run's outcome (None or its exception)."""
+    events = multiprocessing.SimpleQueue()  # put() writes at once, so a run's rows arrive before its task ends
+    stop = _DeferredInterrupt()
+    pool = WorkerPool(_run_in_worker, jobs, max(s.config.worker_retries for s in todo), _init_worker, (events,))
+    try:
+        return pool.map(list(enumerate(todo)), poll=lambda: _drain(events, todo, bar) or stop.requested)
+    finally:
+        stop.restore()
+        pool.close()
         _drain(events, todo, bar)
-        done, pending = wait(pending, timeout=0.2, return_when=FIRST_COMPLETED)
-        for future in done:
-            if raise_errors:
-                future.result()  # a failed run stops the campaign with its error
-    _drain(events, todo, bar)
 
 
 def _drain(events: Any, todo: list[RunSpec], bar: _Progress | None) -> None:
