@@ -1,0 +1,297 @@
+"""Fault injection: a worker killed mid-run (process pool, Ray, campaign), a job that kills its worker every time,
+and a campaign with a failing run. Every surviving run must log exactly what an uninterrupted serial run logs.
+
+Faults are injected from the test side only: evaluation functions replaced before the workers start (pool workers
+are forked, so they inherit the replacement; Ray pickles a local function by value), and SIGKILL sent from a
+watcher thread to a worker's pid.
+"""
+
+from __future__ import annotations
+
+import json
+import multiprocessing
+import os
+import signal
+import subprocess
+import sys
+import threading
+import time
+from pathlib import Path
+
+import pytest
+
+import bt_gp.backends
+import experiments.runs
+from bt_gp import Config
+from bt_gp.backends import WorkerCrashError
+from bt_gp.evolution import run
+from bt_gp.fitness import derive_seed, evaluate_job
+from bt_gp.nodes import parse
+from experiments.runs import RunsFailed, RunSpec, finished, run_all
+from test_evolution import rows, small
+
+forked = pytest.mark.skipif(multiprocessing.get_start_method() != "fork",
+                            reason="the injected faults reach pool workers by fork")
+
+
+def _serial_rows(tmp_path: Path, config: Config, name: str = "serial") -> list[dict]:
+    run(config.replace(backend="serial"), tmp_path / name)
+    return rows(tmp_path / name)
+
+
+def _kill_when_written(pidfile: Path, timeout: float = 120) -> threading.Thread:
+    """A watcher thread that SIGKILLs the pid written to ``pidfile`` as soon as it appears."""
+    def watch() -> None:
+        deadline = time.time() + timeout
+        while not pidfile.exists() and time.time() < deadline:
+            time.sleep(0.01)
+        os.kill(int(pidfile.read_text()), signal.SIGKILL)
+
+    thread = threading.Thread(target=watch, daemon=True)
+    thread.start()
+    return thread
+
+
+def _write_pid(pidfile: Path) -> None:
+    tmp = pidfile.with_suffix(".tmp")
+    tmp.write_text(str(os.getpid()))
+    os.replace(tmp, pidfile)
+
+
+# ---- process backend ------------------------------------------------------------------------------------------
+
+def _worker_pids(parent: int) -> list[int]:
+    """The pool workers of process ``parent``: its children running its own command line (forked)."""
+    def cmdline(pid: int | str) -> bytes:
+        return Path(f"/proc/{pid}/cmdline").read_bytes()
+
+    out = []
+    for d in Path("/proc").iterdir():
+        try:
+            if d.name.isdigit() and int((d / "stat").read_text().rsplit(")", 1)[1].split()[1]) == parent \
+                    and cmdline(d.name) == cmdline(parent):
+                out.append(int(d.name))
+        except (OSError, IndexError):
+            continue
+    return out
+
+
+def test_cli_run_survives_a_killed_process_worker(tmp_path):
+    """kill -9 one pool worker of ``evolve --backend process`` mid-run: exit 0, the serial run's log."""
+    config = small(generations=30, population=16, checkpoint_every=5, env={"max_cycles": 3000})
+    (tmp_path / "c.toml").write_text(config.to_toml())
+    proc = subprocess.Popen([sys.executable, "-m", "experiments", "evolve", "--config", str(tmp_path / "c.toml"),
+                             "--backend", "process", "--set", "workers=2", "--out", str(tmp_path / "cut"),
+                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    log = tmp_path / "cut" / "generations.jsonl"
+    deadline = time.time() + 120
+    while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 3):
+        time.sleep(0.01)
+    victims = _worker_pids(proc.pid)
+    assert victims and proc.poll() is None
+    os.kill(victims[0], signal.SIGKILL)
+    killed_at = log.read_text().count("\n")
+    out, err = proc.communicate(timeout=300)
+    assert proc.returncode == 0, err
+    assert killed_at < 31  # the kill came mid-run
+    assert rows(tmp_path / "cut") == _serial_rows(tmp_path, config)
+
+
+_FAULT: dict = {}  # set by a test before the pool forks: which evaluation kills its worker, and how often
+
+
+def _evaluate_or_die(job: tuple) -> dict:
+    """``evaluate_job``, except that the evaluation seeded ``_FAULT["seed"]`` SIGKILLs its own worker (once, if
+    ``_FAULT["once"]`` is a marker file to create, else every time)."""
+    once = _FAULT.get("once")
+    if job[2] == _FAULT["seed"] and not (once and once.exists()):
+        if once:
+            once.touch()
+        os.kill(os.getpid(), signal.SIGKILL)
+    return evaluate_job(job)
+
+
+@forked
+def test_process_worker_killed_on_a_job_is_replaced_and_the_job_replayed(tmp_path, monkeypatch):
+    config = small(backend="process", workers=2, generations=4)
+    monkeypatch.setattr(bt_gp.backends, "evaluate_job", _evaluate_or_die)
+    monkeypatch.setitem(_FAULT, "seed", derive_seed(config.seed, 2, 5))
+    monkeypatch.setitem(_FAULT, "once", tmp_path / "killed")
+    run(config, tmp_path / "cut")
+    assert (tmp_path / "killed").exists()  # the worker did die in generation 2
+    assert rows(tmp_path / "cut") == _serial_rows(tmp_path, config)
+
+
+@forked
+def test_a_job_that_always_kills_its_worker_stops_the_run_naming_tree_and_seed(tmp_path, monkeypatch):
+    config = small(backend="process", workers=2, worker_retries=2, checkpoint_every=2)
+    seed = derive_seed(config.seed, 2, 4)
+    monkeypatch.setattr(bt_gp.backends, "evaluate_job", _evaluate_or_die)
+    monkeypatch.setitem(_FAULT, "seed", seed)
+    with pytest.raises(WorkerCrashError) as e:
+        run(config, tmp_path / "r")
+    message = str(e.value)
+    assert "\n" not in message and f"with seed {seed} (run seed {config.seed})" in message
+    assert message.endswith("killed its worker 3 times (last: signal SIGKILL)")
+    parse(message.removeprefix("evaluating ").split(" with seed")[0])  # a whole DEAP tree string
+    assert json.loads((tmp_path / "r" / "checkpoint.json").read_text())["generation"] == 1  # the last finished
+    assert [r["gen"] for r in rows(tmp_path / "r")] == [0, 1]
+    monkeypatch.setattr(bt_gp.backends, "evaluate_job", evaluate_job)  # the crash fixed: resume to the full run
+    run(config, tmp_path / "r", resume=True)
+    assert rows(tmp_path / "r") == _serial_rows(tmp_path, config)
+
+
+CRASHING_CLI = """
+import os, signal, sys
+import bt_gp.backends
+from experiments.evolve import main
+
+evaluate_job, seed = bt_gp.backends.evaluate_job, int(os.environ["CRASH_SEED"])
+
+def crash(job):
+    if job[2] == seed:
+        os.kill(os.getpid(), signal.SIGKILL)
+    return evaluate_job(job)
+
+bt_gp.backends.evaluate_job = crash
+sys.exit(main(sys.argv[1:]))
+"""
+
+
+@forked
+def test_cli_names_the_crashing_job_in_one_line_and_exits_1(tmp_path):
+    config = small(worker_retries=1)
+    (tmp_path / "c.toml").write_text(config.to_toml())
+    seed = derive_seed(config.seed, 1, 3)
+    r = subprocess.run([sys.executable, "-c", CRASHING_CLI, "--config", str(tmp_path / "c.toml"), "--backend",
+                        "process", "--out", str(tmp_path / "r"), "--no-progress"], capture_output=True, text=True,
+                       env=dict(os.environ, CRASH_SEED=str(seed)), timeout=300)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    line = r.stderr.strip()
+    assert "\n" not in line and line.startswith("error: evaluating ") and f"with seed {seed} " in line
+    assert "killed its worker 2 times (last: signal SIGKILL)" in line and f"--resume {tmp_path / 'r'}" in line
+    assert json.loads((tmp_path / "r" / "checkpoint.json").read_text())["generation"] == 0
+
+
+def test_worker_retries_is_validated():
+    with pytest.raises(ValueError, match="worker_retries must be >= 0, got -1"):
+        small(worker_retries=-1)
+    assert small(worker_retries=0).same_run(small())  # how robustly a run is evaluated is not part of it
+
+
+# ---- Ray -------------------------------------------------------------------------------------------------------
+
+@pytest.fixture(scope="module")
+def local_ray():
+    ray = pytest.importorskip("ray")
+    if not ray.is_initialized():
+        ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    yield ray
+    ray.shutdown()
+
+
+def test_ray_run_survives_a_killed_ray_worker(tmp_path, monkeypatch, local_ray):
+    """The Ray worker running one batch of generation 2 is SIGKILLed from outside; Ray retries the task."""
+    config = small(backend="ray")
+    pidfile, seed = tmp_path / "pid", derive_seed(config.seed, 2, 5)
+
+    def stall_once(jobs):  # a local function: Ray sends it by value
+        if any(job[2] == seed for job in jobs) and not pidfile.exists():
+            pidfile.with_suffix(".tmp").write_text(str(os.getpid()))
+            os.replace(pidfile.with_suffix(".tmp"), pidfile)
+            time.sleep(120)  # until the watcher kills this worker
+        return [evaluate_job(job) for job in jobs]
+
+    monkeypatch.setattr(bt_gp.backends, "evaluate_jobs", stall_once)
+    watcher = _kill_when_written(pidfile)
+    run(config, tmp_path / "cut")
+    watcher.join()
+    assert rows(tmp_path / "cut") == _serial_rows(tmp_path, config)
+
+
+def test_ray_job_that_always_kills_its_worker_is_named(tmp_path, monkeypatch, local_ray):
+    config = small(backend="ray", worker_retries=1)
+    seed = derive_seed(config.seed, 1, 6)
+
+    def crash(jobs):
+        if any(job[2] == seed for job in jobs):
+            os.kill(os.getpid(), signal.SIGKILL)
+        return [evaluate_job(job) for job in jobs]
+
+    monkeypatch.setattr(bt_gp.backends, "evaluate_jobs", crash)
+    with pytest.raises(WorkerCrashError, match=rf"^evaluating \S.* with seed {seed} \(run seed 3\) killed its Ray "
+                                               r"worker 3 times \(WorkerCrashedError\)$"):
+        run(config, tmp_path / "r")
+    assert json.loads((tmp_path / "r" / "checkpoint.json").read_text())["generation"] == 0
+
+
+# ---- campaigns -------------------------------------------------------------------------------------------------
+
+def _specs(tmp_path: Path, names=("a", "b", "c"), **over) -> list[RunSpec]:
+    return [RunSpec(n, small(seed=s, backend="process", **over), tmp_path / n) for s, n in enumerate(names, 1)]
+
+
+_CAMPAIGN_FAULT: dict = {}
+
+
+def _run_or_die(task: tuple[int, RunSpec]) -> None:
+    """The campaign worker's run, except that run ``_CAMPAIGN_FAULT["name"]`` SIGKILLs its worker (every time, or
+    once after its pid is written to ``_CAMPAIGN_FAULT["pidfile"]`` for a watcher to kill it)."""
+    spec = task[1]
+    pidfile = _CAMPAIGN_FAULT.get("pidfile")
+
+    def stall_at_2(row: dict, total: int) -> None:
+        if row["gen"] == 2:
+            _write_pid(pidfile)
+            time.sleep(120)  # until the watcher kills this worker
+
+    if spec.name == _CAMPAIGN_FAULT["name"]:
+        if pidfile is None:
+            os.kill(os.getpid(), signal.SIGKILL)
+        if not pidfile.exists():
+            run(spec.config.replace(backend="serial"), spec.out, progress=stall_at_2)
+    _real_run_in_worker(task)
+
+
+_real_run_in_worker = experiments.runs._run_in_worker
+
+
+@forked
+def test_campaign_worker_killed_mid_run_is_replaced_and_the_run_resumed(tmp_path, monkeypatch):
+    specs = _specs(tmp_path, generations=6, checkpoint_every=1)
+    monkeypatch.setattr(experiments.runs, "_run_in_worker", _run_or_die)
+    monkeypatch.setitem(_CAMPAIGN_FAULT, "name", "b")
+    monkeypatch.setitem(_CAMPAIGN_FAULT, "pidfile", tmp_path / "pid")
+    watcher = _kill_when_written(tmp_path / "pid")
+    run_all(specs, progress=False, jobs=2)
+    watcher.join()
+    for spec in specs:
+        assert finished(spec) and rows(spec.out) == _serial_rows(tmp_path, spec.config, f"serial_{spec.name}")
+
+
+@forked
+def test_campaign_finishes_the_other_runs_when_one_kills_its_worker_every_time(tmp_path, monkeypatch):
+    specs = _specs(tmp_path, worker_retries=1)
+    monkeypatch.setattr(experiments.runs, "_run_in_worker", _run_or_die)
+    monkeypatch.setitem(_CAMPAIGN_FAULT, "name", "b")
+    with pytest.raises(RunsFailed) as e:
+        run_all(specs, progress=False, jobs=2)
+    assert [s.name for s, _ in e.value.failures] == ["b"]
+    assert "b (" in str(e.value) and "killed its worker 2 times (last: signal SIGKILL)" in str(e.value)
+    assert f"python -m experiments evolve --resume {tmp_path / 'b'}" in str(e.value)
+    assert finished(specs[0]) and finished(specs[2]) and not finished(specs[1])
+
+
+def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_path):
+    base = tmp_path / "base.toml"
+    base.write_text(small().to_toml())
+    run(small(seed=2, lam=0.5), tmp_path / "rep" / "base_s2")  # seed 2's folder already holds another run
+    r = subprocess.run([sys.executable, "-m", "experiments", "replicate", "--config", str(base), "--seeds", "1..3",
+                        "--out", str(tmp_path / "rep"), "--no-progress"], capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == 1 and "Traceback" not in r.stderr
+    assert "1 run(s) failed:" in r.stderr and "base seed 2" in r.stderr and "differs from the given config" in r.stderr
+    assert f"python -m experiments evolve --resume {tmp_path / 'rep' / 'base_s2'}" in r.stderr
+    assert "re-run the same command to resume the failed runs" in r.stderr
+    assert all((tmp_path / "rep" / f"base_s{s}" / "best.json").exists() for s in (1, 3))
+    assert not (tmp_path / "rep" / "report.md").exists()
