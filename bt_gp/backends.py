@@ -162,7 +162,7 @@ class WorkerPool:
             if deaths[current] > self.retries:
                 results[current] = WorkerCrashError(f"killed its worker {deaths[current]} times "
                                                      f"(last: {_death(w.proc.exitcode)})")
-                tasks[0] = (current + 1, tasks[0][1])
+                tasks[:1] = [(tasks[0][0], current), (current + 1, tasks[0][1])]
         return [t for t in tasks if t[0] < t[1]]
 
     def close(self) -> None:

@@ -58,6 +58,27 @@ def _write_pid(pidfile: Path) -> None:
     os.replace(tmp, pidfile)
 
 
+def _square_or_die(x: int) -> int:
+    if x == 5:
+        os.kill(os.getpid(), signal.SIGKILL)
+    if x == 7:
+        raise ValueError("seven")
+    return x * x
+
+
+@forked
+def test_worker_pool_charges_a_death_to_the_item_in_hand_and_keeps_the_rest():
+    pool = bt_gp.backends.WorkerPool(_square_or_die, workers=2, retries=1)
+    try:
+        out = pool.map(range(10), chunk=4, ahead=2)
+        assert pool.map([2, 3]) == [4, 9]  # the pool goes on after a death
+    finally:
+        pool.close()
+    assert out[:5] + out[8:] == [0, 1, 4, 9, 16, 64, 81] and out[6] == 36
+    assert isinstance(out[5], WorkerCrashError) and str(out[5]) == "killed its worker 2 times (last: signal SIGKILL)"
+    assert isinstance(out[7], ValueError) and "raise ValueError" in out[7].__notes__[0]  # the worker's traceback
+
+
 # ---- process backend ------------------------------------------------------------------------------------------
 
 def _worker_pids(parent: int) -> list[int]:
