@@ -9,7 +9,7 @@ nothing but ``wall_s``.
 
 Run directory: ``config.toml`` (resolved), ``generations.jsonl`` and ``generations.csv`` (one row per generation),
 ``best.json`` (best individual so far), ``checkpoint.json`` (every ``checkpoint_every`` generations, at the end,
-and on Ctrl-C).
+and on Ctrl-C or a job that keeps killing its worker).
 """
 
 from __future__ import annotations

@@ -13,8 +13,8 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from bt_gp.config import Config, ConfigError
 from bt_gp.backends import WorkerPool
+from bt_gp.config import Config, ConfigError
 from bt_gp.evolution import _DeferredInterrupt, run
 
 

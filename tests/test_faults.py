@@ -112,7 +112,7 @@ def test_cli_run_survives_a_killed_process_worker(tmp_path):
     assert victims and proc.poll() is None
     os.kill(victims[0], signal.SIGKILL)
     killed_at = log.read_text().count("\n")
-    out, err = proc.communicate(timeout=300)
+    _, err = proc.communicate(timeout=300)
     assert proc.returncode == 0, err
     assert killed_at < 31  # the kill came mid-run
     assert rows(tmp_path / "cut") == _serial_rows(tmp_path, config)
