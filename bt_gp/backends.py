@@ -89,7 +89,8 @@ class WorkerPool:
     """``workers`` processes applying ``fn`` to items, survivors of their own deaths.
 
     :meth:`map` sends the items in tasks of ``chunk`` consecutive items, up to ``ahead`` tasks to a worker at once
-    (more than one hides the round trip between tasks; one keeps a task free until a worker can start it). When
+    while more tasks than workers are left (more than one hides the round trip between tasks; one keeps a task free
+    until a worker can start it). When
     a worker dies, a new one takes its place and its unfinished tasks go out again; the item it had in hand is
     charged with the death, and an item charged more than ``retries`` times is given up: its slot in the result
     holds a :class:`WorkerCrashError`. ``fn`` must be deterministic for this to change nothing. Workers ignore
@@ -114,8 +115,9 @@ class WorkerPool:
         deaths: collections.Counter[int] = collections.Counter()
         stopping = False
         while todo or any(w.tasks for w in self._workers):
-            for w in self._workers:
-                while todo and not stopping and len(w.tasks) < ahead and w.proc.is_alive():
+            for w in self._workers:  # the last tasks wait for whichever worker is free first
+                while todo and not stopping and len(w.tasks) < (ahead if len(todo) > len(self._workers) else 1) \
+                        and w.proc.is_alive():
                     start, stop = todo.popleft()
                     w.tasks.append((start, stop))
                     try:
