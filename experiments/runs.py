@@ -120,14 +120,15 @@ def default_jobs(specs: list[RunSpec]) -> int:
 
 class RunsFailed(RuntimeError):
     """Some runs of a campaign stopped with an error (the others finished): ``failures`` holds ``(spec, message)``
-    pairs; the message lists them with the command that resumes each."""
+    pairs; the message lists them with the command that resumes each (re-running the campaign resumes them all)."""
 
     def __init__(self, failures: list[tuple[RunSpec, str]]) -> None:
         self.failures = failures
         lines = [f"{len(failures)} run(s) failed:"]
         for spec, message in failures:
-            lines += [f"  {spec.name} ({spec.out}): {message}",
-                      f"    resume it alone: python -m experiments evolve --resume {shlex.quote(str(spec.out))}"]
+            resume = (f"resume it alone: python -m experiments evolve --resume {shlex.quote(str(spec.out))}"
+                      if (spec.out / "checkpoint.json").exists() else "no checkpoint yet: the campaign starts it again")
+            lines += [f"  {spec.name} ({spec.out}): {message}", f"    {resume}"]
         super().__init__("\n".join(lines))
 
 

@@ -299,7 +299,7 @@ def test_campaign_finishes_the_other_runs_when_one_kills_its_worker_every_time(t
         run_all(specs, progress=False, jobs=2)
     assert [s.name for s, _ in e.value.failures] == ["b"]
     assert "b (" in str(e.value) and "killed its worker 2 times (last: signal SIGKILL)" in str(e.value)
-    assert f"python -m experiments evolve --resume {tmp_path / 'b'}" in str(e.value)
+    assert "no checkpoint yet: the campaign starts it again" in str(e.value)  # b died before its generation 0
     assert finished(specs[0]) and finished(specs[2]) and not finished(specs[1])
 
 
