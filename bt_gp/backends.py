@@ -43,12 +43,17 @@ class SerialBackend:
 def _serve(conn: Any, current: Any, fn: Callable[[Any], Any], initializer: Callable | None, initargs: tuple) -> None:
     """A worker's loop: receive ``(start, items)``, send ``(start, [fn(item) or the exception it raised, ...])``.
     ``current`` holds the index of the item in hand (-1 between items), which tells the pool whom a death is due
-    to. Ctrl-C is the driver's business."""
+    to. Ctrl-C is the driver's business. A worker whose driver is gone ends (it cannot count on an end of file:
+    its forked siblings hold copies of the driver's ends of the pipes)."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    driver = os.getppid()
     if initializer is not None:
         initializer(*initargs)
     while True:
         try:
+            while not conn.poll(1.0):
+                if os.getppid() != driver:
+                    return
             task = conn.recv()
         except EOFError:  # the driver is gone
             return

@@ -149,11 +149,18 @@ def _init_worker(events: Any) -> None:
 
 def _run_in_worker(task: tuple[int, RunSpec]) -> None:
     """One whole run in a campaign worker process, evaluated serially there (same results on every backend); it
-    resumes from its checkpoint if it has one (after a worker that died, too)."""
+    resumes from its checkpoint if it has one (after a worker that died, too). If the campaign's driver is gone
+    (killed), the run stops at its next generation, checkpointed, instead of running on unseen."""
     i, spec = task
     config = dataclasses.replace(spec.config, backend="serial")
-    run(config, spec.out, resume=(spec.out / "checkpoint.json").exists(),
-        progress=lambda row, total: _EVENTS.put((i, row, total)))
+    driver = os.getppid()
+
+    def progress(row: dict[str, Any], total: int) -> None:
+        if os.getppid() != driver:
+            raise KeyboardInterrupt
+        _EVENTS.put((i, row, total))
+
+    run(config, spec.out, resume=(spec.out / "checkpoint.json").exists(), progress=progress)
 
 
 def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[Path]:

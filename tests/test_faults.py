@@ -316,3 +316,26 @@ def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_pa
     assert "re-run the same command to resume the failed runs" in r.stderr
     assert all((tmp_path / "rep" / f"base_s{s}" / "best.json").exists() for s in (1, 3))
     assert not (tmp_path / "rep" / "report.md").exists()
+
+
+def test_campaign_workers_stop_checkpointed_when_the_driver_is_killed(tmp_path):
+    """kill -9 the campaign's driver: its workers end their runs at the next generation instead of running on."""
+    proc = subprocess.Popen([sys.executable, "-m", "experiments", "replicate", "--config",
+                             "experiments/configs/quick.toml", "--set", "generations=2000", "--set", "population=10",
+                             "--set", "elites=1", "--seeds", "1..2", "--jobs", "2", "--out", str(tmp_path),
+                             "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    logs = [tmp_path / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
+    deadline = time.time() + 120
+    while not all(log.exists() and log.read_text().count("\n") >= 3 for log in logs) and time.time() < deadline:
+        time.sleep(0.05)
+    workers = _worker_pids(proc.pid)
+    assert len(workers) == 2
+    proc.kill()
+    proc.wait()
+    deadline = time.time() + 60
+    while any(Path(f"/proc/{pid}").exists() for pid in workers) and time.time() < deadline:
+        time.sleep(0.05)
+    assert not any(Path(f"/proc/{pid}").exists() for pid in workers)
+    for log in logs:
+        logged = log.read_text().count("\n")
+        assert logged < 2001 and json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
