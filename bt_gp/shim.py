@@ -107,11 +107,12 @@ class BTController:
                 if g.enabled and prev_key[agent] >= 0 and infos[agent]["alive"]:
                     context_from_features(obs[agent]["observation"], w, h, ctx)
                     td_update(self.q, prev_state[agent], prev_key[agent], r, int(ctx[CX_STATE]), g.alpha, g.gamma)
-        ep = next(iter(infos.values()))["episode"]
+        ep = next(iter(infos.values()))["game"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
+        winner = ep["winner"] - 1 if ep["winner"] > 0 else -1  # info["game"] codes: the winning player + 1, -1 a draw
         sums = totals.tolist()
         return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums)),
-                             int(ep["cycle"]), int(ep["winner"]))
+                             int(ep["cycle"]), winner)
 
 
 _ENVS: dict[tuple, Any] = {}

@@ -11,12 +11,12 @@ import gymnasium
 from pettingzoo.utils import parallel_to_aec, wrappers
 
 from .game import Game
-from .parallel import TacticalParallelEnv
+from .parallel import WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, TacticalParallelEnv
 from .scenario import Scenario, ScenarioError, UnitSpec
 from .state import GameState
 
-__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "TacticalParallelEnv", "UnitSpec", "env",
-           "parallel_env"]
+__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "TacticalParallelEnv", "UnitSpec", "WINNER_BLUE",
+           "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env", "parallel_env"]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
@@ -30,4 +30,6 @@ def env(**kwargs: Any):
 
 
 if "MicroRTS/Tactical-v0" not in gymnasium.registry:
-    gymnasium.register(id="MicroRTS/Tactical-v0", entry_point="microrts_env.gym_env:TacticalEnv")
+    # max_episode_steps is the default max_cycles: the env truncates there itself (one step = one cycle)
+    gymnasium.register(id="MicroRTS/Tactical-v0", entry_point="microrts_env.gym_env:TacticalEnv",
+                       max_episode_steps=3000)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import operator
 import os
 from typing import Any, Callable, Mapping, Union
 
@@ -13,6 +14,7 @@ from pettingzoo import ParallelEnv
 from . import layout as L
 from . import render as viewer
 from . import tactical as T
+from .abstraction import visible_to
 from .engine import can_execute
 from .game import Game
 from .scenario import Scenario
@@ -29,6 +31,22 @@ GRID_PLANES = ("hp_0", "hp_1", "hp_2", "hp_3", "hp_4plus", "owner_none", "owner_
                "type_none", "type_resource", "type_base", "type_barracks", "type_worker", "type_light",
                "type_heavy", "type_ranged", "action_idle", "action_move", "action_wait", "action_attack",
                "wall", "this_unit")
+
+WINNER_NONE, WINNER_BLUE, WINNER_RED, WINNER_DRAW = 0, 1, 2, -1
+"""``info["game"]["winner"]``: 0 while the game runs (so gymnasium's zero-filled vector infos read as "no result
+yet"), 1 Blue (player 0) won, 2 Red (player 1) won, -1 a draw or a time-out."""
+
+NOOP_ACTIONS = {"tactical": T.IDLE, "primitive": 0}
+"""The action that the mask always offers, per ``action_mode`` (``TacticalParallelEnv.noop_action``): for a busy
+unit (and a dead one under ``black_death``) it is the only legal action and it is ignored, so the unit keeps its
+current order; for an idle unit it means what it always means (IDLE: MicroRTS Idle; primitive 0: NONE(1))."""
+
+
+def winner_code(winner: int, done: bool) -> int:
+    """The ``info["game"]["winner"]`` code of a MicroRTS winner (0, 1, or -1 for a draw / time-out)."""
+    if not done:
+        return WINNER_NONE
+    return WINNER_DRAW if winner < 0 else winner + 1
 
 
 class TacticalParallelEnv(ParallelEnv):
@@ -56,7 +74,14 @@ class TacticalParallelEnv(ParallelEnv):
     for busy units are ignored, and an idle agent left out of the action dict gets no order (it waits NONE(10), as a
     MicroRTS unit without an order does). Every action of the space is accepted: one that cannot apply leaves the unit
     waiting (the info's ``action_result`` says so; a primitive action MicroRTS finds illegal becomes a wait of the same
-    length). ``action_mask`` marks what applies now (all zero while the unit is busy).
+    length). An action is a Python, numpy or torch integer scalar; anything else (a float, a bool) raises
+    ``ValueError``. Actions for agents that already left the episode are ignored (PettingZoo's converters send them),
+    unknown agent names raise.
+
+    ``action_mask`` marks what applies now and always offers at least one action: the no-op
+    :data:`NOOP_ACTIONS` (``env.noop_action``: IDLE (3) in tactical mode, 0 in primitive mode) is always legal, and
+    for a busy unit (which ignores every order until its current action completes) it is the only legal one, so
+    masked sampling keeps the unit busy. The BT semantics are unchanged: only idle units take orders.
 
     ## Observation Space
     ``Dict(observation=..., action_mask=Box(0, 1, (n_actions,), int8))``. ``obs_type="vector"`` (default):
@@ -64,7 +89,10 @@ class TacticalParallelEnv(ParallelEnv):
     size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
     dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
     sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
-    style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell).
+    style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell; with
+    ``partial_obs`` enemies out of the Blue team's sight are left off). With ``flat_obs=True`` the observation is
+    the Box alone and the mask is ``info["action_mask"]`` (also :meth:`action_mask`). ``state()`` is the grid of
+    the whole board (everything visible, no own cell), ``state_space`` its Box.
 
     ## Rewards
     Per agent per cycle, the paper's Table 2 terms (``tactical.COMPONENT_NAMES``) with ``DEFAULT_REWARD_WEIGHTS``
@@ -72,10 +100,13 @@ class TacticalParallelEnv(ParallelEnv):
     per hp lost, spacing +0.05 with an ally at Manhattan distance 1-2, formation +0.05 when the Ranged is farther
     than the Heavy from the enemy closest to the Ranged, idle -0.05 while waiting with enemies alive, kill +0.5 per
     enemy destroyed within distance 3, time pressure -0.0005 per enemy alive), overridable with ``reward_weights``.
-    ``info["reward_components"]`` holds the weighted terms (they sum to the reward); ``info["episode"]`` the running
-    tallies ``cycle``, ``hp`` [Blue, Red], ``damage_dealt`` [Blue, Red] (hp actually removed), ``kills``, ``winner``
-    (None while running, then 0, 1 or -1 for a draw or time-out), so ``F_base = (hp[0] - hp[1]) + (damage_dealt[0] -
-    damage_dealt[1])``.
+    Every agent's info holds, with the same keys and types on every step: ``unit_id`` (int), ``alive`` (bool),
+    ``reward_components`` (the weighted terms, they sum to the reward), ``action_result`` (str: ``issued``,
+    ``ignored_busy``, ``not_applicable``, ``already_there``, ``no_action``, ``dead``), ``game`` (the running
+    tallies: ``cycle`` int, ``hp`` [Blue, Red], ``damage_dealt`` [Blue, Red] (hp actually removed), ``kills``
+    [Blue, Red], ``winner`` int: :data:`WINNER_NONE` 0 while running, 1 Blue won, 2 Red won, -1 draw or time-out)
+    and, with ``flat_obs``, ``action_mask``. ``F_base = (hp[0] - hp[1]) + (damage_dealt[0] - damage_dealt[1])``.
+    ``info["episode"]`` is left to the RL tools (RecordEpisodeStatistics, SB3's Monitor).
 
     ## Starting State
     The scenario's layout; with ``random_start=True`` each unit is moved to a random free cell within Chebyshev
@@ -83,7 +114,9 @@ class TacticalParallelEnv(ParallelEnv):
 
     ## Episode End
     An agent is terminated in the step its unit dies and then leaves ``agents``. All are terminated at game over
-    (at most one player owns units) and truncated when the cycle reaches ``max_cycles``.
+    (at most one player owns units) and truncated when the cycle reaches ``max_cycles``. With ``black_death=True``
+    dead agents stay in ``agents`` until the game ends (zero observation, zero reward, a no-op-only mask,
+    ``alive`` False, not terminated before the others), as SuperSuit's vector conversion needs.
 
     ## Arguments
     ``scenario`` (a :class:`Scenario`, a dict, a path to a scenario JSON / MicroRTS XML map / trace, or a shipped
@@ -91,7 +124,9 @@ class TacticalParallelEnv(ParallelEnv):
     (``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` (focus fire on the weakest Blue unit) or a
     :data:`ScriptedPolicy` callable),
     ``max_cycles`` (3000), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``reward_weights`` (a partial dict of
-    component weights), ``render_mode`` (``"ansi"`` / ``"rgb_array"``), ``obs_type`` (``"vector"`` / ``"grid"``),
+    component weights), ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset and step,
+    ``"ansi"``, ``"rgb_array"``), ``obs_type`` (``"vector"`` / ``"grid"``), ``flat_obs`` (False),
+    ``black_death`` (False),
     ``random_start`` (False), ``start_jitter`` (2), ``pathfinder`` (``"astar"`` / ``"bfs"``), ``record_trace``
     (keep a TRACE_FORMAT.md trace of the current episode, see :meth:`trace_lines`), ``partial_obs`` (Blue sees,
     targets and observes only enemies within its units' sight radii, as MicroRTS partial observability; the
@@ -101,7 +136,7 @@ class TacticalParallelEnv(ParallelEnv):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
+    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
                 "is_parallelizable": True}
 
     def __init__(self, scenario: Union[Scenario, Mapping[str, Any], str, os.PathLike, None] = None,
@@ -109,7 +144,7 @@ class TacticalParallelEnv(ParallelEnv):
                  action_mode: str = "tactical", reward_weights: Mapping[str, float] | None = None,
                  render_mode: str | None = None, obs_type: str = "vector", random_start: bool = False,
                  start_jitter: int = 2, pathfinder: str = "astar", record_trace: bool = False,
-                 partial_obs: bool = False) -> None:
+                 partial_obs: bool = False, flat_obs: bool = False, black_death: bool = False) -> None:
         self.scenario = Scenario.load(scenario)
         if callable(opponent):
             self._opponent_fn: ScriptedPolicy | None = opponent
@@ -132,6 +167,8 @@ class TacticalParallelEnv(ParallelEnv):
         self.random_start, self.start_jitter, self.pathfinder = random_start, start_jitter, pathfinder
         self.record_trace = record_trace
         self.partial_obs = bool(partial_obs)
+        self.flat_obs, self.black_death = bool(flat_obs), bool(black_death)
+        self.noop_action = NOOP_ACTIONS[action_mode]
         self.reward_weights = dict(T.DEFAULT_REWARD_WEIGHTS)
         for k, v in (reward_weights or {}).items():
             if k not in self.reward_weights:
@@ -156,6 +193,7 @@ class TacticalParallelEnv(ParallelEnv):
         n_actions = T.N_TACTICAL if action_mode == "tactical" else N_PRIMITIVE
         self._action_spaces = {a: spaces.Discrete(n_actions) for a in self.possible_agents}
         self._observation_spaces = {a: self._make_observation_space(n_actions) for a in self.possible_agents}
+        self.state_space = self._grid_space()
         self._n_enemy0 = sum(1 for u in self.scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
         self._n_ally0 = len(self.possible_agents)
         self._hp = np.zeros(len(units), dtype=np.int64)
@@ -166,9 +204,12 @@ class TacticalParallelEnv(ParallelEnv):
         self._trace: list[dict[str, Any]] = []
 
     # ---- spaces --------------------------------------------------------------------------------------------------
-    def _make_observation_space(self, n_actions: int) -> spaces.Dict:
+    def _grid_space(self) -> spaces.Box:
+        return spaces.Box(0.0, 1.0, (self.scenario.height, self.scenario.width, len(GRID_PLANES)), np.float32)
+
+    def _make_observation_space(self, n_actions: int) -> spaces.Space:
         if self.obs_type == "grid":
-            obs = spaces.Box(0.0, 1.0, (self.scenario.height, self.scenario.width, len(GRID_PLANES)), np.float32)
+            obs = self._grid_space()
         else:
             table = self.game.state.utt
             ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
@@ -181,9 +222,11 @@ class TacticalParallelEnv(ParallelEnv):
                 if not name.endswith(("_dx", "_dy")):
                     low[i] = 0.0
             obs = spaces.Box(low, high, dtype=np.float32)
+        if self.flat_obs:
+            return obs
         return spaces.Dict({"observation": obs, "action_mask": spaces.Box(0, 1, (n_actions,), np.int8)})
 
-    def observation_space(self, agent: str) -> spaces.Dict:
+    def observation_space(self, agent: str) -> spaces.Space:
         """The (cached) observation space of ``agent``."""
         return self._observation_spaces[agent]
 
@@ -205,38 +248,40 @@ class TacticalParallelEnv(ParallelEnv):
             self.game.reset(engine_seed)
         self.agents = list(self.possible_agents)
         self._components[:] = 0.0
-        self._results = {a: None for a in self.agents}
+        self._results = {a: "no_action" for a in self.agents}
         if self.record_trace:
             s = self.game.state.scenario
             header = trace_header(s, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.pathfinder,
                                   self.max_cycles, engine_seed)
             self._writer = TraceWriter(self.game, header)
             self._trace = [header]
+        if self.render_mode == "human":
+            self.render()
         return self._observations(self.agents), self._infos(self.agents)
 
     def step(self, actions: Mapping[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
-        """Advance one game cycle with the given actions of (some of) the live agents."""
+        """Advance one game cycle with the given actions of (some of) the live agents (actions of agents that left
+        the episode are ignored)."""
         if not self.agents:
             raise RuntimeError("step() called on a finished episode; call reset() first")
         s = self.game.state
         raw: list[tuple[int, int, int, int, int]] = []
-        self._results = {a: None for a in self.agents}
+        self._results = results = {a: "no_action" if s.units[self._agent_unit[a], L.U_ALIVE] else "dead"
+                                   for a in self.agents}
         for agent, action in actions.items():
             if agent not in self._agent_unit:
                 raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
-            if agent not in self.agents:
-                raise ValueError(f"agent {agent!r} is no longer in the episode")
-            if not self._action_spaces[agent].contains(action):
-                raise ValueError(f"action {action!r} of agent {agent!r} is outside {self._action_spaces[agent]}")
-            self._results[agent] = self._apply(self._agent_unit[agent], int(action), raw)
+            if agent in results:
+                index = self._action_index(agent, action)
+                if results[agent] == "no_action":
+                    results[agent] = self._apply(self._agent_unit[agent], index, raw)
         if self.action_mode == "primitive":
             self.game.set_actions(0, raw)
         else:
-            for agent in self.agents:  # an idle agent without an action gets no order: it waits NONE(10)
+            for agent, result in results.items():  # an idle agent without an action gets no order: it waits NONE(10)
                 u = self._agent_unit[agent]
-                if agent not in actions and s.units[u, L.U_A_TYPE] == L.A_IDLE:
+                if result == "no_action" and s.units[u, L.U_A_TYPE] == L.A_IDLE:
                     s.units[u, L.U_AA_TYPE] = L.AA_NONE
-                    self._results[agent] = "no_action"
         if self._opponent_fn is not None:
             self._opponent_fn(self.game, 1)
         self.game.give_orders()
@@ -250,14 +295,33 @@ class TacticalParallelEnv(ParallelEnv):
         truncated = not over and s.time >= self.max_cycles
         agents = self.agents
         rewards = {a: float(T.unit_reward(self._components, self._agent_unit[a])) for a in agents}
-        terminations = {a: bool(over or s.units[self._agent_unit[a], L.U_ALIVE] == 0) for a in agents}
+        if self.black_death:
+            terminations = {a: over for a in agents}
+        else:
+            terminations = {a: bool(over or s.units[self._agent_unit[a], L.U_ALIVE] == 0) for a in agents}
         truncations = {a: truncated for a in agents}
         observations = self._observations(agents)
         infos = self._infos(agents)
         self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
         if self._writer is not None and not self.agents:
             self._trace += [self._writer.cycle_line(final=True), self._writer.summary()]
+        if self.render_mode == "human":
+            self.render()
         return observations, rewards, terminations, truncations, infos
+
+    def _action_index(self, agent: str, action: Any) -> int:
+        """``action`` as an int in the agent's space: Python / numpy / torch integer scalars are accepted."""
+        n = self._action_spaces[agent].n
+        try:
+            if isinstance(action, (bool, np.bool_)):
+                raise TypeError
+            index = operator.index(action)
+        except TypeError:
+            raise ValueError(f"action {action!r} of agent {agent!r} is not an integer ({type(action).__name__}); "
+                             f"expected an int in 0..{n - 1}") from None
+        if not 0 <= index < n:
+            raise ValueError(f"action {action!r} of agent {agent!r} is outside Discrete({n})")
+        return index
 
     def _apply(self, u: int, action: int, raw: list) -> str:
         s = self.game.state
@@ -276,16 +340,24 @@ class TacticalParallelEnv(ParallelEnv):
         return "issued"
 
     # ---- observations and infos ------------------------------------------------------------------------------------
+    def action_mask(self, agent: str) -> np.ndarray:
+        """The int8 mask of ``agent``'s actions now (1 = applies), as in its observation or info; the no-op
+        ``noop_action`` is always 1, and the only 1 while the unit is busy (or dead)."""
+        if agent not in self._agent_unit:
+            raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
+        return self._mask(self._agent_unit[agent])
+
     def _mask(self, u: int) -> np.ndarray:
         s = self.game.state
         if self.action_mode == "tactical":
             mask = np.zeros(T.N_TACTICAL, dtype=np.int8)
             T.tactical_mask(s.units, s.glob, s.utt, u, mask)
+            mask[T.IDLE] = 1  # the no-op of a busy unit (an idle unit's mask has it already)
             return mask
         mask = np.zeros(N_PRIMITIVE, dtype=np.int8)
+        mask[0] = 1
         if s.units[u, L.U_ALIVE] == 0 or s.units[u, L.U_A_TYPE] != L.A_IDLE:
             return mask
-        mask[0] = 1
         for d in range(4):
             mask[1 + d] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_MOVE, d, 0, 0)
         ux, uy = int(s.units[u, L.U_X]), int(s.units[u, L.U_Y])
@@ -297,14 +369,17 @@ class TacticalParallelEnv(ParallelEnv):
     def _features(self, u: int) -> np.ndarray:
         s = self.game.state
         if self.obs_type == "grid":
-            return self._grid(u)
+            return self._grid(u) if s.units[u, L.U_ALIVE] else np.zeros(self.state_space.shape, dtype=np.float32)
         out = np.zeros(T.N_FEATURES, dtype=np.float32)
         T.unit_features(s.units, s.glob, s.utt, u, self.scenario.width, self.scenario.height, self._n_enemy0,
                         self._n_ally0, self.max_cycles, out)
         return out
 
     def _grid(self, u: int | None) -> np.ndarray:
+        """The board planes seen by agent unit ``u`` (enemies out of Blue's sight left off under partial
+        observability), or the whole board for ``u=None`` (the state)."""
         s = self.game.state
+        fog = self.partial_obs and u is not None
         w, h = self.scenario.width, self.scenario.height
         planes = np.zeros((h, w, len(GRID_PLANES)), dtype=np.float32)
         planes[..., 5] = 1.0
@@ -312,6 +387,8 @@ class TacticalParallelEnv(ParallelEnv):
         planes[..., 20] = s.grid[L.GR_TERRAIN, : w * h].reshape(h, w)
         for i in s.alive():
             x, y, p = s.units[i, L.U_X], s.units[i, L.U_Y], s.units[i, L.U_PLAYER]
+            if fog and p == 1 and not visible_to(s.units, s.glob, s.utt, 0, i):
+                continue
             cellp = planes[y, x]
             cellp[min(max(int(s.units[i, L.U_HP]), 0), 4)] = 1.0
             cellp[5] = 0.0
@@ -324,31 +401,40 @@ class TacticalParallelEnv(ParallelEnv):
             planes[s.units[u, L.U_Y], s.units[u, L.U_X], 21] = 1.0
         return planes
 
-    def _observations(self, agents: list[str]) -> dict[str, dict[str, np.ndarray]]:
+    def _observations(self, agents: list[str]) -> dict[str, Any]:
+        if self.flat_obs:
+            return {a: self._features(self._agent_unit[a]) for a in agents}
         return {a: {"observation": self._features(self._agent_unit[a]), "action_mask": self._mask(self._agent_unit[a])}
                 for a in agents}
 
-    def episode_tallies(self) -> dict[str, Any]:
-        """Running tallies of the episode: cycle, hp / damage_dealt / kills per team [Blue, Red], winner."""
+    def game_tallies(self) -> dict[str, Any]:
+        """The game's running tallies (``info["game"]``): ``cycle``, ``hp`` / ``damage_dealt`` / ``kills`` per
+        team [Blue, Red] (lists of two ints), ``winner`` (a ``WINNER_*`` code, 0 while the game runs)."""
         s = self.game.state
         done = self.game.over or s.time >= self.max_cycles
-        return {"cycle": s.time, "hp": [s.team_hp(0), s.team_hp(1)], "damage_dealt": s.tally(L.G_DAMAGE),
-                "kills": s.tally(L.G_KILLS), "winner": self.game.winner() if done else None}
+        return {"cycle": int(s.time), "hp": [s.team_hp(0), s.team_hp(1)], "damage_dealt": s.tally(L.G_DAMAGE),
+                "kills": s.tally(L.G_KILLS), "winner": winner_code(self.game.winner(), done)}
 
     def _infos(self, agents: list[str]) -> dict[str, dict[str, Any]]:
-        episode = self.episode_tallies()
+        game = self.game_tallies()
+        units = self.game.state.units
         infos = {}
         for a in agents:
             u = self._agent_unit[a]
-            infos[a] = {"unit_id": int(self.game.state.units[u, L.U_ID]),
-                        "alive": bool(self.game.state.units[u, L.U_ALIVE]),
+            infos[a] = {"unit_id": int(units[u, L.U_ID]), "alive": bool(units[u, L.U_ALIVE]),
                         "reward_components": dict(zip(T.COMPONENT_NAMES, self._components[u].tolist())),
-                        "action_result": self._results.get(a), "episode": dict(episode)}
+                        "action_result": self._results[a], "game": dict(game)}
+            if self.flat_obs:
+                infos[a]["action_mask"] = self._mask(u)
         return infos
 
     # ---- rendering, traces, state ---------------------------------------------------------------------------------
     def render(self) -> str | np.ndarray | None:
-        """``ansi``: the board as text; ``rgb_array``: an RGB frame (16 px per cell)."""
+        """``ansi``: the board as text; ``rgb_array``: an RGB frame (16 px per cell); ``human``: prints the text
+        board (also done at every reset and step) and returns None."""
+        if self.render_mode == "human":
+            print(viewer.ansi(self.game.state))
+            return None
         if self.render_mode == "ansi":
             return viewer.ansi(self.game.state)
         if self.render_mode == "rgb_array":

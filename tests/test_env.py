@@ -55,7 +55,7 @@ def test_gymnasium_make_and_check_env():
     while not (terminated or truncated):  # ACE while enemy units remain, then ACB on the Base
         action = np.where(obs["action_mask"][:, 0] == 1, 0, 1)
         obs, r, terminated, truncated, info = env.step(action)
-    assert info["episode"]["winner"] == 0 and info["episode"]["cycle"] < 3000
+    assert info["game"]["winner"] == microrts_env.WINNER_BLUE and info["game"]["cycle"] < 3000
 
 
 @pytest.mark.parametrize("mode", ["sync", "async"])
@@ -77,7 +77,7 @@ def test_blue_playing_ace_reproduces_reference_traces(name):
     f_base = None
     while env.agents:
         _, _, _, _, infos = env.step({a: 0 for a in env.agents})
-        ep = next(iter(infos.values()))["episode"]
+        ep = next(iter(infos.values()))["game"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
     ours = env.trace_lines()
     assert_same_trace(ours[1:], ref[1:], name)  # the header differs only in p0 ("external")
@@ -113,8 +113,8 @@ def test_reward_components_by_hand():
     assert _components(infos, "ranged_0") == pytest.approx(
         {"local_damage": 0, "team_damage": 1.0, "self_damage": 0, "spacing": 0.05, "formation": 0.0,
          "idle": 0, "kill": 0.5, "time_pressure": -0.0005})
-    assert infos["heavy_0"]["episode"] == {"cycle": 5, "hp": [3, 10], "damage_dealt": [4, 2], "kills": [1, 0],
-                                           "winner": None}
+    assert infos["heavy_0"]["game"] == {"cycle": 5, "hp": [3, 10], "damage_dealt": [4, 2], "kills": [1, 0],
+                                        "winner": 0}
 
 
 def test_idle_penalty_and_no_ally_terms():
@@ -138,12 +138,14 @@ def test_reward_weights_override_and_sum():
     assert set(infos["heavy_0"]["reward_components"]) == set(COMPONENT_NAMES)
 
 
-def test_dead_agents_leave_and_mask_is_empty_while_busy():
+def test_dead_agents_leave_and_mask_is_the_noop_while_busy():
     env = microrts_env.parallel_env()
     obs, _ = env.reset(seed=0)
     assert obs["heavy_0"]["action_mask"].tolist() == [1, 1, 1, 1]
     obs, *_ = env.step({a: 0 for a in env.agents})
-    assert obs["heavy_0"]["action_mask"].tolist() == [0, 0, 0, 0]  # moving for 12 cycles
+    assert obs["heavy_0"]["action_mask"].tolist() == [0, 0, 0, 1]  # moving for 12 cycles: only the no-op (IDLE)
+    _, _, _, _, infos = env.step({"heavy_0": 3, "ranged_0": 3})
+    assert infos["heavy_0"]["action_result"] == "ignored_busy"  # the no-op keeps the move going
     seen_death = False
     while env.agents:
         before = list(env.agents)
@@ -161,7 +163,7 @@ def test_truncation_at_max_cycles():
     for _ in range(30):
         _, _, term, trunc, infos = env.step({a: 3 for a in env.agents})
     assert all(trunc.values()) and not any(term.values()) and env.agents == []
-    assert infos["heavy_0"]["episode"]["winner"] == -1
+    assert infos["heavy_0"]["game"]["winner"] == microrts_env.WINNER_DRAW
 
 
 def test_custom_scripted_opponent():
@@ -197,7 +199,7 @@ def test_render_modes():
     ({"opponent": "turtle"}, "unknown opponent 'turtle'"),
     ({"action_mode": "macro"}, "unknown action_mode 'macro'"),
     ({"obs_type": "pixels"}, "unknown obs_type 'pixels'"),
-    ({"render_mode": "human"}, "unknown render_mode 'human'"),
+    ({"render_mode": "pixels"}, "unknown render_mode 'pixels'"),
     ({"reward_weights": {"greed": 1.0}}, "unknown reward component 'greed'"),
     ({"max_cycles": 0}, "max_cycles must be a positive integer"),
 ])
