@@ -77,6 +77,7 @@ class TacticalEnv(gym.Env):
         self.observation_space = obs_space if self.flat_obs else spaces.Dict(
             {"observation": obs_space, "action_mask": mask_space})
         self._masks = np.zeros(mask_space.shape, dtype=np.int8)
+        self._started = False
         self._obs_shape = obs_space.shape
 
     # ---- what an RL user reaches for through ``env.unwrapped`` ----------------------------------------------------
@@ -97,6 +98,8 @@ class TacticalEnv(gym.Env):
 
     def action_masks(self) -> np.ndarray:
         """The legal actions now, a flat bool array of length ``sum(action_space.nvec)`` (unit after unit)."""
+        if not self._started:
+            raise RuntimeError("action_masks() called before reset()")
         return self._masks.astype(bool).ravel()
 
     # ---- API -------------------------------------------------------------------------------------------------------
@@ -115,6 +118,7 @@ class TacticalEnv(gym.Env):
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
         super().reset(seed=seed)
         obs, infos = self.par.reset(seed=seed, options=options)
+        self._started = True
         return self._pack(obs, infos), self._info(infos)
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:
