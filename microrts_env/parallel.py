@@ -351,19 +351,17 @@ class TacticalParallelEnv(ParallelEnv):
         s = self.game.state
         if self.action_mode == "tactical":
             mask = np.zeros(T.N_TACTICAL, dtype=np.int8)
-            T.tactical_mask(s.units, s.glob, s.utt, u, mask)
-            mask[T.IDLE] = 1  # the no-op of a busy unit (an idle unit's mask has it already)
-            return mask
-        mask = np.zeros(N_PRIMITIVE, dtype=np.int8)
-        mask[0] = 1
-        if s.units[u, L.U_ALIVE] == 0 or s.units[u, L.U_A_TYPE] != L.A_IDLE:
-            return mask
-        for d in range(4):
-            mask[1 + d] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_MOVE, d, 0, 0)
-        ux, uy = int(s.units[u, L.U_X]), int(s.units[u, L.U_Y])
-        for k in range(49):
-            dx, dy = k % 7 - _WINDOW, k // 7 - _WINDOW
-            mask[5 + k] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_ATTACK, 0, ux + dx, uy + dy)
+            T.tactical_mask(s.units, s.glob, s.utt, u, mask)  # all zero for a busy or dead unit
+        else:
+            mask = np.zeros(N_PRIMITIVE, dtype=np.int8)
+            if s.units[u, L.U_ALIVE] == 1 and s.units[u, L.U_A_TYPE] == L.A_IDLE:
+                for d in range(4):
+                    mask[1 + d] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_MOVE, d, 0, 0)
+                ux, uy = int(s.units[u, L.U_X]), int(s.units[u, L.U_Y])
+                for k in range(49):
+                    dx, dy = k % 7 - _WINDOW, k // 7 - _WINDOW
+                    mask[5 + k] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_ATTACK, 0, ux + dx, uy + dy)
+        mask[self.noop_action] = 1  # always legal; the only legal action of a busy or dead unit
         return mask
 
     def _features(self, u: int) -> np.ndarray:
