@@ -47,12 +47,13 @@ def advance(game: Game, cycles: int) -> None:
 def confirm_heldout(heldout_json: Path, replays: int = 40) -> int:
     """Re-play every tree of a ``heldout.json`` with the public API alone (``bt_gp.evaluate_tree`` with the run's
     ``config.toml``, on seeds other than the held-out ones) and check that its F_base mean agrees with the
-    recorded one within sampling error (4 standard errors of the difference); returns how many were checked."""
+    recorded one within sampling error (4 standard errors of the difference); returns how many were checked.
+    Entries without a tree (a deep-RL baseline's) are left out."""
     import numpy as np
 
     from bt_gp import Config, evaluate_tree
 
-    entries = json.loads(heldout_json.read_text())
+    entries = [e for e in json.loads(heldout_json.read_text()) if e["tree"] is not None]  # not a policy network
     for e in entries:
         config = Config.from_toml(heldout_json.parent / e["run"] / "config.toml")
         f_base = [evaluate_tree(e["tree"], config, 987_654_321 + k).f_base for k in range(replays)]

@@ -340,9 +340,9 @@ class _ScriptedEnv:
         r = self.rewards[self.t]
         self.t += 1
         dead = self.t == len(self.rewards)
-        tally = {"cycle": self.t, "hp": [0, 1], "damage_dealt": [0, 4], "kills": [0, 1], "winner": 1}
+        tally = {"cycle": self.t, "hp": [0, 1], "damage_dealt": [0, 4], "kills": [0, 1], "winner": 2 if dead else 0}
         info = {"reward_components": dict.fromkeys(COMPONENT_NAMES, 0.0) | {"self_damage": r},
-                "alive": not dead, "episode": tally, "game": tally}
+                "alive": not dead, "game": tally}
         if dead:
             self.agents = []
         return ({"heavy_0": self._obs(True)}, {"heavy_0": r}, {"heavy_0": dead}, {"heavy_0": False},

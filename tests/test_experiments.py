@@ -312,7 +312,8 @@ def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tm
         assert json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
 
 
-RESULTS = sorted((Path(__file__).parent.parent / "docs" / "results").glob("**/heldout.json"))
+RESULTS = [p for p in sorted((Path(__file__).parent.parent / "docs" / "results").glob("**/heldout.json"))
+           if any(e["tree"] for e in json.loads(p.read_text()))]  # the BTs' (not the PPO baseline's)
 
 
 @pytest.mark.parametrize("path", RESULTS, ids=[str(p.parent.name) for p in RESULTS])
