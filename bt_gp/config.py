@@ -260,6 +260,8 @@ def _validate(c: Config) -> None:
     _check(r.threshold in THRESHOLDS, f"rl.threshold must be one of {THRESHOLDS}, got {r.threshold!r}")
     _check(r.credit in CREDITS, f"rl.credit must be one of {CREDITS}, got {r.credit!r}")
     _check(r.fallback in FALLBACKS, f"rl.fallback must be one of {FALLBACKS}, got {r.fallback!r}")
+    _check(r.enabled or not r.inherit_q, "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate "
+           "off there is no Q-table to inherit")
 
 
 def _toml_value(v: Any) -> str:

@@ -4,7 +4,8 @@ Registered: ``expr`` (ramped half-and-half), ``individual``, ``population``, ``m
 ``expr_mut`` / ``mutate`` (subtree mutation), both under the static height limit (and size limit, if any),
 ``select`` (stochastic universal sampling on fitness shifted to be positive), ``evaluate``
 (``toolbox.evaluate(individual, seed=None) -> (F,)``, which also stores the full scores, and the seed that
-replays them, in ``individual.evaluation``; without a seed every call plays fresh episodes, :func:`fresh_seed`),
+replays them, in ``individual.evaluation``, and with ``rl.inherit_q`` starts from and replaces
+``individual.q_table``; without a seed every call plays fresh episodes, :func:`fresh_seed`),
 and ``compile`` (the BT string of an individual).
 """
 
@@ -66,9 +67,11 @@ def toolbox(config: Config | None = None) -> base.Toolbox:
     def evaluate(individual: gp.PrimitiveTree, seed: int | None = None) -> tuple[float]:
         if seed is None:
             seed = fresh_seed()
-        result = evaluate_tree(str(individual), config, seed)
-        individual.evaluation = result.to_dict()
-        return (result.fitness,)
+        scores = evaluate_tree(str(individual), config, seed, getattr(individual, "q_table", None)).to_dict()
+        if config.rl.inherit_q:  # Lamarckian: the next evaluation of this individual or its children starts here
+            individual.q_table = tuple(scores.pop("q_table"))
+        individual.evaluation = scores
+        return (scores["fitness"],)
 
     tb.register("evaluate", evaluate)
     return tb

@@ -108,11 +108,13 @@ class _Logs:
             csv.DictWriter(f, fieldnames=LOG_KEYS, lineterminator="\n").writerow(row)
 
 
-def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet) -> Any:
+def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet, q_table: list | None = None) -> Any:
     _, cls = ensure_creator_classes()
     ind = cls.from_string(tree, pset)
     ind.fitness.values = (evaluation["fitness"],)
     ind.evaluation = evaluation
+    if q_table is not None:
+        ind.q_table = tuple(q_table)
     return ind
 
 
@@ -123,7 +125,11 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list)
     When the evaluation is deterministic (:meth:`Config.deterministic`) a tree identical to one of the previous
     generation (``previous``) or to an earlier one of this generation is not played again: it gets that
     evaluation with its own seed, which is exactly what playing it would give. The cache spans two generations so
-    that a resumed run (whose checkpoint holds the previous generation) serves the same hits."""
+    that a resumed run (whose checkpoint holds the previous generation) serves the same hits.
+
+    With ``rl.inherit_q`` (Lamarckian) an individual's episodes start from its ``q_table`` (None = zeros): a
+    child's is its first parent's (DEAP children are modified clones of it), an elite's its own; the evaluation
+    then replaces it with the table its last episode ended with."""
     todo = [i for i, ind in enumerate(pop) if not ind.fitness.valid]
     seeds = {i: derive_seed(config.seed, gen, i) for i in todo}
     codes = {i: pop[i].codes() for i in todo}
@@ -138,20 +144,33 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list)
             if key not in known and key not in first:
                 first[key] = i
                 play.append(i)
-    results = dict(zip(play, backend.map([(codes[i], config, seeds[i]) for i in play])))
+    inherit = config.rl.inherit_q
+    jobs = [(codes[i], config, seeds[i]) + ((pop[i].q_table,) if inherit else ()) for i in play]
+    results = dict(zip(play, backend.map(jobs)))
     for i in todo:
         ev = results.get(i)
         if ev is None:
             key = tuple(codes[i])
             ev = dict(known[key] if key in known else results[first[key]], seed=seeds[i])
+        if inherit:
+            ev = dict(ev)
+            pop[i].q_table = tuple(ev.pop("q_table"))
         pop[i].fitness.values = (ev["fitness"],)
         pop[i].evaluation = ev
     return len(todo), len(todo) - len(play)
 
 
+def _saved(ind: Any) -> dict[str, Any]:
+    """An individual in a checkpoint: its tree, its evaluation and (Lamarckian runs) its Q-table."""
+    entry = {"tree": str(ind), "evaluation": ind.evaluation}
+    if ind.q_table is not None:
+        entry["q_table"] = list(ind.q_table)
+    return entry
+
+
 def _checkpoint(out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float) -> None:
     data = {"version": CHECKPOINT_VERSION, "generation": gen, "evaluations": evaluations, "wall_s": wall,
-            "population": [{"tree": str(ind), "evaluation": ind.evaluation} for ind in pop],
+            "population": [_saved(ind) for ind in pop],
             "best": {"tree": str(best), "generation": best_gen, "evaluation": best.evaluation}}
     write_atomic(out / "checkpoint.json", json.dumps(data))
 
@@ -160,9 +179,10 @@ def _write_best(out: Path, best: Any, best_gen: int) -> None:
     from .nodes import to_mermaid, to_text
 
     tree = str(best)
+    extra = {} if best.q_table is None else {"q_table": list(best.q_table)}
     write_atomic(out / "best.json", json.dumps({"tree": tree, "generation": best_gen, **best.evaluation,
                                                 "size": len(best), "height": best.height, "text": to_text(tree),
-                                                "mermaid": to_mermaid(tree)}, indent=2))
+                                                "mermaid": to_mermaid(tree), **extra}, indent=2))
 
 
 def _load_checkpoint(out: Path) -> dict[str, Any]:
@@ -192,7 +212,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
         if not saved.same_run(config):
             raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
         start = data["generation"]
-        pop = [_individual(p["tree"], p["evaluation"], tb.pset) for p in data["population"]]
+        pop = [_individual(p["tree"], p["evaluation"], tb.pset, p.get("q_table")) for p in data["population"]]
         best = _individual(data["best"]["tree"], data["best"]["evaluation"], tb.pset)
         best_gen, evaluations, wall0 = data["best"]["generation"], data["evaluations"], data["wall_s"]
         logs = _Logs(out, keep_until=start)

@@ -11,6 +11,7 @@ import numpy as np
 
 from .config import Config, EnvConfig
 from .fused import FusedEvaluator
+from .gate import N_KEYS, N_STATES
 from .nodes import compile_tree, to_string
 from .shim import BTController, GateConfig, make_env
 
@@ -33,8 +34,10 @@ def heldout_seed(run_seed: int, k: int) -> int:
 @dataclass
 class Evaluation:
     """The scores of one evaluation (means over its episodes): ``fitness`` (what selection sees), ``f_base``,
-    ``total_reward``, reward ``components``, episode ``length`` in cycles, ``wins`` (fraction won by Blue), and the
-    evaluation ``seed`` (episode k was reset with ``derive_seed(seed, k)``, so it can be replayed exactly)."""
+    ``total_reward``, reward ``components``, episode ``length`` in cycles, ``wins`` (fraction won by Blue), the
+    evaluation ``seed`` (episode k was reset with ``derive_seed(seed, k)``, so it can be replayed exactly), and,
+    when ``config.rl.inherit_q``, ``q_table``: the Q-table the last episode ended with, flattened row-major
+    (``N_STATES * N_KEYS`` floats, state-major), what a Lamarckian offspring starts from."""
 
     fitness: float
     f_base: float
@@ -43,9 +46,16 @@ class Evaluation:
     length: float
     wins: float
     seed: int = 0
+    q_table: tuple[float, ...] | None = None
 
     def to_dict(self) -> dict:
-        return {**self.__dict__, "components": dict(self.components)}
+        """Plain data; ``q_table`` (a list) only when there is one."""
+        d = {**self.__dict__, "components": dict(self.components)}
+        if self.q_table is None:
+            del d["q_table"]
+        else:
+            d["q_table"] = list(self.q_table)
+        return d
 
 
 _FUSED: dict[str, FusedEvaluator] = {}
@@ -59,26 +69,45 @@ def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
     return _FUSED[key]
 
 
-def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int) -> Evaluation:
+def start_table(q0: Sequence[float] | np.ndarray) -> np.ndarray:
+    """A Q-table to start episodes from: ``q0`` as float64 [N_STATES, N_KEYS] (given flat, as
+    ``Evaluation.q_table``, or already in that shape); a clear error for any other size or a non-finite value."""
+    q = np.asarray(q0, dtype=np.float64)
+    if q.size != N_STATES * N_KEYS:
+        raise ValueError(f"a Q-table has {N_STATES} x {N_KEYS} = {N_STATES * N_KEYS} values, got {q.size}")
+    if not np.isfinite(q).all():
+        raise ValueError("a Q-table must hold finite values")
+    return q.reshape(N_STATES, N_KEYS)
+
+
+def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
+                  q0: Sequence[float] | np.ndarray | None = None) -> Evaluation:
     """Play ``config.episodes`` episodes of ``tree`` (a BT string, or its prefix node codes as the evolution driver
     sends them; episode k reset with ``derive_seed(seed, k)``) and score it (``fitness = F_base + lam *
     totalReward`` with totalReward per tick if ``config.total_reward == "per_tick"``), on the fused compiled path
     (``config.fused``, default) or through the env API; both give the same numbers. GP-only is
     ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is deterministic
     (:meth:`Config.deterministic`) one episode is played and stands for all ``config.episodes`` (the same
-    numbers, at a fraction of the cost)."""
+    numbers, at a fraction of the cost). Episodes start from the Q-table ``q0`` (:func:`start_table`; zeros if
+    None; with ``rl.carry_q`` only the first does, the others continue the table); with ``rl.inherit_q`` the
+    result carries the table the last episode ended with (``Evaluation.q_table``)."""
     gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
     seeds = [derive_seed(seed, k) for k in range(played)]
     compiled = compile_tree(tree)
+    start = None if q0 is None else start_table(q0)
     if config.fused:
         fused = fused_evaluator(config.env)
-        results = [fused.play(compiled, gate, s, reset_q=(k == 0 or not gate.carry_q)) for k, s in enumerate(seeds)]
+        results = [fused.play(compiled, gate, s, reset_q=(k == 0 or not gate.carry_q), q0=start)
+                   for k, s in enumerate(seeds)]
+        final = fused.q
     else:
         controller = BTController(to_string(compiled[0].tolist()), gate)
         env = make_env(config.env.env_kwargs())
-        results = [controller.play(env, s) for s in seeds]
+        results = [controller.play(env, s, q0=start if (k == 0 or not gate.carry_q) else None)
+                   for k, s in enumerate(seeds)]
+        final = controller.q
     results = results * (config.episodes // played)
     n = len(results)
     f_base = sum(r.f_base for r in results) / n
@@ -90,8 +119,9 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int) -> Evalu
     fitness = f_base + config.lam * shaped
     if config.size_penalty:
         fitness -= config.size_penalty * compiled.shape[1]
+    q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
     return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
-                      sum(r.winner == 0 for r in results) / n, seed)
+                      sum(r.winner == 0 for r in results) / n, seed, q_table)
 
 
 _DETERMINISTIC: dict[str, bool] = {}
@@ -119,8 +149,10 @@ def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int
     return [evaluate_tree(tree, one, heldout_seed(run_seed, k)) for k in range(episodes)]
 
 
-def evaluate_job(job: tuple[str, Config, int]) -> dict:
-    """Backend entry point: ``(tree string or node codes, config, seed) -> Evaluation.to_dict()`` (plain data
-    crosses processes)."""
-    tree, config, seed = job
-    return evaluate_tree(tree, config, seed).to_dict()
+def evaluate_job(job: tuple) -> dict:
+    """Backend entry point: ``(tree string or node codes, config, seed)``, or with a fourth element, the flat
+    Q-table the episodes start from (``Evaluation.q_table``; None = zeros), ``-> Evaluation.to_dict()`` (plain
+    data crosses processes)."""
+    if len(job) not in (3, 4):
+        raise ValueError(f"an evaluation job is (tree, config, seed[, q0]), got {len(job)} elements")
+    return evaluate_tree(*job).to_dict()

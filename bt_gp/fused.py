@@ -210,9 +210,11 @@ class FusedEvaluator:
                          np.zeros((0, LOG_FIELDS), dtype=np.float64))
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int,
-             reset_q: bool = True) -> EpisodeResult:
+             reset_q: bool = True, q0: np.ndarray | None = None) -> EpisodeResult:
         """One episode of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), seeded as
-        ``BTController.play(env, seed)`` seeds it (so the results are the same)."""
+        ``BTController.play(env, seed)`` seeds it (so the results are the same). With ``reset_q`` the episode starts
+        from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), else from the table the previous episode
+        ended with; ``self.q`` holds the table this one ended with."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         np_random, _ = seeding.np_random(seed)
         engine_seed = int(np_random.integers(2**63 - 1))
@@ -223,7 +225,7 @@ class FusedEvaluator:
             state = self.state
             state.reset(engine_seed)
         if reset_q:
-            self.q[:] = 0.0
+            self.q[:] = 0.0 if q0 is None else q0
         s = state
         f_base, total, length, winner = play_episode(
             s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent, self.max_cycles, self.agents,

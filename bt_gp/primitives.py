@@ -37,16 +37,21 @@ def make_pset() -> gp.PrimitiveSet:
     return pset
 
 
+_SHARED = ("evaluation", "q_table")  # ScoredTree attributes that copies share
+
+
 class ScoredTree(gp.PrimitiveTree):
     """A ``PrimitiveTree`` made cheap for the evolution loop: copies share its ``evaluation`` (a plain-data dict of
-    scores that is replaced, never mutated) instead of deep-copying it (DEAP clones individuals for every variation
-    and inside ``staticLimit``), and ``height`` (which ``staticLimit`` asks of every parent and child) skips the
+    scores that is replaced, never mutated) and its ``q_table`` (the Lamarckian arm's final Q-table, an immutable
+    tuple) instead of deep-copying them (DEAP clones individuals for every variation and inside ``staticLimit``;
+    a crossover or mutation child is a modified clone of its first parent, so it carries that parent's
+    ``q_table``), and ``height`` (which ``staticLimit`` asks of every parent and child) skips the
     per-node builtin calls of DEAP's version; both were the largest costs of a generation after the episodes."""
 
     def __deepcopy__(self, memo: dict) -> Any:
         new = self.__class__(self)  # nodes are immutable and shared, as in PrimitiveTree.__deepcopy__
         for key, value in self.__dict__.items():
-            new.__dict__[key] = value if key == "evaluation" else copy.deepcopy(value, memo)
+            new.__dict__[key] = value if key in _SHARED else copy.deepcopy(value, memo)
         return new
 
     @property
@@ -69,9 +74,10 @@ class ScoredTree(gp.PrimitiveTree):
 
 
 def ensure_creator_classes() -> tuple[type, type]:
-    """``creator.FitnessBT`` (maximise one value) and ``creator.BTIndividual`` (a :class:`ScoredTree` with it)."""
+    """``creator.FitnessBT`` (maximise one value) and ``creator.BTIndividual`` (a :class:`ScoredTree` with it,
+    ``evaluation`` and ``q_table`` None until evaluated)."""
     if not hasattr(creator, "FitnessBT"):
         creator.create("FitnessBT", base.Fitness, weights=(1.0,))
     if not hasattr(creator, "BTIndividual"):
-        creator.create("BTIndividual", ScoredTree, fitness=creator.FitnessBT, evaluation=None)
+        creator.create("BTIndividual", ScoredTree, fitness=creator.FitnessBT, evaluation=None, q_table=None)
     return creator.FitnessBT, creator.BTIndividual

@@ -5,7 +5,8 @@ Per tick, in this order: every living Blue unit's Q-value of its previous (state
 reward it just received (TD(0)); every idle unit ticks the BT (gated by Algorithm 1 when the gate is on), the
 order it issues (if any) is sent as the agent's tactical action and its deciding terminal becomes the unit's key;
 then the env advances one cycle. The Q-table is shared by the team and zeroed at every episode start (Baldwinian)
-unless ``carry_q`` keeps it across the episodes of one evaluation (a Lamarckian-style ablation).
+unless ``carry_q`` keeps it across the episodes of one evaluation, or an episode is given a start table ``q0``
+(``inherit_q``, the Lamarckian arm: the evolution loop passes an offspring its first parent's final table).
 """
 
 from __future__ import annotations
@@ -50,7 +51,9 @@ from .nodes import compile_tree
 class GateConfig:
     """The Q-learning gate: ``enabled`` (GP+RL) or off (GP-only), TD(0) ``alpha``/``gamma``, exploration
     ``epsilon``, ``theta_factor`` (0.78), ``threshold`` (``"paper"`` = factor * q_max, ``"relative"`` =
-    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes).
+    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes), ``inherit_q``
+    (Lamarckian: an offspring's evaluation starts from the Q-table its first parent's evaluation ended with, an
+    elite's from its own; the default, false, starts every evaluation from zeros, Baldwinian).
 
     The readings of what the paper leaves open (``gate.tick``): ``credit``, the keys a unit's TD updates credit
     after a tick (``"decider"``: the key whose terminal issued the order; ``"nominated"``: every terminal the gate
@@ -66,6 +69,7 @@ class GateConfig:
     theta_factor: float = 0.78
     threshold: str = "paper"
     carry_q: bool = False
+    inherit_q: bool = False
     credit: str = "nominated"
     gate_conditions: bool = True
     fallback: str = "failure"
@@ -115,18 +119,23 @@ class BTController:
         self._ctx = np.zeros(N_CONTEXT, dtype=np.int64)
         self._log = np.zeros((2 * self.compiled.shape[1], LOG_FIELDS), dtype=np.float64)
 
-    def reset(self) -> None:
-        """Zero the Q-table (Baldwinian: nothing learned is kept), unless ``carry_q``."""
-        if not self.gate.carry_q:
+    def reset(self, q0: np.ndarray | None = None) -> None:
+        """Set the Q-table to ``q0`` (a [N_STATES, N_KEYS] table) if given, else zero it (Baldwinian: nothing
+        learned is kept) unless ``carry_q``."""
+        if q0 is not None:
+            self.q[:] = q0
+        elif not self.gate.carry_q:
             self.q[:] = 0.0
 
     def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None,
-             decisions: Callable[[str, np.ndarray], None] | None = None) -> EpisodeResult:
+             decisions: Callable[[str, np.ndarray], None] | None = None,
+             q0: np.ndarray | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
         from a PRNG seeded with ``[seed, 1]`` (``microrts_env.prng.seed_words``). ``observer(env)`` is called after
         the reset and every step; ``decisions(agent, rows)`` after every tick of the tree, with the tick's decision
-        log (``gate.tick``: one row per node visited and per gate judgement, ``gate.LOG_FIELDS`` columns)."""
-        self.reset()
+        log (``gate.tick``: one row per node visited and per gate judgement, ``gate.LOG_FIELDS`` columns). The
+        episode starts from the Q-table ``q0`` if given (:meth:`reset`); ``self.q`` holds the table it ended with."""
+        self.reset(q0)
         rng = seed_words([seed, 1])
         w, h = env.scenario.width, env.scenario.height
         g = self.gate
