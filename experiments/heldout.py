@@ -15,7 +15,7 @@ from __future__ import annotations
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import Any, Sequence
+from typing import Any, Callable, Sequence
 
 import numpy as np
 
@@ -64,6 +64,15 @@ def score_run(path: str, config: Config, rows: Sequence[dict], episodes: int, cu
     return entry
 
 
+def parallel_map(fn: Callable[[Any], Any], args: Sequence[Any], jobs: int = 0) -> list[Any]:
+    """``[fn(a) for a in args]``, in ``jobs`` processes (0: one per core, at most one per item; 1: here)."""
+    jobs = jobs or min(len(args), os.cpu_count() or 1)
+    if jobs <= 1:
+        return [fn(a) for a in args]
+    with ProcessPoolExecutor(max_workers=jobs) as pool:
+        return list(pool.map(fn, args))
+
+
 def _score(args: tuple) -> dict[str, Any]:
     return score_run(*args)
 
@@ -72,12 +81,7 @@ def score_runs(runs: Sequence[tuple[Path, Config, Sequence[dict]]], out: Path, l
                episodes: int = 100, curve_points: int = 20, jobs: int = 0) -> list[dict[str, Any]]:
     """Held-out entries of ``runs`` (run folder, config, log rows), in order, named relative to ``out`` and by
     ``labels``; the runs are scored side by side in ``jobs`` processes (0: one per core)."""
-    jobs = jobs or min(len(runs), os.cpu_count() or 1)
     args = [(str(p), c, list(rows), episodes, curve_points) for p, c, rows in runs]
-    if jobs <= 1:
-        scored = [_score(a) for a in args]
-    else:
-        with ProcessPoolExecutor(max_workers=jobs) as pool:
-            scored = list(pool.map(_score, args))
+    scored = parallel_map(_score, args, jobs)
     return [{"run": os.path.relpath(p, out), "config": name, **entry}
             for (p, _, _), name, entry in zip(runs, labels, scored)]

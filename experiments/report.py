@@ -10,17 +10,22 @@ generation the same way.
 Runs are grouped by configuration (everything but the seed and the backend); a group's curves are the mean over
 its seeds with a 95% band. Each group is compared with the GP-only group (lambda 0, gate off) of the same
 protocol, scenario, opponent and env settings: Mann-Whitney U, Vargha-Delaney A12, the difference of means and
-(only against a clearly positive baseline) the relative change, both with bootstrap 95% CIs.
+(only against a clearly positive baseline) the relative change, both with bootstrap 95% CIs; a Lamarckian group
+(``rl.inherit_q``) also with its Baldwinian twin. The same statistics are given for the behaviour metrics of the
+final bests (``experiments.behaviour``, ``behaviour.json``) and for their held-out F_base on settings they were
+not evolved on (``experiments.transfer``, ``transfer.json``), and the report says which factor (gate, lambda,
+inheritance) moves the held-out F_base and which only moves the training fitness.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import json
 import math
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
@@ -28,7 +33,9 @@ from bt_gp.config import Config
 from bt_gp.nodes import to_mermaid, to_text
 from bt_gp.shim import GateConfig
 
-from .heldout import score_runs
+from .behaviour import METRICS, behaviour_entry
+from .heldout import parallel_map, score_runs
+from .transfer import SETTINGS, transfer_scores
 from .stats import (
     bootstrap_difference,
     bootstrap_relative_improvement,
@@ -47,6 +54,9 @@ TRAINING_MEASURES = {"peak": "peak best fitness (paper: +20.2%)", "final": "fina
                      "final_best_f_base": "F_base of the final best, as logged"}
 HELDOUT_MEASURES = {"f_base_mean": "held-out F_base of the final best", "fitness_mean": "held-out F of the final best",
                     "win_rate": "held-out win rate of the final best"}
+BEHAVIOUR_MEASURES = dict(zip(METRICS, ("Heavy in front (share of cycles)", "Ranged behind the Heavy (cells)",
+                                        "waiting (share of unit-cycles)", "order switches per 100 unit-cycles")))
+TRANSFER = "transfer:"  # a transfer measure is TRANSFER + setting name: the held-out F_base there
 T4_COLUMNS = [("peak", "Peak", "{:.2f}"), ("final", "Final", "{:.2f}"), ("mean", "Mean", "{:.2f}"),
               ("std", "Std", "{:.2f}"), ("peak_gen", "Peak gen.", "{:d}"),
               ("f_base_at_peak", "Avg. F_base at peak", "{:.2f}"), ("slope_1_50", "Slope (gen. 1-50)", "{:+.4f}"),
@@ -65,10 +75,21 @@ class Run:
     best: dict[str, Any]
     metrics: dict[str, float] = field(default_factory=dict)
     heldout: dict[str, Any] = field(default_factory=dict)
+    behaviour: dict[str, Any] = field(default_factory=dict)
+    transfer: dict[str, dict[str, Any]] = field(default_factory=dict)
 
     def value(self, measure: str) -> float:
-        """A held-out measure (``HELDOUT_MEASURES``) if scored, else a training one (``TRAINING_MEASURES``)."""
-        return self.heldout[measure] if measure in HELDOUT_MEASURES else self.metrics[measure]
+        """A held-out measure (``HELDOUT_MEASURES``), a behaviour metric (``BEHAVIOUR_MEASURES``; nan when no
+        cycle qualified), ``TRANSFER + setting`` (the held-out F_base on that setting), else a training one
+        (``TRAINING_MEASURES``)."""
+        if measure in HELDOUT_MEASURES:
+            return self.heldout[measure]
+        if measure in BEHAVIOUR_MEASURES:
+            v = self.behaviour[measure]
+            return float("nan") if v is None else v
+        if measure.startswith(TRANSFER):
+            return self.transfer[measure[len(TRANSFER):]]["f_base_mean"]
+        return self.metrics[measure]
 
 
 def label(config: Config) -> str:
@@ -84,6 +105,8 @@ def label(config: Config) -> str:
         extras.append(f"{config.episodes} episodes/eval.")
     if config.reevaluate_elites:
         extras.append("elites re-scored")
+    if config.rl.inherit_q:
+        extras.append("Lamarckian")
     if config.rl.enabled:
         defaults = GateConfig()
         extras += [f"{k} {getattr(config.rl, k)}" for k in ("credit", "gate_conditions", "fallback", "threshold")
@@ -258,10 +281,21 @@ def figures(groups: dict[str, list[Run]], out: Path) -> list[Path]:
     return written
 
 
-def cross_seed(groups: dict[str, list[Run]], measures: dict[str, str]) -> dict[str, Any]:
-    """Per group: the mean and 95% CI over seeds of each measure (``Run.value``); every group against its GP-only
-    baseline (:func:`find_baseline`): Mann-Whitney U, A12, the difference of means and the relative change (only
-    against a clearly positive baseline), both with bootstrap 95% CIs."""
+def baldwinian_twin(name: str, groups: dict[str, list[Run]]) -> str | None:
+    """For a Lamarckian group (``rl.inherit_q``): the group of the same config with the default (Baldwinian)
+    inheritance, or None (also for any other group)."""
+    config = groups[name][0].config
+    if not config.rl.inherit_q:
+        return None
+    want = group_key(config.replace(rl=dataclasses.replace(config.rl, inherit_q=False)))
+    return next((g for g, rs in groups.items() if group_key(rs[0].config) == want), None)
+
+
+def cross_seed(groups: dict[str, list[Run]], measures: dict[str, str],
+               against: Callable[[str, dict[str, list[Run]]], str | None] = find_baseline) -> dict[str, Any]:
+    """Per group: the mean and 95% CI over seeds of each measure (``Run.value``); every group against the group
+    ``against`` names (default its GP-only baseline, :func:`find_baseline`): Mann-Whitney U, A12, the difference
+    of means and the relative change (only against a clearly positive baseline), both with bootstrap 95% CIs."""
     out: dict[str, Any] = {"groups": {}, "comparisons": {}}
     for name, runs in groups.items():
         out["groups"][name] = {"seeds": [r.config.seed for r in runs]}
@@ -270,7 +304,7 @@ def cross_seed(groups: dict[str, list[Run]], measures: dict[str, str]) -> dict[s
             m, lo, hi = mean_ci(values)
             out["groups"][name][k] = {"mean": m, "ci95": [lo, hi], "values": values}
     for name, runs in groups.items():
-        base = find_baseline(name, groups)
+        base = against(name, groups)
         if base is None:
             continue
         comp = {}
@@ -358,6 +392,79 @@ def _heldout_md(groups: dict[str, list[Run]], episodes: int) -> str:
     return "\n".join(lines) + "\n"
 
 
+def _factor(config: Config, base: Config) -> str:
+    """What group ``config`` changes against ``base``, in words (the gate, lambda, inheritance)."""
+    parts = []
+    if config.rl.enabled != base.rl.enabled:
+        parts.append("the gate on" if config.rl.enabled else "the gate off")
+    if config.lam != base.lam:
+        parts.append(f"lambda {config.lam:g}")
+    if config.rl.inherit_q != base.rl.inherit_q:
+        parts.append("Lamarckian inheritance" if config.rl.inherit_q else "Baldwinian inheritance")
+    return " + ".join(parts) or "nothing of the gate, lambda or inheritance"
+
+
+def _moves(m: dict[str, Any]) -> str | None:
+    """'raises' / 'lowers' when the bootstrap CI of the difference excludes 0, else None."""
+    lo, hi = m["difference_ci95"]
+    return "raises" if lo > 0 else "lowers" if hi < 0 else None
+
+
+def _factors_md(groups: dict[str, list[Run]], heldout: dict[str, Any], training: dict[str, Any],
+                lamarck: dict[str, Any]) -> str:
+    """Per comparison (with the GP-only arm, and a Lamarckian arm with its Baldwinian twin): which factor moves
+    the held-out F_base of the final bests, and which moves only what evolution logged (the final best fitness)."""
+    lines = []
+    for stats in (heldout, lamarck):
+        for name, c in stats["comparisons"].items():
+            base = c["baseline"]
+            factor = _factor(groups[name][0].config, groups[base][0].config)
+            held = c["measures"]["f_base_mean"]
+            train = (training["comparisons"].get(name, {}).get("measures", {}).get("final")
+                     if stats is heldout else None)
+            hv, tv = _moves(held), (_moves(train) if train else None)
+            dlo, dhi = held["difference_ci95"]
+            held_words = (f"{hv} the held-out F_base ({held['difference']:+.2f}, 95% CI [{dlo:+.2f}, {dhi:+.2f}])"
+                          if hv else f"does not move the held-out F_base ({held['difference']:+.2f}, 95% CI "
+                          f"[{dlo:+.2f}, {dhi:+.2f}])")
+            if train is None:
+                train_words = ""
+            else:
+                tlo, thi = train["difference_ci95"]
+                train_words = (f"; it {tv or 'does not move'} the logged final best fitness "
+                               f"({train['difference']:+.2f}, 95% CI [{tlo:+.2f}, {thi:+.2f}])")
+                if tv and not hv:
+                    train_words += ": it moves only the training fitness"
+            lines.append(f"- {factor} ({name} vs {base}) {held_words}{train_words}.")
+    return ("\n".join(lines) if lines else "No group has a comparison arm here.") + "\n"
+
+
+def _transfer_md(groups: dict[str, list[Run]]) -> tuple[str, dict[str, Any]]:
+    """Transfer tables (groups that share the same transfer settings together) and their statistics."""
+    families: dict[tuple, dict[str, list[Run]]] = {}
+    for name, rs in groups.items():
+        families.setdefault(tuple(rs[0].transfer), {})[name] = rs
+    md, stats = [], {}
+    for settings, family in families.items():
+        if not settings:
+            continue
+        measures = {"f_base_mean": "own setting", **{TRANSFER + s: s for s in settings}}
+        st = cross_seed(family, measures)
+        stats[", ".join(settings)] = st
+        md += ["Held-out F_base of the final bests (columns: the setting; 'own setting' is the one evolved on).",
+               "", _cross_md(st, measures)]
+        for name, c in st["comparisons"].items():
+            verdicts: dict[str, list[str]] = {"raises": [], "lowers": [], None: []}
+            for s in settings:
+                verdicts[_moves(c["measures"][TRANSFER + s])].append(s)
+            md.append(f"- Off its own setting, {name} against {c['baseline']}: better on "
+                      f"{', '.join(verdicts['raises']) or 'none'}; worse on {', '.join(verdicts['lowers']) or 'none'}; "
+                      f"not distinguishable on {', '.join(verdicts[None]) or 'none'} (bootstrap 95% CI of the "
+                      "difference of means).")
+        md.append("")
+    return "\n".join(md) + "\n", stats
+
+
 def _groups(runs: list[Run]) -> dict[str, list[Run]]:
     """Runs by configuration (:func:`group_key`), each group under a unique readable name."""
     groups: dict[str, list[Run]] = {}
@@ -389,10 +496,14 @@ def _protocol_md(groups: dict[str, list[Run]]) -> str:
 
 
 def write_report(paths: list[str | Path], out: str | Path | None = None, test_episodes: int = 100,
-                 curve_points: int = 20, jobs: int = 0) -> Path:
+                 curve_points: int = 20, jobs: int = 0, behaviour_episodes: int = 20,
+                 transfer_episodes: int = 100) -> Path:
     """Compute everything from the runs under ``paths`` and write it to ``out`` (default: the first path):
     ``heldout.json`` (each run's final best on ``test_episodes`` fresh episodes, and the best of every K-th
-    generation, ``curve_points`` of them), ``stats.json``, ``table4.md``, the figures and ``report.md``."""
+    generation, ``curve_points`` of them), ``behaviour.json`` (the behaviour metrics of each final best on its
+    first ``behaviour_episodes`` held-out episodes, through the env API), ``transfer.json`` (each final best on
+    ``transfer_episodes`` held-out episodes of every transfer setting), ``stats.json``, ``table4.md``, the
+    figures and ``report.md``."""
     runs = find_runs(paths)
     if not runs:
         raise SystemExit(f"no run directories (with generations.jsonl) under {', '.join(map(str, paths))}")
@@ -407,11 +518,26 @@ def write_report(paths: list[str | Path], out: str | Path | None = None, test_ep
     for (_, r), entry in zip(ordered, entries):
         r.heldout = entry
     (out / "heldout.json").write_text(json.dumps(entries, indent=2))
+    finals = [(r.heldout["tree"], r.config) for _, r in ordered]
+    behaviour = parallel_map(behaviour_entry, [(t, c, behaviour_episodes) for t, c in finals], jobs)
+    transfer = parallel_map(transfer_scores, [(t, c, transfer_episodes) for t, c in finals], jobs)
+    behaviour_json, transfer_json = [], []
+    for (name, r), entry, b, t in zip(ordered, entries, behaviour, transfer):
+        r.behaviour, r.transfer = b, t
+        who = {"run": entry["run"], "config": name, "seed": r.config.seed}
+        behaviour_json.append({**who, **b})
+        transfer_json += [{**who, "setting": s, **v} for s, v in t.items()]
+    (out / "behaviour.json").write_text(json.dumps(behaviour_json, indent=2))
+    (out / "transfer.json").write_text(json.dumps(transfer_json, indent=2))
     t4 = _table4_md(groups)
     (out / "table4.md").write_text(t4)
     heldout_stats = cross_seed(groups, HELDOUT_MEASURES)
     training_stats = cross_seed(groups, TRAINING_MEASURES)
-    stats = {"heldout": heldout_stats, "training": training_stats,
+    lamarck_stats = cross_seed(groups, HELDOUT_MEASURES, against=baldwinian_twin)
+    behaviour_stats = cross_seed(groups, BEHAVIOUR_MEASURES)
+    transfer_md, transfer_stats = _transfer_md(groups)
+    stats = {"heldout": heldout_stats, "training": training_stats, "lamarckian_vs_baldwinian": lamarck_stats,
+             "behaviour": behaviour_stats, "transfer": transfer_stats,
              "table4": {name: [dict(r.metrics, seed=r.config.seed, run=str(r.path)) for r in rs]
                         for name, rs in groups.items()}}
     (out / "stats.json").write_text(json.dumps(stats, indent=2))
@@ -429,6 +555,24 @@ def write_report(paths: list[str | Path], out: str | Path | None = None, test_ep
           "overstate what a tree does.", "",
           "## Held-out results", "", *(v + "\n" for v in verdicts), _heldout_md(groups, test_episodes),
           "### Across seeds (held-out)", "", _cross_md(heldout_stats, HELDOUT_MEASURES),
+          *(["### Lamarckian vs Baldwinian (held-out)", "", _cross_md(lamarck_stats, HELDOUT_MEASURES)]
+            if lamarck_stats["comparisons"] else []),
+          "### Which factor moves what", "",
+          "Each arm against its reference arm: a factor 'moves' a number when the bootstrap 95% CI of the "
+          "difference of means excludes 0. The held-out F_base is what the final best tree does on fresh "
+          "episodes; the logged final best fitness is what evolution selected on (with lambda > 0 it includes "
+          "lambda * totalReward).", "", _factors_md(groups, heldout_stats, training_stats, lamarck_stats),
+          "## Behaviour of the final bests", "",
+          f"Measured on the first {behaviour_episodes} held-out episodes of each final best through the env API "
+          "(`behaviour.json`; definitions in `experiments/behaviour.py`): the share of cycles the Heavy is closer "
+          "than the Ranged to the enemy nearest the Ranged; how many cells farther from that enemy the Ranged "
+          "stands than the Heavy; the share of Blue unit-cycles spent waiting while an enemy lives; changes of "
+          "order kind (Attack, Idle, MoveNear, none) per 100 unit-cycles.", "",
+          _cross_md(behaviour_stats, BEHAVIOUR_MEASURES),
+          "## Transfer", "",
+          f"Each final best on {transfer_episodes} held-out episodes of settings it was not evolved on "
+          f"(`transfer.json`; {', '.join(SETTINGS)}; a setting equal to the run's own is skipped).", "",
+          transfer_md,
           "## What evolution saw: Table 4 (training episodes)", "",
           "Generation 0 is the initial population. Peak/Final/Mean/Std are over the best-fitness trajectory as "
           "logged (training episodes); 'Avg. F_base at peak' is the population mean F_base at the peak "
@@ -459,11 +603,20 @@ def main(argv: list[str] | None = None) -> int:
                     help="fresh episodes each final best is re-played on (default 100)")
     ap.add_argument("--curve-points", type=int, default=20, metavar="P",
                     help="generations re-scored for the held-out curves (every G/P-th; default 20)")
+    ap.add_argument("--behaviour-episodes", type=int, default=20, metavar="B",
+                    help="held-out episodes the behaviour metrics are measured on (env API; default 20)")
+    ap.add_argument("--transfer-episodes", type=int, default=100, metavar="T",
+                    help="held-out episodes per transfer setting (default 100)")
     args = ap.parse_args(argv)
+    if args.behaviour_episodes < 1:
+        ap.error(f"--behaviour-episodes must be >= 1, got {args.behaviour_episodes}")
+    if args.transfer_episodes < 2:
+        ap.error(f"--transfer-episodes must be >= 2 (a mean and its interval), got {args.transfer_episodes}")
     if args.test_episodes < 2:
         ap.error(f"--test-episodes must be >= 2, got {args.test_episodes}")
     if args.curve_points < 1:
         ap.error(f"--curve-points must be >= 1, got {args.curve_points}")
-    path = write_report(args.dirs, args.out, args.test_episodes, args.curve_points)
+    path = write_report(args.dirs, args.out, args.test_episodes, args.curve_points,
+                        behaviour_episodes=args.behaviour_episodes, transfer_episodes=args.transfer_episodes)
     print(f"report written: {path}")
     return 0
