@@ -1,8 +1,9 @@
 """``python -m experiments COMMAND ...``: the application entry point.
 
 Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comparison, then the report),
-``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``report`` (Table 4, figures, statistics from run
-logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page), ``bench`` (speed figures),
+``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``factorial`` (gate x lambda and the Lamarckian
+arm), ``scenario-search`` (a documented search for a scenario where GP has room to learn), ``report`` (Table 4,
+figures, statistics from run logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page), ``bench`` (speed figures),
 ``gate-readings`` (the evidence behind the gate's default reading).
 """
 
@@ -12,6 +13,7 @@ import sys
 
 COMMANDS = {"evolve": "experiments.evolve", "reproduce": "experiments.campaigns:reproduce",
             "replicate": "experiments.campaigns:replicate", "sweep": "experiments.campaigns:sweep",
+            "factorial": "experiments.campaigns:factorial", "scenario-search": "experiments.scenario_search",
             "report": "experiments.report", "replay": "experiments.replay", "bench": "experiments.bench",
             "gate-readings": "experiments.gate_readings"}
 

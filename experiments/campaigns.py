@@ -1,12 +1,16 @@
-"""``python -m experiments reproduce | replicate | sweep``: many runs, resumable, then the report.
+"""``python -m experiments reproduce | replicate | sweep | factorial``: many runs, resumable, then the report.
 
     python -m experiments reproduce [--quick] [--seeds K] [--out DIR] [--backend B] [--jobs J]
     python -m experiments replicate --config C --seeds 1..10 [--set key=value ...] [--out DIR] [--backend B]
     python -m experiments sweep [--config C] --lambdas 0,0.1,0.2,0.3,0.5 --seeds 1..3 [--set ...] [--out DIR]
+    python -m experiments factorial [--seeds 1..10] [--arms A,B,...] [--sweep] [--set ...] [--out DIR]
 
 ``reproduce`` runs the paper's comparison, GP-only (``paper_gp_only.toml``) and GP+RL lambda 0.3 (``paper.toml``), for
 seeds 1..K (or the few-second ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
-lambda with the gate on (lambda 0 then measures the gate alone). Finished runs are skipped and interrupted ones
+lambda with the gate on (lambda 0 then measures the gate alone). ``factorial`` separates the two changes the
+paper's comparison makes at once (:data:`ARMS`: the gate off / on x lambda 0 / 0.3, and the Lamarckian arm, gate on,
+lambda 0.3, ``rl.inherit_q``), on ``paper.toml``'s protocol; ``--sweep`` adds the gate-on lambdas
+:data:`SWEEP_LAMBDAS` (with the arms' 0 and 0.3, the paper's future-work sweep). Finished runs are skipped and interrupted ones
 resumed, so re-running a command continues it. Runs are played side by side, one per core (``--jobs``). The
 report re-plays every run's final best on ``--test-episodes`` fresh episodes (``heldout.json``).
 """
@@ -23,6 +27,11 @@ from .report import write_report
 from .runs import RunSpec, parse_floats, parse_seeds, run_all
 
 CONFIGS = Path(__file__).parent / "configs"
+ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.enabled=false"],
+        "gate": ["lam=0.0", "rl.enabled=true"], "gp_rl": ["lam=0.3", "rl.enabled=true"],
+        "lamarck": ["lam=0.3", "rl.enabled=true", "rl.inherit_q=true"]}
+"""The factorial's arms: overrides of ``paper.toml`` (gate-off lambda-0 ``gp_only`` is every arm's reference)."""
+SWEEP_LAMBDAS = (0.1, 0.2, 0.5)
 
 
 def _jobs(text: str) -> int:
@@ -49,7 +58,10 @@ def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--jobs", type=_jobs, default=0,
                     help="runs played at once (default: one per core with the process backend; 1: one by one)")
     ap.add_argument("--test-episodes", type=_test_episodes, default=100, metavar="M",
-                    help="fresh episodes each final best is re-played on in the report (default 100)")
+                    help="fresh episodes each final best is re-played on in the report, and per transfer setting "
+                         "(default 100)")
+    ap.add_argument("--behaviour-episodes", type=_test_episodes, default=20, metavar="B",
+                    help="held-out episodes the report's behaviour metrics are measured on (default 20)")
 
 
 def _overrides(args: argparse.Namespace, extra: list[str] | None = None) -> list[str]:
@@ -65,7 +77,8 @@ def _finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
     except KeyboardInterrupt:
         print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
         return 130
-    report = write_report([out], test_episodes=args.test_episodes)
+    report = write_report([out], test_episodes=args.test_episodes, behaviour_episodes=args.behaviour_episodes,
+                          transfer_episodes=args.test_episodes)
     print(f"report: {report}")
     return 0
 
@@ -129,6 +142,40 @@ def sweep(argv: list[str]) -> int:
                                                                          f"seed={s}"])),
                          out / f"lam{lam:g}_s{s}")
                  for lam in parse_floats(args.lambdas) for s in parse_seeds(args.seeds)]
+    except ConfigError as e:
+        ap.error(str(e))
+    return _finish(specs, out, args)
+
+
+def factorial_specs(seeds: list[int], arms: list[str], sweep: bool, overrides: list[str], out: Path,
+                    base: Path = CONFIGS / "paper.toml") -> list[RunSpec]:
+    """The runs of the factorial: every arm of ``arms`` (:data:`ARMS`) and, with ``sweep``, the gate-on lambdas
+    :data:`SWEEP_LAMBDAS`, for every seed, on ``base`` plus ``overrides``; run directories ``out/ARM_sSEED``
+    (``out/lamL_sSEED`` for the sweep)."""
+    unknown = sorted(set(arms) - set(ARMS))
+    if unknown:
+        raise ConfigError(f"unknown arm(s) {', '.join(unknown)}; arms: {', '.join(ARMS)}")
+    variants = [(arm, ARMS[arm]) for arm in arms]
+    variants += [(f"lam{lam:g}", [f"lam={lam}", "rl.enabled=true"]) for lam in (SWEEP_LAMBDAS if sweep else ())]
+    return [RunSpec(f"{name} seed {s}", Config.from_toml(base, sets + overrides + [f"seed={s}"]), out / f"{name}_s{s}")
+            for name, sets in variants for s in seeds]
+
+
+def factorial(argv: list[str]) -> int:
+    ap = argparse.ArgumentParser(prog="python -m experiments factorial",
+                                 description="The gate x lambda factorial and the Lamarckian arm, then the report.")
+    ap.add_argument("--seeds", default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)")
+    ap.add_argument("--arms", default=",".join(ARMS), help=f"comma-separated arms (default all: {', '.join(ARMS)})")
+    ap.add_argument("--sweep", action="store_true",
+                    help=f"also the gate-on lambdas {', '.join(map(str, SWEEP_LAMBDAS))} (the lambda sweep)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="config override of every arm (e.g. env.scenario=NAME)")
+    _common(ap)
+    args = ap.parse_args(argv)
+    out = Path(args.out or "runs/factorial")
+    try:
+        arms = [a.strip() for a in args.arms.split(",") if a.strip()]
+        specs = factorial_specs(parse_seeds(args.seeds), arms, args.sweep, _overrides(args), out)
     except ConfigError as e:
         ap.error(str(e))
     return _finish(specs, out, args)

@@ -405,8 +405,11 @@ def _factor(config: Config, base: Config) -> str:
 
 
 def _moves(m: dict[str, Any]) -> str | None:
-    """'raises' / 'lowers' when the bootstrap CI of the difference excludes 0, else None."""
+    """'raises' / 'lowers' when the bootstrap CI of the difference excludes 0 with at least two seeds on each
+    side (one seed says nothing about seed-to-seed variation), else None."""
     lo, hi = m["difference_ci95"]
+    if min(m["n"]) < 2:
+        return None
     return "raises" if lo > 0 else "lowers" if hi < 0 else None
 
 
@@ -415,6 +418,7 @@ def _factors_md(groups: dict[str, list[Run]], heldout: dict[str, Any], training:
     """Per comparison (with the GP-only arm, and a Lamarckian arm with its Baldwinian twin): which factor moves
     the held-out F_base of the final bests, and which moves only what evolution logged (the final best fitness)."""
     lines = []
+    summary: dict[str, list[str]] = {"held-out F_base": [], "only the training fitness": [], "neither": []}
     for stats in (heldout, lamarck):
         for name, c in stats["comparisons"].items():
             base = c["baseline"]
@@ -436,7 +440,13 @@ def _factors_md(groups: dict[str, list[Run]], heldout: dict[str, Any], training:
                 if tv and not hv:
                     train_words += ": it moves only the training fitness"
             lines.append(f"- {factor} ({name} vs {base}) {held_words}{train_words}.")
-    return ("\n".join(lines) if lines else "No group has a comparison arm here.") + "\n"
+            summary["held-out F_base" if hv else "only the training fitness" if tv else "neither"].append(factor)
+    if not lines:
+        return "No group has a comparison arm here.\n"
+    few = any(min(c["measures"]["f_base_mean"]["n"]) < 2 for c in heldout["comparisons"].values())
+    words = "; ".join(f"{k}: {', '.join(v)}" for k, v in summary.items() if v)
+    return ("\n".join(lines) + f"\n\nIn short, what each change moves: {words}."
+            + (" (Arms with a single seed are never counted as moving anything.)" if few else "") + "\n")
 
 
 def _transfer_md(groups: dict[str, list[Run]]) -> tuple[str, dict[str, Any]]:

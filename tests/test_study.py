@@ -1,0 +1,78 @@
+"""The factorial campaign, transfer settings and the study outputs of the report (behaviour.json, transfer.json,
+the factor words)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from bt_gp import Config, ConfigError
+from experiments.campaigns import ARMS, CONFIGS, factorial_specs
+from experiments.report import _factor
+from experiments.transfer import SETTINGS, transfer_configs
+
+
+def test_factorial_arms_are_the_paper_configs_and_their_crossings(tmp_path):
+    specs = {s.out.name: s.config for s in factorial_specs([1, 2], list(ARMS), True, [], tmp_path)}
+    assert set(specs) == {f"{a}_s{s}" for a in (*ARMS, "lam0.1", "lam0.2", "lam0.5") for s in (1, 2)}
+    assert specs["gp_only_s2"].same_run(Config.from_toml(CONFIGS / "paper_gp_only.toml", ["seed=2"]))
+    assert specs["gp_rl_s1"].same_run(Config.from_toml(CONFIGS / "paper.toml", ["seed=1"]))
+    grid = {(c.rl.enabled, c.lam, c.rl.inherit_q) for name, c in specs.items() if name.split("_s")[0] in ARMS}
+    assert grid == {(False, 0.0, False), (False, 0.3, False), (True, 0.0, False), (True, 0.3, False),
+                    (True, 0.3, True)}
+    assert {(specs[f"lam{x}_s1"].lam, specs[f"lam{x}_s1"].rl.enabled) for x in ("0.1", "0.2", "0.5")} == \
+        {(0.1, True), (0.2, True), (0.5, True)}
+    moved = factorial_specs([1], ["gp_only"], False, ["env.scenario=walls12"], tmp_path)
+    assert [s.config.env.scenario for s in moved] == ["walls12"]
+    with pytest.raises(ConfigError, match="unknown arm"):
+        factorial_specs([1], ["gp_only", "hybrid"], False, [], tmp_path)
+
+
+def test_transfer_skips_the_runs_own_setting():
+    assert set(transfer_configs(Config())) == set(SETTINGS)
+    walls = transfer_configs(Config.from_dict({"env": {"scenario": "walls", "random_start": True}}))
+    assert set(walls) == set(SETTINGS) - {"walls", "random_start"}
+    assert walls["hold"].env.scenario == "walls" and walls["hold"].env.opponent == "hold"
+
+
+def test_factor_words():
+    base = Config.from_toml(CONFIGS / "paper_gp_only.toml")
+    rl = Config.from_toml(CONFIGS / "paper.toml")
+    assert _factor(rl, base) == "the gate on + lambda 0.3"
+    assert _factor(rl.replace(lam=0.0), base) == "the gate on"
+    lamarck = Config.from_toml(CONFIGS / "paper.toml", ["rl.inherit_q=true"])
+    assert _factor(lamarck, rl) == "Lamarckian inheritance"
+
+
+def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path):
+    out = tmp_path / "f"
+    cmd = [sys.executable, "-m", "experiments", "factorial", "--seeds", "1..2", "--arms", "gp_only,gp_rl,lamarck",
+           "--set", "generations=2", "--set", "population=8", "--set", "elites=2", "--set", "env.max_cycles=300",
+           "--out", str(out), "--no-progress", "--test-episodes", "3", "--behaviour-episodes", "2", "--jobs", "1"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    runs = {f"{a}_s{s}" for a in ("gp_only", "gp_rl", "lamarck") for s in (1, 2)}
+    behaviour = json.loads((out / "behaviour.json").read_text())
+    assert {b["run"] for b in behaviour} == runs
+    for b in behaviour:
+        assert set(b) == {"run", "config", "seed", "episodes", "heavy_front_fraction", "ranged_behind_distance",
+                          "idle_fraction", "order_switch_rate"}
+    transfer = json.loads((out / "transfer.json").read_text())
+    assert {(t["run"], t["setting"]) for t in transfer} == {(r, s) for r in runs for s in SETTINGS}
+    assert all({"run", "config", "seed", "setting", "f_base_mean", "win_rate"} <= set(t) for t in transfer)
+    stats = json.loads((out / "stats.json").read_text())
+    twin = stats["lamarckian_vs_baldwinian"]["comparisons"]
+    assert [c["baseline"] for c in twin.values()] == ["GP+RL (lambda=0.3) [elites re-scored]"]
+    md = (out / "report.md").read_text()
+    assert "### Which factor moves what" in md and "Lamarckian inheritance (" in md
+    assert "## Behaviour of the final bests" in md and "## Transfer" in md
+    best = json.loads((out / "lamarck_s1" / "best.json").read_text())
+    assert len(best["q_table"]) == 504
+    logs = {r: (out / r / "generations.jsonl").stat().st_mtime_ns for r in runs}
+    again = subprocess.run(cmd, capture_output=True, text=True)
+    assert again.returncode == 0, again.stderr
+    assert {r: (out / r / "generations.jsonl").stat().st_mtime_ns for r in runs} == logs  # finished: not re-run
