@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 from bt_gp import Config, ConfigError
+from microrts_env import Scenario
 from experiments.campaigns import ARMS, CONFIGS, factorial_specs
 from experiments.report import _factor
 from experiments.transfer import SETTINGS, transfer_configs
@@ -76,3 +77,29 @@ def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr
     assert {r: (out / r / "generations.jsonl").stat().st_mtime_ns for r in runs} == logs  # finished: not re-run
+
+
+def test_scenario_search_family_and_selection(tmp_path):
+    from experiments.scenario_search import COMPOSITIONS, LAYOUTS, candidates, judge, main, max_f_base
+
+    family = candidates()
+    assert len(family) == len(COMPOSITIONS) * 2 * len(LAYOUTS) * 2  # every candidate is a valid Scenario
+    default = family["L4-base-corner-v1"]
+    assert default == Scenario.default()  # the family contains the paper's scenario
+    assert max_f_base(default) == 5 + 2 * 26  # Blue 4 + 1 hp kept, Red 4 x 4 + 10 hp removed (hp and damage)
+    assert family["L4-base-walls-v1"].walls == Scenario.named("walls").walls
+    assert judge({"rush": 20, "initial": 15, "early": 19, "late": 22}, 2.0) == {"kept": True, "distance": 0.0}
+    assert not judge({"rush": 25, "initial": 25, "early": 25, "late": 25}, 2.0)["kept"]  # the rush is optimal
+    assert not judge({"rush": 10, "initial": 21, "early": 21, "late": 22}, 2.0)["kept"]  # no room to learn
+    names = "L4-base-corner-v1,L2-nobase-spread-v2"
+    assert main(["--out", str(tmp_path), "--generations", "2", "--population", "8", "--episodes", "2", "--only",
+                 names, "--set", "env.max_cycles=400", "--set", "elites=2", "--jobs", "1"]) == 0
+    data = json.loads((tmp_path / "search.json").read_text())
+    by_name = {e["name"]: e for e in data["candidates"]}
+    assert set(by_name) == set(names.split(","))
+    assert by_name["L4-base-corner-v1"]["rush"] == 25.0  # the rush wins the default scenario in 314 cycles
+    for e in by_name.values():
+        assert (tmp_path / e["scenario"]).exists() and e["kept"] == judge(e, 2.0)["kept"]
+    assert "| L4-base-corner-v1 | 57 | 25.00 |" in (tmp_path / "search.md").read_text()
+    with pytest.raises(SystemExit):
+        main(["--only", "nonsense"])
