@@ -34,7 +34,8 @@ ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.en
 SWEEP_LAMBDAS = (0.1, 0.2, 0.5)
 
 
-def _jobs(text: str) -> int:
+def count_arg(text: str) -> int:
+    """An argparse type: a non-negative integer (a clear error otherwise)."""
     try:
         value = int(text)
     except ValueError:
@@ -44,8 +45,9 @@ def _jobs(text: str) -> int:
     return value
 
 
-def _test_episodes(text: str) -> int:
-    value = _jobs(text)
+def episodes_arg(text: str) -> int:
+    """An argparse type: a number of episodes, at least 2 (a mean and its interval)."""
+    value = count_arg(text)
     if value < 2:
         raise argparse.ArgumentTypeError(f"must be at least 2 (a mean and its interval), got {text!r}")
     return value
@@ -55,12 +57,12 @@ def _common(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--backend", choices=("serial", "process", "ray"), help="evaluation backend")
     ap.add_argument("--out", help="campaign directory")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
-    ap.add_argument("--jobs", type=_jobs, default=0,
+    ap.add_argument("--jobs", type=count_arg, default=0,
                     help="runs played at once (default: one per core with the process backend; 1: one by one)")
-    ap.add_argument("--test-episodes", type=_test_episodes, default=100, metavar="M",
+    ap.add_argument("--test-episodes", type=episodes_arg, default=100, metavar="M",
                     help="fresh episodes each final best is re-played on in the report, and per transfer setting "
                          "(default 100)")
-    ap.add_argument("--behaviour-episodes", type=_test_episodes, default=20, metavar="B",
+    ap.add_argument("--behaviour-episodes", type=episodes_arg, default=20, metavar="B",
                     help="held-out episodes the report's behaviour metrics are measured on (default 20)")
 
 

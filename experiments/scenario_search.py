@@ -41,7 +41,7 @@ from bt_gp.evolution import run
 from microrts_env import Scenario
 from microrts_env.scenario import UnitSpec
 
-from .campaigns import CONFIGS
+from .campaigns import CONFIGS, count_arg, episodes_arg
 from .heldout import parallel_map, score_tree
 from .runs import parse_seeds
 
@@ -142,18 +142,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--generations", type=int, default=50, help="generations of each short GP-only run (default 50)")
     ap.add_argument("--population", type=int, default=100, help="population of the short runs (default 100)")
     ap.add_argument("--seeds", default="1", help="seeds of the short runs: A..B, a comma list or one integer")
-    ap.add_argument("--episodes", type=int, default=20, help="held-out episodes per measured tree (default 20)")
+    ap.add_argument("--episodes", type=episodes_arg, default=20,
+                    help="held-out episodes per measured tree (default 20)")
     ap.add_argument("--margin", type=float, default=2.0, help="F_base the short run must beat the initial best by")
     ap.add_argument("--only", default="", help="comma-separated candidate names (default: the whole family)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override of the runs")
-    ap.add_argument("--jobs", type=int, default=0, help="processes (default: one per core)")
+    ap.add_argument("--jobs", type=count_arg, default=0, help="processes (default: one per core)")
     args = ap.parse_args(argv)
     if args.generations < 2:
         ap.error(f"--generations must be >= 2 (the early measurement is generation 2), got {args.generations}")
-    if args.episodes < 2:
-        ap.error(f"--episodes must be >= 2 (a mean and its interval), got {args.episodes}")
-    if args.jobs < 0:
-        ap.error(f"--jobs must be >= 0, got {args.jobs}")
     family = candidates()
     names = [n.strip() for n in args.only.split(",") if n.strip()] or list(family)
     unknown = [n for n in names if n not in family]
