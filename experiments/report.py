@@ -499,6 +499,10 @@ def _protocol_md(groups: dict[str, list[Run]]) -> str:
             "keep the fitness of the episodes they were first scored on"
         gate = (f"gate on (credit {c.rl.credit}, conditions {'gated' if c.rl.gate_conditions else 'ungated'}, "
                 f"fallback on {c.rl.fallback})" if c.rl.enabled else "gate off")
+        if c.rl.inherit_q:
+            gate += (", Lamarckian (children start from the first parent's final Q-table; held-out, behaviour and "
+                     "transfer episodes replay the tree alone, from a zero table, like every other arm: what the "
+                     "inherited table added shows in the logged-minus-held-out gap)")
         lines.append(f"- {name}: N {c.population}, G {rs[0].rows[-1]['gen']}, lambda {c.lam:g}, {gate}, "
                      f"{c.episodes} episode{'s' if c.episodes > 1 else ''} per evaluation, elites {elites}; "
                      f"{c.env.scenario} scenario vs {c.env.opponent}, {c.env.max_cycles}-cycle cap.")
