@@ -138,15 +138,16 @@ def _deterministic(config: Config) -> bool:
 
 
 def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int,
-                        episodes: int = 100) -> list[Evaluation]:
+                        episodes: int = 100, q0: Sequence[float] | np.ndarray | None = None) -> list[Evaluation]:
     """Score ``tree`` on ``episodes`` fresh episodes that evolution never saw: episode k is a one-episode
-    ``evaluate_tree(tree, config, heldout_seed(run_seed, k))`` (so any of them can be re-played with the public
-    API). A deterministic config (:meth:`Config.deterministic`) plays one and repeats it."""
+    ``evaluate_tree(tree, config, heldout_seed(run_seed, k), q0)`` (so any of them can be re-played with the
+    public API; ``q0``: the Q-table every episode starts from, zeros if None). A deterministic config
+    (:meth:`Config.deterministic`) plays one and repeats it."""
     one = config.replace(episodes=1)
     if _deterministic(config):
         first = evaluate_tree(tree, one, heldout_seed(run_seed, 0))
         return [first] + [dataclasses.replace(first, seed=heldout_seed(run_seed, k)) for k in range(1, episodes)]
-    return [evaluate_tree(tree, one, heldout_seed(run_seed, k)) for k in range(episodes)]
+    return [evaluate_tree(tree, one, heldout_seed(run_seed, k), q0) for k in range(episodes)]
 
 
 def evaluate_job(job: tuple) -> dict:

@@ -7,11 +7,15 @@ are the numbers a result is reported with.
 relative to the file's folder), ``config`` (the group label), ``seed``, ``tree``, ``episodes``, ``f_base_mean``,
 ``f_base_std``, ``f_base_ci95``, ``fitness_mean``, ``fitness_ci95``, ``win_rate``, ``length_mean``,
 ``total_reward_mean``, what evolution logged for the same tree (``train_f_base``, ``train_fitness``), and
-``curve`` (per re-scored generation: ``gen``, ``f_base_mean``, ``fitness_mean``, ``win_rate``).
+``curve`` (per re-scored generation: ``gen``, ``f_base_mean``, ``fitness_mean``, ``win_rate``). Every re-play
+starts from a zero Q-table (the tree alone); a Lamarckian run's entry (``rl.inherit_q``) also has ``inherited``:
+the same summary with every episode started from the final best's own table (from the run's final checkpoint;
+None if the checkpoint does not hold it).
 """
 
 from __future__ import annotations
 
+import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -32,10 +36,12 @@ def curve_generations(last_gen: int, points: int = 20) -> list[int]:
     return gens if gens[-1] == last_gen else gens + [last_gen]
 
 
-def score_tree(tree: str, config: Config, run_seed: int, episodes: int) -> dict[str, Any]:
-    """Held-out summary of ``tree`` over ``episodes`` fresh episodes: means, standard deviations and 95%
-    t-intervals of F_base and F, the win rate (Blue won) and the mean length in cycles."""
-    evs = heldout_evaluations(tree, config, run_seed, episodes)
+def score_tree(tree: str, config: Config, run_seed: int, episodes: int,
+               q0: Sequence[float] | None = None) -> dict[str, Any]:
+    """Held-out summary of ``tree`` over ``episodes`` fresh episodes (each started from the Q-table ``q0``,
+    zeros if None): means, standard deviations and 95% t-intervals of F_base and F, the win rate (Blue won) and
+    the mean length in cycles."""
+    evs = heldout_evaluations(tree, config, run_seed, episodes, q0)
     f_base = [e.f_base for e in evs]
     fitness = [e.fitness for e in evs]
     m, lo, hi = mean_ci(f_base)
@@ -61,7 +67,22 @@ def score_run(path: str, config: Config, rows: Sequence[dict], episodes: int, cu
             curve.append({"gen": g, "f_base_mean": s["f_base_mean"], "fitness_mean": s["fitness_mean"],
                           "win_rate": s["win_rate"], "train_fitness": by_gen[g]["best_fitness"]})
     entry["curve"] = curve
+    if config.rl.inherit_q:
+        table = final_table(Path(path), last["best_tree"], last["best_fitness"])
+        entry["inherited"] = None if table is None else score_tree(last["best_tree"], config, config.seed, episodes,
+                                                                    table)
     return entry
+
+
+def final_table(run: Path, tree: str, fitness: float) -> list[float] | None:
+    """The Q-table of the final best of a Lamarckian run (the individual of the final checkpoint with this tree
+    and fitness), or None when the checkpoint does not hold it."""
+    try:
+        population = json.loads((run / "checkpoint.json").read_text())["population"]
+    except (FileNotFoundError, json.JSONDecodeError, KeyError):
+        return None
+    return next((p["q_table"] for p in population
+                 if p["tree"] == tree and p["evaluation"]["fitness"] == fitness and "q_table" in p), None)
 
 
 def parallel_map(fn: Callable[[Any], Any], args: Sequence[Any], jobs: int = 0) -> list[Any]:

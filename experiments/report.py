@@ -389,6 +389,13 @@ def _heldout_md(groups: dict[str, list[Run]], episodes: int) -> str:
             words = f"no clear gap ({gap:+.2f} F_base, 95% CI [{lo:.2f}, {hi:.2f}])"
         lines.append(f"- {name}: logged F_base {np.mean(logged):.2f}, held-out {np.mean(held):.2f}; {words} "
                      f"(F: logged minus held-out {fit_gap:+.2f}).")
+        inherited = [r.heldout.get("inherited") for r in runs if r.config.rl.inherit_q]
+        if inherited and all(inherited):
+            lines.append(f"  Re-played from each final best's own Q-table instead of zeros (Lamarckian): held-out "
+                         f"F_base {np.mean([h['f_base_mean'] for h in inherited]):.2f}, F "
+                         f"{np.mean([h['fitness_mean'] for h in inherited]):.2f}, win rate "
+                         f"{np.mean([h['win_rate'] for h in inherited]):.2f}, mean length "
+                         f"{np.mean([h['length_mean'] for h in inherited]):.0f} cycles.")
     return "\n".join(lines) + "\n"
 
 
@@ -501,8 +508,8 @@ def _protocol_md(groups: dict[str, list[Run]]) -> str:
                 f"fallback on {c.rl.fallback})" if c.rl.enabled else "gate off")
         if c.rl.inherit_q:
             gate += (", Lamarckian (children start from the first parent's final Q-table; held-out, behaviour and "
-                     "transfer episodes replay the tree alone, from a zero table, like every other arm: what the "
-                     "inherited table added shows in the logged-minus-held-out gap)")
+                     "transfer episodes replay the tree alone, from a zero table, like every other arm; the "
+                     "selection-bias list also gives the final bests re-played from their own tables)")
         lines.append(f"- {name}: N {c.population}, G {rs[0].rows[-1]['gen']}, lambda {c.lam:g}, {gate}, "
                      f"{c.episodes} episode{'s' if c.episodes > 1 else ''} per evaluation, elites {elites}; "
                      f"{c.env.scenario} scenario vs {c.env.opponent}, {c.env.max_cycles}-cycle cap.")

@@ -10,9 +10,11 @@ from pathlib import Path
 
 import pytest
 
-from bt_gp import Config, ConfigError
+from bt_gp import Config, ConfigError, evaluate_tree
+from bt_gp.fitness import heldout_seed
 from microrts_env import Scenario
 from experiments.campaigns import ARMS, CONFIGS, factorial_specs
+from experiments.heldout import final_table
 from experiments.report import _factor
 from experiments.transfer import SETTINGS, transfer_configs
 
@@ -73,6 +75,14 @@ def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path
     assert "## Behaviour of the final bests" in md and "## Transfer" in md
     best = json.loads((out / "lamarck_s1" / "best.json").read_text())
     assert len(best["q_table"]) == 504
+    held = {h["run"]: h for h in json.loads((out / "heldout.json").read_text())}
+    assert "inherited" not in held["gp_rl_s1"]
+    lam = held["lamarck_s2"]
+    cfg = Config.from_toml(out / "lamarck_s2" / "config.toml")
+    table = final_table(out / "lamarck_s2", lam["tree"], lam["train_fitness"])
+    assert len(table) == 504
+    replays = [evaluate_tree(lam["tree"], cfg, heldout_seed(2, k), q0=table).fitness for k in range(3)]
+    assert lam["inherited"]["fitness_mean"] == pytest.approx(sum(replays) / 3)
     logs = {r: (out / r / "generations.jsonl").stat().st_mtime_ns for r in runs}
     again = subprocess.run(cmd, capture_output=True, text=True)
     assert again.returncode == 0, again.stderr
