@@ -24,7 +24,7 @@ if TYPE_CHECKING:
 
 CONFLICT_POLICIES = {1: "CANCEL_BOTH", 2: "CANCEL_RANDOM", 3: "CANCEL_ALTERNATING"}
 NAMED_SCENARIOS = {"walls": "scenarios/walls16.json", "walls12": "scenarios/walls12.json",
-                   "melee8x8": "melee8x8Mixed6.xml"}
+                   "melee8x8": "melee8x8Mixed6.xml", "walls_l2": "scenarios/walls_l2.json"}
 
 
 class ScenarioError(ValueError):
@@ -224,7 +224,9 @@ class Scenario:
     def named(cls, name: str) -> "Scenario":
         """A shipped scenario by name (``NAMED_SCENARIOS``): ``default`` (the paper's), ``walls`` (the default
         units with a wall across the middle of the map and a two-cell gap), ``walls12`` (12x12, 6 wall cells,
-        Heavy+Ranged vs 3 Lights: reference trace s10), ``melee8x8`` (MicroRTS ``melee8x8Mixed6.xml``, 6 v 6)."""
+        Heavy+Ranged vs 3 Lights: reference trace s10), ``melee8x8`` (MicroRTS ``melee8x8Mixed6.xml``, 6 v 6),
+        ``walls_l2`` (the ``walls`` map, unit table v2, Red 2 Lights and a Base: the candidate
+        ``L2-base-walls-v2`` chosen by ``python -m experiments scenario-search``, docs/results/scenario_search)."""
         if name == "default":
             return cls.default()
         if name not in NAMED_SCENARIOS:

@@ -113,3 +113,12 @@ def test_scenario_search_family_and_selection(tmp_path):
     assert "| L4-base-corner-v1 | 57 | 25.00 |" in (tmp_path / "search.md").read_text()
     with pytest.raises(SystemExit):
         main(["--only", "nonsense"])
+
+
+def test_the_shipped_scenario_is_the_recorded_searchs_choice():
+    from experiments.scenario_search import candidate
+
+    record = json.loads((Path(__file__).parents[1] / "docs/results/scenario_search/search.json").read_text())
+    assert record["chosen"] == "L2-base-walls-v2" and len(record["candidates"]) == 128
+    assert Scenario.named("walls_l2") == candidate("L2", True, "walls", 2)
+    assert Config.from_dict({"env": {"scenario": "walls_l2"}}).env.load_scenario().utt_version == 2
