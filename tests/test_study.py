@@ -122,3 +122,21 @@ def test_the_shipped_scenario_is_the_recorded_searchs_choice():
     assert record["chosen"] == "L2-base-walls-v2" and len(record["candidates"]) == 128
     assert Scenario.named("walls_l2") == candidate("L2", True, "walls", 2)
     assert Config.from_dict({"env": {"scenario": "walls_l2"}}).env.load_scenario().utt_version == 2
+
+
+def test_the_report_says_which_factor_moves_only_the_training_fitness(tmp_path):
+    """Fake runs whose final best is the rush in every arm: held-out F_base 25 everywhere, while the logged final
+    best fitness of the lambda-0.3 arm is 4 higher in each seed."""
+    from test_experiments import _fake_run
+
+    from experiments.report import write_report
+
+    for s in (1, 2, 3):
+        _fake_run(tmp_path / f"gp_only_s{s}", 0.0, False, s, [10.0] * 4)
+        _fake_run(tmp_path / f"shaped_s{s}", 0.3, False, s, [14.0] * 4)
+    md = write_report([tmp_path], test_episodes=2, curve_points=1, behaviour_episodes=1,
+                      transfer_episodes=2).read_text()
+    assert ("- lambda 0.3 (lambda=0.3, gate off vs GP-only) does not move the held-out F_base (+0.00, 95% CI "
+            "[+0.00, +0.00]); it raises the logged final best fitness (+4.00, 95% CI [+4.00, +4.00]): it moves only "
+            "the training fitness.") in md
+    assert "In short, what each change moves: only the training fitness: lambda 0.3." in md
