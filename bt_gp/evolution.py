@@ -160,9 +160,9 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list)
     return len(todo), len(todo) - len(play)
 
 
-def _saved(ind: Any) -> dict[str, Any]:
-    """An individual in a checkpoint: its tree, its evaluation and (Lamarckian runs) its Q-table."""
-    entry = {"tree": str(ind), "evaluation": ind.evaluation}
+def _saved(ind: Any, **extra: Any) -> dict[str, Any]:
+    """An individual in a checkpoint: its tree, ``extra`` keys, its evaluation and (Lamarckian runs) its Q-table."""
+    entry = {"tree": str(ind), **extra, "evaluation": ind.evaluation}
     if ind.q_table is not None:
         entry["q_table"] = list(ind.q_table)
     return entry
@@ -171,7 +171,7 @@ def _saved(ind: Any) -> dict[str, Any]:
 def _checkpoint(out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float) -> None:
     data = {"version": CHECKPOINT_VERSION, "generation": gen, "evaluations": evaluations, "wall_s": wall,
             "population": [_saved(ind) for ind in pop],
-            "best": {"tree": str(best), "generation": best_gen, "evaluation": best.evaluation}}
+            "best": _saved(best, generation=best_gen)}
     write_atomic(out / "checkpoint.json", json.dumps(data))
 
 
@@ -213,7 +213,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
             raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
         start = data["generation"]
         pop = [_individual(p["tree"], p["evaluation"], tb.pset, p.get("q_table")) for p in data["population"]]
-        best = _individual(data["best"]["tree"], data["best"]["evaluation"], tb.pset)
+        best = _individual(data["best"]["tree"], data["best"]["evaluation"], tb.pset, data["best"].get("q_table"))
         best_gen, evaluations, wall0 = data["best"]["generation"], data["evaluations"], data["wall_s"]
         logs = _Logs(out, keep_until=start)
     else:

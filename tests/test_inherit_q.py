@@ -152,12 +152,12 @@ def test_lamarckian_resume_equals_uninterrupted(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         evolution.run(cfg, tmp_path / "cut", progress=stop_at_3)
     saved = json.loads((tmp_path / "cut" / "checkpoint.json").read_text())
-    assert saved["generation"] == 3 and all(len(p["q_table"]) == 504 for p in saved["population"])
+    assert saved["generation"] == 3 and all(len(p["q_table"]) == 504 for p in saved["population"] + [saved["best"]])
     evolution.run(cfg, tmp_path / "cut", resume=True)
     assert rows(tmp_path / "cut") == rows(tmp_path / "full")
     full = json.loads((tmp_path / "full" / "checkpoint.json").read_text())
     cut = json.loads((tmp_path / "cut" / "checkpoint.json").read_text())
-    assert cut["population"] == full["population"]
+    assert cut["population"] == full["population"] and cut["best"] == full["best"]
     baldwin = tmp_path / "baldwin"
     evolution.run(small(generations=5, lam=0.3), baldwin)
     assert rows(baldwin)[0] == rows(tmp_path / "full")[0]  # generation 0: everyone starts from zeros
