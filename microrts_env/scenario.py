@@ -24,7 +24,8 @@ if TYPE_CHECKING:
 
 CONFLICT_POLICIES = {1: "CANCEL_BOTH", 2: "CANCEL_RANDOM", 3: "CANCEL_ALTERNATING"}
 NAMED_SCENARIOS = {"walls": "scenarios/walls16.json", "walls12": "scenarios/walls12.json",
-                   "melee8x8": "melee8x8Mixed6.xml", "walls_l2": "scenarios/walls_l2.json"}
+                   "melee8x8": "melee8x8Mixed6.xml", "walls_l2": "scenarios/walls_l2.json",
+                   "heavies_near": "scenarios/heavies_near.json"}
 
 
 class ScenarioError(ValueError):
@@ -225,8 +226,10 @@ class Scenario:
         """A shipped scenario by name (``NAMED_SCENARIOS``): ``default`` (the paper's), ``walls`` (the default
         units with a wall across the middle of the map and a two-cell gap), ``walls12`` (12x12, 6 wall cells,
         Heavy+Ranged vs 3 Lights: reference trace s10), ``melee8x8`` (MicroRTS ``melee8x8Mixed6.xml``, 6 v 6),
-        ``walls_l2`` (the ``walls`` map, unit table v2, Red 2 Lights and a Base: the candidate
-        ``L2-base-walls-v2`` chosen by ``python -m experiments scenario-search``, docs/results/scenario_search)."""
+        ``heavies_near`` (the default Blue units against 2 Red Heavies near the middle and a Red Base, unit table
+        v1: the candidate ``H2-base-near-v1`` chosen by ``python -m experiments scenario-search`` at full scale,
+        docs/results/scenario_search), ``walls_l2`` (the ``walls`` map, unit table v2, Red 2 Lights and a Base:
+        the small-scale search's pick, not kept at full scale; a scenario where the rush loses)."""
         if name == "default":
             return cls.default()
         if name not in NAMED_SCENARIOS:

@@ -121,6 +121,7 @@ def test_the_shipped_scenario_is_the_recorded_searchs_choice():
     record = json.loads((Path(__file__).parents[1] / "docs/results/scenario_search/search.json").read_text())
     assert record["chosen"] == "L2-base-walls-v2" and len(record["candidates"]) == 128
     assert Scenario.named("walls_l2") == candidate("L2", True, "walls", 2)
+    assert Scenario.named("heavies_near") == candidate("H2", True, "near", 1)
     assert Config.from_dict({"env": {"scenario": "walls_l2"}}).env.load_scenario().utt_version == 2
 
 
