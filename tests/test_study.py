@@ -118,10 +118,13 @@ def test_scenario_search_family_and_selection(tmp_path):
 def test_the_shipped_scenario_is_the_recorded_searchs_choice():
     from experiments.scenario_search import candidate
 
-    record = json.loads((Path(__file__).parents[1] / "docs/results/scenario_search/search.json").read_text())
-    assert record["chosen"] == "L2-base-walls-v2" and len(record["candidates"]) == 128
-    assert Scenario.named("walls_l2") == candidate("L2", True, "walls", 2)
+    results = Path(__file__).parents[1] / "docs/results/scenario_search"
+    record = json.loads((results / "search.json").read_text())
+    assert record["chosen"] == "H2-base-near-v1" and len(record["candidates"]) == 128
     assert Scenario.named("heavies_near") == candidate("H2", True, "near", 1)
+    # the small-scale run's pick, shipped before the full search
+    assert json.loads((results / "small_g30" / "search.json").read_text())["chosen"] == "L2-base-walls-v2"
+    assert Scenario.named("walls_l2") == candidate("L2", True, "walls", 2)
     assert Config.from_dict({"env": {"scenario": "walls_l2"}}).env.load_scenario().utt_version == 2
 
 
