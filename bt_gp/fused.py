@@ -23,20 +23,8 @@ from microrts_env.prng import seed_words
 from microrts_env.scenario import Scenario
 from microrts_env.state import GameState
 
-from .gate import (
-    CX_IDLE,
-    CX_STATE,
-    LOG_FIELDS,
-    N_CONTEXT,
-    N_KEYS,
-    N_STATES,
-    P_ALPHA,
-    P_ENABLED,
-    P_GAMMA,
-    context_from_features,
-    td_update_keys,
-    tick,
-)
+from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
+                   context_from_features, td_update_keys, tick)
 from .nodes import compile_tree
 from .shim import EpisodeResult, GateConfig
 

@@ -3,8 +3,8 @@
 Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comparison, then the report),
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``factorial`` (gate x lambda and the Lamarckian
 arm), ``scenario-search`` (a documented search for a scenario where GP has room to learn), ``report`` (Table 4,
-figures, statistics from run logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page), ``bench`` (speed figures),
-``gate-readings`` (the evidence behind the gate's default reading).
+figures, statistics from run logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
+``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading).
 """
 
 from __future__ import annotations

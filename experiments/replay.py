@@ -1,5 +1,5 @@
-"""``python -m experiments replay RUN_DIR [--gif out.gif] [--trace out.jsonl] [--html out.html] [--every N] [--seed S]``:
-play the best BT of a run (``best.json``) under the run's config and write an animated GIF, a trace in the
+"""``python -m experiments replay RUN_DIR [--gif out.gif] [--trace out.jsonl] [--html out.html] [--every N]
+[--seed S]``: play the best BT of a run (``best.json``) under the run's config and write an animated GIF, a trace in the
 engine's JSONL format and/or an interactive replay page (the board, the BT with the nodes each unit ticked and
 the gate's decisions, the reward terms), so the Heavy/Ranged roles can be watched and questioned."""
 

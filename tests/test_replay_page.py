@@ -95,7 +95,8 @@ def test_tick_decision_folds_the_fallback_into_its_node():
                      [1, 2, 2, 3, -0.1, 0.3]])
     d = tick_decision(12, 0, rows)
     assert d == {"cycle": 12, "unit_id": 0, "nodes": [0, 1], "status": ["running", "running"],
-                 "gate": [{"node": 1, "key": "ACB", "outcome": "block", "q_sel": -0.1, "theta": 0.3, "status": "failure"},
+                 "gate": [{"node": 1, "key": "ACB", "outcome": "block", "q_sel": -0.1, "theta": 0.3,
+                           "status": "failure"},
                           {"node": 1, "key": "MTCA", "outcome": "fallback", "q_sel": -0.1, "theta": 0.3,
                            "status": "running"}]}
 
