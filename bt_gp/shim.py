@@ -1,10 +1,11 @@
 """The Baldwinian shim: plays one BT per Blue agent through ``microrts_env.parallel_env`` with a per-episode
 Q-table gate, and returns the episode's fitness ingredients.
 
-Per tick, in this order: every living Blue unit's Q-value of its previous (state, key) pair is updated with the
-reward it just received (TD(0)); every idle unit ticks the BT (gated by Algorithm 1 when the gate is on), the
-order it issues (if any) is sent as the agent's tactical action and its deciding terminal becomes the unit's key;
-then the env advances one cycle. The Q-table is shared by the team and zeroed at every episode start (Baldwinian)
+Per tick, in this order: every idle unit ticks the BT (gated by Algorithm 1 when the gate is on), the order it
+issues (if any) is sent as the agent's tactical action, and the keys the tick credits (``GateConfig.credit``)
+become the unit's keys; the env advances one cycle; then every Blue unit's Q-values of its previous state and
+keys are updated with the reward it just received (TD(0); terminal, without bootstrap, when it died or the game
+ended). The Q-table is shared by the team and zeroed at every episode start (Baldwinian)
 unless ``carry_q`` keeps it across the episodes of one evaluation, or an episode is given a start table ``q0``
 (``inherit_q``, the Lamarckian arm: the evolution loop passes an offspring its first parent's final table).
 """
@@ -20,30 +21,9 @@ import microrts_env
 from microrts_env.prng import seed_words
 from microrts_env.tactical import COMPONENT_NAMES
 
-from .gate import (
-    CREDITS,
-    CX_IDLE,
-    CX_STATE,
-    FALLBACKS,
-    LOG_FIELDS,
-    N_CONTEXT,
-    N_KEYS,
-    N_PARAMS,
-    N_STATES,
-    P_ALPHA,
-    P_CREDIT,
-    P_ENABLED,
-    P_EPSILON,
-    P_FACTOR,
-    P_FALLBACK,
-    P_GAMMA,
-    P_GATE_CONDITIONS,
-    P_THRESHOLD,
-    THRESHOLDS,
-    context_from_features,
-    td_update_keys,
-    tick,
-)
+from .gate import (CREDITS, CX_IDLE, CX_STATE, FALLBACKS, LOG_FIELDS, N_CONTEXT, N_KEYS, N_PARAMS, N_STATES, P_ALPHA,
+                   P_CREDIT, P_ENABLED, P_EPSILON, P_FACTOR, P_FALLBACK, P_GAMMA, P_GATE_CONDITIONS, P_THRESHOLD,
+                   THRESHOLDS, context_from_features, td_update_keys, tick)
 from .nodes import compile_tree
 
 
@@ -174,7 +154,8 @@ class BTController:
                                    terminal)
         ep = next(iter(infos.values()))["game"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
-        winner = ep["winner"] - 1 if ep["winner"] > 0 else -1  # info["game"] codes: the winning player + 1, -1 a draw
+        # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
+        winner = -1 if ep["winner"] == microrts_env.WINNER_DRAW else ep["winner"] - microrts_env.WINNER_BLUE
         sums = totals.tolist()
         return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums)),
                              int(ep["cycle"]), winner)
