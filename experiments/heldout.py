@@ -56,14 +56,14 @@ def score_run(path: str, config: Config, rows: Sequence[dict], episodes: int, cu
     """The held-out entry of one run (without ``run`` and ``config``, which the caller names): its final best
     (the best tree of the last logged generation) and the curve of every K-th generation's best."""
     last = rows[-1]
-    entry = {"seed": config.seed, "tree": last["best_tree"], "generation": last["gen"],
-             **score_tree(last["best_tree"], config, config.seed, episodes),
+    final = score_tree(last["best_tree"], config, config.seed, episodes)
+    entry = {"seed": config.seed, "tree": last["best_tree"], "generation": last["gen"], **final,
              "train_f_base": last["best_f_base"], "train_fitness": last["best_fitness"]}
     by_gen = {r["gen"]: r for r in rows}
     curve = []
     for g in curve_generations(last["gen"], curve_points):
-        if g in by_gen:
-            s = score_tree(by_gen[g]["best_tree"], config, config.seed, episodes)
+        if g in by_gen:  # the last generation's best is the final best, scored above
+            s = final if g == last["gen"] else score_tree(by_gen[g]["best_tree"], config, config.seed, episodes)
             curve.append({"gen": g, "f_base_mean": s["f_base_mean"], "fitness_mean": s["fitness_mean"],
                           "win_rate": s["win_rate"], "train_fitness": by_gen[g]["best_fitness"]})
     entry["curve"] = curve
