@@ -26,7 +26,7 @@ from pathlib import Path
 from bt_gp.config import Config, ConfigError
 
 from .report import write_report
-from .runs import RunsFailed, RunSpec, parse_floats, parse_seeds, run_all
+from .runs import RunsFailed, RunSpec, count_arg, episodes_arg, parse_floats, parse_seeds, run_all
 
 CONFIGS = Path(__file__).parent / "configs"
 ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.enabled=false"],
@@ -34,25 +34,6 @@ ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.en
         "lamarck": ["lam=0.3", "rl.enabled=true", "rl.inherit_q=true"]}
 """The factorial's arms: overrides of ``paper.toml`` (gate-off lambda-0 ``gp_only`` is every arm's reference)."""
 SWEEP_LAMBDAS = (0.1, 0.2, 0.5)
-
-
-def count_arg(text: str) -> int:
-    """An argparse type: a non-negative integer (a clear error otherwise)."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
-    return value
-
-
-def episodes_arg(text: str) -> int:
-    """An argparse type: a number of episodes, at least 2 (a mean and its interval)."""
-    value = count_arg(text)
-    if value < 2:
-        raise argparse.ArgumentTypeError(f"must be at least 2 (a mean and its interval), got {text!r}")
-    return value
 
 
 def _common(ap: argparse.ArgumentParser) -> None:

@@ -32,7 +32,7 @@ from bt_gp.evolution import run
 from bt_gp.gate import CREDITS, FALLBACKS
 
 from .heldout import score_tree
-from .runs import parse_seeds
+from .runs import count_arg, episodes_arg, parse_seeds, positive_arg
 
 GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
 RUSH = "Selector2(ACE, ACB)"
@@ -114,16 +114,14 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m experiments gate-readings", description=__doc__.split("\n\n")[0])
     ap.add_argument("--out", default="runs/gate_readings", help="output directory")
     ap.add_argument("--seeds", default="1..3", help="seeds of the short runs (A..B or a comma list)")
-    ap.add_argument("--generations", type=int, default=200, help="generations of each short run")
-    ap.add_argument("--episodes", type=int, default=100, help="held-out episodes per fixed tree and final best")
-    ap.add_argument("--trees", type=int, default=100, help="random initial trees")
-    ap.add_argument("--tree-episodes", type=int, default=10, help="held-out episodes per random tree")
-    ap.add_argument("--jobs", type=int, default=0, help="processes (default: one per core)")
+    ap.add_argument("--generations", type=positive_arg, default=200, help="generations of each short run")
+    ap.add_argument("--episodes", type=episodes_arg, default=100,
+                    help="held-out episodes per fixed tree and final best")
+    ap.add_argument("--trees", type=positive_arg, default=100, help="random initial trees")
+    ap.add_argument("--tree-episodes", type=episodes_arg, default=10, help="held-out episodes per random tree")
+    ap.add_argument("--jobs", type=count_arg, default=0, help="processes (default: one per core)")
     args = ap.parse_args(argv)
     seeds = parse_seeds(args.seeds)
-    for name in ("generations", "episodes", "trees", "tree_episodes"):
-        if getattr(args, name) < (2 if name in ("episodes", "tree_episodes") else 1):
-            ap.error(f"--{name.replace('_', '-')} is too small: {getattr(args, name)}")
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     random.seed(1)

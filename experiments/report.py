@@ -35,15 +35,10 @@ from bt_gp.shim import GateConfig
 
 from .behaviour import METRICS, behaviour_entry
 from .heldout import parallel_map, score_runs
+from .runs import episodes_arg, positive_arg
 from .transfer import SETTINGS, transfer_scores
-from .stats import (
-    bootstrap_difference,
-    bootstrap_relative_improvement,
-    mann_whitney,
-    mean_ci,
-    table4,
-    vargha_delaney_a12,
-)
+from .stats import (bootstrap_difference, bootstrap_relative_improvement, mann_whitney, mean_ci, table4,
+                    vargha_delaney_a12)
 
 PAPER = {"GP-only": {"peak": 22.00, "final": 20.00, "mean": 19.98, "std": 0.26, "peak_gen": 1444,
                      "f_base_at_peak": 13.94, "slope_1_50": 0.0139},
@@ -620,23 +615,15 @@ def main(argv: list[str] | None = None) -> int:
     ap = argparse.ArgumentParser(prog="python -m experiments report", description=__doc__.split("\n\n")[0])
     ap.add_argument("dirs", nargs="+", help="run directories, or directories holding run directories")
     ap.add_argument("--out", help="where to write the report (default: the first DIR)")
-    ap.add_argument("--test-episodes", type=int, default=100, metavar="M",
+    ap.add_argument("--test-episodes", type=episodes_arg, default=100, metavar="M",
                     help="fresh episodes each final best is re-played on (default 100)")
-    ap.add_argument("--curve-points", type=int, default=20, metavar="P",
+    ap.add_argument("--curve-points", type=positive_arg, default=20, metavar="P",
                     help="generations re-scored for the held-out curves (every G/P-th; default 20)")
-    ap.add_argument("--behaviour-episodes", type=int, default=20, metavar="B",
+    ap.add_argument("--behaviour-episodes", type=positive_arg, default=20, metavar="B",
                     help="held-out episodes the behaviour metrics are measured on (env API; default 20)")
-    ap.add_argument("--transfer-episodes", type=int, default=100, metavar="T",
+    ap.add_argument("--transfer-episodes", type=episodes_arg, default=100, metavar="T",
                     help="held-out episodes per transfer setting (default 100)")
     args = ap.parse_args(argv)
-    if args.behaviour_episodes < 1:
-        ap.error(f"--behaviour-episodes must be >= 1, got {args.behaviour_episodes}")
-    if args.transfer_episodes < 2:
-        ap.error(f"--transfer-episodes must be >= 2 (a mean and its interval), got {args.transfer_episodes}")
-    if args.test_episodes < 2:
-        ap.error(f"--test-episodes must be >= 2, got {args.test_episodes}")
-    if args.curve_points < 1:
-        ap.error(f"--curve-points must be >= 1, got {args.curve_points}")
     path = write_report(args.dirs, args.out, args.test_episodes, args.curve_points,
                         behaviour_episodes=args.behaviour_episodes, transfer_episodes=args.transfer_episodes)
     print(f"report written: {path}")

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import argparse
 import dataclasses
 import json
 import multiprocessing
@@ -45,6 +46,33 @@ def parse_floats(text: str) -> list[float]:
         return [float(x) for x in text.split(",") if x.strip()]
     except ValueError:
         raise ConfigError(f"bad number list {text!r}: use comma-separated numbers like 0,0.1,0.3") from None
+
+
+def count_arg(text: str) -> int:
+    """An argparse type: a non-negative integer (a clear error otherwise)."""
+    try:
+        value = int(text)
+    except ValueError:
+        value = -1
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
+    return value
+
+
+def positive_arg(text: str) -> int:
+    """An argparse type: an integer >= 1."""
+    value = count_arg(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be at least 1, got {text!r}")
+    return value
+
+
+def episodes_arg(text: str) -> int:
+    """An argparse type: a number of episodes, at least 2 (a mean and its interval)."""
+    value = count_arg(text)
+    if value < 2:
+        raise argparse.ArgumentTypeError(f"must be at least 2 (a mean and its interval), got {text!r}")
+    return value
 
 
 def finished(spec: RunSpec) -> bool:

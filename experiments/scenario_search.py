@@ -41,9 +41,9 @@ from bt_gp.evolution import run
 from microrts_env import Scenario
 from microrts_env.scenario import UnitSpec
 
-from .campaigns import CONFIGS, count_arg, episodes_arg
+from .campaigns import CONFIGS
 from .heldout import parallel_map, score_tree
-from .runs import parse_seeds
+from .runs import count_arg, episodes_arg, parse_seeds
 
 RUSH = "Selector2(ACE, ACB)"
 PAPER_EARLY, PAPER_LATE = 19.0, 22.0  # the paper's GP-only best fitness at generation 2 and at its peak (1444)
