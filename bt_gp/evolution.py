@@ -118,14 +118,14 @@ def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet, q_table: lis
     return ind
 
 
-def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list) -> tuple[int, int]:
+def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list | None) -> tuple[int, int]:
     """Evaluate the individuals of ``pop`` without a valid fitness, individual i seeded from ``(seed, gen, i)``;
     (evaluations, how many of them the cache served).
 
-    When the evaluation is deterministic (:meth:`Config.deterministic`) a tree identical to one of the previous
-    generation (``previous``) or to an earlier one of this generation is not played again: it gets that
-    evaluation with its own seed, which is exactly what playing it would give. The cache spans two generations so
-    that a resumed run (whose checkpoint holds the previous generation) serves the same hits.
+    ``previous`` is the previous generation when the evaluation is deterministic (:meth:`Config.deterministic`),
+    else None: then a tree identical to one of ``previous`` or to an earlier one of this generation is not played
+    again: it gets that evaluation with its own seed, which is exactly what playing it would give. The cache spans
+    two generations so that a resumed run (whose checkpoint holds the previous generation) serves the same hits.
 
     With ``rl.inherit_q`` (Lamarckian) an individual's episodes start from its ``q_table`` (None = zeros): a
     child's is its first parent's (DEAP children are modified clones of it), an elite's its own; the evaluation
@@ -136,7 +136,7 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list)
     first: dict[tuple, int] = {}  # tree -> the individual of this generation that plays it
     known: dict[tuple, dict] = {}
     play = todo
-    if config.deterministic():
+    if previous is not None:
         known = {tuple(ind.codes()): ind.evaluation for ind in previous}
         play = []
         for i in todo:
@@ -160,12 +160,15 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list)
     return len(todo), len(todo) - len(play)
 
 
+def _table(ind: Any) -> dict[str, Any]:
+    """``{"q_table": [...]}`` for an individual of a Lamarckian run, else ``{}`` (what checkpoints and best.json
+    add to an individual)."""
+    return {} if ind.q_table is None else {"q_table": list(ind.q_table)}
+
+
 def _saved(ind: Any, **extra: Any) -> dict[str, Any]:
     """An individual in a checkpoint: its tree, ``extra`` keys, its evaluation and (Lamarckian runs) its Q-table."""
-    entry = {"tree": str(ind), **extra, "evaluation": ind.evaluation}
-    if ind.q_table is not None:
-        entry["q_table"] = list(ind.q_table)
-    return entry
+    return {"tree": str(ind), **extra, "evaluation": ind.evaluation, **_table(ind)}
 
 
 def _checkpoint(out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float) -> None:
@@ -179,10 +182,9 @@ def _write_best(out: Path, best: Any, best_gen: int) -> None:
     from .nodes import to_mermaid, to_text
 
     tree = str(best)
-    extra = {} if best.q_table is None else {"q_table": list(best.q_table)}
     write_atomic(out / "best.json", json.dumps({"tree": tree, "generation": best_gen, **best.evaluation,
                                                 "size": len(best), "height": best.height, "text": to_text(tree),
-                                                "mermaid": to_mermaid(tree), **extra}, indent=2))
+                                                "mermaid": to_mermaid(tree), **_table(best)}, indent=2))
 
 
 def _load_checkpoint(out: Path) -> dict[str, Any]:
@@ -231,6 +233,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
         best, best_gen, evaluations, wall0 = None, 0, 0, 0.0
         pop = []
     backend = make_backend(config)
+    cached = config.deterministic()  # evaluations that the previous generation's can stand for
     t0 = time.perf_counter() - wall0
     done_gen = checkpointed = start
     stop = _DeferredInterrupt()
@@ -247,7 +250,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
                 parents = tb.select(pop, config.population - config.elites)
                 new = elites + algorithms.varOr(parents, tb, config.population - config.elites, config.crossover,
                                                 config.mutation)
-            n_new, hits = _evaluate(new, gen, config, backend, pop)
+            n_new, hits = _evaluate(new, gen, config, backend, pop if cached else None)
             n_evals = evaluations + n_new
             champion = max(new, key=lambda ind: ind.fitness.values[0])
             if best is None or champion.fitness.values[0] > best.fitness.values[0]:
