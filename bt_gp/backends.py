@@ -23,7 +23,7 @@ from .config import Config, ConfigError
 from .fitness import evaluate_job
 from .nodes import to_string
 
-Job = tuple  # (tree string or node codes, Config, seed)
+Job = tuple  # (tree string or node codes, Config, seed[, start Q-table])
 
 
 class WorkerCrashError(RuntimeError):
@@ -189,7 +189,7 @@ class WorkerPool:
 
 
 def _job_text(job: Job) -> str:
-    tree, config, seed = job
+    tree, config, seed = job[:3]  # a Lamarckian job also carries its start Q-table
     return f"{tree if isinstance(tree, str) else to_string(list(tree))} with seed {seed} (run seed {config.seed})"
 
 

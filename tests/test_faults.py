@@ -339,3 +339,13 @@ def test_campaign_workers_stop_checkpointed_when_the_driver_is_killed(tmp_path):
     for log in logs:
         logged = log.read_text().count("\n")
         assert logged < 2001 and json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
+
+
+def test_a_crash_message_names_the_job_of_a_lamarckian_run_too():
+    """Lamarckian jobs carry a fourth element (the start Q-table); the message still names tree and seeds."""
+    from bt_gp.backends import _job_text
+
+    config = Config(seed=4)
+    assert _job_text(([0], config, 9)) == "ACE with seed 9 (run seed 4)"
+    assert _job_text(("Selector2(ACE, ACB)", config, 9, (0.0,) * 504)) == \
+        "Selector2(ACE, ACB) with seed 9 (run seed 4)"
