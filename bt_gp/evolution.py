@@ -236,7 +236,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
     cached = config.deterministic()  # evaluations that the previous generation's can stand for
     t0 = time.perf_counter() - wall0
     done_gen = checkpointed = start
-    stop = _DeferredInterrupt()
+    stop = DeferredInterrupt()
     try:
         for gen in range(start + 1, config.generations + 1):
             random.seed(derive_seed(config.seed, gen, _INIT if gen == 0 else _VARY))
@@ -278,7 +278,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
     return RunResult(pop, best, best_gen, logs.rows)
 
 
-class _DeferredInterrupt:
+class DeferredInterrupt:
     """While a run is in the main thread, Ctrl-C (SIGINT) only sets a flag; the loop then stops after the
     generation in hand is logged, so the checkpoint always matches the last logged generation."""
 

@@ -16,7 +16,7 @@ from typing import Any
 
 from bt_gp.backends import WorkerPool
 from bt_gp.config import Config, ConfigError
-from bt_gp.evolution import _DeferredInterrupt, run
+from bt_gp.evolution import DeferredInterrupt, run
 
 
 @dataclass(frozen=True)
@@ -231,7 +231,7 @@ def _side_by_side(todo: list[RunSpec], jobs: int, bar: _Progress | None) -> list
     """Play ``todo`` in a :class:`bt_gp.backends.WorkerPool` of ``jobs`` campaign workers, passing their progress
     rows on (a worker blocks when nobody reads them); each run's outcome (None or its exception)."""
     events = multiprocessing.SimpleQueue()  # put() writes at once, so a run's rows arrive before its task ends
-    stop = _DeferredInterrupt()
+    stop = DeferredInterrupt()
     pool = WorkerPool(_run_in_worker, jobs, max(s.config.worker_retries for s in todo), _init_worker, (events,))
     try:
         return pool.map(list(enumerate(todo)), poll=lambda: _drain(events, todo, bar) or stop.requested)
