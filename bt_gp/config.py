@@ -153,6 +153,10 @@ class Config:
         ``workers``, ``ray_address``, ``worker_retries``) reset: they never change a run's results."""
         return dataclasses.replace(self, backend="serial", workers=0, ray_address="", worker_retries=3)
 
+    def gate(self) -> GateConfig:
+        """The gate an episode plays with: ``rl``, or a plain disabled gate for GP-only (``rl.enabled`` false)."""
+        return self.rl if self.rl.enabled else GateConfig(enabled=False)
+
     def deterministic(self) -> bool:
         """Whether an evaluation depends on nothing but the tree: the gate is off (no exploration draws) and
         every episode is the same game (:meth:`EnvConfig.deterministic`). Then one episode stands for any number

@@ -13,7 +13,7 @@ from .config import Config, EnvConfig
 from .fused import FusedEvaluator
 from .gate import N_KEYS, N_STATES
 from .nodes import compile_tree, to_string
-from .shim import BTController, GateConfig, make_env
+from .shim import BTController, make_env
 
 HELDOUT_STREAM = 0x7E57_5EED
 """The tag of the held-out stream: evolution seeds come from ``derive_seed(run seed, generation, index)`` with
@@ -106,7 +106,7 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
     numbers, at a fraction of the cost). Episodes start from the Q-table ``q0`` (:func:`start_table`; zeros if
     None; with ``rl.carry_q`` only the first does, the others continue the table); with ``rl.inherit_q`` the
     result carries the table the last episode ended with (``Evaluation.q_table``)."""
-    gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
+    gate = config.gate()
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
     seeds = [derive_seed(seed, k) for k in range(played)]

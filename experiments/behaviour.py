@@ -30,14 +30,14 @@ object per run: ``run``, ``config``, ``seed``, ``episodes`` and the four metrics
 
 from __future__ import annotations
 
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 from typing import Any, Sequence
 
 import numpy as np
 
 from bt_gp.config import Config
 from bt_gp.fitness import derive_seed, heldout_seed
-from bt_gp.shim import BTController, GateConfig, make_env
+from bt_gp.shim import BTController, make_env
 from microrts_env import layout as L
 
 METRICS = ("heavy_front_fraction", "ranged_behind_distance", "idle_fraction", "order_switch_rate")
@@ -92,11 +92,6 @@ class Counts:
             self.order_cycles += len(both)
             self.switches += int((cur[both, ORDER] != prev[both, ORDER]).sum())
 
-    def merge(self, other: "Counts") -> None:
-        """Add another tally's counts to this one."""
-        for f in fields(self):
-            setattr(self, f.name, getattr(self, f.name) + getattr(other, f.name))
-
     def metrics(self) -> dict[str, float | None]:
         """The four metrics (fractions in [0, 1], a distance in cells, a rate per 100 unit-cycles; None when no
         cycle qualifies)."""
@@ -122,9 +117,8 @@ def _distance(f: np.ndarray, u: int, others: np.ndarray) -> np.ndarray:
 def episode_frames(tree: str, config: Config, seed: int) -> list[np.ndarray]:
     """The frames of one episode of ``tree`` through the env API (``BTController.play``'s observer), seeded as a
     one-episode ``evaluate_tree(tree, config, seed)`` seeds it (so it is that evaluation's game)."""
-    gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
     frames: list[np.ndarray] = []
-    BTController(tree, gate).play(make_env(config.env.env_kwargs()), derive_seed(seed, 0),
+    BTController(tree, config.gate()).play(make_env(config.env.env_kwargs()), derive_seed(seed, 0),
                                   observer=lambda env: frames.append(frame(env.game.state.units)))
     return frames
 

@@ -17,7 +17,7 @@ from bt_gp.fitness import derive_seed
 from bt_gp.gate import (LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, OUT_FALLBACK, OUT_UNGATED,
                         OUTCOME_NAMES, STATUS_NAMES)
 from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
-from bt_gp.shim import BTController, GateConfig
+from bt_gp.shim import BTController
 from microrts_env import parallel_env
 from microrts_env.tactical import COMPONENT_NAMES
 from microrts_env.trace import write_trace
@@ -99,7 +99,7 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
     def decisions(agent: str, rows: np.ndarray) -> None:
         decided.append(tick_decision(env.game.state.time, unit_of[agent], rows))
 
-    gate = config.rl if config.rl.enabled else GateConfig(enabled=False)
+    gate = config.gate()
     if seed is None:
         seed = derive_seed(best.get("seed", 0), 0)
     result = BTController(best["tree"], gate).play(env, seed, observer=observe,
