@@ -20,7 +20,6 @@ import itertools
 import json
 import random
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -31,7 +30,7 @@ from bt_gp import Config, GateConfig
 from bt_gp.evolution import run
 from bt_gp.gate import CREDITS, FALLBACKS
 
-from .heldout import score_tree
+from .heldout import parallel_map, score_tree
 from .runs import count_arg, episodes_arg, parse_seeds, positive_arg
 
 GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
@@ -130,8 +129,7 @@ def main(argv: list[str] | None = None) -> int:
     tasks = [(score_fixed_trees, r, trees, args.episodes, args.tree_episodes) for r in [None] + READINGS]
     tasks += [(short_run, r, s, args.generations, out / "runs" / f"{i}_s{s}", args.episodes)
               for i, r in enumerate([None] + READINGS) for s in seeds]
-    with ProcessPoolExecutor(max_workers=args.jobs or None) as pool:
-        results = list(pool.map(_call, tasks))
+    results = parallel_map(_call, tasks, args.jobs)
     n_fixed = len(READINGS) + 1
     off, fixed, runs = results[0], results[1:n_fixed], results[n_fixed:]
     for f, r in zip(fixed, READINGS):

@@ -320,3 +320,20 @@ RESULTS = [p for p in sorted((Path(__file__).parent.parent / "docs" / "results")
 def test_recorded_heldout_scores_are_confirmed_by_an_independent_replay(path):
     """Every held-out table under docs/results: the public API re-plays each tree on other seeds and agrees."""
     assert confirm_heldout(path, replays=20) >= 1
+
+
+def test_gate_readings_smoke(tmp_path):
+    """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the old
+    reading (only the order-deciding key learns) breaks the guarded rush (docs/protocol.md)."""
+    r = subprocess.run([sys.executable, "-m", "experiments", "gate-readings", "--out", str(tmp_path), "--seeds", "1",
+                        "--generations", "1", "--episodes", "2", "--trees", "2", "--tree-episodes", "2", "--jobs",
+                        "1"], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr
+    data = json.loads((tmp_path / "readings.json").read_text())
+    assert len(data["fixed"]) == 13 and len(data["runs"]) == 13
+    off = data["fixed"][0]
+    assert off["reading"] is None and (off["guarded_rush"], off["rush"]) == (25.0, 25.0)
+    old = next(f for f in data["fixed"] if f["reading"] == {"credit": "decider", "gate_conditions": True,
+                                                             "fallback": "failure"})
+    assert old["guarded_rush"] < 25.0 and old["rush"] == 25.0
+    assert "| gate off (GP-only) | 25.00 | 25.00 |" in (tmp_path / "readings.md").read_text()
