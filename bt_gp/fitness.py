@@ -9,8 +9,10 @@ from typing import Sequence
 
 import numpy as np
 
+from microrts_env.tactical import COMPONENT_NAMES
+
 from .config import Config, EnvConfig
-from .fused import FusedEvaluator
+from .fused import R_F_BASE, R_LENGTH, R_TOTAL, R_WINNER, FusedEvaluator
 from .gate import N_KEYS, N_STATES
 from .nodes import compile_tree, to_string
 from .shim import BTController, make_env
@@ -100,43 +102,53 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
     """Play ``config.episodes`` episodes of ``tree`` (a BT string, or its prefix node codes as the evolution driver
     sends them; episode k reset with ``derive_seed(seed, k)``) and score it (``fitness = F_base + lam *
     totalReward`` with totalReward per tick if ``config.total_reward == "per_tick"``), on the fused compiled path
-    (``config.fused``, default) or through the env API; both give the same numbers. GP-only is
-    ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is deterministic
-    (:meth:`Config.deterministic`) one episode is played and stands for all ``config.episodes`` (the same
-    numbers, at a fraction of the cost). Episodes start from the Q-table ``q0`` (:func:`start_table`; zeros if
-    None; with ``rl.carry_q`` only the first does, the others continue the table); with ``rl.inherit_q`` the
-    result carries the table the last episode ended with (``Evaluation.q_table``)."""
-    gate = config.gate()
+    (``config.fused``, default; all episodes in one compiled call) or through the env API; both give the same
+    numbers. GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is
+    deterministic (:meth:`Config.deterministic`) one episode is played and stands for all ``config.episodes``
+    (the same numbers, at a fraction of the cost). Episodes start from the Q-table ``q0`` (:func:`start_table`;
+    zeros if None; with ``rl.carry_q`` only the first does, the others continue the table); with ``rl.inherit_q``
+    the result carries the table the last episode ended with (``Evaluation.q_table``)."""
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
-    seeds = [derive_seed(seed, k) for k in range(played)]
+    rows, final = _play(tree, config, [derive_seed(seed, k) for k in range(played)], q0)
+    return _summary(rows * (config.episodes // played), config, _compiled(tree).shape[1], seed, final)
+
+
+def _play(tree: str | Sequence[int], config: Config, seeds: list[int],
+          q0: Sequence[float] | np.ndarray | None) -> tuple[list[list[float]], np.ndarray]:
+    """(one row per episode: f_base, total reward, length, winner, then the components in ``COMPONENT_NAMES``
+    order, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of episodes of ``tree`` reset
+    with ``seeds``, from ``q0`` (``rl.carry_q``: only the first), on the path ``config.fused`` chooses."""
+    gate = config.gate()
     compiled = _compiled(tree)
     start = None if q0 is None else start_table(q0)
     if config.fused:
         fused = fused_evaluator(config.env)
-        results = [fused.play(compiled, gate, s, reset_q=(k == 0 or not gate.carry_q), q0=start)
-                   for k, s in enumerate(seeds)]
-        final = fused.q
-    else:
-        controller = BTController(to_string(compiled[0].tolist()), gate)
-        env = make_env(config.env.env_kwargs())
-        results = [controller.play(env, s, q0=start if (k == 0 or not gate.carry_q) else None)
-                   for k, s in enumerate(seeds)]
-        final = controller.q
-    results = results * (config.episodes // played)
-    n = len(results)
-    f_base = sum(r.f_base for r in results) / n
-    total = sum(r.total_reward for r in results) / n
-    components = {k: sum(r.components[k] for r in results) / n for k in results[0].components}
+        rows = fused.play_many(compiled, gate, seeds, start, carry_q=gate.carry_q).tolist()
+        return rows, fused.q
+    controller = BTController(to_string(compiled[0].tolist()), gate)
+    env = make_env(config.env.env_kwargs())
+    results = [controller.play(env, s, q0=start if (k == 0 or not gate.carry_q) else None)
+               for k, s in enumerate(seeds)]
+    return [[r.f_base, r.total_reward, r.length, r.winner, *r.components.values()] for r in results], controller.q
+
+
+def _summary(rows: list[list[float]], config: Config, size: int, seed: int, final: np.ndarray) -> Evaluation:
+    """The :class:`Evaluation` of episode ``rows`` (:func:`_play`'s) of a tree of ``size`` nodes: means over the
+    rows, ``fitness = F_base + lam * shaped`` (minus the size penalty), the final Q-table if ``rl.inherit_q``."""
+    n = len(rows)
+    f_base = sum(r[R_F_BASE] for r in rows) / n
+    total = sum(r[R_TOTAL] for r in rows) / n
+    components = {k: sum(r[4 + c] for r in rows) / n for c, k in enumerate(COMPONENT_NAMES)}
     shaped = total
     if config.total_reward == "per_tick":
-        shaped = sum(r.total_reward / max(r.length, 1) for r in results) / n
+        shaped = sum(r[R_TOTAL] / max(r[R_LENGTH], 1) for r in rows) / n
     fitness = f_base + config.lam * shaped
     if config.size_penalty:
-        fitness -= config.size_penalty * compiled.shape[1]
+        fitness -= config.size_penalty * size
     q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
-    return Evaluation(fitness, f_base, total, components, sum(r.length for r in results) / n,
-                      sum(r.winner == 0 for r in results) / n, seed, q_table)
+    return Evaluation(fitness, f_base, total, components, sum(r[R_LENGTH] for r in rows) / n,
+                      sum(r[R_WINNER] == 0 for r in rows) / n, seed, q_table)
 
 
 _DETERMINISTIC: dict[str, bool] = {}
@@ -154,15 +166,21 @@ def _deterministic(config: Config) -> bool:
 
 def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int,
                         episodes: int = 100, q0: Sequence[float] | np.ndarray | None = None) -> list[Evaluation]:
-    """Score ``tree`` on ``episodes`` fresh episodes that evolution never saw: episode k is a one-episode
+    """Score ``tree`` on ``episodes`` fresh episodes that evolution never saw: episode k is exactly the one-episode
     ``evaluate_tree(tree, config, heldout_seed(run_seed, k), q0)`` (so any of them can be re-played with the
-    public API; ``q0``: the Q-table every episode starts from, zeros if None). A deterministic config
-    (:meth:`Config.deterministic`) plays one and repeats it."""
-    one = config.replace(episodes=1)
-    if _deterministic(config):
-        first = evaluate_tree(tree, one, heldout_seed(run_seed, 0))
+    public API; ``q0``: the Q-table every episode starts from, zeros if None), all played in one compiled call. A
+    deterministic config (:meth:`Config.deterministic`) plays one and repeats it. With ``rl.inherit_q`` each
+    episode is its own call, so that each evaluation carries the table its own episode ended with."""
+    one = config.replace(episodes=1, rl=dataclasses.replace(config.rl, carry_q=False))
+    if config.rl.inherit_q:
+        return [evaluate_tree(tree, one, heldout_seed(run_seed, k), q0) for k in range(episodes)]
+    seeds = [heldout_seed(run_seed, k) for k in range(1 if _deterministic(config) else episodes)]
+    rows, final = _play(tree, one, [derive_seed(s, 0) for s in seeds], q0)
+    size = _compiled(tree).shape[1]
+    if len(rows) < episodes:
+        first = _summary(rows, one, size, seeds[0], final)
         return [first] + [dataclasses.replace(first, seed=heldout_seed(run_seed, k)) for k in range(1, episodes)]
-    return [evaluate_tree(tree, one, heldout_seed(run_seed, k), q0) for k in range(episodes)]
+    return [_summary([row], one, size, s, final) for row, s in zip(rows, seeds)]
 
 
 def evaluate_job(job: tuple) -> dict:

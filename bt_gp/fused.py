@@ -19,12 +19,12 @@ from microrts_env import tactical as T
 from microrts_env._jit import kernel
 from microrts_env.engine import cycle, next_event_time, winner
 from microrts_env.game import give_orders, policy_id
-from microrts_env.prng import seed_words
+from microrts_env.prng import N_WORDS, seed_words
 from microrts_env.scenario import Scenario
 from microrts_env.state import GameState
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
-                   context_from_features, td_update_keys, tick)
+                   td_update_keys, tick, unit_context)
 from .nodes import compile_tree
 from .shim import EpisodeResult, GateConfig
 
@@ -34,25 +34,22 @@ W_FIELDS = 5
 
 @kernel
 def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
-                 events: np.ndarray, opponent: int, max_cycles: int, agents: np.ndarray, n_enemy0: int,
-                 n_ally0: int, weights: np.ndarray, tree: np.ndarray, p: np.ndarray, gate_rng: np.ndarray,
-                 q: np.ndarray, totals: np.ndarray, work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray,
-                 hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray, feat: np.ndarray,
-                 no_log: np.ndarray) -> tuple:
+                 events: np.ndarray, opponent: int, max_cycles: int, agents: np.ndarray, weights: np.ndarray,
+                 tree: np.ndarray, p: np.ndarray, gate_rng: np.ndarray, q: np.ndarray, totals: np.ndarray,
+                 work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray, hp: np.ndarray, waiting: np.ndarray,
+                 comps: np.ndarray, no_log: np.ndarray) -> tuple:
     """Play one episode from the state given (time 0) to its end with gate parameters ``p``
     (``GateConfig.params()``); component sums go to ``totals``. Returns (f_base, total_reward, cycles, winner).
 
     Scratch (overwritten, so the kernel allocates nothing): ``work`` int64[n_agents, W_FIELDS] per-agent loop
     state, ``ctxs`` int64[n_agents, N_CONTEXT] (agent i's context as of the last cycle), ``ctx`` int64[N_CONTEXT]
     (the context being built), ``hp`` / ``waiting`` int64[n_units] (``tactical.snapshot_tick``), ``comps``
-    float64[n_units, N_COMPONENTS] (``tactical.tick_rewards``), ``feat`` float32[N_FEATURES], ``no_log`` a
-    zero-row decision log (``gate.tick``)."""
+    float64[n_units, N_COMPONENTS] (``tactical.tick_rewards``), ``no_log`` a zero-row decision log
+    (``gate.tick``)."""
     gate = p[P_ENABLED] != 0.0
     alpha = p[P_ALPHA]
     gamma = p[P_GAMMA]
     n = glob[L.G_N]
-    w = glob[L.G_W]
-    h = glob[L.G_H]
     n_agents = agents.shape[0]
     for i in range(n_agents):
         work[i, W_ACTIVE] = 1
@@ -74,8 +71,7 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
                 for f in range(N_CONTEXT):
                     ctx[f] = ctxs[i, f]
             elif units[u, L.U_A_TYPE] == L.A_IDLE or (gate and work[i, W_PREV_KEYS] != 0):
-                T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
-                context_from_features(feat, w, h, ctx)
+                unit_context(units, glob, utt, u, ctx)
             else:  # busy, and no TD update needs its state: the shim computes a context that nothing uses
                 continue
             if ctx[CX_IDLE] == 1:
@@ -130,8 +126,7 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             tracked = gate and work[i, W_PREV_KEYS] != 0  # a TD update is due
             alive = units[u, L.U_ALIVE] == 1
             if alive and not over and (tracked or units[u, L.U_A_TYPE] == L.A_IDLE):
-                T.unit_features(units, glob, utt, u, w, h, n_enemy0, n_ally0, max_cycles, feat)
-                context_from_features(feat, w, h, ctx)
+                unit_context(units, glob, utt, u, ctx)
                 for f in range(N_CONTEXT):
                     ctxs[i, f] = ctx[f]
                 work[i, W_FRESH] = 1
@@ -159,8 +154,70 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
     return float(f_base), total, glob[L.G_TIME], winner(units, glob)
 
 
+R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER = range(4)  # columns of play_episodes' results, then the components
+R_FIELDS = 4 + T.N_COMPONENTS
+WORDS = 2 * N_WORDS  # an episode's PRNG words: the engine's, then the gate's
+
+
+@kernel
+def _copy_rows(src: np.ndarray, dst: np.ndarray) -> None:
+    """``dst[:] = src`` for two int32 arrays of the same 2-D shape, element by element (no allocation)."""
+    for i in range(src.shape[0]):
+        for j in range(src.shape[1]):
+            dst[i, j] = src[i, j]
+
+
+@kernel
+def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, units: np.ndarray, grid: np.ndarray,
+                  glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, events: np.ndarray, opponent: int,
+                  max_cycles: int, agents: np.ndarray, weights: np.ndarray, tree: np.ndarray, p: np.ndarray,
+                  words: np.ndarray, carry_q: bool, q0: np.ndarray, q: np.ndarray, out: np.ndarray,
+                  gate_rng: np.ndarray, totals: np.ndarray, work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray,
+                  hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray, no_log: np.ndarray) -> None:
+    """Play ``words.shape[0]`` episodes of one tree in one call. Episode k starts from the state ``units0`` /
+    ``grid0`` / ``glob0`` (copied into ``units`` / ``grid`` / ``glob``; they may be the same arrays) with the
+    engine's PRNG words ``words[k, 0:4]`` and the gate's ``words[k, 4:8]``, and from the Q-table ``q0`` (episode
+    0 from whatever ``q`` holds: the caller sets it; with ``carry_q`` every episode continues the table the one
+    before ended with). Row k of ``out`` gets (f_base, total reward, length in cycles, winner, the component
+    sums in ``COMPONENT_NAMES`` order). Scratch as :func:`play_episode`'s (``gate_rng`` int64[4])."""
+    for k in range(words.shape[0]):
+        _copy_rows(units0, units)
+        _copy_rows(grid0, grid)
+        for f in range(glob0.shape[0]):
+            glob[f] = glob0[f]
+        for j in range(N_WORDS):
+            glob[L.G_RNG + j] = words[k, j]
+            gate_rng[j] = words[k, N_WORDS + j]
+        if k > 0 and not carry_q:
+            for s in range(q.shape[0]):
+                for a in range(q.shape[1]):
+                    q[s, a] = q0[s, a]
+        f_base, total, length, won = play_episode(units, grid, glob, utt, pa, events, opponent, max_cycles, agents,
+                                                  weights, tree, p, gate_rng, q, totals, work, ctxs, ctx, hp,
+                                                  waiting, comps, no_log)
+        out[k, R_F_BASE] = f_base
+        out[k, R_TOTAL] = total
+        out[k, R_LENGTH] = length
+        out[k, R_WINNER] = won
+        for c in range(T.N_COMPONENTS):
+            out[k, 4 + c] = totals[c]
+
+
+def episode_words(seed: int) -> np.ndarray:
+    """The PRNG words (the engine's 4, then the gate's 4) of the episode an env reset with ``seed`` plays, without
+    a random start: see :func:`words_of`."""
+    np_random, _ = seeding.np_random(seed)
+    return words_of(int(np_random.integers(2**63 - 1)), seed)
+
+
+def words_of(engine_seed: int, seed: int) -> np.ndarray:
+    """int64[8]: ``seed_words(engine_seed)`` (the engine seed is the env's: the first ``integers(2**63 - 1)`` of
+    ``gymnasium.utils.seeding.np_random(seed)``) and the gate's ``seed_words([seed, 1])`` (``BTController.play``'s)."""
+    return np.concatenate([seed_words(engine_seed), seed_words([seed, 1])])
+
+
 class FusedEvaluator:
-    """Plays BT episodes with :func:`play_episode` for one env configuration (the keywords of
+    """Plays BT episodes with :func:`play_episodes` for one env configuration (the keywords of
     ``microrts_env.parallel_env``: scenario, opponent (a scripted name), max_cycles, reward_weights,
     random_start, start_jitter, partial_obs)."""
 
@@ -184,41 +241,67 @@ class FusedEvaluator:
         self.agents = np.array([i for i, u in enumerate(self.scenario.units)
                                 if u.player == 0 and self.state.utt[units[i, L.U_TYPE], L.T_CAN_MOVE]],
                                dtype=np.int64)
-        self.n_enemy0 = sum(1 for u in self.scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
-        self.totals = np.zeros(T.N_COMPONENTS, dtype=np.float64)
+        self._zeros = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         n_units, n_agents = len(self.scenario.units), len(self.agents)
-        self._scratch = (np.zeros((n_agents, W_FIELDS), dtype=np.int64),
+        self._scratch = (np.zeros(N_WORDS, dtype=np.int64),
+                         np.zeros(T.N_COMPONENTS, dtype=np.float64),
+                         np.zeros((n_agents, W_FIELDS), dtype=np.int64),
                          np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
                          np.zeros(N_CONTEXT, dtype=np.int64),
                          np.zeros(n_units, dtype=np.int64),
                          np.zeros(n_units, dtype=np.int64),
                          np.zeros((n_units, T.N_COMPONENTS), dtype=np.float64),
-                         np.zeros(T.N_FEATURES, dtype=np.float32),
                          np.zeros((0, LOG_FIELDS), dtype=np.float64))
+
+    def play_many(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
+                  q0: np.ndarray | None = None, carry_q: bool = False, continue_q: bool = False) -> np.ndarray:
+        """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), episode k seeded
+        as ``BTController.play(env, seeds[k])`` seeds it (so the results are the same), in one compiled call
+        (one per episode with ``random_start``, whose start is drawn in Python). Each episode starts from the
+        Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), except that with ``carry_q`` episodes after the first
+        continue the table the one before ended with, and with ``continue_q`` the first continues ``self.q``;
+        ``self.q`` holds the table the last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total
+        reward, length (cycles), winner (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
+        compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
+        start = self._zeros if q0 is None else q0
+        if not continue_q:
+            self.q[:] = start
+        out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
+        if self.random_start:
+            for k, seed in enumerate(seeds):
+                np_random, _ = seeding.np_random(seed)
+                engine_seed = int(np_random.integers(2**63 - 1))
+                state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter),
+                                                seed=engine_seed, fog=self.fog)
+                words = words_of(engine_seed, seed)[None]
+                self._play(state.units, state.grid, state.glob, state, compiled, gate, words,
+                           carry_q or k == 0, start, out[k:k + 1])
+        else:
+            words = np.zeros((len(seeds), WORDS), dtype=np.int64)
+            for k, seed in enumerate(seeds):
+                words[k] = episode_words(seed)
+            units0, grid0, glob0 = self.state.initial
+            self._play(units0, grid0, glob0, self.state, compiled, gate, words, carry_q, start, out)
+        return out
+
+    def _play(self, units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, state: GameState,
+              compiled: np.ndarray, gate: GateConfig, words: np.ndarray, carry_q: bool, q0: np.ndarray,
+              out: np.ndarray) -> None:
+        s = state
+        play_episodes(units0, grid0, glob0, s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent,
+                      self.max_cycles, self.agents, self.weights, compiled, gate.params(), words, carry_q, q0, self.q,
+                      out, *self._scratch)
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int,
              reset_q: bool = True, q0: np.ndarray | None = None) -> EpisodeResult:
-        """One episode of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), seeded as
-        ``BTController.play(env, seed)`` seeds it (so the results are the same). With ``reset_q`` the episode starts
-        from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), else from the table the previous episode
-        ended with; ``self.q`` holds the table this one ended with."""
-        compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
-        np_random, _ = seeding.np_random(seed)
-        engine_seed = int(np_random.integers(2**63 - 1))
-        if self.random_start:
-            state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter), seed=engine_seed,
-                                            fog=self.fog)
-        else:
-            state = self.state
-            state.reset(engine_seed)
-        if reset_q:
-            self.q[:] = 0.0 if q0 is None else q0
-        s = state
-        f_base, total, length, winner = play_episode(
-            s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent, self.max_cycles, self.agents,
-            self.n_enemy0, len(self.agents), self.weights, compiled, gate.params(), seed_words([seed, 1]), self.q,
-            self.totals, *self._scratch)
-        sums = self.totals.tolist()
-        return EpisodeResult(float(f_base), float(total), dict(zip(T.COMPONENT_NAMES, sums)), int(length),
-                             int(winner))
+        """One episode of ``tree``, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the
+        same). With ``reset_q`` the episode starts from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None),
+        else from the table the previous episode ended with; ``self.q`` holds the table this one ended with."""
+        return episode_result(self.play_many(tree, gate, [seed], q0, continue_q=not reset_q)[0])
+
+
+def episode_result(row: np.ndarray) -> EpisodeResult:
+    """The :class:`EpisodeResult` of one row of :meth:`FusedEvaluator.play_many`."""
+    f_base, total, length, won, *components = row.tolist()
+    return EpisodeResult(f_base, total, dict(zip(T.COMPONENT_NAMES, components)), int(length), int(won))

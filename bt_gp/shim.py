@@ -12,6 +12,7 @@ unless ``carry_q`` keeps it across the episodes of one evaluation, or an episode
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
@@ -55,7 +56,11 @@ class GateConfig:
     fallback: str = "failure"
 
     def params(self) -> np.ndarray:
-        """The kernels' parameter vector (``gate.P_*`` indices)."""
+        """The kernels' parameter vector (``gate.P_*`` indices), built once per config: callers must not modify it."""
+        return self._params
+
+    @functools.cached_property
+    def _params(self) -> np.ndarray:
         p = np.zeros(N_PARAMS, dtype=np.float64)
         p[P_ENABLED] = self.enabled
         p[P_EPSILON] = self.epsilon

@@ -32,6 +32,11 @@ class GameState:
     def __post_init__(self) -> None:
         self._initial = (self.units.copy(), self.grid.copy(), self.glob.copy())
 
+    @property
+    def initial(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """(units, grid, glob) at time 0, what :meth:`reset` restores (shared arrays: do not modify them)."""
+        return self._initial
+
     def reset(self, seed: int | None = None) -> None:
         """Return to the initial state of the scenario (time 0) and reseed the engine's PRNG."""
         units, grid, glob = self._initial

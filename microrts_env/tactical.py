@@ -212,50 +212,26 @@ def snapshot_tick(units: np.ndarray, glob: np.ndarray, hp: np.ndarray, waiting: 
         waiting[u] = 1 if units[u, U_ALIVE] == 1 and units[u, U_A_TYPE] == A_NONE else 0
 
 
-@leaf_kernel
-def _enemies_alive(units: np.ndarray, glob: np.ndarray, p: int) -> int:
-    n = 0
-    for v in range(glob[G_N]):
-        if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
-            n += 1
-    return n
-
-
-@kernel
-def _formation(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int) -> bool:
-    """The Ranged is farther than the Heavy from the enemy closest to the Ranged (first alive Heavy/Ranged)."""
-    heavy = -1
-    ranged = -1
-    for v in range(glob[G_N]):
-        if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] == p:
-            if units[v, U_TYPE] == HEAVY and heavy < 0:
-                heavy = v
-            elif units[v, U_TYPE] == RANGED and ranged < 0:
-                ranged = v
-    if heavy < 0 or ranged < 0:
-        return False
-    e = closest_enemy(units, glob, utt, ranged, 0, False)
-    if e < 0:
-        return False
-    return manhattan(units, ranged, e) > manhattan(units, heavy, e)
-
-
 @kernel
 def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray, hp: np.ndarray,
                  waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray) -> None:
     """Weighted Table 2 components of the tick that just ran, for every unit of player ``p`` that was alive when
-    it started (``hp[u] > 0`` in the :func:`snapshot_tick` taken before ``cycle()``), into ``out[u, RC_*]``.
+    it started (``hp[u] > 0`` in the :func:`snapshot_tick` taken before ``cycle()``), into ``out[u, RC_*]`` (the
+    rows of ``p``'s units are rewritten, zeros for those not alive at the start; other rows are never written).
 
     Damage terms count hp actually removed (capped at the victim's remaining hp) by this tick's attacks; the kill
     bonus counts enemies destroyed this tick within Manhattan distance 3; spacing, formation and idle are scored
     only for units still alive; the idle penalty applies when the unit's order during the tick was a wait while
-    enemy units (buildings included) existed; time pressure counts the enemies alive after the tick.
+    enemy units (buildings included) existed; time pressure counts the enemies alive after the tick; formation:
+    the Ranged is farther than the Heavy from the enemy closest to the Ranged (``p``'s first alive Heavy and
+    Ranged).
     """
     n = glob[G_N]
-    team = 0
     for u in range(n):
-        for c in range(N_COMPONENTS):
-            out[u, c] = 0.0
+        if units[u, U_PLAYER] == p:
+            for c in range(N_COMPONENTS):
+                out[u, c] = 0.0
+    team = 0
     for k in range(glob[G_N_EVENTS]):
         a = events[k, E_BY]
         v = events[k, E_VICTIM]
@@ -263,22 +239,42 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: n
             dealt = min(events[k, E_DMG], events[k, E_HP_BEFORE])
             out[a, RC_LOCAL_DAMAGE] += dealt
             team += dealt
+    # one pass: enemies alive before / after the tick, whether one died, p's first alive Heavy and Ranged
     enemies_before = 0
+    enemies_now = 0
+    died = False
+    heavy = -1
+    ranged = -1
     for v in range(n):
-        if hp[v] > 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
-            enemies_before += 1
-    enemies_now = _enemies_alive(units, glob, p)
-    formation = _formation(units, glob, utt, p)
+        pv = units[v, U_PLAYER]
+        if pv < 0:
+            continue
+        if pv != p:
+            if hp[v] > 0:
+                enemies_before += 1
+                died = died or units[v, U_ALIVE] == 0
+            if units[v, U_ALIVE] == 1:
+                enemies_now += 1
+        elif units[v, U_ALIVE] == 1:
+            if units[v, U_TYPE] == HEAVY and heavy < 0:
+                heavy = v
+            elif units[v, U_TYPE] == RANGED and ranged < 0:
+                ranged = v
+    formation = False
+    if heavy >= 0 and ranged >= 0:
+        e = closest_enemy(units, glob, utt, ranged, 0, False)
+        formation = e >= 0 and manhattan(units, ranged, e) > manhattan(units, heavy, e)
     for u in range(n):
         if units[u, U_PLAYER] != p or hp[u] <= 0:
             continue
         out[u, RC_TEAM_DAMAGE] = team - out[u, RC_LOCAL_DAMAGE]
         out[u, RC_SELF_DAMAGE] = hp[u] - max(units[u, U_HP], 0)  # a dead unit's hp is <= 0
         kills = 0
-        for v in range(n):
-            if hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
-                if manhattan(units, u, v) <= KILL_RADIUS:
-                    kills += 1
+        if died:
+            for v in range(n):
+                if hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
+                    if manhattan(units, u, v) <= KILL_RADIUS:
+                        kills += 1
         out[u, RC_KILL] = kills
         out[u, RC_TIME_PRESSURE] = enemies_now
         if units[u, U_ALIVE] == 1:
