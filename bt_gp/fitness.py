@@ -9,6 +9,8 @@ from typing import Sequence
 
 import numpy as np
 
+from microrts_env.seedseq import derive_seed_kernel, entropy_values, new_scratch
+
 from .config import Config, EnvConfig
 from .fused import FusedEvaluator
 from .gate import N_KEYS, N_STATES
@@ -21,8 +23,13 @@ generation < ``HELDOUT_STREAM`` (``Config`` enforces it), so held-out episodes a
 
 
 def derive_seed(*parts: int) -> int:
-    """A 63-bit seed from integers (run seed, generation, index, ...) via ``numpy.random.SeedSequence``."""
-    return int(np.random.SeedSequence([int(p) for p in parts]).generate_state(1, np.uint64)[0] >> np.uint64(1))
+    """A 63-bit seed from integers (run seed, generation, index, ...) via ``numpy.random.SeedSequence`` (hashed by
+    ``microrts_env.seedseq.derive_seed_kernel`` when every part is in [0, 2**63), else by numpy itself)."""
+    ints = [int(p) for p in parts]
+    values = entropy_values(ints)
+    if values is not None:
+        return derive_seed_kernel(values, len(values), new_scratch())
+    return int(np.random.SeedSequence(ints).generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
 def heldout_seed(run_seed: int, k: int) -> int:

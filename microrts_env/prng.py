@@ -14,7 +14,8 @@ from typing import Sequence
 
 import numpy as np
 
-from ._jit import leaf_kernel
+from ._jit import kernel, leaf_kernel
+from .seedseq import entropy_values, generate_state_kernel, new_scratch
 
 N_WORDS = 4
 _M32 = 0xFFFFFFFF
@@ -22,11 +23,26 @@ _M32 = 0xFFFFFFFF
 
 def seed_words(seed: int | Sequence[int] | None) -> np.ndarray:
     """The four state words (int64 values in [0, 2**32)) for ``seed``: an int, a sequence of ints (hashed with
-    ``numpy.random.SeedSequence``, like ``default_rng``), or ``None`` for fresh OS entropy."""
+    ``numpy.random.SeedSequence``, like ``default_rng``), or ``None`` for fresh OS entropy. Ints in [0, 2**63)
+    are hashed by :func:`seed_words_kernel`, anything else by numpy itself (the same words, the same errors)."""
+    values = entropy_values(seed)
+    if values is not None:
+        words = np.empty(N_WORDS, dtype=np.int64)
+        seed_words_kernel(values, len(values), words, 0, new_scratch())
+        return words
     words = np.random.SeedSequence(seed).generate_state(N_WORDS, np.uint32).astype(np.int64)
     if not words.any():  # the all-zero state is xoshiro's one fixed point (probability 2**-128)
         words[0] = 1
     return words
+
+
+@kernel
+def seed_words_kernel(values: np.ndarray, n: int, out: np.ndarray, o: int, scratch: np.ndarray) -> None:
+    """``seed_words(list(values[:n]))`` into ``out[o:o+4]``, for ``values[:n]`` in [0, 2**63) and ``n`` at most
+    ``seedseq.MAX_VALUES`` (``scratch``: ``seedseq.new_scratch()``)."""
+    generate_state_kernel(values, n, N_WORDS, out, o, scratch)
+    if out[o] == 0 and out[o + 1] == 0 and out[o + 2] == 0 and out[o + 3] == 0:
+        out[o] = 1
 
 
 @leaf_kernel
