@@ -13,6 +13,7 @@ enabled = true          # the Q-learning gate (false + lam 0 = GP-only)
 from __future__ import annotations
 
 import dataclasses
+import functools
 import math
 import tomllib
 from dataclasses import dataclass, field
@@ -48,6 +49,11 @@ class EnvConfig:
     start_jitter: int = 2
     partial_obs: bool = False
     reward_weights: dict = field(default_factory=dict)
+
+    @functools.cached_property
+    def key(self) -> str:
+        """``repr(self)``, computed once: what per-process caches of evaluators are keyed by."""
+        return repr(self)
 
     def load_scenario(self) -> Any:
         """The ``microrts_env.Scenario`` of these settings (``utt`` applied)."""

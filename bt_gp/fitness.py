@@ -86,10 +86,10 @@ def _compiled(tree: str | Sequence[int]) -> np.ndarray:
 
 def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
     """A cached :class:`FusedEvaluator` per env configuration (built once per process)."""
-    key = repr(env)
-    if key not in _FUSED:
-        _FUSED[key] = FusedEvaluator(env.env_kwargs())
-    return _FUSED[key]
+    fused = _FUSED.get(env.key)
+    if fused is None:
+        fused = _FUSED[env.key] = FusedEvaluator(env.env_kwargs())
+    return fused
 
 
 def start_table(q0: Sequence[float] | np.ndarray) -> np.ndarray:
@@ -116,17 +116,18 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
     the result carries the table the last episode ended with (``Evaluation.q_table``)."""
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
-    rows, final = _play(tree, config, [derive_seed(seed, k) for k in range(played)], q0)
-    return _summary(rows * (config.episodes // played), config, _compiled(tree).shape[1], seed, final)
+    compiled = _compiled(tree)
+    rows, final = _play(compiled, config, [derive_seed(seed, k) for k in range(played)], q0)
+    return _summary(rows * (config.episodes // played), config, compiled.shape[1], seed, final)
 
 
-def _play(tree: str | Sequence[int], config: Config, seeds: list[int],
+def _play(compiled: np.ndarray, config: Config, seeds: list[int],
           q0: Sequence[float] | np.ndarray | None) -> tuple[list[list[float]], np.ndarray]:
     """(one row per episode: f_base, total reward, length, winner, then the components in ``COMPONENT_NAMES``
-    order, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of episodes of ``tree`` reset
-    with ``seeds``, from ``q0`` (``rl.carry_q``: only the first), on the path ``config.fused`` chooses."""
+    order, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of episodes of the compiled
+    tree reset with ``seeds``, from ``q0`` (``rl.carry_q``: only the first), on the path ``config.fused``
+    chooses."""
     gate = config.gate()
-    compiled = _compiled(tree)
     start = None if q0 is None else start_table(q0)
     if config.fused:
         fused = fused_evaluator(config.env)
@@ -143,9 +144,10 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     """The :class:`Evaluation` of episode ``rows`` (:func:`_play`'s) of a tree of ``size`` nodes: means over the
     rows, ``fitness = F_base + lam * shaped`` (minus the size penalty), the final Q-table if ``rl.inherit_q``."""
     n = len(rows)
-    f_base = sum(r[R_F_BASE] for r in rows) / n
-    total = sum(r[R_TOTAL] for r in rows) / n
-    components = {k: sum(r[4 + c] for r in rows) / n for c, k in enumerate(COMPONENT_NAMES)}
+    columns = list(zip(*rows))
+    f_base = sum(columns[R_F_BASE]) / n
+    total = sum(columns[R_TOTAL]) / n
+    components = {k: sum(columns[4 + c]) / n for c, k in enumerate(COMPONENT_NAMES)}
     shaped = total
     if config.total_reward == "per_tick":
         shaped = sum(r[R_TOTAL] / max(r[R_LENGTH], 1) for r in rows) / n
@@ -153,8 +155,8 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     if config.size_penalty:
         fitness -= config.size_penalty * size
     q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
-    return Evaluation(fitness, f_base, total, components, sum(r[R_LENGTH] for r in rows) / n,
-                      sum(r[R_WINNER] == 0 for r in rows) / n, seed, q_table)
+    return Evaluation(fitness, f_base, total, components, sum(columns[R_LENGTH]) / n,
+                      columns[R_WINNER].count(0) / n, seed, q_table)
 
 
 _DETERMINISTIC: dict[str, bool] = {}
@@ -164,10 +166,10 @@ def _deterministic(config: Config) -> bool:
     """``config.deterministic()``, cached per env configuration (it loads the scenario)."""
     if config.rl.enabled:
         return False
-    key = repr(config.env)
-    if key not in _DETERMINISTIC:
-        _DETERMINISTIC[key] = config.env.deterministic()
-    return _DETERMINISTIC[key]
+    deterministic = _DETERMINISTIC.get(config.env.key)
+    if deterministic is None:
+        deterministic = _DETERMINISTIC[config.env.key] = config.env.deterministic()
+    return deterministic
 
 
 def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int,
@@ -181,8 +183,9 @@ def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int
     if config.rl.inherit_q:
         return [evaluate_tree(tree, one, heldout_seed(run_seed, k), q0) for k in range(episodes)]
     seeds = [heldout_seed(run_seed, k) for k in range(1 if _deterministic(config) else episodes)]
-    rows, final = _play(tree, one, [derive_seed(s, 0) for s in seeds], q0)
-    size = _compiled(tree).shape[1]
+    compiled = _compiled(tree)
+    rows, final = _play(compiled, one, [derive_seed(s, 0) for s in seeds], q0)
+    size = compiled.shape[1]
     if len(rows) < episodes:
         first = _summary(rows, one, size, seeds[0], final)
         return [first] + [dataclasses.replace(first, seed=heldout_seed(run_seed, k)) for k in range(1, episodes)]

@@ -19,8 +19,9 @@ from microrts_env import tactical as T
 from microrts_env._jit import kernel
 from microrts_env.engine import cycle, next_event_time, winner
 from microrts_env.game import give_orders, policy_id
-from microrts_env.prng import N_WORDS, seed_words
+from microrts_env.prng import N_WORDS, seed_words, seed_words_kernel
 from microrts_env.scenario import Scenario
+from microrts_env.seedseq import engine_seed_kernel, new_scratch
 from microrts_env.state import GameState
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
@@ -203,17 +204,43 @@ def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, unit
             out[k, 4 + c] = totals[c]
 
 
-def episode_words(seed: int) -> np.ndarray:
-    """The PRNG words (the engine's 4, then the gate's 4) of the episode an env reset with ``seed`` plays, without
-    a random start: see :func:`words_of`."""
+@kernel
+def episode_words_kernel(seeds: np.ndarray, words: np.ndarray, values: np.ndarray, scratch: np.ndarray) -> None:
+    """``words[8 k : 8 k + 8]`` = :func:`episode_words` of ``seeds[k]`` (in [0, 2**63)) and its engine seed
+    (``words`` flat int64, ``values`` int64[2], ``scratch`` ``seedseq.new_scratch()``)."""
+    for k in range(seeds.shape[0]):
+        values[0] = engine_seed_kernel(seeds[k], scratch)
+        seed_words_kernel(values, 1, words, WORDS * k, scratch)
+        values[0] = seeds[k]
+        values[1] = 1
+        seed_words_kernel(values, 2, words, WORDS * k + N_WORDS, scratch)
+
+
+def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
+    """(the env's ``gymnasium.utils.seeding.np_random(seed)`` generator, the engine seed it draws first with
+    ``integers(2**63 - 1)``); a random start is drawn from the generator after that (``Scenario.jittered``)."""
     np_random, _ = seeding.np_random(seed)
-    return words_of(int(np_random.integers(2**63 - 1)), seed)
+    return np_random, int(np_random.integers(2**63 - 1))
 
 
-def words_of(engine_seed: int, seed: int) -> np.ndarray:
-    """int64[8]: ``seed_words(engine_seed)`` (the engine seed is the env's: the first ``integers(2**63 - 1)`` of
-    ``gymnasium.utils.seeding.np_random(seed)``) and the gate's ``seed_words([seed, 1])`` (``BTController.play``'s)."""
+def episode_words(engine_seed: int, seed: int) -> np.ndarray:
+    """int64[8], the PRNG words of the episode an env reset with ``seed`` plays: ``seed_words(engine_seed)``
+    (:func:`episode_rng`'s engine seed), then the gate's ``seed_words([seed, 1])`` (``BTController.play``'s)."""
     return np.concatenate([seed_words(engine_seed), seed_words([seed, 1])])
+
+
+def episodes_words(seeds: Sequence[int]) -> np.ndarray:
+    """int64[len(seeds), 8]: the :func:`episode_words` of episodes without a random start, in one compiled call
+    when every seed is an int in [0, 2**63) (the seeds ``derive_seed`` gives), else one by one through numpy (the
+    same words, numpy's errors)."""
+    words = np.empty((len(seeds), WORDS), dtype=np.int64)
+    if all(type(s) is int and 0 <= s < 2**63 for s in seeds):
+        episode_words_kernel(np.array(seeds, dtype=np.int64), words.reshape(-1), np.empty(2, dtype=np.int64),
+                             new_scratch())
+    else:
+        for k, seed in enumerate(seeds):
+            words[k] = episode_words(episode_rng(seed)[1], seed)
+    return words
 
 
 class FusedEvaluator:
@@ -270,17 +297,15 @@ class FusedEvaluator:
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         if self.random_start:
             for k, seed in enumerate(seeds):
-                np_random, _ = seeding.np_random(seed)
-                engine_seed = int(np_random.integers(2**63 - 1))
+                if k > 0 and not carry_q:
+                    self.q[:] = start
+                np_random, engine_seed = episode_rng(seed)
                 state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter),
                                                 seed=engine_seed, fog=self.fog)
-                words = words_of(engine_seed, seed)[None]
-                self._play(state.units, state.grid, state.glob, state, compiled, gate, words,
-                           carry_q or k == 0, start, out[k:k + 1])
+                self._play(state.units, state.grid, state.glob, state, compiled, gate,
+                           episode_words(engine_seed, seed)[None], carry_q, start, out[k:k + 1])
         else:
-            words = np.zeros((len(seeds), WORDS), dtype=np.int64)
-            for k, seed in enumerate(seeds):
-                words[k] = episode_words(seed)
+            words = episodes_words(seeds)
             units0, grid0, glob0 = self.state.initial
             self._play(units0, grid0, glob0, self.state, compiled, gate, words, carry_q, start, out)
         return out

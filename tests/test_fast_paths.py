@@ -1,0 +1,136 @@
+"""The throughput work changed no number: recorded evaluations of the code before it, the one-pass gate context
+against the observation's feature route, and k episodes in one compiled call against one env-API episode each."""
+
+from __future__ import annotations
+
+import json
+import random
+from pathlib import Path
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from test_properties import scenarios
+
+import bt_gp
+from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree, heldout_evaluations
+from bt_gp.fitness import derive_seed, heldout_seed
+from bt_gp.fused import FusedEvaluator, episode_result
+from bt_gp.gate import N_CONTEXT, context_from_features, unit_context
+from bt_gp.shim import BTController, make_env
+from microrts_env import Game, Scenario, UnitSpec
+from microrts_env import layout as L
+from microrts_env import tactical as T
+
+GOLDEN = Path(__file__).with_name("data") / "golden_evaluations.json"
+# the configurations the recorded evaluations were made with (by name, as the file records them)
+GOLDEN_CONFIGS = {
+    "gp_only": Config(lam=0.0, rl=GateConfig(enabled=False)),
+    "gp_rl": Config(lam=0.3),
+    "gp_rl_decider_k3_carry": Config(lam=0.3, episodes=3, rl=GateConfig(credit="decider", carry_q=True)),
+    "gp_rl_per_tick_k2": Config(lam=0.3, episodes=2, total_reward="per_tick"),
+    "v3_random_start_hold": Config(lam=0.3, episodes=2, env=EnvConfig(utt=3, random_start=True, opponent="hold",
+                                                                      max_cycles=800)),
+    "walls_focus_fog": Config(lam=0.3, env=EnvConfig(scenario="walls", opponent="focus", partial_obs=True,
+                                                     max_cycles=1500)),
+    "heavies_near_gp": Config(lam=0.0, episodes=3, rl=GateConfig(enabled=False),
+                              env=EnvConfig(scenario="heavies_near")),
+}
+
+
+def _plain(x: object) -> object:
+    return json.loads(json.dumps(x))
+
+
+def test_evaluations_recorded_before_the_throughput_work_are_unchanged():
+    """84 evaluations and 14 four-episode held-out re-plays (random and evolved trees; GP-only, GP+RL, other credit
+    readings, k episodes with a carried table, per-tick totals, v3 damage with random starts, fog on walls against
+    focus fire, heavies_near) recorded with the code of commit bbd517f, before seeding, contexts, rewards and
+    episodes moved into compiled calls: every field is equal, float for float."""
+    golden = json.loads(GOLDEN.read_text())
+    trees = golden["trees"]
+    for e in golden["evaluations"]:
+        e = dict(e)
+        config, tree = GOLDEN_CONFIGS[e.pop("config")], trees[e.pop("tree")]
+        assert _plain(evaluate_tree(tree, config, e["seed"]).to_dict()) == e
+    for h in golden["heldout"]:
+        got = heldout_evaluations(trees[h["tree"]], GOLDEN_CONFIGS[h["config"]], h["run_seed"], episodes=4)
+        assert _plain([x.to_dict() for x in got]) == h["episodes"]
+    assert len(golden["evaluations"]) == 84 and len(golden["heldout"]) == 14
+
+
+@settings(max_examples=80, deadline=None)
+@given(scenarios(), st.sampled_from(L.SCRIPTED_POLICIES), st.integers(0, 60), st.booleans(),
+       st.integers(0, 2**31 - 1))
+def test_unit_context_equals_the_feature_route(scenario, p1, cycles, fog, seed):
+    """After a random stretch of a random game (walls, buildings, busy, damaged and dead units; fog on or off),
+    every unit's one-pass context equals ``context_from_features`` of its observation's feature vector."""
+    game = Game(scenario, "rush", p1, max_cycles=cycles, seed=seed, fog=fog)
+    s = game.state
+    while not game.done:
+        game.give_orders()
+        game.cycle()
+    feat = np.zeros(T.N_FEATURES, dtype=np.float32)
+    expected = np.zeros(N_CONTEXT, dtype=np.int64)
+    got = np.zeros(N_CONTEXT, dtype=np.int64)
+    w, h = scenario.width, scenario.height
+    for u in range(len(scenario.units)):
+        T.unit_features(s.units, s.glob, s.utt, u, w, h, 4, 2, 3000, feat)
+        context_from_features(feat, w, h, expected)
+        unit_context(s.units, s.glob, s.utt, u, got)
+        assert got.tolist() == expected.tolist(), (u, s.units[u].tolist())
+
+
+def test_hp_buckets_at_the_thresholds():
+    """Hand-worked: a Heavy (full hp 8 in the v2 table) at 2 hp is below 0.33 (0.25), 3 hp is not (0.375, bucket
+    1), 5 hp is below 0.66 (0.625, bucket 1), 6 hp is bucket 2 (0.75); the bucket is the state's top digit."""
+
+    for hp, bucket in ((2, 0), (3, 1), (5, 1), (6, 2)):
+        scenario = Scenario(8, 8, (UnitSpec(0, "Heavy", 0, 0, hp=hp), UnitSpec(1, "Light", 7, 7)), (), 2, 1)
+        s = Game(scenario, "idle", "idle").state
+        ctx = np.zeros(N_CONTEXT, dtype=np.int64)
+        unit_context(s.units, s.glob, s.utt, 0, ctx)
+        assert ctx[0] // 24 == bucket, hp  # state = (((b_hp * 2 + detected) * 2 + in_range) * 3 + b_ally) * 2 + b
+
+
+def _random_trees(n: int, seed: int) -> list[str]:
+    random.seed(seed)
+    return [str(ind) for ind in bt_gp.toolbox().population(n)]
+
+
+@pytest.mark.parametrize("env", [{}, {"scenario": "walls", "opponent": "focus", "partial_obs": True,
+                                      "max_cycles": 1200},
+                                 {"utt": 3, "random_start": True, "max_cycles": 800}],
+                         ids=["default", "walls-focus-fog", "v3-random-start"])
+@pytest.mark.parametrize("carry_q", [False, True])
+def test_k_episodes_in_one_call_equal_env_api_episodes(env, carry_q):
+    """``play_many`` over five seeds equals five env-API episodes of ``BTController`` (the Q-table zeroed before
+    each, or carried from one to the next), and leaves the table the last one ended with."""
+    kwargs = EnvConfig(**env).env_kwargs()
+    fused = FusedEvaluator(kwargs)
+    gate = GateConfig(epsilon=0.2, carry_q=carry_q)
+    seeds = [derive_seed(3, k) for k in range(5)]
+    for tree in _random_trees(4, seed=len(env)):
+        rows = fused.play_many(tree, gate, seeds, carry_q=carry_q)
+        controller, api_env = BTController(tree, gate), make_env(kwargs)
+        for k, seed in enumerate(seeds):
+            a = controller.play(api_env, seed)  # a new controller starts from zeros; carry_q keeps its table
+            b = episode_result(rows[k])
+            assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == \
+                (a.f_base, a.total_reward, a.components, a.length, a.winner)
+        assert (fused.q == controller.q).all()
+
+
+def test_heldout_episodes_in_one_call_equal_one_evaluation_each():
+    """``heldout_evaluations`` plays all its episodes in one call; episode k is exactly the public one-episode
+    ``evaluate_tree(tree, config, heldout_seed(run_seed, k))``."""
+    config = Config(lam=0.3, env=EnvConfig(max_cycles=1000))
+    for tree in _random_trees(3, seed=4):
+        got = heldout_evaluations(tree, config, 11, episodes=6)
+        assert got == [evaluate_tree(tree, config, heldout_seed(11, k)) for k in range(6)]
+
+
+def test_play_many_of_no_seeds_is_empty():
+    fused = FusedEvaluator({})
+    assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + T.N_COMPONENTS)
