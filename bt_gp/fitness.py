@@ -9,28 +9,18 @@ from typing import Sequence
 
 import numpy as np
 
-from microrts_env.seedseq import derive_seed_kernel, entropy_values, new_scratch
 from microrts_env.tactical import COMPONENT_NAMES
 
 from .config import Config, EnvConfig
-from .fused import R_F_BASE, R_LENGTH, R_TOTAL, R_WINNER, FusedEvaluator
+from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_TOTAL, R_WINNER, FusedEvaluator
 from .gate import N_KEYS, N_STATES
 from .nodes import compile_tree, to_string
+from .seeds import derive_seed
 from .shim import BTController, make_env
 
 HELDOUT_STREAM = 0x7E57_5EED
 """The tag of the held-out stream: evolution seeds come from ``derive_seed(run seed, generation, index)`` with
 generation < ``HELDOUT_STREAM`` (``Config`` enforces it), so held-out episodes are never episodes evolution saw."""
-
-
-def derive_seed(*parts: int) -> int:
-    """A 63-bit seed from integers (run seed, generation, index, ...) via ``numpy.random.SeedSequence`` (hashed by
-    ``microrts_env.seedseq.derive_seed_kernel`` when every part is in [0, 2**63), else by numpy itself)."""
-    ints = [int(p) for p in parts]
-    values = entropy_values(ints)
-    if values is not None:
-        return derive_seed_kernel(values, len(values), new_scratch())
-    return int(np.random.SeedSequence(ints).generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
 def heldout_seed(run_seed: int, k: int) -> int:
@@ -117,26 +107,27 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
     compiled = _compiled(tree)
-    rows, final = _play(compiled, config, [derive_seed(seed, k) for k in range(played)], q0)
+    rows, final = _play(compiled, config, [seed], played, q0)
     return _summary(rows * (config.episodes // played), config, compiled.shape[1], seed, final)
 
 
-def _play(compiled: np.ndarray, config: Config, seeds: list[int],
+def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes: int,
           q0: Sequence[float] | np.ndarray | None) -> tuple[list[list[float]], np.ndarray]:
     """(one row per episode: f_base, total reward, length, winner, then the components in ``COMPONENT_NAMES``
-    order, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of episodes of the compiled
-    tree reset with ``seeds``, from ``q0`` (``rl.carry_q``: only the first), on the path ``config.fused``
-    chooses."""
+    order, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of ``episodes`` episodes of
+    the compiled tree for each evaluation seed ``s`` (reset with ``derive_seed(s, i)``), each evaluation from
+    ``q0`` (``rl.carry_q``: only its first episode), on the path ``config.fused`` chooses."""
     gate = config.gate()
     start = None if q0 is None else start_table(q0)
     if config.fused:
         fused = fused_evaluator(config.env)
-        rows = fused.play_many(compiled, gate, seeds, start, carry_q=gate.carry_q).tolist()
+        rows = fused.play_evaluations(compiled, gate, eval_seeds, episodes, start, carry_q=gate.carry_q).tolist()
         return rows, fused.q
     controller = BTController(to_string(compiled[0].tolist()), gate)
     env = make_env(config.env.env_kwargs())
-    results = [controller.play(env, s, q0=start if (k == 0 or not gate.carry_q) else None)
-               for k, s in enumerate(seeds)]
+    first = np.zeros((N_STATES, N_KEYS)) if start is None else start
+    results = [controller.play(env, derive_seed(s, k), q0=first if (k == 0 or not gate.carry_q) else None)
+               for s in eval_seeds for k in range(episodes)]
     return [[r.f_base, r.total_reward, r.length, r.winner, *r.components.values()] for r in results], controller.q
 
 
@@ -144,10 +135,8 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     """The :class:`Evaluation` of episode ``rows`` (:func:`_play`'s) of a tree of ``size`` nodes: means over the
     rows, ``fitness = F_base + lam * shaped`` (minus the size penalty), the final Q-table if ``rl.inherit_q``."""
     n = len(rows)
-    columns = list(zip(*rows))
-    f_base = sum(columns[R_F_BASE]) / n
-    total = sum(columns[R_TOTAL]) / n
-    components = {k: sum(columns[4 + c]) / n for c, k in enumerate(COMPONENT_NAMES)}
+    means = [sum(column) / n for column in zip(*rows)]
+    f_base, total = means[R_F_BASE], means[R_TOTAL]
     shaped = total
     if config.total_reward == "per_tick":
         shaped = sum(r[R_TOTAL] / max(r[R_LENGTH], 1) for r in rows) / n
@@ -155,8 +144,8 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     if config.size_penalty:
         fitness -= config.size_penalty * size
     q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
-    return Evaluation(fitness, f_base, total, components, sum(columns[R_LENGTH]) / n,
-                      columns[R_WINNER].count(0) / n, seed, q_table)
+    return Evaluation(fitness, f_base, total, dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:])), means[R_LENGTH],
+                      [r[R_WINNER] for r in rows].count(0) / n, seed, q_table)
 
 
 _DETERMINISTIC: dict[str, bool] = {}
@@ -184,7 +173,7 @@ def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int
         return [evaluate_tree(tree, one, heldout_seed(run_seed, k), q0) for k in range(episodes)]
     seeds = [heldout_seed(run_seed, k) for k in range(1 if _deterministic(config) else episodes)]
     compiled = _compiled(tree)
-    rows, final = _play(compiled, one, [derive_seed(s, 0) for s in seeds], q0)
+    rows, final = _play(compiled, one, seeds, 1, q0)
     size = compiled.shape[1]
     if len(rows) < episodes:
         first = _summary(rows, one, size, seeds[0], final)

@@ -16,37 +16,61 @@ from gymnasium.utils import seeding
 
 from microrts_env import layout as L
 from microrts_env import tactical as T
-from microrts_env._jit import kernel
+from microrts_env._jit import kernel, leaf_kernel
 from microrts_env.engine import cycle, next_event_time, winner
 from microrts_env.game import give_orders, policy_id
 from microrts_env.prng import N_WORDS, seed_words, seed_words_kernel
 from microrts_env.scenario import Scenario
-from microrts_env.seedseq import engine_seed_kernel, new_scratch
+from microrts_env.seedseq import derive_seed_kernel, engine_seed_kernel, new_scratch
 from microrts_env.state import GameState
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
                    td_update_keys, tick, unit_context)
 from .nodes import compile_tree
+from .seeds import derive_seed
 from .shim import EpisodeResult, GateConfig
 
-W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_FRESH = range(5)  # columns of play_episode's ``work``
+W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_EPOCH = range(5)  # columns of play_episode's ``work``
 W_FIELDS = 5
+
+
+@leaf_kernel
+def _agent_context(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, i: int, epoch: int,
+                   work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray) -> None:
+    """``ctx`` = the context of agent ``i`` (unit ``u``) now. A context depends on positions, hit points and
+    living units alone, except ``CX_IDLE``: if ``ctxs[i]`` was computed in this ``epoch`` (no move or attack since)
+    it is reused with ``CX_IDLE`` refreshed, else ``gate.unit_context`` computes it (and ``ctxs[i]`` keeps it)."""
+    if work[i, W_EPOCH] == epoch:
+        for f in range(N_CONTEXT):
+            ctx[f] = ctxs[i, f]
+        ctx[CX_IDLE] = 1 if units[u, L.U_A_TYPE] == L.A_IDLE else 0
+        return
+    unit_context(units, glob, utt, u, ctx)
+    for f in range(N_CONTEXT):
+        ctxs[i, f] = ctx[f]
+    work[i, W_EPOCH] = epoch
 
 
 @kernel
 def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
                  events: np.ndarray, opponent: int, max_cycles: int, agents: np.ndarray, weights: np.ndarray,
                  tree: np.ndarray, p: np.ndarray, gate_rng: np.ndarray, q: np.ndarray, totals: np.ndarray,
-                 work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray, hp: np.ndarray, waiting: np.ndarray,
-                 comps: np.ndarray, no_log: np.ndarray) -> tuple:
+                 work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray, rewards: np.ndarray, hp: np.ndarray,
+                 waiting: np.ndarray, comps: np.ndarray, no_log: np.ndarray) -> tuple:
     """Play one episode from the state given (time 0) to its end with gate parameters ``p``
     (``GateConfig.params()``); component sums go to ``totals``. Returns (f_base, total_reward, cycles, winner).
 
+    The shim's loop (every live agent's idle unit ticks the tree; the env steps; every agent is rewarded and its
+    credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that
+    moved and hit nobody are reused (an *epoch* counts the cycles that changed a unit), a unit's reward is summed
+    only when a TD update needs it, and stretches in which nobody can act are jumped over with their (constant)
+    reward added tick by tick.
+
     Scratch (overwritten, so the kernel allocates nothing): ``work`` int64[n_agents, W_FIELDS] per-agent loop
-    state, ``ctxs`` int64[n_agents, N_CONTEXT] (agent i's context as of the last cycle), ``ctx`` int64[N_CONTEXT]
-    (the context being built), ``hp`` / ``waiting`` int64[n_units] (``tactical.snapshot_tick``), ``comps``
-    float64[n_units, N_COMPONENTS] (``tactical.tick_rewards``), ``no_log`` a zero-row decision log
-    (``gate.tick``)."""
+    state, ``ctxs`` int64[n_agents, N_CONTEXT] (agent i's context as of epoch ``work[i, W_EPOCH]``), ``ctx``
+    int64[N_CONTEXT] (the context in hand), ``rewards`` float64[n_agents], ``hp`` / ``waiting``
+    int64[n_units] (``tactical.snapshot_tick``), ``comps`` float64[n_units, N_COMPONENTS]
+    (``tactical.tick_rewards``), ``no_log`` a zero-row decision log (``gate.tick``)."""
     gate = p[P_ENABLED] != 0.0
     alpha = p[P_ALPHA]
     gamma = p[P_GAMMA]
@@ -57,24 +81,21 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
         work[i, W_ACTION] = -1
         work[i, W_PREV_STATE] = 0
         work[i, W_PREV_KEYS] = 0
-        work[i, W_FRESH] = 0
+        work[i, W_EPOCH] = -1
     for c in range(T.N_COMPONENTS):
         totals[c] = 0.0
     over = False
+    epoch = 0  # cycles so far that moved a unit or executed an attack
+    rewards_epoch = -1  # the epoch comps was last computed from scratch in
     remaining = n_agents
     while remaining > 0:
         for i in range(n_agents):  # every live agent's unit decides (the shim's loop over env.agents)
             work[i, W_ACTION] = -1
-            if work[i, W_ACTIVE] == 0:
-                continue
             u = agents[i]
-            if work[i, W_FRESH] == 1:
-                for f in range(N_CONTEXT):
-                    ctx[f] = ctxs[i, f]
-            elif units[u, L.U_A_TYPE] == L.A_IDLE or (gate and work[i, W_PREV_KEYS] != 0):
-                unit_context(units, glob, utt, u, ctx)
-            else:  # busy, and no TD update needs its state: the shim computes a context that nothing uses
-                continue
+            tracked = gate and work[i, W_PREV_KEYS] != 0
+            if work[i, W_ACTIVE] == 0 or not (units[u, L.U_A_TYPE] == L.A_IDLE or tracked):
+                continue  # busy, and no TD update needs its state: the shim computes a context that nothing uses
+            _agent_context(units, glob, utt, u, i, epoch, work, ctxs, ctx)
             if ctx[CX_IDLE] == 1:
                 a, mask, _ = tick(tree, ctx, q, p, gate_rng, no_log)
                 work[i, W_PREV_KEYS] = mask
@@ -89,16 +110,22 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             end = min(t_next - 1, max_cycles)
             T.snapshot_tick(units, glob, hp, waiting)
             glob[L.G_N_EVENTS] = 0
-            T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
+            if rewards_epoch == epoch:
+                T.still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
+            else:
+                T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
+                rewards_epoch = epoch
+            for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
+                rewards[i] = T.unit_reward(comps, agents[i]) if gate and work[i, W_PREV_KEYS] != 0 else 0.0
             for _ in range(end - t):
                 for i in range(n_agents):
                     if work[i, W_ACTIVE] == 1:
-                        r = T.unit_reward(comps, agents[i])
+                        u = agents[i]
                         for c in range(T.N_COMPONENTS):
-                            totals[c] += comps[agents[i], c]
-                        s_prev = work[i, W_PREV_STATE]
+                            totals[c] += comps[u, c]
                         if gate and work[i, W_PREV_KEYS] != 0:
-                            td_update_keys(q, s_prev, work[i, W_PREV_KEYS], r, s_prev, alpha, gamma, False)
+                            s_prev = work[i, W_PREV_STATE]
+                            td_update_keys(q, s_prev, work[i, W_PREV_KEYS], rewards[i], s_prev, alpha, gamma, False)
             glob[L.G_TIME] = end
             if end >= max_cycles:
                 break
@@ -114,27 +141,28 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent)
         T.snapshot_tick(units, glob, hp, waiting)
         over = cycle(units, grid, glob, utt, events)
-        T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
+        if glob[L.G_N_MOVES] > 0 or glob[L.G_N_EVENTS] > 0:
+            epoch += 1
+        if rewards_epoch == epoch:
+            T.still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
+        else:
+            T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
+            rewards_epoch = epoch
         truncated = (not over) and glob[L.G_TIME] >= max_cycles
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 0:
                 continue
             u = agents[i]
-            r = T.unit_reward(comps, u)
             for c in range(T.N_COMPONENTS):
                 totals[c] += comps[u, c]
-            work[i, W_FRESH] = 0
-            tracked = gate and work[i, W_PREV_KEYS] != 0  # a TD update is due
-            alive = units[u, L.U_ALIVE] == 1
-            if alive and not over and (tracked or units[u, L.U_A_TYPE] == L.A_IDLE):
-                unit_context(units, glob, utt, u, ctx)
-                for f in range(N_CONTEXT):
-                    ctxs[i, f] = ctx[f]
-                work[i, W_FRESH] = 1
-                if tracked:
-                    td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, ctx[CX_STATE], alpha, gamma,
-                                   False)
-            elif tracked:  # the unit died or the game is over: a terminal update, no bootstrap
+            if not (gate and work[i, W_PREV_KEYS] != 0):  # no TD update is due
+                continue
+            r = T.unit_reward(comps, u)
+            if units[u, L.U_ALIVE] == 1 and not over:
+                _agent_context(units, glob, utt, u, i, epoch, work, ctxs, ctx)
+                td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, ctx[CX_STATE], alpha, gamma,
+                               False)
+            else:  # the unit died or the game is over: a terminal update, no bootstrap
                 td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, alpha, gamma, True)
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
@@ -155,8 +183,8 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
     return float(f_base), total, glob[L.G_TIME], winner(units, glob)
 
 
-R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER = range(4)  # columns of play_episodes' results, then the components
-R_FIELDS = 4 + T.N_COMPONENTS
+R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
+R_FIELDS = R_COMPONENTS + T.N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order
 WORDS = 2 * N_WORDS  # an episode's PRNG words: the engine's, then the gate's
 
 
@@ -172,15 +200,17 @@ def _copy_rows(src: np.ndarray, dst: np.ndarray) -> None:
 def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, units: np.ndarray, grid: np.ndarray,
                   glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, events: np.ndarray, opponent: int,
                   max_cycles: int, agents: np.ndarray, weights: np.ndarray, tree: np.ndarray, p: np.ndarray,
-                  words: np.ndarray, carry_q: bool, q0: np.ndarray, q: np.ndarray, out: np.ndarray,
+                  words: np.ndarray, share: int, keep_first: bool, q0: np.ndarray, q: np.ndarray, out: np.ndarray,
                   gate_rng: np.ndarray, totals: np.ndarray, work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray,
-                  hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray, no_log: np.ndarray) -> None:
+                  rewards: np.ndarray, hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray,
+                  no_log: np.ndarray) -> None:
     """Play ``words.shape[0]`` episodes of one tree in one call. Episode k starts from the state ``units0`` /
     ``grid0`` / ``glob0`` (copied into ``units`` / ``grid`` / ``glob``; they may be the same arrays) with the
-    engine's PRNG words ``words[k, 0:4]`` and the gate's ``words[k, 4:8]``, and from the Q-table ``q0`` (episode
-    0 from whatever ``q`` holds: the caller sets it; with ``carry_q`` every episode continues the table the one
-    before ended with). Row k of ``out`` gets (f_base, total reward, length in cycles, winner, the component
-    sums in ``COMPONENT_NAMES`` order). Scratch as :func:`play_episode`'s (``gate_rng`` int64[4])."""
+    engine's PRNG words ``words[k, 0:4]`` and the gate's ``words[k, 4:8]``. Runs of ``share`` consecutive
+    episodes share a Q-table: the first of each run starts from ``q0`` (episode 0 from whatever ``q`` holds if
+    ``keep_first``), the others continue the table the one before ended with. Row k of ``out`` gets (f_base,
+    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order). Scratch as
+    :func:`play_episode`'s (``gate_rng`` int64[4])."""
     for k in range(words.shape[0]):
         _copy_rows(units0, units)
         _copy_rows(grid0, grid)
@@ -189,31 +219,50 @@ def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, unit
         for j in range(N_WORDS):
             glob[L.G_RNG + j] = words[k, j]
             gate_rng[j] = words[k, N_WORDS + j]
-        if k > 0 and not carry_q:
+        if k % share == 0 and not (k == 0 and keep_first):
             for s in range(q.shape[0]):
                 for a in range(q.shape[1]):
                     q[s, a] = q0[s, a]
         f_base, total, length, won = play_episode(units, grid, glob, utt, pa, events, opponent, max_cycles, agents,
-                                                  weights, tree, p, gate_rng, q, totals, work, ctxs, ctx, hp,
-                                                  waiting, comps, no_log)
+                                                  weights, tree, p, gate_rng, q, totals, work, ctxs, ctx, rewards,
+                                                  hp, waiting, comps, no_log)
         out[k, R_F_BASE] = f_base
         out[k, R_TOTAL] = total
         out[k, R_LENGTH] = length
         out[k, R_WINNER] = won
         for c in range(T.N_COMPONENTS):
-            out[k, 4 + c] = totals[c]
+            out[k, R_COMPONENTS + c] = totals[c]
+
+
+@leaf_kernel
+def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scratch: np.ndarray) -> None:
+    """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+8]`` (``values`` int64[2])."""
+    values[0] = engine_seed_kernel(seed, scratch)
+    seed_words_kernel(values, 1, words, o, scratch)
+    values[0] = seed
+    values[1] = 1
+    seed_words_kernel(values, 2, words, o + N_WORDS, scratch)
 
 
 @kernel
 def episode_words_kernel(seeds: np.ndarray, words: np.ndarray, values: np.ndarray, scratch: np.ndarray) -> None:
-    """``words[8 k : 8 k + 8]`` = :func:`episode_words` of ``seeds[k]`` (in [0, 2**63)) and its engine seed
+    """``words[8 k : 8 k + 8]`` = :func:`episode_words` of ``seeds[k]`` (each in [0, 2**63)) and its engine seed
     (``words`` flat int64, ``values`` int64[2], ``scratch`` ``seedseq.new_scratch()``)."""
     for k in range(seeds.shape[0]):
-        values[0] = engine_seed_kernel(seeds[k], scratch)
-        seed_words_kernel(values, 1, words, WORDS * k, scratch)
-        values[0] = seeds[k]
-        values[1] = 1
-        seed_words_kernel(values, 2, words, WORDS * k + N_WORDS, scratch)
+        _episode_words(seeds[k], words, WORDS * k, values, scratch)
+
+
+@kernel
+def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.ndarray, values: np.ndarray,
+                            scratch: np.ndarray) -> None:
+    """:func:`episode_words_kernel` of the episodes of evaluations: episode i of evaluation seed ``eval_seeds[j]``
+    (each in [0, 2**63)) is reset with ``derive_seed(eval_seeds[j], i)``; its words go to row ``j * episodes + i``
+    of the flat ``words``."""
+    for j in range(eval_seeds.shape[0]):
+        for i in range(episodes):
+            values[0] = eval_seeds[j]
+            values[1] = i
+            _episode_words(derive_seed_kernel(values, 2, scratch), words, WORDS * (j * episodes + i), values, scratch)
 
 
 def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
@@ -234,13 +283,24 @@ def episodes_words(seeds: Sequence[int]) -> np.ndarray:
     when every seed is an int in [0, 2**63) (the seeds ``derive_seed`` gives), else one by one through numpy (the
     same words, numpy's errors)."""
     words = np.empty((len(seeds), WORDS), dtype=np.int64)
-    if all(type(s) is int and 0 <= s < 2**63 for s in seeds):
+    if _compiled_seeds(seeds):
         episode_words_kernel(np.array(seeds, dtype=np.int64), words.reshape(-1), np.empty(2, dtype=np.int64),
                              new_scratch())
     else:
         for k, seed in enumerate(seeds):
             words[k] = episode_words(episode_rng(seed)[1], seed)
     return words
+
+
+def _compiled_seeds(seeds: Sequence[int]) -> bool:
+    """Whether the seeding kernels take every seed: ints in [0, 2**63), the seeds ``derive_seed`` gives."""
+    return all(type(s) is int and 0 <= s < 2**63 for s in seeds)
+
+
+def evaluation_seeds(eval_seeds: Sequence[int], episodes: int) -> list[int]:
+    """The reset seeds of ``episodes`` episodes of each evaluation seed: ``derive_seed(s, i)``, evaluation by
+    evaluation (``bt_gp.evaluate_tree``'s episodes)."""
+    return [derive_seed(s, i) for s in eval_seeds for i in range(episodes)]
 
 
 class FusedEvaluator:
@@ -276,6 +336,7 @@ class FusedEvaluator:
                          np.zeros((n_agents, W_FIELDS), dtype=np.int64),
                          np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
                          np.zeros(N_CONTEXT, dtype=np.int64),
+                         np.zeros(n_agents, dtype=np.float64),
                          np.zeros(n_units, dtype=np.int64),
                          np.zeros(n_units, dtype=np.int64),
                          np.zeros((n_units, T.N_COMPONENTS), dtype=np.float64),
@@ -290,33 +351,54 @@ class FusedEvaluator:
         continue the table the one before ended with, and with ``continue_q`` the first continues ``self.q``;
         ``self.q`` holds the table the last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total
         reward, length (cycles), winner (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
+        words = None if self.random_start else episodes_words(seeds)
+        return self._run(tree, gate, seeds, words, max(len(seeds), 1) if carry_q else 1, continue_q, q0)
+
+    def play_evaluations(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig,
+                         eval_seeds: Sequence[int], episodes: int, q0: np.ndarray | None = None,
+                         carry_q: bool = False) -> np.ndarray:
+        """The ``episodes`` episodes of each evaluation seed ``s`` (reset with ``derive_seed(s, i)``, as
+        ``bt_gp.evaluate_tree(tree, config, s)`` plays them), seeds derived in the compiled call that plays them:
+        :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (zeros if None); with
+        ``carry_q`` its later episodes continue its table."""
+        if self.random_start or not _compiled_seeds(eval_seeds):
+            seeds = evaluation_seeds(eval_seeds, episodes)
+            words = None if self.random_start else episodes_words(seeds)
+        else:
+            words = np.empty((len(eval_seeds) * episodes, WORDS), dtype=np.int64)
+            evaluation_words_kernel(np.array(eval_seeds, dtype=np.int64), episodes, words.reshape(-1),
+                                    np.empty(2, dtype=np.int64), new_scratch())
+            seeds = range(len(words))  # the words stand for them
+        return self._run(tree, gate, seeds, words, episodes if carry_q else 1, False, q0)
+
+    def _run(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
+             words: np.ndarray | None, share: int, keep_first: bool, q0: np.ndarray | None) -> np.ndarray:
+        """The episodes of ``seeds`` (their ``words``; None: random starts, drawn here per seed), Q-tables shared
+        by runs of ``share`` episodes (:func:`play_episodes`)."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         start = self._zeros if q0 is None else q0
-        if not continue_q:
-            self.q[:] = start
+        params = gate.params()
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
-        if self.random_start:
-            for k, seed in enumerate(seeds):
-                if k > 0 and not carry_q:
-                    self.q[:] = start
-                np_random, engine_seed = episode_rng(seed)
-                state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter),
-                                                seed=engine_seed, fog=self.fog)
-                self._play(state.units, state.grid, state.glob, state, compiled, gate,
-                           episode_words(engine_seed, seed)[None], carry_q, start, out[k:k + 1])
-        else:
-            words = episodes_words(seeds)
+        if words is not None:
             units0, grid0, glob0 = self.state.initial
-            self._play(units0, grid0, glob0, self.state, compiled, gate, words, carry_q, start, out)
+            self._play(units0, grid0, glob0, self.state, compiled, params, words, share, keep_first, start, out)
+            return out
+        for k, seed in enumerate(seeds):
+            np_random, engine_seed = episode_rng(seed)
+            state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter), seed=engine_seed,
+                                            fog=self.fog)
+            self._play(state.units, state.grid, state.glob, state, compiled, params,
+                       episode_words(engine_seed, seed)[None], 1, keep_first or k % share != 0, start,
+                       out[k:k + 1])
         return out
 
     def _play(self, units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, state: GameState,
-              compiled: np.ndarray, gate: GateConfig, words: np.ndarray, carry_q: bool, q0: np.ndarray,
-              out: np.ndarray) -> None:
+              compiled: np.ndarray, params: np.ndarray, words: np.ndarray, share: int, keep_first: bool,
+              q0: np.ndarray, out: np.ndarray) -> None:
         s = state
         play_episodes(units0, grid0, glob0, s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent,
-                      self.max_cycles, self.agents, self.weights, compiled, gate.params(), words, carry_q, q0, self.q,
-                      out, *self._scratch)
+                      self.max_cycles, self.agents, self.weights, compiled, params, words, share, keep_first, q0,
+                      self.q, out, *self._scratch)
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int,
              reset_q: bool = True, q0: np.ndarray | None = None) -> EpisodeResult:

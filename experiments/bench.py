@@ -11,7 +11,9 @@ through the env API, and ``eval_gp_fused_per_s`` / ``eval_gprl_fused_per_s`` on 
 and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the wall time of one generation
 (N 100, GP+RL, fused) with the default process backend; ``eval_gprl_evolved_cycles_per_s`` /
 ``eval_gp_evolved_cycles_per_s`` game cycles/s of evaluations on the evolved trees of ``bench_workload.json``
-(one core), to set beside ``engine_cycles_per_s``.
+(one core) and ``eval_gprl_evolved_vs_engine`` / ``eval_gp_evolved_vs_engine`` their ratio to
+``engine_cycles_per_s``: these three are measured interleaved (alternating 0.1 s slices), so that they see the same
+machine.
 
 With ``--microrts-jar PATH`` (default: the ``MICRORTS_JAR`` environment variable), the real Java MicroRTS engine plays
 the same game (``experiments/java/MicroRTSBench.java``: LightRush vs LightRush, a JIT warm-up first):
@@ -30,24 +32,43 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from typing import Callable
 
 import numpy as np
 
 from microrts_env import Game, Scenario
 
 
-def engine_rate(seconds: float) -> tuple[float, float]:
-    """(games/s, cycles/s) of the default scenario rush vs rush, replaying from reset for ``seconds``."""
+def engine_game() -> Callable[[], tuple[int, int]]:
+    """A runner of the default scenario rush vs rush (replayed from reset with a new seed each call, one compiled
+    call per game): each call plays a game and returns (games, cycles) = (1, its length)."""
     game = Game(Scenario.default(), "rush", "rush", max_cycles=3000, seed=0)
     game.run()  # compile / warm up
-    games = cycles = 0
-    start = time.perf_counter()
-    while time.perf_counter() - start < seconds:
-        game.reset(seed=games).run()
-        games += 1
-        cycles += game.state.time
-    elapsed = time.perf_counter() - start
-    return games / elapsed, cycles / elapsed
+    count = iter(range(1 << 62))
+
+    def play() -> tuple[int, int]:
+        game.reset(seed=next(count)).run()
+        return 1, int(game.state.time)
+
+    return play
+
+
+def interleaved_rates(runners: dict[str, Callable[[], tuple[int, int]]], seconds: float,
+                      slice_s: float = 0.1) -> dict[str, tuple[float, float]]:
+    """``{name: (items/s, cycles/s)}`` of each runner (a call plays some items and returns (items, game cycles)),
+    measured in alternating slices of ``slice_s`` seconds for ``seconds`` each, so that every figure sees the same
+    machine: their ratios hold on a noisy machine better than figures measured one after another."""
+    done = {name: [0, 0, 0.0] for name in runners}
+    for _ in range(max(1, round(seconds / slice_s))):
+        for name, run in runners.items():
+            tally = done[name]
+            start = time.perf_counter()
+            while time.perf_counter() - start < slice_s:
+                items, cycles = run()
+                tally[0] += items
+                tally[1] += cycles
+            tally[2] += time.perf_counter() - start
+    return {name: (items / t, cycles / t) for name, (items, cycles, t) in done.items()}
 
 
 JAVA_BENCH = Path(__file__).with_name("java") / "MicroRTSBench.java"
@@ -139,25 +160,26 @@ def eval_rate(trees: list[str], gate: bool, backend: str, fused: bool) -> tuple[
 EVOLVED_WORKLOAD = Path(__file__).with_name("bench_workload.json")
 
 
-def evolved_rate(gate: bool, seconds: float) -> float:
-    """Game cycles/s of ``bt_gp.evaluate_tree`` (one core, fused path, one episode per call, fresh seeds) on the
-    evolved workload shipped with the bench (``bench_workload.json``: the best trees of a recorded paper campaign),
-    GP+RL (the paper's gate and lambda) or GP-only: the per-cycle cost of BT ticking, the gate, features and
-    rewards on trees evolution actually produces, to compare with ``engine_cycles_per_s``."""
+def evolved_evaluations(gate: bool) -> Callable[[], tuple[int, int]]:
+    """A runner of ``bt_gp.evaluate_tree`` (one core, fused path, one episode per call, a fresh seed each call) on
+    the evolved workload shipped with the bench (``bench_workload.json``: the best trees of a recorded paper
+    campaign, sent as node codes as the evolution jobs are), GP+RL (the paper's gate and lambda) or GP-only: each
+    call returns (1, the episode's cycles). Beside ``engine_game``, the per-cycle cost of BT ticking, the gate,
+    contexts, rewards and the per-call Python on trees evolution actually produces."""
     from bt_gp import Config, GateConfig, evaluate_tree
 
     from bt_gp.nodes import parse
 
-    # node codes, as the evolution driver sends its jobs
     trees = [parse(t) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]
     config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate))
     evaluate_tree(trees[0], config, 0)  # compile / warm up
-    cycles = calls = 0
-    start = time.perf_counter()
-    while time.perf_counter() - start < seconds:
-        cycles += evaluate_tree(trees[calls % len(trees)], config, 1 + calls).length
-        calls += 1
-    return cycles / (time.perf_counter() - start)
+    count = iter(range(1, 1 << 62))
+
+    def evaluate() -> tuple[int, int]:
+        k = next(count)
+        return 1, int(evaluate_tree(trees[k % len(trees)], config, k).length)
+
+    return evaluate
 
 
 def _emit(name: str, value: float, unit: str) -> None:
@@ -173,7 +195,11 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--engine-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     seconds = 1.0 if args.quick else 5.0
-    games, cycles = engine_rate(seconds)
+    runners = {"engine": engine_game()}
+    if not args.engine_only:
+        runners.update(gprl=evolved_evaluations(True), gp=evolved_evaluations(False))
+    rates = interleaved_rates(runners, seconds)
+    games, cycles = rates["engine"]
     _emit("engine_games_per_s", games, "games/s")
     _emit("engine_cycles_per_s", cycles, "cycles/s")
     if args.microrts_jar:
@@ -187,9 +213,10 @@ def main(argv: list[str] | None = None) -> int:
         _emit("engine_speedup_vs_java", games / java["games_per_s"], "x")
     if args.engine_only:
         return 0
+    for label in ("gprl", "gp"):
+        _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
+        _emit(f"eval_{label}_evolved_vs_engine", rates[label][1] / cycles, "x")
     _emit("env_steps_per_s", env_rate(seconds), "steps/s")
-    for gate, label in ((True, "gprl"), (False, "gp")):
-        _emit(f"eval_{label}_evolved_cycles_per_s", evolved_rate(gate, seconds), "cycles/s")
     trees = initial_trees(20 if args.quick else 100)
     backends = ["serial", "process"] + (["ray"] if args.ray else [])
     for path, fused, pool in (("fused", True, trees * (1 if args.quick else 5)), ("api", False, trees)):

@@ -13,8 +13,8 @@ from ._jit import kernel, leaf_kernel
 from .layout import (AA_ATTACK, AA_MOVE_NEAR, AA_NONE, A_ATTACK, A_IDLE, A_MOVE, A_NONE, DX, DY, E_ATTACKER_ALIVE,
                      E_BY, E_DMG, E_HP_AFTER, E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER,
                      G_CANCELLED, G_CONFLICT, G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS,
-                     G_ILLEGAL, G_KILLS, G_N, G_N_EVENTS, G_PA_N, G_RNG, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER,
-                     GR_TERRAIN, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME,
+                     G_ILLEGAL, G_KILLS, G_N, G_N_EVENTS, G_N_MOVES, G_PA_N, G_RNG, G_SEQ, G_TIME, G_W, GR_OCC,
+                     GR_ORDER, GR_TERRAIN, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME,
                      T_CAN_ATTACK, T_CAN_MOVE, T_MAX_DMG, T_MIN_DMG, T_MOVE_TIME, T_RANGE, U_A_PARAM, U_A_SEQ,
                      U_A_START, U_A_TYPE, U_A_X, U_A_Y, U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON,
                      U_I_TIME, U_I_TYPE, U_I_X, U_I_Y, U_PLAYER, U_TYPE, U_X, U_Y)
@@ -277,12 +277,14 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
                 j -= 1
             grid[GR_ORDER, j] = u
             n_ready += 1
+    moves = 0
     for k in range(n_ready):
         u = grid[GR_ORDER, k]
         atype = units[u, U_A_TYPE]
         units[u, U_A_TYPE] = A_IDLE
         if atype == A_MOVE:
             if units[u, U_ALIVE] == 1:
+                moves += 1
                 w = glob[G_W]
                 grid[GR_OCC, units[u, U_X] + units[u, U_Y] * w] = -1
                 units[u, U_X] += DX[units[u, U_A_PARAM]]
@@ -290,6 +292,7 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
                 grid[GR_OCC, units[u, U_X] + units[u, U_Y] * w] = u
         elif atype == A_ATTACK:
             _execute_attack(units, grid, glob, utt, events, u, units[u, U_A_X], units[u, U_A_Y])
+    glob[G_N_MOVES] = moves
     return game_over(units, glob)
 
 

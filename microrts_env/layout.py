@@ -86,7 +86,8 @@ G_CANCELLED = 26  # orders cancelled by a same-cycle conflict
 G_ILLEGAL = 28  # orders replaced by issueSafe because they were not executable
 G_FOG = 30  # 1: player 0's queries (targets, features) see only enemies within its units' sight radii
 G_RNG = 31  # [31, 35): the engine's xoshiro128** words (microrts_env.prng): v3 damage, CANCEL_RANDOM
-G_FIELDS = 35
+G_N_MOVES = 35  # moves executed by the last cycle (with G_N_EVENTS, its attacks: 0 and 0 = it changed no unit)
+G_FIELDS = 36
 
 # ---- PlayerAction entries ---------------------------------------------------------------------------------------
 PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)

@@ -290,6 +290,36 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: n
             out[u, c] *= weights[c]
 
 
+@kernel
+def still_tick_rewards(units: np.ndarray, glob: np.ndarray, hp: np.ndarray, waiting: np.ndarray, p: int,
+                       weights: np.ndarray, out: np.ndarray) -> None:
+    """:func:`tick_rewards` of a tick that changed no unit (its cycle executed no move and no attack, or it was
+    a skipped quiet tick), given ``out`` as the previous :func:`tick_rewards` or :func:`still_tick_rewards`
+    left it on these same positions, hit points and living units. Spacing and formation depend on those alone
+    and are kept; damage, kills and self-damage are zero; time pressure and idle are recomputed. The result is
+    :func:`tick_rewards`'s, bit for bit (the tests check it); the fused path calls it for most ticks."""
+    n = glob[G_N]
+    enemies_before = 0
+    enemies_now = 0
+    for v in range(n):
+        if units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
+            if hp[v] > 0:
+                enemies_before += 1
+            if units[v, U_ALIVE] == 1:
+                enemies_now += 1
+    for u in range(n):
+        if units[u, U_PLAYER] != p:
+            continue
+        if hp[u] <= 0:
+            for c in range(N_COMPONENTS):
+                out[u, c] = 0.0
+            continue
+        for c in (RC_LOCAL_DAMAGE, RC_TEAM_DAMAGE, RC_SELF_DAMAGE, RC_KILL):
+            out[u, c] = 0.0 * weights[c]
+        out[u, RC_TIME_PRESSURE] = enemies_now * weights[RC_TIME_PRESSURE]
+        out[u, RC_IDLE] = (1.0 if waiting[u] == 1 and enemies_before > 0 else 0.0) * weights[RC_IDLE]
+
+
 @leaf_kernel
 def unit_reward(components: np.ndarray, u: int) -> float:
     """The reward of unit ``u``: its weighted components summed in ``COMPONENT_NAMES`` order (left to right, so

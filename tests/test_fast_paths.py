@@ -134,3 +134,36 @@ def test_heldout_episodes_in_one_call_equal_one_evaluation_each():
 def test_play_many_of_no_seeds_is_empty():
     fused = FusedEvaluator({})
     assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + T.N_COMPONENTS)
+
+
+@settings(max_examples=60, deadline=None)
+@given(scenarios(), st.sampled_from(L.SCRIPTED_POLICIES), st.integers(0, 2**31 - 1))
+def test_still_ticks_are_tick_rewards_and_moves_are_counted(scenario, p1, seed):
+    """In random games: a cycle counts a move (``G_N_MOVES``) exactly when some unit's cell changed; and after every
+    cycle that moved and hit nobody, ``still_tick_rewards`` on the previous tick's components gives exactly what
+    ``tick_rewards`` computes from scratch."""
+    game = Game(scenario, "rush", p1, max_cycles=150, seed=seed)
+    s = game.state
+    n = len(scenario.units)
+    weights = np.array([T.DEFAULT_REWARD_WEIGHTS[k] for k in T.COMPONENT_NAMES])
+    hp, waiting = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
+    comps = np.zeros((n, T.N_COMPONENTS))
+    still = 0
+    fresh = False  # comps holds a tick of the current positions (none before the first)
+    while not game.done:
+        game.give_orders()
+        cells = s.units[:, [L.U_X, L.U_Y]].copy()
+        T.snapshot_tick(s.units, s.glob, hp, waiting)
+        game.cycle()
+        moved = bool((s.units[:, [L.U_X, L.U_Y]] != cells).any())
+        assert moved == (s.glob[L.G_N_MOVES] > 0)
+        if fresh and not moved and s.glob[L.G_N_EVENTS] == 0:
+            kept = comps.copy()
+            T.still_tick_rewards(s.units, s.glob, hp, waiting, 0, weights, kept)
+            T.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
+            assert kept.tobytes() == comps.tobytes()  # bit for bit, signed zeros included
+            still += 1
+        else:
+            T.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
+        fresh = True
+    assert still > 0 or s.time < 150
