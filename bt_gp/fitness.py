@@ -128,14 +128,16 @@ def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes:
     first = np.zeros((N_STATES, N_KEYS)) if start is None else start
     results = [controller.play(env, derive_seed(s, k), q0=first if (k == 0 or not gate.carry_q) else None)
                for s in eval_seeds for k in range(episodes)]
-    return [[r.f_base, r.total_reward, r.length, r.winner, *r.components.values()] for r in results], controller.q
+    rows = [[r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values()] for r in results]
+    return rows, controller.q
 
 
 def _summary(rows: list[list[float]], config: Config, size: int, seed: int, final: np.ndarray) -> Evaluation:
     """The :class:`Evaluation` of episode ``rows`` (:func:`_play`'s) of a tree of ``size`` nodes: means over the
     rows, ``fitness = F_base + lam * shaped`` (minus the size penalty), the final Q-table if ``rl.inherit_q``."""
     n = len(rows)
-    means = [sum(column) / n for column in zip(*rows)]
+    # one episode is its own mean (rows hold no -0.0, which sum() would turn into 0.0)
+    means = rows[0] if n == 1 else [sum(column) / n for column in zip(*rows)]
     f_base, total = means[R_F_BASE], means[R_TOTAL]
     shaped = total
     if config.total_reward == "per_tick":

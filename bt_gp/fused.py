@@ -196,44 +196,6 @@ def _copy_rows(src: np.ndarray, dst: np.ndarray) -> None:
             dst[i, j] = src[i, j]
 
 
-@kernel
-def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, units: np.ndarray, grid: np.ndarray,
-                  glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, events: np.ndarray, opponent: int,
-                  max_cycles: int, agents: np.ndarray, weights: np.ndarray, tree: np.ndarray, p: np.ndarray,
-                  words: np.ndarray, share: int, keep_first: bool, q0: np.ndarray, q: np.ndarray, out: np.ndarray,
-                  gate_rng: np.ndarray, totals: np.ndarray, work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray,
-                  rewards: np.ndarray, hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray,
-                  no_log: np.ndarray) -> None:
-    """Play ``words.shape[0]`` episodes of one tree in one call. Episode k starts from the state ``units0`` /
-    ``grid0`` / ``glob0`` (copied into ``units`` / ``grid`` / ``glob``; they may be the same arrays) with the
-    engine's PRNG words ``words[k, 0:4]`` and the gate's ``words[k, 4:8]``. Runs of ``share`` consecutive
-    episodes share a Q-table: the first of each run starts from ``q0`` (episode 0 from whatever ``q`` holds if
-    ``keep_first``), the others continue the table the one before ended with. Row k of ``out`` gets (f_base,
-    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order). Scratch as
-    :func:`play_episode`'s (``gate_rng`` int64[4])."""
-    for k in range(words.shape[0]):
-        _copy_rows(units0, units)
-        _copy_rows(grid0, grid)
-        for f in range(glob0.shape[0]):
-            glob[f] = glob0[f]
-        for j in range(N_WORDS):
-            glob[L.G_RNG + j] = words[k, j]
-            gate_rng[j] = words[k, N_WORDS + j]
-        if k % share == 0 and not (k == 0 and keep_first):
-            for s in range(q.shape[0]):
-                for a in range(q.shape[1]):
-                    q[s, a] = q0[s, a]
-        f_base, total, length, won = play_episode(units, grid, glob, utt, pa, events, opponent, max_cycles, agents,
-                                                  weights, tree, p, gate_rng, q, totals, work, ctxs, ctx, rewards,
-                                                  hp, waiting, comps, no_log)
-        out[k, R_F_BASE] = f_base
-        out[k, R_TOTAL] = total
-        out[k, R_LENGTH] = length
-        out[k, R_WINNER] = won
-        for c in range(T.N_COMPONENTS):
-            out[k, R_COMPONENTS + c] = totals[c]
-
-
 @leaf_kernel
 def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scratch: np.ndarray) -> None:
     """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+8]`` (``values`` int64[2])."""
@@ -265,6 +227,50 @@ def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.nda
             _episode_words(derive_seed_kernel(values, 2, scratch), words, WORDS * (j * episodes + i), values, scratch)
 
 
+@kernel
+def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, units: np.ndarray, grid: np.ndarray,
+                  glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, events: np.ndarray, opponent: int,
+                  max_cycles: int, agents: np.ndarray, weights: np.ndarray, tree: np.ndarray, p: np.ndarray,
+                  words: np.ndarray, eval_seeds: np.ndarray, episodes: int, share: int, keep_first: bool,
+                  q0: np.ndarray, q: np.ndarray, out: np.ndarray, values: np.ndarray, seed_scratch: np.ndarray,
+                  gate_rng: np.ndarray, totals: np.ndarray, work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray,
+                  rewards: np.ndarray, hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray,
+                  no_log: np.ndarray) -> None:
+    """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from the state ``units0`` /
+    ``grid0`` / ``glob0`` (copied into ``units`` / ``grid`` / ``glob``; they may be the same arrays) with the
+    engine's PRNG words ``words[8 k : 8 k + 4]`` and the gate's ``words[8 k + 4 : 8 k + 8]`` (flat int64). With
+    ``episodes > 0`` the words are derived here first: episode k is episode ``k % episodes`` of the evaluation
+    seeded ``eval_seeds[k // episodes]`` (:func:`evaluation_words_kernel`; ``values`` int64[2], ``seed_scratch``
+    ``seedseq.new_scratch()``); else ``words`` holds them. Runs of ``share`` consecutive
+    episodes share a Q-table: the first of each run starts from ``q0`` (episode 0 from whatever ``q`` holds if
+    ``keep_first``), the others continue the table the one before ended with. Row k of ``out`` gets (f_base,
+    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order). Scratch as
+    :func:`play_episode`'s (``gate_rng`` int64[4])."""
+    if episodes > 0:
+        evaluation_words_kernel(eval_seeds, episodes, words, values, seed_scratch)
+    for k in range(out.shape[0]):
+        _copy_rows(units0, units)
+        _copy_rows(grid0, grid)
+        for f in range(glob0.shape[0]):
+            glob[f] = glob0[f]
+        for j in range(N_WORDS):
+            glob[L.G_RNG + j] = words[WORDS * k + j]
+            gate_rng[j] = words[WORDS * k + N_WORDS + j]
+        if k % share == 0 and not (k == 0 and keep_first):
+            for s in range(q.shape[0]):
+                for a in range(q.shape[1]):
+                    q[s, a] = q0[s, a]
+        f_base, total, length, won = play_episode(units, grid, glob, utt, pa, events, opponent, max_cycles, agents,
+                                                  weights, tree, p, gate_rng, q, totals, work, ctxs, ctx, rewards,
+                                                  hp, waiting, comps, no_log)
+        out[k, R_F_BASE] = f_base
+        out[k, R_TOTAL] = total
+        out[k, R_LENGTH] = length
+        out[k, R_WINNER] = won
+        for c in range(T.N_COMPONENTS):
+            out[k, R_COMPONENTS + c] = totals[c]
+
+
 def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
     """(the env's ``gymnasium.utils.seeding.np_random(seed)`` generator, the engine seed it draws first with
     ``integers(2**63 - 1)``); a random start is drawn from the generator after that (``Scenario.jittered``)."""
@@ -278,23 +284,22 @@ def episode_words(engine_seed: int, seed: int) -> np.ndarray:
     return np.concatenate([seed_words(engine_seed), seed_words([seed, 1])])
 
 
-def episodes_words(seeds: Sequence[int]) -> np.ndarray:
-    """int64[len(seeds), 8]: the :func:`episode_words` of episodes without a random start, in one compiled call
-    when every seed is an int in [0, 2**63) (the seeds ``derive_seed`` gives), else one by one through numpy (the
-    same words, numpy's errors)."""
-    words = np.empty((len(seeds), WORDS), dtype=np.int64)
-    if _compiled_seeds(seeds):
-        episode_words_kernel(np.array(seeds, dtype=np.int64), words.reshape(-1), np.empty(2, dtype=np.int64),
-                             new_scratch())
-    else:
-        for k, seed in enumerate(seeds):
-            words[k] = episode_words(episode_rng(seed)[1], seed)
-    return words
-
-
 def _compiled_seeds(seeds: Sequence[int]) -> bool:
     """Whether the seeding kernels take every seed: ints in [0, 2**63), the seeds ``derive_seed`` gives."""
     return all(type(s) is int and 0 <= s < 2**63 for s in seeds)
+
+
+def episodes_words(seeds: Sequence[int]) -> np.ndarray:
+    """int64[8 len(seeds)], flat: the :func:`episode_words` of episodes without a random start, one after the
+    other, in one compiled call when every seed is an int in [0, 2**63) (the seeds ``derive_seed`` gives), else
+    one by one through numpy (the same words, numpy's errors)."""
+    words = np.empty(len(seeds) * WORDS, dtype=np.int64)
+    if _compiled_seeds(seeds):
+        episode_words_kernel(np.array(seeds, dtype=np.int64), words, np.empty(2, dtype=np.int64), new_scratch())
+    else:
+        for k, seed in enumerate(seeds):
+            words[WORDS * k:WORDS * (k + 1)] = episode_words(episode_rng(seed)[1], seed)
+    return words
 
 
 def evaluation_seeds(eval_seeds: Sequence[int], episodes: int) -> list[int]:
@@ -330,6 +335,9 @@ class FusedEvaluator:
                                dtype=np.int64)
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._zeros = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
+        self._no_seeds = np.zeros(0, dtype=np.int64)
+        self._values = np.zeros(2, dtype=np.int64)
+        self._seed_scratch = new_scratch()
         n_units, n_agents = len(self.scenario.units), len(self.agents)
         self._scratch = (np.zeros(N_WORDS, dtype=np.int64),
                          np.zeros(T.N_COMPONENTS, dtype=np.float64),
@@ -361,44 +369,45 @@ class FusedEvaluator:
         ``bt_gp.evaluate_tree(tree, config, s)`` plays them), seeds derived in the compiled call that plays them:
         :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (zeros if None); with
         ``carry_q`` its later episodes continue its table."""
+        share = episodes if carry_q else 1
         if self.random_start or not _compiled_seeds(eval_seeds):
             seeds = evaluation_seeds(eval_seeds, episodes)
-            words = None if self.random_start else episodes_words(seeds)
-        else:
-            words = np.empty((len(eval_seeds) * episodes, WORDS), dtype=np.int64)
-            evaluation_words_kernel(np.array(eval_seeds, dtype=np.int64), episodes, words.reshape(-1),
-                                    np.empty(2, dtype=np.int64), new_scratch())
-            seeds = range(len(words))  # the words stand for them
-        return self._run(tree, gate, seeds, words, episodes if carry_q else 1, False, q0)
+            return self._run(tree, gate, seeds, None if self.random_start else episodes_words(seeds), share, False,
+                             q0)
+        n = len(eval_seeds) * episodes
+        return self._run(tree, gate, range(n), np.empty(n * WORDS, dtype=np.int64), share, False, q0,
+                         np.array(eval_seeds, dtype=np.int64), episodes)
 
     def _run(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
-             words: np.ndarray | None, share: int, keep_first: bool, q0: np.ndarray | None) -> np.ndarray:
-        """The episodes of ``seeds`` (their ``words``; None: random starts, drawn here per seed), Q-tables shared
-        by runs of ``share`` episodes (:func:`play_episodes`)."""
+             words: np.ndarray | None, share: int, keep_first: bool, q0: np.ndarray | None,
+             eval_seeds: np.ndarray | None = None, episodes: int = 0) -> np.ndarray:
+        """The episodes of ``seeds`` (their flat ``words``, or with ``episodes`` the evaluation seeds to derive them
+        from, :func:`play_episodes`; None: random starts, drawn here per seed), Q-tables shared by runs of
+        ``share`` episodes."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         start = self._zeros if q0 is None else q0
         params = gate.params()
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         if words is not None:
             units0, grid0, glob0 = self.state.initial
-            self._play(units0, grid0, glob0, self.state, compiled, params, words, share, keep_first, start, out)
+            self._play(units0, grid0, glob0, self.state, compiled, params, words, share, keep_first, start, out,
+                       self._no_seeds if eval_seeds is None else eval_seeds, episodes)
             return out
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
             state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter), seed=engine_seed,
                                             fog=self.fog)
-            self._play(state.units, state.grid, state.glob, state, compiled, params,
-                       episode_words(engine_seed, seed)[None], 1, keep_first or k % share != 0, start,
-                       out[k:k + 1])
+            self._play(state.units, state.grid, state.glob, state, compiled, params, episode_words(engine_seed, seed),
+                       1, keep_first or k % share != 0, start, out[k:k + 1], self._no_seeds, 0)
         return out
 
     def _play(self, units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, state: GameState,
               compiled: np.ndarray, params: np.ndarray, words: np.ndarray, share: int, keep_first: bool,
-              q0: np.ndarray, out: np.ndarray) -> None:
+              q0: np.ndarray, out: np.ndarray, eval_seeds: np.ndarray, episodes: int) -> None:
         s = state
         play_episodes(units0, grid0, glob0, s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent,
-                      self.max_cycles, self.agents, self.weights, compiled, params, words, share, keep_first, q0,
-                      self.q, out, *self._scratch)
+                      self.max_cycles, self.agents, self.weights, compiled, params, words, eval_seeds, episodes, share,
+                      keep_first, q0, self.q, out, self._values, self._seed_scratch, *self._scratch)
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int,
              reset_q: bool = True, q0: np.ndarray | None = None) -> EpisodeResult:

@@ -131,6 +131,16 @@ def test_heldout_episodes_in_one_call_equal_one_evaluation_each():
         assert got == [evaluate_tree(tree, config, heldout_seed(11, k)) for k in range(6)]
 
 
+def test_both_paths_write_the_same_log_text():
+    """An evaluation's logged form (``to_dict`` as JSON, what generations.jsonl holds) is the same text on the fused
+    path and through the env API, one episode or several (lengths are floats on both)."""
+    for tree in _random_trees(3, seed=9):
+        for episodes in (1, 2):
+            c = Config(lam=0.3, episodes=episodes, env=EnvConfig(max_cycles=600))
+            fused, api = (json.dumps(evaluate_tree(tree, c.replace(fused=f), 4).to_dict()) for f in (True, False))
+            assert fused == api
+
+
 def test_play_many_of_no_seeds_is_empty():
     fused = FusedEvaluator({})
     assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + T.N_COMPONENTS)
