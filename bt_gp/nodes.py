@@ -19,6 +19,8 @@ from typing import Sequence
 
 import numpy as np
 
+from microrts_env._jit import kernel
+
 ACE, ACB, MTCA, IDLE, CFE, CFA, CFB, SEL2, SEL3, SEQ2, SEQ3 = range(11)
 NAMES = ("ACE", "ACB", "MTCA", "IDLE", "CFE", "CFA", "CFB", "Selector2", "Selector3", "Sequence2", "Sequence3")
 ARITY = (0, 0, 0, 0, 0, 0, 0, 2, 3, 2, 3)
@@ -109,32 +111,48 @@ def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
     codes in prefix order, row 1 the index just past each node's subtree (so a control node's children start at
     ``i + 1`` and follow each other via row 1); rows 2-5 are the scratch stack of ``gate.tick`` (kept in the tree so
     that ticking allocates nothing). A code list that is not exactly one tree raises BTSyntaxError."""
-    codes = parse(tree) if isinstance(tree, str) else _checked_codes(tree)
-    ends = [0] * len(codes)
-    stack: list[int] = []  # ends of the subtrees to the right, the nearest on top
-    for i in range(len(codes) - 1, -1, -1):
-        code = codes[i]
+    codes = np.array(parse(tree), dtype=np.int64) if isinstance(tree, str) else _checked_codes(tree)
+    out = np.zeros((6, len(codes)), dtype=np.int64)
+    out[0] = codes
+    bad = _subtree_ends(codes, out, np.empty(len(codes), dtype=np.int64))
+    if bad >= 0:
+        raise BTSyntaxError(f"node {bad} ({NAMES[codes[bad]]}) lacks children in the code list {codes.tolist()}")
+    if bad == _NOT_ONE_TREE:
+        raise BTSyntaxError(f"the code list {codes.tolist()} is not exactly one tree")
+    return out
+
+
+_NOT_ONE_TREE = -2
+
+
+@kernel
+def _subtree_ends(codes: np.ndarray, out: np.ndarray, stack: np.ndarray) -> int:
+    """``out[1, i]`` = the index just past node i's subtree, for valid node ``codes`` in prefix order (``stack``
+    int64[len(codes)] scratch); returns -1, or the index of the rightmost node that lacks children, or
+    ``_NOT_ONE_TREE`` when the codes are several trees or none."""
+    sp = 0  # stack[:sp]: ends of the subtrees to the right, the nearest on top
+    for i in range(codes.shape[0] - 1, -1, -1):
+        arity = ARITY[codes[i]]
+        if sp < arity:
+            return i
         end = i + 1
-        if len(stack) < ARITY[code]:
-            raise BTSyntaxError(f"node {i} ({NAMES[code]}) lacks children in the code list {codes}")
-        for _ in range(ARITY[code]):
-            end = stack.pop()  # the last child's subtree ends where this node's does
-        ends[i] = end
-        stack.append(end)
-    if len(stack) != 1:
-        raise BTSyntaxError(f"the code list {codes} is not exactly one tree")
-    zeros = [0] * len(codes)
-    return np.array([codes, ends, zeros, zeros, zeros, zeros], dtype=np.int64)
+        for _ in range(arity):  # the last child's subtree ends where this node's does
+            sp -= 1
+            end = stack[sp]
+        out[1, i] = end
+        stack[sp] = end
+        sp += 1
+    return -1 if sp == 1 else _NOT_ONE_TREE
 
 
-def _checked_codes(codes: Sequence[int]) -> list[int]:
-    """``codes`` as a list of Python ints, or BTSyntaxError unless it is a flat sequence of node codes."""
+def _checked_codes(codes: Sequence[int]) -> np.ndarray:
+    """``codes`` as an int64 array, or BTSyntaxError unless it is a flat sequence of node codes."""
     arr = np.asarray(codes)
     if arr.size == 0:
-        return []
+        return np.zeros(0, dtype=np.int64)
     if arr.ndim != 1 or arr.dtype.kind not in "iu" or arr.min() < 0 or arr.max() >= len(NAMES):
         raise BTSyntaxError(f"{codes!r} is not a list of node codes (integers 0-{len(NAMES) - 1})")
-    return arr.tolist()
+    return arr.astype(np.int64)
 
 
 def to_string(codes: list[int]) -> str:
