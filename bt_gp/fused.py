@@ -21,7 +21,7 @@ from microrts_env.engine import cycle, next_event_time, winner
 from microrts_env.game import give_orders, policy_id
 from microrts_env.prng import N_WORDS, seed_words, seed_words_kernel
 from microrts_env.scenario import Scenario
-from microrts_env.seedseq import derive_seed_kernel, engine_seed_kernel, new_scratch
+from microrts_env.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
 from microrts_env.state import GameState
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
@@ -285,8 +285,8 @@ def episode_words(engine_seed: int, seed: int) -> np.ndarray:
 
 
 def _compiled_seeds(seeds: Sequence[int]) -> bool:
-    """Whether the seeding kernels take every seed: ints in [0, 2**63), the seeds ``derive_seed`` gives."""
-    return all(type(s) is int and 0 <= s < 2**63 for s in seeds)
+    """Whether the seeding kernels take every seed (``seedseq.kernel_int``: the seeds ``derive_seed`` gives)."""
+    return all(kernel_int(s) for s in seeds)
 
 
 def episodes_words(seeds: Sequence[int]) -> np.ndarray:

@@ -24,6 +24,7 @@ right after our engine figures; the bench fails if the Java game does not end at
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import os
 import shutil
@@ -44,7 +45,7 @@ def engine_game() -> Callable[[], tuple[int, int]]:
     call per game): each call plays a game and returns (games, cycles) = (1, its length)."""
     game = Game(Scenario.default(), "rush", "rush", max_cycles=3000, seed=0)
     game.run()  # compile / warm up
-    count = iter(range(1 << 62))
+    count = itertools.count()
 
     def play() -> tuple[int, int]:
         game.reset(seed=next(count)).run()
@@ -173,7 +174,7 @@ def evolved_evaluations(gate: bool) -> Callable[[], tuple[int, int]]:
     trees = [parse(t) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]
     config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate))
     evaluate_tree(trees[0], config, 0)  # compile / warm up
-    count = iter(range(1, 1 << 62))
+    count = itertools.count(1)
 
     def evaluate() -> tuple[int, int]:
         k = next(count)

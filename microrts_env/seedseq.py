@@ -59,6 +59,11 @@ def new_scratch() -> np.ndarray:
     return np.empty(SCRATCH_WORDS, dtype=np.int64)
 
 
+def kernel_int(value: Any) -> bool:
+    """Whether the kernels take ``value`` as one entropy value or seed: an exact ``int`` in [0, 2**63)."""
+    return type(value) is int and 0 <= value < _2_63
+
+
 def entropy_values(seed: Any) -> np.ndarray | None:
     """``seed`` as the kernels' int64 entropy array when they hash it exactly as ``numpy.random.SeedSequence(seed)``
     does: an ``int`` in [0, 2**63), or a list or tuple of at most ``MAX_VALUES`` such ints. Anything else (None,
@@ -67,9 +72,8 @@ def entropy_values(seed: Any) -> np.ndarray | None:
         seed = (seed,)
     elif type(seed) not in (list, tuple) or len(seed) > MAX_VALUES:
         return None
-    for v in seed:
-        if type(v) is not int or not 0 <= v < _2_63:
-            return None
+    if not all(kernel_int(v) for v in seed):
+        return None
     return np.array(seed, dtype=np.int64)
 
 
