@@ -20,9 +20,9 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-from microrts_env import layout as L
-from microrts_env.scenario import CONFLICT_POLICIES
-from microrts_env.tactical import COMPONENT_NAMES
+from microrts_env.engine import layout as L
+from microrts_env.engine.scenario import CONFLICT_POLICIES
+from microrts_env.envs.rewards import COMPONENT_NAMES
 
 from .gate import CREDITS, FALLBACKS, THRESHOLDS
 from .shim import GateConfig

@@ -9,7 +9,7 @@ from typing import Sequence
 
 import numpy as np
 
-from microrts_env.tactical import COMPONENT_NAMES
+from microrts_env.envs.rewards import COMPONENT_NAMES
 
 from .config import Config, EnvConfig
 from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_TOTAL, R_WINNER, FusedEvaluator

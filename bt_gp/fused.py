@@ -1,7 +1,7 @@
 """The fused fast path: one compiled call plays a whole BT episode (engine cycle, A*, the scripted opponent, BT
 ticking, the Q-gate, TD updates and the reward tally) and returns what the env-API shim returns.
 
-It runs the very kernels the env and the shim use (``microrts_env`` engine / tactical kernels, ``bt_gp.gate``),
+It runs the very kernels the env and the shim use (``microrts_env`` engine / env kernels, ``bt_gp.gate``),
 in the same order, so for the same tree, config and seed it gives exactly the shim's F_base, totalReward and
 components (the tests check this on many random trees, GP-only and GP+RL). Custom Python opponents need the env
 path.
@@ -14,15 +14,17 @@ from typing import Any, Sequence
 import numpy as np
 from gymnasium.utils import seeding
 
-from microrts_env import layout as L
-from microrts_env import tactical as T
 from microrts_env._jit import kernel, leaf_kernel
-from microrts_env.engine import cycle, next_event_time, winner
-from microrts_env.game import give_orders, policy_id
-from microrts_env.prng import N_WORDS, seed_words, seed_words_kernel
-from microrts_env.scenario import Scenario
-from microrts_env.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
-from microrts_env.state import GameState
+from microrts_env.engine import layout as L
+from microrts_env.engine.game import give_orders, policy_id
+from microrts_env.engine.prng import N_WORDS, seed_words, seed_words_kernel
+from microrts_env.engine.rules import cycle, next_event_time, winner
+from microrts_env.engine.scenario import Scenario
+from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
+from microrts_env.engine.state import GameState
+from microrts_env.envs.actions import apply_tactical
+from microrts_env.envs.rewards import (COMPONENT_NAMES, DEFAULT_REWARD_WEIGHTS, N_COMPONENTS, snapshot_tick,
+                                       still_tick_rewards, tick_rewards, unit_reward)
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
                    td_update_keys, tick, unit_context)
@@ -69,8 +71,8 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
     Scratch (overwritten, so the kernel allocates nothing): ``work`` int64[n_agents, W_FIELDS] per-agent loop
     state, ``ctxs`` int64[n_agents, N_CONTEXT] (agent i's context as of epoch ``work[i, W_EPOCH]``), ``ctx``
     int64[N_CONTEXT] (the context in hand), ``rewards`` float64[n_agents], ``hp`` / ``waiting``
-    int64[n_units] (``tactical.snapshot_tick``), ``comps`` float64[n_units, N_COMPONENTS]
-    (``tactical.tick_rewards``), ``no_log`` a zero-row decision log (``gate.tick``)."""
+    int64[n_units] (``snapshot_tick``), ``comps`` float64[n_units, N_COMPONENTS]
+    (``tick_rewards``), ``no_log`` a zero-row decision log (``gate.tick``)."""
     gate = p[P_ENABLED] != 0.0
     alpha = p[P_ALPHA]
     gamma = p[P_GAMMA]
@@ -82,7 +84,7 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
         work[i, W_PREV_STATE] = 0
         work[i, W_PREV_KEYS] = 0
         work[i, W_EPOCH] = -1
-    for c in range(T.N_COMPONENTS):
+    for c in range(N_COMPONENTS):
         totals[c] = 0.0
     over = False
     epoch = 0  # cycles so far that moved a unit or executed an attack
@@ -108,20 +110,20 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             glob[L.G_PA_N + 1] = 0
         if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
             end = min(t_next - 1, max_cycles)
-            T.snapshot_tick(units, glob, hp, waiting)
+            snapshot_tick(units, glob, hp, waiting)
             glob[L.G_N_EVENTS] = 0
             if rewards_epoch == epoch:
-                T.still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
+                still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
             else:
-                T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
+                tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
                 rewards_epoch = epoch
             for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
-                rewards[i] = T.unit_reward(comps, agents[i]) if gate and work[i, W_PREV_KEYS] != 0 else 0.0
+                rewards[i] = unit_reward(comps, agents[i]) if gate and work[i, W_PREV_KEYS] != 0 else 0.0
             for _ in range(end - t):
                 for i in range(n_agents):
                     if work[i, W_ACTIVE] == 1:
                         u = agents[i]
-                        for c in range(T.N_COMPONENTS):
+                        for c in range(N_COMPONENTS):
                             totals[c] += comps[u, c]
                         if gate and work[i, W_PREV_KEYS] != 0:
                             s_prev = work[i, W_PREV_STATE]
@@ -132,32 +134,32 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
             continue
         for i in range(n_agents):  # env.step: apply the actions ...
             if work[i, W_ACTIVE] == 1 and work[i, W_ACTION] >= 0:
-                T.apply_tactical(units, glob, utt, agents[i], work[i, W_ACTION])
+                apply_tactical(units, glob, utt, agents[i], work[i, W_ACTION])
         for i in range(n_agents):  # ... and idle agents without one get no order
             u = agents[i]
             if work[i, W_ACTIVE] == 1 and work[i, W_ACTION] < 0 and units[u, L.U_A_TYPE] == L.A_IDLE:
                 units[u, L.U_AA_TYPE] = L.AA_NONE
         if t_next < 0:
             give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent)
-        T.snapshot_tick(units, glob, hp, waiting)
+        snapshot_tick(units, glob, hp, waiting)
         over = cycle(units, grid, glob, utt, events)
         if glob[L.G_N_MOVES] > 0 or glob[L.G_N_EVENTS] > 0:
             epoch += 1
         if rewards_epoch == epoch:
-            T.still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
+            still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
         else:
-            T.tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
+            tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
             rewards_epoch = epoch
         truncated = (not over) and glob[L.G_TIME] >= max_cycles
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 0:
                 continue
             u = agents[i]
-            for c in range(T.N_COMPONENTS):
+            for c in range(N_COMPONENTS):
                 totals[c] += comps[u, c]
             if not (gate and work[i, W_PREV_KEYS] != 0):  # no TD update is due
                 continue
-            r = T.unit_reward(comps, u)
+            r = unit_reward(comps, u)
             if units[u, L.U_ALIVE] == 1 and not over:
                 _agent_context(units, glob, utt, u, i, epoch, work, ctxs, ctx)
                 td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, ctx[CX_STATE], alpha, gamma,
@@ -178,13 +180,13 @@ def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.
                 hp1 += units[u, L.U_HP]
     f_base = (hp0 - hp1) + (glob[L.G_DAMAGE] - glob[L.G_DAMAGE + 1])
     total = 0.0
-    for c in range(T.N_COMPONENTS):
+    for c in range(N_COMPONENTS):
         total += totals[c]
     return float(f_base), total, glob[L.G_TIME], winner(units, glob)
 
 
 R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
-R_FIELDS = R_COMPONENTS + T.N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order
+R_FIELDS = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order
 WORDS = 2 * N_WORDS  # an episode's PRNG words: the engine's, then the gate's
 
 
@@ -267,7 +269,7 @@ def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, unit
         out[k, R_TOTAL] = total
         out[k, R_LENGTH] = length
         out[k, R_WINNER] = won
-        for c in range(T.N_COMPONENTS):
+        for c in range(N_COMPONENTS):
             out[k, R_COMPONENTS + c] = totals[c]
 
 
@@ -323,11 +325,11 @@ class FusedEvaluator:
         self.random_start = bool(kw.pop("random_start", False))
         self.start_jitter = int(kw.pop("start_jitter", 2))
         self.fog = bool(kw.pop("partial_obs", False))
-        weights = dict(T.DEFAULT_REWARD_WEIGHTS)
+        weights = dict(DEFAULT_REWARD_WEIGHTS)
         weights.update(kw.pop("reward_weights", None) or {})
         if kw:
             raise ValueError(f"the fused path does not support {sorted(kw)}")
-        self.weights = np.array([weights[k] for k in T.COMPONENT_NAMES], dtype=np.float64)
+        self.weights = np.array([weights[k] for k in COMPONENT_NAMES], dtype=np.float64)
         self.state = GameState.from_scenario(self.scenario, fog=self.fog)
         units = self.state.units
         self.agents = np.array([i for i, u in enumerate(self.scenario.units)
@@ -340,14 +342,14 @@ class FusedEvaluator:
         self._seed_scratch = new_scratch()
         n_units, n_agents = len(self.scenario.units), len(self.agents)
         self._scratch = (np.zeros(N_WORDS, dtype=np.int64),
-                         np.zeros(T.N_COMPONENTS, dtype=np.float64),
+                         np.zeros(N_COMPONENTS, dtype=np.float64),
                          np.zeros((n_agents, W_FIELDS), dtype=np.int64),
                          np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
                          np.zeros(N_CONTEXT, dtype=np.int64),
                          np.zeros(n_agents, dtype=np.float64),
                          np.zeros(n_units, dtype=np.int64),
                          np.zeros(n_units, dtype=np.int64),
-                         np.zeros((n_units, T.N_COMPONENTS), dtype=np.float64),
+                         np.zeros((n_units, N_COMPONENTS), dtype=np.float64),
                          np.zeros((0, LOG_FIELDS), dtype=np.float64))
 
     def play_many(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
@@ -420,4 +422,4 @@ class FusedEvaluator:
 def episode_result(row: np.ndarray) -> EpisodeResult:
     """The :class:`EpisodeResult` of one row of :meth:`FusedEvaluator.play_many`."""
     f_base, total, length, won, *components = row.tolist()
-    return EpisodeResult(f_base, total, dict(zip(T.COMPONENT_NAMES, components)), int(length), int(won))
+    return EpisodeResult(f_base, total, dict(zip(COMPONENT_NAMES, components)), int(length), int(won))

@@ -1,7 +1,7 @@
 """BT ticking with the paper's Q-learning gate (Algorithm 1) and the TD(0) update, as engine kernels.
 
 A unit's situation at a tick is a small context vector computed from its env observation (the feature vector of
-``microrts_env.tactical``), so the env-API shim and the fused fast path tick trees through exactly this code.
+``microrts_env.envs.observations``), so the env-API shim and the fused fast path tick trees through exactly this code.
 
 Gate state (DESIGN.md): ``b_hp`` (hp ratio < 0.33 -> 0, < 0.66 -> 1, else 2), ``b_enemy`` (an enemy unit within sight
 radius), ``b_inRange`` (the closest enemy unit within attack range), ``b_allyDist`` (nearest ally at Manhattan
@@ -14,11 +14,11 @@ from __future__ import annotations
 import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
-from microrts_env.abstraction import in_sight, is_building, visible_to
-from microrts_env.layout import (A_IDLE, G_FOG, G_N, T_CAN_MOVE, T_HP, U_A_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE,
-                                 U_X, U_Y)
-from microrts_env.prng import uniform
-from microrts_env.tactical import in_range_of
+from microrts_env.engine.abstraction import in_sight, is_building, visible_to
+from microrts_env.engine.layout import (A_IDLE, G_FOG, G_N, T_CAN_MOVE, T_HP, U_A_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE,
+                                        U_X, U_Y)
+from microrts_env.engine.prng import uniform
+from microrts_env.envs.observations import in_range_of
 
 from .nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, LEFT, LOGROW, MTCA, NEXT, NODE, SEL2, SEL3
 
@@ -50,7 +50,7 @@ CX_STATE, CX_ENEMY, CX_ALLY2, CX_BUILDING, CX_MTCA, CX_DETECTED, CX_IN_RANGE, CX
 N_CONTEXT = 8
 MTCA_NO_ALLY, MTCA_ADJACENT, MTCA_GO = 0, 1, 2
 
-# feature indices (microrts_env.tactical.FEATURE_NAMES)
+# feature indices (microrts_env.envs.observations.FEATURE_NAMES)
 _F_HP, _F_BUSY, _F_ENEMY, _F_IN_RANGE, _F_ALLY, _F_ALLY_DX, _F_ALLY_DY, _F_BUILDING, _F_SIGHT = (
     4, 7, 8, 12, 18, 19, 20, 22, 29)
 
@@ -86,7 +86,7 @@ def context_from_features(f: np.ndarray, w: int, h: int, out: np.ndarray) -> Non
 @kernel
 def unit_context(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, out: np.ndarray) -> None:
     """The context of unit ``u`` straight from the packed state, in one pass over the units: the same vector as
-    ``context_from_features(tactical.unit_features(...))`` (the env observation's route; the tests check they
+    ``context_from_features(observations.unit_features(...))`` (the env observation's route; the tests check they
     agree), without building the float feature vector. The fused path uses it for every decision and TD update.
 
     hp buckets compare integers (``100 * hp < 33 * full hp``), which is the float comparison of the feature's
@@ -223,7 +223,7 @@ def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, p: np.ndarray, rng: n
     the tick. The credit mask has bit k set for every gate key k that the next TD updates credit (``credit``:
     ``decider`` = the key that issued the order, none without one; ``nominated`` = every terminal the gate judged
     in this tick, and the decider; ``last`` = the last terminal the gate judged). ``rng`` holds the gate's PRNG
-    words (``microrts_env.prng``); ``log`` gets one row per node visited (control nodes on entry, their status
+    words (``microrts_env.engine.prng``); ``log`` gets one row per node visited (control nodes on entry, their status
     filled in when they return) and per gate judgement (``LOG_FIELDS``), a zero-row array logs nothing."""
     # explicit stack in the tree's scratch rows: NODE node index, NEXT next child index, LEFT children left,
     # LOGROW the node's log row

@@ -4,12 +4,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from microrts_env.seedseq import derive_seed_kernel, entropy_values, new_scratch
+from microrts_env.engine.seedseq import derive_seed_kernel, entropy_values, new_scratch
 
 
 def derive_seed(*parts: int) -> int:
     """A 63-bit seed from integers (run seed, generation, index, ...) via ``numpy.random.SeedSequence`` (hashed by
-    ``microrts_env.seedseq.derive_seed_kernel`` when every part is in [0, 2**63), else by numpy itself)."""
+    ``microrts_env.engine.seedseq.derive_seed_kernel`` when every part is in [0, 2**63), else by numpy itself)."""
     ints = [int(p) for p in parts]
     values = entropy_values(ints)
     if values is not None:

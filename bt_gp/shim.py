@@ -19,8 +19,8 @@ from typing import Any, Callable
 import numpy as np
 
 import microrts_env
-from microrts_env.prng import seed_words
-from microrts_env.tactical import COMPONENT_NAMES
+from microrts_env.engine.prng import seed_words
+from microrts_env.envs.rewards import COMPONENT_NAMES
 
 from .gate import (CREDITS, CX_IDLE, CX_STATE, FALLBACKS, LOG_FIELDS, N_CONTEXT, N_KEYS, N_PARAMS, N_STATES, P_ALPHA,
                    P_CREDIT, P_ENABLED, P_EPSILON, P_FACTOR, P_FALLBACK, P_GAMMA, P_GATE_CONDITIONS, P_THRESHOLD,
@@ -116,7 +116,7 @@ class BTController:
              decisions: Callable[[str, np.ndarray], None] | None = None,
              q0: np.ndarray | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
-        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.prng.seed_words``). ``observer(env)`` is called after
+        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.engine.prng.seed_words``). ``observer(env)`` is called after
         the reset and every step; ``decisions(agent, rows)`` after every tick of the tree, with the tick's decision
         log (``gate.tick``: one row per node visited and per gate judgement, ``gate.LOG_FIELDS`` columns). The
         episode starts from the Q-table ``q0`` if given (:meth:`reset`); ``self.q`` holds the table it ended with."""

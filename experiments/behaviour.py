@@ -38,7 +38,7 @@ import numpy as np
 from bt_gp.config import Config
 from bt_gp.fitness import derive_seed, heldout_seed
 from bt_gp.shim import BTController, make_env
-from microrts_env import layout as L
+from microrts_env.engine import layout as L
 
 METRICS = ("heavy_front_fraction", "ranged_behind_distance", "idle_fraction", "order_switch_rate")
 FRAME_COLUMNS = (L.U_PLAYER, L.U_TYPE, L.U_X, L.U_Y, L.U_ALIVE, L.U_A_TYPE, L.U_AA_TYPE)

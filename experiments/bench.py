@@ -168,7 +168,6 @@ def evolved_evaluations(gate: bool) -> Callable[[], tuple[int, int]]:
     call returns (1, the episode's cycles). Beside ``engine_game``, the per-cycle cost of BT ticking, the gate,
     contexts, rewards and the per-call Python on trees evolution actually produces."""
     from bt_gp import Config, GateConfig, evaluate_tree
-
     from bt_gp.nodes import parse
 
     trees = [parse(t) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]

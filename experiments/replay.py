@@ -19,7 +19,7 @@ from bt_gp.gate import (LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THE
 from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
 from bt_gp.shim import BTController
 from microrts_env import parallel_env
-from microrts_env.tactical import COMPONENT_NAMES
+from microrts_env.envs.rewards import COMPONENT_NAMES
 from microrts_env.trace import write_trace
 from microrts_env.trace.page import replay_page
 

@@ -36,9 +36,9 @@ from bt_gp.shim import GateConfig
 from .behaviour import METRICS, behaviour_entry
 from .heldout import parallel_map, score_runs
 from .runs import episodes_arg, positive_arg
-from .transfer import SETTINGS, transfer_scores
 from .stats import (bootstrap_difference, bootstrap_relative_improvement, mann_whitney, mean_ci, table4,
                     vargha_delaney_a12)
+from .transfer import SETTINGS, transfer_scores
 
 PAPER = {"GP-only": {"peak": 22.00, "final": 20.00, "mean": 19.98, "std": 0.26, "peak_gen": 1444,
                      "f_base_at_peak": 13.94, "slope_1_50": 0.0139},

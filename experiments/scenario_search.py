@@ -21,7 +21,7 @@ chosen is the closest to the paper's GP-only numbers, by ``|early - 19| + |late 
 number is the mean over seeds. Writes ``candidates/NAME.json`` (every candidate scenario), ``runs/`` (the short
 runs, resumable), ``search.json`` (every candidate and its numbers) and ``search.md`` (the table and the
 command) to ``--out``. Shipping the chosen candidate as a named scenario is copying its JSON to
-``microrts_env/data/scenarios/`` and naming it in ``microrts_env.scenario.NAMED_SCENARIOS``.
+``microrts_env/data/scenarios/`` and naming it in ``microrts_env.engine.scenario.NAMED_SCENARIOS``.
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ import numpy as np
 from bt_gp.config import Config, ConfigError
 from bt_gp.evolution import run
 from microrts_env import Scenario
-from microrts_env.scenario import UnitSpec
+from microrts_env.engine.scenario import UnitSpec
 
 from .campaigns import CONFIGS
 from .heldout import parallel_map, score_tree

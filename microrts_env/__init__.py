@@ -1,5 +1,10 @@
 """MicroRTS-faithful tactical combat: the engine, scenarios, traces, and the PettingZoo / Gymnasium envs.
 
+Subpackages: :mod:`microrts_env.engine` (the MicroRTS rules over packed arrays: layout, unit tables, state, rules,
+pathfinding, abstraction layer, game loop, PRNG and seeding, scenarios), :mod:`microrts_env.envs` (the tactical
+actions, observations and rewards; the PettingZoo and Gymnasium faces; rendering) and :mod:`microrts_env.trace`
+(the trace recorder, its CLI and the replay page).
+
 ``import microrts_env`` registers the Gymnasium id ``MicroRTS/Tactical-v0``.
 """
 
@@ -10,13 +15,11 @@ from typing import Any
 import gymnasium
 from pettingzoo.utils import parallel_to_aec, wrappers
 
-from .game import Game
-from .parallel import WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, TacticalParallelEnv
-from .scenario import Scenario, ScenarioError, UnitSpec
-from .state import GameState
+from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
+from .envs import WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, TacticalEnv, TacticalParallelEnv
 
-__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "TacticalParallelEnv", "UnitSpec", "WINNER_BLUE",
-           "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env", "parallel_env"]
+__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "TacticalEnv", "TacticalParallelEnv", "UnitSpec",
+           "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env", "parallel_env"]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
@@ -31,5 +34,5 @@ def env(**kwargs: Any):
 
 if "MicroRTS/Tactical-v0" not in gymnasium.registry:
     # max_episode_steps is the default max_cycles: the env truncates there itself (one step = one cycle)
-    gymnasium.register(id="MicroRTS/Tactical-v0", entry_point="microrts_env.gym_env:TacticalEnv",
+    gymnasium.register(id="MicroRTS/Tactical-v0", entry_point="microrts_env.envs.gym_env:TacticalEnv",
                        max_episode_steps=3000)

@@ -28,8 +28,8 @@ def _source_digest() -> str:
     h = hashlib.sha256()
     root = Path(__file__).resolve().parent.parent
     for package in ("microrts_env", "bt_gp"):
-        for path in sorted((root / package).glob("*.py")):
-            h.update(path.name.encode())
+        for path in sorted((root / package).rglob("*.py")):
+            h.update(path.relative_to(root).as_posix().encode())
             h.update(path.read_bytes())
     return h.hexdigest()[:16]
 

@@ -9,7 +9,7 @@ import pytest
 from bt_gp import Config, EnvConfig, GateConfig, heldout_evaluations
 from bt_gp.fitness import heldout_seed
 from experiments.behaviour import Counts, episode_frames, tree_behaviour
-from microrts_env import layout as L
+from microrts_env.engine import layout as L
 
 H, R, LT, B = (L.TYPE_NAMES.index(n) for n in ("Heavy", "Ranged", "Light", "Base"))
 IDLE, NONE, MOVE, ATTACK = L.A_IDLE, L.A_NONE, L.A_MOVE, L.A_ATTACK

@@ -14,8 +14,10 @@ from bt_gp.gate import (CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IDLE, C
 from bt_gp.nodes import KEYS, compile_tree, parse, size_and_height, to_dot, to_mermaid, to_string, to_text
 from bt_gp.primitives import make_pset
 from bt_gp.shim import BTController, GateConfig
-from microrts_env.prng import seed_words
-from microrts_env.tactical import ACB, ACE, COMPONENT_NAMES, FEATURE_NAMES, IDLE, MTCA
+from microrts_env.engine.prng import seed_words
+from microrts_env.envs.actions import ACB, ACE, IDLE, MTCA
+from microrts_env.envs.observations import FEATURE_NAMES
+from microrts_env.envs.rewards import COMPONENT_NAMES
 
 K = {name: i for i, name in enumerate(KEYS)}
 

@@ -6,12 +6,13 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 import pytest
+from conftest import DATA, assert_same_trace, read_jsonl, tiny
 from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
 import microrts_env
-from conftest import DATA, assert_same_trace, read_jsonl, tiny
-from microrts_env.tactical import COMPONENT_NAMES, FEATURE_NAMES
+from microrts_env.envs.observations import FEATURE_NAMES
+from microrts_env.envs.rewards import COMPONENT_NAMES
 
 
 @pytest.mark.parametrize("kw", [{}, {"action_mode": "primitive"}, {"obs_type": "grid"},

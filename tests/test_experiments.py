@@ -16,8 +16,8 @@ from scipy import stats as sps
 
 from experiments.report import _groups, find_baseline, find_runs, write_report
 from experiments.runs import RunSpec, finished, parse_seeds, run_all
-from experiments.stats import (bootstrap_difference, bootstrap_relative_improvement, mann_whitney, mean_ci,
-                               pearson, rolling_std, slope, table4, vargha_delaney_a12)
+from experiments.stats import (bootstrap_difference, bootstrap_relative_improvement, mann_whitney, mean_ci, pearson,
+                               rolling_std, slope, table4, vargha_delaney_a12)
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

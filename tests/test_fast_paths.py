@@ -20,8 +20,8 @@ from bt_gp.fused import FusedEvaluator, episode_result
 from bt_gp.gate import N_CONTEXT, context_from_features, unit_context
 from bt_gp.shim import BTController, make_env
 from microrts_env import Game, Scenario, UnitSpec
-from microrts_env import layout as L
-from microrts_env import tactical as T
+from microrts_env.engine import layout as L
+from microrts_env.envs import observations, rewards
 
 GOLDEN = Path(__file__).with_name("data") / "golden_evaluations.json"
 # the configurations the recorded evaluations were made with (by name, as the file records them)
@@ -71,12 +71,12 @@ def test_unit_context_equals_the_feature_route(scenario, p1, cycles, fog, seed):
     while not game.done:
         game.give_orders()
         game.cycle()
-    feat = np.zeros(T.N_FEATURES, dtype=np.float32)
+    feat = np.zeros(observations.N_FEATURES, dtype=np.float32)
     expected = np.zeros(N_CONTEXT, dtype=np.int64)
     got = np.zeros(N_CONTEXT, dtype=np.int64)
     w, h = scenario.width, scenario.height
     for u in range(len(scenario.units)):
-        T.unit_features(s.units, s.glob, s.utt, u, w, h, 4, 2, 3000, feat)
+        observations.unit_features(s.units, s.glob, s.utt, u, w, h, 4, 2, 3000, feat)
         context_from_features(feat, w, h, expected)
         unit_context(s.units, s.glob, s.utt, u, got)
         assert got.tolist() == expected.tolist(), (u, s.units[u].tolist())
@@ -143,7 +143,7 @@ def test_both_paths_write_the_same_log_text():
 
 def test_play_many_of_no_seeds_is_empty():
     fused = FusedEvaluator({})
-    assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + T.N_COMPONENTS)
+    assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + rewards.N_COMPONENTS)
 
 
 @settings(max_examples=60, deadline=None)
@@ -155,25 +155,25 @@ def test_still_ticks_are_tick_rewards_and_moves_are_counted(scenario, p1, seed):
     game = Game(scenario, "rush", p1, max_cycles=150, seed=seed)
     s = game.state
     n = len(scenario.units)
-    weights = np.array([T.DEFAULT_REWARD_WEIGHTS[k] for k in T.COMPONENT_NAMES])
+    weights = np.array([rewards.DEFAULT_REWARD_WEIGHTS[k] for k in rewards.COMPONENT_NAMES])
     hp, waiting = np.zeros(n, dtype=np.int64), np.zeros(n, dtype=np.int64)
-    comps = np.zeros((n, T.N_COMPONENTS))
+    comps = np.zeros((n, rewards.N_COMPONENTS))
     still = 0
     fresh = False  # comps holds a tick of the current positions (none before the first)
     while not game.done:
         game.give_orders()
         cells = s.units[:, [L.U_X, L.U_Y]].copy()
-        T.snapshot_tick(s.units, s.glob, hp, waiting)
+        rewards.snapshot_tick(s.units, s.glob, hp, waiting)
         game.cycle()
         moved = bool((s.units[:, [L.U_X, L.U_Y]] != cells).any())
         assert moved == (s.glob[L.G_N_MOVES] > 0)
         if fresh and not moved and s.glob[L.G_N_EVENTS] == 0:
             kept = comps.copy()
-            T.still_tick_rewards(s.units, s.glob, hp, waiting, 0, weights, kept)
-            T.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
+            rewards.still_tick_rewards(s.units, s.glob, hp, waiting, 0, weights, kept)
+            rewards.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
             assert kept.tobytes() == comps.tobytes()  # bit for bit, signed zeros included
             still += 1
         else:
-            T.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
+            rewards.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
         fresh = True
     assert still > 0 or s.time < 150

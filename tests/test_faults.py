@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import pytest
+from test_evolution import rows, small
 
 import bt_gp.backends
 import experiments.runs
@@ -28,7 +29,6 @@ from bt_gp.evolution import run
 from bt_gp.fitness import derive_seed, evaluate_job
 from bt_gp.nodes import parse
 from experiments.runs import RunsFailed, RunSpec, finished, run_all
-from test_evolution import rows, small
 
 forked = pytest.mark.skipif(multiprocessing.get_start_method() != "fork",
                             reason="the injected faults reach pool workers by fork")

@@ -12,8 +12,8 @@ from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.fused import FusedEvaluator
 from bt_gp.shim import BTController, make_env
 from microrts_env import Game, Scenario
-from microrts_env import layout as L
-from microrts_env.scenario import read_trace_header
+from microrts_env.engine import layout as L
+from microrts_env.engine.scenario import read_trace_header
 
 ENVS = {
     "default": {},

@@ -9,6 +9,8 @@ import random
 
 import numpy as np
 import pytest
+from test_evolution import rows, small
+from test_fused import random_trees
 
 import bt_gp
 import bt_gp.evolution as evolution
@@ -18,9 +20,6 @@ from bt_gp.fitness import derive_seed, evaluate_job, start_table
 from bt_gp.fused import FusedEvaluator
 from bt_gp.gate import N_KEYS, N_STATES
 from bt_gp.shim import BTController, make_env
-
-from test_evolution import rows, small
-from test_fused import random_trees
 
 LAMARCK = GateConfig(inherit_q=True)
 ENV = {"max_cycles": 400}

@@ -10,9 +10,9 @@ import sys
 
 import numpy as np
 import pytest
-
 from conftest import TRACES
-from microrts_env.prng import integers, next_u32, seed_words, uniform
+
+from microrts_env.engine.prng import integers, next_u32, seed_words, uniform
 
 
 def test_reference_stream_from_state_1_2_3_4():

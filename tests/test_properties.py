@@ -7,7 +7,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from microrts_env import Game, Scenario, UnitSpec
-from microrts_env import layout as L
+from microrts_env.engine import layout as L
 
 TYPES = ["Worker", "Light", "Heavy", "Ranged", "Base", "Barracks"]
 

@@ -12,12 +12,12 @@ import gymnasium
 import numpy as np
 import pytest
 import torch
+from conftest import tiny
 from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, render_test, state_test
 
 import microrts_env
-from conftest import tiny
-from microrts_env.parallel import GRID_PLANES
+from microrts_env.envs.parallel import GRID_PLANES
 
 ID = "MicroRTS/Tactical-v0"
 MODES = [dict(action_mode=a, obs_type=o, flat_obs=f)

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-
 from conftest import advance, raw_game, tiny
+
 from microrts_env import Game
-from microrts_env import layout as L
-from microrts_env.engine import can_execute
+from microrts_env.engine import layout as L
+from microrts_env.engine.rules import can_execute
 
 MOVE, ATTACK, NONE = L.A_MOVE, L.A_ATTACK, L.A_NONE
 

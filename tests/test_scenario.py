@@ -6,10 +6,10 @@ import json
 from pathlib import Path
 
 import pytest
-
 from conftest import TRACES
+
 from microrts_env import Scenario, ScenarioError
-from microrts_env.scenario import decode_terrain
+from microrts_env.engine.scenario import decode_terrain
 
 MAPS = Path(__file__).parents[1] / "microrts_env" / "data"
 

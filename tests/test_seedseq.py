@@ -1,4 +1,4 @@
-"""NumPy's seeding as kernels (``microrts_env.seedseq``): bit-identical to numpy and gymnasium compiled and
+"""NumPy's seeding as kernels (``microrts_env.engine.seedseq``): bit-identical to numpy and gymnasium compiled and
 interpreted, numpy's Lemire rejection on its edge draws, and the unchanged numpy path for other seeds."""
 
 from __future__ import annotations
@@ -15,9 +15,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from bt_gp.fitness import derive_seed
-from microrts_env.prng import seed_words, seed_words_kernel
-from microrts_env.seedseq import (MAX_VALUES, derive_seed_kernel, engine_seed_kernel, entropy_values,
-                                  generate_state_kernel, lemire_step, new_scratch)
+from microrts_env.engine.prng import seed_words, seed_words_kernel
+from microrts_env.engine.seedseq import (MAX_VALUES, derive_seed_kernel, engine_seed_kernel, entropy_values,
+                                         generate_state_kernel, lemire_step, new_scratch)
 
 EDGES = [0, 1, 2, 5, 2**31, 2**32 - 1, 2**32, 2**32 + 1, 2**62, 2**63 - 2, 2**63 - 1]
 VALUES = st.one_of(st.sampled_from(EDGES), st.integers(0, 2**32 - 1), st.integers(0, 2**63 - 1))
@@ -32,7 +32,7 @@ def numpy_derive_seed(values: list[int]) -> int:
 
 
 def numpy_seed_words(seed) -> np.ndarray:
-    """``microrts_env.prng.seed_words`` as it was: numpy's SeedSequence."""
+    """``microrts_env.engine.prng.seed_words`` as it was: numpy's SeedSequence."""
     words = np.random.SeedSequence(seed).generate_state(4, np.uint32).astype(np.int64)
     if not words.any():
         words[0] = 1
@@ -40,7 +40,7 @@ def numpy_seed_words(seed) -> np.ndarray:
 
 
 def gymnasium_engine_seed(seed: int) -> int:
-    """The engine seed an episode reset with ``seed`` gets (``microrts_env.parallel``, ``bt_gp.fused``)."""
+    """The engine seed an episode reset with ``seed`` gets (``microrts_env.envs.parallel``, ``bt_gp.fused``)."""
     return int(seeding.np_random(seed)[0].integers(2**63 - 1))
 
 
@@ -127,8 +127,9 @@ def test_lemire_rejects_two_draws_for_the_engine_range():
 INTERPRETED = """
 import json
 import numpy as np
-from microrts_env import _jit, prng
-from microrts_env.seedseq import (derive_seed_kernel, engine_seed_kernel, generate_state_kernel, lemire_step,
+from microrts_env import _jit
+from microrts_env.engine import prng
+from microrts_env.engine.seedseq import (derive_seed_kernel, engine_seed_kernel, generate_state_kernel, lemire_step,
                                   new_scratch)
 
 assert not _jit.JIT_ENABLED

@@ -12,11 +12,11 @@ import pytest
 
 from bt_gp import Config, ConfigError, evaluate_tree
 from bt_gp.fitness import heldout_seed
-from microrts_env import Scenario
 from experiments.campaigns import ARMS, CONFIGS, factorial_specs
 from experiments.heldout import final_table
 from experiments.report import _factor
 from experiments.transfer import SETTINGS, transfer_configs
+from microrts_env import Scenario
 
 
 def test_factorial_arms_are_the_paper_configs_and_their_crossings(tmp_path):

@@ -7,9 +7,9 @@ import subprocess
 import sys
 
 import pytest
-
 from conftest import TRACES, assert_same_trace, read_jsonl
-from microrts_env.scenario import Scenario, read_trace_header
+
+from microrts_env.engine.scenario import Scenario, read_trace_header
 from microrts_env.trace import record
 
 

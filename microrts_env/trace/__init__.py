@@ -21,10 +21,10 @@ from typing import IO, Any, Iterable, Iterator
 
 import numpy as np
 
-from .. import layout as L
-from ..engine import action_eta
-from ..game import Game
-from ..scenario import Scenario, ScenarioError, read_trace_header
+from ..engine import layout as L
+from ..engine.rules import action_eta
+from ..engine.game import Game
+from ..engine.scenario import Scenario, ScenarioError, read_trace_header
 
 
 def _dumps(obj: Any) -> str:

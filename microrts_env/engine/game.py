@@ -8,10 +8,10 @@ from __future__ import annotations
 
 import numpy as np
 
+from .._jit import kernel
 from . import layout as L
-from ._jit import kernel
 from .abstraction import player_action, set_abstract_action
-from .engine import cycle, game_over, issue_safe, next_event_time, winner
+from .rules import cycle, game_over, issue_safe, next_event_time, winner
 from .scenario import Scenario
 from .state import GameState
 
@@ -63,7 +63,7 @@ class Game:
         p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``external`` (abstract actions set by the caller, then
             translated by the abstraction layer) or ``raw`` (unit actions set with :meth:`set_actions`).
         max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1).
-        seed: seed of the engine's PRNG (v3 damage, CANCEL_RANDOM; see ``microrts_env.prng``); ``None`` for fresh
+        seed: seed of the engine's PRNG (v3 damage, CANCEL_RANDOM; see ``microrts_env.engine.prng``); ``None`` for fresh
             entropy.
         pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
         fog: partial observability for player 0's targeting and features (see ``GameState.from_scenario``).

@@ -19,7 +19,7 @@ from typing import Any
 
 import numpy as np
 
-from ._jit import kernel, leaf_kernel
+from .._jit import kernel, leaf_kernel
 
 POOL_SIZE = 4
 """Words in a ``SeedSequence`` pool (numpy's DEFAULT_POOL_SIZE)."""

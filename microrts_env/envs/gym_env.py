@@ -8,7 +8,7 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from .game import Game
+from ..engine.game import Game
 from .parallel import TacticalParallelEnv
 
 
@@ -16,7 +16,7 @@ class TacticalEnv(gym.Env):
     """All Blue units of the tactical scenario driven by one agent.
 
     ## Description
-    The same game as :class:`~microrts_env.parallel.TacticalParallelEnv` (see its docstring for the dynamics,
+    The same game as :class:`~microrts_env.envs.parallel.TacticalParallelEnv` (see its docstring for the dynamics,
     actions, features and reward terms), seen by one controller; one step is one game cycle.
 
     ## Action Space
@@ -49,7 +49,7 @@ class TacticalEnv(gym.Env):
     ``max_episode_steps``, 3000; with ``gymnasium.make(..., max_cycles=N)`` pass ``max_episode_steps=N`` too).
 
     ## Arguments
-    Every keyword of :class:`~microrts_env.parallel.TacticalParallelEnv` except ``black_death`` (dead units always
+    Every keyword of :class:`~microrts_env.envs.parallel.TacticalParallelEnv` except ``black_death`` (dead units always
     keep their zero rows here).
 
     ## Version History
@@ -83,7 +83,7 @@ class TacticalEnv(gym.Env):
     # ---- what an RL user reaches for through ``env.unwrapped`` ----------------------------------------------------
     @property
     def game(self) -> Game:
-        """The running :class:`~microrts_env.game.Game` (its ``state`` holds the packed arrays)."""
+        """The running :class:`~microrts_env.engine.game.Game` (its ``state`` holds the packed arrays)."""
         return self.par.game
 
     @property
@@ -142,5 +142,5 @@ class TacticalEnv(gym.Env):
         return info
 
     def render(self) -> str | np.ndarray | None:
-        """As :meth:`TacticalParallelEnv.render <microrts_env.parallel.TacticalParallelEnv.render>`."""
+        """As :meth:`TacticalParallelEnv.render <microrts_env.envs.parallel.TacticalParallelEnv.render>`."""
         return self.par.render()

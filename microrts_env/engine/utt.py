@@ -42,7 +42,7 @@ def check_version(version: int) -> int:
 
 @lru_cache(maxsize=None)
 def _table(version: int) -> np.ndarray:
-    text = resources.files(__package__).joinpath(f"data/utt_v{version}.json").read_text()
+    text = resources.files("microrts_env").joinpath(f"data/utt_v{version}.json").read_text()
     types = json.loads(text)["unitTypes"]
     table = np.zeros((L.N_TYPES, L.T_FIELDS), dtype=np.int32)
     for t in types:

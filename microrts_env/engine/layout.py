@@ -4,7 +4,7 @@ The whole MicroRTS state lives in a handful of integer numpy arrays so that the 
 interpreted (the readable reference) or compiled by numba (the fast path) from one source. This module names
 every row and column of those arrays; nothing here allocates.
 
-Arrays (see :class:`microrts_env.state.GameState`):
+Arrays (see :class:`microrts_env.engine.state.GameState`):
 
 * ``units``   int32 ``[n_units, U_FIELDS]``: one row per unit in MicroRTS unit-list order (map-file order).
 * ``grid``    int32 ``[GRID_ROWS, max(width*height + width + height, n_units) + 1]``: per-cell planes, cell index
@@ -85,7 +85,7 @@ G_FRIENDLY = 24
 G_CANCELLED = 26  # orders cancelled by a same-cycle conflict
 G_ILLEGAL = 28  # orders replaced by issueSafe because they were not executable
 G_FOG = 30  # 1: player 0's queries (targets, features) see only enemies within its units' sight radii
-G_RNG = 31  # [31, 35): the engine's xoshiro128** words (microrts_env.prng): v3 damage, CANCEL_RANDOM
+G_RNG = 31  # [31, 35): the engine's xoshiro128** words (microrts_env.engine.prng): v3 damage, CANCEL_RANDOM
 G_N_MOVES = 35  # moves executed by the last cycle (with G_N_EVENTS, its attacks: 0 and 0 = it changed no unit)
 G_FIELDS = 36
 

@@ -4,8 +4,8 @@ from __future__ import annotations
 
 import numpy as np
 
-from . import layout as L
-from .state import GameState
+from ..engine import layout as L
+from ..engine.state import GameState
 
 _LETTERS = "$BKWLHR"  # Resource, Base, barracKs, Worker, Light, Heavy, Ranged
 _OWNER_RGB = {-1: (200, 170, 40), 0: (40, 90, 230), 1: (220, 50, 40)}

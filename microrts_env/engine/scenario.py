@@ -235,7 +235,7 @@ class Scenario:
         if name not in NAMED_SCENARIOS:
             raise ScenarioError(f"unknown scenario name {name!r}; expected a file path or one of "
                                 f"{', '.join(['default', *NAMED_SCENARIOS])}")
-        path = resources.files(__package__).joinpath("data", *NAMED_SCENARIOS[name].split("/"))
+        path = resources.files("microrts_env").joinpath("data", *NAMED_SCENARIOS[name].split("/"))
         with resources.as_file(path) as p:
             return cls.load(p)
 

@@ -14,7 +14,7 @@ from typing import Sequence
 
 import numpy as np
 
-from ._jit import kernel, leaf_kernel
+from .._jit import kernel, leaf_kernel
 from .seedseq import entropy_values, generate_state_kernel, new_scratch
 
 N_WORDS = 4

@@ -17,14 +17,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel, leaf_kernel
-from .engine import mark, marked, move_target, new_round
-from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_AA_SEQ, G_H,
-                     G_FOG, G_N, G_PA_N, G_PF, G_W, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN,
-                     NONE_DURATION, P_FOCUS, P_HOLD, P_RAW, P_IDLE, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y,
-                     T_CAN_ATTACK, T_CAN_HARVEST, T_RANGE, T_SIGHT, U_A_PARAM, U_HP, U_A_TYPE, U_AA_RANGE, U_AA_SEQ,
-                     U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_MARK, U_PLAYER, U_TYPE, U_X, U_Y)
+from .._jit import kernel, leaf_kernel
+from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_AA_SEQ, G_FOG, G_H,
+                     G_N, G_PA_N, G_PF, G_W, GR_OCC, GR_ORDER, GR_RESERVED, GR_RU, GR_TERRAIN, NONE_DURATION, P_FOCUS,
+                     P_HOLD, P_IDLE, P_RAW, P_RUSH, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, T_CAN_ATTACK, T_CAN_HARVEST,
+                     T_RANGE, T_SIGHT, U_A_PARAM, U_A_TYPE, U_AA_RANGE, U_AA_SEQ, U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP,
+                     U_MARK, U_PLAYER, U_TYPE, U_X, U_Y)
 from .pathfinding import find_path
+from .rules import mark, marked, move_target, new_round
 
 
 @leaf_kernel

@@ -1,6 +1,6 @@
 """The MicroRTS game cycle: ``issueSafe`` / ``issue`` / ``cycle`` and game over (RULES.md sections 3-5).
 
-Plain functions over the packed arrays of :mod:`microrts_env.layout`, written in the subset of Python that numba
+Plain functions over the packed arrays of :mod:`microrts_env.engine.layout`, written in the subset of Python that numba
 compiles. Each function cites the Java it mirrors (Farama-Foundation/MicroRTS, ``src/rts/GameState.java`` and
 ``src/rts/UnitAction.java``). Times are game cycles.
 """
@@ -9,15 +9,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from ._jit import kernel, leaf_kernel
-from .layout import (AA_ATTACK, AA_MOVE_NEAR, AA_NONE, A_ATTACK, A_IDLE, A_MOVE, A_NONE, DX, DY, E_ATTACKER_ALIVE,
-                     E_BY, E_DMG, E_HP_AFTER, E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER,
-                     G_CANCELLED, G_CONFLICT, G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS,
-                     G_ILLEGAL, G_KILLS, G_N, G_N_EVENTS, G_N_MOVES, G_PA_N, G_RNG, G_SEQ, G_TIME, G_W, GR_OCC,
-                     GR_ORDER, GR_TERRAIN, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME,
-                     T_CAN_ATTACK, T_CAN_MOVE, T_MAX_DMG, T_MIN_DMG, T_MOVE_TIME, T_RANGE, U_A_PARAM, U_A_SEQ,
-                     U_A_START, U_A_TYPE, U_A_X, U_A_Y, U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON,
-                     U_I_TIME, U_I_TYPE, U_I_X, U_I_Y, U_PLAYER, U_TYPE, U_X, U_Y)
+from .._jit import kernel, leaf_kernel
+from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_MOVE_NEAR, AA_NONE, DX, DY, E_ATTACKER_ALIVE, E_BY,
+                     E_DMG, E_HP_AFTER, E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER, G_CANCELLED,
+                     G_CONFLICT, G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS, G_ILLEGAL, G_KILLS,
+                     G_N, G_N_EVENTS, G_N_MOVES, G_PA_N, G_RNG, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER, GR_TERRAIN,
+                     PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME, T_CAN_ATTACK,
+                     T_CAN_MOVE, T_MAX_DMG, T_MIN_DMG, T_MOVE_TIME, T_RANGE, U_A_PARAM, U_A_SEQ, U_A_START, U_A_TYPE,
+                     U_A_X, U_A_Y, U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON, U_I_TIME, U_I_TYPE,
+                     U_I_X, U_I_Y, U_PLAYER, U_TYPE, U_X, U_Y)
 from .prng import integers
 
 

@@ -11,14 +11,16 @@ from gymnasium import spaces
 from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 
-from . import layout as L
+from ..engine import layout as L
+from ..engine.abstraction import visible_to
+from ..engine.game import Game
+from ..engine.rules import can_execute
+from ..engine.scenario import Scenario
+from ..trace import TraceWriter, trace_header
 from . import render as viewer
-from . import tactical as T
-from .abstraction import visible_to
-from .engine import can_execute
-from .game import Game
-from .scenario import Scenario
-from .trace import TraceWriter, trace_header
+from .actions import IDLE, N_TACTICAL, RESULT_NAMES, apply_tactical, tactical_mask
+from .observations import FEATURE_NAMES, N_FEATURES, unit_features
+from .rewards import COMPONENT_NAMES, DEFAULT_REWARD_WEIGHTS, N_COMPONENTS, snapshot_tick, tick_rewards, unit_reward
 
 ScriptedPolicy = Callable[[Game, int], None]
 """A custom opponent: called once per cycle with the game and its player before orders are translated; it gives
@@ -36,7 +38,7 @@ WINNER_NONE, WINNER_BLUE, WINNER_RED, WINNER_DRAW = 0, 1, 2, -1
 """``info["game"]["winner"]``: 0 while the game runs (so gymnasium's zero-filled vector infos read as "no result
 yet"), 1 Blue (player 0) won, 2 Red (player 1) won, -1 a draw or a time-out."""
 
-NOOP_ACTIONS = {"tactical": T.IDLE, "primitive": 0}
+NOOP_ACTIONS = {"tactical": IDLE, "primitive": 0}
 """The action that the mask always offers, per ``action_mode`` (``TacticalParallelEnv.noop_action``): for a busy
 unit (and a dead one under ``black_death``) it is the only legal action and it is ignored, so the unit keeps its
 current order; for an idle unit it means what it always means (IDLE: MicroRTS Idle; primitive 0: NONE(1))."""
@@ -85,7 +87,7 @@ class TacticalParallelEnv(ParallelEnv):
 
     ## Observation Space
     ``Dict(observation=..., action_mask=Box(0, 1, (n_actions,), int8))``. ``obs_type="vector"`` (default):
-    ``Box((30,), float32)`` with the features ``tactical.FEATURE_NAMES`` (own type one-hot, hp ratio, position / board
+    ``Box((30,), float32)`` with the features ``observations.FEATURE_NAMES`` (own type one-hot, hp ratio, position / board
     size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
     dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
     sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
@@ -95,7 +97,7 @@ class TacticalParallelEnv(ParallelEnv):
     the whole board (everything visible, no own cell), ``state_space`` its Box.
 
     ## Rewards
-    Per agent per cycle, the paper's Table 2 terms (``tactical.COMPONENT_NAMES``) with ``DEFAULT_REWARD_WEIGHTS``
+    Per agent per cycle, the paper's Table 2 terms (``rewards.COMPONENT_NAMES``) with ``DEFAULT_REWARD_WEIGHTS``
     (local damage +1.0 per hp removed by this unit, team damage +0.25 per hp removed by its allies, self damage -1.0
     per hp lost, spacing +0.05 with an ally at Manhattan distance 1-2, formation +0.05 when the Ranged is farther
     than the Heavy from the enemy closest to the Ranged, idle -0.05 while waiting with enemies alive, kill +0.5 per
@@ -169,12 +171,12 @@ class TacticalParallelEnv(ParallelEnv):
         self.partial_obs = bool(partial_obs)
         self.flat_obs, self.black_death = bool(flat_obs), bool(black_death)
         self.noop_action = NOOP_ACTIONS[action_mode]
-        self.reward_weights = dict(T.DEFAULT_REWARD_WEIGHTS)
+        self.reward_weights = dict(DEFAULT_REWARD_WEIGHTS)
         for k, v in (reward_weights or {}).items():
             if k not in self.reward_weights:
                 raise ValueError(f"unknown reward component {k!r}; expected some of {list(self.reward_weights)}")
             self.reward_weights[k] = float(v)
-        self._weights = np.array([self.reward_weights[k] for k in T.COMPONENT_NAMES], dtype=np.float64)
+        self._weights = np.array([self.reward_weights[k] for k in COMPONENT_NAMES], dtype=np.float64)
 
         self.game = Game(self.scenario, "external" if action_mode == "tactical" else "raw", self._opponent,
                          self.max_cycles, None, pathfinder, self.partial_obs)
@@ -190,7 +192,7 @@ class TacticalParallelEnv(ParallelEnv):
             raise ValueError("the scenario gives Blue (player 0) no mobile unit to control")
         self.possible_agents = list(self._agent_unit)
         self.agents: list[str] = []
-        n_actions = T.N_TACTICAL if action_mode == "tactical" else N_PRIMITIVE
+        n_actions = N_TACTICAL if action_mode == "tactical" else N_PRIMITIVE
         self._action_spaces = {a: spaces.Discrete(n_actions) for a in self.possible_agents}
         self._observation_spaces = {a: self._make_observation_space(n_actions) for a in self.possible_agents}
         self.state_space = self._grid_space()
@@ -198,7 +200,7 @@ class TacticalParallelEnv(ParallelEnv):
         self._n_ally0 = len(self.possible_agents)
         self._hp = np.zeros(len(units), dtype=np.int64)
         self._waiting = np.zeros(len(units), dtype=np.int64)
-        self._components = np.zeros((len(units), T.N_COMPONENTS), dtype=np.float64)
+        self._components = np.zeros((len(units), N_COMPONENTS), dtype=np.float64)
         self._np_random, _ = seeding.np_random(None)
         self._writer: TraceWriter | None = None
         self._trace: list[dict[str, Any]] = []
@@ -214,9 +216,9 @@ class TacticalParallelEnv(ParallelEnv):
             table = self.game.state.utt
             ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
                                  for u, h in zip(self.scenario.units, self.scenario.unit_hp())])
-            low = np.full(T.N_FEATURES, -1.0, dtype=np.float32)
-            high = np.ones(T.N_FEATURES, dtype=np.float32)
-            for i, name in enumerate(T.FEATURE_NAMES):
+            low = np.full(N_FEATURES, -1.0, dtype=np.float32)
+            high = np.ones(N_FEATURES, dtype=np.float32)
+            for i, name in enumerate(FEATURE_NAMES):
                 if name.endswith("hp_ratio"):
                     high[i] = ratio
                 if not name.endswith(("_dx", "_dy")):
@@ -287,14 +289,14 @@ class TacticalParallelEnv(ParallelEnv):
         self.game.give_orders()
         if self._writer is not None:
             self._trace.append(self._writer.cycle_line())
-        T.snapshot_tick(s.units, s.glob, self._hp, self._waiting)
+        snapshot_tick(s.units, s.glob, self._hp, self._waiting)
         over = self.game.cycle()
         if self._writer is not None:
             self._writer.after_cycle()
-        T.tick_rewards(s.units, s.glob, s.utt, s.events, self._hp, self._waiting, 0, self._weights, self._components)
+        tick_rewards(s.units, s.glob, s.utt, s.events, self._hp, self._waiting, 0, self._weights, self._components)
         truncated = not over and s.time >= self.max_cycles
         agents = self.agents
-        rewards = {a: float(T.unit_reward(self._components, self._agent_unit[a])) for a in agents}
+        rewards = {a: float(unit_reward(self._components, self._agent_unit[a])) for a in agents}
         if self.black_death:
             terminations = {a: over for a in agents}
         else:
@@ -326,7 +328,7 @@ class TacticalParallelEnv(ParallelEnv):
     def _apply(self, u: int, action: int, raw: list) -> str:
         s = self.game.state
         if self.action_mode == "tactical":
-            return T.RESULT_NAMES[T.apply_tactical(s.units, s.glob, s.utt, u, action)]
+            return RESULT_NAMES[apply_tactical(s.units, s.glob, s.utt, u, action)]
         if s.units[u, L.U_A_TYPE] != L.A_IDLE:
             return "ignored_busy"
         if action == 0:
@@ -350,8 +352,8 @@ class TacticalParallelEnv(ParallelEnv):
     def _mask(self, u: int) -> np.ndarray:
         s = self.game.state
         if self.action_mode == "tactical":
-            mask = np.zeros(T.N_TACTICAL, dtype=np.int8)
-            T.tactical_mask(s.units, s.glob, s.utt, u, mask)  # all zero for a busy or dead unit
+            mask = np.zeros(N_TACTICAL, dtype=np.int8)
+            tactical_mask(s.units, s.glob, s.utt, u, mask)  # all zero for a busy or dead unit
         else:
             mask = np.zeros(N_PRIMITIVE, dtype=np.int8)
             if s.units[u, L.U_ALIVE] == 1 and s.units[u, L.U_A_TYPE] == L.A_IDLE:
@@ -368,8 +370,8 @@ class TacticalParallelEnv(ParallelEnv):
         s = self.game.state
         if self.obs_type == "grid":
             return self._grid(u) if s.units[u, L.U_ALIVE] else np.zeros(self.state_space.shape, dtype=np.float32)
-        out = np.zeros(T.N_FEATURES, dtype=np.float32)
-        T.unit_features(s.units, s.glob, s.utt, u, self.scenario.width, self.scenario.height, self._n_enemy0,
+        out = np.zeros(N_FEATURES, dtype=np.float32)
+        unit_features(s.units, s.glob, s.utt, u, self.scenario.width, self.scenario.height, self._n_enemy0,
                         self._n_ally0, self.max_cycles, out)
         return out
 
@@ -420,7 +422,7 @@ class TacticalParallelEnv(ParallelEnv):
         for a in agents:
             u = self._agent_unit[a]
             infos[a] = {"unit_id": int(units[u, L.U_ID]), "alive": bool(units[u, L.U_ALIVE]),
-                        "reward_components": dict(zip(T.COMPONENT_NAMES, self._components[u].tolist())),
+                        "reward_components": dict(zip(COMPONENT_NAMES, self._components[u].tolist())),
                         "action_result": self._results[a], "game": dict(game)}
             if self.flat_obs:
                 infos[a]["action_mask"] = self._mask(u)

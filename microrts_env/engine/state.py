@@ -1,4 +1,4 @@
-"""The game state: a :class:`Scenario` laid out in the packed arrays of :mod:`microrts_env.layout`."""
+"""The game state: a :class:`Scenario` laid out in the packed arrays of :mod:`microrts_env.engine.layout`."""
 
 from __future__ import annotations
 
@@ -46,7 +46,7 @@ class GameState:
         self.seed(seed)
 
     def seed(self, seed: int | None) -> None:
-        """Seed the engine's PRNG (``microrts_env.prng.seed_words``; ``None``: fresh OS entropy)."""
+        """Seed the engine's PRNG (``microrts_env.engine.prng.seed_words``; ``None``: fresh OS entropy)."""
         self.glob[L.G_RNG:L.G_RNG + N_WORDS] = seed_words(seed)
 
     @classmethod

@@ -1,0 +1,14 @@
+"""The MicroRTS engine: the combat rules of MicroRTS over a few packed numpy arrays, written once in the subset of
+Python that numba compiles.
+
+Modules: :mod:`.layout` (every row and column of the arrays), :mod:`.utt` (unit-type tables), :mod:`.scenario`
+(initial layouts), :mod:`.state` (the game state), :mod:`.rules` (``issueSafe`` / ``issue`` / ``cycle``),
+:mod:`.pathfinding` (A*, BFS), :mod:`.abstraction` (AbstractionLayerAI and the scripted policies), :mod:`.game`
+(the game loop), :mod:`.prng` and :mod:`.seedseq` (the engine's PRNG and NumPy-exact seeding).
+"""
+
+from .game import Game
+from .scenario import Scenario, ScenarioError, UnitSpec
+from .state import GameState
+
+__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "UnitSpec"]

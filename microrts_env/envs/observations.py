@@ -1,0 +1,112 @@
+"""The per-unit feature vector of the tactical envs (``FEATURE_NAMES``), as an engine kernel."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._jit import kernel, leaf_kernel
+from ..engine.abstraction import closest_enemy, in_sight, is_building, visible_to
+from ..engine.layout import (A_IDLE, G_FOG, G_N, G_TIME, HEAVY, LIGHT, RANGED, T_CAN_MOVE, T_HP, T_RANGE, U_A_TYPE,
+                             U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
+from .actions import closest_ally, manhattan
+
+N_FEATURES = 30
+FEATURE_NAMES = (
+    "is_worker", "is_light", "is_heavy", "is_ranged", "hp_ratio", "x", "y", "busy",
+    "enemy0_exists", "enemy0_dx", "enemy0_dy", "enemy0_hp_ratio", "enemy0_in_range",
+    "enemy1_exists", "enemy1_dx", "enemy1_dy", "enemy1_hp_ratio", "enemy1_in_range",
+    "ally_exists", "ally_dx", "ally_dy", "ally_hp_ratio",
+    "building_exists", "building_dx", "building_dy", "building_hp_ratio",
+    "enemies_alive_ratio", "allies_alive_ratio", "time_ratio", "enemy_in_sight",
+)
+
+
+
+@leaf_kernel
+def _relative(units: np.ndarray, utt: np.ndarray, u: int, v: int, w: int, h: int, out: np.ndarray, k: int) -> None:
+    """exists, dx/W, dy/H, hp ratio of unit ``v`` seen from ``u`` into ``out[k:k+4]`` (zeros when v < 0)."""
+    if v < 0:
+        for i in range(4):
+            out[k + i] = 0.0
+        return
+    out[k] = 1.0
+    out[k + 1] = (units[v, U_X] - units[u, U_X]) / w
+    out[k + 2] = (units[v, U_Y] - units[u, U_Y]) / h
+    out[k + 3] = units[v, U_HP] / utt[units[v, U_TYPE], T_HP]
+
+
+@leaf_kernel
+def in_range_of(units: np.ndarray, utt: np.ndarray, u: int, v: int) -> bool:
+    """Whether unit ``v`` is within ``u``'s attack range (the abstraction layer's Euclidean test)."""
+    dx = units[v, U_X] - units[u, U_X]
+    dy = units[v, U_Y] - units[u, U_Y]
+    r = utt[units[u, U_TYPE], T_RANGE]
+    return dx * dx + dy * dy <= r * r
+
+
+@kernel
+def enemy_in_sight(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int) -> bool:
+    """An enemy non-building unit within ``u``'s sight radius."""
+    for v in range(glob[G_N]):
+        if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]:
+            if not is_building(units[v, U_TYPE]) and in_sight(units, utt, u, v):
+                return True
+    return False
+
+
+@kernel
+def unit_features(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, w: int, h: int, n_enemy0: int,
+                  n_ally0: int, max_cycles: int, out: np.ndarray) -> None:
+    """The float32 feature vector of unit ``u`` (``FEATURE_NAMES``) into ``out``; all zero for a dead unit.
+
+    Distances are relative offsets divided by the board width/height; "enemy" means enemy non-building units,
+    nearest first (Manhattan, unit-list order on ties); ratios are hp / the type's full hp and alive / initial.
+    """
+    for i in range(N_FEATURES):
+        out[i] = 0.0
+    if units[u, U_ALIVE] == 0:
+        return
+    t = units[u, U_TYPE]
+    out[0] = 1.0 if t == WORKER else 0.0
+    out[1] = 1.0 if t == LIGHT else 0.0
+    out[2] = 1.0 if t == HEAVY else 0.0
+    out[3] = 1.0 if t == RANGED else 0.0
+    out[4] = units[u, U_HP] / utt[t, T_HP]
+    out[5] = units[u, U_X] / max(w - 1, 1)
+    out[6] = units[u, U_Y] / max(h - 1, 1)
+    out[7] = 0.0 if units[u, U_A_TYPE] == A_IDLE else 1.0
+    # two nearest enemy units (only visible ones under partial observability)
+    p = units[u, U_PLAYER]
+    fog = glob[G_FOG] == 1 and p == 0
+    e0 = -1
+    e1 = -1
+    d0 = 1 << 30
+    d1 = 1 << 30
+    n_enemy = 0
+    n_ally = 0
+    for v in range(glob[G_N]):
+        if units[v, U_ALIVE] == 0 or units[v, U_PLAYER] < 0:
+            continue
+        if units[v, U_PLAYER] == p:
+            if utt[units[v, U_TYPE], T_CAN_MOVE] == 1:
+                n_ally += 1
+            continue
+        if is_building(units[v, U_TYPE]) or (fog and not visible_to(units, glob, utt, p, v)):
+            continue
+        n_enemy += 1
+        d = manhattan(units, u, v)
+        if d < d0:
+            e1, d1 = e0, d0
+            e0, d0 = v, d
+        elif d < d1:
+            e1, d1 = v, d
+    _relative(units, utt, u, e0, w, h, out, 8)
+    out[12] = 1.0 if e0 >= 0 and in_range_of(units, utt, u, e0) else 0.0
+    _relative(units, utt, u, e1, w, h, out, 13)
+    out[17] = 1.0 if e1 >= 0 and in_range_of(units, utt, u, e1) else 0.0
+    _relative(units, utt, u, closest_ally(units, glob, utt, u), w, h, out, 18)
+    _relative(units, utt, u, closest_enemy(units, glob, utt, u, 2, True), w, h, out, 22)
+    out[26] = n_enemy / max(n_enemy0, 1)
+    out[27] = n_ally / max(n_ally0, 1)
+    out[28] = glob[G_TIME] / max(max_cycles, 1)
+    out[29] = 1.0 if enemy_in_sight(units, glob, utt, u) else 0.0

@@ -1,0 +1,147 @@
+"""The paper's Table 2 reward components per unit per tick, as engine kernels."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .._jit import kernel, leaf_kernel
+from ..engine.abstraction import closest_enemy
+from ..engine.layout import (A_NONE, E_BY, E_DMG, E_HP_BEFORE, E_VICTIM, G_N, G_N_EVENTS, HEAVY, RANGED, U_A_TYPE,
+                             U_ALIVE, U_HP, U_PLAYER, U_TYPE)
+from .actions import manhattan
+
+# ---- reward components (DESIGN.md "Reward (Table 2)"), columns of the component array ---------------------------
+(RC_LOCAL_DAMAGE, RC_TEAM_DAMAGE, RC_SELF_DAMAGE, RC_SPACING, RC_FORMATION, RC_IDLE, RC_KILL,
+ RC_TIME_PRESSURE) = range(8)
+N_COMPONENTS = 8
+COMPONENT_NAMES = ("local_damage", "team_damage", "self_damage", "spacing", "formation", "idle", "kill",
+                   "time_pressure")
+DEFAULT_REWARD_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.25, "self_damage": -1.0, "spacing": 0.05,
+                          "formation": 0.05, "idle": -0.05, "kill": 0.5, "time_pressure": -0.0005}
+KILL_RADIUS = 3  # Manhattan distance within which a destroyed enemy earns the kill bonus
+
+
+@kernel
+def snapshot_tick(units: np.ndarray, glob: np.ndarray, hp: np.ndarray, waiting: np.ndarray) -> None:
+    """Before ``cycle()``: remember every unit's hp and whether its current order is a wait (NONE)."""
+    for u in range(glob[G_N]):
+        hp[u] = units[u, U_HP] if units[u, U_ALIVE] == 1 else 0
+        waiting[u] = 1 if units[u, U_ALIVE] == 1 and units[u, U_A_TYPE] == A_NONE else 0
+
+
+@kernel
+def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray, hp: np.ndarray,
+                 waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray) -> None:
+    """Weighted Table 2 components of the tick that just ran, for every unit of player ``p`` that was alive when
+    it started (``hp[u] > 0`` in the :func:`snapshot_tick` taken before ``cycle()``), into ``out[u, RC_*]`` (the
+    rows of ``p``'s units are rewritten, zeros for those not alive at the start; other rows are never written).
+
+    Damage terms count hp actually removed (capped at the victim's remaining hp) by this tick's attacks; the kill
+    bonus counts enemies destroyed this tick within Manhattan distance 3; spacing, formation and idle are scored
+    only for units still alive; the idle penalty applies when the unit's order during the tick was a wait while
+    enemy units (buildings included) existed; time pressure counts the enemies alive after the tick; formation:
+    the Ranged is farther than the Heavy from the enemy closest to the Ranged (``p``'s first alive Heavy and
+    Ranged).
+    """
+    n = glob[G_N]
+    for u in range(n):
+        if units[u, U_PLAYER] == p:
+            for c in range(N_COMPONENTS):
+                out[u, c] = 0.0
+    team = 0
+    for k in range(glob[G_N_EVENTS]):
+        a = events[k, E_BY]
+        v = events[k, E_VICTIM]
+        if units[a, U_PLAYER] == p and v >= 0 and units[v, U_PLAYER] != p and units[v, U_PLAYER] >= 0:
+            dealt = min(events[k, E_DMG], events[k, E_HP_BEFORE])
+            out[a, RC_LOCAL_DAMAGE] += dealt
+            team += dealt
+    # one pass: enemies alive before / after the tick, whether one died, p's first alive Heavy and Ranged
+    enemies_before = 0
+    enemies_now = 0
+    died = False
+    heavy = -1
+    ranged = -1
+    for v in range(n):
+        pv = units[v, U_PLAYER]
+        if pv < 0:
+            continue
+        if pv != p:
+            if hp[v] > 0:
+                enemies_before += 1
+                died = died or units[v, U_ALIVE] == 0
+            if units[v, U_ALIVE] == 1:
+                enemies_now += 1
+        elif units[v, U_ALIVE] == 1:
+            if units[v, U_TYPE] == HEAVY and heavy < 0:
+                heavy = v
+            elif units[v, U_TYPE] == RANGED and ranged < 0:
+                ranged = v
+    formation = False
+    if heavy >= 0 and ranged >= 0:
+        e = closest_enemy(units, glob, utt, ranged, 0, False)
+        formation = e >= 0 and manhattan(units, ranged, e) > manhattan(units, heavy, e)
+    for u in range(n):
+        if units[u, U_PLAYER] != p or hp[u] <= 0:
+            continue
+        out[u, RC_TEAM_DAMAGE] = team - out[u, RC_LOCAL_DAMAGE]
+        out[u, RC_SELF_DAMAGE] = hp[u] - max(units[u, U_HP], 0)  # a dead unit's hp is <= 0
+        kills = 0
+        if died:
+            for v in range(n):
+                if hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
+                    if manhattan(units, u, v) <= KILL_RADIUS:
+                        kills += 1
+        out[u, RC_KILL] = kills
+        out[u, RC_TIME_PRESSURE] = enemies_now
+        if units[u, U_ALIVE] == 1:
+            for v in range(n):
+                if v != u and units[v, U_ALIVE] == 1 and units[v, U_PLAYER] == p:
+                    d = manhattan(units, u, v)
+                    if d >= 1 and d <= 2:
+                        out[u, RC_SPACING] = 1.0
+                        break
+            out[u, RC_FORMATION] = 1.0 if formation else 0.0
+            out[u, RC_IDLE] = 1.0 if waiting[u] == 1 and enemies_before > 0 else 0.0
+        for c in range(N_COMPONENTS):
+            out[u, c] *= weights[c]
+
+
+@kernel
+def still_tick_rewards(units: np.ndarray, glob: np.ndarray, hp: np.ndarray, waiting: np.ndarray, p: int,
+                       weights: np.ndarray, out: np.ndarray) -> None:
+    """:func:`tick_rewards` of a tick that changed no unit (its cycle executed no move and no attack, or it was
+    a skipped quiet tick), given ``out`` as the previous :func:`tick_rewards` or :func:`still_tick_rewards`
+    left it on these same positions, hit points and living units. Spacing and formation depend on those alone
+    and are kept; damage, kills and self-damage are zero; time pressure and idle are recomputed. The result is
+    :func:`tick_rewards`'s, bit for bit (the tests check it); the fused path calls it for most ticks."""
+    n = glob[G_N]
+    enemies_before = 0
+    enemies_now = 0
+    for v in range(n):
+        if units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
+            if hp[v] > 0:
+                enemies_before += 1
+            if units[v, U_ALIVE] == 1:
+                enemies_now += 1
+    for u in range(n):
+        if units[u, U_PLAYER] != p:
+            continue
+        if hp[u] <= 0:
+            for c in range(N_COMPONENTS):
+                out[u, c] = 0.0
+            continue
+        for c in (RC_LOCAL_DAMAGE, RC_TEAM_DAMAGE, RC_SELF_DAMAGE, RC_KILL):
+            out[u, c] = 0.0 * weights[c]
+        out[u, RC_TIME_PRESSURE] = enemies_now * weights[RC_TIME_PRESSURE]
+        out[u, RC_IDLE] = (1.0 if waiting[u] == 1 and enemies_before > 0 else 0.0) * weights[RC_IDLE]
+
+
+@leaf_kernel
+def unit_reward(components: np.ndarray, u: int) -> float:
+    """The reward of unit ``u``: its weighted components summed in ``COMPONENT_NAMES`` order (left to right, so
+    every path that scores an episode adds them up identically)."""
+    total = 0.0
+    for c in range(N_COMPONENTS):
+        total += components[u, c]
+    return total
