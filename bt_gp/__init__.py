@@ -6,9 +6,12 @@ is the paper's loop with logs, checkpoints and backends.
 
 from .config import Config, ConfigError, EnvConfig
 from .deap_tools import toolbox
-from .fitness import Evaluation, evaluate_tree, heldout_evaluations
+from .fitness import evaluate_tree, heldout_evaluations
+from .gate import GateConfig
 from .nodes import BTSyntaxError
-from .shim import BTController, EpisodeResult, GateConfig
+from .results import EpisodeResult, Evaluation
+from .seeds import derive_seed, heldout_seed
+from .shim import BTController
 
 __all__ = ["BTController", "BTSyntaxError", "Config", "ConfigError", "EnvConfig", "EpisodeResult", "Evaluation",
-           "GateConfig", "evaluate_tree", "heldout_evaluations", "toolbox"]
+           "GateConfig", "derive_seed", "evaluate_tree", "heldout_evaluations", "heldout_seed", "toolbox"]

@@ -20,34 +20,36 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Mapping
 
-from microrts_env.engine import layout as L
-from microrts_env.engine.scenario import CONFLICT_POLICIES
-from microrts_env.envs.rewards import COMPONENT_NAMES
+from microrts_env import EpisodeSpec, ScenarioError, SpecError
 
-from .gate import CREDITS, FALLBACKS, THRESHOLDS
-from .shim import GateConfig
-
-CANCEL_RANDOM = next(k for k, v in CONFLICT_POLICIES.items() if v == "CANCEL_RANDOM")
+from .gate import CREDITS, FALLBACKS, THRESHOLDS, GateConfig
 
 
 class ConfigError(ValueError):
     """A configuration is invalid (the message names the key)."""
 
 
+def _spec_default(name: str) -> Any:
+    """The default of ``EpisodeSpec`` field ``name``: the TOML view's defaults are the spec's."""
+    return EpisodeSpec.__dataclass_fields__[name].default
+
+
 @dataclass(frozen=True)
 class EnvConfig:
-    """The episode: ``scenario`` (``default``, a shipped name such as ``walls``, or a path to a scenario JSON /
-    XML map / trace), ``opponent`` (``rush``, ``hold``, ``idle``, ``focus``), ``max_cycles`` (the paper's cap,
+    """The ``[env]`` table: the TOML view of a ``microrts_env.EpisodeSpec`` (:meth:`spec`), whose fields it names,
+    with TOML-typed values: ``scenario`` (``default``, a shipped name such as ``walls``, or a path to a scenario JSON
+    / XML map / trace), ``opponent`` (``rush``, ``hold``, ``idle``, ``focus``), ``max_cycles`` (the paper's cap,
     3000), ``utt`` (0 = the scenario's own table), ``random_start`` / ``start_jitter`` (start positions drawn per
-    episode), ``partial_obs`` (Blue sees only within its sight radii), ``reward_weights`` (Table 2 overrides)."""
+    episode), ``partial_obs`` (Blue sees only within its sight radii), ``reward_weights`` (Table 2 overrides).
+    Defaults and validation are the spec's."""
 
     scenario: str = "default"
-    opponent: str = "rush"
-    max_cycles: int = 3000
-    utt: int = 0
-    random_start: bool = False
-    start_jitter: int = 2
-    partial_obs: bool = False
+    opponent: str = _spec_default("opponent")
+    max_cycles: int = _spec_default("max_cycles")
+    utt: int = _spec_default("utt")
+    random_start: bool = _spec_default("random_start")
+    start_jitter: int = _spec_default("start_jitter")
+    partial_obs: bool = _spec_default("partial_obs")
     reward_weights: dict = field(default_factory=dict)
 
     @functools.cached_property
@@ -55,25 +57,25 @@ class EnvConfig:
         """``repr(self)``, computed once: what per-process caches of evaluators are keyed by."""
         return repr(self)
 
-    def load_scenario(self) -> Any:
-        """The ``microrts_env.Scenario`` of these settings (``utt`` applied)."""
-        from microrts_env import Scenario
+    def spec(self) -> EpisodeSpec:
+        """The episode these settings define (built and validated once; the scenario is loaded then). Raises
+        :class:`ConfigError` naming the ``env.`` key of an invalid setting."""
+        return self._spec
 
-        scenario = Scenario.load(self.scenario)
-        return scenario.with_utt(self.utt) if self.utt else scenario
+    def __getstate__(self) -> dict[str, Any]:
+        """Pickled without the built spec (a worker builds its own once, through its evaluator caches)."""
+        return {k: v for k, v in self.__dict__.items() if k != "_spec"}
 
-    def deterministic(self) -> bool:
-        """Whether every episode of a BT is the same game whatever its seed, when the gate is off: no random
-        start, a unit table without random damage (v1/v2) and a move-conflict policy without draws."""
-        scenario = self.load_scenario()
-        return not self.random_start and scenario.utt_version != 3 and scenario.conflict != CANCEL_RANDOM
-
-    def env_kwargs(self) -> dict[str, Any]:
-        """Keywords for ``microrts_env.parallel_env``."""
-        scenario = self.load_scenario()
-        return {"scenario": scenario, "opponent": self.opponent, "max_cycles": self.max_cycles,
-                "random_start": self.random_start, "start_jitter": self.start_jitter,
-                "partial_obs": self.partial_obs, "reward_weights": dict(self.reward_weights)}
+    @functools.cached_property
+    def _spec(self) -> EpisodeSpec:
+        try:
+            return EpisodeSpec(scenario=self.scenario, opponent=self.opponent, max_cycles=self.max_cycles,
+                               utt=self.utt, random_start=self.random_start, start_jitter=self.start_jitter,
+                               partial_obs=self.partial_obs, reward_weights=self.reward_weights)
+        except SpecError as e:
+            raise ConfigError(f"env.{e.field}: {e}") from None
+        except ScenarioError as e:
+            raise ConfigError(f"env.scenario: {e}") from None
 
 
 @dataclass(frozen=True)
@@ -165,9 +167,9 @@ class Config:
 
     def deterministic(self) -> bool:
         """Whether an evaluation depends on nothing but the tree: the gate is off (no exploration draws) and
-        every episode is the same game (:meth:`EnvConfig.deterministic`). Then one episode stands for any number
+        every episode is the same game (``EpisodeSpec.deterministic``). Then one episode stands for any number
         of them, and an identical tree need not be played again."""
-        return not self.rl.enabled and self.env.deterministic()
+        return not self.rl.enabled and self.env.spec().deterministic()
 
     def same_run(self, other: "Config") -> bool:
         """Whether ``other`` describes the same run (it may be evaluated elsewhere)."""
@@ -259,13 +261,7 @@ def _validate(c: Config) -> None:
     _check(c.backend in ("serial", "process", "ray"), f"backend must be serial, process or ray, got {c.backend!r}")
     _check(c.workers >= 0, f"workers must be >= 0 (0 = all cores), got {c.workers}")
     _check(c.worker_retries >= 0, f"worker_retries must be >= 0, got {c.worker_retries}")
-    e = c.env
-    _check(e.opponent in L.SCRIPTED_POLICIES, f"env.opponent must be one of {L.SCRIPTED_POLICIES}, got {e.opponent!r}")
-    _check(e.max_cycles >= 1, f"env.max_cycles must be >= 1, got {e.max_cycles}")
-    _check(e.utt in (0, 1, 2, 3), f"env.utt must be 0 (the scenario's), 1, 2 or 3, got {e.utt}")
-    _check(e.start_jitter >= 0, f"env.start_jitter must be >= 0, got {e.start_jitter}")
-    unknown = sorted(set(e.reward_weights) - set(COMPONENT_NAMES))
-    _check(not unknown, f"unknown env.reward_weights key(s) {unknown}; valid: {', '.join(COMPONENT_NAMES)}")
+    c.env.spec()  # validates the [env] table (ConfigError naming the key)
     r = c.rl
     _check(0 <= r.alpha <= 1, f"rl.alpha must be in [0, 1], got {r.alpha}")
     _check(0 <= r.gamma <= 1, f"rl.gamma must be in [0, 1], got {r.gamma}")

@@ -19,8 +19,9 @@ import random
 from deap import base, gp, tools
 
 from .config import Config
-from .fitness import derive_seed, evaluate_tree
+from .fitness import evaluate_tree
 from .primitives import ensure_creator_classes, make_pset
+from .seeds import derive_seed
 
 SHIFT_EPSILON = 1e-6  # the worst individual's shifted fitness
 

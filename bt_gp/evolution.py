@@ -33,7 +33,7 @@ from deap import algorithms, gp, tools
 from .backends import WorkerCrashError, make_backend
 from .config import Config, ConfigError
 from .deap_tools import toolbox as make_toolbox
-from .fitness import derive_seed
+from .seeds import derive_seed
 from .primitives import ensure_creator_classes
 
 CHECKPOINT_VERSION = 1

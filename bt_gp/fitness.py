@@ -4,7 +4,6 @@ episodes, minus an optional size penalty. Every evaluation is a pure function of
 from __future__ import annotations
 
 import dataclasses
-from dataclasses import dataclass
 from typing import Sequence
 
 import numpy as np
@@ -15,46 +14,9 @@ from .config import Config, EnvConfig
 from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_TOTAL, R_WINNER, FusedEvaluator
 from .gate import N_KEYS, N_STATES
 from .nodes import compile_tree, to_string
-from .seeds import derive_seed
+from .results import Evaluation
+from .seeds import derive_seed, heldout_seed
 from .shim import BTController, make_env
-
-HELDOUT_STREAM = 0x7E57_5EED
-"""The tag of the held-out stream: evolution seeds come from ``derive_seed(run seed, generation, index)`` with
-generation < ``HELDOUT_STREAM`` (``Config`` enforces it), so held-out episodes are never episodes evolution saw."""
-
-
-def heldout_seed(run_seed: int, k: int) -> int:
-    """The seed of held-out episode ``k`` of a run seeded ``run_seed`` (an env ``reset(seed=...)`` seed, or the
-    ``seed`` of a one-episode ``evaluate_tree``), from a stream that evolution never uses."""
-    return derive_seed(run_seed, HELDOUT_STREAM, k)
-
-
-@dataclass
-class Evaluation:
-    """The scores of one evaluation (means over its episodes): ``fitness`` (what selection sees), ``f_base``,
-    ``total_reward``, reward ``components``, episode ``length`` in cycles, ``wins`` (fraction won by Blue), the
-    evaluation ``seed`` (episode k was reset with ``derive_seed(seed, k)``, so it can be replayed exactly), and,
-    when ``config.rl.inherit_q``, ``q_table``: the Q-table the last episode ended with, flattened row-major
-    (``N_STATES * N_KEYS`` floats, state-major), what a Lamarckian offspring starts from."""
-
-    fitness: float
-    f_base: float
-    total_reward: float
-    components: dict
-    length: float
-    wins: float
-    seed: int = 0
-    q_table: tuple[float, ...] | None = None
-
-    def to_dict(self) -> dict:
-        """Plain data; ``q_table`` (a list) only when there is one."""
-        d = {**self.__dict__, "components": dict(self.components)}
-        if self.q_table is None:
-            del d["q_table"]
-        else:
-            d["q_table"] = list(self.q_table)
-        return d
-
 
 _FUSED: dict[str, FusedEvaluator] = {}
 _COMPILED: dict[object, np.ndarray] = {}
@@ -78,7 +40,7 @@ def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
     """A cached :class:`FusedEvaluator` per env configuration (built once per process)."""
     fused = _FUSED.get(env.key)
     if fused is None:
-        fused = _FUSED[env.key] = FusedEvaluator(env.env_kwargs())
+        fused = _FUSED[env.key] = FusedEvaluator(env.spec())
     return fused
 
 
@@ -124,7 +86,7 @@ def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes:
         rows = fused.play_evaluations(compiled, gate, eval_seeds, episodes, start, carry_q=gate.carry_q).tolist()
         return rows, fused.q
     controller = BTController(to_string(compiled[0].tolist()), gate)
-    env = make_env(config.env.env_kwargs())
+    env = make_env(config.env.spec())
     first = np.zeros((N_STATES, N_KEYS)) if start is None else start
     results = [controller.play(env, derive_seed(s, k), q0=first if (k == 0 or not gate.carry_q) else None)
                for s in eval_seeds for k in range(episodes)]
@@ -159,12 +121,12 @@ def _deterministic(config: Config) -> bool:
         return False
     deterministic = _DETERMINISTIC.get(config.env.key)
     if deterministic is None:
-        deterministic = _DETERMINISTIC[config.env.key] = config.env.deterministic()
+        deterministic = _DETERMINISTIC[config.env.key] = config.env.spec().deterministic()
     return deterministic
 
 
-def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int,
-                        episodes: int = 100, q0: Sequence[float] | np.ndarray | None = None) -> list[Evaluation]:
+def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int, episodes: int = 100,
+                        q0: Sequence[float] | np.ndarray | None = None) -> list[Evaluation]:
     """Score ``tree`` on ``episodes`` fresh episodes that evolution never saw: episode k is exactly the one-episode
     ``evaluate_tree(tree, config, heldout_seed(run_seed, k), q0)`` (so any of them can be re-played with the
     public API; ``q0``: the Q-table every episode starts from, zeros if None), all played in one compiled call. A

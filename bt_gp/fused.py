@@ -1,188 +1,306 @@
 """The fused fast path: one compiled call plays a whole BT episode (engine cycle, A*, the scripted opponent, BT
 ticking, the Q-gate, TD updates and the reward tally) and returns what the env-API shim returns.
 
-It runs the very kernels the env and the shim use (``microrts_env`` engine / env kernels, ``bt_gp.gate``),
+It runs the very kernels the env and the shim use (the ``microrts_env`` engine and env kernels, ``bt_gp.gate``),
 in the same order, so for the same tree, config and seed it gives exactly the shim's F_base, totalReward and
 components (the tests check this on many random trees, GP-only and GP+RL). Custom Python opponents need the env
 path.
+
+The kernels take records (``typing.NamedTuple`` s of arrays and scalars): the game's
+:class:`~microrts_env.engine.state.State`, the episode's :class:`Setup`, the :class:`Schedule` of one call and the
+:class:`Scratch` arrays an episode overwrites.
 """
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from typing import NamedTuple, Sequence
 
 import numpy as np
 from gymnasium.utils import seeding
 
-from microrts_env._jit import kernel, leaf_kernel
+from microrts_env import EpisodeSpec
+from microrts_env._jit import kernel, leaf_kernel, record
 from microrts_env.engine import layout as L
 from microrts_env.engine.game import give_orders, policy_id
 from microrts_env.engine.prng import N_WORDS, seed_words, seed_words_kernel
 from microrts_env.engine.rules import cycle, next_event_time, winner
-from microrts_env.engine.scenario import Scenario
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
-from microrts_env.engine.state import GameState
+from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
-from microrts_env.envs.rewards import (COMPONENT_NAMES, DEFAULT_REWARD_WEIGHTS, N_COMPONENTS, snapshot_tick,
-                                       still_tick_rewards, tick_rewards, unit_reward)
+from microrts_env.envs.rewards import COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards, unit_reward
 
-from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA,
+from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA, GateConfig,
                    td_update_keys, tick, unit_context)
 from .nodes import compile_tree
+from .results import EpisodeResult
 from .seeds import derive_seed
-from .shim import EpisodeResult, GateConfig
 
-W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_EPOCH = range(5)  # columns of play_episode's ``work``
+W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_EPOCH = range(5)  # columns of Scratch.work
 W_FIELDS = 5
 
 
+@record
+class Setup(NamedTuple):
+    """What every episode of one evaluator shares: who plays and how a tick is scored."""
+
+    agents: np.ndarray
+    """int64 [n_agents]: the unit indices of the Blue units the tree controls (``EpisodeSpec.agents`` order)."""
+    weights: np.ndarray
+    """float64 [N_COMPONENTS]: the Table 2 weights in ``COMPONENT_NAMES`` order."""
+    opponent: int
+    """Red's scripted policy (``layout.P_*``)."""
+    max_cycles: int
+    """The cycle cap."""
+
+
+@record
+class Schedule(NamedTuple):
+    """Which episodes one :func:`play_episodes` call plays, and how their Q-tables chain."""
+
+    words: np.ndarray
+    """int64 flat, 8 per episode: the engine's PRNG words, then the gate's (derived in the call if ``episodes``)."""
+    eval_seeds: np.ndarray
+    """int64: with ``episodes > 0``, episode k is episode ``k % episodes`` of evaluation seed ``k // episodes``."""
+    episodes: int
+    """Episodes per evaluation seed; 0: ``words`` are given."""
+    share: int
+    """Runs of this many consecutive episodes share a Q-table."""
+    keep_first: bool
+    """Episode 0 continues the table the Q-table array holds instead of starting from the start table."""
+
+
+@record
+class Scratch(NamedTuple):
+    """Arrays an episode overwrites, so that the kernels allocate nothing (:meth:`new`)."""
+
+    work: np.ndarray
+    """int64 [n_agents, W_FIELDS]: per-agent loop state (``W_*`` columns)."""
+    ctxs: np.ndarray
+    """int64 [n_agents, N_CONTEXT]: agent i's gate context as of epoch ``work[i, W_EPOCH]``."""
+    ctx: np.ndarray
+    """int64 [N_CONTEXT]: the context in hand."""
+    rewards: np.ndarray
+    """float64 [n_agents]: each agent's reward over a quiet stretch."""
+    hp: np.ndarray
+    """int64 [n_units]: hit points before the tick (``rewards.snapshot_tick``)."""
+    waiting: np.ndarray
+    """int64 [n_units]: whether a unit's order during the tick is a wait."""
+    comps: np.ndarray
+    """float64 [n_units, N_COMPONENTS]: the tick's weighted reward terms (``rewards.tick_rewards``)."""
+    totals: np.ndarray
+    """float64 [N_COMPONENTS]: the episode's component sums."""
+    gate_rng: np.ndarray
+    """int64 [N_WORDS]: the gate's PRNG words."""
+    no_log: np.ndarray
+    """float64 [0, LOG_FIELDS]: a decision log with no rows (``gate.tick`` logs nothing)."""
+    values: np.ndarray
+    """int64 [2]: seeding scratch."""
+    seed_scratch: np.ndarray
+    """``seedseq.new_scratch()``."""
+
+    @classmethod
+    def new(cls, n_units: int, n_agents: int) -> "Scratch":
+        """Zeroed scratch for episodes of ``n_units`` units, ``n_agents`` of them controlled."""
+        return cls(np.zeros((n_agents, W_FIELDS), dtype=np.int64), np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
+                   np.zeros(N_CONTEXT, dtype=np.int64), np.zeros(n_agents, dtype=np.float64),
+                   np.zeros(n_units, dtype=np.int64), np.zeros(n_units, dtype=np.int64),
+                   np.zeros((n_units, N_COMPONENTS), dtype=np.float64), np.zeros(N_COMPONENTS, dtype=np.float64),
+                   np.zeros(N_WORDS, dtype=np.int64), np.zeros((0, LOG_FIELDS), dtype=np.float64),
+                   np.zeros(2, dtype=np.int64), new_scratch())
+
+
 @leaf_kernel
-def _agent_context(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, i: int, epoch: int,
-                   work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray) -> None:
-    """``ctx`` = the context of agent ``i`` (unit ``u``) now. A context depends on positions, hit points and
-    living units alone, except ``CX_IDLE``: if ``ctxs[i]`` was computed in this ``epoch`` (no move or attack since)
-    it is reused with ``CX_IDLE`` refreshed, else ``gate.unit_context`` computes it (and ``ctxs[i]`` keeps it)."""
+def _agent_context(s: State, w: Scratch, u: int, i: int, epoch: int) -> None:
+    """``w.ctx`` = the context of agent ``i`` (unit ``u``) now. A context depends on positions, hit points and
+    living units alone, except ``CX_IDLE``: if ``w.ctxs[i]`` was computed in this ``epoch`` (no move or attack
+    since) it is reused with ``CX_IDLE`` refreshed, else ``gate.unit_context`` computes it (and ``w.ctxs[i]`` keeps
+    it)."""
+    work, ctxs, ctx = w.work, w.ctxs, w.ctx
     if work[i, W_EPOCH] == epoch:
         for f in range(N_CONTEXT):
             ctx[f] = ctxs[i, f]
-        ctx[CX_IDLE] = 1 if units[u, L.U_A_TYPE] == L.A_IDLE else 0
+        ctx[CX_IDLE] = 1 if s.units[u, L.U_A_TYPE] == L.A_IDLE else 0
         return
-    unit_context(units, glob, utt, u, ctx)
+    unit_context(s, u, ctx)
     for f in range(N_CONTEXT):
         ctxs[i, f] = ctx[f]
     work[i, W_EPOCH] = epoch
 
 
+@leaf_kernel
+def _tick_components(s: State, setup: Setup, w: Scratch, epoch: int, rewards_epoch: int) -> int:
+    """The tick's reward terms into ``w.comps``: kept from the last full computation if that was in this
+    ``epoch`` (``rewards.still_tick_rewards``), else computed anew (``rewards.tick_rewards``). Returns the epoch
+    the terms were last computed in from scratch."""
+    if rewards_epoch == epoch:
+        still_tick_rewards(s, w.hp, w.waiting, 0, setup.weights, w.comps)
+        return rewards_epoch
+    tick_rewards(s, w.hp, w.waiting, 0, setup.weights, w.comps)
+    return epoch
+
+
+@leaf_kernel
+def _credited(p: np.ndarray, w: Scratch, i: int) -> bool:
+    """Whether a TD update is due for agent ``i``: the gate is on and its last tick credited some key."""
+    return p[P_ENABLED] != 0.0 and w.work[i, W_PREV_KEYS] != 0
+
+
+@leaf_kernel
+def _decide(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.ndarray, w: Scratch, epoch: int) -> None:
+    """Every live agent whose unit is idle ticks the tree (the shim's loop over ``env.agents``): its action goes
+    to ``work[i, W_ACTION]`` (-1 for none), its credited keys to ``W_PREV_KEYS``; every agent a TD update will
+    need has its state in ``W_PREV_STATE``."""
+    work = w.work
+    for i in range(setup.agents.shape[0]):
+        work[i, W_ACTION] = -1
+        u = setup.agents[i]
+        if work[i, W_ACTIVE] == 0 or not (s.units[u, L.U_A_TYPE] == L.A_IDLE or _credited(p, w, i)):
+            continue  # busy, and no TD update needs its state: the shim computes a context that nothing uses
+        _agent_context(s, w, u, i, epoch)
+        if w.ctx[CX_IDLE] == 1:
+            a, mask, _ = tick(tree, w.ctx, q, p, w.gate_rng, w.no_log)
+            work[i, W_PREV_KEYS] = mask
+            work[i, W_ACTION] = a
+        work[i, W_PREV_STATE] = w.ctx[CX_STATE]
+
+
+@leaf_kernel
+def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scratch, end: int, epoch: int,
+                   rewards_epoch: int) -> int:
+    """Ticks ``time`` .. ``end - 1`` in which nobody decides and nothing completes: every tick has the same reward,
+    added (and learned from) tick by tick; time jumps to ``end``. Returns the epoch of the reward terms."""
+    glob, work = s.glob, w.work
+    n_agents = setup.agents.shape[0]
+    snapshot_tick(s, w.hp, w.waiting)
+    glob[L.G_N_EVENTS] = 0
+    rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
+    for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
+        w.rewards[i] = unit_reward(w.comps, setup.agents[i]) if _credited(p, w, i) else 0.0
+    for _ in range(end - glob[L.G_TIME]):
+        for i in range(n_agents):
+            if work[i, W_ACTIVE] == 1:
+                u = setup.agents[i]
+                for c in range(N_COMPONENTS):
+                    w.totals[c] += w.comps[u, c]
+                if _credited(p, w, i):
+                    s_prev = work[i, W_PREV_STATE]
+                    td_update_keys(q, s_prev, work[i, W_PREV_KEYS], w.rewards[i], s_prev, p[P_ALPHA], p[P_GAMMA],
+                                   False)
+    glob[L.G_TIME] = end
+    return rewards_epoch
+
+
+@leaf_kernel
+def _step(s: State, setup: Setup, w: Scratch, red_acts: bool) -> bool:
+    """``env.step``: the agents' actions are applied (idle agents without one get no order), Red gives its
+    orders if it can act (``red_acts``), and the engine runs one cycle; returns game over."""
+    work = w.work
+    for i in range(setup.agents.shape[0]):
+        u = setup.agents[i]
+        if work[i, W_ACTIVE] == 1 and work[i, W_ACTION] >= 0:
+            apply_tactical(s, u, work[i, W_ACTION])
+        elif work[i, W_ACTIVE] == 1 and s.units[u, L.U_A_TYPE] == L.A_IDLE:
+            s.units[u, L.U_AA_TYPE] = L.AA_NONE
+    if red_acts:
+        give_orders(s, L.P_EXTERNAL, setup.opponent)
+    snapshot_tick(s, w.hp, w.waiting)
+    return cycle(s)
+
+
+@leaf_kernel
+def _learn(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scratch, epoch: int, over: bool) -> None:
+    """After a cycle: every live agent's reward is tallied and its credited keys are updated on it (TD(0);
+    terminal, without bootstrap, when its unit died or the game is over)."""
+    work = w.work
+    for i in range(setup.agents.shape[0]):
+        if work[i, W_ACTIVE] == 0:
+            continue
+        u = setup.agents[i]
+        for c in range(N_COMPONENTS):
+            w.totals[c] += w.comps[u, c]
+        if not _credited(p, w, i):
+            continue
+        r = unit_reward(w.comps, u)
+        if s.units[u, L.U_ALIVE] == 1 and not over:
+            _agent_context(s, w, u, i, epoch)
+            td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, w.ctx[CX_STATE], p[P_ALPHA],
+                           p[P_GAMMA], False)
+        else:
+            td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, p[P_ALPHA], p[P_GAMMA], True)
+
+
+@leaf_kernel
+def _retire(s: State, setup: Setup, w: Scratch, done: bool) -> int:
+    """Agents whose unit died, or all of them when the episode is ``done``, leave; returns how many left."""
+    left = 0
+    for i in range(setup.agents.shape[0]):
+        if w.work[i, W_ACTIVE] == 1 and (done or s.units[setup.agents[i], L.U_ALIVE] == 0):
+            w.work[i, W_ACTIVE] = 0
+            left += 1
+    return left
+
+
+@leaf_kernel
+def f_base(s: State) -> int:
+    """The paper's ``F_base = (Blue hp - Red hp) + (damage dealt by Blue - damage dealt by Red)`` now."""
+    hp0 = 0
+    hp1 = 0
+    for u in range(s.glob[L.G_N]):
+        if s.units[u, L.U_ALIVE] == 1:
+            if s.units[u, L.U_PLAYER] == 0:
+                hp0 += s.units[u, L.U_HP]
+            elif s.units[u, L.U_PLAYER] == 1:
+                hp1 += s.units[u, L.U_HP]
+    return (hp0 - hp1) + (s.glob[L.G_DAMAGE] - s.glob[L.G_DAMAGE + 1])
+
+
 @kernel
-def play_episode(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
-                 events: np.ndarray, opponent: int, max_cycles: int, agents: np.ndarray, weights: np.ndarray,
-                 tree: np.ndarray, p: np.ndarray, gate_rng: np.ndarray, q: np.ndarray, totals: np.ndarray,
-                 work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray, rewards: np.ndarray, hp: np.ndarray,
-                 waiting: np.ndarray, comps: np.ndarray, no_log: np.ndarray) -> tuple:
+def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.ndarray, w: Scratch) -> tuple:
     """Play one episode from the state given (time 0) to its end with gate parameters ``p``
-    (``GateConfig.params()``); component sums go to ``totals``. Returns (f_base, total_reward, cycles, winner).
+    (``GateConfig.params()``) and Q-table ``q``; component sums go to ``w.totals``. Returns (f_base, total
+    reward, cycles, winner).
 
     The shim's loop (every live agent's idle unit ticks the tree; the env steps; every agent is rewarded and its
     credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that
     moved and hit nobody are reused (an *epoch* counts the cycles that changed a unit), a unit's reward is summed
     only when a TD update needs it, and stretches in which nobody can act are jumped over with their (constant)
-    reward added tick by tick.
-
-    Scratch (overwritten, so the kernel allocates nothing): ``work`` int64[n_agents, W_FIELDS] per-agent loop
-    state, ``ctxs`` int64[n_agents, N_CONTEXT] (agent i's context as of epoch ``work[i, W_EPOCH]``), ``ctx``
-    int64[N_CONTEXT] (the context in hand), ``rewards`` float64[n_agents], ``hp`` / ``waiting``
-    int64[n_units] (``snapshot_tick``), ``comps`` float64[n_units, N_COMPONENTS]
-    (``tick_rewards``), ``no_log`` a zero-row decision log (``gate.tick``)."""
-    gate = p[P_ENABLED] != 0.0
-    alpha = p[P_ALPHA]
-    gamma = p[P_GAMMA]
-    n = glob[L.G_N]
-    n_agents = agents.shape[0]
+    reward added tick by tick."""
+    glob = s.glob
+    n_agents = setup.agents.shape[0]
     for i in range(n_agents):
-        work[i, W_ACTIVE] = 1
-        work[i, W_ACTION] = -1
-        work[i, W_PREV_STATE] = 0
-        work[i, W_PREV_KEYS] = 0
-        work[i, W_EPOCH] = -1
+        w.work[i, W_ACTIVE] = 1
+        w.work[i, W_ACTION] = -1
+        w.work[i, W_PREV_STATE] = 0
+        w.work[i, W_PREV_KEYS] = 0
+        w.work[i, W_EPOCH] = -1
     for c in range(N_COMPONENTS):
-        totals[c] = 0.0
-    over = False
+        w.totals[c] = 0.0
     epoch = 0  # cycles so far that moved a unit or executed an attack
-    rewards_epoch = -1  # the epoch comps was last computed from scratch in
+    rewards_epoch = -1  # the epoch w.comps was last computed from scratch in
     remaining = n_agents
     while remaining > 0:
-        for i in range(n_agents):  # every live agent's unit decides (the shim's loop over env.agents)
-            work[i, W_ACTION] = -1
-            u = agents[i]
-            tracked = gate and work[i, W_PREV_KEYS] != 0
-            if work[i, W_ACTIVE] == 0 or not (units[u, L.U_A_TYPE] == L.A_IDLE or tracked):
-                continue  # busy, and no TD update needs its state: the shim computes a context that nothing uses
-            _agent_context(units, glob, utt, u, i, epoch, work, ctxs, ctx)
-            if ctx[CX_IDLE] == 1:
-                a, mask, _ = tick(tree, ctx, q, p, gate_rng, no_log)
-                work[i, W_PREV_KEYS] = mask
-                work[i, W_ACTION] = a
-            work[i, W_PREV_STATE] = ctx[CX_STATE]
+        _decide(s, setup, tree, p, q, w, epoch)
         t = glob[L.G_TIME]
-        t_next = next_event_time(units, glob, utt)
+        t_next = next_event_time(s)
         if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
             glob[L.G_PA_N] = 0
             glob[L.G_PA_N + 1] = 0
         if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
-            end = min(t_next - 1, max_cycles)
-            snapshot_tick(units, glob, hp, waiting)
-            glob[L.G_N_EVENTS] = 0
-            if rewards_epoch == epoch:
-                still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
-            else:
-                tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
-                rewards_epoch = epoch
-            for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
-                rewards[i] = unit_reward(comps, agents[i]) if gate and work[i, W_PREV_KEYS] != 0 else 0.0
-            for _ in range(end - t):
-                for i in range(n_agents):
-                    if work[i, W_ACTIVE] == 1:
-                        u = agents[i]
-                        for c in range(N_COMPONENTS):
-                            totals[c] += comps[u, c]
-                        if gate and work[i, W_PREV_KEYS] != 0:
-                            s_prev = work[i, W_PREV_STATE]
-                            td_update_keys(q, s_prev, work[i, W_PREV_KEYS], rewards[i], s_prev, alpha, gamma, False)
-            glob[L.G_TIME] = end
-            if end >= max_cycles:
+            end = min(t_next - 1, setup.max_cycles)
+            rewards_epoch = _quiet_stretch(s, setup, p, q, w, end, epoch, rewards_epoch)
+            if end >= setup.max_cycles:
                 break
             continue
-        for i in range(n_agents):  # env.step: apply the actions ...
-            if work[i, W_ACTIVE] == 1 and work[i, W_ACTION] >= 0:
-                apply_tactical(units, glob, utt, agents[i], work[i, W_ACTION])
-        for i in range(n_agents):  # ... and idle agents without one get no order
-            u = agents[i]
-            if work[i, W_ACTIVE] == 1 and work[i, W_ACTION] < 0 and units[u, L.U_A_TYPE] == L.A_IDLE:
-                units[u, L.U_AA_TYPE] = L.AA_NONE
-        if t_next < 0:
-            give_orders(units, grid, glob, utt, pa, L.P_EXTERNAL, opponent)
-        snapshot_tick(units, glob, hp, waiting)
-        over = cycle(units, grid, glob, utt, events)
+        over = _step(s, setup, w, t_next < 0)
         if glob[L.G_N_MOVES] > 0 or glob[L.G_N_EVENTS] > 0:
             epoch += 1
-        if rewards_epoch == epoch:
-            still_tick_rewards(units, glob, hp, waiting, 0, weights, comps)
-        else:
-            tick_rewards(units, glob, utt, events, hp, waiting, 0, weights, comps)
-            rewards_epoch = epoch
-        truncated = (not over) and glob[L.G_TIME] >= max_cycles
-        for i in range(n_agents):
-            if work[i, W_ACTIVE] == 0:
-                continue
-            u = agents[i]
-            for c in range(N_COMPONENTS):
-                totals[c] += comps[u, c]
-            if not (gate and work[i, W_PREV_KEYS] != 0):  # no TD update is due
-                continue
-            r = unit_reward(comps, u)
-            if units[u, L.U_ALIVE] == 1 and not over:
-                _agent_context(units, glob, utt, u, i, epoch, work, ctxs, ctx)
-                td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, ctx[CX_STATE], alpha, gamma,
-                               False)
-            else:  # the unit died or the game is over: a terminal update, no bootstrap
-                td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, alpha, gamma, True)
-        for i in range(n_agents):
-            if work[i, W_ACTIVE] == 1 and (over or truncated or units[agents[i], L.U_ALIVE] == 0):
-                work[i, W_ACTIVE] = 0
-                remaining -= 1
-    hp0 = 0
-    hp1 = 0
-    for u in range(n):
-        if units[u, L.U_ALIVE] == 1:
-            if units[u, L.U_PLAYER] == 0:
-                hp0 += units[u, L.U_HP]
-            elif units[u, L.U_PLAYER] == 1:
-                hp1 += units[u, L.U_HP]
-    f_base = (hp0 - hp1) + (glob[L.G_DAMAGE] - glob[L.G_DAMAGE + 1])
+        rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
+        _learn(s, setup, p, q, w, epoch, over)
+        remaining -= _retire(s, setup, w, over or glob[L.G_TIME] >= setup.max_cycles)
     total = 0.0
     for c in range(N_COMPONENTS):
-        total += totals[c]
-    return float(f_base), total, glob[L.G_TIME], winner(units, glob)
+        total += w.totals[c]
+    return float(f_base(s)), total, glob[L.G_TIME], winner(s)
 
 
 R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
@@ -230,47 +348,36 @@ def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.nda
 
 
 @kernel
-def play_episodes(units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, units: np.ndarray, grid: np.ndarray,
-                  glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, events: np.ndarray, opponent: int,
-                  max_cycles: int, agents: np.ndarray, weights: np.ndarray, tree: np.ndarray, p: np.ndarray,
-                  words: np.ndarray, eval_seeds: np.ndarray, episodes: int, share: int, keep_first: bool,
-                  q0: np.ndarray, q: np.ndarray, out: np.ndarray, values: np.ndarray, seed_scratch: np.ndarray,
-                  gate_rng: np.ndarray, totals: np.ndarray, work: np.ndarray, ctxs: np.ndarray, ctx: np.ndarray,
-                  rewards: np.ndarray, hp: np.ndarray, waiting: np.ndarray, comps: np.ndarray,
-                  no_log: np.ndarray) -> None:
-    """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from the state ``units0`` /
-    ``grid0`` / ``glob0`` (copied into ``units`` / ``grid`` / ``glob``; they may be the same arrays) with the
-    engine's PRNG words ``words[8 k : 8 k + 4]`` and the gate's ``words[8 k + 4 : 8 k + 8]`` (flat int64). With
-    ``episodes > 0`` the words are derived here first: episode k is episode ``k % episodes`` of the evaluation
-    seeded ``eval_seeds[k // episodes]`` (:func:`evaluation_words_kernel`; ``values`` int64[2], ``seed_scratch``
-    ``seedseq.new_scratch()``); else ``words`` holds them. Runs of ``share`` consecutive
-    episodes share a Q-table: the first of each run starts from ``q0`` (episode 0 from whatever ``q`` holds if
-    ``keep_first``), the others continue the table the one before ended with. Row k of ``out`` gets (f_base,
-    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order). Scratch as
-    :func:`play_episode`'s (``gate_rng`` int64[4])."""
-    if episodes > 0:
-        evaluation_words_kernel(eval_seeds, episodes, words, values, seed_scratch)
+def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, plan: Schedule,
+                  q0: np.ndarray, q: np.ndarray, out: np.ndarray, w: Scratch) -> None:
+    """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from ``s0``'s units, grid and glob
+    (copied into ``s``'s; they may be the same arrays) with the engine's PRNG words ``plan.words[8 k : 8 k + 4]``
+    and the gate's ``plan.words[8 k + 4 : 8 k + 8]``, derived here first when ``plan.episodes > 0``
+    (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes share a Q-table: the first of each
+    run starts from ``q0`` (episode 0 from whatever ``q`` holds if ``plan.keep_first``), the others continue the
+    table the one before ended with. Row k of ``out`` gets (f_base, total reward, length in cycles, winner, the
+    component sums in ``COMPONENT_NAMES`` order)."""
+    if plan.episodes > 0:
+        evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
-        _copy_rows(units0, units)
-        _copy_rows(grid0, grid)
-        for f in range(glob0.shape[0]):
-            glob[f] = glob0[f]
+        _copy_rows(s0.units, s.units)
+        _copy_rows(s0.grid, s.grid)
+        for f in range(s0.glob.shape[0]):
+            s.glob[f] = s0.glob[f]
         for j in range(N_WORDS):
-            glob[L.G_RNG + j] = words[WORDS * k + j]
-            gate_rng[j] = words[WORDS * k + N_WORDS + j]
-        if k % share == 0 and not (k == 0 and keep_first):
-            for s in range(q.shape[0]):
+            s.glob[L.G_RNG + j] = plan.words[WORDS * k + j]
+            w.gate_rng[j] = plan.words[WORDS * k + N_WORDS + j]
+        if k % plan.share == 0 and not (k == 0 and plan.keep_first):
+            for row in range(q.shape[0]):
                 for a in range(q.shape[1]):
-                    q[s, a] = q0[s, a]
-        f_base, total, length, won = play_episode(units, grid, glob, utt, pa, events, opponent, max_cycles, agents,
-                                                  weights, tree, p, gate_rng, q, totals, work, ctxs, ctx, rewards,
-                                                  hp, waiting, comps, no_log)
-        out[k, R_F_BASE] = f_base
+                    q[row, a] = q0[row, a]
+        f, total, length, won = play_episode(s, setup, tree, p, q, w)
+        out[k, R_F_BASE] = f
         out[k, R_TOTAL] = total
         out[k, R_LENGTH] = length
         out[k, R_WINNER] = won
         for c in range(N_COMPONENTS):
-            out[k, R_COMPONENTS + c] = totals[c]
+            out[k, R_COMPONENTS + c] = w.totals[c]
 
 
 def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
@@ -311,46 +418,26 @@ def evaluation_seeds(eval_seeds: Sequence[int], episodes: int) -> list[int]:
 
 
 class FusedEvaluator:
-    """Plays BT episodes with :func:`play_episodes` for one env configuration (the keywords of
-    ``microrts_env.parallel_env``: scenario, opponent (a scripted name), max_cycles, reward_weights,
-    random_start, start_jitter, partial_obs)."""
+    """Plays BT episodes of one :class:`~microrts_env.EpisodeSpec` with :func:`play_episodes` (tactical actions
+    against a scripted opponent; the spec's ``obs_type`` does not matter here, the gate reads the state)."""
 
-    def __init__(self, env_kwargs: dict[str, Any]) -> None:
-        kw = dict(env_kwargs)
-        self.scenario = Scenario.load(kw.pop("scenario", None))
-        self.opponent = policy_id(kw.pop("opponent", "rush"))
-        if L.POLICY_NAMES[self.opponent] not in L.SCRIPTED_POLICIES:
-            raise ValueError(f"the fused path needs a scripted opponent ({', '.join(L.SCRIPTED_POLICIES)})")
-        self.max_cycles = int(kw.pop("max_cycles", 3000))
-        self.random_start = bool(kw.pop("random_start", False))
-        self.start_jitter = int(kw.pop("start_jitter", 2))
-        self.fog = bool(kw.pop("partial_obs", False))
-        weights = dict(DEFAULT_REWARD_WEIGHTS)
-        weights.update(kw.pop("reward_weights", None) or {})
-        if kw:
-            raise ValueError(f"the fused path does not support {sorted(kw)}")
-        self.weights = np.array([weights[k] for k in COMPONENT_NAMES], dtype=np.float64)
-        self.state = GameState.from_scenario(self.scenario, fog=self.fog)
-        units = self.state.units
-        self.agents = np.array([i for i, u in enumerate(self.scenario.units)
-                                if u.player == 0 and self.state.utt[units[i, L.U_TYPE], L.T_CAN_MOVE]],
-                               dtype=np.int64)
+    def __init__(self, spec: EpisodeSpec) -> None:
+        if not isinstance(spec, EpisodeSpec):
+            raise TypeError(f"a FusedEvaluator is built from an EpisodeSpec, got {type(spec).__name__}")
+        if not spec.scripted:
+            raise ValueError(f"the fused path needs a scripted opponent ({', '.join(L.SCRIPTED_POLICIES)}); "
+                             "a Python opponent plays through the env API (Config.fused = false)")
+        if spec.action_mode != "tactical":
+            raise ValueError("the fused path plays the tactical actions a BT issues (action_mode='tactical')")
+        self.spec = spec
+        self.scenario = spec.game_scenario
+        self.state = GameState.from_scenario(self.scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs)
+        agents = np.array(list(spec.agents().values()), dtype=np.int64)
+        self.setup = Setup(agents, np.array(spec.weights), policy_id(spec.opponent), spec.max_cycles)
+        self.scratch = Scratch.new(len(self.scenario.units), len(agents))
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._zeros = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._no_seeds = np.zeros(0, dtype=np.int64)
-        self._values = np.zeros(2, dtype=np.int64)
-        self._seed_scratch = new_scratch()
-        n_units, n_agents = len(self.scenario.units), len(self.agents)
-        self._scratch = (np.zeros(N_WORDS, dtype=np.int64),
-                         np.zeros(N_COMPONENTS, dtype=np.float64),
-                         np.zeros((n_agents, W_FIELDS), dtype=np.int64),
-                         np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
-                         np.zeros(N_CONTEXT, dtype=np.int64),
-                         np.zeros(n_agents, dtype=np.float64),
-                         np.zeros(n_units, dtype=np.int64),
-                         np.zeros(n_units, dtype=np.int64),
-                         np.zeros((n_units, N_COMPONENTS), dtype=np.float64),
-                         np.zeros((0, LOG_FIELDS), dtype=np.float64))
 
     def play_many(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
                   q0: np.ndarray | None = None, carry_q: bool = False, continue_q: bool = False) -> np.ndarray:
@@ -361,58 +448,52 @@ class FusedEvaluator:
         continue the table the one before ended with, and with ``continue_q`` the first continues ``self.q``;
         ``self.q`` holds the table the last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total
         reward, length (cycles), winner (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
-        words = None if self.random_start else episodes_words(seeds)
-        return self._run(tree, gate, seeds, words, max(len(seeds), 1) if carry_q else 1, continue_q, q0)
+        words = None if self.spec.random_start else episodes_words(seeds)
+        share = max(len(seeds), 1) if carry_q else 1
+        return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, continue_q), q0)
 
-    def play_evaluations(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig,
-                         eval_seeds: Sequence[int], episodes: int, q0: np.ndarray | None = None,
-                         carry_q: bool = False) -> np.ndarray:
+    def play_evaluations(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, eval_seeds: Sequence[int],
+                         episodes: int, q0: np.ndarray | None = None, carry_q: bool = False) -> np.ndarray:
         """The ``episodes`` episodes of each evaluation seed ``s`` (reset with ``derive_seed(s, i)``, as
         ``bt_gp.evaluate_tree(tree, config, s)`` plays them), seeds derived in the compiled call that plays them:
         :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (zeros if None); with
         ``carry_q`` its later episodes continue its table."""
         share = episodes if carry_q else 1
-        if self.random_start or not _compiled_seeds(eval_seeds):
+        if self.spec.random_start or not _compiled_seeds(eval_seeds):
             seeds = evaluation_seeds(eval_seeds, episodes)
-            return self._run(tree, gate, seeds, None if self.random_start else episodes_words(seeds), share, False,
-                             q0)
+            words = None if self.spec.random_start else episodes_words(seeds)
+            return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, False), q0)
         n = len(eval_seeds) * episodes
-        return self._run(tree, gate, range(n), np.empty(n * WORDS, dtype=np.int64), share, False, q0,
-                         np.array(eval_seeds, dtype=np.int64), episodes)
+        plan = Schedule(np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share,
+                        False)
+        return self._run(tree, gate, range(n), plan.words, plan, q0)
 
     def _run(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
-             words: np.ndarray | None, share: int, keep_first: bool, q0: np.ndarray | None,
-             eval_seeds: np.ndarray | None = None, episodes: int = 0) -> np.ndarray:
-        """The episodes of ``seeds`` (their flat ``words``, or with ``episodes`` the evaluation seeds to derive them
-        from, :func:`play_episodes`; None: random starts, drawn here per seed), Q-tables shared by runs of
-        ``share`` episodes."""
+             words: np.ndarray | None, plan: Schedule, q0: np.ndarray | None) -> np.ndarray:
+        """The episodes of ``seeds`` as ``plan`` schedules them, their flat PRNG ``words`` given (or derived in the
+        call, ``plan.episodes``), or None: random starts, each drawn here from its seed and played in its own
+        call."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         start = self._zeros if q0 is None else q0
         params = gate.params()
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         if words is not None:
-            units0, grid0, glob0 = self.state.initial
-            self._play(units0, grid0, glob0, self.state, compiled, params, words, share, keep_first, start, out,
-                       self._no_seeds if eval_seeds is None else eval_seeds, episodes)
+            play_episodes(self.state.initial, self.state.arrays, self.setup, compiled, params,
+                          plan._replace(words=words), start, self.q, out, self.scratch)
             return out
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
-            state = GameState.from_scenario(self.scenario.jittered(np_random, self.start_jitter), seed=engine_seed,
-                                            fog=self.fog)
-            self._play(state.units, state.grid, state.glob, state, compiled, params, episode_words(engine_seed, seed),
-                       1, keep_first or k % share != 0, start, out[k:k + 1], self._no_seeds, 0)
+            scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
+            state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
+                                            fog=self.spec.partial_obs)
+            one = Schedule(episode_words(engine_seed, seed), self._no_seeds, 0, 1,
+                           plan.keep_first or k % plan.share != 0)
+            play_episodes(state.arrays, state.arrays, self.setup, compiled, params, one, start, self.q, out[k:k + 1],
+                          self.scratch)
         return out
 
-    def _play(self, units0: np.ndarray, grid0: np.ndarray, glob0: np.ndarray, state: GameState,
-              compiled: np.ndarray, params: np.ndarray, words: np.ndarray, share: int, keep_first: bool,
-              q0: np.ndarray, out: np.ndarray, eval_seeds: np.ndarray, episodes: int) -> None:
-        s = state
-        play_episodes(units0, grid0, glob0, s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.opponent,
-                      self.max_cycles, self.agents, self.weights, compiled, params, words, eval_seeds, episodes, share,
-                      keep_first, q0, self.q, out, self._values, self._seed_scratch, *self._scratch)
-
-    def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int,
-             reset_q: bool = True, q0: np.ndarray | None = None) -> EpisodeResult:
+    def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True,
+             q0: np.ndarray | None = None) -> EpisodeResult:
         """One episode of ``tree``, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the
         same). With ``reset_q`` the episode starts from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None),
         else from the table the previous episode ended with; ``self.q`` holds the table this one ended with."""
@@ -420,6 +501,6 @@ class FusedEvaluator:
 
 
 def episode_result(row: np.ndarray) -> EpisodeResult:
-    """The :class:`EpisodeResult` of one row of :meth:`FusedEvaluator.play_many`."""
-    f_base, total, length, won, *components = row.tolist()
-    return EpisodeResult(f_base, total, dict(zip(COMPONENT_NAMES, components)), int(length), int(won))
+    """The :class:`~bt_gp.results.EpisodeResult` of one row of :meth:`FusedEvaluator.play_many`."""
+    f, total, length, won, *components = row.tolist()
+    return EpisodeResult(f, total, dict(zip(COMPONENT_NAMES, components)), int(length), int(won))

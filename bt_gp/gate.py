@@ -11,6 +11,9 @@ the 7 keys are the terminals in Table 1 order (``nodes.KEYS``).
 
 from __future__ import annotations
 
+import functools
+from dataclasses import dataclass
+
 import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
@@ -18,6 +21,7 @@ from microrts_env.engine.abstraction import in_sight, is_building, visible_to
 from microrts_env.engine.layout import (A_IDLE, G_FOG, G_N, T_CAN_MOVE, T_HP, U_A_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE,
                                         U_X, U_Y)
 from microrts_env.engine.prng import uniform
+from microrts_env.engine.state import State
 from microrts_env.envs.observations import in_range_of
 
 from .nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, LEFT, LOGROW, MTCA, NEXT, NODE, SEL2, SEL3
@@ -84,13 +88,14 @@ def context_from_features(f: np.ndarray, w: int, h: int, out: np.ndarray) -> Non
 
 
 @kernel
-def unit_context(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, out: np.ndarray) -> None:
+def unit_context(s: State, u: int, out: np.ndarray) -> None:
     """The context of unit ``u`` straight from the packed state, in one pass over the units: the same vector as
     ``context_from_features(observations.unit_features(...))`` (the env observation's route; the tests check they
     agree), without building the float feature vector. The fused path uses it for every decision and TD update.
 
     hp buckets compare integers (``100 * hp < 33 * full hp``), which is the float comparison of the feature's
     ratio for any full hp below 10**6; a dead unit gets the context of the all-zero feature vector."""
+    units, glob, utt = s.units, s.glob, s.utt
     if units[u, U_ALIVE] == 0:
         _context(0, 0, 0, 1 << 20, 0, 0, 1, out)
         return
@@ -110,15 +115,15 @@ def unit_context(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, o
                 ally_d = d
             continue
         if is_building(units[v, U_TYPE]):
-            if building == 0 and not (fog and not visible_to(units, glob, utt, p, v)):
+            if building == 0 and not (fog and not visible_to(s, p, v)):
                 building = 1
             continue
-        if detected == 0 and in_sight(units, utt, u, v):
+        if detected == 0 and in_sight(s, u, v):
             detected = 1
-        if d < d0 and not (fog and not visible_to(units, glob, utt, p, v)):
+        if d < d0 and not (fog and not visible_to(s, p, v)):
             e0 = v
             d0 = d
-    in_range = 1 if e0 >= 0 and in_range_of(units, utt, u, e0) else 0
+    in_range = 1 if e0 >= 0 and in_range_of(s, u, e0) else 0
     hp100 = 100 * units[u, U_HP]
     full = utt[units[u, U_TYPE], T_HP]
     b_hp = 0 if hp100 < 33 * full else (1 if hp100 < 66 * full else 2)
@@ -161,8 +166,7 @@ def threshold(q_max: float, factor: float, mode: int) -> float:
 
 
 @leaf_kernel
-def _log(log: np.ndarray, n: int, node: int, status: int, key: int, outcome: int, q_sel: float,
-         theta: float) -> int:
+def _log(log: np.ndarray, n: int, node: int, status: int, key: int, outcome: int, q_sel: float, theta: float) -> int:
     """Append one decision row to ``log`` (if it has room; a zero-row log records nothing); the new count."""
     if n < log.shape[0]:
         log[n, LG_NODE] = node
@@ -215,8 +219,7 @@ def gated_terminal(code: int, node: int, ctx: np.ndarray, q: np.ndarray, p: np.n
 
 
 @kernel
-def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, p: np.ndarray, rng: np.ndarray,
-         log: np.ndarray) -> tuple:
+def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, p: np.ndarray, rng: np.ndarray, log: np.ndarray) -> tuple:
     """Tick a compiled tree (``nodes.compile_tree``) once for an idle unit with gate parameters ``p``
     (``GateConfig.params()``): (tactical action or -1, credit mask, rows written to ``log``). Selector returns its
     first child that does not fail, Sequence its first child that does not succeed; RUNNING (an issued order) ends
@@ -295,8 +298,8 @@ def tick(tree: np.ndarray, ctx: np.ndarray, q: np.ndarray, p: np.ndarray, rng: n
 
 
 @leaf_kernel
-def td_update_keys(q: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, alpha: float,
-                   gamma: float, terminal: bool) -> None:
+def td_update_keys(q: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, alpha: float, gamma: float,
+                   terminal: bool) -> None:
     """Eq. 7 for every key whose bit is set in ``mask``, all against the same target ``r + gamma * max_a'
     Q(s', a')`` (taken before any of them changes); ``terminal`` (the unit died, or the game is over): target
     ``r``, no bootstrap."""
@@ -310,3 +313,49 @@ def td_update_keys(q: np.ndarray, s_prev: int, mask: int, reward: float, s_now: 
     for k in range(N_KEYS):
         if (mask >> k) & 1:
             q[s_prev, k] += alpha * (target - q[s_prev, k])
+
+
+@dataclass(frozen=True)
+class GateConfig:
+    """The Q-learning gate: ``enabled`` (GP+RL) or off (GP-only), TD(0) ``alpha``/``gamma``, exploration
+    ``epsilon``, ``theta_factor`` (0.78), ``threshold`` (``"paper"`` = factor * q_max, ``"relative"`` =
+    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes), ``inherit_q``
+    (Lamarckian: an offspring's evaluation starts from the Q-table its first parent's evaluation ended with, an
+    elite's from its own; the default, false, starts every evaluation from zeros, Baldwinian).
+
+    The readings of what the paper leaves open (``gate.tick``): ``credit``, the keys a unit's TD updates credit
+    after a tick (``"decider"``: the key whose terminal issued the order; ``"nominated"``: every terminal the gate
+    judged in the tick; ``"last"``: the last one it judged); ``gate_conditions`` (condition terminals go through
+    the gate, as the paper's 7-key table implies, or are plain predicates); ``fallback``, when lines 11-14 of
+    Algorithm 1 fire with an enemy detected (``"failure"``: on any FAILURE, as the pseudo-code; ``"cancel"``: only
+    when the gate cancelled the terminal, as the prose)."""
+
+    enabled: bool = True
+    alpha: float = 0.1
+    gamma: float = 0.9
+    epsilon: float = 0.1
+    theta_factor: float = 0.78
+    threshold: str = "paper"
+    carry_q: bool = False
+    inherit_q: bool = False
+    credit: str = "nominated"
+    gate_conditions: bool = True
+    fallback: str = "failure"
+
+    def params(self) -> np.ndarray:
+        """The kernels' parameter vector (``gate.P_*`` indices), built once per config: callers must not modify it."""
+        return self._params
+
+    @functools.cached_property
+    def _params(self) -> np.ndarray:
+        p = np.zeros(N_PARAMS, dtype=np.float64)
+        p[P_ENABLED] = self.enabled
+        p[P_EPSILON] = self.epsilon
+        p[P_FACTOR] = self.theta_factor
+        p[P_THRESHOLD] = THRESHOLDS.index(self.threshold)
+        p[P_CREDIT] = CREDITS.index(self.credit)
+        p[P_GATE_CONDITIONS] = self.gate_conditions
+        p[P_FALLBACK] = FALLBACKS.index(self.fallback)
+        p[P_ALPHA] = self.alpha
+        p[P_GAMMA] = self.gamma
+        return p

@@ -1,4 +1,5 @@
-"""Seeds derived from seeds: ``derive_seed(run seed, generation, index, ...)`` names every episode of a run."""
+"""Seeds derived from seeds: ``derive_seed(run seed, generation, index, ...)`` names every episode of a run, and
+``heldout_seed(run seed, k)`` the held-out episodes that evolution never sees."""
 
 from __future__ import annotations
 
@@ -15,3 +16,14 @@ def derive_seed(*parts: int) -> int:
     if values is not None:
         return derive_seed_kernel(values, len(values), new_scratch())
     return int(np.random.SeedSequence(ints).generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+HELDOUT_STREAM = 0x7E57_5EED
+"""The tag of the held-out stream: evolution seeds come from ``derive_seed(run seed, generation, index)`` with
+generation < ``HELDOUT_STREAM`` (``Config`` enforces it), so held-out episodes are never episodes evolution saw."""
+
+
+def heldout_seed(run_seed: int, k: int) -> int:
+    """The seed of held-out episode ``k`` of a run seeded ``run_seed`` (an env ``reset(seed=...)`` seed, or the
+    ``seed`` of a one-episode ``evaluate_tree``), from a stream that evolution never uses."""
+    return derive_seed(run_seed, HELDOUT_STREAM, k)

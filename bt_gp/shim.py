@@ -12,82 +12,20 @@ unless ``carry_q`` keeps it across the episodes of one evaluation, or an episode
 
 from __future__ import annotations
 
-import functools
 from dataclasses import dataclass, field
 from typing import Any, Callable
 
 import numpy as np
 
 import microrts_env
+from microrts_env import EpisodeSpec, TacticalParallelEnv
 from microrts_env.engine.prng import seed_words
 from microrts_env.envs.rewards import COMPONENT_NAMES
 
-from .gate import (CREDITS, CX_IDLE, CX_STATE, FALLBACKS, LOG_FIELDS, N_CONTEXT, N_KEYS, N_PARAMS, N_STATES, P_ALPHA,
-                   P_CREDIT, P_ENABLED, P_EPSILON, P_FACTOR, P_FALLBACK, P_GAMMA, P_GATE_CONDITIONS, P_THRESHOLD,
-                   THRESHOLDS, context_from_features, td_update_keys, tick)
+from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, GateConfig, context_from_features,
+                   td_update_keys, tick)
 from .nodes import compile_tree
-
-
-@dataclass(frozen=True)
-class GateConfig:
-    """The Q-learning gate: ``enabled`` (GP+RL) or off (GP-only), TD(0) ``alpha``/``gamma``, exploration
-    ``epsilon``, ``theta_factor`` (0.78), ``threshold`` (``"paper"`` = factor * q_max, ``"relative"`` =
-    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes), ``inherit_q``
-    (Lamarckian: an offspring's evaluation starts from the Q-table its first parent's evaluation ended with, an
-    elite's from its own; the default, false, starts every evaluation from zeros, Baldwinian).
-
-    The readings of what the paper leaves open (``gate.tick``): ``credit``, the keys a unit's TD updates credit
-    after a tick (``"decider"``: the key whose terminal issued the order; ``"nominated"``: every terminal the gate
-    judged in the tick; ``"last"``: the last one it judged); ``gate_conditions`` (condition terminals go through
-    the gate, as the paper's 7-key table implies, or are plain predicates); ``fallback``, when lines 11-14 of
-    Algorithm 1 fire with an enemy detected (``"failure"``: on any FAILURE, as the pseudo-code; ``"cancel"``: only
-    when the gate cancelled the terminal, as the prose)."""
-
-    enabled: bool = True
-    alpha: float = 0.1
-    gamma: float = 0.9
-    epsilon: float = 0.1
-    theta_factor: float = 0.78
-    threshold: str = "paper"
-    carry_q: bool = False
-    inherit_q: bool = False
-    credit: str = "nominated"
-    gate_conditions: bool = True
-    fallback: str = "failure"
-
-    def params(self) -> np.ndarray:
-        """The kernels' parameter vector (``gate.P_*`` indices), built once per config: callers must not modify it."""
-        return self._params
-
-    @functools.cached_property
-    def _params(self) -> np.ndarray:
-        p = np.zeros(N_PARAMS, dtype=np.float64)
-        p[P_ENABLED] = self.enabled
-        p[P_EPSILON] = self.epsilon
-        p[P_FACTOR] = self.theta_factor
-        p[P_THRESHOLD] = THRESHOLDS.index(self.threshold)
-        p[P_CREDIT] = CREDITS.index(self.credit)
-        p[P_GATE_CONDITIONS] = self.gate_conditions
-        p[P_FALLBACK] = FALLBACKS.index(self.fallback)
-        p[P_ALPHA] = self.alpha
-        p[P_GAMMA] = self.gamma
-        return p
-
-
-@dataclass
-class EpisodeResult:
-    """What one episode says about a BT: ``f_base = (hp_blue - hp_red) + (damage_blue - damage_red)``,
-    ``total_reward`` (summed over units and ticks), per-component sums, length in cycles, winner (-1 draw)."""
-
-    f_base: float
-    total_reward: float
-    components: dict[str, float]
-    length: int
-    winner: int
-
-    def fitness(self, lam: float) -> float:
-        """The paper's Eq. 8: ``F = F_base + lambda * totalReward``."""
-        return self.f_base + lam * self.total_reward
+from .results import EpisodeResult
 
 
 @dataclass
@@ -166,12 +104,12 @@ class BTController:
                              int(ep["cycle"]), winner)
 
 
-_ENVS: dict[tuple, Any] = {}
+_ENVS: dict[EpisodeSpec, TacticalParallelEnv] = {}
 
 
-def make_env(env_kwargs: dict[str, Any]) -> Any:
-    """A cached parallel env per distinct keyword set (built once per process, reset per episode)."""
-    key = tuple(sorted((k, repr(v)) for k, v in env_kwargs.items()))
-    if key not in _ENVS:
-        _ENVS[key] = microrts_env.parallel_env(**env_kwargs)
-    return _ENVS[key]
+def make_env(spec: EpisodeSpec) -> TacticalParallelEnv:
+    """A cached parallel env per episode spec (built once per process, reset per episode)."""
+    env = _ENVS.get(spec)
+    if env is None:
+        env = _ENVS[spec] = microrts_env.parallel_env(episode_spec=spec)
+    return env

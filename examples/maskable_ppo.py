@@ -27,7 +27,7 @@ from sb3_contrib import MaskablePPO
 from stable_baselines3.common.env_util import make_vec_env
 
 import microrts_env  # noqa: F401  (registers MicroRTS/Tactical-v0)
-from bt_gp.fitness import derive_seed, heldout_seed
+from bt_gp.seeds import derive_seed, heldout_seed
 
 ENV_ID = "MicroRTS/Tactical-v0"
 FBASE_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.0, "self_damage": -1.0, "spacing": 0.0, "formation": 0.0,

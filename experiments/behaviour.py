@@ -36,7 +36,7 @@ from typing import Any, Sequence
 import numpy as np
 
 from bt_gp.config import Config
-from bt_gp.fitness import derive_seed, heldout_seed
+from bt_gp.seeds import derive_seed, heldout_seed
 from bt_gp.shim import BTController, make_env
 from microrts_env.engine import layout as L
 
@@ -118,7 +118,7 @@ def episode_frames(tree: str, config: Config, seed: int) -> list[np.ndarray]:
     """The frames of one episode of ``tree`` through the env API (``BTController.play``'s observer), seeded as a
     one-episode ``evaluate_tree(tree, config, seed)`` seeds it (so it is that evaluation's game)."""
     frames: list[np.ndarray] = []
-    BTController(tree, config.gate()).play(make_env(config.env.env_kwargs()), derive_seed(seed, 0),
+    BTController(tree, config.gate()).play(make_env(config.env.spec()), derive_seed(seed, 0),
                                   observer=lambda env: frames.append(frame(env.game.state.units)))
     return frames
 

@@ -146,7 +146,7 @@ def eval_rate(trees: list[str], gate: bool, backend: str, fused: bool) -> tuple[
     through the env API."""
     from bt_gp.backends import make_backend
     from bt_gp.config import Config
-    from bt_gp.shim import GateConfig
+    from bt_gp.gate import GateConfig
 
     config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate), backend=backend, fused=fused)
     pool = make_backend(config)

@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 
 from bt_gp.config import Config
-from bt_gp.fitness import derive_seed
+from bt_gp.seeds import derive_seed
 from bt_gp.gate import (LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, OUT_FALLBACK, OUT_UNGATED,
                         OUTCOME_NAMES, STATUS_NAMES)
 from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
@@ -82,7 +82,7 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
     config = Config.from_toml(run_dir / "config.toml")
     best = json.loads((run_dir / "best.json").read_text())
     record = trace is not None or html is not None
-    env = _InfoRecorder(parallel_env(**config.env.env_kwargs(), render_mode="rgb_array", record_trace=record))
+    env = _InfoRecorder(parallel_env(episode_spec=config.env.spec(), render_mode="rgb_array", record_trace=record))
     frames = []
     unit_of: dict[str, int] = {}
     terms: dict[str, dict[int, list[float]]] = {}

@@ -31,7 +31,7 @@ import numpy as np
 
 from bt_gp.config import Config
 from bt_gp.nodes import to_mermaid, to_text
-from bt_gp.shim import GateConfig
+from bt_gp.gate import GateConfig
 
 from .behaviour import METRICS, behaviour_entry
 from .heldout import parallel_map, score_runs

@@ -16,10 +16,12 @@ import gymnasium
 from pettingzoo.utils import parallel_to_aec, wrappers
 
 from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
-from .envs import WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, TacticalEnv, TacticalParallelEnv
+from .envs import (WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, EpisodeSpec, SpecError, TacticalEnv,
+                   TacticalParallelEnv)
 
-__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "TacticalEnv", "TacticalParallelEnv", "UnitSpec",
-           "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env", "parallel_env"]
+__all__ = ["EpisodeSpec", "Game", "GameState", "Scenario", "ScenarioError", "SpecError", "TacticalEnv",
+           "TacticalParallelEnv", "UnitSpec", "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env",
+           "parallel_env"]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:

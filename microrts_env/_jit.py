@@ -7,6 +7,7 @@ reference; compiled, the fast path. Set ``MICRORTS_JIT=0`` in the environment (b
 
 from __future__ import annotations
 
+import collections
 import functools
 import hashlib
 import os
@@ -16,6 +17,7 @@ from typing import Any, Callable, TypeVar
 import numpy as np
 
 F = TypeVar("F", bound=Callable)
+R = TypeVar("R", bound=type)
 
 _setting = os.environ.get("MICRORTS_JIT", "auto").strip().lower()
 if _setting not in ("auto", "0", "1"):
@@ -59,19 +61,45 @@ JIT_ENABLED: bool = _numba is not None and _setting != "0"
 _OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
 
 
+_RECORDS: dict[type, type] = {}  # record class -> its interpreted twin holding memoryviews
+
+
+def record(cls: R) -> R:
+    """Register ``cls`` (a ``typing.NamedTuple`` of arrays and scalars) as a kernel record: compiled kernels take
+    it as a numba named tuple; interpreted, :func:`_on_buffers` hands kernels a twin of it whose arrays are
+    memoryviews (the same fields, so ``s.units`` reads the same memory)."""
+    _RECORDS[cls] = collections.namedtuple(cls.__name__ + "Views", cls._fields)  # type: ignore[attr-defined]
+    return cls
+
+
+def _view(a: Any) -> Any:
+    """``a`` as interpreted kernels take it: an array as a memoryview, a record as its twin of memoryviews."""
+    t = type(a)
+    if t is np.ndarray:
+        return memoryview(a)
+    twin = _RECORDS.get(t)
+    if twin is not None:
+        return twin(*[memoryview(x) if type(x) is np.ndarray else x for x in a])
+    return a
+
+
 def _on_buffers(fn: F) -> F:
-    """Interpreted, ``fn`` with every numpy-array argument replaced by a ``memoryview`` of the same memory.
+    """Interpreted, ``fn`` with every numpy-array argument replaced by a ``memoryview`` of the same memory, and
+    every record (:func:`record`) by its twin of memoryviews.
 
     Kernels read and write arrays one element at a time, numpy's slowest operation; a memoryview does it in about
     half the time and hands out Python ints and floats, whose arithmetic is several times faster than numpy
-    scalars'. Kernels called from kernels already get memoryviews, so only the first check runs for them."""
+    scalars'. Kernels called from kernels already get memoryviews and twins, so only the first check runs for
+    them."""
 
     ndarray = np.ndarray
+    records = _RECORDS.keys()
 
     @functools.wraps(fn)
     def run(*args: Any) -> Any:
-        if ndarray in map(type, args):
-            return fn(*[memoryview(a) if type(a) is ndarray else a for a in args])
+        types = set(map(type, args))
+        if ndarray in types or not records.isdisjoint(types):
+            return fn(*map(_view, args))
         return fn(*args)
 
     return run  # type: ignore[return-value]

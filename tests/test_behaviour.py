@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from bt_gp import Config, EnvConfig, GateConfig, heldout_evaluations
-from bt_gp.fitness import heldout_seed
+from bt_gp.seeds import heldout_seed
 from experiments.behaviour import Counts, episode_frames, tree_behaviour
 from microrts_env.engine import layout as L
 

@@ -6,14 +6,13 @@ import numpy as np
 import pytest
 from deap import gp
 
-from bt_gp import BTSyntaxError
+from bt_gp import BTController, BTSyntaxError, GateConfig
 from bt_gp.gate import (CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IDLE, CX_IN_RANGE, CX_MTCA, CX_STATE, FAILURE,
                         LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, LOG_FIELDS, MTCA_ADJACENT, MTCA_GO,
                         MTCA_NO_ALLY, N_CONTEXT, N_KEYS, N_STATES, OUT_BLOCK, OUT_FALLBACK, OUT_UNGATED, RUNNING,
                         SUCCESS, THRESHOLDS, context_from_features, gated_terminal, td_update_keys, threshold, tick)
 from bt_gp.nodes import KEYS, compile_tree, parse, size_and_height, to_dot, to_mermaid, to_string, to_text
 from bt_gp.primitives import make_pset
-from bt_gp.shim import BTController, GateConfig
 from microrts_env.engine.prng import seed_words
 from microrts_env.envs.actions import ACB, ACE, IDLE, MTCA
 from microrts_env.envs.observations import FEATURE_NAMES

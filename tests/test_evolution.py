@@ -50,7 +50,7 @@ def test_fitness_is_f_base_plus_lambda_total_reward_from_env_infos():
     # recompute totalReward and F_base from the env API alone, replaying the same gated controller
     env = microrts_env.parallel_env()
     controller = BTController(tree, GateConfig())
-    from bt_gp.fitness import derive_seed
+    from bt_gp.seeds import derive_seed
 
     r = controller.play(env, derive_seed(5, 0))
     assert (r.f_base, r.total_reward) == (ev.f_base, ev.total_reward)
@@ -184,8 +184,8 @@ def test_sigint_on_the_cli_checkpoints(tmp_path):
     ({"rl": {"eps": 0.1}}, "unknown config key(s) rl.eps"),
     ({"lam": "big"}, "lam must be float"),
     ({"crossover": 0.8, "mutation": 0.4}, "summing to <= 1"),
-    ({"env": {"opponent": "kite"}}, "env.opponent must be one of"),
-    ({"env": {"reward_weights": {"greed": 1}}}, "unknown env.reward_weights key(s) ['greed']"),
+    ({"env": {"opponent": "kite"}}, "env.opponent: unknown opponent 'kite'"),
+    ({"env": {"reward_weights": {"greed": 1}}}, "env.reward_weights: unknown reward component 'greed'"),
     ({"backend": "gpu"}, "backend must be serial, process or ray"),
 ])
 def test_bad_configs_are_rejected(over, message):
@@ -240,7 +240,7 @@ def test_deterministic_evaluations_are_cached_with_identical_results(tmp_path, m
     cfg = small(generations=6, population=16, episodes=2, lam=0.0, rl={"enabled": False})
     assert cfg.deterministic() and not small().deterministic()  # small() has the gate on
     run(cfg, tmp_path / "cached")
-    monkeypatch.setattr(bt_gp.EnvConfig, "deterministic", lambda self: False)
+    monkeypatch.setattr(microrts_env.EpisodeSpec, "deterministic", lambda self: False)
     monkeypatch.setattr(bt_gp.fitness, "_DETERMINISTIC", {})
     assert not cfg.deterministic()
     run(cfg, tmp_path / "played")
@@ -260,7 +260,7 @@ def test_deterministic_evaluations_are_cached_with_identical_results(tmp_path, m
 
 @pytest.mark.parametrize("change,random", [({}, False), ({"random_start": True}, True), ({"utt": 3}, True)])
 def test_which_env_settings_are_deterministic(change, random):
-    assert bt_gp.EnvConfig(**change).deterministic() is not random
+    assert bt_gp.EnvConfig(**change).spec().deterministic() is not random
 
 
 def test_toolbox_evaluate_plays_fresh_episodes_unless_given_a_seed():

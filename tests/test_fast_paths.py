@@ -15,11 +15,11 @@ from test_properties import scenarios
 
 import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree, heldout_evaluations
-from bt_gp.fitness import derive_seed, heldout_seed
 from bt_gp.fused import FusedEvaluator, episode_result
 from bt_gp.gate import N_CONTEXT, context_from_features, unit_context
+from bt_gp.seeds import derive_seed, heldout_seed
 from bt_gp.shim import BTController, make_env
-from microrts_env import Game, Scenario, UnitSpec
+from microrts_env import EpisodeSpec, Game, Scenario, UnitSpec
 from microrts_env.engine import layout as L
 from microrts_env.envs import observations, rewards
 
@@ -76,9 +76,9 @@ def test_unit_context_equals_the_feature_route(scenario, p1, cycles, fog, seed):
     got = np.zeros(N_CONTEXT, dtype=np.int64)
     w, h = scenario.width, scenario.height
     for u in range(len(scenario.units)):
-        observations.unit_features(s.units, s.glob, s.utt, u, w, h, 4, 2, 3000, feat)
+        observations.unit_features(s.arrays, u, w, h, 4, 2, 3000, feat)
         context_from_features(feat, w, h, expected)
-        unit_context(s.units, s.glob, s.utt, u, got)
+        unit_context(s.arrays, u, got)
         assert got.tolist() == expected.tolist(), (u, s.units[u].tolist())
 
 
@@ -90,7 +90,7 @@ def test_hp_buckets_at_the_thresholds():
         scenario = Scenario(8, 8, (UnitSpec(0, "Heavy", 0, 0, hp=hp), UnitSpec(1, "Light", 7, 7)), (), 2, 1)
         s = Game(scenario, "idle", "idle").state
         ctx = np.zeros(N_CONTEXT, dtype=np.int64)
-        unit_context(s.units, s.glob, s.utt, 0, ctx)
+        unit_context(s.arrays, 0, ctx)
         assert ctx[0] // 24 == bucket, hp  # state = (((b_hp * 2 + detected) * 2 + in_range) * 3 + b_ally) * 2 + b
 
 
@@ -107,13 +107,13 @@ def _random_trees(n: int, seed: int) -> list[str]:
 def test_k_episodes_in_one_call_equal_env_api_episodes(env, carry_q):
     """``play_many`` over five seeds equals five env-API episodes of ``BTController`` (the Q-table zeroed before
     each, or carried from one to the next), and leaves the table the last one ended with."""
-    kwargs = EnvConfig(**env).env_kwargs()
-    fused = FusedEvaluator(kwargs)
+    spec = EnvConfig(**env).spec()
+    fused = FusedEvaluator(spec)
     gate = GateConfig(epsilon=0.2, carry_q=carry_q)
     seeds = [derive_seed(3, k) for k in range(5)]
     for tree in _random_trees(4, seed=len(env)):
         rows = fused.play_many(tree, gate, seeds, carry_q=carry_q)
-        controller, api_env = BTController(tree, gate), make_env(kwargs)
+        controller, api_env = BTController(tree, gate), make_env(spec)
         for k, seed in enumerate(seeds):
             a = controller.play(api_env, seed)  # a new controller starts from zeros; carry_q keeps its table
             b = episode_result(rows[k])
@@ -142,7 +142,7 @@ def test_both_paths_write_the_same_log_text():
 
 
 def test_play_many_of_no_seeds_is_empty():
-    fused = FusedEvaluator({})
+    fused = FusedEvaluator(EpisodeSpec())
     assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + rewards.N_COMPONENTS)
 
 
@@ -163,17 +163,17 @@ def test_still_ticks_are_tick_rewards_and_moves_are_counted(scenario, p1, seed):
     while not game.done:
         game.give_orders()
         cells = s.units[:, [L.U_X, L.U_Y]].copy()
-        rewards.snapshot_tick(s.units, s.glob, hp, waiting)
+        rewards.snapshot_tick(s.arrays, hp, waiting)
         game.cycle()
         moved = bool((s.units[:, [L.U_X, L.U_Y]] != cells).any())
         assert moved == (s.glob[L.G_N_MOVES] > 0)
         if fresh and not moved and s.glob[L.G_N_EVENTS] == 0:
             kept = comps.copy()
-            rewards.still_tick_rewards(s.units, s.glob, hp, waiting, 0, weights, kept)
-            rewards.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
+            rewards.still_tick_rewards(s.arrays, hp, waiting, 0, weights, kept)
+            rewards.tick_rewards(s.arrays, hp, waiting, 0, weights, comps)
             assert kept.tobytes() == comps.tobytes()  # bit for bit, signed zeros included
             still += 1
         else:
-            rewards.tick_rewards(s.units, s.glob, s.utt, s.events, hp, waiting, 0, weights, comps)
+            rewards.tick_rewards(s.arrays, hp, waiting, 0, weights, comps)
         fresh = True
     assert still > 0 or s.time < 150

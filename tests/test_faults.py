@@ -26,8 +26,9 @@ import experiments.runs
 from bt_gp import Config
 from bt_gp.backends import WorkerCrashError
 from bt_gp.evolution import run
-from bt_gp.fitness import derive_seed, evaluate_job
+from bt_gp.fitness import evaluate_job
 from bt_gp.nodes import parse
+from bt_gp.seeds import derive_seed
 from experiments.runs import RunsFailed, RunSpec, finished, run_all
 
 forked = pytest.mark.skipif(multiprocessing.get_start_method() != "fork",

@@ -11,7 +11,7 @@ import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.fused import FusedEvaluator
 from bt_gp.shim import BTController, make_env
-from microrts_env import Game, Scenario
+from microrts_env import EpisodeSpec, Game, Scenario
 from microrts_env.engine import layout as L
 from microrts_env.engine.scenario import read_trace_header
 
@@ -37,9 +37,9 @@ def random_trees(n: int, seed: int) -> list[str]:
                                                                            fallback="cancel")],
                          ids=["gp", "gprl", "gprl-relative", "gprl-decider", "gprl-last-ungated-cancel"])
 def test_fused_equals_env_api_on_random_trees(env_name, gate):
-    kwargs = ENVS[env_name]
-    env = make_env(kwargs)
-    fused = FusedEvaluator(kwargs)
+    spec = EpisodeSpec(**ENVS[env_name])
+    env = make_env(spec)
+    fused = FusedEvaluator(spec)
     for i, tree in enumerate(random_trees(12, seed=len(env_name))):
         a = BTController(tree, gate).play(env, seed=1000 + i)
         b = fused.play(tree, gate, seed=1000 + i)
@@ -70,11 +70,11 @@ _INTERPRETED_EPISODES = """
 import json, sys
 from bt_gp import GateConfig
 from bt_gp.fused import FusedEvaluator
-from microrts_env import Scenario
+from microrts_env import EpisodeSpec, Scenario
 trees = json.loads(sys.argv[1])
 out = []
 for env in ({}, {"scenario": Scenario.default().with_utt(3), "opponent": "focus", "partial_obs": True}):
-    fused = FusedEvaluator(dict(env, max_cycles=400))
+    fused = FusedEvaluator(EpisodeSpec(**env, max_cycles=400))
     for i, tree in enumerate(trees):
         r = fused.play(tree, GateConfig(epsilon=0.3), seed=i)
         out.append([r.f_base, r.total_reward, r.components, r.length, r.winner])

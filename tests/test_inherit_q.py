@@ -16,17 +16,20 @@ import bt_gp
 import bt_gp.evolution as evolution
 from bt_gp import Config, ConfigError, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.backends import SerialBackend
-from bt_gp.fitness import derive_seed, evaluate_job, start_table
+from bt_gp.fitness import evaluate_job, start_table
 from bt_gp.fused import FusedEvaluator
 from bt_gp.gate import N_KEYS, N_STATES
+from bt_gp.seeds import derive_seed
 from bt_gp.shim import BTController, make_env
+from microrts_env import EpisodeSpec
 
 LAMARCK = GateConfig(inherit_q=True)
-ENV = {"max_cycles": 400}
+ENV_SETTINGS = {"max_cycles": 400}
+ENV = EpisodeSpec(**ENV_SETTINGS)
 
 
 def lamarck(**over) -> Config:
-    return Config(lam=0.3, rl=LAMARCK, env=EnvConfig(**ENV), **over)
+    return Config(lam=0.3, rl=LAMARCK, env=EnvConfig(**ENV_SETTINGS), **over)
 
 
 def test_inherit_q_is_validated():
@@ -50,7 +53,7 @@ def test_start_table_rejects_bad_tables():
 def test_the_table_is_returned_only_with_inherit_q():
     tree = "Selector2(Sequence2(CFE, ACE), ACB)"
     assert evaluate_tree(tree, lamarck(), 1).q_table is not None
-    plain = evaluate_tree(tree, Config(lam=0.3, env=EnvConfig(**ENV)), 1)
+    plain = evaluate_tree(tree, Config(lam=0.3, env=EnvConfig(**ENV_SETTINGS)), 1)
     assert plain.q_table is None and "q_table" not in plain.to_dict()
 
 

@@ -30,7 +30,7 @@ def step(game: Game, p0=(), p1=()) -> None:
 def test_ranged_attack_range_is_squared_euclidean(dx, dy, ok):
     g = raw_game(tiny(7, 7, (0, "Ranged", 3, 3), (1, "Light", 3 + dx, 3 + dy)))
     s = g.state
-    assert bool(can_execute(s.units, s.grid, s.glob, s.utt, 0, ATTACK, 0, 3 + dx, 3 + dy)) == ok
+    assert bool(can_execute(s.arrays, 0, ATTACK, 0, 3 + dx, 3 + dy)) == ok
 
 
 @pytest.mark.parametrize("dx,dy,ok", [(1, 0, True), (0, 1, True), (-1, 0, True), (0, -1, True), (1, 1, False),
@@ -38,14 +38,14 @@ def test_ranged_attack_range_is_squared_euclidean(dx, dy, ok):
 def test_melee_attacks_only_orthogonal_neighbours(dx, dy, ok):
     g = raw_game(tiny(5, 5, (0, "Light", 2, 2), (1, "Light", 2 + dx, 2 + dy)))
     s = g.state
-    assert bool(can_execute(s.units, s.grid, s.glob, s.utt, 0, ATTACK, 0, 2 + dx, 2 + dy)) == ok
+    assert bool(can_execute(s.arrays, 0, ATTACK, 0, 2 + dx, 2 + dy)) == ok
 
 
 def test_own_units_and_empty_cells_cannot_be_attacked():
     g = raw_game(tiny(5, 5, (0, "Light", 2, 2), (0, "Light", 3, 2), (1, "Light", 0, 0)))
     s = g.state
-    assert not can_execute(s.units, s.grid, s.glob, s.utt, 0, ATTACK, 0, 3, 2)
-    assert not can_execute(s.units, s.grid, s.glob, s.utt, 0, ATTACK, 0, 2, 1)
+    assert not can_execute(s.arrays, 0, ATTACK, 0, 3, 2)
+    assert not can_execute(s.arrays, 0, ATTACK, 0, 2, 1)
 
 
 def test_mutual_kill_is_a_draw():

@@ -14,7 +14,7 @@ from gymnasium.utils import seeding
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from bt_gp.fitness import derive_seed
+from bt_gp.seeds import derive_seed
 from microrts_env.engine.prng import seed_words, seed_words_kernel
 from microrts_env.engine.seedseq import (MAX_VALUES, derive_seed_kernel, engine_seed_kernel, entropy_values,
                                          generate_state_kernel, lemire_step, new_scratch)

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from bt_gp import Config, ConfigError, evaluate_tree
-from bt_gp.fitness import heldout_seed
+from bt_gp.seeds import heldout_seed
 from experiments.campaigns import ARMS, CONFIGS, factorial_specs
 from experiments.heldout import final_table
 from experiments.report import _factor
@@ -125,7 +125,7 @@ def test_the_shipped_scenario_is_the_recorded_searchs_choice():
     # the small-scale run's pick, shipped before the full search
     assert json.loads((results / "small_g30" / "search.json").read_text())["chosen"] == "L2-base-walls-v2"
     assert Scenario.named("walls_l2") == candidate("L2", True, "walls", 2)
-    assert Config.from_dict({"env": {"scenario": "walls_l2"}}).env.load_scenario().utt_version == 2
+    assert Config.from_dict({"env": {"scenario": "walls_l2"}}).env.spec().game_scenario.utt_version == 2
 
 
 def test_the_report_says_which_factor_moves_only_the_training_fitness(tmp_path):

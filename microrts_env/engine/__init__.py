@@ -9,6 +9,6 @@ Modules: :mod:`.layout` (every row and column of the arrays), :mod:`.utt` (unit-
 
 from .game import Game
 from .scenario import Scenario, ScenarioError, UnitSpec
-from .state import GameState
+from .state import GameState, State
 
-__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "UnitSpec"]
+__all__ = ["Game", "GameState", "Scenario", "ScenarioError", "State", "UnitSpec"]

@@ -25,12 +25,14 @@ from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_IDLE, AA_MO
                      U_MARK, U_PLAYER, U_TYPE, U_X, U_Y)
 from .pathfinding import find_path
 from .rules import mark, marked, move_target, new_round
+from .state import State
 
 
 @leaf_kernel
-def set_abstract_action(units: np.ndarray, glob: np.ndarray, u: int, aa: int, target: int, sq_range: int) -> None:
+def set_abstract_action(s: State, u: int, aa: int, target: int, sq_range: int) -> None:
     """``actions.put(u, new AbstractAction(...))``: a unit without an entry goes to the end of the order.
     ``target`` is a unit index (-1 for Idle); ``sq_range`` the squared goal range of a MoveNear."""
+    units, glob = s.units, s.glob
     if units[u, U_AA_TYPE] == AA_NONE:
         units[u, U_AA_SEQ] = glob[G_AA_SEQ]
         glob[G_AA_SEQ] += 1
@@ -40,9 +42,10 @@ def set_abstract_action(units: np.ndarray, glob: np.ndarray, u: int, aa: int, ta
 
 
 @leaf_kernel
-def in_sight(units: np.ndarray, utt: np.ndarray, w: int, v: int) -> bool:
+def in_sight(s: State, w: int, v: int) -> bool:
     """Whether unit ``v`` is within unit ``w``'s sight radius (squared Euclidean, as MicroRTS's
     ``PartiallyObservableGameState``)."""
+    units, utt = s.units, s.utt
     r = utt[units[w, U_TYPE], T_SIGHT]
     dx = units[v, U_X] - units[w, U_X]
     dy = units[v, U_Y] - units[w, U_Y]
@@ -50,19 +53,21 @@ def in_sight(units: np.ndarray, utt: np.ndarray, w: int, v: int) -> bool:
 
 
 @kernel
-def visible_to(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int, v: int) -> bool:
+def visible_to(s: State, p: int, v: int) -> bool:
     """Whether unit ``v`` is in sight of some unit of player ``p``."""
+    units, glob = s.units, s.glob
     for w in range(glob[G_N]):
-        if units[w, U_ALIVE] == 1 and units[w, U_PLAYER] == p and in_sight(units, utt, w, v):
+        if units[w, U_ALIVE] == 1 and units[w, U_PLAYER] == p and in_sight(s, w, v):
             return True
     return False
 
 
 @kernel
-def closest_enemy(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, kind: int, fog: bool) -> int:
+def closest_enemy(s: State, u: int, kind: int, fog: bool) -> int:
     """The enemy unit closest to ``u`` by Manhattan distance, first in unit-list order on ties (strict ``<``),
     or -1. ``kind``: 0 any enemy (LightRush), 1 mobile units only, 2 buildings (immobile, non-Resource) only.
     With ``fog`` and partial observability on (``G_FOG``) player 0 only considers enemies it can see."""
+    units, glob = s.units, s.glob
     best = -1
     best_d = 1 << 30
     p = units[u, U_PLAYER]
@@ -74,16 +79,17 @@ def closest_enemy(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
         if (kind == 1 and building) or (kind == 2 and not building):
             continue
         d = abs(units[v, U_X] - units[u, U_X]) + abs(units[v, U_Y] - units[u, U_Y])
-        if d < best_d and not (hidden and not visible_to(units, glob, utt, p, v)):
+        if d < best_d and not (hidden and not visible_to(s, p, v)):
             best_d = d
             best = v
     return best
 
 
 @kernel
-def weakest_enemy(units: np.ndarray, glob: np.ndarray, u: int) -> int:
+def weakest_enemy(s: State, u: int) -> int:
     """Focus fire: the enemy non-building unit with the fewest hit points, then the closest (Manhattan), then the
     first in unit-list order; or -1."""
+    units, glob = s.units, s.glob
     best = -1
     p = units[u, U_PLAYER]
     for v in range(glob[G_N]):
@@ -108,38 +114,42 @@ def is_building(t: int) -> bool:
 
 
 @kernel
-def _begin_decision(units: np.ndarray, grid: np.ndarray, glob: np.ndarray) -> None:
+def _begin_decision(s: State) -> None:
     """Before a player's first abstract action executes: ``GR_RESERVED`` = the cells of in-progress moves,
     ``GR_RU`` empty."""
+    units, grid, glob = s.units, s.grid, s.glob
     cells = glob[G_W] * glob[G_H]
     new_round(grid, GR_RESERVED, cells)
     new_round(grid, GR_RU, cells)
     for v in range(glob[G_N]):
         if units[v, U_ALIVE] == 1 and units[v, U_A_TYPE] == A_MOVE:
-            mark(grid, GR_RESERVED, cells, move_target(units, glob, v, units[v, U_A_PARAM]))
+            mark(grid, GR_RESERVED, cells, move_target(s, v, units[v, U_A_PARAM]))
 
 
 @leaf_kernel
-def _move_allowed(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, u: int, direction: int) -> bool:
+def _move_allowed(s: State, u: int, direction: int) -> bool:
     """``GameState.isUnitActionAllowed`` for a move: destination inside, no wall, no unit, not reserved."""
-    c = move_target(units, glob, u, direction)
+    grid, glob = s.grid, s.glob
+    c = move_target(s, u, direction)
     return (c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
             and not marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c))
 
 
 @kernel
-def _approach(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, u: int, target: int, sq_range: int) -> int:
+def _approach(s: State, u: int, target: int, sq_range: int) -> int:
     """One pathfinder step of ``u`` towards a cell within ``sq_range`` of ``target``'s cell, if allowed, else -1."""
+    units, grid, glob = s.units, s.grid, s.glob
     d = find_path(grid, glob[G_PF], glob[G_W], glob[G_H], units[u, U_X], units[u, U_Y], units[target, U_X],
                   units[target, U_Y], sq_range)
-    if d >= 0 and _move_allowed(units, grid, glob, u, d):
+    if d >= 0 and _move_allowed(s, u, d):
         return d
     return -1
 
 
 @kernel
-def _execute_abstract(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int) -> tuple:
+def _execute_abstract(s: State, u: int) -> tuple:
     """``AbstractAction.execute`` for an idle unit: (action type, param, x, y), type -1 for null (-> NONE(10))."""
+    units, glob, utt = s.units, s.glob, s.utt
     aa = units[u, U_AA_TYPE]
     t = units[u, U_TYPE]
     if aa == AA_ATTACK:
@@ -149,7 +159,7 @@ def _execute_abstract(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
         r = utt[t, T_RANGE]
         if dx * dx + dy * dy <= r * r:
             return A_ATTACK, 0, units[v, U_X], units[v, U_Y]
-        d = _approach(units, grid, glob, u, v, r * r)
+        d = _approach(s, u, v, r * r)
         if d >= 0:
             return A_MOVE, d, 0, 0
     elif aa == AA_IDLE:
@@ -163,7 +173,7 @@ def _execute_abstract(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
                     if dx * dx + dy * dy <= r * r:
                         return A_ATTACK, 0, units[v, U_X], units[v, U_Y]
     elif aa == AA_MOVE_NEAR:
-        d = _approach(units, grid, glob, u, units[u, U_AA_TARGET], units[u, U_AA_RANGE])
+        d = _approach(s, u, units[u, U_AA_TARGET], units[u, U_AA_RANGE])
         if d >= 0:
             return A_MOVE, d, 0, 0
     return -1, 0, 0, 0
@@ -179,8 +189,9 @@ def _abstract_completed(units: np.ndarray, u: int) -> bool:
 
 
 @kernel
-def fill_with_nones(units: np.ndarray, glob: np.ndarray, pa: np.ndarray, p: int) -> None:
+def fill_with_nones(s: State, p: int) -> None:
     """``PlayerAction.fillWithNones(gs, p, 10)``: every idle unit of ``p`` without an order gets NONE(10)."""
+    units, glob, pa = s.units, s.glob, s.pa
     n = glob[G_PA_N + p]
     for k in range(n):
         units[pa[p, k, PA_UNIT], U_MARK] = 1
@@ -198,9 +209,9 @@ def fill_with_nones(units: np.ndarray, glob: np.ndarray, pa: np.ndarray, p: int)
 
 
 @kernel
-def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
-                      p: int) -> None:
+def translate_actions(s: State, p: int) -> None:
     """``AbstractionLayerAI.translateActions`` (AbstractionLayerAI.java:58-113) into ``pa[p]``."""
+    units, grid, glob, pa = s.units, s.grid, s.glob, s.pa
     n = 0
     for u in range(glob[G_N]):
         if units[u, U_PLAYER] != p or units[u, U_AA_TYPE] == AA_NONE:
@@ -224,9 +235,9 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
         if units[u, U_A_TYPE] != A_IDLE:
             continue
         if not free_ready:  # the reservation planes are needed only once some unit decides
-            _begin_decision(units, grid, glob)
+            _begin_decision(s)
             free_ready = True
-        atype, param, x, y = _execute_abstract(units, grid, glob, utt, u)
+        atype, param, x, y = _execute_abstract(s, u)
         if atype < 0:
             continue
         pa[p, n_desires, PA_UNIT] = u
@@ -236,12 +247,12 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
         pa[p, n_desires, PA_Y] = y
         n_desires += 1
         if atype == A_MOVE:
-            mark(grid, GR_RU, glob[G_W] * glob[G_H], move_target(units, glob, u, param))
+            mark(grid, GR_RU, glob[G_W] * glob[G_H], move_target(s, u, param))
     # compose desires that are consistent with the in-progress reservations and each other
     kept = 0
     for k in range(n_desires):
         if pa[p, k, PA_TYPE] == A_MOVE:
-            c = move_target(units, glob, pa[p, k, PA_UNIT], pa[p, k, PA_PARAM])
+            c = move_target(s, pa[p, k, PA_UNIT], pa[p, k, PA_PARAM])
             if marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c):
                 continue
             mark(grid, GR_RESERVED, glob[G_W] * glob[G_H], c)
@@ -249,12 +260,13 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
             pa[p, kept, f] = pa[p, k, f]
         kept += 1
     glob[G_PA_N + p] = kept
-    fill_with_nones(units, glob, pa, p)
+    fill_with_nones(s, p)
 
 
 @kernel
-def scripted_orders(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int, policy: int) -> None:
+def scripted_orders(s: State, p: int, policy: int) -> None:
     """Give abstract actions to player ``p``'s idle Light/Heavy/Ranged units as ``policy`` dictates."""
+    units, glob, utt = s.units, s.glob, s.utt
     if policy != P_RUSH and policy != P_HOLD and policy != P_FOCUS:
         return
     for u in range(glob[G_N]):
@@ -264,28 +276,28 @@ def scripted_orders(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int
         if utt[t, T_CAN_ATTACK] == 0 or utt[t, T_CAN_HARVEST] == 1:
             continue
         if policy == P_HOLD:
-            set_abstract_action(units, glob, u, AA_IDLE, -1, 0)
+            set_abstract_action(s, u, AA_IDLE, -1, 0)
             continue
         v = -1
         if policy == P_FOCUS:
-            v = weakest_enemy(units, glob, u)
+            v = weakest_enemy(s, u)
         if v < 0:
-            v = closest_enemy(units, glob, utt, u, 0, False)
+            v = closest_enemy(s, u, 0, False)
         if v >= 0:
-            set_abstract_action(units, glob, u, AA_ATTACK, v, 0)
+            set_abstract_action(s, u, AA_ATTACK, v, 0)
 
 
 @kernel
-def player_action(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p: int,
-                  policy: int) -> None:
+def player_action(s: State, p: int, policy: int) -> None:
     """``ai.getAction(p, gs)``: the PlayerAction of player ``p`` under ``policy`` into ``pa[p]`` (a ``raw``
     player's PlayerAction was set by the caller and is left as it is)."""
+    glob = s.glob
     if policy == P_RAW:
         return
     if policy == P_IDLE:
         glob[G_PA_N + p] = 0
-        fill_with_nones(units, glob, pa, p)
+        fill_with_nones(s, p)
         return
-    scripted_orders(units, glob, utt, p, policy)
-    translate_actions(units, grid, glob, utt, pa, p)
+    scripted_orders(s, p, policy)
+    translate_actions(s, p)
 

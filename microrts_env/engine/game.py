@@ -6,14 +6,12 @@ Every cycle both players decide on the *same* state, then player 0's orders are 
 
 from __future__ import annotations
 
-import numpy as np
-
 from .._jit import kernel
 from . import layout as L
 from .abstraction import player_action, set_abstract_action
 from .rules import cycle, game_over, issue_safe, next_event_time, winner
 from .scenario import Scenario
-from .state import GameState
+from .state import GameState, State
 
 
 def policy_id(name: str) -> int:
@@ -25,23 +23,22 @@ def policy_id(name: str) -> int:
 
 
 @kernel
-def give_orders(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p0: int,
-                p1: int) -> None:
+def give_orders(s: State, p0: int, p1: int) -> None:
     """``pa0 = ai0.getAction(0, gs); pa1 = ai1.getAction(1, gs); gs.issueSafe(pa0); gs.issueSafe(pa1)``."""
-    player_action(units, grid, glob, utt, pa, 0, p0)
-    player_action(units, grid, glob, utt, pa, 1, p1)
-    issue_safe(units, grid, glob, utt, pa, 0)
-    issue_safe(units, grid, glob, utt, pa, 1)
+    player_action(s, 0, p0)
+    player_action(s, 1, p1)
+    issue_safe(s, 0)
+    issue_safe(s, 1)
 
 
 @kernel
-def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray,
-         events: np.ndarray, p0: int, p1: int, max_cycles: int) -> bool:
+def play(s: State, p0: int, p1: int, max_cycles: int) -> bool:
     """Run the loop until game over or ``time == max_cycles``; returns whether the game ended by game over.
     Stretches of cycles in which nobody can act and nothing completes are jumped over (they change nothing)."""
+    glob = s.glob
     over = False
     while not over and glob[L.G_TIME] < max_cycles:
-        t_next = next_event_time(units, glob, utt)
+        t_next = next_event_time(s)
         if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
             glob[L.G_PA_N] = 0
             glob[L.G_PA_N + 1] = 0
@@ -50,8 +47,8 @@ def play(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray,
             glob[L.G_N_EVENTS] = 0
             continue
         if t_next < 0:
-            give_orders(units, grid, glob, utt, pa, p0, p1)
-        over = cycle(units, grid, glob, utt, events)
+            give_orders(s, p0, p1)
+        over = cycle(s)
     return over
 
 
@@ -102,16 +99,16 @@ class Game:
     # ---- abstract actions for ``external`` players (AbstractionLayerAI.attack / idle / move) -------------------
     def attack(self, u: int, target: int) -> None:
         """Give unit ``u`` the abstract action Attack(``target``) (both unit indices)."""
-        set_abstract_action(self.state.units, self.state.glob, u, L.AA_ATTACK, target, 0)
+        set_abstract_action(self.state.arrays, u, L.AA_ATTACK, target, 0)
 
     def idle(self, u: int) -> None:
         """Give unit ``u`` MicroRTS's Idle abstract action (attack an enemy in range, never move)."""
-        set_abstract_action(self.state.units, self.state.glob, u, L.AA_IDLE, -1, 0)
+        set_abstract_action(self.state.arrays, u, L.AA_IDLE, -1, 0)
 
     def move_near(self, u: int, target: int, sq_range: int = 1) -> None:
         """Give unit ``u`` the abstract action MoveNear(``target``): path to a cell within ``sq_range`` (squared
         Euclidean distance) of the target's cell, one step per idle decision."""
-        set_abstract_action(self.state.units, self.state.glob, u, L.AA_MOVE_NEAR, target, sq_range)
+        set_abstract_action(self.state.arrays, u, L.AA_MOVE_NEAR, target, sq_range)
 
     @property
     def done(self) -> bool:
@@ -121,25 +118,25 @@ class Game:
     def give_orders(self) -> None:
         """Both players decide on the current state and their orders are issued (no time passes)."""
         s = self.state
-        give_orders(s.units, s.grid, s.glob, s.utt, s.pa, self.policies[0], self.policies[1])
+        give_orders(s.arrays, self.policies[0], self.policies[1])
 
     def cycle(self) -> bool:
         """Advance one cycle; returns game over."""
         s = self.state
-        self.over = bool(cycle(s.units, s.grid, s.glob, s.utt, s.events))
+        self.over = bool(cycle(s.arrays))
         return self.over
 
     def run(self) -> "Game":
         """Play to the end in one compiled call."""
         s = self.state
-        self.over = bool(play(s.units, s.grid, s.glob, s.utt, s.pa, s.events, self.policies[0], self.policies[1],
+        self.over = bool(play(s.arrays, self.policies[0], self.policies[1],
                               self.max_cycles))
         return self
 
     def winner(self) -> int:
         """0 or 1, or -1 for a draw or a time-out (also while the game is running)."""
-        return int(winner(self.state.units, self.state.glob))
+        return int(winner(self.state.arrays))
 
     def game_over(self) -> bool:
         """Whether at most one player owns units."""
-        return bool(game_over(self.state.units, self.state.glob))
+        return bool(game_over(self.state.arrays))

@@ -19,6 +19,7 @@ from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_MOVE_NEAR, 
                      U_A_X, U_A_Y, U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON, U_I_TIME, U_I_TYPE,
                      U_I_X, U_I_Y, U_PLAYER, U_TYPE, U_X, U_Y)
 from .prng import integers
+from .state import State
 
 
 @leaf_kernel
@@ -43,8 +44,9 @@ def mark(grid: np.ndarray, row: int, cells: int, c: int) -> None:
 
 
 @leaf_kernel
-def action_eta(units: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int) -> int:
+def action_eta(s: State, u: int, atype: int, param: int) -> int:
     """``UnitAction.ETA``: cycles from issue to effect (NONE(d) -> d, MOVE -> moveTime, ATTACK -> attackTime)."""
+    units, utt = s.units, s.utt
     if atype == A_MOVE:
         return utt[units[u, U_TYPE], T_MOVE_TIME]
     if atype == A_ATTACK:
@@ -53,8 +55,9 @@ def action_eta(units: np.ndarray, utt: np.ndarray, u: int, atype: int, param: in
 
 
 @leaf_kernel
-def move_target(units: np.ndarray, glob: np.ndarray, u: int, direction: int) -> int:
+def move_target(s: State, u: int, direction: int) -> int:
     """Cell index one step from unit ``u`` in ``direction``, or -1 when that leaves the map."""
+    units, glob = s.units, s.glob
     x = units[u, U_X] + DX[direction]
     y = units[u, U_Y] + DY[direction]
     if x < 0 or y < 0 or x >= glob[G_W] or y >= glob[G_H]:
@@ -63,17 +66,18 @@ def move_target(units: np.ndarray, glob: np.ndarray, u: int, direction: int) -> 
 
 
 @leaf_kernel
-def reserved_cell(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int) -> int:
+def reserved_cell(s: State, u: int, atype: int, param: int) -> int:
     """``UnitAction.resourceUsage``: the cell a MOVE reserves (its destination), else -1."""
     if atype == A_MOVE:
-        return move_target(units, glob, u, param)
+        return move_target(s, u, param)
     return -1
 
 
 @leaf_kernel
-def in_attack_range(units: np.ndarray, utt: np.ndarray, u: int, x: int, y: int) -> bool:
+def in_attack_range(s: State, u: int, x: int, y: int) -> bool:
     """Whether cell (x, y) is in unit ``u``'s attack range: orthogonal neighbours for range 1, squared
     Euclidean distance ``<= range**2`` otherwise (``Unit.getUnitActions``, Unit.java:409-436)."""
+    units, utt = s.units, s.utt
     dx = x - units[u, U_X]
     dy = y - units[u, U_Y]
     r = utt[units[u, U_TYPE], T_RANGE]
@@ -83,16 +87,16 @@ def in_attack_range(units: np.ndarray, utt: np.ndarray, u: int, x: int, y: int) 
 
 
 @kernel
-def can_execute(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: int,
-                param: int, x: int, y: int) -> bool:
+def can_execute(s: State, u: int, atype: int, param: int, x: int, y: int) -> bool:
     """``Unit.canExecuteAction``: is the action among the unit's legal actions in the current state?"""
+    units, grid, glob, utt = s.units, s.grid, s.glob, s.utt
     t = units[u, U_TYPE]
     if atype == A_NONE:
         return True
     if atype == A_MOVE:
         if utt[t, T_CAN_MOVE] == 0 or param < 0 or param > 3:
             return False
-        c = move_target(units, glob, u, param)
+        c = move_target(s, u, param)
         return c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
     if atype == A_ATTACK:
         if utt[t, T_CAN_ATTACK] == 0 or x < 0 or y < 0 or x >= glob[G_W] or y >= glob[G_H]:
@@ -100,14 +104,15 @@ def can_execute(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.n
         v = grid[GR_OCC, x + y * glob[G_W]]
         if v < 0 or units[v, U_PLAYER] < 0 or units[v, U_PLAYER] == units[u, U_PLAYER]:
             return False
-        return in_attack_range(units, utt, u, x, y)
+        return in_attack_range(s, u, x, y)
     return False
 
 
 @leaf_kernel
-def _assign(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int, x: int, y: int) -> None:
+def _assign(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
     """``unitActions.put(u, new UnitActionAssignment(u, action, time))``: a new key goes to the end of the
     insertion order, an existing key keeps its place."""
+    units, glob = s.units, s.glob
     if units[u, U_A_TYPE] == A_IDLE:
         units[u, U_A_SEQ] = glob[G_SEQ]
         glob[G_SEQ] += 1
@@ -119,14 +124,15 @@ def _assign(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int,
 
 
 @kernel
-def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: int, param: int, x: int, y: int) -> None:
+def issue(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
     """``GameState.issue`` for one (unit, action) pair (GameState.java:249-328).
 
     A move into a cell that another move reserves is a conflict. Both issued this cycle: resolved by the
     move-conflict policy, the loser(s) getting NONE(min ETA) (CANCEL_BOTH cancels both). Against an older
     in-progress move (only a buggy controller does that): the new order becomes NONE(-1), done next cycle.
     """
-    cell = reserved_cell(units, glob, u, atype, param)
+    units, glob = s.units, s.glob
+    cell = reserved_cell(s, u, atype, param)
     units[u, U_I_TIME] = -1
     if cell >= 0:
         # Java compares the new action's original usage with every assignment (the loop does not stop).
@@ -134,7 +140,7 @@ def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: i
         for v in range(n):
             if v == u or units[v, U_ALIVE] == 0 or units[v, U_A_TYPE] == A_IDLE:
                 continue
-            if reserved_cell(units, glob, v, units[v, U_A_TYPE], units[v, U_A_PARAM]) != cell:
+            if reserved_cell(s, v, units[v, U_A_TYPE], units[v, U_A_PARAM]) != cell:
                 continue
             if units[v, U_A_START] == glob[G_TIME]:
                 policy = glob[G_CONFLICT]
@@ -151,31 +157,31 @@ def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: i
                     else:
                         cancel_new = False
                     glob[G_CANCEL_COUNTER] += 1
-                d_old = action_eta(units, utt, v, units[v, U_A_TYPE], units[v, U_A_PARAM])
-                d_new = action_eta(units, utt, u, atype, param)
+                d_old = action_eta(s, v, units[v, U_A_TYPE], units[v, U_A_PARAM])
+                d_new = action_eta(s, u, atype, param)
                 d = min(d_old, d_new)
                 if cancel_old:
-                    _assign_intent(units, glob, v, units[v, U_A_TYPE], units[v, U_A_PARAM], units[v, U_A_X],
+                    _assign_intent(s, v, units[v, U_A_TYPE], units[v, U_A_PARAM], units[v, U_A_X],
                                    units[v, U_A_Y], R_CONFLICT)
                     units[v, U_A_TYPE] = A_NONE
                     units[v, U_A_PARAM] = d
                 if cancel_new:
                     if atype != A_NONE:
-                        _assign_intent(units, glob, u, atype, param, x, y, R_CONFLICT)
+                        _assign_intent(s, u, atype, param, x, y, R_CONFLICT)
                     atype = A_NONE
                     param = d
             else:
                 if atype != A_NONE:
-                    _assign_intent(units, glob, u, atype, param, x, y, R_ILLEGAL)
+                    _assign_intent(s, u, atype, param, x, y, R_ILLEGAL)
                 atype = A_NONE
                 param = -1
-    _assign(units, glob, u, atype, param, x, y)
+    _assign(s, u, atype, param, x, y)
 
 
 @leaf_kernel
-def _assign_intent(units: np.ndarray, glob: np.ndarray, u: int, atype: int, param: int, x: int, y: int,
-                   reason: int) -> None:
+def _assign_intent(s: State, u: int, atype: int, param: int, x: int, y: int, reason: int) -> None:
     """Record that the proposed (atype, param, x, y) of unit ``u`` was replaced this cycle for ``reason``."""
+    units, glob = s.units, s.glob
     units[u, U_I_TYPE] = atype
     units[u, U_I_PARAM] = param
     units[u, U_I_X] = x
@@ -189,36 +195,38 @@ def _assign_intent(units: np.ndarray, glob: np.ndarray, u: int, atype: int, para
 
 
 @kernel
-def issue_safe(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, pa: np.ndarray, p: int) -> None:
+def issue_safe(s: State, p: int) -> None:
     """``GameState.issueSafe`` of player ``p``'s PlayerAction (GameState.java:338-408): an action the unit cannot
     execute becomes NONE of the same duration, then every pair is issued in list order."""
+    glob, pa = s.glob, s.pa
     for k in range(glob[G_PA_N + p]):
         u = pa[p, k, PA_UNIT]
         atype = pa[p, k, PA_TYPE]
         param = pa[p, k, PA_PARAM]
         x = pa[p, k, PA_X]
         y = pa[p, k, PA_Y]
-        if not can_execute(units, grid, glob, utt, u, atype, param, x, y):
-            d = action_eta(units, utt, u, atype, param)
-            issue(units, glob, utt, u, A_NONE, d, x, y)
-            _assign_intent(units, glob, u, atype, param, x, y, R_ILLEGAL)
+        if not can_execute(s, u, atype, param, x, y):
+            d = action_eta(s, u, atype, param)
+            issue(s, u, A_NONE, d, x, y)
+            _assign_intent(s, u, atype, param, x, y, R_ILLEGAL)
         else:
-            issue(units, glob, utt, u, atype, param, x, y)
+            issue(s, u, atype, param, x, y)
 
 
 @leaf_kernel
-def _kill(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, v: int) -> None:
+def _kill(s: State, v: int) -> None:
     """``GameState.removeUnit``: the unit leaves the board and loses its pending action (a due action that was
     already collected by ``cycle`` still executes)."""
+    units, grid, glob = s.units, s.grid, s.glob
     units[v, U_ALIVE] = 0
     grid[GR_OCC, units[v, U_X] + units[v, U_Y] * glob[G_W]] = -1
 
 
 @kernel
-def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray,
-                    u: int, x: int, y: int) -> None:
+def _execute_attack(s: State, u: int, x: int, y: int) -> None:
     """``UnitAction.execute`` for ATTACK_LOCATION (UnitAction.java:360-376): whoever stands in the target cell now
     takes the damage (a miss if nobody); v3 draws ``min + U{0..max-min}`` from the engine's PRNG (``glob[G_RNG:]``)."""
+    units, grid, glob, utt, events = s.units, s.grid, s.glob, s.utt, s.events
     p = units[u, U_PLAYER]
     v = grid[GR_OCC, x + y * glob[G_W]]
     k = glob[G_N_EVENTS]
@@ -253,14 +261,15 @@ def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: 
     if before - dmg <= 0:
         if units[v, U_PLAYER] != p:
             glob[G_KILLS + p] += 1
-        _kill(units, grid, glob, v)
+        _kill(s, v)
 
 
 @kernel
-def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray) -> bool:
+def cycle(s: State) -> bool:
     """``GameState.cycle`` (GameState.java:553-571): advance time by one, then execute every assignment with
     ``start + ETA <= time`` in issue order, even those of units killed earlier in the same cycle.
     Records attack executions in ``events``; returns whether the game is over."""
+    units, grid, glob = s.units, s.grid, s.glob
     glob[G_TIME] += 1
     time = glob[G_TIME]
     glob[G_N_EVENTS] = 0
@@ -269,7 +278,7 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
     for u in range(n):
         if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] == A_IDLE:
             continue
-        if units[u, U_A_START] + action_eta(units, utt, u, units[u, U_A_TYPE], units[u, U_A_PARAM]) <= time:
+        if units[u, U_A_START] + action_eta(s, u, units[u, U_A_TYPE], units[u, U_A_PARAM]) <= time:
             # insertion sort by issue stamp (LinkedHashMap order)
             j = n_ready
             while j > 0 and units[grid[GR_ORDER, j - 1], U_A_SEQ] > units[u, U_A_SEQ]:
@@ -291,13 +300,13 @@ def cycle(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray
                 units[u, U_Y] += DY[units[u, U_A_PARAM]]
                 grid[GR_OCC, units[u, U_X] + units[u, U_Y] * w] = u
         elif atype == A_ATTACK:
-            _execute_attack(units, grid, glob, utt, events, u, units[u, U_A_X], units[u, U_A_Y])
+            _execute_attack(s, u, units[u, U_A_X], units[u, U_A_Y])
     glob[G_N_MOVES] = moves
-    return game_over(units, glob)
+    return game_over(s)
 
 
 @kernel
-def next_event_time(units: np.ndarray, glob: np.ndarray, utt: np.ndarray) -> int:
+def next_event_time(s: State) -> int:
     """When no player could act now, the time at which the first pending action completes; else -1.
 
     "Could act" means a unit owned by a player is idle (it would get an order, even a NONE) or an abstract action
@@ -305,6 +314,7 @@ def next_event_time(units: np.ndarray, glob: np.ndarray, utt: np.ndarray) -> int
     time every cycle is a no-op apart from ``time++``, so a loop may jump to the cycle before it; and while it is
     >= 0 both players' getAction + issueSafe change nothing, so a loop may skip them.
     """
+    units, glob = s.units, s.glob
     t_next = -1
     for u in range(glob[G_N]):
         if units[u, U_PLAYER] < 0:
@@ -318,15 +328,16 @@ def next_event_time(units: np.ndarray, glob: np.ndarray, utt: np.ndarray) -> int
         aa = units[u, U_AA_TYPE]
         if (aa == AA_ATTACK or aa == AA_MOVE_NEAR) and units[units[u, U_AA_TARGET], U_ALIVE] == 0:
             return -1
-        t = units[u, U_A_START] + action_eta(units, utt, u, units[u, U_A_TYPE], units[u, U_A_PARAM])
+        t = units[u, U_A_START] + action_eta(s, u, units[u, U_A_TYPE], units[u, U_A_PARAM])
         if t_next < 0 or t < t_next:
             t_next = t
     return t_next
 
 
 @leaf_kernel
-def _alive_counts(units: np.ndarray, glob: np.ndarray) -> tuple:
+def _alive_counts(s: State) -> tuple:
     """Number of units owned by player 0 and player 1 (Resources excluded, buildings included)."""
+    units, glob = s.units, s.glob
     c0 = 0
     c1 = 0
     for u in range(glob[G_N]):
@@ -339,16 +350,16 @@ def _alive_counts(units: np.ndarray, glob: np.ndarray) -> tuple:
 
 
 @kernel
-def game_over(units: np.ndarray, glob: np.ndarray) -> bool:
+def game_over(s: State) -> bool:
     """``PhysicalGameState.gameover``: nobody, or only one player, owns units."""
-    c0, c1 = _alive_counts(units, glob)
+    c0, c1 = _alive_counts(s)
     return c0 == 0 or c1 == 0
 
 
 @kernel
-def winner(units: np.ndarray, glob: np.ndarray) -> int:
+def winner(s: State) -> int:
     """``PhysicalGameState.winner``: the only player that still owns units, else -1 (draw or time-out)."""
-    c0, c1 = _alive_counts(units, glob)
+    c0, c1 = _alive_counts(s)
     if c0 > 0 and c1 == 0:
         return 0
     if c1 > 0 and c0 == 0:

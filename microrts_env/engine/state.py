@@ -2,26 +2,30 @@
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from typing import NamedTuple
 
 import numpy as np
 
+from .._jit import record
 from . import layout as L
 from .prng import N_WORDS, seed_words
 from .scenario import Scenario
 from .utt import type_id, unit_type_table
 
 
-@dataclass
-class GameState:
-    """All mutable state of one game (MicroRTS ``GameState`` + ``PhysicalGameState``) as numpy arrays.
+@record
+class State(NamedTuple):
+    """The packed arrays of one game: the record every engine kernel takes (``layout`` names their rows and
+    columns). Kernels read and write the arrays in place; the record itself is never rebuilt during a game.
 
-    ``units[i]`` is the i-th unit of the unit list (scenario order); ``grid[GR_*]`` are per-cell planes;
-    ``glob[G_*]`` the scalars (``glob[G_RNG:G_RNG+4]`` the seeded PRNG of v3 damage and CANCEL_RANDOM); ``utt`` the
-    unit-type table; ``pa`` the current PlayerActions; ``events`` the attacks executed by the last cycle.
+    * ``units``  int32 ``[n_units, U_FIELDS]``: one row per unit, in MicroRTS unit-list order.
+    * ``grid``   int32 ``[GRID_ROWS, max(w*h + w + h, n_units) + 1]``: per-cell planes (cell ``x + y*w``) and scratch.
+    * ``glob``   int64 ``[G_FIELDS]``: the scalars (time, counters, per-player tallies, the PRNG words).
+    * ``utt``    int32 ``[N_TYPES, T_FIELDS]``: the unit-type table.
+    * ``pa``     int32 ``[2, n_units, PA_FIELDS]``: both players' PlayerActions of the current cycle.
+    * ``events`` int32 ``[n_units, E_FIELDS]``: the attacks the last ``cycle()`` executed, in engine order.
     """
 
-    scenario: Scenario
     units: np.ndarray
     grid: np.ndarray
     glob: np.ndarray
@@ -29,20 +33,34 @@ class GameState:
     pa: np.ndarray
     events: np.ndarray
 
-    def __post_init__(self) -> None:
-        self._initial = (self.units.copy(), self.grid.copy(), self.glob.copy())
+
+class GameState:
+    """All mutable state of one game (MicroRTS ``GameState`` + ``PhysicalGameState``): the :class:`State` record
+    the kernels take (:attr:`arrays`) and the scenario it was laid out from (:meth:`from_scenario`).
+
+    ``units``, ``grid``, ``glob``, ``utt``, ``pa`` and ``events`` are the record's arrays (the same objects):
+    ``units[i]`` is the i-th unit of the unit list (scenario order); ``grid[GR_*]`` are per-cell planes;
+    ``glob[G_*]`` the scalars (``glob[G_RNG:G_RNG+4]`` the seeded PRNG of v3 damage and CANCEL_RANDOM); ``utt`` the
+    unit-type table; ``pa`` the current PlayerActions; ``events`` the attacks executed by the last cycle.
+    """
+
+    def __init__(self, scenario: Scenario, arrays: State) -> None:
+        self.scenario = scenario
+        self.arrays = arrays
+        self.units, self.grid, self.glob, self.utt, self.pa, self.events = arrays
+        self._initial = arrays._replace(units=self.units.copy(), grid=self.grid.copy(), glob=self.glob.copy())
 
     @property
-    def initial(self) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-        """(units, grid, glob) at time 0, what :meth:`reset` restores (shared arrays: do not modify them)."""
+    def initial(self) -> State:
+        """The state at time 0, what :meth:`reset` restores: copies of ``units``, ``grid`` and ``glob`` (shared:
+        do not modify them) with this state's ``utt``, ``pa`` and ``events``."""
         return self._initial
 
     def reset(self, seed: int | None = None) -> None:
         """Return to the initial state of the scenario (time 0) and reseed the engine's PRNG."""
-        units, grid, glob = self._initial
-        np.copyto(self.units, units)
-        np.copyto(self.grid, grid)
-        np.copyto(self.glob, glob)
+        np.copyto(self.units, self._initial.units)
+        np.copyto(self.grid, self._initial.grid)
+        np.copyto(self.glob, self._initial.glob)
         self.seed(seed)
 
     def seed(self, seed: int | None) -> None:
@@ -85,7 +103,7 @@ class GameState:
         pa = np.zeros((2, n, L.PA_FIELDS), dtype=np.int32)
         # at most one attack per unit completes in a cycle
         events = np.zeros((n, L.E_FIELDS), dtype=np.int32)
-        state = cls(scenario, units, grid, glob, utt, pa, events)
+        state = cls(scenario, State(units, grid, glob, utt, pa, events))
         state.seed(seed)
         return state
 

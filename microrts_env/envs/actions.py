@@ -11,6 +11,7 @@ from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy, set_abstract_action
 from ..engine.layout import (A_IDLE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_N, T_CAN_MOVE, U_A_TYPE, U_AA_TYPE,
                              U_ALIVE, U_PLAYER, U_TYPE, U_X, U_Y)
+from ..engine.state import State
 
 # ---- tactical actions (ids fixed by DESIGN.md) -----------------------------------------------------------------
 ACE, ACB, MTCA, IDLE = 0, 1, 2, 3
@@ -29,8 +30,9 @@ def manhattan(units: np.ndarray, a: int, b: int) -> int:
 
 
 @kernel
-def closest_ally(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int) -> int:
+def closest_ally(s: State, u: int) -> int:
     """The closest other mobile unit of ``u``'s player (Manhattan, first in unit-list order on ties), or -1."""
+    units, glob, utt = s.units, s.glob, s.utt
     best = -1
     best_d = 1 << 30
     for v in range(glob[G_N]):
@@ -46,46 +48,48 @@ def closest_ally(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int) -
 
 
 @kernel
-def apply_tactical(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, action: int) -> int:
+def apply_tactical(s: State, u: int, action: int) -> int:
     """Give unit ``u`` the abstract action of tactical ``action``; returns a ``RESULT`` code.
 
     ACE = Attack the closest enemy non-building unit; ACB = Attack the closest enemy building; MTCA = MoveNear the
     closest ally (to a cell within range 1); IDLE = MicroRTS ``Idle``. Busy units ignore orders. An action that
     cannot apply (no target) or MTCA next to the ally removes the unit's abstract action, so it waits NONE(10).
     """
+    units = s.units
     if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] != A_IDLE:
         return IGNORED_BUSY
     target = -1
     if action == ACE:
-        target = closest_enemy(units, glob, utt, u, 1, True)
+        target = closest_enemy(s, u, 1, True)
     elif action == ACB:
-        target = closest_enemy(units, glob, utt, u, 2, True)
+        target = closest_enemy(s, u, 2, True)
     elif action == MTCA:
-        target = closest_ally(units, glob, utt, u)
+        target = closest_ally(s, u)
         if target >= 0 and manhattan(units, u, target) <= 1:
             units[u, U_AA_TYPE] = AA_NONE
             return ALREADY_THERE
     else:
-        set_abstract_action(units, glob, u, AA_IDLE, -1, 0)
+        set_abstract_action(s, u, AA_IDLE, -1, 0)
         return ISSUED
     if target < 0:
         units[u, U_AA_TYPE] = AA_NONE
         return NOT_APPLICABLE
     if action == MTCA:
-        set_abstract_action(units, glob, u, AA_MOVE_NEAR, target, 1)
+        set_abstract_action(s, u, AA_MOVE_NEAR, target, 1)
     else:
-        set_abstract_action(units, glob, u, AA_ATTACK, target, 0)
+        set_abstract_action(s, u, AA_ATTACK, target, 0)
     return ISSUED
 
 
 @kernel
-def tactical_mask(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, out: np.ndarray) -> None:
+def tactical_mask(s: State, u: int, out: np.ndarray) -> None:
     """``out[a] = 1`` where tactical action ``a`` applies to unit ``u`` now (all zero for a busy or dead unit)."""
+    units = s.units
     for a in range(N_TACTICAL):
         out[a] = 0
     if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] != A_IDLE:
         return
-    out[ACE] = 1 if closest_enemy(units, glob, utt, u, 1, True) >= 0 else 0
-    out[ACB] = 1 if closest_enemy(units, glob, utt, u, 2, True) >= 0 else 0
-    out[MTCA] = 1 if closest_ally(units, glob, utt, u) >= 0 else 0
+    out[ACE] = 1 if closest_enemy(s, u, 1, True) >= 0 else 0
+    out[ACB] = 1 if closest_enemy(s, u, 2, True) >= 0 else 0
+    out[MTCA] = 1 if closest_ally(s, u) >= 0 else 0
     out[IDLE] = 1

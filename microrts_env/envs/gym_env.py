@@ -10,6 +10,7 @@ from gymnasium import spaces
 
 from ..engine.game import Game
 from .parallel import TacticalParallelEnv
+from .spec import EpisodeSpec
 
 
 class TacticalEnv(gym.Env):
@@ -49,7 +50,8 @@ class TacticalEnv(gym.Env):
     ``max_episode_steps``, 3000; with ``gymnasium.make(..., max_cycles=N)`` pass ``max_episode_steps=N`` too).
 
     ## Arguments
-    Every keyword of :class:`~microrts_env.envs.parallel.TacticalParallelEnv` except ``black_death`` (dead units always
+    Every keyword of :class:`~microrts_env.envs.parallel.TacticalParallelEnv` (the fields of
+    :class:`~microrts_env.envs.spec.EpisodeSpec`, or ``episode_spec``) except ``black_death`` (dead units always
     keep their zero rows here).
 
     ## Version History
@@ -85,6 +87,11 @@ class TacticalEnv(gym.Env):
     def game(self) -> Game:
         """The running :class:`~microrts_env.engine.game.Game` (its ``state`` holds the packed arrays)."""
         return self.par.game
+
+    @property
+    def episode_spec(self) -> EpisodeSpec:
+        """The :class:`~microrts_env.envs.spec.EpisodeSpec` this env plays (its keywords, defaults applied)."""
+        return self.par.episode_spec
 
     @property
     def max_cycles(self) -> int:

@@ -8,6 +8,7 @@ from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy, in_sight, is_building, visible_to
 from ..engine.layout import (A_IDLE, G_FOG, G_N, G_TIME, HEAVY, LIGHT, RANGED, T_CAN_MOVE, T_HP, T_RANGE, U_A_TYPE,
                              U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
+from ..engine.state import State
 from .actions import closest_ally, manhattan
 
 N_FEATURES = 30
@@ -23,8 +24,9 @@ FEATURE_NAMES = (
 
 
 @leaf_kernel
-def _relative(units: np.ndarray, utt: np.ndarray, u: int, v: int, w: int, h: int, out: np.ndarray, k: int) -> None:
+def _relative(s: State, u: int, v: int, w: int, h: int, out: np.ndarray, k: int) -> None:
     """exists, dx/W, dy/H, hp ratio of unit ``v`` seen from ``u`` into ``out[k:k+4]`` (zeros when v < 0)."""
+    units, utt = s.units, s.utt
     if v < 0:
         for i in range(4):
             out[k + i] = 0.0
@@ -36,8 +38,9 @@ def _relative(units: np.ndarray, utt: np.ndarray, u: int, v: int, w: int, h: int
 
 
 @leaf_kernel
-def in_range_of(units: np.ndarray, utt: np.ndarray, u: int, v: int) -> bool:
+def in_range_of(s: State, u: int, v: int) -> bool:
     """Whether unit ``v`` is within ``u``'s attack range (the abstraction layer's Euclidean test)."""
+    units, utt = s.units, s.utt
     dx = units[v, U_X] - units[u, U_X]
     dy = units[v, U_Y] - units[u, U_Y]
     r = utt[units[u, U_TYPE], T_RANGE]
@@ -45,23 +48,25 @@ def in_range_of(units: np.ndarray, utt: np.ndarray, u: int, v: int) -> bool:
 
 
 @kernel
-def enemy_in_sight(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int) -> bool:
+def enemy_in_sight(s: State, u: int) -> bool:
     """An enemy non-building unit within ``u``'s sight radius."""
+    units, glob = s.units, s.glob
     for v in range(glob[G_N]):
         if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]:
-            if not is_building(units[v, U_TYPE]) and in_sight(units, utt, u, v):
+            if not is_building(units[v, U_TYPE]) and in_sight(s, u, v):
                 return True
     return False
 
 
 @kernel
-def unit_features(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, w: int, h: int, n_enemy0: int,
-                  n_ally0: int, max_cycles: int, out: np.ndarray) -> None:
+def unit_features(s: State, u: int, w: int, h: int, n_enemy0: int, n_ally0: int, max_cycles: int,
+                  out: np.ndarray) -> None:
     """The float32 feature vector of unit ``u`` (``FEATURE_NAMES``) into ``out``; all zero for a dead unit.
 
     Distances are relative offsets divided by the board width/height; "enemy" means enemy non-building units,
     nearest first (Manhattan, unit-list order on ties); ratios are hp / the type's full hp and alive / initial.
     """
+    units, glob, utt = s.units, s.glob, s.utt
     for i in range(N_FEATURES):
         out[i] = 0.0
     if units[u, U_ALIVE] == 0:
@@ -91,7 +96,7 @@ def unit_features(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
             if utt[units[v, U_TYPE], T_CAN_MOVE] == 1:
                 n_ally += 1
             continue
-        if is_building(units[v, U_TYPE]) or (fog and not visible_to(units, glob, utt, p, v)):
+        if is_building(units[v, U_TYPE]) or (fog and not visible_to(s, p, v)):
             continue
         n_enemy += 1
         d = manhattan(units, u, v)
@@ -100,13 +105,13 @@ def unit_features(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, 
             e0, d0 = v, d
         elif d < d1:
             e1, d1 = v, d
-    _relative(units, utt, u, e0, w, h, out, 8)
-    out[12] = 1.0 if e0 >= 0 and in_range_of(units, utt, u, e0) else 0.0
-    _relative(units, utt, u, e1, w, h, out, 13)
-    out[17] = 1.0 if e1 >= 0 and in_range_of(units, utt, u, e1) else 0.0
-    _relative(units, utt, u, closest_ally(units, glob, utt, u), w, h, out, 18)
-    _relative(units, utt, u, closest_enemy(units, glob, utt, u, 2, True), w, h, out, 22)
+    _relative(s, u, e0, w, h, out, 8)
+    out[12] = 1.0 if e0 >= 0 and in_range_of(s, u, e0) else 0.0
+    _relative(s, u, e1, w, h, out, 13)
+    out[17] = 1.0 if e1 >= 0 and in_range_of(s, u, e1) else 0.0
+    _relative(s, u, closest_ally(s, u), w, h, out, 18)
+    _relative(s, u, closest_enemy(s, u, 2, True), w, h, out, 22)
     out[26] = n_enemy / max(n_enemy0, 1)
     out[27] = n_ally / max(n_ally0, 1)
     out[28] = glob[G_TIME] / max(max_cycles, 1)
-    out[29] = 1.0 if enemy_in_sight(units, glob, utt, u) else 0.0
+    out[29] = 1.0 if enemy_in_sight(s, u) else 0.0

@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import operator
-import os
-from typing import Any, Callable, Mapping, Union
+from typing import Any, Mapping, Union
 
 import numpy as np
 from gymnasium import spaces
@@ -15,17 +14,12 @@ from ..engine import layout as L
 from ..engine.abstraction import visible_to
 from ..engine.game import Game
 from ..engine.rules import can_execute
-from ..engine.scenario import Scenario
 from ..trace import TraceWriter, trace_header
 from . import render as viewer
 from .actions import IDLE, N_TACTICAL, RESULT_NAMES, apply_tactical, tactical_mask
 from .observations import FEATURE_NAMES, N_FEATURES, unit_features
-from .rewards import COMPONENT_NAMES, DEFAULT_REWARD_WEIGHTS, N_COMPONENTS, snapshot_tick, tick_rewards, unit_reward
-
-ScriptedPolicy = Callable[[Game, int], None]
-"""A custom opponent: called once per cycle with the game and its player before orders are translated; it gives
-abstract actions to its idle units with ``game.attack(u, target)``, ``game.idle(u)`` or ``game.move_near(u, ally)``
-(units without one wait NONE(10)), exactly as a MicroRTS AbstractionLayerAI script does."""
+from .rewards import COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, tick_rewards, unit_reward
+from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy
 
 N_PRIMITIVE = 1 + 4 + 49  # no-op, move up/right/down/left, attack a cell of the 7x7 window
 _WINDOW = 3  # attack window half-width (2 * maxAttackRange + 1 = 7)
@@ -121,18 +115,20 @@ class TacticalParallelEnv(ParallelEnv):
     ``alive`` False, not terminated before the others), as SuperSuit's vector conversion needs.
 
     ## Arguments
-    ``scenario`` (a :class:`Scenario`, a dict, a path to a scenario JSON / MicroRTS XML map / trace, or a shipped
-    scenario's name: ``default`` (the paper scenario), ``walls``, ``walls12``, ``melee8x8``), ``opponent``
-    (``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` (focus fire on the weakest Blue unit) or a
-    :data:`ScriptedPolicy` callable),
-    ``max_cycles`` (3000), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``reward_weights`` (a partial dict of
-    component weights), ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset and step,
-    ``"ansi"``, ``"rgb_array"``), ``obs_type`` (``"vector"`` / ``"grid"``), ``flat_obs`` (False),
-    ``black_death`` (False),
-    ``random_start`` (False), ``start_jitter`` (2), ``pathfinder`` (``"astar"`` / ``"bfs"``), ``record_trace``
-    (keep a TRACE_FORMAT.md trace of the current episode, see :meth:`trace_lines`), ``partial_obs`` (Blue sees,
-    targets and observes only enemies within its units' sight radii, as MicroRTS partial observability; the
-    scripted Red team and the reward terms keep the full state).
+    The episode's settings are the fields of :class:`~microrts_env.envs.spec.EpisodeSpec` (their defaults and
+    validation live there): ``scenario`` (a :class:`Scenario`, a dict, a path to a scenario JSON / MicroRTS XML map
+    / trace, or a shipped scenario's name: ``default`` (the paper scenario), ``walls``, ``walls12``, ``melee8x8``,
+    ``heavies_near``, ``walls_l2``), ``opponent`` (``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` (focus fire on
+    the weakest Blue unit) or a :data:`~microrts_env.envs.spec.ScriptedPolicy` callable), ``max_cycles`` (3000),
+    ``utt`` (0: the scenario's own unit table; 1, 2, 3), ``random_start`` (False), ``start_jitter`` (2),
+    ``partial_obs`` (False: Blue sees, targets and observes only enemies within its units' sight radii, as MicroRTS
+    partial observability; the scripted Red team and the reward terms keep the full state), ``reward_weights`` (a
+    partial dict of component weights), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``obs_type``
+    (``"vector"`` / ``"grid"``), ``pathfinder`` (``"astar"`` / ``"bfs"``); or all of them at once as
+    ``episode_spec`` (an ``EpisodeSpec``, instead of those keywords). How the episode is
+    presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset and step, ``"ansi"``,
+    ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a TRACE_FORMAT.md trace
+    of the current episode, see :meth:`trace_lines`).
 
     ## Version History
     * v0: initial version.
@@ -141,58 +137,50 @@ class TacticalParallelEnv(ParallelEnv):
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
                 "is_parallelizable": True}
 
-    def __init__(self, scenario: Union[Scenario, Mapping[str, Any], str, os.PathLike, None] = None,
-                 opponent: Union[str, ScriptedPolicy] = "rush", max_cycles: int = 3000,
-                 action_mode: str = "tactical", reward_weights: Mapping[str, float] | None = None,
-                 render_mode: str | None = None, obs_type: str = "vector", random_start: bool = False,
-                 start_jitter: int = 2, pathfinder: str = "astar", record_trace: bool = False,
-                 partial_obs: bool = False, flat_obs: bool = False, black_death: bool = False) -> None:
-        self.scenario = Scenario.load(scenario)
-        if callable(opponent):
-            self._opponent_fn: ScriptedPolicy | None = opponent
-            self._opponent = "external"
-        elif opponent in L.SCRIPTED_POLICIES:
-            self._opponent_fn, self._opponent = None, opponent
+    def __init__(self, scenario: ScenarioSource = None, *,
+                 opponent: Union[str, ScriptedPolicy] = EpisodeSpec.opponent,
+                 max_cycles: int = EpisodeSpec.max_cycles, action_mode: str = EpisodeSpec.action_mode,
+                 reward_weights: Mapping[str, float] | None = None, render_mode: str | None = None,
+                 obs_type: str = EpisodeSpec.obs_type, random_start: bool = EpisodeSpec.random_start,
+                 start_jitter: int = EpisodeSpec.start_jitter, pathfinder: str = EpisodeSpec.pathfinder,
+                 record_trace: bool = False, partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False,
+                 black_death: bool = False, utt: int = EpisodeSpec.utt,
+                 episode_spec: EpisodeSpec | None = None) -> None:
+        if episode_spec is None:
+            episode_spec = EpisodeSpec(scenario=scenario, opponent=opponent, max_cycles=max_cycles, utt=utt,
+                                       random_start=random_start, start_jitter=start_jitter, partial_obs=partial_obs,
+                                       reward_weights=reward_weights, action_mode=action_mode, obs_type=obs_type,
+                                       pathfinder=pathfinder)
+        elif not isinstance(episode_spec, EpisodeSpec):
+            raise TypeError(f"episode_spec must be an EpisodeSpec, got {type(episode_spec).__name__}")
         else:
-            raise ValueError(f"unknown opponent {opponent!r}; expected one of {L.SCRIPTED_POLICIES} "
-                             "or a callable (game, player) -> None")
-        if action_mode not in ("tactical", "primitive"):
-            raise ValueError(f"unknown action_mode {action_mode!r}; expected 'tactical' or 'primitive'")
-        if obs_type not in ("vector", "grid"):
-            raise ValueError(f"unknown obs_type {obs_type!r}; expected 'vector' or 'grid'")
+            given = {"scenario": scenario, "opponent": opponent, "max_cycles": max_cycles, "utt": utt,
+                     "random_start": random_start, "start_jitter": start_jitter, "partial_obs": partial_obs,
+                     "reward_weights": reward_weights, "action_mode": action_mode, "obs_type": obs_type,
+                     "pathfinder": pathfinder}
+            unset = {"scenario": None, "reward_weights": None}
+            clash = [k for k, v in given.items() if v != unset.get(k, getattr(EpisodeSpec, k, None))]
+            if clash:
+                raise TypeError(f"give the episode either as episode_spec or as keywords, not both: {', '.join(clash)}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
-        if not isinstance(max_cycles, (int, np.integer)) or max_cycles < 1:
-            raise ValueError(f"max_cycles must be a positive integer, got {max_cycles!r}")
-        self.max_cycles = int(max_cycles)
-        self.action_mode, self.obs_type, self.render_mode = action_mode, obs_type, render_mode
-        self.random_start, self.start_jitter, self.pathfinder = random_start, start_jitter, pathfinder
-        self.record_trace = record_trace
-        self.partial_obs = bool(partial_obs)
-        self.flat_obs, self.black_death = bool(flat_obs), bool(black_death)
-        self.noop_action = NOOP_ACTIONS[action_mode]
-        self.reward_weights = dict(DEFAULT_REWARD_WEIGHTS)
-        for k, v in (reward_weights or {}).items():
-            if k not in self.reward_weights:
-                raise ValueError(f"unknown reward component {k!r}; expected some of {list(self.reward_weights)}")
-            self.reward_weights[k] = float(v)
-        self._weights = np.array([self.reward_weights[k] for k in COMPONENT_NAMES], dtype=np.float64)
-
-        self.game = Game(self.scenario, "external" if action_mode == "tactical" else "raw", self._opponent,
-                         self.max_cycles, None, pathfinder, self.partial_obs)
+        self.episode_spec = spec = episode_spec
+        self.scenario, self.max_cycles = spec.game_scenario, spec.max_cycles
+        self.action_mode, self.obs_type, self.render_mode = spec.action_mode, spec.obs_type, render_mode
+        self.random_start, self.start_jitter, self.pathfinder = spec.random_start, spec.start_jitter, spec.pathfinder
+        self.partial_obs, self.reward_weights = spec.partial_obs, dict(spec.reward_weights)
+        self.record_trace, self.flat_obs, self.black_death = bool(record_trace), bool(flat_obs), bool(black_death)
+        self.noop_action = NOOP_ACTIONS[spec.action_mode]
+        self._opponent_fn: ScriptedPolicy | None = None if spec.scripted else spec.opponent  # type: ignore[assignment]
+        self._opponent = spec.opponent if spec.scripted else "external"
+        self._weights = spec.weights
+        self.game = Game(self.scenario, "external" if spec.action_mode == "tactical" else "raw", self._opponent,
+                         self.max_cycles, None, spec.pathfinder, spec.partial_obs)
         units = self.game.state.units
-        self._agent_unit: dict[str, int] = {}
-        counts: dict[str, int] = {}
-        for i, spec in enumerate(self.scenario.units):
-            if spec.player == 0 and self.game.state.utt[units[i, L.U_TYPE], L.T_CAN_MOVE]:
-                k = counts.get(spec.type, 0)
-                counts[spec.type] = k + 1
-                self._agent_unit[f"{spec.type.lower()}_{k}"] = i
-        if not self._agent_unit:
-            raise ValueError("the scenario gives Blue (player 0) no mobile unit to control")
+        self._agent_unit = spec.agents()
         self.possible_agents = list(self._agent_unit)
         self.agents: list[str] = []
-        n_actions = N_TACTICAL if action_mode == "tactical" else N_PRIMITIVE
+        n_actions = N_TACTICAL if spec.action_mode == "tactical" else N_PRIMITIVE
         self._action_spaces = {a: spaces.Discrete(n_actions) for a in self.possible_agents}
         self._observation_spaces = {a: self._make_observation_space(n_actions) for a in self.possible_agents}
         self.state_space = self._grid_space()
@@ -289,11 +277,11 @@ class TacticalParallelEnv(ParallelEnv):
         self.game.give_orders()
         if self._writer is not None:
             self._trace.append(self._writer.cycle_line())
-        snapshot_tick(s.units, s.glob, self._hp, self._waiting)
+        snapshot_tick(s.arrays, self._hp, self._waiting)
         over = self.game.cycle()
         if self._writer is not None:
             self._writer.after_cycle()
-        tick_rewards(s.units, s.glob, s.utt, s.events, self._hp, self._waiting, 0, self._weights, self._components)
+        tick_rewards(s.arrays, self._hp, self._waiting, 0, self._weights, self._components)
         truncated = not over and s.time >= self.max_cycles
         agents = self.agents
         rewards = {a: float(unit_reward(self._components, self._agent_unit[a])) for a in agents}
@@ -328,7 +316,7 @@ class TacticalParallelEnv(ParallelEnv):
     def _apply(self, u: int, action: int, raw: list) -> str:
         s = self.game.state
         if self.action_mode == "tactical":
-            return RESULT_NAMES[apply_tactical(s.units, s.glob, s.utt, u, action)]
+            return RESULT_NAMES[apply_tactical(s.arrays, u, action)]
         if s.units[u, L.U_A_TYPE] != L.A_IDLE:
             return "ignored_busy"
         if action == 0:
@@ -353,16 +341,16 @@ class TacticalParallelEnv(ParallelEnv):
         s = self.game.state
         if self.action_mode == "tactical":
             mask = np.zeros(N_TACTICAL, dtype=np.int8)
-            tactical_mask(s.units, s.glob, s.utt, u, mask)  # all zero for a busy or dead unit
+            tactical_mask(s.arrays, u, mask)  # all zero for a busy or dead unit
         else:
             mask = np.zeros(N_PRIMITIVE, dtype=np.int8)
             if s.units[u, L.U_ALIVE] == 1 and s.units[u, L.U_A_TYPE] == L.A_IDLE:
                 for d in range(4):
-                    mask[1 + d] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_MOVE, d, 0, 0)
+                    mask[1 + d] = can_execute(s.arrays, u, L.A_MOVE, d, 0, 0)
                 ux, uy = int(s.units[u, L.U_X]), int(s.units[u, L.U_Y])
                 for k in range(49):
                     dx, dy = k % 7 - _WINDOW, k // 7 - _WINDOW
-                    mask[5 + k] = can_execute(s.units, s.grid, s.glob, s.utt, u, L.A_ATTACK, 0, ux + dx, uy + dy)
+                    mask[5 + k] = can_execute(s.arrays, u, L.A_ATTACK, 0, ux + dx, uy + dy)
         mask[self.noop_action] = 1  # always legal; the only legal action of a busy or dead unit
         return mask
 
@@ -371,7 +359,7 @@ class TacticalParallelEnv(ParallelEnv):
         if self.obs_type == "grid":
             return self._grid(u) if s.units[u, L.U_ALIVE] else np.zeros(self.state_space.shape, dtype=np.float32)
         out = np.zeros(N_FEATURES, dtype=np.float32)
-        unit_features(s.units, s.glob, s.utt, u, self.scenario.width, self.scenario.height, self._n_enemy0,
+        unit_features(s.arrays, u, self.scenario.width, self.scenario.height, self._n_enemy0,
                         self._n_ally0, self.max_cycles, out)
         return out
 
@@ -387,7 +375,7 @@ class TacticalParallelEnv(ParallelEnv):
         planes[..., 20] = s.grid[L.GR_TERRAIN, : w * h].reshape(h, w)
         for i in s.alive():
             x, y, p = s.units[i, L.U_X], s.units[i, L.U_Y], s.units[i, L.U_PLAYER]
-            if fog and p == 1 and not visible_to(s.units, s.glob, s.utt, 0, i):
+            if fog and p == 1 and not visible_to(s.arrays, 0, i):
                 continue
             cellp = planes[y, x]
             cellp[min(max(int(s.units[i, L.U_HP]), 0), 4)] = 1.0

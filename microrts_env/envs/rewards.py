@@ -8,6 +8,7 @@ from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy
 from ..engine.layout import (A_NONE, E_BY, E_DMG, E_HP_BEFORE, E_VICTIM, G_N, G_N_EVENTS, HEAVY, RANGED, U_A_TYPE,
                              U_ALIVE, U_HP, U_PLAYER, U_TYPE)
+from ..engine.state import State
 from .actions import manhattan
 
 # ---- reward components (DESIGN.md "Reward (Table 2)"), columns of the component array ---------------------------
@@ -16,22 +17,23 @@ from .actions import manhattan
 N_COMPONENTS = 8
 COMPONENT_NAMES = ("local_damage", "team_damage", "self_damage", "spacing", "formation", "idle", "kill",
                    "time_pressure")
+
 DEFAULT_REWARD_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.25, "self_damage": -1.0, "spacing": 0.05,
                           "formation": 0.05, "idle": -0.05, "kill": 0.5, "time_pressure": -0.0005}
 KILL_RADIUS = 3  # Manhattan distance within which a destroyed enemy earns the kill bonus
 
 
 @kernel
-def snapshot_tick(units: np.ndarray, glob: np.ndarray, hp: np.ndarray, waiting: np.ndarray) -> None:
+def snapshot_tick(s: State, hp: np.ndarray, waiting: np.ndarray) -> None:
     """Before ``cycle()``: remember every unit's hp and whether its current order is a wait (NONE)."""
+    units, glob = s.units, s.glob
     for u in range(glob[G_N]):
         hp[u] = units[u, U_HP] if units[u, U_ALIVE] == 1 else 0
         waiting[u] = 1 if units[u, U_ALIVE] == 1 and units[u, U_A_TYPE] == A_NONE else 0
 
 
 @kernel
-def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray, hp: np.ndarray,
-                 waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray) -> None:
+def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray) -> None:
     """Weighted Table 2 components of the tick that just ran, for every unit of player ``p`` that was alive when
     it started (``hp[u] > 0`` in the :func:`snapshot_tick` taken before ``cycle()``), into ``out[u, RC_*]`` (the
     rows of ``p``'s units are rewritten, zeros for those not alive at the start; other rows are never written).
@@ -43,6 +45,7 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: n
     the Ranged is farther than the Heavy from the enemy closest to the Ranged (``p``'s first alive Heavy and
     Ranged).
     """
+    units, glob, events = s.units, s.glob, s.events
     n = glob[G_N]
     for u in range(n):
         if units[u, U_PLAYER] == p:
@@ -79,7 +82,7 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: n
                 ranged = v
     formation = False
     if heavy >= 0 and ranged >= 0:
-        e = closest_enemy(units, glob, utt, ranged, 0, False)
+        e = closest_enemy(s, ranged, 0, False)
         formation = e >= 0 and manhattan(units, ranged, e) > manhattan(units, heavy, e)
     for u in range(n):
         if units[u, U_PLAYER] != p or hp[u] <= 0:
@@ -108,13 +111,14 @@ def tick_rewards(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: n
 
 
 @kernel
-def still_tick_rewards(units: np.ndarray, glob: np.ndarray, hp: np.ndarray, waiting: np.ndarray, p: int,
-                       weights: np.ndarray, out: np.ndarray) -> None:
+def still_tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights: np.ndarray,
+                       out: np.ndarray) -> None:
     """:func:`tick_rewards` of a tick that changed no unit (its cycle executed no move and no attack, or it was
     a skipped quiet tick), given ``out`` as the previous :func:`tick_rewards` or :func:`still_tick_rewards`
     left it on these same positions, hit points and living units. Spacing and formation depend on those alone
     and are kept; damage, kills and self-damage are zero; time pressure and idle are recomputed. The result is
     :func:`tick_rewards`'s, bit for bit (the tests check it); the fused path calls it for most ticks."""
+    units, glob = s.units, s.glob
     n = glob[G_N]
     enemies_before = 0
     enemies_now = 0

@@ -70,7 +70,7 @@ class TraceWriter:
             d.update(_action_fields(atype, int(u[L.U_A_PARAM]), int(u[L.U_A_X]), int(u[L.U_A_Y])))
             start = int(u[L.U_A_START])
             d["start"] = start
-            d["end"] = start + int(action_eta(s.units, s.utt, i, atype, int(u[L.U_A_PARAM])))
+            d["end"] = start + int(action_eta(s.arrays, i, atype, int(u[L.U_A_PARAM])))
         if not final and u[L.U_I_TIME] == s.time:
             d["intent"] = _action_fields(int(u[L.U_I_TYPE]), int(u[L.U_I_PARAM]), int(u[L.U_I_X]), int(u[L.U_I_Y]))
             d["replaced"] = L.REPLACED_NAMES[u[L.U_I_REASON]]

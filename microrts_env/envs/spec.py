@@ -1,0 +1,198 @@
+"""What defines an episode of the tactical scenario: one frozen :class:`EpisodeSpec`, with its defaults and its
+validation in this one place. Every env face (``parallel_env``, ``MicroRTS/Tactical-v0``) and bt_gp's fused
+evaluator are built from a spec; their keyword arguments are the spec's fields.
+
+```python
+from microrts_env import EpisodeSpec, parallel_env
+
+spec = EpisodeSpec(scenario="walls", opponent="focus", partial_obs=True)
+env = parallel_env(episode_spec=spec)  # the same as parallel_env(scenario="walls", opponent="focus", ...)
+```
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import operator
+import os
+from dataclasses import dataclass, field
+from types import MappingProxyType
+from typing import TYPE_CHECKING, Any, Callable, Mapping, Union
+
+import numpy as np
+
+from ..engine import layout as L
+from ..engine.scenario import CONFLICT_POLICIES, Scenario
+from ..engine.utt import VERSIONS, type_id, unit_type_table
+from .rewards import COMPONENT_NAMES, DEFAULT_REWARD_WEIGHTS
+
+if TYPE_CHECKING:
+    from ..engine.game import Game
+
+ScriptedPolicy = Callable[["Game", int], None]
+"""A custom opponent: called once per cycle with the game and its player before orders are translated; it gives
+abstract actions to its idle units with ``game.attack(u, target)``, ``game.idle(u)`` or ``game.move_near(u, ally)``
+(units without one wait NONE(10)), exactly as a MicroRTS AbstractionLayerAI script does."""
+
+ScenarioSource = Union[Scenario, Mapping[str, Any], str, os.PathLike, None]
+"""What ``scenario`` accepts: a :class:`Scenario`, a dict, ``None`` (the paper's default), a shipped scenario's
+name, or a path to a scenario JSON, a MicroRTS XML map or a reference trace (``Scenario.load``)."""
+
+ACTION_MODES = ("tactical", "primitive")
+OBS_TYPES = ("vector", "grid")
+CANCEL_RANDOM = next(k for k, v in CONFLICT_POLICIES.items() if v == "CANCEL_RANDOM")
+
+
+class SpecError(ValueError):
+    """An episode setting is invalid: ``field`` is the :class:`EpisodeSpec` field, the message says why."""
+
+    def __init__(self, field_name: str, message: str) -> None:
+        super().__init__(message)
+        self.field = field_name
+
+
+@dataclass(frozen=True)
+class EpisodeSpec:
+    """Everything that defines an episode; the defaults are the paper's setting.
+
+    Fields:
+        scenario: the layout (:data:`ScenarioSource`; stored as the loaded :class:`Scenario`). Default: the paper
+            scenario, 16x16, Blue Heavy (3,3) and Ranged (2,2) against four rushing Red Lights and a Red Base.
+        opponent: Red's policy: ``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` or a :data:`ScriptedPolicy`.
+        max_cycles: the cycle cap (one env step is one cycle; the episode is truncated at the cap), >= 1.
+        utt: the unit-type table (1, 2 or 3); ``0`` keeps the scenario's own.
+        random_start: move every unit to a random free cell within Chebyshev distance ``start_jitter`` of its
+            position at each reset, drawn from the reset seed.
+        start_jitter: the radius of ``random_start`` in cells, >= 0.
+        partial_obs: Blue sees, targets and observes only enemies within its units' sight radii (MicroRTS partial
+            observability); Red and the reward terms keep the full state.
+        reward_weights: the weights of the Table 2 terms (``rewards.COMPONENT_NAMES``); a partial mapping overrides
+            ``rewards.DEFAULT_REWARD_WEIGHTS`` (stored as the full read-only mapping).
+        action_mode: ``"tactical"`` (the paper's four actuators) or ``"primitive"`` (raw MicroRTS unit actions).
+        obs_type: ``"vector"`` (the 30-float feature vector) or ``"grid"`` (board planes).
+        pathfinder: ``"astar"`` (MicroRTS ``AStarPathFinding``) or ``"bfs"``.
+
+    Invalid values raise :class:`SpecError` naming the field; a bad scenario raises ``ScenarioError``.
+    """
+
+    scenario: Scenario = field(default_factory=Scenario.default)
+    opponent: Union[str, ScriptedPolicy] = "rush"
+    max_cycles: int = 3000
+    utt: int = 0
+    random_start: bool = False
+    start_jitter: int = 2
+    partial_obs: bool = False
+    reward_weights: Mapping[str, float] = field(default_factory=lambda: MappingProxyType(dict(DEFAULT_REWARD_WEIGHTS)))
+    action_mode: str = "tactical"
+    obs_type: str = "vector"
+    pathfinder: str = "astar"
+
+    def __post_init__(self) -> None:
+        set_ = functools.partial(object.__setattr__, self)
+        set_("scenario", Scenario.load(self.scenario))
+        if not (callable(self.opponent) or self.opponent in L.SCRIPTED_POLICIES):
+            raise SpecError("opponent", f"unknown opponent {self.opponent!r}; expected one of "
+                            f"{', '.join(L.SCRIPTED_POLICIES)} or a callable (game, player) -> None")
+        set_("max_cycles", _integer("max_cycles", self.max_cycles, 1))
+        set_("utt", _integer("utt", self.utt, 0))
+        if self.utt not in (0, *VERSIONS):
+            raise SpecError("utt", f"utt must be 0 (the scenario's own table), 1, 2 or 3, got {self.utt}")
+        set_("start_jitter", _integer("start_jitter", self.start_jitter, 0))
+        for name in ("random_start", "partial_obs"):
+            if not isinstance(getattr(self, name), (bool, np.bool_)):
+                raise SpecError(name, f"{name} must be a bool, got {getattr(self, name)!r}")
+            set_(name, bool(getattr(self, name)))
+        set_("reward_weights", MappingProxyType(_weights(self.reward_weights)))
+        for name, options in (("action_mode", ACTION_MODES), ("obs_type", OBS_TYPES), ("pathfinder", L.PF_NAMES)):
+            if getattr(self, name) not in options:
+                raise SpecError(name, f"unknown {name} {getattr(self, name)!r}; expected one of {', '.join(options)}")
+        if not self.agents():
+            raise SpecError("scenario", "the scenario gives Blue (player 0) no mobile unit to control")
+
+    def __hash__(self) -> int:  # the generated hash fails on the (read-only) reward_weights mapping
+        values = (getattr(self, f.name) for f in dataclasses.fields(self))
+        return hash(tuple(tuple(v.items()) if isinstance(v, Mapping) else v for v in values))
+
+    def __reduce__(self) -> tuple:  # the read-only reward_weights mapping does not pickle: rebuild from the fields
+        fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
+        fields["reward_weights"] = dict(self.reward_weights)
+        return _from_fields, (fields,)
+
+    # ---- derived ----------------------------------------------------------------------------------------------
+    @functools.cached_property
+    def game_scenario(self) -> Scenario:
+        """The scenario the engine plays: ``scenario`` under unit table ``utt`` (unless 0)."""
+        return self.scenario.with_utt(self.utt) if self.utt else self.scenario
+
+    @functools.cached_property
+    def weights(self) -> np.ndarray:
+        """``reward_weights`` as float64[N_COMPONENTS] in ``COMPONENT_NAMES`` order (read-only)."""
+        w = np.array([self.reward_weights[k] for k in COMPONENT_NAMES], dtype=np.float64)
+        w.flags.writeable = False
+        return w
+
+    def agents(self) -> dict[str, int]:
+        """The agents: one per Blue (player 0) unit whose type can move, named ``<type>_<k>`` (``heavy_0``,
+        ``ranged_0``, k counting units of the type in unit-list order), mapped to the unit's index in the unit
+        list, in unit-list order."""
+        table = unit_type_table(self.game_scenario.utt_version)
+        agents: dict[str, int] = {}
+        counts: dict[str, int] = {}
+        for i, unit in enumerate(self.game_scenario.units):
+            if unit.player == 0 and table[type_id(unit.type), L.T_CAN_MOVE]:
+                k = counts.get(unit.type, 0)
+                counts[unit.type] = k + 1
+                agents[f"{unit.type.lower()}_{k}"] = i
+        return agents
+
+    @property
+    def scripted(self) -> bool:
+        """Whether Red plays a scripted policy by name (not a Python callable): what the compiled paths need."""
+        return isinstance(self.opponent, str)
+
+    def deterministic(self) -> bool:
+        """Whether every episode is the same game whatever its seed, for a controller that draws nothing: no
+        random start, a unit table without random damage (v1/v2) and a move-conflict policy without draws."""
+        scenario = self.game_scenario
+        return not self.random_start and scenario.utt_version != 3 and scenario.conflict != CANCEL_RANDOM
+
+    def replace(self, **changes: Any) -> "EpisodeSpec":
+        """A copy with some fields changed (validated)."""
+        return dataclasses.replace(self, **changes)
+
+
+def _from_fields(fields: dict[str, Any]) -> EpisodeSpec:
+    """Unpickle an :class:`EpisodeSpec` (its ``__reduce__``)."""
+    return EpisodeSpec(**fields)
+
+
+def _integer(name: str, value: Any, low: int) -> int:
+    """``value`` as an int >= ``low`` (Python or numpy integers; not bools), else a :class:`SpecError`."""
+    try:
+        if isinstance(value, (bool, np.bool_)):
+            raise TypeError
+        number = operator.index(value)
+    except TypeError:
+        raise SpecError(name, f"{name} must be an integer, got {value!r}") from None
+    if number < low:
+        raise SpecError(name, f"{name} must be a {'positive' if low == 1 else 'non-negative'} integer, got {number}")
+    return number
+
+
+def _weights(overrides: Mapping[str, Any] | None) -> dict[str, float]:
+    """The full reward weights: the defaults with ``overrides`` (component name -> finite number) applied."""
+    weights = dict(DEFAULT_REWARD_WEIGHTS)
+    if overrides is None:
+        return weights
+    if not isinstance(overrides, Mapping):
+        raise SpecError("reward_weights", f"reward_weights must map component names to numbers, got {overrides!r}")
+    for name, value in overrides.items():
+        if name not in weights:
+            raise SpecError("reward_weights", f"unknown reward component {name!r}; expected some of "
+                            f"{', '.join(COMPONENT_NAMES)}")
+        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
+                or not np.isfinite(value):
+            raise SpecError("reward_weights", f"the reward weight of {name!r} must be a finite number, got {value!r}")
+        weights[name] = float(value)
+    return weights
