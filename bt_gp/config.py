@@ -7,6 +7,7 @@ generations = 2000      # G
 lam = 0.3               # lambda in F = F_base + lambda * totalReward
 [rl]
 enabled = true          # the Q-learning gate (false + lam 0 = GP-only)
+kind = "tabular"        # or "dqn", "actor_critic": a learned gate over the unit's observation
 ```
 """
 
@@ -272,6 +273,8 @@ def _validate(c: Config) -> None:
     _check(r.fallback in FALLBACKS, f"rl.fallback must be one of {FALLBACKS}, got {r.fallback!r}")
     _check(r.enabled or not r.inherit_q, "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate "
            "off there is no Q-table to inherit")
+    problems = r.validate()
+    _check(not problems, "; ".join(problems))
 
 
 def _toml_value(v: Any) -> str:

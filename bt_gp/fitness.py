@@ -12,7 +12,7 @@ from microrts_env.envs.rewards import COMPONENT_NAMES
 
 from .config import Config, EnvConfig
 from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_TOTAL, R_WINNER, FusedEvaluator
-from .gate import N_KEYS, N_STATES
+from .gate import N_KEYS, N_STATES, GateConfig
 from .nodes import compile_tree, to_string
 from .results import Evaluation
 from .seeds import derive_seed, heldout_seed
@@ -44,15 +44,19 @@ def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
     return fused
 
 
-def start_table(q0: Sequence[float] | np.ndarray) -> np.ndarray:
-    """A Q-table to start episodes from: ``q0`` as float64 [N_STATES, N_KEYS] (given flat, as
-    ``Evaluation.q_table``, or already in that shape); a clear error for any other size or a non-finite value."""
+def start_table(q0: Sequence[float] | np.ndarray, gate: GateConfig = GateConfig()) -> np.ndarray:
+    """What ``gate``'s episodes start from, checked: ``q0`` (given flat, as ``Evaluation.q_table``, or in any
+    shape) as float64, ``gate.n_weights()`` values (a Q-table's ``N_STATES x N_KEYS``, or a learned gate's
+    weights); a clear error for any other size or a non-finite value."""
     q = np.asarray(q0, dtype=np.float64)
-    if q.size != N_STATES * N_KEYS:
+    if q.size != gate.n_weights():
+        if gate.learned:
+            raise ValueError(f"the weights of a {gate.kind} gate with these settings are {gate.n_weights()} values, "
+                             f"got {q.size}")
         raise ValueError(f"a Q-table has {N_STATES} x {N_KEYS} = {N_STATES * N_KEYS} values, got {q.size}")
     if not np.isfinite(q).all():
-        raise ValueError("a Q-table must hold finite values")
-    return q.reshape(N_STATES, N_KEYS)
+        raise ValueError("a Q-table must hold finite values" if not gate.learned else "weights must be finite")
+    return q.ravel() if gate.learned else q.reshape(N_STATES, N_KEYS)
 
 
 def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
@@ -80,18 +84,17 @@ def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes:
     the compiled tree for each evaluation seed ``s`` (reset with ``derive_seed(s, i)``), each evaluation from
     ``q0`` (``rl.carry_q``: only its first episode), on the path ``config.fused`` chooses."""
     gate = config.gate()
-    start = None if q0 is None else start_table(q0)
+    start = None if q0 is None else start_table(q0, gate)
     if config.fused:
         fused = fused_evaluator(config.env)
         rows = fused.play_evaluations(compiled, gate, eval_seeds, episodes, start, carry_q=gate.carry_q).tolist()
-        return rows, fused.q
+        return rows, fused.weights
     controller = BTController(to_string(compiled[0].tolist()), gate)
     env = make_env(config.env.spec())
-    first = np.zeros((N_STATES, N_KEYS)) if start is None else start
-    results = [controller.play(env, derive_seed(s, k), q0=first if (k == 0 or not gate.carry_q) else None)
+    results = [controller.play(env, derive_seed(s, k), q0=start, keep=k > 0 and gate.carry_q)
                for s in eval_seeds for k in range(episodes)]
     rows = [[r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values()] for r in results]
-    return rows, controller.q
+    return rows, controller.weights
 
 
 def _summary(rows: list[list[float]], config: Config, size: int, seed: int, final: np.ndarray) -> Evaluation:
@@ -107,7 +110,7 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     fitness = f_base + config.lam * shaped
     if config.size_penalty:
         fitness -= config.size_penalty * size
-    q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
+    q_table = tuple(final.tolist()) if config.rl.inherit_q else None
     return Evaluation(fitness, f_base, total, dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:])), means[R_LENGTH],
                       [r[R_WINNER] for r in rows].count(0) / n, seed, q_table)
 

@@ -27,16 +27,20 @@ from microrts_env.engine.rules import cycle, next_event_time, winner
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
 from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
-from microrts_env.envs.rewards import COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards, unit_reward
+from microrts_env.envs.observations import N_FEATURES, unit_features
+from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards,
+                                       unit_reward)
 
-from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA, GateConfig,
-                   td_update_keys, tick, unit_context)
+from .gate import (CX_IDLE, CX_STATE, K_TABULAR, LOG_FIELDS, N_CONTEXT, OPTIMIZERS, P_ENABLED, GateConfig, Learner,
+                   final_values, new_learner, set_start, tick, unit_context)
+from .gate.learner import gather, learn, network_values, start_episode
 from .nodes import compile_tree
 from .results import EpisodeResult
 from .seeds import derive_seed
 
-W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_EPOCH = range(5)  # columns of Scratch.work
-W_FIELDS = 5
+W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_EPOCH, W_FEATURES_EPOCH = range(6)  # columns of Scratch.work
+W_FIELDS = 6
+_F_BUSY, _F_TIME = 7, 28  # the observation features that change without a move or an attack (FEATURE_NAMES)
 
 
 @record
@@ -51,6 +55,14 @@ class Setup(NamedTuple):
     """Red's scripted policy (``layout.P_*``)."""
     max_cycles: int
     """The cycle cap."""
+    width: int
+    """The board's width (the observation's offsets are divided by it)."""
+    height: int
+    """The board's height."""
+    n_enemy0: int
+    """Red's non-building units at the start (the observation's enemies-alive ratio)."""
+    n_ally0: int
+    """Blue's agents (the observation's allies-alive ratio)."""
 
 
 @record
@@ -66,7 +78,9 @@ class Schedule(NamedTuple):
     share: int
     """Runs of this many consecutive episodes share a Q-table."""
     keep_first: bool
-    """Episode 0 continues the table the Q-table array holds instead of starting from the start table."""
+    """Episode 0 continues what the learner holds instead of starting afresh."""
+    draw: bool
+    """A learned gate starts afresh from weights drawn from the episode's gate stream (else from its ``start``)."""
 
 
 @record
@@ -93,6 +107,13 @@ class Scratch(NamedTuple):
     """int64 [N_WORDS]: the gate's PRNG words."""
     no_log: np.ndarray
     """float64 [0, LOG_FIELDS]: a decision log with no rows (``gate.tick`` logs nothing)."""
+    feats: np.ndarray
+    """float32 [n_agents, N_FEATURES]: agent i's observation features as of epoch ``work[i, W_FEATURES_EPOCH]``
+    (learned gates)."""
+    prev_feats: np.ndarray
+    """float32 [n_agents, N_FEATURES]: agent i's features at its last decision step (learned gates' TD updates)."""
+    feat: np.ndarray
+    """float32 [N_FEATURES]: the features in hand."""
     values: np.ndarray
     """int64 [2]: seeding scratch."""
     seed_scratch: np.ndarray
@@ -106,6 +127,8 @@ class Scratch(NamedTuple):
                    np.zeros(n_units, dtype=np.int64), np.zeros(n_units, dtype=np.int64),
                    np.zeros((n_units, N_COMPONENTS), dtype=np.float64), np.zeros(N_COMPONENTS, dtype=np.float64),
                    np.zeros(N_WORDS, dtype=np.int64), np.zeros((0, LOG_FIELDS), dtype=np.float64),
+                   np.zeros((n_agents, N_FEATURES), dtype=np.float32),
+                   np.zeros((n_agents, N_FEATURES), dtype=np.float32), np.zeros(N_FEATURES, dtype=np.float32),
                    np.zeros(2, dtype=np.int64), new_scratch())
 
 
@@ -128,6 +151,22 @@ def _agent_context(s: State, w: Scratch, u: int, i: int, epoch: int) -> None:
 
 
 @leaf_kernel
+def _agent_features(s: State, setup: Setup, w: Scratch, u: int, i: int, epoch: int) -> None:
+    """``w.feats[i]`` = agent ``i``'s observation features now (``observations.unit_features``, the env's
+    observation). Only the busy flag and the time change without a move or an attack, so features computed in
+    this ``epoch`` are kept with those two refreshed."""
+    f = w.feats
+    if w.work[i, W_FEATURES_EPOCH] == epoch:
+        f[i, _F_BUSY] = 0.0 if s.units[u, L.U_A_TYPE] == L.A_IDLE else 1.0
+        f[i, _F_TIME] = s.glob[L.G_TIME] / max(setup.max_cycles, 1)
+        return
+    unit_features(s, u, setup.width, setup.height, setup.n_enemy0, setup.n_ally0, setup.max_cycles, w.feat)
+    for k in range(N_FEATURES):
+        f[i, k] = w.feat[k]
+    w.work[i, W_FEATURES_EPOCH] = epoch
+
+
+@leaf_kernel
 def _tick_components(s: State, setup: Setup, w: Scratch, epoch: int, rewards_epoch: int) -> int:
     """The tick's reward terms into ``w.comps``: kept from the last full computation if that was in this
     ``epoch`` (``rewards.still_tick_rewards``), else computed anew (``rewards.tick_rewards``). Returns the epoch
@@ -146,29 +185,41 @@ def _credited(p: np.ndarray, w: Scratch, i: int) -> bool:
 
 
 @leaf_kernel
-def _decide(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.ndarray, w: Scratch, epoch: int) -> None:
+def _decide(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Learner, w: Scratch, epoch: int) -> None:
     """Every live agent whose unit is idle ticks the tree (the shim's loop over ``env.agents``): its action goes
     to ``work[i, W_ACTION]`` (-1 for none), its credited keys to ``W_PREV_KEYS``; every agent a TD update will
-    need has its state in ``W_PREV_STATE``."""
+    need has its state in ``W_PREV_STATE`` (a learned gate: its features in ``w.prev_feats[i]``)."""
     work = w.work
+    learned = lr.kind != K_TABULAR
     for i in range(setup.agents.shape[0]):
         work[i, W_ACTION] = -1
         u = setup.agents[i]
         if work[i, W_ACTIVE] == 0 or not (s.units[u, L.U_A_TYPE] == L.A_IDLE or _credited(p, w, i)):
             continue  # busy, and no TD update needs its state: the shim computes a context that nothing uses
         _agent_context(s, w, u, i, epoch)
+        if learned:
+            _agent_features(s, setup, w, u, i, epoch)
+            for k in range(N_FEATURES):
+                w.prev_feats[i, k] = w.feats[i, k]
         if w.ctx[CX_IDLE] == 1:
-            a, mask, _ = tick(tree, w.ctx, q, p, w.gate_rng, w.no_log)
+            if not learned:
+                a, mask, _ = tick(tree, w.ctx, lr.table, w.ctx[CX_STATE], p, w.gate_rng, w.no_log)
+            else:
+                if p[P_ENABLED] != 0.0:
+                    gather(lr, w.feats, i, 0)
+                    network_values(lr)
+                a, mask, _ = tick(tree, w.ctx, lr.out, 0, p, w.gate_rng, w.no_log)
             work[i, W_PREV_KEYS] = mask
             work[i, W_ACTION] = a
         work[i, W_PREV_STATE] = w.ctx[CX_STATE]
 
 
 @leaf_kernel
-def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scratch, end: int, epoch: int,
+def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, end: int, epoch: int,
                    rewards_epoch: int) -> int:
     """Ticks ``time`` .. ``end - 1`` in which nobody decides and nothing completes: every tick has the same reward,
-    added (and learned from) tick by tick; time jumps to ``end``. Returns the epoch of the reward terms."""
+    added (and learned from) tick by tick; time jumps to ``end``. Returns the epoch of the reward terms. Only the
+    time changes in a learned gate's inputs (every unit is busy throughout)."""
     glob, work = s.glob, w.work
     n_agents = setup.agents.shape[0]
     snapshot_tick(s, w.hp, w.waiting)
@@ -176,7 +227,8 @@ def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scra
     rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
     for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
         w.rewards[i] = unit_reward(w.comps, setup.agents[i]) if _credited(p, w, i) else 0.0
-    for _ in range(end - glob[L.G_TIME]):
+    learned = lr.kind != K_TABULAR
+    for t in range(glob[L.G_TIME], end):
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 1:
                 u = setup.agents[i]
@@ -184,8 +236,11 @@ def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scra
                     w.totals[c] += w.comps[u, c]
                 if _credited(p, w, i):
                     s_prev = work[i, W_PREV_STATE]
-                    td_update_keys(q, s_prev, work[i, W_PREV_KEYS], w.rewards[i], s_prev, p[P_ALPHA], p[P_GAMMA],
-                                   False)
+                    if learned:
+                        gather(lr, w.prev_feats, i, 0)
+                        w.prev_feats[i, _F_TIME] = (t + 1) / max(setup.max_cycles, 1)
+                        gather(lr, w.prev_feats, i, 1)
+                    learn(lr, p, s_prev, work[i, W_PREV_KEYS], w.rewards[i], s_prev, False, w.gate_rng)
     glob[L.G_TIME] = end
     return rewards_epoch
 
@@ -208,10 +263,11 @@ def _step(s: State, setup: Setup, w: Scratch, red_acts: bool) -> bool:
 
 
 @leaf_kernel
-def _learn(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scratch, epoch: int, over: bool) -> None:
-    """After a cycle: every live agent's reward is tallied and its credited keys are updated on it (TD(0);
+def _learn(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, epoch: int, over: bool) -> None:
+    """After a cycle: every live agent's reward is tallied and its credited keys are learned from it (TD(0);
     terminal, without bootstrap, when its unit died or the game is over)."""
     work = w.work
+    learned = lr.kind != K_TABULAR
     for i in range(setup.agents.shape[0]):
         if work[i, W_ACTIVE] == 0:
             continue
@@ -221,12 +277,19 @@ def _learn(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scratch, epo
         if not _credited(p, w, i):
             continue
         r = unit_reward(w.comps, u)
+        if learned:
+            gather(lr, w.prev_feats, i, 0)
         if s.units[u, L.U_ALIVE] == 1 and not over:
-            _agent_context(s, w, u, i, epoch)
-            td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, w.ctx[CX_STATE], p[P_ALPHA],
-                           p[P_GAMMA], False)
+            if learned:
+                _agent_features(s, setup, w, u, i, epoch)
+                gather(lr, w.feats, i, 1)
+                s_now = 0
+            else:
+                _agent_context(s, w, u, i, epoch)
+                s_now = w.ctx[CX_STATE]
+            learn(lr, p, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, s_now, False, w.gate_rng)
         else:
-            td_update_keys(q, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, p[P_ALPHA], p[P_GAMMA], True)
+            learn(lr, p, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, True, w.gate_rng)
 
 
 @leaf_kernel
@@ -255,10 +318,10 @@ def f_base(s: State) -> int:
 
 
 @kernel
-def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.ndarray, w: Scratch) -> tuple:
+def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Learner, w: Scratch) -> tuple:
     """Play one episode from the state given (time 0) to its end with gate parameters ``p``
-    (``GateConfig.params()``) and Q-table ``q``; component sums go to ``w.totals``. Returns (f_base, total
-    reward, cycles, winner).
+    (``GateConfig.params()``) and the gate's values from ``lr`` (as they stand: :func:`play_episodes` starts
+    them); component sums go to ``w.totals``. Returns (f_base, total reward, cycles, winner).
 
     The shim's loop (every live agent's idle unit ticks the tree; the env steps; every agent is rewarded and its
     credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that
@@ -273,13 +336,14 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
         w.work[i, W_PREV_STATE] = 0
         w.work[i, W_PREV_KEYS] = 0
         w.work[i, W_EPOCH] = -1
+        w.work[i, W_FEATURES_EPOCH] = -1
     for c in range(N_COMPONENTS):
         w.totals[c] = 0.0
     epoch = 0  # cycles so far that moved a unit or executed an attack
     rewards_epoch = -1  # the epoch w.comps was last computed from scratch in
     remaining = n_agents
     while remaining > 0:
-        _decide(s, setup, tree, p, q, w, epoch)
+        _decide(s, setup, tree, p, lr, w, epoch)
         t = glob[L.G_TIME]
         t_next = next_event_time(s)
         if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
@@ -287,7 +351,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
             glob[L.G_PA_N + 1] = 0
         if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
             end = min(t_next - 1, setup.max_cycles)
-            rewards_epoch = _quiet_stretch(s, setup, p, q, w, end, epoch, rewards_epoch)
+            rewards_epoch = _quiet_stretch(s, setup, p, lr, w, end, epoch, rewards_epoch)
             if end >= setup.max_cycles:
                 break
             continue
@@ -295,7 +359,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
         if glob[L.G_N_MOVES] > 0 or glob[L.G_N_EVENTS] > 0:
             epoch += 1
         rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
-        _learn(s, setup, p, q, w, epoch, over)
+        _learn(s, setup, p, lr, w, epoch, over)
         remaining -= _retire(s, setup, w, over or glob[L.G_TIME] >= setup.max_cycles)
     total = 0.0
     for c in range(N_COMPONENTS):
@@ -348,15 +412,16 @@ def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.nda
 
 
 @kernel
-def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, plan: Schedule,
-                  q0: np.ndarray, q: np.ndarray, out: np.ndarray, w: Scratch) -> None:
+def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, plan: Schedule, lr: Learner,
+                  out: np.ndarray, w: Scratch) -> None:
     """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from ``s0``'s units, grid and glob
     (copied into ``s``'s; they may be the same arrays) with the engine's PRNG words ``plan.words[8 k : 8 k + 4]``
     and the gate's ``plan.words[8 k + 4 : 8 k + 8]``, derived here first when ``plan.episodes > 0``
-    (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes share a Q-table: the first of each
-    run starts from ``q0`` (episode 0 from whatever ``q`` holds if ``plan.keep_first``), the others continue the
-    table the one before ended with. Row k of ``out`` gets (f_base, total reward, length in cycles, winner, the
-    component sums in ``COMPONENT_NAMES`` order)."""
+    (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes share what the gate learns: the
+    first of each run starts afresh (``learner.start_episode``: the start table, or weights drawn from its gate
+    stream if ``plan.draw``, else the start weights; episode 0 continues what ``lr`` holds if ``plan.keep_first``),
+    the others continue what the one before ended with. Row k of ``out`` gets (f_base, total reward, length in
+    cycles, winner, the component sums in ``COMPONENT_NAMES`` order)."""
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
@@ -367,11 +432,8 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
         for j in range(N_WORDS):
             s.glob[L.G_RNG + j] = plan.words[WORDS * k + j]
             w.gate_rng[j] = plan.words[WORDS * k + N_WORDS + j]
-        if k % plan.share == 0 and not (k == 0 and plan.keep_first):
-            for row in range(q.shape[0]):
-                for a in range(q.shape[1]):
-                    q[row, a] = q0[row, a]
-        f, total, length, won = play_episode(s, setup, tree, p, q, w)
+        start_episode(lr, w.gate_rng, k % plan.share == 0 and not (k == 0 and plan.keep_first), plan.draw)
+        f, total, length, won = play_episode(s, setup, tree, p, lr, w)
         out[k, R_F_BASE] = f
         out[k, R_TOTAL] = total
         out[k, R_LENGTH] = length
@@ -419,7 +481,8 @@ def evaluation_seeds(eval_seeds: Sequence[int], episodes: int) -> list[int]:
 
 class FusedEvaluator:
     """Plays BT episodes of one :class:`~microrts_env.EpisodeSpec` with :func:`play_episodes` (tactical actions
-    against a scripted opponent; the spec's ``obs_type`` does not matter here, the gate reads the state)."""
+    against a scripted opponent; the spec's ``obs_type`` does not matter here: the gate reads the state, a learned
+    gate the vector observation's features)."""
 
     def __init__(self, spec: EpisodeSpec) -> None:
         if not isinstance(spec, EpisodeSpec):
@@ -430,42 +493,67 @@ class FusedEvaluator:
         if spec.action_mode != "tactical":
             raise ValueError("the fused path plays the tactical actions a BT issues (action_mode='tactical')")
         self.spec = spec
-        self.scenario = spec.game_scenario
-        self.state = GameState.from_scenario(self.scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs)
+        self.scenario = sc = spec.game_scenario
+        self.state = GameState.from_scenario(sc, pathfinder=spec.pathfinder, fog=spec.partial_obs)
         agents = np.array(list(spec.agents().values()), dtype=np.int64)
-        self.setup = Setup(agents, np.array(spec.weights), policy_id(spec.opponent), spec.max_cycles)
-        self.scratch = Scratch.new(len(self.scenario.units), len(agents))
-        self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
-        self._zeros = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
+        n_enemy0 = sum(u.player == 1 and u.type not in ("Base", "Barracks") for u in sc.units)  # as the env counts
+        self.setup = Setup(agents, np.array(spec.weights), policy_id(spec.opponent), spec.max_cycles, sc.width,
+                           sc.height, n_enemy0, len(agents))
+        self.scratch = Scratch.new(len(sc.units), len(agents))
+        self._learners: dict[object, Learner] = {}
+        self.learner = self._learner(GateConfig())
+        self.q = self.learner.table
         self._no_seeds = np.zeros(0, dtype=np.int64)
+
+    def _learner(self, gate: GateConfig) -> Learner:
+        """The learner of ``gate``: one per shape of learned state, reused (every tabular gate plays on the table
+        ``self.q``), with ``gate``'s learning settings."""
+        shape = (gate.kind, gate.inputs, gate.hidden, gate.layers, gate.replay) if gate.learned else "tabular"
+        learner = self._learners.get(shape)
+        if learner is None:
+            learner = self._learners[shape] = new_learner(gate)
+        return learner._replace(lr=gate.lr, optimizer=OPTIMIZERS.index(gate.optimizer), batch=gate.batch,
+                                target_period=gate.target_period)
+
+    @property
+    def weights(self) -> np.ndarray:
+        """What the gate of the last call ended with, flat (``gate.final_values``: its Q-table row-major, or its
+        networks' weights)."""
+        return final_values(self.learner)
 
     def play_many(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
                   q0: np.ndarray | None = None, carry_q: bool = False, continue_q: bool = False) -> np.ndarray:
         """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), episode k seeded
         as ``BTController.play(env, seeds[k])`` seeds it (so the results are the same), in one compiled call
-        (one per episode with ``random_start``, whose start is drawn in Python). Each episode starts from the
-        Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), except that with ``carry_q`` episodes after the first
-        continue the table the one before ended with, and with ``continue_q`` the first continues ``self.q``;
-        ``self.q`` holds the table the last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total
-        reward, length (cycles), winner (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
+        (one per episode with ``random_start``, whose start is drawn in Python). Each episode starts from ``q0``
+        (``gate.n_weights()`` values: a [N_STATES, N_KEYS] Q-table, or a learned gate's weights; None: zeros, or
+        weights drawn from the episode's gate stream), except that with ``carry_q`` episodes after the first
+        continue what the one before ended with, and with ``continue_q`` the first continues what the last call
+        with this gate ended with; :attr:`weights` (and ``self.q`` for a tabular gate) hold what the
+        last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total reward, length (cycles), winner
+        (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
         words = None if self.spec.random_start else episodes_words(seeds)
         share = max(len(seeds), 1) if carry_q else 1
-        return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, continue_q), q0)
+        return self._run(tree, gate, seeds, words, self._schedule(share, continue_q), q0)
+
+    def _schedule(self, share: int, keep_first: bool) -> Schedule:
+        """A schedule of given PRNG words (filled in by :meth:`_run`)."""
+        return Schedule(self._no_seeds, self._no_seeds, 0, share, keep_first, True)
 
     def play_evaluations(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, eval_seeds: Sequence[int],
                          episodes: int, q0: np.ndarray | None = None, carry_q: bool = False) -> np.ndarray:
         """The ``episodes`` episodes of each evaluation seed ``s`` (reset with ``derive_seed(s, i)``, as
         ``bt_gp.evaluate_tree(tree, config, s)`` plays them), seeds derived in the compiled call that plays them:
-        :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (zeros if None); with
-        ``carry_q`` its later episodes continue its table."""
+        :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (as in
+        :meth:`play_many`); with ``carry_q`` its later episodes continue what the one before ended with."""
         share = episodes if carry_q else 1
         if self.spec.random_start or not _compiled_seeds(eval_seeds):
             seeds = evaluation_seeds(eval_seeds, episodes)
             words = None if self.spec.random_start else episodes_words(seeds)
-            return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, False), q0)
+            return self._run(tree, gate, seeds, words, self._schedule(share, False), q0)
         n = len(eval_seeds) * episodes
         plan = Schedule(np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share,
-                        False)
+                        False, True)
         return self._run(tree, gate, range(n), plan.words, plan, q0)
 
     def _run(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
@@ -474,29 +562,31 @@ class FusedEvaluator:
         call, ``plan.episodes``), or None: random starts, each drawn here from its seed and played in its own
         call."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
-        start = self._zeros if q0 is None else q0
+        self.learner = learner = self._learner(gate)
+        set_start(learner, q0)
+        plan = plan._replace(draw=q0 is None)
         params = gate.params()
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         if words is not None:
             play_episodes(self.state.initial, self.state.arrays, self.setup, compiled, params,
-                          plan._replace(words=words), start, self.q, out, self.scratch)
+                          plan._replace(words=words), learner, out, self.scratch)
             return out
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
             scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
             state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
                                             fog=self.spec.partial_obs)
-            one = Schedule(episode_words(engine_seed, seed), self._no_seeds, 0, 1,
-                           plan.keep_first or k % plan.share != 0)
-            play_episodes(state.arrays, state.arrays, self.setup, compiled, params, one, start, self.q, out[k:k + 1],
+            one = plan._replace(words=episode_words(engine_seed, seed), eval_seeds=self._no_seeds, episodes=0,
+                                share=1, keep_first=plan.keep_first or k % plan.share != 0)
+            play_episodes(state.arrays, state.arrays, self.setup, compiled, params, one, learner, out[k:k + 1],
                           self.scratch)
         return out
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True,
              q0: np.ndarray | None = None) -> EpisodeResult:
         """One episode of ``tree``, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the
-        same). With ``reset_q`` the episode starts from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None),
-        else from the table the previous episode ended with; ``self.q`` holds the table this one ended with."""
+        same). With ``reset_q`` the episode starts from ``q0`` (as in :meth:`play_many`), else it continues what
+        the previous episode with this gate ended with; :attr:`weights` holds what this one ended with."""
         return episode_result(self.play_many(tree, gate, [seed], q0, continue_q=not reset_q)[0])
 
 

@@ -1,13 +1,15 @@
 """The Baldwinian shim: plays one BT per Blue agent through ``microrts_env.parallel_env`` with a per-episode
-Q-table gate, and returns the episode's fitness ingredients.
+gate, and returns the episode's fitness ingredients.
 
-Per tick, in this order: every idle unit ticks the BT (gated by Algorithm 1 when the gate is on), the order it
-issues (if any) is sent as the agent's tactical action, and the keys the tick credits (``GateConfig.credit``)
-become the unit's keys; the env advances one cycle; then every Blue unit's Q-values of its previous state and
-keys are updated with the reward it just received (TD(0); terminal, without bootstrap, when it died or the game
-ended). The Q-table is shared by the team and zeroed at every episode start (Baldwinian)
-unless ``carry_q`` keeps it across the episodes of one evaluation, or an episode is given a start table ``q0``
-(``inherit_q``, the Lamarckian arm: the evolution loop passes an offspring its first parent's final table).
+Per tick, in this order: every idle unit ticks the BT (gated by Algorithm 1 when the gate is on, on the values its
+learner gives for the unit's observation), the order it issues (if any) is sent as the agent's tactical action, and
+the keys the tick credits (``GateConfig.credit``) become the unit's keys; the env advances one cycle; then every
+Blue unit's learner update runs on the reward it just received, from its previous observation and keys (TD(0);
+terminal, without bootstrap, when it died or the game ended). The learner (``bt_gp.gate.learner``: the Q-table,
+or a learned gate's networks) is shared by the team and starts afresh at every episode (Baldwinian: a zero table,
+or weights drawn from the episode's gate stream) unless ``carry_q`` keeps it across the episodes of one
+evaluation, or an episode is given start values ``q0`` (``inherit_q``, the Lamarckian arm: the evolution loop
+passes an offspring its first parent's final table or weights).
 """
 
 from __future__ import annotations
@@ -22,44 +24,53 @@ from microrts_env import EpisodeSpec, TacticalParallelEnv
 from microrts_env.engine.prng import seed_words
 from microrts_env.envs.rewards import COMPONENT_NAMES
 
-from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, GateConfig, context_from_features,
-                   td_update_keys, tick)
+from .gate import (CX_IDLE, CX_STATE, K_TABULAR, LOG_FIELDS, N_CONTEXT, GateConfig, context_from_features,
+                   final_values, new_learner, set_start, tick)
+from .gate.learner import gather, learn, network_values, start_episode
 from .nodes import compile_tree
 from .results import EpisodeResult
 
 
 @dataclass
 class BTController:
-    """Ticks one compiled BT for every Blue agent of a parallel env, with the gate's Q-table."""
+    """Ticks one compiled BT for every Blue agent of a parallel env, with the gate's learner (``self.q`` is the
+    tabular gate's Q-table, :attr:`weights` what the last episode ended with, for any kind)."""
 
     tree: str
     gate: GateConfig = field(default_factory=GateConfig)
 
     def __post_init__(self) -> None:
         self.compiled = compile_tree(self.tree)
-        self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
+        self.learner = new_learner(self.gate)
+        self.q = self.learner.table
         self._params = self.gate.params()
         self._ctx = np.zeros(N_CONTEXT, dtype=np.int64)
         self._log = np.zeros((2 * self.compiled.shape[1], LOG_FIELDS), dtype=np.float64)
+        self._played = False
 
-    def reset(self, q0: np.ndarray | None = None) -> None:
-        """Set the Q-table to ``q0`` (a [N_STATES, N_KEYS] table) if given, else zero it (Baldwinian: nothing
-        learned is kept) unless ``carry_q``."""
-        if q0 is not None:
-            self.q[:] = q0
-        elif not self.gate.carry_q:
-            self.q[:] = 0.0
+    @property
+    def weights(self) -> np.ndarray:
+        """What the gate ended its last episode with, flat (``gate.final_values``)."""
+        return final_values(self.learner)
 
     def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None,
              decisions: Callable[[str, np.ndarray], None] | None = None,
-             q0: np.ndarray | None = None) -> EpisodeResult:
+             q0: np.ndarray | None = None, keep: bool | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
-        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.engine.prng.seed_words``). ``observer(env)`` is called after
-        the reset and every step; ``decisions(agent, rows)`` after every tick of the tree, with the tick's decision
-        log (``gate.tick``: one row per node visited and per gate judgement, ``gate.LOG_FIELDS`` columns). The
-        episode starts from the Q-table ``q0`` if given (:meth:`reset`); ``self.q`` holds the table it ended with."""
-        self.reset(q0)
+        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.engine.prng.seed_words``), a learned gate's start
+        weights first. ``observer(env)`` is called after the reset and every step; ``decisions(agent, rows)``
+        after every tick of the tree, with the tick's decision log (``gate.tick``: one row per node visited and
+        per gate judgement, ``gate.LOG_FIELDS`` columns). With ``keep`` the episode continues what the gate
+        ended the last one with (default: with ``carry_q``, after the first episode); else it starts from ``q0``
+        (``gate.n_weights()`` values) if given, or afresh (a zero table; weights drawn from the gate stream)."""
+        keep = self.gate.carry_q and self._played if keep is None else keep
+        self._played = True
         rng = seed_words([seed, 1])
+        lr = self.learner
+        if not keep:
+            set_start(lr, q0)
+        start_episode(lr, rng, not keep, q0 is None)
+        learned = lr.kind != K_TABULAR
         w, h = env.scenario.width, env.scenario.height
         g = self.gate
         ctx = self._ctx
@@ -67,15 +78,22 @@ class BTController:
         if observer:
             observer(env)
         prev_state: dict[str, int] = {}
+        prev_obs: dict[str, np.ndarray] = {}  # a learned gate's inputs: each agent's observation as [1, N_FEATURES]
         prev_keys: dict[str, int] = {a: 0 for a in env.possible_agents}  # credit masks (gate.tick)
         totals = np.zeros(len(COMPONENT_NAMES))
         infos: dict[str, Any] = {}
         while env.agents:
             actions = {}
             for agent in env.agents:
-                context_from_features(obs[agent]["observation"], w, h, ctx)
+                features = obs[agent]["observation"]
+                context_from_features(features, w, h, ctx)
+                prev_obs[agent] = features.reshape(1, -1)
                 if ctx[CX_IDLE] == 1:
-                    action, mask, n_log = tick(self.compiled, ctx, self.q, self._params, rng, self._log)
+                    if learned and g.enabled:
+                        gather(lr, prev_obs[agent], 0, 0)
+                        network_values(lr)
+                    values, row = (lr.out, 0) if learned else (lr.table, ctx[CX_STATE])
+                    action, mask, n_log = tick(self.compiled, ctx, values, row, self._params, rng, self._log)
                     prev_keys[agent] = int(mask)
                     if action >= 0:
                         actions[agent] = int(action)
@@ -90,11 +108,16 @@ class BTController:
                 if g.enabled and prev_keys[agent]:
                     terminal = bool(terminations[agent])  # died, or the game is over: nothing to bootstrap from
                     s_now = 0
+                    if learned:
+                        gather(lr, prev_obs[agent], 0, 0)
                     if not terminal:
-                        context_from_features(obs[agent]["observation"], w, h, ctx)
-                        s_now = int(ctx[CX_STATE])
-                    td_update_keys(self.q, prev_state[agent], prev_keys[agent], r, s_now, g.alpha, g.gamma,
-                                   terminal)
+                        features = obs[agent]["observation"]
+                        if learned:
+                            gather(lr, features.reshape(1, -1), 0, 1)
+                        else:
+                            context_from_features(features, w, h, ctx)
+                            s_now = int(ctx[CX_STATE])
+                    learn(lr, self._params, prev_state[agent], prev_keys[agent], r, s_now, terminal, rng)
         ep = next(iter(infos.values()))["game"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
         # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine

@@ -12,8 +12,10 @@ and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the
 (N 100, GP+RL, fused) with the default process backend; ``eval_gprl_evolved_cycles_per_s`` /
 ``eval_gp_evolved_cycles_per_s`` game cycles/s of evaluations on the evolved trees of ``bench_workload.json``
 (one core) and ``eval_gprl_evolved_vs_engine`` / ``eval_gp_evolved_vs_engine`` their ratio to
-``engine_cycles_per_s``: these three are measured interleaved (alternating 0.1 s slices), so that they see the same
-machine.
+``engine_cycles_per_s``; ``eval_dqn_evolved_cycles_per_s`` / ``eval_ac_evolved_cycles_per_s`` the same GP+RL
+evaluations with the default DQN / actor-critic gate (``rl.kind``) and ``eval_dqn_vs_tabular`` /
+``eval_ac_vs_tabular`` their ratio to the tabular gate's: these are measured interleaved (alternating 0.1 s
+slices), so that they see the same machine.
 
 With ``--microrts-jar PATH`` (default: the ``MICRORTS_JAR`` environment variable), the real Java MicroRTS engine plays
 the same game (``experiments/java/MicroRTSBench.java``: LightRush vs LightRush, a JIT warm-up first):
@@ -161,17 +163,18 @@ def eval_rate(trees: list[str], gate: bool, backend: str, fused: bool) -> tuple[
 EVOLVED_WORKLOAD = Path(__file__).with_name("bench_workload.json")
 
 
-def evolved_evaluations(gate: bool) -> Callable[[], tuple[int, int]]:
+def evolved_evaluations(gate: bool, kind: str = "tabular") -> Callable[[], tuple[int, int]]:
     """A runner of ``bt_gp.evaluate_tree`` (one core, fused path, one episode per call, a fresh seed each call) on
     the evolved workload shipped with the bench (``bench_workload.json``: the best trees of a recorded paper
-    campaign, sent as node codes as the evolution jobs are), GP+RL (the paper's gate and lambda) or GP-only: each
-    call returns (1, the episode's cycles). Beside ``engine_game``, the per-cycle cost of BT ticking, the gate,
-    contexts, rewards and the per-call Python on trees evolution actually produces."""
+    campaign, sent as node codes as the evolution jobs are), GP+RL (the paper's lambda and a gate of ``kind``
+    with its default settings; the GP+RL trees for every kind) or GP-only: each call returns (1, the episode's
+    cycles). Beside ``engine_game``, the per-cycle cost of BT ticking, the gate, contexts, rewards and the
+    per-call Python on trees evolution actually produces."""
     from bt_gp import Config, GateConfig, evaluate_tree
     from bt_gp.nodes import parse
 
     trees = [parse(t) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]
-    config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate))
+    config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate, kind=kind))
     evaluate_tree(trees[0], config, 0)  # compile / warm up
     count = itertools.count(1)
 
@@ -197,7 +200,8 @@ def main(argv: list[str] | None = None) -> int:
     seconds = 1.0 if args.quick else 5.0
     runners = {"engine": engine_game()}
     if not args.engine_only:
-        runners.update(gprl=evolved_evaluations(True), gp=evolved_evaluations(False))
+        runners.update(gprl=evolved_evaluations(True), gp=evolved_evaluations(False),
+                       dqn=evolved_evaluations(True, "dqn"), ac=evolved_evaluations(True, "actor_critic"))
     rates = interleaved_rates(runners, seconds)
     games, cycles = rates["engine"]
     _emit("engine_games_per_s", games, "games/s")
@@ -216,6 +220,9 @@ def main(argv: list[str] | None = None) -> int:
     for label in ("gprl", "gp"):
         _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
         _emit(f"eval_{label}_evolved_vs_engine", rates[label][1] / cycles, "x")
+    for label in ("dqn", "ac"):
+        _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
+        _emit(f"eval_{label}_vs_tabular", rates[label][1] / rates["gprl"][1], "x")
     _emit("env_steps_per_s", env_rate(seconds), "steps/s")
     trees = initial_trees(20 if args.quick else 100)
     backends = ["serial", "process"] + (["ray"] if args.ray else [])

@@ -1,6 +1,6 @@
 """``python -m experiments reproduce | replicate | sweep | factorial``: many runs, resumable, then the report.
 
-    python -m experiments reproduce [--quick] [--seeds K] [--out DIR] [--backend B] [--jobs J]
+    python -m experiments reproduce [--quick] [--seeds K] [--set key=value ...] [--out DIR] [--backend B] [--jobs J]
     python -m experiments replicate --config C --seeds 1..10 [--set key=value ...] [--out DIR] [--backend B]
     python -m experiments sweep [--config C] --lambdas 0,0.1,0.2,0.3,0.5 --seeds 1..3 [--set ...] [--out DIR]
     python -m experiments factorial [--seeds 1..10] [--arms A,B,...] [--sweep] [--set ...] [--out DIR]
@@ -8,8 +8,9 @@
 ``reproduce`` runs the paper's comparison, GP-only (``paper_gp_only.toml``) and GP+RL lambda 0.3 (``paper.toml``), for
 seeds 1..K (or the few-second ``quick.toml`` protocol with ``--quick``), then writes the report. ``sweep`` varies
 lambda with the gate on (lambda 0 then measures the gate alone). ``factorial`` separates the two changes the
-paper's comparison makes at once (:data:`ARMS`: the gate off / on x lambda 0 / 0.3, and the Lamarckian arm, gate on,
-lambda 0.3, ``rl.inherit_q``), on ``paper.toml``'s protocol; ``--sweep`` adds the gate-on lambdas
+paper's comparison makes at once (:data:`DEFAULT_ARMS`: the gate off / on x lambda 0 / 0.3, and the Lamarckian arm,
+gate on, lambda 0.3, ``rl.inherit_q``; the learned gates' arms of :data:`ARMS` on request), on ``paper.toml``'s
+protocol; ``--sweep`` adds the gate-on lambdas
 :data:`SWEEP_LAMBDAS` (with the arms' 0 and 0.3, the paper's future-work sweep). Finished runs are skipped and
 interrupted ones resumed, so re-running a command continues it. Runs are played side by side, one per core
 (``--jobs``). A run that fails does not stop the others; the campaign then lists the failed runs with the commands
@@ -31,12 +32,25 @@ from .runs import RunsFailed, RunSpec, count_arg, episodes_arg, parse_floats, pa
 CONFIGS = Path(__file__).parent / "configs"
 ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.enabled=false"],
         "gate": ["lam=0.0", "rl.enabled=true"], "gp_rl": ["lam=0.3", "rl.enabled=true"],
-        "lamarck": ["lam=0.3", "rl.enabled=true", "rl.inherit_q=true"]}
-"""The factorial's arms: overrides of ``paper.toml`` (gate-off lambda-0 ``gp_only`` is every arm's reference)."""
+        "lamarck": ["lam=0.3", "rl.enabled=true", "rl.inherit_q=true"],
+        "dqn": ["lam=0.3", "rl.enabled=true", "rl.kind=dqn"],
+        "dqn_gate": ["lam=0.0", "rl.enabled=true", "rl.kind=dqn"],
+        "actor_critic": ["lam=0.3", "rl.enabled=true", "rl.kind=actor_critic"],
+        "actor_critic_gate": ["lam=0.0", "rl.enabled=true", "rl.kind=actor_critic"],
+        "dqn_lamarck": ["lam=0.3", "rl.enabled=true", "rl.kind=dqn", "rl.inherit_q=true"]}
+"""The factorial's arms: overrides of ``paper.toml`` (gate-off lambda-0 ``gp_only`` is every arm's reference).
+The learned gates' arms (run when named in ``--arms``): ``dqn`` and ``actor_critic`` are ``gp_rl`` with that gate
+kind (``rl.kind``, its other settings the defaults), ``dqn_gate`` and ``actor_critic_gate`` the same gates with
+lambda 0 (the gate alone, as ``gate``), ``dqn_lamarck`` the DQN gate with its final weights inherited."""
+DEFAULT_ARMS = ("gp_only", "shaped", "gate", "gp_rl", "lamarck")
+"""The arms ``factorial`` runs without ``--arms``: the tabular gate's factorial."""
 SWEEP_LAMBDAS = (0.1, 0.2, 0.5)
 
 
 def _common(ap: argparse.ArgumentParser) -> None:
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="config override of every run (dotted for tables: rl.kind=dqn, env.scenario=NAME); "
+                         "repeatable")
     ap.add_argument("--backend", choices=("serial", "process", "ray"), help="evaluation backend")
     ap.add_argument("--out", help="campaign directory")
     ap.add_argument("--no-progress", action="store_true", help="no progress bar")
@@ -50,7 +64,7 @@ def _common(ap: argparse.ArgumentParser) -> None:
 
 
 def _overrides(args: argparse.Namespace, extra: list[str] | None = None) -> list[str]:
-    out = list(getattr(args, "set", []) or []) + list(extra or [])
+    out = list(args.set) + list(extra or [])
     if args.backend:
         out.append(f'backend="{args.backend}"')
     return out
@@ -103,7 +117,6 @@ def replicate(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="python -m experiments replicate", description="One config over many seeds.")
     ap.add_argument("--config", required=True, help="TOML config")
     ap.add_argument("--seeds", default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
     _common(ap)
     args = ap.parse_args(argv)
     stem = Path(args.config).stem
@@ -121,7 +134,6 @@ def sweep(argv: list[str]) -> int:
     ap.add_argument("--config", default=str(CONFIGS / "paper.toml"), help="base TOML config (gate on)")
     ap.add_argument("--lambdas", default="0,0.1,0.2,0.3,0.5", help="comma-separated lambda values")
     ap.add_argument("--seeds", default="1..3", help="seeds: A..B, a comma list or one integer (default 1..3)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
     _common(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or f"runs/sweep_{Path(args.config).stem}")
@@ -154,11 +166,10 @@ def factorial(argv: list[str]) -> int:
     ap = argparse.ArgumentParser(prog="python -m experiments factorial",
                                  description="The gate x lambda factorial and the Lamarckian arm, then the report.")
     ap.add_argument("--seeds", default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)")
-    ap.add_argument("--arms", default=",".join(ARMS), help=f"comma-separated arms (default all: {', '.join(ARMS)})")
+    ap.add_argument("--arms", default=",".join(DEFAULT_ARMS),
+                    help=f"comma-separated arms of {', '.join(ARMS)} (default: {', '.join(DEFAULT_ARMS)})")
     ap.add_argument("--sweep", action="store_true",
                     help=f"also the gate-on lambdas {', '.join(map(str, SWEEP_LAMBDAS))} (the lambda sweep)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="config override of every arm (e.g. env.scenario=NAME)")
     _common(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or "runs/factorial")

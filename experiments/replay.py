@@ -118,7 +118,8 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
                    "units": [{"unit_id": unit_of[a], "agent": a,
                               "terms": [by_cycle.get(t, zero) for t in range(result.length + 1)]}
                              for a, by_cycle in terms.items()]}
-        bt = {"tree": best["tree"], "gate": gate.enabled, "nodes": tree_nodes(best["tree"]), "decisions": decided}
+        bt = {"tree": best["tree"], "gate": gate.enabled, "kind": gate.kind, "nodes": tree_nodes(best["tree"]),
+              "decisions": decided}
         page = replay_page(env.trace_lines(), bt=bt, rewards=rewards,
                            title=f"{run_dir.name}: best BT, episode seed {seed}")
         Path(html).write_text(page, encoding="utf-8")

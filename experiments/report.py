@@ -104,8 +104,11 @@ def label(config: Config) -> str:
         extras.append("Lamarckian")
     if config.rl.enabled:
         defaults = GateConfig()
+        if config.rl.learned:
+            extras.append(f"{config.rl.kind} gate")
+        network = ("inputs", "hidden", "layers", "lr", "optimizer", "replay", "batch", "target_period")
         extras += [f"{k} {getattr(config.rl, k)}" for k in ("credit", "gate_conditions", "fallback", "threshold")
-                   if getattr(config.rl, k) != getattr(defaults, k)]
+                   + (network if config.rl.learned else ()) if getattr(config.rl, k) != getattr(defaults, k)]
     if config.total_reward != "sum":
         extras.append(f"reward {config.total_reward}")
     e = config.env
@@ -401,6 +404,8 @@ def _factor(config: Config, base: Config) -> str:
         parts.append("the gate on" if config.rl.enabled else "the gate off")
     if config.lam != base.lam:
         parts.append(f"lambda {config.lam:g}")
+    if config.rl.enabled and config.rl.kind != base.rl.kind:
+        parts.append(f"the {config.rl.kind} gate")
     if config.rl.inherit_q != base.rl.inherit_q:
         parts.append("Lamarckian inheritance" if config.rl.inherit_q else "Baldwinian inheritance")
     return " + ".join(parts) or "nothing of the gate, lambda or inheritance"

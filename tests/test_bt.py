@@ -33,7 +33,7 @@ def run(tree, c, q=None, gate=False, epsilon=0.0, seed=0, mode=0, **readings):
     q = np.zeros((N_STATES, N_KEYS)) if q is None else q
     readings.setdefault("credit", "decider")  # one key: the one that issued the order
     params = GateConfig(enabled=gate, epsilon=epsilon, threshold=THRESHOLDS[mode], **readings).params()
-    a, mask, _ = tick(compile_tree(tree), c, q, params, seed_words(seed), np.zeros((0, LOG_FIELDS)))
+    a, mask, _ = tick(compile_tree(tree), c, q, c[CX_STATE], params, seed_words(seed), np.zeros((0, LOG_FIELDS)))
     if a < 0:
         return -1, -1
     return int(a), int(mask).bit_length() - 1
@@ -151,9 +151,9 @@ def test_gated_terminal_statuses():
     rng = seed_words(0)
     p = GateConfig(epsilon=0.0).params()
     log = np.zeros((0, LOG_FIELDS))
-    assert gated_terminal(4, 0, ctx(enemy=1), q, p, rng, log, 0)[0] == SUCCESS  # CFE
-    assert gated_terminal(5, 0, ctx(ally2=0), q, p, rng, log, 0)[0] == FAILURE  # CFA
-    assert gated_terminal(0, 0, ctx(), q, p, rng, log, 0)[0] == RUNNING  # ACE
+    assert gated_terminal(4, 0, ctx(enemy=1), q, 0, p, rng, log, 0)[0] == SUCCESS  # CFE
+    assert gated_terminal(5, 0, ctx(ally2=0), q, 0, p, rng, log, 0)[0] == FAILURE  # CFA
+    assert gated_terminal(0, 0, ctx(), q, 0, p, rng, log, 0)[0] == RUNNING  # ACE
 
 
 def test_td_update_by_hand():
@@ -226,7 +226,8 @@ GUARDED = "Selector2(Sequence2(CFE, ACE), ACB)"  # nodes: 0 Selector2, 1 Sequenc
 def tick_mask(tree, c, q, **readings):
     """(action, credit mask as key names, decision log rows) of one gated tick without exploration."""
     log = np.zeros((2 * len(parse(tree)), LOG_FIELDS))
-    a, mask, n = tick(compile_tree(tree), c, q, GateConfig(epsilon=0.0, **readings).params(), seed_words(0), log)
+    a, mask, n = tick(compile_tree(tree), c, q, c[CX_STATE], GateConfig(epsilon=0.0, **readings).params(),
+                      seed_words(0), log)
     return int(a), {KEYS[k] for k in range(N_KEYS) if (mask >> k) & 1}, log[:n]
 
 

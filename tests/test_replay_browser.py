@@ -16,7 +16,7 @@ import time
 from pathlib import Path
 
 import pytest
-from conftest import DATA, page_payload, read_jsonl
+from conftest import DATA, make_bt_run, page_payload, read_jsonl
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="needs Playwright (pip install -e '.[test]')")
 CHROMIUM = os.environ.get("CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
@@ -150,4 +150,22 @@ def test_bt_page_highlights_the_ticked_nodes_and_stays_fast(browser, bt_run, tmp
     view.js("window.replay.pause()")
     print(f"500 cycles/s for 1 s reached cycle {played}")
     assert played > 250
+    view.clean()
+
+
+def test_learned_gate_chips_show_the_value_and_the_threshold(browser, tmp_path):
+    """A DQN gate's run: ``current().decisions[].gate`` entries say their kind and carry the nominated key's
+    Q-value and the threshold, and the chips print them."""
+    _, path, _ = make_bt_run(tmp_path, "Selector2(Sequence2(CFE, ACE), ACB)", ["rl.kind=dqn"])
+    data = page_payload(path.read_text())
+    t, uid = next((c, u) for c, u, _, gate in data["bt"]["ticks"] if gate)
+    view = Opened(browser, path)
+    view.js("([t, uid]) => { window.replay.select(uid); window.replay.seek(t); }", [t, uid])
+    mine = [d for d in view.js("window.replay.current()")["decisions"] if d["unit_id"] == uid]
+    gates = mine[0]["gate"]
+    assert gates and all(g["kind"] == "dqn" and isinstance(g["q_sel"], float | int) and "theta" in g for g in gates)
+    chips = view.page.locator("#bt-tree .gate").all_inner_texts()
+    assert len(chips) == len(gates) and all(f" Q {g['q_sel']:.3f} theta {g['theta']:.3f}" in c
+                                            for c, g in zip(chips, gates))
+    assert "(DQN gate on)" in view.page.inner_text("#bt-string")
     view.clean()

@@ -121,6 +121,26 @@ def test_bt_page_is_the_logged_episode(bt_run):
     assert {u[0] for u in data["rewards"]["units"]} == {0, 1}
 
 
+@pytest.mark.parametrize("kind", ["dqn", "actor_critic"])
+def test_learned_gate_pages_show_their_values_and_thresholds(tmp_path, kind):
+    """A run of a learned gate re-plays its logged episode; every judgement carries the nominated key's value (a
+    Q-network output, or the policy's probability) and the threshold ``theta_factor`` times the best key's."""
+    _, page, best = make_bt_run(tmp_path, "Selector2(Sequence2(CFE, ACE), ACB)", [f"rl.kind={kind}"])
+    data = page_payload(page.read_text())
+    assert data["fbase"][-1] == best["f_base"] and data["bt"]["gate"] and data["bt"]["kind"] == kind
+    judged = [g for *_, gate in data["bt"]["ticks"] for g in gate]
+    assert judged
+    outcomes = data["bt"]["tables"]["outcomes"]
+    for node, key, outcome, value, theta, status in judged:
+        if kind == "actor_critic":
+            assert 0 <= value <= 1 and 0 < theta < 1  # theta: 0.78 times the likeliest key's probability
+        if outcomes[outcome] == "block":
+            assert value <= theta  # (4 decimals kept)
+        if outcomes[outcome] == "pass":
+            assert value >= theta
+    assert {outcomes[o] for *_, o, _, _, _ in judged} >= {"pass"}
+
+
 def test_gp_only_page_has_ticks_but_no_gate_judgements(tmp_path):
     _, page, best = make_bt_run(tmp_path, "Selector2(Sequence2(CFE, ACE), ACB)", ["rl.enabled=false", "lam=0"])
     data = page_payload(page.read_text())

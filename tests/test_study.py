@@ -12,7 +12,7 @@ import pytest
 
 from bt_gp import Config, ConfigError, evaluate_tree
 from bt_gp.seeds import heldout_seed
-from experiments.campaigns import ARMS, CONFIGS, factorial_specs
+from experiments.campaigns import ARMS, CONFIGS, DEFAULT_ARMS, factorial_specs
 from experiments.heldout import final_table
 from experiments.report import _factor
 from experiments.transfer import SETTINGS, transfer_configs
@@ -29,6 +29,13 @@ def test_factorial_arms_are_the_paper_configs_and_their_crossings(tmp_path):
                     (True, 0.3, True)}
     assert {(specs[f"lam{x}_s1"].lam, specs[f"lam{x}_s1"].rl.enabled) for x in ("0.1", "0.2", "0.5")} == \
         {(0.1, True), (0.2, True), (0.5, True)}
+    learned = {name.split("_s")[0]: (c.rl.kind, c.lam, c.rl.inherit_q) for name, c in specs.items()
+               if c.rl.enabled and c.rl.learned}
+    assert learned == {"dqn": ("dqn", 0.3, False), "dqn_gate": ("dqn", 0.0, False),
+                       "actor_critic": ("actor_critic", 0.3, False), "actor_critic_gate": ("actor_critic", 0.0, False),
+                       "dqn_lamarck": ("dqn", 0.3, True)}
+    assert specs["dqn_s1"].same_run(Config.from_toml(CONFIGS / "paper.toml", ["seed=1", "rl.kind=dqn"]))
+    assert set(DEFAULT_ARMS) == {"gp_only", "shaped", "gate", "gp_rl", "lamarck"}  # the tabular factorial
     moved = factorial_specs([1], ["gp_only"], False, ["env.scenario=walls12"], tmp_path)
     assert [s.config.env.scenario for s in moved] == ["walls12"]
     with pytest.raises(ConfigError, match="unknown arm"):

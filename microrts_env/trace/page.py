@@ -9,10 +9,13 @@ final state), ``seek(t)``, ``play()``, ``pause()``, ``step(n)`` and ``current()`
 
 Payload of the optional panels (plain JSON-able values):
 
-* ``bt``: ``{"tree": str, "gate": bool, "nodes": [{"label": str, "depth": int, "kind": "control" | "condition" |
-  "actuator"}, ...] (prefix order), "decisions": [{"cycle": t, "unit_id": id, "nodes": [node indices in tick
-  order], "status": [the status name each returned], "gate": [{"node", "key", "outcome", "q_sel", "theta",
-  "status"}, ...]}, ...]}``; ``cycle`` is the trace line whose orders the tick issued.
+* ``bt``: ``{"tree": str, "gate": bool, "kind": str (optional, default "tabular"), "nodes": [{"label": str,
+  "depth": int, "kind": "control" | "condition" | "actuator"}, ...] (prefix order), "decisions": [{"cycle": t,
+  "unit_id": id, "nodes": [node indices in tick order], "status": [the status name each returned], "gate":
+  [{"node", "key", "outcome", "q_sel", "theta", "status"}, ...]}, ...]}``; ``cycle`` is the trace line whose
+  orders the tick issued; ``q_sel`` is the nominated key's value as the gate of that ``kind`` reads it (a Q-table
+  entry for ``tabular``, the Q-network's output for ``dqn``, the policy's probability for ``actor_critic``) and
+  ``theta`` the threshold it was held to. ``current().decisions[].gate`` entries also carry the ``kind``.
 * ``rewards``: ``{"names": [term names], "units": [{"unit_id": id, "agent": name, "terms": rows}]}`` where
   ``rows[t]`` are the terms received on reaching cycle ``t`` (``len(rows) == cycles + 1``, row 0 zeros).
 
@@ -161,7 +164,8 @@ def _bt(bt: Mapping[str, Any], cycles: int) -> dict:
         gate = [[g["node"], keys(g["key"]), outcomes(g["outcome"]), round(g["q_sel"], 4), round(g["theta"], 4),
                  statuses(g["status"])] for g in d["gate"]]
         ticks.append([d["cycle"], d["unit_id"], flat, gate])
-    return {"tree": bt["tree"], "gate": bool(bt["gate"]), "nodes": [[n["depth"], n["label"], n["kind"]] for n in nodes],
+    return {"tree": bt["tree"], "gate": bool(bt["gate"]), "kind": str(bt.get("kind", "tabular")),
+            "nodes": [[n["depth"], n["label"], n["kind"]] for n in nodes],
             "ticks": ticks, "tables": {"statuses": statuses.names, "keys": keys.names, "outcomes": outcomes.names}}
 
 

@@ -29,6 +29,9 @@
   const N = D.cycles;
 
   // decisions: by cycle, and each unit's tick cycles (sorted) for "last tick at or before t"
+  // the gate's kind: what q_sel is (a Q-table entry, a Q-network output, the policy's probability of the key)
+  const GATE_KIND = D.bt ? (D.bt.kind || "tabular") : null;
+  const VALUE_LABEL = { tabular: "q_sel", dqn: "Q", actor_critic: "pi" }[GATE_KIND] || "q_sel";
   const decisions = new Map();
   const tickCycles = new Map();
   if (D.bt) {
@@ -37,7 +40,7 @@
       const nodes = [], status = [];
       for (let i = 0; i < flat.length; i += 2) { nodes.push(flat[i]); status.push(bt.statuses[flat[i + 1]]); }
       const g = gate.map(([node, key, outcome, q_sel, theta, st]) => (
-        { node, key: bt.keys[key], outcome: bt.outcomes[outcome], q_sel, theta, status: bt.statuses[st] }));
+        { node, key: bt.keys[key], outcome: bt.outcomes[outcome], q_sel, theta, status: bt.statuses[st], kind: GATE_KIND }));
       if (!decisions.has(t)) decisions.set(t, []);
       decisions.get(t).push({ unit_id: uid, nodes, status, gate: g });
       if (!tickCycles.has(uid)) tickCycles.set(uid, []);
@@ -242,7 +245,7 @@
       const chip = document.createElement("span");
       chip.className = "gate " + g.outcome;
       chip.textContent = (g.outcome === "fallback" ? `fallback ${g.key} \u2192 ${g.status}` : `${g.outcome} ${g.key}`) +
-        ` q_sel ${g.q_sel.toFixed(3)} theta ${g.theta.toFixed(3)}`;
+        ` ${VALUE_LABEL} ${g.q_sel.toFixed(3)} theta ${g.theta.toFixed(3)}`;
       nodeEls[g.node].querySelector(".gates").appendChild(chip);
     }
   }
@@ -396,7 +399,8 @@
 
   // ---- wiring ------------------------------------------------------------------------------------------------------
   $("title").textContent = D.title;
-  if (D.bt) $("bt-string").textContent = D.bt.tree + (D.bt.gate ? "  (Q-learning gate on)" : "  (gate off)");
+  const GATE_NAME = { tabular: "Q-learning gate", dqn: "DQN gate", actor_critic: "actor-critic gate" };
+  if (D.bt) $("bt-string").textContent = D.bt.tree + (D.bt.gate ? `  (${GATE_NAME[GATE_KIND] || GATE_KIND} on)` : "  (gate off)");
   const scrub = $("scrub");
   scrub.max = N;
   scrub.addEventListener("input", () => { seek(scrub.value); });

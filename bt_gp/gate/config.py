@@ -1,0 +1,149 @@
+"""The gate's configuration (the ``[rl]`` table): :class:`GateConfig`, its kinds and the learned gates' input sets."""
+
+from __future__ import annotations
+
+import functools
+from dataclasses import dataclass
+
+import numpy as np
+
+from microrts_env.envs.observations import FEATURE_NAMES
+
+from .algorithm import (CREDITS, FALLBACKS, N_KEYS, N_PARAMS, P_ALPHA, P_CREDIT, P_ENABLED, P_EPSILON, P_FACTOR,
+                        P_FALLBACK, P_GAMMA, P_GATE_CONDITIONS, P_THRESHOLD, THRESHOLDS)
+from .context import N_STATES
+from .mlp import OPTIMIZERS
+
+K_TABULAR, K_DQN, K_ACTOR_CRITIC = 0, 1, 2
+KINDS = ("tabular", "dqn", "actor_critic")
+
+INPUTS = {
+    "all": FEATURE_NAMES,
+    "local": tuple(n for n in FEATURE_NAMES if n not in ("x", "y", "busy", "time_ratio")),
+    "context": ("hp_ratio", "enemy0_exists", "enemy0_in_range", "ally_exists", "ally_dx", "ally_dy",
+                "building_exists", "enemy_in_sight"),
+}
+"""The learned gates' input sets (``rl.inputs``), subsets of the unit's observation (``FEATURE_NAMES``): ``all``
+30 features; ``local`` the 26 that describe the unit and its surroundings (all but the absolute position, the busy
+flag and the time); ``context`` the 8 the tabular gate's 72 states are cut from (hp, nearest enemy and whether it
+is in range, nearest ally's offset, an enemy building, an enemy in sight), as continuous values."""
+
+
+@dataclass(frozen=True)
+class GateConfig:
+    """The Q-learning gate: ``enabled`` (GP+RL) or off (GP-only), TD(0) ``alpha``/``gamma``, exploration
+    ``epsilon``, ``theta_factor`` (0.78), ``threshold`` (``"paper"`` = factor * q_max, ``"relative"`` =
+    q_max - (1 - factor) |q_max|), ``carry_q`` (keep the table across an evaluation's episodes), ``inherit_q``
+    (Lamarckian: an offspring's evaluation starts from the Q-table its first parent's evaluation ended with, an
+    elite's from its own; the default, false, starts every evaluation from zeros, Baldwinian).
+
+    The readings of what the paper leaves open (``gate.tick``): ``credit``, the keys a unit's TD updates credit
+    after a tick (``"decider"``: the key whose terminal issued the order; ``"nominated"``: every terminal the gate
+    judged in the tick; ``"last"``: the last one it judged); ``gate_conditions`` (condition terminals go through
+    the gate, as the paper's 7-key table implies, or are plain predicates); ``fallback``, when lines 11-14 of
+    Algorithm 1 fire with an enemy detected (``"failure"``: on any FAILURE, as the pseudo-code; ``"cancel"``: only
+    when the gate cancelled the terminal, as the prose).
+
+    ``kind``: where the values the gate reads come from (``gate.learner``): ``"tabular"`` (the paper's 72 x 7
+    Q-table), ``"dqn"`` (a Q-network over the unit's observation) or ``"actor_critic"`` (a policy over the keys
+    and a state-value critic; the gate passes a key whose probability reaches ``theta_factor`` times the best
+    key's). The learned kinds read the features ``inputs`` (:data:`INPUTS`) through ``layers`` hidden ReLU layers
+    of ``hidden`` units, learn with ``optimizer`` (``"adam"`` or ``"sgd"``) at learning rate ``lr`` (``alpha`` is
+    the table's), and start every episode from weights drawn from the episode's gate stream (Baldwinian), from
+    an inherited vector (``inherit_q``) or, with ``carry_q``, from the previous episode's; the optimiser state
+    starts afresh each episode. ``dqn`` only: ``replay`` (a buffer of that many transitions, each update a
+    minibatch of ``batch`` drawn from it; 0 = online, one update on each transition) and ``target_period`` (a
+    target network copied from the online one every that many updates; 0 = bootstrap from the online network)."""
+
+    enabled: bool = True
+    alpha: float = 0.1
+    gamma: float = 0.9
+    epsilon: float = 0.1
+    theta_factor: float = 0.78
+    threshold: str = "paper"
+    carry_q: bool = False
+    inherit_q: bool = False
+    credit: str = "nominated"
+    gate_conditions: bool = True
+    fallback: str = "failure"
+    kind: str = "tabular"
+    inputs: str = "local"
+    hidden: int = 16
+    layers: int = 1
+    lr: float = 0.01
+    optimizer: str = "adam"
+    replay: int = 0
+    batch: int = 16
+    target_period: int = 0
+
+    @property
+    def learned(self) -> bool:
+        """Whether the gate's values come from a network (``kind`` is not ``"tabular"``)."""
+        return self.kind != "tabular"
+
+    def params(self) -> np.ndarray:
+        """The kernels' parameter vector (``gate.P_*`` indices), built once per config: callers must not modify it."""
+        return self._params
+
+    @functools.cached_property
+    def _params(self) -> np.ndarray:
+        p = np.zeros(N_PARAMS, dtype=np.float64)
+        p[P_ENABLED] = self.enabled
+        p[P_EPSILON] = self.epsilon
+        p[P_FACTOR] = self.theta_factor
+        p[P_THRESHOLD] = THRESHOLDS.index(self.threshold)
+        p[P_CREDIT] = CREDITS.index(self.credit)
+        p[P_GATE_CONDITIONS] = self.gate_conditions
+        p[P_FALLBACK] = FALLBACKS.index(self.fallback)
+        p[P_ALPHA] = self.alpha
+        p[P_GAMMA] = self.gamma
+        return p
+
+    def input_features(self) -> tuple[str, ...]:
+        """The names of the observation features a learned gate reads (``rl.inputs``), in input order."""
+        return INPUTS[self.inputs]
+
+    def sizes(self) -> np.ndarray:
+        """int64 [2, layers + 2]: the layer widths of a learned gate's networks (``gate.mlp``), input first: row 0
+        the Q-network (``dqn``) or the policy (``actor_critic``, ``N_KEYS`` logits), row 1 the critic (one
+        output; zeros for ``dqn``, no network)."""
+        n_in = len(self.input_features())
+        rows = np.zeros((2, self.layers + 2), dtype=np.int64)
+        rows[0] = [n_in] + [self.hidden] * self.layers + [N_KEYS]
+        if self.kind == "actor_critic":
+            rows[1] = [n_in] + [self.hidden] * self.layers + [1]
+        return rows
+
+    def n_weights(self) -> int:
+        """How many values a gate's learned state has (what ``rl.inherit_q`` hands on): the table's
+        ``N_STATES * N_KEYS`` or the networks' parameter count."""
+        if not self.learned:
+            return N_STATES * N_KEYS
+        s = self.sizes()
+        return int(sum(s[r, k] * s[r, k + 1] + s[r, k + 1] for r in range(2) for k in range(s.shape[1] - 1)))
+
+    def validate(self) -> list[str]:
+        """Every problem of the learned-gate settings, as ``rl.KEY`` messages (empty when they are fine)."""
+        problems = []
+        if self.kind not in KINDS:
+            problems.append(f"rl.kind must be one of {KINDS}, got {self.kind!r}")
+        if self.inputs not in INPUTS:
+            problems.append(f"rl.inputs must be one of {tuple(INPUTS)}, got {self.inputs!r}")
+        if not 1 <= self.hidden <= 1024:
+            problems.append(f"rl.hidden must be in [1, 1024], got {self.hidden}")
+        if not 0 <= self.layers <= 4:
+            problems.append(f"rl.layers must be in [0, 4], got {self.layers}")
+        if not 0 < self.lr <= 1:
+            problems.append(f"rl.lr must be in (0, 1], got {self.lr}")
+        if self.optimizer not in OPTIMIZERS:
+            problems.append(f"rl.optimizer must be one of {OPTIMIZERS}, got {self.optimizer!r}")
+        if not 0 <= self.replay <= 100_000:
+            problems.append(f"rl.replay must be in [0, 100000] (0 = online updates), got {self.replay}")
+        if not 1 <= self.batch <= 1024:
+            problems.append(f"rl.batch must be in [1, 1024], got {self.batch}")
+        if self.target_period < 0:
+            problems.append(f"rl.target_period must be >= 0 (0 = no target network), got {self.target_period}")
+        if self.kind != "dqn" and (self.replay or self.target_period):
+            problems.append(f"rl.replay and rl.target_period apply to rl.kind = \"dqn\" only, got rl.kind = "
+                            f"{self.kind!r} with replay {self.replay}, target_period {self.target_period}")
+        return problems

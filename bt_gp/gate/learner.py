@@ -1,0 +1,313 @@
+"""Where the gate's values come from, and how they learn: one :class:`Learner` record per gate configuration, for
+every kind (``GateConfig.kind``), with the kernels that start an episode, give the gate its values and learn from a
+tick's transition. The env-API shim and the fused path call exactly these kernels.
+
+- ``tabular``: the paper's Q-table (``table``), read at the unit's 72-state index and updated by TD(0) (Eq. 7) on
+  every key the tick credited.
+- ``dqn``: a Q-network over the unit's observation features (``inputs``), one output per key, trained by
+  semi-gradient Q-learning on the same per-tick TD(0) targets: the loss ``1/2 sum_k (Q(x, k) - y)^2`` over the
+  credited keys ``k``, ``y = r + gamma max_a Q'(x', a)`` (``r`` alone when the unit died or the game ended), ``Q'``
+  the target network (``target_period`` > 0) or the online one; online (one optimiser step per transition) or from a
+  replay buffer (``replay`` > 0: each transition is stored, and once ``batch`` are held each tick's step averages
+  the gradients of ``batch`` transitions drawn uniformly, with replacement, from the gate's PRNG stream).
+- ``actor_critic``: a policy ``pi(k | x)`` (softmax over 7 logits) and a state-value critic ``V(x)``, separate
+  networks of the same shape, trained every tick on the TD error ``delta = r + gamma V(x') - V(x)``: the critic on
+  ``1/2 delta^2`` (semi-gradient), the policy on ``-delta sum_k log pi(k | x)`` over the credited keys (one-step
+  actor-critic). The gate reads ``pi``: a key passes when its probability reaches ``theta_factor`` times the best
+  key's (Algorithm 1's rule on the policy's preferences), epsilon exploration and the fallback unchanged.
+
+A learned gate's transition is handed over in ``xs``: its row 0 the unit's previous input, row 1 its input now
+(:func:`gather` fills them from float32 feature rows, the env observation's values). Every array is allocated once,
+by :func:`new_learner`; the kernels allocate nothing.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import NamedTuple
+
+import numpy as np
+
+from microrts_env._jit import kernel, leaf_kernel, record
+from microrts_env.engine.prng import integers
+from microrts_env.envs.observations import FEATURE_NAMES
+
+from .algorithm import N_KEYS, P_ALPHA, P_GAMMA
+from .config import K_ACTOR_CRITIC, K_DQN, K_TABULAR, KINDS, GateConfig
+from .context import N_STATES
+from .mlp import OPTIMIZERS, backward, forward, init_params, n_params, optimizer_step
+from .tabular import td_update_keys
+
+C_UPDATES, C_FILLED, C_NEXT = range(3)  # Learner.counts: optimiser steps this episode, replay transitions held,
+N_COUNTS = 3  # the replay slot written next
+
+
+@record
+class Learner(NamedTuple):
+    """The values behind a gate and what it learns with (:func:`new_learner` builds it for a ``GateConfig``)."""
+
+    kind: int
+    """``config.K_*``: tabular, dqn or actor_critic."""
+    table: np.ndarray
+    """float64 [N_STATES, N_KEYS]: the Q-table (tabular; [0, N_KEYS] otherwise)."""
+    table0: np.ndarray
+    """float64 [N_STATES, N_KEYS]: the table an episode starts from (tabular)."""
+    inputs: np.ndarray
+    """int64 [n_in]: the feature indices (``FEATURE_NAMES``) a network reads, in input order."""
+    sizes: np.ndarray
+    """int64 [2, depth]: layer widths (``GateConfig.sizes``): the Q-network or policy, then the critic."""
+    weights: np.ndarray
+    """float64 [n_weights]: the networks' parameters (policy then critic), ``mlp`` layout."""
+    start: np.ndarray
+    """float64 [n_weights]: the weights an episode starts from when they are not drawn."""
+    target: np.ndarray
+    """float64 [n_weights]: the dqn target network."""
+    grad: np.ndarray
+    """float64 [n_weights]: the step's gradient."""
+    m: np.ndarray
+    """float64 [n_weights]: Adam's first moments."""
+    v: np.ndarray
+    """float64 [n_weights]: Adam's second moments."""
+    acts: np.ndarray
+    """float64 [depth, width]: a forward pass's activations."""
+    delta: np.ndarray
+    """float64 [2, width]: backpropagation scratch."""
+    xs: np.ndarray
+    """float64 [2, n_in]: the transition's inputs: previous (row 0) and now (row 1)."""
+    out: np.ndarray
+    """float64 [1, N_KEYS]: the gate's values of the input in ``xs[0]`` (:func:`network_values`)."""
+    replay_x: np.ndarray
+    """float64 [replay, n_in]: stored previous inputs."""
+    replay_x2: np.ndarray
+    """float64 [replay, n_in]: stored next inputs."""
+    replay_r: np.ndarray
+    """float64 [replay]: stored rewards."""
+    replay_keys: np.ndarray
+    """int64 [replay]: stored credit masks."""
+    replay_end: np.ndarray
+    """int64 [replay]: stored terminal flags."""
+    counts: np.ndarray
+    """int64 [N_COUNTS]: ``C_*`` counters."""
+    lr: float
+    """The networks' learning rate."""
+    optimizer: int
+    """``mlp.OPT_*``."""
+    batch: int
+    """Replay minibatch size."""
+    target_period: int
+    """Optimiser steps between target-network copies (0: no target network)."""
+
+
+def new_learner(gate: GateConfig) -> Learner:
+    """A zeroed :class:`Learner` for ``gate`` (its arrays sized by the kind, inputs, layers and replay buffer)."""
+    learned = gate.learned
+    sizes = gate.sizes() if learned else np.zeros((2, 2), dtype=np.int64)
+    n_in = int(sizes[0, 0])
+    n = gate.n_weights() if learned else 0
+    rows = N_STATES if not learned else 0
+    cap = gate.replay if learned else 0
+    width = int(sizes.max())
+    inputs = np.array([FEATURE_NAMES.index(f) for f in gate.input_features()] if learned else [], dtype=np.int64)
+    f64 = np.float64
+    return Learner(KINDS.index(gate.kind), np.zeros((rows, N_KEYS), f64), np.zeros((rows, N_KEYS), f64), inputs,
+                   sizes, np.zeros(n, f64), np.zeros(n, f64), np.zeros(n, f64), np.zeros(n, f64), np.zeros(n, f64),
+                   np.zeros(n, f64), np.zeros((sizes.shape[1], width), f64), np.zeros((2, width), f64),
+                   np.zeros((2, n_in), f64), np.zeros((1, N_KEYS), f64), np.zeros((cap, n_in), f64),
+                   np.zeros((cap, n_in), f64), np.zeros(cap, f64), np.zeros(cap, np.int64), np.zeros(cap, np.int64),
+                   np.zeros(N_COUNTS, np.int64), float(gate.lr), OPTIMIZERS.index(gate.optimizer), int(gate.batch),
+                   int(gate.target_period))
+
+
+def final_values(learner: Learner) -> np.ndarray:
+    """What the last episode ended with, flat (row-major table, or the weights): ``rl.inherit_q``'s hand-on."""
+    return learner.weights if learner.kind != K_TABULAR else learner.table.ravel()
+
+
+def set_start(learner: Learner, values: np.ndarray | None) -> None:
+    """What an episode that starts afresh starts from: ``values`` (``GateConfig.n_weights()`` floats, any shape),
+    or for None a zero table (a learned gate then draws its weights: ``start_episode``)."""
+    if learner.kind == K_TABULAR:
+        learner.table0[:] = 0.0 if values is None else np.reshape(values, learner.table0.shape)
+    elif values is not None:
+        learner.start[:] = np.ravel(values)
+
+
+@kernel
+def start_episode(lr: Learner, rng: np.ndarray, reset: bool, draw: bool) -> None:
+    """An episode starts: with ``reset`` the table is set to ``table0``, or the weights are drawn from the PRNG
+    words ``rng`` (``draw``: the episode's gate stream, before its first exploration draw) or set to ``start``;
+    without it they continue. A learned gate's optimiser state, replay buffer and counters start empty and its
+    target network equals its weights."""
+    if lr.kind == K_TABULAR:
+        if reset:
+            for s in range(lr.table.shape[0]):
+                for k in range(N_KEYS):
+                    lr.table[s, k] = lr.table0[s, k]
+        return
+    n = lr.weights.shape[0]
+    if reset and draw:
+        init_params(lr.weights, 0, lr.sizes, 0, rng)
+        if lr.kind == K_ACTOR_CRITIC:
+            init_params(lr.weights, n_params(lr.sizes, 0), lr.sizes, 1, rng)
+    elif reset:
+        for k in range(n):
+            lr.weights[k] = lr.start[k]
+    for k in range(n):
+        lr.target[k] = lr.weights[k]
+        lr.m[k] = 0.0
+        lr.v[k] = 0.0
+    for c in range(N_COUNTS):
+        lr.counts[c] = 0
+
+
+@leaf_kernel
+def gather(lr: Learner, f: np.ndarray, row: int, which: int) -> None:
+    """``xs[which]`` = the network inputs of feature row ``f[row]`` (float32 observation features)."""
+    for j in range(lr.inputs.shape[0]):
+        lr.xs[which, j] = f[row, lr.inputs[j]]
+
+
+@leaf_kernel
+def _run(lr: Learner, w: np.ndarray, which: int, net: int) -> int:
+    """Network ``net`` (0: Q-network / policy, 1: critic) with parameters ``w`` on ``xs[which]``; the row of
+    ``acts`` holding its output."""
+    for j in range(lr.xs.shape[1]):
+        lr.acts[0, j] = lr.xs[which, j]
+    off = 0 if net == 0 else n_params(lr.sizes, 0)
+    return forward(w, off, lr.sizes, net, lr.acts)
+
+
+@leaf_kernel
+def _softmax(acts: np.ndarray, top: int, out: np.ndarray) -> None:
+    """``out[0]`` = the softmax of the logits ``acts[top, :N_KEYS]``."""
+    high = acts[top, 0]
+    for k in range(1, N_KEYS):
+        if acts[top, k] > high:
+            high = acts[top, k]
+    total = 0.0
+    for k in range(N_KEYS):
+        e = math.exp(acts[top, k] - high)
+        out[0, k] = e
+        total += e
+    for k in range(N_KEYS):
+        out[0, k] /= total
+
+
+@kernel
+def network_values(lr: Learner) -> None:
+    """``out[0]`` = the gate's values of the input in ``xs[0]``: the Q-values (dqn) or the policy's
+    probabilities (actor_critic)."""
+    top = _run(lr, lr.weights, 0, 0)
+    if lr.kind == K_DQN:
+        for k in range(N_KEYS):
+            lr.out[0, k] = lr.acts[top, k]
+    else:
+        _softmax(lr.acts, top, lr.out)
+
+
+@leaf_kernel
+def _q_gradient(lr: Learner, gamma: float, mask: int, reward: float, terminal: bool, scale: float) -> None:
+    """Add ``scale`` times the gradient of ``1/2 sum_{k in mask} (Q(xs[0], k) - y)^2`` to ``grad``, ``y = reward +
+    gamma max_a Q'(xs[1], a)`` (``reward`` if ``terminal``) taken as a constant."""
+    y = reward
+    if not terminal:
+        top = _run(lr, lr.target if lr.target_period > 0 else lr.weights, 1, 0)
+        best = lr.acts[top, 0]
+        for k in range(1, N_KEYS):
+            if lr.acts[top, k] > best:
+                best = lr.acts[top, k]
+        y += gamma * best
+    top = _run(lr, lr.weights, 0, 0)
+    for k in range(N_KEYS):
+        lr.delta[0, k] = lr.acts[top, k] - y if (mask >> k) & 1 else 0.0
+    backward(lr.weights, 0, lr.sizes, 0, lr.acts, lr.delta, lr.grad, scale)
+
+
+@leaf_kernel
+def _store(lr: Learner, mask: int, reward: float, terminal: bool) -> int:
+    """Keep the transition in ``xs`` in the replay buffer (the oldest one makes room); how many it holds."""
+    slot = lr.counts[C_NEXT]
+    for c in range(lr.xs.shape[1]):
+        lr.replay_x[slot, c] = lr.xs[0, c]
+        lr.replay_x2[slot, c] = lr.xs[1, c]
+    lr.replay_r[slot] = reward
+    lr.replay_keys[slot] = mask
+    lr.replay_end[slot] = 1 if terminal else 0
+    lr.counts[C_NEXT] = (slot + 1) % lr.replay_r.shape[0]
+    if lr.counts[C_FILLED] < lr.replay_r.shape[0]:
+        lr.counts[C_FILLED] += 1
+    return lr.counts[C_FILLED]
+
+
+@leaf_kernel
+def _dqn_gradient(lr: Learner, gamma: float, mask: int, reward: float, terminal: bool, rng: np.ndarray) -> bool:
+    """The dqn gate's gradient from the transition in ``xs``: online, or stored and a replay minibatch drawn
+    from ``rng``; whether there is one (a buffer holding fewer than ``batch`` transitions gives none)."""
+    if lr.replay_r.shape[0] == 0:
+        _q_gradient(lr, gamma, mask, reward, terminal, 1.0)
+        return True
+    held = _store(lr, mask, reward, terminal)
+    if held < lr.batch:
+        return False
+    for _ in range(lr.batch):
+        j = integers(rng, 0, held)
+        for c in range(lr.xs.shape[1]):
+            lr.xs[0, c] = lr.replay_x[j, c]
+            lr.xs[1, c] = lr.replay_x2[j, c]
+        _q_gradient(lr, gamma, lr.replay_keys[j], lr.replay_r[j], lr.replay_end[j] == 1, 1.0 / lr.batch)
+    return True
+
+
+@leaf_kernel
+def _actor_critic_gradient(lr: Learner, gamma: float, mask: int, reward: float, terminal: bool) -> None:
+    """Add the one-step actor-critic gradient of the transition in ``xs`` to ``grad``: the critic's of ``1/2
+    delta^2`` and the policy's of ``-delta sum_{k in mask} log pi(k | xs[0])``, ``delta = reward + gamma V(xs[1]) -
+    V(xs[0])`` (no bootstrap if ``terminal``) taken as a constant in both."""
+    critic = n_params(lr.sizes, 0)
+    v_next = 0.0
+    if not terminal:
+        top = _run(lr, lr.weights, 1, 1)
+        v_next = lr.acts[top, 0]
+    top = _run(lr, lr.weights, 0, 1)
+    td = reward + gamma * v_next - lr.acts[top, 0]
+    lr.delta[0, 0] = -td
+    backward(lr.weights, critic, lr.sizes, 1, lr.acts, lr.delta, lr.grad, 1.0)
+    top = _run(lr, lr.weights, 0, 0)
+    _softmax(lr.acts, top, lr.out)
+    credited = 0
+    for k in range(N_KEYS):
+        credited += (mask >> k) & 1
+    for k in range(N_KEYS):
+        lr.delta[0, k] = -td * (((mask >> k) & 1) - credited * lr.out[0, k])
+    backward(lr.weights, 0, lr.sizes, 0, lr.acts, lr.delta, lr.grad, 1.0)
+
+
+@leaf_kernel
+def learn(lr: Learner, p: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, terminal: bool,
+          rng: np.ndarray) -> None:
+    """Learn from one unit's tick: it was in state ``s_prev`` (tabular; a learned gate's inputs are in ``xs``),
+    its tick credited the keys of ``mask``, it received ``reward`` and is now in ``s_now`` (``terminal``: it died
+    or the game is over). The table's TD(0) update with ``alpha``, or one optimiser step of the networks
+    (:func:`network_learn`)."""
+    if lr.kind == K_TABULAR:
+        td_update_keys(lr.table, s_prev, mask, reward, s_now, p[P_ALPHA], p[P_GAMMA], terminal)
+    else:
+        network_learn(lr, p, mask, reward, terminal, rng)
+
+
+@kernel
+def network_learn(lr: Learner, p: np.ndarray, mask: int, reward: float, terminal: bool, rng: np.ndarray) -> None:
+    """One optimiser step of a learned gate on the transition in ``xs`` (its keys ``mask``, ``reward``,
+    ``terminal``): the dqn or actor-critic gradient, SGD or Adam, then the target network's refresh."""
+    for k in range(lr.grad.shape[0]):
+        lr.grad[k] = 0.0
+    if lr.kind == K_DQN:
+        if not _dqn_gradient(lr, p[P_GAMMA], mask, reward, terminal, rng):
+            return
+    else:
+        _actor_critic_gradient(lr, p[P_GAMMA], mask, reward, terminal)
+    lr.counts[C_UPDATES] += 1
+    optimizer_step(lr.weights, lr.grad, lr.m, lr.v, lr.counts[C_UPDATES], lr.lr, lr.optimizer)
+    if lr.target_period > 0 and lr.counts[C_UPDATES] % lr.target_period == 0:
+        for k in range(lr.weights.shape[0]):
+            lr.target[k] = lr.weights[k]
