@@ -1,0 +1,119 @@
+"""``EpisodeSpec``: the one place an episode is defined (defaults, validation, agents), and the faces built on it."""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+import pickle
+
+import gymnasium
+import pytest
+
+import microrts_env
+from bt_gp import Config, ConfigError, EnvConfig
+from bt_gp.fused import FusedEvaluator
+from microrts_env import EpisodeSpec, Scenario, ScenarioError, SpecError, TacticalParallelEnv, UnitSpec
+from microrts_env.envs.rewards import DEFAULT_REWARD_WEIGHTS
+
+
+def test_the_defaults_are_the_papers_setting():
+    spec = EpisodeSpec()
+    assert spec.scenario == Scenario.default() and spec.opponent == "rush" and spec.max_cycles == 3000
+    assert (spec.utt, spec.random_start, spec.start_jitter, spec.partial_obs) == (0, False, 2, False)
+    assert dict(spec.reward_weights) == DEFAULT_REWARD_WEIGHTS
+    assert (spec.action_mode, spec.obs_type, spec.pathfinder) == ("tactical", "vector", "astar")
+    assert spec.agents() == {"heavy_0": 0, "ranged_0": 1}  # Scenario.default() lists the Heavy, then the Ranged
+
+
+def test_every_face_takes_its_defaults_from_the_spec():
+    """The env constructor's keyword defaults and the TOML view's defaults are the spec's, not copies of them."""
+    fields = {f.name: f for f in dataclasses.fields(EpisodeSpec)}
+    params = inspect.signature(TacticalParallelEnv.__init__).parameters
+    for name, f in fields.items():
+        if f.default is not dataclasses.MISSING:
+            assert params[name].default == f.default, name
+    for f in dataclasses.fields(EnvConfig):
+        if f.name in fields and f.default is not dataclasses.MISSING and f.name != "scenario":
+            assert f.default == fields[f.name].default, f.name
+    env = microrts_env.parallel_env()
+    assert env.episode_spec == EpisodeSpec() and env.max_cycles == 3000
+    assert gymnasium.make("MicroRTS/Tactical-v0").unwrapped.episode_spec == EpisodeSpec()
+
+
+@pytest.mark.parametrize("changes,field,message", [
+    ({"opponent": "turtle"}, "opponent", "unknown opponent 'turtle'"),
+    ({"max_cycles": 0}, "max_cycles", "max_cycles must be a positive integer, got 0"),
+    ({"max_cycles": 2.5}, "max_cycles", "max_cycles must be an integer, got 2.5"),
+    ({"max_cycles": True}, "max_cycles", "max_cycles must be an integer, got True"),
+    ({"utt": 4}, "utt", "utt must be 0 (the scenario's own table), 1, 2 or 3, got 4"),
+    ({"start_jitter": -1}, "start_jitter", "start_jitter must be a non-negative integer, got -1"),
+    ({"random_start": "yes"}, "random_start", "random_start must be a bool, got 'yes'"),
+    ({"reward_weights": {"greed": 1.0}}, "reward_weights", "unknown reward component 'greed'"),
+    ({"reward_weights": {"idle": float("nan")}}, "reward_weights", "the reward weight of 'idle' must be a finite"),
+    ({"reward_weights": [("idle", 1.0)]}, "reward_weights", "reward_weights must map component names to numbers"),
+    ({"action_mode": "macro"}, "action_mode", "unknown action_mode 'macro'"),
+    ({"obs_type": "pixels"}, "obs_type", "unknown obs_type 'pixels'"),
+    ({"pathfinder": "dijkstra"}, "pathfinder", "unknown pathfinder 'dijkstra'"),
+    ({"scenario": Scenario(4, 4, (UnitSpec(0, "Base", 0, 0), UnitSpec(1, "Light", 3, 3)))}, "scenario",
+     "no mobile unit"),
+])
+def test_bad_settings_name_their_field(changes, field, message):
+    with pytest.raises(SpecError, match=message.replace("(", r"\(").replace(")", r"\)")) as e:
+        EpisodeSpec(**changes)
+    assert e.value.field == field
+    with pytest.raises(ValueError, match=message.replace("(", r"\(").replace(")", r"\)")):
+        microrts_env.parallel_env(**changes)
+
+
+def test_a_bad_scenario_is_a_scenario_error_and_a_config_error_naming_the_key():
+    with pytest.raises(ScenarioError, match="scenario file not found: nope .not a file, nor a shipped scenario"):
+        EpisodeSpec(scenario="nope")
+    with pytest.raises(ConfigError, match="env.scenario: scenario file not found: nope"):
+        Config.from_dict({"env": {"scenario": "nope"}})
+    with pytest.raises(ConfigError, match="env.max_cycles: max_cycles must be a positive integer, got -3"):
+        Config.from_dict({"env": {"max_cycles": -3}})
+
+
+def test_the_spec_is_frozen_hashable_comparable_and_picklable():
+    a = EpisodeSpec(scenario="walls", reward_weights={"idle": -0.5}, opponent="focus")
+    b = EpisodeSpec(scenario="walls", reward_weights={"idle": -0.5}, opponent="focus")
+    assert a == b and hash(a) == hash(b) and a != a.replace(opponent="hold")
+    assert a.reward_weights["idle"] == -0.5 and a.reward_weights["kill"] == DEFAULT_REWARD_WEIGHTS["kill"]
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        a.max_cycles = 10  # type: ignore[misc]
+    with pytest.raises(TypeError):
+        a.reward_weights["idle"] = 0.0  # type: ignore[index]
+    assert pickle.loads(pickle.dumps(a)) == a
+    config = Config.from_dict({"env": {"scenario": "walls"}})
+    assert config.env.spec().scenario == a.scenario  # built once; a pickled config carries the TOML fields only
+    assert pickle.loads(pickle.dumps(config)) == config
+
+
+def test_utt_applies_to_the_game_and_agents_follow_unit_list_order():
+    spec = EpisodeSpec(scenario="melee8x8", utt=2)
+    assert spec.game_scenario.utt_version == 2 and spec.scenario.utt_version == 1
+    names = list(spec.agents())
+    assert names == sorted(names, key=lambda n: spec.agents()[n]) and all(n.rsplit("_", 1)[1].isdigit() for n in names)
+    env = microrts_env.parallel_env(episode_spec=spec)
+    assert env.possible_agents == names and env.scenario.utt_version == 2
+
+
+def test_deterministic_means_no_random_start_no_random_damage_no_random_conflicts():
+    assert EpisodeSpec().deterministic()
+    assert not EpisodeSpec(random_start=True).deterministic()
+    assert not EpisodeSpec(utt=3).deterministic()
+    assert not EpisodeSpec(scenario=Scenario.default().__class__(**{**Scenario.default().__dict__,
+                                                                    "conflict": 2})).deterministic()
+
+
+def test_spec_and_keywords_do_not_mix_and_the_fused_path_needs_what_it_plays():
+    with pytest.raises(TypeError, match="not both: max_cycles"):
+        microrts_env.parallel_env(episode_spec=EpisodeSpec(), max_cycles=10)
+    with pytest.raises(TypeError, match="episode_spec must be an EpisodeSpec"):
+        microrts_env.parallel_env(episode_spec={"max_cycles": 10})
+    with pytest.raises(ValueError, match="scripted opponent"):
+        FusedEvaluator(EpisodeSpec(opponent=lambda game, player: None))
+    with pytest.raises(ValueError, match="tactical"):
+        FusedEvaluator(EpisodeSpec(action_mode="primitive"))
+    with pytest.raises(TypeError, match="built from an EpisodeSpec"):
+        FusedEvaluator({"max_cycles": 10})  # type: ignore[arg-type]
