@@ -4,6 +4,8 @@
 is the paper's loop with logs, checkpoints and backends.
 """
 
+from microrts_env import __version__
+
 from .config import Config, ConfigError, EnvConfig
 from .deap_tools import toolbox
 from .fitness import Evaluation, evaluate_tree, heldout_evaluations
@@ -11,4 +13,4 @@ from .nodes import BTSyntaxError
 from .shim import BTController, EpisodeResult, GateConfig
 
 __all__ = ["BTController", "BTSyntaxError", "Config", "ConfigError", "EnvConfig", "EpisodeResult", "Evaluation",
-           "GateConfig", "evaluate_tree", "heldout_evaluations", "toolbox"]
+           "GateConfig", "__version__", "evaluate_tree", "heldout_evaluations", "toolbox"]

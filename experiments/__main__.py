@@ -4,7 +4,8 @@ Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comp
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``factorial`` (gate x lambda and the Lamarckian
 arm), ``scenario-search`` (a documented search for a scenario where GP has room to learn), ``report`` (Table 4,
 figures, statistics from run logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
-``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading).
+``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading). ``--version``
+prints the distribution's version.
 """
 
 from __future__ import annotations
@@ -20,6 +21,11 @@ COMMANDS = {"evolve": "experiments.evolve", "reproduce": "experiments.campaigns:
 
 def main(argv: list[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
+    if argv[:1] in (["--version"], ["-V"]):
+        from microrts_env import __version__
+
+        print(f"microrts-bt-gp {__version__}")
+        return 0
     if not argv or argv[0] in ("-h", "--help") or argv[0] not in COMMANDS:
         known = ", ".join(COMMANDS)
         if argv and argv[0] not in ("-h", "--help"):

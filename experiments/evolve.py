@@ -1,7 +1,9 @@
 """``python -m experiments evolve``: one evolution run of the paper's loop.
 
-    python -m experiments evolve --config experiments/configs/paper.toml [--set key=value ...] [--seed S]
-                                 [--backend serial|process|ray] [--out DIR] [--resume DIR]
+```bash
+python -m experiments evolve --config experiments/configs/paper.toml [--set key=value ...] [--seed S]
+                             [--backend serial|process|ray] [--out DIR] [--resume DIR]
+```
 """
 
 from __future__ import annotations

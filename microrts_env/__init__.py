@@ -15,11 +15,12 @@ from typing import Any
 import gymnasium
 from pettingzoo.utils import parallel_to_aec, wrappers
 
+from ._version import __version__
 from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
 from .envs import WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, TacticalEnv, TacticalParallelEnv
 
 __all__ = ["Game", "GameState", "Scenario", "ScenarioError", "TacticalEnv", "TacticalParallelEnv", "UnitSpec",
-           "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env", "parallel_env"]
+           "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "__version__", "env", "parallel_env"]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
