@@ -4,8 +4,14 @@ docs_dir: docs
 strict: true
 exclude_docs: |
   _ext/
+validation:
+  omitted_files: info
+  absolute_links: warn
+  unrecognized_links: warn
+  anchors: warn
 theme:
   name: material
+  font: false
   features:
     - navigation.sections
     - content.code.copy

@@ -1,4 +1,5 @@
-"""The README's Python examples run as written (in a temporary working directory)."""
+"""The Python examples of README.md and of the guides in docs/ run as written (in a temporary working directory),
+and print the numbers their ``# 1 314 25``-style comments show (integers or decimals, space-separated)."""
 
 from __future__ import annotations
 
@@ -7,15 +8,18 @@ from pathlib import Path
 
 import pytest
 
-README = (Path(__file__).parents[1] / "README.md").read_text()
-BLOCKS = re.findall(r"```python\n(.*?)```", README, flags=re.S)
+ROOT = Path(__file__).parents[1]
+PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
+BLOCKS = [(page.relative_to(ROOT).as_posix(), i, code) for page in PAGES
+          for i, code in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.S))]
 
 
-@pytest.mark.parametrize("code", BLOCKS, ids=[f"block{i}" for i in range(len(BLOCKS))])
-def test_readme_example_runs(code, tmp_path, monkeypatch, capsys):
+@pytest.mark.parametrize("page,index,code", BLOCKS, ids=[f"{page}:block{i}" for page, i, _ in BLOCKS])
+def test_example_runs(page, index, code, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)
     (tmp_path / "runs").mkdir()
-    exec(compile(code, "README.md", "exec"), {"__name__": "__readme__"})
+    exec(compile(code, f"{page} (python block {index})", "exec"), {"__name__": "__docs_example__"})
     out = capsys.readouterr().out
-    for expected in re.findall(r"# ((?:-?\d+ )+-?\d+)$", code, flags=re.M):  # printed numbers shown in comments
+    shown = re.findall(r"# ((?:-?\d+(?:\.\d+)? )+-?\d+(?:\.\d+)?)$", code, flags=re.M)  # numbers in comments
+    for expected in shown:
         assert expected in out

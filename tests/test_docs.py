@@ -1,0 +1,54 @@
+"""The documentation: the MkDocs site builds with ``--strict`` (every cross-reference and link resolves), every
+public module has an API page, and the user-facing pages stay guides (README.md at most 250 lines, no internal
+issue numbers). The Python examples of README.md and docs/*.md are run by tests/test_readme.py."""
+
+from __future__ import annotations
+
+import os
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+ROOT = Path(__file__).parents[1]
+PACKAGES = ("microrts_env", "bt_gp", "experiments")
+USER_PAGES = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").glob("*.md")),
+              *sorted((ROOT / "docs").glob("api/*.md")), *sorted((ROOT / "docs" / "results").glob("*/README.md"))]
+
+
+def test_site_builds_strictly(tmp_path):
+    env = dict(os.environ, NO_MKDOCS_2_WARNING="1", PYTHONPATH=os.pathsep.join(
+        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    command = [sys.executable, "-m", "mkdocs", "build", "--strict", "--quiet", "-f", str(ROOT / "mkdocs.yml"),
+               "-d", str(tmp_path / "site")]
+    done = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    assert done.returncode == 0, done.stderr[-3000:]
+    api = (tmp_path / "site" / "api" / "envs" / "index.html").read_text()
+    assert 'id="microrts_env.envs.parallel.TacticalParallelEnv"' in api  # the docstrings were rendered
+    assert ":class:`" not in api  # Sphinx roles became cross-references
+
+
+def public_modules() -> set[str]:
+    found = set()
+    for package in PACKAGES:
+        for path in (ROOT / package).rglob("*.py"):
+            parts = path.relative_to(ROOT).with_suffix("").parts
+            if parts[-1] == "__init__":
+                parts = parts[:-1]
+            if not any(p.startswith("_") for p in parts):
+                found.add(".".join(parts))
+    return found
+
+
+def test_every_public_module_has_an_api_page():
+    directives = {m for page in (ROOT / "docs" / "api").glob("*.md")
+                  for m in re.findall(r"^::: ([\w.]+)", page.read_text(), flags=re.M)}
+    missing = sorted(public_modules() - directives)
+    assert not missing, f"add '::: NAME' lines to the subpackage's page under docs/api/ for: {', '.join(missing)}"
+
+
+def test_user_pages_are_guides():
+    assert len((ROOT / "README.md").read_text().splitlines()) <= 250
+    for page in USER_PAGES:
+        text = page.read_text()
+        assert not re.search(r"\bissues? #?\d+|#\d{1,4}\b", text, flags=re.I), f"{page}: an internal issue number"
