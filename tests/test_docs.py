@@ -4,6 +4,7 @@ issue numbers). The Python examples of README.md and docs/*.md are run by tests/
 
 from __future__ import annotations
 
+import importlib.util
 import os
 import re
 import subprocess
@@ -17,8 +18,7 @@ USER_PAGES = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "doc
 
 
 def test_site_builds_strictly(tmp_path):
-    env = dict(os.environ, NO_MKDOCS_2_WARNING="1", PYTHONPATH=os.pathsep.join(
-        [str(ROOT), *filter(None, [os.environ.get("PYTHONPATH")])]))
+    env = dict(os.environ, NO_MKDOCS_2_WARNING="1")  # mkdocstrings reads the sources of this checkout (mkdocs.yml)
     command = [sys.executable, "-m", "mkdocs", "build", "--strict", "--quiet", "-f", str(ROOT / "mkdocs.yml"),
                "-d", str(tmp_path / "site")]
     done = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
@@ -52,3 +52,22 @@ def test_user_pages_are_guides():
     for page in USER_PAGES:
         text = page.read_text()
         assert not re.search(r"\bissues? #?\d+|#\d{1,4}\b", text, flags=re.I), f"{page}: an internal issue number"
+
+
+def test_sphinx_roles_resolve_as_python_would():
+    import griffe
+
+    spec = importlib.util.spec_from_file_location("sphinx_roles", ROOT / "docs" / "_ext" / "sphinx_roles.py")
+    roles = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(roles)
+    pkg = griffe.load("microrts_env", search_paths=[str(ROOT)])
+    assert roles.resolve(pkg["engine"], ".layout") == "microrts_env.engine.layout"  # a package's own dot
+    assert roles.resolve(pkg["engine.game"], ".rules") == "microrts_env.engine.rules"  # a module's package
+    assert roles.resolve(pkg["envs.parallel"], "..engine") == "microrts_env.engine"
+    env = pkg["envs.parallel.TacticalParallelEnv"]
+    assert roles.resolve(env, "Scenario") == "microrts_env.engine.scenario.Scenario"  # an imported name
+    assert roles.resolve(env, "trace_lines") == "microrts_env.envs.parallel.TacticalParallelEnv.trace_lines"
+    assert roles.resolve(env, "nowhere.x") == "nowhere.x"
+    text = roles.rewrite(env, "See :class:`~microrts_env.engine.game.Game` and :func:`nowhere()`::\n\n    code")
+    assert text == ('See <autoref identifier="microrts_env.engine.game.Game" optional><code>Game</code></autoref> '
+                    'and <autoref identifier="nowhere" optional><code>nowhere</code></autoref>:\n\n    code')

@@ -18,17 +18,18 @@ ROLE = re.compile(r":(?:class|func|meth|mod|data|attr|obj|exc):`(~?)([A-Za-z0-9_
 LITERAL_MARKER = re.compile(r"::\n\n", flags=re.M)
 
 
-def _module_of(obj: griffe.Object) -> griffe.Object:
-    """The module or package that encloses ``obj`` (``obj`` itself when it is one)."""
+def _package_of(obj: griffe.Object) -> griffe.Object:
+    """The package a leading dot means in ``obj``'s docstring: its module's, or the module itself when it is a
+    package's ``__init__``."""
     while not obj.is_module and obj.parent is not None:
         obj = obj.parent
-    return obj
+    return obj if obj.is_init_module or obj.parent is None else obj.parent
 
 
 def resolve(obj: griffe.Object, target: str) -> str:
     """The dotted path of ``target`` as written in ``obj``'s docstring (unresolvable names are returned as given)."""
     if target.startswith("."):
-        base = _module_of(obj)
+        base = _package_of(obj)
         rest = target.lstrip(".")
         for _ in range(len(target) - len(rest) - 1):
             base = base.parent or base
