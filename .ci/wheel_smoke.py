@@ -21,7 +21,7 @@ def check(ok: bool, what: str) -> None:
 
 
 def run(*args: str, cwd: Path) -> str:
-    done = subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True)
+    done = subprocess.run([sys.executable, *args], cwd=cwd, capture_output=True, text=True, check=False)
     check(done.returncode == 0, f"{' '.join(args)} exited {done.returncode}: {done.stderr.strip()[-500:]}")
     return done.stdout
 
@@ -51,7 +51,7 @@ def main(checkout: str, version: str) -> None:
     observations, infos = env.reset(seed=42)
     while env.agents:
         actions = {a: 0 if observations[a]["action_mask"][0] else 1 for a in env.agents}
-        observations, rewards, terminations, truncations, infos = env.step(actions)
+        observations, _, _, _, infos = env.step(actions)
     game = next(iter(infos.values()))["game"]
     check((game["winner"], game["cycle"]) == (1, 314), f"env episode ended {game}, expected a Blue win at 314")
 

@@ -17,10 +17,10 @@ DISTRIBUTION = "microrts-bt-gp"
 UNKNOWN = "0+unknown"
 
 
-def distribution_version(package_dir: Path = Path(__file__).resolve().parent) -> str:
-    """The version of the source in ``package_dir`` (a package of the distribution; see the module docstring for
-    where the version comes from)."""
-    pyproject = package_dir.parent / "pyproject.toml"
+def distribution_version(package_dir: Path | None = None) -> str:
+    """The version of the source in ``package_dir`` (a package of the distribution, default this one; see the module
+    docstring for where the version comes from)."""
+    pyproject = (package_dir or Path(__file__).resolve().parent).parent / "pyproject.toml"
     try:
         project = tomllib.loads(pyproject.read_text(encoding="utf-8")).get("project", {})
     except (OSError, tomllib.TOMLDecodeError, UnicodeDecodeError):

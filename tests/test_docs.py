@@ -21,7 +21,7 @@ def test_site_builds_strictly(tmp_path):
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1")  # mkdocstrings reads the sources of this checkout (mkdocs.yml)
     command = [sys.executable, "-m", "mkdocs", "build", "--strict", "--quiet", "-f", str(ROOT / "mkdocs.yml"),
                "-d", str(tmp_path / "site")]
-    done = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600)
+    done = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600, check=False)
     assert done.returncode == 0, done.stderr[-3000:]
     api = (tmp_path / "site" / "api" / "envs" / "index.html").read_text()
     assert 'id="microrts_env.envs.parallel.TacticalParallelEnv"' in api  # the docstrings were rendered

@@ -15,7 +15,7 @@ from typing import Any
 import griffe
 
 ROLE = re.compile(r":(?:class|func|meth|mod|data|attr|obj|exc):`(~?)([A-Za-z0-9_.]+)(?:\(\))?`")
-LITERAL_MARKER = re.compile(r"::\n\n", flags=re.M)
+LITERAL_MARKER = re.compile(r"::\n\n")
 
 
 def _package_of(obj: griffe.Object) -> griffe.Object:
