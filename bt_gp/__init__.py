@@ -4,6 +4,8 @@
 is the paper's loop with logs, checkpoints and backends.
 """
 
+from microrts_env import __version__
+
 from .config import Config, ConfigError, EnvConfig
 from .deap_tools import toolbox
 from .fitness import evaluate_tree, heldout_evaluations
@@ -14,4 +16,5 @@ from .seeds import derive_seed, heldout_seed
 from .shim import BTController
 
 __all__ = ["BTController", "BTSyntaxError", "Config", "ConfigError", "EnvConfig", "EpisodeResult", "Evaluation",
-           "GateConfig", "derive_seed", "evaluate_tree", "heldout_evaluations", "heldout_seed", "toolbox"]
+           "GateConfig", "__version__", "derive_seed", "evaluate_tree", "heldout_evaluations", "heldout_seed",
+           "toolbox"]
