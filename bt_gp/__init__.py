@@ -1,4 +1,5 @@
-"""Behaviour trees evolved with DEAP, with the paper's Baldwinian Q-learning gate.
+"""Behaviour trees evolved with DEAP, with the paper's Baldwinian Q-learning gate (or a learned DQN / actor-critic
+gate over the unit's observation, ``rl.kind``).
 
 ``bt_gp.primitives.make_pset()`` and ``bt_gp.toolbox(config)`` are all a DEAP script needs; ``bt_gp.evolution.run``
 is the paper's loop with logs, checkpoints and backends.

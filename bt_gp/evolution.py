@@ -167,7 +167,8 @@ def _table(ind: Any) -> dict[str, Any]:
 
 
 def _saved(ind: Any, **extra: Any) -> dict[str, Any]:
-    """An individual in a checkpoint: its tree, ``extra`` keys, its evaluation and (Lamarckian runs) its Q-table."""
+    """An individual in a checkpoint: its tree, ``extra`` keys, its evaluation and (Lamarckian runs) its Q-table or
+    learned gate's weights."""
     return {"tree": str(ind), **extra, "evaluation": ind.evaluation, **_table(ind)}
 
 

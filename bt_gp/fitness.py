@@ -67,9 +67,10 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
     (``config.fused``, default; all episodes in one compiled call) or through the env API; both give the same
     numbers. GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is
     deterministic (:meth:`Config.deterministic`) one episode is played and stands for all ``config.episodes``
-    (the same numbers, at a fraction of the cost). Episodes start from the Q-table ``q0`` (:func:`start_table`;
-    zeros if None; with ``rl.carry_q`` only the first does, the others continue the table); with ``rl.inherit_q``
-    the result carries the table the last episode ended with (``Evaluation.q_table``)."""
+    (the same numbers, at a fraction of the cost). Episodes start from ``q0``, a Q-table or a learned gate's
+    weights (:func:`start_table`; None: zeros, or weights drawn from each episode's gate stream; with
+    ``rl.carry_q`` only the first does, the others continue); with ``rl.inherit_q`` the result carries what the
+    last episode ended with (``Evaluation.q_table``)."""
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
     compiled = _compiled(tree)

@@ -31,9 +31,9 @@ from microrts_env.envs.observations import N_FEATURES, unit_features
 from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards,
                                        unit_reward)
 
-from .gate import (CX_IDLE, CX_STATE, K_TABULAR, LOG_FIELDS, N_CONTEXT, OPTIMIZERS, P_ENABLED, GateConfig, Learner,
-                   final_values, new_learner, set_start, tick, unit_context)
-from .gate.learner import gather, learn, network_values, start_episode
+from .gate import (CX_IDLE, CX_STATE, K_TABULAR, LOG_FIELDS, N_CONTEXT, P_ENABLED, GateConfig, Learner, final_values,
+                   new_learner, set_start, tick, unit_context)
+from .gate.learner import gather, learn, learning_settings, network_values, start_episode
 from .nodes import compile_tree
 from .results import EpisodeResult
 from .seeds import derive_seed
@@ -512,8 +512,7 @@ class FusedEvaluator:
         learner = self._learners.get(shape)
         if learner is None:
             learner = self._learners[shape] = new_learner(gate)
-        return learner._replace(lr=gate.lr, optimizer=OPTIMIZERS.index(gate.optimizer), batch=gate.batch,
-                                target_period=gate.target_period)
+        return learner._replace(**learning_settings(gate))
 
     @property
     def weights(self) -> np.ndarray:

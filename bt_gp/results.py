@@ -24,7 +24,8 @@ class Evaluation:
     ``total_reward``, reward ``components``, episode ``length`` in cycles, ``wins`` (fraction won by Blue), the
     evaluation ``seed`` (episode k was reset with ``derive_seed(seed, k)``, so it can be replayed exactly), and,
     when ``config.rl.inherit_q``, ``q_table``: the Q-table the last episode ended with, flattened row-major
-    (``N_STATES * N_KEYS`` floats, state-major), what a Lamarckian offspring starts from."""
+    (``N_STATES * N_KEYS`` floats, state-major), or a learned gate's weights (``GateConfig.n_weights()`` floats,
+    ``gate.mlp`` layout): what a Lamarckian offspring starts from."""
 
     fitness: float
     f_base: float

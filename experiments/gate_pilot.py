@@ -2,8 +2,8 @@
 behind the learned gates' default settings (``rl.kind = "dqn"`` / ``"actor_critic"``: inputs, sizes, learning rate,
 optimiser, replay and target network).
 
-Every variant (:data:`VARIANTS`: one setting changed at a time from a base, per kind, beside the gate off and the
-tabular gate) plays on held-out episodes (``bt_gp.heldout_evaluations``, the same episodes for every variant) of the
+Every variant (:data:`VARIANTS`: one setting changed at a time from a base per kind, and combinations of the best
+single changes, beside the gate off and the tabular gate) plays on held-out episodes (``bt_gp.heldout_evaluations``, the same episodes for every variant) of the
 default scenario and ``heavies_near``, with the paper's gate settings and lambda 0.3:
 
 1. the guarded rush ``Selector2(Sequence2(CFE, ACE), ACB)``, which a gate can only spoil (it wins every episode with
@@ -40,14 +40,22 @@ _BASE = {"inputs": "local", "hidden": 16, "layers": 1, "lr": 0.01, "optimizer": 
 _CHANGES = [{}, {"inputs": "context"}, {"inputs": "all"}, {"layers": 0}, {"hidden": 8}, {"hidden": 32},
             {"layers": 2}, {"lr": 0.001}, {"lr": 0.003}, {"lr": 0.03}, {"lr": 0.1}, {"optimizer": "sgd"},
             {"optimizer": "sgd", "lr": 0.1}]
-_DQN_ONLY = [{"target_period": 50}, {"target_period": 500}, {"replay": 256, "batch": 8},
-             {"replay": 1024, "batch": 32}, {"replay": 1024, "batch": 32, "target_period": 200}]
+_ONLY = {"dqn": [{"target_period": 50}, {"target_period": 500}, {"replay": 256, "batch": 8},
+                 {"replay": 1024, "batch": 32}, {"replay": 1024, "batch": 32, "target_period": 200}],
+         "actor_critic": []}
+_COMBINED = {"dqn": [{"inputs": "context", "optimizer": "sgd"}, {"inputs": "context", "hidden": 8},
+                     {"hidden": 8, "optimizer": "sgd"}, {"inputs": "context", "hidden": 8, "optimizer": "sgd"},
+                     {"inputs": "context", "optimizer": "sgd", "lr": 0.03}],
+             "actor_critic": [{"layers": 0, "optimizer": "sgd", "lr": 0.1}, {"inputs": "context", "layers": 0},
+                              {"inputs": "context", "optimizer": "sgd", "lr": 0.1},
+                              {"inputs": "context", "layers": 0, "optimizer": "sgd", "lr": 0.1}]}
 VARIANTS: list[tuple[str, dict[str, Any] | None]] = (
     [("gate off", None), ("tabular", {})]
     + [(" ".join([kind] + [f"{k}={v}" for k, v in change.items()]), {"kind": kind, **_BASE, **change})
-       for kind in ("dqn", "actor_critic") for change in _CHANGES + (_DQN_ONLY if kind == "dqn" else [])])
+       for kind in ("dqn", "actor_critic") for change in _CHANGES + _ONLY[kind] + _COMBINED[kind]])
 """(name, ``[rl]`` settings; None = the gate off): the base of each kind (``inputs local, hidden 16, layers 1, lr
-0.01, adam``, online) and one change at a time."""
+0.01, adam``, online), one change at a time, and combinations of the single changes that did best in a first pass
+of this pilot (``docs/results/gate_pilot``)."""
 
 
 def variant_config(settings: dict[str, Any] | None, scenario: str) -> Config:
@@ -86,14 +94,14 @@ def _markdown(results: dict[str, dict[str, dict]], args: argparse.Namespace, wal
     lines = ["# The learned gates' pilot, on held-out episodes", "",
              f"Command: `python -m experiments gate-pilot --episodes {args.episodes} --trees {args.trees} "
              f"--tree-episodes {args.tree_episodes}` ({wall:.0f} s).", "",
-             f"Guarded rush and rush: {args.episodes} held-out episodes each; random trees: {args.trees} initial trees, "
-             f"{args.tree_episodes} episodes each. Better / worse: the share of random trees whose mean F_base the "
-             "variant raises / lowers against the tabular gate. Speed: game cycles per second of the variant's "
-             "episodes (one worker; the machine was shared, compare within a column).", ""]
+             f"Guarded rush and rush: {args.episodes} held-out episodes each; random trees: {args.trees} initial "
+             f"trees, {args.tree_episodes} episodes each. Better / worse: the share of random trees whose mean "
+             "F_base the variant raises / lowers against the tabular gate. Speed: game cycles per second of the "
+             "variant's episodes (one worker; the machine was shared, compare within a column).", ""]
     for scenario in SCENARIOS:
         tab = np.array(results["tabular"][scenario]["random_trees"])
-        lines += [f"## {scenario}", "", "| variant | guarded rush | rush | random trees (mean F_base) | better | worse | "
-                  "cycles/s |", "|---|---|---|---|---|---|---|"]
+        lines += [f"## {scenario}", "", "| variant | guarded rush | rush | random trees (mean F_base) | better | "
+                  "worse | cycles/s |", "|---|---|---|---|---|---|---|"]
         for name, _ in VARIANTS:
             r = results[name][scenario]
             v = np.array(r["random_trees"])

@@ -8,9 +8,9 @@ relative to the file's folder), ``config`` (the group label), ``seed``, ``tree``
 ``f_base_std``, ``f_base_ci95``, ``fitness_mean``, ``fitness_ci95``, ``win_rate``, ``length_mean``,
 ``total_reward_mean``, what evolution logged for the same tree (``train_f_base``, ``train_fitness``), and
 ``curve`` (per re-scored generation: ``gen``, ``f_base_mean``, ``fitness_mean``, ``win_rate``). Every re-play
-starts from a zero Q-table (the tree alone); a Lamarckian run's entry (``rl.inherit_q``) also has ``inherited``:
-the same summary with every episode started from the final best's own table (from the run's final checkpoint;
-None if the checkpoint does not hold it).
+starts afresh (a zero Q-table, or a learned gate's weights drawn from the episode's seed: the tree alone); a
+Lamarckian run's entry (``rl.inherit_q``) also has ``inherited``: the same summary with every episode started from
+the final best's own table or weights (from the run's final checkpoint; None if the checkpoint does not hold it).
 """
 
 from __future__ import annotations

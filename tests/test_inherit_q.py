@@ -143,8 +143,11 @@ def test_offspring_start_from_a_parents_table_and_elites_from_their_own(monkeypa
                 assert job[3] in ended[tuple(job[0])]  # an elite starts from its own
 
 
-def test_lamarckian_resume_equals_uninterrupted(tmp_path):
-    cfg = small(generations=5, lam=0.3, rl={"inherit_q": True})
+@pytest.mark.parametrize("gate", [{}, {"kind": "dqn", "hidden": 4}], ids=["tabular", "dqn"])
+def test_lamarckian_resume_equals_uninterrupted(tmp_path, gate):
+    """The tables (a learned gate's weights) are kept in checkpoints as JSON: a resumed run is the uninterrupted
+    one; generation 0 starts afresh in both arms, later generations differ from the Baldwinian arm."""
+    cfg = small(generations=5, lam=0.3, rl={"inherit_q": True, **gate})
     evolution.run(cfg, tmp_path / "full")
 
     def stop_at_3(row, total):
@@ -154,14 +157,15 @@ def test_lamarckian_resume_equals_uninterrupted(tmp_path):
     with pytest.raises(KeyboardInterrupt):
         evolution.run(cfg, tmp_path / "cut", progress=stop_at_3)
     saved = json.loads((tmp_path / "cut" / "checkpoint.json").read_text())
-    assert saved["generation"] == 3 and all(len(p["q_table"]) == 504 for p in saved["population"] + [saved["best"]])
+    n = cfg.rl.n_weights()
+    assert saved["generation"] == 3 and all(len(p["q_table"]) == n for p in saved["population"] + [saved["best"]])
     evolution.run(cfg, tmp_path / "cut", resume=True)
     assert rows(tmp_path / "cut") == rows(tmp_path / "full")
     full = json.loads((tmp_path / "full" / "checkpoint.json").read_text())
     cut = json.loads((tmp_path / "cut" / "checkpoint.json").read_text())
     assert cut["population"] == full["population"] and cut["best"] == full["best"]
     baldwin = tmp_path / "baldwin"
-    evolution.run(small(generations=5, lam=0.3), baldwin)
-    assert rows(baldwin)[0] == rows(tmp_path / "full")[0]  # generation 0: everyone starts from zeros
+    evolution.run(small(generations=5, lam=0.3, rl=gate), baldwin)
+    assert rows(baldwin)[0] == rows(tmp_path / "full")[0]  # generation 0: everyone starts afresh
     assert rows(baldwin) != rows(tmp_path / "full")
     assert "q_table" not in json.loads((baldwin / "checkpoint.json").read_text())["population"][0]

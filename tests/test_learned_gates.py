@@ -12,10 +12,8 @@ import sys
 import numpy as np
 import pytest
 import torch
-from test_evolution import rows, small
 from test_fused import ENVS, random_trees
 
-import bt_gp.evolution as evolution
 from bt_gp import Config, ConfigError, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.backends import ProcessBackend, SerialBackend
 from bt_gp.fused import FusedEvaluator
@@ -311,25 +309,6 @@ def test_inherited_weights_continue_the_parents_episode(kind):
     assert child == evaluate_tree(tree, config.replace(fused=False), 8, q0=parent.q_table)
     with pytest.raises(ValueError, match=f"weights of a {kind} gate with these settings are {gate.n_weights()}"):
         evaluate_tree(tree, config, 8, q0=[0.0] * 504)
-
-
-def test_lamarckian_dqn_resume_equals_uninterrupted(tmp_path):
-    cfg = small(generations=4, lam=0.3, rl={"inherit_q": True, "kind": "dqn", "hidden": 4})
-    n = cfg.rl.n_weights()
-    evolution.run(cfg, tmp_path / "full")
-
-    def stop_at_2(row, total):
-        if row["gen"] == 2:
-            raise KeyboardInterrupt
-
-    with pytest.raises(KeyboardInterrupt):
-        evolution.run(cfg, tmp_path / "cut", progress=stop_at_2)
-    saved = json.loads((tmp_path / "cut" / "checkpoint.json").read_text())
-    assert all(len(p["q_table"]) == n for p in saved["population"] + [saved["best"]])
-    evolution.run(cfg, tmp_path / "cut", resume=True)
-    assert rows(tmp_path / "cut") == rows(tmp_path / "full")
-    full = json.loads((tmp_path / "full" / "checkpoint.json").read_text())
-    assert json.loads((tmp_path / "cut" / "checkpoint.json").read_text())["population"] == full["population"]
 
 
 # ---- settings ---------------------------------------------------------------------------------------------------

@@ -88,6 +88,8 @@ class Learner(NamedTuple):
     """int64 [replay]: stored terminal flags."""
     counts: np.ndarray
     """int64 [N_COUNTS]: ``C_*`` counters."""
+    powers: np.ndarray
+    """float64 [2]: Adam's beta1^t and beta2^t after ``t`` steps (``mlp.optimizer_step``)."""
     lr: float
     """The networks' learning rate."""
     optimizer: int
@@ -114,8 +116,14 @@ def new_learner(gate: GateConfig) -> Learner:
                    np.zeros(n, f64), np.zeros((sizes.shape[1], width), f64), np.zeros((2, width), f64),
                    np.zeros((2, n_in), f64), np.zeros((1, N_KEYS), f64), np.zeros((cap, n_in), f64),
                    np.zeros((cap, n_in), f64), np.zeros(cap, f64), np.zeros(cap, np.int64), np.zeros(cap, np.int64),
-                   np.zeros(N_COUNTS, np.int64), float(gate.lr), OPTIMIZERS.index(gate.optimizer), int(gate.batch),
-                   int(gate.target_period))
+                   np.zeros(N_COUNTS, np.int64), np.ones(2, f64), **learning_settings(gate))
+
+
+def learning_settings(gate: GateConfig) -> dict:
+    """A learner's scalar fields for ``gate`` (``Learner._replace(**learning_settings(gate))`` re-uses the arrays of
+    a learner of the same shape with another gate's learning rate, optimiser, batch and target period)."""
+    return {"lr": float(gate.lr), "optimizer": OPTIMIZERS.index(gate.optimizer), "batch": int(gate.batch),
+            "target_period": int(gate.target_period)}
 
 
 def final_values(learner: Learner) -> np.ndarray:
@@ -158,6 +166,8 @@ def start_episode(lr: Learner, rng: np.ndarray, reset: bool, draw: bool) -> None
         lr.v[k] = 0.0
     for c in range(N_COUNTS):
         lr.counts[c] = 0
+    lr.powers[0] = 1.0
+    lr.powers[1] = 1.0
 
 
 @leaf_kernel
@@ -307,7 +317,7 @@ def network_learn(lr: Learner, p: np.ndarray, mask: int, reward: float, terminal
     else:
         _actor_critic_gradient(lr, p[P_GAMMA], mask, reward, terminal)
     lr.counts[C_UPDATES] += 1
-    optimizer_step(lr.weights, lr.grad, lr.m, lr.v, lr.counts[C_UPDATES], lr.lr, lr.optimizer)
+    optimizer_step(lr.weights, lr.grad, lr.m, lr.v, lr.powers, lr.lr, lr.optimizer)
     if lr.target_period > 0 and lr.counts[C_UPDATES] % lr.target_period == 0:
         for k in range(lr.weights.shape[0]):
             lr.target[k] = lr.weights[k]

@@ -118,18 +118,21 @@ def backward(w: np.ndarray, off: int, sizes: np.ndarray, row: int, acts: np.ndar
 
 
 @leaf_kernel
-def optimizer_step(w: np.ndarray, grad: np.ndarray, m: np.ndarray, v: np.ndarray, step: int, lr: float,
+def optimizer_step(w: np.ndarray, grad: np.ndarray, m: np.ndarray, v: np.ndarray, powers: np.ndarray, lr: float,
                    optimizer: int) -> None:
-    """One descent step on every parameter: SGD (``w -= lr * grad``) or Adam (``step``: this step's number from 1,
-    moments ``m`` and ``v``; torch.optim.Adam's update without weight decay)."""
+    """One descent step on every parameter: SGD (``w -= lr * grad``) or Adam (moments ``m`` and ``v``, and
+    ``powers`` = [beta1^t, beta2^t] of the steps before this one, 1 before the first: torch.optim.Adam's update
+    without weight decay). The powers are running products, the same floats compiled and interpreted."""
     if optimizer == OPT_SGD:
         for k in range(w.shape[0]):
             w[k] -= lr * grad[k]
         return
-    size = lr / (1.0 - ADAM_BETA1 ** step)
-    root = math.sqrt(1.0 - ADAM_BETA2 ** step)
+    powers[0] *= ADAM_BETA1
+    powers[1] *= ADAM_BETA2
+    size = lr / (1.0 - powers[0])
+    unbias = 1.0 / math.sqrt(1.0 - powers[1])
     for k in range(w.shape[0]):
         g = grad[k]
         m[k] = ADAM_BETA1 * m[k] + (1.0 - ADAM_BETA1) * g
         v[k] = ADAM_BETA2 * v[k] + (1.0 - ADAM_BETA2) * g * g
-        w[k] -= size * m[k] / (math.sqrt(v[k]) / root + ADAM_EPS)
+        w[k] -= size * m[k] / (math.sqrt(v[k]) * unbias + ADAM_EPS)
