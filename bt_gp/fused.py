@@ -380,6 +380,16 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
             out[k, R_COMPONENTS + c] = w.totals[c]
 
 
+@kernel
+def play_episodes_entry(s0: tuple, s: tuple, setup: tuple, tree: np.ndarray, p: np.ndarray, plan: tuple,
+                        q0: np.ndarray, q: np.ndarray, out: np.ndarray, w: tuple) -> None:
+    """:func:`play_episodes` as Python calls it: each record (``State``, ``Setup``, ``Schedule``, ``Scratch``) given
+    as the plain tuple of its fields, named again here. Numba types a plain tuple of arrays in its C fast path and
+    a named tuple in Python (about 1 us per record of a few arrays), which is most of the cost of calling a kernel
+    with records from Python."""
+    play_episodes(State(*s0), State(*s), Setup(*setup), tree, p, Schedule(*plan), q0, q, out, Scratch(*w))
+
+
 def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
     """(the env's ``gymnasium.utils.seeding.np_random(seed)`` generator, the engine seed it draws first with
     ``integers(2**63 - 1)``); a random start is drawn from the generator after that (``Scenario.jittered``)."""
@@ -435,6 +445,7 @@ class FusedEvaluator:
         agents = np.array(list(spec.agents().values()), dtype=np.int64)
         self.setup = Setup(agents, np.array(spec.weights), policy_id(spec.opponent), spec.max_cycles)
         self.scratch = Scratch.new(len(self.scenario.units), len(agents))
+        self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._zeros = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._no_seeds = np.zeros(0, dtype=np.int64)
@@ -478,8 +489,8 @@ class FusedEvaluator:
         params = gate.params()
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         if words is not None:
-            play_episodes(self.state.initial, self.state.arrays, self.setup, compiled, params,
-                          plan._replace(words=words), start, self.q, out, self.scratch)
+            s0, s, setup, scratch = self._plain
+            play_episodes_entry(s0, s, setup, compiled, params, (words, *plan[1:]), start, self.q, out, scratch)
             return out
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
@@ -488,8 +499,9 @@ class FusedEvaluator:
                                             fog=self.spec.partial_obs)
             one = Schedule(episode_words(engine_seed, seed), self._no_seeds, 0, 1,
                            plan.keep_first or k % plan.share != 0)
-            play_episodes(state.arrays, state.arrays, self.setup, compiled, params, one, start, self.q, out[k:k + 1],
-                          self.scratch)
+            arrays = tuple(state.arrays)
+            play_episodes_entry(arrays, arrays, self._plain[2], compiled, params, tuple(one), start, self.q,
+                                out[k:k + 1], self._plain[3])
         return out
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True,

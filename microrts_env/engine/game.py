@@ -52,6 +52,13 @@ def play(s: State, p0: int, p1: int, max_cycles: int) -> bool:
     return over
 
 
+@kernel
+def play_entry(s: tuple, p0: int, p1: int, max_cycles: int) -> bool:
+    """:func:`play` as Python calls it: the ``State`` given as the plain tuple of its arrays, named again here
+    (numba types a plain tuple of arrays in its C fast path, a named tuple in Python)."""
+    return play(State(*s), p0, p1, max_cycles)
+
+
 class Game:
     """One game between two scripted policies (or an external controller for a player).
 
@@ -129,8 +136,7 @@ class Game:
     def run(self) -> "Game":
         """Play to the end in one compiled call."""
         s = self.state
-        self.over = bool(play(s.arrays, self.policies[0], self.policies[1],
-                              self.max_cycles))
+        self.over = bool(play_entry(tuple(s.arrays), self.policies[0], self.policies[1], self.max_cycles))
         return self
 
     def winner(self) -> int:
