@@ -4,7 +4,8 @@ Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comp
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``factorial`` (gate x lambda and the Lamarckian
 arm), ``scenario-search`` (a documented search for a scenario where GP has room to learn), ``report`` (Table 4,
 figures, statistics from run logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
-``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading).
+``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading), ``crosscheck`` (the
+engine against the real Java MicroRTS engine, trace line for line).
 """
 
 from __future__ import annotations
@@ -15,7 +16,7 @@ COMMANDS = {"evolve": "experiments.evolve", "reproduce": "experiments.campaigns:
             "replicate": "experiments.campaigns:replicate", "sweep": "experiments.campaigns:sweep",
             "factorial": "experiments.campaigns:factorial", "scenario-search": "experiments.scenario_search",
             "report": "experiments.report", "replay": "experiments.replay", "bench": "experiments.bench",
-            "gate-readings": "experiments.gate_readings"}
+            "gate-readings": "experiments.gate_readings", "crosscheck": "experiments.crosscheck"}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -59,7 +59,9 @@ def test_reference_traces_through_the_fused_engine(path):
     """``Game.run`` (one compiled call, skipping idle stretches) ends where the Java game ended."""
     h = read_trace_header(path)
     summary = read_jsonl(path)[-1]
-    g = Game(Scenario.from_trace(path), h["p0"], h["p1"], h["max_cycles"]).run()
+    seeded = h["seed"] >= 0  # MicroRTS's seeded java.util.Random draws (TRACE_FORMAT.md)
+    g = Game(Scenario.from_trace(path), h["p0"], h["p1"], h["max_cycles"], h["seed"] if seeded else None,
+             rng="java" if seeded else "fast").run()
     s = g.state
     assert (s.time, g.over, g.winner()) == (summary["cycles"], summary["gameover"], summary["winner"])
     assert [s.team_hp(0), s.team_hp(1)] == summary["hp"]

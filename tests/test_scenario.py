@@ -61,6 +61,29 @@ def test_xml_run_length_terrain(tmp_path):
     assert s.walls == ((2, 0),) and s.units[0].hp == 3 and s.unit_ids() == [5]
 
 
+def test_xml_round_trip_is_read_by_both_loaders(tmp_path):
+    """``to_xml`` writes MicroRTS's map format (the cross-check feeds it to ``PhysicalGameState.load``)."""
+    for s in (Scenario.from_trace(next(p for p in TRACES if p.name.startswith("s10"))),
+              Scenario.from_xml(MAPS / "letMeOut.xml", utt_version=2)):
+        path = tmp_path / "m.xml"
+        path.write_text(s.to_xml())
+        back = Scenario.from_xml(path, utt_version=s.utt_version)
+        assert (back.units, back.walls, back.width, back.height) == (s.units, s.walls, s.width, s.height)
+    default = Scenario.default()
+    path.write_text(default.to_xml())
+    back = Scenario.from_xml(path)
+    assert (back.unit_ids(), back.unit_hp()) == (default.unit_ids(), default.unit_hp())
+
+
+def test_old_map_format_is_refused_with_the_reason(tmp_path):
+    p = tmp_path / "old.xml"
+    p.write_text('<rts.PhysicalGameState width="2" height="1"><terrain>00</terrain><players/><units>'
+                 '<rts.units.Light ID="0" player="0" x="0" y="0" resources="0" hitpoints="4"/></units>'
+                 '</rts.PhysicalGameState>')
+    with pytest.raises(ScenarioError, match=r"unit 0 <rts.units.Light> has no type attribute \(an old map format"):
+        Scenario.from_xml(p)
+
+
 def _bad(units=None, **kw):
     d = {"width": 4, "height": 4, "units": units or [{"player": 0, "type": "Light", "x": 0, "y": 0}]}
     d.update(kw)

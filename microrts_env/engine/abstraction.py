@@ -6,8 +6,8 @@ deleted because its target died is re-inserted at the end. ``translate_actions``
 PlayerAction every cycle, and idle units without an order get NONE(10).
 
 Policies (``layout.P_*``): ``rush`` = every idle Light/Heavy/Ranged attacks the closest enemy (Manhattan distance,
-first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for the same units
-(attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``focus`` = focus fire
+first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for every unit that
+can attack, Workers included (attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``focus`` = focus fire
 (every idle Light/Heavy/Ranged attacks the weakest enemy unit, closest on ties; buildings when no unit is left,
 not a MicroRTS script); ``external`` = abstract actions
 set by the caller (the env), then translated; ``raw`` = unit actions set by the caller.
@@ -254,17 +254,20 @@ def translate_actions(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt
 
 @kernel
 def scripted_orders(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, p: int, policy: int) -> None:
-    """Give abstract actions to player ``p``'s idle Light/Heavy/Ranged units as ``policy`` dictates."""
+    """Give abstract actions to player ``p``'s idle units as ``policy`` dictates: Light/Heavy/Ranged units under
+    rush and focus, every unit that can attack (Workers too) under hold."""
     if policy != P_RUSH and policy != P_HOLD and policy != P_FOCUS:
         return
     for u in range(glob[G_N]):
         if units[u, U_ALIVE] == 0 or units[u, U_PLAYER] != p or units[u, U_A_TYPE] != A_IDLE:
             continue
         t = units[u, U_TYPE]
-        if utt[t, T_CAN_ATTACK] == 0 or utt[t, T_CAN_HARVEST] == 1:
+        if utt[t, T_CAN_ATTACK] == 0:
             continue
-        if policy == P_HOLD:
+        if policy == P_HOLD:  # Idle for every unit that can attack, Workers included
             set_abstract_action(units, glob, u, AA_IDLE, -1, 0)
+            continue
+        if utt[t, T_CAN_HARVEST] == 1:  # rush and focus: Light, Heavy and Ranged only (LightRush's melee units)
             continue
         v = -1
         if policy == P_FOCUS:

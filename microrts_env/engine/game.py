@@ -63,19 +63,21 @@ class Game:
         p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``external`` (abstract actions set by the caller, then
             translated by the abstraction layer) or ``raw`` (unit actions set with :meth:`set_actions`).
         max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1).
-        seed: seed of the engine's PRNG (v3 damage, CANCEL_RANDOM; see ``microrts_env.engine.prng``); ``None`` for fresh
-            entropy.
+        seed: seed of the engine's generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.
         pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
         fog: partial observability for player 0's targeting and features (see ``GameState.from_scenario``).
+        rng: the engine's generator: ``fast`` (xoshiro128**, ``microrts_env.engine.prng``; the default) or ``java``
+            (MicroRTS's own draws from ``java.util.Random(seed)`` and ``java.util.Random(seed + 1)``, the games of
+            the Java engine seeded by the convention of the reference traces; ``microrts_env.engine.jrandom``).
     """
 
     def __init__(self, scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: int = 3000,
-                 seed: int | None = None, pathfinder: str = "astar", fog: bool = False) -> None:
+                 seed: int | None = None, pathfinder: str = "astar", fog: bool = False, rng: str = "fast") -> None:
         if not isinstance(max_cycles, int) or max_cycles < 0:
             raise ValueError(f"max_cycles must be a non-negative integer, got {max_cycles!r}")
         self.policies = (policy_id(p0), policy_id(p1))
         self.max_cycles = max_cycles
-        self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder, fog=fog)
+        self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder, fog=fog, rng=rng)
         self.over = False
 
     def reset(self, seed: int | None = None) -> "Game":

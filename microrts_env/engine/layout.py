@@ -87,7 +87,9 @@ G_ILLEGAL = 28  # orders replaced by issueSafe because they were not executable
 G_FOG = 30  # 1: player 0's queries (targets, features) see only enemies within its units' sight radii
 G_RNG = 31  # [31, 35): the engine's xoshiro128** words (microrts_env.engine.prng): v3 damage, CANCEL_RANDOM
 G_N_MOVES = 35  # moves executed by the last cycle (with G_N_EVENTS, its attacks: 0 and 0 = it changed no unit)
-G_FIELDS = 36
+G_RNG_KIND = 36  # the engine's generator: RNG_FAST (the G_RNG words) or RNG_JAVA (the G_JAVA_RNG states)
+G_JAVA_RNG = 37  # [37, 39): java.util.Random states of UnitAction.r and GameState.r (microrts_env.engine.jrandom)
+G_FIELDS = 39
 
 # ---- PlayerAction entries ---------------------------------------------------------------------------------------
 PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)
@@ -102,5 +104,7 @@ P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL, P_RAW, P_FOCUS = 0, 1, 2, 3, 4, 5
 POLICY_NAMES = ("rush", "hold", "idle", "external", "raw", "focus")
 SCRIPTED_POLICIES = ("rush", "hold", "idle", "focus")
 PF_ASTAR, PF_BFS = 0, 1
+RNG_FAST, RNG_JAVA = 0, 1
+RNG_NAMES = ("fast", "java")
 PF_NAMES = ("astar", "bfs")
 NONE_DURATION = 10  # AbstractionLayerAI / PassiveAI fillWithNones duration

@@ -10,15 +10,15 @@ from __future__ import annotations
 import numpy as np
 
 from .._jit import kernel, leaf_kernel
+from .jrandom import JR_CONFLICT, JR_DAMAGE, engine_randint
 from .layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_ATTACK, AA_MOVE_NEAR, AA_NONE, DX, DY, E_ATTACKER_ALIVE, E_BY,
                      E_DMG, E_HP_AFTER, E_HP_BEFORE, E_VICTIM, E_X, E_Y, G_ATTACKS, G_CANCEL_COUNTER, G_CANCELLED,
                      G_CONFLICT, G_DAMAGE, G_DAMAGE_RAW, G_DEAD_ATTACKS, G_FRIENDLY, G_H, G_HITS, G_ILLEGAL, G_KILLS,
-                     G_N, G_N_EVENTS, G_N_MOVES, G_PA_N, G_RNG, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER, GR_TERRAIN,
+                     G_N, G_N_EVENTS, G_N_MOVES, G_PA_N, G_SEQ, G_TIME, G_W, GR_OCC, GR_ORDER, GR_TERRAIN,
                      PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, R_CONFLICT, R_ILLEGAL, T_ATTACK_TIME, T_CAN_ATTACK,
                      T_CAN_MOVE, T_MAX_DMG, T_MIN_DMG, T_MOVE_TIME, T_RANGE, U_A_PARAM, U_A_SEQ, U_A_START, U_A_TYPE,
                      U_A_X, U_A_Y, U_AA_TARGET, U_AA_TYPE, U_ALIVE, U_HP, U_I_PARAM, U_I_REASON, U_I_TIME, U_I_TYPE,
                      U_I_X, U_I_Y, U_PLAYER, U_TYPE, U_X, U_Y)
-from .prng import integers
 
 
 @leaf_kernel
@@ -141,7 +141,7 @@ def issue(units: np.ndarray, glob: np.ndarray, utt: np.ndarray, u: int, atype: i
                 cancel_old = True
                 cancel_new = True
                 if policy == 2:
-                    if integers(glob, G_RNG, 2) == 0:
+                    if engine_randint(glob, JR_CONFLICT, 2) == 0:  # GameState.r.nextInt(2) under rng="java"
                         cancel_old = False
                     else:
                         cancel_new = False
@@ -218,7 +218,8 @@ def _kill(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, v: int) -> None
 def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: np.ndarray, events: np.ndarray,
                     u: int, x: int, y: int) -> None:
     """``UnitAction.execute`` for ATTACK_LOCATION (UnitAction.java:360-376): whoever stands in the target cell now
-    takes the damage (a miss if nobody); v3 draws ``min + U{0..max-min}`` from the engine's PRNG (``glob[G_RNG:]``)."""
+    takes the damage (a miss if nobody); v3 draws ``min + U{0..max-min}`` from the engine's generator
+    (``jrandom.engine_randint``)."""
     p = units[u, U_PLAYER]
     v = grid[GR_OCC, x + y * glob[G_W]]
     k = glob[G_N_EVENTS]
@@ -238,7 +239,7 @@ def _execute_attack(units: np.ndarray, grid: np.ndarray, glob: np.ndarray, utt: 
     hi = utt[t, T_MAX_DMG]
     dmg = lo
     if hi != lo:
-        dmg = lo + integers(glob, G_RNG, hi - lo + 1)
+        dmg = lo + engine_randint(glob, JR_DAMAGE, hi - lo + 1)  # UnitAction.r.nextInt under rng="java"
     before = units[v, U_HP]
     units[v, U_HP] = before - dmg
     events[k, E_HP_BEFORE] = before

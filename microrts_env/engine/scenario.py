@@ -199,7 +199,10 @@ class Scenario:
         walls = [(i % width, i // width) for i, c in enumerate(terrain) if c == "1"]
         units_el = root.find("units")
         specs = []
-        for el in [] if units_el is None else units_el:
+        for i, el in enumerate([] if units_el is None else units_el):
+            if el.get("type") is None:
+                raise ScenarioError(f"{path}: unit {i} <{el.tag}> has no type attribute (an old map format that "
+                                    f"MicroRTS's Unit.fromXML does not read; write <rts.units.Unit type=...>)")
             specs.append(UnitSpec(_int_attr(el, "player", path), el.get("type", "?"), _int_attr(el, "x", path),
                                   _int_attr(el, "y", path), _int_attr(el, "hitpoints", path),
                                   _int_attr(el, "ID", path)))
@@ -281,6 +284,19 @@ class Scenario:
         if self.map_file is not None:
             out["map_file"] = self.map_file
         return out
+
+    def to_xml(self) -> str:
+        """The layout as a MicroRTS ``PhysicalGameState`` XML map (plain terrain), read back by :meth:`from_xml` and
+        by MicroRTS's ``PhysicalGameState.load``. Every unit's ``ID`` and ``hitpoints`` are written; players' and
+        units' resources are 0 (a scenario has none: the combat engine never harvests or produces)."""
+        walls = set(self.walls)
+        terrain = "".join("1" if (x, y) in walls else "0" for y in range(self.height) for x in range(self.width))
+        players = "".join(f'<rts.Player ID="{p}" resources="0"></rts.Player>' for p in (0, 1))
+        units = "".join(f'<rts.units.Unit type="{u.type}" ID="{uid}" player="{u.player}" x="{u.x}" y="{u.y}" '
+                        f'resources="0" hitpoints="{hp}"></rts.units.Unit>'
+                        for u, uid, hp in zip(self.units, self.unit_ids(), self.unit_hp()))
+        return (f'<rts.PhysicalGameState width="{self.width}" height="{self.height}"><terrain>{terrain}</terrain>'
+                f"<players>{players}</players><units>{units}</units></rts.PhysicalGameState>\n")
 
     def jittered(self, rng: "np.random.Generator", radius: int = 2) -> "Scenario":
         """The same units, each moved (in unit-list order) to a random free cell within Chebyshev distance

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import layout as L
+from .jrandom import N_STREAMS, stream_states
 from .prng import N_WORDS, seed_words
 from .scenario import Scenario
 from .utt import type_id, unit_type_table
@@ -17,8 +18,9 @@ class GameState:
     """All mutable state of one game (MicroRTS ``GameState`` + ``PhysicalGameState``) as numpy arrays.
 
     ``units[i]`` is the i-th unit of the unit list (scenario order); ``grid[GR_*]`` are per-cell planes;
-    ``glob[G_*]`` the scalars (``glob[G_RNG:G_RNG+4]`` the seeded PRNG of v3 damage and CANCEL_RANDOM); ``utt`` the
-    unit-type table; ``pa`` the current PlayerActions; ``events`` the attacks executed by the last cycle.
+    ``glob[G_*]`` the scalars (the generator of v3 damage and CANCEL_RANDOM: ``glob[G_RNG_KIND]`` says which,
+    ``glob[G_RNG:G_RNG+4]`` the fast one's words, ``glob[G_JAVA_RNG:G_JAVA_RNG+2]`` the java one's states); ``utt``
+    the unit-type table; ``pa`` the current PlayerActions; ``events`` the attacks executed by the last cycle.
     """
 
     scenario: Scenario
@@ -46,16 +48,29 @@ class GameState:
         self.seed(seed)
 
     def seed(self, seed: int | None) -> None:
-        """Seed the engine's PRNG (``microrts_env.engine.prng.seed_words``; ``None``: fresh OS entropy)."""
-        self.glob[L.G_RNG:L.G_RNG + N_WORDS] = seed_words(seed)
+        """Seed the engine's generator (``None``: fresh OS entropy): the fast one with
+        ``microrts_env.engine.prng.seed_words(seed)``, the java one as MicroRTS's ``UnitAction.r = new Random(seed)``
+        and ``GameState.r = new Random(seed + 1)`` (``seed`` a Java long)."""
+        if self.glob[L.G_RNG_KIND] == L.RNG_JAVA:
+            self.glob[L.G_JAVA_RNG:L.G_JAVA_RNG + N_STREAMS] = stream_states(seed)
+        else:
+            self.glob[L.G_RNG:L.G_RNG + N_WORDS] = seed_words(seed)
+
+    @property
+    def rng(self) -> str:
+        """The engine's generator: ``"fast"`` or ``"java"``."""
+        return L.RNG_NAMES[int(self.glob[L.G_RNG_KIND])]
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar",
-                      fog: bool = False) -> "GameState":
-        """A fresh state at time 0. ``seed`` seeds the engine's PRNG; ``fog`` limits player
+                      fog: bool = False, rng: str = "fast") -> "GameState":
+        """A fresh state at time 0. ``seed`` seeds the engine's generator ``rng``: ``"fast"`` (xoshiro128**, the
+        default) or ``"java"`` (MicroRTS's ``java.util.Random`` draws, see :meth:`seed`); ``fog`` limits player
         0's targeting and features to the enemies its units can see (partial observability)."""
         if pathfinder not in L.PF_NAMES:
             raise ValueError(f"unknown pathfinder {pathfinder!r}; expected one of {L.PF_NAMES}")
+        if rng not in L.RNG_NAMES:
+            raise ValueError(f"unknown generator rng={rng!r}; expected one of {L.RNG_NAMES}")
         w, h, n = scenario.width, scenario.height, len(scenario.units)
         units = np.zeros((n, L.U_FIELDS), dtype=np.int32)
         # columns: the cells, then each stamp plane's current stamp (at index w*h); room for A*'s f up to w*h+w+h
@@ -81,6 +96,7 @@ class GameState:
         glob[L.G_CONFLICT] = scenario.conflict
         glob[L.G_PF] = L.PF_NAMES.index(pathfinder)
         glob[L.G_FOG] = 1 if fog else 0
+        glob[L.G_RNG_KIND] = L.RNG_NAMES.index(rng)
         utt = np.array(unit_type_table(scenario.utt_version))
         pa = np.zeros((2, n, L.PA_FIELDS), dtype=np.int32)
         # at most one attack per unit completes in a cycle

@@ -3,10 +3,11 @@
 Usage::
 
     python -m microrts_env.trace SCENARIO [--p0 POLICY] [--p1 POLICY] [--max-cycles N] [--utt V]
-                                 [--seed S] [--pf astar|bfs] [--out FILE] [--html PAGE] [--as-is]
+                                 [--seed S] [--rng fast|java] [--pf astar|bfs] [--out FILE] [--html PAGE] [--as-is]
 
 SCENARIO is a scenario JSON, a MicroRTS XML map, a reference trace (its header supplies ``p0``, ``p1``,
-``max_cycles``, ``utt``, ``pf``, ``seed`` unless given), or ``default`` (the paper scenario). ``--html`` writes
+``max_cycles``, ``utt``, ``pf``, ``seed`` unless given, and ``rng``: ``java`` when its seed is >= 0, the convention of
+the Java reference traces, unless the header says ``"rng": "fast"``), or ``default`` (the paper scenario). ``--html`` writes
 the game as an interactive replay page (:mod:`microrts_env.trace.page`); ``--as-is`` shows a trace file's own
 lines instead of re-playing its header (for a trace whose policies this engine does not have).
 """
@@ -44,7 +45,8 @@ def _action_fields(atype: int, param: int, x: int, y: int) -> dict[str, Any]:
 
 class TraceWriter:
     """Turns a :class:`Game` into trace lines. ``abstraction`` says whether each player's controller is an
-    AbstractionLayerAI (then units carry ``aa``/``tgt``), as rush, hold and external controllers are."""
+    AbstractionLayerAI (then its units carry ``aa``/``tgt``), as rush, hold and external controllers are; neutral
+    units (Resources) always carry ``"aa": null``."""
 
     def __init__(self, game: Game, header: dict[str, Any]) -> None:
         self.game = game
@@ -74,7 +76,9 @@ class TraceWriter:
         if not final and u[L.U_I_TIME] == s.time:
             d["intent"] = _action_fields(int(u[L.U_I_TYPE]), int(u[L.U_I_PARAM]), int(u[L.U_I_X]), int(u[L.U_I_Y]))
             d["replaced"] = L.REPLACED_NAMES[u[L.U_I_REASON]]
-        if u[L.U_PLAYER] >= 0 and self.abstraction[u[L.U_PLAYER]]:
+        if u[L.U_PLAYER] < 0:
+            d["aa"] = None
+        elif self.abstraction[u[L.U_PLAYER]]:
             aa = int(u[L.U_AA_TYPE])
             d["aa"] = L.AA_NAMES[aa]
             if aa in (L.AA_ATTACK, L.AA_MOVE_NEAR):
@@ -135,11 +139,15 @@ class TraceWriter:
                 "intents_replaced_other": s.tally(L.G_ILLEGAL)}
 
 
-def trace_header(scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int, seed: int | None) -> dict:
-    """The ``{"scenario": ...}`` header object of TRACE_FORMAT.md."""
+def trace_header(scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int, seed: int | None,
+                 rng: str = "fast") -> dict:
+    """The ``{"scenario": ...}`` header object of TRACE_FORMAT.md. A seed there means MicroRTS's seeded
+    ``java.util.Random`` draws; a seeded game of the fast generator says so with ``"rng": "fast"``."""
     h: dict[str, Any] = {"w": scenario.width, "h": scenario.height, "utt": scenario.utt_version,
                          "conflict": scenario.conflict, "p0": p0, "p1": p1, "pf": pf, "max_cycles": max_cycles,
                          "seed": -1 if seed is None else seed}
+    if seed is not None and rng == "fast":
+        h["rng"] = rng
     if scenario.map_file is not None:
         h["map"] = scenario.map_file
     h["units"] = [{"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp}
@@ -150,10 +158,11 @@ def trace_header(scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int,
 
 
 def record(scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: int = 3000,
-           seed: int | None = None, pathfinder: str = "astar") -> Iterator[dict[str, Any]]:
-    """Play a game and yield its trace objects: header, one line per cycle, the final line, the summary."""
-    game = Game(scenario, p0, p1, max_cycles, seed, pathfinder)
-    writer = TraceWriter(game, trace_header(scenario, p0, p1, pathfinder, max_cycles, seed))
+           seed: int | None = None, pathfinder: str = "astar", rng: str = "fast") -> Iterator[dict[str, Any]]:
+    """Play a game and yield its trace objects: header, one line per cycle, the final line, the summary.
+    ``rng`` is the engine's generator (``Game``'s): ``java`` plays the seeded games of the Java engine."""
+    game = Game(scenario, p0, p1, max_cycles, seed, pathfinder, rng=rng)
+    writer = TraceWriter(game, trace_header(scenario, p0, p1, pathfinder, max_cycles, seed, rng))
     yield writer.header
     while not game.done:
         game.give_orders()
@@ -199,6 +208,8 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-cycles", type=int, help="cycle cap (default 3000)")
     ap.add_argument("--utt", type=int, choices=(1, 2, 3), help="unit-type table version")
     ap.add_argument("--seed", type=int, help="engine seed (v3 damage, CANCEL_RANDOM); -1 for none")
+    ap.add_argument("--rng", choices=L.RNG_NAMES, help="the engine's generator: fast (default) or java "
+                    "(MicroRTS's java.util.Random draws; the default for a trace whose header has a seed >= 0)")
     ap.add_argument("--pf", choices=L.PF_NAMES, help="pathfinder (default astar)")
     ap.add_argument("--out", help="output file (default stdout, unless --html is given)")
     ap.add_argument("--html", help="write an interactive replay page (one self-contained HTML file) here")
@@ -210,7 +221,8 @@ def main(argv: list[str] | None = None) -> int:
             ap.error("--as-is needs a .jsonl trace as SCENARIO and --html")
         _write_page(args.html, _read_trace(args.scenario, ap), Path(args.scenario).name, ap)
         return 0
-    defaults: dict[str, Any] = {"p0": "rush", "p1": "rush", "max_cycles": 3000, "seed": -1, "pf": "astar"}
+    defaults: dict[str, Any] = {"p0": "rush", "p1": "rush", "max_cycles": 3000, "seed": -1, "pf": "astar",
+                                "rng": "fast"}
     try:
         if args.scenario == "default":
             scenario = Scenario.default()
@@ -219,6 +231,8 @@ def main(argv: list[str] | None = None) -> int:
             if args.scenario.endswith(".jsonl"):
                 header = read_trace_header(args.scenario)
                 defaults.update({k: header[k] for k in defaults if k in header})
+                if "rng" not in header and isinstance(header.get("seed"), int) and header["seed"] >= 0:
+                    defaults["rng"] = "java"  # the reference traces' convention (TRACE_FORMAT.md)
         if args.utt is not None:
             scenario = scenario.with_utt(args.utt)
     except (ScenarioError, OSError) as e:
@@ -227,7 +241,10 @@ def main(argv: list[str] | None = None) -> int:
     if opts["max_cycles"] < 0:
         ap.error(f"--max-cycles must be >= 0, got {opts['max_cycles']}")
     seed = None if opts["seed"] == -1 else opts["seed"]
-    lines: Iterable[dict[str, Any]] = record(scenario, opts["p0"], opts["p1"], opts["max_cycles"], seed, opts["pf"])
+    if opts["rng"] not in L.RNG_NAMES:
+        ap.error(f"unknown generator rng={opts['rng']!r} in the trace header; expected one of {L.RNG_NAMES}")
+    lines: Iterable[dict[str, Any]] = record(scenario, opts["p0"], opts["p1"], opts["max_cycles"], seed, opts["pf"],
+                                             opts["rng"])
     if args.html:
         lines = list(lines)
         _write_page(args.html, lines, f"{args.scenario}: {opts['p0']} vs {opts['p1']}", ap)

@@ -1,0 +1,95 @@
+"""``java.util.Random`` exactly, as kernels over a state slot of an int64 array, and the engine's choice of generator.
+
+MicroRTS draws its randomness from two static ``java.util.Random`` objects (RULES.md sections 4.2 and 5.2):
+``UnitAction.r`` for v3 damage (``min + r.nextInt(max - min + 1)`` per attack that hits) and ``GameState.r`` for
+CANCEL_RANDOM conflicts (``r.nextInt(2) == 0`` cancels the new order, else the old one). With the engine's
+generator set to ``java`` (``glob[G_RNG_KIND] == RNG_JAVA``), the two 48-bit states live in
+``glob[G_JAVA_RNG + JR_DAMAGE]`` and ``glob[G_JAVA_RNG + JR_CONFLICT]`` and are seeded by the harness convention of
+TRACE_FORMAT.md: seed ``S`` gives ``new Random(S)`` and ``new Random(S + 1)``. The default ``fast`` generator
+(xoshiro128**, :mod:`microrts_env.engine.prng`) is unchanged.
+
+The generator is the 48-bit linear congruential one of the ``java.util.Random`` specification:
+``seed = (seed * 0x5DEECE66D + 0xB) mod 2**48``, ``next(bits)`` = the top ``bits`` of the new seed. The
+multiplication is split in 24-bit halves so that every intermediate value stays below 2**60: the same source gives
+the same numbers interpreted (Python integers) and compiled (int64, no overflow).
+"""
+
+from __future__ import annotations
+
+import secrets
+
+import numpy as np
+
+from .._jit import leaf_kernel
+from .layout import G_JAVA_RNG, G_RNG, G_RNG_KIND, RNG_JAVA
+from .prng import integers
+
+MULTIPLIER = 0x5DEECE66D
+ADDEND = 0xB
+MASK = (1 << 48) - 1
+_LOW24 = (1 << 24) - 1
+JR_DAMAGE = 0  # UnitAction.r
+JR_CONFLICT = 1  # GameState.r
+N_STREAMS = 2
+_LONG_MIN, _LONG_MAX = -(1 << 63), (1 << 63) - 1
+
+
+def initial_state(seed: int) -> int:
+    """The 48-bit state of ``new java.util.Random(seed)`` (``seed`` a Java long): ``(seed ^ 0x5DEECE66D) mod 2**48``."""
+    return (int(seed) ^ MULTIPLIER) & MASK
+
+
+def java_long(value: int) -> int:
+    """``value`` wrapped to a Java long (two's complement, 64 bits), as Java's ``long`` arithmetic does."""
+    return (int(value) - _LONG_MIN) % (1 << 64) + _LONG_MIN
+
+
+def stream_states(seed: int | None) -> np.ndarray:
+    """int64[2]: the states of ``UnitAction.r = new Random(S)`` and ``GameState.r = new Random(S + 1)`` for seed
+    ``S`` (a Java long), or of two fresh seeds from OS entropy for ``None``."""
+    if seed is None:
+        seed = java_long(secrets.randbits(64))
+    elif isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+        raise ValueError(f"the java generator takes an integer seed (a Java long), got {seed!r}")
+    elif not _LONG_MIN <= int(seed) <= _LONG_MAX:
+        raise ValueError(f"the java generator's seed must be a Java long in [-2**63, 2**63), got {seed}")
+    seed = int(seed)
+    return np.array([initial_state(seed), initial_state(java_long(seed + 1))], dtype=np.int64)
+
+
+@leaf_kernel
+def next_bits(s: np.ndarray, o: int, bits: int) -> int:
+    """``Random.next(bits)`` (1 <= bits <= 31) of the generator whose state is ``s[o]`` (advanced in place): the
+    top ``bits`` bits of the new 48-bit state, a non-negative int below 2**bits."""
+    x = s[o]
+    x = ((x & _LOW24) * MULTIPLIER + ((((x >> 24) * MULTIPLIER) & _LOW24) << 24) + ADDEND) & MASK
+    s[o] = x
+    return x >> (48 - bits)
+
+
+@leaf_kernel
+def next_int(s: np.ndarray, o: int, bound: int) -> int:
+    """``Random.nextInt(bound)`` (``bound >= 1``): ``(bound * next(31)) >> 31`` for a power of two, otherwise
+    ``next(31) % bound`` with Java's rejection of the top partial range (``u - r + (bound - 1)`` overflowing a
+    Java int, i.e. reaching 2**31, draws again)."""
+    bound = int(bound)  # interpreted, a numpy int32 ``bound`` would make the arithmetic below int32
+    r = next_bits(s, o, 31)
+    m = bound - 1
+    if bound & m == 0:
+        return (bound * r) >> 31
+    u = r
+    r = u % bound
+    while u - r + m >= 1 << 31:
+        u = next_bits(s, o, 31)
+        r = u % bound
+    return r
+
+
+@leaf_kernel
+def engine_randint(glob: np.ndarray, stream: int, n: int) -> int:
+    """A uniform integer in ``[0, n)`` for the engine's draw site ``stream`` (``JR_DAMAGE`` or ``JR_CONFLICT``):
+    ``nextInt(n)`` of that stream's ``java.util.Random`` under the java generator, else the next draw of the
+    shared fast generator (``glob[G_RNG:G_RNG+4]``)."""
+    if glob[G_RNG_KIND] == RNG_JAVA:
+        return next_int(glob, G_JAVA_RNG + stream, n)
+    return integers(glob, G_RNG, n)
