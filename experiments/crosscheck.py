@@ -7,9 +7,10 @@ directory), which writes the same trace format (TRACE_FORMAT.md) from the real c
 equal line for line. Games: the shipped maps of ``--maps`` (MicroRTS's ``maps/``) of at most 32x32 cells that
 :meth:`Scenario.from_xml` accepts (all, or ``--sample K`` of them drawn at random), then ``--random`` random scenarios
 (Workers, Lights, Heavies, Ranged, Bases, Barracks and Resources on walled maps, 100-600 cycles). Game ``k`` takes the
-``k``-th policy pair of rush / hold / idle and the ``k``-th of v1, v2, v3, v1 + CANCEL_RANDOM, v3 + CANCEL_RANDOM,
-v2 + CANCEL_ALTERNATING, A* or (one in four) BFS; a v3 or CANCEL_RANDOM game gets a seed from ``--seed`` (the
-harness convention of TRACE_FORMAT.md). ``--all`` plays every shipped map under every policy pair and table instead.
+``(k0 + k)``-th policy pair of rush / hold / idle and the ``(k0 + k)``-th of v1, v2, v3, v1 + CANCEL_RANDOM,
+v3 + CANCEL_RANDOM, v2 + CANCEL_ALTERNATING (``k0`` drawn from ``--seed``), A* or (one in four) BFS; a v3 or
+CANCEL_RANDOM game gets a seed from ``--seed`` (the harness convention of TRACE_FORMAT.md). ``--all`` plays every
+shipped map under every policy pair and table instead.
 Prints one JSON line per game that differs and a closing line ``{"games", "identical", "maps", "refused": {map:
 reason}, "seed"}``; exits 1 if a game differs.
 """
@@ -194,6 +195,7 @@ def make_jobs(maps_dir: str | os.PathLike | None, n_maps: int | None, n_random: 
     all), then ``n_random`` random scenarios (written to ``work_dir``); also returns the number of shipped maps
     played and the refused ones."""
     rng = np.random.default_rng(seed)
+    k0 = int(rng.integers(len(POLICY_PAIRS) * len(TABLES)))  # where this run starts in the settings cycles
     jobs: list[Job] = []
     maps: list[tuple[Path, Scenario]] = []
     refused: dict[str, str] = {}
@@ -206,11 +208,11 @@ def make_jobs(maps_dir: str | os.PathLike | None, n_maps: int | None, n_random: 
             if all_settings:
                 jobs += every_setting(name, path, scenario, max_cycles, seed)
             else:
-                jobs.append(job(name, path, scenario, settings(len(jobs), rng), max_cycles))
+                jobs.append(job(name, path, scenario, settings(k0 + len(jobs), rng), max_cycles))
     for k in range(n_random):
         path = work_dir / f"random_{k}.xml"
         path.write_text(random_scenario(rng).to_xml())
-        jobs.append(job(path.stem, path, Scenario.from_xml(path), settings(len(jobs), rng),
+        jobs.append(job(path.stem, path, Scenario.from_xml(path), settings(k0 + len(jobs), rng),
                         int(rng.integers(100, 600))))
     return jobs, len(maps), refused
 
