@@ -45,8 +45,9 @@ RANDOM_TYPES = ("Worker", "Light", "Heavy", "Ranged", "Base", "Barracks")
 
 @dataclasses.dataclass(frozen=True)
 class Job:
-    """One game of the cross-check: ``scenario`` (read from the XML map ``map_path``, which the Java side loads too),
-    the two policies, pathfinder, cycle cap and seed (-1: none)."""
+    """One game of the cross-check: ``scenario`` (the layout of the XML map ``map_path``, which the Java side loads;
+    its ``map_file``, if any, is the trace header's ``map``), the two policies, pathfinder, cycle cap and seed (-1:
+    none)."""
 
     name: str
     map_path: Path
@@ -60,9 +61,10 @@ class Job:
     def java_args(self, out: Path) -> list[str]:
         """The harness's command-line arguments for this game, writing its trace to ``out``."""
         s = self.scenario
-        return [str(self.map_path), "--utt", str(s.utt_version), "--conflict", str(s.conflict), "--p0", self.p0,
+        args = [str(self.map_path), "--utt", str(s.utt_version), "--conflict", str(s.conflict), "--p0", self.p0,
                 "--p1", self.p1, "--pf", self.pf, "--max-cycles", str(self.max_cycles), "--seed", str(self.seed),
-                "--map-name", str(s.map_file), "--out", str(out)]
+                "--out", str(out)]
+        return args if s.map_file is None else [*args, "--map-name", s.map_file]
 
     def our_trace(self) -> Iterator[dict[str, Any]]:
         """This engine's trace of the game (seeded games with MicroRTS's java.util.Random draws)."""

@@ -244,7 +244,9 @@ public class MicroRTSTrace {
                 b.append(",\"aa\":null");
             } else {
                 b.append(",\"aa\":\"").append(aa.getClass().getSimpleName()).append('"');
-                if (aa instanceof Attack) b.append(",\"tgt\":").append(((Unit) getField(aa, Attack.class, "target")).getID());
+                if (aa instanceof Attack) {
+                    b.append(",\"tgt\":").append(((Unit) getField(aa, Attack.class, "target")).getID());
+                }
             }
         }
         return b.append('}').toString();

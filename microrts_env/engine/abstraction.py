@@ -7,10 +7,10 @@ PlayerAction every cycle, and idle units without an order get NONE(10).
 
 Policies (``layout.P_*``): ``rush`` = every idle Light/Heavy/Ranged attacks the closest enemy (Manhattan distance,
 first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for every unit that
-can attack, Workers included (attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``focus`` = focus fire
-(every idle Light/Heavy/Ranged attacks the weakest enemy unit, closest on ties; buildings when no unit is left,
-not a MicroRTS script); ``external`` = abstract actions
-set by the caller (the env), then translated; ``raw`` = unit actions set by the caller.
+can attack, Workers included (attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits);
+``focus`` = focus fire (every idle Light/Heavy/Ranged attacks the weakest enemy unit, closest on ties; buildings when
+no unit is left, not a MicroRTS script); ``external`` = abstract actions set by the caller (the env), then
+translated; ``raw`` = unit actions set by the caller.
 """
 
 from __future__ import annotations

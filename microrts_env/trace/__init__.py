@@ -7,9 +7,9 @@ Usage::
 
 SCENARIO is a scenario JSON, a MicroRTS XML map, a reference trace (its header supplies ``p0``, ``p1``,
 ``max_cycles``, ``utt``, ``pf``, ``seed`` unless given, and ``rng``: ``java`` when its seed is >= 0, the convention of
-the Java reference traces, unless the header says ``"rng": "fast"``), or ``default`` (the paper scenario). ``--html`` writes
-the game as an interactive replay page (:mod:`microrts_env.trace.page`); ``--as-is`` shows a trace file's own
-lines instead of re-playing its header (for a trace whose policies this engine does not have).
+the Java reference traces, unless the header says ``"rng": "fast"``), or ``default`` (the paper scenario).
+``--html`` writes the game as an interactive replay page (:mod:`microrts_env.trace.page`); ``--as-is`` shows a trace
+file's own lines instead of re-playing its header (for a trace whose policies this engine does not have).
 """
 
 from __future__ import annotations
