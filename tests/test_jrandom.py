@@ -14,7 +14,8 @@ from conftest import advance, raw_game, tiny
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from microrts_env import Game, _jit
+import microrts_env
+from microrts_env import EpisodeSpec, Game, Scenario, SpecError, _jit
 from microrts_env.engine import layout as L
 from microrts_env.engine.jrandom import initial_state, java_long, next_int, stream_states
 from microrts_env.engine.state import GameState
@@ -176,3 +177,21 @@ def test_v3_damage_draws_unit_action_r():
         game.cycle()
         hp.append(int(game.state.units[1, L.U_HP]))
     assert (hp[4], hp[9], hp[14], game.state.time, game.winner()) == (5, 3, -1, 15, 0)
+
+
+def test_the_episode_spec_chooses_the_generator():
+    """``EpisodeSpec.rng`` (default ``fast``) reaches the env's game; a java episode is seeded by the harness
+    convention with the engine seed its trace header records (and the header needs no ``rng`` key for it)."""
+    assert EpisodeSpec().rng == "fast"
+    with pytest.raises(SpecError, match="unknown rng 'numpy'") as e:
+        EpisodeSpec(rng="numpy")
+    assert e.value.field == "rng"
+    env = microrts_env.parallel_env(scenario=Scenario.default().with_utt(3), rng="java", record_trace=True)
+    env.reset(seed=3)
+    header = env.trace_lines()[0]["scenario"]
+    glob = env.game.state.glob
+    assert env.game.state.rng == "java" and "rng" not in header
+    assert list(glob[L.G_JAVA_RNG:L.G_JAVA_RNG + 2]) == list(stream_states(header["seed"]))
+    fast = microrts_env.parallel_env(record_trace=True)
+    fast.reset(seed=3)
+    assert fast.game.state.rng == "fast" and fast.trace_lines()[0]["scenario"]["rng"] == "fast"
