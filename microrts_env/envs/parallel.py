@@ -124,7 +124,8 @@ class TacticalParallelEnv(ParallelEnv):
     ``partial_obs`` (False: Blue sees, targets and observes only enemies within its units' sight radii, as MicroRTS
     partial observability; the scripted Red team and the reward terms keep the full state), ``reward_weights`` (a
     partial dict of component weights), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``obs_type``
-    (``"vector"`` / ``"grid"``), ``pathfinder`` (``"astar"`` / ``"bfs"``); or all of them at once as
+    (``"vector"`` / ``"grid"``), ``pathfinder`` (``"astar"`` / ``"bfs"``), ``rng`` (``"fast"`` / ``"java"``: the
+    engine's generator, ``"java"`` for MicroRTS's own seeded draws); or all of them at once as
     ``episode_spec`` (an ``EpisodeSpec``, instead of those keywords). How the episode is
     presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset and step, ``"ansi"``,
     ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a TRACE_FORMAT.md trace
@@ -144,20 +145,20 @@ class TacticalParallelEnv(ParallelEnv):
                  obs_type: str = EpisodeSpec.obs_type, random_start: bool = EpisodeSpec.random_start,
                  start_jitter: int = EpisodeSpec.start_jitter, pathfinder: str = EpisodeSpec.pathfinder,
                  record_trace: bool = False, partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False,
-                 black_death: bool = False, utt: int = EpisodeSpec.utt,
+                 black_death: bool = False, utt: int = EpisodeSpec.utt, rng: str = EpisodeSpec.rng,
                  episode_spec: EpisodeSpec | None = None) -> None:
         if episode_spec is None:
             episode_spec = EpisodeSpec(scenario=scenario, opponent=opponent, max_cycles=max_cycles, utt=utt,
                                        random_start=random_start, start_jitter=start_jitter, partial_obs=partial_obs,
                                        reward_weights=reward_weights, action_mode=action_mode, obs_type=obs_type,
-                                       pathfinder=pathfinder)
+                                       pathfinder=pathfinder, rng=rng)
         elif not isinstance(episode_spec, EpisodeSpec):
             raise TypeError(f"episode_spec must be an EpisodeSpec, got {type(episode_spec).__name__}")
         else:
             given = {"scenario": scenario, "opponent": opponent, "max_cycles": max_cycles, "utt": utt,
                      "random_start": random_start, "start_jitter": start_jitter, "partial_obs": partial_obs,
                      "reward_weights": reward_weights, "action_mode": action_mode, "obs_type": obs_type,
-                     "pathfinder": pathfinder}
+                     "pathfinder": pathfinder, "rng": rng}
             unset = {"scenario": None, "reward_weights": None}
             clash = [k for k, v in given.items() if v != unset.get(k, getattr(EpisodeSpec, k, None))]
             if clash:
@@ -175,7 +176,7 @@ class TacticalParallelEnv(ParallelEnv):
         self._opponent = spec.opponent if spec.scripted else "external"
         self._weights = spec.weights
         self.game = Game(self.scenario, "external" if spec.action_mode == "tactical" else "raw", self._opponent,
-                         self.max_cycles, None, spec.pathfinder, spec.partial_obs)
+                         self.max_cycles, None, spec.pathfinder, spec.partial_obs, spec.rng)
         units = self.game.state.units
         self._agent_unit = spec.agents()
         self.possible_agents = list(self._agent_unit)
@@ -233,7 +234,7 @@ class TacticalParallelEnv(ParallelEnv):
         if self.random_start:
             scenario = self.scenario.jittered(self._np_random, self.start_jitter)
             self.game = Game(scenario, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.max_cycles,
-                             engine_seed, self.pathfinder, self.partial_obs)
+                             engine_seed, self.pathfinder, self.partial_obs, self.episode_spec.rng)
         else:
             self.game.reset(engine_seed)
         self.agents = list(self.possible_agents)
@@ -242,7 +243,7 @@ class TacticalParallelEnv(ParallelEnv):
         if self.record_trace:
             s = self.game.state.scenario
             header = trace_header(s, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.pathfinder,
-                                  self.max_cycles, engine_seed)
+                                  self.max_cycles, engine_seed, self.episode_spec.rng)
             self._writer = TraceWriter(self.game, header)
             self._trace = [header]
         if self.render_mode == "human":

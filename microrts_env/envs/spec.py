@@ -72,6 +72,9 @@ class EpisodeSpec:
         action_mode: ``"tactical"`` (the paper's four actuators) or ``"primitive"`` (raw MicroRTS unit actions).
         obs_type: ``"vector"`` (the 30-float feature vector) or ``"grid"`` (board planes).
         pathfinder: ``"astar"`` (MicroRTS ``AStarPathFinding``) or ``"bfs"``.
+        rng: the engine's generator of v3 damage and CANCEL_RANDOM: ``"fast"`` (xoshiro128**) or ``"java"``
+            (MicroRTS's own ``java.util.Random`` draws, seeded ``new Random(S)`` / ``new Random(S + 1)`` with the
+            episode's engine seed ``S``: the Java engine's game for that seed).
 
     Invalid values raise :class:`SpecError` naming the field; a bad scenario raises ``ScenarioError``.
     """
@@ -87,6 +90,7 @@ class EpisodeSpec:
     action_mode: str = "tactical"
     obs_type: str = "vector"
     pathfinder: str = "astar"
+    rng: str = "fast"
 
     def __post_init__(self) -> None:
         set_ = functools.partial(object.__setattr__, self)
@@ -104,7 +108,8 @@ class EpisodeSpec:
                 raise SpecError(name, f"{name} must be a bool, got {getattr(self, name)!r}")
             set_(name, bool(getattr(self, name)))
         set_("reward_weights", MappingProxyType(_weights(self.reward_weights)))
-        for name, options in (("action_mode", ACTION_MODES), ("obs_type", OBS_TYPES), ("pathfinder", L.PF_NAMES)):
+        for name, options in (("action_mode", ACTION_MODES), ("obs_type", OBS_TYPES), ("pathfinder", L.PF_NAMES),
+                              ("rng", L.RNG_NAMES)):
             if getattr(self, name) not in options:
                 raise SpecError(name, f"unknown {name} {getattr(self, name)!r}; expected one of {', '.join(options)}")
         if not self.agents():
