@@ -40,8 +40,9 @@ class EnvConfig:
     with TOML-typed values: ``scenario`` (``default``, a shipped name such as ``walls``, or a path to a scenario JSON
     / XML map / trace), ``opponent`` (``rush``, ``hold``, ``idle``, ``focus``), ``max_cycles`` (the paper's cap,
     3000), ``utt`` (0 = the scenario's own table), ``random_start`` / ``start_jitter`` (start positions drawn per
-    episode), ``partial_obs`` (Blue sees only within its sight radii), ``reward_weights`` (Table 2 overrides).
-    Defaults and validation are the spec's."""
+    episode), ``partial_obs`` (Blue sees only within its sight radii), ``reward_weights`` (Table 2 overrides),
+    ``rng`` (the engine's generator of v3 damage and CANCEL_RANDOM: ``fast`` or MicroRTS's ``java``). Defaults and
+    validation are the spec's."""
 
     scenario: str = "default"
     opponent: str = _spec_default("opponent")
@@ -51,6 +52,7 @@ class EnvConfig:
     start_jitter: int = _spec_default("start_jitter")
     partial_obs: bool = _spec_default("partial_obs")
     reward_weights: dict = field(default_factory=dict)
+    rng: str = _spec_default("rng")
 
     @functools.cached_property
     def key(self) -> str:
@@ -71,7 +73,7 @@ class EnvConfig:
         try:
             return EpisodeSpec(scenario=self.scenario, opponent=self.opponent, max_cycles=self.max_cycles,
                                utt=self.utt, random_start=self.random_start, start_jitter=self.start_jitter,
-                               partial_obs=self.partial_obs, reward_weights=self.reward_weights)
+                               partial_obs=self.partial_obs, reward_weights=self.reward_weights, rng=self.rng)
         except SpecError as e:
             raise ConfigError(f"env.{e.field}: {e}") from None
         except ScenarioError as e:

@@ -22,12 +22,14 @@ from microrts_env import EpisodeSpec
 from microrts_env._jit import kernel, leaf_kernel, record
 from microrts_env.engine import layout as L
 from microrts_env.engine.game import give_orders, policy_id
+from microrts_env.engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER, N_STREAMS, stream_states
 from microrts_env.engine.prng import N_WORDS, seed_words, seed_words_kernel
 from microrts_env.engine.rules import cycle, next_event_time, winner
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
 from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
-from microrts_env.envs.rewards import COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards, unit_reward
+from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards,
+                                       unit_reward)
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA, GateConfig,
                    td_update_keys, tick, unit_context)
@@ -305,7 +307,8 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
 
 R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
 R_FIELDS = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order
-WORDS = 2 * N_WORDS  # an episode's PRNG words: the engine's, then the gate's
+J_WORDS = 2 * N_WORDS  # offset of the java generator's states in an episode's words
+WORDS = J_WORDS + N_STREAMS  # an episode's PRNG words: the engine's (fast), the gate's, the engine's (java)
 
 
 @kernel
@@ -318,8 +321,11 @@ def _copy_rows(src: np.ndarray, dst: np.ndarray) -> None:
 
 @leaf_kernel
 def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scratch: np.ndarray) -> None:
-    """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+8]`` (``values`` int64[2])."""
-    values[0] = engine_seed_kernel(seed, scratch)
+    """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+WORDS]`` (``values`` int64[2])."""
+    engine_seed = engine_seed_kernel(seed, scratch)  # in [0, 2**63 - 1): engine_seed + 1 is a Java long too
+    words[o + J_WORDS + JR_DAMAGE] = (engine_seed ^ MULTIPLIER) & MASK  # jrandom.stream_states(engine_seed)
+    words[o + J_WORDS + JR_CONFLICT] = ((engine_seed + 1) ^ MULTIPLIER) & MASK
+    values[0] = engine_seed
     seed_words_kernel(values, 1, words, o, scratch)
     values[0] = seed
     values[1] = 1
@@ -328,8 +334,8 @@ def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scr
 
 @kernel
 def episode_words_kernel(seeds: np.ndarray, words: np.ndarray, values: np.ndarray, scratch: np.ndarray) -> None:
-    """``words[8 k : 8 k + 8]`` = :func:`episode_words` of ``seeds[k]`` (each in [0, 2**63)) and its engine seed
-    (``words`` flat int64, ``values`` int64[2], ``scratch`` ``seedseq.new_scratch()``)."""
+    """``words[WORDS k : WORDS (k + 1)]`` = :func:`episode_words` of ``seeds[k]`` (each in [0, 2**63)) and its engine
+    seed (``words`` flat int64, ``values`` int64[2], ``scratch`` ``seedseq.new_scratch()``)."""
     for k in range(seeds.shape[0]):
         _episode_words(seeds[k], words, WORDS * k, values, scratch)
 
@@ -351,12 +357,12 @@ def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.nda
 def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, plan: Schedule,
                   q0: np.ndarray, q: np.ndarray, out: np.ndarray, w: Scratch) -> None:
     """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from ``s0``'s units, grid and glob
-    (copied into ``s``'s; they may be the same arrays) with the engine's PRNG words ``plan.words[8 k : 8 k + 4]``
-    and the gate's ``plan.words[8 k + 4 : 8 k + 8]``, derived here first when ``plan.episodes > 0``
-    (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes share a Q-table: the first of each
-    run starts from ``q0`` (episode 0 from whatever ``q`` holds if ``plan.keep_first``), the others continue the
-    table the one before ended with. Row k of ``out`` gets (f_base, total reward, length in cycles, winner, the
-    component sums in ``COMPONENT_NAMES`` order)."""
+    (copied into ``s``'s; they may be the same arrays) with the PRNG words ``plan.words[WORDS k : WORDS (k + 1)]``
+    (:func:`episode_words`: the engine's fast generator, the gate's, the engine's java generator), derived here
+    first when ``plan.episodes > 0`` (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes
+    share a Q-table: the first of each run starts from ``q0`` (episode 0 from whatever ``q`` holds if
+    ``plan.keep_first``), the others continue the table the one before ended with. Row k of ``out`` gets (f_base,
+    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order)."""
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
@@ -367,6 +373,9 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
         for j in range(N_WORDS):
             s.glob[L.G_RNG + j] = plan.words[WORDS * k + j]
             w.gate_rng[j] = plan.words[WORDS * k + N_WORDS + j]
+        if s.glob[L.G_RNG_KIND] == L.RNG_JAVA:
+            for j in range(N_STREAMS):
+                s.glob[L.G_JAVA_RNG + j] = plan.words[WORDS * k + J_WORDS + j]
         if k % plan.share == 0 and not (k == 0 and plan.keep_first):
             for row in range(q.shape[0]):
                 for a in range(q.shape[1]):
@@ -398,9 +407,10 @@ def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
 
 
 def episode_words(engine_seed: int, seed: int) -> np.ndarray:
-    """int64[8], the PRNG words of the episode an env reset with ``seed`` plays: ``seed_words(engine_seed)``
-    (:func:`episode_rng`'s engine seed), then the gate's ``seed_words([seed, 1])`` (``BTController.play``'s)."""
-    return np.concatenate([seed_words(engine_seed), seed_words([seed, 1])])
+    """int64[WORDS], the PRNG words of the episode an env reset with ``seed`` plays: ``seed_words(engine_seed)``
+    (:func:`episode_rng`'s engine seed; the fast generator), the gate's ``seed_words([seed, 1])``
+    (``BTController.play``'s), then ``jrandom.stream_states(engine_seed)`` (the java generator's)."""
+    return np.concatenate([seed_words(engine_seed), seed_words([seed, 1]), stream_states(engine_seed)])
 
 
 def _compiled_seeds(seeds: Sequence[int]) -> bool:
@@ -441,7 +451,8 @@ class FusedEvaluator:
             raise ValueError("the fused path plays the tactical actions a BT issues (action_mode='tactical')")
         self.spec = spec
         self.scenario = spec.game_scenario
-        self.state = GameState.from_scenario(self.scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs)
+        self.state = GameState.from_scenario(self.scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs,
+                                             rng=spec.rng)
         agents = np.array(list(spec.agents().values()), dtype=np.int64)
         self.setup = Setup(agents, np.array(spec.weights), policy_id(spec.opponent), spec.max_cycles)
         self.scratch = Scratch.new(len(self.scenario.units), len(agents))
@@ -496,7 +507,7 @@ class FusedEvaluator:
             np_random, engine_seed = episode_rng(seed)
             scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
             state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
-                                            fog=self.spec.partial_obs)
+                                            fog=self.spec.partial_obs, rng=self.spec.rng)
             one = Schedule(episode_words(engine_seed, seed), self._no_seeds, 0, 1,
                            plan.keep_first or k % plan.share != 0)
             arrays = tuple(state.arrays)

@@ -54,10 +54,11 @@ class BTController:
              decisions: Callable[[str, np.ndarray], None] | None = None,
              q0: np.ndarray | None = None) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
-        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.engine.prng.seed_words``). ``observer(env)`` is called after
-        the reset and every step; ``decisions(agent, rows)`` after every tick of the tree, with the tick's decision
-        log (``gate.tick``: one row per node visited and per gate judgement, ``gate.LOG_FIELDS`` columns). The
-        episode starts from the Q-table ``q0`` if given (:meth:`reset`); ``self.q`` holds the table it ended with."""
+        from a PRNG seeded with ``[seed, 1]`` (``microrts_env.engine.prng.seed_words``). ``observer(env)`` is called
+        after the reset and every step; ``decisions(agent, rows)`` after every tick of the tree, with the tick's
+        decision log (``gate.tick``: one row per node visited and per gate judgement, ``gate.LOG_FIELDS`` columns).
+        The episode starts from the Q-table ``q0`` if given (:meth:`reset`); ``self.q`` holds the table it ended
+        with."""
         self.reset(q0)
         rng = seed_words([seed, 1])
         w, h = env.scenario.width, env.scenario.height

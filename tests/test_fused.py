@@ -22,6 +22,8 @@ ENVS = {
               "max_cycles": 600},
     "weights": {"reward_weights": {"idle": -0.5, "kill": 2.0}, "max_cycles": 800},
     "walls-focus-fog": {"scenario": "walls", "opponent": "focus", "partial_obs": True, "max_cycles": 1500},
+    "java-v3-random-start": {"utt": 3, "rng": "java", "random_start": True, "max_cycles": 800},
+    "java-v3": {"utt": 3, "rng": "java", "max_cycles": 800},
 }
 
 

@@ -81,8 +81,8 @@ class TacticalParallelEnv(ParallelEnv):
 
     ## Observation Space
     ``Dict(observation=..., action_mask=Box(0, 1, (n_actions,), int8))``. ``obs_type="vector"`` (default):
-    ``Box((30,), float32)`` with the features ``observations.FEATURE_NAMES`` (own type one-hot, hp ratio, position / board
-    size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
+    ``Box((30,), float32)`` with the features ``observations.FEATURE_NAMES`` (own type one-hot, hp ratio, position /
+    board size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
     dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
     sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
     style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell; with
