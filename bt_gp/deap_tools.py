@@ -6,7 +6,8 @@ Registered: ``expr`` (ramped half-and-half), ``individual``, ``population``, ``m
 (``toolbox.evaluate(individual, seed=None) -> (F,)``, which also stores the full scores, and the seed that
 replays them, in ``individual.evaluation``, and with ``rl.inherit_q`` starts from and replaces
 ``individual.q_table``; without a seed every call plays fresh episodes, :func:`fresh_seed`),
-and ``compile`` (the BT string of an individual).
+``compile`` (the BT string of an individual) and ``clone`` (:meth:`ScoredTree.clone`, a deep copy that shares the
+immutable scores).
 """
 
 from __future__ import annotations
@@ -15,7 +16,9 @@ import multiprocessing
 import operator
 import os
 import random
+from typing import Sequence
 
+import numpy as np
 from deap import base, gp, tools
 
 from .config import Config
@@ -27,11 +30,22 @@ SHIFT_EPSILON = 1e-6  # the worst individual's shifted fitness
 
 def sel_sus_shifted(individuals: list, k: int) -> list:
     """SUS (``tools.selStochasticUniversalSampling``) on ``F - min F + 1e-6``, so negative fitness works."""
-    fitness_cls, _ = ensure_creator_classes()
-    low = min(ind.fitness.values[0] for ind in individuals)
-    for ind in individuals:
-        ind.shifted_fitness = fitness_cls((ind.fitness.values[0] - low + SHIFT_EPSILON,))
-    return tools.selStochasticUniversalSampling(individuals, k, fit_attr="shifted_fitness")
+    return [individuals[i] for i in sus_shifted([ind.fitness.values[0] for ind in individuals], k).tolist()]
+
+
+def sus_shifted(fits: Sequence[float], k: int) -> np.ndarray:
+    """The indices into ``fits`` that ``tools.selStochasticUniversalSampling`` picks (``k`` of them, for the same
+    ``random`` state: one ``random.uniform`` call) on the fitness shifted to ``fits - min(fits) + 1e-6``, computed
+    over arrays: a stable descending sort, and one cumulative sum searched by every pointer instead of DEAP's scan
+    from the first individual for each, with the same float operations in the same order."""
+    shifted = np.array(fits, dtype=np.float64) - min(fits) + SHIFT_EPSILON
+    order = np.argsort(-shifted, kind="stable")  # as sorted(..., reverse=True): ties keep their order
+    distance = sum(shifted.tolist()) / float(k)  # DEAP's sum, in the population's order
+    start = random.uniform(0, distance)
+    points = start + np.arange(k) * distance
+    ends = np.cumsum(shifted[order])  # DEAP's running sums
+    # the first individual whose running sum reaches each pointer (DEAP would fail past the last, by rounding)
+    return order[np.minimum(np.searchsorted(ends, points, side="left"), len(fits) - 1)]
 
 
 def fresh_seed() -> int:
@@ -51,6 +65,7 @@ def toolbox(config: Config | None = None) -> base.Toolbox:
     _, individual_cls = ensure_creator_classes()
     tb = base.Toolbox()
     tb.pset = pset
+    tb.register("clone", individual_cls.clone)
     tb.register("expr", gp.genHalfAndHalf, pset=pset, min_=config.init_min, max_=config.init_max)
     tb.register("individual", tools.initIterate, individual_cls, tb.expr)
     tb.register("population", tools.initRepeat, list, tb.individual)

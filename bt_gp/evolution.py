@@ -28,13 +28,15 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Callable
 
-from deap import algorithms, gp, tools
+import numpy as np
+from deap import algorithms, gp
 
 from .backends import WorkerCrashError, make_backend
 from .config import Config, ConfigError
+from .deap_tools import sus_shifted
 from .deap_tools import toolbox as make_toolbox
-from .fitness import derive_seed
 from .primitives import ensure_creator_classes
+from .seeds import derive_seed, derive_seeds
 
 CHECKPOINT_VERSION = 1
 LOG_KEYS = ("gen", "best_fitness", "mean_fitness", "std_fitness", "min_fitness", "best_f_base", "mean_f_base",
@@ -46,12 +48,14 @@ _INIT, _VARY = 0, 1  # stream tags for derive_seed
 @dataclass
 class RunResult:
     """The outcome of :func:`run`: the final population (individuals carry ``.evaluation``), the best individual
-    seen and its generation, and the log rows."""
+    seen and its generation, the log rows, and the wall seconds this call spent inside the backend's evaluation
+    calls (``evaluation_s``; the rest of its time went to variation, selection, statistics and logs)."""
 
     population: list
     best: Any
     best_gen: int
     rows: list[dict[str, Any]]
+    evaluation_s: float
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -64,14 +68,16 @@ def write_atomic(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
-def _row(gen: int, pop: list, evaluations: int, wall: float) -> dict[str, Any]:
-    fits = [ind.fitness.values[0] for ind in pop]
+def _row(gen: int, pop: list, fits: list[float], evaluations: int, wall: float) -> dict[str, Any]:
+    """The log row of generation ``gen``: population ``pop`` with fitness ``fits`` (Python's sums, in population
+    order, so that every figure is the same float on every run)."""
     n = len(pop)
     mean = sum(fits) / n
-    best = max(pop, key=lambda ind: ind.fitness.values[0])
+    b = _first_best(fits)
+    best = pop[b]
     ev = [ind.evaluation for ind in pop]
     heights = [ind.height for ind in pop]
-    return {"gen": gen, "best_fitness": best.fitness.values[0], "mean_fitness": mean,
+    return {"gen": gen, "best_fitness": fits[b], "mean_fitness": mean,
             "std_fitness": math.sqrt(sum((f - mean) ** 2 for f in fits) / n), "min_fitness": min(fits),
             "best_f_base": best.evaluation["f_base"], "mean_f_base": sum(e["f_base"] for e in ev) / n,
             "mean_total_reward": sum(e["total_reward"] for e in ev) / n,
@@ -81,6 +87,16 @@ def _row(gen: int, pop: list, evaluations: int, wall: float) -> dict[str, Any]:
             "mean_height": sum(heights) / n, "max_height": max(heights),
             "mean_length": sum(e["length"] for e in ev) / n, "best_wins": best.evaluation["wins"],
             "evaluations": evaluations, "wall_s": round(wall, 3), "best_tree": str(best)}
+
+
+def _first_best(fits: list[float]) -> int:
+    """The index of the first highest fitness (``max(pop, key=fitness)``'s individual)."""
+    return fits.index(max(fits))
+
+
+def _ranked(fits: list[float]) -> list[int]:
+    """Indices from the highest fitness down, ties in population order (``tools.selBest``'s order)."""
+    return np.argsort(-np.array(fits, dtype=np.float64), kind="stable").tolist()
 
 
 class _Logs:
@@ -118,9 +134,9 @@ def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet, q_table: lis
     return ind
 
 
-def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list | None) -> tuple[int, int]:
+def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list | None) -> tuple[int, int, float]:
     """Evaluate the individuals of ``pop`` without a valid fitness, individual i seeded from ``(seed, gen, i)``;
-    (evaluations, how many of them the cache served).
+    (evaluations, how many of them the cache served, wall seconds inside the backend's evaluation call).
 
     ``previous`` is the previous generation when the evaluation is deterministic (:meth:`Config.deterministic`),
     else None: then a tree identical to one of ``previous`` or to an earlier one of this generation is not played
@@ -131,33 +147,35 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list 
     child's is its first parent's (DEAP children are modified clones of it), an elite's its own; the evaluation
     then replaces it with the table its last episode ended with."""
     todo = [i for i, ind in enumerate(pop) if not ind.fitness.valid]
-    seeds = {i: derive_seed(config.seed, gen, i) for i in todo}
+    seeds = dict(zip(todo, derive_seeds((config.seed, gen), todo)))
     codes = {i: pop[i].codes() for i in todo}
-    first: dict[tuple, int] = {}  # tree -> the individual of this generation that plays it
-    known: dict[tuple, dict] = {}
+    first: dict[bytes, int] = {}  # tree -> the individual of this generation that plays it
+    known: dict[bytes, dict] = {}
     play = todo
     if previous is not None:
-        known = {tuple(ind.codes()): ind.evaluation for ind in previous}
+        known = {ind.codes(): ind.evaluation for ind in previous}
         play = []
         for i in todo:
-            key = tuple(codes[i])
+            key = codes[i]
             if key not in known and key not in first:
                 first[key] = i
                 play.append(i)
     inherit = config.rl.inherit_q
     jobs = [(codes[i], config, seeds[i]) + ((pop[i].q_table,) if inherit else ()) for i in play]
+    start = time.perf_counter()
     results = dict(zip(play, backend.map(jobs)))
+    spent = time.perf_counter() - start
     for i in todo:
         ev = results.get(i)
         if ev is None:
-            key = tuple(codes[i])
+            key = codes[i]
             ev = dict(known[key] if key in known else results[first[key]], seed=seeds[i])
         if inherit:
             ev = dict(ev)
             pop[i].q_table = tuple(ev.pop("q_table"))
         pop[i].fitness.values = (ev["fitness"],)
         pop[i].evaluation = ev
-    return len(todo), len(todo) - len(play)
+    return len(todo), len(todo) - len(play), spent
 
 
 def _table(ind: Any) -> dict[str, Any]:
@@ -234,6 +252,8 @@ def run(config: Config, out: str | Path, resume: bool = False,
         pop = []
     backend = make_backend(config)
     cached = config.deterministic()  # evaluations that the previous generation's can stand for
+    fits = [ind.evaluation["fitness"] for ind in pop]
+    evaluation_s = 0.0
     t0 = time.perf_counter() - wall0
     done_gen = checkpointed = start
     stop = DeferredInterrupt()
@@ -243,20 +263,22 @@ def run(config: Config, out: str | Path, resume: bool = False,
             if gen == 0:
                 new = tb.population(config.population)
             else:
-                elites = [tb.clone(ind) for ind in tools.selBest(pop, config.elites)]
+                elites = [tb.clone(pop[i]) for i in _ranked(fits)[:config.elites]]
                 if config.reevaluate_elites:
                     for ind in elites:
                         del ind.fitness.values
-                parents = tb.select(pop, config.population - config.elites)
+                parents = [pop[i] for i in sus_shifted(fits, config.population - config.elites).tolist()]  # select
                 new = elites + algorithms.varOr(parents, tb, config.population - config.elites, config.crossover,
                                                 config.mutation)
-            n_new, hits = _evaluate(new, gen, config, backend, pop if cached else None)
+            n_new, hits, spent = _evaluate(new, gen, config, backend, pop if cached else None)
+            evaluation_s += spent
             n_evals = evaluations + n_new
-            champion = max(new, key=lambda ind: ind.fitness.values[0])
-            if best is None or champion.fitness.values[0] > best.fitness.values[0]:
+            fits = [ind.evaluation["fitness"] for ind in new]
+            champion = new[_first_best(fits)]
+            if best is None or champion.evaluation["fitness"] > best.evaluation["fitness"]:
                 best, best_gen = tb.clone(champion), gen
                 _write_best(out, best, best_gen)
-            row = _row(gen, new, n_evals, time.perf_counter() - t0)
+            row = _row(gen, new, fits, n_evals, time.perf_counter() - t0)
             row["cache_hits"] = hits
             pop, evaluations = new, n_evals
             logs.append(row)
@@ -275,7 +297,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
     finally:
         stop.restore()
         backend.close()
-    return RunResult(pop, best, best_gen, logs.rows)
+    return RunResult(pop, best, best_gen, logs.rows, evaluation_s)
 
 
 class DeferredInterrupt:

@@ -19,7 +19,7 @@ from typing import Sequence
 
 import numpy as np
 
-from microrts_env._jit import kernel
+from microrts_env._jit import kernel, leaf_kernel
 
 ACE, ACB, MTCA, IDLE, CFE, CFA, CFB, SEL2, SEL3, SEQ2, SEQ3 = range(11)
 NAMES = ("ACE", "ACB", "MTCA", "IDLE", "CFE", "CFA", "CFB", "Selector2", "Selector3", "Sequence2", "Sequence3")
@@ -111,25 +111,63 @@ def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
     codes in prefix order, row 1 the index just past each node's subtree (so a control node's children start at
     ``i + 1`` and follow each other via row 1); rows 2-5 are the scratch stack of ``gate.tick`` (kept in the tree so
     that ticking allocates nothing). A code list that is not exactly one tree raises BTSyntaxError."""
-    codes = np.array(parse(tree), dtype=np.int64) if isinstance(tree, str) else _checked_codes(tree)
+    codes = kernel_codes(tree)
     out = np.zeros((6, len(codes)), dtype=np.int64)
-    out[0] = codes
-    bad = _subtree_ends(codes, out, np.empty(len(codes), dtype=np.int64))
-    if bad >= 0:
-        raise BTSyntaxError(f"node {bad} ({NAMES[codes[bad]]}) lacks children in the code list {codes.tolist()}")
-    if bad == _NOT_ONE_TREE:
-        raise BTSyntaxError(f"the code list {codes.tolist()} is not exactly one tree")
+    out[0] = np.frombuffer(codes, dtype=np.uint8) if isinstance(codes, bytes) else codes
+    _check_tree(codes, _subtree_ends(out[0], out, np.empty(len(codes), dtype=np.int64)))
     return out
 
 
-_NOT_ONE_TREE = -2
+def kernel_codes(tree: str | Sequence[int] | bytes) -> bytes | np.ndarray:
+    """The prefix node codes of a BT string or of a code sequence as the tree kernels read them: ``bytes`` (one code
+    each, as ``ScoredTree.codes`` gives them) as they are, anything else as int64 (BTSyntaxError unless it is a
+    flat sequence of integers; the kernels check that they are node codes forming one tree)."""
+    if isinstance(tree, bytes):
+        return tree
+    if isinstance(tree, str):
+        return np.array(parse(tree), dtype=np.int64)
+    arr = np.asarray(tree)
+    if arr.size == 0:
+        return np.zeros(0, dtype=np.int64)
+    if arr.ndim != 1 or arr.dtype.kind not in "iu":
+        raise BTSyntaxError(f"{tree!r} is not a list of node codes (integers 0-{len(NAMES) - 1})")
+    return arr.astype(np.int64, copy=False)
+
+
+_NOT_ONE_TREE, _NOT_A_CODE, _LACKS_CHILDREN = -2, -3, -4
+
+
+def _check_tree(codes: bytes | np.ndarray, found: int) -> None:
+    """BTSyntaxError for what a tree kernel ``found`` in ``codes``: a ``_NOT_*`` value, ``_LACKS_CHILDREN`` or the
+    index of the rightmost node that lacks children; nothing for -1 (one tree)."""
+    listed = [int(c) for c in codes]
+    if found == _LACKS_CHILDREN:
+        found = _subtree_ends(np.array(listed, dtype=np.int64), np.zeros((2, len(listed)), dtype=np.int64),
+                              np.empty(len(listed), dtype=np.int64))
+    if found >= 0:
+        raise BTSyntaxError(f"node {found} ({NAMES[listed[found]]}) lacks children in the code list {listed}")
+    if found == _NOT_ONE_TREE:
+        raise BTSyntaxError(f"the code list {listed} is not exactly one tree")
+    if found == _NOT_A_CODE:
+        raise BTSyntaxError(f"{listed} is not a list of node codes (integers 0-{len(NAMES) - 1})")
+
+
+@leaf_kernel
+def _bad_code(codes: np.ndarray) -> bool:
+    """Whether some value of ``codes`` is not a node code."""
+    for i in range(len(codes)):
+        if codes[i] < 0 or codes[i] >= len(ARITY):
+            return True
+    return False
 
 
 @kernel
 def _subtree_ends(codes: np.ndarray, out: np.ndarray, stack: np.ndarray) -> int:
-    """``out[1, i]`` = the index just past node i's subtree, for valid node ``codes`` in prefix order (``stack``
-    int64[len(codes)] scratch); returns -1, or the index of the rightmost node that lacks children, or
-    ``_NOT_ONE_TREE`` when the codes are several trees or none."""
+    """``out[1, i]`` = the index just past node i's subtree, for node ``codes`` in prefix order (``stack``
+    int64[len(codes)] scratch); returns -1, ``_NOT_A_CODE``, the index of the rightmost node that lacks children,
+    or ``_NOT_ONE_TREE`` when the codes are several trees or none."""
+    if _bad_code(codes):
+        return _NOT_A_CODE
     sp = 0  # stack[:sp]: ends of the subtrees to the right, the nearest on top
     for i in range(codes.shape[0] - 1, -1, -1):
         arity = ARITY[codes[i]]
@@ -145,34 +183,94 @@ def _subtree_ends(codes: np.ndarray, out: np.ndarray, stack: np.ndarray) -> int:
     return -1 if sp == 1 else _NOT_ONE_TREE
 
 
-def _checked_codes(codes: Sequence[int]) -> np.ndarray:
-    """``codes`` as an int64 array, or BTSyntaxError unless it is a flat sequence of node codes."""
-    arr = np.asarray(codes)
-    if arr.size == 0:
-        return np.zeros(0, dtype=np.int64)
-    if arr.ndim != 1 or arr.dtype.kind not in "iu" or arr.min() < 0 or arr.max() >= len(NAMES):
-        raise BTSyntaxError(f"{codes!r} is not a list of node codes (integers 0-{len(NAMES) - 1})")
-    return arr.astype(np.int64)
+def height(tree: str | Sequence[int] | bytes) -> int:
+    """Depth of the deepest node of a BT string or of its prefix node codes (a lone terminal: 0, as DEAP's
+    ``PrimitiveTree.height`` counts); BTSyntaxError unless it is exactly one tree."""
+    codes = kernel_codes(tree)
+    h = _height(codes, np.empty(2 * len(codes) + 1, dtype=np.int64))
+    if h < 0:
+        _check_tree(codes, h)
+    return h
 
 
-def to_string(codes: list[int]) -> str:
-    """The DEAP string of a prefix code list (inverse of :func:`parse`)."""
-    out: list[str] = []
+@kernel
+def _height(codes: np.ndarray, stack: np.ndarray) -> int:
+    """The height of the tree of node ``codes`` in prefix order (``stack`` int64[2 * len(codes) + 1] scratch), or
+    ``_NOT_A_CODE``, ``_NOT_ONE_TREE`` (none, or more after the first), ``_LACKS_CHILDREN`` (it ends early)."""
+    if len(codes) == 0:
+        return _NOT_ONE_TREE
+    if _bad_code(codes):
+        return _NOT_A_CODE
+    stack[0] = 0
+    sp = 1  # stack[:sp]: the depths of the nodes still to come, the next on top
+    top = 0
+    for i in range(len(codes)):
+        if sp == 0:
+            return _NOT_ONE_TREE
+        sp -= 1
+        depth = stack[sp]
+        top = max(top, depth)
+        for _ in range(ARITY[codes[i]]):
+            stack[sp] = depth + 1
+            sp += 1
+    return top if sp == 0 else _LACKS_CHILDREN
 
-    def walk(i: int) -> int:
-        out.append(NAMES[codes[i]])
-        j = i + 1
-        if ARITY[codes[i]]:
-            out.append("(")
-            for k in range(ARITY[codes[i]]):
-                if k:
-                    out.append(", ")
-                j = walk(j)
-            out.append(")")
-        return j
 
-    walk(0)
-    return "".join(out)
+_NAME_LENGTHS = np.array([len(name) for name in NAMES], dtype=np.int64)
+_NAME_CHARS = np.array([list(name.ljust(max(_NAME_LENGTHS)).encode()) for name in NAMES], dtype=np.uint8)
+_MOST_CHARS = 13
+"""Characters per node, at most, of a tree's string: a name (9), a control's "(" and ")", and ", " between siblings
+(of any prefix of a tree's codes too: 11 per control and 6 per terminal, and there are more terminals)."""
+
+
+def to_string(codes: Sequence[int] | bytes | np.ndarray) -> str:
+    """The DEAP string of prefix node codes (inverse of :func:`parse`; ``str`` of the DEAP tree); BTSyntaxError
+    unless they are exactly one tree."""
+    arr = kernel_codes(codes)
+    chars = np.empty(_MOST_CHARS * len(arr), dtype=np.uint8)
+    n = _string_chars(arr, _NAME_CHARS, _NAME_LENGTHS, chars, np.empty(len(arr) + 1, dtype=np.int64))
+    if n < 0:
+        _check_tree(arr, n)
+    return chars[:n].tobytes().decode("ascii")
+
+
+@kernel
+def _string_chars(codes: np.ndarray, names: np.ndarray, lengths: np.ndarray, out: np.ndarray,
+                  left: np.ndarray) -> int:
+    """The ASCII characters of the DEAP string of node ``codes`` in prefix order into ``out`` (uint8[13 *
+    len(codes)]; node ``c`` is written ``names[c, :lengths[c]]``); their count, or ``_NOT_A_CODE``,
+    ``_NOT_ONE_TREE``, ``_LACKS_CHILDREN``. ``left`` (int64[len(codes) + 1] scratch) holds the children still to
+    write of each open control node."""
+    if len(codes) == 0:
+        return _NOT_ONE_TREE
+    if _bad_code(codes):
+        return _NOT_A_CODE
+    k = 0
+    sp = 0
+    for i in range(len(codes)):
+        if i > 0 and sp == 0:
+            return _NOT_ONE_TREE
+        code = codes[i]
+        for j in range(lengths[code]):
+            out[k] = names[code, j]
+            k += 1
+        if ARITY[code]:
+            out[k] = 40  # (
+            k += 1
+            left[sp] = ARITY[code]
+            sp += 1
+            continue
+        while sp > 0:  # this subtree is done: close the nodes it completes, or go on to the next sibling
+            left[sp - 1] -= 1
+            if left[sp - 1]:
+                out[k] = 44  # ,
+                out[k + 1] = 32  # space
+                k += 2
+                break
+            out[k] = 41  # )
+            k += 1
+            sp -= 1
+    return k if sp == 0 else _LACKS_CHILDREN
 
 
 def _edges(codes: list[int]) -> list[tuple[int, int]]:
@@ -235,17 +333,3 @@ def to_mermaid(text: str) -> str:
         lines.append(f'  n{i}["{label}"]' if ARITY[c] or NAMES[c] in ACTUATORS else f'  n{i}{{"{label}"}}')
     lines += [f"  n{a} --> n{b}" for a, b in _edges(codes)]
     return "\n".join(lines)
-
-
-def size_and_height(text: str) -> tuple[int, int]:
-    """Number of nodes and height (a lone terminal has height 0, as DEAP counts)."""
-    codes = parse(text)
-
-    def walk(i: int) -> tuple[int, int]:
-        j, h = i + 1, 0
-        for _ in range(ARITY[codes[i]]):
-            j, hc = walk(j)
-            h = max(h, hc + 1)
-        return j, h
-
-    return len(codes), walk(0)[1]

@@ -7,13 +7,12 @@ what the simulator-side code (``bt_gp.nodes``) runs; ``gp.PrimitiveTree.from_str
 from __future__ import annotations
 
 import copy
-from typing import Any
+import functools
+from typing import Any, Callable, Sequence
 
 from deap import base, creator, gp
 
-from .nodes import ARITY, CODE_OF, CONTROLS, NAMES, TERMINALS
-
-_ARITY = {name: ARITY[code] for name, code in CODE_OF.items()}
+from .nodes import ARITY, CODE_OF, CONTROLS, NAMES, TERMINALS, height, to_string
 
 
 def _control(name: str, arity: int):
@@ -37,40 +36,97 @@ def make_pset() -> gp.PrimitiveSet:
     return pset
 
 
-_SHARED = ("evaluation", "q_table")  # ScoredTree attributes that copies share
+_SHARED = frozenset(("evaluation", "q_table", "_codes", "_height"))  # ScoredTree attributes copies share
+_FITNESS_COPY = base.Fitness.__deepcopy__
+_MUTATORS = ("__delitem__", "__iadd__", "__imul__", "append", "extend", "insert", "pop", "remove", "reverse", "sort",
+             "clear")  # the other list methods that change a tree's nodes
 
 
 class ScoredTree(gp.PrimitiveTree):
-    """A ``PrimitiveTree`` made cheap for the evolution loop: copies share its ``evaluation`` (a plain-data dict of
-    scores that is replaced, never mutated) and its ``q_table`` (the Lamarckian arm's final Q-table, an immutable
-    tuple) instead of deep-copying them (DEAP clones individuals for every variation and inside ``staticLimit``;
-    a crossover or mutation child is a modified clone of its first parent, so it carries that parent's
-    ``q_table``), and ``height`` (which ``staticLimit`` asks of every parent and child) skips the
-    per-node builtin calls of DEAP's version; both were the largest costs of a generation after the episodes."""
+    """A ``PrimitiveTree`` made cheap for the evolution loop, for DEAP's operators and ``staticLimit``.
+
+    Copies (``copy.deepcopy``, DEAP's ``toolbox.clone``) share the immutable node objects, as
+    ``PrimitiveTree.__deepcopy__`` does, and also this tree's ``evaluation`` (a plain-data dict of scores that is
+    replaced, never mutated) and ``q_table`` (the Lamarckian arm's final Q-table, an immutable tuple; a crossover or
+    mutation child is a modified clone of its first parent, so it carries that parent's), and they copy the fitness
+    without the ``creator`` machinery. The prefix node codes are computed once and kept up to date by the subtree
+    replacements of DEAP's operators (any other change of the nodes forgets them); the height (which ``staticLimit``
+    asks of every child) is computed from them by a compiled kernel, once per version of the tree; ``str`` builds
+    the DEAP string from them."""
+
+    _codes: bytes | None = None
+    _height: int | None = None
 
     def __deepcopy__(self, memo: dict) -> Any:
-        new = self.__class__(self)  # nodes are immutable and shared, as in PrimitiveTree.__deepcopy__
-        for key, value in self.__dict__.items():
-            new.__dict__[key] = value if key in _SHARED else copy.deepcopy(value, memo)
+        new = list.__new__(type(self))
+        list.extend(new, self[:])  # from an exact list: extend's fast path
+        attrs = new.__dict__
+        attrs.update(self.__dict__)
+        for key in attrs.keys() - _SHARED:  # the fitness, and any attribute a user added
+            value = attrs[key]
+            if getattr(type(value), "__deepcopy__", None) is _FITNESS_COPY:  # what it does, without its __init__
+                attrs[key] = fitness = object.__new__(type(value))
+                fitness.wvalues = value.wvalues
+            else:
+                attrs[key] = copy.deepcopy(value, memo)
         return new
+
+    def clone(self) -> "ScoredTree":
+        """``copy.deepcopy(self)`` (``toolbox.clone``), without the ``copy`` module's bookkeeping."""
+        return self.__deepcopy__({})
+
+    def codes(self) -> bytes:
+        """The prefix node codes of the tree, one byte each (``bytes(nodes.parse(str(tree)))``, without the
+        string)."""
+        codes = self._codes
+        if codes is None:
+            codes = self.__dict__["_codes"] = _codes_of(self)
+        return codes
 
     @property
     def height(self) -> int:
         """Depth of the deepest node (a lone terminal: 0), as ``PrimitiveTree.height``."""
-        stack = [0]
-        top = 0
-        for node in self:
-            depth = stack.pop()
-            if depth > top:
-                top = depth
-            arity = _ARITY[node.name]
-            if arity:
-                stack.extend([depth + 1] * arity)
-        return top
+        h = self._height
+        if h is None:
+            h = self.__dict__["_height"] = height(self.codes())
+        return h
 
-    def codes(self) -> list[int]:
-        """The prefix node codes of the tree (``nodes.parse(str(tree))``, without the string)."""
-        return [CODE_OF[node.name] for node in self]
+    def __str__(self) -> str:
+        return to_string(self.codes())
+
+    def __setitem__(self, key: int | slice, val: Any) -> None:
+        """``PrimitiveTree.__setitem__`` (which checks that a subtree replaces a subtree), keeping the codes up to
+        date through the subtree replacements of DEAP's operators (``tree[begin:end] = subtree``)."""
+        codes = self._codes
+        gp.PrimitiveTree.__setitem__(self, key, val)
+        attrs = self.__dict__
+        attrs.pop("_height", None)
+        if codes is not None and type(key) is slice and key.step is None and key.stop is not None \
+                and 0 <= key.start <= key.stop:
+            attrs["_codes"] = codes[:key.start] + _codes_of(val) + codes[key.stop:]
+        else:
+            attrs.pop("_codes", None)
+
+
+def _codes_of(nodes: Sequence[Any]) -> bytes:
+    return bytes([CODE_OF[node.name] for node in nodes])
+
+
+def _forgetting(method: Callable) -> Callable:
+    """``method`` of a tree, forgetting the tree's node codes and height first."""
+
+    @functools.wraps(method)
+    def changed(self: ScoredTree, *args: Any) -> Any:
+        attrs = self.__dict__
+        attrs.pop("_codes", None)
+        attrs.pop("_height", None)
+        return method(self, *args)
+
+    return changed
+
+
+for _name in _MUTATORS:
+    setattr(ScoredTree, _name, _forgetting(getattr(gp.PrimitiveTree, _name)))
 
 
 def ensure_creator_classes() -> tuple[type, type]:

@@ -2,9 +2,12 @@
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 
-from microrts_env.engine.seedseq import derive_seed_kernel, entropy_values, new_scratch
+from microrts_env._jit import kernel
+from microrts_env.engine.seedseq import derive_seed_kernel, entropy_values, kernel_int, new_scratch
 
 
 def derive_seed(*parts: int) -> int:
@@ -15,3 +18,23 @@ def derive_seed(*parts: int) -> int:
     if values is not None:
         return derive_seed_kernel(values, len(values), new_scratch())
     return int(np.random.SeedSequence(ints).generate_state(1, np.uint64)[0] >> np.uint64(1))
+
+
+def derive_seeds(parts: Sequence[int], last: Sequence[int]) -> list[int]:
+    """``[derive_seed(*parts, k) for k in last]``, in one compiled call when the kernel takes every value."""
+    values = entropy_values([int(p) for p in parts] + [0])
+    last = [int(k) for k in last]
+    if values is None or not all(kernel_int(k) for k in last):
+        return [derive_seed(*parts, k) for k in last]
+    out = np.empty(len(last), dtype=np.int64)
+    _derive_seeds(values, np.array(last, dtype=np.int64), out, new_scratch())
+    return out.tolist()
+
+
+@kernel
+def _derive_seeds(values: np.ndarray, last: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
+    """``out[j]`` = ``derive_seed_kernel`` of ``values`` with its last value replaced by ``last[j]``."""
+    n = values.shape[0]
+    for j in range(last.shape[0]):
+        values[n - 1] = last[j]
+        out[j] = derive_seed_kernel(values, n, scratch)

@@ -11,7 +11,7 @@ from bt_gp.gate import (CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IDLE, C
                         LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, LOG_FIELDS, MTCA_ADJACENT, MTCA_GO,
                         MTCA_NO_ALLY, N_CONTEXT, N_KEYS, N_STATES, OUT_BLOCK, OUT_FALLBACK, OUT_UNGATED, RUNNING,
                         SUCCESS, THRESHOLDS, context_from_features, gated_terminal, td_update_keys, threshold, tick)
-from bt_gp.nodes import KEYS, compile_tree, parse, size_and_height, to_dot, to_mermaid, to_string, to_text
+from bt_gp.nodes import KEYS, compile_tree, height, parse, to_dot, to_mermaid, to_string, to_text
 from bt_gp.primitives import make_pset
 from bt_gp.shim import BTController, GateConfig
 from microrts_env.engine.prng import seed_words
@@ -46,7 +46,7 @@ def test_deap_strings_round_trip():
     text = "Selector2(Sequence2(CFE, ACE), Selector3(ACB, MTCA, IDLE))"
     tree = gp.PrimitiveTree.from_string(text, pset)
     assert str(tree) == text == gp.compile(tree, pset) == to_string(parse(text))
-    assert size_and_height(text) == (len(tree), tree.height) == (8, 2)
+    assert (len(parse(text)), height(text)) == (len(tree), tree.height) == (8, 2)
 
 
 @pytest.mark.parametrize("text,message", [
@@ -203,7 +203,7 @@ def test_scored_trees_height_and_codes_match_deap_and_the_parser():
     for ind in toolbox().population(60):
         assert isinstance(ind, ScoredTree)
         assert ind.height == gp.PrimitiveTree(ind).height
-        assert ind.codes() == parse(str(ind))
+        assert list(ind.codes()) == parse(str(ind))
         assert np.array_equal(compile_tree(ind.codes()), compile_tree(str(ind)))
 
 
@@ -215,9 +215,10 @@ def test_scored_trees_height_and_codes_match_deap_and_the_parser():
     ([[7, 0, 1]], "not a list of node codes"),
     ([], "not exactly one tree"),
 ])
-def test_malformed_code_lists_are_rejected(codes, message):
+@pytest.mark.parametrize("reader", [compile_tree, height, to_string])
+def test_malformed_code_lists_are_rejected(codes, message, reader):
     with pytest.raises(BTSyntaxError, match=message):
-        compile_tree(codes)
+        reader(codes)
 
 
 # ---- the gate's readings (GateConfig.credit / gate_conditions / fallback), worked by hand -----------------------
