@@ -9,7 +9,8 @@ nothing but ``wall_s``.
 
 Run directory: ``config.toml`` (resolved), ``generations.jsonl`` and ``generations.csv`` (one row per generation),
 ``best.json`` (best individual so far), ``checkpoint.json`` (every ``checkpoint_every`` generations, at the end,
-and on Ctrl-C or a job that keeps killing its worker).
+and on Ctrl-C or a job that keeps killing its worker). The last two are written by a background thread while the
+next generation is played; each is on disk before that generation is logged, and all are when :func:`run` returns.
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ import io
 import json
 import math
 import os
+import queue
 import random
 import signal
 import sys
@@ -68,6 +70,53 @@ def write_atomic(path: Path, text: str) -> None:
     os.replace(tmp, path)
 
 
+class _FileWriter:
+    """:func:`write_atomic` in a background thread, in the order the files are given, so that the run does not
+    wait for the disk (a checkpoint's fsync takes about as long as a generation's variation). A failed write is
+    raised by the next :meth:`write` or :meth:`wait`, or by :meth:`close`, which waits for every file given."""
+
+    def __init__(self) -> None:
+        self.given = 0
+        self._written = 0
+        self._landed = threading.Condition()
+        self._todo: queue.SimpleQueue = queue.SimpleQueue()
+        self._error: BaseException | None = None
+        self._thread = threading.Thread(target=self._serve, name="bt_gp run files", daemon=True)
+        self._thread.start()
+
+    def write(self, path: Path, text: str) -> None:
+        self._raise()
+        self.given += 1
+        self._todo.put((path, text))
+
+    def wait(self, given: int) -> None:
+        """Until the first ``given`` files are written."""
+        with self._landed:
+            self._landed.wait_for(lambda: self._written >= given)
+        self._raise()
+
+    def close(self) -> None:
+        self._todo.put(None)
+        self._thread.join()
+        self._raise()
+
+    def _serve(self) -> None:
+        while (item := self._todo.get()) is not None:
+            if self._error is None:
+                try:
+                    write_atomic(*item)
+                except BaseException as e:  # noqa: BLE001 - raised in the run's thread
+                    self._error = e
+            with self._landed:
+                self._written += 1
+                self._landed.notify_all()
+
+    def _raise(self) -> None:
+        if self._error is not None:
+            error, self._error = self._error, None
+            raise error
+
+
 def _row(gen: int, pop: list, fits: list[float], evaluations: int, wall: float) -> dict[str, Any]:
     """The log row of generation ``gen``: population ``pop`` with fitness ``fits`` (Python's sums, in population
     order, so that every figure is the same float on every run)."""
@@ -100,28 +149,35 @@ def _ranked(fits: list[float]) -> list[int]:
 
 
 class _Logs:
-    """Appends rows to ``generations.jsonl`` / ``generations.csv`` (truncated to a checkpoint on resume)."""
+    """Appends rows to ``generations.jsonl`` / ``generations.csv`` (truncated to a checkpoint on resume), each row
+    flushed to the operating system as it is written; :meth:`close` when the run ends."""
 
     def __init__(self, out: Path, keep_until: int | None) -> None:
-        self.jsonl, self.csv = out / "generations.jsonl", out / "generations.csv"
+        jsonl, csv_path = out / "generations.jsonl", out / "generations.csv"
         rows: list[dict[str, Any]] = []
-        if keep_until is not None and self.jsonl.exists():
+        if keep_until is not None and jsonl.exists():
             # rows 0..keep_until; a line cut short by a killed process can only come after them
-            rows = [json.loads(line) for line in self.jsonl.read_text().splitlines()[:keep_until + 1]]
+            rows = [json.loads(line) for line in jsonl.read_text().splitlines()[:keep_until + 1]]
         self.rows = rows
-        write_atomic(self.jsonl, "".join(json.dumps(r) + "\n" for r in rows))
+        write_atomic(jsonl, "".join(json.dumps(r) + "\n" for r in rows))
         buf = io.StringIO()
         writer = csv.DictWriter(buf, fieldnames=LOG_KEYS, lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
-        write_atomic(self.csv, buf.getvalue())
+        write_atomic(csv_path, buf.getvalue())
+        self._jsonl, self._csv = open(jsonl, "a"), open(csv_path, "a")  # noqa: SIM115 - open for the whole run
+        self._writer = csv.DictWriter(self._csv, fieldnames=LOG_KEYS, lineterminator="\n")
 
     def append(self, row: dict[str, Any]) -> None:
         self.rows.append(row)
-        with open(self.jsonl, "a") as f:
-            f.write(json.dumps(row) + "\n")
-        with open(self.csv, "a") as f:
-            csv.DictWriter(f, fieldnames=LOG_KEYS, lineterminator="\n").writerow(row)
+        self._jsonl.write(json.dumps(row) + "\n")
+        self._jsonl.flush()
+        self._writer.writerow(row)
+        self._csv.flush()
+
+    def close(self) -> None:
+        self._jsonl.close()
+        self._csv.close()
 
 
 def _individual(tree: str, evaluation: dict, pset: gp.PrimitiveSet, q_table: list | None = None) -> Any:
@@ -189,18 +245,19 @@ def _saved(ind: Any, **extra: Any) -> dict[str, Any]:
     return {"tree": str(ind), **extra, "evaluation": ind.evaluation, **_table(ind)}
 
 
-def _checkpoint(out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float) -> None:
+def _checkpoint(files: _FileWriter, out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int,
+                wall: float) -> None:
     data = {"version": CHECKPOINT_VERSION, "generation": gen, "evaluations": evaluations, "wall_s": wall,
             "population": [_saved(ind) for ind in pop],
             "best": _saved(best, generation=best_gen)}
-    write_atomic(out / "checkpoint.json", json.dumps(data))
+    files.write(out / "checkpoint.json", json.dumps(data))
 
 
-def _write_best(out: Path, best: Any, best_gen: int) -> None:
+def _write_best(files: _FileWriter, out: Path, best: Any, best_gen: int) -> None:
     from .nodes import to_mermaid, to_text
 
     tree = str(best)
-    write_atomic(out / "best.json", json.dumps({"tree": tree, "generation": best_gen, **best.evaluation,
+    files.write(out / "best.json", json.dumps({"tree": tree, "generation": best_gen, **best.evaluation,
                                                 "size": len(best), "height": best.height, "text": to_text(tree),
                                                 "mermaid": to_mermaid(tree), **_table(best)}, indent=2))
 
@@ -256,9 +313,11 @@ def run(config: Config, out: str | Path, resume: bool = False,
     evaluation_s = 0.0
     t0 = time.perf_counter() - wall0
     done_gen = checkpointed = start
+    files = _FileWriter()  # best.json and checkpoints
     stop = DeferredInterrupt()
     try:
         for gen in range(start + 1, config.generations + 1):
+            earlier = files.given  # the files of the earlier generations
             random.seed(derive_seed(config.seed, gen, _INIT if gen == 0 else _VARY))
             if gen == 0:
                 new = tb.population(config.population)
@@ -277,13 +336,14 @@ def run(config: Config, out: str | Path, resume: bool = False,
             champion = new[_first_best(fits)]
             if best is None or champion.evaluation["fitness"] > best.evaluation["fitness"]:
                 best, best_gen = tb.clone(champion), gen
-                _write_best(out, best, best_gen)
+                _write_best(files, out, best, best_gen)
             row = _row(gen, new, fits, n_evals, time.perf_counter() - t0)
             row["cache_hits"] = hits
             pop, evaluations = new, n_evals
+            files.wait(earlier)  # on disk before this generation is logged, as if written at once
             logs.append(row)
             if gen % config.checkpoint_every == 0 or gen == config.generations:
-                _checkpoint(out, gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
+                _checkpoint(files, out, gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
                 checkpointed = gen
             done_gen = gen
             if progress:
@@ -292,11 +352,13 @@ def run(config: Config, out: str | Path, resume: bool = False,
                 raise KeyboardInterrupt
     except (KeyboardInterrupt, WorkerCrashError):
         if done_gen > checkpointed:  # keep every finished generation
-            _checkpoint(out, done_gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
+            _checkpoint(files, out, done_gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
         raise
     finally:
         stop.restore()
+        logs.close()
         backend.close()
+        files.close()
     return RunResult(pop, best, best_gen, logs.rows, evaluation_s)
 
 

@@ -1,4 +1,4 @@
-"""Behaviour-tree nodes, the compiled (prefix int array) form, DEAP-string parsing and export.
+"""Behaviour-tree nodes, the compiled (prefix int array) form, DEAP-string parsing, height and export.
 
 Node codes (prefix order, one int per node):
 
@@ -111,14 +111,14 @@ def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
     codes in prefix order, row 1 the index just past each node's subtree (so a control node's children start at
     ``i + 1`` and follow each other via row 1); rows 2-5 are the scratch stack of ``gate.tick`` (kept in the tree so
     that ticking allocates nothing). A code list that is not exactly one tree raises BTSyntaxError."""
-    codes = kernel_codes(tree)
+    codes = _kernel_codes(tree)
     out = np.zeros((6, len(codes)), dtype=np.int64)
     out[0] = np.frombuffer(codes, dtype=np.uint8) if isinstance(codes, bytes) else codes
     _check_tree(codes, _subtree_ends(out[0], out, np.empty(len(codes), dtype=np.int64)))
     return out
 
 
-def kernel_codes(tree: str | Sequence[int] | bytes) -> bytes | np.ndarray:
+def _kernel_codes(tree: str | Sequence[int] | bytes) -> bytes | np.ndarray:
     """The prefix node codes of a BT string or of a code sequence as the tree kernels read them: ``bytes`` (one code
     each, as ``ScoredTree.codes`` gives them) as they are, anything else as int64 (BTSyntaxError unless it is a
     flat sequence of integers; the kernels check that they are node codes forming one tree)."""
@@ -140,6 +140,8 @@ _NOT_ONE_TREE, _NOT_A_CODE, _LACKS_CHILDREN = -2, -3, -4
 def _check_tree(codes: bytes | np.ndarray, found: int) -> None:
     """BTSyntaxError for what a tree kernel ``found`` in ``codes``: a ``_NOT_*`` value, ``_LACKS_CHILDREN`` or the
     index of the rightmost node that lacks children; nothing for -1 (one tree)."""
+    if found == -1:
+        return
     listed = [int(c) for c in codes]
     if found == _LACKS_CHILDREN:
         found = _subtree_ends(np.array(listed, dtype=np.int64), np.zeros((2, len(listed)), dtype=np.int64),
@@ -186,7 +188,7 @@ def _subtree_ends(codes: np.ndarray, out: np.ndarray, stack: np.ndarray) -> int:
 def height(tree: str | Sequence[int] | bytes) -> int:
     """Depth of the deepest node of a BT string or of its prefix node codes (a lone terminal: 0, as DEAP's
     ``PrimitiveTree.height`` counts); BTSyntaxError unless it is exactly one tree."""
-    codes = kernel_codes(tree)
+    codes = tree if type(tree) is bytes else _kernel_codes(tree)
     h = _height(codes, np.empty(2 * len(codes) + 1, dtype=np.int64))
     if h < 0:
         _check_tree(codes, h)
@@ -218,15 +220,15 @@ def _height(codes: np.ndarray, stack: np.ndarray) -> int:
 
 _NAME_LENGTHS = np.array([len(name) for name in NAMES], dtype=np.int64)
 _NAME_CHARS = np.array([list(name.ljust(max(_NAME_LENGTHS)).encode()) for name in NAMES], dtype=np.uint8)
-_MOST_CHARS = 13
-"""Characters per node, at most, of a tree's string: a name (9), a control's "(" and ")", and ", " between siblings
-(of any prefix of a tree's codes too: 11 per control and 6 per terminal, and there are more terminals)."""
+_MOST_CHARS = int(max(_NAME_LENGTHS)) + 2
+"""Characters per node of a tree's string, at most: a control writes its name, "(" and ")", a terminal its name and
+at most one ", " (before its parent's next child)."""
 
 
 def to_string(codes: Sequence[int] | bytes | np.ndarray) -> str:
     """The DEAP string of prefix node codes (inverse of :func:`parse`; ``str`` of the DEAP tree); BTSyntaxError
     unless they are exactly one tree."""
-    arr = kernel_codes(codes)
+    arr = codes if type(codes) is bytes else _kernel_codes(codes)
     chars = np.empty(_MOST_CHARS * len(arr), dtype=np.uint8)
     n = _string_chars(arr, _NAME_CHARS, _NAME_LENGTHS, chars, np.empty(len(arr) + 1, dtype=np.int64))
     if n < 0:
@@ -237,7 +239,7 @@ def to_string(codes: Sequence[int] | bytes | np.ndarray) -> str:
 @kernel
 def _string_chars(codes: np.ndarray, names: np.ndarray, lengths: np.ndarray, out: np.ndarray,
                   left: np.ndarray) -> int:
-    """The ASCII characters of the DEAP string of node ``codes`` in prefix order into ``out`` (uint8[13 *
+    """The ASCII characters of the DEAP string of node ``codes`` in prefix order into ``out`` (uint8[_MOST_CHARS *
     len(codes)]; node ``c`` is written ``names[c, :lengths[c]]``); their count, or ``_NOT_A_CODE``,
     ``_NOT_ONE_TREE``, ``_LACKS_CHILDREN``. ``left`` (int64[len(codes) + 1] scratch) holds the children still to
     write of each open control node."""

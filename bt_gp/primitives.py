@@ -61,17 +61,17 @@ class ScoredTree(gp.PrimitiveTree):
         new = list.__new__(type(self))
         list.extend(new, self[:])  # from an exact list: extend's fast path
         attrs = new.__dict__
-        attrs.update(self.__dict__)
-        for key in attrs.keys() - _SHARED:  # the fitness, and any attribute a user added
-            value = attrs[key]
-            if getattr(type(value), "__deepcopy__", None) is _FITNESS_COPY:  # what it does, without its __init__
+        for key, value in self.__dict__.items():
+            if key in _SHARED:
+                attrs[key] = value
+            elif getattr(type(value), "__deepcopy__", None) is _FITNESS_COPY:  # what it does, without its __init__
                 attrs[key] = fitness = object.__new__(type(value))
                 fitness.wvalues = value.wvalues
-            else:
+            else:  # an attribute a user added
                 attrs[key] = copy.deepcopy(value, memo)
         return new
 
-    def clone(self) -> "ScoredTree":
+    def clone(self) -> ScoredTree:
         """``copy.deepcopy(self)`` (``toolbox.clone``), without the ``copy`` module's bookkeeping."""
         return self.__deepcopy__({})
 
@@ -116,11 +116,11 @@ def _forgetting(method: Callable) -> Callable:
     """``method`` of a tree, forgetting the tree's node codes and height first."""
 
     @functools.wraps(method)
-    def changed(self: ScoredTree, *args: Any) -> Any:
+    def changed(self: ScoredTree, *args: Any, **kwargs: Any) -> Any:
         attrs = self.__dict__
         attrs.pop("_codes", None)
         attrs.pop("_height", None)
-        return method(self, *args)
+        return method(self, *args, **kwargs)
 
     return changed
 

@@ -13,7 +13,11 @@ and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the
 ``eval_gp_evolved_cycles_per_s`` game cycles/s of evaluations on the evolved trees of ``bench_workload.json``
 (one core) and ``eval_gprl_evolved_vs_engine`` / ``eval_gp_evolved_vs_engine`` their ratio to
 ``engine_cycles_per_s``: these three are measured interleaved (alternating 0.1 s slices), so that they see the same
-machine.
+machine. ``run_eval_share`` is the share of a serial GP+RL paper-protocol run's wall time (``configs/paper.toml``,
+seed 1, 300 generations; 30 with ``--quick``, whose smaller trees and longer early episodes make the share higher)
+spent inside its evaluation calls (the backend's, timed by the run itself: the compiled episodes and their set-up);
+the rest is DEAP's variation, selection, statistics, logs and checkpoints. ``run_generations_per_s`` is that
+run's generations (the initial population is generation 0) per second of wall time.
 
 With ``--microrts-jar PATH`` (default: the ``MICRORTS_JAR`` environment variable), the real Java MicroRTS engine plays
 the same game (``experiments/java/MicroRTSBench.java``: LightRush vs LightRush, a JIT warm-up first):
@@ -182,6 +186,25 @@ def evolved_evaluations(gate: bool) -> Callable[[], tuple[int, int]]:
     return evaluate
 
 
+PAPER_CONFIG = Path(__file__).with_name("configs") / "paper.toml"
+
+
+def paper_run(generations: int) -> tuple[float, float]:
+    """(share of the wall time inside the evaluation calls, generations/s) of a serial GP+RL paper-protocol run
+    (``paper.toml``, seed 1) of ``generations`` generations in a temporary directory, after a one-generation
+    warm-up run (compiled kernels loaded)."""
+    from bt_gp import Config
+    from bt_gp.evolution import run
+
+    config = Config.from_toml(PAPER_CONFIG, ["seed=1", 'backend="serial"', f"generations={generations}"])
+    with tempfile.TemporaryDirectory(prefix="microrts_bench_run_") as out:
+        run(config.replace(generations=1, population=10, elites=1), Path(out) / "warm_up")
+        start = time.perf_counter()
+        result = run(config, Path(out) / "run")
+        wall = time.perf_counter() - start
+    return result.evaluation_s / wall, (generations + 1) / wall
+
+
 def _emit(name: str, value: float, unit: str) -> None:
     print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}), flush=True)
 
@@ -227,6 +250,9 @@ def main(argv: list[str] | None = None) -> int:
                 _emit(f"eval_{label}_{path}{suffix}_per_s", rate, "evaluations/s")
                 if backend == "process" and gate and fused:
                     _emit("generation_wall_s", wall * 100 / len(pool), "s")
+    share, generations_per_s = paper_run(30 if args.quick else 300)
+    _emit("run_eval_share", share, "fraction")
+    _emit("run_generations_per_s", generations_per_s, "generations/s")
     env = dict(os.environ, MICRORTS_JIT="0")
     cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only", "--microrts-jar="]  # no Java run there
     cmd += ["--quick"] if args.quick else []

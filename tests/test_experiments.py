@@ -213,8 +213,10 @@ def test_bench_quick_prints_every_documented_figure():
     assert names >= {"engine_games_per_s", "engine_cycles_per_s", "env_steps_per_s", "eval_gp_api_per_s",
                      "eval_gprl_api_per_s", "eval_gp_fused_per_s", "eval_gprl_fused_per_s", "generation_wall_s",
                      "eval_gprl_evolved_cycles_per_s", "eval_gp_evolved_cycles_per_s",
-                     "engine_reference_games_per_s"}
+                     "engine_reference_games_per_s", "run_eval_share", "run_generations_per_s"}
     assert all(row["value"] > 0 and isinstance(row["unit"], str) for row in rows)
+    share = next(row["value"] for row in rows if row["name"] == "run_eval_share")
+    assert share < 1
 
 
 @pytest.mark.skipif(shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),

@@ -61,8 +61,8 @@ def test_logs_equal_the_recorded_run(tmp_path, name, backend):
 def test_only_wall_s_is_blanked():
     """The comparison hides nothing but the wall times: a changed digit elsewhere shows."""
     line = (GOLDEN / "gp_rl" / "generations.csv").read_text().splitlines()[1]
-    fields = line.split(",")
-    assert without_wall("x.csv", line).split(",")[:18] == fields[:18] and without_wall("x.csv", line).split(",")[18] == ""
+    fields, blanked = line.split(","), without_wall("x.csv", line).split(",")
+    assert blanked[:18] == fields[:18] and blanked[18] == "" and blanked[19:] == fields[19:]
     changed = ",".join(fields[:17] + [fields[17] + "1"] + fields[18:])
     assert without_wall("x.csv", changed) != without_wall("x.csv", line)
     row = (GOLDEN / "gp_rl" / "generations.jsonl").read_text().splitlines()[1]
