@@ -258,8 +258,8 @@ def _write_best(files: _FileWriter, out: Path, best: Any, best_gen: int) -> None
 
     tree = str(best)
     files.write(out / "best.json", json.dumps({"tree": tree, "generation": best_gen, **best.evaluation,
-                                                "size": len(best), "height": best.height, "text": to_text(tree),
-                                                "mermaid": to_mermaid(tree), **_table(best)}, indent=2))
+                                               "size": len(best), "height": best.height, "text": to_text(tree),
+                                               "mermaid": to_mermaid(tree), **_table(best)}, indent=2))
 
 
 def _load_checkpoint(out: Path) -> dict[str, Any]:
