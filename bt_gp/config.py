@@ -39,13 +39,15 @@ class EnvConfig:
     """The ``[env]`` table: the TOML view of a ``microrts_env.EpisodeSpec`` (:meth:`spec`), whose fields it names,
     with TOML-typed values: ``scenario`` (``default``, a shipped name such as ``walls``, or a path to a scenario JSON
     / XML map / trace), ``opponent`` (``rush``, ``hold``, ``idle``, ``focus``), ``max_cycles`` (the paper's cap,
-    3000), ``utt`` (0 = the scenario's own table), ``random_start`` / ``start_jitter`` (start positions drawn per
+    3000), ``opponents`` (a list of those: each episode draws one from its seed; empty = ``opponent``), ``utt``
+    (0 = the scenario's own table), ``random_start`` / ``start_jitter`` (start positions drawn per
     episode), ``partial_obs`` (Blue sees only within its sight radii), ``reward_weights`` (Table 2 overrides),
     ``rng`` (the engine's generator of v3 damage and CANCEL_RANDOM: ``fast`` or MicroRTS's ``java``). Defaults and
     validation are the spec's."""
 
     scenario: str = "default"
     opponent: str = _spec_default("opponent")
+    opponents: list = field(default_factory=list)
     max_cycles: int = _spec_default("max_cycles")
     utt: int = _spec_default("utt")
     random_start: bool = _spec_default("random_start")
@@ -71,7 +73,8 @@ class EnvConfig:
     @functools.cached_property
     def _spec(self) -> EpisodeSpec:
         try:
-            return EpisodeSpec(scenario=self.scenario, opponent=self.opponent, max_cycles=self.max_cycles,
+            return EpisodeSpec(scenario=self.scenario, opponent=self.opponent, opponents=tuple(self.opponents),
+                               max_cycles=self.max_cycles,
                                utt=self.utt, random_start=self.random_start, start_jitter=self.start_jitter,
                                partial_obs=self.partial_obs, reward_weights=self.reward_weights, rng=self.rng)
         except SpecError as e:
@@ -219,6 +222,10 @@ def _coerce(key: str, value: Any, f: dataclasses.Field) -> Any:
     elif kind is dict:
         if isinstance(value, Mapping):
             return dict(value)
+    elif kind is list:
+        if isinstance(value, list) and all(isinstance(v, str) for v in value):
+            return list(value)
+        raise ConfigError(f"{key} must be a list of strings, got {value!r}")
     raise ConfigError(f"{key} must be {kind.__name__}, got {value!r}")
 
 
@@ -283,6 +290,8 @@ def _toml_value(v: Any) -> str:
         return repr(v)
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml_value(item) for item in v) + "]"
     raise TypeError(f"cannot write {v!r} as TOML")
 
 

@@ -454,23 +454,27 @@ class FusedEvaluator:
         self.state = GameState.from_scenario(self.scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs,
                                              rng=spec.rng)
         agents = np.array(list(spec.agents().values()), dtype=np.int64)
-        self.setup = Setup(agents, np.array(spec.weights), policy_id(spec.opponent), spec.max_cycles)
+        # with spec.opponents this is a placeholder: every episode draws its own
+        opponent = policy_id(spec.opponent) if isinstance(spec.opponent, str) else L.P_EXTERNAL
+        self.setup = Setup(agents, np.array(spec.weights), opponent, spec.max_cycles)
         self.scratch = Scratch.new(len(self.scenario.units), len(agents))
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._zeros = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._no_seeds = np.zeros(0, dtype=np.int64)
+        self._per_episode = spec.random_start or bool(spec.opponents)  # drawn in Python from each episode's seed
 
     def play_many(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
                   q0: np.ndarray | None = None, carry_q: bool = False, continue_q: bool = False) -> np.ndarray:
         """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), episode k seeded
         as ``BTController.play(env, seeds[k])`` seeds it (so the results are the same), in one compiled call
-        (one per episode with ``random_start``, whose start is drawn in Python). Each episode starts from the
-        Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), except that with ``carry_q`` episodes after the first
-        continue the table the one before ended with, and with ``continue_q`` the first continues ``self.q``;
-        ``self.q`` holds the table the last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total
-        reward, length (cycles), winner (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
-        words = None if self.spec.random_start else episodes_words(seeds)
+        (one per episode with ``random_start`` or ``opponents``, whose start and opponent are drawn in Python).
+        Each episode starts from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), except that with
+        ``carry_q`` episodes after the first continue the table the one before ended with, and with ``continue_q``
+        the first continues ``self.q``; ``self.q`` holds the table the last one ended with. Returns
+        float64[len(seeds), R_FIELDS]: f_base, total reward, length (cycles), winner (-1 draw), then the reward
+        components in ``COMPONENT_NAMES`` order."""
+        words = None if self._per_episode else episodes_words(seeds)
         share = max(len(seeds), 1) if carry_q else 1
         return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, continue_q), q0)
 
@@ -481,9 +485,9 @@ class FusedEvaluator:
         :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (zeros if None); with
         ``carry_q`` its later episodes continue its table."""
         share = episodes if carry_q else 1
-        if self.spec.random_start or not _compiled_seeds(eval_seeds):
+        if self._per_episode or not _compiled_seeds(eval_seeds):
             seeds = evaluation_seeds(eval_seeds, episodes)
-            words = None if self.spec.random_start else episodes_words(seeds)
+            words = None if self._per_episode else episodes_words(seeds)
             return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, False), q0)
         n = len(eval_seeds) * episodes
         plan = Schedule(np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share,
@@ -493,8 +497,8 @@ class FusedEvaluator:
     def _run(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
              words: np.ndarray | None, plan: Schedule, q0: np.ndarray | None) -> np.ndarray:
         """The episodes of ``seeds`` as ``plan`` schedules them, their flat PRNG ``words`` given (or derived in the
-        call, ``plan.episodes``), or None: random starts, each drawn here from its seed and played in its own
-        call."""
+        call, ``plan.episodes``), or None: each episode's opponent and random start drawn here from its seed, as the
+        env's reset draws them (engine seed, opponent, start), and played in its own call."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         start = self._zeros if q0 is None else q0
         params = gate.params()
@@ -503,16 +507,19 @@ class FusedEvaluator:
             s0, s, setup, scratch = self._plain
             play_episodes_entry(s0, s, setup, compiled, params, (words, *plan[1:]), start, self.q, out, scratch)
             return out
+        s0, s, setup, scratch = self._plain
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
-            scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
-            state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
-                                            fog=self.spec.partial_obs, rng=self.spec.rng)
-            one = Schedule(episode_words(engine_seed, seed), self._no_seeds, 0, 1,
-                           plan.keep_first or k % plan.share != 0)
-            arrays = tuple(state.arrays)
-            play_episodes_entry(arrays, arrays, self._plain[2], compiled, params, tuple(one), start, self.q,
-                                out[k:k + 1], self._plain[3])
+            if self.spec.opponents:
+                agents, weights, _, max_cycles = self.setup
+                setup = (agents, weights, policy_id(self.spec.draw_opponent(np_random)), max_cycles)
+            if self.spec.random_start:
+                scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
+                state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
+                                                fog=self.spec.partial_obs, rng=self.spec.rng)
+                s0 = s = tuple(state.arrays)
+            one = (episode_words(engine_seed, seed), self._no_seeds, 0, 1, plan.keep_first or k % plan.share != 0)
+            play_episodes_entry(s0, s, setup, compiled, params, one, start, self.q, out[k:k + 1], scratch)
         return out
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True,

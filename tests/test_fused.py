@@ -24,6 +24,8 @@ ENVS = {
     "walls-focus-fog": {"scenario": "walls", "opponent": "focus", "partial_obs": True, "max_cycles": 1500},
     "java-v3-random-start": {"utt": 3, "rng": "java", "random_start": True, "max_cycles": 800},
     "java-v3": {"utt": 3, "rng": "java", "max_cycles": 800},
+    "mixed-opponents": {"opponents": ("rush", "focus", "hold"), "max_cycles": 800},
+    "mixed-opponents-random-start": {"opponents": ("rush", "focus", "hold"), "random_start": True, "max_cycles": 800},
 }
 
 

@@ -52,6 +52,8 @@ def test_every_face_takes_its_defaults_from_the_spec():
     ({"reward_weights": {"idle": float("nan")}}, "reward_weights", "the reward weight of 'idle' must be a finite"),
     ({"reward_weights": [("idle", 1.0)]}, "reward_weights", "reward_weights must map component names to numbers"),
     ({"action_mode": "macro"}, "action_mode", "unknown action_mode 'macro'"),
+    ({"opponents": ("rush", "kite")}, "opponents", "opponents must be scripted policy names"),
+    ({"opponents": "rush"}, "opponents", "opponents must be scripted policy names"),
     ({"obs_type": "pixels"}, "obs_type", "unknown obs_type 'pixels'"),
     ({"pathfinder": "dijkstra"}, "pathfinder", "unknown pathfinder 'dijkstra'"),
     ({"scenario": Scenario(4, 4, (UnitSpec(0, "Base", 0, 0), UnitSpec(1, "Light", 3, 3)))}, "scenario",
@@ -117,3 +119,26 @@ def test_spec_and_keywords_do_not_mix_and_the_fused_path_needs_what_it_plays():
         FusedEvaluator(EpisodeSpec(action_mode="primitive"))
     with pytest.raises(TypeError, match="built from an EpisodeSpec"):
         FusedEvaluator({"max_cycles": 10})  # type: ignore[arg-type]
+
+
+def test_an_opponent_list_draws_each_episodes_opponent_from_its_seed():
+    """Each reset draws one of ``opponents`` right after the engine seed (so the engine seed of an episode is the
+    same with or without the list), the same for the same seed, and every one of them turns up."""
+    spec = EpisodeSpec(opponents=["rush", "focus", "hold"])
+    assert spec.opponents == ("rush", "focus", "hold") and not spec.deterministic()
+    assert EpisodeSpec(opponents=("focus", "focus")).deterministic()
+    env, plain = microrts_env.parallel_env(episode_spec=spec), microrts_env.parallel_env()
+    seen = []
+    for seed in range(30):
+        env.reset(seed=seed)
+        plain.reset(seed=seed)
+        seen.append(env.game.policies[1])
+        assert (env.game.state.glob == plain.game.state.glob).all()  # the engine seed did not move
+        env.reset(seed=seed)
+        assert env.game.policies[1] == seen[-1]
+    assert {microrts_env.engine.layout.POLICY_NAMES[p] for p in seen} == {"rush", "focus", "hold"}
+    config = Config.from_dict({"env": {"opponents": ["rush", "hold"]}})
+    assert config.env.spec().opponents == ("rush", "hold") and 'opponents = ["rush", "hold"]' in config.to_toml()
+    assert Config.from_dict(__import__("tomllib").loads(config.to_toml())) == config
+    with pytest.raises(ConfigError, match="env.opponents must be a list of strings"):
+        Config.from_dict({"env": {"opponents": "rush"}})

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import operator
-from typing import Any, Mapping, Union
+from typing import Any, Mapping, Sequence, Union
 
 import numpy as np
 from gymnasium import spaces
@@ -12,7 +12,7 @@ from pettingzoo import ParallelEnv
 
 from ..engine import layout as L
 from ..engine.abstraction import visible_to
-from ..engine.game import Game
+from ..engine.game import Game, policy_id
 from ..engine.rules import can_execute
 from ..trace import TraceWriter, trace_header
 from . import render as viewer
@@ -119,7 +119,8 @@ class TacticalParallelEnv(ParallelEnv):
     validation live there): ``scenario`` (a :class:`Scenario`, a dict, a path to a scenario JSON / MicroRTS XML map
     / trace, or a shipped scenario's name: ``default`` (the paper scenario), ``walls``, ``walls12``, ``melee8x8``,
     ``heavies_near``, ``walls_l2``), ``opponent`` (``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` (focus fire on
-    the weakest Blue unit) or a :data:`~microrts_env.envs.spec.ScriptedPolicy` callable), ``max_cycles`` (3000),
+    the weakest Blue unit) or a :data:`~microrts_env.envs.spec.ScriptedPolicy` callable), ``opponents`` (scripted
+    names: each episode draws its opponent from them), ``max_cycles`` (3000),
     ``utt`` (0: the scenario's own unit table; 1, 2, 3), ``random_start`` (False), ``start_jitter`` (2),
     ``partial_obs`` (False: Blue sees, targets and observes only enemies within its units' sight radii, as MicroRTS
     partial observability; the scripted Red team and the reward terms keep the full state), ``reward_weights`` (a
@@ -140,27 +141,25 @@ class TacticalParallelEnv(ParallelEnv):
 
     def __init__(self, scenario: ScenarioSource = None, *,
                  opponent: Union[str, ScriptedPolicy] = EpisodeSpec.opponent,
-                 max_cycles: int = EpisodeSpec.max_cycles, action_mode: str = EpisodeSpec.action_mode,
-                 reward_weights: Mapping[str, float] | None = None, render_mode: str | None = None,
-                 obs_type: str = EpisodeSpec.obs_type, random_start: bool = EpisodeSpec.random_start,
-                 start_jitter: int = EpisodeSpec.start_jitter, pathfinder: str = EpisodeSpec.pathfinder,
-                 record_trace: bool = False, partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False,
-                 black_death: bool = False, utt: int = EpisodeSpec.utt, rng: str = EpisodeSpec.rng,
+                 opponents: Sequence[str] = EpisodeSpec.opponents, max_cycles: int = EpisodeSpec.max_cycles,
+                 action_mode: str = EpisodeSpec.action_mode, reward_weights: Mapping[str, float] | None = None,
+                 render_mode: str | None = None, obs_type: str = EpisodeSpec.obs_type,
+                 random_start: bool = EpisodeSpec.random_start, start_jitter: int = EpisodeSpec.start_jitter,
+                 pathfinder: str = EpisodeSpec.pathfinder, record_trace: bool = False,
+                 partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False, black_death: bool = False,
+                 utt: int = EpisodeSpec.utt, rng: str = EpisodeSpec.rng,
                  episode_spec: EpisodeSpec | None = None) -> None:
+        episode = {"scenario": scenario, "opponent": opponent, "opponents": opponents, "max_cycles": max_cycles,
+                   "utt": utt, "random_start": random_start, "start_jitter": start_jitter,
+                   "partial_obs": partial_obs, "reward_weights": reward_weights, "action_mode": action_mode,
+                   "obs_type": obs_type, "pathfinder": pathfinder, "rng": rng}
         if episode_spec is None:
-            episode_spec = EpisodeSpec(scenario=scenario, opponent=opponent, max_cycles=max_cycles, utt=utt,
-                                       random_start=random_start, start_jitter=start_jitter, partial_obs=partial_obs,
-                                       reward_weights=reward_weights, action_mode=action_mode, obs_type=obs_type,
-                                       pathfinder=pathfinder, rng=rng)
+            episode_spec = EpisodeSpec(**episode)
         elif not isinstance(episode_spec, EpisodeSpec):
             raise TypeError(f"episode_spec must be an EpisodeSpec, got {type(episode_spec).__name__}")
         else:
-            given = {"scenario": scenario, "opponent": opponent, "max_cycles": max_cycles, "utt": utt,
-                     "random_start": random_start, "start_jitter": start_jitter, "partial_obs": partial_obs,
-                     "reward_weights": reward_weights, "action_mode": action_mode, "obs_type": obs_type,
-                     "pathfinder": pathfinder, "rng": rng}
             unset = {"scenario": None, "reward_weights": None}
-            clash = [k for k, v in given.items() if v != unset.get(k, getattr(EpisodeSpec, k, None))]
+            clash = [k for k, v in episode.items() if v != unset.get(k, getattr(EpisodeSpec, k, None))]
             if clash:
                 raise TypeError(f"give the episode either as episode_spec or as keywords, not both: {', '.join(clash)}")
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
@@ -173,7 +172,7 @@ class TacticalParallelEnv(ParallelEnv):
         self.record_trace, self.flat_obs, self.black_death = bool(record_trace), bool(flat_obs), bool(black_death)
         self.noop_action = NOOP_ACTIONS[spec.action_mode]
         self._opponent_fn: ScriptedPolicy | None = None if spec.scripted else spec.opponent  # type: ignore[assignment]
-        self._opponent = spec.opponent if spec.scripted else "external"
+        self._opponent = spec.opponent if isinstance(spec.opponent, str) else "external"  # opponents: drawn at reset
         self._weights = spec.weights
         self.game = Game(self.scenario, "external" if spec.action_mode == "tactical" else "raw", self._opponent,
                          self.max_cycles, None, spec.pathfinder, spec.partial_obs, spec.rng)
@@ -227,16 +226,20 @@ class TacticalParallelEnv(ParallelEnv):
 
     # ---- API -------------------------------------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
-        """Start a new episode; ``seed`` seeds the start positions (``random_start``) and the engine's PRNG."""
+        """Start a new episode; ``seed`` seeds, in this order, the engine's PRNG, the episode's opponent (with
+        ``opponents``) and the start positions (``random_start``)."""
         if seed is not None:
             self._np_random, _ = seeding.np_random(seed)
         engine_seed = int(self._np_random.integers(2**63 - 1))
+        if self.episode_spec.opponents:
+            self._opponent = self.episode_spec.draw_opponent(self._np_random)
         if self.random_start:
             scenario = self.scenario.jittered(self._np_random, self.start_jitter)
             self.game = Game(scenario, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.max_cycles,
                              engine_seed, self.pathfinder, self.partial_obs, self.episode_spec.rng)
         else:
             self.game.reset(engine_seed)
+            self.game.policies = (self.game.policies[0], policy_id(self._opponent))
         self.agents = list(self.possible_agents)
         self._components[:] = 0.0
         self._results = {a: "no_action" for a in self.agents}

@@ -60,6 +60,8 @@ class EpisodeSpec:
         scenario: the layout (:data:`ScenarioSource`; stored as the loaded :class:`Scenario`). Default: the paper
             scenario, 16x16, Blue Heavy (3,3) and Ranged (2,2) against four rushing Red Lights and a Red Base.
         opponent: Red's policy: ``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` or a :data:`ScriptedPolicy`.
+        opponents: scripted policy names; when given, every episode draws its opponent from them (uniformly, from
+            the reset seed: :meth:`draw_opponent`) and ``opponent`` is not used. Empty: always ``opponent``.
         max_cycles: the cycle cap (one env step is one cycle; the episode is truncated at the cap), >= 1.
         utt: the unit-type table (1, 2 or 3); ``0`` keeps the scenario's own.
         random_start: move every unit to a random free cell within Chebyshev distance ``start_jitter`` of its
@@ -81,6 +83,7 @@ class EpisodeSpec:
 
     scenario: Scenario = field(default_factory=Scenario.default)
     opponent: Union[str, ScriptedPolicy] = "rush"
+    opponents: tuple[str, ...] = ()
     max_cycles: int = 3000
     utt: int = 0
     random_start: bool = False
@@ -98,6 +101,10 @@ class EpisodeSpec:
         if not (callable(self.opponent) or self.opponent in L.SCRIPTED_POLICIES):
             raise SpecError("opponent", f"unknown opponent {self.opponent!r}; expected one of "
                             f"{', '.join(L.SCRIPTED_POLICIES)} or a callable (game, player) -> None")
+        if isinstance(self.opponents, str) or not all(o in L.SCRIPTED_POLICIES for o in self.opponents):
+            raise SpecError("opponents", f"opponents must be scripted policy names ({', '.join(L.SCRIPTED_POLICIES)}), "
+                            f"got {self.opponents!r}")
+        set_("opponents", tuple(self.opponents))
         set_("max_cycles", _integer("max_cycles", self.max_cycles, 1))
         set_("utt", _integer("utt", self.utt, 0))
         if self.utt not in (0, *VERSIONS):
@@ -154,13 +161,23 @@ class EpisodeSpec:
     @property
     def scripted(self) -> bool:
         """Whether Red plays a scripted policy by name (not a Python callable): what the compiled paths need."""
-        return isinstance(self.opponent, str)
+        return bool(self.opponents) or isinstance(self.opponent, str)
+
+    def draw_opponent(self, np_random: np.random.Generator) -> Union[str, ScriptedPolicy]:
+        """The opponent of an episode: one of ``opponents`` drawn with ``np_random.integers`` (the env's reset
+        generator, right after the engine seed), or ``opponent`` without drawing anything when ``opponents`` is
+        empty."""
+        if not self.opponents:
+            return self.opponent
+        return self.opponents[int(np_random.integers(len(self.opponents)))]
 
     def deterministic(self) -> bool:
         """Whether every episode is the same game whatever its seed, for a controller that draws nothing: no
-        random start, a unit table without random damage (v1/v2) and a move-conflict policy without draws."""
+        random start, one opponent, a unit table without random damage (v1/v2) and a move-conflict policy without
+        draws."""
         scenario = self.game_scenario
-        return not self.random_start and scenario.utt_version != 3 and scenario.conflict != CANCEL_RANDOM
+        return (not self.random_start and len(set(self.opponents)) <= 1 and scenario.utt_version != 3
+                and scenario.conflict != CANCEL_RANDOM)
 
     def replace(self, **changes: Any) -> "EpisodeSpec":
         """A copy with some fields changed (validated)."""
