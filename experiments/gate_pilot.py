@@ -3,8 +3,9 @@ behind the learned gates' default settings (``rl.kind = "dqn"`` / ``"actor_criti
 optimiser, replay and target network).
 
 Every variant (:data:`VARIANTS`: one setting changed at a time from a base per kind, and combinations of the best
-single changes, beside the gate off and the tabular gate) plays on held-out episodes (``bt_gp.heldout_evaluations``, the same episodes for every variant) of the
-default scenario and ``heavies_near``, with the paper's gate settings and lambda 0.3:
+single changes, beside the gate off and the tabular gate) plays on held-out episodes (``bt_gp.heldout_evaluations``,
+the same episodes for every variant) of the default scenario and ``heavies_near``, with the paper's gate settings
+and lambda 0.3:
 
 1. the guarded rush ``Selector2(Sequence2(CFE, ACE), ACB)``, which a gate can only spoil (it wins every episode with
    the gate off), and the plain rush ``Selector2(ACE, ACB)``;
@@ -54,8 +55,8 @@ VARIANTS: list[tuple[str, dict[str, Any] | None]] = (
     + [(" ".join([kind] + [f"{k}={v}" for k, v in change.items()]), {"kind": kind, **_BASE, **change})
        for kind in ("dqn", "actor_critic") for change in _CHANGES + _ONLY[kind] + _COMBINED[kind]])
 """(name, ``[rl]`` settings; None = the gate off): the base of each kind (``inputs local, hidden 16, layers 1, lr
-0.01, adam``, online), one change at a time, and combinations of the single changes that did best in a first pass
-of this pilot (``docs/results/gate_pilot``)."""
+0.01, adam``, online), one change at a time, and combinations of the single changes that did best on the random
+trees (the single changes' rows beside them show why)."""
 
 
 def variant_config(settings: dict[str, Any] | None, scenario: str) -> Config:
@@ -71,6 +72,7 @@ def score_variant(settings: dict[str, Any] | None, scenario: str, trees: list[st
     """Held-out F_base means of the two rushes and of every random tree under one variant on one scenario, and the
     variant's speed (cycles/s over all its episodes)."""
     cfg = variant_config(settings, scenario)
+    heldout_evaluations(RUSH, cfg, 0, 1)  # warm-up: the worker's first call loads the compiled kernels
     cycles = 0.0
     start = time.perf_counter()
 
