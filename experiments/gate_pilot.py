@@ -44,19 +44,19 @@ _CHANGES = [{}, {"inputs": "context"}, {"inputs": "all"}, {"layers": 0}, {"hidde
 _ONLY = {"dqn": [{"target_period": 50}, {"target_period": 500}, {"replay": 256, "batch": 8},
                  {"replay": 1024, "batch": 32}, {"replay": 1024, "batch": 32, "target_period": 200}],
          "actor_critic": []}
-_COMBINED = {"dqn": [{"inputs": "context", "optimizer": "sgd"}, {"inputs": "context", "hidden": 8},
-                     {"hidden": 8, "optimizer": "sgd"}, {"inputs": "context", "hidden": 8, "optimizer": "sgd"},
-                     {"inputs": "context", "optimizer": "sgd", "lr": 0.03}],
-             "actor_critic": [{"layers": 0, "optimizer": "sgd", "lr": 0.1}, {"inputs": "context", "layers": 0},
-                              {"inputs": "context", "optimizer": "sgd", "lr": 0.1},
-                              {"inputs": "context", "layers": 0, "optimizer": "sgd", "lr": 0.1}]}
+_COMBINED = [{"inputs": "context", "optimizer": "sgd"}, {"inputs": "context", "optimizer": "sgd", "lr": 0.03},
+             {"inputs": "context", "optimizer": "sgd", "lr": 0.1}, {"inputs": "context", "hidden": 8},
+             {"hidden": 8, "optimizer": "sgd"}, {"inputs": "context", "hidden": 8, "optimizer": "sgd"},
+             {"inputs": "context", "layers": 0}, {"layers": 0, "optimizer": "sgd", "lr": 0.1},
+             {"inputs": "context", "layers": 0, "optimizer": "sgd", "lr": 0.1}]
 VARIANTS: list[tuple[str, dict[str, Any] | None]] = (
     [("gate off", None), ("tabular", {})]
     + [(" ".join([kind] + [f"{k}={v}" for k, v in change.items()]), {"kind": kind, **_BASE, **change})
-       for kind in ("dqn", "actor_critic") for change in _CHANGES + _ONLY[kind] + _COMBINED[kind]])
+       for kind in ("dqn", "actor_critic") for change in _CHANGES + _ONLY[kind] + _COMBINED])
 """(name, ``[rl]`` settings; None = the gate off): the base of each kind (``inputs local, hidden 16, layers 1, lr
-0.01, adam``, online), one change at a time, and combinations of the single changes that did best on the random
-trees (the single changes' rows beside them show why)."""
+0.01, adam``, online), one change at a time, and the same combinations of the single changes that did best on
+the random trees for both kinds (the single changes' rows beside them show why), so that one default can serve
+both."""
 
 
 def variant_config(settings: dict[str, Any] | None, scenario: str) -> Config:
