@@ -340,3 +340,35 @@ def test_gate_readings_smoke(tmp_path):
                                                              "fallback": "failure"})
     assert old["guarded_rush"] < 25.0 and old["rush"] == 25.0
     assert "| gate off (GP-only) | 25.00 | 25.00 |" in (tmp_path / "readings.md").read_text()
+
+
+def test_gate_pilot_smoke(tmp_path):
+    """Every variant is scored on both scenarios; the gate off leaves both rushes at the Java trace's F_base 25."""
+    r = subprocess.run([sys.executable, "-m", "experiments", "gate-pilot", "--out", str(tmp_path), "--episodes", "1",
+                        "--trees", "1", "--tree-episodes", "1", "--jobs", "1"], capture_output=True, text=True,
+                       timeout=900)
+    assert r.returncode == 0, r.stderr
+    from experiments.gate_pilot import SCENARIOS, VARIANTS
+
+    data = json.loads((tmp_path / "pilot.json").read_text())
+    assert [v["name"] for v in data["variants"]] == [name for name, _ in VARIANTS]
+    assert all(set(data["results"][name]) == set(SCENARIOS) for name, _ in VARIANTS)
+    off = data["results"]["gate off"]["default"]
+    assert (off["guarded_rush"], off["rush"]) == (25.0, 25.0) and off["cycles_per_s"] > 0
+
+
+@pytest.mark.parametrize("name", ["tabular", "dqn inputs=context optimizer=sgd",
+                                  "actor_critic layers=0 optimizer=sgd lr=0.1"])
+def test_recorded_gate_pilot_reproduces(name):
+    """docs/results/gate_pilot: a variant's recorded held-out scores of the first random trees come back float for
+    float (the same trees, seeds and settings through the public evaluation API)."""
+    from bt_gp.fitness import heldout_evaluations
+    from experiments.gate_pilot import variant_config
+
+    data = json.loads((Path(__file__).parents[1] / "docs" / "results" / "gate_pilot" / "pilot.json").read_text())
+    settings = next(v["rl"] for v in data["variants"] if v["name"] == name)
+    n = data["command"]["tree_episodes"]
+    for scenario in ("default", "heavies_near"):
+        config = variant_config(settings, scenario)
+        for tree, recorded in list(zip(data["trees"], data["results"][name][scenario]["random_trees"]))[:3]:
+            assert float(np.mean([e.f_base for e in heldout_evaluations(tree, config, 0, n)])) == recorded
