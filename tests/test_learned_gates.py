@@ -31,7 +31,12 @@ K = {name: i for i, name in enumerate(KEYS)}
 LEARNED = {"dqn": GateConfig(kind="dqn"), "actor_critic": GateConfig(kind="actor_critic"),
            "dqn-replay-target-sgd": GateConfig(kind="dqn", replay=64, batch=4, target_period=25, optimizer="sgd",
                                                inputs="all", hidden=8, layers=2),
-           "actor_critic-context-linear": GateConfig(kind="actor_critic", inputs="context", layers=0, epsilon=0.3)}
+           "dqn-local-hidden-adam": GateConfig(kind="dqn", inputs="local", layers=1, hidden=16, lr=0.01,
+                                               optimizer="adam"),
+           "actor_critic-local-hidden-adam": GateConfig(kind="actor_critic", inputs="local", layers=1, hidden=16,
+                                                        lr=0.01, optimizer="adam", epsilon=0.3)}
+"""The defaults of each kind (linear over the context features, SGD) and networks with hidden layers, Adam, a
+replay buffer and a target network."""
 
 
 # ---- the network kernels against torch autograd ---------------------------------------------------------------

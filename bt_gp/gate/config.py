@@ -53,7 +53,9 @@ class GateConfig:
     an inherited vector (``inherit_q``) or, with ``carry_q``, from the previous episode's; the optimiser state
     starts afresh each episode. ``dqn`` only: ``replay`` (a buffer of that many transitions, each update a
     minibatch of ``batch`` drawn from it; 0 = online, one update on each transition) and ``target_period`` (a
-    target network copied from the online one every that many updates; 0 = bootstrap from the online network)."""
+    target network copied from the online one every that many updates; 0 = bootstrap from the online network).
+    The defaults (a linear gate over the 8 ``context`` features, SGD at 0.1, online) did best over both kinds and
+    the two scenarios of the pilot on held-out episodes (``docs/results/gate_pilot``)."""
 
     enabled: bool = True
     alpha: float = 0.1
@@ -67,11 +69,11 @@ class GateConfig:
     gate_conditions: bool = True
     fallback: str = "failure"
     kind: str = "tabular"
-    inputs: str = "local"
+    inputs: str = "context"
     hidden: int = 16
-    layers: int = 1
-    lr: float = 0.01
-    optimizer: str = "adam"
+    layers: int = 0
+    lr: float = 0.1
+    optimizer: str = "sgd"
     replay: int = 0
     batch: int = 16
     target_period: int = 0
