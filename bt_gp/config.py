@@ -83,14 +83,20 @@ class EnvConfig:
             raise ConfigError(f"env.scenario: {e}") from None
 
 
+TOTAL_REWARDS = ("sum", "per_tick", "potential")  # the readings of what lambda multiplies (Config.total_reward)
+
+
 @dataclass(frozen=True)
 class Config:
     """One evolution run. Defaults reproduce the paper (Table 3): N 100, G 2000, pc 0.6, pm 0.4, 10 elites, tree
     height limit 6, lambda 0.3 with the gate on.
 
     ``total_reward``: what lambda multiplies, ``"sum"`` (the paper: the episode's reward summed over units and
-    ticks) or ``"per_tick"`` (that sum divided by the episode's length in cycles, so a BT cannot raise its fitness
-    by prolonging the game to farm per-tick cohesion bonuses); ``init_min``/``init_max``: heights of ramped
+    ticks), ``"per_tick"`` (that sum divided by the episode's length in cycles) or ``"potential"`` (the sum with
+    the state terms, spacing and formation, replaced by potential-based shaping after Ng, Harada and Russell 1999:
+    their per-tick sums give way to Phi(last tick) - Phi(first tick), Phi being a tick's weighted spacing +
+    formation, so holding a formation pays nothing per tick and a BT cannot raise its fitness by prolonging the game;
+    the event terms and the per-tick costs, idle and time pressure, stay summed); ``init_min``/``init_max``: heights of ramped
     half-and-half; ``mut_max``: height of the subtrees subtree mutation
     grows; ``episodes``: episodes per evaluation (their mean is the fitness); ``reevaluate_elites``: evaluate elites
     again each generation (fresh seeds) instead of keeping their fitness; ``size_penalty``: F is reduced by this much
@@ -254,7 +260,8 @@ def _check(ok: bool, message: str) -> None:
 def _validate(c: Config) -> None:
     _check(c.population >= 2, f"population must be >= 2, got {c.population}")
     _check(0 <= c.generations < 10**9, f"generations must be in [0, 10**9), got {c.generations}")
-    _check(c.total_reward in ("sum", "per_tick"), f"total_reward must be 'sum' or 'per_tick', got {c.total_reward!r}")
+    _check(c.total_reward in TOTAL_REWARDS,
+           f"total_reward must be one of {', '.join(map(repr, TOTAL_REWARDS))}, got {c.total_reward!r}")
     _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be >= 0, got {c.lam}")
     _check(0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,
            f"crossover and mutation must be probabilities summing to <= 1, got {c.crossover} + {c.mutation}")

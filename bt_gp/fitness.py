@@ -11,7 +11,7 @@ import numpy as np
 from microrts_env.envs.rewards import COMPONENT_NAMES
 
 from .config import Config, EnvConfig
-from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_TOTAL, R_WINNER, FusedEvaluator
+from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_POTENTIAL, R_TOTAL, R_WINNER, FusedEvaluator
 from .gate import N_KEYS, N_STATES
 from .nodes import compile_tree, to_string
 from .results import Evaluation
@@ -59,7 +59,7 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
                   q0: Sequence[float] | np.ndarray | None = None) -> Evaluation:
     """Play ``config.episodes`` episodes of ``tree`` (a BT string, or its prefix node codes as the evolution driver
     sends them; episode k reset with ``derive_seed(seed, k)``) and score it (``fitness = F_base + lam *
-    totalReward`` with totalReward per tick if ``config.total_reward == "per_tick"``), on the fused compiled path
+    totalReward``, totalReward read as ``config.total_reward`` says: :class:`~bt_gp.config.Config`), on the fused compiled path
     (``config.fused``, default; all episodes in one compiled call) or through the env API; both give the same
     numbers. GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is
     deterministic (:meth:`Config.deterministic`) one episode is played and stands for all ``config.episodes``
@@ -75,8 +75,8 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
 
 def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes: int,
           q0: Sequence[float] | np.ndarray | None) -> tuple[list[list[float]], np.ndarray]:
-    """(one row per episode: f_base, total reward, length, winner, then the components in ``COMPONENT_NAMES``
-    order, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of ``episodes`` episodes of
+    """(one row per episode: f_base, total reward, length, winner, the components in ``COMPONENT_NAMES`` order,
+    the change of the state terms' potential, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of ``episodes`` episodes of
     the compiled tree for each evaluation seed ``s`` (reset with ``derive_seed(s, i)``), each evaluation from
     ``q0`` (``rl.carry_q``: only its first episode), on the path ``config.fused`` chooses."""
     gate = config.gate()
@@ -90,8 +90,13 @@ def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes:
     first = np.zeros((N_STATES, N_KEYS)) if start is None else start
     results = [controller.play(env, derive_seed(s, k), q0=first if (k == 0 or not gate.carry_q) else None)
                for s in eval_seeds for k in range(episodes)]
-    rows = [[r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values()] for r in results]
+    rows = [[r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values(), r.potential]
+            for r in results]
     return rows, controller.q
+
+
+_R_SPACING = R_COMPONENTS + COMPONENT_NAMES.index("spacing")  # the state terms' columns in a row
+_R_FORMATION = R_COMPONENTS + COMPONENT_NAMES.index("formation")
 
 
 def _summary(rows: list[list[float]], config: Config, size: int, seed: int, final: np.ndarray) -> Evaluation:
@@ -104,12 +109,15 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     shaped = total
     if config.total_reward == "per_tick":
         shaped = sum(r[R_TOTAL] / max(r[R_LENGTH], 1) for r in rows) / n
+    elif config.total_reward == "potential":
+        shaped = sum(r[R_TOTAL] - r[_R_SPACING] - r[_R_FORMATION] + r[R_POTENTIAL] for r in rows) / n
     fitness = f_base + config.lam * shaped
     if config.size_penalty:
         fitness -= config.size_penalty * size
     q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
-    return Evaluation(fitness, f_base, total, dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:])), means[R_LENGTH],
-                      [r[R_WINNER] for r in rows].count(0) / n, seed, q_table)
+    components = dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:R_POTENTIAL]))
+    return Evaluation(fitness, f_base, total, components, means[R_LENGTH], [r[R_WINNER] for r in rows].count(0) / n,
+                      seed, q_table)
 
 
 _DETERMINISTIC: dict[str, bool] = {}

@@ -28,8 +28,8 @@ from microrts_env.engine.rules import cycle, next_event_time, winner
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
 from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
-from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards,
-                                       unit_reward)
+from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, RC_FORMATION, RC_SPACING, snapshot_tick,
+                                       still_tick_rewards, tick_rewards, unit_reward)
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA, GateConfig,
                    td_update_keys, tick, unit_context)
@@ -91,6 +91,9 @@ class Scratch(NamedTuple):
     """float64 [n_units, N_COMPONENTS]: the tick's weighted reward terms (``rewards.tick_rewards``)."""
     totals: np.ndarray
     """float64 [N_COMPONENTS]: the episode's component sums."""
+    potential: np.ndarray
+    """float64 [2]: the potential of the episode's first scored tick and of its latest (:func:`_note_potential`;
+    NaN before the first)."""
     gate_rng: np.ndarray
     """int64 [N_WORDS]: the gate's PRNG words."""
     no_log: np.ndarray
@@ -107,7 +110,7 @@ class Scratch(NamedTuple):
                    np.zeros(N_CONTEXT, dtype=np.int64), np.zeros(n_agents, dtype=np.float64),
                    np.zeros(n_units, dtype=np.int64), np.zeros(n_units, dtype=np.int64),
                    np.zeros((n_units, N_COMPONENTS), dtype=np.float64), np.zeros(N_COMPONENTS, dtype=np.float64),
-                   np.zeros(N_WORDS, dtype=np.int64), np.zeros((0, LOG_FIELDS), dtype=np.float64),
+                   np.full(2, np.nan), np.zeros(N_WORDS, dtype=np.int64), np.zeros((0, LOG_FIELDS), dtype=np.float64),
                    np.zeros(2, dtype=np.int64), new_scratch())
 
 
@@ -167,6 +170,20 @@ def _decide(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.ndarr
 
 
 @leaf_kernel
+def _note_potential(setup: Setup, w: Scratch) -> None:
+    """A scored tick's potential (the state terms spacing + formation of ``w.comps``, summed over the live agents
+    in agent order, as ``BTController.play`` sums them) becomes the latest, and the first if there was none."""
+    phi = 0.0
+    for i in range(setup.agents.shape[0]):
+        if w.work[i, W_ACTIVE] == 1:
+            u = setup.agents[i]
+            phi += w.comps[u, RC_SPACING] + w.comps[u, RC_FORMATION]
+    if np.isnan(w.potential[0]):
+        w.potential[0] = phi
+    w.potential[1] = phi
+
+
+@leaf_kernel
 def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scratch, end: int, epoch: int,
                    rewards_epoch: int) -> int:
     """Ticks ``time`` .. ``end - 1`` in which nobody decides and nothing completes: every tick has the same reward,
@@ -178,6 +195,8 @@ def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scra
     rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
     for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
         w.rewards[i] = unit_reward(w.comps, setup.agents[i]) if _credited(p, w, i) else 0.0
+    if end > glob[L.G_TIME]:
+        _note_potential(setup, w)
     for _ in range(end - glob[L.G_TIME]):
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 1:
@@ -214,6 +233,7 @@ def _learn(s: State, setup: Setup, p: np.ndarray, q: np.ndarray, w: Scratch, epo
     """After a cycle: every live agent's reward is tallied and its credited keys are updated on it (TD(0);
     terminal, without bootstrap, when its unit died or the game is over)."""
     work = w.work
+    _note_potential(setup, w)
     for i in range(setup.agents.shape[0]):
         if work[i, W_ACTIVE] == 0:
             continue
@@ -266,7 +286,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
     credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that
     moved and hit nobody are reused (an *epoch* counts the cycles that changed a unit), a unit's reward is summed
     only when a TD update needs it, and stretches in which nobody can act are jumped over with their (constant)
-    reward added tick by tick."""
+    reward added tick by tick. ``w.potential`` gets the state terms' potential of the first and the last tick."""
     glob = s.glob
     n_agents = setup.agents.shape[0]
     for i in range(n_agents):
@@ -277,6 +297,8 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
         w.work[i, W_EPOCH] = -1
     for c in range(N_COMPONENTS):
         w.totals[c] = 0.0
+    w.potential[0] = np.nan
+    w.potential[1] = np.nan
     epoch = 0  # cycles so far that moved a unit or executed an attack
     rewards_epoch = -1  # the epoch w.comps was last computed from scratch in
     remaining = n_agents
@@ -306,7 +328,8 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
 
 
 R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
-R_FIELDS = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order
+R_POTENTIAL = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order, then the
+R_FIELDS = R_POTENTIAL + 1  # change of the state terms' potential (EpisodeResult.potential)
 J_WORDS = 2 * N_WORDS  # offset of the java generator's states in an episode's words
 WORDS = J_WORDS + N_STREAMS  # an episode's PRNG words: the engine's (fast), the gate's, the engine's (java)
 
@@ -362,7 +385,8 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
     first when ``plan.episodes > 0`` (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes
     share a Q-table: the first of each run starts from ``q0`` (episode 0 from whatever ``q`` holds if
     ``plan.keep_first``), the others continue the table the one before ended with. Row k of ``out`` gets (f_base,
-    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order)."""
+    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order, the change of the
+    state terms' potential: ``EpisodeResult.potential``)."""
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
@@ -387,6 +411,7 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
         out[k, R_WINNER] = won
         for c in range(N_COMPONENTS):
             out[k, R_COMPONENTS + c] = w.totals[c]
+        out[k, R_POTENTIAL] = 0.0 if np.isnan(w.potential[0]) else w.potential[1] - w.potential[0]
 
 
 @kernel
@@ -472,8 +497,9 @@ class FusedEvaluator:
         Each episode starts from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), except that with
         ``carry_q`` episodes after the first continue the table the one before ended with, and with ``continue_q``
         the first continues ``self.q``; ``self.q`` holds the table the last one ended with. Returns
-        float64[len(seeds), R_FIELDS]: f_base, total reward, length (cycles), winner (-1 draw), then the reward
-        components in ``COMPONENT_NAMES`` order."""
+        float64[len(seeds), R_FIELDS]: f_base, total reward, length (cycles), winner (-1 draw), the reward
+        components in ``COMPONENT_NAMES`` order, then the change of the state terms' potential
+        (``EpisodeResult.potential``)."""
         words = None if self._per_episode else episodes_words(seeds)
         share = max(len(seeds), 1) if carry_q else 1
         return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, continue_q), q0)
@@ -532,5 +558,7 @@ class FusedEvaluator:
 
 def episode_result(row: np.ndarray) -> EpisodeResult:
     """The :class:`~bt_gp.results.EpisodeResult` of one row of :meth:`FusedEvaluator.play_many`."""
-    f, total, length, won, *components = row.tolist()
-    return EpisodeResult(f, total, dict(zip(COMPONENT_NAMES, components)), int(length), int(won))
+    values = row.tolist()
+    components = values[R_COMPONENTS:R_POTENTIAL]
+    return EpisodeResult(values[R_F_BASE], values[R_TOTAL], dict(zip(COMPONENT_NAMES, components)),
+                         int(values[R_LENGTH]), int(values[R_WINNER]), values[R_POTENTIAL])

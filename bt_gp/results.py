@@ -9,13 +9,17 @@ from dataclasses import dataclass
 @dataclass
 class EpisodeResult:
     """What one episode says about a BT: ``f_base = (hp_blue - hp_red) + (damage_blue - damage_red)``,
-    ``total_reward`` (summed over units and ticks), per-component sums, length in cycles, winner (-1 draw)."""
+    ``total_reward`` (summed over units and ticks), per-component sums, length in cycles, winner (-1 draw), and
+    ``potential``: the change of the state terms' potential over the episode, Phi(last tick) - Phi(first tick),
+    where Phi of a tick is its weighted spacing + formation summed over the units it scored (what
+    ``total_reward = "potential"`` puts in place of those terms' sums)."""
 
     f_base: float
     total_reward: float
     components: dict[str, float]
     length: int
     winner: int
+    potential: float = 0.0
 
 
 @dataclass

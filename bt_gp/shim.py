@@ -70,6 +70,7 @@ class BTController:
         prev_state: dict[str, int] = {}
         prev_keys: dict[str, int] = {a: 0 for a in env.possible_agents}  # credit masks (gate.tick)
         totals = np.zeros(len(COMPONENT_NAMES))
+        phi_first, phi = None, 0.0  # the state terms' potential of the first scored tick and of the latest
         infos: dict[str, Any] = {}
         while env.agents:
             actions = {}
@@ -86,6 +87,11 @@ class BTController:
             obs, rewards, terminations, _, infos = env.step(actions)
             if observer:
                 observer(env)
+            phi = 0.0
+            for agent in rewards:
+                phi += infos[agent]["reward_components"]["spacing"] + infos[agent]["reward_components"]["formation"]
+            if phi_first is None:
+                phi_first = phi
             for agent, r in rewards.items():
                 totals += [infos[agent]["reward_components"][c] for c in COMPONENT_NAMES]
                 if g.enabled and prev_keys[agent]:
@@ -102,7 +108,7 @@ class BTController:
         winner = -1 if ep["winner"] == microrts_env.WINNER_DRAW else ep["winner"] - microrts_env.WINNER_BLUE
         sums = totals.tolist()
         return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums)),
-                             int(ep["cycle"]), winner)
+                             int(ep["cycle"]), winner, 0.0 if phi_first is None else phi - phi_first)
 
 
 _ENVS: dict[EpisodeSpec, TacticalParallelEnv] = {}

@@ -16,7 +16,7 @@ from conftest import DATA, read_jsonl
 
 import bt_gp
 import microrts_env
-from bt_gp import BTController, Config, ConfigError, GateConfig, evaluate_tree
+from bt_gp import BTController, Config, ConfigError, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.evolution import run
 
 SMALL = {"population": 8, "generations": 4, "elites": 2, "seed": 3, "checkpoint_every": 2, "backend": "serial",
@@ -230,8 +230,28 @@ def test_per_tick_total_reward_option():
     per_tick = evaluate_tree(tree, Config(lam=0.3, total_reward="per_tick"), seed=4)
     assert per_tick.total_reward == summed.total_reward  # the logged sum is the same episode's
     assert per_tick.fitness == pytest.approx(summed.f_base + 0.3 * summed.total_reward / summed.length)
-    with pytest.raises(ConfigError, match="total_reward must be 'sum' or 'per_tick'"):
+    with pytest.raises(ConfigError, match="total_reward must be one of 'sum', 'per_tick', 'potential', got 'mean'"):
         Config(total_reward="mean")
+
+
+@pytest.mark.parametrize("fused", [True, False])
+def test_potential_total_reward_reading_by_hand(fused):
+    """Default scenario, a tree that only moves towards the closest attacker (MTCA): after the first cycle the
+    Heavy and the Ranged still stand on their start cells (3, 3) and (2, 2), 2 apart (spacing, 0.05 each) with the Ranged farther from
+    the nearest Light than the Heavy (formation, 0.05 each), so Phi(first tick) = 0.2; Blue loses both units, and a
+    dead unit scores neither term, so Phi(last tick) = 0. The potential reading replaces the spacing and formation
+    sums by 0 - 0.2; every other term stays summed."""
+    units = EnvConfig().spec().game_scenario.units
+    heavy, ranged = units[0], units[1]
+    assert [(u.type, u.x, u.y) for u in (heavy, ranged)] == [("Heavy", 3, 3), ("Ranged", 2, 2)]
+    summed = evaluate_tree("MTCA", Config(lam=0.3, fused=fused), seed=3)
+    potential = evaluate_tree("MTCA", Config(lam=0.3, total_reward="potential", fused=fused), seed=3)
+    assert summed.wins == 0 and summed.f_base == -23.0 and summed.length == 213
+    assert potential.total_reward == summed.total_reward and potential.components == summed.components
+    state_sums = summed.components["spacing"] + summed.components["formation"]
+    assert state_sums > 20  # what the summed reading pays for holding the pair together
+    phi_first = 0.05 + 0.05 + 0.05 + 0.05
+    assert potential.fitness == pytest.approx(summed.f_base + 0.3 * (summed.total_reward - state_sums - phi_first))
 
 
 def test_deterministic_evaluations_are_cached_with_identical_results(tmp_path, monkeypatch):

@@ -117,8 +117,8 @@ def test_k_episodes_in_one_call_equal_env_api_episodes(env, carry_q):
         for k, seed in enumerate(seeds):
             a = controller.play(api_env, seed)  # a new controller starts from zeros; carry_q keeps its table
             b = episode_result(rows[k])
-            assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == \
-                (a.f_base, a.total_reward, a.components, a.length, a.winner)
+            assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == \
+                (a.f_base, a.total_reward, a.components, a.length, a.winner, a.potential)
         assert (fused.q == controller.q).all()
 
 
@@ -143,7 +143,7 @@ def test_both_paths_write_the_same_log_text():
 
 def test_play_many_of_no_seeds_is_empty():
     fused = FusedEvaluator(EpisodeSpec())
-    assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + rewards.N_COMPONENTS)
+    assert fused.play_many("ACE", GateConfig(), []).shape == (0, 4 + rewards.N_COMPONENTS + 1)
 
 
 @settings(max_examples=60, deadline=None)
