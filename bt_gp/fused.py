@@ -29,8 +29,8 @@ from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, 
 from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
 from microrts_env.envs.observations import N_FEATURES, unit_features
-from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards,
-                                       unit_reward)
+from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, RC_FORMATION, RC_SPACING, snapshot_tick,
+                                       still_tick_rewards, tick_rewards, unit_reward)
 
 from .gate import (CX_IDLE, CX_STATE, K_TABULAR, LOG_FIELDS, N_CONTEXT, P_ENABLED, GateConfig, Learner, final_values,
                    new_learner, set_start, tick, unit_context)
@@ -104,6 +104,9 @@ class Scratch(NamedTuple):
     """float64 [n_units, N_COMPONENTS]: the tick's weighted reward terms (``rewards.tick_rewards``)."""
     totals: np.ndarray
     """float64 [N_COMPONENTS]: the episode's component sums."""
+    potential: np.ndarray
+    """float64 [2]: the potential of the episode's first scored tick and of its latest (:func:`_note_potential`;
+    NaN before the first)."""
     gate_rng: np.ndarray
     """int64 [N_WORDS]: the gate's PRNG words."""
     no_log: np.ndarray
@@ -127,7 +130,7 @@ class Scratch(NamedTuple):
                    np.zeros(N_CONTEXT, dtype=np.int64), np.zeros(n_agents, dtype=np.float64),
                    np.zeros(n_units, dtype=np.int64), np.zeros(n_units, dtype=np.int64),
                    np.zeros((n_units, N_COMPONENTS), dtype=np.float64), np.zeros(N_COMPONENTS, dtype=np.float64),
-                   np.zeros(N_WORDS, dtype=np.int64), np.zeros((0, LOG_FIELDS), dtype=np.float64),
+                   np.full(2, np.nan), np.zeros(N_WORDS, dtype=np.int64), np.zeros((0, LOG_FIELDS), dtype=np.float64),
                    np.zeros((n_agents, N_FEATURES), dtype=np.float32),
                    np.zeros((n_agents, N_FEATURES), dtype=np.float32), np.zeros(N_FEATURES, dtype=np.float32),
                    np.zeros(2, dtype=np.int64), new_scratch())
@@ -216,6 +219,20 @@ def _decide(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Learner
 
 
 @leaf_kernel
+def _note_potential(setup: Setup, w: Scratch) -> None:
+    """A scored tick's potential (the state terms spacing + formation of ``w.comps``, summed over the live agents
+    in agent order, as ``BTController.play`` sums them) becomes the latest, and the first if there was none."""
+    phi = 0.0
+    for i in range(setup.agents.shape[0]):
+        if w.work[i, W_ACTIVE] == 1:
+            u = setup.agents[i]
+            phi += w.comps[u, RC_SPACING] + w.comps[u, RC_FORMATION]
+    if np.isnan(w.potential[0]):
+        w.potential[0] = phi
+    w.potential[1] = phi
+
+
+@leaf_kernel
 def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, end: int, epoch: int,
                    rewards_epoch: int) -> int:
     """Ticks ``time`` .. ``end - 1`` in which nobody decides and nothing completes: every tick has the same reward,
@@ -228,6 +245,8 @@ def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratc
     rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
     for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
         w.rewards[i] = unit_reward(w.comps, setup.agents[i]) if _credited(p, w, i) else 0.0
+    if end > glob[L.G_TIME]:
+        _note_potential(setup, w)
     learned = lr.kind != K_TABULAR
     for t in range(glob[L.G_TIME], end):
         for i in range(n_agents):
@@ -269,6 +288,7 @@ def _learn(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, epoch
     terminal, without bootstrap, when its unit died or the game is over)."""
     work = w.work
     learned = lr.kind != K_TABULAR
+    _note_potential(setup, w)
     for i in range(setup.agents.shape[0]):
         if work[i, W_ACTIVE] == 0:
             continue
@@ -328,7 +348,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Le
     credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that
     moved and hit nobody are reused (an *epoch* counts the cycles that changed a unit), a unit's reward is summed
     only when a TD update needs it, and stretches in which nobody can act are jumped over with their (constant)
-    reward added tick by tick."""
+    reward added tick by tick. ``w.potential`` gets the state terms' potential of the first and the last tick."""
     glob = s.glob
     n_agents = setup.agents.shape[0]
     for i in range(n_agents):
@@ -340,6 +360,8 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Le
         w.work[i, W_FEATURES_EPOCH] = -1
     for c in range(N_COMPONENTS):
         w.totals[c] = 0.0
+    w.potential[0] = np.nan
+    w.potential[1] = np.nan
     epoch = 0  # cycles so far that moved a unit or executed an attack
     rewards_epoch = -1  # the epoch w.comps was last computed from scratch in
     remaining = n_agents
@@ -369,7 +391,8 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Le
 
 
 R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
-R_FIELDS = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order
+R_POTENTIAL = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order, then the
+R_FIELDS = R_POTENTIAL + 1  # change of the state terms' potential (EpisodeResult.potential)
 J_WORDS = 2 * N_WORDS  # offset of the java generator's states in an episode's words
 WORDS = J_WORDS + N_STREAMS  # an episode's PRNG words: the engine's (fast), the gate's, the engine's (java)
 
@@ -426,7 +449,8 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
     share what the gate learns: the first of each run starts afresh (``learner.start_episode``: the start table, or
     weights drawn from its gate stream if ``plan.draw``, else the start weights; episode 0 continues what ``lr``
     holds if ``plan.keep_first``), the others continue what the one before ended with. Row k of ``out`` gets
-    (f_base, total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order)."""
+    (f_base, total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order, the change of
+    the state terms' potential: ``EpisodeResult.potential``)."""
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
@@ -448,6 +472,7 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
         out[k, R_WINNER] = won
         for c in range(N_COMPONENTS):
             out[k, R_COMPONENTS + c] = w.totals[c]
+        out[k, R_POTENTIAL] = 0.0 if np.isnan(w.potential[0]) else w.potential[1] - w.potential[0]
 
 
 @kernel
@@ -553,7 +578,8 @@ class FusedEvaluator:
         episodes after the first continue what the one before ended with, and with ``continue_q`` the first
         continues what the last call with this gate ended with; :attr:`weights` (and ``self.q`` for a tabular gate)
         hold what the last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total reward, length
-        (cycles), winner (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
+        (cycles), winner (-1 draw), the reward components in ``COMPONENT_NAMES`` order, then the change of the state
+        terms' potential (``EpisodeResult.potential``)."""
         words = None if self._per_episode else episodes_words(seeds)
         share = max(len(seeds), 1) if carry_q else 1
         return self._run(tree, gate, seeds, words, self._schedule(share, continue_q), q0)
@@ -618,5 +644,7 @@ class FusedEvaluator:
 
 def episode_result(row: np.ndarray) -> EpisodeResult:
     """The :class:`~bt_gp.results.EpisodeResult` of one row of :meth:`FusedEvaluator.play_many`."""
-    f, total, length, won, *components = row.tolist()
-    return EpisodeResult(f, total, dict(zip(COMPONENT_NAMES, components)), int(length), int(won))
+    values = row.tolist()
+    components = values[R_COMPONENTS:R_POTENTIAL]
+    return EpisodeResult(values[R_F_BASE], values[R_TOTAL], dict(zip(COMPONENT_NAMES, components)),
+                         int(values[R_LENGTH]), int(values[R_WINNER]), values[R_POTENTIAL])

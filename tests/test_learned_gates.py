@@ -217,8 +217,8 @@ def test_fused_equals_env_api_with_learned_gates(env_name, gate_name):
         controller = BTController(tree, gate)
         a = controller.play(env, seed=2000 + i)
         b = fused.play(tree, gate, seed=2000 + i)
-        assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == \
-            (a.f_base, a.total_reward, a.components, a.length, a.winner), tree
+        assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == \
+            (a.f_base, a.total_reward, a.components, a.length, a.winner, a.potential), tree
         assert fused.weights.tobytes() == controller.weights.tobytes()
 
 
