@@ -66,10 +66,12 @@ def test_q_table_is_zero_at_each_episode_start():
     carried = BTController(c.tree, GateConfig(carry_q=True))
     carried.play(env, seed=9)
     learned = carried.q.copy()
-    carried.reset()
-    assert (carried.q == learned).all()  # the Lamarckian ablation keeps it
-    c.reset()
-    assert not c.q.any()
+    kept = carried.play(env, seed=9)  # carry_q: the second episode continues the table
+    started = c.play(env, seed=9, q0=learned)
+    assert (kept.f_base, kept.total_reward, kept.length) == (started.f_base, started.total_reward, started.length)
+    assert (carried.q == c.q).all()
+    fresh = carried.play(env, seed=9, keep=False)
+    assert (fresh.f_base, fresh.total_reward) == (first.f_base, first.total_reward)
 
 
 def test_gp_only_and_gp_rl_differ_only_through_the_gate():
