@@ -357,8 +357,8 @@ def test_gate_pilot_smoke(tmp_path):
     assert (off["guarded_rush"], off["rush"]) == (25.0, 25.0) and off["cycles_per_s"] > 0
 
 
-@pytest.mark.parametrize("name", ["tabular", "dqn inputs=context optimizer=sgd",
-                                  "actor_critic layers=0 optimizer=sgd lr=0.1"])
+@pytest.mark.parametrize("name", ["tabular", "dqn", "dqn inputs=context layers=0 optimizer=sgd lr=0.1",
+                                  "actor_critic inputs=context layers=0 optimizer=sgd lr=0.1"])
 def test_recorded_gate_pilot_reproduces(name):
     """docs/results/gate_pilot: a variant's recorded held-out scores of the first random trees come back float for
     float (the same trees, seeds and settings through the public evaluation API)."""

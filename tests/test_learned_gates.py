@@ -82,7 +82,7 @@ def random_learner(gate: GateConfig, rng: np.random.Generator):
 @pytest.mark.parametrize("terminal", [False, True])
 def test_forward_gradient_and_adam_step_equal_torch_autograd(kind, layers, hidden, inputs, terminal):
     rng = np.random.default_rng(layers * 10 + hidden)
-    gate = GateConfig(kind=kind, layers=layers, hidden=hidden, inputs=inputs, lr=0.003, gamma=0.9)
+    gate = GateConfig(kind=kind, layers=layers, hidden=hidden, inputs=inputs, lr=0.003, optimizer="adam", gamma=0.9)
     for trial in range(5):
         learner, features = random_learner(gate, rng)
         x = torch.from_numpy(features.astype(np.float64)[:, learner.inputs])
