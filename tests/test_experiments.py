@@ -344,8 +344,8 @@ def test_gate_readings_smoke(tmp_path):
 
 def test_gate_pilot_smoke(tmp_path):
     """Every variant is scored on both scenarios; the gate off leaves both rushes at the Java trace's F_base 25."""
-    r = subprocess.run([sys.executable, "-m", "experiments", "gate-pilot", "--out", str(tmp_path), "--episodes", "1",
-                        "--trees", "1", "--tree-episodes", "1", "--jobs", "1"], capture_output=True, text=True,
+    r = subprocess.run([sys.executable, "-m", "experiments", "gate-pilot", "--out", str(tmp_path), "--episodes", "2",
+                        "--trees", "1", "--tree-episodes", "2", "--jobs", "1"], capture_output=True, text=True,
                        timeout=900)
     assert r.returncode == 0, r.stderr
     from experiments.gate_pilot import SCENARIOS, VARIANTS
