@@ -118,3 +118,14 @@ def leaf_kernel(fn: F) -> F:
     if JIT_ENABLED:
         return _numba.njit(inline="always", **_OPTIONS)(fn)  # type: ignore[return-value]
     return fn
+
+
+def specialise(fn: F, *args: Any) -> F:
+    """``fn`` (a :func:`kernel`) compiled for the types of ``args`` and returned as that compiled entry point: its
+    calls skip numba's per-call type dispatch, which costs about 10 us for a few record arguments (numba types a
+    NamedTuple in Python, not in its C fast path) against about 1 us for the kernel of an env step. Every later
+    call must pass arguments of exactly these types (the same dtypes, dimensions and layouts, records of the same
+    class): the entry point does not check them. Interpreted, ``fn`` itself."""
+    if not JIT_ENABLED:
+        return fn
+    return fn.compile(tuple(_numba.typeof(a) for a in args))  # type: ignore[attr-defined]

@@ -271,6 +271,17 @@ def lemire_step(x_hi: int, x_lo: int, rng_excl: int, threshold: int, scratch: np
     return (_word(scratch, _PROD, 3) << 32) | _word(scratch, _PROD, 2)
 
 
+@leaf_kernel
+def _bounded_uint64(s: np.ndarray, rng_excl: int, threshold: int) -> int:
+    """numpy's ``bounded_lemire_uint64``: a draw from [0, ``rng_excl``) of the PCG64 generator in ``s`` (its 64-bit
+    outputs, rejected while below ``threshold``, see :func:`lemire_step`)."""
+    while True:
+        hi, lo = _pcg_next64(s)
+        drawn = lemire_step(hi, lo, rng_excl, threshold, s)
+        if drawn >= 0:
+            return drawn
+
+
 @kernel
 def engine_seed_kernel(seed: int, scratch: np.ndarray) -> int:
     """``int(gymnasium.utils.seeding.np_random(seed)[0].integers(2**63 - 1))`` for ``seed`` in [0, 2**63): the
@@ -278,8 +289,85 @@ def engine_seed_kernel(seed: int, scratch: np.ndarray) -> int:
     _mix_entropy(scratch, _load_value(seed, scratch, 0))
     _generate_state(scratch, 8, scratch, _WORDS)
     _pcg_seed(scratch)
-    while True:
-        hi, lo = _pcg_next64(scratch)
-        drawn = lemire_step(hi, lo, _ENGINE_RNG_EXCL, _ENGINE_THRESHOLD, scratch)
-        if drawn >= 0:
-            return drawn
+    return _bounded_uint64(scratch, _ENGINE_RNG_EXCL, _ENGINE_THRESHOLD)
+
+
+# --- a numpy Generator's stream: Generator(PCG64).integers(n), draw after draw --------------------------------
+# A generator array is a scratch array (the PCG64 state and increment at _STATE / _INC, the multiplier at _MULT)
+# followed by PCG64's buffered half of a 64-bit output (numpy's ``has_uint32`` / ``uinteger``).
+_HAS32 = SCRATCH_WORDS
+_U32 = SCRATCH_WORDS + 1
+GENERATOR_WORDS = SCRATCH_WORDS + 2
+"""The length of a generator array (int64), see :func:`load_generator`."""
+
+
+def _limbs(value: int, out: np.ndarray, a: int) -> None:
+    """``out[a:a+8]`` = the 16-bit limbs of the 128-bit ``value``, least significant first."""
+    out[a:a + 8] = [(value >> (16 * k)) & _M16 for k in range(8)]
+
+
+def _from_limbs(g: np.ndarray, a: int) -> int:
+    return sum(int(g[a + k]) << (16 * k) for k in range(8))
+
+
+def load_generator(rng: np.random.Generator, out: np.ndarray) -> None:
+    """Copy the state of ``rng`` (a ``numpy.random.Generator`` over ``PCG64``, as ``gymnasium.utils.seeding.np_random``
+    makes) into the generator array ``out`` (int64, at least ``GENERATOR_WORDS``): :func:`generator_integers` on
+    ``out`` then draws what ``rng.integers`` would, one draw after another. ``rng`` itself is not advanced."""
+    state = rng.bit_generator.state
+    if state["bit_generator"] != "PCG64":
+        raise ValueError(f"the generator kernels follow PCG64, not {state['bit_generator']}")
+    _limbs(state["state"]["state"], out, _STATE)
+    _limbs(state["state"]["inc"], out, _INC)
+    _limbs(_PCG_MULT, out, _MULT)
+    out[_HAS32] = state["has_uint32"]
+    out[_U32] = state["uinteger"]
+
+
+def generator_state(g: np.ndarray) -> dict:
+    """The ``bit_generator.state`` dict of numpy's PCG64 that the generator array ``g`` holds."""
+    return {"bit_generator": "PCG64", "state": {"state": _from_limbs(g, _STATE), "inc": _from_limbs(g, _INC)},
+            "has_uint32": int(g[_HAS32]), "uinteger": int(g[_U32])}
+
+
+@leaf_kernel
+def _next_uint32(g: np.ndarray) -> int:
+    """PCG64's ``next_uint32``: the buffered high half of the last 64-bit output, else a new output's low half."""
+    if g[_HAS32] == 1:
+        g[_HAS32] = 0
+        return g[_U32]
+    hi, lo = _pcg_next64(g)
+    g[_HAS32] = 1
+    g[_U32] = hi
+    return lo
+
+
+@leaf_kernel
+def _pow64_mod(m: int) -> int:
+    """2**64 mod ``m`` for ``m`` in [1, 2**63), without leaving int64 (numpy's threshold ``(UINT64_MAX - rng) %
+    (rng + 1)`` for ``m = rng + 1``)."""
+    if m > 1 << 62:  # 2**63 mod m = 2**63 - m, and twice that is below 2**63
+        return (((1 << 62) - m) + (1 << 62)) * 2 % m
+    r = (1 << 62) % m
+    return (r * 2 % m) * 2 % m
+
+
+@kernel
+def generator_integers(g: np.ndarray, n: int) -> int:
+    """``rng.integers(n)`` of the numpy Generator held in the generator array ``g`` (:func:`load_generator`),
+    advancing it as numpy does, for ``n`` in [1, 2**63): ranges below 2**32 draw 32-bit outputs with numpy's
+    buffered Lemire rejection, larger ones 64-bit outputs; ``n == 1`` draws nothing."""
+    rng = n - 1
+    if rng == 0:
+        return 0
+    if rng > _M32:
+        return _bounded_uint64(g, n, _pow64_mod(n))
+    if rng == _M32:
+        return _next_uint32(g)
+    threshold = ((1 << 32) - n) % n
+    while True:  # buffered_bounded_lemire_uint32: m = x * n, rejected while its low word is below the threshold
+        _set_u128(g, _X, 0, 0, 0, _next_uint32(g))
+        _set_u128(g, _RNG, 0, 0, 0, n)
+        _mul_u128(g, _X, _RNG, _PROD)
+        if _word(g, _PROD, 0) >= threshold:
+            return _word(g, _PROD, 1)

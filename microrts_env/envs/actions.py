@@ -18,9 +18,15 @@ ACE, ACB, MTCA, IDLE = 0, 1, 2, 3
 TACTICAL_NAMES = ("ACE", "ACB", "MTCA", "IDLE")
 N_TACTICAL = 4
 
-# results of applying an action to a unit
-ISSUED, IGNORED_BUSY, NOT_APPLICABLE, ALREADY_THERE = 0, 1, 2, 3
-RESULT_NAMES = ("issued", "ignored_busy", "not_applicable", "already_there")
+# ---- primitive actions (action_mode="primitive"): 0 NONE(1), 1-4 move up/right/down/left, 5 + (dy+3)*7 + (dx+3)
+# attack the cell at offset (dx, dy) of the 7x7 window (2 * the largest attack range + 1)
+PRIMITIVE_WINDOW = 3
+N_PRIMITIVE = 1 + 4 + (2 * PRIMITIVE_WINDOW + 1) ** 2
+
+# results of applying an action to a unit (the envs' ``action_result``): apply_tactical returns the first four; the
+# env step adds NO_ACTION (the agent was given none) and DEAD (its unit is dead)
+ISSUED, IGNORED_BUSY, NOT_APPLICABLE, ALREADY_THERE, NO_ACTION, DEAD = 0, 1, 2, 3, 4, 5
+RESULT_NAMES = ("issued", "ignored_busy", "not_applicable", "already_there", "no_action", "dead")
 
 
 @leaf_kernel

@@ -9,8 +9,13 @@ import numpy as np
 from gymnasium import spaces
 
 from ..engine.game import Game
-from .parallel import TacticalParallelEnv
-from .spec import EpisodeSpec
+from . import render as viewer
+from .actions import RESULT_NAMES
+from .core import NOOP_ACTIONS, EnvCore, feature_space, grid_space, n_actions
+from .parallel import game_info
+from .rewards import COMPONENT_NAMES
+from .spec import EpisodeSpec, resolve_spec
+from .step import OBS_FEATURES, OBS_TEAM_GRID, TL_TERMINATED, TL_TRUNCATED
 
 
 class TacticalEnv(gym.Env):
@@ -60,94 +65,115 @@ class TacticalEnv(gym.Env):
 
     metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}
 
-    def __init__(self, **kwargs: Any) -> None:
-        if "black_death" in kwargs:
+    def __init__(self, *, render_mode: str | None = None, flat_obs: bool = False, record_trace: bool = False,
+                 episode_spec: EpisodeSpec | None = None, **fields: Any) -> None:
+        if "black_death" in fields:
             raise TypeError("black_death is a parallel_env option; TacticalEnv always keeps a dead unit's row "
                             "(zero features, no-op mask)")
-        self.flat_obs = bool(kwargs.pop("flat_obs", False))
-        self.par = TacticalParallelEnv(**kwargs, flat_obs=True, black_death=True)
-        self.render_mode = self.par.render_mode
-        self.noop_action = self.par.noop_action
-        first = self.par.observation_space(self.possible_agents[0])
-        n, n_actions = len(self.possible_agents), int(self.par.action_space(self.possible_agents[0]).n)
-        self.action_space = spaces.MultiDiscrete([n_actions] * n)
-        if self.par.obs_type == "grid":
-            obs_space = first
+        spec = resolve_spec(episode_spec, fields)
+        if render_mode is not None and render_mode not in self.metadata["render_modes"]:
+            raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
+        self.render_mode = render_mode
+        self.flat_obs = bool(flat_obs)
+        grid = spec.obs_type == "grid"
+        self._core = EnvCore(spec, OBS_TEAM_GRID if grid else OBS_FEATURES, record_trace)
+        self.noop_action = NOOP_ACTIONS[spec.action_mode]
+        n, n_act = len(self._core.names), n_actions(spec)
+        self.action_space = spaces.MultiDiscrete([n_act] * n)
+        if grid:
+            obs_space = grid_space(spec)
         else:
+            first = feature_space(spec)
             obs_space = spaces.Box(np.tile(first.low, (n, 1)), np.tile(first.high, (n, 1)), dtype=np.float32)
-        mask_space = spaces.Box(0, 1, (n, n_actions), np.int8)
+        mask_space = spaces.Box(0, 1, (n, n_act), np.int8)
         self.observation_space = obs_space if self.flat_obs else spaces.Dict(
             {"observation": obs_space, "action_mask": mask_space})
-        self._masks = np.zeros(mask_space.shape, dtype=np.int8)
-        self._started = False
         self._obs_shape = obs_space.shape
+        self._started = False
+        self._done = True
 
     # ---- what an RL user reaches for through ``env.unwrapped`` ----------------------------------------------------
     @property
     def game(self) -> Game:
         """The running :class:`~microrts_env.engine.game.Game` (its ``state`` holds the packed arrays)."""
-        return self.par.game
+        return self._core.game
 
     @property
     def episode_spec(self) -> EpisodeSpec:
         """The :class:`~microrts_env.envs.spec.EpisodeSpec` this env plays (its keywords, defaults applied)."""
-        return self.par.episode_spec
+        return self._core.spec
 
     @property
     def max_cycles(self) -> int:
         """The cycle cap: the episode is truncated when the game's time reaches it (one step = one cycle)."""
-        return self.par.max_cycles
+        return self._core.spec.max_cycles
 
     @property
     def possible_agents(self) -> list[str]:
         """The Blue units' agent names, in action / observation row order."""
-        return self.par.possible_agents
+        return self._core.names
 
     def action_masks(self) -> np.ndarray:
         """The legal actions now, a flat bool array of length ``sum(action_space.nvec)`` (unit after unit)."""
         if not self._started:
             raise RuntimeError("action_masks() called before reset()")
-        return self._masks.astype(bool).ravel()
+        return self._core.buffers.masks.astype(bool).ravel()
 
     # ---- API -------------------------------------------------------------------------------------------------------
-    def _pack(self, obs: dict[str, np.ndarray], infos: dict[str, dict[str, Any]]) -> Any:
-        """Stack the agents' observations in ``possible_agents`` order (grid planes are merged) and their masks."""
-        grid = self.par.obs_type == "grid"
-        features = np.zeros(self._obs_shape, dtype=np.float32)
-        for i, a in enumerate(self.possible_agents):
-            self._masks[i] = infos[a]["action_mask"]
-            if grid:
-                np.maximum(features, obs[a], out=features)
-            else:
-                features[i] = obs[a]
-        return features if self.flat_obs else {"observation": features, "action_mask": self._masks.copy()}
-
     def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
         super().reset(seed=seed)
-        obs, infos = self.par.reset(seed=seed, options=options)
+        self._core.reset(seed)
         self._started = True
-        return self._pack(obs, infos), self._info(infos)
+        self._done = False
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), self._info()
 
     def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:
+        if self._done:
+            raise RuntimeError("step() called on a finished episode; call reset() first")
         a = np.asarray(action)
         if a.dtype.kind not in "iu":
             raise ValueError(f"action {action!r} is not integer-valued (dtype {a.dtype}); expected "
                              f"{len(self.possible_agents)} integers, one per unit of {self.possible_agents}")
         if a.shape != self.action_space.shape or not np.all((a >= 0) & (a < self.action_space.nvec)):
             raise ValueError(f"action {action!r} is outside {self.action_space}")
-        obs, rewards, terms, truncs, infos = self.par.step(dict(zip(self.possible_agents, a.tolist())))
-        terminated = bool(self.par.game.over) or not any(i["alive"] for i in infos.values())
-        truncated = bool(any(truncs.values())) and not terminated
-        return self._pack(obs, infos), float(sum(rewards.values())), terminated, truncated, self._info(infos)
+        f = self._core.buffers
+        f.actions[:] = a
+        self._core.play()
+        terminated = bool(f.tallies[TL_TERMINATED])
+        truncated = bool(f.tallies[TL_TRUNCATED]) and not terminated
+        if terminated or truncated:
+            self._done = True
+            self._core.end_trace()
+        if self.render_mode == "human":
+            self.render()
+        return self._observation(), float(sum(f.rewards.tolist())), terminated, truncated, self._info()
 
-    def _info(self, infos: dict[str, dict[str, Any]]) -> dict[str, Any]:
-        info = {"game": infos[self.possible_agents[0]]["game"],
-                "reward_components": {a: i["reward_components"] for a, i in infos.items()},
-                "action_result": {a: i["action_result"] for a, i in infos.items()}}
+    def _observation(self) -> Any:
+        f = self._core.buffers
+        features = f.obs.reshape(self._obs_shape).copy()
+        return features if self.flat_obs else {"observation": features, "action_mask": f.masks.copy()}
+
+    def _info(self) -> dict[str, Any]:
+        f, names = self._core.buffers, self._core.names
+        components = f.components.tolist()
+        results = f.results.tolist()
+        units = self._core.agent_units
+        info = {"game": game_info(f.tallies.tolist()),
+                "reward_components": {a: dict(zip(COMPONENT_NAMES, components[units[a]])) for a in names},
+                "action_result": {a: RESULT_NAMES[results[k]] for k, a in enumerate(names)}}
         if self.flat_obs:
-            info["action_mask"] = self._masks.copy()
+            info["action_mask"] = f.masks.copy()
         return info
 
     def render(self) -> str | np.ndarray | None:
-        """As :meth:`TacticalParallelEnv.render <microrts_env.envs.parallel.TacticalParallelEnv.render>`."""
-        return self.par.render()
+        """``ansi``: the board as text; ``rgb_array``: an RGB frame (16 px per cell); ``human``: prints the text
+        board (also done at every reset and step) and returns None."""
+        return viewer.render(self.game.state, self.render_mode)
+
+    def trace_lines(self) -> list[dict[str, Any]]:
+        """As :meth:`TacticalParallelEnv.trace_lines <microrts_env.envs.parallel.TacticalParallelEnv.trace_lines>`."""
+        if not self._core.record_trace:
+            raise RuntimeError("trace_lines() needs record_trace=True")
+        return list(self._core.trace)

@@ -1,4 +1,5 @@
-"""The per-unit feature vector of the tactical envs (``FEATURE_NAMES``), as an engine kernel."""
+"""The observations of the tactical envs as engine kernels: the per-unit feature vector (``FEATURE_NAMES``) and the
+board planes (``GRID_PLANES``)."""
 
 from __future__ import annotations
 
@@ -6,8 +7,8 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy, in_sight, is_building, visible_to
-from ..engine.layout import (A_IDLE, G_FOG, G_N, G_TIME, HEAVY, LIGHT, RANGED, T_CAN_MOVE, T_HP, T_RANGE, U_A_TYPE,
-                             U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
+from ..engine.layout import (A_ATTACK, A_IDLE, A_MOVE, G_FOG, G_H, G_N, G_TIME, G_W, GR_TERRAIN, HEAVY, LIGHT, RANGED,
+                             T_CAN_MOVE, T_HP, T_RANGE, U_A_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
 from ..engine.state import State
 from .actions import closest_ally, manhattan
 
@@ -20,7 +21,14 @@ FEATURE_NAMES = (
     "building_exists", "building_dx", "building_dy", "building_hp_ratio",
     "enemies_alive_ratio", "allies_alive_ratio", "time_ratio", "enemy_in_sight",
 )
-
+GRID_PLANES = ("hp_0", "hp_1", "hp_2", "hp_3", "hp_4plus", "owner_none", "owner_self", "owner_enemy",
+               "type_none", "type_resource", "type_base", "type_barracks", "type_worker", "type_light",
+               "type_heavy", "type_ranged", "action_idle", "action_move", "action_wait", "action_attack",
+               "wall", "this_unit")
+"""The one-hot planes of ``obs_type="grid"`` (gym-microrts style; written by ``step.board_planes``)."""
+N_GRID_PLANES = len(GRID_PLANES)
+PLANE_OWNER, PLANE_TYPE, PLANE_ACTION, PLANE_WALL, PLANE_SELF = (GRID_PLANES.index(p) for p in (
+    "owner_none", "type_none", "action_idle", "wall", "this_unit"))
 
 
 @leaf_kernel
@@ -115,3 +123,39 @@ def unit_features(s: State, u: int, w: int, h: int, n_enemy0: int, n_ally0: int,
     out[27] = n_ally / max(n_ally0, 1)
     out[28] = glob[G_TIME] / max(max_cycles, 1)
     out[29] = 1.0 if enemy_in_sight(s, u) else 0.0
+
+
+@leaf_kernel
+def fill(a: np.ndarray, value: float) -> None:
+    """Every element of the 1-D ``a`` set to ``value``."""
+    for c in range(len(a)):
+        a[c] = value
+
+
+@kernel
+def board_planes(s: State, fog: bool, out: np.ndarray) -> None:
+    """The board as ``observations.GRID_PLANES`` one-hot planes into the float32 ``out`` (``H*W*22``, cell-major:
+    plane p of cell ``x + y*W`` at ``(x + y*W)*22 + p``), no agent's own cell marked; with ``fog`` the enemies out
+    of Blue's sight are left off."""
+    units, grid, glob = s.units, s.grid, s.glob
+    fill(out, 0.0)
+    for c in range(glob[G_W] * glob[G_H]):
+        o = c * N_GRID_PLANES
+        out[o + PLANE_OWNER] = 1.0
+        out[o + PLANE_TYPE] = 1.0
+        out[o + PLANE_WALL] = 1.0 if grid[GR_TERRAIN, c] == 1 else 0.0
+    for i in range(glob[G_N]):
+        if units[i, U_ALIVE] == 0:
+            continue
+        p = units[i, U_PLAYER]
+        if fog and p == 1 and not visible_to(s, 0, i):
+            continue
+        o = (units[i, U_X] + units[i, U_Y] * glob[G_W]) * N_GRID_PLANES
+        out[o + min(max(units[i, U_HP], 0), 4)] = 1.0
+        out[o + PLANE_OWNER] = 0.0
+        out[o + PLANE_OWNER + (0 if p < 0 else 1 if p == 0 else 2)] = 1.0
+        out[o + PLANE_TYPE] = 0.0
+        out[o + PLANE_TYPE + 1 + units[i, U_TYPE]] = 1.0
+        a = units[i, U_A_TYPE]
+        action = 0 if a == A_IDLE else 1 if a == A_MOVE else 3 if a == A_ATTACK else 2
+        out[o + PLANE_ACTION + action] = 1.0

@@ -7,42 +7,28 @@ from typing import Any, Mapping, Union
 
 import numpy as np
 from gymnasium import spaces
-from gymnasium.utils import seeding
 from pettingzoo import ParallelEnv
 
-from ..engine import layout as L
-from ..engine.abstraction import visible_to
 from ..engine.game import Game
-from ..engine.rules import can_execute
-from ..trace import TraceWriter, trace_header
 from . import render as viewer
-from .actions import IDLE, N_TACTICAL, RESULT_NAMES, apply_tactical, tactical_mask
-from .observations import FEATURE_NAMES, N_FEATURES, unit_features
-from .rewards import COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, tick_rewards, unit_reward
-from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy
+from .actions import N_PRIMITIVE, RESULT_NAMES
+from .core import NOOP_ACTIONS, EnvCore, feature_space, grid_space, n_actions
+from .observations import GRID_PLANES, board_planes
+from .rewards import COMPONENT_NAMES
+from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, resolve_spec
+from .step import (OBS_AGENT_GRIDS, OBS_FEATURES, TL_CYCLE, TL_DAMAGE, TL_HP, TL_KILLS, TL_OVER, TL_TRUNCATED,
+                   TL_WINNER, WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED)
 
-N_PRIMITIVE = 1 + 4 + 49  # no-op, move up/right/down/left, attack a cell of the 7x7 window
-_WINDOW = 3  # attack window half-width (2 * maxAttackRange + 1 = 7)
-GRID_PLANES = ("hp_0", "hp_1", "hp_2", "hp_3", "hp_4plus", "owner_none", "owner_self", "owner_enemy",
-               "type_none", "type_resource", "type_base", "type_barracks", "type_worker", "type_light",
-               "type_heavy", "type_ranged", "action_idle", "action_move", "action_wait", "action_attack",
-               "wall", "this_unit")
-
-WINNER_NONE, WINNER_BLUE, WINNER_RED, WINNER_DRAW = 0, 1, 2, -1
-"""``info["game"]["winner"]``: 0 while the game runs (so gymnasium's zero-filled vector infos read as "no result
-yet"), 1 Blue (player 0) won, 2 Red (player 1) won, -1 a draw or a time-out."""
-
-NOOP_ACTIONS = {"tactical": IDLE, "primitive": 0}
-"""The action that the mask always offers, per ``action_mode`` (``TacticalParallelEnv.noop_action``): for a busy
-unit (and a dead one under ``black_death``) it is the only legal action and it is ignored, so the unit keeps its
-current order; for an idle unit it means what it always means (IDLE: MicroRTS Idle; primitive 0: NONE(1))."""
+__all__ = ["GRID_PLANES", "N_PRIMITIVE", "NOOP_ACTIONS", "TacticalParallelEnv", "WINNER_BLUE", "WINNER_DRAW",
+           "WINNER_NONE", "WINNER_RED", "game_info"]
 
 
-def winner_code(winner: int, done: bool) -> int:
-    """The ``info["game"]["winner"]`` code of a MicroRTS winner (0, 1, or -1 for a draw / time-out)."""
-    if not done:
-        return WINNER_NONE
-    return WINNER_DRAW if winner < 0 else winner + 1
+def game_info(tallies: list[int]) -> dict[str, Any]:
+    """``info["game"]`` from a step's ``tallies`` (``step.TL_*``, as a list): ``cycle``, ``hp`` / ``damage_dealt`` /
+    ``kills`` [Blue, Red], ``winner``."""
+    return {"cycle": tallies[TL_CYCLE], "hp": tallies[TL_HP:TL_HP + 2],
+            "damage_dealt": tallies[TL_DAMAGE:TL_DAMAGE + 2], "kills": tallies[TL_KILLS:TL_KILLS + 2],
+            "winner": tallies[TL_WINNER]}
 
 
 class TacticalParallelEnv(ParallelEnv):
@@ -81,8 +67,8 @@ class TacticalParallelEnv(ParallelEnv):
 
     ## Observation Space
     ``Dict(observation=..., action_mask=Box(0, 1, (n_actions,), int8))``. ``obs_type="vector"`` (default):
-    ``Box((30,), float32)`` with the features ``observations.FEATURE_NAMES`` (own type one-hot, hp ratio, position / board
-    size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
+    ``Box((30,), float32)`` with the features ``observations.FEATURE_NAMES`` (own type one-hot, hp ratio, position /
+    board size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
     dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
     sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
     style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell; with
@@ -146,75 +132,39 @@ class TacticalParallelEnv(ParallelEnv):
                  record_trace: bool = False, partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False,
                  black_death: bool = False, utt: int = EpisodeSpec.utt,
                  episode_spec: EpisodeSpec | None = None) -> None:
-        if episode_spec is None:
-            episode_spec = EpisodeSpec(scenario=scenario, opponent=opponent, max_cycles=max_cycles, utt=utt,
-                                       random_start=random_start, start_jitter=start_jitter, partial_obs=partial_obs,
-                                       reward_weights=reward_weights, action_mode=action_mode, obs_type=obs_type,
-                                       pathfinder=pathfinder)
-        elif not isinstance(episode_spec, EpisodeSpec):
-            raise TypeError(f"episode_spec must be an EpisodeSpec, got {type(episode_spec).__name__}")
-        else:
-            given = {"scenario": scenario, "opponent": opponent, "max_cycles": max_cycles, "utt": utt,
-                     "random_start": random_start, "start_jitter": start_jitter, "partial_obs": partial_obs,
-                     "reward_weights": reward_weights, "action_mode": action_mode, "obs_type": obs_type,
-                     "pathfinder": pathfinder}
-            unset = {"scenario": None, "reward_weights": None}
-            clash = [k for k, v in given.items() if v != unset.get(k, getattr(EpisodeSpec, k, None))]
-            if clash:
-                raise TypeError(f"give the episode either as episode_spec or as keywords, not both: {', '.join(clash)}")
+        spec = resolve_spec(episode_spec, {
+            "scenario": scenario, "opponent": opponent, "max_cycles": max_cycles, "utt": utt,
+            "random_start": random_start, "start_jitter": start_jitter, "partial_obs": partial_obs,
+            "reward_weights": reward_weights, "action_mode": action_mode, "obs_type": obs_type,
+            "pathfinder": pathfinder})
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
-        self.episode_spec = spec = episode_spec
+        self.episode_spec = spec
         self.scenario, self.max_cycles = spec.game_scenario, spec.max_cycles
         self.action_mode, self.obs_type, self.render_mode = spec.action_mode, spec.obs_type, render_mode
         self.random_start, self.start_jitter, self.pathfinder = spec.random_start, spec.start_jitter, spec.pathfinder
         self.partial_obs, self.reward_weights = spec.partial_obs, dict(spec.reward_weights)
         self.record_trace, self.flat_obs, self.black_death = bool(record_trace), bool(flat_obs), bool(black_death)
         self.noop_action = NOOP_ACTIONS[spec.action_mode]
-        self._opponent_fn: ScriptedPolicy | None = None if spec.scripted else spec.opponent  # type: ignore[assignment]
-        self._opponent = spec.opponent if spec.scripted else "external"
-        self._weights = spec.weights
-        self.game = Game(self.scenario, "external" if spec.action_mode == "tactical" else "raw", self._opponent,
-                         self.max_cycles, None, spec.pathfinder, spec.partial_obs)
-        units = self.game.state.units
-        self._agent_unit = spec.agents()
-        self.possible_agents = list(self._agent_unit)
+        self._core = EnvCore(spec, OBS_FEATURES if spec.obs_type == "vector" else OBS_AGENT_GRIDS, record_trace)
+        self._agent_unit = self._core.agent_units
+        self._index = {a: k for k, a in enumerate(self._core.names)}
+        self.possible_agents = list(self._core.names)
         self.agents: list[str] = []
-        n_actions = N_TACTICAL if spec.action_mode == "tactical" else N_PRIMITIVE
-        self._action_spaces = {a: spaces.Discrete(n_actions) for a in self.possible_agents}
-        self._observation_spaces = {a: self._make_observation_space(n_actions) for a in self.possible_agents}
-        self.state_space = self._grid_space()
-        self._n_enemy0 = sum(1 for u in self.scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
-        self._n_ally0 = len(self.possible_agents)
-        self._hp = np.zeros(len(units), dtype=np.int64)
-        self._waiting = np.zeros(len(units), dtype=np.int64)
-        self._components = np.zeros((len(units), N_COMPONENTS), dtype=np.float64)
-        self._np_random, _ = seeding.np_random(None)
-        self._writer: TraceWriter | None = None
-        self._trace: list[dict[str, Any]] = []
+        n, n_agents = n_actions(spec), len(self.possible_agents)
+        self._action_spaces = {a: spaces.Discrete(n) for a in self.possible_agents}
+        self.state_space = grid_space(spec)
+        obs = self.state_space if spec.obs_type == "grid" else feature_space(spec)
+        space = obs if self.flat_obs else spaces.Dict({"observation": obs,
+                                                       "action_mask": spaces.Box(0, 1, (n,), np.int8)})
+        self._observation_spaces = {a: space for a in self.possible_agents}
+        self._obs_shape = obs.shape
+        self._last_components: list[tuple[list[float] | None, dict[str, float]]] = [(None, {})] * n_agents
 
-    # ---- spaces --------------------------------------------------------------------------------------------------
-    def _grid_space(self) -> spaces.Box:
-        return spaces.Box(0.0, 1.0, (self.scenario.height, self.scenario.width, len(GRID_PLANES)), np.float32)
-
-    def _make_observation_space(self, n_actions: int) -> spaces.Space:
-        if self.obs_type == "grid":
-            obs = self._grid_space()
-        else:
-            table = self.game.state.utt
-            ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
-                                 for u, h in zip(self.scenario.units, self.scenario.unit_hp())])
-            low = np.full(N_FEATURES, -1.0, dtype=np.float32)
-            high = np.ones(N_FEATURES, dtype=np.float32)
-            for i, name in enumerate(FEATURE_NAMES):
-                if name.endswith("hp_ratio"):
-                    high[i] = ratio
-                if not name.endswith(("_dx", "_dy")):
-                    low[i] = 0.0
-            obs = spaces.Box(low, high, dtype=np.float32)
-        if self.flat_obs:
-            return obs
-        return spaces.Dict({"observation": obs, "action_mask": spaces.Box(0, 1, (n_actions,), np.int8)})
+    @property
+    def game(self) -> Game:
+        """The running :class:`~microrts_env.engine.game.Game` (its ``state`` holds the packed arrays)."""
+        return self._core.game
 
     def observation_space(self, agent: str) -> spaces.Space:
         """The (cached) observation space of ``agent``."""
@@ -227,24 +177,8 @@ class TacticalParallelEnv(ParallelEnv):
     # ---- API -------------------------------------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
         """Start a new episode; ``seed`` seeds the start positions (``random_start``) and the engine's PRNG."""
-        if seed is not None:
-            self._np_random, _ = seeding.np_random(seed)
-        engine_seed = int(self._np_random.integers(2**63 - 1))
-        if self.random_start:
-            scenario = self.scenario.jittered(self._np_random, self.start_jitter)
-            self.game = Game(scenario, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.max_cycles,
-                             engine_seed, self.pathfinder, self.partial_obs)
-        else:
-            self.game.reset(engine_seed)
+        self._core.reset(seed)
         self.agents = list(self.possible_agents)
-        self._components[:] = 0.0
-        self._results = {a: "no_action" for a in self.agents}
-        if self.record_trace:
-            s = self.game.state.scenario
-            header = trace_header(s, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.pathfinder,
-                                  self.max_cycles, engine_seed)
-            self._writer = TraceWriter(self.game, header)
-            self._trace = [header]
         if self.render_mode == "human":
             self.render()
         return self._observations(self.agents), self._infos(self.agents)
@@ -252,49 +186,40 @@ class TacticalParallelEnv(ParallelEnv):
     def step(self, actions: Mapping[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
         """Advance one game cycle with the given actions of (some of) the live agents (actions of agents that left
         the episode are ignored)."""
-        if not self.agents:
+        live = self.agents
+        if not live:
             raise RuntimeError("step() called on a finished episode; call reset() first")
-        s = self.game.state
-        raw: list[tuple[int, int, int, int, int]] = []
-        self._results = results = {a: "no_action" if s.units[self._agent_unit[a], L.U_ALIVE] else "dead"
-                                   for a in self.agents}
+        index, n = self._index, len(self.possible_agents)
+        given = [-1] * n
+        order = []
         for agent, action in actions.items():
-            if agent not in self._agent_unit:
+            k = index.get(agent)
+            if k is None:
                 raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
-            if agent in results:
-                index = self._action_index(agent, action)
-                if results[agent] == "no_action":
-                    results[agent] = self._apply(self._agent_unit[agent], index, raw)
-        if self.action_mode == "primitive":
-            self.game.set_actions(0, raw)
-        else:
-            for agent, result in results.items():  # an idle agent without an action gets no order: it waits NONE(10)
-                u = self._agent_unit[agent]
-                if result == "no_action" and s.units[u, L.U_A_TYPE] == L.A_IDLE:
-                    s.units[u, L.U_AA_TYPE] = L.AA_NONE
-        if self._opponent_fn is not None:
-            self._opponent_fn(self.game, 1)
-        self.game.give_orders()
-        if self._writer is not None:
-            self._trace.append(self._writer.cycle_line())
-        snapshot_tick(s.arrays, self._hp, self._waiting)
-        over = self.game.cycle()
-        if self._writer is not None:
-            self._writer.after_cycle()
-        tick_rewards(s.arrays, self._hp, self._waiting, 0, self._weights, self._components)
-        truncated = not over and s.time >= self.max_cycles
-        agents = self.agents
-        rewards = {a: float(unit_reward(self._components, self._agent_unit[a])) for a in agents}
+            if agent in live:
+                given[k] = self._action_index(agent, action)
+                order.append(k)
+        if len(order) < n:  # the agents given no action, after the others
+            order += [k for k in range(n) if given[k] < 0]
+        f = self._core.buffers
+        f.actions[:] = given
+        f.order[:] = order
+        self._core.play()
+        tallies = f.tallies.tolist()
+        over, truncated = bool(tallies[TL_OVER]), bool(tallies[TL_TRUNCATED])
+        rewards_k = f.rewards.tolist()
+        rewards = {a: rewards_k[index[a]] for a in live}
         if self.black_death:
-            terminations = {a: over for a in agents}
+            terminations = dict.fromkeys(live, over)
         else:
-            terminations = {a: bool(over or s.units[self._agent_unit[a], L.U_ALIVE] == 0) for a in agents}
-        truncations = {a: truncated for a in agents}
-        observations = self._observations(agents)
-        infos = self._infos(agents)
-        self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
-        if self._writer is not None and not self.agents:
-            self._trace += [self._writer.cycle_line(final=True), self._writer.summary()]
+            alive = f.alive.tolist()
+            terminations = {a: over or not alive[index[a]] for a in live}
+        truncations = dict.fromkeys(live, truncated)
+        observations = self._observations(live)
+        infos = self._infos(live, tallies)
+        self.agents = [a for a in live if not (terminations[a] or truncated)]
+        if not self.agents:
+            self._core.end_trace()
         if self.render_mode == "human":
             self.render()
         return observations, rewards, terminations, truncations, infos
@@ -313,132 +238,64 @@ class TacticalParallelEnv(ParallelEnv):
             raise ValueError(f"action {action!r} of agent {agent!r} is outside Discrete({n})")
         return index
 
-    def _apply(self, u: int, action: int, raw: list) -> str:
-        s = self.game.state
-        if self.action_mode == "tactical":
-            return RESULT_NAMES[apply_tactical(s.arrays, u, action)]
-        if s.units[u, L.U_A_TYPE] != L.A_IDLE:
-            return "ignored_busy"
-        if action == 0:
-            raw.append((u, L.A_NONE, 1, 0, 0))
-        elif action <= 4:
-            raw.append((u, L.A_MOVE, action - 1, 0, 0))
-        else:
-            k = action - 5
-            dx, dy = k % 7 - _WINDOW, k // 7 - _WINDOW
-            raw.append((u, L.A_ATTACK, 0, int(s.units[u, L.U_X]) + dx, int(s.units[u, L.U_Y]) + dy))
-        return "issued"
-
     # ---- observations and infos ------------------------------------------------------------------------------------
     def action_mask(self, agent: str) -> np.ndarray:
         """The int8 mask of ``agent``'s actions now (1 = applies), as in its observation or info; the no-op
         ``noop_action`` is always 1, and the only 1 while the unit is busy (or dead)."""
-        if agent not in self._agent_unit:
+        if agent not in self._index:
             raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
-        return self._mask(self._agent_unit[agent])
-
-    def _mask(self, u: int) -> np.ndarray:
-        s = self.game.state
-        if self.action_mode == "tactical":
-            mask = np.zeros(N_TACTICAL, dtype=np.int8)
-            tactical_mask(s.arrays, u, mask)  # all zero for a busy or dead unit
-        else:
-            mask = np.zeros(N_PRIMITIVE, dtype=np.int8)
-            if s.units[u, L.U_ALIVE] == 1 and s.units[u, L.U_A_TYPE] == L.A_IDLE:
-                for d in range(4):
-                    mask[1 + d] = can_execute(s.arrays, u, L.A_MOVE, d, 0, 0)
-                ux, uy = int(s.units[u, L.U_X]), int(s.units[u, L.U_Y])
-                for k in range(49):
-                    dx, dy = k % 7 - _WINDOW, k // 7 - _WINDOW
-                    mask[5 + k] = can_execute(s.arrays, u, L.A_ATTACK, 0, ux + dx, uy + dy)
-        mask[self.noop_action] = 1  # always legal; the only legal action of a busy or dead unit
-        return mask
-
-    def _features(self, u: int) -> np.ndarray:
-        s = self.game.state
-        if self.obs_type == "grid":
-            return self._grid(u) if s.units[u, L.U_ALIVE] else np.zeros(self.state_space.shape, dtype=np.float32)
-        out = np.zeros(N_FEATURES, dtype=np.float32)
-        unit_features(s.arrays, u, self.scenario.width, self.scenario.height, self._n_enemy0,
-                        self._n_ally0, self.max_cycles, out)
-        return out
-
-    def _grid(self, u: int | None) -> np.ndarray:
-        """The board planes seen by agent unit ``u`` (enemies out of Blue's sight left off under partial
-        observability), or the whole board for ``u=None`` (the state)."""
-        s = self.game.state
-        fog = self.partial_obs and u is not None
-        w, h = self.scenario.width, self.scenario.height
-        planes = np.zeros((h, w, len(GRID_PLANES)), dtype=np.float32)
-        planes[..., 5] = 1.0
-        planes[..., 8] = 1.0
-        planes[..., 20] = s.grid[L.GR_TERRAIN, : w * h].reshape(h, w)
-        for i in s.alive():
-            x, y, p = s.units[i, L.U_X], s.units[i, L.U_Y], s.units[i, L.U_PLAYER]
-            if fog and p == 1 and not visible_to(s.arrays, 0, i):
-                continue
-            cellp = planes[y, x]
-            cellp[min(max(int(s.units[i, L.U_HP]), 0), 4)] = 1.0
-            cellp[5] = 0.0
-            cellp[5 + (0 if p < 0 else 1 if p == 0 else 2)] = 1.0
-            cellp[8] = 0.0
-            cellp[9 + int(s.units[i, L.U_TYPE])] = 1.0
-            a = int(s.units[i, L.U_A_TYPE])
-            cellp[16 + {L.A_IDLE: 0, L.A_MOVE: 1, L.A_NONE: 2, L.A_ATTACK: 3}.get(a, 2)] = 1.0
-        if u is not None and s.units[u, L.U_ALIVE]:
-            planes[s.units[u, L.U_Y], s.units[u, L.U_X], 21] = 1.0
-        return planes
+        return self._core.buffers.masks[self._index[agent]].copy()
 
     def _observations(self, agents: list[str]) -> dict[str, Any]:
+        f, index = self._core.buffers, self._index
+        obs = f.obs.reshape(-1, *self._obs_shape).copy()  # one copy; each agent's row is a view of it
         if self.flat_obs:
-            return {a: self._features(self._agent_unit[a]) for a in agents}
-        return {a: {"observation": self._features(self._agent_unit[a]), "action_mask": self._mask(self._agent_unit[a])}
-                for a in agents}
+            return {a: obs[index[a]] for a in agents}
+        masks = f.masks.copy()
+        return {a: {"observation": obs[index[a]], "action_mask": masks[index[a]]} for a in agents}
 
     def game_tallies(self) -> dict[str, Any]:
         """The game's running tallies (``info["game"]``): ``cycle``, ``hp`` / ``damage_dealt`` / ``kills`` per
         team [Blue, Red] (lists of two ints), ``winner`` (a ``WINNER_*`` code, 0 while the game runs)."""
-        s = self.game.state
-        done = self.game.over or s.time >= self.max_cycles
-        return {"cycle": int(s.time), "hp": [s.team_hp(0), s.team_hp(1)], "damage_dealt": s.tally(L.G_DAMAGE),
-                "kills": s.tally(L.G_KILLS), "winner": winner_code(self.game.winner(), done)}
+        return game_info(self._core.buffers.tallies.tolist())
 
-    def _infos(self, agents: list[str]) -> dict[str, dict[str, Any]]:
-        game = self.game_tallies()
-        units = self.game.state.units
+    def _infos(self, agents: list[str], tallies: list[int] | None = None) -> dict[str, dict[str, Any]]:
+        f, index, unit_of = self._core.buffers, self._index, self._agent_unit
+        game = game_info(f.tallies.tolist() if tallies is None else tallies)
+        alive, results, components = f.alive.tolist(), f.results.tolist(), f.components.tolist()
+        masks = f.masks.copy() if self.flat_obs else None
+        unit_ids, last = self._core.unit_ids, self._last_components
         infos = {}
         for a in agents:
-            u = self._agent_unit[a]
-            infos[a] = {"unit_id": int(units[u, L.U_ID]), "alive": bool(units[u, L.U_ALIVE]),
-                        "reward_components": dict(zip(COMPONENT_NAMES, self._components[u].tolist())),
-                        "action_result": self._results[a], "game": dict(game)}
-            if self.flat_obs:
-                infos[a]["action_mask"] = self._mask(u)
+            k = index[a]
+            row = components[unit_of[a]]
+            if last[k][0] != row:  # the same terms as the step before keep their dict
+                last[k] = (row, dict(zip(COMPONENT_NAMES, row)))
+            info = {"unit_id": unit_ids[k], "alive": alive[k] == 1, "reward_components": last[k][1],
+                    "action_result": RESULT_NAMES[results[k]], "game": dict(game)}
+            if masks is not None:
+                info["action_mask"] = masks[k]
+            infos[a] = info
         return infos
 
     # ---- rendering, traces, state ---------------------------------------------------------------------------------
     def render(self) -> str | np.ndarray | None:
         """``ansi``: the board as text; ``rgb_array``: an RGB frame (16 px per cell); ``human``: prints the text
         board (also done at every reset and step) and returns None."""
-        if self.render_mode == "human":
-            print(viewer.ansi(self.game.state))
-            return None
-        if self.render_mode == "ansi":
-            return viewer.ansi(self.game.state)
-        if self.render_mode == "rgb_array":
-            return viewer.rgb_array(self.game.state)
-        return None
+        return viewer.render(self.game.state, self.render_mode)
 
     def state(self) -> np.ndarray:
         """A global view: the grid observation planes of the whole board (no agent cell marked)."""
-        return self._grid(None)
+        planes = np.zeros(self.state_space.shape, dtype=np.float32)
+        board_planes(self.game.state.arrays, False, planes.reshape(-1))
+        return planes
 
     def trace_lines(self) -> list[dict[str, Any]]:
         """The current episode in TRACE_FORMAT.md (``record_trace=True``): header, a line per cycle, and once the
         episode ended the final line and the summary. Write them with :func:`microrts_env.trace.write_trace`."""
         if not self.record_trace:
             raise RuntimeError("trace_lines() needs record_trace=True")
-        return list(self._trace)
+        return list(self._core.trace)
 
     def close(self) -> None:
         """Nothing to release."""

@@ -1,4 +1,5 @@
-"""Viewers: a text board (``ansi``) and numpy-drawn RGB frames (``rgb_array``) of a :class:`GameState`."""
+"""Viewers: a text board (``ansi``) and numpy-drawn RGB frames (``rgb_array``) of a :class:`GameState`, and the envs'
+``render()`` over them."""
 
 from __future__ import annotations
 
@@ -59,3 +60,16 @@ def rgb_array(state: GameState, cell: int = 16) -> np.ndarray:
         patch[1:3, 1:cell - 1] = (60, 60, 60)
         patch[1:3, 1:1 + bar] = (40, 200, 60)
     return img
+
+
+def render(state: GameState, mode: str | None) -> str | np.ndarray | None:
+    """An env's ``render()`` in ``mode``: ``ansi`` the text board, ``rgb_array`` a frame, ``human`` prints the text
+    board and returns None, ``None`` nothing."""
+    if mode == "human":
+        print(ansi(state))
+        return None
+    if mode == "ansi":
+        return ansi(state)
+    if mode == "rgb_array":
+        return rgb_array(state)
+    return None

@@ -162,6 +162,28 @@ class EpisodeSpec:
         return dataclasses.replace(self, **changes)
 
 
+SPEC_FIELDS = tuple(f.name for f in dataclasses.fields(EpisodeSpec))
+_UNSET = {f.name: None if f.default is dataclasses.MISSING else f.default for f in dataclasses.fields(EpisodeSpec)}
+"""Each field's value that means "not given": its default (``None`` for ``scenario`` and ``reward_weights``)."""
+
+
+def resolve_spec(episode_spec: EpisodeSpec | None, fields: Mapping[str, Any]) -> EpisodeSpec:
+    """The spec an env face is given: ``episode_spec``, or one built from the keyword ``fields`` (:class:`EpisodeSpec`
+    fields). A TypeError names an unknown keyword, or a field given a value of its own beside ``episode_spec``."""
+    unknown = sorted(set(fields) - set(SPEC_FIELDS))
+    if unknown:
+        raise TypeError(f"unknown keyword argument(s) {', '.join(unknown)}; the episode's keywords are "
+                        f"{', '.join(SPEC_FIELDS)}")
+    if episode_spec is None:
+        return EpisodeSpec(**fields)
+    if not isinstance(episode_spec, EpisodeSpec):
+        raise TypeError(f"episode_spec must be an EpisodeSpec, got {type(episode_spec).__name__}")
+    clash = [k for k, v in fields.items() if v is not _UNSET[k] and v != _UNSET[k]]
+    if clash:
+        raise TypeError(f"give the episode either as episode_spec or as keywords, not both: {', '.join(clash)}")
+    return episode_spec
+
+
 def _from_fields(fields: dict[str, Any]) -> EpisodeSpec:
     """Unpickle an :class:`EpisodeSpec` (its ``__reduce__``)."""
     return EpisodeSpec(**fields)

@@ -1,0 +1,175 @@
+"""One game of an :class:`EpisodeSpec` stepped through the compiled step kernels: what the single envs share.
+
+:class:`EnvCore` owns the game, the step buffers (:class:`~microrts_env.envs.step.StepBuffers`) and the reset
+generator; the PettingZoo and Gymnasium faces turn its buffers into their dicts and arrays. A reset draws the engine
+seed and the random start from a ``numpy.random.Generator`` (``gymnasium.utils.seeding.np_random``), the
+reference the vector envs' compiled resets are tested against.
+"""
+
+from __future__ import annotations
+
+import functools
+from typing import Any, Callable
+
+import numpy as np
+from gymnasium import spaces
+from gymnasium.utils import seeding
+
+from .._jit import specialise
+from ..engine import layout as L
+from ..engine.game import Game, policy_id
+from ..engine.state import State
+from ..engine.utt import unit_type_table
+from ..trace import TraceWriter, trace_header
+from .actions import IDLE, N_PRIMITIVE, N_TACTICAL
+from .observations import FEATURE_NAMES, GRID_PLANES, N_FEATURES
+from .spec import EpisodeSpec
+from .step import (OBS_FEATURES, OBS_TEAM_GRID, P_FIELDS, P_FOG, P_MAX_CYCLES, P_N_ALLY0, P_N_ENEMY0, P_NOOP, P_OBS,
+                   P_P0, P_P1, P_PRIMITIVE, StepBuffers, StepSetup, apply_actions, new_buffers, observe, observe_reset,
+                   run_cycle, score, step)
+
+NOOP_ACTIONS = {"tactical": IDLE, "primitive": 0}
+"""The action that the mask always offers, per ``action_mode`` (``TacticalParallelEnv.noop_action``): for a busy
+unit (and a dead one under ``black_death``) it is the only legal action and it is ignored, so the unit keeps its
+current order; for an idle unit it means what it always means (IDLE: MicroRTS Idle; primitive 0: NONE(1))."""
+
+ENGINE_SEEDS = 2**63 - 1
+"""A reset's engine seed is ``np_random.integers(ENGINE_SEEDS)``."""
+
+
+def n_actions(spec: EpisodeSpec) -> int:
+    """The number of actions of one agent: 4 tactical or 54 primitive."""
+    return N_TACTICAL if spec.action_mode == "tactical" else N_PRIMITIVE
+
+
+def blue_policy(spec: EpisodeSpec) -> str:
+    """The engine policy of Blue (player 0): ``external`` (abstract actions) or ``raw`` (primitive unit actions)."""
+    return "external" if spec.action_mode == "tactical" else "raw"
+
+
+def red_policy(spec: EpisodeSpec) -> str:
+    """The engine policy of Red: the scripted opponent's name, or ``external`` for a Python callable."""
+    return spec.opponent if spec.scripted else "external"
+
+
+def step_setup(spec: EpisodeSpec, obs_kind: int) -> StepSetup:
+    """The step kernels' constants of ``spec`` with observations of kind ``obs_kind`` (``step.OBS_*``)."""
+    scenario = spec.game_scenario
+    params = np.zeros(P_FIELDS, dtype=np.int64)
+    params[P_MAX_CYCLES] = spec.max_cycles
+    params[P_N_ENEMY0] = sum(1 for u in scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
+    params[P_N_ALLY0] = len(spec.agents())
+    params[P_P0] = policy_id(blue_policy(spec))
+    params[P_P1] = policy_id(red_policy(spec))
+    params[P_PRIMITIVE] = spec.action_mode == "primitive"
+    params[P_OBS] = obs_kind
+    params[P_NOOP] = NOOP_ACTIONS[spec.action_mode]
+    params[P_FOG] = spec.partial_obs
+    agents = np.array(list(spec.agents().values()), dtype=np.int64)
+    return StepSetup(agents, np.array(spec.weights), params)
+
+
+def obs_rows(spec: EpisodeSpec, obs_kind: int) -> tuple[int, int]:
+    """The ``(rows, size)`` of a game's observation buffer."""
+    size = N_FEATURES if obs_kind == OBS_FEATURES else spec.game_scenario.width * spec.game_scenario.height * len(
+        GRID_PLANES)
+    return (1 if obs_kind == OBS_TEAM_GRID else len(spec.agents())), size
+
+
+def grid_space(spec: EpisodeSpec) -> spaces.Box:
+    """The ``(H, W, 22)`` float32 Box of the board planes."""
+    scenario = spec.game_scenario
+    return spaces.Box(0.0, 1.0, (scenario.height, scenario.width, len(GRID_PLANES)), np.float32)
+
+
+def feature_space(spec: EpisodeSpec) -> spaces.Box:
+    """The Box of one agent's feature vector: offsets in [-1, 1], the rest in [0, 1], except hp ratios, which reach
+    the largest scenario hp over the type's full hp (the MicroRTS maps give some units more)."""
+    scenario = spec.game_scenario
+    table = unit_type_table(scenario.utt_version)
+    ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP] for u, h in zip(scenario.units,
+                                                                                       scenario.unit_hp())])
+    low = np.full(N_FEATURES, -1.0, dtype=np.float32)
+    high = np.ones(N_FEATURES, dtype=np.float32)
+    for i, name in enumerate(FEATURE_NAMES):
+        if name.endswith("hp_ratio"):
+            high[i] = ratio
+        if not name.endswith(("_dx", "_dy")):
+            low[i] = 0.0
+    return spaces.Box(low, high, dtype=np.float32)
+
+
+class EnvCore:
+    """One game of ``spec`` and its step buffers (``buffers``; agent k is ``names[k]``).
+
+    :meth:`reset` starts an episode, :meth:`play` runs one env step on the actions the caller wrote into
+    ``buffers.actions`` (in the order ``buffers.order``); both leave the observations, masks, rewards, results and
+    tallies in ``buffers``. With a Python opponent or ``record_trace`` a step runs as its phases, the opponent called
+    and the trace line taken between them; otherwise it is one compiled call.
+    """
+
+    def __init__(self, spec: EpisodeSpec, obs_kind: int, record_trace: bool = False) -> None:
+        self.spec = spec
+        self.obs_kind = obs_kind
+        self.record_trace = bool(record_trace)
+        self.game = Game(spec.game_scenario, blue_policy(spec), red_policy(spec), spec.max_cycles, None,
+                         spec.pathfinder, spec.partial_obs)
+        self.agent_units = spec.agents()
+        self.names = list(self.agent_units)
+        self.unit_ids = [int(self.game.state.units[u, L.U_ID]) for u in self.agent_units.values()]
+        self.setup = step_setup(spec, obs_kind)
+        self.buffers = new_buffers(len(spec.game_scenario.units), len(self.names), n_actions(spec),
+                                   obs_rows(spec, obs_kind))
+        self.np_random, _ = seeding.np_random(None)
+        self.trace: list[dict[str, Any]] = []
+        self._writer: TraceWriter | None = None
+        self._opponent_fn = None if spec.scripted else spec.opponent
+
+    def reset(self, seed: int | None = None) -> None:
+        """Start a new episode: ``seed`` (else the generator's next draws) gives the engine seed and, with
+        ``random_start``, the start positions."""
+        spec = self.spec
+        if seed is not None:
+            self.np_random, _ = seeding.np_random(seed)
+        engine_seed = int(self.np_random.integers(ENGINE_SEEDS))
+        if spec.random_start:
+            scenario = spec.game_scenario.jittered(self.np_random, spec.start_jitter)
+            self.game = Game(scenario, blue_policy(spec), red_policy(spec), spec.max_cycles, engine_seed,
+                             spec.pathfinder, spec.partial_obs)
+        else:
+            self.game.reset(engine_seed)
+        if self.record_trace:
+            header = trace_header(self.game.state.scenario, blue_policy(spec), red_policy(spec), spec.pathfinder,
+                                  spec.max_cycles, engine_seed)
+            self._writer = TraceWriter(self.game, header)
+            self.trace = [header]
+        observe_reset(self.game.state.arrays, self.setup, self.buffers)
+
+    @functools.cached_property
+    def _step(self) -> Callable[[State, StepSetup, StepBuffers], bool]:
+        """:func:`~microrts_env.envs.step.step` for this game's record types (no per-call type dispatch)."""
+        return specialise(step, self.game.state.arrays, self.setup, self.buffers)
+
+    def play(self) -> None:
+        """One env step on ``buffers.actions`` (``game.over`` is updated)."""
+        s, setup, f = self.game.state.arrays, self.setup, self.buffers
+        if self._opponent_fn is None and self._writer is None:
+            self.game.over = bool(self._step(s, setup, f))
+            return
+        apply_actions(s, setup, f)
+        if self._opponent_fn is not None:
+            self._opponent_fn(self.game, 1)
+        self.game.give_orders()
+        if self._writer is not None:
+            self.trace.append(self._writer.cycle_line())
+        self.game.over = bool(run_cycle(s, f))
+        if self._writer is not None:
+            self._writer.after_cycle()
+        score(s, setup, f)
+        observe(s, setup, f, self.game.over)
+
+    def end_trace(self) -> None:
+        """Close the recorded trace of an episode that just ended: its final line and summary."""
+        if self._writer is not None:
+            self.trace += [self._writer.cycle_line(final=True), self._writer.summary()]
+            self._writer = None
