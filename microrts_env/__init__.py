@@ -5,7 +5,8 @@ pathfinding, abstraction layer, game loop, PRNG and seeding, scenarios), :mod:`m
 actions, observations and rewards; the PettingZoo and Gymnasium faces; rendering) and :mod:`microrts_env.trace`
 (the trace recorder, its CLI and the replay page).
 
-``import microrts_env`` registers the Gymnasium id ``MicroRTS/Tactical-v0``.
+``import microrts_env`` registers the Gymnasium id ``MicroRTS/Tactical-v0`` (with a vector entry point: the native
+batched :func:`vector_env`). :mod:`microrts_env.vector` holds the vector envs and their adapters to SB3 and PufferLib.
 """
 
 from __future__ import annotations
@@ -17,11 +18,11 @@ from pettingzoo.utils import parallel_to_aec, wrappers
 
 from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
 from .envs import (WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, EpisodeSpec, SpecError, TacticalEnv,
-                   TacticalParallelEnv)
+                   TacticalParallelEnv, TacticalVectorEnv, TacticalVectorParallelEnv)
 
 __all__ = ["EpisodeSpec", "Game", "GameState", "Scenario", "ScenarioError", "SpecError", "TacticalEnv",
-           "TacticalParallelEnv", "UnitSpec", "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env",
-           "parallel_env"]
+           "TacticalParallelEnv", "TacticalVectorEnv", "TacticalVectorParallelEnv", "UnitSpec", "WINNER_BLUE",
+           "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "env", "parallel_env", "vector_env", "vector_parallel_env"]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
@@ -34,7 +35,19 @@ def env(**kwargs: Any):
     return wrappers.OrderEnforcingWrapper(parallel_to_aec(parallel_env(**kwargs)))
 
 
+def vector_env(num_envs: int, **kwargs: Any) -> TacticalVectorEnv:
+    """``num_envs`` games of ``MicroRTS/Tactical-v0`` stepped in one compiled call, a ``gymnasium.vector.VectorEnv``
+    (keywords: see :class:`TacticalVectorEnv`)."""
+    return TacticalVectorEnv(num_envs, **kwargs)
+
+
+def vector_parallel_env(num_envs: int, **kwargs: Any) -> TacticalVectorParallelEnv:
+    """The per-unit form of :func:`vector_env`: one row per Blue unit of every game, black-death style (keywords:
+    see :class:`TacticalVectorParallelEnv`)."""
+    return TacticalVectorParallelEnv(num_envs, **kwargs)
+
+
 if "MicroRTS/Tactical-v0" not in gymnasium.registry:
     # max_episode_steps is the default max_cycles: the env truncates there itself (one step = one cycle)
     gymnasium.register(id="MicroRTS/Tactical-v0", entry_point="microrts_env.envs.gym_env:TacticalEnv",
-                       max_episode_steps=3000)
+                       vector_entry_point="microrts_env.envs.vector:TacticalVectorEnv", max_episode_steps=3000)

@@ -12,7 +12,7 @@ import functools
 import hashlib
 import os
 from pathlib import Path
-from typing import Any, Callable, TypeVar
+from typing import Any, Callable, Mapping, TypeVar
 
 import numpy as np
 
@@ -61,15 +61,25 @@ JIT_ENABLED: bool = _numba is not None and _setting != "0"
 _OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
 
 
-_RECORDS: dict[type, type] = {}  # record class -> its interpreted twin holding memoryviews
+_RECORDS: dict[type, tuple[type, dict[str, int]]] = {}  # record class -> (its interpreted twin, split depths)
 
 
-def record(cls: R) -> R:
+def record(cls: R | None = None, *, split: Mapping[str, int] | None = None) -> Any:
     """Register ``cls`` (a ``typing.NamedTuple`` of arrays and scalars) as a kernel record: compiled kernels take
     it as a numba named tuple; interpreted, :func:`_on_buffers` hands kernels a twin of it whose arrays are
-    memoryviews (the same fields, so ``s.units`` reads the same memory)."""
-    _RECORDS[cls] = collections.namedtuple(cls.__name__ + "Views", cls._fields)  # type: ignore[attr-defined]
-    return cls
+    memoryviews (the same fields, so ``s.units`` reads the same memory).
+
+    ``split`` names the fields that kernels index row by row (``buffers.obs[k]`` is agent k's row, ``games.units[i]``
+    game i's array) with how many leading axes they index so: a memoryview has no sub-views, so interpreted such a
+    field is a tuple of memoryviews of its rows (nested ``depth`` times). Use as ``@record`` or
+    ``@record(split={...})``."""
+
+    def register(c: R) -> R:
+        twin = collections.namedtuple(c.__name__ + "Views", c._fields)  # type: ignore[attr-defined]
+        _RECORDS[c] = (twin, dict(split or {}))
+        return c
+
+    return register if cls is None else register(cls)
 
 
 def _view(a: Any) -> Any:
@@ -79,8 +89,18 @@ def _view(a: Any) -> Any:
         return memoryview(a)
     twin = _RECORDS.get(t)
     if twin is not None:
-        return twin(*[memoryview(x) if type(x) is np.ndarray else x for x in a])
+        depths = twin[1]
+        return twin[0](*[_field_view(x, depths.get(name, 0)) for name, x in zip(a._fields, a)])
     return a
+
+
+def _field_view(x: Any, depth: int) -> Any:
+    """An array field as a memoryview, or as nested tuples of its rows' memoryviews ``depth`` levels deep."""
+    if type(x) is not np.ndarray:
+        return x
+    if depth == 0:
+        return memoryview(x)
+    return tuple(_field_view(row, depth - 1) for row in x)
 
 
 def _on_buffers(fn: F) -> F:

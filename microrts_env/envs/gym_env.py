@@ -11,7 +11,7 @@ from gymnasium import spaces
 from ..engine.game import Game
 from . import render as viewer
 from .actions import RESULT_NAMES
-from .core import NOOP_ACTIONS, EnvCore, feature_space, grid_space, n_actions
+from .core import NOOP_ACTIONS, EnvCore, n_actions, team_observation_space
 from .parallel import game_info
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, resolve_spec
@@ -78,17 +78,10 @@ class TacticalEnv(gym.Env):
         grid = spec.obs_type == "grid"
         self._core = EnvCore(spec, OBS_TEAM_GRID if grid else OBS_FEATURES, record_trace)
         self.noop_action = NOOP_ACTIONS[spec.action_mode]
-        n, n_act = len(self._core.names), n_actions(spec)
-        self.action_space = spaces.MultiDiscrete([n_act] * n)
-        if grid:
-            obs_space = grid_space(spec)
-        else:
-            first = feature_space(spec)
-            obs_space = spaces.Box(np.tile(first.low, (n, 1)), np.tile(first.high, (n, 1)), dtype=np.float32)
-        mask_space = spaces.Box(0, 1, (n, n_act), np.int8)
-        self.observation_space = obs_space if self.flat_obs else spaces.Dict(
-            {"observation": obs_space, "action_mask": mask_space})
-        self._obs_shape = obs_space.shape
+        self.action_space = spaces.MultiDiscrete([n_actions(spec)] * len(self._core.names))
+        self.observation_space = team_observation_space(spec, self.flat_obs)
+        obs = self.observation_space if self.flat_obs else self.observation_space["observation"]
+        self._obs_shape = obs.shape
         self._started = False
         self._done = True
 

@@ -21,6 +21,7 @@ FEATURE_NAMES = (
     "building_exists", "building_dx", "building_dy", "building_hp_ratio",
     "enemies_alive_ratio", "allies_alive_ratio", "time_ratio", "enemy_in_sight",
 )
+TIME_FEATURE = FEATURE_NAMES.index("time_ratio")
 GRID_PLANES = ("hp_0", "hp_1", "hp_2", "hp_3", "hp_4plus", "owner_none", "owner_self", "owner_enemy",
                "type_none", "type_resource", "type_base", "type_barracks", "type_worker", "type_light",
                "type_heavy", "type_ranged", "action_idle", "action_move", "action_wait", "action_attack",

@@ -12,7 +12,7 @@ from pettingzoo import ParallelEnv
 from ..engine.game import Game
 from . import render as viewer
 from .actions import N_PRIMITIVE, RESULT_NAMES
-from .core import NOOP_ACTIONS, EnvCore, feature_space, grid_space, n_actions
+from .core import NOOP_ACTIONS, EnvCore, agent_observation_space, grid_space, n_actions
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, resolve_spec
@@ -154,11 +154,9 @@ class TacticalParallelEnv(ParallelEnv):
         n, n_agents = n_actions(spec), len(self.possible_agents)
         self._action_spaces = {a: spaces.Discrete(n) for a in self.possible_agents}
         self.state_space = grid_space(spec)
-        obs = self.state_space if spec.obs_type == "grid" else feature_space(spec)
-        space = obs if self.flat_obs else spaces.Dict({"observation": obs,
-                                                       "action_mask": spaces.Box(0, 1, (n,), np.int8)})
+        space = agent_observation_space(spec, self.flat_obs)
         self._observation_spaces = {a: space for a in self.possible_agents}
-        self._obs_shape = obs.shape
+        self._obs_shape = (space if self.flat_obs else space["observation"]).shape
         self._last_components: list[tuple[list[float] | None, dict[str, float]]] = [(None, {})] * n_agents
 
     @property

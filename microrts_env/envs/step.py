@@ -13,14 +13,14 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel, record
 from ..engine.game import give_orders
-from ..engine.layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_NONE, G_DAMAGE, G_H, G_KILLS, G_N, G_PA_N, G_TIME,
-                             G_W, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, U_A_TYPE, U_AA_TYPE, U_ALIVE, U_HP, U_PLAYER,
-                             U_X, U_Y)
-from ..engine.rules import can_execute, cycle, winner
+from ..engine.layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_NONE, G_DAMAGE, G_H, G_KILLS, G_N, G_N_EVENTS,
+                             G_N_MOVES, G_PA_N, G_TIME, G_W, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, U_A_TYPE,
+                             U_AA_TYPE, U_ALIVE, U_HP, U_PLAYER, U_X, U_Y)
+from ..engine.rules import can_execute, cycle, next_event_time, winner
 from ..engine.state import State
 from .actions import DEAD, IGNORED_BUSY, ISSUED, NO_ACTION, PRIMITIVE_WINDOW, apply_tactical, tactical_mask
-from .observations import N_GRID_PLANES, PLANE_SELF, board_planes, fill, unit_features
-from .rewards import N_COMPONENTS, snapshot_tick, tick_rewards, unit_reward
+from .observations import N_GRID_PLANES, PLANE_SELF, TIME_FEATURE, board_planes, fill, unit_features
+from .rewards import N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards, unit_reward
 
 # ---- StepSetup.params: the episode's constants ---------------------------------------------------------------
 (P_MAX_CYCLES, P_N_ENEMY0, P_N_ALLY0, P_P0, P_P1, P_PRIMITIVE, P_OBS, P_NOOP, P_FOG) = range(9)
@@ -30,11 +30,13 @@ OBS_FEATURES, OBS_AGENT_GRIDS, OBS_TEAM_GRID = 0, 1, 2
 or one board of the whole team (``obs[0]``, every living agent's cell marked; all zero once none lives)."""
 
 # ---- StepBuffers.tallies: the game's running tallies and how the step ended -----------------------------------
-(TL_CYCLE, TL_HP, TL_DAMAGE, TL_KILLS, TL_WINNER, TL_OVER, TL_TRUNCATED, TL_TERMINATED) = (0, 1, 3, 5, 7, 8, 9, 10)
-TALLY_FIELDS = 11
+(TL_CYCLE, TL_HP, TL_DAMAGE, TL_KILLS, TL_WINNER, TL_OVER, TL_TRUNCATED, TL_TERMINATED, TL_SCORED) = (
+    0, 1, 3, 5, 7, 8, 9, 10, 11)
+TALLY_FIELDS = 12
 """``TL_CYCLE`` the time; ``TL_HP`` / ``TL_DAMAGE`` / ``TL_KILLS`` pairs [Blue, Red] (team hp on the board, hp
 actually removed, kills); ``TL_WINNER`` the ``info["game"]["winner"]`` code; ``TL_OVER`` game over;
-``TL_TRUNCATED`` the cycle cap reached without game over; ``TL_TERMINATED`` game over or no agent alive."""
+``TL_TRUNCATED`` the cycle cap reached without game over; ``TL_TERMINATED`` game over or no agent alive;
+``TL_SCORED`` 1 once a tick of the episode was scored (``components`` then hold the last tick's terms)."""
 
 WINNER_NONE, WINNER_BLUE, WINNER_RED, WINNER_DRAW = 0, 1, 2, -1
 """``info["game"]["winner"]``: 0 while the game runs (so gymnasium's zero-filled vector infos read as "no result
@@ -58,7 +60,7 @@ class StepSetup(NamedTuple):
     params: np.ndarray
 
 
-@record
+@record(split={"obs": 1, "masks": 1})
 class StepBuffers(NamedTuple):
     """One game's step inputs, outputs and scratch (k is an agent's index in ``possible_agents`` order).
 
@@ -151,8 +153,14 @@ def run_cycle(s: State, f: StepBuffers) -> bool:
 
 @kernel
 def score(s: State, setup: StepSetup, f: StepBuffers) -> None:
-    """The Table 2 terms of the tick that just ran (``f.components``) and every agent's reward (``f.rewards``)."""
-    tick_rewards(s, f.hp, f.waiting, 0, setup.weights, f.components)
+    """The Table 2 terms of the tick that just ran (``f.components``) and every agent's reward (``f.rewards``).
+    A tick whose cycle moved and hit nobody keeps the spacing and formation terms of the tick before
+    (:func:`~microrts_env.envs.rewards.still_tick_rewards`, the same numbers)."""
+    if f.tallies[TL_SCORED] == 1 and s.glob[G_N_MOVES] == 0 and s.glob[G_N_EVENTS] == 0:
+        still_tick_rewards(s, f.hp, f.waiting, 0, setup.weights, f.components)
+    else:
+        tick_rewards(s, f.hp, f.waiting, 0, setup.weights, f.components)
+        f.tallies[TL_SCORED] = 1
     for k in range(len(setup.agents)):
         f.rewards[k] = unit_reward(f.components, setup.agents[k])
 
@@ -171,15 +179,38 @@ def observe(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> None:
         _grids(s, setup, f)
 
 
+@leaf_kernel
+def _observe_time(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> None:
+    """:func:`observe` after a cycle in which nothing happened but time (no order, nothing completed): the
+    tallies and each living agent's time feature; the masks and board planes are those of the step before."""
+    _tallies(s, setup, f, over)
+    if setup.params[P_OBS] == OBS_FEATURES:
+        ratio = s.glob[G_TIME] / max(setup.params[P_MAX_CYCLES], 1)
+        for k in range(len(setup.agents)):
+            if f.alive[k] == 1:
+                f.obs[k][TIME_FEATURE] = ratio
+
+
 @kernel
 def step(s: State, setup: StepSetup, f: StepBuffers) -> bool:
     """One env step: :func:`apply_actions`, both players' orders, :func:`run_cycle`, :func:`score`,
-    :func:`observe`; returns game over."""
+    :func:`observe`; returns game over. While no unit can act (``rules.next_event_time``), the players' orders
+    change nothing and are skipped, as ``engine.game.play`` skips them; when the cycle then completes nothing
+    either, only the time moves, and only the time feature is rewritten."""
+    now = s.glob[G_TIME]
+    t_next = next_event_time(s)
     apply_actions(s, setup, f)
-    give_orders(s, setup.params[P_P0], setup.params[P_P1])
+    if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions
+        s.glob[G_PA_N] = 0
+        s.glob[G_PA_N + 1] = 0
+    else:
+        give_orders(s, setup.params[P_P0], setup.params[P_P1])
     over = run_cycle(s, f)
     score(s, setup, f)
-    observe(s, setup, f, over)
+    if t_next > now + 1:
+        _observe_time(s, setup, f, over)
+    else:
+        observe(s, setup, f, over)
     return over
 
 
@@ -193,6 +224,7 @@ def observe_reset(s: State, setup: StepSetup, f: StepBuffers) -> None:
         f.rewards[k] = 0.0
         f.results[k] = NO_ACTION
     observe(s, setup, f, False)
+    f.tallies[TL_SCORED] = 0
 
 
 # ---- what observe writes --------------------------------------------------------------------------------------
