@@ -268,10 +268,12 @@ class BatchCore:
         team: end an episode when its last agent dies (the Gymnasium env) rather than at game over only.
         same_step: reset a finished game in the step that finished it (``final`` keeps its last outputs).
         time_limit: truncate an episode after this many steps (Gymnasium's ``TimeLimit``; None: no limit).
+        obs: the array the kernels write the observations into (float32, C-contiguous, ``num_envs * rows * size``
+            elements, e.g. a PufferLib buffer); None: one of its own.
     """
 
     def __init__(self, spec: EpisodeSpec, num_envs: int, obs_kind: int, *, team: bool, same_step: bool,
-                 time_limit: int | None) -> None:
+                 time_limit: int | None, obs: np.ndarray | None = None) -> None:
         if not spec.scripted:
             raise ValueError("the vector envs step every game in compiled code, so Red must be a scripted policy "
                              f"by name ({', '.join(('rush', 'hold', 'idle', 'focus'))}), not a Python callable")
@@ -285,6 +287,12 @@ class BatchCore:
                            np.zeros((n, len(start.units)), dtype=np.int64),
                            np.zeros((n, GENERATOR_WORDS), dtype=np.int64), np.zeros(n, dtype=bool))
         self.out = outputs(n, spec, obs_kind)
+        if obs is not None:
+            size = self.out.obs.size
+            if obs.dtype != np.float32 or not obs.flags.c_contiguous or not obs.flags.writeable or obs.size != size:
+                raise ValueError(f"the observation buffer must be a writeable C-contiguous float32 array of {size} "
+                                 f"elements, got {obs.dtype} {obs.shape}")
+            self.out = self.out._replace(obs=obs.reshape(self.out.obs.shape))
         self.final = outputs(n if same_step else 0, spec, obs_kind)
         params = np.zeros(B_FIELDS, dtype=np.int64)
         params[B_JITTER] = spec.start_jitter if spec.random_start else -1
