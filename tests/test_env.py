@@ -26,6 +26,29 @@ def test_parallel_seed(kw):
     parallel_seed_test(lambda: microrts_env.parallel_env(**kw))
 
 
+@pytest.mark.parametrize("kw", [{}, {"obs_type": "grid", "opponent": "hold"}, {"action_mode": "primitive"},
+                                {"random_start": True, "partial_obs": True, "opponent": "focus", "flat_obs": True}])
+def test_one_compiled_step_equals_its_phases(kw):
+    """A step is one compiled call that skips the players' orders while nobody can act and rewrites only the time
+    feature when nothing happened; with a trace recorder it runs phase by phase, skipping nothing: the same
+    observations, rewards, ends and infos, through episode ends."""
+    kw = {"max_cycles": 300, **kw}
+    fast, phased = microrts_env.parallel_env(**kw), microrts_env.parallel_env(record_trace=True, **kw)
+    rng = np.random.default_rng(1)
+    obs, _ = fast.reset(seed=3)
+    assert repr(obs) == repr(phased.reset(seed=3)[0])
+    ends = 0
+    for _ in range(1500):
+        if not fast.agents:
+            ends += 1
+            assert repr(fast.reset()) == repr(phased.reset())
+        masks = {a: fast.action_mask(a) for a in fast.agents}
+        actions = {a: int(rng.choice(np.flatnonzero(m))) for a, m in masks.items()}
+        out = fast.step(actions)
+        assert repr(out) == repr(phased.step(actions))
+    assert ends >= 3
+
+
 def test_aec_api():
     api_test(microrts_env.env(), num_cycles=200)
 

@@ -16,8 +16,9 @@ from hypothesis import strategies as st
 
 from bt_gp.seeds import derive_seed
 from microrts_env.engine.prng import seed_words, seed_words_kernel
-from microrts_env.engine.seedseq import (MAX_VALUES, derive_seed_kernel, engine_seed_kernel, entropy_values,
-                                         generate_state_kernel, lemire_step, new_scratch)
+from microrts_env.engine.seedseq import (GENERATOR_WORDS, MAX_VALUES, derive_seed_kernel, engine_seed_kernel,
+                                         entropy_values, generate_state_kernel, generator_integers, generator_state,
+                                         lemire_step, load_generator, new_scratch)
 
 EDGES = [0, 1, 2, 5, 2**31, 2**32 - 1, 2**32, 2**32 + 1, 2**62, 2**63 - 2, 2**63 - 1]
 VALUES = st.one_of(st.sampled_from(EDGES), st.integers(0, 2**32 - 1), st.integers(0, 2**63 - 1))
@@ -92,6 +93,28 @@ def test_seed_words_equal_numpy(values):
 @given(VALUES)
 def test_engine_seed_equals_gymnasium(seed):
     assert engine_seed_kernel(seed, new_scratch()) == gymnasium_engine_seed(seed)
+
+
+BOUNDS = st.one_of(st.sampled_from([1, 2, 3, 25, 2**31, 2**32 - 1, 2**32, 2**32 + 1, 2**62, 2**62 + 1, 2**63 - 1]),
+                   st.integers(1, 64), st.integers(1, 2**32), st.integers(1, 2**63 - 1))
+
+
+@SETTINGS
+@given(VALUES, st.lists(BOUNDS, min_size=1, max_size=40))
+def test_generator_integers_follow_numpys_stream(seed, bounds):
+    """Draw after draw, ``generator_integers`` on a loaded generator gives what ``Generator.integers`` gives (32-bit
+    buffered draws below 2**32, 64-bit ones above, nothing drawn for 1), and leaves numpy's exact state."""
+    rng, _ = seeding.np_random(seed)
+    g = np.zeros(GENERATOR_WORDS, dtype=np.int64)
+    load_generator(rng, g)
+    assert generator_state(g) == rng.bit_generator.state
+    assert [generator_integers(g, n) for n in bounds] == [int(rng.integers(n)) for n in bounds]
+    assert generator_state(g) == rng.bit_generator.state
+
+
+def test_load_generator_takes_pcg64_only():
+    with pytest.raises(ValueError, match="follow PCG64, not MT19937"):
+        load_generator(np.random.Generator(np.random.MT19937(0)), np.zeros(GENERATOR_WORDS, dtype=np.int64))
 
 
 def test_an_int_hashes_as_the_sequence_of_that_int():
