@@ -1,19 +1,27 @@
-"""A single-file, CleanRL-style masked PPO over ``gymnasium.make_vec("MicroRTS/Tactical-v0")`` with Gymnasium's
-``RecordEpisodeStatistics``: one MLP outputs a categorical per Blue unit; illegal actions (``info["action_mask"]``
-with ``flat_obs=True``) get a logit of -1e8.
+"""A single-file, CleanRL-style masked PPO over ``gymnasium.make_vec("MicroRTS/Tactical-v0")``, by default the
+native batched vector env (``vectorization_mode="vector_entry_point"``: every game stepped in one compiled call),
+with Gymnasium's vector ``RecordEpisodeStatistics``. One MLP outputs a categorical per Blue unit; illegal actions
+(``infos["action_mask"]`` with ``flat_obs=True``) get a logit of -1e8.
 
-    python examples/cleanrl_ppo.py --total-timesteps 4096
+    python examples/cleanrl_ppo.py --total-timesteps 4096                                   # a smoke run (CI)
+    python examples/cleanrl_ppo.py --seed 1 --total-timesteps 1000000 --heldout 100 --out docs/results/ppo_vector/seed_1
 
-The vector env autoresets on the next step (Gymnasium 1.x ``NEXT_STEP``): the step after an episode end only
-resets that sub-env, so it is left out of the loss (``valid``).
+The vector env autoresets on the next step (Gymnasium's ``NEXT_STEP``): the step after an episode end only resets
+that game, so it is left out of the loss (``valid``). ``--fbase-reward`` trains on the F_base-aligned weights
+(``rewards.FBASE_WEIGHTS``: an episode's return is ``damage_Blue - damage_Red``), as the MaskablePPO baseline does.
+With ``--heldout K`` the trained policy plays the BTs' held-out episodes k = 0..K-1 (game k reset with
+``derive_seed(heldout_seed(seed, k), 0)``, argmax over the legal actions), in one vector env; with ``--out DIR`` the
+model (``DIR/agent.pt``), the scores (``DIR/result.json``) and the run's row of ``DIR/../heldout.json`` are written.
 """
 
 from __future__ import annotations
 
 import argparse
 import dataclasses
+import json
 import time
 from dataclasses import dataclass
+from pathlib import Path
 
 import gymnasium
 import numpy as np
@@ -21,7 +29,11 @@ import torch
 import torch.nn as nn
 from torch.distributions import Categorical
 
-import microrts_env  # noqa: F401  (registers MicroRTS/Tactical-v0)
+import microrts_env
+from bt_gp.seeds import derive_seed, heldout_seed
+from microrts_env.envs.rewards import FBASE_WEIGHTS
+
+ENV_ID = "MicroRTS/Tactical-v0"
 
 
 @dataclass
@@ -39,13 +51,20 @@ class Args:
     ent_coef: float = 0.01
     vf_coef: float = 0.5
     max_grad_norm: float = 0.5
-    vectorization_mode: str = "sync"
+    vectorization_mode: str = "vector_entry_point"
+    opponent: str = "rush"
+    fbase_reward: bool = False
+    heldout: int = 0
+    out: str = ""
 
 
 def parse_args() -> Args:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     for f in dataclasses.fields(Args):
-        ap.add_argument(f"--{f.name.replace('_', '-')}", type=type(f.default), default=f.default)
+        if f.type == "bool":
+            ap.add_argument(f"--{f.name.replace('_', '-')}", action="store_true")
+        else:
+            ap.add_argument(f"--{f.name.replace('_', '-')}", type=type(f.default), default=f.default)
     return Args(**vars(ap.parse_args()))
 
 
@@ -69,12 +88,31 @@ class Agent(nn.Module):
     def get_value(self, x: torch.Tensor) -> torch.Tensor:
         return self.critic(x)
 
+    def logits(self, x: torch.Tensor, mask: torch.Tensor) -> torch.Tensor:
+        return self.actor(x).view(-1, *self.shape).masked_fill(~mask, -1e8)
+
     def get_action_and_value(self, x: torch.Tensor, mask: torch.Tensor, action: torch.Tensor | None = None):
-        logits = self.actor(x).view(-1, *self.shape).masked_fill(~mask, -1e8)
-        dist = Categorical(logits=logits)
+        dist = Categorical(logits=self.logits(x, mask))
         if action is None:
             action = dist.sample()
         return action, dist.log_prob(action).sum(1), dist.entropy().sum(1), self.critic(x)
+
+
+def heldout(agent: Agent, seed: int, episodes: int, opponent: str) -> list[dict]:
+    """The BTs' held-out episodes 0..episodes-1 of ``seed``, played greedily in one vector env (game k is episode
+    k); one ``info["game"]`` (the final tallies) per episode."""
+    envs = microrts_env.vector_env(episodes, opponent=opponent, flat_obs=True)
+    obs, infos = envs.reset(seed=[derive_seed(heldout_seed(seed, k), 0) for k in range(episodes)])
+    games: list[dict | None] = [None] * episodes
+    while any(g is None for g in games):
+        with torch.no_grad():
+            logits = agent.logits(torch.tensor(obs.reshape(episodes, -1)), torch.tensor(infos["action_mask"] == 1))
+        obs, _, terminated, truncated, infos = envs.step(logits.argmax(-1).numpy())
+        for k in np.flatnonzero(terminated | truncated):
+            if games[k] is None:
+                games[k] = {key: infos["game"][key][k].tolist() for key in ("cycle", "hp", "damage_dealt", "winner")}
+    envs.close()
+    return games  # type: ignore[return-value]
 
 
 def main() -> None:
@@ -86,9 +124,11 @@ def main() -> None:
     torch.manual_seed(args.seed)
     torch.set_num_threads(1)
 
-    envs = gymnasium.make_vec("MicroRTS/Tactical-v0", num_envs=args.num_envs, flat_obs=True,
-                              vectorization_mode=args.vectorization_mode,
-                              wrappers=[gymnasium.wrappers.RecordEpisodeStatistics])
+    env_kwargs = {"opponent": args.opponent, "flat_obs": True}
+    if args.fbase_reward:
+        env_kwargs["reward_weights"] = FBASE_WEIGHTS
+    envs = gymnasium.wrappers.vector.RecordEpisodeStatistics(gymnasium.make_vec(
+        ENV_ID, num_envs=args.num_envs, vectorization_mode=args.vectorization_mode, **env_kwargs))
     n_units, n_actions = len(envs.single_action_space.nvec), int(envs.single_action_space.nvec[0])
     n_obs = int(np.prod(envs.single_observation_space.shape))
     agent = Agent(n_obs, n_units, n_actions)
@@ -100,9 +140,10 @@ def main() -> None:
     logprobs, rewards, dones, values, valid = (torch.zeros((args.num_steps, args.num_envs)) for _ in range(5))
 
     global_step, start = 0, time.time()
+    returns: list[float] = []
     next_obs, infos = envs.reset(seed=args.seed)
     next_obs = torch.tensor(next_obs.reshape(args.num_envs, -1))
-    next_mask = torch.tensor(infos["action_mask"], dtype=torch.bool)
+    next_mask = torch.tensor(infos["action_mask"] == 1)
     next_done, next_valid = torch.zeros(args.num_envs), torch.ones(args.num_envs)
     for iteration in range(1, num_iterations + 1):
         optimizer.param_groups[0]["lr"] = (1.0 - (iteration - 1.0) / num_iterations) * args.learning_rate
@@ -117,13 +158,9 @@ def main() -> None:
             next_valid = 1.0 - torch.tensor(np.logical_or(terminations, truncations), dtype=torch.float32)
             next_done = 1.0 - next_valid
             next_obs = torch.tensor(next_obs.reshape(args.num_envs, -1))
-            next_mask = torch.tensor(infos["action_mask"], dtype=torch.bool)
+            next_mask = torch.tensor(infos["action_mask"] == 1)
             if "episode" in infos:
-                for i in np.nonzero(infos["_episode"])[0]:
-                    g = {k: infos["game"][k][i] for k in ("hp", "damage_dealt")}
-                    f_base = (g["hp"][0] - g["hp"][1]) + (g["damage_dealt"][0] - g["damage_dealt"][1])
-                    print(f"global_step={global_step} episodic_return={infos['episode']['r'][i]:.2f} "
-                          f"length={infos['episode']['l'][i]} winner={infos['game']['winner'][i]} F_base={f_base}")
+                returns += infos["episode"]["r"][infos["_episode"]].tolist()
 
         with torch.no_grad():  # GAE; the step after an end (next_valid 0 -> the reset step) bootstraps nothing
             next_value = agent.get_value(next_obs).reshape(1, -1)
@@ -134,11 +171,12 @@ def main() -> None:
                 nextvalues = next_value if t == args.num_steps - 1 else values[t + 1]
                 delta = rewards[t] + args.gamma * nextvalues * nextnonterminal - values[t]
                 advantages[t] = lastgaelam = delta + args.gamma * args.gae_lambda * nextnonterminal * lastgaelam
-            returns = advantages + values
+            returns_t = advantages + values
 
         b_obs, b_masks, b_actions = obs.reshape(batch_size, n_obs), masks.reshape(batch_size, n_units, n_actions), \
             actions.reshape(batch_size, n_units)
-        b_logprobs, b_advantages, b_returns, b_valid = (x.reshape(-1) for x in (logprobs, advantages, returns, valid))
+        b_logprobs, b_advantages, b_returns, b_valid = (x.reshape(-1) for x in (logprobs, advantages, returns_t,
+                                                                                  valid))
         b_inds = np.arange(batch_size)
         for _ in range(args.update_epochs):
             np.random.shuffle(b_inds)
@@ -156,8 +194,32 @@ def main() -> None:
                 loss.backward()
                 nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
                 optimizer.step()
-        print(f"iteration {iteration}/{num_iterations}: SPS={int(global_step / (time.time() - start))}")
+        recent = f" mean_return(last 100)={np.mean(returns[-100:]):.2f}" if returns else ""
+        print(f"iteration {iteration}/{num_iterations}: SPS={int(global_step / (time.time() - start))} "
+              f"episodes={len(returns)}{recent}", flush=True)
+    train_wall_s = time.time() - start
     envs.close()
+    if not args.heldout:
+        return
+
+    games = heldout(agent, args.seed, args.heldout, args.opponent)
+    scores = np.array([(g["hp"][0] - g["hp"][1]) + (g["damage_dealt"][0] - g["damage_dealt"][1]) for g in games])
+    result = {"config": "CleanRL PPO (vector env)", "seed": args.seed, "tree": None, "episodes": len(games),
+              "f_base_mean": float(scores.mean()), "f_base_std": float(scores.std()),
+              "fitness_mean": float(scores.mean()),
+              "win_rate": float(np.mean([g["winner"] == microrts_env.WINNER_BLUE for g in games])),
+              "length_mean": float(np.mean([g["cycle"] for g in games])), "train_steps": global_step,
+              "train_wall_s": round(train_wall_s, 1), "train_steps_per_s": round(global_step / train_wall_s)}
+    print(json.dumps(result))
+    if args.out:
+        out = Path(args.out)
+        out.mkdir(parents=True, exist_ok=True)
+        torch.save(agent.state_dict(), out / "agent.pt")
+        (out / "result.json").write_text(json.dumps(result, indent=1) + "\n")
+        table = out.parent / "heldout.json"
+        rows = json.loads(table.read_text()) if table.exists() else []
+        rows = [r for r in rows if r["run"] != out.name] + [{"run": out.name, **result}]
+        table.write_text(json.dumps(sorted(rows, key=lambda r: r["seed"]), indent=1) + "\n")
 
 
 if __name__ == "__main__":

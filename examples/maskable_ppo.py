@@ -28,10 +28,9 @@ from stable_baselines3.common.env_util import make_vec_env
 
 import microrts_env  # noqa: F401  (registers MicroRTS/Tactical-v0)
 from bt_gp.seeds import derive_seed, heldout_seed
+from microrts_env.envs.rewards import FBASE_WEIGHTS
 
 ENV_ID = "MicroRTS/Tactical-v0"
-FBASE_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.0, "self_damage": -1.0, "spacing": 0.0, "formation": 0.0,
-                 "idle": 0.0, "kill": 0.0, "time_pressure": 0.0}
 
 
 def f_base(game: dict) -> float:

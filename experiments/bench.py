@@ -5,7 +5,8 @@ Figures so far (default scenario, rush vs rush, one core):
 ``engine_games_per_s`` / ``engine_cycles_per_s`` for the compiled engine (``Game.run``, one fused call per game)
 and ``engine_reference_games_per_s`` / ``engine_reference_cycles_per_s`` for the same source interpreted
 (``MICRORTS_JIT=0``, measured in a subprocess so both run side by side); ``env_steps_per_s`` for the PettingZoo
-parallel env with random actions; ``eval_gp_api_per_s`` / ``eval_gprl_api_per_s`` BT evaluations/s (GP-only and
+parallel env with random actions, ``vec_env_steps_per_s`` for the native vector env ``vector_env(1024)`` (random legal
+actions drawn outside the timed region) and ``vec_env_vs_single`` their ratio, measured interleaved; ``eval_gp_api_per_s`` / ``eval_gprl_api_per_s`` BT evaluations/s (GP-only and
 GP+RL, one episode of the paper's default scenario each, the initial population of the paper's run as workload)
 through the env API, and ``eval_gp_fused_per_s`` / ``eval_gprl_fused_per_s`` on the fused compiled path, serially
 and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the wall time of one generation
@@ -111,24 +112,45 @@ def java_engine_rate(jar: str | os.PathLike, seconds: float) -> dict:
     return json.loads(lines[-1])
 
 
-def env_rate(seconds: float) -> float:
-    """Parallel-env steps/s with uniformly random actions (every action valid by construction) on the default
-    scenario, resetting when an episode ends."""
+def env_rates(seconds: float, num_envs: int = 1024, slice_s: float = 0.2) -> tuple[float, float]:
+    """(``env_steps_per_s``, ``vec_env_steps_per_s``) on the default scenario, measured in alternating slices of
+    ``slice_s`` seconds so that both see the same machine. The single env is the PettingZoo parallel env with
+    uniformly random actions (every action valid by construction), reset when an episode ends; the vector env is
+    ``vector_env(num_envs)`` with a random legal action per unit, drawn from the masks outside the timed region
+    (only ``step`` is timed), finished games reset inside ``step``. One core: both run in this one thread."""
     import microrts_env
 
     env = microrts_env.parallel_env()
     env.reset(seed=0)
     env.step({a: 0 for a in env.agents})  # compile / warm up
     env.reset(seed=0)
+    envs = microrts_env.vector_env(num_envs)
+    envs.reset(seed=0)
+    shape = (num_envs, len(envs.possible_agents), envs.n_actions)
     rng = np.random.default_rng(0)
-    steps = 0
-    start = time.perf_counter()
-    while time.perf_counter() - start < seconds:
-        if not env.agents:
-            env.reset()
-        env.step({a: int(rng.integers(4)) for a in env.agents})
-        steps += 1
-    return steps / (time.perf_counter() - start)
+
+    def legal() -> np.ndarray:
+        return (rng.random(shape) * envs.action_masks().reshape(shape)).argmax(-1)
+
+    envs.step(legal())  # warm up
+    single = [0, 0.0]
+    vector = [0, 0.0]
+    for _ in range(max(1, round(seconds / slice_s))):
+        start = time.perf_counter()
+        while time.perf_counter() - start < slice_s:
+            if not env.agents:
+                env.reset()
+            env.step({a: int(rng.integers(4)) for a in env.agents})
+            single[0] += 1
+        single[1] += time.perf_counter() - start
+        while vector[1] < single[1]:
+            actions = legal()
+            start = time.perf_counter()
+            envs.step(actions)
+            vector[1] += time.perf_counter() - start
+            vector[0] += num_envs
+    envs.close()
+    return single[0] / single[1], vector[0] / vector[1]
 
 
 def initial_trees(n: int, seed: int = 0) -> list[str]:
@@ -216,7 +238,10 @@ def main(argv: list[str] | None = None) -> int:
     for label in ("gprl", "gp"):
         _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
         _emit(f"eval_{label}_evolved_vs_engine", rates[label][1] / cycles, "x")
-    _emit("env_steps_per_s", env_rate(seconds), "steps/s")
+    single, vector = env_rates(seconds)
+    _emit("env_steps_per_s", single, "steps/s")
+    _emit("vec_env_steps_per_s", vector, "steps/s")
+    _emit("vec_env_vs_single", vector / single, "x")
     trees = initial_trees(20 if args.quick else 100)
     backends = ["serial", "process"] + (["ray"] if args.ray else [])
     for path, fused, pool in (("fused", True, trees * (1 if args.quick else 5)), ("api", False, trees)):

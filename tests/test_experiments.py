@@ -213,7 +213,7 @@ def test_bench_quick_prints_every_documented_figure():
     assert names >= {"engine_games_per_s", "engine_cycles_per_s", "env_steps_per_s", "eval_gp_api_per_s",
                      "eval_gprl_api_per_s", "eval_gp_fused_per_s", "eval_gprl_fused_per_s", "generation_wall_s",
                      "eval_gprl_evolved_cycles_per_s", "eval_gp_evolved_cycles_per_s",
-                     "engine_reference_games_per_s"}
+                     "engine_reference_games_per_s", "vec_env_steps_per_s", "vec_env_vs_single"}
     assert all(row["value"] > 0 and isinstance(row["unit"], str) for row in rows)
 
 

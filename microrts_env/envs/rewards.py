@@ -20,6 +20,10 @@ COMPONENT_NAMES = ("local_damage", "team_damage", "self_damage", "spacing", "for
 
 DEFAULT_REWARD_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.25, "self_damage": -1.0, "spacing": 0.05,
                           "formation": 0.05, "idle": -0.05, "kill": 0.5, "time_pressure": -0.0005}
+FBASE_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.0, "self_damage": -1.0, "spacing": 0.0, "formation": 0.0,
+                 "idle": 0.0, "kill": 0.0, "time_pressure": 0.0}
+"""Weights under which an episode's team return is ``damage_Blue - damage_Red`` (hp actually removed), so that
+``F_base = hp0_Blue - hp0_Red + 2 * return``: the training reward of the deep-RL baselines."""
 KILL_RADIUS = 3  # Manhattan distance within which a destroyed enemy earns the kill bonus
 
 
