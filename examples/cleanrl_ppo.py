@@ -187,7 +187,8 @@ def main() -> None:
                 ratio = (newlogprob - b_logprobs[mb]).exp()
                 adv = b_advantages[mb]
                 adv = (adv - adv.mean()) / (adv.std() + 1e-8)
-                pg_loss = (w * torch.max(-adv * ratio, -adv * ratio.clamp(1 - args.clip_coef, 1 + args.clip_coef))).sum()
+                clipped = ratio.clamp(1 - args.clip_coef, 1 + args.clip_coef)
+                pg_loss = (w * torch.max(-adv * ratio, -adv * clipped)).sum()
                 v_loss = 0.5 * (w * (newvalue.view(-1) - b_returns[mb]) ** 2).sum()
                 loss = pg_loss - args.ent_coef * (w * entropy).sum() + args.vf_coef * v_loss
                 optimizer.zero_grad()
