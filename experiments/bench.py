@@ -2,17 +2,17 @@
 ``{"name": ..., "value": ..., "unit": ...}``, every figure measured in that run.
 
 Figures so far (default scenario, rush vs rush, one core):
-``engine_games_per_s`` / ``engine_cycles_per_s`` for the compiled engine (``Game.run``, one fused call per game)
-and ``engine_reference_games_per_s`` / ``engine_reference_cycles_per_s`` for the same source interpreted
-(``MICRORTS_JIT=0``, measured in a subprocess so both run side by side); ``env_steps_per_s`` for the PettingZoo
-parallel env with random actions, ``vec_env_steps_per_s`` for the native vector env ``vector_env(1024)`` (random legal
-actions drawn outside the timed region) and ``vec_env_vs_single`` their ratio, measured interleaved;
-``eval_gp_api_per_s`` / ``eval_gprl_api_per_s`` BT evaluations/s (GP-only and GP+RL, one episode of the paper's
-default scenario each, the initial population of the paper's run as workload) through the env API, and ``eval_gp_fused_per_s`` / ``eval_gprl_fused_per_s`` on the fused compiled path, serially
-and with ``_process`` (all cores) / ``_ray`` backends; ``generation_wall_s`` the wall time of one generation
-(N 100, GP+RL, fused) with the default process backend; ``eval_gprl_evolved_cycles_per_s`` /
-``eval_gp_evolved_cycles_per_s`` game cycles/s of evaluations on the evolved trees of ``bench_workload.json``
-(one core) and ``eval_gprl_evolved_vs_engine`` / ``eval_gp_evolved_vs_engine`` their ratio to
+``engine_games_per_s`` / ``engine_cycles_per_s`` for the compiled engine (``Game.run``, one fused call per game) and
+``engine_reference_games_per_s`` / ``engine_reference_cycles_per_s`` for the same source interpreted
+(``MICRORTS_JIT=0``, measured in a subprocess so both run side by side); ``env_steps_per_s`` for the PettingZoo parallel
+env with random actions, ``vec_env_steps_per_s`` for the native vector env ``vector_env(1024)`` (random legal actions
+drawn outside the timed region) and ``vec_env_vs_single`` their ratio, measured interleaved; ``eval_gp_api_per_s`` /
+``eval_gprl_api_per_s`` BT evaluations/s (GP-only and GP+RL, one episode of the paper's default scenario each, the
+initial population of the paper's run as workload) through the env API, and ``eval_gp_fused_per_s`` /
+``eval_gprl_fused_per_s`` on the fused compiled path, serially and with ``_process`` (all cores) / ``_ray`` backends;
+``generation_wall_s`` the wall time of one generation (N 100, GP+RL, fused) with the default process backend;
+``eval_gprl_evolved_cycles_per_s`` / ``eval_gp_evolved_cycles_per_s`` game cycles/s of evaluations on the evolved trees
+of ``bench_workload.json`` (one core) and ``eval_gprl_evolved_vs_engine`` / ``eval_gp_evolved_vs_engine`` their ratio to
 ``engine_cycles_per_s``: these three are measured interleaved (alternating 0.1 s slices), so that they see the same
 machine.
 
