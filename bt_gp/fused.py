@@ -22,12 +22,14 @@ from microrts_env import EpisodeSpec
 from microrts_env._jit import kernel, leaf_kernel, record
 from microrts_env.engine import layout as L
 from microrts_env.engine.game import give_orders, policy_id
+from microrts_env.engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER, N_STREAMS, stream_states
 from microrts_env.engine.prng import N_WORDS, seed_words, seed_words_kernel
 from microrts_env.engine.rules import cycle, next_event_time, winner
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
 from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
-from microrts_env.envs.rewards import COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards, unit_reward
+from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards,
+                                       unit_reward)
 
 from .gate import (CX_IDLE, CX_STATE, LOG_FIELDS, N_CONTEXT, N_KEYS, N_STATES, P_ALPHA, P_ENABLED, P_GAMMA, GateConfig,
                    td_update_keys, tick, unit_context)
@@ -305,7 +307,8 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, q: np.
 
 R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
 R_FIELDS = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order
-WORDS = 2 * N_WORDS  # an episode's PRNG words: the engine's, then the gate's
+J_WORDS = 2 * N_WORDS  # offset of the java generator's states in an episode's words
+WORDS = J_WORDS + N_STREAMS  # an episode's PRNG words: the engine's (fast), the gate's, the engine's (java)
 
 
 @kernel
@@ -318,8 +321,11 @@ def _copy_rows(src: np.ndarray, dst: np.ndarray) -> None:
 
 @leaf_kernel
 def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scratch: np.ndarray) -> None:
-    """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+8]`` (``values`` int64[2])."""
-    values[0] = engine_seed_kernel(seed, scratch)
+    """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+WORDS]`` (``values`` int64[2])."""
+    engine_seed = engine_seed_kernel(seed, scratch)  # in [0, 2**63 - 1): engine_seed + 1 is a Java long too
+    words[o + J_WORDS + JR_DAMAGE] = (engine_seed ^ MULTIPLIER) & MASK  # jrandom.stream_states(engine_seed)
+    words[o + J_WORDS + JR_CONFLICT] = ((engine_seed + 1) ^ MULTIPLIER) & MASK
+    values[0] = engine_seed
     seed_words_kernel(values, 1, words, o, scratch)
     values[0] = seed
     values[1] = 1
@@ -328,8 +334,8 @@ def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scr
 
 @kernel
 def episode_words_kernel(seeds: np.ndarray, words: np.ndarray, values: np.ndarray, scratch: np.ndarray) -> None:
-    """``words[8 k : 8 k + 8]`` = :func:`episode_words` of ``seeds[k]`` (each in [0, 2**63)) and its engine seed
-    (``words`` flat int64, ``values`` int64[2], ``scratch`` ``seedseq.new_scratch()``)."""
+    """``words[WORDS k : WORDS (k + 1)]`` = :func:`episode_words` of ``seeds[k]`` (each in [0, 2**63)) and its engine
+    seed (``words`` flat int64, ``values`` int64[2], ``scratch`` ``seedseq.new_scratch()``)."""
     for k in range(seeds.shape[0]):
         _episode_words(seeds[k], words, WORDS * k, values, scratch)
 
@@ -351,12 +357,12 @@ def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.nda
 def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, plan: Schedule,
                   q0: np.ndarray, q: np.ndarray, out: np.ndarray, w: Scratch) -> None:
     """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from ``s0``'s units, grid and glob
-    (copied into ``s``'s; they may be the same arrays) with the engine's PRNG words ``plan.words[8 k : 8 k + 4]``
-    and the gate's ``plan.words[8 k + 4 : 8 k + 8]``, derived here first when ``plan.episodes > 0``
-    (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes share a Q-table: the first of each
-    run starts from ``q0`` (episode 0 from whatever ``q`` holds if ``plan.keep_first``), the others continue the
-    table the one before ended with. Row k of ``out`` gets (f_base, total reward, length in cycles, winner, the
-    component sums in ``COMPONENT_NAMES`` order)."""
+    (copied into ``s``'s; they may be the same arrays) with the PRNG words ``plan.words[WORDS k : WORDS (k + 1)]``
+    (:func:`episode_words`: the engine's fast generator, the gate's, the engine's java generator), derived here
+    first when ``plan.episodes > 0`` (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes
+    share a Q-table: the first of each run starts from ``q0`` (episode 0 from whatever ``q`` holds if
+    ``plan.keep_first``), the others continue the table the one before ended with. Row k of ``out`` gets (f_base,
+    total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order)."""
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
@@ -367,6 +373,9 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
         for j in range(N_WORDS):
             s.glob[L.G_RNG + j] = plan.words[WORDS * k + j]
             w.gate_rng[j] = plan.words[WORDS * k + N_WORDS + j]
+        if s.glob[L.G_RNG_KIND] == L.RNG_JAVA:
+            for j in range(N_STREAMS):
+                s.glob[L.G_JAVA_RNG + j] = plan.words[WORDS * k + J_WORDS + j]
         if k % plan.share == 0 and not (k == 0 and plan.keep_first):
             for row in range(q.shape[0]):
                 for a in range(q.shape[1]):
@@ -380,6 +389,16 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
             out[k, R_COMPONENTS + c] = w.totals[c]
 
 
+@kernel
+def play_episodes_entry(s0: tuple, s: tuple, setup: tuple, tree: np.ndarray, p: np.ndarray, plan: tuple,
+                        q0: np.ndarray, q: np.ndarray, out: np.ndarray, w: tuple) -> None:
+    """:func:`play_episodes` as Python calls it: each record (``State``, ``Setup``, ``Schedule``, ``Scratch``) given
+    as the plain tuple of its fields, named again here. Numba types a plain tuple of arrays in its C fast path and
+    a named tuple in Python (about 1 us per record of a few arrays), which is most of the cost of calling a kernel
+    with records from Python."""
+    play_episodes(State(*s0), State(*s), Setup(*setup), tree, p, Schedule(*plan), q0, q, out, Scratch(*w))
+
+
 def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
     """(the env's ``gymnasium.utils.seeding.np_random(seed)`` generator, the engine seed it draws first with
     ``integers(2**63 - 1)``); a random start is drawn from the generator after that (``Scenario.jittered``)."""
@@ -388,9 +407,10 @@ def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
 
 
 def episode_words(engine_seed: int, seed: int) -> np.ndarray:
-    """int64[8], the PRNG words of the episode an env reset with ``seed`` plays: ``seed_words(engine_seed)``
-    (:func:`episode_rng`'s engine seed), then the gate's ``seed_words([seed, 1])`` (``BTController.play``'s)."""
-    return np.concatenate([seed_words(engine_seed), seed_words([seed, 1])])
+    """int64[WORDS], the PRNG words of the episode an env reset with ``seed`` plays: ``seed_words(engine_seed)``
+    (:func:`episode_rng`'s engine seed; the fast generator), the gate's ``seed_words([seed, 1])``
+    (``BTController.play``'s), then ``jrandom.stream_states(engine_seed)`` (the java generator's)."""
+    return np.concatenate([seed_words(engine_seed), seed_words([seed, 1]), stream_states(engine_seed)])
 
 
 def _compiled_seeds(seeds: Sequence[int]) -> bool:
@@ -431,24 +451,30 @@ class FusedEvaluator:
             raise ValueError("the fused path plays the tactical actions a BT issues (action_mode='tactical')")
         self.spec = spec
         self.scenario = spec.game_scenario
-        self.state = GameState.from_scenario(self.scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs)
+        self.state = GameState.from_scenario(self.scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs,
+                                             rng=spec.rng)
         agents = np.array(list(spec.agents().values()), dtype=np.int64)
-        self.setup = Setup(agents, np.array(spec.weights), policy_id(spec.opponent), spec.max_cycles)
+        # with spec.opponents this is a placeholder: every episode draws its own
+        opponent = policy_id(spec.opponent) if isinstance(spec.opponent, str) else L.P_EXTERNAL
+        self.setup = Setup(agents, np.array(spec.weights), opponent, spec.max_cycles)
         self.scratch = Scratch.new(len(self.scenario.units), len(agents))
+        self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self.q = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._zeros = np.zeros((N_STATES, N_KEYS), dtype=np.float64)
         self._no_seeds = np.zeros(0, dtype=np.int64)
+        self._per_episode = spec.random_start or bool(spec.opponents)  # drawn in Python from each episode's seed
 
     def play_many(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
                   q0: np.ndarray | None = None, carry_q: bool = False, continue_q: bool = False) -> np.ndarray:
         """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), episode k seeded
         as ``BTController.play(env, seeds[k])`` seeds it (so the results are the same), in one compiled call
-        (one per episode with ``random_start``, whose start is drawn in Python). Each episode starts from the
-        Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), except that with ``carry_q`` episodes after the first
-        continue the table the one before ended with, and with ``continue_q`` the first continues ``self.q``;
-        ``self.q`` holds the table the last one ended with. Returns float64[len(seeds), R_FIELDS]: f_base, total
-        reward, length (cycles), winner (-1 draw), then the reward components in ``COMPONENT_NAMES`` order."""
-        words = None if self.spec.random_start else episodes_words(seeds)
+        (one per episode with ``random_start`` or ``opponents``, whose start and opponent are drawn in Python).
+        Each episode starts from the Q-table ``q0`` ([N_STATES, N_KEYS]; zeros if None), except that with
+        ``carry_q`` episodes after the first continue the table the one before ended with, and with ``continue_q``
+        the first continues ``self.q``; ``self.q`` holds the table the last one ended with. Returns
+        float64[len(seeds), R_FIELDS]: f_base, total reward, length (cycles), winner (-1 draw), then the reward
+        components in ``COMPONENT_NAMES`` order."""
+        words = None if self._per_episode else episodes_words(seeds)
         share = max(len(seeds), 1) if carry_q else 1
         return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, continue_q), q0)
 
@@ -459,9 +485,9 @@ class FusedEvaluator:
         :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (zeros if None); with
         ``carry_q`` its later episodes continue its table."""
         share = episodes if carry_q else 1
-        if self.spec.random_start or not _compiled_seeds(eval_seeds):
+        if self._per_episode or not _compiled_seeds(eval_seeds):
             seeds = evaluation_seeds(eval_seeds, episodes)
-            words = None if self.spec.random_start else episodes_words(seeds)
+            words = None if self._per_episode else episodes_words(seeds)
             return self._run(tree, gate, seeds, words, Schedule(self._no_seeds, self._no_seeds, 0, share, False), q0)
         n = len(eval_seeds) * episodes
         plan = Schedule(np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share,
@@ -471,25 +497,29 @@ class FusedEvaluator:
     def _run(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
              words: np.ndarray | None, plan: Schedule, q0: np.ndarray | None) -> np.ndarray:
         """The episodes of ``seeds`` as ``plan`` schedules them, their flat PRNG ``words`` given (or derived in the
-        call, ``plan.episodes``), or None: random starts, each drawn here from its seed and played in its own
-        call."""
+        call, ``plan.episodes``), or None: each episode's opponent and random start drawn here from its seed, as the
+        env's reset draws them (engine seed, opponent, start), and played in its own call."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         start = self._zeros if q0 is None else q0
         params = gate.params()
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         if words is not None:
-            play_episodes(self.state.initial, self.state.arrays, self.setup, compiled, params,
-                          plan._replace(words=words), start, self.q, out, self.scratch)
+            s0, s, setup, scratch = self._plain
+            play_episodes_entry(s0, s, setup, compiled, params, (words, *plan[1:]), start, self.q, out, scratch)
             return out
+        s0, s, setup, scratch = self._plain
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
-            scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
-            state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
-                                            fog=self.spec.partial_obs)
-            one = Schedule(episode_words(engine_seed, seed), self._no_seeds, 0, 1,
-                           plan.keep_first or k % plan.share != 0)
-            play_episodes(state.arrays, state.arrays, self.setup, compiled, params, one, start, self.q, out[k:k + 1],
-                          self.scratch)
+            if self.spec.opponents:
+                agents, weights, _, max_cycles = self.setup
+                setup = (agents, weights, policy_id(self.spec.draw_opponent(np_random)), max_cycles)
+            if self.spec.random_start:
+                scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
+                state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
+                                                fog=self.spec.partial_obs, rng=self.spec.rng)
+                s0 = s = tuple(state.arrays)
+            one = (episode_words(engine_seed, seed), self._no_seeds, 0, 1, plan.keep_first or k % plan.share != 0)
+            play_episodes_entry(s0, s, setup, compiled, params, one, start, self.q, out[k:k + 1], scratch)
         return out
 
     def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True,

@@ -3,9 +3,12 @@
 
 from __future__ import annotations
 
+from typing import Sequence
+
 import numpy as np
 
-from microrts_env.engine.seedseq import derive_seed_kernel, entropy_values, new_scratch
+from microrts_env._jit import kernel
+from microrts_env.engine.seedseq import derive_seed_kernel, entropy_values, kernel_int, new_scratch
 
 
 def derive_seed(*parts: int) -> int:
@@ -27,3 +30,23 @@ def heldout_seed(run_seed: int, k: int) -> int:
     """The seed of held-out episode ``k`` of a run seeded ``run_seed`` (an env ``reset(seed=...)`` seed, or the
     ``seed`` of a one-episode ``evaluate_tree``), from a stream that evolution never uses."""
     return derive_seed(run_seed, HELDOUT_STREAM, k)
+
+
+def derive_seeds(parts: Sequence[int], last: Sequence[int]) -> list[int]:
+    """``[derive_seed(*parts, k) for k in last]``, in one compiled call when the kernel takes every value."""
+    values = entropy_values([int(p) for p in parts] + [0])
+    last = [int(k) for k in last]
+    if values is None or not all(kernel_int(k) for k in last):
+        return [derive_seed(*parts, k) for k in last]
+    out = np.empty(len(last), dtype=np.int64)
+    _derive_seeds(values, np.array(last, dtype=np.int64), out, new_scratch())
+    return out.tolist()
+
+
+@kernel
+def _derive_seeds(values: np.ndarray, last: np.ndarray, out: np.ndarray, scratch: np.ndarray) -> None:
+    """``out[j]`` = ``derive_seed_kernel`` of ``values`` with its last value replaced by ``last[j]``."""
+    n = values.shape[0]
+    for j in range(last.shape[0]):
+        values[n - 1] = last[j]
+        out[j] = derive_seed_kernel(values, n, scratch)

@@ -1,8 +1,9 @@
 """The native batched vector envs against independent envs: for the same seeds and actions, every observation,
 reward, end flag and info of ``microrts_env.vector_env`` / ``vector_parallel_env`` equals that of N single envs
 (Gymnasium's ``SyncVectorEnv`` over ``MicroRTS/Tactical-v0``; N PettingZoo parallel envs), through many episode
-ends, in every opponent, action mode and observation type; then seeding, bad input, close, the interpreter, a soak
-over random scenarios, and the SB3 / PufferLib adapters driven by the real libraries."""
+ends, in every opponent (fixed or drawn per episode), engine generator, action mode and observation type; then
+seeding, bad input, close, the interpreter, a soak over random scenarios, and the SB3 / PufferLib adapters driven
+by the real libraries."""
 
 from __future__ import annotations
 
@@ -31,6 +32,9 @@ CONFIGS = [
     {"scenario": "walls", "random_start": True, "flat_obs": True, "utt": 3},
     {"scenario": "melee8x8", "opponent": "focus", "partial_obs": True},
     {"scenario": "walls12", "opponent": "rush", "utt": 2, "random_start": True, "start_jitter": 1},
+    {"opponents": ("rush", "hold", "idle", "focus"), "random_start": True},
+    {"opponents": ("focus", "rush"), "rng": "java", "utt": 3, "partial_obs": True},
+    {"scenario": "walls", "rng": "java", "action_mode": "primitive", "obs_type": "grid"},
 ]
 CONFIG_IDS = ["-".join(f"{k}={v}" for k, v in c.items()) or "default" for c in CONFIGS]
 
@@ -89,7 +93,9 @@ def test_vector_env_equals_single_envs(kw):
     rng = np.random.default_rng(5)
     n_units = len(ours.possible_agents)
     ends = 0
+    played = []  # the opponents the games' episodes drew
     for t in range(steps):
+        played += ours.unwrapped._core.games.red.tolist()
         masks = ours.action_masks().reshape(n, n_units, -1)
         actions = masked_actions(rng, masks)
         got, want = ours.step(actions), theirs.step(actions)
@@ -99,6 +105,7 @@ def test_vector_env_equals_single_envs(kw):
         assert ours.observation_space.contains(got[0])
         ends += int((got[2] | got[3]).sum())
     assert ends >= 6  # many episode ends (and so many autoresets) were compared
+    assert len(set(played)) == len(set(kw.get("opponents", ()))) or "opponents" not in kw
     ours.close()
     theirs.close()
 
@@ -130,7 +137,8 @@ def test_same_step_autoreset_equals_single_envs(kw):
 
 @pytest.mark.parametrize("kw", [{}, {"obs_type": "grid", "partial_obs": True},
                                 {"action_mode": "primitive", "random_start": True, "flat_obs": True},
-                                {"scenario": "melee8x8", "opponent": "hold"}])
+                                {"scenario": "melee8x8", "opponent": "hold"},
+                                {"opponents": ("hold", "focus", "rush"), "rng": "java", "utt": 3}])
 def test_vector_parallel_env_equals_parallel_envs(kw):
     """Row i * n_units + k is agent k of game i of N ``parallel_env(black_death=True)``, next-step autoreset."""
     n = 3
@@ -334,7 +342,10 @@ def soak(games: int, steps: int, seed: int) -> int:
     kw = {"scenario": random_scenario(rng), "opponent": str(rng.choice(["rush", "hold", "idle", "focus"])),
           "max_cycles": int(rng.integers(20, 400)), "random_start": bool(rng.random() < 0.5),
           "partial_obs": bool(rng.random() < 0.5), "action_mode": str(rng.choice(["tactical", "primitive"])),
-          "obs_type": str(rng.choice(["vector", "grid"])), "flat_obs": bool(rng.random() < 0.5)}
+          "obs_type": str(rng.choice(["vector", "grid"])), "flat_obs": bool(rng.random() < 0.5),
+          "rng": str(rng.choice(["fast", "java"]))}
+    if rng.random() < 0.3:
+        kw["opponents"] = tuple(rng.choice(["rush", "hold", "idle", "focus"], int(rng.integers(1, 4))).tolist())
     make = microrts_env.vector_env if rng.random() < 0.5 else microrts_env.vector_parallel_env
     envs = make(games, autoreset_mode=str(rng.choice(["NextStep", "SameStep"])), **kw)
     envs.reset(seed=int(rng.integers(2**31)))

@@ -6,11 +6,11 @@ deleted because its target died is re-inserted at the end. ``translate_actions``
 PlayerAction every cycle, and idle units without an order get NONE(10).
 
 Policies (``layout.P_*``): ``rush`` = every idle Light/Heavy/Ranged attacks the closest enemy (Manhattan distance,
-first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for the same units
-(attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits); ``focus`` = focus fire
-(every idle Light/Heavy/Ranged attacks the weakest enemy unit, closest on ties; buildings when no unit is left,
-not a MicroRTS script); ``external`` = abstract actions
-set by the caller (the env), then translated; ``raw`` = unit actions set by the caller.
+first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = MicroRTS ``Idle`` for every unit that
+can attack, Workers included (attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits);
+``focus`` = focus fire (every idle Light/Heavy/Ranged attacks the weakest enemy unit, closest on ties; buildings when
+no unit is left, not a MicroRTS script); ``external`` = abstract actions set by the caller (the env), then
+translated; ``raw`` = unit actions set by the caller.
 """
 
 from __future__ import annotations
@@ -265,7 +265,8 @@ def translate_actions(s: State, p: int) -> None:
 
 @kernel
 def scripted_orders(s: State, p: int, policy: int) -> None:
-    """Give abstract actions to player ``p``'s idle Light/Heavy/Ranged units as ``policy`` dictates."""
+    """Give abstract actions to player ``p``'s idle units as ``policy`` dictates: Light/Heavy/Ranged units under
+    rush and focus, every unit that can attack (Workers too) under hold."""
     units, glob, utt = s.units, s.glob, s.utt
     if policy != P_RUSH and policy != P_HOLD and policy != P_FOCUS:
         return
@@ -273,10 +274,12 @@ def scripted_orders(s: State, p: int, policy: int) -> None:
         if units[u, U_ALIVE] == 0 or units[u, U_PLAYER] != p or units[u, U_A_TYPE] != A_IDLE:
             continue
         t = units[u, U_TYPE]
-        if utt[t, T_CAN_ATTACK] == 0 or utt[t, T_CAN_HARVEST] == 1:
+        if utt[t, T_CAN_ATTACK] == 0:
             continue
-        if policy == P_HOLD:
+        if policy == P_HOLD:  # Idle for every unit that can attack, Workers included
             set_abstract_action(s, u, AA_IDLE, -1, 0)
+            continue
+        if utt[t, T_CAN_HARVEST] == 1:  # rush and focus: Light, Heavy and Ranged only (LightRush's melee units)
             continue
         v = -1
         if policy == P_FOCUS:

@@ -17,14 +17,16 @@ import numpy as np
 from gymnasium.utils import seeding
 
 from .._jit import kernel, leaf_kernel, record, specialise
-from ..engine.layout import G_H, G_N, G_RNG, G_W, GR_OCC, GR_TERRAIN, U_X, U_Y
+from ..engine.game import policy_id
+from ..engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER
+from ..engine.layout import G_H, G_JAVA_RNG, G_N, G_RNG, G_RNG_KIND, G_W, GR_OCC, GR_TERRAIN, RNG_JAVA, U_X, U_Y
 from ..engine.prng import seed_words_kernel
 from ..engine.seedseq import GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
 from ..engine.state import GameState, State
-from .core import ENGINE_SEEDS, n_actions, obs_rows, step_setup
+from .core import ENGINE_SEEDS, n_actions, obs_rows, red_policy, step_setup
 from .spec import EpisodeSpec
-from .step import (TALLY_FIELDS, TL_CYCLE, TL_OVER, TL_TERMINATED, TL_TRUNCATED, StepBuffers, StepSetup, observe_reset,
-                   step)
+from .step import (P_P1, TALLY_FIELDS, TL_CYCLE, TL_OVER, TL_TERMINATED, TL_TRUNCATED, StepBuffers, StepSetup,
+                   observe_reset, step)
 
 # ---- BatchSetup.params -----------------------------------------------------------------------------------------
 B_JITTER, B_TIME_LIMIT, B_TEAM, B_SAME_STEP = range(4)
@@ -41,6 +43,8 @@ class BatchSetup(NamedTuple):
 
     * ``units``, ``grid``, ``glob``: the scenario's state at time 0 (``GameState.initial``); ``utt`` its unit table.
     * ``params`` int64 ``[B_FIELDS]``: ``B_*``.
+    * ``opponents`` int64 ``[n]``: the policies (``layout.P_*``) of ``EpisodeSpec.opponents``, one drawn for each
+      episode; empty: every episode plays ``EpisodeSpec.opponent``.
     * ``values`` int64 ``[1]`` and ``scratch`` int64 ``[seedseq.SCRATCH_WORDS]``: the seeding kernels' scratch.
     """
 
@@ -49,6 +53,7 @@ class BatchSetup(NamedTuple):
     glob: np.ndarray
     utt: np.ndarray
     params: np.ndarray
+    opponents: np.ndarray
     values: np.ndarray
     scratch: np.ndarray
 
@@ -59,7 +64,8 @@ class Games(NamedTuple):
     """The games' state and inputs, game i in row i: the :class:`~microrts_env.engine.state.State` arrays
     (``units``, ``grid``, ``glob``, ``pa``, ``events``), the :class:`~microrts_env.envs.step.StepBuffers` inputs and
     scratch (``order``, ``actions``, ``hp``, ``waiting``), each game's reset generator (int64
-    ``[seedseq.GENERATOR_WORDS]``) and whether it resets at the next step (``needs_reset``, bool)."""
+    ``[seedseq.GENERATOR_WORDS]``), the policy Red plays in its episode (``red``, ``layout.P_*``) and whether it
+    resets at the next step (``needs_reset``, bool)."""
 
     units: np.ndarray
     grid: np.ndarray
@@ -71,6 +77,7 @@ class Games(NamedTuple):
     hp: np.ndarray
     waiting: np.ndarray
     generators: np.ndarray
+    red: np.ndarray
     needs_reset: np.ndarray
 
 
@@ -155,19 +162,33 @@ def _jitter(s: State, gen: np.ndarray, radius: int) -> None:
 
 
 @leaf_kernel
+def _seed_engine(s: State, b: BatchSetup, seed: int) -> None:
+    """``GameState.seed(seed)`` for a seed in ``[0, ENGINE_SEEDS)``: the fast generator's words, or the java
+    generator's ``new Random(seed)`` / ``new Random(seed + 1)`` states."""
+    if s.glob[G_RNG_KIND] == RNG_JAVA:
+        s.glob[G_JAVA_RNG + JR_DAMAGE] = (seed ^ MULTIPLIER) & MASK
+        s.glob[G_JAVA_RNG + JR_CONFLICT] = ((seed + 1) ^ MULTIPLIER) & MASK
+    else:
+        b.values[0] = seed
+        seed_words_kernel(b.values, 1, s.glob, G_RNG, b.scratch)
+
+
+@leaf_kernel
 def _reset_game(g: Games, o: Outputs, b: BatchSetup, setup: StepSetup, i: int) -> None:
     """Game i back to time 0 as ``EnvCore.reset`` does with the game's generator: the engine seed drawn, then the
-    random start, then the engine's PRNG seeded; its buffers as at a reset. The team reward and the episode-end
-    flags are left to the caller."""
+    opponent (with ``b.opponents``), then the random start, then the engine's generator seeded; its buffers as at
+    a reset. The team reward and the episode-end flags are left to the caller."""
     s = _game(g, b, i)
     _copy2(b.units, s.units)
     _copy2(b.grid, s.grid)
     _copy1(b.glob, s.glob)
     gen = g.generators[i]
-    b.values[0] = generator_integers(gen, ENGINE_SEEDS)
+    engine_seed = generator_integers(gen, ENGINE_SEEDS)
+    if len(b.opponents) > 0:
+        g.red[i] = b.opponents[generator_integers(gen, len(b.opponents))]
     if b.params[B_JITTER] >= 0:
         _jitter(s, gen, b.params[B_JITTER])
-    seed_words_kernel(b.values, 1, s.glob, G_RNG, b.scratch)
+    _seed_engine(s, b, engine_seed)
     observe_reset(s, setup, _buffers(g, o, i))
     g.needs_reset[i] = False
 
@@ -196,6 +217,7 @@ def step_games(g: Games, o: Outputs, final: Outputs, b: BatchSetup, setup: StepS
             o.truncations[i] = False
             continue
         f = _buffers(g, o, i)
+        setup.params[P_P1] = g.red[i]  # the policy of this game's episode (the step setup is shared)
         step(_game(g, b, i), setup, f)
         team = 0.0
         for k in range(len(f.rewards)):
@@ -278,14 +300,16 @@ class BatchCore:
             raise ValueError("the vector envs step every game in compiled code, so Red must be a scripted policy "
                              f"by name ({', '.join(('rush', 'hold', 'idle', 'focus'))}), not a Python callable")
         self.spec, self.num_envs = spec, check_num_envs(num_envs)
-        start = GameState.from_scenario(spec.game_scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs).initial
+        start = GameState.from_scenario(spec.game_scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs,
+                                        rng=spec.rng).initial
         n = self.num_envs
         n_agents = len(spec.agents())
         self.games = Games(_batch(n, start.units), _batch(n, start.grid), _batch(n, start.glob), _batch(n, start.pa),
                            _batch(n, start.events), _batch(n, np.arange(n_agents, dtype=np.int64)),
                            np.zeros((n, n_agents), dtype=np.int64), np.zeros((n, len(start.units)), dtype=np.int64),
                            np.zeros((n, len(start.units)), dtype=np.int64),
-                           np.zeros((n, GENERATOR_WORDS), dtype=np.int64), np.zeros(n, dtype=bool))
+                           np.zeros((n, GENERATOR_WORDS), dtype=np.int64),
+                           np.full(n, policy_id(red_policy(spec.opponent)), dtype=np.int64), np.zeros(n, dtype=bool))
         self.out = outputs(n, spec, obs_kind)
         if obs is not None:
             size = self.out.obs.size
@@ -298,8 +322,9 @@ class BatchCore:
         params[B_JITTER] = spec.start_jitter if spec.random_start else -1
         params[B_TIME_LIMIT] = time_limit or 0
         params[B_TEAM], params[B_SAME_STEP] = team, same_step
+        opponents = np.array([policy_id(name) for name in spec.opponents], dtype=np.int64)
         self.batch = BatchSetup(start.units.copy(), start.grid.copy(), start.glob.copy(), start.utt, params,
-                                np.zeros(1, dtype=np.int64), np.zeros(SCRATCH_WORDS, dtype=np.int64))
+                                opponents, np.zeros(1, dtype=np.int64), np.zeros(SCRATCH_WORDS, dtype=np.int64))
         self.setup = step_setup(spec, obs_kind)
         self._reset = specialise(reset_games, self.games, self.out, self.batch, self.setup)
         self._step = specialise(step_games, self.games, self.out, self.final, self.batch, self.setup)

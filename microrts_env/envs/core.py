@@ -47,9 +47,9 @@ def blue_policy(spec: EpisodeSpec) -> str:
     return "external" if spec.action_mode == "tactical" else "raw"
 
 
-def red_policy(spec: EpisodeSpec) -> str:
-    """The engine policy of Red: the scripted opponent's name, or ``external`` for a Python callable."""
-    return spec.opponent if spec.scripted else "external"
+def red_policy(opponent: str | Callable[..., None]) -> str:
+    """The engine policy of a Red ``opponent``: the scripted policy's name, or ``external`` for a Python callable."""
+    return opponent if isinstance(opponent, str) else "external"
 
 
 def step_setup(spec: EpisodeSpec, obs_kind: int) -> StepSetup:
@@ -60,7 +60,7 @@ def step_setup(spec: EpisodeSpec, obs_kind: int) -> StepSetup:
     params[P_N_ENEMY0] = sum(1 for u in scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
     params[P_N_ALLY0] = len(spec.agents())
     params[P_P0] = policy_id(blue_policy(spec))
-    params[P_P1] = policy_id(red_policy(spec))
+    params[P_P1] = policy_id(red_policy(spec.opponent))
     params[P_PRIMITIVE] = spec.action_mode == "primitive"
     params[P_OBS] = obs_kind
     params[P_NOOP] = NOOP_ACTIONS[spec.action_mode]
@@ -136,8 +136,8 @@ class EnvCore:
         self.spec = spec
         self.obs_kind = obs_kind
         self.record_trace = bool(record_trace)
-        self.game = Game(spec.game_scenario, blue_policy(spec), red_policy(spec), spec.max_cycles, None,
-                         spec.pathfinder, spec.partial_obs)
+        self.game = Game(spec.game_scenario, blue_policy(spec), red_policy(spec.opponent), spec.max_cycles, None,
+                         spec.pathfinder, spec.partial_obs, spec.rng)
         self.agent_units = spec.agents()
         self.names = list(self.agent_units)
         self.unit_ids = [int(self.game.state.units[u, L.U_ID]) for u in self.agent_units.values()]
@@ -147,24 +147,29 @@ class EnvCore:
         self.np_random, _ = seeding.np_random(None)
         self.trace: list[dict[str, Any]] = []
         self._writer: TraceWriter | None = None
-        self._opponent_fn = None if spec.scripted else spec.opponent
+        self._opponent_fn: Callable[..., None] | None = None
 
     def reset(self, seed: int | None = None) -> None:
-        """Start a new episode: ``seed`` (else the generator's next draws) gives the engine seed and, with
-        ``random_start``, the start positions."""
+        """Start a new episode: ``seed`` (else the generator's next draws) gives, in this order, the engine seed,
+        the episode's opponent (with ``opponents``) and, with ``random_start``, the start positions."""
         spec = self.spec
         if seed is not None:
             self.np_random, _ = seeding.np_random(seed)
         engine_seed = int(self.np_random.integers(ENGINE_SEEDS))
+        opponent = spec.draw_opponent(self.np_random)
+        red = red_policy(opponent)
+        self._opponent_fn = None if isinstance(opponent, str) else opponent
+        self.setup.params[P_P1] = policy_id(red)
         if spec.random_start:
             scenario = spec.game_scenario.jittered(self.np_random, spec.start_jitter)
-            self.game = Game(scenario, blue_policy(spec), red_policy(spec), spec.max_cycles, engine_seed,
-                             spec.pathfinder, spec.partial_obs)
+            self.game = Game(scenario, blue_policy(spec), red, spec.max_cycles, engine_seed, spec.pathfinder,
+                             spec.partial_obs, spec.rng)
         else:
             self.game.reset(engine_seed)
+            self.game.policies = (self.game.policies[0], policy_id(red))
         if self.record_trace:
-            header = trace_header(self.game.state.scenario, blue_policy(spec), red_policy(spec), spec.pathfinder,
-                                  spec.max_cycles, engine_seed)
+            header = trace_header(self.game.state.scenario, blue_policy(spec), red, spec.pathfinder,
+                                  spec.max_cycles, engine_seed, spec.rng)
             self._writer = TraceWriter(self.game, header)
             self.trace = [header]
         observe_reset(self.game.state.arrays, self.setup, self.buffers)

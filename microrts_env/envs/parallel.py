@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import operator
-from typing import Any, Mapping, Union
+from typing import Any, Mapping, Sequence, Union
 
 import numpy as np
 from gymnasium import spaces
@@ -105,12 +105,14 @@ class TacticalParallelEnv(ParallelEnv):
     validation live there): ``scenario`` (a :class:`Scenario`, a dict, a path to a scenario JSON / MicroRTS XML map
     / trace, or a shipped scenario's name: ``default`` (the paper scenario), ``walls``, ``walls12``, ``melee8x8``,
     ``heavies_near``, ``walls_l2``), ``opponent`` (``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` (focus fire on
-    the weakest Blue unit) or a :data:`~microrts_env.envs.spec.ScriptedPolicy` callable), ``max_cycles`` (3000),
+    the weakest Blue unit) or a :data:`~microrts_env.envs.spec.ScriptedPolicy` callable), ``opponents`` (scripted
+    names: each episode draws its opponent from them), ``max_cycles`` (3000),
     ``utt`` (0: the scenario's own unit table; 1, 2, 3), ``random_start`` (False), ``start_jitter`` (2),
     ``partial_obs`` (False: Blue sees, targets and observes only enemies within its units' sight radii, as MicroRTS
     partial observability; the scripted Red team and the reward terms keep the full state), ``reward_weights`` (a
     partial dict of component weights), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``obs_type``
-    (``"vector"`` / ``"grid"``), ``pathfinder`` (``"astar"`` / ``"bfs"``); or all of them at once as
+    (``"vector"`` / ``"grid"``), ``pathfinder`` (``"astar"`` / ``"bfs"``), ``rng`` (``"fast"`` / ``"java"``: the
+    engine's generator, ``"java"`` for MicroRTS's own seeded draws); or all of them at once as
     ``episode_spec`` (an ``EpisodeSpec``, instead of those keywords). How the episode is
     presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset and step, ``"ansi"``,
     ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a TRACE_FORMAT.md trace
@@ -125,18 +127,19 @@ class TacticalParallelEnv(ParallelEnv):
 
     def __init__(self, scenario: ScenarioSource = None, *,
                  opponent: Union[str, ScriptedPolicy] = EpisodeSpec.opponent,
-                 max_cycles: int = EpisodeSpec.max_cycles, action_mode: str = EpisodeSpec.action_mode,
-                 reward_weights: Mapping[str, float] | None = None, render_mode: str | None = None,
-                 obs_type: str = EpisodeSpec.obs_type, random_start: bool = EpisodeSpec.random_start,
-                 start_jitter: int = EpisodeSpec.start_jitter, pathfinder: str = EpisodeSpec.pathfinder,
-                 record_trace: bool = False, partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False,
-                 black_death: bool = False, utt: int = EpisodeSpec.utt,
+                 opponents: Sequence[str] = EpisodeSpec.opponents, max_cycles: int = EpisodeSpec.max_cycles,
+                 action_mode: str = EpisodeSpec.action_mode, reward_weights: Mapping[str, float] | None = None,
+                 render_mode: str | None = None, obs_type: str = EpisodeSpec.obs_type,
+                 random_start: bool = EpisodeSpec.random_start, start_jitter: int = EpisodeSpec.start_jitter,
+                 pathfinder: str = EpisodeSpec.pathfinder, record_trace: bool = False,
+                 partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False, black_death: bool = False,
+                 utt: int = EpisodeSpec.utt, rng: str = EpisodeSpec.rng,
                  episode_spec: EpisodeSpec | None = None) -> None:
         spec = resolve_spec(episode_spec, {
-            "scenario": scenario, "opponent": opponent, "max_cycles": max_cycles, "utt": utt,
+            "scenario": scenario, "opponent": opponent, "opponents": opponents, "max_cycles": max_cycles, "utt": utt,
             "random_start": random_start, "start_jitter": start_jitter, "partial_obs": partial_obs,
             "reward_weights": reward_weights, "action_mode": action_mode, "obs_type": obs_type,
-            "pathfinder": pathfinder})
+            "pathfinder": pathfinder, "rng": rng})
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
         self.episode_spec = spec
@@ -174,7 +177,8 @@ class TacticalParallelEnv(ParallelEnv):
 
     # ---- API -------------------------------------------------------------------------------------------------------
     def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
-        """Start a new episode; ``seed`` seeds the start positions (``random_start``) and the engine's PRNG."""
+        """Start a new episode; ``seed`` seeds, in this order, the engine's PRNG, the episode's opponent (with
+        ``opponents``) and the start positions (``random_start``)."""
         self._core.reset(seed)
         self.agents = list(self.possible_agents)
         if self.render_mode == "human":
