@@ -412,7 +412,7 @@ def test_to_sb3_step_infos():
 
 def test_puffer_env_native_and_serial():
     pufferlib = pytest.importorskip("pufferlib")
-    import pufferlib.vector  # noqa: F401  (pufferlib.vector.make)
+    pytest.importorskip("pufferlib.vector")  # pufferlib.vector.make
 
     from microrts_env.vector import puffer_env
 
@@ -427,7 +427,7 @@ def test_puffer_env_native_and_serial():
     for t in range(200):
         actions = masked_actions(rng, envs.action_masks())
         obs, rewards, terminals, truncations, infos = envs.step(actions)
-        ref_obs, ref_rewards, ref_term, ref_trunc, ref_infos = reference.step(actions)
+        ref_obs, ref_rewards, ref_term, ref_trunc, _ = reference.step(actions)
         assert np.array_equal(obs, ref_obs) and np.array_equal(rewards, ref_rewards.astype(np.float32))
         assert np.array_equal(terminals, ref_term) and np.array_equal(truncations, ref_trunc)
         episodes += infos

@@ -19,7 +19,8 @@ from gymnasium.utils import seeding
 from .._jit import kernel, leaf_kernel, record, specialise
 from ..engine.game import policy_id
 from ..engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER
-from ..engine.layout import G_H, G_JAVA_RNG, G_N, G_RNG, G_RNG_KIND, G_W, GR_OCC, GR_TERRAIN, RNG_JAVA, U_X, U_Y
+from ..engine.layout import (G_H, G_JAVA_RNG, G_N, G_RNG, G_RNG_KIND, G_W, GR_OCC, GR_TERRAIN, RNG_JAVA,
+                             SCRIPTED_POLICIES, U_X, U_Y)
 from ..engine.prng import seed_words_kernel
 from ..engine.seedseq import GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
 from ..engine.state import GameState, State
@@ -297,8 +298,9 @@ class BatchCore:
     def __init__(self, spec: EpisodeSpec, num_envs: int, obs_kind: int, *, team: bool, same_step: bool,
                  time_limit: int | None, obs: np.ndarray | None = None) -> None:
         if not spec.scripted:
-            raise ValueError("the vector envs step every game in compiled code, so Red must be a scripted policy "
-                             f"by name ({', '.join(('rush', 'hold', 'idle', 'focus'))}), not a Python callable")
+            raise ValueError("the vector envs step every game in compiled code, so Red must be a scripted policy by "
+                             f"name ({', '.join(SCRIPTED_POLICIES)}) or a list of them (opponents), not a Python "
+                             "callable")
         self.spec, self.num_envs = spec, check_num_envs(num_envs)
         start = GameState.from_scenario(spec.game_scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs,
                                         rng=spec.rng).initial
