@@ -264,6 +264,10 @@ def test_bad_input_raises_clear_errors():
         microrts_env.vector_env(2, oponent="rush")
     with pytest.raises(ValueError, match="unknown opponent"):
         microrts_env.vector_parallel_env(2, opponent="turtle")
+    with pytest.raises(ValueError, match="unknown rng 'mersenne'"):
+        microrts_env.vector_env(2, rng="mersenne")
+    with pytest.raises(ValueError, match="opponents must be scripted policy names"):
+        microrts_env.vector_env(2, opponents=["rush", "turtle"])
     par = microrts_env.vector_parallel_env(3, action_mode="primitive")
     par.reset(seed=0)
     with pytest.raises(ValueError, match=r"every action must be in 0\.\.53"):
@@ -304,7 +308,8 @@ print(h.hexdigest())
 """
 
 
-@pytest.mark.parametrize("kw", [{"max_cycles": 50, "random_start": True},
+@pytest.mark.parametrize("kw", [{"max_cycles": 50, "random_start": True, "opponents": ["rush", "focus", "hold"],
+                                 "rng": "java", "utt": 3},
                                 {"max_cycles": 40, "obs_type": "grid", "action_mode": "primitive",
                                  "autoreset_mode": "SameStep"}])
 def test_interpreted_equals_compiled(kw):
