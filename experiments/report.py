@@ -389,7 +389,8 @@ def _heldout_md(groups: dict[str, list[Run]], episodes: int) -> str:
                      f"(F: logged minus held-out {fit_gap:+.2f}).")
         inherited = [r.heldout.get("inherited") for r in runs if r.config.rl.inherit_q]
         if inherited and all(inherited):
-            lines.append(f"  Re-played from each final best's own Q-table instead of zeros (Lamarckian): held-out "
+            own = "weights instead of a fresh draw" if runs[0].config.rl.learned else "Q-table instead of zeros"
+            lines.append(f"  Re-played from each final best's own {own} (Lamarckian): held-out "
                          f"F_base {np.mean([h['f_base_mean'] for h in inherited]):.2f}, F "
                          f"{np.mean([h['fitness_mean'] for h in inherited]):.2f}, win rate "
                          f"{np.mean([h['win_rate'] for h in inherited]):.2f}, mean length "
@@ -506,10 +507,19 @@ def _protocol_md(groups: dict[str, list[Run]]) -> str:
             "keep the fitness of the episodes they were first scored on"
         gate = (f"gate on (credit {c.rl.credit}, conditions {'gated' if c.rl.gate_conditions else 'ungated'}, "
                 f"fallback on {c.rl.fallback})" if c.rl.enabled else "gate off")
+        if c.rl.enabled and c.rl.learned:
+            r = c.rl
+            shape = "linear" if r.layers == 0 else f"{r.layers} hidden layers of {r.hidden}"
+            updates = f"replay {r.replay}, batch {r.batch}" if r.replay else "online"
+            target = f", target network every {r.target_period} steps" if r.target_period else ""
+            gate += (f", the {r.kind} gate over the {r.inputs} features ({shape}, {r.optimizer} at lr {r.lr:g}, "
+                     f"{updates}{target})")
         if c.rl.inherit_q:
-            gate += (", Lamarckian (children start from the first parent's final Q-table; held-out, behaviour and "
-                     "transfer episodes replay the tree alone, from a zero table, like every other arm; the "
-                     "selection-bias list also gives the final bests re-played from their own tables)")
+            kept, fresh = (("weights", "from weights drawn from the episode's seed") if c.rl.learned else
+                           ("Q-table", "from a zero table"))
+            gate += (f", Lamarckian (children start from the first parent's final {kept}; held-out, behaviour and "
+                     f"transfer episodes replay the tree alone, {fresh}, like every other arm; the selection-bias "
+                     f"list also gives the final bests re-played from their own {kept})")
         lines.append(f"- {name}: N {c.population}, G {rs[0].rows[-1]['gen']}, lambda {c.lam:g}, {gate}, "
                      f"{c.episodes} episode{'s' if c.episodes > 1 else ''} per evaluation, elites {elites}; "
                      f"{c.env.scenario} scenario vs {c.env.opponent}, {c.env.max_cycles}-cycle cap.")

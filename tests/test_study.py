@@ -151,3 +151,25 @@ def test_the_report_says_which_factor_moves_only_the_training_fitness(tmp_path):
             "[+0.00, +0.00]); it raises the logged final best fitness (+4.00, 95% CI [+4.00, +4.00]): it moves only "
             "the training fitness.") in md
     assert "In short, what each change moves: only the training fitness: lambda 0.3." in md
+
+
+def test_factorial_learned_arms_end_to_end(tmp_path):
+    """The learned gates' arms evolve, re-play and report through the same command; a Lamarckian DQN run's final
+    weights (``best.json``) re-play its inherited held-out numbers."""
+    out = tmp_path / "f"
+    cmd = [sys.executable, "-m", "experiments", "factorial", "--seeds", "1", "--arms",
+           "dqn,actor_critic_gate,dqn_lamarck", "--set", "generations=2", "--set", "population=8", "--set", "elites=2", "--set", "env.max_cycles=300",
+           "--out", str(out), "--no-progress", "--test-episodes", "3", "--behaviour-episodes", "2", "--jobs", "1"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    assert r.returncode == 0, r.stderr
+    md = (out / "report.md").read_text()
+    assert "the dqn gate over the context features (linear, sgd at lr 0.1, online)" in md
+    assert "the actor_critic gate over" in md and "final weights; held-out" in md
+    held = {h["run"]: h for h in json.loads((out / "heldout.json").read_text())}
+    assert set(held) == {"dqn_s1", "actor_critic_gate_s1", "dqn_lamarck_s1"} and "inherited" not in held["dqn_s1"]
+    lam = held["dqn_lamarck_s1"]
+    cfg = Config.from_toml(out / "dqn_lamarck_s1" / "config.toml")
+    weights = final_table(out / "dqn_lamarck_s1", lam["tree"], lam["train_fitness"])
+    assert len(weights) == cfg.rl.n_weights() == 8 * 7 + 7
+    replays = [evaluate_tree(lam["tree"], cfg, heldout_seed(1, k), q0=weights).fitness for k in range(3)]
+    assert lam["inherited"]["fitness_mean"] == pytest.approx(sum(replays) / 3)
