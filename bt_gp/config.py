@@ -243,6 +243,7 @@ def _check(ok: bool, message: str) -> None:
 def _validate(c: Config) -> None:
     _check(c.population >= 2, f"population must be >= 2, got {c.population}")
     _check(0 <= c.generations < 10**9, f"generations must be in [0, 10**9), got {c.generations}")
+    _check(c.seed >= 0, f"seed must be >= 0, got {c.seed}")
     _check(c.total_reward in ("sum", "per_tick"), f"total_reward must be 'sum' or 'per_tick', got {c.total_reward!r}")
     _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be >= 0, got {c.lam}")
     _check(0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,

@@ -7,9 +7,10 @@ as ``deap.algorithms.varOr`` does. Python's ``random`` (DEAP's source of randomn
 index)``, so a run is a pure function of its config: the backend, the worker count and interruptions change
 nothing but ``wall_s``.
 
-Run directory: ``config.toml`` (resolved), ``generations.jsonl`` and ``generations.csv`` (one row per generation),
-``best.json`` (best individual so far), ``checkpoint.json`` (every ``checkpoint_every`` generations, at the end,
-and on Ctrl-C or a job that keeps killing its worker).
+Run directory (:mod:`bt_gp.rundir`): ``config.toml`` (resolved), ``generations.jsonl`` and ``generations.csv`` (one
+row per generation), ``best.json`` (best individual so far), ``checkpoint.json`` (every ``checkpoint_every``
+generations, at the end, and on Ctrl-C or a job that keeps killing its worker). A run holds its directory's lock
+(:class:`bt_gp.dirlock.DirLock`) while it writes there.
 """
 
 from __future__ import annotations
@@ -18,10 +19,8 @@ import csv
 import io
 import json
 import math
-import os
 import random
 import signal
-import sys
 import threading
 import time
 from dataclasses import dataclass
@@ -30,13 +29,15 @@ from typing import Any, Callable
 
 from deap import algorithms, gp, tools
 
+from . import rundir
 from .backends import WorkerCrashError, make_backend
 from .config import Config, ConfigError
 from .deap_tools import toolbox as make_toolbox
+from .dirlock import DirLock
 from .fitness import derive_seed
 from .primitives import ensure_creator_classes
+from .rundir import CHECKPOINT_VERSION, write_atomic
 
-CHECKPOINT_VERSION = 1
 LOG_KEYS = ("gen", "best_fitness", "mean_fitness", "std_fitness", "min_fitness", "best_f_base", "mean_f_base",
             "mean_total_reward", "best_total_reward", "max_total_reward", "mean_size", "max_size", "mean_height",
             "max_height", "mean_length", "best_wins", "evaluations", "cache_hits", "wall_s", "best_tree")
@@ -52,16 +53,6 @@ class RunResult:
     best: Any
     best_gen: int
     rows: list[dict[str, Any]]
-
-
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` via a temporary file, fsync and rename: readers see the old or the new file."""
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w") as f:
-        f.write(text)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
 
 
 def _row(gen: int, pop: list, evaluations: int, wall: float) -> dict[str, Any]:
@@ -87,11 +78,10 @@ class _Logs:
     """Appends rows to ``generations.jsonl`` / ``generations.csv`` (truncated to a checkpoint on resume)."""
 
     def __init__(self, out: Path, keep_until: int | None) -> None:
-        self.jsonl, self.csv = out / "generations.jsonl", out / "generations.csv"
+        self.jsonl, self.csv = out / rundir.ROWS, out / rundir.ROWS_CSV
         rows: list[dict[str, Any]] = []
         if keep_until is not None and self.jsonl.exists():
-            # rows 0..keep_until; a line cut short by a killed process can only come after them
-            rows = [json.loads(line) for line in self.jsonl.read_text().splitlines()[:keep_until + 1]]
+            rows = rundir.read_rows(out, limit=keep_until + 1)
         self.rows = rows
         write_atomic(self.jsonl, "".join(json.dumps(r) + "\n" for r in rows))
         buf = io.StringIO()
@@ -175,29 +165,15 @@ def _checkpoint(out: Path, gen: int, pop: list, best: Any, best_gen: int, evalua
     data = {"version": CHECKPOINT_VERSION, "generation": gen, "evaluations": evaluations, "wall_s": wall,
             "population": [_saved(ind) for ind in pop],
             "best": _saved(best, generation=best_gen)}
-    write_atomic(out / "checkpoint.json", json.dumps(data))
+    rundir.write_checkpoint(out, data)
 
 
 def _write_best(out: Path, best: Any, best_gen: int) -> None:
     from .nodes import to_mermaid, to_text
 
     tree = str(best)
-    write_atomic(out / "best.json", json.dumps({"tree": tree, "generation": best_gen, **best.evaluation,
-                                                "size": len(best), "height": best.height, "text": to_text(tree),
-                                                "mermaid": to_mermaid(tree), **_table(best)}, indent=2))
-
-
-def _load_checkpoint(out: Path) -> dict[str, Any]:
-    path = out / "checkpoint.json"
-    try:
-        data = json.loads(path.read_text())
-    except FileNotFoundError:
-        raise ConfigError(f"nothing to resume: {path} does not exist") from None
-    except json.JSONDecodeError as e:
-        raise ConfigError(f"{path} is not valid JSON ({e})") from None
-    if data.get("version") != CHECKPOINT_VERSION:
-        raise ConfigError(f"{path}: unsupported checkpoint version {data.get('version')!r}")
-    return data
+    rundir.write_best(out, {"tree": tree, "generation": best_gen, **best.evaluation, "size": len(best),
+                            "height": best.height, "text": to_text(tree), "mermaid": to_mermaid(tree), **_table(best)})
 
 
 def run(config: Config, out: str | Path, resume: bool = False,
@@ -207,12 +183,21 @@ def run(config: Config, out: str | Path, resume: bool = False,
     asking, so repeating a command finishes or just reports it). ``progress(row, total_generations)`` is called per
     generation. Ctrl-C lets the generation in hand finish, writes its checkpoint and raises KeyboardInterrupt. A
     job that kills its worker too often (``worker_retries``) raises the backend's :class:`WorkerCrashError` with
-    the checkpoint at the last finished generation."""
+    the checkpoint at the last finished generation. While it runs it holds the directory's lock: a second writer
+    meanwhile gets :class:`bt_gp.dirlock.DirLockedError` and changes nothing."""
     out = Path(out)
+    if resume and not out.is_dir():
+        raise rundir.RunDirError(f"nothing to resume: {out} does not exist")
+    with DirLock(out, f"run directory {out}"):
+        return _run(config, out, resume, progress)
+
+
+def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, Any], int], None] | None
+         ) -> RunResult:
     tb = make_toolbox(config)
     if resume:
-        data = _load_checkpoint(out)
-        saved = Config.from_toml(out / "config.toml")
+        data = rundir.read_checkpoint(out)
+        saved = rundir.read_config(out)
         if not saved.same_run(config):
             raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
         start = data["generation"]
@@ -221,13 +206,12 @@ def run(config: Config, out: str | Path, resume: bool = False,
         best_gen, evaluations, wall0 = data["best"]["generation"], data["evaluations"], data["wall_s"]
         logs = _Logs(out, keep_until=start)
     else:
-        out.mkdir(parents=True, exist_ok=True)
-        if (out / "checkpoint.json").exists():
-            same = (out / "config.toml").exists() and Config.from_toml(out / "config.toml").same_run(config)
+        if rundir.has_checkpoint(out):
+            same = (out / rundir.CONFIG).exists() and rundir.read_config(out).same_run(config)
             if not same:
                 raise ConfigError(f"{out} already holds a run with another config; use another --out")
-            return run(config, out, resume=True, progress=progress)  # the same run: continue (or just report) it
-        write_atomic(out / "config.toml", config.to_toml())
+            return _run(config, out, True, progress)  # the same run: continue (or just report) it
+        rundir.write_config(out, config)
         logs = _Logs(out, keep_until=None)
         start = -1
         best, best_gen, evaluations, wall0 = None, 0, 0, 0.0
@@ -295,26 +279,3 @@ class DeferredInterrupt:
         if self._old is not None:
             signal.signal(signal.SIGINT, self._old)
             self._old = None
-
-
-def progress_bar(stream: Any = sys.stderr) -> Callable[[dict[str, Any], int], None]:
-    """A one-line progress display: generation, best and mean fitness, evaluations/s, ETA."""
-    state: dict[str, float] = {}
-
-    def show(row: dict[str, Any], total: int) -> None:
-        gen, wall = row["gen"], row["wall_s"]
-        state.setdefault("gen0", gen)
-        state.setdefault("wall0", wall)
-        done = gen - state["gen0"]
-        per_gen = (wall - state["wall0"]) / done if done else 0.0
-        eta = per_gen * (total - gen)
-        width = 24
-        filled = int(width * (gen + 1) / (total + 1))
-        bar = "#" * filled + "-" * (width - filled)
-        stream.write(f"\r[{bar}] gen {gen}/{total} best {row['best_fitness']:.2f} mean {row['mean_fitness']:.2f} "
-                     f"evals {row['evaluations']} ETA {int(eta // 60)}m{int(eta % 60):02d}s ")
-        if gen == total:
-            stream.write("\n")
-        stream.flush()
-
-    return show

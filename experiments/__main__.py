@@ -5,6 +5,9 @@ Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comp
 arm), ``scenario-search`` (a documented search for a scenario where GP has room to learn), ``report`` (Table 4,
 figures, statistics from run logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
 ``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading).
+
+A user error (a bad option, config key or value, scenario, run directory, a folder another command is writing)
+is one line ``error: ...`` on stderr and exit status 2; see ``experiments.cli``.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ def main(argv: list[str] | None = None) -> int:
     if not argv or argv[0] in ("-h", "--help") or argv[0] not in COMMANDS:
         known = ", ".join(COMMANDS)
         if argv and argv[0] not in ("-h", "--help"):
-            print(f"unknown command {argv[0]!r}; expected one of: {known}", file=sys.stderr)
+            print(f"error: unknown command {argv[0]!r}; expected one of: {known}", file=sys.stderr)
             return 2
         print(f"usage: python -m experiments {{{known}}} ...\n\n{__doc__}")
         return 0

@@ -39,6 +39,8 @@ import numpy as np
 
 from microrts_env import Game, Scenario
 
+from . import cli
+
 
 def engine_game() -> Callable[[], tuple[int, int]]:
     """A runner of the default scenario rush vs rush (replayed from reset with a new seed each call, one compiled
@@ -186,14 +188,17 @@ def _emit(name: str, value: float, unit: str) -> None:
     print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}), flush=True)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments bench", description=__doc__.split("\n\n")[0])
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("bench", __doc__)
     ap.add_argument("--quick", action="store_true", help="short measurements (about 5 s in all)")
     ap.add_argument("--ray", action="store_true", help="also measure the Ray backend (starts a local Ray)")
     ap.add_argument("--microrts-jar", default=os.environ.get("MICRORTS_JAR"), metavar="PATH",
                     help="also measure the Java engine of this microrts.jar (default: $MICRORTS_JAR)")
     ap.add_argument("--engine-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
+    if args.microrts_jar and not (os.path.isfile(args.microrts_jar) and os.access(args.microrts_jar, os.R_OK)):
+        ap.error(f"--microrts-jar: {args.microrts_jar!r} is not a readable file")
     seconds = 1.0 if args.quick else 5.0
     runners = {"engine": engine_game()}
     if not args.engine_only:

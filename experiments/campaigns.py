@@ -14,7 +14,8 @@ lambda 0.3, ``rl.inherit_q``), on ``paper.toml``'s protocol; ``--sweep`` adds th
 interrupted ones resumed, so re-running a command continues it. Runs are played side by side, one per core
 (``--jobs``). A run that fails does not stop the others; the campaign then lists the failed runs with the commands
 that resume them, writes no report and exits 1. The report re-plays every run's final best on ``--test-episodes``
-fresh episodes (``heldout.json``).
+fresh episodes (``heldout.json``). A campaign holds its folder's lock (``bt_gp.dirlock``) until its report is
+written: a second command writing the same folder exits with status 2 naming it.
 """
 
 from __future__ import annotations
@@ -23,10 +24,13 @@ import argparse
 import sys
 from pathlib import Path
 
-from bt_gp.config import Config, ConfigError
+from bt_gp.config import ConfigError
+from bt_gp.dirlock import DirLock
 
+from . import cli
+from .cli import count_arg, episodes_arg, floats_arg, load_config, positive_arg, seeds_arg
 from .report import write_report
-from .runs import RunsFailed, RunSpec, count_arg, episodes_arg, parse_floats, parse_seeds, run_all
+from .runs import RunsFailed, RunSpec, run_all
 
 CONFIGS = Path(__file__).parent / "configs"
 ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.enabled=false"],
@@ -37,9 +41,9 @@ SWEEP_LAMBDAS = (0.1, 0.2, 0.5)
 
 
 def _common(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--backend", choices=("serial", "process", "ray"), help="evaluation backend")
+    cli.add_backend(ap)
     ap.add_argument("--out", help="campaign directory")
-    ap.add_argument("--no-progress", action="store_true", help="no progress bar")
+    cli.add_no_progress(ap)
     ap.add_argument("--jobs", type=count_arg, default=0,
                     help="runs played at once (default: one per core with the process backend; 1: one by one)")
     ap.add_argument("--test-episodes", type=episodes_arg, default=100, metavar="M",
@@ -49,38 +53,34 @@ def _common(ap: argparse.ArgumentParser) -> None:
                     help="held-out episodes the report's behaviour metrics are measured on (default 20)")
 
 
-def _overrides(args: argparse.Namespace, extra: list[str] | None = None) -> list[str]:
-    out = list(getattr(args, "set", []) or []) + list(extra or [])
-    if args.backend:
-        out.append(f'backend="{args.backend}"')
-    return out
+def _overrides(args: argparse.Namespace, *extra: str) -> list[str]:
+    return cli.overrides(getattr(args, "set", []), *extra, backend=args.backend)
 
 
 def _finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
-    try:
-        run_all(specs, progress=not args.no_progress, jobs=args.jobs)
-    except KeyboardInterrupt:
-        print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
-        return 130
-    except RunsFailed as e:  # the other runs finished
-        print(f"\n{e}\nre-run the same command to resume the failed runs and write the report ({out})",
-              file=sys.stderr)
-        return 1
-    report = write_report([out], test_episodes=args.test_episodes, behaviour_episodes=args.behaviour_episodes,
-                          transfer_episodes=args.test_episodes)
+    with DirLock(out, f"campaign folder {out}"):
+        try:
+            run_all(specs, progress=not args.no_progress, jobs=args.jobs)
+        except KeyboardInterrupt:
+            print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
+            return cli.EXIT_INTERRUPTED
+        except RunsFailed as e:  # the other runs finished
+            print(f"\n{e}\nre-run the same command to resume the failed runs and write the report ({out})",
+                  file=sys.stderr)
+            return cli.EXIT_FAILED
+        report = write_report([out], test_episodes=args.test_episodes, behaviour_episodes=args.behaviour_episodes,
+                              transfer_episodes=args.test_episodes)
     print(f"report: {report}")
-    return 0
+    return cli.EXIT_OK
 
 
+@cli.command
 def reproduce(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments reproduce",
-                                 description="GP-only vs GP+RL (lambda 0.3), then the report.")
+    ap = cli.parser("reproduce", "GP-only vs GP+RL (lambda 0.3), then the report.")
     ap.add_argument("--quick", action="store_true", help="the few-second quick.toml protocol instead of the paper's")
-    ap.add_argument("--seeds", type=int, default=1, help="number of seeds (1..K), default 1")
+    ap.add_argument("--seeds", type=positive_arg, default=1, help="number of seeds (1..K), default 1")
     _common(ap)
     args = ap.parse_args(argv)
-    if args.seeds < 1:
-        ap.error(f"--seeds must be >= 1, got {args.seeds}")
     out = Path(args.out or ("runs/reproduce_quick" if args.quick else "runs/reproduce"))
     if args.quick:
         gp_rl = (CONFIGS / "quick.toml", [])
@@ -88,51 +88,43 @@ def reproduce(argv: list[str]) -> int:
     else:
         gp_rl = (CONFIGS / "paper.toml", [])
         gp_only = (CONFIGS / "paper_gp_only.toml", [])
-    specs = []
-    try:
-        for seed in range(1, args.seeds + 1):
-            for name, (path, sets) in (("gp_only", gp_only), ("gp_rl", gp_rl)):
-                cfg = Config.from_toml(path, sets + [f"seed={seed}"] + _overrides(args))
-                specs.append(RunSpec(f"{name} seed {seed}", cfg, out / f"{name}_s{seed}"))
-    except ConfigError as e:
-        ap.error(str(e))
+    specs = [RunSpec(f"{name} seed {seed}", load_config(path, sets + [f"seed={seed}"] + _overrides(args)),
+                     out / f"{name}_s{seed}")
+             for seed in range(1, args.seeds + 1) for name, (path, sets) in (("gp_only", gp_only), ("gp_rl", gp_rl))]
     return _finish(specs, out, args)
 
 
+@cli.command
 def replicate(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments replicate", description="One config over many seeds.")
+    ap = cli.parser("replicate", "One config over many seeds.")
     ap.add_argument("--config", required=True, help="TOML config")
-    ap.add_argument("--seeds", default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
+    ap.add_argument("--seeds", type=seeds_arg, default="1..10",
+                    help="seeds: A..B, a comma list or one integer (default 1..10)")
+    cli.add_set(ap)
     _common(ap)
     args = ap.parse_args(argv)
     stem = Path(args.config).stem
     out = Path(args.out or f"runs/replicate_{stem}")
-    try:
-        specs = [RunSpec(f"{stem} seed {s}", Config.from_toml(args.config, _overrides(args, [f"seed={s}"])),
-                         out / f"{stem}_s{s}") for s in parse_seeds(args.seeds)]
-    except ConfigError as e:
-        ap.error(str(e))
+    specs = [RunSpec(f"{stem} seed {s}", load_config(args.config, _overrides(args, f"seed={s}")), out / f"{stem}_s{s}")
+             for s in args.seeds]
     return _finish(specs, out, args)
 
 
+@cli.command
 def sweep(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments sweep", description="A lambda sweep over seeds.")
+    ap = cli.parser("sweep", "A lambda sweep over seeds.")
     ap.add_argument("--config", default=str(CONFIGS / "paper.toml"), help="base TOML config (gate on)")
-    ap.add_argument("--lambdas", default="0,0.1,0.2,0.3,0.5", help="comma-separated lambda values")
-    ap.add_argument("--seeds", default="1..3", help="seeds: A..B, a comma list or one integer (default 1..3)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override")
+    ap.add_argument("--lambdas", type=floats_arg, default="0,0.1,0.2,0.3,0.5", help="comma-separated lambda values")
+    ap.add_argument("--seeds", type=seeds_arg, default="1..3",
+                    help="seeds: A..B, a comma list or one integer (default 1..3)")
+    cli.add_set(ap)
     _common(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or f"runs/sweep_{Path(args.config).stem}")
-    try:
-        specs = [RunSpec(f"lambda {lam:g} seed {s}",
-                         Config.from_toml(args.config, _overrides(args, [f"lam={lam}", "rl.enabled=true",
-                                                                         f"seed={s}"])),
-                         out / f"lam{lam:g}_s{s}")
-                 for lam in parse_floats(args.lambdas) for s in parse_seeds(args.seeds)]
-    except ConfigError as e:
-        ap.error(str(e))
+    specs = [RunSpec(f"lambda {lam:g} seed {s}",
+                     load_config(args.config, _overrides(args, f"lam={lam}", "rl.enabled=true", f"seed={s}")),
+                     out / f"lam{lam:g}_s{s}")
+             for lam in args.lambdas for s in args.seeds]
     return _finish(specs, out, args)
 
 
@@ -146,25 +138,22 @@ def factorial_specs(seeds: list[int], arms: list[str], sweep: bool, overrides: l
         raise ConfigError(f"unknown arm(s) {', '.join(unknown)}; arms: {', '.join(ARMS)}")
     variants = [(arm, ARMS[arm]) for arm in arms]
     variants += [(f"lam{lam:g}", [f"lam={lam}", "rl.enabled=true"]) for lam in (SWEEP_LAMBDAS if sweep else ())]
-    return [RunSpec(f"{name} seed {s}", Config.from_toml(base, sets + overrides + [f"seed={s}"]), out / f"{name}_s{s}")
+    return [RunSpec(f"{name} seed {s}", load_config(base, sets + overrides + [f"seed={s}"]), out / f"{name}_s{s}")
             for name, sets in variants for s in seeds]
 
 
+@cli.command
 def factorial(argv: list[str]) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments factorial",
-                                 description="The gate x lambda factorial and the Lamarckian arm, then the report.")
-    ap.add_argument("--seeds", default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)")
+    ap = cli.parser("factorial", "The gate x lambda factorial and the Lamarckian arm, then the report.")
+    ap.add_argument("--seeds", type=seeds_arg, default="1..10",
+                    help="seeds: A..B, a comma list or one integer (default 1..10)")
     ap.add_argument("--arms", default=",".join(ARMS), help=f"comma-separated arms (default all: {', '.join(ARMS)})")
     ap.add_argument("--sweep", action="store_true",
                     help=f"also the gate-on lambdas {', '.join(map(str, SWEEP_LAMBDAS))} (the lambda sweep)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
-                    help="config override of every arm (e.g. env.scenario=NAME)")
+    cli.add_set(ap, "config override of every arm (e.g. env.scenario=NAME)")
     _common(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or "runs/factorial")
-    try:
-        arms = [a.strip() for a in args.arms.split(",") if a.strip()]
-        specs = factorial_specs(parse_seeds(args.seeds), arms, args.sweep, _overrides(args), out)
-    except ConfigError as e:
-        ap.error(str(e))
+    arms = [a.strip() for a in args.arms.split(",") if a.strip()]
+    specs = factorial_specs(args.seeds, arms, args.sweep, _overrides(args), out)
     return _finish(specs, out, args)

@@ -10,7 +10,8 @@ For every combination of the three readings (3 x 2 x 2), all on held-out episode
 3. short GP+RL runs (paper settings but ``--generations``), and GP-only for reference: the held-out F_base, F and
    win rate of each run's final best, beside what evolution logged for it.
 
-Writes ``readings.json`` (every number) and ``readings.md`` (the tables) to ``--out``.
+Writes ``readings.json`` (every number) and ``readings.md`` (the tables) to ``--out``, holding its lock
+(``bt_gp.dirlock``) meanwhile.
 """
 
 from __future__ import annotations
@@ -27,11 +28,14 @@ import numpy as np
 
 import bt_gp
 from bt_gp import Config, GateConfig
+from bt_gp.dirlock import DirLock
 from bt_gp.evolution import run
 from bt_gp.gate import CREDITS, FALLBACKS
+from bt_gp.rundir import write_all_atomic
 
+from . import cli
+from .cli import count_arg, episodes_arg, positive_arg
 from .heldout import parallel_map, score_tree
-from .runs import count_arg, episodes_arg, parse_seeds, positive_arg
 
 GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
 RUSH = "Selector2(ACE, ACB)"
@@ -109,8 +113,9 @@ def _markdown(fixed: list[dict], runs: list[dict], off: dict, args: argparse.Nam
     return "\n".join(lines) + "\n"
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments gate-readings", description=__doc__.split("\n\n")[0])
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("gate-readings", __doc__)
     ap.add_argument("--out", default="runs/gate_readings", help="output directory")
     ap.add_argument("--seeds", default="1..3", help="seeds of the short runs (A..B or a comma list)")
     ap.add_argument("--generations", type=positive_arg, default=200, help="generations of each short run")
@@ -120,9 +125,15 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--tree-episodes", type=episodes_arg, default=10, help="held-out episodes per random tree")
     ap.add_argument("--jobs", type=count_arg, default=0, help="processes (default: one per core)")
     args = ap.parse_args(argv)
-    seeds = parse_seeds(args.seeds)
+    seeds = cli.parse_seeds(args.seeds)  # the command line keeps its text (readings.json records it)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    with DirLock(out, f"output folder {out}"):
+        _measure(args, seeds, out)
+    print(f"written: {out / 'readings.md'}")
+    return cli.EXIT_OK
+
+
+def _measure(args: argparse.Namespace, seeds: list[int], out: Path) -> None:
     random.seed(1)
     trees = [str(t) for t in bt_gp.toolbox().population(args.trees)]
     t0 = time.perf_counter()
@@ -137,8 +148,5 @@ def main(argv: list[str] | None = None) -> int:
     off["reading"] = None
     data = {"trees": trees, "fixed": [off] + fixed, "runs": runs, "wall_s": time.perf_counter() - t0,
             "command": vars(args)}
-    (out / "readings.json").write_text(json.dumps(data, indent=2))
-    (out / "readings.md").write_text(_markdown(fixed, runs, off, args) +
-                                     f"\nWall time: {data['wall_s']:.0f} s.\n")
-    print(f"written: {out / 'readings.md'}")
-    return 0
+    md = _markdown(fixed, runs, off, args) + f"\nWall time: {data['wall_s']:.0f} s.\n"
+    write_all_atomic(out, {"readings.json": json.dumps(data, indent=2), "readings.md": md})

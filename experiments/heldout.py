@@ -15,7 +15,6 @@ None if the checkpoint does not hold it).
 
 from __future__ import annotations
 
-import json
 import os
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
@@ -23,6 +22,7 @@ from typing import Any, Callable, Sequence
 
 import numpy as np
 
+from bt_gp import rundir
 from bt_gp.config import Config
 from bt_gp.fitness import heldout_evaluations
 
@@ -78,8 +78,8 @@ def final_table(run: Path, tree: str, fitness: float) -> list[float] | None:
     """The Q-table of the final best of a Lamarckian run (the individual of the final checkpoint with this tree
     and fitness), or None when the checkpoint does not hold it."""
     try:
-        population = json.loads((run / "checkpoint.json").read_text())["population"]
-    except (FileNotFoundError, json.JSONDecodeError, KeyError):
+        population = rundir.read_checkpoint(run)["population"]
+    except (rundir.RunDirError, KeyError):
         return None
     return next((p["q_table"] for p in population
                  if p["tree"] == tree and p["evaluation"]["fitness"] == fitness and "q_table" in p), None)

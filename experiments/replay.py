@@ -1,18 +1,18 @@
 """``python -m experiments replay RUN_DIR [--gif out.gif] [--trace out.jsonl] [--html out.html] [--every N]
 [--seed S]``: play the best BT of a run (``best.json``) under the run's config and write an animated GIF, a trace in the
 engine's JSONL format and/or an interactive replay page (the board, the BT with the nodes each unit ticked and
-the gate's decisions, the reward terms), so the Heavy/Ranged roles can be watched and questioned."""
+the gate's decisions, the reward terms), so the Heavy/Ranged roles can be watched and questioned. Each output file is
+written whole (``bt_gp.rundir.write_atomic``)."""
 
 from __future__ import annotations
 
-import argparse
-import json
+import io
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from bt_gp.config import Config
+from bt_gp import rundir
 from bt_gp.fitness import derive_seed
 from bt_gp.gate import (LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, OUT_FALLBACK, OUT_UNGATED,
                         OUTCOME_NAMES, STATUS_NAMES)
@@ -22,6 +22,8 @@ from microrts_env import parallel_env
 from microrts_env.envs.rewards import COMPONENT_NAMES
 from microrts_env.trace import write_trace
 from microrts_env.trace.page import replay_page
+
+from . import cli
 
 
 class _InfoRecorder:
@@ -77,10 +79,15 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
            seed: int | None = None, html: str | Path | None = None) -> dict:
     """Play the run's best tree once; returns the episode's scores. Frames are taken every ``every`` cycles.
     By default the episode is the first one of the logged evaluation (same seed), so it replays exactly what
-    was scored; ``seed`` plays another."""
+    was scored; ``seed`` plays another. A folder that is not a run directory, or whose ``best.json`` holds no
+    valid tree, raises :class:`bt_gp.rundir.RunDirError`."""
     run_dir = Path(run_dir)
-    config = Config.from_toml(run_dir / "config.toml")
-    best = json.loads((run_dir / "best.json").read_text())
+    config = cli.checked(rundir.read_config(run_dir))
+    best = rundir.read_best(run_dir)
+    try:
+        parse(best["tree"])
+    except BTSyntaxError as e:
+        raise rundir.RunDirError(f"{run_dir / rundir.BEST}: bad tree: {e}") from None
     record = trace is not None or html is not None
     env = _InfoRecorder(parallel_env(**config.env.env_kwargs(), render_mode="rgb_array", record_trace=record))
     frames = []
@@ -108,10 +115,14 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
         from PIL import Image
 
         images = [Image.fromarray(f) for f in frames]
-        images[0].save(gif, save_all=True, append_images=images[1:], duration=60, loop=0, optimize=True)
+        buf = io.BytesIO()
+        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=60, loop=0,
+                       optimize=True)
+        rundir.write_atomic(Path(gif), buf.getvalue())
     if trace is not None:
-        with open(trace, "w") as f:
-            write_trace(env.trace_lines(), f)
+        text = io.StringIO()
+        write_trace(env.trace_lines(), text)
+        rundir.write_atomic(Path(trace), text.getvalue())
     if html is not None:
         zero = [0.0] * len(COMPONENT_NAMES)
         rewards = {"names": list(COMPONENT_NAMES),
@@ -121,43 +132,23 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
         bt = {"tree": best["tree"], "gate": gate.enabled, "nodes": tree_nodes(best["tree"]), "decisions": decided}
         page = replay_page(env.trace_lines(), bt=bt, rewards=rewards,
                            title=f"{run_dir.name}: best BT, episode seed {seed}")
-        Path(html).write_text(page, encoding="utf-8")
+        rundir.write_atomic(Path(html), page)
     return {"tree": best["tree"], "f_base": result.f_base, "total_reward": result.total_reward,
             "length": result.length, "winner": result.winner, "frames": len(frames), "seed": seed}
 
 
-def _check_run_dir(ap: argparse.ArgumentParser, run_dir: Path) -> None:
-    """An argparse error naming what is missing or broken in ``run_dir``."""
-    if not (run_dir / "best.json").exists():
-        ap.error(f"{run_dir} has no best.json (not a run directory, or no generation finished yet)")
-    if not (run_dir / "config.toml").exists():
-        ap.error(f"{run_dir} has no config.toml (not a run directory)")
-    try:
-        best = json.loads((run_dir / "best.json").read_text())
-        parse(best["tree"])
-    except json.JSONDecodeError as e:
-        ap.error(f"{run_dir / 'best.json'} is not valid JSON ({e})")
-    except (KeyError, TypeError):
-        ap.error(f"{run_dir / 'best.json'} has no \"tree\" string")
-    except BTSyntaxError as e:
-        ap.error(f"{run_dir / 'best.json'}: bad tree: {e}")
-
-
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments replay", description=__doc__.split("\n\n")[0])
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("replay", __doc__)
     ap.add_argument("run_dir", help="a run directory (with config.toml and best.json)")
     ap.add_argument("--gif", help="write an animated GIF here")
     ap.add_argument("--trace", help="write the episode as a JSONL trace here")
     ap.add_argument("--html", help="write an interactive replay page (one self-contained HTML file) here")
-    ap.add_argument("--every", type=int, default=2, help="cycles between GIF frames (default 2)")
-    ap.add_argument("--seed", type=int, help="episode seed, >= 0 (default: the logged evaluation's first episode)")
+    ap.add_argument("--every", type=cli.positive_arg, default=2, help="cycles between GIF frames (default 2)")
+    ap.add_argument("--seed", type=cli.count_arg,
+                    help="episode seed, >= 0 (default: the logged evaluation's first episode)")
     args = ap.parse_args(argv)
     run_dir = Path(args.run_dir)
-    _check_run_dir(ap, run_dir)
-    if args.every < 1:
-        ap.error("--every must be >= 1")
-    if args.seed is not None and args.seed < 0:
-        ap.error(f"--seed must be >= 0, got {args.seed}")
     gif = args.gif if (args.gif or args.trace or args.html) else str(run_dir / "replay.gif")
     info = replay(run_dir, gif, args.trace, args.every, args.seed, args.html)
     outputs = [f"GIF {gif} ({info['frames']} frames)" if gif else "", f"trace {args.trace}" if args.trace else "",
@@ -165,4 +156,4 @@ def main(argv: list[str] | None = None) -> int:
     print(f"{info['tree']}\nF_base {info['f_base']:.1f}, totalReward {info['total_reward']:.2f}, "
           f"{info['length']} cycles, winner {info['winner']}, seed {info['seed']}; "
           + "; ".join(o for o in outputs if o))
-    return 0
+    return cli.EXIT_OK

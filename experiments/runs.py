@@ -2,21 +2,20 @@
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
-import json
 import multiprocessing
 import os
 import shlex
-import sys
-import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
+from bt_gp import rundir
 from bt_gp.backends import WorkerPool
-from bt_gp.config import Config, ConfigError
+from bt_gp.config import Config
 from bt_gp.evolution import DeferredInterrupt, run
+
+from .cli import CampaignProgress
 
 
 @dataclass(frozen=True)
@@ -28,113 +27,14 @@ class RunSpec:
     out: Path
 
 
-def parse_seeds(text: str) -> list[int]:
-    """``"1..10"`` (inclusive range), ``"1,4,7"``, or one integer; a clear error otherwise."""
-    try:
-        if ".." in text:
-            lo, hi = (int(x) for x in text.split("..", 1))
-            if hi < lo:
-                raise ValueError
-            return list(range(lo, hi + 1))
-        return [int(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise ConfigError(f"bad seed list {text!r}: use A..B, a comma list, or one integer") from None
-
-
-def parse_floats(text: str) -> list[float]:
-    try:
-        return [float(x) for x in text.split(",") if x.strip()]
-    except ValueError:
-        raise ConfigError(f"bad number list {text!r}: use comma-separated numbers like 0,0.1,0.3") from None
-
-
-def count_arg(text: str) -> int:
-    """An argparse type: a non-negative integer (a clear error otherwise)."""
-    try:
-        value = int(text)
-    except ValueError:
-        value = -1
-    if value < 0:
-        raise argparse.ArgumentTypeError(f"must be a non-negative integer, got {text!r}")
-    return value
-
-
-def positive_arg(text: str) -> int:
-    """An argparse type: an integer >= 1."""
-    value = count_arg(text)
-    if value < 1:
-        raise argparse.ArgumentTypeError(f"must be at least 1, got {text!r}")
-    return value
-
-
-def episodes_arg(text: str) -> int:
-    """An argparse type: a number of episodes, at least 2 (a mean and its interval)."""
-    value = count_arg(text)
-    if value < 2:
-        raise argparse.ArgumentTypeError(f"must be at least 2 (a mean and its interval), got {text!r}")
-    return value
-
-
 def finished(spec: RunSpec) -> bool:
     """Whether ``spec.out`` already holds this run, complete (its checkpoint is at the last generation)."""
-    ckpt, cfg = spec.out / "checkpoint.json", spec.out / "config.toml"
-    if not (ckpt.exists() and cfg.exists()):
-        return False
     try:
-        saved = Config.from_toml(cfg)
-        gen = json.loads(ckpt.read_text())["generation"]
-    except (ConfigError, ValueError, KeyError):
+        saved = rundir.read_config(spec.out)
+        gen = rundir.read_checkpoint(spec.out)["generation"]
+    except (rundir.RunDirError, KeyError):
         return False
-    same = saved.same_run(spec.config)
-    return same and gen == spec.config.generations
-
-
-class _Progress:
-    """One line over all runs: how many are finished, each running run's generation and best fitness, and the
-    overall ETA (from the generations done in this session); a line per finished run."""
-
-    def __init__(self, specs: list[RunSpec], stream: Any = sys.stderr) -> None:
-        self.total = sum(s.config.generations + 1 for s in specs)
-        self.todo = self.total
-        self.done = 0
-        self.finished = 0
-        self.failed = 0
-        self.n = len(specs)
-        self.running: dict[str, str] = {}
-        self.start = time.perf_counter()
-        self.stream = stream
-
-    def skipped(self, spec: RunSpec) -> None:
-        self.finished += 1
-        self.todo -= spec.config.generations + 1
-        self.stream.write(f"{spec.name}: already finished, skipped\n")
-
-    def fail(self, spec: RunSpec, message: str) -> None:
-        """``spec`` stopped with an error (``message``, one line)."""
-        self.running.pop(spec.name, None)
-        self.failed += 1
-        self.stream.write(f"\r{spec.name}: failed: {message}\033[K\n")
-        self.stream.flush()
-
-    def update(self, spec: RunSpec, row: dict[str, Any], total: int) -> None:
-        """A generation of ``spec`` was logged (``row`` as in generations.jsonl)."""
-        self.done += 1
-        self.running[spec.name] = f"{spec.name} gen {row['gen']}/{total} best {row['best_fitness']:.2f}"
-        if row["gen"] == total:
-            del self.running[spec.name]
-            self.finished += 1
-            self.stream.write(f"\r{spec.name}: finished, best {row['best_fitness']:.2f} "
-                              f"(F_base {row['best_f_base']:.2f})\033[K\n")
-        elapsed = time.perf_counter() - self.start
-        eta = elapsed / max(self.done, 1) * max(self.todo - self.done, 0)
-        width = 20
-        filled = int(width * (self.total - self.todo + self.done) / max(self.total, 1))
-        parts = [f"{self.finished}/{self.n} runs", *([f"{self.failed} failed"] if self.failed else []),
-                 *self.running.values(), f"ETA {int(eta // 60)}m{int(eta % 60):02d}s"]
-        self.stream.write(f"\r[{'#' * filled}{'-' * (width - filled)}] {' | '.join(parts)}\033[K")
-        if self.finished + self.failed == self.n:
-            self.stream.write("\n")
-        self.stream.flush()
+    return saved.same_run(spec.config) and gen == spec.config.generations
 
 
 def default_jobs(specs: list[RunSpec]) -> int:
@@ -155,7 +55,7 @@ class RunsFailed(RuntimeError):
         lines = [f"{len(failures)} run(s) failed:"]
         for spec, message in failures:
             resume = (f"resume it alone: python -m experiments evolve --resume {shlex.quote(str(spec.out))}"
-                      if (spec.out / "checkpoint.json").exists() else "no checkpoint yet: the campaign starts it again")
+                      if rundir.has_checkpoint(spec.out) else "no checkpoint yet: the campaign starts it again")
             lines += [f"  {spec.name} ({spec.out}): {message}", f"    {resume}"]
         super().__init__("\n".join(lines))
 
@@ -188,7 +88,7 @@ def _run_in_worker(task: tuple[int, RunSpec]) -> None:
             raise KeyboardInterrupt
         _EVENTS.put((i, row, total))
 
-    run(config, spec.out, resume=(spec.out / "checkpoint.json").exists(), progress=progress)
+    run(config, spec.out, resume=rundir.has_checkpoint(spec.out), progress=progress)
 
 
 def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[Path]:
@@ -199,7 +99,7 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
     checkpoint, up to the largest ``worker_retries`` of the runs; then that run has failed. Ctrl-C lets every
     running run finish its generation and checkpoint, then raises KeyboardInterrupt; the same call continues the
     campaign."""
-    bar = _Progress(specs) if progress else None
+    bar = CampaignProgress(specs) if progress else None
     todo = []
     for spec in specs:
         if finished(spec):
@@ -213,7 +113,7 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
         for spec in todo:
             show = (lambda row, total, spec=spec: bar.update(spec, row, total)) if bar else None
             try:
-                run(spec.config, spec.out, resume=(spec.out / "checkpoint.json").exists(), progress=show)
+                run(spec.config, spec.out, resume=rundir.has_checkpoint(spec.out), progress=show)
             except Exception as e:  # noqa: BLE001 - listed at the end; Ctrl-C still stops the campaign
                 failures.append((spec, _one_line(e)))
     else:
@@ -227,7 +127,7 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
     return [s.out for s in specs]
 
 
-def _side_by_side(todo: list[RunSpec], jobs: int, bar: _Progress | None) -> list[Any]:
+def _side_by_side(todo: list[RunSpec], jobs: int, bar: CampaignProgress | None) -> list[Any]:
     """Play ``todo`` in a :class:`bt_gp.backends.WorkerPool` of ``jobs`` campaign workers, passing their progress
     rows on (a worker blocks when nobody reads them); each run's outcome (None or its exception)."""
     events = multiprocessing.SimpleQueue()  # put() writes at once, so a run's rows arrive before its task ends
@@ -241,7 +141,7 @@ def _side_by_side(todo: list[RunSpec], jobs: int, bar: _Progress | None) -> list
         _drain(events, todo, bar)
 
 
-def _drain(events: Any, todo: list[RunSpec], bar: _Progress | None) -> None:
+def _drain(events: Any, todo: list[RunSpec], bar: CampaignProgress | None) -> None:
     while not events.empty():
         i, row, total = events.get()
         if bar:

@@ -20,8 +20,9 @@ below what the short run reaches (``initial + margin <= late``, ``--margin`` 2 F
 chosen is the closest to the paper's GP-only numbers, by ``|early - 19| + |late - 22|``. With several seeds every
 number is the mean over seeds. Writes ``candidates/NAME.json`` (every candidate scenario), ``runs/`` (the short
 runs, resumable), ``search.json`` (every candidate and its numbers) and ``search.md`` (the table and the
-command) to ``--out``. Shipping the chosen candidate as a named scenario is copying its JSON to
-``microrts_env/data/scenarios/`` and naming it in ``microrts_env.engine.scenario.NAMED_SCENARIOS``.
+command) to ``--out``, holding its lock (``bt_gp.dirlock``) meanwhile. Shipping the chosen candidate as a named
+scenario is copying its JSON to ``microrts_env/data/scenarios/`` and naming it in
+``microrts_env.engine.scenario.NAMED_SCENARIOS``.
 """
 
 from __future__ import annotations
@@ -29,21 +30,23 @@ from __future__ import annotations
 import argparse
 import itertools
 import json
-import sys
 import time
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-from bt_gp.config import Config, ConfigError
+from bt_gp.config import Config
+from bt_gp.dirlock import DirLock
 from bt_gp.evolution import run
+from bt_gp.rundir import write_all_atomic, write_atomic
 from microrts_env import Scenario
 from microrts_env.engine.scenario import UnitSpec
 
+from . import cli
 from .campaigns import CONFIGS
+from .cli import count_arg, episodes_arg, positive_arg, seeds_arg
 from .heldout import parallel_map, score_tree
-from .runs import count_arg, episodes_arg, parse_seeds
 
 RUSH = "Selector2(ACE, ACB)"
 PAPER_EARLY, PAPER_LATE = 19.0, 22.0  # the paper's GP-only best fitness at generation 2 and at its peak (1444)
@@ -136,17 +139,20 @@ def _markdown(entries: list[dict[str, Any]], chosen: str | None, command: str, w
     return "\n".join(lines) + "\n"
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments scenario-search", description=__doc__.split("\n\n")[0])
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("scenario-search", __doc__)
     ap.add_argument("--out", default="runs/scenario_search", help="output directory")
-    ap.add_argument("--generations", type=int, default=50, help="generations of each short GP-only run (default 50)")
-    ap.add_argument("--population", type=int, default=100, help="population of the short runs (default 100)")
-    ap.add_argument("--seeds", default="1", help="seeds of the short runs: A..B, a comma list or one integer")
+    ap.add_argument("--generations", type=positive_arg, default=50,
+                    help="generations of each short GP-only run (default 50)")
+    ap.add_argument("--population", type=positive_arg, default=100, help="population of the short runs (default 100)")
+    ap.add_argument("--seeds", type=seeds_arg, default="1",
+                    help="seeds of the short runs: A..B, a comma list or one integer")
     ap.add_argument("--episodes", type=episodes_arg, default=20,
                     help="held-out episodes per measured tree (default 20)")
     ap.add_argument("--margin", type=float, default=2.0, help="F_base the short run must beat the initial best by")
     ap.add_argument("--only", default="", help="comma-separated candidate names (default: the whole family)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="config override of the runs")
+    cli.add_set(ap, "config override of the runs")
     ap.add_argument("--jobs", type=count_arg, default=0, help="processes (default: one per core)")
     args = ap.parse_args(argv)
     if args.generations < 2:
@@ -157,33 +163,39 @@ def main(argv: list[str] | None = None) -> int:
     if unknown:
         ap.error(f"unknown candidate(s) {', '.join(unknown)}; names look like {next(iter(family))}")
     overrides = [f"generations={args.generations}", f"population={args.population}", *args.set]
-    try:
-        seeds = parse_seeds(args.seeds)
-        Config.from_toml(CONFIGS / "paper_gp_only.toml", overrides)
-    except ConfigError as e:
-        ap.error(str(e))
+    cli.load_config(CONFIGS / "paper_gp_only.toml", overrides)
     out = Path(args.out)
+    command = "python -m experiments scenario-search " + " ".join(argv)
+    with DirLock(out, f"output folder {out}"):
+        chosen = _search(args, {n: family[n] for n in names}, overrides, out, command)
+    print(f"chosen: {chosen}; written: {out / 'search.md'}")
+    return cli.EXIT_OK
+
+
+def _search(args: argparse.Namespace, family: dict[str, Scenario], overrides: list[str], out: Path,
+            command: str) -> str | None:
+    """Measure the candidates of ``family`` (``args``: seeds, episodes, margin, jobs) and write the candidates,
+    ``search.json`` and ``search.md`` to ``out``; the chosen candidate's name (None if none was kept)."""
     (out / "candidates").mkdir(parents=True, exist_ok=True)
     paths = {}
-    for n in names:
+    for n, scenario in family.items():
         paths[n] = (out / "candidates" / f"{n}.json").resolve()
-        paths[n].write_text(json.dumps(family[n].to_dict(), indent=1))
+        write_atomic(paths[n], json.dumps(scenario.to_dict(), indent=1))
     t0 = time.perf_counter()
-    jobs = [(n, paths[n], s, overrides, args.episodes) for n in names for s in seeds]
+    jobs = [(n, paths[n], s, overrides, args.episodes) for n in family for s in args.seeds]
     results = parallel_map(measure, jobs, args.jobs)
     entries = []
-    for i, n in enumerate(names):
-        per_seed = results[i * len(seeds):(i + 1) * len(seeds)]
-        entry = {"name": n, "scenario": f"candidates/{n}.json", "max_f_base": max_f_base(family[n]),
-                 "seeds": seeds, "per_seed": per_seed,
-                 **{k: float(np.mean([r[k] for r in per_seed])) for k in ("rush", "initial", "early", "late")}}
+    k = len(args.seeds)
+    for i, (n, scenario) in enumerate(family.items()):
+        per_seed = results[i * k:(i + 1) * k]
+        entry = {"name": n, "scenario": f"candidates/{n}.json", "max_f_base": max_f_base(scenario),
+                 "seeds": args.seeds, "per_seed": per_seed,
+                 **{m: float(np.mean([r[m] for r in per_seed])) for m in ("rush", "initial", "early", "late")}}
         entries.append({**entry, **judge(entry, args.margin)})
     kept = [e for e in entries if e["kept"]]
     chosen = min(kept, key=lambda e: e["distance"])["name"] if kept else None
     wall = time.perf_counter() - t0
-    command = "python -m experiments scenario-search " + " ".join(argv if argv is not None else sys.argv[2:])
-    (out / "search.json").write_text(json.dumps({"command": command, "chosen": chosen, "wall_s": wall,
-                                                 "margin": args.margin, "candidates": entries}, indent=2))
-    (out / "search.md").write_text(_markdown(entries, chosen, command, wall))
-    print(f"chosen: {chosen}; written: {out / 'search.md'}")
-    return 0
+    write_all_atomic(out, {"search.json": json.dumps({"command": command, "chosen": chosen, "wall_s": wall,
+                                                      "margin": args.margin, "candidates": entries}, indent=2),
+                           "search.md": _markdown(entries, chosen, command, wall)})
+    return chosen

@@ -1,12 +1,13 @@
 """Statistics of evolution logs: the paper's Table 4 measures and the cross-seed comparisons it calls for.
 
-All functions are pure and work on plain sequences; ``generations`` are the rows of ``generations.jsonl``.
+All functions are pure and work on plain sequences and mappings; ``generations`` are the rows of
+``generations.jsonl``.
 """
 
 from __future__ import annotations
 
 import math
-from typing import Sequence
+from typing import Any, Mapping, Sequence
 
 import numpy as np
 from scipy import stats as sps
@@ -129,3 +130,45 @@ def table4(generations: list[dict]) -> dict[str, float]:
         "final_best_f_base": generations[-1]["best_f_base"], "peak_best_f_base": generations[peak_i]["best_f_base"],
         "generations": gens[-1],
     }
+
+
+def summary(values: Sequence[float]) -> dict[str, Any]:
+    """``{"mean", "ci95": [low, high], "values"}`` (:func:`mean_ci`)."""
+    m, lo, hi = mean_ci(values)
+    return {"mean": m, "ci95": [lo, hi], "values": list(values)}
+
+
+def comparison(treated: Sequence[float], baseline: Sequence[float]) -> dict[str, Any]:
+    """``treated`` against ``baseline``: Mann-Whitney ``U`` and ``p``, ``A12``, the ``difference`` of means and
+    the ``relative_change`` with their bootstrap 95% CIs (``*_ci95``), and ``n`` (both sizes)."""
+    u, p = mann_whitney(treated, baseline)
+    diff, dlo, dhi = bootstrap_difference(treated, baseline)
+    rel, lo, hi = bootstrap_relative_improvement(treated, baseline)
+    return {"U": u, "p": p, "A12": vargha_delaney_a12(treated, baseline), "difference": diff,
+            "difference_ci95": [dlo, dhi], "relative_change": rel, "relative_change_ci95": [lo, hi],
+            "n": [len(treated), len(baseline)]}
+
+
+def cross_seed(values: Mapping[str, Mapping[str, Sequence[float]]], seeds: Mapping[str, Sequence[int]],
+               baselines: Mapping[str, str | None]) -> dict[str, Any]:
+    """Statistics over seeds of groups of runs: ``values[group][measure]`` holds one value per seed (seeds
+    ``seeds[group]``). ``groups``: per group its ``seeds`` and per measure its :func:`summary`; ``comparisons``:
+    every group whose ``baselines[group]`` is not None, against that group, per measure (:func:`comparison`)."""
+    out: dict[str, Any] = {"groups": {}, "comparisons": {}}
+    for name, by_measure in values.items():
+        out["groups"][name] = {"seeds": list(seeds[name]), **{k: summary(v) for k, v in by_measure.items()}}
+    for name, by_measure in values.items():
+        base = baselines.get(name)
+        if base is not None:
+            out["comparisons"][name] = {"baseline": base, "measures": {
+                k: comparison(v, values[base][k]) for k, v in by_measure.items()}}
+    return out
+
+
+def direction(c: Mapping[str, Any]) -> str | None:
+    """``"raises"`` / ``"lowers"`` when the bootstrap CI of a :func:`comparison`'s difference excludes 0 with at
+    least two seeds on each side (one seed says nothing about seed-to-seed variation), else None."""
+    lo, hi = c["difference_ci95"]
+    if min(c["n"]) < 2:
+        return None
+    return "raises" if lo > 0 else "lowers" if hi < 0 else None

@@ -14,8 +14,10 @@ import pytest
 from conftest import confirm_heldout, page_payload
 from scipy import stats as sps
 
-from experiments.report import _groups, find_baseline, find_runs, write_report
-from experiments.runs import RunSpec, finished, parse_seeds, run_all
+from experiments.cli import parse_seeds
+from experiments.groups import find_baseline, group_runs, load_runs
+from experiments.report import write_report
+from experiments.runs import RunSpec, finished, run_all
 from experiments.stats import (bootstrap_difference, bootstrap_relative_improvement, mann_whitney, mean_ci, pearson,
                                rolling_std, slope, table4, vargha_delaney_a12)
 
@@ -127,7 +129,7 @@ def test_report_groups_seeds_and_compares_with_gp_only(tmp_path):
     for name in ("fig2_best.png", "fig3_mean.png", "fig4_rl.png", "fig5_heldout_f_base.png"):
         assert (tmp_path / name).read_bytes()[:8] == PNG_MAGIC
     assert (tmp_path / "table4.md").read_text().count("| GP-only |") == 3
-    assert len(find_runs([tmp_path])) == 6
+    assert len(load_runs([tmp_path])) == 6
 
 
 def test_each_group_is_compared_with_the_gp_only_arm_of_its_own_protocol(tmp_path):
@@ -137,7 +139,7 @@ def test_each_group_is_compared_with_the_gp_only_arm_of_its_own_protocol(tmp_pat
     _fake_run(tmp_path / "rl_k3", 0.3, True, 1, [12.0] * 3, episodes=3)
     _fake_run(tmp_path / "rl_walls", 0.3, True, 1, [12.0] * 3, env={"scenario": "walls"})
     _fake_run(tmp_path / "rl_hold", 0.3, True, 1, [12.0] * 3, env={"opponent": "hold"})
-    groups = _groups(find_runs([tmp_path]))
+    groups = group_runs(load_runs([tmp_path]))
     by_run = {rs[0].path.name: name for name, rs in groups.items()}
     assert find_baseline(by_run["rl_k3"], groups) == by_run["only_k3"]
     assert find_baseline(by_run["rl_walls"], groups) == by_run["only_walls"]

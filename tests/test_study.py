@@ -14,7 +14,7 @@ from bt_gp import Config, ConfigError, evaluate_tree
 from bt_gp.fitness import heldout_seed
 from experiments.campaigns import ARMS, CONFIGS, factorial_specs
 from experiments.heldout import final_table
-from experiments.report import _factor
+from experiments.sections import factor
 from experiments.transfer import SETTINGS, transfer_configs
 from microrts_env import Scenario
 
@@ -45,10 +45,10 @@ def test_transfer_skips_the_runs_own_setting():
 def test_factor_words():
     base = Config.from_toml(CONFIGS / "paper_gp_only.toml")
     rl = Config.from_toml(CONFIGS / "paper.toml")
-    assert _factor(rl, base) == "the gate on + lambda 0.3"
-    assert _factor(rl.replace(lam=0.0), base) == "the gate on"
+    assert factor(rl, base) == "the gate on + lambda 0.3"
+    assert factor(rl.replace(lam=0.0), base) == "the gate on"
     lamarck = Config.from_toml(CONFIGS / "paper.toml", ["rl.inherit_q=true"])
-    assert _factor(lamarck, rl) == "Lamarckian inheritance"
+    assert factor(lamarck, rl) == "Lamarckian inheritance"
 
 
 def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path):

@@ -254,7 +254,8 @@ class Scenario:
         if isinstance(source, (str, os.PathLike)):
             path = Path(source)
             if not path.is_file():
-                raise ScenarioError(f"scenario file not found: {path}")
+                raise ScenarioError(f"scenario file not found: {path} (shipped scenarios: "
+                                    f"{', '.join(['default', *NAMED_SCENARIOS])})")
             suffix = path.suffix.lower()
             if suffix == ".xml":
                 return cls.from_xml(path)

@@ -190,9 +190,17 @@ def _write_page(path: str, lines: Iterable[dict[str, Any]], title: str, ap: argp
     Path(path).write_text(text, encoding="utf-8")
 
 
+class _Parser(argparse.ArgumentParser):
+    """Errors in one line (``PROG: error: MESSAGE``) with exit status 2."""
+
+    def error(self, message: str) -> Any:
+        self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
+
+
 def main(argv: list[str] | None = None) -> int:
-    """Entry point of ``python -m microrts_env.trace``."""
-    ap = argparse.ArgumentParser(prog="python -m microrts_env.trace", description=__doc__.split("\n\n")[0])
+    """Entry point of ``python -m microrts_env.trace``: a bad scenario, trace, option or output path is one line on
+    stderr and exit status 2."""
+    ap = _Parser(prog="python -m microrts_env.trace", description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario", help="scenario .json, MicroRTS .xml map, reference trace .jsonl, or 'default'")
     ap.add_argument("--p0", choices=L.SCRIPTED_POLICIES, help="player 0 policy (default rush)")
     ap.add_argument("--p1", choices=L.SCRIPTED_POLICIES, help="player 1 policy (default rush)")
@@ -205,6 +213,13 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--as-is", action="store_true", help="with a .jsonl SCENARIO and --html: show that file's own "
                     "lines, not a re-play of its header")
     args = ap.parse_args(argv)
+    try:
+        return _run(ap, args)
+    except (ScenarioError, OSError) as e:
+        ap.error(f"{e.filename}: {e.strerror}" if isinstance(e, OSError) and e.strerror else str(e))
+
+
+def _run(ap: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     if args.as_is:
         if not (args.html and args.scenario.endswith(".jsonl")):
             ap.error("--as-is needs a .jsonl trace as SCENARIO and --html")
