@@ -40,19 +40,13 @@ class RunDirError(ConfigError):
 def write_atomic(path: Path, data: str | bytes) -> None:
     """Write ``data`` (text as UTF-8) to ``path`` via a temporary file in the same folder, fsync and rename:
     readers see the old or the new file, never part of one."""
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "wb") as f:
-        f.write(data.encode() if isinstance(data, str) else data)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+    write_all_atomic(path.parent, {path.name: data})
 
 
-def write_all_atomic(folder: Path, files: Mapping[str, str | bytes]) -> list[Path]:
+def write_all_atomic(folder: Path, files: Mapping[str, str | bytes]) -> None:
     """Write every ``name: data`` of ``files`` into ``folder``: all are staged as fsynced temporary files first and
     only then renamed over their targets, so a failure (or a kill) while staging leaves every previous file as it
-    was (a failed staging removes its temporary files), and the renames that follow take milliseconds. Returns the
-    paths written, in order."""
+    was (a failed staging removes its temporary files), and the renames that follow take milliseconds."""
     staged: list[tuple[Path, Path]] = []
     try:
         for name, data in files.items():
@@ -69,12 +63,6 @@ def write_all_atomic(folder: Path, files: Mapping[str, str | bytes]) -> list[Pat
         raise
     for tmp, target in staged:
         os.replace(tmp, target)
-    return [target for _, target in staged]
-
-
-def is_run_dir(folder: Path) -> bool:
-    """Whether ``folder`` holds a run (``config.toml`` and ``generations.jsonl``)."""
-    return (folder / CONFIG).is_file() and (folder / ROWS).is_file()
 
 
 def find(paths: Iterable[str | Path]) -> list[Path]:

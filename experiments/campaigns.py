@@ -28,7 +28,7 @@ from bt_gp.config import ConfigError
 from bt_gp.dirlock import DirLock
 
 from . import cli
-from .cli import count_arg, episodes_arg, floats_arg, load_config, positive_arg, seeds_arg
+from .cli import episodes_arg, floats_arg, load_config, positive_arg, seeds_arg
 from .report import write_report
 from .runs import RunsFailed, RunSpec, run_all
 
@@ -44,8 +44,7 @@ def _common(ap: argparse.ArgumentParser) -> None:
     cli.add_backend(ap)
     ap.add_argument("--out", help="campaign directory")
     cli.add_no_progress(ap)
-    ap.add_argument("--jobs", type=count_arg, default=0,
-                    help="runs played at once (default: one per core with the process backend; 1: one by one)")
+    cli.add_jobs(ap, "runs played at once (default: one per core with the process backend; 1: one by one)")
     ap.add_argument("--test-episodes", type=episodes_arg, default=100, metavar="M",
                     help="fresh episodes each final best is re-played on in the report, and per transfer setting "
                          "(default 100)")

@@ -173,6 +173,10 @@ def add_backend(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--backend", choices=BACKENDS, help="evaluation backend")
 
 
+def add_jobs(ap: argparse.ArgumentParser, help: str = "processes (default: one per core)") -> None:
+    ap.add_argument("--jobs", type=count_arg, default=0, help=help)
+
+
 def add_no_progress(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--no-progress", action="store_true", help="no progress display")
 

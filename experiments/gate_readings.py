@@ -34,7 +34,7 @@ from bt_gp.gate import CREDITS, FALLBACKS
 from bt_gp.rundir import write_all_atomic
 
 from . import cli
-from .cli import count_arg, episodes_arg, positive_arg
+from .cli import episodes_arg, positive_arg
 from .heldout import parallel_map, score_tree
 
 GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
@@ -116,6 +116,7 @@ def _markdown(fixed: list[dict], runs: list[dict], off: dict, args: argparse.Nam
 @cli.command
 def main(argv: list[str]) -> int:
     ap = cli.parser("gate-readings", __doc__)
+    cli.add_jobs(ap)
     ap.add_argument("--out", default="runs/gate_readings", help="output directory")
     ap.add_argument("--seeds", default="1..3", help="seeds of the short runs (A..B or a comma list)")
     ap.add_argument("--generations", type=positive_arg, default=200, help="generations of each short run")
@@ -123,7 +124,6 @@ def main(argv: list[str]) -> int:
                     help="held-out episodes per fixed tree and final best")
     ap.add_argument("--trees", type=positive_arg, default=100, help="random initial trees")
     ap.add_argument("--tree-episodes", type=episodes_arg, default=10, help="held-out episodes per random tree")
-    ap.add_argument("--jobs", type=count_arg, default=0, help="processes (default: one per core)")
     args = ap.parse_args(argv)
     seeds = cli.parse_seeds(args.seeds)  # the command line keeps its text (readings.json records it)
     out = Path(args.out)

@@ -45,7 +45,7 @@ from microrts_env.engine.scenario import UnitSpec
 
 from . import cli
 from .campaigns import CONFIGS
-from .cli import count_arg, episodes_arg, positive_arg, seeds_arg
+from .cli import episodes_arg, positive_arg, seeds_arg
 from .heldout import parallel_map, score_tree
 
 RUSH = "Selector2(ACE, ACB)"
@@ -139,39 +139,6 @@ def _markdown(entries: list[dict[str, Any]], chosen: str | None, command: str, w
     return "\n".join(lines) + "\n"
 
 
-@cli.command
-def main(argv: list[str]) -> int:
-    ap = cli.parser("scenario-search", __doc__)
-    ap.add_argument("--out", default="runs/scenario_search", help="output directory")
-    ap.add_argument("--generations", type=positive_arg, default=50,
-                    help="generations of each short GP-only run (default 50)")
-    ap.add_argument("--population", type=positive_arg, default=100, help="population of the short runs (default 100)")
-    ap.add_argument("--seeds", type=seeds_arg, default="1",
-                    help="seeds of the short runs: A..B, a comma list or one integer")
-    ap.add_argument("--episodes", type=episodes_arg, default=20,
-                    help="held-out episodes per measured tree (default 20)")
-    ap.add_argument("--margin", type=float, default=2.0, help="F_base the short run must beat the initial best by")
-    ap.add_argument("--only", default="", help="comma-separated candidate names (default: the whole family)")
-    cli.add_set(ap, "config override of the runs")
-    ap.add_argument("--jobs", type=count_arg, default=0, help="processes (default: one per core)")
-    args = ap.parse_args(argv)
-    if args.generations < 2:
-        ap.error(f"--generations must be >= 2 (the early measurement is generation 2), got {args.generations}")
-    family = candidates()
-    names = [n.strip() for n in args.only.split(",") if n.strip()] or list(family)
-    unknown = [n for n in names if n not in family]
-    if unknown:
-        ap.error(f"unknown candidate(s) {', '.join(unknown)}; names look like {next(iter(family))}")
-    overrides = [f"generations={args.generations}", f"population={args.population}", *args.set]
-    cli.load_config(CONFIGS / "paper_gp_only.toml", overrides)
-    out = Path(args.out)
-    command = "python -m experiments scenario-search " + " ".join(argv)
-    with DirLock(out, f"output folder {out}"):
-        chosen = _search(args, {n: family[n] for n in names}, overrides, out, command)
-    print(f"chosen: {chosen}; written: {out / 'search.md'}")
-    return cli.EXIT_OK
-
-
 def _search(args: argparse.Namespace, family: dict[str, Scenario], overrides: list[str], out: Path,
             command: str) -> str | None:
     """Measure the candidates of ``family`` (``args``: seeds, episodes, margin, jobs) and write the candidates,
@@ -199,3 +166,37 @@ def _search(args: argparse.Namespace, family: dict[str, Scenario], overrides: li
                                                       "margin": args.margin, "candidates": entries}, indent=2),
                            "search.md": _markdown(entries, chosen, command, wall)})
     return chosen
+
+
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("scenario-search", __doc__)
+    cli.add_jobs(ap)
+    ap.add_argument("--out", default="runs/scenario_search", help="output directory")
+    ap.add_argument("--generations", type=positive_arg, default=50,
+                    help="generations of each short GP-only run (default 50)")
+    ap.add_argument("--population", type=positive_arg, default=100, help="population of the short runs (default 100)")
+    ap.add_argument("--seeds", type=seeds_arg, default="1",
+                    help="seeds of the short runs: A..B, a comma list or one integer")
+    ap.add_argument("--episodes", type=episodes_arg, default=20,
+                    help="held-out episodes per measured tree (default 20)")
+    ap.add_argument("--margin", type=float, default=2.0, help="F_base the short run must beat the initial best by")
+    ap.add_argument("--only", default="", help="comma-separated candidate names (default: the whole family)")
+    cli.add_set(ap, "config override of the runs")
+    args = ap.parse_args(argv)
+    if args.generations < 2:
+        ap.error(f"--generations must be >= 2 (the early measurement is generation 2), got {args.generations}")
+    family = candidates()
+    names = [n.strip() for n in args.only.split(",") if n.strip()] or list(family)
+    unknown = [n for n in names if n not in family]
+    if unknown:
+        ap.error(f"unknown candidate(s) {', '.join(unknown)}; names look like {next(iter(family))}")
+    overrides = [f"generations={args.generations}", f"population={args.population}", *args.set]
+    cli.load_config(CONFIGS / "paper_gp_only.toml", overrides)
+    out = Path(args.out)
+    command = "python -m experiments scenario-search " + " ".join(argv)
+    with DirLock(out, f"output folder {out}"):
+        chosen = _search(args, {n: family[n] for n in names}, overrides, out, command)
+    print(f"chosen: {chosen}; written: {out / 'search.md'}")
+    return cli.EXIT_OK
+

@@ -130,8 +130,8 @@ def test_gp_only_page_has_ticks_but_no_gate_judgements(tmp_path):
 
 def test_replay_cli_rejects_bad_input(tmp_path, bt_run):
     run_dir = bt_run[0]
-    cases = [([str(tmp_path)], "has no best.json"), ([str(run_dir), "--seed", "-3", "--html", "x.html"],
-                                                       "--seed must be >= 0")]
+    cases = [([str(tmp_path)], "has no config.toml: not a run directory"),
+             ([str(run_dir), "--seed", "-3", "--html", "x.html"], "argument --seed: must be a non-negative integer")]
     (tmp_path / "r2").mkdir()
     (tmp_path / "r2" / "best.json").write_text('{"tree": "Selector2(ACE"}')
     (tmp_path / "r2" / "config.toml").write_text((run_dir / "config.toml").read_text())
