@@ -155,13 +155,11 @@ class DirLock:
         path = self.folder / LOCK_FILE
         while True:
             fd = os.open(path, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o644)
-            try:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
-            except BlockingIOError:
+            if not _take(fd):
                 holder = _wait_for_record(fd)
                 os.close(fd)
                 raise DirLockedError(f"{self.what} is being written by {holder}; wait for it to end, or write "
-                                     "elsewhere") from None
+                                     "elsewhere")
             if _same_file(fd, path):
                 break
             os.close(fd)  # its holder deleted it on release after we opened it: open the current one
@@ -184,6 +182,19 @@ class DirLock:
         if _same_file(held.fd, path):
             os.unlink(path)  # while still locked: a waiter that opened it sees it gone and opens the next one
         os.close(held.fd)
+
+
+def _take(fd: int, attempts: int = 5) -> bool:
+    """Take the exclusive lock of ``fd`` if no other process holds it: a few tries, since :func:`holder_of` holds a
+    shared lock for a moment when it looks."""
+    for i in range(attempts):
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            return True
+        except BlockingIOError:
+            if i + 1 < attempts:
+                time.sleep(0.05)
+    return False
 
 
 def _same_file(fd: int, path: Path) -> bool:

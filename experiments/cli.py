@@ -46,19 +46,19 @@ def fail(message: str) -> int:
     return EXIT_USAGE
 
 
-class _WarningLine(logging.Formatter):
-    def format(self, record: logging.LogRecord) -> str:
-        return f"{record.levelname.lower()}: {record.getMessage()}"
+class _StderrLine(logging.Handler):
+    """A log record as one line ``LEVEL: message`` on the current ``sys.stderr``."""
+
+    def emit(self, record: logging.LogRecord) -> None:
+        print(f"{record.levelname.lower()}: {record.getMessage()}", file=sys.stderr)
 
 
 def _show_warnings() -> None:
     """Warnings of the library (logger ``bt_gp``) and of the commands as ``warning: ...`` lines on stderr."""
     for name in ("bt_gp", "experiments"):
         logger = logging.getLogger(name)
-        if not logger.handlers:
-            handler = logging.StreamHandler(sys.stderr)
-            handler.setFormatter(_WarningLine())
-            logger.addHandler(handler)
+        if not any(isinstance(h, _StderrLine) for h in logger.handlers):
+            logger.addHandler(_StderrLine())
 
 
 def command(main: Callable[[list[str]], int]) -> Callable[[list[str] | None], int]:
