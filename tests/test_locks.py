@@ -226,14 +226,15 @@ def test_a_report_failing_while_it_writes_leaves_the_previous_report_intact(tmp_
 
 
 def test_a_report_killed_halfway_leaves_the_previous_report_intact(tmp_path):
-    _fake_campaign(tmp_path)
-    cmd = [sys.executable, "-m", "experiments", "report", str(tmp_path), "--curve-points", "20",
-           "--behaviour-episodes", "2", "--transfer-episodes", "2"]
-    r = subprocess.run(cmd + ["--test-episodes", "2"], capture_output=True, text=True, timeout=600)
+    _fake_campaign(tmp_path, seeds=(1, 2))
+    cmd = [sys.executable, "-m", "experiments", "report", str(tmp_path), "--behaviour-episodes", "1",
+           "--transfer-episodes", "2"]
+    r = subprocess.run(cmd + ["--test-episodes", "2", "--curve-points", "1"], capture_output=True, text=True,
+                       timeout=600)
     assert r.returncode == 0, r.stderr
     before = _snapshot(tmp_path)
-    p = subprocess.Popen(cmd + ["--test-episodes", "400"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
-                         start_new_session=True)
+    p = subprocess.Popen(cmd + ["--test-episodes", "400", "--curve-points", "20"], stdout=subprocess.DEVNULL,
+                         stderr=subprocess.DEVNULL, start_new_session=True)
     deadline = time.time() + 300
     while not (tmp_path / LOCK_FILE).exists():  # it has loaded the runs and started computing
         assert p.poll() is None and time.time() < deadline
@@ -243,7 +244,8 @@ def test_a_report_killed_halfway_leaves_the_previous_report_intact(tmp_path):
     p.wait()
     after = _snapshot(tmp_path)
     assert after.pop(LOCK_FILE) and after == before
-    r = subprocess.run(cmd + ["--test-episodes", "3"], capture_output=True, text=True, timeout=600)
+    r = subprocess.run(cmd + ["--test-episodes", "3", "--curve-points", "1"], capture_output=True, text=True,
+                       timeout=600)
     assert r.returncode == 0 and f"pid {p.pid}" in r.stderr and "is gone" in r.stderr, r.stderr
     assert _snapshot(tmp_path)["heldout.json"] != before["heldout.json"]
     assert json.loads((tmp_path / "heldout.json").read_text())[0]["episodes"] == 3
