@@ -135,8 +135,9 @@ def read_best(folder: Path) -> dict[str, Any]:
     return best
 
 
-def write_best(folder: Path, best: Mapping[str, Any]) -> None:
-    write_atomic(folder / BEST, json.dumps(best, indent=2))
+def best_json(best: Mapping[str, Any]) -> str:
+    """The text of ``best.json`` holding ``best``."""
+    return json.dumps(best, indent=2)
 
 
 def has_checkpoint(folder: Path) -> bool:
@@ -155,5 +156,6 @@ def read_checkpoint(folder: Path) -> dict[str, Any]:
     return data
 
 
-def write_checkpoint(folder: Path, data: Mapping[str, Any]) -> None:
-    write_atomic(folder / CHECKPOINT, json.dumps(data))
+def checkpoint_json(data: Mapping[str, Any]) -> str:
+    """The text of ``checkpoint.json`` holding ``data``."""
+    return json.dumps(data)

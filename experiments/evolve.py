@@ -1,7 +1,9 @@
 """``python -m experiments evolve``: one evolution run of the paper's loop.
 
-    python -m experiments evolve --config experiments/configs/paper.toml [--set key=value ...] [--seed S]
-                                 [--backend serial|process|ray] [--out DIR] [--resume DIR]
+```bash
+python -m experiments evolve --config experiments/configs/paper.toml [--set key=value ...] [--seed S]
+                             [--backend serial|process|ray] [--out DIR] [--resume DIR]
+```
 
 The run holds its run directory's lock while it writes there: a second command writing the same directory exits
 with status 2 naming the first (``bt_gp.dirlock``); after a crash, ``--resume DIR`` takes the stale lock over.

@@ -17,7 +17,7 @@ from typing import Any, Callable, Iterable
 from bt_gp import rundir
 from bt_gp.config import Config
 from bt_gp.dirlock import holder_of
-from bt_gp.shim import GateConfig
+from bt_gp.gate import GateConfig
 
 from . import stats
 from .behaviour import METRICS
