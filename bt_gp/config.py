@@ -79,8 +79,9 @@ class EnvConfig:
                                partial_obs=self.partial_obs, reward_weights=self.reward_weights, rng=self.rng)
         except SpecError as e:
             raise ConfigError(f"env.{e.field}: {e}") from None
-        except ScenarioError as e:
-            raise ConfigError(f"env.scenario: {e}") from None
+        except ScenarioError as e:  # named by its path when the message does not
+            where = "env.scenario" if self.scenario in str(e) else f"env.scenario = {self.scenario!r}"
+            raise ConfigError(f"{where}: {e}") from None
 
 
 @dataclass(frozen=True)

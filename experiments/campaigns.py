@@ -24,11 +24,11 @@ import argparse
 import sys
 from pathlib import Path
 
-from bt_gp.config import ConfigError
+from bt_gp.config import Config, ConfigError
 from bt_gp.dirlock import DirLock
 
 from . import cli
-from .cli import episodes_arg, floats_arg, load_config, positive_arg, seeds_arg
+from .cli import episodes_arg, floats_arg, positive_arg, seeds_arg
 from .report import write_report
 from .runs import RunsFailed, RunSpec, run_all
 
@@ -87,7 +87,7 @@ def reproduce(argv: list[str]) -> int:
     else:
         gp_rl = (CONFIGS / "paper.toml", [])
         gp_only = (CONFIGS / "paper_gp_only.toml", [])
-    specs = [RunSpec(f"{name} seed {seed}", load_config(path, sets + [f"seed={seed}"] + _overrides(args)),
+    specs = [RunSpec(f"{name} seed {seed}", Config.from_toml(path, sets + [f"seed={seed}"] + _overrides(args)),
                      out / f"{name}_s{seed}")
              for seed in range(1, args.seeds + 1) for name, (path, sets) in (("gp_only", gp_only), ("gp_rl", gp_rl))]
     return _finish(specs, out, args)
@@ -104,8 +104,8 @@ def replicate(argv: list[str]) -> int:
     args = ap.parse_args(argv)
     stem = Path(args.config).stem
     out = Path(args.out or f"runs/replicate_{stem}")
-    specs = [RunSpec(f"{stem} seed {s}", load_config(args.config, _overrides(args, f"seed={s}")), out / f"{stem}_s{s}")
-             for s in args.seeds]
+    specs = [RunSpec(f"{stem} seed {s}", Config.from_toml(args.config, _overrides(args, f"seed={s}")),
+                     out / f"{stem}_s{s}") for s in args.seeds]
     return _finish(specs, out, args)
 
 
@@ -121,7 +121,7 @@ def sweep(argv: list[str]) -> int:
     args = ap.parse_args(argv)
     out = Path(args.out or f"runs/sweep_{Path(args.config).stem}")
     specs = [RunSpec(f"lambda {lam:g} seed {s}",
-                     load_config(args.config, _overrides(args, f"lam={lam}", "rl.enabled=true", f"seed={s}")),
+                     Config.from_toml(args.config, _overrides(args, f"lam={lam}", "rl.enabled=true", f"seed={s}")),
                      out / f"lam{lam:g}_s{s}")
              for lam in args.lambdas for s in args.seeds]
     return _finish(specs, out, args)
@@ -137,8 +137,8 @@ def factorial_specs(seeds: list[int], arms: list[str], sweep: bool, overrides: l
         raise ConfigError(f"unknown arm(s) {', '.join(unknown)}; arms: {', '.join(ARMS)}")
     variants = [(arm, ARMS[arm]) for arm in arms]
     variants += [(f"lam{lam:g}", [f"lam={lam}", "rl.enabled=true"]) for lam in (SWEEP_LAMBDAS if sweep else ())]
-    return [RunSpec(f"{name} seed {s}", load_config(base, sets + overrides + [f"seed={s}"]), out / f"{name}_s{s}")
-            for name, sets in variants for s in seeds]
+    return [RunSpec(f"{name} seed {s}", Config.from_toml(base, sets + overrides + [f"seed={s}"]),
+                    out / f"{name}_s{s}") for name, sets in variants for s in seeds]
 
 
 @cli.command

@@ -1,5 +1,5 @@
 """What every ``python -m experiments`` command shares: exit codes, a parser whose errors take one line, argparse
-types, the ``--config`` / ``--set`` / ``--seed`` / ``--backend`` glue that builds a checked :class:`bt_gp.Config`,
+types, the ``--set`` / ``--seed`` / ``--backend`` glue that gives :meth:`bt_gp.Config.from_toml` its overrides,
 the one-line report of a user error, and the progress displays.
 
 A command's ``main(argv)`` is wrapped in :func:`command`: a user error (a bad config key or value, malformed TOML,
@@ -16,10 +16,9 @@ import functools
 import logging
 import sys
 import time
-from pathlib import Path
 from typing import Any, Callable, Sequence
 
-from bt_gp.config import Config, ConfigError
+from bt_gp.config import ConfigError
 from bt_gp.dirlock import DirLockedError
 from bt_gp.nodes import BTSyntaxError
 from microrts_env.engine.scenario import ScenarioError
@@ -185,22 +184,6 @@ def overrides(sets: Sequence[str], *extra: str, seed: int | None = None, backend
     """``--set`` items, then ``extra`` ones, then ``seed=S`` and ``backend="B"`` when given (a later item wins)."""
     return [*sets, *extra, *([f"seed={seed}"] if seed is not None else []),
             *([f'backend="{backend}"'] if backend else [])]
-
-
-def checked(config: Config) -> Config:
-    """``config`` once its scenario loads (a name or file that is not one, a map with bad units: a
-    :class:`ConfigError` naming ``env.scenario``)."""
-    try:
-        config.env.load_scenario()
-    except ScenarioError as e:
-        where = "env.scenario" if config.env.scenario in str(e) else f"env.scenario = {config.env.scenario!r}"
-        raise ConfigError(f"{where}: {e}") from None
-    return config
-
-
-def load_config(path: str | Path, items: Sequence[str] = ()) -> Config:
-    """The checked (:func:`checked`) config of TOML file ``path`` with ``key=value`` ``items`` applied."""
-    return checked(Config.from_toml(path, list(items)))
 
 
 # ---- progress ----------------------------------------------------------------------------------------------------

@@ -16,6 +16,7 @@ from pathlib import Path
 
 from bt_gp import rundir
 from bt_gp.backends import WorkerCrashError
+from bt_gp.config import Config
 from bt_gp.evolution import run
 
 from . import cli
@@ -41,13 +42,13 @@ def main(argv: list[str]) -> int:
         if args.config or args.set or args.seed is not None or args.out:
             ap.error("--resume DIR takes no other run arguments (the run's config.toml is used)")
         out = Path(args.resume)
-        config = cli.checked(rundir.read_config(out))
+        config = rundir.read_config(out)
         if args.backend:  # where a run is evaluated does not change its results
             config = config.replace(backend=args.backend)
     else:
         if not args.config:
             ap.error("--config is required (or --resume DIR)")
-        config = cli.load_config(args.config, cli.overrides(args.set, seed=args.seed, backend=args.backend))
+        config = Config.from_toml(args.config, cli.overrides(args.set, seed=args.seed, backend=args.backend))
         out = Path(args.out or f"runs/{Path(args.config).stem}_s{config.seed}")
     try:
         result = run(config, out, resume=bool(args.resume), progress=None if args.no_progress else cli.progress_bar())

@@ -82,7 +82,7 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
     was scored; ``seed`` plays another. A folder that is not a run directory, or whose ``best.json`` holds no
     valid tree, raises :class:`bt_gp.rundir.RunDirError`."""
     run_dir = Path(run_dir)
-    config = cli.checked(rundir.read_config(run_dir))
+    config = rundir.read_config(run_dir)
     best = rundir.read_best(run_dir)
     try:
         parse(best["tree"])

@@ -192,7 +192,7 @@ def main(argv: list[str]) -> int:
     if unknown:
         ap.error(f"unknown candidate(s) {', '.join(unknown)}; names look like {next(iter(family))}")
     overrides = [f"generations={args.generations}", f"population={args.population}", *args.set]
-    cli.load_config(CONFIGS / "paper_gp_only.toml", overrides)
+    Config.from_toml(CONFIGS / "paper_gp_only.toml", overrides)  # bad overrides: an error before anything is written
     out = Path(args.out)
     command = "python -m experiments scenario-search " + " ".join(argv)
     with DirLock(out, f"output folder {out}"):

@@ -89,7 +89,7 @@ CASES = [
     (["evolve", "--config", QUICK, "--set", "population=lots"], "population must be int"),
     (["evolve", "--config", QUICK, "--set", "population=1"], "population must be >= 2"),
     (["evolve", "--config", QUICK, "--set", "rl.alpha=2"], "rl.alpha must be in [0, 1]"),
-    (["evolve", "--config", QUICK, "--set", "env.opponent=bogus"], "env.opponent must be one of"),
+    (["evolve", "--config", QUICK, "--set", "env.opponent=bogus"], "env.opponent: unknown opponent 'bogus'"),
     (["evolve", "--config", QUICK, "--set", "noequals"], "--set expects key=value"),
     (["evolve", "--config", QUICK, "--seed", "-3"], "must be a non-negative integer"),
     (["evolve", "--config", QUICK, "--backend", "gpu"], "invalid choice: 'gpu'"),
@@ -106,7 +106,8 @@ CASES = [
     (["replicate", "--config", QUICK, "--set", "lam=-1", "--out", "{out}"], "lam must be >= 0"),
     (["sweep", "--lambdas", "0,x", "--out", "{out}"], "bad number list"),
     (["factorial", "--arms", "gp_only,nope", "--out", "{out}"], "unknown arm(s) nope"),
-    (["factorial", "--set", "env.scenario=walls99", "--out", "{out}"], "env.scenario: scenario file not found: walls99 (shipped"),
+    (["factorial", "--set", "env.scenario=walls99", "--out", "{out}"],
+     "env.scenario: scenario file not found: walls99 (not a file, nor a shipped"),
     (["reproduce", "--quick", "--seeds", "0", "--out", "{out}"], "must be at least 1"),
     (["reproduce", "--quick", "--jobs", "-2", "--out", "{out}"], "must be a non-negative integer"),
     (["scenario-search", "--only", "nope", "--out", "{out}"], "unknown candidate(s) nope"),
@@ -198,7 +199,7 @@ def test_enough_bad_inputs_are_driven():
 
 @pytest.mark.parametrize("argv,fragment", [
     (["-m", "experiments", "evolve", "--config", QUICK, "--set", "env.scenario=nope", "--out", "{out}"],
-     "env.scenario: scenario file not found: nope (shipped scenarios: default, walls"),
+     "env.scenario: scenario file not found: nope (not a file, nor a shipped scenario: default, walls"),
     (["-m", "experiments", "report", "{empty}"], "no run directories"),
     (["-m", "microrts_env.trace", "{not_a_trace.jsonl}"], "trace header"),
 ], ids=["evolve", "report", "trace"])

@@ -125,7 +125,8 @@ def test_a_lock_left_by_a_machine_that_went_down_is_taken_over_with_a_warning(tm
         run(cfg, out)
     [message] = [r.getMessage() for r in caplog.records if r.name == "bt_gp.dirlock"]
     assert message.startswith(f"taking over the lock of run directory {out}: its holder, pid 4242 on host "
-                              "node-that-rebooted since ") and message.endswith("(python -m experiments evolve), is gone")
+                              "node-that-rebooted since ")
+    assert message.endswith("(python -m experiments evolve), is gone")
     assert len(rundir.read_rows(out)) == 2 and not (out / LOCK_FILE).exists()
 
 
