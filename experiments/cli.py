@@ -33,6 +33,8 @@ BACKENDS = ("serial", "process", "ray")
 
 def one_line(e: BaseException) -> str:
     """The message of a user error on one line (an OSError as ``path: reason``)."""
+    if isinstance(e, FileExistsError) and e.filename is not None:  # mkdir of a folder where a file is
+        return f"{e.filename} is a file, not a folder"
     if isinstance(e, OSError) and e.strerror:
         return f"{e.filename}: {e.strerror}" if e.filename is not None else e.strerror
     lines = [line.strip() for line in str(e).splitlines() if line.strip()]

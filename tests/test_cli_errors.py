@@ -123,6 +123,8 @@ CASES = [
     (["report", "{no_config}", "--out", "{out}"], "has no config.toml: not a run directory"),
     (["report", "{bad_config}", "--out", "{out}"], "population must be >= 2"),
     (["report", "{empty}", "--test-episodes", "1"], "must be at least 2"),
+    (["report", "{bad_tree}", "--out", "{a_file}"], "a_file: not a folder"),
+    (["report", "{bad_tree}", "--out", "{a_file}/sub"], "a_file/sub: Not a directory"),
     # replay
     (["replay", "{empty}"], "has no config.toml: not a run directory"),
     (["replay", "{run}"], "best.json is not valid JSON"),
@@ -146,7 +148,7 @@ TRACE_CASES = [
     (["default", "--max-cycles", "-1"], "--max-cycles must be >= 0"),
     (["default", "--as-is"], "--as-is needs a .jsonl trace"),
     (["{garbage.jsonl}", "--as-is", "--html", "{out}"], "not a readable JSONL trace"),
-    (["default", "--out", "{a_file}/x.jsonl"], "File exists"),
+    (["default", "--out", "{a_file}/x.jsonl"], "a_file is a file, not a folder"),
     (["default", "--p0", "wizard"], "invalid choice: 'wizard'"),
 ]
 

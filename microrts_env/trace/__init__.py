@@ -226,6 +226,8 @@ def main(argv: list[str] | None = None) -> int:
     args = ap.parse_args(argv)
     try:
         return _run(ap, args)
+    except FileExistsError as e:  # mkdir of an output folder where a file is
+        ap.error(f"{e.filename} is a file, not a folder")
     except (ScenarioError, OSError) as e:
         ap.error(f"{e.filename}: {e.strerror}" if isinstance(e, OSError) and e.strerror else str(e))
 
