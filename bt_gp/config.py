@@ -80,8 +80,9 @@ class EnvConfig:
                                partial_obs=self.partial_obs, reward_weights=self.reward_weights, rng=self.rng)
         except SpecError as e:
             raise ConfigError(f"env.{e.field}: {e}") from None
-        except ScenarioError as e:
-            raise ConfigError(f"env.scenario: {e}") from None
+        except ScenarioError as e:  # named by its path when the message does not
+            where = "env.scenario" if self.scenario in str(e) else f"env.scenario = {self.scenario!r}"
+            raise ConfigError(f"{where}: {e}") from None
 
 
 TOTAL_REWARDS = ("sum", "per_tick", "potential")  # the readings of what lambda multiplies (Config.total_reward)
@@ -261,6 +262,7 @@ def _check(ok: bool, message: str) -> None:
 def _validate(c: Config) -> None:
     _check(c.population >= 2, f"population must be >= 2, got {c.population}")
     _check(0 <= c.generations < 10**9, f"generations must be in [0, 10**9), got {c.generations}")
+    _check(c.seed >= 0, f"seed must be >= 0, got {c.seed}")
     _check(c.total_reward in TOTAL_REWARDS,
            f"total_reward must be one of {', '.join(map(repr, TOTAL_REWARDS))}, got {c.total_reward!r}")
     _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be >= 0, got {c.lam}")

@@ -29,10 +29,13 @@ import numpy as np
 
 import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig
+from bt_gp.dirlock import DirLock
 from bt_gp.fitness import heldout_evaluations
+from bt_gp.rundir import write_all_atomic
 
+from . import cli
+from .cli import episodes_arg, positive_arg
 from .heldout import parallel_map
-from .runs import count_arg, episodes_arg, positive_arg
 
 GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
 RUSH = "Selector2(ACE, ACB)"
@@ -113,16 +116,23 @@ def _markdown(results: dict[str, dict[str, dict]], args: argparse.Namespace, wal
     return "\n".join(lines)
 
 
-def main(argv: list[str] | None = None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m experiments gate-pilot", description=__doc__.split("\n\n")[0])
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("gate-pilot", __doc__)
+    cli.add_jobs(ap)
     ap.add_argument("--out", default="runs/gate_pilot", help="output directory")
     ap.add_argument("--episodes", type=episodes_arg, default=100, help="held-out episodes per rush")
     ap.add_argument("--trees", type=positive_arg, default=100, help="random initial trees")
     ap.add_argument("--tree-episodes", type=episodes_arg, default=5, help="held-out episodes per random tree")
-    ap.add_argument("--jobs", type=count_arg, default=0, help="processes (default: one per core)")
     args = ap.parse_args(argv)
     out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    with DirLock(out, f"output folder {out}"):
+        _measure(args, out)
+    print(f"written: {out / 'pilot.md'}")
+    return cli.EXIT_OK
+
+
+def _measure(args: argparse.Namespace, out: Path) -> None:
     random.seed(1)
     trees = [str(t) for t in bt_gp.toolbox().population(args.trees)]
     t0 = time.perf_counter()
@@ -133,7 +143,4 @@ def main(argv: list[str] | None = None) -> int:
     wall = time.perf_counter() - t0
     data = {"trees": trees, "variants": [{"name": n, "rl": s} for n, s in VARIANTS], "results": results,
             "wall_s": wall, "command": vars(args)}
-    (out / "pilot.json").write_text(json.dumps(data, indent=2))
-    (out / "pilot.md").write_text(_markdown(results, args, wall))
-    print(f"written: {out / 'pilot.md'}")
-    return 0
+    write_all_atomic(out, {"pilot.json": json.dumps(data, indent=2), "pilot.md": _markdown(results, args, wall)})
