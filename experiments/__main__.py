@@ -2,7 +2,7 @@
 
 Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comparison, then the report),
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``factorial`` (gate x lambda and the Lamarckian
-arm), ``scenario-search`` (a documented search for a scenario where GP has room to learn), ``report`` (Table 4,
+arm), ``sensitivity`` (the gate's alpha, gamma, epsilon and threshold factor one at a time), ``scenario-search`` (a documented search for a scenario where GP has room to learn), ``report`` (Table 4,
 figures, statistics from run logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
 ``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading), ``crosscheck`` (the
 engine against the real Java MicroRTS engine, trace line for line). ``--version`` prints the distribution's version.
@@ -19,7 +19,8 @@ COMMANDS = {"evolve": "experiments.evolve", "reproduce": "experiments.campaigns:
             "replicate": "experiments.campaigns:replicate", "sweep": "experiments.campaigns:sweep",
             "factorial": "experiments.campaigns:factorial", "scenario-search": "experiments.scenario_search",
             "report": "experiments.report", "replay": "experiments.replay", "bench": "experiments.bench",
-            "gate-readings": "experiments.gate_readings", "crosscheck": "experiments.crosscheck"}
+            "gate-readings": "experiments.gate_readings", "crosscheck": "experiments.crosscheck",
+            "sensitivity": "experiments.sensitivity:sensitivity"}
 
 
 def main(argv: list[str] | None = None) -> int:

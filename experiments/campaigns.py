@@ -40,7 +40,8 @@ ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.en
 SWEEP_LAMBDAS = (0.1, 0.2, 0.5)
 
 
-def _common(ap: argparse.ArgumentParser) -> None:
+def add_campaign_options(ap: argparse.ArgumentParser) -> None:
+    """The options every campaign command takes: backend, output folder, progress, jobs, held-out episodes."""
     cli.add_backend(ap)
     ap.add_argument("--out", help="campaign directory")
     cli.add_no_progress(ap)
@@ -52,11 +53,14 @@ def _common(ap: argparse.ArgumentParser) -> None:
                     help="held-out episodes the report's behaviour metrics are measured on (default 20)")
 
 
-def _overrides(args: argparse.Namespace, *extra: str) -> list[str]:
+def overrides(args: argparse.Namespace, *extra: str) -> list[str]:
+    """The config overrides of a campaign's runs: its ``--set`` items, then ``extra``, then ``--backend``."""
     return cli.overrides(getattr(args, "set", []), *extra, backend=args.backend)
 
 
-def _finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
+def finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
+    """Play the runs of ``specs`` not yet finished (resuming interrupted ones), then write the report of ``out``,
+    holding ``out``'s lock throughout; returns the command's exit status (``cli.EXIT_*``)."""
     with DirLock(out, f"campaign folder {out}"):
         try:
             run_all(specs, progress=not args.no_progress, jobs=args.jobs)
@@ -78,7 +82,7 @@ def reproduce(argv: list[str]) -> int:
     ap = cli.parser("reproduce", "GP-only vs GP+RL (lambda 0.3), then the report.")
     ap.add_argument("--quick", action="store_true", help="the few-second quick.toml protocol instead of the paper's")
     ap.add_argument("--seeds", type=positive_arg, default=1, help="number of seeds (1..K), default 1")
-    _common(ap)
+    add_campaign_options(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or ("runs/reproduce_quick" if args.quick else "runs/reproduce"))
     if args.quick:
@@ -87,10 +91,10 @@ def reproduce(argv: list[str]) -> int:
     else:
         gp_rl = (CONFIGS / "paper.toml", [])
         gp_only = (CONFIGS / "paper_gp_only.toml", [])
-    specs = [RunSpec(f"{name} seed {seed}", Config.from_toml(path, sets + [f"seed={seed}"] + _overrides(args)),
+    specs = [RunSpec(f"{name} seed {seed}", Config.from_toml(path, sets + [f"seed={seed}"] + overrides(args)),
                      out / f"{name}_s{seed}")
              for seed in range(1, args.seeds + 1) for name, (path, sets) in (("gp_only", gp_only), ("gp_rl", gp_rl))]
-    return _finish(specs, out, args)
+    return finish(specs, out, args)
 
 
 @cli.command
@@ -100,13 +104,13 @@ def replicate(argv: list[str]) -> int:
     ap.add_argument("--seeds", type=seeds_arg, default="1..10",
                     help="seeds: A..B, a comma list or one integer (default 1..10)")
     cli.add_set(ap)
-    _common(ap)
+    add_campaign_options(ap)
     args = ap.parse_args(argv)
     stem = Path(args.config).stem
     out = Path(args.out or f"runs/replicate_{stem}")
-    specs = [RunSpec(f"{stem} seed {s}", Config.from_toml(args.config, _overrides(args, f"seed={s}")),
+    specs = [RunSpec(f"{stem} seed {s}", Config.from_toml(args.config, overrides(args, f"seed={s}")),
                      out / f"{stem}_s{s}") for s in args.seeds]
-    return _finish(specs, out, args)
+    return finish(specs, out, args)
 
 
 @cli.command
@@ -117,14 +121,14 @@ def sweep(argv: list[str]) -> int:
     ap.add_argument("--seeds", type=seeds_arg, default="1..3",
                     help="seeds: A..B, a comma list or one integer (default 1..3)")
     cli.add_set(ap)
-    _common(ap)
+    add_campaign_options(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or f"runs/sweep_{Path(args.config).stem}")
     specs = [RunSpec(f"lambda {lam:g} seed {s}",
-                     Config.from_toml(args.config, _overrides(args, f"lam={lam}", "rl.enabled=true", f"seed={s}")),
+                     Config.from_toml(args.config, overrides(args, f"lam={lam}", "rl.enabled=true", f"seed={s}")),
                      out / f"lam{lam:g}_s{s}")
              for lam in args.lambdas for s in args.seeds]
-    return _finish(specs, out, args)
+    return finish(specs, out, args)
 
 
 def factorial_specs(seeds: list[int], arms: list[str], sweep: bool, overrides: list[str], out: Path,
@@ -150,9 +154,9 @@ def factorial(argv: list[str]) -> int:
     ap.add_argument("--sweep", action="store_true",
                     help=f"also the gate-on lambdas {', '.join(map(str, SWEEP_LAMBDAS))} (the lambda sweep)")
     cli.add_set(ap, "config override of every arm (e.g. env.scenario=NAME)")
-    _common(ap)
+    add_campaign_options(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or "runs/factorial")
     arms = [a.strip() for a in args.arms.split(",") if a.strip()]
-    specs = factorial_specs(args.seeds, arms, args.sweep, _overrides(args), out)
-    return _finish(specs, out, args)
+    specs = factorial_specs(args.seeds, arms, args.sweep, overrides(args), out)
+    return finish(specs, out, args)
