@@ -16,8 +16,9 @@ import multiprocessing
 import os
 import signal
 import traceback
+from collections.abc import Callable, Sequence
 from multiprocessing.connection import wait
-from typing import Any, Callable, Sequence
+from typing import Any
 
 from .config import Config, ConfigError
 from .fitness import evaluate_job

@@ -16,9 +16,10 @@ import dataclasses
 import functools
 import math
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import Any
 
 from microrts_env import EpisodeSpec, ScenarioError, SpecError
 
@@ -132,7 +133,7 @@ class Config:
 
     # ---- I/O ---------------------------------------------------------------------------------------------------
     @classmethod
-    def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Config":
+    def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> Config:
         """Read a TOML file, then apply ``key=value`` overrides (dotted keys for tables: ``rl.epsilon=0.05``)."""
         try:
             data = tomllib.loads(Path(path).read_text())
@@ -145,7 +146,7 @@ class Config:
         return cls.from_dict(data)
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> "Config":
+    def from_dict(cls, data: Mapping[str, Any]) -> Config:
         """Build from nested dicts; unknown keys and wrong types raise :class:`ConfigError`."""
         return _build(cls, data, "")
 
@@ -157,11 +158,11 @@ class Config:
         """The resolved configuration as TOML (top-level keys, then ``[env]``, ``[env.reward_weights]``, ``[rl]``)."""
         return _to_toml(self.to_dict())
 
-    def replace(self, **changes: Any) -> "Config":
+    def replace(self, **changes: Any) -> Config:
         """A copy with top-level fields changed (validated)."""
         return dataclasses.replace(self, **changes)
 
-    def run_identity(self) -> "Config":
+    def run_identity(self) -> Config:
         """This config with the settings that only say *where* and *how robustly* it is evaluated (``backend``,
         ``workers``, ``ray_address``, ``worker_retries``) reset: they never change a run's results."""
         return dataclasses.replace(self, backend="serial", workers=0, ray_address="", worker_retries=3)
@@ -176,7 +177,7 @@ class Config:
         of them, and an identical tree need not be played again."""
         return not self.rl.enabled and self.env.spec().deterministic()
 
-    def same_run(self, other: "Config") -> bool:
+    def same_run(self, other: Config) -> bool:
         """Whether ``other`` describes the same run (it may be evaluated elsewhere)."""
         return self.run_identity() == other.run_identity()
 

@@ -16,7 +16,7 @@ import multiprocessing
 import operator
 import os
 import random
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 from deap import base, gp, tools

@@ -4,7 +4,7 @@ episodes, minus an optional size penalty. Every evaluation is a pure function of
 from __future__ import annotations
 
 import dataclasses
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

@@ -15,7 +15,7 @@ A tree is written as its DEAP string, e.g. ``Selector2(Sequence2(CFE, ACE), MTCA
 from __future__ import annotations
 
 import re
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

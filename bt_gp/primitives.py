@@ -8,7 +8,8 @@ from __future__ import annotations
 
 import copy
 import functools
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any
 
 from deap import base, creator, gp
 

@@ -12,8 +12,9 @@ unless ``carry_q`` keeps it across the episodes of one evaluation, or an episode
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -68,7 +69,7 @@ class BTController:
         if observer:
             observer(env)
         prev_state: dict[str, int] = {}
-        prev_keys: dict[str, int] = {a: 0 for a in env.possible_agents}  # credit masks (gate.tick)
+        prev_keys: dict[str, int] = dict.fromkeys(env.possible_agents, 0)  # credit masks (gate.tick)
         totals = np.zeros(len(COMPONENT_NAMES))
         infos: dict[str, Any] = {}
         while env.agents:

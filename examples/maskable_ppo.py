@@ -26,7 +26,7 @@ import torch
 from sb3_contrib import MaskablePPO
 from stable_baselines3.common.env_util import make_vec_env
 
-import microrts_env  # noqa: F401  (registers MicroRTS/Tactical-v0)
+import microrts_env
 from bt_gp.seeds import derive_seed, heldout_seed
 
 ENV_ID = "MicroRTS/Tactical-v0"

@@ -30,8 +30,9 @@ object per run: ``run``, ``config``, ``seed``, ``episodes`` and the four metrics
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
-from typing import Any, Sequence
+from typing import Any
 
 import numpy as np
 

@@ -36,8 +36,8 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -122,7 +122,7 @@ def env_rate(seconds: float) -> float:
 
     env = microrts_env.parallel_env()
     env.reset(seed=0)
-    env.step({a: 0 for a in env.agents})  # compile / warm up
+    env.step(dict.fromkeys(env.agents, 0))  # compile / warm up
     env.reset(seed=0)
     rng = np.random.default_rng(0)
     steps = 0

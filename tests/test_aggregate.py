@@ -5,8 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from experiments.aggregate import (aggregate_iqm, iqm, normalise, probability_of_improvement,
-                                   stratified_bootstrap_ci)
+from experiments.aggregate import aggregate_iqm, iqm, normalise, probability_of_improvement, stratified_bootstrap_ci
 
 
 def test_iqm_drops_a_quarter_at_each_end():

@@ -42,7 +42,7 @@ def public_modules() -> set[str]:
 
 def test_every_public_module_has_an_api_page():
     directives = {m for page in (ROOT / "docs" / "api").glob("*.md")
-                  for m in re.findall(r"^::: ([\w.]+)", page.read_text(), flags=re.M)}
+                  for m in re.findall(r"^::: ([\w.]+)", page.read_text(), flags=re.MULTILINE)}
     missing = sorted(public_modules() - directives)
     assert not missing, f"add '::: NAME' lines to the subpackage's page under docs/api/ for: {', '.join(missing)}"
 
@@ -51,7 +51,7 @@ def test_user_pages_are_guides():
     assert len((ROOT / "README.md").read_text().splitlines()) <= 250
     for page in USER_PAGES:
         text = page.read_text()
-        assert not re.search(r"\bissues? #?\d+|#\d{1,4}\b", text, flags=re.I), f"{page}: an internal issue number"
+        assert not re.search(r"\bissues? #?\d+|#\d{1,4}\b", text, flags=re.IGNORECASE), f"{page}: an internal issue number"
 
 
 def test_sphinx_roles_resolve_as_python_would():

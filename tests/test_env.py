@@ -77,7 +77,7 @@ def test_blue_playing_ace_reproduces_reference_traces(name):
     env.reset(seed=0)
     f_base = None
     while env.agents:
-        _, _, _, _, infos = env.step({a: 0 for a in env.agents})
+        _, _, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
         ep = next(iter(infos.values()))["game"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
     ours = env.trace_lines()
@@ -133,7 +133,7 @@ def test_idle_penalty_and_no_ally_terms():
 def test_reward_weights_override_and_sum():
     env = microrts_env.parallel_env(reward_weights={"spacing": 1.0, "time_pressure": 0.0})
     env.reset(seed=0)
-    _, rewards, _, _, infos = env.step({a: 0 for a in env.agents})
+    _, rewards, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
     assert infos["heavy_0"]["reward_components"]["spacing"] == 1.0  # Heavy (3,3) and Ranged (2,2): distance 2
     assert infos["heavy_0"]["reward_components"]["time_pressure"] == 0.0
     assert set(infos["heavy_0"]["reward_components"]) == set(COMPONENT_NAMES)
@@ -143,14 +143,14 @@ def test_dead_agents_leave_and_mask_is_the_noop_while_busy():
     env = microrts_env.parallel_env()
     obs, _ = env.reset(seed=0)
     assert obs["heavy_0"]["action_mask"].tolist() == [1, 1, 1, 1]
-    obs, *_ = env.step({a: 0 for a in env.agents})
+    obs, *_ = env.step(dict.fromkeys(env.agents, 0))
     assert obs["heavy_0"]["action_mask"].tolist() == [0, 0, 0, 1]  # moving for 12 cycles: only the no-op (IDLE)
     _, _, _, _, infos = env.step({"heavy_0": 3, "ranged_0": 3})
     assert infos["heavy_0"]["action_result"] == "ignored_busy"  # the no-op keeps the move going
     seen_death = False
     while env.agents:
         before = list(env.agents)
-        _, _, term, trunc, _ = env.step({a: 0 for a in env.agents})
+        _, _, term, trunc, _ = env.step(dict.fromkeys(env.agents, 0))
         for a in before:
             if term[a] and env.game.state.units[env._agent_unit[a], 6] == 0:
                 seen_death = True
@@ -162,7 +162,7 @@ def test_truncation_at_max_cycles():
     env = microrts_env.parallel_env(opponent="idle", max_cycles=30)
     env.reset(seed=0)
     for _ in range(30):
-        _, _, term, trunc, infos = env.step({a: 3 for a in env.agents})
+        _, _, term, trunc, infos = env.step(dict.fromkeys(env.agents, 3))
     assert all(trunc.values()) and not any(term.values()) and env.agents == []
     assert infos["heavy_0"]["game"]["winner"] == microrts_env.WINNER_DRAW
 
@@ -179,7 +179,7 @@ def test_custom_scripted_opponent():
 
     env = microrts_env.parallel_env(opponent=focus_heavy, record_trace=True)
     env.reset(seed=0)
-    env.step({a: 3 for a in env.agents})
+    env.step(dict.fromkeys(env.agents, 3))
     line = env.trace_lines()[1]
     assert calls == [0] and all(u["tgt"] == 0 for u in line["units"] if u["type"] == "Light")
 
@@ -253,6 +253,6 @@ def test_partial_observability_hides_enemies_out_of_sight():
 def test_focus_opponent_targets_the_weakest_unit():
     env = microrts_env.parallel_env(opponent="focus", record_trace=True)
     env.reset(seed=0)
-    env.step({a: 3 for a in env.agents})
+    env.step(dict.fromkeys(env.agents, 3))
     lights = [u for u in env.trace_lines()[1]["units"] if u["type"] == "Light"]
     assert lights and all(u["tgt"] == 1 for u in lights)  # the 1-hp Ranged (id 1), not the closer Heavy

@@ -15,8 +15,17 @@ import sys
 import pytest
 from conftest import TRACES
 
-from experiments.crosscheck import (POLICY_PAIRS, TABLES, Job, compile_harness, crosscheck, first_difference,
-                                    java_traces, make_jobs, read_trace)
+from experiments.crosscheck import (
+    POLICY_PAIRS,
+    TABLES,
+    Job,
+    compile_harness,
+    crosscheck,
+    first_difference,
+    java_traces,
+    make_jobs,
+    read_trace,
+)
 from microrts_env import Scenario
 from microrts_env.engine.scenario import read_trace_header
 

@@ -11,7 +11,7 @@ import pytest
 ROOT = Path(__file__).parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 BLOCKS = [(page.relative_to(ROOT).as_posix(), i, code) for page in PAGES
-          for i, code in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.S))]
+          for i, code in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.DOTALL))]
 
 
 @pytest.mark.parametrize("page,index,code", BLOCKS, ids=[f"{page}:block{i}" for page, i, _ in BLOCKS])
@@ -20,6 +20,6 @@ def test_example_runs(page, index, code, tmp_path, monkeypatch, capsys):
     (tmp_path / "runs").mkdir()
     exec(compile(code, f"{page} (python block {index})", "exec"), {"__name__": "__docs_example__"})
     out = capsys.readouterr().out
-    shown = re.findall(r"# ((?:-?\d+(?:\.\d+)? )+-?\d+(?:\.\d+)?)$", code, flags=re.M)  # numbers in comments
+    shown = re.findall(r"# ((?:-?\d+(?:\.\d+)? )+-?\d+(?:\.\d+)?)$", code, flags=re.MULTILINE)  # numbers in comments
     for expected in shown:
         assert expected in out

@@ -95,7 +95,7 @@ def test_info_keys_and_types_are_the_same_on_every_step():
     _, infos = par.reset(seed=0)
     first = layout(infos["heavy_0"])
     while par.agents:
-        _, _, _, _, infos = par.step({a: 0 for a in par.agents})
+        _, _, _, _, infos = par.step(dict.fromkeys(par.agents, 0))
         assert all(layout(i) == first for i in infos.values())
 
 
@@ -136,7 +136,7 @@ def test_actions_of_gone_agents_are_ignored():
     env = microrts_env.parallel_env()
     env.reset(seed=0)
     while "ranged_0" in env.agents:  # the Ranged dies first in the default ACE game
-        env.step({a: 0 for a in env.agents})
+        env.step(dict.fromkeys(env.agents, 0))
     assert env.agents == ["heavy_0"]
     _, _, _, _, infos = env.step({"heavy_0": 0, "ranged_0": 0})
     assert list(infos) == ["heavy_0"]

@@ -30,7 +30,7 @@ def test_cli_reports_the_version():
 
 
 def test_changelog_newest_entry_is_the_version():
-    headings = re.findall(r"^## \[([^\]]+)\]", (ROOT / "CHANGELOG.md").read_text(), flags=re.M)
+    headings = re.findall(r"^## \[([^\]]+)\]", (ROOT / "CHANGELOG.md").read_text(), flags=re.MULTILINE)
     assert headings and headings[0] == VERSION
 
 

@@ -84,13 +84,13 @@ class Game:
         self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder, fog=fog, rng=rng)
         self.over = False
 
-    def reset(self, seed: int | None = None) -> "Game":
+    def reset(self, seed: int | None = None) -> Game:
         """Restart from the scenario's initial state with a fresh seed."""
         self.state.reset(seed)
         self.over = False
         return self
 
-    def set_actions(self, player: int, actions: "list[tuple[int, int, int, int, int]]") -> None:
+    def set_actions(self, player: int, actions: list[tuple[int, int, int, int, int]]) -> None:
         """Set the PlayerAction of a ``raw`` player for the next :meth:`give_orders`: tuples ``(unit index,
         action type, param, x, y)`` with ``layout.A_*`` types (``param`` = direction or wait duration, ``x, y`` =
         attacked cell). Units left out stay idle; ``issueSafe`` replaces illegal actions by NONE."""
@@ -135,7 +135,7 @@ class Game:
         self.over = bool(cycle(s.arrays))
         return self.over
 
-    def run(self) -> "Game":
+    def run(self) -> Game:
         """Play to the end in one compiled call."""
         s = self.state
         self.over = bool(play_entry(tuple(s.arrays), self.policies[0], self.policies[1], self.max_cycles))

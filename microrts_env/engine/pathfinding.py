@@ -13,8 +13,24 @@ from __future__ import annotations
 import numpy as np
 
 from .._jit import kernel, leaf_kernel
-from .layout import (DOWN, GR_BELOW, GR_BUCKET, GR_CLOSED, GR_COST, GR_OCC, GR_OPEN, GR_PARENT, GR_RESERVED, GR_RU,
-                     GR_SEEN, GR_TERRAIN, LEFT, PF_BFS, RIGHT, UP)
+from .layout import (
+    DOWN,
+    GR_BELOW,
+    GR_BUCKET,
+    GR_CLOSED,
+    GR_COST,
+    GR_OCC,
+    GR_OPEN,
+    GR_PARENT,
+    GR_RESERVED,
+    GR_RU,
+    GR_SEEN,
+    GR_TERRAIN,
+    LEFT,
+    PF_BFS,
+    RIGHT,
+    UP,
+)
 from .rules import new_round
 
 

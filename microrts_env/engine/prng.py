@@ -10,7 +10,7 @@ integers) and compiled (int64).
 
 from __future__ import annotations
 
-from typing import Sequence
+from collections.abc import Sequence
 
 import numpy as np
 

@@ -11,10 +11,11 @@ from __future__ import annotations
 import json
 import os
 import xml.etree.ElementTree as ET
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass, field
 from importlib import resources
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, Iterable, Mapping, Union
+from typing import TYPE_CHECKING, Any
 
 from . import layout as L
 from .utt import check_version, type_id, unit_type_table
@@ -135,13 +136,13 @@ class Scenario:
 
     # ---- constructors ---------------------------------------------------------------------------------------------
     @classmethod
-    def default(cls) -> "Scenario":
+    def default(cls) -> Scenario:
         """The paper scenario of DESIGN.md: 16x16 plain, Blue Heavy (3,3) + Ranged (2,2), 4 Red Lights, a Red Base."""
         return cls.default_layout()
 
     @classmethod
     def default_layout(cls, width: int = 16, height: int = 16, lights: int = 4, base: bool = True,
-                       utt_version: int = 1) -> "Scenario":
+                       utt_version: int = 1) -> Scenario:
         """The reference-trace layout: Blue Heavy (3,3) and Ranged (2,2); Red Lights at ``x = W-3 - i//4``,
         ``y = H-6 + i%4``; optionally a Red Base at ``(W-2, H-2)`` (TRACE_FORMAT.md, "Default layout")."""
         if lights < 0:
@@ -153,7 +154,7 @@ class Scenario:
         return cls(width, height, tuple(units), utt_version=utt_version)
 
     @classmethod
-    def from_dict(cls, d: Mapping[str, Any]) -> "Scenario":
+    def from_dict(cls, d: Mapping[str, Any]) -> Scenario:
         """Build from ``{"width", "height", "units": [{"player", "type", "x", "y", "hp"?, "id"?}], "walls"?,
         "utt_version"?, "conflict"?, "map_file"?}`` (the format of :meth:`to_dict`)."""
         if not isinstance(d, Mapping):
@@ -173,7 +174,7 @@ class Scenario:
                    d.get("utt_version", 1), d.get("conflict", 1), d.get("map_file"))
 
     @classmethod
-    def from_json(cls, path: Union[str, os.PathLike]) -> "Scenario":
+    def from_json(cls, path: str | os.PathLike) -> Scenario:
         """Read a scenario JSON file (the :meth:`to_dict` format)."""
         try:
             data = json.loads(Path(path).read_text())
@@ -182,7 +183,7 @@ class Scenario:
         return cls.from_dict(data)
 
     @classmethod
-    def from_xml(cls, path: Union[str, os.PathLike], utt_version: int = 1) -> "Scenario":
+    def from_xml(cls, path: str | os.PathLike, utt_version: int = 1) -> Scenario:
         """Read a MicroRTS ``PhysicalGameState`` XML map. Unit hit points come from the file (as
         ``Unit.fromXML`` does), so the shipped melee maps give 4-hp Heavies under every table version."""
         try:
@@ -209,12 +210,12 @@ class Scenario:
         return cls(width, height, tuple(specs), tuple(walls), utt_version, 1, str(path))
 
     @classmethod
-    def from_trace(cls, path: Union[str, os.PathLike]) -> "Scenario":
+    def from_trace(cls, path: str | os.PathLike) -> Scenario:
         """Read the scenario from the header line of a reference trace (TRACE_FORMAT.md)."""
         return cls.from_trace_header(read_trace_header(path))
 
     @classmethod
-    def from_trace_header(cls, header: Mapping[str, Any]) -> "Scenario":
+    def from_trace_header(cls, header: Mapping[str, Any]) -> Scenario:
         """Build from a trace header's ``"scenario"`` object."""
         try:
             specs = tuple(UnitSpec(u["p"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id"))
@@ -225,7 +226,7 @@ class Scenario:
             raise ScenarioError(f"malformed trace header: missing or bad field {e}") from None
 
     @classmethod
-    def named(cls, name: str) -> "Scenario":
+    def named(cls, name: str) -> Scenario:
         """A shipped scenario by name (``NAMED_SCENARIOS``): ``default`` (the paper's), ``walls`` (the default
         units with a wall across the middle of the map and a two-cell gap), ``walls12`` (12x12, 6 wall cells,
         Heavy+Ranged vs 3 Lights: reference trace s10), ``melee8x8`` (MicroRTS ``melee8x8Mixed6.xml``, 6 v 6),
@@ -243,7 +244,7 @@ class Scenario:
             return cls.load(p)
 
     @classmethod
-    def load(cls, source: Union["Scenario", Mapping[str, Any], str, os.PathLike, None]) -> "Scenario":
+    def load(cls, source: Scenario | Mapping[str, Any] | str | os.PathLike | None) -> Scenario:
         """Accept a Scenario, a dict, ``None`` (the default), a shipped scenario's name (:meth:`named`), or a path
         to a ``.json`` scenario, a ``.xml`` map or a ``.jsonl`` trace."""
         if source is None:
@@ -299,7 +300,7 @@ class Scenario:
         return (f'<rts.PhysicalGameState width="{self.width}" height="{self.height}"><terrain>{terrain}</terrain>'
                 f"<players>{players}</players><units>{units}</units></rts.PhysicalGameState>\n")
 
-    def jittered(self, rng: "np.random.Generator", radius: int = 2) -> "Scenario":
+    def jittered(self, rng: np.random.Generator, radius: int = 2) -> Scenario:
         """The same units, each moved (in unit-list order) to a random free cell within Chebyshev distance
         ``radius`` of its position (its own cell included), drawn from ``rng``; walls and sizes unchanged."""
         if radius < 0:
@@ -318,12 +319,12 @@ class Scenario:
         return Scenario(self.width, self.height, tuple(moved), self.walls, self.utt_version, self.conflict,
                         self.map_file)
 
-    def with_utt(self, utt_version: int) -> "Scenario":
+    def with_utt(self, utt_version: int) -> Scenario:
         """The same layout under another unit-type table (given hit points are kept, as MicroRTS does)."""
         return Scenario(self.width, self.height, self.units, self.walls, utt_version, self.conflict, self.map_file)
 
 
-def read_trace_header(path: Union[str, os.PathLike]) -> dict[str, Any]:
+def read_trace_header(path: str | os.PathLike) -> dict[str, Any]:
     """The ``"scenario"`` object of a trace file's first line."""
     with open(path) as f:
         first = f.readline()

@@ -82,7 +82,7 @@ class GameState:
 
     @classmethod
     def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar",
-                      fog: bool = False, rng: str = "fast") -> "GameState":
+                      fog: bool = False, rng: str = "fast") -> GameState:
         """A fresh state at time 0. ``seed`` seeds the engine's generator ``rng``: ``"fast"`` (xoshiro128**, the
         default) or ``"java"`` (MicroRTS's ``java.util.Random`` draws, see :meth:`seed`); ``fog`` limits player
         0's targeting and features to the enemies its units can see (partial observability)."""

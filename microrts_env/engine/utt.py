@@ -6,7 +6,7 @@ The tables are the JSON printed from the real Java classes (RULES.md section 1.2
 from __future__ import annotations
 
 import json
-from functools import lru_cache
+from functools import cache
 from importlib import resources
 
 import numpy as np
@@ -40,7 +40,7 @@ def check_version(version: int) -> int:
     return int(version)
 
 
-@lru_cache(maxsize=None)
+@cache
 def _table(version: int) -> np.ndarray:
     text = resources.files("microrts_env").joinpath(f"data/utt_v{version}.json").read_text()
     types = json.loads(text)["unitTypes"]

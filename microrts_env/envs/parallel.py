@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import operator
-from typing import Any, Mapping, Sequence, Union
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -140,7 +141,7 @@ class TacticalParallelEnv(ParallelEnv):
                 "is_parallelizable": True}
 
     def __init__(self, scenario: ScenarioSource = None, *,
-                 opponent: Union[str, ScriptedPolicy] = EpisodeSpec.opponent,
+                 opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
                  opponents: Sequence[str] = EpisodeSpec.opponents, max_cycles: int = EpisodeSpec.max_cycles,
                  action_mode: str = EpisodeSpec.action_mode, reward_weights: Mapping[str, float] | None = None,
                  render_mode: str | None = None, obs_type: str = EpisodeSpec.obs_type,
@@ -242,7 +243,7 @@ class TacticalParallelEnv(ParallelEnv):
             self.game.policies = (self.game.policies[0], policy_id(self._opponent))
         self.agents = list(self.possible_agents)
         self._components[:] = 0.0
-        self._results = {a: "no_action" for a in self.agents}
+        self._results = dict.fromkeys(self.agents, "no_action")
         if self.record_trace:
             s = self.game.state.scenario
             header = trace_header(s, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.pathfinder,
@@ -290,10 +291,10 @@ class TacticalParallelEnv(ParallelEnv):
         agents = self.agents
         rewards = {a: float(unit_reward(self._components, self._agent_unit[a])) for a in agents}
         if self.black_death:
-            terminations = {a: over for a in agents}
+            terminations = dict.fromkeys(agents, over)
         else:
             terminations = {a: bool(over or s.units[self._agent_unit[a], L.U_ALIVE] == 0) for a in agents}
-        truncations = {a: truncated for a in agents}
+        truncations = dict.fromkeys(agents, truncated)
         observations = self._observations(agents)
         infos = self._infos(agents)
         self.agents = [a for a in agents if not (terminations[a] or truncations[a])]

@@ -16,9 +16,10 @@ import dataclasses
 import functools
 import operator
 import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
 from types import MappingProxyType
-from typing import TYPE_CHECKING, Any, Callable, Mapping, Union
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -35,7 +36,7 @@ ScriptedPolicy = Callable[["Game", int], None]
 abstract actions to its idle units with ``game.attack(u, target)``, ``game.idle(u)`` or ``game.move_near(u, ally)``
 (units without one wait NONE(10)), exactly as a MicroRTS AbstractionLayerAI script does."""
 
-ScenarioSource = Union[Scenario, Mapping[str, Any], str, os.PathLike, None]
+ScenarioSource = Scenario | Mapping[str, Any] | str | os.PathLike | None
 """What ``scenario`` accepts: a :class:`Scenario`, a dict, ``None`` (the paper's default), a shipped scenario's
 name, or a path to a scenario JSON, a MicroRTS XML map or a reference trace (``Scenario.load``)."""
 
@@ -82,7 +83,7 @@ class EpisodeSpec:
     """
 
     scenario: Scenario = field(default_factory=Scenario.default)
-    opponent: Union[str, ScriptedPolicy] = "rush"
+    opponent: str | ScriptedPolicy = "rush"
     opponents: tuple[str, ...] = ()
     max_cycles: int = 3000
     utt: int = 0
@@ -163,7 +164,7 @@ class EpisodeSpec:
         """Whether Red plays a scripted policy by name (not a Python callable): what the compiled paths need."""
         return bool(self.opponents) or isinstance(self.opponent, str)
 
-    def draw_opponent(self, np_random: np.random.Generator) -> Union[str, ScriptedPolicy]:
+    def draw_opponent(self, np_random: np.random.Generator) -> str | ScriptedPolicy:
         """The opponent of an episode: one of ``opponents`` drawn with ``np_random.integers`` (the env's reset
         generator, right after the engine seed), or ``opponent`` without drawing anything when ``opponents`` is
         empty."""
@@ -179,7 +180,7 @@ class EpisodeSpec:
         return (not self.random_start and len(set(self.opponents)) <= 1 and scenario.utt_version != 3
                 and scenario.conflict != CANCEL_RANDOM)
 
-    def replace(self, **changes: Any) -> "EpisodeSpec":
+    def replace(self, **changes: Any) -> EpisodeSpec:
         """A copy with some fields changed (validated)."""
         return dataclasses.replace(self, **changes)
 

@@ -17,14 +17,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import IO, Any, Iterable, Iterator
+from typing import IO, Any
 
 import numpy as np
 
 from ..engine import layout as L
-from ..engine.rules import action_eta
 from ..engine.game import Game
+from ..engine.rules import action_eta
 from ..engine.scenario import Scenario, ScenarioError, read_trace_header
 
 
