@@ -12,6 +12,7 @@ and the seed, so that ``bt_gp.evaluate_tree(tree, config, seed)`` replays it.
 from __future__ import annotations
 
 import collections
+import contextlib
 import multiprocessing
 import os
 import signal
@@ -176,10 +177,8 @@ class WorkerPool:
     def close(self) -> None:
         """Stop the workers (a worker busy with a task is terminated)."""
         for w in self._workers:
-            try:
+            with contextlib.suppress(OSError):
                 w.conn.send(None)
-            except OSError:
-                pass
         for w in self._workers:
             w.proc.join(timeout=1.0 if not w.tasks else 0)
             if w.proc.is_alive():
@@ -205,7 +204,7 @@ class ProcessBackend:
 
     def map(self, jobs: Sequence[Job]) -> list[dict]:
         results = self.pool.map(jobs, chunk=max(1, len(jobs) // (4 * self.workers)), ahead=2)
-        for job, r in zip(jobs, results):
+        for job, r in zip(jobs, results, strict=True):
             if isinstance(r, WorkerCrashError):
                 raise WorkerCrashError(f"evaluating {_job_text(job)} {r}")
             if isinstance(r, BaseException):
@@ -245,7 +244,7 @@ class RayBackend:
         size = max(1, -(-len(jobs) // self.batches))
         batches = [jobs[i:i + size] for i in range(0, len(jobs), size)]
         refs = [self.task.remote(b) for b in batches]
-        return [r for batch, ref in zip(batches, refs) for r in self._get(ref, batch)]
+        return [r for batch, ref in zip(batches, refs, strict=True) for r in self._get(ref, batch)]
 
     def _get(self, ref: Any, batch: Sequence[Job]) -> list[dict]:
         lost = (self.ray.exceptions.WorkerCrashedError, self.ray.exceptions.NodeDiedError)
@@ -256,7 +255,7 @@ class RayBackend:
         once = self.task.options(max_retries=0)
         refs = [once.remote([job]) for job in batch]
         out = []
-        for job, one in zip(batch, refs):
+        for job, one in zip(batch, refs, strict=True):
             try:
                 out += self.ray.get(one)
             except lost as e:

@@ -204,7 +204,7 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list 
     child's is its first parent's (DEAP children are modified clones of it), an elite's its own; the evaluation
     then replaces it with the table its last episode ended with."""
     todo = [i for i, ind in enumerate(pop) if not ind.fitness.valid]
-    seeds = dict(zip(todo, derive_seeds((config.seed, gen), todo)))
+    seeds = dict(zip(todo, derive_seeds((config.seed, gen), todo), strict=True))
     codes = {i: pop[i].codes() for i in todo}
     first: dict[bytes, int] = {}  # tree -> the individual of this generation that plays it
     known: dict[bytes, dict] = {}
@@ -220,7 +220,7 @@ def _evaluate(pop: list, gen: int, config: Config, backend: Any, previous: list 
     inherit = config.rl.inherit_q
     jobs = [(codes[i], config, seeds[i]) + ((pop[i].q_table,) if inherit else ()) for i in play]
     start = time.perf_counter()
-    results = dict(zip(play, backend.map(jobs)))
+    results = dict(zip(play, backend.map(jobs), strict=True))
     spent = time.perf_counter() - start
     for i in todo:
         ev = results.get(i)

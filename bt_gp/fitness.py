@@ -99,7 +99,7 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     rows, ``fitness = F_base + lam * shaped`` (minus the size penalty), the final Q-table if ``rl.inherit_q``."""
     n = len(rows)
     # one episode is its own mean (rows hold no -0.0, which sum() would turn into 0.0)
-    means = rows[0] if n == 1 else [sum(column) / n for column in zip(*rows)]
+    means = rows[0] if n == 1 else [sum(column) / n for column in zip(*rows, strict=True)]
     f_base, total = means[R_F_BASE], means[R_TOTAL]
     shaped = total
     if config.total_reward == "per_tick":
@@ -108,8 +108,9 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     if config.size_penalty:
         fitness -= config.size_penalty * size
     q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
-    return Evaluation(fitness, f_base, total, dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:])), means[R_LENGTH],
-                      [r[R_WINNER] for r in rows].count(0) / n, seed, q_table)
+    components = dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:], strict=True))
+    return Evaluation(fitness, f_base, total, components, means[R_LENGTH], [r[R_WINNER] for r in rows].count(0) / n,
+                      seed, q_table)
 
 
 _DETERMINISTIC: dict[str, bool] = {}
@@ -142,7 +143,7 @@ def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int
     if len(rows) < episodes:
         first = _summary(rows, one, size, seeds[0], final)
         return [first] + [dataclasses.replace(first, seed=heldout_seed(run_seed, k)) for k in range(1, episodes)]
-    return [_summary([row], one, size, s, final) for row, s in zip(rows, seeds)]
+    return [_summary([row], one, size, s, final) for row, s in zip(rows, seeds, strict=True)]
 
 
 def evaluate_job(job: tuple) -> dict:

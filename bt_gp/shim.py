@@ -102,7 +102,7 @@ class BTController:
         # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
         winner = -1 if ep["winner"] == microrts_env.WINNER_DRAW else ep["winner"] - microrts_env.WINNER_BLUE
         sums = totals.tolist()
-        return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums)),
+        return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums, strict=True)),
                              int(ep["cycle"]), winner)
 
 

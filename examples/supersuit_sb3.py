@@ -31,15 +31,15 @@ def main() -> None:
     env.reset(seed=args.seed)
     env = ss.pettingzoo_env_to_vec_env_v1(env)
     env = ss.concat_vec_envs_v1(env, 4, num_cpus=1, base_class="stable_baselines3")
-    torch.manual_seed(args.seed)  # (SuperSuit's vec env has no seed(), so PPO(seed=...) fails; the tutorial passes none)
+    torch.manual_seed(args.seed)  # SuperSuit's vec env has no seed(), so PPO(seed=...) fails; the tutorial passes none
     model = PPO("MlpPolicy", env, n_steps=256, batch_size=256, learning_rate=1e-3, device="cpu")
     model.learn(total_timesteps=args.timesteps)
     env.close()
 
     aec = microrts_env.env(opponent="rush", max_cycles=args.max_cycles, flat_obs=True)
     aec.reset(seed=args.seed)
-    for agent in aec.agent_iter():
-        obs, reward, termination, truncation, info = aec.last()
+    for _agent in aec.agent_iter():
+        obs, _reward, termination, truncation, info = aec.last()
         aec.step(None if termination or truncation else int(model.predict(obs, deterministic=True)[0]))
     game = info["game"]
     f_base = (game["hp"][0] - game["hp"][1]) + (game["damage_dealt"][0] - game["damage_dealt"][1])

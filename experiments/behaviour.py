@@ -30,6 +30,7 @@ object per run: ``run``, ``config``, ``seed``, ``episodes`` and the four metrics
 
 from __future__ import annotations
 
+import itertools
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
@@ -74,7 +75,7 @@ class Counts:
         enemy = (first[:, PLAYER] == 1) & (first[:, TYPE] != BUILDINGS[0]) & (first[:, TYPE] != BUILDINGS[1])
         heavy = _first(blue & (first[:, TYPE] == HEAVY))
         ranged = _first(blue & (first[:, TYPE] == RANGED))
-        for prev, cur in zip(frames, frames[1:]):
+        for prev, cur in itertools.pairwise(frames):
             alive_now = cur[:, ALIVE] == 1
             enemies_now = np.flatnonzero(enemy & alive_now)
             if heavy >= 0 and ranged >= 0 and alive_now[heavy] and alive_now[ranged] and len(enemies_now):

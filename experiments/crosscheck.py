@@ -95,7 +95,7 @@ def java_traces(jar: str | os.PathLike, classes: str | os.PathLike, jobs: Sequen
     work = Path(work_dir)
     outs = [work / f"java_{i}.jsonl" for i in range(len(jobs))]
     batch = work / "jobs.txt"
-    batch.write_text("".join("\t".join(job.java_args(out)) + "\n" for job, out in zip(jobs, outs)))
+    batch.write_text("".join("\t".join(job.java_args(out)) + "\n" for job, out in zip(jobs, outs, strict=True)))
     with open(work / "java_stderr.txt", "w") as err:  # issueSafe reports every illegal order on stderr
         r = subprocess.run(["java", "-cp", os.pathsep.join([str(jar), str(classes)]), "MicroRTSTrace", "--batch",
                             str(batch)], stdout=subprocess.DEVNULL, stderr=err)
@@ -231,7 +231,7 @@ def crosscheck(jar: str | os.PathLike, maps_dir: str | os.PathLike | None, n_map
         differences = []
         for start in range(0, len(jobs), BATCH):  # one JVM per batch: its traces wait on disk to be compared
             batch = jobs[start:start + BATCH]
-            for j, theirs in zip(batch, java_traces(jar, work, batch, work)):
+            for j, theirs in zip(batch, java_traces(jar, work, batch, work), strict=True):
                 diff = first_difference(j.our_trace(), read_trace(theirs))
                 if diff is not None:
                     differences.append({"game": j.name, **diff})

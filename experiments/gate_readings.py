@@ -83,21 +83,21 @@ def _call(args: tuple) -> Any:
 def _markdown(fixed: list[dict], runs: list[dict], off: dict, args: argparse.Namespace) -> str:
     base = np.array(off["random_trees"])
     lines = ["# The gate's readings, measured on held-out episodes", "",
-             f"Command: `python -m experiments gate-readings --seeds {args.seeds} --generations {args.generations} "
-             f"--episodes {args.episodes} --trees {args.trees}`.", "",
-             f"## Fixed trees ({args.episodes} held-out episodes each) and {args.trees} random initial trees "
-             f"({args.tree_episodes} episodes each)", "",
-             "| reading | guarded rush F_base | rush F_base | random trees: mean F_base (gate off: "
-             f"{base.mean():.2f}) | better than gate off | worse |", "|---|---|---|---|---|---|",
+             (f"Command: `python -m experiments gate-readings --seeds {args.seeds} --generations {args.generations} "
+              f"--episodes {args.episodes} --trees {args.trees}`."), "",
+             (f"## Fixed trees ({args.episodes} held-out episodes each) and {args.trees} random initial trees "
+              f"({args.tree_episodes} episodes each)"), "",
+             ("| reading | guarded rush F_base | rush F_base | random trees: mean F_base (gate off: "
+              f"{base.mean():.2f}) | better than gate off | worse |"), "|---|---|---|---|---|---|",
              f"| {reading_name(None)} | {off['guarded_rush']:.2f} | {off['rush']:.2f} | {base.mean():.2f} | - | - |"]
     for f in fixed:
         v = np.array(f["random_trees"])
         lines.append(f"| {reading_name(f['reading'])} | {f['guarded_rush']:.2f} | {f['rush']:.2f} | {v.mean():.2f} | "
                      f"{np.mean(v > base + 1e-9):.0%} | {np.mean(v < base - 1e-9):.0%} |")
-    lines += ["", f"## Short runs (N 100, G {args.generations}, paper settings otherwise; final best on "
-              f"{args.episodes} held-out episodes)", "",
-              "| reading | seeds | logged F (mean) | logged F_base | held-out F_base (mean, min..max) | held-out F | "
-              "win rate |", "|---|---|---|---|---|---|---|"]
+    lines += ["", (f"## Short runs (N 100, G {args.generations}, paper settings otherwise; final best on "
+                   f"{args.episodes} held-out episodes)"), "",
+              ("| reading | seeds | logged F (mean) | logged F_base | held-out F_base (mean, min..max) | held-out F | "
+               "win rate |"), "|---|---|---|---|---|---|---|"]
     for key in [None] + READINGS:
         rs = [r for r in runs if r["reading"] == key]
         hb = [r["heldout_f_base"] for r in rs]
@@ -132,7 +132,7 @@ def main(argv: list[str] | None = None) -> int:
     results = parallel_map(_call, tasks, args.jobs)
     n_fixed = len(READINGS) + 1
     off, fixed, runs = results[0], results[1:n_fixed], results[n_fixed:]
-    for f, r in zip(fixed, READINGS):
+    for f, r in zip(fixed, READINGS, strict=True):
         f["reading"] = r
     off["reading"] = None
     data = {"trees": trees, "fixed": [off] + fixed, "runs": runs, "wall_s": time.perf_counter() - t0,

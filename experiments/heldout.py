@@ -106,4 +106,4 @@ def score_runs(runs: Sequence[tuple[Path, Config, Sequence[dict]]], out: Path, l
     args = [(str(p), c, list(rows), episodes, curve_points) for p, c, rows in runs]
     scored = parallel_map(_score, args, jobs)
     return [{"run": os.path.relpath(p, out), "config": name, **entry}
-            for (p, _, _), name, entry in zip(runs, labels, scored)]
+            for (p, _, _), name, entry in zip(runs, labels, scored, strict=True)]

@@ -51,7 +51,7 @@ def tree_nodes(tree: str) -> list[dict[str, Any]]:
     lines = to_text(tree).split("\n")
     return [{"label": line.strip(), "depth": (len(line) - len(line.lstrip())) // 2,
              "kind": "control" if ARITY[code] else ("condition" if NAMES[code] in CONDITIONS else "actuator")}
-            for line, code in zip(lines, parse(tree))]
+            for line, code in zip(lines, parse(tree), strict=True)]
 
 
 def tick_decision(cycle: int, unit_id: int, rows: np.ndarray) -> dict[str, Any]:

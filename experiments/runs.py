@@ -218,7 +218,8 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
                 failures.append((spec, _one_line(e)))
     else:
         outcomes = _side_by_side(todo, jobs, bar)
-        failures = [(spec, _one_line(r)) for spec, r in zip(todo, outcomes) if isinstance(r, BaseException)]
+        failures = [(spec, _one_line(r)) for spec, r in zip(todo, outcomes, strict=True)
+                    if isinstance(r, BaseException)]
     if bar:
         for spec, message in failures:
             bar.fail(spec, message)

@@ -65,7 +65,7 @@ def red_cells(layout: str, n: int) -> list[tuple[int, int]]:
     if layout == "near":
         return [(8 + i // 4, 6 + i % 4) for i in range(n)]
     if layout == "spread":
-        return [(SIZE - 3, int(round(2 + i * 11 / max(n - 1, 1)))) for i in range(n)]
+        return [(SIZE - 3, round(2 + i * 11 / max(n - 1, 1))) for i in range(n)]
     raise ValueError(f"unknown layout {layout!r}; layouts: {', '.join(LAYOUTS)}")
 
 
@@ -76,7 +76,7 @@ def candidate(composition: str, base: bool, layout: str, utt: int) -> Scenario:
         raise ValueError(f"unknown composition {composition!r}; compositions: {', '.join(COMPOSITIONS)}")
     kinds = COMPOSITIONS[composition]
     units = [UnitSpec(0, "Heavy", 3, 3), UnitSpec(0, "Ranged", 2, 2)]
-    units += [UnitSpec(1, kind, x, y) for kind, (x, y) in zip(kinds, red_cells(layout, len(kinds)))]
+    units += [UnitSpec(1, kind, x, y) for kind, (x, y) in zip(kinds, red_cells(layout, len(kinds)), strict=True)]
     if base:
         units.append(UnitSpec(1, "Base", SIZE - 2, SIZE - 2))
     walls = Scenario.named("walls").walls if layout == "walls" else ()
@@ -92,8 +92,8 @@ def candidates() -> dict[str, Scenario]:
 def max_f_base(scenario: Scenario) -> int:
     """The largest F_base the layout allows: every Blue hp kept and every Red hp removed (hp + damage)."""
     hp = scenario.unit_hp()
-    blue = sum(h for u, h in zip(scenario.units, hp) if u.player == 0)
-    red = sum(h for u, h in zip(scenario.units, hp) if u.player == 1)
+    blue = sum(h for u, h in zip(scenario.units, hp, strict=True) if u.player == 0)
+    red = sum(h for u, h in zip(scenario.units, hp, strict=True) if u.player == 1)
     return blue + 2 * red
 
 
@@ -124,9 +124,9 @@ def judge(entry: dict[str, Any], margin: float) -> dict[str, Any]:
 
 def _markdown(entries: list[dict[str, Any]], chosen: str | None, command: str, wall: float) -> str:
     lines = ["# Scenario search: where does GP-only have room to learn?", "", f"Command: `{command}` ({wall:.0f} s).",
-             "", "Every number is a held-out F_base (mean over seeds). Kept: the rush is not optimal and the random "
-             "initial population's best is clearly below the short run's final best; distance: "
-             f"|early - {PAPER_EARLY:g}| + |late - {PAPER_LATE:g}| (the paper's GP-only).", "",
+             "", ("Every number is a held-out F_base (mean over seeds). Kept: the rush is not optimal and the random "
+                  "initial population's best is clearly below the short run's final best; distance: "
+                  f"|early - {PAPER_EARLY:g}| + |late - {PAPER_LATE:g}| (the paper's GP-only)."), "",
              f"Chosen: **{chosen}**." if chosen else "Chosen: none (no candidate was kept).", "",
              "| candidate | max F_base | rush | initial best | early (gen 2) | late (final) | kept | distance |",
              "|---|---|---|---|---|---|---|---|"]

@@ -19,7 +19,7 @@ def read_jsonl(path: Path) -> list[dict]:
 
 def assert_same_trace(ours: list[dict], ref: list[dict], name: str) -> None:
     """Compare parsed trace objects line by line; fail on the first differing line with both versions."""
-    for i, (a, b) in enumerate(zip(ours, ref)):
+    for i, (a, b) in enumerate(zip(ours, ref, strict=False)):
         if a != b:
             pytest.fail(f"{name}: first difference at line {i + 1}\n ours: {json.dumps(a)}\n  ref: {json.dumps(b)}")
     assert len(ours) == len(ref), f"{name}: {len(ours)} lines, reference has {len(ref)}"

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import ClassVar
+
 import numpy as np
 import pytest
 from deap import gp
@@ -286,7 +288,7 @@ def test_decision_log_of_a_tick():
 class _ScriptedEnv:
     """A one-agent stand-in for the parallel env: an idle unit at reset, busy after its order, then it dies."""
 
-    possible_agents = ["heavy_0"]
+    possible_agents: ClassVar[list[str]] = ["heavy_0"]
 
     def __init__(self, rewards):
         self.rewards = list(rewards)

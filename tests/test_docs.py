@@ -51,7 +51,8 @@ def test_user_pages_are_guides():
     assert len((ROOT / "README.md").read_text().splitlines()) <= 250
     for page in USER_PAGES:
         text = page.read_text()
-        assert not re.search(r"\bissues? #?\d+|#\d{1,4}\b", text, flags=re.IGNORECASE), f"{page}: an internal issue number"
+        found = re.search(r"\bissues? #?\d+|#\d{1,4}\b", text, flags=re.IGNORECASE)
+        assert not found, f"{page}: an internal issue number"
 
 
 def test_sphinx_roles_resolve_as_python_would():

@@ -55,16 +55,16 @@ def test_gymnasium_make_and_check_env():
     terminated = truncated = False
     while not (terminated or truncated):  # ACE while enemy units remain, then ACB on the Base
         action = np.where(obs["action_mask"][:, 0] == 1, 0, 1)
-        obs, r, terminated, truncated, info = env.step(action)
+        obs, _, terminated, truncated, info = env.step(action)
     assert info["game"]["winner"] == microrts_env.WINNER_BLUE and info["game"]["cycle"] < 3000
 
 
 @pytest.mark.parametrize("mode", ["sync", "async"])
 def test_vector_envs_step(mode):
     envs = gymnasium.make_vec("MicroRTS/Tactical-v0", num_envs=2, vectorization_mode=mode)
-    obs, info = envs.reset(seed=3)
+    obs, _ = envs.reset(seed=3)
     for _ in range(20):
-        obs, r, term, trunc, info = envs.step(envs.action_space.sample())
+        obs, r, *_ = envs.step(envs.action_space.sample())
     assert obs["observation"].shape == (2, 2, len(FEATURE_NAMES)) and r.shape == (2,)
     envs.close()
 
@@ -121,7 +121,7 @@ def test_reward_components_by_hand():
 def test_idle_penalty_and_no_ally_terms():
     env = microrts_env.parallel_env(scenario=tiny(5, 5, (0, "Heavy", 0, 0), (1, "Light", 4, 4)), opponent="idle")
     env.reset(seed=0)
-    _, rewards, _, _, infos = env.step({"heavy_0": 3})  # IDLE, nothing in range -> waits NONE(10)
+    _, _, _, _, infos = env.step({"heavy_0": 3})  # IDLE, nothing in range -> waits NONE(10)
     assert infos["heavy_0"]["action_result"] == "issued"
     assert _components(infos, "heavy_0") == pytest.approx(
         {"local_damage": 0, "team_damage": 0, "self_damage": 0, "spacing": 0, "formation": 0, "idle": -0.05,
@@ -133,7 +133,7 @@ def test_idle_penalty_and_no_ally_terms():
 def test_reward_weights_override_and_sum():
     env = microrts_env.parallel_env(reward_weights={"spacing": 1.0, "time_pressure": 0.0})
     env.reset(seed=0)
-    _, rewards, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
+    _, _, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
     assert infos["heavy_0"]["reward_components"]["spacing"] == 1.0  # Heavy (3,3) and Ranged (2,2): distance 2
     assert infos["heavy_0"]["reward_components"]["time_pressure"] == 0.0
     assert set(infos["heavy_0"]["reward_components"]) == set(COMPONENT_NAMES)
@@ -150,7 +150,7 @@ def test_dead_agents_leave_and_mask_is_the_noop_while_busy():
     seen_death = False
     while env.agents:
         before = list(env.agents)
-        _, _, term, trunc, _ = env.step(dict.fromkeys(env.agents, 0))
+        _, _, term, _, _ = env.step(dict.fromkeys(env.agents, 0))
         for a in before:
             if term[a] and env.game.state.units[env._agent_unit[a], 6] == 0:
                 seen_death = True

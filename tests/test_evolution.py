@@ -251,7 +251,7 @@ def test_deterministic_evaluations_are_cached_with_identical_results(tmp_path, m
     assert results(tmp_path / "cached") == results(tmp_path / "played")
     hits = [r["cache_hits"] for r in rows(tmp_path / "cached")]
     assert hits[0] >= 0 and sum(hits) > 0 and all(r["cache_hits"] == 0 for r in rows(tmp_path / "played"))
-    assert all(h <= r["evaluations"] for h, r in zip(hits, rows(tmp_path / "cached")))
+    assert all(h <= r["evaluations"] for h, r in zip(hits, rows(tmp_path / "cached"), strict=True))
     for name in ("best.json", "checkpoint.json"):
         a, b = (json.loads((tmp_path / d / name).read_text()) for d in ("cached", "played"))
         a.pop("wall_s", None), b.pop("wall_s", None)

@@ -42,7 +42,7 @@ def test_heights_worked_by_hand():
     assert [height(t) for t in ("ACE", "Selector2(CFE, ACE)", "Sequence3(CFE, Selector2(CFA, MTCA), ACE)")] == [0, 1, 2]
     assert height([9, 4, 7, 5, 2]) == 2 and height(bytes([0])) == 0
     assert to_string(bytes([9, 4, 7, 5, 2])) == "Sequence2(CFE, Selector2(CFA, MTCA))"
-    with pytest.raises(BTSyntaxError, match="node 2 .Sequence2. lacks children"):
+    with pytest.raises(BTSyntaxError, match=r"node 2 \(Sequence2\) lacks children"):
         height(bytes([7, 0, 9, 4]))
 
 

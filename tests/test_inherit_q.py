@@ -6,6 +6,7 @@ from __future__ import annotations
 import copy
 import json
 import random
+from typing import ClassVar
 
 import numpy as np
 import pytest
@@ -33,9 +34,9 @@ def lamarck(**over) -> Config:
 
 
 def test_inherit_q_is_validated():
-    with pytest.raises(ConfigError, match="rl.inherit_q = true needs the gate on"):
+    with pytest.raises(ConfigError, match=r"rl\.inherit_q = true needs the gate on"):
         Config.from_dict({"rl": {"enabled": False, "inherit_q": True}})
-    with pytest.raises(ConfigError, match="rl.inherit_q must be bool"):
+    with pytest.raises(ConfigError, match=r"rl\.inherit_q must be bool"):
         Config.from_dict({"rl": {"inherit_q": 1}})
     assert Config.from_toml("experiments/configs/paper.toml", ["rl.inherit_q=true"]).rl.inherit_q
 
@@ -117,7 +118,7 @@ def test_children_carry_the_first_parents_table():
 class Recorder(SerialBackend):
     """The serial backend, remembering every call's jobs and results."""
 
-    calls: list = []
+    calls: ClassVar[list] = []
 
     def map(self, jobs):
         results = super().map(jobs)
@@ -132,9 +133,9 @@ def test_offspring_start_from_a_parents_table_and_elites_from_their_own(monkeypa
     evolution.run(cfg, tmp_path / "r")
     assert len(Recorder.calls) == cfg.generations + 1
     assert all(job[3] is None for job in Recorder.calls[0][0])  # generation 0 starts from zeros
-    for (jobs, _), (prev_jobs, prev_results) in zip(Recorder.calls[1:], Recorder.calls[:-1]):
+    for (jobs, _), (prev_jobs, prev_results) in zip(Recorder.calls[1:], Recorder.calls[:-1], strict=True):
         ended = {}  # tree -> the tables its evaluations of the previous generation ended with
-        for job, result in zip(prev_jobs, prev_results):
+        for job, result in zip(prev_jobs, prev_results, strict=True):
             ended.setdefault(tuple(job[0]), []).append(tuple(result["q_table"]))
         tables = {t for ts in ended.values() for t in ts}
         for i, job in enumerate(jobs):

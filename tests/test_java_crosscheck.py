@@ -46,7 +46,7 @@ def test_the_harness_writes_the_reference_traces(tmp_path):
         xml.write_text(Scenario.from_trace(path).to_xml())
         jobs.append(Job(path.name, xml, Scenario.from_trace(path), h["p0"], h["p1"], h["pf"], h["max_cycles"],
                         h["seed"]))
-    for j, path, out in zip(jobs, TRACES, java_traces(jar, tmp_path, jobs, tmp_path)):
+    for j, path, out in zip(jobs, TRACES, java_traces(jar, tmp_path, jobs, tmp_path), strict=True):
         assert first_difference(read_trace(out), read_trace(path)) is None, j.name
 
 
@@ -56,8 +56,8 @@ def test_java_engine_writes_our_traces():
     maps = os.environ.get("MICRORTS_MAPS")
     result = crosscheck(os.environ["MICRORTS_JAR"], maps, 18, 24, seed, max_cycles=600)
     shown = json.dumps(result["differences"][:1])[:3000]
-    assert not result["differences"], f"{len(result['differences'])} games differ (MICRORTS_CROSSCHECK_SEED={seed}): " \
-                                      f"{shown}"
+    assert not result["differences"], (f"{len(result['differences'])} games differ "
+                                       f"(MICRORTS_CROSSCHECK_SEED={seed}): {shown}")
     assert result["games"] == result["identical"] == 24 + (18 if maps else 0)
     if maps:
         assert result["maps"] == 18 and list(result["refused"]) == ["melee4x4Mixed2.xml"]

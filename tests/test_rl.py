@@ -20,7 +20,7 @@ import microrts_env
 from microrts_env.envs.parallel import GRID_PLANES
 
 ID = "MicroRTS/Tactical-v0"
-MODES = [dict(action_mode=a, obs_type=o, flat_obs=f)
+MODES = [{"action_mode": a, "obs_type": o, "flat_obs": f}
          for a, o, f in itertools.product(("tactical", "primitive"), ("vector", "grid"), (False, True))]
 MODE_IDS = [f"{m['action_mode']}-{m['obs_type']}{'-flat' if m['flat_obs'] else ''}" for m in MODES]
 ENEMY = GRID_PLANES.index("owner_enemy")
@@ -68,7 +68,7 @@ def test_every_mask_offers_an_action_and_black_death_keeps_agents(mode):
             assert mask.any() and mask[env.noop_action] == 1
             if not infos[a]["alive"]:
                 assert mask.sum() == 1 and not obs[a]["observation"].any()
-        obs, rewards, terms, truncs, infos = env.step(
+        obs, rewards, terms, _, infos = env.step(
             {a: rng.choice(np.flatnonzero(obs[a]["action_mask"])) for a in env.agents})
         dead = [a for a in rewards if not infos[a]["alive"]]
         deaths = max(deaths, len(dead))
@@ -193,7 +193,7 @@ def test_make_vec_through_many_episode_ends(mode):
     obs, infos = envs.reset(seed=3)
     ends = 0
     for _ in range(130):
-        obs, r, term, trunc, infos = envs.step(envs.action_space.sample())
+        obs, _, term, trunc, infos = envs.step(envs.action_space.sample())
         assert infos["game"]["winner"].dtype.kind == "i" and obs["action_mask"].any(axis=-1).all()
         done = term | trunc
         if done.any():
@@ -208,7 +208,7 @@ def test_make_vec_through_many_episode_ends(mode):
 def test_make_vec_winner_blue_is_not_zero():
     envs = gymnasium.make_vec(ID, num_envs=2, vectorization_mode="sync")
     obs, _ = envs.reset(seed=0)
-    for t in range(314):
+    for _ in range(314):
         obs, _, term, _, infos = envs.step(rush_actions(obs["action_mask"]))
     assert term.all() and infos["game"]["winner"].tolist() == [microrts_env.WINNER_BLUE] * 2
     envs.close()

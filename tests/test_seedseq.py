@@ -191,7 +191,7 @@ def test_fresh_entropy_for_none():
 
 @pytest.mark.parametrize("seed", [-1, [3, -1], 5.0, [1.5], "7", {1, 2}])
 def test_bad_seeds_raise_what_numpy_raises(seed):
-    with pytest.raises(Exception) as numpy_error:
+    with pytest.raises(Exception) as numpy_error:  # noqa: PT011 - whatever numpy raises, seed_words must raise too
         np.random.SeedSequence(seed)
     with pytest.raises(type(numpy_error.value)):
         seed_words(seed)
@@ -203,7 +203,7 @@ def test_derive_seed_of_other_parts_equals_numpy(parts):
 
 
 def test_derive_seed_of_a_negative_part_raises_as_before():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="expected non-negative integer"):
         numpy_derive_seed([-1])
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="expected non-negative integer"):
         derive_seed(2, -1)

@@ -68,11 +68,11 @@ def test_bad_settings_name_their_field(changes, field, message):
 
 
 def test_a_bad_scenario_is_a_scenario_error_and_a_config_error_naming_the_key():
-    with pytest.raises(ScenarioError, match="scenario file not found: nope .not a file, nor a shipped scenario"):
+    with pytest.raises(ScenarioError, match=r"scenario file not found: nope \(not a file, nor a shipped scenario"):
         EpisodeSpec(scenario="nope")
-    with pytest.raises(ConfigError, match="env.scenario: scenario file not found: nope"):
+    with pytest.raises(ConfigError, match=r"env\.scenario: scenario file not found: nope"):
         Config.from_dict({"env": {"scenario": "nope"}})
-    with pytest.raises(ConfigError, match="env.max_cycles: max_cycles must be a positive integer, got -3"):
+    with pytest.raises(ConfigError, match=r"env\.max_cycles: max_cycles must be a positive integer, got -3"):
         Config.from_dict({"env": {"max_cycles": -3}})
 
 
@@ -140,5 +140,5 @@ def test_an_opponent_list_draws_each_episodes_opponent_from_its_seed():
     config = Config.from_dict({"env": {"opponents": ["rush", "hold"]}})
     assert config.env.spec().opponents == ("rush", "hold") and 'opponents = ["rush", "hold"]' in config.to_toml()
     assert Config.from_dict(__import__("tomllib").loads(config.to_toml())) == config
-    with pytest.raises(ConfigError, match="env.opponents must be a list of strings"):
+    with pytest.raises(ConfigError, match=r"env\.opponents must be a list of strings"):
         Config.from_dict({"env": {"opponents": "rush"}})

@@ -241,14 +241,14 @@ def fill_with_nones(s: State, p: int) -> None:
     for k in range(n):
         units[pa[p, k, PA_UNIT], U_MARK] = 1
     for u in range(glob[G_N]):
-        if units[u, U_ALIVE] == 1 and units[u, U_PLAYER] == p and units[u, U_A_TYPE] == A_IDLE:
-            if units[u, U_MARK] == 0:
-                pa[p, n, PA_UNIT] = u
-                pa[p, n, PA_TYPE] = A_NONE
-                pa[p, n, PA_PARAM] = NONE_DURATION
-                pa[p, n, PA_X] = 0
-                pa[p, n, PA_Y] = 0
-                n += 1
+        if (units[u, U_ALIVE] == 1 and units[u, U_PLAYER] == p and units[u, U_A_TYPE] == A_IDLE
+                and units[u, U_MARK] == 0):
+            pa[p, n, PA_UNIT] = u
+            pa[p, n, PA_TYPE] = A_NONE
+            pa[p, n, PA_PARAM] = NONE_DURATION
+            pa[p, n, PA_X] = 0
+            pa[p, n, PA_Y] = 0
+            n += 1
         units[u, U_MARK] = 0
     glob[G_PA_N + p] = n
 

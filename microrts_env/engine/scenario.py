@@ -296,7 +296,7 @@ class Scenario:
         players = "".join(f'<rts.Player ID="{p}" resources="0"></rts.Player>' for p in (0, 1))
         units = "".join(f'<rts.units.Unit type="{u.type}" ID="{uid}" player="{u.player}" x="{u.x}" y="{u.y}" '
                         f'resources="0" hitpoints="{hp}"></rts.units.Unit>'
-                        for u, uid, hp in zip(self.units, self.unit_ids(), self.unit_hp()))
+                        for u, uid, hp in zip(self.units, self.unit_ids(), self.unit_hp(), strict=True))
         return (f'<rts.PhysicalGameState width="{self.width}" height="{self.height}"><terrain>{terrain}</terrain>'
                 f"<players>{players}</players><units>{units}</units></rts.PhysicalGameState>\n")
 

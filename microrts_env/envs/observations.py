@@ -52,9 +52,9 @@ def enemy_in_sight(s: State, u: int) -> bool:
     """An enemy non-building unit within ``u``'s sight radius."""
     units, glob = s.units, s.glob
     for v in range(glob[G_N]):
-        if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]:
-            if not is_building(units[v, U_TYPE]) and in_sight(s, u, v):
-                return True
+        if (units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]
+                and not is_building(units[v, U_TYPE]) and in_sight(s, u, v)):
+            return True
     return False
 
 

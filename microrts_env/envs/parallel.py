@@ -137,8 +137,8 @@ class TacticalParallelEnv(ParallelEnv):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
-                "is_parallelizable": True}
+    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0",  # noqa: RUF012
+                "render_fps": 10, "is_parallelizable": True}  # (a plain dict attribute, as PettingZoo declares it)
 
     def __init__(self, scenario: ScenarioSource = None, *,
                  opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
@@ -204,7 +204,7 @@ class TacticalParallelEnv(ParallelEnv):
         else:
             table = self.game.state.utt
             ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
-                                 for u, h in zip(self.scenario.units, self.scenario.unit_hp())])
+                                 for u, h in zip(self.scenario.units, self.scenario.unit_hp(), strict=True)])
             low = np.full(N_FEATURES, -1.0, dtype=np.float32)
             high = np.ones(N_FEATURES, dtype=np.float32)
             for i, name in enumerate(FEATURE_NAMES):
@@ -415,7 +415,7 @@ class TacticalParallelEnv(ParallelEnv):
         for a in agents:
             u = self._agent_unit[a]
             infos[a] = {"unit_id": int(units[u, L.U_ID]), "alive": bool(units[u, L.U_ALIVE]),
-                        "reward_components": dict(zip(COMPONENT_NAMES, self._components[u].tolist())),
+                        "reward_components": dict(zip(COMPONENT_NAMES, self._components[u].tolist(), strict=True)),
                         "action_result": self._results[a], "game": dict(game)}
             if self.flat_obs:
                 infos[a]["action_mask"] = self._mask(u)

@@ -40,7 +40,7 @@ def rgb_array(state: GameState, cell: int = 16) -> np.ndarray:
     img[::cell, :] = _GRIDLINE
     img[:, ::cell] = _GRIDLINE
     walls = state.grid[L.GR_TERRAIN, : w * h].reshape(h, w)
-    for y, x in zip(*np.nonzero(walls)):
+    for y, x in zip(*np.nonzero(walls), strict=True):
         img[y * cell:(y + 1) * cell, x * cell:(x + 1) * cell] = _WALL
     yy, xx = np.mgrid[0:cell, 0:cell]
     centre = (cell - 1) / 2
@@ -55,7 +55,7 @@ def rgb_array(state: GameState, cell: int = 16) -> np.ndarray:
         patch = img[u[L.U_Y] * cell:(u[L.U_Y] + 1) * cell, u[L.U_X] * cell:(u[L.U_X] + 1) * cell]
         patch[shape] = _OWNER_RGB[int(u[L.U_PLAYER])]
         full = max(int(state.utt[t, L.T_HP]), int(u[L.U_HP0]), 1)
-        bar = int(round((cell - 2) * max(int(u[L.U_HP]), 0) / full))
+        bar = round((cell - 2) * max(int(u[L.U_HP]), 0) / full)
         patch[1:3, 1:cell - 1] = (60, 60, 60)
         patch[1:3, 1:1 + bar] = (40, 200, 60)
     return img

@@ -92,9 +92,9 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
         kills = 0
         if died:
             for v in range(n):
-                if hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
-                    if manhattan(units, u, v) <= KILL_RADIUS:
-                        kills += 1
+                if (hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p
+                        and manhattan(units, u, v) <= KILL_RADIUS):
+                    kills += 1
         out[u, RC_KILL] = kills
         out[u, RC_TIME_PRESSURE] = enemies_now
         if units[u, U_ALIVE] == 1:

@@ -152,7 +152,7 @@ def trace_header(scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int,
     if scenario.map_file is not None:
         h["map"] = scenario.map_file
     h["units"] = [{"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp}
-                  for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp())]
+                  for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp(), strict=True)]
     if scenario.walls:
         h["walls"] = [list(w) for w in scenario.walls]
     return {"scenario": h}

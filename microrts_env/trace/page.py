@@ -158,7 +158,7 @@ def _bt(bt: Mapping[str, Any], cycles: int) -> dict:
         if bad or len(d["status"]) != len(d["nodes"]):
             raise PageError(f"decision of unit {d['unit_id']} at cycle {d['cycle']} does not fit the tree "
                             f"({len(nodes)} nodes)")
-        flat = [x for n, s in zip(d["nodes"], d["status"]) for x in (n, statuses(s))]
+        flat = [x for n, s in zip(d["nodes"], d["status"], strict=True) for x in (n, statuses(s))]
         gate = [[g["node"], keys(g["key"]), outcomes(g["outcome"]), round(g["q_sel"], 4), round(g["theta"], 4),
                  statuses(g["status"])] for g in d["gate"]]
         ticks.append([d["cycle"], d["unit_id"], flat, gate])
