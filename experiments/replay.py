@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 
 from bt_gp.config import Config
+from bt_gp.seeds import derive_seed
 from bt_gp.gate import (LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, OUT_FALLBACK, OUT_UNGATED,
                         OUTCOME_NAMES, STATUS_NAMES)
 from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
-from bt_gp.seeds import derive_seed
 from bt_gp.shim import BTController
 from microrts_env import parallel_env
 from microrts_env.envs.rewards import COMPONENT_NAMES
@@ -51,7 +51,7 @@ def tree_nodes(tree: str) -> list[dict[str, Any]]:
     lines = to_text(tree).split("\n")
     return [{"label": line.strip(), "depth": (len(line) - len(line.lstrip())) // 2,
              "kind": "control" if ARITY[code] else ("condition" if NAMES[code] in CONDITIONS else "actuator")}
-            for line, code in zip(lines, parse(tree), strict=True)]
+            for line, code in zip(lines, parse(tree))]
 
 
 def tick_decision(cycle: int, unit_id: int, rows: np.ndarray) -> dict[str, Any]:

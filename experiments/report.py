@@ -23,16 +23,15 @@ import argparse
 import dataclasses
 import json
 import math
-from collections.abc import Callable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import Any, Callable
 
 import numpy as np
 
 from bt_gp.config import Config
-from bt_gp.gate import GateConfig
 from bt_gp.nodes import to_mermaid, to_text
+from bt_gp.gate import GateConfig
 
 from .behaviour import METRICS, behaviour_entry
 from .heldout import parallel_map, score_runs

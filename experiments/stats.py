@@ -6,7 +6,7 @@ All functions are pure and work on plain sequences; ``generations`` are the rows
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from typing import Sequence
 
 import numpy as np
 from scipy import stats as sps

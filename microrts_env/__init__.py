@@ -20,9 +20,9 @@ from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
 from .envs import (WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, EpisodeSpec, SpecError, TacticalEnv,
                    TacticalParallelEnv)
 
-__all__ = ["WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "EpisodeSpec", "Game", "GameState", "Scenario",
-           "ScenarioError", "SpecError", "TacticalEnv", "TacticalParallelEnv", "UnitSpec", "__version__", "env",
-           "parallel_env"]
+__all__ = ["EpisodeSpec", "Game", "GameState", "Scenario", "ScenarioError", "SpecError", "TacticalEnv",
+           "TacticalParallelEnv", "UnitSpec", "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "__version__",
+           "env", "parallel_env"]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:

@@ -7,5 +7,5 @@ from .gym_env import TacticalEnv
 from .parallel import WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, TacticalParallelEnv
 from .spec import EpisodeSpec, SpecError
 
-__all__ = ["WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "EpisodeSpec", "SpecError", "TacticalEnv",
-           "TacticalParallelEnv"]
+__all__ = ["EpisodeSpec", "SpecError", "TacticalEnv", "TacticalParallelEnv", "WINNER_BLUE", "WINNER_DRAW",
+           "WINNER_NONE", "WINNER_RED"]

@@ -58,7 +58,7 @@ class TacticalEnv(gym.Env):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}  # noqa: RUF012 - as gymnasium.Env declares it
+    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}
 
     def __init__(self, **kwargs: Any) -> None:
         if "black_death" in kwargs:
@@ -135,7 +135,7 @@ class TacticalEnv(gym.Env):
                              f"{len(self.possible_agents)} integers, one per unit of {self.possible_agents}")
         if a.shape != self.action_space.shape or not np.all((a >= 0) & (a < self.action_space.nvec)):
             raise ValueError(f"action {action!r} is outside {self.action_space}")
-        obs, rewards, _terms, truncs, infos = self.par.step(dict(zip(self.possible_agents, a.tolist(), strict=True)))
+        obs, rewards, terms, truncs, infos = self.par.step(dict(zip(self.possible_agents, a.tolist())))
         terminated = bool(self.par.game.over) or not any(i["alive"] for i in infos.values())
         truncated = bool(any(truncs.values())) and not terminated
         return self._pack(obs, infos), float(sum(rewards.values())), terminated, truncated, self._info(infos)

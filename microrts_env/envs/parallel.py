@@ -3,8 +3,7 @@
 from __future__ import annotations
 
 import operator
-from collections.abc import Mapping, Sequence
-from typing import Any
+from typing import Any, Mapping, Sequence, Union
 
 import numpy as np
 from gymnasium import spaces
@@ -137,11 +136,11 @@ class TacticalParallelEnv(ParallelEnv):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0",  # noqa: RUF012
-                "render_fps": 10, "is_parallelizable": True}  # (a plain dict attribute, as PettingZoo declares it)
+    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
+                "is_parallelizable": True}
 
     def __init__(self, scenario: ScenarioSource = None, *,
-                 opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
+                 opponent: Union[str, ScriptedPolicy] = EpisodeSpec.opponent,
                  opponents: Sequence[str] = EpisodeSpec.opponents, max_cycles: int = EpisodeSpec.max_cycles,
                  action_mode: str = EpisodeSpec.action_mode, reward_weights: Mapping[str, float] | None = None,
                  render_mode: str | None = None, obs_type: str = EpisodeSpec.obs_type,
@@ -204,7 +203,7 @@ class TacticalParallelEnv(ParallelEnv):
         else:
             table = self.game.state.utt
             ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
-                                 for u, h in zip(self.scenario.units, self.scenario.unit_hp(), strict=True)])
+                                 for u, h in zip(self.scenario.units, self.scenario.unit_hp())])
             low = np.full(N_FEATURES, -1.0, dtype=np.float32)
             high = np.ones(N_FEATURES, dtype=np.float32)
             for i, name in enumerate(FEATURE_NAMES):
@@ -243,7 +242,7 @@ class TacticalParallelEnv(ParallelEnv):
             self.game.policies = (self.game.policies[0], policy_id(self._opponent))
         self.agents = list(self.possible_agents)
         self._components[:] = 0.0
-        self._results = dict.fromkeys(self.agents, "no_action")
+        self._results = {a: "no_action" for a in self.agents}
         if self.record_trace:
             s = self.game.state.scenario
             header = trace_header(s, L.POLICY_NAMES[self.game.policies[0]], self._opponent, self.pathfinder,
@@ -291,10 +290,10 @@ class TacticalParallelEnv(ParallelEnv):
         agents = self.agents
         rewards = {a: float(unit_reward(self._components, self._agent_unit[a])) for a in agents}
         if self.black_death:
-            terminations = dict.fromkeys(agents, over)
+            terminations = {a: over for a in agents}
         else:
             terminations = {a: bool(over or s.units[self._agent_unit[a], L.U_ALIVE] == 0) for a in agents}
-        truncations = dict.fromkeys(agents, truncated)
+        truncations = {a: truncated for a in agents}
         observations = self._observations(agents)
         infos = self._infos(agents)
         self.agents = [a for a in agents if not (terminations[a] or truncations[a])]
@@ -415,7 +414,7 @@ class TacticalParallelEnv(ParallelEnv):
         for a in agents:
             u = self._agent_unit[a]
             infos[a] = {"unit_id": int(units[u, L.U_ID]), "alive": bool(units[u, L.U_ALIVE]),
-                        "reward_components": dict(zip(COMPONENT_NAMES, self._components[u].tolist(), strict=True)),
+                        "reward_components": dict(zip(COMPONENT_NAMES, self._components[u].tolist())),
                         "action_result": self._results[a], "game": dict(game)}
             if self.flat_obs:
                 infos[a]["action_mask"] = self._mask(u)
