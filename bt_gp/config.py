@@ -19,11 +19,16 @@ import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from microrts_env import EpisodeSpec, ScenarioError, SpecError
 
 from .gate import CREDITS, FALLBACKS, THRESHOLDS, GateConfig
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+_D = TypeVar("_D", bound="DataclassInstance")  # a config table's dataclass
 
 
 class ConfigError(ValueError):
@@ -48,13 +53,13 @@ class EnvConfig:
 
     scenario: str = "default"
     opponent: str = _spec_default("opponent")
-    opponents: list = field(default_factory=list)
+    opponents: list[str] = field(default_factory=list)
     max_cycles: int = _spec_default("max_cycles")
     utt: int = _spec_default("utt")
     random_start: bool = _spec_default("random_start")
     start_jitter: int = _spec_default("start_jitter")
     partial_obs: bool = _spec_default("partial_obs")
-    reward_weights: dict = field(default_factory=dict)
+    reward_weights: dict[str, float] = field(default_factory=dict)
     rng: str = _spec_default("rng")
 
     @functools.cached_property
@@ -182,7 +187,7 @@ class Config:
         return self.run_identity() == other.run_identity()
 
 
-def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
+def _build(cls: type[_D], data: Mapping[str, Any], prefix: str) -> _D:
     if not isinstance(data, Mapping):
         raise ConfigError(f"{prefix.rstrip('.') or 'config'} must be a table, got {data!r}")
     fields = {f.name: f for f in dataclasses.fields(cls)}
@@ -205,8 +210,12 @@ def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
         raise ConfigError(str(e)) from None
 
 
-def _coerce(key: str, value: Any, f: dataclasses.Field) -> Any:
-    default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+def _coerce(key: str, value: Any, f: dataclasses.Field[Any]) -> Any:
+    if f.default is not dataclasses.MISSING:
+        default = f.default
+    else:
+        assert f.default_factory is not dataclasses.MISSING  # every field of the config tables has a default
+        default = f.default_factory()
     kind = type(default)
     if kind is bool:
         if isinstance(value, bool):
@@ -230,7 +239,7 @@ def _coerce(key: str, value: Any, f: dataclasses.Field) -> Any:
     raise ConfigError(f"{key} must be {kind.__name__}, got {value!r}")
 
 
-def _set_dotted(data: dict, item: str) -> None:
+def _set_dotted(data: dict[str, Any], item: str) -> None:
     if "=" not in item:
         raise ConfigError(f"--set expects key=value, got {item!r}")
     key, raw = item.split("=", 1)

@@ -17,6 +17,7 @@ import operator
 import os
 import random
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from deap import base, gp, tools
@@ -29,7 +30,7 @@ from .seeds import derive_seed
 SHIFT_EPSILON = 1e-6  # the worst individual's shifted fitness
 
 
-def sel_sus_shifted(individuals: list, k: int) -> list:
+def sel_sus_shifted(individuals: list[Any], k: int) -> list[Any]:
     """SUS (``tools.selStochasticUniversalSampling``) on ``F - min F + 1e-6``, so negative fitness works."""
     return [individuals[i] for i in sus_shifted([ind.fitness.values[0] for ind in individuals], k).tolist()]
 
@@ -46,7 +47,8 @@ def sus_shifted(fits: Sequence[float], k: int) -> np.ndarray:
     points = start + np.arange(k) * distance
     ends = np.cumsum(shifted[order])  # DEAP's running sums
     # the first individual whose running sum reaches each pointer (DEAP would fail past the last, by rounding)
-    return order[np.minimum(np.searchsorted(ends, points, side="left"), len(fits) - 1)]
+    picks: np.ndarray = order[np.minimum(np.searchsorted(ends, points, side="left"), len(fits) - 1)]
+    return picks
 
 
 def fresh_seed() -> int:

@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import dataclasses
 from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -146,7 +147,7 @@ def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int
     return [_summary([row], one, size, s, final) for row, s in zip(rows, seeds, strict=True)]
 
 
-def evaluate_job(job: tuple) -> dict:
+def evaluate_job(job: tuple[Any, ...]) -> dict[str, Any]:
     """Backend entry point: ``(tree string or node codes, config, seed)``, or with a fourth element, the flat
     Q-table the episodes start from (``Evaluation.q_table``; None = zeros), ``-> Evaluation.to_dict()`` (plain
     data crosses processes)."""

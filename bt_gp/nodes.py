@@ -118,7 +118,7 @@ def compile_tree(tree: str | Sequence[int]) -> np.ndarray:
     return out
 
 
-def _kernel_codes(tree: str | Sequence[int] | bytes) -> bytes | np.ndarray:
+def _kernel_codes(tree: str | Sequence[int] | bytes | np.ndarray) -> bytes | np.ndarray:
     """The prefix node codes of a BT string or of a code sequence as the tree kernels read them: ``bytes`` (one code
     each, as ``ScoredTree.codes`` gives them) as they are, anything else as int64 (BTSyntaxError unless it is a
     flat sequence of integers; the kernels check that they are node codes forming one tree)."""
@@ -155,7 +155,7 @@ def _check_tree(codes: bytes | np.ndarray, found: int) -> None:
 
 
 @leaf_kernel
-def _bad_code(codes: np.ndarray) -> bool:
+def _bad_code(codes: bytes | np.ndarray) -> bool:
     """Whether some value of ``codes`` is not a node code."""
     for i in range(len(codes)):
         if codes[i] < 0 or codes[i] >= len(ARITY):
@@ -196,7 +196,7 @@ def height(tree: str | Sequence[int] | bytes) -> int:
 
 
 @kernel
-def _height(codes: np.ndarray, stack: np.ndarray) -> int:
+def _height(codes: bytes | np.ndarray, stack: np.ndarray) -> int:
     """The height of the tree of node ``codes`` in prefix order (``stack`` int64[2 * len(codes) + 1] scratch), or
     ``_NOT_A_CODE``, ``_NOT_ONE_TREE`` (none, or more after the first), ``_LACKS_CHILDREN`` (it ends early)."""
     if len(codes) == 0:
@@ -237,7 +237,7 @@ def to_string(codes: Sequence[int] | bytes | np.ndarray) -> str:
 
 
 @kernel
-def _string_chars(codes: np.ndarray, names: np.ndarray, lengths: np.ndarray, out: np.ndarray,
+def _string_chars(codes: bytes | np.ndarray, names: np.ndarray, lengths: np.ndarray, out: np.ndarray,
                   left: np.ndarray) -> int:
     """The ASCII characters of the DEAP string of node ``codes`` in prefix order into ``out`` (uint8[_MOST_CHARS *
     len(codes)]; node ``c`` is written ``names[c, :lengths[c]]``); their count, or ``_NOT_A_CODE``,

@@ -130,7 +130,7 @@ for _name in _MUTATORS:
     setattr(ScoredTree, _name, _forgetting(getattr(gp.PrimitiveTree, _name)))
 
 
-def ensure_creator_classes() -> tuple[type, type]:
+def ensure_creator_classes() -> tuple[type, type[ScoredTree]]:
     """``creator.FitnessBT`` (maximise one value) and ``creator.BTIndividual`` (a :class:`ScoredTree` with it,
     ``evaluation`` and ``q_table`` None until evaluated)."""
     if not hasattr(creator, "FitnessBT"):

@@ -13,6 +13,7 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium
+from pettingzoo import AECEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
 from ._version import __version__
@@ -30,7 +31,7 @@ def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
     return TacticalParallelEnv(**kwargs)
 
 
-def env(**kwargs: Any):
+def env(**kwargs: Any) -> AECEnv:
     """The AEC form of :func:`parallel_env` (PettingZoo's ``parallel_to_aec`` plus the order-enforcing wrapper)."""
     return wrappers.OrderEnforcingWrapper(parallel_to_aec(parallel_env(**kwargs)))
 

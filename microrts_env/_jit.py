@@ -46,9 +46,9 @@ try:
     import numba.core.config as _numba_config
 
     if "NUMBA_CACHE_DIR" not in os.environ:  # an explicit user setting wins
-        _numba_config.CACHE_DIR = _cache_dir()
+        _numba_config.CACHE_DIR = _cache_dir()  # type: ignore[attr-defined]  # set at run time, not in the stubs
 except ImportError:  # pragma: no cover - numba is a declared dependency
-    _numba = None
+    _numba = None  # type: ignore[assignment]
     if _setting == "1":
         raise
 
@@ -58,7 +58,7 @@ JIT_ENABLED: bool = _numba is not None and _setting != "0"
 # ``_nrt=False``: no reference-counting runtime. Kernels never allocate (callers pass scratch arrays) and never
 # raise, so they need none, and without it passing an array to a compiled call costs no atomic increments
 # (measured: 4,050 -> 12,000 games/s of the default scenario).
-_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
+_OPTIONS: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
 
 
 _RECORDS: dict[type, type] = {}  # record class -> its interpreted twin holding memoryviews
@@ -109,12 +109,12 @@ def kernel(fn: F) -> F:
     """Compile ``fn`` with ``numba.njit(cache=True)`` when JIT is enabled, else run it interpreted on memoryviews
     of its array arguments (:func:`_on_buffers`)."""
     if JIT_ENABLED:
-        return _numba.njit(**_OPTIONS)(fn)  # type: ignore[return-value]
+        return _numba.njit(**_OPTIONS)(fn)
     return _on_buffers(fn)
 
 
 def leaf_kernel(fn: F) -> F:
     """:func:`kernel` for a small helper called in inner loops: inlined into its callers at numba-IR level."""
     if JIT_ENABLED:
-        return _numba.njit(inline="always", **_OPTIONS)(fn)  # type: ignore[return-value]
+        return _numba.njit(inline="always", **_OPTIONS)(fn)
     return fn

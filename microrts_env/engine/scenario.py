@@ -174,7 +174,7 @@ class Scenario:
                    d.get("utt_version", 1), d.get("conflict", 1), d.get("map_file"))
 
     @classmethod
-    def from_json(cls, path: str | os.PathLike) -> Scenario:
+    def from_json(cls, path: str | os.PathLike[str]) -> Scenario:
         """Read a scenario JSON file (the :meth:`to_dict` format)."""
         try:
             data = json.loads(Path(path).read_text())
@@ -183,7 +183,7 @@ class Scenario:
         return cls.from_dict(data)
 
     @classmethod
-    def from_xml(cls, path: str | os.PathLike, utt_version: int = 1) -> Scenario:
+    def from_xml(cls, path: str | os.PathLike[str], utt_version: int = 1) -> Scenario:
         """Read a MicroRTS ``PhysicalGameState`` XML map. Unit hit points come from the file (as
         ``Unit.fromXML`` does), so the shipped melee maps give 4-hp Heavies under every table version."""
         try:
@@ -210,7 +210,7 @@ class Scenario:
         return cls(width, height, tuple(specs), tuple(walls), utt_version, 1, str(path))
 
     @classmethod
-    def from_trace(cls, path: str | os.PathLike) -> Scenario:
+    def from_trace(cls, path: str | os.PathLike[str]) -> Scenario:
         """Read the scenario from the header line of a reference trace (TRACE_FORMAT.md)."""
         return cls.from_trace_header(read_trace_header(path))
 
@@ -244,7 +244,7 @@ class Scenario:
             return cls.load(p)
 
     @classmethod
-    def load(cls, source: Scenario | Mapping[str, Any] | str | os.PathLike | None) -> Scenario:
+    def load(cls, source: Scenario | Mapping[str, Any] | str | os.PathLike[str] | None) -> Scenario:
         """Accept a Scenario, a dict, ``None`` (the default), a shipped scenario's name (:meth:`named`), or a path
         to a ``.json`` scenario, a ``.xml`` map or a ``.jsonl`` trace."""
         if source is None:
@@ -324,7 +324,7 @@ class Scenario:
         return Scenario(self.width, self.height, self.units, self.walls, utt_version, self.conflict, self.map_file)
 
 
-def read_trace_header(path: str | os.PathLike) -> dict[str, Any]:
+def read_trace_header(path: str | os.PathLike[str]) -> dict[str, Any]:
     """The ``"scenario"`` object of a trace file's first line."""
     with open(path) as f:
         first = f.readline()

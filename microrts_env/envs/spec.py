@@ -16,7 +16,7 @@ import dataclasses
 import functools
 import operator
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from types import MappingProxyType
 from typing import TYPE_CHECKING, Any
@@ -36,7 +36,7 @@ ScriptedPolicy = Callable[["Game", int], None]
 abstract actions to its idle units with ``game.attack(u, target)``, ``game.idle(u)`` or ``game.move_near(u, ally)``
 (units without one wait NONE(10)), exactly as a MicroRTS AbstractionLayerAI script does."""
 
-ScenarioSource = Scenario | Mapping[str, Any] | str | os.PathLike | None
+ScenarioSource = Scenario | Mapping[str, Any] | str | os.PathLike[str] | None
 """What ``scenario`` accepts: a :class:`Scenario`, a dict, ``None`` (the paper's default), a shipped scenario's
 name, or a path to a scenario JSON, a MicroRTS XML map or a reference trace (``Scenario.load``)."""
 
@@ -96,6 +96,13 @@ class EpisodeSpec:
     pathfinder: str = "astar"
     rng: str = "fast"
 
+    if TYPE_CHECKING:  # what the generated constructor accepts: it loads ``scenario`` and makes ``opponents`` a tuple
+
+        def __init__(self, scenario: ScenarioSource = ..., opponent: str | ScriptedPolicy = ...,
+                     opponents: Sequence[str] = ..., max_cycles: int = ..., utt: int = ..., random_start: bool = ...,
+                     start_jitter: int = ..., partial_obs: bool = ..., reward_weights: Mapping[str, float] = ...,
+                     action_mode: str = ..., obs_type: str = ..., pathfinder: str = ..., rng: str = ...) -> None: ...
+
     def __post_init__(self) -> None:
         set_ = functools.partial(object.__setattr__, self)
         set_("scenario", Scenario.load(self.scenario))
@@ -127,7 +134,8 @@ class EpisodeSpec:
         values = (getattr(self, f.name) for f in dataclasses.fields(self))
         return hash(tuple(tuple(v.items()) if isinstance(v, Mapping) else v for v in values))
 
-    def __reduce__(self) -> tuple:  # the read-only reward_weights mapping does not pickle: rebuild from the fields
+    def __reduce__(self) -> tuple[Any, ...]:
+        # the read-only reward_weights mapping does not pickle: rebuild from the fields
         fields = {f.name: getattr(self, f.name) for f in dataclasses.fields(self)}
         fields["reward_weights"] = dict(self.reward_weights)
         return _from_fields, (fields,)

@@ -174,7 +174,7 @@ def record(scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: i
     yield writer.summary()
 
 
-def write_trace(lines: Iterator[dict[str, Any]], out: IO[str]) -> None:
+def write_trace(lines: Iterable[dict[str, Any]], out: IO[str]) -> None:
     """Write trace objects as JSONL (compact separators, as the reference traces)."""
     for obj in lines:
         out.write(_dumps(obj) + "\n")
