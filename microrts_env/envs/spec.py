@@ -96,9 +96,10 @@ class EpisodeSpec:
     pathfinder: str = "astar"
     rng: str = "fast"
 
-    if TYPE_CHECKING:  # what the generated constructor accepts: it loads ``scenario`` and makes ``opponents`` a tuple
+    if TYPE_CHECKING:  # what the generated constructor accepts (it loads ``scenario``, makes ``opponents`` a tuple),
+        # with the settings after ``scenario`` typed keyword-only, as every caller passes them
 
-        def __init__(self, scenario: ScenarioSource = ..., opponent: str | ScriptedPolicy = ...,
+        def __init__(self, scenario: ScenarioSource = ..., *, opponent: str | ScriptedPolicy = ...,
                      opponents: Sequence[str] = ..., max_cycles: int = ..., utt: int = ..., random_start: bool = ...,
                      start_jitter: int = ..., partial_obs: bool = ..., reward_weights: Mapping[str, float] = ...,
                      action_mode: str = ..., obs_type: str = ..., pathfinder: str = ..., rng: str = ...) -> None: ...
