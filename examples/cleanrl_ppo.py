@@ -120,7 +120,7 @@ def main() -> None:
     batch_size = args.num_envs * args.num_steps
     minibatch_size = batch_size // args.num_minibatches
     num_iterations = max(args.total_timesteps // batch_size, 1)
-    np.random.seed(args.seed)
+    np.random.seed(args.seed)  # noqa: NPY002 - CleanRL's global seeding: docs/results/ppo_vector replays this stream
     torch.manual_seed(args.seed)
     torch.set_num_threads(1)
 
@@ -179,7 +179,7 @@ def main() -> None:
                                                                                   valid))
         b_inds = np.arange(batch_size)
         for _ in range(args.update_epochs):
-            np.random.shuffle(b_inds)
+            np.random.shuffle(b_inds)  # noqa: NPY002 - the seeded global stream above
             for lo in range(0, batch_size, minibatch_size):
                 mb = b_inds[lo:lo + minibatch_size]
                 _, newlogprob, entropy, newvalue = agent.get_action_and_value(b_obs[mb], b_masks[mb], b_actions[mb])

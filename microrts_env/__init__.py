@@ -19,13 +19,41 @@ from pettingzoo.utils import parallel_to_aec, wrappers
 
 from ._version import __version__
 from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
-from .envs import (WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, EpisodeSpec, SpecError, TacticalEnv,
-                   TacticalParallelEnv, TacticalVectorEnv, TacticalVectorParallelEnv)
+from .envs import (
+    WINNER_BLUE,
+    WINNER_DRAW,
+    WINNER_NONE,
+    WINNER_RED,
+    EpisodeSpec,
+    SpecError,
+    TacticalEnv,
+    TacticalParallelEnv,
+    TacticalVectorEnv,
+    TacticalVectorParallelEnv,
+)
 
-__all__ = ["EpisodeSpec", "Game", "GameState", "Scenario", "ScenarioError", "SpecError", "TacticalEnv",
-           "TacticalParallelEnv", "TacticalVectorEnv", "TacticalVectorParallelEnv", "UnitSpec", "WINNER_BLUE",
-           "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "__version__", "env", "parallel_env", "vector_env",
-           "vector_parallel_env"]
+__all__ = [
+    "WINNER_BLUE",
+    "WINNER_DRAW",
+    "WINNER_NONE",
+    "WINNER_RED",
+    "EpisodeSpec",
+    "Game",
+    "GameState",
+    "Scenario",
+    "ScenarioError",
+    "SpecError",
+    "TacticalEnv",
+    "TacticalParallelEnv",
+    "TacticalVectorEnv",
+    "TacticalVectorParallelEnv",
+    "UnitSpec",
+    "__version__",
+    "env",
+    "parallel_env",
+    "vector_env",
+    "vector_parallel_env",
+]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:

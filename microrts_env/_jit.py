@@ -11,8 +11,9 @@ import collections
 import functools
 import hashlib
 import os
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any, Callable, Mapping, TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -90,7 +91,7 @@ def _view(a: Any) -> Any:
     twin = _RECORDS.get(t)
     if twin is not None:
         depths = twin[1]
-        return twin[0](*[_field_view(x, depths.get(name, 0)) for name, x in zip(a._fields, a)])
+        return twin[0](*[_field_view(x, depths.get(name, 0)) for name, x in zip(a._fields, a, strict=True)])
     return a
 
 

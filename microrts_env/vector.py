@@ -30,7 +30,7 @@ if TYPE_CHECKING:
 __all__ = ["TacticalVectorEnv", "TacticalVectorParallelEnv", "puffer_env", "to_sb3"]
 
 
-def to_sb3(envs: TacticalVectorEnv | TacticalVectorParallelEnv) -> "TacticalSB3VecEnv":
+def to_sb3(envs: TacticalVectorEnv | TacticalVectorParallelEnv) -> TacticalSB3VecEnv:
     """``envs`` (built with ``autoreset_mode="SameStep"``) as a Stable-Baselines3 ``VecEnv``: one SB3 env per game
     (per agent row over :class:`TacticalVectorParallelEnv`), ``env_method("action_masks")`` for sb3-contrib's
     ``MaskablePPO`` (see :class:`~microrts_env.envs.sb3.TacticalSB3VecEnv`)."""
@@ -41,7 +41,7 @@ def to_sb3(envs: TacticalVectorEnv | TacticalVectorParallelEnv) -> "TacticalSB3V
     return TacticalSB3VecEnv(envs)
 
 
-def puffer_env(num_envs: int = 1, **kwargs: Any) -> "TacticalPufferEnv":
+def puffer_env(num_envs: int = 1, **kwargs: Any) -> TacticalPufferEnv:
     """``num_envs`` games as a native PufferLib env (``pufferlib.PufferEnv``, one agent row per Blue unit; see
     :class:`~microrts_env.envs.puffer.TacticalPufferEnv`); ``pufferlib.vector.make(puffer_env, ...)`` takes it as
     it is."""

@@ -16,9 +16,19 @@ from hypothesis import strategies as st
 
 from bt_gp.seeds import derive_seed
 from microrts_env.engine.prng import seed_words, seed_words_kernel
-from microrts_env.engine.seedseq import (GENERATOR_WORDS, MAX_VALUES, derive_seed_kernel, engine_seed_kernel,
-                                         entropy_values, generate_state_kernel, generator_integers, generator_state,
-                                         lemire_step, load_generator, new_scratch)
+from microrts_env.engine.seedseq import (
+    GENERATOR_WORDS,
+    MAX_VALUES,
+    derive_seed_kernel,
+    engine_seed_kernel,
+    entropy_values,
+    generate_state_kernel,
+    generator_integers,
+    generator_state,
+    lemire_step,
+    load_generator,
+    new_scratch,
+)
 
 EDGES = [0, 1, 2, 5, 2**31, 2**32 - 1, 2**32, 2**32 + 1, 2**62, 2**63 - 2, 2**63 - 1]
 VALUES = st.one_of(st.sampled_from(EDGES), st.integers(0, 2**32 - 1), st.integers(0, 2**63 - 1))

@@ -50,7 +50,7 @@ def assert_same(ours, theirs, where: str) -> None:
         return
     if isinstance(ours, tuple):
         assert isinstance(theirs, tuple) and len(ours) == len(theirs), where
-        for k, (a, b) in enumerate(zip(ours, theirs)):
+        for k, (a, b) in enumerate(zip(ours, theirs, strict=True)):
             assert_same(a, b, f"{where}[{k}]")
         return
     a, b = np.asarray(ours), np.asarray(theirs)
@@ -99,7 +99,7 @@ def test_vector_env_equals_single_envs(kw):
         masks = ours.action_masks().reshape(n, n_units, -1)
         actions = masked_actions(rng, masks)
         got, want = ours.step(actions), theirs.step(actions)
-        for name, a, b in zip(("obs", "reward", "terminated", "truncated", "infos"), got, want):
+        for name, a, b in zip(("obs", "reward", "terminated", "truncated", "infos"), got, want, strict=True):
             assert_same(a, b, f"step {t} {name}")
         assert got[1].dtype == np.float64 and got[2].dtype == got[3].dtype == np.bool_
         assert ours.observation_space.contains(got[0])
@@ -404,7 +404,7 @@ def test_to_sb3_step_infos():
     first = venv.reset()
     single = gymnasium.make(ID, max_cycles=30, opponent="idle")
     assert np.array_equal(first["observation"][1], single.reset(seed=6)[0]["observation"])
-    for t in range(30):
+    for _ in range(30):
         venv.step_async(np.full((3, 2), 3))
         obs, rewards, dones, infos = venv.step_wait()
         assert rewards.dtype == np.float32
@@ -429,7 +429,7 @@ def test_puffer_env_native_and_serial():
     assert np.array_equal(obs, ref_obs) and np.shares_memory(envs.observations, envs._core.out.obs)
     rng = np.random.default_rng(0)
     episodes = []
-    for t in range(200):
+    for _ in range(200):
         actions = masked_actions(rng, envs.action_masks())
         obs, rewards, terminals, truncations, infos = envs.step(actions)
         ref_obs, ref_rewards, ref_term, ref_trunc, _ = reference.step(actions)

@@ -10,5 +10,15 @@ from .parallel import WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, Tactica
 from .spec import EpisodeSpec, SpecError
 from .vector import TacticalVectorEnv, TacticalVectorParallelEnv
 
-__all__ = ["EpisodeSpec", "SpecError", "TacticalEnv", "TacticalParallelEnv", "TacticalVectorEnv",
-           "TacticalVectorParallelEnv", "WINNER_BLUE", "WINNER_DRAW", "WINNER_NONE", "WINNER_RED"]
+__all__ = [
+           "WINNER_BLUE",
+           "WINNER_DRAW",
+           "WINNER_NONE",
+           "WINNER_RED",
+           "EpisodeSpec",
+           "SpecError",
+           "TacticalEnv",
+           "TacticalParallelEnv",
+           "TacticalVectorEnv",
+           "TacticalVectorParallelEnv",
+]

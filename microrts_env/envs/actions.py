@@ -9,8 +9,22 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy, set_abstract_action
-from ..engine.layout import (A_IDLE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_NONE, G_N, T_CAN_MOVE, U_A_TYPE, U_AA_TYPE,
-                             U_ALIVE, U_PLAYER, U_TYPE, U_X, U_Y)
+from ..engine.layout import (
+    A_IDLE,
+    AA_ATTACK,
+    AA_IDLE,
+    AA_MOVE_NEAR,
+    AA_NONE,
+    G_N,
+    T_CAN_MOVE,
+    U_A_TYPE,
+    U_AA_TYPE,
+    U_ALIVE,
+    U_PLAYER,
+    U_TYPE,
+    U_X,
+    U_Y,
+)
 from ..engine.state import State
 
 # ---- tactical actions (ids fixed by DESIGN.md) -----------------------------------------------------------------

@@ -19,15 +19,37 @@ from gymnasium.utils import seeding
 from .._jit import kernel, leaf_kernel, record, specialise
 from ..engine.game import policy_id
 from ..engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER
-from ..engine.layout import (G_H, G_JAVA_RNG, G_N, G_RNG, G_RNG_KIND, G_W, GR_OCC, GR_TERRAIN, RNG_JAVA,
-                             SCRIPTED_POLICIES, U_X, U_Y)
+from ..engine.layout import (
+    G_H,
+    G_JAVA_RNG,
+    G_N,
+    G_RNG,
+    G_RNG_KIND,
+    G_W,
+    GR_OCC,
+    GR_TERRAIN,
+    RNG_JAVA,
+    SCRIPTED_POLICIES,
+    U_X,
+    U_Y,
+)
 from ..engine.prng import seed_words_kernel
 from ..engine.seedseq import GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
 from ..engine.state import GameState, State
 from .core import ENGINE_SEEDS, n_actions, obs_rows, red_policy, step_setup
 from .spec import EpisodeSpec
-from .step import (P_P1, TALLY_FIELDS, TL_CYCLE, TL_OVER, TL_TERMINATED, TL_TRUNCATED, StepBuffers, StepSetup,
-                   observe_reset, step)
+from .step import (
+    P_P1,
+    TALLY_FIELDS,
+    TL_CYCLE,
+    TL_OVER,
+    TL_TERMINATED,
+    TL_TRUNCATED,
+    StepBuffers,
+    StepSetup,
+    observe_reset,
+    step,
+)
 
 # ---- BatchSetup.params -----------------------------------------------------------------------------------------
 B_JITTER, B_TIME_LIMIT, B_TEAM, B_SAME_STEP = range(4)

@@ -9,7 +9,8 @@ reference the vector envs' compiled resets are tested against.
 from __future__ import annotations
 
 import functools
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -24,9 +25,29 @@ from ..trace import TraceWriter, trace_header
 from .actions import IDLE, N_PRIMITIVE, N_TACTICAL
 from .observations import FEATURE_NAMES, GRID_PLANES, N_FEATURES
 from .spec import EpisodeSpec
-from .step import (OBS_FEATURES, OBS_TEAM_GRID, P_FIELDS, P_FOG, P_MAX_CYCLES, P_N_ALLY0, P_N_ENEMY0, P_NOOP, P_OBS,
-                   P_P0, P_P1, P_PRIMITIVE, StepBuffers, StepSetup, apply_actions, new_buffers, observe, observe_reset,
-                   run_cycle, score, step)
+from .step import (
+    OBS_FEATURES,
+    OBS_TEAM_GRID,
+    P_FIELDS,
+    P_FOG,
+    P_MAX_CYCLES,
+    P_N_ALLY0,
+    P_N_ENEMY0,
+    P_NOOP,
+    P_OBS,
+    P_P0,
+    P_P1,
+    P_PRIMITIVE,
+    StepBuffers,
+    StepSetup,
+    apply_actions,
+    new_buffers,
+    observe,
+    observe_reset,
+    run_cycle,
+    score,
+    step,
+)
 
 NOOP_ACTIONS = {"tactical": IDLE, "primitive": 0}
 """The action that the mask always offers, per ``action_mode`` (``TacticalParallelEnv.noop_action``): for a busy
@@ -87,8 +108,8 @@ def feature_space(spec: EpisodeSpec) -> spaces.Box:
     the largest scenario hp over the type's full hp (the MicroRTS maps give some units more)."""
     scenario = spec.game_scenario
     table = unit_type_table(scenario.utt_version)
-    ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP] for u, h in zip(scenario.units,
-                                                                                       scenario.unit_hp())])
+    ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
+                         for u, h in zip(scenario.units, scenario.unit_hp(), strict=True)])
     low = np.full(N_FEATURES, -1.0, dtype=np.float32)
     high = np.ones(N_FEATURES, dtype=np.float32)
     for i, name in enumerate(FEATURE_NAMES):

@@ -63,7 +63,7 @@ class TacticalEnv(gym.Env):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}
+    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}  # noqa: RUF012 - as gymnasium.Env types it
 
     def __init__(self, *, render_mode: str | None = None, flat_obs: bool = False, record_trace: bool = False,
                  episode_spec: EpisodeSpec | None = None, **fields: Any) -> None:
@@ -154,7 +154,7 @@ class TacticalEnv(gym.Env):
         results = f.results.tolist()
         units = self._core.agent_units
         info = {"game": game_info(f.tallies.tolist()),
-                "reward_components": {a: dict(zip(COMPONENT_NAMES, components[units[a]])) for a in names},
+                "reward_components": {a: dict(zip(COMPONENT_NAMES, components[units[a]], strict=True)) for a in names},
                 "action_result": {a: RESULT_NAMES[results[k]] for k, a in enumerate(names)}}
         if self.flat_obs:
             info["action_mask"] = f.masks.copy()

@@ -7,8 +7,31 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy, in_sight, is_building, visible_to
-from ..engine.layout import (A_ATTACK, A_IDLE, A_MOVE, G_FOG, G_H, G_N, G_TIME, G_W, GR_TERRAIN, HEAVY, LIGHT, RANGED,
-                             T_CAN_MOVE, T_HP, T_RANGE, U_A_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
+from ..engine.layout import (
+    A_ATTACK,
+    A_IDLE,
+    A_MOVE,
+    G_FOG,
+    G_H,
+    G_N,
+    G_TIME,
+    G_W,
+    GR_TERRAIN,
+    HEAVY,
+    LIGHT,
+    RANGED,
+    T_CAN_MOVE,
+    T_HP,
+    T_RANGE,
+    U_A_TYPE,
+    U_ALIVE,
+    U_HP,
+    U_PLAYER,
+    U_TYPE,
+    U_X,
+    U_Y,
+    WORKER,
+)
 from ..engine.state import State
 from .actions import closest_ally, manhattan
 

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import operator
-from typing import Any, Mapping, Sequence, Union
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -16,11 +17,33 @@ from .core import NOOP_ACTIONS, EnvCore, agent_observation_space, grid_space, n_
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, resolve_spec
-from .step import (OBS_AGENT_GRIDS, OBS_FEATURES, TL_CYCLE, TL_DAMAGE, TL_HP, TL_KILLS, TL_OVER, TL_TRUNCATED,
-                   TL_WINNER, WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED)
+from .step import (
+    OBS_AGENT_GRIDS,
+    OBS_FEATURES,
+    TL_CYCLE,
+    TL_DAMAGE,
+    TL_HP,
+    TL_KILLS,
+    TL_OVER,
+    TL_TRUNCATED,
+    TL_WINNER,
+    WINNER_BLUE,
+    WINNER_DRAW,
+    WINNER_NONE,
+    WINNER_RED,
+)
 
-__all__ = ["GRID_PLANES", "N_PRIMITIVE", "NOOP_ACTIONS", "TacticalParallelEnv", "WINNER_BLUE", "WINNER_DRAW",
-           "WINNER_NONE", "WINNER_RED", "game_info"]
+__all__ = [
+    "GRID_PLANES",
+    "NOOP_ACTIONS",
+    "N_PRIMITIVE",
+    "WINNER_BLUE",
+    "WINNER_DRAW",
+    "WINNER_NONE",
+    "WINNER_RED",
+    "TacticalParallelEnv",
+    "game_info",
+]
 
 
 def game_info(tallies: list[int]) -> dict[str, Any]:
@@ -122,11 +145,11 @@ class TacticalParallelEnv(ParallelEnv):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
-                "is_parallelizable": True}
+    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0",  # noqa: RUF012
+                "render_fps": 10, "is_parallelizable": True}  # (a plain dict attribute, as PettingZoo declares it)
 
     def __init__(self, scenario: ScenarioSource = None, *,
-                 opponent: Union[str, ScriptedPolicy] = EpisodeSpec.opponent,
+                 opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
                  opponents: Sequence[str] = EpisodeSpec.opponents, max_cycles: int = EpisodeSpec.max_cycles,
                  action_mode: str = EpisodeSpec.action_mode, reward_weights: Mapping[str, float] | None = None,
                  render_mode: str | None = None, obs_type: str = EpisodeSpec.obs_type,
@@ -158,7 +181,7 @@ class TacticalParallelEnv(ParallelEnv):
         self._action_spaces = {a: spaces.Discrete(n) for a in self.possible_agents}
         self.state_space = grid_space(spec)
         space = agent_observation_space(spec, self.flat_obs)
-        self._observation_spaces = {a: space for a in self.possible_agents}
+        self._observation_spaces = dict.fromkeys(self.possible_agents, space)
         self._obs_shape = (space if self.flat_obs else space["observation"]).shape
         self._last_components: list[tuple[list[float] | None, dict[str, float]]] = [(None, {})] * n_agents
 
@@ -272,7 +295,7 @@ class TacticalParallelEnv(ParallelEnv):
             k = index[a]
             row = components[unit_of[a]]
             if last[k][0] != row:  # the same terms as the step before keep their dict
-                last[k] = (row, dict(zip(COMPONENT_NAMES, row)))
+                last[k] = (row, dict(zip(COMPONENT_NAMES, row, strict=True)))
             info = {"unit_id": unit_ids[k], "alive": alive[k] == 1, "reward_components": last[k][1],
                     "action_result": RESULT_NAMES[results[k]], "game": dict(game)}
             if masks is not None:

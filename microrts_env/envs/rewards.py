@@ -6,8 +6,22 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy
-from ..engine.layout import (A_NONE, E_BY, E_DMG, E_HP_BEFORE, E_VICTIM, G_N, G_N_EVENTS, HEAVY, RANGED, U_A_TYPE,
-                             U_ALIVE, U_HP, U_PLAYER, U_TYPE)
+from ..engine.layout import (
+    A_NONE,
+    E_BY,
+    E_DMG,
+    E_HP_BEFORE,
+    E_VICTIM,
+    G_N,
+    G_N_EVENTS,
+    HEAVY,
+    RANGED,
+    U_A_TYPE,
+    U_ALIVE,
+    U_HP,
+    U_PLAYER,
+    U_TYPE,
+)
 from ..engine.state import State
 from .actions import manhattan
 

@@ -7,7 +7,8 @@ SB3 resets a finished env inside the step that finished it and hands its last ob
 
 from __future__ import annotations
 
-from typing import Any, Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium.vector import AutoresetMode

@@ -13,9 +13,34 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel, record
 from ..engine.game import give_orders
-from ..engine.layout import (A_ATTACK, A_IDLE, A_MOVE, A_NONE, AA_NONE, G_DAMAGE, G_H, G_KILLS, G_N, G_N_EVENTS,
-                             G_N_MOVES, G_PA_N, G_TIME, G_W, PA_PARAM, PA_TYPE, PA_UNIT, PA_X, PA_Y, U_A_TYPE,
-                             U_AA_TYPE, U_ALIVE, U_HP, U_PLAYER, U_X, U_Y)
+from ..engine.layout import (
+    A_ATTACK,
+    A_IDLE,
+    A_MOVE,
+    A_NONE,
+    AA_NONE,
+    G_DAMAGE,
+    G_H,
+    G_KILLS,
+    G_N,
+    G_N_EVENTS,
+    G_N_MOVES,
+    G_PA_N,
+    G_TIME,
+    G_W,
+    PA_PARAM,
+    PA_TYPE,
+    PA_UNIT,
+    PA_X,
+    PA_Y,
+    U_A_TYPE,
+    U_AA_TYPE,
+    U_ALIVE,
+    U_HP,
+    U_PLAYER,
+    U_X,
+    U_Y,
+)
 from ..engine.rules import can_execute, cycle, next_event_time, winner
 from ..engine.state import State
 from .actions import DEAD, IGNORED_BUSY, ISSUED, NO_ACTION, PRIMITIVE_WINDOW, apply_tactical, tactical_mask

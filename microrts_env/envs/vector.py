@@ -272,7 +272,7 @@ class TacticalVectorEnv(_BatchedEnv):
                             "damage_dealt": t[:, TL_DAMAGE:TL_DAMAGE + 2].copy(),
                             "kills": t[:, TL_KILLS:TL_KILLS + 2].copy(), "winner": t[:, TL_WINNER].copy()}, present)
         terms = o.components[:, self._agent_units].transpose(1, 2, 0).copy()  # [agent, term, game]
-        components = _with_masks({a: _with_masks(dict(zip(COMPONENT_NAMES, terms[k])), present)
+        components = _with_masks({a: _with_masks(dict(zip(COMPONENT_NAMES, terms[k], strict=True)), present)
                                   for k, a in enumerate(self.possible_agents)}, present)
         results = _with_masks({a: _RESULTS[o.results[:, k]] for k, a in enumerate(self.possible_agents)}, present)
         infos = {"game": game, "reward_components": components, "action_result": results}
@@ -364,7 +364,7 @@ class TacticalVectorParallelEnv(_BatchedEnv):
                             "winner": t[:, TL_WINNER]}, present)
         terms = o.components[:, self._agent_units].reshape(-1, len(COMPONENT_NAMES)).T.copy()  # [term, row]
         infos = {"alive": o.alive.reshape(-1) == 1, "unit_id": self._unit_ids.copy(), "game": game,
-                 "reward_components": _with_masks(dict(zip(COMPONENT_NAMES, terms)), present),
+                 "reward_components": _with_masks(dict(zip(COMPONENT_NAMES, terms, strict=True)), present),
                  "action_result": _RESULTS[o.results.reshape(-1)]}
         if self.flat_obs:
             infos["action_mask"] = o.masks.reshape(self._mask_shape).copy()
