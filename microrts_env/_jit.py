@@ -76,7 +76,7 @@ def record(cls: R | None = None, *, split: Mapping[str, int] | None = None) -> A
     ``@record(split={...})``."""
 
     def register(c: R) -> R:
-        twin = collections.namedtuple(c.__name__ + "Views", c._fields)  # type: ignore[attr-defined]
+        twin = collections.namedtuple(c.__name__ + "Views", c._fields)  # type: ignore[attr-defined, misc]
         _RECORDS[c] = (twin, dict(split or {}))
         return c
 
@@ -100,7 +100,7 @@ def _field_view(x: Any, depth: int) -> Any:
     if type(x) is not np.ndarray:
         return x
     if depth == 0:
-        return memoryview(x)
+        return memoryview(x)  # type: ignore[arg-type]  # numpy's stubs make ndarray a Buffer on Python 3.12+ only
     return tuple(_field_view(row, depth - 1) for row in x)
 
 

@@ -120,28 +120,38 @@ def feature_space(spec: EpisodeSpec) -> spaces.Box:
     return spaces.Box(low, high, dtype=np.float32)
 
 
-def agent_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Space:
-    """One agent's observation space (the parallel envs): its features or board planes, in a Dict with its
-    ``action_mask`` unless ``flat_obs``."""
-    obs = grid_space(spec) if spec.obs_type == "grid" else feature_space(spec)
+def agent_observation_box(spec: EpisodeSpec) -> spaces.Box:
+    """One agent's observation without its mask (the parallel envs): its features or the board planes."""
+    return grid_space(spec) if spec.obs_type == "grid" else feature_space(spec)
+
+
+def agent_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Box | spaces.Dict:
+    """One agent's observation space: :func:`agent_observation_box`, in a Dict with its ``action_mask`` unless
+    ``flat_obs``."""
+    obs = agent_observation_box(spec)
     if flat_obs:
         return obs
     return spaces.Dict({"observation": obs, "action_mask": spaces.Box(0, 1, (n_actions(spec),), np.int8)})
 
 
-def team_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Space:
-    """The observation space of all Blue units seen by one controller (the Gymnasium envs): the agents' feature
-    rows ``(n_agents, 30)`` or the board planes with every agent's cell marked, in a Dict with the masks
-    ``(n_agents, n_actions)`` unless ``flat_obs``."""
-    n = len(spec.agents())
+def team_observation_box(spec: EpisodeSpec) -> spaces.Box:
+    """The observation of all Blue units seen by one controller (the Gymnasium envs) without the masks: the agents'
+    feature rows ``(n_agents, 30)`` or the board planes with every agent's cell marked."""
     if spec.obs_type == "grid":
-        obs = grid_space(spec)
-    else:
-        first = feature_space(spec)
-        obs = spaces.Box(np.tile(first.low, (n, 1)), np.tile(first.high, (n, 1)), dtype=np.float32)
+        return grid_space(spec)
+    n = len(spec.agents())
+    first = feature_space(spec)
+    return spaces.Box(np.tile(first.low, (n, 1)), np.tile(first.high, (n, 1)), dtype=np.float32)
+
+
+def team_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Box | spaces.Dict:
+    """The observation space of one controller: :func:`team_observation_box`, in a Dict with the masks
+    ``(n_agents, n_actions)`` unless ``flat_obs``."""
+    obs = team_observation_box(spec)
     if flat_obs:
         return obs
-    return spaces.Dict({"observation": obs, "action_mask": spaces.Box(0, 1, (n, n_actions(spec)), np.int8)})
+    masks = spaces.Box(0, 1, (len(spec.agents()), n_actions(spec)), np.int8)
+    return spaces.Dict({"observation": obs, "action_mask": masks})
 
 
 class EnvCore:

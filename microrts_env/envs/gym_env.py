@@ -11,7 +11,7 @@ from gymnasium import spaces
 from ..engine.game import Game
 from . import render as viewer
 from .actions import RESULT_NAMES
-from .core import NOOP_ACTIONS, EnvCore, n_actions, team_observation_space
+from .core import NOOP_ACTIONS, EnvCore, n_actions, team_observation_box, team_observation_space
 from .parallel import game_info
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, resolve_spec
@@ -63,7 +63,8 @@ class TacticalEnv(gym.Env):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}  # noqa: RUF012 - as gymnasium.Env types it
+    metadata: dict[str, Any] = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}  # noqa: RUF012
+    action_space: spaces.MultiDiscrete
 
     def __init__(self, *, render_mode: str | None = None, flat_obs: bool = False, record_trace: bool = False,
                  episode_spec: EpisodeSpec | None = None, **fields: Any) -> None:
@@ -80,8 +81,7 @@ class TacticalEnv(gym.Env):
         self.noop_action = NOOP_ACTIONS[spec.action_mode]
         self.action_space = spaces.MultiDiscrete([n_actions(spec)] * len(self._core.names))
         self.observation_space = team_observation_space(spec, self.flat_obs)
-        obs = self.observation_space if self.flat_obs else self.observation_space["observation"]
-        self._obs_shape = obs.shape
+        self._obs_shape = team_observation_box(spec).shape
         self._started = False
         self._done = True
 
@@ -113,7 +113,7 @@ class TacticalEnv(gym.Env):
         return self._core.buffers.masks.astype(bool).ravel()
 
     # ---- API -------------------------------------------------------------------------------------------------------
-    def reset(self, *, seed: int | None = None, options: dict | None = None) -> tuple[Any, dict]:
+    def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[Any, dict[str, Any]]:
         super().reset(seed=seed)
         self._core.reset(seed)
         self._started = True
@@ -122,7 +122,7 @@ class TacticalEnv(gym.Env):
             self.render()
         return self._observation(), self._info()
 
-    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict]:
+    def step(self, action: Any) -> tuple[Any, float, bool, bool, dict[str, Any]]:
         if self._done:
             raise RuntimeError("step() called on a finished episode; call reset() first")
         a = np.asarray(action)
@@ -153,9 +153,10 @@ class TacticalEnv(gym.Env):
         components = f.components.tolist()
         results = f.results.tolist()
         units = self._core.agent_units
-        info = {"game": game_info(f.tallies.tolist()),
-                "reward_components": {a: dict(zip(COMPONENT_NAMES, components[units[a]], strict=True)) for a in names},
-                "action_result": {a: RESULT_NAMES[results[k]] for k, a in enumerate(names)}}
+        info: dict[str, Any] = {
+            "game": game_info(f.tallies.tolist()),
+            "reward_components": {a: dict(zip(COMPONENT_NAMES, components[units[a]], strict=True)) for a in names},
+            "action_result": {a: RESULT_NAMES[results[k]] for k, a in enumerate(names)}}
         if self.flat_obs:
             info["action_mask"] = f.masks.copy()
         return info

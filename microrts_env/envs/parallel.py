@@ -13,7 +13,7 @@ from pettingzoo import ParallelEnv
 from ..engine.game import Game
 from . import render as viewer
 from .actions import N_PRIMITIVE, RESULT_NAMES
-from .core import NOOP_ACTIONS, EnvCore, agent_observation_space, grid_space, n_actions
+from .core import NOOP_ACTIONS, EnvCore, agent_observation_box, agent_observation_space, grid_space, n_actions
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, resolve_spec
@@ -54,7 +54,7 @@ def game_info(tallies: list[int]) -> dict[str, Any]:
             "winner": tallies[TL_WINNER]}
 
 
-class TacticalParallelEnv(ParallelEnv):
+class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ships no type information
     """MicroRTS tactical combat: Blue units (agents) against a scripted Red team.
 
     ## Description
@@ -145,8 +145,8 @@ class TacticalParallelEnv(ParallelEnv):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0",  # noqa: RUF012
-                "render_fps": 10, "is_parallelizable": True}  # (a plain dict attribute, as PettingZoo declares it)
+    metadata: dict[str, Any] = {"render_modes": ["human", "ansi", "rgb_array"],  # noqa: RUF012 - as PettingZoo types it
+                                "name": "microrts_tactical_v0", "render_fps": 10, "is_parallelizable": True}
 
     def __init__(self, scenario: ScenarioSource = None, *,
                  opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
@@ -182,7 +182,7 @@ class TacticalParallelEnv(ParallelEnv):
         self.state_space = grid_space(spec)
         space = agent_observation_space(spec, self.flat_obs)
         self._observation_spaces = dict.fromkeys(self.possible_agents, space)
-        self._obs_shape = (space if self.flat_obs else space["observation"]).shape
+        self._obs_shape = agent_observation_box(spec).shape
         self._last_components: list[tuple[list[float] | None, dict[str, float]]] = [(None, {})] * n_agents
 
     @property
@@ -190,7 +190,7 @@ class TacticalParallelEnv(ParallelEnv):
         """The running :class:`~microrts_env.engine.game.Game` (its ``state`` holds the packed arrays)."""
         return self._core.game
 
-    def observation_space(self, agent: str) -> spaces.Space:
+    def observation_space(self, agent: str) -> spaces.Box | spaces.Dict:
         """The (cached) observation space of ``agent``."""
         return self._observation_spaces[agent]
 
@@ -199,7 +199,8 @@ class TacticalParallelEnv(ParallelEnv):
         return self._action_spaces[agent]
 
     # ---- API -------------------------------------------------------------------------------------------------------
-    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
+    def reset(self, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
         """Start a new episode; ``seed`` seeds, in this order, the engine's PRNG, the episode's opponent (with
         ``opponents``) and the start positions (``random_start``)."""
         self._core.reset(seed)
@@ -208,7 +209,8 @@ class TacticalParallelEnv(ParallelEnv):
             self.render()
         return self._observations(self.agents), self._infos(self.agents)
 
-    def step(self, actions: Mapping[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+    def step(self, actions: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, float], dict[str, bool],
+                                                        dict[str, bool], dict[str, dict[str, Any]]]:
         """Advance one game cycle with the given actions of (some of) the live agents (actions of agents that left
         the episode are ignored)."""
         live = self.agents
@@ -269,7 +271,8 @@ class TacticalParallelEnv(ParallelEnv):
         ``noop_action`` is always 1, and the only 1 while the unit is busy (or dead)."""
         if agent not in self._index:
             raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
-        return self._core.buffers.masks[self._index[agent]].copy()
+        mask: np.ndarray = self._core.buffers.masks[self._index[agent]].copy()
+        return mask
 
     def _observations(self, agents: list[str]) -> dict[str, Any]:
         f, index = self._core.buffers, self._index

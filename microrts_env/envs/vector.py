@@ -28,7 +28,13 @@ from ..engine.layout import U_ID
 from . import render as viewer
 from .actions import RESULT_NAMES
 from .batch import BatchCore, Outputs
-from .core import agent_observation_space, n_actions, team_observation_space
+from .core import (
+    agent_observation_box,
+    agent_observation_space,
+    n_actions,
+    team_observation_box,
+    team_observation_space,
+)
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, resolve_spec
 from .step import OBS_AGENT_GRIDS, OBS_FEATURES, OBS_TEAM_GRID, TL_CYCLE, TL_DAMAGE, TL_HP, TL_KILLS, TL_WINNER
@@ -71,6 +77,9 @@ class _BatchedEnv(VectorEnv):
 
     _team: bool
     _rows_per_game: int
+    _shape_meaning: str  # the axes of the action array, for its shape error
+    _mask_shape: tuple[int, ...]  # the shape of action_masks()
+    _present: np.ndarray  # every row present: the ``_key`` masks of the infos
 
     def __init__(self, num_envs: int, obs_kind: int, *, flat_obs: bool, autoreset_mode: Any,
                  max_episode_steps: int | None, render_mode: str | None, episode_spec: EpisodeSpec | None,
@@ -166,10 +175,22 @@ class _BatchedEnv(VectorEnv):
         last = self._observation(final)
         flags = self._per_row(done)
         final_obs = np.full(self.num_envs, None, dtype=object)
-        for i in np.flatnonzero(flags):
+        for i in np.flatnonzero(flags).tolist():
             final_obs[i] = self._single(last, i)
         infos["final_obs"], infos["_final_obs"] = final_obs, flags
         infos["final_info"], infos["_final_info"] = self._infos(final, flags), flags
+
+    def _observation(self, o: Outputs) -> Any:
+        """The face's observation of outputs ``o``."""
+        raise NotImplementedError
+
+    def _rewards(self, o: Outputs) -> np.ndarray:
+        """The face's rewards in outputs ``o``."""
+        raise NotImplementedError
+
+    def _infos(self, o: Outputs, present: np.ndarray) -> dict[str, Any]:
+        """The face's infos of outputs ``o``, rows ``present`` marked present."""
+        raise NotImplementedError
 
     def _per_row(self, per_game: np.ndarray) -> np.ndarray:
         return np.repeat(per_game, self._rows_per_game) if self._rows_per_game > 1 else per_game.copy()
@@ -253,8 +274,7 @@ class TacticalVectorEnv(_BatchedEnv):
         self.single_observation_space = team_observation_space(spec, self.flat_obs)
         self.action_space = batch_space(self.single_action_space, n)
         self.observation_space = batch_space(self.single_observation_space, n)
-        single = self.single_observation_space if self.flat_obs else self.single_observation_space["observation"]
-        self._obs_shape = (n, *single.shape)
+        self._obs_shape = (n, *team_observation_box(spec).shape)
         self._mask_shape = (n, len(self.possible_agents) * self.n_actions)
         self._present = _present(n)
         self._agent_units = np.array(self._core.setup.agents)
@@ -275,7 +295,7 @@ class TacticalVectorEnv(_BatchedEnv):
         components = _with_masks({a: _with_masks(dict(zip(COMPONENT_NAMES, terms[k], strict=True)), present)
                                   for k, a in enumerate(self.possible_agents)}, present)
         results = _with_masks({a: _RESULTS[o.results[:, k]] for k, a in enumerate(self.possible_agents)}, present)
-        infos = {"game": game, "reward_components": components, "action_result": results}
+        infos: dict[str, Any] = {"game": game, "reward_components": components, "action_result": results}
         if self.flat_obs:
             infos["action_mask"] = o.masks.copy()
         return _with_masks(infos, present)
@@ -341,8 +361,7 @@ class TacticalVectorParallelEnv(_BatchedEnv):
         self.single_observation_space = agent_observation_space(spec, self.flat_obs)
         self.action_space = batch_space(self.single_action_space, rows)
         self.observation_space = batch_space(self.single_observation_space, rows)
-        single = self.single_observation_space if self.flat_obs else self.single_observation_space["observation"]
-        self._obs_shape = (rows, *single.shape)
+        self._obs_shape = (rows, *agent_observation_box(spec).shape)
         self._mask_shape = (rows, self.n_actions)
         self._present = _present(rows)
         self._agent_units = np.array(self._core.setup.agents)
