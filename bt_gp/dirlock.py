@@ -47,14 +47,14 @@ class Holder:
     command: str
 
     @classmethod
-    def this_process(cls) -> "Holder":
+    def this_process(cls) -> Holder:
         argv = list(sys.argv)
         if argv and Path(argv[0]).name == "__main__.py":  # ``python -m package``
             argv[0] = f"-m {Path(argv[0]).parent.name}"
         return cls(os.getpid(), socket.gethostname(), time.time(), " ".join(["python", *argv]))
 
     @classmethod
-    def parse(cls, text: str) -> "Holder | None":
+    def parse(cls, text: str) -> Holder | None:
         """The holder recorded in a lock file's ``text`` (None if empty or unreadable: a writer that has not
         written its record yet, or a file cut short)."""
         try:
@@ -136,7 +136,7 @@ class DirLock:
         self.what = what or str(self.folder)
         self._key = ""
 
-    def __enter__(self) -> "DirLock":
+    def __enter__(self) -> DirLock:
         self.acquire()
         return self
 

@@ -16,7 +16,8 @@ import functools
 import logging
 import sys
 import time
-from typing import Any, Callable, Sequence
+from collections.abc import Callable, Sequence
+from typing import Any, NoReturn
 
 from bt_gp.config import ConfigError
 from bt_gp.dirlock import DirLockedError
@@ -84,7 +85,7 @@ class Parser(argparse.ArgumentParser):
     """An ``argparse.ArgumentParser`` whose errors are one line, ``PROG: error: MESSAGE (see PROG --help)``, with
     exit status :data:`EXIT_USAGE`."""
 
-    def error(self, message: str) -> Any:
+    def error(self, message: str) -> NoReturn:
         self.exit(EXIT_USAGE, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 

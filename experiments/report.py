@@ -34,8 +34,17 @@ from . import cli, sections
 from .behaviour import behaviour_entry
 from .cli import episodes_arg, positive_arg
 from .figures import figures
-from .groups import (BEHAVIOUR_MEASURES, HELDOUT_MEASURES, TRAINING_MEASURES, baldwinian_twin, cross_seed, group_runs,
-                     load_runs, transfer_families, transfer_measures)
+from .groups import (
+    BEHAVIOUR_MEASURES,
+    HELDOUT_MEASURES,
+    TRAINING_MEASURES,
+    baldwinian_twin,
+    cross_seed,
+    group_runs,
+    load_runs,
+    transfer_families,
+    transfer_measures,
+)
 from .heldout import parallel_map, score_runs
 from .transfer import transfer_scores
 
@@ -60,13 +69,13 @@ def write_report(paths: list[str | Path], out: str | Path | None = None, test_ep
         ordered = [(name, r) for name, rs in groups.items() for r in rs]
         entries = score_runs([(r.path, r.config, r.rows) for _, r in ordered], out, [n for n, _ in ordered],
                              test_episodes, curve_points, jobs)
-        for (_, r), entry in zip(ordered, entries):
+        for (_, r), entry in zip(ordered, entries, strict=True):
             r.heldout = entry
         finals = [(r.heldout["tree"], r.config) for _, r in ordered]
         behaviour = parallel_map(behaviour_entry, [(t, c, behaviour_episodes) for t, c in finals], jobs)
         transfer = parallel_map(transfer_scores, [(t, c, transfer_episodes) for t, c in finals], jobs)
         behaviour_json, transfer_json = [], []
-        for (name, r), entry, b, t in zip(ordered, entries, behaviour, transfer):
+        for (name, r), entry, b, t in zip(ordered, entries, behaviour, transfer, strict=True):
             r.behaviour, r.transfer = b, t
             who = {"run": entry["run"], "config": name, "seed": r.config.seed}
             behaviour_json.append({**who, **b})

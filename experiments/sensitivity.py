@@ -16,7 +16,6 @@ held-out ones); ``sensitivity_PARAM.png`` plots the held-out F_base against the 
 
 from __future__ import annotations
 
-import argparse
 import io
 import json
 from pathlib import Path

@@ -7,7 +7,8 @@ All functions are pure and work on plain sequences and mappings; ``generations``
 from __future__ import annotations
 
 import math
-from typing import Any, Mapping, Sequence
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from scipy import stats as sps

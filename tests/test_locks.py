@@ -188,15 +188,14 @@ def test_a_report_refuses_a_run_or_an_output_folder_another_process_writes(tmp_p
     from experiments.report import write_report
 
     _fake_campaign(tmp_path / "c", seeds=(1,))
-    with held_by_another_process(tmp_path / "c" / "gp_rl_s1") as pid:
-        with pytest.raises(rundir.RunDirError, match=rf"gp_rl_s1 is being written by pid {pid} on host .*; report "
-                                                     "it once that run has ended$"):
-            write_report([tmp_path / "c"], test_episodes=2, curve_points=1, behaviour_episodes=1,
-                         transfer_episodes=2)
-    with held_by_another_process(tmp_path / "out") as pid:
-        with pytest.raises(DirLockedError, match=rf"^report folder {tmp_path / 'out'} is being written by pid {pid}"):
-            write_report([tmp_path / "c"], tmp_path / "out", test_episodes=2, curve_points=1, behaviour_episodes=1,
-                         transfer_episodes=2)
+    with (held_by_another_process(tmp_path / "c" / "gp_rl_s1") as pid,
+          pytest.raises(rundir.RunDirError, match=rf"gp_rl_s1 is being written by pid {pid} on host .*; report "
+                                                  "it once that run has ended$")):
+        write_report([tmp_path / "c"], test_episodes=2, curve_points=1, behaviour_episodes=1, transfer_episodes=2)
+    with (held_by_another_process(tmp_path / "out") as pid,
+          pytest.raises(DirLockedError, match=rf"^report folder {tmp_path / 'out'} is being written by pid {pid}")):
+        write_report([tmp_path / "c"], tmp_path / "out", test_episodes=2, curve_points=1, behaviour_episodes=1,
+                     transfer_episodes=2)
     assert not any(p.name in REPORT_FILES for p in tmp_path.glob("**/*"))
 
 
@@ -204,7 +203,7 @@ def test_a_report_failing_while_it_writes_leaves_the_previous_report_intact(tmp_
     from experiments.report import write_report
 
     _fake_campaign(tmp_path)
-    kw = dict(curve_points=3, behaviour_episodes=1, transfer_episodes=2)
+    kw = {"curve_points": 3, "behaviour_episodes": 1, "transfer_episodes": 2}
     write_report([tmp_path], test_episodes=2, **kw)
     before = _snapshot(tmp_path)
     assert set(REPORT_FILES) <= set(before)

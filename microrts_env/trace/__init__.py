@@ -19,7 +19,7 @@ import json
 import sys
 from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, Any, NoReturn
 
 import numpy as np
 
@@ -203,7 +203,7 @@ def _write_page(path: str, lines: Iterable[dict[str, Any]], title: str, ap: argp
 class _Parser(argparse.ArgumentParser):
     """Errors in one line (``PROG: error: MESSAGE``) with exit status 2."""
 
-    def error(self, message: str) -> Any:
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
