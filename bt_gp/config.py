@@ -17,13 +17,19 @@ import dataclasses
 import functools
 import math
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from microrts_env import EpisodeSpec, ScenarioError, SpecError
 
 from .gate import CREDITS, FALLBACKS, THRESHOLDS, GateConfig
+
+if TYPE_CHECKING:
+    from _typeshed import DataclassInstance
+
+_D = TypeVar("_D", bound="DataclassInstance")  # a config table's dataclass
 
 
 class ConfigError(ValueError):
@@ -48,13 +54,13 @@ class EnvConfig:
 
     scenario: str = "default"
     opponent: str = _spec_default("opponent")
-    opponents: list = field(default_factory=list)
+    opponents: list[str] = field(default_factory=list)
     max_cycles: int = _spec_default("max_cycles")
     utt: int = _spec_default("utt")
     random_start: bool = _spec_default("random_start")
     start_jitter: int = _spec_default("start_jitter")
     partial_obs: bool = _spec_default("partial_obs")
-    reward_weights: dict = field(default_factory=dict)
+    reward_weights: dict[str, float] = field(default_factory=dict)
     rng: str = _spec_default("rng")
 
     @functools.cached_property
@@ -93,21 +99,21 @@ class Config:
     """One evolution run. Defaults reproduce the paper (Table 3): N 100, G 2000, pc 0.6, pm 0.4, 10 elites, tree
     height limit 6, lambda 0.3 with the gate on.
 
-    ``total_reward``: what lambda multiplies, ``"sum"`` (the paper: the episode's reward summed over units and
-    ticks), ``"per_tick"`` (that sum divided by the episode's length in cycles) or ``"potential"`` (the sum with
-    the state terms, spacing and formation, replaced by potential-based shaping after Ng, Harada and Russell 1999:
-    their per-tick sums give way to Phi(last tick) - Phi(first tick), Phi being a tick's weighted spacing +
-    formation, so holding a formation pays nothing per tick and a BT cannot raise its fitness by prolonging the game;
-    the event terms and the per-tick costs, idle and time pressure, stay summed); ``init_min``/``init_max``: heights of ramped
-    half-and-half; ``mut_max``: height of the subtrees subtree mutation
-    grows; ``episodes``: episodes per evaluation (their mean is the fitness); ``reevaluate_elites``: evaluate elites
-    again each generation (fresh seeds) instead of keeping their fitness; ``size_penalty``: F is reduced by this much
-    per node (bloat control); ``max_size``: a static size limit on offspring (0 = none); ``checkpoint_every``:
-    generations between checkpoints; ``fused``: evaluate on the compiled one-call episode path (same results as the env
-    API, much faster; false = through ``microrts_env.parallel_env``); ``backend``: ``serial``, ``process`` or ``ray``;
-    ``workers``: processes for ``process`` (0 = all cores); ``ray_address``: cluster for ``ray`` ("" = local);
-    ``worker_retries``: how many times a job is played again after its worker died (``process`` and ``ray``; and a
-    campaign's run after its campaign worker died) before the run stops with an error naming it.
+    ``total_reward``: what lambda multiplies, ``"sum"`` (the paper: the episode's reward summed over units and ticks),
+    ``"per_tick"`` (that sum divided by the episode's length in cycles) or ``"potential"`` (the sum with the state
+    terms, spacing and formation, replaced by potential-based shaping after Ng, Harada and Russell 1999: their per-tick
+    sums give way to Phi(last tick) - Phi(first tick), Phi being a tick's weighted spacing + formation, so holding a
+    formation pays nothing per tick and a BT cannot raise its fitness by prolonging the game; the event terms and the
+    per-tick costs, idle and time pressure, stay summed); ``init_min``/``init_max``: heights of ramped half-and-half;
+    ``mut_max``: height of the subtrees subtree mutation grows; ``episodes``: episodes per evaluation (their mean is the
+    fitness); ``reevaluate_elites``: evaluate elites again each generation (fresh seeds) instead of keeping their
+    fitness; ``size_penalty``: F is reduced by this much per node (bloat control); ``max_size``: a static size limit on
+    offspring (0 = none); ``checkpoint_every``: generations between checkpoints; ``fused``: evaluate on the compiled
+    one-call episode path (same results as the env API, much faster; false = through ``microrts_env.parallel_env``);
+    ``backend``: ``serial``, ``process`` or ``ray``; ``workers``: processes for ``process`` (0 = all cores);
+    ``ray_address``: cluster for ``ray`` ("" = local); ``worker_retries``: how many times a job is played again after
+    its worker died (``process`` and ``ray``; and a campaign's run after its campaign worker died) before the run stops
+    with an error naming it.
     """
 
     population: int = 100
@@ -140,7 +146,7 @@ class Config:
 
     # ---- I/O ---------------------------------------------------------------------------------------------------
     @classmethod
-    def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> "Config":
+    def from_toml(cls, path: str | Path, overrides: list[str] | None = None) -> Config:
         """Read a TOML file, then apply ``key=value`` overrides (dotted keys for tables: ``rl.epsilon=0.05``)."""
         try:
             data = tomllib.loads(Path(path).read_text())
@@ -153,7 +159,7 @@ class Config:
         return cls.from_dict(data)
 
     @classmethod
-    def from_dict(cls, data: Mapping[str, Any]) -> "Config":
+    def from_dict(cls, data: Mapping[str, Any]) -> Config:
         """Build from nested dicts; unknown keys and wrong types raise :class:`ConfigError`."""
         return _build(cls, data, "")
 
@@ -165,11 +171,11 @@ class Config:
         """The resolved configuration as TOML (top-level keys, then ``[env]``, ``[env.reward_weights]``, ``[rl]``)."""
         return _to_toml(self.to_dict())
 
-    def replace(self, **changes: Any) -> "Config":
+    def replace(self, **changes: Any) -> Config:
         """A copy with top-level fields changed (validated)."""
         return dataclasses.replace(self, **changes)
 
-    def run_identity(self) -> "Config":
+    def run_identity(self) -> Config:
         """This config with the settings that only say *where* and *how robustly* it is evaluated (``backend``,
         ``workers``, ``ray_address``, ``worker_retries``) reset: they never change a run's results."""
         return dataclasses.replace(self, backend="serial", workers=0, ray_address="", worker_retries=3)
@@ -184,12 +190,12 @@ class Config:
         of them, and an identical tree need not be played again."""
         return not self.rl.enabled and self.env.spec().deterministic()
 
-    def same_run(self, other: "Config") -> bool:
+    def same_run(self, other: Config) -> bool:
         """Whether ``other`` describes the same run (it may be evaluated elsewhere)."""
         return self.run_identity() == other.run_identity()
 
 
-def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
+def _build(cls: type[_D], data: Mapping[str, Any], prefix: str) -> _D:
     if not isinstance(data, Mapping):
         raise ConfigError(f"{prefix.rstrip('.') or 'config'} must be a table, got {data!r}")
     fields = {f.name: f for f in dataclasses.fields(cls)}
@@ -212,8 +218,12 @@ def _build(cls: type, data: Mapping[str, Any], prefix: str) -> Any:
         raise ConfigError(str(e)) from None
 
 
-def _coerce(key: str, value: Any, f: dataclasses.Field) -> Any:
-    default = f.default if f.default is not dataclasses.MISSING else f.default_factory()
+def _coerce(key: str, value: Any, f: dataclasses.Field[Any]) -> Any:
+    if f.default is not dataclasses.MISSING:
+        default = f.default
+    else:
+        assert f.default_factory is not dataclasses.MISSING  # every field of the config tables has a default
+        default = f.default_factory()
     kind = type(default)
     if kind is bool:
         if isinstance(value, bool):
@@ -237,7 +247,7 @@ def _coerce(key: str, value: Any, f: dataclasses.Field) -> Any:
     raise ConfigError(f"{key} must be {kind.__name__}, got {value!r}")
 
 
-def _set_dotted(data: dict, item: str) -> None:
+def _set_dotted(data: dict[str, Any], item: str) -> None:
     if "=" not in item:
         raise ConfigError(f"--set expects key=value, got {item!r}")
     key, raw = item.split("=", 1)

@@ -4,7 +4,8 @@ episodes, minus an optional size penalty. Every evaluation is a pure function of
 from __future__ import annotations
 
 import dataclasses
-from typing import Sequence
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 
@@ -80,10 +81,10 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
 
 def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes: int,
           q0: Sequence[float] | np.ndarray | None) -> tuple[list[list[float]], np.ndarray]:
-    """(one row per episode: f_base, total reward, length, winner, the components in ``COMPONENT_NAMES`` order,
-    the change of the state terms' potential, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of ``episodes`` episodes of
-    the compiled tree for each evaluation seed ``s`` (reset with ``derive_seed(s, i)``), each evaluation from
-    ``q0`` (``rl.carry_q``: only its first episode), on the path ``config.fused`` chooses."""
+    """(one row per episode: f_base, total reward, length, winner, the components in ``COMPONENT_NAMES`` order, the
+    change of the state terms' potential, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of
+    ``episodes`` episodes of the compiled tree for each evaluation seed ``s`` (reset with ``derive_seed(s, i)``), each
+    evaluation from ``q0`` (``rl.carry_q``: only its first episode), on the path ``config.fused`` chooses."""
     gate = config.gate()
     start = None if q0 is None else start_table(q0, gate)
     if config.fused:
@@ -108,7 +109,7 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     rows, ``fitness = F_base + lam * shaped`` (minus the size penalty), the final Q-table if ``rl.inherit_q``."""
     n = len(rows)
     # one episode is its own mean (rows hold no -0.0, which sum() would turn into 0.0)
-    means = rows[0] if n == 1 else [sum(column) / n for column in zip(*rows)]
+    means = rows[0] if n == 1 else [sum(column) / n for column in zip(*rows, strict=True)]
     f_base, total = means[R_F_BASE], means[R_TOTAL]
     shaped = total
     if config.total_reward == "per_tick":
@@ -119,7 +120,7 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     if config.size_penalty:
         fitness -= config.size_penalty * size
     q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
-    components = dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:R_POTENTIAL]))
+    components = dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:R_POTENTIAL], strict=True))
     return Evaluation(fitness, f_base, total, components, means[R_LENGTH], [r[R_WINNER] for r in rows].count(0) / n,
                       seed, q_table)
 
@@ -154,10 +155,10 @@ def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int
     if len(rows) < episodes:
         first = _summary(rows, one, size, seeds[0], final)
         return [first] + [dataclasses.replace(first, seed=heldout_seed(run_seed, k)) for k in range(1, episodes)]
-    return [_summary([row], one, size, s, final) for row, s in zip(rows, seeds)]
+    return [_summary([row], one, size, s, final) for row, s in zip(rows, seeds, strict=True)]
 
 
-def evaluate_job(job: tuple) -> dict:
+def evaluate_job(job: tuple[Any, ...]) -> dict[str, Any]:
     """Backend entry point: ``(tree string or node codes, config, seed)``, or with a fourth element, the flat
     Q-table the episodes start from (``Evaluation.q_table``; None = zeros), ``-> Evaluation.to_dict()`` (plain
     data crosses processes)."""

@@ -14,8 +14,9 @@ passes an offspring its first parent's final table or weights).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Callable
+from typing import Any
 
 import numpy as np
 
@@ -79,7 +80,7 @@ class BTController:
             observer(env)
         prev_state: dict[str, int] = {}
         prev_obs: dict[str, np.ndarray] = {}  # a learned gate's inputs: each agent's observation as [1, N_FEATURES]
-        prev_keys: dict[str, int] = {a: 0 for a in env.possible_agents}  # credit masks (gate.tick)
+        prev_keys: dict[str, int] = dict.fromkeys(env.possible_agents, 0)  # credit masks (gate.tick)
         totals = np.zeros(len(COMPONENT_NAMES))
         phi_first, phi = None, 0.0  # the state terms' potential of the first scored tick and of the latest
         infos: dict[str, Any] = {}
@@ -129,7 +130,7 @@ class BTController:
         # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
         winner = -1 if ep["winner"] == microrts_env.WINNER_DRAW else ep["winner"] - microrts_env.WINNER_BLUE
         sums = totals.tolist()
-        return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums)),
+        return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums, strict=True)),
                              int(ep["cycle"]), winner, 0.0 if phi_first is None else phi - phi_first)
 
 

@@ -40,8 +40,8 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Callable
 
 import numpy as np
 
@@ -131,7 +131,7 @@ def env_rates(seconds: float, num_envs: int = 1024, slice_s: float = 0.2) -> tup
 
     env = microrts_env.parallel_env()
     env.reset(seed=0)
-    env.step({a: 0 for a in env.agents})  # compile / warm up
+    env.step(dict.fromkeys(env.agents, 0))  # compile / warm up
     env.reset(seed=0)
     envs = microrts_env.vector_env(num_envs)
     envs.reset(seed=0)

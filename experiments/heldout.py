@@ -16,9 +16,10 @@ the final best's own table or weights (from the run's final checkpoint; None if 
 from __future__ import annotations
 
 import os
+from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import Any, Callable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -105,4 +106,4 @@ def score_runs(runs: Sequence[tuple[Path, Config, Sequence[dict]]], out: Path, l
     args = [(str(p), c, list(rows), episodes, curve_points) for p, c, rows in runs]
     scored = parallel_map(_score, args, jobs)
     return [{"run": os.path.relpath(p, out), "config": name, **entry}
-            for (p, _, _), name, entry in zip(runs, labels, scored)]
+            for (p, _, _), name, entry in zip(runs, labels, scored, strict=True)]

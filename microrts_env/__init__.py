@@ -14,17 +14,46 @@ from __future__ import annotations
 from typing import Any
 
 import gymnasium
+from pettingzoo import AECEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
 from ._version import __version__
 from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
-from .envs import (WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED, EpisodeSpec, SpecError, TacticalEnv,
-                   TacticalParallelEnv, TacticalVectorEnv, TacticalVectorParallelEnv)
+from .envs import (
+    WINNER_BLUE,
+    WINNER_DRAW,
+    WINNER_NONE,
+    WINNER_RED,
+    EpisodeSpec,
+    SpecError,
+    TacticalEnv,
+    TacticalParallelEnv,
+    TacticalVectorEnv,
+    TacticalVectorParallelEnv,
+)
 
-__all__ = ["EpisodeSpec", "Game", "GameState", "Scenario", "ScenarioError", "SpecError", "TacticalEnv",
-           "TacticalParallelEnv", "TacticalVectorEnv", "TacticalVectorParallelEnv", "UnitSpec", "WINNER_BLUE",
-           "WINNER_DRAW", "WINNER_NONE", "WINNER_RED", "__version__", "env", "parallel_env", "vector_env",
-           "vector_parallel_env"]
+__all__ = [
+    "WINNER_BLUE",
+    "WINNER_DRAW",
+    "WINNER_NONE",
+    "WINNER_RED",
+    "EpisodeSpec",
+    "Game",
+    "GameState",
+    "Scenario",
+    "ScenarioError",
+    "SpecError",
+    "TacticalEnv",
+    "TacticalParallelEnv",
+    "TacticalVectorEnv",
+    "TacticalVectorParallelEnv",
+    "UnitSpec",
+    "__version__",
+    "env",
+    "parallel_env",
+    "vector_env",
+    "vector_parallel_env",
+]
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
@@ -32,7 +61,7 @@ def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
     return TacticalParallelEnv(**kwargs)
 
 
-def env(**kwargs: Any):
+def env(**kwargs: Any) -> AECEnv:
     """The AEC form of :func:`parallel_env` (PettingZoo's ``parallel_to_aec`` plus the order-enforcing wrapper)."""
     return wrappers.OrderEnforcingWrapper(parallel_to_aec(parallel_env(**kwargs)))
 

@@ -11,8 +11,9 @@ import collections
 import functools
 import hashlib
 import os
+from collections.abc import Callable, Mapping
 from pathlib import Path
-from typing import Any, Callable, Mapping, TypeVar
+from typing import Any, TypeVar
 
 import numpy as np
 
@@ -46,9 +47,9 @@ try:
     import numba.core.config as _numba_config
 
     if "NUMBA_CACHE_DIR" not in os.environ:  # an explicit user setting wins
-        _numba_config.CACHE_DIR = _cache_dir()
+        _numba_config.CACHE_DIR = _cache_dir()  # type: ignore[attr-defined]  # set at run time, not in the stubs
 except ImportError:  # pragma: no cover - numba is a declared dependency
-    _numba = None
+    _numba = None  # type: ignore[assignment]
     if _setting == "1":
         raise
 
@@ -58,7 +59,7 @@ JIT_ENABLED: bool = _numba is not None and _setting != "0"
 # ``_nrt=False``: no reference-counting runtime. Kernels never allocate (callers pass scratch arrays) and never
 # raise, so they need none, and without it passing an array to a compiled call costs no atomic increments
 # (measured: 4,050 -> 12,000 games/s of the default scenario).
-_OPTIONS = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
+_OPTIONS: dict[str, Any] = {"cache": True, "nogil": True, "error_model": "numpy", "_nrt": False}
 
 
 _RECORDS: dict[type, tuple[type, dict[str, int]]] = {}  # record class -> (its interpreted twin, split depths)
@@ -75,7 +76,7 @@ def record(cls: R | None = None, *, split: Mapping[str, int] | None = None) -> A
     ``@record(split={...})``."""
 
     def register(c: R) -> R:
-        twin = collections.namedtuple(c.__name__ + "Views", c._fields)  # type: ignore[attr-defined]
+        twin = collections.namedtuple(c.__name__ + "Views", c._fields)  # type: ignore[attr-defined, misc]
         _RECORDS[c] = (twin, dict(split or {}))
         return c
 
@@ -90,7 +91,7 @@ def _view(a: Any) -> Any:
     twin = _RECORDS.get(t)
     if twin is not None:
         depths = twin[1]
-        return twin[0](*[_field_view(x, depths.get(name, 0)) for name, x in zip(a._fields, a)])
+        return twin[0](*[_field_view(x, depths.get(name, 0)) for name, x in zip(a._fields, a, strict=True)])
     return a
 
 
@@ -99,7 +100,7 @@ def _field_view(x: Any, depth: int) -> Any:
     if type(x) is not np.ndarray:
         return x
     if depth == 0:
-        return memoryview(x)
+        return memoryview(x)  # type: ignore[arg-type]  # numpy's stubs make ndarray a Buffer on Python 3.12+ only
     return tuple(_field_view(row, depth - 1) for row in x)
 
 
@@ -129,14 +130,14 @@ def kernel(fn: F) -> F:
     """Compile ``fn`` with ``numba.njit(cache=True)`` when JIT is enabled, else run it interpreted on memoryviews
     of its array arguments (:func:`_on_buffers`)."""
     if JIT_ENABLED:
-        return _numba.njit(**_OPTIONS)(fn)  # type: ignore[return-value]
+        return _numba.njit(**_OPTIONS)(fn)
     return _on_buffers(fn)
 
 
 def leaf_kernel(fn: F) -> F:
     """:func:`kernel` for a small helper called in inner loops: inlined into its callers at numba-IR level."""
     if JIT_ENABLED:
-        return _numba.njit(inline="always", **_OPTIONS)(fn)  # type: ignore[return-value]
+        return _numba.njit(inline="always", **_OPTIONS)(fn)
     return fn
 
 

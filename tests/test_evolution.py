@@ -238,11 +238,11 @@ def test_per_tick_total_reward_option():
 
 @pytest.mark.parametrize("fused", [True, False])
 def test_potential_total_reward_reading_by_hand(fused):
-    """Default scenario, a tree that only moves towards the closest attacker (MTCA): after the first cycle the
-    Heavy and the Ranged still stand on their start cells (3, 3) and (2, 2), 2 apart (spacing, 0.05 each) with the Ranged farther from
-    the nearest Light than the Heavy (formation, 0.05 each), so Phi(first tick) = 0.2; Blue loses both units, and a
-    dead unit scores neither term, so Phi(last tick) = 0. The potential reading replaces the spacing and formation
-    sums by 0 - 0.2; every other term stays summed."""
+    """Default scenario, a tree that only moves towards the closest attacker (MTCA): after the first cycle the Heavy and
+    the Ranged still stand on their start cells (3, 3) and (2, 2), 2 apart (spacing, 0.05 each) with the Ranged farther
+    from the nearest Light than the Heavy (formation, 0.05 each), so Phi(first tick) = 0.2; Blue loses both units, and a
+    dead unit scores neither term, so Phi(last tick) = 0. The potential reading replaces the spacing and formation sums
+    by 0 - 0.2; every other term stays summed."""
     units = EnvConfig().spec().game_scenario.units
     heavy, ranged = units[0], units[1]
     assert [(u.type, u.x, u.y) for u in (heavy, ranged)] == [("Heavy", 3, 3), ("Ranged", 2, 2)]
@@ -273,7 +273,7 @@ def test_deterministic_evaluations_are_cached_with_identical_results(tmp_path, m
     assert results(tmp_path / "cached") == results(tmp_path / "played")
     hits = [r["cache_hits"] for r in rows(tmp_path / "cached")]
     assert hits[0] >= 0 and sum(hits) > 0 and all(r["cache_hits"] == 0 for r in rows(tmp_path / "played"))
-    assert all(h <= r["evaluations"] for h, r in zip(hits, rows(tmp_path / "cached")))
+    assert all(h <= r["evaluations"] for h, r in zip(hits, rows(tmp_path / "cached"), strict=True))
     for name in ("best.json", "checkpoint.json"):
         a, b = (json.loads((tmp_path / d / name).read_text()) for d in ("cached", "played"))
         a.pop("wall_s", None), b.pop("wall_s", None)

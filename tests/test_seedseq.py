@@ -16,9 +16,19 @@ from hypothesis import strategies as st
 
 from bt_gp.seeds import derive_seed
 from microrts_env.engine.prng import seed_words, seed_words_kernel
-from microrts_env.engine.seedseq import (GENERATOR_WORDS, MAX_VALUES, derive_seed_kernel, engine_seed_kernel,
-                                         entropy_values, generate_state_kernel, generator_integers, generator_state,
-                                         lemire_step, load_generator, new_scratch)
+from microrts_env.engine.seedseq import (
+    GENERATOR_WORDS,
+    MAX_VALUES,
+    derive_seed_kernel,
+    engine_seed_kernel,
+    entropy_values,
+    generate_state_kernel,
+    generator_integers,
+    generator_state,
+    lemire_step,
+    load_generator,
+    new_scratch,
+)
 
 EDGES = [0, 1, 2, 5, 2**31, 2**32 - 1, 2**32, 2**32 + 1, 2**62, 2**63 - 2, 2**63 - 1]
 VALUES = st.one_of(st.sampled_from(EDGES), st.integers(0, 2**32 - 1), st.integers(0, 2**63 - 1))
@@ -214,7 +224,7 @@ def test_fresh_entropy_for_none():
 
 @pytest.mark.parametrize("seed", [-1, [3, -1], 5.0, [1.5], "7", {1, 2}])
 def test_bad_seeds_raise_what_numpy_raises(seed):
-    with pytest.raises(Exception) as numpy_error:
+    with pytest.raises(Exception) as numpy_error:  # noqa: PT011 - whatever numpy raises, seed_words must raise too
         np.random.SeedSequence(seed)
     with pytest.raises(type(numpy_error.value)):
         seed_words(seed)
@@ -226,7 +236,7 @@ def test_derive_seed_of_other_parts_equals_numpy(parts):
 
 
 def test_derive_seed_of_a_negative_part_raises_as_before():
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="expected non-negative integer"):
         numpy_derive_seed([-1])
-    with pytest.raises(ValueError):
+    with pytest.raises(ValueError, match="expected non-negative integer"):
         derive_seed(2, -1)

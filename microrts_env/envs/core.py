@@ -9,7 +9,8 @@ reference the vector envs' compiled resets are tested against.
 from __future__ import annotations
 
 import functools
-from typing import Any, Callable
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -24,9 +25,29 @@ from ..trace import TraceWriter, trace_header
 from .actions import IDLE, N_PRIMITIVE, N_TACTICAL
 from .observations import FEATURE_NAMES, GRID_PLANES, N_FEATURES
 from .spec import EpisodeSpec
-from .step import (OBS_FEATURES, OBS_TEAM_GRID, P_FIELDS, P_FOG, P_MAX_CYCLES, P_N_ALLY0, P_N_ENEMY0, P_NOOP, P_OBS,
-                   P_P0, P_P1, P_PRIMITIVE, StepBuffers, StepSetup, apply_actions, new_buffers, observe, observe_reset,
-                   run_cycle, score, step)
+from .step import (
+    OBS_FEATURES,
+    OBS_TEAM_GRID,
+    P_FIELDS,
+    P_FOG,
+    P_MAX_CYCLES,
+    P_N_ALLY0,
+    P_N_ENEMY0,
+    P_NOOP,
+    P_OBS,
+    P_P0,
+    P_P1,
+    P_PRIMITIVE,
+    StepBuffers,
+    StepSetup,
+    apply_actions,
+    new_buffers,
+    observe,
+    observe_reset,
+    run_cycle,
+    score,
+    step,
+)
 
 NOOP_ACTIONS = {"tactical": IDLE, "primitive": 0}
 """The action that the mask always offers, per ``action_mode`` (``TacticalParallelEnv.noop_action``): for a busy
@@ -87,8 +108,8 @@ def feature_space(spec: EpisodeSpec) -> spaces.Box:
     the largest scenario hp over the type's full hp (the MicroRTS maps give some units more)."""
     scenario = spec.game_scenario
     table = unit_type_table(scenario.utt_version)
-    ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP] for u, h in zip(scenario.units,
-                                                                                       scenario.unit_hp())])
+    ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
+                         for u, h in zip(scenario.units, scenario.unit_hp(), strict=True)])
     low = np.full(N_FEATURES, -1.0, dtype=np.float32)
     high = np.ones(N_FEATURES, dtype=np.float32)
     for i, name in enumerate(FEATURE_NAMES):
@@ -99,28 +120,38 @@ def feature_space(spec: EpisodeSpec) -> spaces.Box:
     return spaces.Box(low, high, dtype=np.float32)
 
 
-def agent_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Space:
-    """One agent's observation space (the parallel envs): its features or board planes, in a Dict with its
-    ``action_mask`` unless ``flat_obs``."""
-    obs = grid_space(spec) if spec.obs_type == "grid" else feature_space(spec)
+def agent_observation_box(spec: EpisodeSpec) -> spaces.Box:
+    """One agent's observation without its mask (the parallel envs): its features or the board planes."""
+    return grid_space(spec) if spec.obs_type == "grid" else feature_space(spec)
+
+
+def agent_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Box | spaces.Dict:
+    """One agent's observation space: :func:`agent_observation_box`, in a Dict with its ``action_mask`` unless
+    ``flat_obs``."""
+    obs = agent_observation_box(spec)
     if flat_obs:
         return obs
     return spaces.Dict({"observation": obs, "action_mask": spaces.Box(0, 1, (n_actions(spec),), np.int8)})
 
 
-def team_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Space:
-    """The observation space of all Blue units seen by one controller (the Gymnasium envs): the agents' feature
-    rows ``(n_agents, 30)`` or the board planes with every agent's cell marked, in a Dict with the masks
-    ``(n_agents, n_actions)`` unless ``flat_obs``."""
-    n = len(spec.agents())
+def team_observation_box(spec: EpisodeSpec) -> spaces.Box:
+    """The observation of all Blue units seen by one controller (the Gymnasium envs) without the masks: the agents'
+    feature rows ``(n_agents, 30)`` or the board planes with every agent's cell marked."""
     if spec.obs_type == "grid":
-        obs = grid_space(spec)
-    else:
-        first = feature_space(spec)
-        obs = spaces.Box(np.tile(first.low, (n, 1)), np.tile(first.high, (n, 1)), dtype=np.float32)
+        return grid_space(spec)
+    n = len(spec.agents())
+    first = feature_space(spec)
+    return spaces.Box(np.tile(first.low, (n, 1)), np.tile(first.high, (n, 1)), dtype=np.float32)
+
+
+def team_observation_space(spec: EpisodeSpec, flat_obs: bool) -> spaces.Box | spaces.Dict:
+    """The observation space of one controller: :func:`team_observation_box`, in a Dict with the masks
+    ``(n_agents, n_actions)`` unless ``flat_obs``."""
+    obs = team_observation_box(spec)
     if flat_obs:
         return obs
-    return spaces.Dict({"observation": obs, "action_mask": spaces.Box(0, 1, (n, n_actions(spec)), np.int8)})
+    masks = spaces.Box(0, 1, (len(spec.agents()), n_actions(spec)), np.int8)
+    return spaces.Dict({"observation": obs, "action_mask": masks})
 
 
 class EnvCore:

@@ -7,8 +7,31 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy, in_sight, is_building, visible_to
-from ..engine.layout import (A_ATTACK, A_IDLE, A_MOVE, G_FOG, G_H, G_N, G_TIME, G_W, GR_TERRAIN, HEAVY, LIGHT, RANGED,
-                             T_CAN_MOVE, T_HP, T_RANGE, U_A_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE, U_X, U_Y, WORKER)
+from ..engine.layout import (
+    A_ATTACK,
+    A_IDLE,
+    A_MOVE,
+    G_FOG,
+    G_H,
+    G_N,
+    G_TIME,
+    G_W,
+    GR_TERRAIN,
+    HEAVY,
+    LIGHT,
+    RANGED,
+    T_CAN_MOVE,
+    T_HP,
+    T_RANGE,
+    U_A_TYPE,
+    U_ALIVE,
+    U_HP,
+    U_PLAYER,
+    U_TYPE,
+    U_X,
+    U_Y,
+    WORKER,
+)
 from ..engine.state import State
 from .actions import closest_ally, manhattan
 
@@ -61,9 +84,9 @@ def enemy_in_sight(s: State, u: int) -> bool:
     """An enemy non-building unit within ``u``'s sight radius."""
     units, glob = s.units, s.glob
     for v in range(glob[G_N]):
-        if units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]:
-            if not is_building(units[v, U_TYPE]) and in_sight(s, u, v):
-                return True
+        if (units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]
+                and not is_building(units[v, U_TYPE]) and in_sight(s, u, v)):
+            return True
     return False
 
 

@@ -3,7 +3,8 @@
 from __future__ import annotations
 
 import operator
-from typing import Any, Mapping, Sequence, Union
+from collections.abc import Mapping, Sequence
+from typing import Any
 
 import numpy as np
 from gymnasium import spaces
@@ -12,15 +13,37 @@ from pettingzoo import ParallelEnv
 from ..engine.game import Game
 from . import render as viewer
 from .actions import N_PRIMITIVE, RESULT_NAMES
-from .core import NOOP_ACTIONS, EnvCore, agent_observation_space, grid_space, n_actions
+from .core import NOOP_ACTIONS, EnvCore, agent_observation_box, agent_observation_space, grid_space, n_actions
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, resolve_spec
-from .step import (OBS_AGENT_GRIDS, OBS_FEATURES, TL_CYCLE, TL_DAMAGE, TL_HP, TL_KILLS, TL_OVER, TL_TRUNCATED,
-                   TL_WINNER, WINNER_BLUE, WINNER_DRAW, WINNER_NONE, WINNER_RED)
+from .step import (
+    OBS_AGENT_GRIDS,
+    OBS_FEATURES,
+    TL_CYCLE,
+    TL_DAMAGE,
+    TL_HP,
+    TL_KILLS,
+    TL_OVER,
+    TL_TRUNCATED,
+    TL_WINNER,
+    WINNER_BLUE,
+    WINNER_DRAW,
+    WINNER_NONE,
+    WINNER_RED,
+)
 
-__all__ = ["GRID_PLANES", "N_PRIMITIVE", "NOOP_ACTIONS", "TacticalParallelEnv", "WINNER_BLUE", "WINNER_DRAW",
-           "WINNER_NONE", "WINNER_RED", "game_info"]
+__all__ = [
+    "GRID_PLANES",
+    "NOOP_ACTIONS",
+    "N_PRIMITIVE",
+    "WINNER_BLUE",
+    "WINNER_DRAW",
+    "WINNER_NONE",
+    "WINNER_RED",
+    "TacticalParallelEnv",
+    "game_info",
+]
 
 
 def game_info(tallies: list[int]) -> dict[str, Any]:
@@ -31,7 +54,7 @@ def game_info(tallies: list[int]) -> dict[str, Any]:
             "winner": tallies[TL_WINNER]}
 
 
-class TacticalParallelEnv(ParallelEnv):
+class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ships no type information
     """MicroRTS tactical combat: Blue units (agents) against a scripted Red team.
 
     ## Description
@@ -122,11 +145,11 @@ class TacticalParallelEnv(ParallelEnv):
     * v0: initial version.
     """
 
-    metadata = {"render_modes": ["human", "ansi", "rgb_array"], "name": "microrts_tactical_v0", "render_fps": 10,
-                "is_parallelizable": True}
+    metadata: dict[str, Any] = {"render_modes": ["human", "ansi", "rgb_array"],  # noqa: RUF012 - as PettingZoo types it
+                                "name": "microrts_tactical_v0", "render_fps": 10, "is_parallelizable": True}
 
     def __init__(self, scenario: ScenarioSource = None, *,
-                 opponent: Union[str, ScriptedPolicy] = EpisodeSpec.opponent,
+                 opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
                  opponents: Sequence[str] = EpisodeSpec.opponents, max_cycles: int = EpisodeSpec.max_cycles,
                  action_mode: str = EpisodeSpec.action_mode, reward_weights: Mapping[str, float] | None = None,
                  render_mode: str | None = None, obs_type: str = EpisodeSpec.obs_type,
@@ -158,8 +181,8 @@ class TacticalParallelEnv(ParallelEnv):
         self._action_spaces = {a: spaces.Discrete(n) for a in self.possible_agents}
         self.state_space = grid_space(spec)
         space = agent_observation_space(spec, self.flat_obs)
-        self._observation_spaces = {a: space for a in self.possible_agents}
-        self._obs_shape = (space if self.flat_obs else space["observation"]).shape
+        self._observation_spaces = dict.fromkeys(self.possible_agents, space)
+        self._obs_shape = agent_observation_box(spec).shape
         self._last_components: list[tuple[list[float] | None, dict[str, float]]] = [(None, {})] * n_agents
 
     @property
@@ -167,7 +190,7 @@ class TacticalParallelEnv(ParallelEnv):
         """The running :class:`~microrts_env.engine.game.Game` (its ``state`` holds the packed arrays)."""
         return self._core.game
 
-    def observation_space(self, agent: str) -> spaces.Space:
+    def observation_space(self, agent: str) -> spaces.Box | spaces.Dict:
         """The (cached) observation space of ``agent``."""
         return self._observation_spaces[agent]
 
@@ -176,7 +199,8 @@ class TacticalParallelEnv(ParallelEnv):
         return self._action_spaces[agent]
 
     # ---- API -------------------------------------------------------------------------------------------------------
-    def reset(self, seed: int | None = None, options: dict | None = None) -> tuple[dict, dict]:
+    def reset(self, seed: int | None = None,
+              options: dict[str, Any] | None = None) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
         """Start a new episode; ``seed`` seeds, in this order, the engine's PRNG, the episode's opponent (with
         ``opponents``) and the start positions (``random_start``)."""
         self._core.reset(seed)
@@ -185,7 +209,8 @@ class TacticalParallelEnv(ParallelEnv):
             self.render()
         return self._observations(self.agents), self._infos(self.agents)
 
-    def step(self, actions: Mapping[str, Any]) -> tuple[dict, dict, dict, dict, dict]:
+    def step(self, actions: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, float], dict[str, bool],
+                                                        dict[str, bool], dict[str, dict[str, Any]]]:
         """Advance one game cycle with the given actions of (some of) the live agents (actions of agents that left
         the episode are ignored)."""
         live = self.agents
@@ -246,7 +271,8 @@ class TacticalParallelEnv(ParallelEnv):
         ``noop_action`` is always 1, and the only 1 while the unit is busy (or dead)."""
         if agent not in self._index:
             raise ValueError(f"unknown agent {agent!r}; agents are {self.possible_agents}")
-        return self._core.buffers.masks[self._index[agent]].copy()
+        mask: np.ndarray = self._core.buffers.masks[self._index[agent]].copy()
+        return mask
 
     def _observations(self, agents: list[str]) -> dict[str, Any]:
         f, index = self._core.buffers, self._index
@@ -272,7 +298,7 @@ class TacticalParallelEnv(ParallelEnv):
             k = index[a]
             row = components[unit_of[a]]
             if last[k][0] != row:  # the same terms as the step before keep their dict
-                last[k] = (row, dict(zip(COMPONENT_NAMES, row)))
+                last[k] = (row, dict(zip(COMPONENT_NAMES, row, strict=True)))
             info = {"unit_id": unit_ids[k], "alive": alive[k] == 1, "reward_components": last[k][1],
                     "action_result": RESULT_NAMES[results[k]], "game": dict(game)}
             if masks is not None:

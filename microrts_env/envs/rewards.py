@@ -6,8 +6,22 @@ import numpy as np
 
 from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy
-from ..engine.layout import (A_NONE, E_BY, E_DMG, E_HP_BEFORE, E_VICTIM, G_N, G_N_EVENTS, HEAVY, RANGED, U_A_TYPE,
-                             U_ALIVE, U_HP, U_PLAYER, U_TYPE)
+from ..engine.layout import (
+    A_NONE,
+    E_BY,
+    E_DMG,
+    E_HP_BEFORE,
+    E_VICTIM,
+    G_N,
+    G_N_EVENTS,
+    HEAVY,
+    RANGED,
+    U_A_TYPE,
+    U_ALIVE,
+    U_HP,
+    U_PLAYER,
+    U_TYPE,
+)
 from ..engine.state import State
 from .actions import manhattan
 
@@ -96,9 +110,9 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
         kills = 0
         if died:
             for v in range(n):
-                if hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p:
-                    if manhattan(units, u, v) <= KILL_RADIUS:
-                        kills += 1
+                if (hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p
+                        and manhattan(units, u, v) <= KILL_RADIUS):
+                    kills += 1
         out[u, RC_KILL] = kills
         out[u, RC_TIME_PRESSURE] = enemies_now
         if units[u, U_ALIVE] == 1:

@@ -17,14 +17,15 @@ from __future__ import annotations
 import argparse
 import json
 import sys
+from collections.abc import Iterable, Iterator
 from pathlib import Path
-from typing import IO, Any, Iterable, Iterator
+from typing import IO, Any, NoReturn
 
 import numpy as np
 
 from ..engine import layout as L
-from ..engine.rules import action_eta
 from ..engine.game import Game
+from ..engine.rules import action_eta
 from ..engine.scenario import Scenario, ScenarioError, read_trace_header
 
 
@@ -151,7 +152,7 @@ def trace_header(scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int,
     if scenario.map_file is not None:
         h["map"] = scenario.map_file
     h["units"] = [{"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp}
-                  for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp())]
+                  for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp(), strict=True)]
     if scenario.walls:
         h["walls"] = [list(w) for w in scenario.walls]
     return {"scenario": h}
@@ -173,7 +174,7 @@ def record(scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: i
     yield writer.summary()
 
 
-def write_trace(lines: Iterator[dict[str, Any]], out: IO[str]) -> None:
+def write_trace(lines: Iterable[dict[str, Any]], out: IO[str]) -> None:
     """Write trace objects as JSONL (compact separators, as the reference traces)."""
     for obj in lines:
         out.write(_dumps(obj) + "\n")
@@ -202,7 +203,7 @@ def _write_page(path: str, lines: Iterable[dict[str, Any]], title: str, ap: argp
 class _Parser(argparse.ArgumentParser):
     """Errors in one line (``PROG: error: MESSAGE``) with exit status 2."""
 
-    def error(self, message: str) -> Any:
+    def error(self, message: str) -> NoReturn:
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
 
