@@ -35,8 +35,10 @@ def main(checkout: str, version: str) -> None:
     for module in (microrts_env, bt_gp, experiments):
         where = Path(module.__file__).resolve()
         check(root not in where.parents, f"{module.__name__} was imported from the checkout ({where})")
-    check(microrts_env.__version__ == bt_gp.__version__ == version,
-          f"versions {microrts_env.__version__} / {bt_gp.__version__}, expected {version}")
+    check(
+        microrts_env.__version__ == bt_gp.__version__ == version,
+        f"versions {microrts_env.__version__} / {bt_gp.__version__}, expected {version}",
+    )
     for package in ("microrts_env", "bt_gp"):
         check(resources.files(package).joinpath("py.typed").is_file(), f"{package}/py.typed is not installed")
     for name in ("quick.toml", "paper.toml", "paper_gp_only.toml"):

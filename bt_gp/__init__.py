@@ -16,6 +16,19 @@ from .results import EpisodeResult, Evaluation
 from .seeds import derive_seed, heldout_seed
 from .shim import BTController
 
-__all__ = ["BTController", "BTSyntaxError", "Config", "ConfigError", "EnvConfig", "EpisodeResult", "Evaluation",
-           "GateConfig", "__version__", "derive_seed", "evaluate_tree", "heldout_evaluations", "heldout_seed",
-           "toolbox"]
+__all__ = [
+    "BTController",
+    "BTSyntaxError",
+    "Config",
+    "ConfigError",
+    "EnvConfig",
+    "EpisodeResult",
+    "Evaluation",
+    "GateConfig",
+    "__version__",
+    "derive_seed",
+    "evaluate_tree",
+    "heldout_evaluations",
+    "heldout_seed",
+    "toolbox",
+]

@@ -104,15 +104,22 @@ class WorkerPool:
     Ctrl-C; they are daemonic, so they cannot start processes of their own.
     """
 
-    def __init__(self, fn: Callable[[Any], Any], workers: int, retries: int, initializer: Callable | None = None,
-                 initargs: tuple = ()) -> None:
+    def __init__(
+        self,
+        fn: Callable[[Any], Any],
+        workers: int,
+        retries: int,
+        initializer: Callable | None = None,
+        initargs: tuple = (),
+    ) -> None:
         self.retries = retries
         self._ctx = multiprocessing.get_context()
         self._spawn = lambda: _Worker(self._ctx, fn, initializer, initargs)
         self._workers = [self._spawn() for _ in range(max(1, workers))]
 
-    def map(self, items: Sequence[Any], chunk: int = 1, ahead: int = 1, poll: Callable[[], bool] | None = None
-            ) -> list[Any]:
+    def map(
+        self, items: Sequence[Any], chunk: int = 1, ahead: int = 1, poll: Callable[[], bool] | None = None
+    ) -> list[Any]:
         """``[fn(item) for item in items]`` across the workers; an item whose ``fn`` raised holds the exception
         (with the worker's traceback as a note), one given up holds a :class:`WorkerCrashError`. ``poll()`` is
         called about every 0.2 s while waiting; once it returns true no task starts, the tasks in hand finish,
@@ -123,8 +130,12 @@ class WorkerPool:
         stopping = False
         while todo or any(w.tasks for w in self._workers):
             for w in self._workers:  # the last tasks wait for whichever worker is free first
-                while todo and not stopping and len(w.tasks) < (ahead if len(todo) > len(self._workers) else 1) \
-                        and w.proc.is_alive():
+                while (
+                    todo
+                    and not stopping
+                    and len(w.tasks) < (ahead if len(todo) > len(self._workers) else 1)
+                    and w.proc.is_alive()
+                ):
                     start, stop = todo.popleft()
                     w.tasks.append((start, stop))
                     try:
@@ -156,11 +167,12 @@ class WorkerPool:
                 start, out = w.conn.recv()
             except (EOFError, OSError):
                 return
-            results[start:start + len(out)] = out
+            results[start : start + len(out)] = out
             w.tasks.popleft()
 
-    def _lost(self, w: _Worker, results: list[Any], deaths: collections.Counter, stopping: bool
-              ) -> list[tuple[int, int]]:
+    def _lost(
+        self, w: _Worker, results: list[Any], deaths: collections.Counter, stopping: bool
+    ) -> list[tuple[int, int]]:
         """The tasks of dead worker ``w`` to send again; the item it had in hand is charged (or given up)."""
         w.conn.close()
         tasks, current = list(w.tasks), w.current.value
@@ -169,8 +181,9 @@ class WorkerPool:
         if tasks and tasks[0][0] <= current < tasks[0][1]:
             deaths[current] += 1
             if deaths[current] > self.retries:
-                results[current] = WorkerCrashError(f"killed its worker {deaths[current]} times "
-                                                     f"(last: {_death(w.proc.exitcode)})")
+                results[current] = WorkerCrashError(
+                    f"killed its worker {deaths[current]} times (last: {_death(w.proc.exitcode)})"
+                )
                 tasks[:1] = [(tasks[0][0], current), (current + 1, tasks[0][1])]
         return [t for t in tasks if t[0] < t[1]]
 
@@ -242,7 +255,7 @@ class RayBackend:
 
     def map(self, jobs: Sequence[Job]) -> list[dict]:
         size = max(1, -(-len(jobs) // self.batches))
-        batches = [jobs[i:i + size] for i in range(0, len(jobs), size)]
+        batches = [jobs[i : i + size] for i in range(0, len(jobs), size)]
         refs = [self.task.remote(b) for b in batches]
         return [r for batch, ref in zip(batches, refs, strict=True) for r in self._get(ref, batch)]
 
@@ -259,8 +272,9 @@ class RayBackend:
             try:
                 out += self.ray.get(one)
             except lost as e:
-                raise WorkerCrashError(f"evaluating {_job_text(job)} killed its Ray worker {self.retries + 2} "
-                                       f"times ({type(e).__name__})") from None
+                raise WorkerCrashError(
+                    f"evaluating {_job_text(job)} killed its Ray worker {self.retries + 2} times ({type(e).__name__})"
+                ) from None
         return out
 
     def close(self) -> None:

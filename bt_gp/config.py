@@ -80,10 +80,18 @@ class EnvConfig:
     @functools.cached_property
     def _spec(self) -> EpisodeSpec:
         try:
-            return EpisodeSpec(scenario=self.scenario, opponent=self.opponent, opponents=tuple(self.opponents),
-                               max_cycles=self.max_cycles,
-                               utt=self.utt, random_start=self.random_start, start_jitter=self.start_jitter,
-                               partial_obs=self.partial_obs, reward_weights=self.reward_weights, rng=self.rng)
+            return EpisodeSpec(
+                scenario=self.scenario,
+                opponent=self.opponent,
+                opponents=tuple(self.opponents),
+                max_cycles=self.max_cycles,
+                utt=self.utt,
+                random_start=self.random_start,
+                start_jitter=self.start_jitter,
+                partial_obs=self.partial_obs,
+                reward_weights=self.reward_weights,
+                rng=self.rng,
+            )
         except SpecError as e:
             raise ConfigError(f"env.{e.field}: {e}") from None
         except ScenarioError as e:  # named by its path when the message does not
@@ -201,8 +209,10 @@ def _build(cls: type[_D], data: Mapping[str, Any], prefix: str) -> _D:
     fields = {f.name: f for f in dataclasses.fields(cls)}
     unknown = sorted(set(data) - set(fields))
     if unknown:
-        raise ConfigError(f"unknown config key(s) {', '.join(prefix + k for k in unknown)}; "
-                          f"valid keys{' in [' + prefix.rstrip('.') + ']' if prefix else ''}: {', '.join(fields)}")
+        raise ConfigError(
+            f"unknown config key(s) {', '.join(prefix + k for k in unknown)}; "
+            f"valid keys{' in [' + prefix.rstrip('.') + ']' if prefix else ''}: {', '.join(fields)}"
+        )
     kwargs = {}
     for name, value in data.items():
         f = fields[name]
@@ -273,15 +283,21 @@ def _validate(c: Config) -> None:
     _check(c.population >= 2, f"population must be >= 2, got {c.population}")
     _check(0 <= c.generations < 10**9, f"generations must be in [0, 10**9), got {c.generations}")
     _check(c.seed >= 0, f"seed must be >= 0, got {c.seed}")
-    _check(c.total_reward in TOTAL_REWARDS,
-           f"total_reward must be one of {', '.join(map(repr, TOTAL_REWARDS))}, got {c.total_reward!r}")
+    _check(
+        c.total_reward in TOTAL_REWARDS,
+        f"total_reward must be one of {', '.join(map(repr, TOTAL_REWARDS))}, got {c.total_reward!r}",
+    )
     _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be >= 0, got {c.lam}")
-    _check(0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,
-           f"crossover and mutation must be probabilities summing to <= 1, got {c.crossover} + {c.mutation}")
+    _check(
+        0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,
+        f"crossover and mutation must be probabilities summing to <= 1, got {c.crossover} + {c.mutation}",
+    )
     _check(0 <= c.elites < c.population, f"elites must be in [0, population), got {c.elites}")
     _check(c.height_limit >= 1, f"height_limit must be >= 1, got {c.height_limit}")
-    _check(1 <= c.init_min <= c.init_max <= c.height_limit,
-           f"need 1 <= init_min <= init_max <= height_limit, got {c.init_min}, {c.init_max}, {c.height_limit}")
+    _check(
+        1 <= c.init_min <= c.init_max <= c.height_limit,
+        f"need 1 <= init_min <= init_max <= height_limit, got {c.init_min}, {c.init_max}, {c.height_limit}",
+    )
     _check(0 <= c.mut_max <= c.height_limit, f"mut_max must be in [0, height_limit], got {c.mut_max}")
     _check(c.episodes >= 1, f"episodes must be >= 1, got {c.episodes}")
     _check(c.size_penalty >= 0, f"size_penalty must be >= 0, got {c.size_penalty}")
@@ -299,8 +315,10 @@ def _validate(c: Config) -> None:
     _check(r.threshold in THRESHOLDS, f"rl.threshold must be one of {THRESHOLDS}, got {r.threshold!r}")
     _check(r.credit in CREDITS, f"rl.credit must be one of {CREDITS}, got {r.credit!r}")
     _check(r.fallback in FALLBACKS, f"rl.fallback must be one of {FALLBACKS}, got {r.fallback!r}")
-    _check(r.enabled or not r.inherit_q, "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate "
-           "off there is no Q-table to inherit")
+    _check(
+        r.enabled or not r.inherit_q,
+        "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate off there is no Q-table to inherit",
+    )
     problems = r.validate()
     _check(not problems, "; ".join(problems))
 

@@ -158,8 +158,9 @@ class DirLock:
             if not _take(fd):
                 holder = _wait_for_record(fd)
                 os.close(fd)
-                raise DirLockedError(f"{self.what} is being written by {holder}; wait for it to end, or write "
-                                     "elsewhere")
+                raise DirLockedError(
+                    f"{self.what} is being written by {holder}; wait for it to end, or write elsewhere"
+                )
             if _same_file(fd, path):
                 break
             os.close(fd)  # its holder deleted it on release after we opened it: open the current one

@@ -43,9 +43,28 @@ from .primitives import ensure_creator_classes
 from .rundir import CHECKPOINT_VERSION, write_atomic
 from .seeds import derive_seed, derive_seeds
 
-LOG_KEYS = ("gen", "best_fitness", "mean_fitness", "std_fitness", "min_fitness", "best_f_base", "mean_f_base",
-            "mean_total_reward", "best_total_reward", "max_total_reward", "mean_size", "max_size", "mean_height",
-            "max_height", "mean_length", "best_wins", "evaluations", "cache_hits", "wall_s", "best_tree")
+LOG_KEYS = (
+    "gen",
+    "best_fitness",
+    "mean_fitness",
+    "std_fitness",
+    "min_fitness",
+    "best_f_base",
+    "mean_f_base",
+    "mean_total_reward",
+    "best_total_reward",
+    "max_total_reward",
+    "mean_size",
+    "max_size",
+    "mean_height",
+    "max_height",
+    "mean_length",
+    "best_wins",
+    "evaluations",
+    "cache_hits",
+    "wall_s",
+    "best_tree",
+)
 _INIT, _VARY = 0, 1  # stream tags for derive_seed
 
 
@@ -118,16 +137,27 @@ def _row(gen: int, pop: list, fits: list[float], evaluations: int, wall: float) 
     best = pop[b]
     ev = [ind.evaluation for ind in pop]
     heights = [ind.height for ind in pop]
-    return {"gen": gen, "best_fitness": fits[b], "mean_fitness": mean,
-            "std_fitness": math.sqrt(sum((f - mean) ** 2 for f in fits) / n), "min_fitness": min(fits),
-            "best_f_base": best.evaluation["f_base"], "mean_f_base": sum(e["f_base"] for e in ev) / n,
-            "mean_total_reward": sum(e["total_reward"] for e in ev) / n,
-            "best_total_reward": best.evaluation["total_reward"],
-            "max_total_reward": max(e["total_reward"] for e in ev),
-            "mean_size": sum(len(ind) for ind in pop) / n, "max_size": max(len(ind) for ind in pop),
-            "mean_height": sum(heights) / n, "max_height": max(heights),
-            "mean_length": sum(e["length"] for e in ev) / n, "best_wins": best.evaluation["wins"],
-            "evaluations": evaluations, "wall_s": round(wall, 3), "best_tree": str(best)}
+    return {
+        "gen": gen,
+        "best_fitness": fits[b],
+        "mean_fitness": mean,
+        "std_fitness": math.sqrt(sum((f - mean) ** 2 for f in fits) / n),
+        "min_fitness": min(fits),
+        "best_f_base": best.evaluation["f_base"],
+        "mean_f_base": sum(e["f_base"] for e in ev) / n,
+        "mean_total_reward": sum(e["total_reward"] for e in ev) / n,
+        "best_total_reward": best.evaluation["total_reward"],
+        "max_total_reward": max(e["total_reward"] for e in ev),
+        "mean_size": sum(len(ind) for ind in pop) / n,
+        "max_size": max(len(ind) for ind in pop),
+        "mean_height": sum(heights) / n,
+        "max_height": max(heights),
+        "mean_length": sum(e["length"] for e in ev) / n,
+        "best_wins": best.evaluation["wins"],
+        "evaluations": evaluations,
+        "wall_s": round(wall, 3),
+        "best_tree": str(best),
+    }
 
 
 def _first_best(fits: list[float]) -> int:
@@ -237,11 +267,17 @@ def _saved(ind: Any, **extra: Any) -> dict[str, Any]:
     return {"tree": str(ind), **extra, "evaluation": ind.evaluation, **_table(ind)}
 
 
-def _checkpoint(files: _FileWriter, out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int,
-                wall: float) -> None:
-    data = {"version": CHECKPOINT_VERSION, "generation": gen, "evaluations": evaluations, "wall_s": wall,
-            "population": [_saved(ind) for ind in pop],
-            "best": _saved(best, generation=best_gen)}
+def _checkpoint(
+    files: _FileWriter, out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float
+) -> None:
+    data = {
+        "version": CHECKPOINT_VERSION,
+        "generation": gen,
+        "evaluations": evaluations,
+        "wall_s": wall,
+        "population": [_saved(ind) for ind in pop],
+        "best": _saved(best, generation=best_gen),
+    }
     files.write(out / rundir.CHECKPOINT, rundir.checkpoint_json(data))
 
 
@@ -249,13 +285,26 @@ def _write_best(files: _FileWriter, out: Path, best: Any, best_gen: int) -> None
     from .nodes import to_mermaid, to_text
 
     tree = str(best)
-    files.write(out / rundir.BEST, rundir.best_json({"tree": tree, "generation": best_gen, **best.evaluation,
-                                                     "size": len(best), "height": best.height, "text": to_text(tree),
-                                                     "mermaid": to_mermaid(tree), **_table(best)}))
+    files.write(
+        out / rundir.BEST,
+        rundir.best_json(
+            {
+                "tree": tree,
+                "generation": best_gen,
+                **best.evaluation,
+                "size": len(best),
+                "height": best.height,
+                "text": to_text(tree),
+                "mermaid": to_mermaid(tree),
+                **_table(best),
+            }
+        ),
+    )
 
 
-def run(config: Config, out: str | Path, resume: bool = False,
-        progress: Callable[[dict[str, Any], int], None] | None = None) -> RunResult:
+def run(
+    config: Config, out: str | Path, resume: bool = False, progress: Callable[[dict[str, Any], int], None] | None = None
+) -> RunResult:
     """Evolve under ``config`` into run directory ``out``; with ``resume`` continue from its checkpoint (the
     directory's ``config.toml`` must match ``config``; a directory that already holds this very run is resumed without
     asking, so repeating a command finishes or just reports it). ``progress(row, total_generations)`` is called per
@@ -270,8 +319,7 @@ def run(config: Config, out: str | Path, resume: bool = False,
         return _run(config, out, resume, progress)
 
 
-def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, Any], int], None] | None
-         ) -> RunResult:
+def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, Any], int], None] | None) -> RunResult:
     tb = make_toolbox(config)
     if resume:
         data = rundir.read_checkpoint(out)
@@ -309,13 +357,14 @@ def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, 
             if gen == 0:
                 new = tb.population(config.population)
             else:
-                elites = [tb.clone(pop[i]) for i in _ranked(fits)[:config.elites]]
+                elites = [tb.clone(pop[i]) for i in _ranked(fits)[: config.elites]]
                 if config.reevaluate_elites:
                     for ind in elites:
                         del ind.fitness.values
                 parents = [pop[i] for i in sus_shifted(fits, config.population - config.elites).tolist()]  # select
-                new = elites + algorithms.varOr(parents, tb, config.population - config.elites, config.crossover,
-                                                config.mutation)
+                new = elites + algorithms.varOr(
+                    parents, tb, config.population - config.elites, config.crossover, config.mutation
+                )
             n_new, hits, spent = _evaluate(new, gen, config, backend, pop if cached else None)
             evaluation_s += spent
             n_evals = evaluations + n_new

@@ -52,21 +52,23 @@ def start_table(q0: Sequence[float] | np.ndarray, gate: GateConfig = GateConfig(
     q = np.asarray(q0, dtype=np.float64)
     if q.size != gate.n_weights():
         if gate.learned:
-            raise ValueError(f"the weights of a {gate.kind} gate with these settings are {gate.n_weights()} values, "
-                             f"got {q.size}")
+            raise ValueError(
+                f"the weights of a {gate.kind} gate with these settings are {gate.n_weights()} values, got {q.size}"
+            )
         raise ValueError(f"a Q-table has {N_STATES} x {N_KEYS} = {N_STATES * N_KEYS} values, got {q.size}")
     if not np.isfinite(q).all():
         raise ValueError("a Q-table must hold finite values" if not gate.learned else "weights must be finite")
     return q.ravel() if gate.learned else q.reshape(N_STATES, N_KEYS)
 
 
-def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
-                  q0: Sequence[float] | np.ndarray | None = None) -> Evaluation:
+def evaluate_tree(
+    tree: str | Sequence[int], config: Config, seed: int, q0: Sequence[float] | np.ndarray | None = None
+) -> Evaluation:
     """Play ``config.episodes`` episodes of ``tree`` (a BT string, or its prefix node codes as the evolution driver
     sends them; episode k reset with ``derive_seed(seed, k)``) and score it (``fitness = F_base + lam *
-    totalReward``, totalReward read as ``config.total_reward`` says: :class:`~bt_gp.config.Config`), on the fused compiled path
-    (``config.fused``, default; all episodes in one compiled call) or through the env API; both give the same
-    numbers. GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is
+    totalReward``, totalReward read as ``config.total_reward`` says: :class:`~bt_gp.config.Config`), on the fused
+    compiled path (``config.fused``, default; all episodes in one compiled call) or through the env API; both give
+    the same numbers. GP-only is ``rl.enabled = false`` (the gate is off) with ``lam = 0``. When the evaluation is
     deterministic (:meth:`Config.deterministic`) one episode is played and stands for all ``config.episodes``
     (the same numbers, at a fraction of the cost). Episodes start from ``q0``, a Q-table or a learned gate's
     weights (:func:`start_table`; None: zeros, or weights drawn from each episode's gate stream; with
@@ -79,8 +81,9 @@ def evaluate_tree(tree: str | Sequence[int], config: Config, seed: int,
     return _summary(rows * (config.episodes // played), config, compiled.shape[1], seed, final)
 
 
-def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes: int,
-          q0: Sequence[float] | np.ndarray | None) -> tuple[list[list[float]], np.ndarray]:
+def _play(
+    compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes: int, q0: Sequence[float] | np.ndarray | None
+) -> tuple[list[list[float]], np.ndarray]:
     """(one row per episode: f_base, total reward, length, winner, the components in ``COMPONENT_NAMES`` order, the
     change of the state terms' potential, as ``fused.play_many`` gives them; the Q-table the last episode ended with) of
     ``episodes`` episodes of the compiled tree for each evaluation seed ``s`` (reset with ``derive_seed(s, i)``), each
@@ -93,10 +96,15 @@ def _play(compiled: np.ndarray, config: Config, eval_seeds: list[int], episodes:
         return rows, fused.weights
     controller = BTController(to_string(compiled[0].tolist()), gate)
     env = make_env(config.env.spec())
-    results = [controller.play(env, derive_seed(s, k), q0=start, keep=k > 0 and gate.carry_q)
-               for s in eval_seeds for k in range(episodes)]
-    rows = [[r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values(), r.potential]
-            for r in results]
+    results = [
+        controller.play(env, derive_seed(s, k), q0=start, keep=k > 0 and gate.carry_q)
+        for s in eval_seeds
+        for k in range(episodes)
+    ]
+    rows = [
+        [r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values(), r.potential]
+        for r in results
+    ]
     return rows, controller.weights
 
 
@@ -121,8 +129,9 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
         fitness -= config.size_penalty * size
     q_table = tuple(final.ravel().tolist()) if config.rl.inherit_q else None
     components = dict(zip(COMPONENT_NAMES, means[R_COMPONENTS:R_POTENTIAL], strict=True))
-    return Evaluation(fitness, f_base, total, components, means[R_LENGTH], [r[R_WINNER] for r in rows].count(0) / n,
-                      seed, q_table)
+    return Evaluation(
+        fitness, f_base, total, components, means[R_LENGTH], [r[R_WINNER] for r in rows].count(0) / n, seed, q_table
+    )
 
 
 _DETERMINISTIC: dict[str, bool] = {}
@@ -138,8 +147,13 @@ def _deterministic(config: Config) -> bool:
     return deterministic
 
 
-def heldout_evaluations(tree: str | Sequence[int], config: Config, run_seed: int, episodes: int = 100,
-                        q0: Sequence[float] | np.ndarray | None = None) -> list[Evaluation]:
+def heldout_evaluations(
+    tree: str | Sequence[int],
+    config: Config,
+    run_seed: int,
+    episodes: int = 100,
+    q0: Sequence[float] | np.ndarray | None = None,
+) -> list[Evaluation]:
     """Score ``tree`` on ``episodes`` fresh episodes that evolution never saw: episode k is exactly the one-episode
     ``evaluate_tree(tree, config, heldout_seed(run_seed, k), q0)`` (so any of them can be re-played with the
     public API; ``q0``: the Q-table every episode starts from, zeros if None), all played in one compiled call. A

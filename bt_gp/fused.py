@@ -13,7 +13,8 @@ The kernels take records (``typing.NamedTuple`` s of arrays and scalars): the ga
 
 from __future__ import annotations
 
-from typing import NamedTuple, Sequence
+from collections.abc import Sequence
+from typing import NamedTuple
 
 import numpy as np
 from gymnasium.utils import seeding
@@ -29,11 +30,32 @@ from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, 
 from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
 from microrts_env.envs.observations import N_FEATURES, unit_features
-from microrts_env.envs.rewards import (COMPONENT_NAMES, N_COMPONENTS, RC_FORMATION, RC_SPACING, snapshot_tick,
-                                       still_tick_rewards, tick_rewards, unit_reward)
+from microrts_env.envs.rewards import (
+    COMPONENT_NAMES,
+    N_COMPONENTS,
+    RC_FORMATION,
+    RC_SPACING,
+    snapshot_tick,
+    still_tick_rewards,
+    tick_rewards,
+    unit_reward,
+)
 
-from .gate import (CX_IDLE, CX_STATE, K_TABULAR, LOG_FIELDS, N_CONTEXT, P_ENABLED, GateConfig, Learner, final_values,
-                   new_learner, set_start, tick, unit_context)
+from .gate import (
+    CX_IDLE,
+    CX_STATE,
+    K_TABULAR,
+    LOG_FIELDS,
+    N_CONTEXT,
+    P_ENABLED,
+    GateConfig,
+    Learner,
+    final_values,
+    new_learner,
+    set_start,
+    tick,
+    unit_context,
+)
 from .gate.learner import gather, learn, learning_settings, network_values, start_episode
 from .nodes import compile_tree
 from .results import EpisodeResult
@@ -124,16 +146,26 @@ class Scratch(NamedTuple):
     """``seedseq.new_scratch()``."""
 
     @classmethod
-    def new(cls, n_units: int, n_agents: int) -> "Scratch":
+    def new(cls, n_units: int, n_agents: int) -> Scratch:
         """Zeroed scratch for episodes of ``n_units`` units, ``n_agents`` of them controlled."""
-        return cls(np.zeros((n_agents, W_FIELDS), dtype=np.int64), np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
-                   np.zeros(N_CONTEXT, dtype=np.int64), np.zeros(n_agents, dtype=np.float64),
-                   np.zeros(n_units, dtype=np.int64), np.zeros(n_units, dtype=np.int64),
-                   np.zeros((n_units, N_COMPONENTS), dtype=np.float64), np.zeros(N_COMPONENTS, dtype=np.float64),
-                   np.full(2, np.nan), np.zeros(N_WORDS, dtype=np.int64), np.zeros((0, LOG_FIELDS), dtype=np.float64),
-                   np.zeros((n_agents, N_FEATURES), dtype=np.float32),
-                   np.zeros((n_agents, N_FEATURES), dtype=np.float32), np.zeros(N_FEATURES, dtype=np.float32),
-                   np.zeros(2, dtype=np.int64), new_scratch())
+        return cls(
+            np.zeros((n_agents, W_FIELDS), dtype=np.int64),
+            np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
+            np.zeros(N_CONTEXT, dtype=np.int64),
+            np.zeros(n_agents, dtype=np.float64),
+            np.zeros(n_units, dtype=np.int64),
+            np.zeros(n_units, dtype=np.int64),
+            np.zeros((n_units, N_COMPONENTS), dtype=np.float64),
+            np.zeros(N_COMPONENTS, dtype=np.float64),
+            np.full(2, np.nan),
+            np.zeros(N_WORDS, dtype=np.int64),
+            np.zeros((0, LOG_FIELDS), dtype=np.float64),
+            np.zeros((n_agents, N_FEATURES), dtype=np.float32),
+            np.zeros((n_agents, N_FEATURES), dtype=np.float32),
+            np.zeros(N_FEATURES, dtype=np.float32),
+            np.zeros(2, dtype=np.int64),
+            new_scratch(),
+        )
 
 
 @leaf_kernel
@@ -233,8 +265,9 @@ def _note_potential(setup: Setup, w: Scratch) -> None:
 
 
 @leaf_kernel
-def _quiet_stretch(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, end: int, epoch: int,
-                   rewards_epoch: int) -> int:
+def _quiet_stretch(
+    s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, end: int, epoch: int, rewards_epoch: int
+) -> int:
     """Ticks ``time`` .. ``end - 1`` in which nobody decides and nothing completes: every tick has the same reward,
     added (and learned from) tick by tick; time jumps to ``end``. Returns the epoch of the reward terms. Only the
     time changes in a learned gate's inputs (every unit is busy throughout)."""
@@ -427,8 +460,9 @@ def episode_words_kernel(seeds: np.ndarray, words: np.ndarray, values: np.ndarra
 
 
 @kernel
-def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.ndarray, values: np.ndarray,
-                            scratch: np.ndarray) -> None:
+def evaluation_words_kernel(
+    eval_seeds: np.ndarray, episodes: int, words: np.ndarray, values: np.ndarray, scratch: np.ndarray
+) -> None:
     """:func:`episode_words_kernel` of the episodes of evaluations: episode i of evaluation seed ``eval_seeds[j]``
     (each in [0, 2**63)) is reset with ``derive_seed(eval_seeds[j], i)``; its words go to row ``j * episodes + i``
     of the flat ``words``."""
@@ -440,8 +474,17 @@ def evaluation_words_kernel(eval_seeds: np.ndarray, episodes: int, words: np.nda
 
 
 @kernel
-def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, plan: Schedule, lr: Learner,
-                  out: np.ndarray, w: Scratch) -> None:
+def play_episodes(
+    s0: State,
+    s: State,
+    setup: Setup,
+    tree: np.ndarray,
+    p: np.ndarray,
+    plan: Schedule,
+    lr: Learner,
+    out: np.ndarray,
+    w: Scratch,
+) -> None:
     """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from ``s0``'s units, grid and glob
     (copied into ``s``'s; they may be the same arrays) with the PRNG words ``plan.words[WORDS k : WORDS (k + 1)]``
     (:func:`episode_words`: the engine's fast generator, the gate's, the engine's java generator), derived here
@@ -476,8 +519,17 @@ def play_episodes(s0: State, s: State, setup: Setup, tree: np.ndarray, p: np.nda
 
 
 @kernel
-def play_episodes_entry(s0: tuple, s: tuple, setup: tuple, tree: np.ndarray, p: np.ndarray, plan: tuple, lr: tuple,
-                        out: np.ndarray, w: tuple) -> None:
+def play_episodes_entry(
+    s0: tuple,
+    s: tuple,
+    setup: tuple,
+    tree: np.ndarray,
+    p: np.ndarray,
+    plan: tuple,
+    lr: tuple,
+    out: np.ndarray,
+    w: tuple,
+) -> None:
     """:func:`play_episodes` as Python calls it: each record (``State``, ``Setup``, ``Schedule``, ``Learner``,
     ``Scratch``) given as the plain tuple of its fields, named again here. Numba types a plain tuple of arrays in
     its C fast path and a named tuple in Python (about 1 us per record of a few arrays), which is most of the cost
@@ -513,7 +565,7 @@ def episodes_words(seeds: Sequence[int]) -> np.ndarray:
         episode_words_kernel(np.array(seeds, dtype=np.int64), words, np.empty(2, dtype=np.int64), new_scratch())
     else:
         for k, seed in enumerate(seeds):
-            words[WORDS * k:WORDS * (k + 1)] = episode_words(episode_rng(seed)[1], seed)
+            words[WORDS * k : WORDS * (k + 1)] = episode_words(episode_rng(seed)[1], seed)
     return words
 
 
@@ -532,8 +584,10 @@ class FusedEvaluator:
         if not isinstance(spec, EpisodeSpec):
             raise TypeError(f"a FusedEvaluator is built from an EpisodeSpec, got {type(spec).__name__}")
         if not spec.scripted:
-            raise ValueError(f"the fused path needs a scripted opponent ({', '.join(L.SCRIPTED_POLICIES)}); "
-                             "a Python opponent plays through the env API (Config.fused = false)")
+            raise ValueError(
+                f"the fused path needs a scripted opponent ({', '.join(L.SCRIPTED_POLICIES)}); "
+                "a Python opponent plays through the env API (Config.fused = false)"
+            )
         if spec.action_mode != "tactical":
             raise ValueError("the fused path plays the tactical actions a BT issues (action_mode='tactical')")
         self.spec = spec
@@ -543,8 +597,9 @@ class FusedEvaluator:
         n_enemy0 = sum(u.player == 1 and u.type not in ("Base", "Barracks") for u in sc.units)  # as the env counts
         # with spec.opponents the opponent is a placeholder: every episode draws its own
         opponent = policy_id(spec.opponent) if isinstance(spec.opponent, str) else L.P_EXTERNAL
-        self.setup = Setup(agents, np.array(spec.weights), opponent, spec.max_cycles, sc.width, sc.height, n_enemy0,
-                           len(agents))
+        self.setup = Setup(
+            agents, np.array(spec.weights), opponent, spec.max_cycles, sc.width, sc.height, n_enemy0, len(agents)
+        )
         self.scratch = Scratch.new(len(sc.units), len(agents))
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self._learners: dict[object, Learner] = {}
@@ -568,8 +623,15 @@ class FusedEvaluator:
         networks' weights)."""
         return final_values(self.learner)
 
-    def play_many(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
-                  q0: np.ndarray | None = None, carry_q: bool = False, continue_q: bool = False) -> np.ndarray:
+    def play_many(
+        self,
+        tree: str | Sequence[int] | np.ndarray,
+        gate: GateConfig,
+        seeds: Sequence[int],
+        q0: np.ndarray | None = None,
+        carry_q: bool = False,
+        continue_q: bool = False,
+    ) -> np.ndarray:
         """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array), episode k seeded
         as ``BTController.play(env, seeds[k])`` seeds it (so the results are the same), in one compiled call
         (one per episode with ``random_start`` or ``opponents``, whose start and opponent are drawn in Python).
@@ -588,8 +650,15 @@ class FusedEvaluator:
         """A schedule of given PRNG words (filled in by :meth:`_run`)."""
         return Schedule(self._no_seeds, self._no_seeds, 0, share, keep_first, True)
 
-    def play_evaluations(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, eval_seeds: Sequence[int],
-                         episodes: int, q0: np.ndarray | None = None, carry_q: bool = False) -> np.ndarray:
+    def play_evaluations(
+        self,
+        tree: str | Sequence[int] | np.ndarray,
+        gate: GateConfig,
+        eval_seeds: Sequence[int],
+        episodes: int,
+        q0: np.ndarray | None = None,
+        carry_q: bool = False,
+    ) -> np.ndarray:
         """The ``episodes`` episodes of each evaluation seed ``s`` (reset with ``derive_seed(s, i)``, as
         ``bt_gp.evaluate_tree(tree, config, s)`` plays them), seeds derived in the compiled call that plays them:
         :meth:`play_many`'s rows, evaluation by evaluation. Each evaluation starts from ``q0`` (as in
@@ -600,12 +669,20 @@ class FusedEvaluator:
             words = None if self._per_episode else episodes_words(seeds)
             return self._run(tree, gate, seeds, words, self._schedule(share, False), q0)
         n = len(eval_seeds) * episodes
-        plan = Schedule(np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share,
-                        False, True)
+        plan = Schedule(
+            np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share, False, True
+        )
         return self._run(tree, gate, range(n), plan.words, plan, q0)
 
-    def _run(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seeds: Sequence[int],
-             words: np.ndarray | None, plan: Schedule, q0: np.ndarray | None) -> np.ndarray:
+    def _run(
+        self,
+        tree: str | Sequence[int] | np.ndarray,
+        gate: GateConfig,
+        seeds: Sequence[int],
+        words: np.ndarray | None,
+        plan: Schedule,
+        q0: np.ndarray | None,
+    ) -> np.ndarray:
         """The episodes of ``seeds`` as ``plan`` schedules them, their flat PRNG ``words`` given (or derived in the
         call, ``plan.episodes``), or None: each episode's opponent and random start drawn here from its seed, as the
         env's reset draws them (engine seed, opponent, start), and played in its own call."""
@@ -623,19 +700,37 @@ class FusedEvaluator:
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
             if self.spec.opponents:
-                setup = tuple(self.setup._replace(opponent=policy_id(self.spec.draw_opponent(np_random))))
+                name = self.spec.draw_opponent(np_random)
+                assert isinstance(name, str)  # EpisodeSpec.opponents holds scripted policies' names only
+                setup = tuple(self.setup._replace(opponent=policy_id(name)))
             if self.spec.random_start:
                 scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
-                state = GameState.from_scenario(scenario, seed=engine_seed, pathfinder=self.spec.pathfinder,
-                                                fog=self.spec.partial_obs, rng=self.spec.rng)
+                state = GameState.from_scenario(
+                    scenario,
+                    seed=engine_seed,
+                    pathfinder=self.spec.pathfinder,
+                    fog=self.spec.partial_obs,
+                    rng=self.spec.rng,
+                )
                 s0 = s = tuple(state.arrays)
-            one = plan._replace(words=episode_words(engine_seed, seed), eval_seeds=self._no_seeds, episodes=0,
-                                share=1, keep_first=plan.keep_first or k % plan.share != 0)
-            play_episodes_entry(s0, s, setup, compiled, params, tuple(one), tuple(learner), out[k:k + 1], scratch)
+            one = plan._replace(
+                words=episode_words(engine_seed, seed),
+                eval_seeds=self._no_seeds,
+                episodes=0,
+                share=1,
+                keep_first=plan.keep_first or k % plan.share != 0,
+            )
+            play_episodes_entry(s0, s, setup, compiled, params, tuple(one), tuple(learner), out[k : k + 1], scratch)
         return out
 
-    def play(self, tree: str | Sequence[int] | np.ndarray, gate: GateConfig, seed: int, reset_q: bool = True,
-             q0: np.ndarray | None = None) -> EpisodeResult:
+    def play(
+        self,
+        tree: str | Sequence[int] | np.ndarray,
+        gate: GateConfig,
+        seed: int,
+        reset_q: bool = True,
+        q0: np.ndarray | None = None,
+    ) -> EpisodeResult:
         """One episode of ``tree``, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the
         same). With ``reset_q`` the episode starts from ``q0`` (as in :meth:`play_many`), else it continues what
         the previous episode with this gate ended with; :attr:`weights` holds what this one ended with."""
@@ -646,5 +741,11 @@ def episode_result(row: np.ndarray) -> EpisodeResult:
     """The :class:`~bt_gp.results.EpisodeResult` of one row of :meth:`FusedEvaluator.play_many`."""
     values = row.tolist()
     components = values[R_COMPONENTS:R_POTENTIAL]
-    return EpisodeResult(values[R_F_BASE], values[R_TOTAL], dict(zip(COMPONENT_NAMES, components)),
-                         int(values[R_LENGTH]), int(values[R_WINNER]), values[R_POTENTIAL])
+    return EpisodeResult(
+        values[R_F_BASE],
+        values[R_TOTAL],
+        dict(zip(COMPONENT_NAMES, components)),
+        int(values[R_LENGTH]),
+        int(values[R_WINNER]),
+        values[R_POTENTIAL],
+    )

@@ -29,9 +29,13 @@ CONDITIONS = ("CFE", "CFA", "CFB")
 TERMINALS = ACTUATORS + CONDITIONS
 CONTROLS = ("Selector2", "Selector3", "Sequence2", "Sequence3")
 DESCRIPTIONS = {
-    "ACE": "attack the closest enemy unit", "ACB": "attack the closest enemy building",
-    "MTCA": "move toward the closest ally", "IDLE": "idle (attack an enemy in range)",
-    "CFE": "an enemy unit exists?", "CFA": "an ally within distance 2?", "CFB": "an enemy building exists?",
+    "ACE": "attack the closest enemy unit",
+    "ACB": "attack the closest enemy building",
+    "MTCA": "move toward the closest ally",
+    "IDLE": "idle (attack an enemy in range)",
+    "CFE": "an enemy unit exists?",
+    "CFA": "an ally within distance 2?",
+    "CFB": "an enemy building exists?",
 }
 # Q-learning keys in the paper's Table 1 order (the gate's action set)
 KEYS = ("ACE", "ACB", "MTCA", "CFE", "CFA", "CFB", "IDLE")
@@ -86,11 +90,14 @@ def parse(text: str) -> list[int]:
                 open_nodes.pop()
                 expect = _AFTER_CHILD if open_nodes else _END
             elif token == ",":
-                raise BTSyntaxError(f"{NAMES[code]} at position {start} takes exactly {ARITY[code]} children in "
-                                    f"{text!r}")
+                raise BTSyntaxError(
+                    f"{NAMES[code]} at position {start} takes exactly {ARITY[code]} children in {text!r}"
+                )
             else:
-                raise BTSyntaxError(f"{NAMES[code]} at position {start} needs {ARITY[code]} children, found "
-                                    f"{ARITY[code] - left} in {text!r}")
+                raise BTSyntaxError(
+                    f"{NAMES[code]} at position {start} needs {ARITY[code]} children, found "
+                    f"{ARITY[code] - left} in {text!r}"
+                )
         else:
             raise BTSyntaxError(f"trailing text after the tree at position {at} in {text!r}")
     if expect != _END:
@@ -98,8 +105,9 @@ def parse(text: str) -> list[int]:
             raise BTSyntaxError(f"unexpected end of BT string {text!r}")
         left, code, start = open_nodes[-1]
         found = ARITY[code] - left + (1 if expect == _AFTER_CHILD else 0)
-        raise BTSyntaxError(f"{NAMES[code]} at position {start} needs {ARITY[code]} children, found {found} in "
-                            f"{text!r}")
+        raise BTSyntaxError(
+            f"{NAMES[code]} at position {start} needs {ARITY[code]} children, found {found} in {text!r}"
+        )
     return codes
 
 
@@ -144,8 +152,11 @@ def _check_tree(codes: bytes | np.ndarray, found: int) -> None:
         return
     listed = [int(c) for c in codes]
     if found == _LACKS_CHILDREN:
-        found = _subtree_ends(np.array(listed, dtype=np.int64), np.zeros((2, len(listed)), dtype=np.int64),
-                              np.empty(len(listed), dtype=np.int64))
+        found = _subtree_ends(
+            np.array(listed, dtype=np.int64),
+            np.zeros((2, len(listed)), dtype=np.int64),
+            np.empty(len(listed), dtype=np.int64),
+        )
     if found >= 0:
         raise BTSyntaxError(f"node {found} ({NAMES[listed[found]]}) lacks children in the code list {listed}")
     if found == _NOT_ONE_TREE:
@@ -237,8 +248,9 @@ def to_string(codes: Sequence[int] | bytes | np.ndarray) -> str:
 
 
 @kernel
-def _string_chars(codes: bytes | np.ndarray, names: np.ndarray, lengths: np.ndarray, out: np.ndarray,
-                  left: np.ndarray) -> int:
+def _string_chars(
+    codes: bytes | np.ndarray, names: np.ndarray, lengths: np.ndarray, out: np.ndarray, left: np.ndarray
+) -> int:
     """The ASCII characters of the DEAP string of node ``codes`` in prefix order into ``out`` (uint8[_MOST_CHARS *
     len(codes)]; node ``c`` is written ``names[c, :lengths[c]]``); their count, or ``_NOT_A_CODE``,
     ``_NOT_ONE_TREE``, ``_LACKS_CHILDREN``. ``left`` (int64[len(codes) + 1] scratch) holds the children still to

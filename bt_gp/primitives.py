@@ -39,8 +39,19 @@ def make_pset() -> gp.PrimitiveSet:
 
 _SHARED = frozenset(("evaluation", "q_table", "_codes", "_height"))  # ScoredTree attributes copies share
 _FITNESS_COPY = base.Fitness.__deepcopy__
-_MUTATORS = ("__delitem__", "__iadd__", "__imul__", "append", "extend", "insert", "pop", "remove", "reverse", "sort",
-             "clear")  # the other list methods that change a tree's nodes
+_MUTATORS = (
+    "__delitem__",
+    "__iadd__",
+    "__imul__",
+    "append",
+    "extend",
+    "insert",
+    "pop",
+    "remove",
+    "reverse",
+    "sort",
+    "clear",
+)  # the other list methods that change a tree's nodes
 
 
 class ScoredTree(gp.PrimitiveTree):
@@ -102,9 +113,14 @@ class ScoredTree(gp.PrimitiveTree):
         gp.PrimitiveTree.__setitem__(self, key, val)
         attrs = self.__dict__
         attrs.pop("_height", None)
-        if codes is not None and type(key) is slice and key.step is None and key.stop is not None \
-                and 0 <= key.start <= key.stop:
-            attrs["_codes"] = codes[:key.start] + _codes_of(val) + codes[key.stop:]
+        if (
+            codes is not None
+            and type(key) is slice
+            and key.step is None
+            and key.stop is not None
+            and 0 <= key.start <= key.stop
+        ):
+            attrs["_codes"] = codes[: key.start] + _codes_of(val) + codes[key.stop :]
         else:
             attrs.pop("_codes", None)
 

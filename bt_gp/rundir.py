@@ -82,8 +82,11 @@ def _require(folder: Path, name: str) -> Path:
     if not path.is_file():
         if not folder.is_dir():
             raise RunDirError(f"{folder}: no such folder")
-        raise RunDirError(f"{folder} has no {name}: not a run directory" if name in (CONFIG, ROWS) else
-                          f"{folder} has no {name} (no generation of its run has finished yet?)")
+        raise RunDirError(
+            f"{folder} has no {name}: not a run directory"
+            if name in (CONFIG, ROWS)
+            else f"{folder} has no {name} (no generation of its run has finished yet?)"
+        )
     return path
 
 
@@ -112,10 +115,12 @@ def read_rows(folder: Path, limit: int | None = None) -> list[dict[str, Any]]:
         try:
             row = json.loads(line)
         except json.JSONDecodeError:
-            raise RunDirError(f"{path}: line {i + 1} is not JSON (a run killed while writing it? "
-                              f"continue it with: python -m experiments evolve --resume {folder})") from None
+            raise RunDirError(
+                f"{path}: line {i + 1} is not JSON (a run killed while writing it? "
+                f"continue it with: python -m experiments evolve --resume {folder})"
+            ) from None
         if not isinstance(row, dict) or "gen" not in row:
-            raise RunDirError(f"{path}: line {i + 1} is not a generation row (no \"gen\")")
+            raise RunDirError(f'{path}: line {i + 1} is not a generation row (no "gen")')
         rows.append(row)
     return rows
 
@@ -132,7 +137,7 @@ def read_best(folder: Path) -> dict[str, Any]:
     path = _require(folder, BEST)
     best = _read_json(path)
     if not isinstance(best, dict) or not isinstance(best.get("tree"), str):
-        raise RunDirError(f"{path} has no \"tree\" string")
+        raise RunDirError(f'{path} has no "tree" string')
     return best
 
 
@@ -152,8 +157,9 @@ def read_checkpoint(folder: Path) -> dict[str, Any]:
         raise RunDirError(f"nothing to resume: {path} does not exist")
     data = _read_json(path)
     if not isinstance(data, dict) or data.get("version") != CHECKPOINT_VERSION:
-        raise RunDirError(f"{path}: unsupported checkpoint version "
-                          f"{data.get('version') if isinstance(data, dict) else None!r}")
+        raise RunDirError(
+            f"{path}: unsupported checkpoint version {data.get('version') if isinstance(data, dict) else None!r}"
+        )
     return data
 
 

@@ -25,8 +25,19 @@ from microrts_env import EpisodeSpec, TacticalParallelEnv
 from microrts_env.engine.prng import seed_words
 from microrts_env.envs.rewards import COMPONENT_NAMES
 
-from .gate import (CX_IDLE, CX_STATE, K_TABULAR, LOG_FIELDS, N_CONTEXT, GateConfig, context_from_features,
-                   final_values, new_learner, set_start, tick)
+from .gate import (
+    CX_IDLE,
+    CX_STATE,
+    K_TABULAR,
+    LOG_FIELDS,
+    N_CONTEXT,
+    GateConfig,
+    context_from_features,
+    final_values,
+    new_learner,
+    set_start,
+    tick,
+)
 from .gate.learner import gather, learn, network_values, start_episode
 from .nodes import compile_tree
 from .results import EpisodeResult
@@ -54,9 +65,15 @@ class BTController:
         """What the gate ended its last episode with, flat (``gate.final_values``)."""
         return final_values(self.learner)
 
-    def play(self, env: Any, seed: int, observer: Callable[[Any], None] | None = None,
-             decisions: Callable[[str, np.ndarray], None] | None = None,
-             q0: np.ndarray | None = None, keep: bool | None = None) -> EpisodeResult:
+    def play(
+        self,
+        env: Any,
+        seed: int,
+        observer: Callable[[Any], None] | None = None,
+        decisions: Callable[[str, np.ndarray], None] | None = None,
+        q0: np.ndarray | None = None,
+        keep: bool | None = None,
+    ) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
         from a PRNG seeded with ``[seed, 1]`` (``microrts_env.engine.prng.seed_words``), a learned gate's start
         weights first. ``observer(env)`` is called after the reset and every step; ``decisions(agent, rows)``
@@ -130,8 +147,14 @@ class BTController:
         # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
         winner = -1 if ep["winner"] == microrts_env.WINNER_DRAW else ep["winner"] - microrts_env.WINNER_BLUE
         sums = totals.tolist()
-        return EpisodeResult(float(f_base), float(sum(sums)), dict(zip(COMPONENT_NAMES, sums, strict=True)),
-                             int(ep["cycle"]), winner, 0.0 if phi_first is None else phi - phi_first)
+        return EpisodeResult(
+            float(f_base),
+            float(sum(sums)),
+            dict(zip(COMPONENT_NAMES, sums, strict=True)),
+            int(ep["cycle"]),
+            winner,
+            0.0 if phi_first is None else phi - phi_first,
+        )
 
 
 _ENVS: dict[EpisodeSpec, TacticalParallelEnv] = {}

@@ -82,8 +82,9 @@ class Agent(nn.Module):
         super().__init__()
         self.shape = (n_units, n_actions)
         self.critic = nn.Sequential(layer(n_obs, 64), nn.Tanh(), layer(64, 64), nn.Tanh(), layer(64, 1, 1.0))
-        self.actor = nn.Sequential(layer(n_obs, 64), nn.Tanh(), layer(64, 64), nn.Tanh(),
-                                   layer(64, n_units * n_actions, 0.01))
+        self.actor = nn.Sequential(
+            layer(n_obs, 64), nn.Tanh(), layer(64, 64), nn.Tanh(), layer(64, n_units * n_actions, 0.01)
+        )
 
     def get_value(self, x: torch.Tensor) -> torch.Tensor:
         return self.critic(x)
@@ -127,8 +128,9 @@ def main() -> None:
     env_kwargs = {"opponent": args.opponent, "flat_obs": True}
     if args.fbase_reward:
         env_kwargs["reward_weights"] = FBASE_WEIGHTS
-    envs = gymnasium.wrappers.vector.RecordEpisodeStatistics(gymnasium.make_vec(
-        ENV_ID, num_envs=args.num_envs, vectorization_mode=args.vectorization_mode, **env_kwargs))
+    envs = gymnasium.wrappers.vector.RecordEpisodeStatistics(
+        gymnasium.make_vec(ENV_ID, num_envs=args.num_envs, vectorization_mode=args.vectorization_mode, **env_kwargs)
+    )
     n_units, n_actions = len(envs.single_action_space.nvec), int(envs.single_action_space.nvec[0])
     n_obs = int(np.prod(envs.single_observation_space.shape))
     agent = Agent(n_obs, n_units, n_actions)
@@ -173,15 +175,17 @@ def main() -> None:
                 advantages[t] = lastgaelam = delta + args.gamma * args.gae_lambda * nextnonterminal * lastgaelam
             returns_t = advantages + values
 
-        b_obs, b_masks, b_actions = obs.reshape(batch_size, n_obs), masks.reshape(batch_size, n_units, n_actions), \
-            actions.reshape(batch_size, n_units)
-        b_logprobs, b_advantages, b_returns, b_valid = (x.reshape(-1) for x in (logprobs, advantages, returns_t,
-                                                                                  valid))
+        b_obs, b_masks, b_actions = (
+            obs.reshape(batch_size, n_obs),
+            masks.reshape(batch_size, n_units, n_actions),
+            actions.reshape(batch_size, n_units),
+        )
+        b_logprobs, b_advantages, b_returns, b_valid = (x.reshape(-1) for x in (logprobs, advantages, returns_t, valid))
         b_inds = np.arange(batch_size)
         for _ in range(args.update_epochs):
             np.random.shuffle(b_inds)  # noqa: NPY002 - the seeded global stream above
             for lo in range(0, batch_size, minibatch_size):
-                mb = b_inds[lo:lo + minibatch_size]
+                mb = b_inds[lo : lo + minibatch_size]
                 _, newlogprob, entropy, newvalue = agent.get_action_and_value(b_obs[mb], b_masks[mb], b_actions[mb])
                 w = b_valid[mb] / b_valid[mb].sum().clamp(min=1.0)  # weights: reset steps count 0
                 ratio = (newlogprob - b_logprobs[mb]).exp()
@@ -196,8 +200,11 @@ def main() -> None:
                 nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
                 optimizer.step()
         recent = f" mean_return(last 100)={np.mean(returns[-100:]):.2f}" if returns else ""
-        print(f"iteration {iteration}/{num_iterations}: SPS={int(global_step / (time.time() - start))} "
-              f"episodes={len(returns)}{recent}", flush=True)
+        print(
+            f"iteration {iteration}/{num_iterations}: SPS={int(global_step / (time.time() - start))} "
+            f"episodes={len(returns)}{recent}",
+            flush=True,
+        )
     train_wall_s = time.time() - start
     envs.close()
     if not args.heldout:
@@ -205,12 +212,20 @@ def main() -> None:
 
     games = heldout(agent, args.seed, args.heldout, args.opponent)
     scores = np.array([(g["hp"][0] - g["hp"][1]) + (g["damage_dealt"][0] - g["damage_dealt"][1]) for g in games])
-    result = {"config": "CleanRL PPO (vector env)", "seed": args.seed, "tree": None, "episodes": len(games),
-              "f_base_mean": float(scores.mean()), "f_base_std": float(scores.std()),
-              "fitness_mean": float(scores.mean()),
-              "win_rate": float(np.mean([g["winner"] == microrts_env.WINNER_BLUE for g in games])),
-              "length_mean": float(np.mean([g["cycle"] for g in games])), "train_steps": global_step,
-              "train_wall_s": round(train_wall_s, 1), "train_steps_per_s": round(global_step / train_wall_s)}
+    result = {
+        "config": "CleanRL PPO (vector env)",
+        "seed": args.seed,
+        "tree": None,
+        "episodes": len(games),
+        "f_base_mean": float(scores.mean()),
+        "f_base_std": float(scores.std()),
+        "fitness_mean": float(scores.mean()),
+        "win_rate": float(np.mean([g["winner"] == microrts_env.WINNER_BLUE for g in games])),
+        "length_mean": float(np.mean([g["cycle"] for g in games])),
+        "train_steps": global_step,
+        "train_wall_s": round(train_wall_s, 1),
+        "train_steps_per_s": round(global_step / train_wall_s),
+    }
     print(json.dumps(result))
     if args.out:
         out = Path(args.out)

@@ -67,8 +67,19 @@ def main() -> None:
 
     env_kwargs = {"opponent": args.opponent, "flat_obs": True, "reward_weights": FBASE_WEIGHTS}
     envs = make_vec_env(ENV_ID, n_envs=args.n_envs, seed=args.seed, env_kwargs=env_kwargs)
-    model = MaskablePPO("MlpPolicy", envs, n_steps=256, batch_size=256, n_epochs=4, gamma=0.995, ent_coef=0.01,
-                        learning_rate=3e-4, seed=args.seed, device="cpu", verbose=0)
+    model = MaskablePPO(
+        "MlpPolicy",
+        envs,
+        n_steps=256,
+        batch_size=256,
+        n_epochs=4,
+        gamma=0.995,
+        ent_coef=0.01,
+        learning_rate=3e-4,
+        seed=args.seed,
+        device="cpu",
+        verbose=0,
+    )
     start = time.perf_counter()
     model.learn(total_timesteps=args.timesteps)
     train_wall_s = time.perf_counter() - start
@@ -76,12 +87,19 @@ def main() -> None:
 
     games = heldout(model, args.seed, args.heldout, args.opponent)
     scores = np.array([f_base(g) for g in games])
-    result = {"config": "MaskablePPO", "seed": args.seed, "tree": None, "episodes": len(games),
-              "f_base_mean": float(scores.mean()), "f_base_std": float(scores.std()),
-              "fitness_mean": float(scores.mean()),
-              "win_rate": float(np.mean([g["winner"] == microrts_env.WINNER_BLUE for g in games])),
-              "length_mean": float(np.mean([g["cycle"] for g in games])),
-              "train_steps": int(model.num_timesteps), "train_wall_s": round(train_wall_s, 1)}
+    result = {
+        "config": "MaskablePPO",
+        "seed": args.seed,
+        "tree": None,
+        "episodes": len(games),
+        "f_base_mean": float(scores.mean()),
+        "f_base_std": float(scores.std()),
+        "fitness_mean": float(scores.mean()),
+        "win_rate": float(np.mean([g["winner"] == microrts_env.WINNER_BLUE for g in games])),
+        "length_mean": float(np.mean([g["cycle"] for g in games])),
+        "train_steps": int(model.num_timesteps),
+        "train_wall_s": round(train_wall_s, 1),
+    }
     print(json.dumps(result))
     if args.out is not None:
         args.out.mkdir(parents=True, exist_ok=True)

@@ -17,12 +17,21 @@ from __future__ import annotations
 
 import sys
 
-COMMANDS = {"evolve": "experiments.evolve", "reproduce": "experiments.campaigns:reproduce",
-            "replicate": "experiments.campaigns:replicate", "sweep": "experiments.campaigns:sweep",
-            "factorial": "experiments.campaigns:factorial", "scenario-search": "experiments.scenario_search",
-            "report": "experiments.report", "replay": "experiments.replay", "bench": "experiments.bench",
-            "gate-readings": "experiments.gate_readings", "gate-pilot": "experiments.gate_pilot",
-            "crosscheck": "experiments.crosscheck", "sensitivity": "experiments.sensitivity:sensitivity"}
+COMMANDS = {
+    "evolve": "experiments.evolve",
+    "reproduce": "experiments.campaigns:reproduce",
+    "replicate": "experiments.campaigns:replicate",
+    "sweep": "experiments.campaigns:sweep",
+    "factorial": "experiments.campaigns:factorial",
+    "scenario-search": "experiments.scenario_search",
+    "report": "experiments.report",
+    "replay": "experiments.replay",
+    "bench": "experiments.bench",
+    "gate-readings": "experiments.gate_readings",
+    "gate-pilot": "experiments.gate_pilot",
+    "crosscheck": "experiments.crosscheck",
+    "sensitivity": "experiments.sensitivity:sensitivity",
+}
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -28,7 +28,7 @@ def iqm(values: Sequence[float] | np.ndarray) -> float:
     if x.size == 0:
         raise ValueError("the IQM of no values is undefined")
     cut = int(0.25 * x.size)
-    return float(x[cut:x.size - cut].mean())
+    return float(x[cut : x.size - cut].mean())
 
 
 def aggregate_iqm(scores: Scores) -> float:
@@ -53,8 +53,9 @@ def probability_of_improvement(x: Scores, y: Scores) -> float:
     return float(np.mean(per_setting))
 
 
-def stratified_bootstrap_ci(statistic: Callable[..., float], *arms: Scores, reps: int = 2000, seed: int = 0,
-                            level: float = 0.95) -> tuple[float, float, float]:
+def stratified_bootstrap_ci(
+    statistic: Callable[..., float], *arms: Scores, reps: int = 2000, seed: int = 0, level: float = 0.95
+) -> tuple[float, float, float]:
     """(point estimate, low, high): ``statistic(*arms)`` and its percentile interval at ``level`` over ``reps``
     stratified bootstrap resamples, each arm's runs resampled with replacement within every setting, independently
     for every arm (as ``rliable.library.get_interval_estimates`` with ``StratifiedBootstrap``). Deterministic for a
@@ -82,8 +83,9 @@ def normalise(scores: Scores, low: Mapping[str, float], high: Mapping[str, float
     for setting, values in scores.items():
         span = high[setting] - low[setting]
         if not span > 0:
-            raise ValueError(f"setting {setting!r}: the reference range must be positive, got {low[setting]} .. "
-                             f"{high[setting]}")
+            raise ValueError(
+                f"setting {setting!r}: the reference range must be positive, got {low[setting]} .. {high[setting]}"
+            )
         out[setting] = [(v - low[setting]) / span for v in values]
     return out
 

@@ -101,10 +101,12 @@ class Counts:
         def ratio(a: float, b: int, scale: float = 1.0) -> float | None:
             return scale * a / b if b else None
 
-        return {"heavy_front_fraction": ratio(self.heavy_front, self.formation_cycles),
-                "ranged_behind_distance": ratio(self.behind_sum, self.formation_cycles),
-                "idle_fraction": ratio(self.waiting, self.idle_cycles),
-                "order_switch_rate": ratio(self.switches, self.order_cycles, 100.0)}
+        return {
+            "heavy_front_fraction": ratio(self.heavy_front, self.formation_cycles),
+            "ranged_behind_distance": ratio(self.behind_sum, self.formation_cycles),
+            "idle_fraction": ratio(self.waiting, self.idle_cycles),
+            "order_switch_rate": ratio(self.switches, self.order_cycles, 100.0),
+        }
 
 
 def _first(mask: np.ndarray) -> int:
@@ -120,8 +122,11 @@ def episode_frames(tree: str, config: Config, seed: int) -> list[np.ndarray]:
     """The frames of one episode of ``tree`` through the env API (``BTController.play``'s observer), seeded as a
     one-episode ``evaluate_tree(tree, config, seed)`` seeds it (so it is that evaluation's game)."""
     frames: list[np.ndarray] = []
-    BTController(tree, config.gate()).play(make_env(config.env.spec()), derive_seed(seed, 0),
-                                  observer=lambda env: frames.append(frame(env.game.state.units)))
+    BTController(tree, config.gate()).play(
+        make_env(config.env.spec()),
+        derive_seed(seed, 0),
+        observer=lambda env: frames.append(frame(env.game.state.units)),
+    )
     return frames
 
 

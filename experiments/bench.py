@@ -64,8 +64,9 @@ def engine_game() -> Callable[[], tuple[int, int]]:
     return play
 
 
-def interleaved_rates(runners: dict[str, Callable[[], tuple[int, int]]], seconds: float,
-                      slice_s: float = 0.1) -> dict[str, tuple[float, float]]:
+def interleaved_rates(
+    runners: dict[str, Callable[[], tuple[int, int]]], seconds: float, slice_s: float = 0.1
+) -> dict[str, tuple[float, float]]:
     """``{name: (items/s, cycles/s)}`` of each runner (a call plays some items and returns (items, game cycles)),
     measured in alternating slices of ``slice_s`` seconds for ``seconds`` each, so that every figure sees the same
     machine: their ratios hold on a noisy machine better than figures measured one after another."""
@@ -104,9 +105,14 @@ def java_engine_rate(jar: str | os.PathLike, seconds: float) -> dict:
         if shutil.which(tool) is None:
             raise SystemExit(f"bench: {tool!r} not found on PATH (a JDK is needed for --microrts-jar)")
     with tempfile.TemporaryDirectory(prefix="microrts_bench_") as out:
-        steps = ((["javac", "-cp", str(jar), "-d", out, str(JAVA_BENCH)], "compiling", 300),
-                 (["java", "-cp", os.pathsep.join([str(jar), out]), "MicroRTSBench", str(seconds)], "running",
-                  seconds + 300))
+        steps = (
+            (["javac", "-cp", str(jar), "-d", out, str(JAVA_BENCH)], "compiling", 300),
+            (
+                ["java", "-cp", os.pathsep.join([str(jar), out]), "MicroRTSBench", str(seconds)],
+                "running",
+                seconds + 300,
+            ),
+        )
         for cmd, what, timeout in steps:
             try:
                 r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
@@ -242,8 +248,12 @@ def main(argv: list[str]) -> int:
     ap = cli.parser("bench", __doc__)
     ap.add_argument("--quick", action="store_true", help="short measurements (about 5 s in all)")
     ap.add_argument("--ray", action="store_true", help="also measure the Ray backend (starts a local Ray)")
-    ap.add_argument("--microrts-jar", default=os.environ.get("MICRORTS_JAR"), metavar="PATH",
-                    help="also measure the Java engine of this microrts.jar (default: $MICRORTS_JAR)")
+    ap.add_argument(
+        "--microrts-jar",
+        default=os.environ.get("MICRORTS_JAR"),
+        metavar="PATH",
+        help="also measure the Java engine of this microrts.jar (default: $MICRORTS_JAR)",
+    )
     ap.add_argument("--engine-only", action="store_true", help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.microrts_jar and not (os.path.isfile(args.microrts_jar) and os.access(args.microrts_jar, os.R_OK)):
@@ -251,8 +261,12 @@ def main(argv: list[str]) -> int:
     seconds = 1.0 if args.quick else 5.0
     runners = {"engine": engine_game()}
     if not args.engine_only:
-        runners.update(gprl=evolved_evaluations(True), gp=evolved_evaluations(False),
-                       dqn=evolved_evaluations(True, "dqn"), ac=evolved_evaluations(True, "actor_critic"))
+        runners.update(
+            gprl=evolved_evaluations(True),
+            gp=evolved_evaluations(False),
+            dqn=evolved_evaluations(True, "dqn"),
+            ac=evolved_evaluations(True, "actor_critic"),
+        )
     rates = interleaved_rates(runners, seconds)
     games, cycles = rates["engine"]
     _emit("engine_games_per_s", games, "games/s")
@@ -261,8 +275,10 @@ def main(argv: list[str]) -> int:
         java = java_engine_rate(args.microrts_jar, seconds)
         ours = rush_game()
         if (java["cycles"], java["winner"]) != ours:
-            raise SystemExit(f"bench: the Java game ended at cycle {java['cycles']} with winner {java['winner']}, "
-                             f"ours at cycle {ours[0]} with winner {ours[1]}: not the same game")
+            raise SystemExit(
+                f"bench: the Java game ended at cycle {java['cycles']} with winner {java['winner']}, "
+                f"ours at cycle {ours[0]} with winner {ours[1]}: not the same game"
+            )
         _emit("java_engine_games_per_s", java["games_per_s"], "games/s")
         _emit("java_engine_cycles_per_s", java["cycles_per_s"], "cycles/s")
         _emit("engine_speedup_vs_java", games / java["games_per_s"], "x")

@@ -34,14 +34,18 @@ from .report import write_report
 from .runs import RunsFailed, RunSpec, run_all
 
 CONFIGS = Path(__file__).parent / "configs"
-ARMS = {"gp_only": ["lam=0.0", "rl.enabled=false"], "shaped": ["lam=0.3", "rl.enabled=false"],
-        "gate": ["lam=0.0", "rl.enabled=true"], "gp_rl": ["lam=0.3", "rl.enabled=true"],
-        "lamarck": ["lam=0.3", "rl.enabled=true", "rl.inherit_q=true"],
-        "dqn": ["lam=0.3", "rl.enabled=true", "rl.kind=dqn"],
-        "dqn_gate": ["lam=0.0", "rl.enabled=true", "rl.kind=dqn"],
-        "actor_critic": ["lam=0.3", "rl.enabled=true", "rl.kind=actor_critic"],
-        "actor_critic_gate": ["lam=0.0", "rl.enabled=true", "rl.kind=actor_critic"],
-        "dqn_lamarck": ["lam=0.3", "rl.enabled=true", "rl.kind=dqn", "rl.inherit_q=true"]}
+ARMS = {
+    "gp_only": ["lam=0.0", "rl.enabled=false"],
+    "shaped": ["lam=0.3", "rl.enabled=false"],
+    "gate": ["lam=0.0", "rl.enabled=true"],
+    "gp_rl": ["lam=0.3", "rl.enabled=true"],
+    "lamarck": ["lam=0.3", "rl.enabled=true", "rl.inherit_q=true"],
+    "dqn": ["lam=0.3", "rl.enabled=true", "rl.kind=dqn"],
+    "dqn_gate": ["lam=0.0", "rl.enabled=true", "rl.kind=dqn"],
+    "actor_critic": ["lam=0.3", "rl.enabled=true", "rl.kind=actor_critic"],
+    "actor_critic_gate": ["lam=0.0", "rl.enabled=true", "rl.kind=actor_critic"],
+    "dqn_lamarck": ["lam=0.3", "rl.enabled=true", "rl.kind=dqn", "rl.inherit_q=true"],
+}
 """The factorial's arms: overrides of ``paper.toml`` (gate-off lambda-0 ``gp_only`` is every arm's reference).
 The learned gates' arms (run when named in ``--arms``): ``dqn`` and ``actor_critic`` are ``gp_rl`` with that gate
 kind (``rl.kind``, its other settings the defaults), ``dqn_gate`` and ``actor_critic_gate`` the same gates with
@@ -57,11 +61,20 @@ def add_campaign_options(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--out", help="campaign directory")
     cli.add_no_progress(ap)
     cli.add_jobs(ap, "runs played at once (default: one per core with the process backend; 1: one by one)")
-    ap.add_argument("--test-episodes", type=episodes_arg, default=100, metavar="M",
-                    help="fresh episodes each final best is re-played on in the report, and per transfer setting "
-                         "(default 100)")
-    ap.add_argument("--behaviour-episodes", type=episodes_arg, default=20, metavar="B",
-                    help="held-out episodes the report's behaviour metrics are measured on (default 20)")
+    ap.add_argument(
+        "--test-episodes",
+        type=episodes_arg,
+        default=100,
+        metavar="M",
+        help="fresh episodes each final best is re-played on in the report, and per transfer setting (default 100)",
+    )
+    ap.add_argument(
+        "--behaviour-episodes",
+        type=episodes_arg,
+        default=20,
+        metavar="B",
+        help="held-out episodes the report's behaviour metrics are measured on (default 20)",
+    )
 
 
 def overrides(args: argparse.Namespace, *extra: str) -> list[str]:
@@ -79,11 +92,17 @@ def finish(specs: list[RunSpec], out: Path, args: argparse.Namespace) -> int:
             print(f"\ninterrupted: re-run the same command to continue ({out})", file=sys.stderr)
             return cli.EXIT_INTERRUPTED
         except RunsFailed as e:  # the other runs finished
-            print(f"\n{e}\nre-run the same command to resume the failed runs and write the report ({out})",
-                  file=sys.stderr)
+            print(
+                f"\n{e}\nre-run the same command to resume the failed runs and write the report ({out})",
+                file=sys.stderr,
+            )
             return cli.EXIT_FAILED
-        report = write_report([out], test_episodes=args.test_episodes, behaviour_episodes=args.behaviour_episodes,
-                              transfer_episodes=args.test_episodes)
+        report = write_report(
+            [out],
+            test_episodes=args.test_episodes,
+            behaviour_episodes=args.behaviour_episodes,
+            transfer_episodes=args.test_episodes,
+        )
     print(f"report: {report}")
     return cli.EXIT_OK
 
@@ -103,9 +122,15 @@ def reproduce(argv: list[str]) -> int:
     else:
         gp_rl = (CONFIGS / "paper.toml", [])
         gp_only = (CONFIGS / "paper_gp_only.toml", [])
-    specs = [RunSpec(f"{name} seed {seed}", Config.from_toml(path, sets + [f"seed={seed}"] + overrides(args)),
-                     out / f"{name}_s{seed}")
-             for seed in range(1, args.seeds + 1) for name, (path, sets) in (("gp_only", gp_only), ("gp_rl", gp_rl))]
+    specs = [
+        RunSpec(
+            f"{name} seed {seed}",
+            Config.from_toml(path, sets + [f"seed={seed}"] + overrides(args)),
+            out / f"{name}_s{seed}",
+        )
+        for seed in range(1, args.seeds + 1)
+        for name, (path, sets) in (("gp_only", gp_only), ("gp_rl", gp_rl))
+    ]
     return finish(specs, out, args)
 
 
@@ -113,15 +138,18 @@ def reproduce(argv: list[str]) -> int:
 def replicate(argv: list[str]) -> int:
     ap = cli.parser("replicate", "One config over many seeds.")
     ap.add_argument("--config", required=True, help="TOML config")
-    ap.add_argument("--seeds", type=seeds_arg, default="1..10",
-                    help="seeds: A..B, a comma list or one integer (default 1..10)")
+    ap.add_argument(
+        "--seeds", type=seeds_arg, default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)"
+    )
     cli.add_set(ap)
     add_campaign_options(ap)
     args = ap.parse_args(argv)
     stem = Path(args.config).stem
     out = Path(args.out or f"runs/replicate_{stem}")
-    specs = [RunSpec(f"{stem} seed {s}", Config.from_toml(args.config, overrides(args, f"seed={s}")),
-                     out / f"{stem}_s{s}") for s in args.seeds]
+    specs = [
+        RunSpec(f"{stem} seed {s}", Config.from_toml(args.config, overrides(args, f"seed={s}")), out / f"{stem}_s{s}")
+        for s in args.seeds
+    ]
     return finish(specs, out, args)
 
 
@@ -130,21 +158,28 @@ def sweep(argv: list[str]) -> int:
     ap = cli.parser("sweep", "A lambda sweep over seeds.")
     ap.add_argument("--config", default=str(CONFIGS / "paper.toml"), help="base TOML config (gate on)")
     ap.add_argument("--lambdas", type=floats_arg, default="0,0.1,0.2,0.3,0.5", help="comma-separated lambda values")
-    ap.add_argument("--seeds", type=seeds_arg, default="1..3",
-                    help="seeds: A..B, a comma list or one integer (default 1..3)")
+    ap.add_argument(
+        "--seeds", type=seeds_arg, default="1..3", help="seeds: A..B, a comma list or one integer (default 1..3)"
+    )
     cli.add_set(ap)
     add_campaign_options(ap)
     args = ap.parse_args(argv)
     out = Path(args.out or f"runs/sweep_{Path(args.config).stem}")
-    specs = [RunSpec(f"lambda {lam:g} seed {s}",
-                     Config.from_toml(args.config, overrides(args, f"lam={lam}", "rl.enabled=true", f"seed={s}")),
-                     out / f"lam{lam:g}_s{s}")
-             for lam in args.lambdas for s in args.seeds]
+    specs = [
+        RunSpec(
+            f"lambda {lam:g} seed {s}",
+            Config.from_toml(args.config, overrides(args, f"lam={lam}", "rl.enabled=true", f"seed={s}")),
+            out / f"lam{lam:g}_s{s}",
+        )
+        for lam in args.lambdas
+        for s in args.seeds
+    ]
     return finish(specs, out, args)
 
 
-def factorial_specs(seeds: list[int], arms: list[str], sweep: bool, overrides: list[str], out: Path,
-                    base: Path = CONFIGS / "paper.toml") -> list[RunSpec]:
+def factorial_specs(
+    seeds: list[int], arms: list[str], sweep: bool, overrides: list[str], out: Path, base: Path = CONFIGS / "paper.toml"
+) -> list[RunSpec]:
     """The runs of the factorial: every arm of ``arms`` (:data:`ARMS`) and, with ``sweep``, the gate-on lambdas
     :data:`SWEEP_LAMBDAS`, for every seed, on ``base`` plus ``overrides``; run directories ``out/ARM_sSEED``
     (``out/lamL_sSEED`` for the sweep)."""
@@ -153,19 +188,29 @@ def factorial_specs(seeds: list[int], arms: list[str], sweep: bool, overrides: l
         raise ConfigError(f"unknown arm(s) {', '.join(unknown)}; arms: {', '.join(ARMS)}")
     variants = [(arm, ARMS[arm]) for arm in arms]
     variants += [(f"lam{lam:g}", [f"lam={lam}", "rl.enabled=true"]) for lam in (SWEEP_LAMBDAS if sweep else ())]
-    return [RunSpec(f"{name} seed {s}", Config.from_toml(base, sets + overrides + [f"seed={s}"]),
-                    out / f"{name}_s{s}") for name, sets in variants for s in seeds]
+    return [
+        RunSpec(f"{name} seed {s}", Config.from_toml(base, sets + overrides + [f"seed={s}"]), out / f"{name}_s{s}")
+        for name, sets in variants
+        for s in seeds
+    ]
 
 
 @cli.command
 def factorial(argv: list[str]) -> int:
     ap = cli.parser("factorial", "The gate x lambda factorial and the Lamarckian arm, then the report.")
-    ap.add_argument("--seeds", type=seeds_arg, default="1..10",
-                    help="seeds: A..B, a comma list or one integer (default 1..10)")
-    ap.add_argument("--arms", default=",".join(DEFAULT_ARMS),
-                    help=f"comma-separated arms of {', '.join(ARMS)} (default: {', '.join(DEFAULT_ARMS)})")
-    ap.add_argument("--sweep", action="store_true",
-                    help=f"also the gate-on lambdas {', '.join(map(str, SWEEP_LAMBDAS))} (the lambda sweep)")
+    ap.add_argument(
+        "--seeds", type=seeds_arg, default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)"
+    )
+    ap.add_argument(
+        "--arms",
+        default=",".join(DEFAULT_ARMS),
+        help=f"comma-separated arms of {', '.join(ARMS)} (default: {', '.join(DEFAULT_ARMS)})",
+    )
+    ap.add_argument(
+        "--sweep",
+        action="store_true",
+        help=f"also the gate-on lambdas {', '.join(map(str, SWEEP_LAMBDAS))} (the lambda sweep)",
+    )
     cli.add_set(ap, "config override of every arm (e.g. env.scenario=NAME)")
     add_campaign_options(ap)
     args = ap.parse_args(argv)

@@ -96,6 +96,7 @@ def parser(command_name: str, doc: str | None) -> Parser:
 
 # ---- argparse types ----------------------------------------------------------------------------------------------
 
+
 def count_arg(text: str) -> int:
     """A non-negative integer."""
     try:
@@ -166,8 +167,10 @@ floats_arg = _argparse_type(parse_floats)
 
 # ---- configs -----------------------------------------------------------------------------------------------------
 
-def add_set(ap: argparse.ArgumentParser, help: str = "override a config key (dotted for tables: rl.epsilon=0.05); "
-            "repeatable") -> None:
+
+def add_set(
+    ap: argparse.ArgumentParser, help: str = "override a config key (dotted for tables: rl.epsilon=0.05); repeatable"
+) -> None:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help=help)
 
 
@@ -185,11 +188,16 @@ def add_no_progress(ap: argparse.ArgumentParser) -> None:
 
 def overrides(sets: Sequence[str], *extra: str, seed: int | None = None, backend: str | None = None) -> list[str]:
     """``--set`` items, then ``extra`` ones, then ``seed=S`` and ``backend="B"`` when given (a later item wins)."""
-    return [*sets, *extra, *([f"seed={seed}"] if seed is not None else []),
-            *([f'backend="{backend}"'] if backend else [])]
+    return [
+        *sets,
+        *extra,
+        *([f"seed={seed}"] if seed is not None else []),
+        *([f'backend="{backend}"'] if backend else []),
+    ]
 
 
 # ---- progress ----------------------------------------------------------------------------------------------------
+
 
 def _eta(seconds: float) -> str:
     return f"ETA {int(seconds // 60)}m{int(seconds % 60):02d}s"
@@ -209,8 +217,10 @@ def progress_bar(stream: Any = sys.stderr) -> Callable[[dict[str, Any], int], No
         width = 24
         filled = int(width * (gen + 1) / (total + 1))
         bar = "#" * filled + "-" * (width - filled)
-        stream.write(f"\r[{bar}] gen {gen}/{total} best {row['best_fitness']:.2f} mean {row['mean_fitness']:.2f} "
-                     f"evals {row['evaluations']} {_eta(per_gen * (total - gen))} ")
+        stream.write(
+            f"\r[{bar}] gen {gen}/{total} best {row['best_fitness']:.2f} mean {row['mean_fitness']:.2f} "
+            f"evals {row['evaluations']} {_eta(per_gen * (total - gen))} "
+        )
         if gen == total:
             stream.write("\n")
         stream.flush()
@@ -253,14 +263,19 @@ class CampaignProgress:
         if row["gen"] == total:
             del self.running[spec.name]
             self.finished += 1
-            self.stream.write(f"\r{spec.name}: finished, best {row['best_fitness']:.2f} "
-                              f"(F_base {row['best_f_base']:.2f})\033[K\n")
+            self.stream.write(
+                f"\r{spec.name}: finished, best {row['best_fitness']:.2f} (F_base {row['best_f_base']:.2f})\033[K\n"
+            )
         elapsed = time.perf_counter() - self.start
         eta = elapsed / max(self.done, 1) * max(self.todo - self.done, 0)
         width = 20
         filled = int(width * (self.total - self.todo + self.done) / max(self.total, 1))
-        parts = [f"{self.finished}/{self.n} runs", *([f"{self.failed} failed"] if self.failed else []),
-                 *self.running.values(), _eta(eta)]
+        parts = [
+            f"{self.finished}/{self.n} runs",
+            *([f"{self.failed} failed"] if self.failed else []),
+            *self.running.values(),
+            _eta(eta),
+        ]
         self.stream.write(f"\r[{'#' * filled}{'-' * (width - filled)}] {' | '.join(parts)}\033[K")
         if self.finished + self.failed == self.n:
             self.stream.write("\n")

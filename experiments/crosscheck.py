@@ -62,9 +62,25 @@ class Job:
     def java_args(self, out: Path) -> list[str]:
         """The harness's command-line arguments for this game, writing its trace to ``out``."""
         s = self.scenario
-        args = [str(self.map_path), "--utt", str(s.utt_version), "--conflict", str(s.conflict), "--p0", self.p0,
-                "--p1", self.p1, "--pf", self.pf, "--max-cycles", str(self.max_cycles), "--seed", str(self.seed),
-                "--out", str(out)]
+        args = [
+            str(self.map_path),
+            "--utt",
+            str(s.utt_version),
+            "--conflict",
+            str(s.conflict),
+            "--p0",
+            self.p0,
+            "--p1",
+            self.p1,
+            "--pf",
+            self.pf,
+            "--max-cycles",
+            str(self.max_cycles),
+            "--seed",
+            str(self.seed),
+            "--out",
+            str(out),
+        ]
         return args if s.map_file is None else [*args, "--map-name", s.map_file]
 
     def our_trace(self) -> Iterator[dict[str, Any]]:
@@ -84,12 +100,15 @@ def compile_harness(jar: str | os.PathLike, out_dir: str | os.PathLike) -> None:
             raise SystemExit(f"crosscheck: {tool!r} not found on PATH (a JDK is needed)")
     r = subprocess.run(["javac", "-cp", str(jar), "-d", str(out_dir), str(HARNESS)], capture_output=True, text=True)
     if r.returncode != 0:
-        raise SystemExit(f"crosscheck: compiling {HARNESS.name} against {str(jar)!r} failed: "
-                         f"{(r.stderr.strip().splitlines() or ['?'])[0]}")
+        raise SystemExit(
+            f"crosscheck: compiling {HARNESS.name} against {str(jar)!r} failed: "
+            f"{(r.stderr.strip().splitlines() or ['?'])[0]}"
+        )
 
 
-def java_traces(jar: str | os.PathLike, classes: str | os.PathLike, jobs: Sequence[Job],
-                work_dir: str | os.PathLike) -> list[Path]:
+def java_traces(
+    jar: str | os.PathLike, classes: str | os.PathLike, jobs: Sequence[Job], work_dir: str | os.PathLike
+) -> list[Path]:
     """The files of the Java engine's traces of ``jobs`` (in ``work_dir``), all played by one JVM (``--batch``) from
     the compiled harness."""
     work = Path(work_dir)
@@ -97,8 +116,11 @@ def java_traces(jar: str | os.PathLike, classes: str | os.PathLike, jobs: Sequen
     batch = work / "jobs.txt"
     batch.write_text("".join("\t".join(job.java_args(out)) + "\n" for job, out in zip(jobs, outs, strict=True)))
     with open(work / "java_stderr.txt", "w") as err:  # issueSafe reports every illegal order on stderr
-        r = subprocess.run(["java", "-cp", os.pathsep.join([str(jar), str(classes)]), "MicroRTSTrace", "--batch",
-                            str(batch)], stdout=subprocess.DEVNULL, stderr=err)
+        r = subprocess.run(
+            ["java", "-cp", os.pathsep.join([str(jar), str(classes)]), "MicroRTSTrace", "--batch", str(batch)],
+            stdout=subprocess.DEVNULL,
+            stderr=err,
+        )
     if r.returncode != 0:
         lines = (work / "java_stderr.txt").read_text().strip().splitlines()
         raise SystemExit(f"crosscheck: the Java harness failed: {next((s for s in lines if 'Exception' in s), '?')}")
@@ -149,14 +171,19 @@ def random_scenario(rng: np.random.Generator) -> Scenario:
     n_walls = int(rng.integers(0, len(cells) * 15 // 100 + 1))
     walls = [cells[i] for i in order[:n_walls]]
     free = [cells[i] for i in order[n_walls:]]
-    kinds = [(p, str(RANDOM_TYPES[int(rng.integers(len(RANDOM_TYPES)))])) for p in (0, 1)
-             for _ in range(int(rng.integers(1, 6)))]
+    kinds = [
+        (p, str(RANDOM_TYPES[int(rng.integers(len(RANDOM_TYPES)))]))
+        for p in (0, 1)
+        for _ in range(int(rng.integers(1, 6)))
+    ]
     kinds += [(-1, "Resource")] * int(rng.integers(0, 4))
-    kinds = [kinds[i] for i in rng.permutation(len(kinds))][:len(free)]
+    kinds = [kinds[i] for i in rng.permutation(len(kinds))][: len(free)]
     full_hp = unit_type_table(2)[:, T_HP]
     ids = rng.permutation(100)
-    units = [UnitSpec(p, t, *free[k], hp=int(rng.integers(1, full_hp[type_id(t)] + 1)), id=int(ids[k]))
-             for k, (p, t) in enumerate(kinds)]
+    units = [
+        UnitSpec(p, t, *free[k], hp=int(rng.integers(1, full_hp[type_id(t)] + 1)), id=int(ids[k]))
+        for k, (p, t) in enumerate(kinds)
+    ]
     return Scenario(w, h, tuple(units), tuple(walls), int(rng.integers(1, 4)), int(rng.integers(1, 4)))
 
 
@@ -187,13 +214,26 @@ def every_setting(name: str, path: Path, scenario: Scenario, max_cycles: int, se
     """Every policy pair under every table / conflict policy of ``TABLES`` with A* (seeded games: ``seed``)."""
     for utt, conflict in TABLES:
         for p0, p1 in POLICY_PAIRS:
-            s = {"p0": p0, "p1": p1, "pf": "astar", "utt": utt, "conflict": conflict,
-                 "seed": seed if utt == 3 or conflict == 2 else -1}
+            s = {
+                "p0": p0,
+                "p1": p1,
+                "pf": "astar",
+                "utt": utt,
+                "conflict": conflict,
+                "seed": seed if utt == 3 or conflict == 2 else -1,
+            }
             yield job(name, path, scenario, s, max_cycles)
 
 
-def make_jobs(maps_dir: str | os.PathLike | None, n_maps: int | None, n_random: int, seed: int, work_dir: Path,
-              all_settings: bool = False, max_cycles: int = 3000) -> tuple[list[Job], int, dict[str, str]]:
+def make_jobs(
+    maps_dir: str | os.PathLike | None,
+    n_maps: int | None,
+    n_random: int,
+    seed: int,
+    work_dir: Path,
+    all_settings: bool = False,
+    max_cycles: int = 3000,
+) -> tuple[list[Job], int, dict[str, str]]:
     """The games of a cross-check (see the module docstring): ``n_maps`` shipped maps drawn at random (``None``:
     all), then ``n_random`` random scenarios (written to ``work_dir``); also returns the number of shipped maps
     played and the refused ones."""
@@ -215,13 +255,21 @@ def make_jobs(maps_dir: str | os.PathLike | None, n_maps: int | None, n_random: 
     for k in range(n_random):
         path = work_dir / f"random_{k}.xml"
         path.write_text(random_scenario(rng).to_xml())
-        jobs.append(job(path.stem, path, Scenario.from_xml(path), settings(k0 + len(jobs), rng),
-                        int(rng.integers(100, 600))))
+        jobs.append(
+            job(path.stem, path, Scenario.from_xml(path), settings(k0 + len(jobs), rng), int(rng.integers(100, 600)))
+        )
     return jobs, len(maps), refused
 
 
-def crosscheck(jar: str | os.PathLike, maps_dir: str | os.PathLike | None, n_maps: int | None, n_random: int,
-               seed: int, all_settings: bool = False, max_cycles: int = 3000) -> dict[str, Any]:
+def crosscheck(
+    jar: str | os.PathLike,
+    maps_dir: str | os.PathLike | None,
+    n_maps: int | None,
+    n_random: int,
+    seed: int,
+    all_settings: bool = False,
+    max_cycles: int = 3000,
+) -> dict[str, Any]:
     """Play the cross-check's games (:func:`make_jobs`) in both engines; returns ``{"games", "identical", "maps",
     "refused", "seed", "differences": [{"game", "line", "ours", "java"}, ...]}``."""
     with tempfile.TemporaryDirectory(prefix="microrts_crosscheck_") as tmp:
@@ -230,23 +278,37 @@ def crosscheck(jar: str | os.PathLike, maps_dir: str | os.PathLike | None, n_map
         compile_harness(jar, work)
         differences = []
         for start in range(0, len(jobs), BATCH):  # one JVM per batch: its traces wait on disk to be compared
-            batch = jobs[start:start + BATCH]
+            batch = jobs[start : start + BATCH]
             for j, theirs in zip(batch, java_traces(jar, work, batch, work), strict=True):
                 diff = first_difference(j.our_trace(), read_trace(theirs))
                 if diff is not None:
                     differences.append({"game": j.name, **diff})
                 theirs.unlink()
-    return {"games": len(jobs), "identical": len(jobs) - len(differences), "maps": played, "refused": refused,
-            "seed": seed, "differences": differences}
+    return {
+        "games": len(jobs),
+        "identical": len(jobs) - len(differences),
+        "maps": played,
+        "refused": refused,
+        "seed": seed,
+        "differences": differences,
+    }
 
 
 def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m experiments crosscheck``."""
     ap = argparse.ArgumentParser(prog="python -m experiments crosscheck", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--microrts-jar", default=os.environ.get("MICRORTS_JAR"), metavar="PATH",
-                    help="MicroRTS's microrts.jar (default: $MICRORTS_JAR)")
-    ap.add_argument("--maps", default=os.environ.get("MICRORTS_MAPS"), metavar="DIR",
-                    help="MicroRTS's maps/ directory (default: $MICRORTS_MAPS; none: random scenarios only)")
+    ap.add_argument(
+        "--microrts-jar",
+        default=os.environ.get("MICRORTS_JAR"),
+        metavar="PATH",
+        help="MicroRTS's microrts.jar (default: $MICRORTS_JAR)",
+    )
+    ap.add_argument(
+        "--maps",
+        default=os.environ.get("MICRORTS_MAPS"),
+        metavar="DIR",
+        help="MicroRTS's maps/ directory (default: $MICRORTS_MAPS; none: random scenarios only)",
+    )
     ap.add_argument("--sample", type=int, metavar="K", help="play K shipped maps drawn at random (default: all)")
     ap.add_argument("--random", type=int, default=24, metavar="N", help="random scenarios (default 24)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the settings and random scenarios (default 0)")

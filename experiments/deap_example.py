@@ -26,15 +26,20 @@ def main(generations: int = 5, population: int = 30, seed: int = 1):
     stats.register("std", numpy.std)
     stats.register("max", numpy.max)
 
-    pop, log = algorithms.eaSimple(pop, toolbox, cxpb=0.6, mutpb=0.4, ngen=generations, stats=stats,
-                                   halloffame=hof, verbose=True)
+    pop, log = algorithms.eaSimple(
+        pop, toolbox, cxpb=0.6, mutpb=0.4, ngen=generations, stats=stats, halloffame=hof, verbose=True
+    )
     best = hof[0]
-    print(f"best F = {best.fitness.values[0]:.2f}  (F_base {best.evaluation['f_base']:.1f}, "
-          f"totalReward {best.evaluation['total_reward']:.2f}) on its training episode")
+    print(
+        f"best F = {best.fitness.values[0]:.2f}  (F_base {best.evaluation['f_base']:.1f}, "
+        f"totalReward {best.evaluation['total_reward']:.2f}) on its training episode"
+    )
     # the training score is one noisy episode, and the best of many: score the tree on fresh episodes
     held = bt_gp.heldout_evaluations(str(best), config, run_seed=seed, episodes=30)
-    print(f"held-out over {len(held)} fresh episodes: F_base {numpy.mean([e.f_base for e in held]):.2f}, "
-          f"F {numpy.mean([e.fitness for e in held]):.2f}, win rate {numpy.mean([e.wins for e in held]):.2f}")
+    print(
+        f"held-out over {len(held)} fresh episodes: F_base {numpy.mean([e.f_base for e in held]):.2f}, "
+        f"F {numpy.mean([e.fitness for e in held]):.2f}, win rate {numpy.mean([e.wins for e in held]):.2f}"
+    )
     print(to_text(str(best)))
     return pop, log, hof
 

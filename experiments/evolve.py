@@ -59,6 +59,8 @@ def main(argv: list[str]) -> int:
         print(f"\nerror: {e}; every finished generation is checkpointed in {out} (--resume {out})", file=sys.stderr)
         return cli.EXIT_FAILED
     b = result.best.evaluation
-    print(f"best F {b['fitness']:.3f} (F_base {b['f_base']:.1f}, totalReward {b['total_reward']:.2f}) at generation "
-          f"{result.best_gen}: {result.best}\nrun directory: {out}")
+    print(
+        f"best F {b['fitness']:.3f} (F_base {b['f_base']:.1f}, totalReward {b['total_reward']:.2f}) at generation "
+        f"{result.best_gen}: {result.best}\nrun directory: {out}"
+    )
     return cli.EXIT_OK

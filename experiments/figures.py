@@ -77,13 +77,23 @@ def _rl(ax: Any, group: str, runs: list[Run], colour: str) -> None:
 
 
 _DRAW: dict[str, tuple[str, str, Callable[[Any, str, list[Run], str], None]]] = {
-    "fig2_best.png": ("Figure 2: best fitness per generation (dashed: re-scored on fresh episodes)", "best fitness",
-                      _best),
-    "fig5_heldout_f_base.png": ("Figure 5: held-out F_base of each generation's best", "held-out F_base",
-                                _heldout_f_base),
-    "fig3_mean.png": ("Figure 3: mean fitness, +-1 std (light) and 95% band over seeds (dark)",
-                      "mean population fitness", _mean),
-    "fig4_rl.png": ("Figure 4: AvgRL and lambda*AvgRL", "population mean totalReward", _rl)}
+    "fig2_best.png": (
+        "Figure 2: best fitness per generation (dashed: re-scored on fresh episodes)",
+        "best fitness",
+        _best,
+    ),
+    "fig5_heldout_f_base.png": (
+        "Figure 5: held-out F_base of each generation's best",
+        "held-out F_base",
+        _heldout_f_base,
+    ),
+    "fig3_mean.png": (
+        "Figure 3: mean fitness, +-1 std (light) and 95% band over seeds (dark)",
+        "mean population fitness",
+        _mean,
+    ),
+    "fig4_rl.png": ("Figure 4: AvgRL and lambda*AvgRL", "population mean totalReward", _rl),
+}
 FIGURES = tuple(_DRAW)
 """The figures' file names, in the order the report shows them."""
 

@@ -41,21 +41,47 @@ GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
 RUSH = "Selector2(ACE, ACB)"
 SCENARIOS = ("default", "heavies_near")
 _BASE = {"inputs": "local", "hidden": 16, "layers": 1, "lr": 0.01, "optimizer": "adam"}
-_CHANGES = [{}, {"inputs": "context"}, {"inputs": "all"}, {"layers": 0}, {"hidden": 8}, {"hidden": 32},
-            {"layers": 2}, {"lr": 0.001}, {"lr": 0.003}, {"lr": 0.03}, {"lr": 0.1}, {"optimizer": "sgd"},
-            {"optimizer": "sgd", "lr": 0.1}]
-_ONLY = {"dqn": [{"target_period": 50}, {"target_period": 500}, {"replay": 256, "batch": 8},
-                 {"replay": 1024, "batch": 32}, {"replay": 1024, "batch": 32, "target_period": 200}],
-         "actor_critic": []}
-_COMBINED = [{"inputs": "context", "optimizer": "sgd"}, {"inputs": "context", "optimizer": "sgd", "lr": 0.03},
-             {"inputs": "context", "optimizer": "sgd", "lr": 0.1}, {"inputs": "context", "hidden": 8},
-             {"hidden": 8, "optimizer": "sgd"}, {"inputs": "context", "hidden": 8, "optimizer": "sgd"},
-             {"inputs": "context", "layers": 0}, {"layers": 0, "optimizer": "sgd", "lr": 0.1},
-             {"inputs": "context", "layers": 0, "optimizer": "sgd", "lr": 0.1}]
-VARIANTS: list[tuple[str, dict[str, Any] | None]] = (
-    [("gate off", None), ("tabular", {})]
-    + [(" ".join([kind] + [f"{k}={v}" for k, v in change.items()]), {"kind": kind, **_BASE, **change})
-       for kind in ("dqn", "actor_critic") for change in _CHANGES + _ONLY[kind] + _COMBINED])
+_CHANGES = [
+    {},
+    {"inputs": "context"},
+    {"inputs": "all"},
+    {"layers": 0},
+    {"hidden": 8},
+    {"hidden": 32},
+    {"layers": 2},
+    {"lr": 0.001},
+    {"lr": 0.003},
+    {"lr": 0.03},
+    {"lr": 0.1},
+    {"optimizer": "sgd"},
+    {"optimizer": "sgd", "lr": 0.1},
+]
+_ONLY = {
+    "dqn": [
+        {"target_period": 50},
+        {"target_period": 500},
+        {"replay": 256, "batch": 8},
+        {"replay": 1024, "batch": 32},
+        {"replay": 1024, "batch": 32, "target_period": 200},
+    ],
+    "actor_critic": [],
+}
+_COMBINED = [
+    {"inputs": "context", "optimizer": "sgd"},
+    {"inputs": "context", "optimizer": "sgd", "lr": 0.03},
+    {"inputs": "context", "optimizer": "sgd", "lr": 0.1},
+    {"inputs": "context", "hidden": 8},
+    {"hidden": 8, "optimizer": "sgd"},
+    {"inputs": "context", "hidden": 8, "optimizer": "sgd"},
+    {"inputs": "context", "layers": 0},
+    {"layers": 0, "optimizer": "sgd", "lr": 0.1},
+    {"inputs": "context", "layers": 0, "optimizer": "sgd", "lr": 0.1},
+]
+VARIANTS: list[tuple[str, dict[str, Any] | None]] = [("gate off", None), ("tabular", {})] + [
+    (" ".join([kind] + [f"{k}={v}" for k, v in change.items()]), {"kind": kind, **_BASE, **change})
+    for kind in ("dqn", "actor_critic")
+    for change in _CHANGES + _ONLY[kind] + _COMBINED
+]
 """(name, ``[rl]`` settings; None = the gate off): the base of each kind (``inputs local, hidden 16, layers 1, lr
 0.01, adam``, online), one change at a time, and the same combinations of the single changes that did best on
 the random trees for both kinds (the single changes' rows beside them show why), so that one default can serve
@@ -70,8 +96,9 @@ def variant_config(settings: dict[str, Any] | None, scenario: str) -> Config:
     return Config(lam=0.3, rl=GateConfig(**settings), env=env)
 
 
-def score_variant(settings: dict[str, Any] | None, scenario: str, trees: list[str], episodes: int,
-                  tree_episodes: int) -> dict[str, Any]:
+def score_variant(
+    settings: dict[str, Any] | None, scenario: str, trees: list[str], episodes: int, tree_episodes: int
+) -> dict[str, Any]:
     """Held-out F_base means of the two rushes and of every random tree under one variant on one scenario, and the
     variant's speed (cycles/s over all its episodes)."""
     cfg = variant_config(settings, scenario)
@@ -85,8 +112,11 @@ def score_variant(settings: dict[str, Any] | None, scenario: str, trees: list[st
         cycles += sum(e.length for e in evs)
         return float(np.mean([e.f_base for e in evs]))
 
-    out = {"guarded_rush": mean_f_base(GUARDED_RUSH, episodes), "rush": mean_f_base(RUSH, episodes),
-           "random_trees": [mean_f_base(t, tree_episodes) for t in trees]}
+    out = {
+        "guarded_rush": mean_f_base(GUARDED_RUSH, episodes),
+        "rush": mean_f_base(RUSH, episodes),
+        "random_trees": [mean_f_base(t, tree_episodes) for t in trees],
+    }
     wall = time.perf_counter() - start
     return {**out, "wall_s": wall, "cycles_per_s": cycles / wall}
 
@@ -96,22 +126,33 @@ def _call(args: tuple) -> dict[str, Any]:
 
 
 def _markdown(results: dict[str, dict[str, dict]], args: argparse.Namespace, wall: float) -> str:
-    lines = ["# The learned gates' pilot, on held-out episodes", "",
-             f"Command: `python -m experiments gate-pilot --episodes {args.episodes} --trees {args.trees} "
-             f"--tree-episodes {args.tree_episodes}` ({wall:.0f} s).", "",
-             f"Guarded rush and rush: {args.episodes} held-out episodes each; random trees: {args.trees} initial "
-             f"trees, {args.tree_episodes} episodes each. Better / worse: the share of random trees whose mean "
-             "F_base the variant raises / lowers against the tabular gate. Speed: game cycles per second of the "
-             "variant's episodes (one worker; the machine was shared, compare within a column).", ""]
+    lines = [
+        "# The learned gates' pilot, on held-out episodes",
+        "",
+        f"Command: `python -m experiments gate-pilot --episodes {args.episodes} --trees {args.trees} "
+        f"--tree-episodes {args.tree_episodes}` ({wall:.0f} s).",
+        "",
+        f"Guarded rush and rush: {args.episodes} held-out episodes each; random trees: {args.trees} initial "
+        f"trees, {args.tree_episodes} episodes each. Better / worse: the share of random trees whose mean "
+        "F_base the variant raises / lowers against the tabular gate. Speed: game cycles per second of the "
+        "variant's episodes (one worker; the machine was shared, compare within a column).",
+        "",
+    ]
     for scenario in SCENARIOS:
         tab = np.array(results["tabular"][scenario]["random_trees"])
-        lines += [f"## {scenario}", "", "| variant | guarded rush | rush | random trees (mean F_base) | better | "
-                  "worse | cycles/s |", "|---|---|---|---|---|---|---|"]
+        lines += [
+            f"## {scenario}",
+            "",
+            "| variant | guarded rush | rush | random trees (mean F_base) | better | worse | cycles/s |",
+            "|---|---|---|---|---|---|---|",
+        ]
         for name, _ in VARIANTS:
             r = results[name][scenario]
             v = np.array(r["random_trees"])
-            lines.append(f"| {name} | {r['guarded_rush']:.2f} | {r['rush']:.2f} | {v.mean():.2f} | "
-                         f"{np.mean(v > tab + 1e-9):.0%} | {np.mean(v < tab - 1e-9):.0%} | {r['cycles_per_s']:,.0f} |")
+            lines.append(
+                f"| {name} | {r['guarded_rush']:.2f} | {r['rush']:.2f} | {v.mean():.2f} | "
+                f"{np.mean(v > tab + 1e-9):.0%} | {np.mean(v < tab - 1e-9):.0%} | {r['cycles_per_s']:,.0f} |"
+            )
         lines.append("")
     return "\n".join(lines)
 
@@ -136,11 +177,19 @@ def _measure(args: argparse.Namespace, out: Path) -> None:
     random.seed(1)
     trees = [str(t) for t in bt_gp.toolbox().population(args.trees)]
     t0 = time.perf_counter()
-    tasks = [(settings, scenario, trees, args.episodes, args.tree_episodes)
-             for _, settings in VARIANTS for scenario in SCENARIOS]
+    tasks = [
+        (settings, scenario, trees, args.episodes, args.tree_episodes)
+        for _, settings in VARIANTS
+        for scenario in SCENARIOS
+    ]
     scored = iter(parallel_map(_call, tasks, args.jobs))
     results = {name: {scenario: next(scored) for scenario in SCENARIOS} for name, _ in VARIANTS}
     wall = time.perf_counter() - t0
-    data = {"trees": trees, "variants": [{"name": n, "rl": s} for n, s in VARIANTS], "results": results,
-            "wall_s": wall, "command": vars(args)}
+    data = {
+        "trees": trees,
+        "variants": [{"name": n, "rl": s} for n, s in VARIANTS],
+        "results": results,
+        "wall_s": wall,
+        "command": vars(args),
+    }
     write_all_atomic(out, {"pilot.json": json.dumps(data, indent=2), "pilot.md": _markdown(results, args, wall)})

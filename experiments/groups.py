@@ -10,9 +10,10 @@ from __future__ import annotations
 
 import dataclasses
 import json
+from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import Any, Callable, Iterable
+from typing import Any
 
 from bt_gp import rundir
 from bt_gp.config import Config
@@ -22,13 +23,29 @@ from bt_gp.gate import GateConfig
 from . import stats
 from .behaviour import METRICS
 
-TRAINING_MEASURES = {"peak": "peak best fitness (paper: +20.2%)", "final": "final best fitness (paper: +23.1%)",
-                     "mean": "mean best fitness (paper: +17.8%)",
-                     "final_best_f_base": "F_base of the final best, as logged"}
-HELDOUT_MEASURES = {"f_base_mean": "held-out F_base of the final best", "fitness_mean": "held-out F of the final best",
-                    "win_rate": "held-out win rate of the final best"}
-BEHAVIOUR_MEASURES = dict(zip(METRICS, ("Heavy in front (share of cycles)", "Ranged behind the Heavy (cells)",
-                                        "waiting (share of unit-cycles)", "order switches per 100 unit-cycles")))
+TRAINING_MEASURES = {
+    "peak": "peak best fitness (paper: +20.2%)",
+    "final": "final best fitness (paper: +23.1%)",
+    "mean": "mean best fitness (paper: +17.8%)",
+    "final_best_f_base": "F_base of the final best, as logged",
+}
+HELDOUT_MEASURES = {
+    "f_base_mean": "held-out F_base of the final best",
+    "fitness_mean": "held-out F of the final best",
+    "win_rate": "held-out win rate of the final best",
+}
+BEHAVIOUR_MEASURES = dict(
+    zip(
+        METRICS,
+        (
+            "Heavy in front (share of cycles)",
+            "Ranged behind the Heavy (cells)",
+            "waiting (share of unit-cycles)",
+            "order switches per 100 unit-cycles",
+        ),
+        strict=True,
+    )
+)
 TRANSFER = "transfer:"  # a transfer measure is TRANSFER + setting name: the held-out F_base there
 
 
@@ -57,7 +74,7 @@ class Run:
             v = self.behaviour[measure]
             return float("nan") if v is None else v
         if measure.startswith(TRANSFER):
-            return self.transfer[measure[len(TRANSFER):]]["f_base_mean"]
+            return self.transfer[measure[len(TRANSFER) :]]["f_base_mean"]
         return self.metrics[measure]
 
 
@@ -102,8 +119,11 @@ def label(config: Config) -> str:
         if config.rl.learned:
             extras.append(f"{config.rl.kind} gate")
         network = ("inputs", "hidden", "layers", "lr", "optimizer", "replay", "batch", "target_period")
-        extras += [f"{k} {getattr(config.rl, k)}" for k in ("credit", "gate_conditions", "fallback", "threshold")
-                   + (network if config.rl.learned else ()) if getattr(config.rl, k) != getattr(defaults, k)]
+        extras += [
+            f"{k} {getattr(config.rl, k)}"
+            for k in ("credit", "gate_conditions", "fallback", "threshold") + (network if config.rl.learned else ())
+            if getattr(config.rl, k) != getattr(defaults, k)
+        ]
     if config.total_reward != "sum":
         extras.append(f"reward {config.total_reward}")
     e = config.env
@@ -147,8 +167,14 @@ def baseline_key(config: Config) -> str:
 def find_baseline(name: str, groups: dict[str, list[Run]]) -> str | None:
     """The GP-only group to compare group ``name`` with (:func:`baseline_key`), or None."""
     want = baseline_key(groups[name][0].config)
-    return next((g for g, rs in groups.items() if g != name and is_gp_only(rs[0].config)
-                 and baseline_key(rs[0].config) == want), None)
+    return next(
+        (
+            g
+            for g, rs in groups.items()
+            if g != name and is_gp_only(rs[0].config) and baseline_key(rs[0].config) == want
+        ),
+        None,
+    )
 
 
 def baldwinian_twin(name: str, groups: dict[str, list[Run]]) -> str | None:
@@ -161,8 +187,11 @@ def baldwinian_twin(name: str, groups: dict[str, list[Run]]) -> str | None:
     return next((g for g, rs in groups.items() if group_key(rs[0].config) == want), None)
 
 
-def cross_seed(groups: dict[str, list[Run]], measures: dict[str, str],
-               against: Callable[[str, dict[str, list[Run]]], str | None] = find_baseline) -> dict[str, Any]:
+def cross_seed(
+    groups: dict[str, list[Run]],
+    measures: dict[str, str],
+    against: Callable[[str, dict[str, list[Run]]], str | None] = find_baseline,
+) -> dict[str, Any]:
     """:func:`experiments.stats.cross_seed` of ``groups`` on ``measures`` (:meth:`Run.value`), every group
     compared with the group ``against`` names (default its GP-only baseline, :func:`find_baseline`)."""
     values = {name: {k: [r.value(k) for r in runs] for k in measures} for name, runs in groups.items()}

@@ -13,8 +13,18 @@ from typing import Any
 import numpy as np
 
 from bt_gp import rundir
-from bt_gp.gate import (LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, OUT_FALLBACK, OUT_UNGATED,
-                        OUTCOME_NAMES, STATUS_NAMES)
+from bt_gp.gate import (
+    LG_KEY,
+    LG_NODE,
+    LG_OUTCOME,
+    LG_Q_SEL,
+    LG_STATUS,
+    LG_THETA,
+    OUT_FALLBACK,
+    OUT_UNGATED,
+    OUTCOME_NAMES,
+    STATUS_NAMES,
+)
 from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
 from bt_gp.seeds import derive_seed
 from bt_gp.shim import BTController
@@ -51,9 +61,14 @@ def tree_nodes(tree: str) -> list[dict[str, Any]]:
     """The BT panel's nodes in prefix order (the positions of the decision log): ``to_text``'s label and depth and
     the node's kind (``control`` / ``condition`` / ``actuator``)."""
     lines = to_text(tree).split("\n")
-    return [{"label": line.strip(), "depth": (len(line) - len(line.lstrip())) // 2,
-             "kind": "control" if ARITY[code] else ("condition" if NAMES[code] in CONDITIONS else "actuator")}
-            for line, code in zip(lines, parse(tree))]
+    return [
+        {
+            "label": line.strip(),
+            "depth": (len(line) - len(line.lstrip())) // 2,
+            "kind": "control" if ARITY[code] else ("condition" if NAMES[code] in CONDITIONS else "actuator"),
+        }
+        for line, code in zip(lines, parse(tree), strict=True)
+    ]
 
 
 def tick_decision(cycle: int, unit_id: int, rows: np.ndarray) -> dict[str, Any]:
@@ -70,13 +85,27 @@ def tick_decision(cycle: int, unit_id: int, rows: np.ndarray) -> dict[str, Any]:
             nodes.append(node)
             status.append(st)
         if outcome != OUT_UNGATED:
-            gate.append({"node": node, "key": KEYS[int(row[LG_KEY])], "outcome": OUTCOME_NAMES[outcome],
-                         "q_sel": float(row[LG_Q_SEL]), "theta": float(row[LG_THETA]), "status": st})
+            gate.append(
+                {
+                    "node": node,
+                    "key": KEYS[int(row[LG_KEY])],
+                    "outcome": OUTCOME_NAMES[outcome],
+                    "q_sel": float(row[LG_Q_SEL]),
+                    "theta": float(row[LG_THETA]),
+                    "status": st,
+                }
+            )
     return {"cycle": cycle, "unit_id": unit_id, "nodes": nodes, "status": status, "gate": gate}
 
 
-def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path | None = None, every: int = 2,
-           seed: int | None = None, html: str | Path | None = None) -> dict:
+def replay(
+    run_dir: str | Path,
+    gif: str | Path | None = None,
+    trace: str | Path | None = None,
+    every: int = 2,
+    seed: int | None = None,
+    html: str | Path | None = None,
+) -> dict:
     """Play the run's best tree once; returns the episode's scores. Frames are taken every ``every`` cycles.
     By default the episode is the first one of the logged evaluation (same seed), so it replays exactly what
     was scored; ``seed`` plays another. A folder that is not a run directory, or whose ``best.json`` holds no
@@ -109,15 +138,15 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
     gate = config.gate()
     if seed is None:
         seed = derive_seed(best.get("seed", 0), 0)
-    result = BTController(best["tree"], gate).play(env, seed, observer=observe,
-                                                   decisions=decisions if html is not None else None)
+    result = BTController(best["tree"], gate).play(
+        env, seed, observer=observe, decisions=decisions if html is not None else None
+    )
     if gif is not None:
         from PIL import Image
 
         images = [Image.fromarray(f) for f in frames]
         buf = io.BytesIO()
-        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=60, loop=0,
-                       optimize=True)
+        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=60, loop=0, optimize=True)
         rundir.write_atomic(Path(gif), buf.getvalue())
     if trace is not None:
         text = io.StringIO()
@@ -125,17 +154,33 @@ def replay(run_dir: str | Path, gif: str | Path | None = None, trace: str | Path
         rundir.write_atomic(Path(trace), text.getvalue())
     if html is not None:
         zero = [0.0] * len(COMPONENT_NAMES)
-        rewards = {"names": list(COMPONENT_NAMES),
-                   "units": [{"unit_id": unit_of[a], "agent": a,
-                              "terms": [by_cycle.get(t, zero) for t in range(result.length + 1)]}
-                             for a, by_cycle in terms.items()]}
-        bt = {"tree": best["tree"], "gate": gate.enabled, "kind": gate.kind, "nodes": tree_nodes(best["tree"]),
-              "decisions": decided}
-        page = replay_page(env.trace_lines(), bt=bt, rewards=rewards,
-                           title=f"{run_dir.name}: best BT, episode seed {seed}")
+        rewards = {
+            "names": list(COMPONENT_NAMES),
+            "units": [
+                {"unit_id": unit_of[a], "agent": a, "terms": [by_cycle.get(t, zero) for t in range(result.length + 1)]}
+                for a, by_cycle in terms.items()
+            ],
+        }
+        bt = {
+            "tree": best["tree"],
+            "gate": gate.enabled,
+            "kind": gate.kind,
+            "nodes": tree_nodes(best["tree"]),
+            "decisions": decided,
+        }
+        page = replay_page(
+            env.trace_lines(), bt=bt, rewards=rewards, title=f"{run_dir.name}: best BT, episode seed {seed}"
+        )
         rundir.write_atomic(Path(html), page)
-    return {"tree": best["tree"], "f_base": result.f_base, "total_reward": result.total_reward,
-            "length": result.length, "winner": result.winner, "frames": len(frames), "seed": seed}
+    return {
+        "tree": best["tree"],
+        "f_base": result.f_base,
+        "total_reward": result.total_reward,
+        "length": result.length,
+        "winner": result.winner,
+        "frames": len(frames),
+        "seed": seed,
+    }
 
 
 @cli.command
@@ -146,15 +191,20 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--trace", help="write the episode as a JSONL trace here")
     ap.add_argument("--html", help="write an interactive replay page (one self-contained HTML file) here")
     ap.add_argument("--every", type=cli.positive_arg, default=2, help="cycles between GIF frames (default 2)")
-    ap.add_argument("--seed", type=cli.count_arg,
-                    help="episode seed, >= 0 (default: the logged evaluation's first episode)")
+    ap.add_argument(
+        "--seed", type=cli.count_arg, help="episode seed, >= 0 (default: the logged evaluation's first episode)"
+    )
     args = ap.parse_args(argv)
     run_dir = Path(args.run_dir)
     gif = args.gif if (args.gif or args.trace or args.html) else str(run_dir / "replay.gif")
     info = replay(run_dir, gif, args.trace, args.every, args.seed, args.html)
-    outputs = [f"GIF {gif} ({info['frames']} frames)" if gif else "", f"trace {args.trace}" if args.trace else "",
-               f"page {args.html}" if args.html else ""]
-    print(f"{info['tree']}\nF_base {info['f_base']:.1f}, totalReward {info['total_reward']:.2f}, "
-          f"{info['length']} cycles, winner {info['winner']}, seed {info['seed']}; "
-          + "; ".join(o for o in outputs if o))
+    outputs = [
+        f"GIF {gif} ({info['frames']} frames)" if gif else "",
+        f"trace {args.trace}" if args.trace else "",
+        f"page {args.html}" if args.html else "",
+    ]
+    print(
+        f"{info['tree']}\nF_base {info['f_base']:.1f}, totalReward {info['total_reward']:.2f}, "
+        f"{info['length']} cycles, winner {info['winner']}, seed {info['seed']}; " + "; ".join(o for o in outputs if o)
+    )
     return cli.EXIT_OK

@@ -49,9 +49,15 @@ from .heldout import parallel_map, score_runs
 from .transfer import transfer_scores
 
 
-def write_report(paths: list[str | Path], out: str | Path | None = None, test_episodes: int = 100,
-                 curve_points: int = 20, jobs: int = 0, behaviour_episodes: int = 20,
-                 transfer_episodes: int = 100) -> Path:
+def write_report(
+    paths: list[str | Path],
+    out: str | Path | None = None,
+    test_episodes: int = 100,
+    curve_points: int = 20,
+    jobs: int = 0,
+    behaviour_episodes: int = 20,
+    transfer_episodes: int = 100,
+) -> Path:
     """Compute everything from the runs under ``paths`` and write it to ``out`` (default: the first path):
     ``heldout.json`` (each run's final best on ``test_episodes`` fresh episodes, and the best of every K-th
     generation, ``curve_points`` of them), ``behaviour.json`` (the behaviour metrics of each final best on its
@@ -67,8 +73,14 @@ def write_report(paths: list[str | Path], out: str | Path | None = None, test_ep
     with DirLock(out, f"report folder {out}"):
         groups = group_runs(runs)
         ordered = [(name, r) for name, rs in groups.items() for r in rs]
-        entries = score_runs([(r.path, r.config, r.rows) for _, r in ordered], out, [n for n, _ in ordered],
-                             test_episodes, curve_points, jobs)
+        entries = score_runs(
+            [(r.path, r.config, r.rows) for _, r in ordered],
+            out,
+            [n for n, _ in ordered],
+            test_episodes,
+            curve_points,
+            jobs,
+        )
         for (_, r), entry in zip(ordered, entries, strict=True):
             r.heldout = entry
         finals = [(r.heldout["tree"], r.config) for _, r in ordered]
@@ -80,22 +92,36 @@ def write_report(paths: list[str | Path], out: str | Path | None = None, test_ep
             who = {"run": entry["run"], "config": name, "seed": r.config.seed}
             behaviour_json.append({**who, **b})
             transfer_json += [{**who, "setting": s, **v} for s, v in t.items()]
-        transfer_stats = {settings: cross_seed(family, transfer_measures(settings))
-                          for settings, family in transfer_families(groups).items()}
-        stats = {"heldout": cross_seed(groups, HELDOUT_MEASURES), "training": cross_seed(groups, TRAINING_MEASURES),
-                 "lamarckian_vs_baldwinian": cross_seed(groups, HELDOUT_MEASURES, against=baldwinian_twin),
-                 "behaviour": cross_seed(groups, BEHAVIOUR_MEASURES),
-                 "transfer": {", ".join(settings): st for settings, st in transfer_stats.items()},
-                 "table4": {name: [dict(r.metrics, seed=r.config.seed, run=str(r.path)) for r in rs]
-                            for name, rs in groups.items()}}
+        transfer_stats = {
+            settings: cross_seed(family, transfer_measures(settings))
+            for settings, family in transfer_families(groups).items()
+        }
+        stats = {
+            "heldout": cross_seed(groups, HELDOUT_MEASURES),
+            "training": cross_seed(groups, TRAINING_MEASURES),
+            "lamarckian_vs_baldwinian": cross_seed(groups, HELDOUT_MEASURES, against=baldwinian_twin),
+            "behaviour": cross_seed(groups, BEHAVIOUR_MEASURES),
+            "transfer": {", ".join(settings): st for settings, st in transfer_stats.items()},
+            "table4": {
+                name: [dict(r.metrics, seed=r.config.seed, run=str(r.path)) for r in rs] for name, rs in groups.items()
+            },
+        }
         pngs = figures(groups)
-        md = sections.report(groups, stats, transfer_stats, list(pngs), test_episodes, behaviour_episodes,
-                             transfer_episodes)
-        write_all_atomic(out, {"heldout.json": json.dumps(entries, indent=2),
-                               "behaviour.json": json.dumps(behaviour_json, indent=2),
-                               "transfer.json": json.dumps(transfer_json, indent=2),
-                               "table4.md": sections.table4(groups), "stats.json": json.dumps(stats, indent=2),
-                               **pngs, "report.md": md})
+        md = sections.report(
+            groups, stats, transfer_stats, list(pngs), test_episodes, behaviour_episodes, transfer_episodes
+        )
+        write_all_atomic(
+            out,
+            {
+                "heldout.json": json.dumps(entries, indent=2),
+                "behaviour.json": json.dumps(behaviour_json, indent=2),
+                "transfer.json": json.dumps(transfer_json, indent=2),
+                "table4.md": sections.table4(groups),
+                "stats.json": json.dumps(stats, indent=2),
+                **pngs,
+                "report.md": md,
+            },
+        )
     return out / "report.md"
 
 
@@ -104,16 +130,42 @@ def main(argv: list[str]) -> int:
     ap = cli.parser("report", __doc__)
     ap.add_argument("dirs", nargs="+", help="run directories, or directories holding run directories")
     ap.add_argument("--out", help="where to write the report (default: the first DIR)")
-    ap.add_argument("--test-episodes", type=episodes_arg, default=100, metavar="M",
-                    help="fresh episodes each final best is re-played on (default 100)")
-    ap.add_argument("--curve-points", type=positive_arg, default=20, metavar="P",
-                    help="generations re-scored for the held-out curves (every G/P-th; default 20)")
-    ap.add_argument("--behaviour-episodes", type=positive_arg, default=20, metavar="B",
-                    help="held-out episodes the behaviour metrics are measured on (env API; default 20)")
-    ap.add_argument("--transfer-episodes", type=episodes_arg, default=100, metavar="T",
-                    help="held-out episodes per transfer setting (default 100)")
+    ap.add_argument(
+        "--test-episodes",
+        type=episodes_arg,
+        default=100,
+        metavar="M",
+        help="fresh episodes each final best is re-played on (default 100)",
+    )
+    ap.add_argument(
+        "--curve-points",
+        type=positive_arg,
+        default=20,
+        metavar="P",
+        help="generations re-scored for the held-out curves (every G/P-th; default 20)",
+    )
+    ap.add_argument(
+        "--behaviour-episodes",
+        type=positive_arg,
+        default=20,
+        metavar="B",
+        help="held-out episodes the behaviour metrics are measured on (env API; default 20)",
+    )
+    ap.add_argument(
+        "--transfer-episodes",
+        type=episodes_arg,
+        default=100,
+        metavar="T",
+        help="held-out episodes per transfer setting (default 100)",
+    )
     args = ap.parse_args(argv)
-    path = write_report(args.dirs, args.out, args.test_episodes, args.curve_points,
-                        behaviour_episodes=args.behaviour_episodes, transfer_episodes=args.transfer_episodes)
+    path = write_report(
+        args.dirs,
+        args.out,
+        args.test_episodes,
+        args.curve_points,
+        behaviour_episodes=args.behaviour_episodes,
+        transfer_episodes=args.transfer_episodes,
+    )
     print(f"report written: {path}")
     return cli.EXIT_OK

@@ -54,8 +54,11 @@ class RunsFailed(RuntimeError):
         self.failures = failures
         lines = [f"{len(failures)} run(s) failed:"]
         for spec, message in failures:
-            resume = (f"resume it alone: python -m experiments evolve --resume {shlex.quote(str(spec.out))}"
-                      if rundir.has_checkpoint(spec.out) else "no checkpoint yet: the campaign starts it again")
+            resume = (
+                f"resume it alone: python -m experiments evolve --resume {shlex.quote(str(spec.out))}"
+                if rundir.has_checkpoint(spec.out)
+                else "no checkpoint yet: the campaign starts it again"
+            )
             lines += [f"  {spec.name} ({spec.out}): {message}", f"    {resume}"]
         super().__init__("\n".join(lines))
 
@@ -118,8 +121,9 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
                 failures.append((spec, _one_line(e)))
     else:
         outcomes = _side_by_side(todo, jobs, bar)
-        failures = [(spec, _one_line(r)) for spec, r in zip(todo, outcomes, strict=True)
-                    if isinstance(r, BaseException)]
+        failures = [
+            (spec, _one_line(r)) for spec, r in zip(todo, outcomes, strict=True) if isinstance(r, BaseException)
+        ]
     if bar:
         for spec, message in failures:
             bar.fail(spec, message)

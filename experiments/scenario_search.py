@@ -50,9 +50,16 @@ from .heldout import parallel_map, score_tree
 
 RUSH = "Selector2(ACE, ACB)"
 PAPER_EARLY, PAPER_LATE = 19.0, 22.0  # the paper's GP-only best fitness at generation 2 and at its peak (1444)
-COMPOSITIONS = {"L2": ("Light",) * 2, "L4": ("Light",) * 4, "L6": ("Light",) * 6, "H1L2": ("Heavy", "Light", "Light"),
-                "R2L2": ("Ranged", "Ranged", "Light", "Light"), "H2": ("Heavy",) * 2, "R3": ("Ranged",) * 3,
-                "W6": ("Worker",) * 6}
+COMPOSITIONS = {
+    "L2": ("Light",) * 2,
+    "L4": ("Light",) * 4,
+    "L6": ("Light",) * 6,
+    "H1L2": ("Heavy", "Light", "Light"),
+    "R2L2": ("Ranged", "Ranged", "Light", "Light"),
+    "H2": ("Heavy",) * 2,
+    "R3": ("Ranged",) * 3,
+    "W6": ("Worker",) * 6,
+}
 """Red's mobile units per candidate family member (in unit-list order)."""
 LAYOUTS = ("corner", "near", "spread", "walls")
 """Where Red starts on the 16x16 map: ``corner`` (the default's block at the bottom right: x = 13 - i//4,
@@ -88,8 +95,10 @@ def candidate(composition: str, base: bool, layout: str, utt: int) -> Scenario:
 
 def candidates() -> dict[str, Scenario]:
     """Every candidate of the family, by name ``COMPOSITION-base|nobase-LAYOUT-vUTT``."""
-    return {f"{c}-{'base' if b else 'nobase'}-{lay}-v{u}": candidate(c, b, lay, u)
-            for c, b, lay, u in itertools.product(COMPOSITIONS, (True, False), LAYOUTS, (1, 2))}
+    return {
+        f"{c}-{'base' if b else 'nobase'}-{lay}-v{u}": candidate(c, b, lay, u)
+        for c, b, lay, u in itertools.product(COMPOSITIONS, (True, False), LAYOUTS, (1, 2))
+    }
 
 
 def max_f_base(scenario: Scenario) -> int:
@@ -104,8 +113,9 @@ def measure(args: tuple[str, Path, int, list[str], int]) -> dict[str, Any]:
     """``(name, scenario file, seed, config overrides, held-out episodes)``: the candidate's measurements for one
     seed (a pool job; the short run goes to ``runs/NAME_sSEED`` beside the candidates folder and is resumed)."""
     name, path, seed, overrides, episodes = args
-    cfg = Config.from_toml(CONFIGS / "paper_gp_only.toml",
-                           [f'env.scenario="{path}"', f"seed={seed}", 'backend="serial"'] + overrides)
+    cfg = Config.from_toml(
+        CONFIGS / "paper_gp_only.toml", [f'env.scenario="{path}"', f"seed={seed}", 'backend="serial"'] + overrides
+    )
     t0 = time.perf_counter()
     rows = run(cfg, path.parent.parent / "runs" / f"{name}_s{seed}").rows
     by_gen = {r["gen"]: r for r in rows}
@@ -113,9 +123,14 @@ def measure(args: tuple[str, Path, int, list[str], int]) -> dict[str, Any]:
     def held(tree: str) -> float:
         return score_tree(tree, cfg, seed, episodes)["f_base_mean"]
 
-    return {"rush": held(RUSH), "initial": held(by_gen[0]["best_tree"]),
-            "early": held(by_gen[min(2, rows[-1]["gen"])]["best_tree"]), "late": held(rows[-1]["best_tree"]),
-            "late_tree": rows[-1]["best_tree"], "wall_s": time.perf_counter() - t0}
+    return {
+        "rush": held(RUSH),
+        "initial": held(by_gen[0]["best_tree"]),
+        "early": held(by_gen[min(2, rows[-1]["gen"])]["best_tree"]),
+        "late": held(rows[-1]["best_tree"]),
+        "late_tree": rows[-1]["best_tree"],
+        "wall_s": time.perf_counter() - t0,
+    }
 
 
 def judge(entry: dict[str, Any], margin: float) -> dict[str, Any]:
@@ -126,21 +141,33 @@ def judge(entry: dict[str, Any], margin: float) -> dict[str, Any]:
 
 
 def _markdown(entries: list[dict[str, Any]], chosen: str | None, command: str, wall: float) -> str:
-    lines = ["# Scenario search: where does GP-only have room to learn?", "", f"Command: `{command}` ({wall:.0f} s).",
-             "", ("Every number is a held-out F_base (mean over seeds). Kept: the rush is not optimal and the random "
-                  "initial population's best is clearly below the short run's final best; distance: "
-                  f"|early - {PAPER_EARLY:g}| + |late - {PAPER_LATE:g}| (the paper's GP-only)."), "",
-             f"Chosen: **{chosen}**." if chosen else "Chosen: none (no candidate was kept).", "",
-             "| candidate | max F_base | rush | initial best | early (gen 2) | late (final) | kept | distance |",
-             "|---|---|---|---|---|---|---|---|"]
+    lines = [
+        "# Scenario search: where does GP-only have room to learn?",
+        "",
+        f"Command: `{command}` ({wall:.0f} s).",
+        "",
+        (
+            "Every number is a held-out F_base (mean over seeds). Kept: the rush is not optimal and the random "
+            "initial population's best is clearly below the short run's final best; distance: "
+            f"|early - {PAPER_EARLY:g}| + |late - {PAPER_LATE:g}| (the paper's GP-only)."
+        ),
+        "",
+        f"Chosen: **{chosen}**." if chosen else "Chosen: none (no candidate was kept).",
+        "",
+        "| candidate | max F_base | rush | initial best | early (gen 2) | late (final) | kept | distance |",
+        "|---|---|---|---|---|---|---|---|",
+    ]
     for e in sorted(entries, key=lambda e: (not e["kept"], e["distance"])):
-        lines.append(f"| {e['name']} | {e['max_f_base']} | {e['rush']:.2f} | {e['initial']:.2f} | {e['early']:.2f} | "
-                     f"{e['late']:.2f} | {'yes' if e['kept'] else 'no'} | {e['distance']:.2f} |")
+        lines.append(
+            f"| {e['name']} | {e['max_f_base']} | {e['rush']:.2f} | {e['initial']:.2f} | {e['early']:.2f} | "
+            f"{e['late']:.2f} | {'yes' if e['kept'] else 'no'} | {e['distance']:.2f} |"
+        )
     return "\n".join(lines) + "\n"
 
 
-def _search(args: argparse.Namespace, family: dict[str, Scenario], overrides: list[str], out: Path,
-            command: str) -> str | None:
+def _search(
+    args: argparse.Namespace, family: dict[str, Scenario], overrides: list[str], out: Path, command: str
+) -> str | None:
     """Measure the candidates of ``family`` (``args``: seeds, episodes, margin, jobs) and write the candidates,
     ``search.json`` and ``search.md`` to ``out``; the chosen candidate's name (None if none was kept)."""
     (out / "candidates").mkdir(parents=True, exist_ok=True)
@@ -154,17 +181,29 @@ def _search(args: argparse.Namespace, family: dict[str, Scenario], overrides: li
     entries = []
     k = len(args.seeds)
     for i, (n, scenario) in enumerate(family.items()):
-        per_seed = results[i * k:(i + 1) * k]
-        entry = {"name": n, "scenario": f"candidates/{n}.json", "max_f_base": max_f_base(scenario),
-                 "seeds": args.seeds, "per_seed": per_seed,
-                 **{m: float(np.mean([r[m] for r in per_seed])) for m in ("rush", "initial", "early", "late")}}
+        per_seed = results[i * k : (i + 1) * k]
+        entry = {
+            "name": n,
+            "scenario": f"candidates/{n}.json",
+            "max_f_base": max_f_base(scenario),
+            "seeds": args.seeds,
+            "per_seed": per_seed,
+            **{m: float(np.mean([r[m] for r in per_seed])) for m in ("rush", "initial", "early", "late")},
+        }
         entries.append({**entry, **judge(entry, args.margin)})
     kept = [e for e in entries if e["kept"]]
     chosen = min(kept, key=lambda e: e["distance"])["name"] if kept else None
     wall = time.perf_counter() - t0
-    write_all_atomic(out, {"search.json": json.dumps({"command": command, "chosen": chosen, "wall_s": wall,
-                                                      "margin": args.margin, "candidates": entries}, indent=2),
-                           "search.md": _markdown(entries, chosen, command, wall)})
+    write_all_atomic(
+        out,
+        {
+            "search.json": json.dumps(
+                {"command": command, "chosen": chosen, "wall_s": wall, "margin": args.margin, "candidates": entries},
+                indent=2,
+            ),
+            "search.md": _markdown(entries, chosen, command, wall),
+        },
+    )
     return chosen
 
 
@@ -173,13 +212,16 @@ def main(argv: list[str]) -> int:
     ap = cli.parser("scenario-search", __doc__)
     cli.add_jobs(ap)
     ap.add_argument("--out", default="runs/scenario_search", help="output directory")
-    ap.add_argument("--generations", type=positive_arg, default=50,
-                    help="generations of each short GP-only run (default 50)")
+    ap.add_argument(
+        "--generations", type=positive_arg, default=50, help="generations of each short GP-only run (default 50)"
+    )
     ap.add_argument("--population", type=positive_arg, default=100, help="population of the short runs (default 100)")
-    ap.add_argument("--seeds", type=seeds_arg, default="1",
-                    help="seeds of the short runs: A..B, a comma list or one integer")
-    ap.add_argument("--episodes", type=episodes_arg, default=20,
-                    help="held-out episodes per measured tree (default 20)")
+    ap.add_argument(
+        "--seeds", type=seeds_arg, default="1", help="seeds of the short runs: A..B, a comma list or one integer"
+    )
+    ap.add_argument(
+        "--episodes", type=episodes_arg, default=20, help="held-out episodes per measured tree (default 20)"
+    )
     ap.add_argument("--margin", type=float, default=2.0, help="F_base the short run must beat the initial best by")
     ap.add_argument("--only", default="", help="comma-separated candidate names (default: the whole family)")
     cli.add_set(ap, "config override of the runs")
@@ -199,4 +241,3 @@ def main(argv: list[str]) -> int:
         chosen = _search(args, {n: family[n] for n in names}, overrides, out, command)
     print(f"chosen: {chosen}; written: {out / 'search.md'}")
     return cli.EXIT_OK
-

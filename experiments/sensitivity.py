@@ -31,8 +31,12 @@ from .cli import seeds_arg
 from .runs import RunSpec
 from .stats import mean_ci
 
-VALUES = {"alpha": (0.01, 0.05, 0.1, 0.3), "gamma": (0.5, 0.9, 0.99), "epsilon": (0.0, 0.05, 0.1, 0.2),
-          "theta_factor": (0.5, 0.78, 0.9, 1.0)}
+VALUES = {
+    "alpha": (0.01, 0.05, 0.1, 0.3),
+    "gamma": (0.5, 0.9, 0.99),
+    "epsilon": (0.0, 0.05, 0.1, 0.2),
+    "theta_factor": (0.5, 0.78, 0.9, 1.0),
+}
 """The values each gate parameter (a key of ``[rl]``) takes, around the paper's alpha 0.1, gamma 0.9, epsilon 0.1
 and its threshold factor 0.78."""
 BASE = "base"
@@ -43,8 +47,7 @@ def run_name(param: str, value: float, base: Config) -> str:
     return BASE if getattr(base.rl, param) == value else f"{param}{value:g}"
 
 
-def sensitivity_specs(params: list[str], seeds: list[int], config: Path, sets: list[str],
-                      out: Path) -> list[RunSpec]:
+def sensitivity_specs(params: list[str], seeds: list[int], config: Path, sets: list[str], out: Path) -> list[RunSpec]:
     """The runs: the :data:`BASE` arm and every other (parameter, value) of ``params``, each for every seed, on
     ``config`` plus ``sets``; each arm once, however many parameters share it."""
     unknown = sorted(set(params) - set(VALUES))
@@ -57,12 +60,16 @@ def sensitivity_specs(params: list[str], seeds: list[int], config: Path, sets: l
     for param in params:
         for value in VALUES[param]:
             arms.setdefault(run_name(param, value, base), [f"rl.{param}={value}"])
-    return [RunSpec(f"{arm} seed {s}", Config.from_toml(config, sets + extra + [f"seed={s}"]), out / f"{arm}_s{s}")
-            for arm, extra in arms.items() for s in seeds]
+    return [
+        RunSpec(f"{arm} seed {s}", Config.from_toml(config, sets + extra + [f"seed={s}"]), out / f"{arm}_s{s}")
+        for arm, extra in arms.items()
+        for s in seeds
+    ]
 
 
-def sensitivity_rows(params: list[str], seeds: list[int], base: Config, heldout: list[dict[str, Any]]
-                     ) -> list[dict[str, Any]]:
+def sensitivity_rows(
+    params: list[str], seeds: list[int], base: Config, heldout: list[dict[str, Any]]
+) -> list[dict[str, Any]]:
     """``sensitivity.json``'s objects from the report's ``heldout.json`` entries: per parameter, value and seed,
     the run and its held-out F_base mean and win rate."""
     by_run = {entry["run"]: entry for entry in heldout}
@@ -72,8 +79,16 @@ def sensitivity_rows(params: list[str], seeds: list[int], base: Config, heldout:
             for s in seeds:
                 run = f"{run_name(param, value, base)}_s{s}"
                 entry = by_run[run]
-                rows.append({"param": param, "value": value, "run": run, "seed": s,
-                             "f_base_mean": entry["f_base_mean"], "win_rate": entry["win_rate"]})
+                rows.append(
+                    {
+                        "param": param,
+                        "value": value,
+                        "run": run,
+                        "seed": s,
+                        "f_base_mean": entry["f_base_mean"],
+                        "win_rate": entry["win_rate"],
+                    }
+                )
     return rows
 
 
@@ -90,11 +105,15 @@ def sensitivity_figure(param: str, rows: list[dict[str, Any]], paper_value: floa
     fig, ax = plt.subplots(figsize=(6, 4))
     positions = range(len(values))
     means = [m for m, _, _ in stats]
-    ax.errorbar(positions, means, yerr=[[m - lo for m, lo, _ in stats], [hi - m for m, _, hi in stats]],
-                fmt="o-", capsize=4)
+    ax.errorbar(
+        positions, means, yerr=[[m - lo for m, lo, _ in stats], [hi - m for m, _, hi in stats]], fmt="o-", capsize=4
+    )
     ax.set_xticks(list(positions), [f"{v:g}" + (" (base)" if v == paper_value else "") for v in values])
-    ax.set(xlabel=f"rl.{param}", ylabel="held-out F_base of the final best",
-           title=f"Sensitivity to rl.{param} ({len(rows) // len(values)} seeds per value, 95% CI)")
+    ax.set(
+        xlabel=f"rl.{param}",
+        ylabel="held-out F_base of the final best",
+        title=f"Sensitivity to rl.{param} ({len(rows) // len(values)} seeds per value, 95% CI)",
+    )
     fig.tight_layout()
     buf = io.BytesIO()
     fig.savefig(buf, format="png", dpi=110)
@@ -116,10 +135,12 @@ def write_sensitivity(out: Path, params: list[str], seeds: list[int], base: Conf
 def sensitivity(argv: list[str]) -> int:
     ap = cli.parser("sensitivity", "The gate's parameters one at a time, then the report and sensitivity.json.")
     ap.add_argument("--config", default=str(CONFIGS / "paper.toml"), help="base TOML config (gate on)")
-    ap.add_argument("--params", default=",".join(VALUES),
-                    help=f"comma-separated rl parameters (default all: {', '.join(VALUES)})")
-    ap.add_argument("--seeds", type=seeds_arg, default="1..10",
-                    help="seeds: A..B, a comma list or one integer (default 1..10)")
+    ap.add_argument(
+        "--params", default=",".join(VALUES), help=f"comma-separated rl parameters (default all: {', '.join(VALUES)})"
+    )
+    ap.add_argument(
+        "--seeds", type=seeds_arg, default="1..10", help="seeds: A..B, a comma list or one integer (default 1..10)"
+    )
     cli.add_set(ap, "config override of every run (e.g. env.scenario=NAME)")
     add_campaign_options(ap)
     args = ap.parse_args(argv)

@@ -67,16 +67,18 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float,
     return m, m - half, m + half
 
 
-def _bootstrap_means(treated: Sequence[float], baseline: Sequence[float], n: int,
-                     seed: int) -> tuple[np.ndarray, np.ndarray]:
+def _bootstrap_means(
+    treated: Sequence[float], baseline: Sequence[float], n: int, seed: int
+) -> tuple[np.ndarray, np.ndarray]:
     """``n`` bootstrap replicates of each group's mean (both groups resampled with replacement)."""
     t, b = np.asarray(treated, dtype=float), np.asarray(baseline, dtype=float)
     rng = np.random.default_rng(seed)
     return rng.choice(t, size=(n, len(t))).mean(axis=1), rng.choice(b, size=(n, len(b))).mean(axis=1)
 
 
-def bootstrap_difference(treated: Sequence[float], baseline: Sequence[float], n: int = 10_000,
-                         level: float = 0.95, seed: int = 0) -> tuple[float, float, float]:
+def bootstrap_difference(
+    treated: Sequence[float], baseline: Sequence[float], n: int = 10_000, level: float = 0.95, seed: int = 0
+) -> tuple[float, float, float]:
     """(estimate, low, high) of ``mean(treated) - mean(baseline)``, in the values' own units, with a percentile
     bootstrap that resamples both groups (``seed`` fixes the resampling). Defined for any baseline."""
     if len(treated) == 0 or len(baseline) == 0:
@@ -87,8 +89,9 @@ def bootstrap_difference(treated: Sequence[float], baseline: Sequence[float], n:
     return est, float(lo), float(hi)
 
 
-def bootstrap_relative_improvement(treated: Sequence[float], baseline: Sequence[float], n: int = 10_000,
-                                   level: float = 0.95, seed: int = 0) -> tuple[float, float, float]:
+def bootstrap_relative_improvement(
+    treated: Sequence[float], baseline: Sequence[float], n: int = 10_000, level: float = 0.95, seed: int = 0
+) -> tuple[float, float, float]:
     """(estimate, low, high) of ``mean(treated) / mean(baseline) - 1`` with a percentile bootstrap that resamples
     both groups (``seed`` fixes the resampling). A ratio means something only against a clearly positive
     baseline: unless every bootstrap replicate of the baseline mean is > 0 (so none is dropped), all three are nan
@@ -121,14 +124,20 @@ def table4(generations: list[dict]) -> dict[str, float]:
     mean_fit = [g["mean_fitness"] for g in generations]
     rs = rolling_std(best, 20)
     return {
-        "peak": best[peak_i], "final": best[-1], "mean": float(np.mean(best)), "std": float(np.std(best)),
-        "peak_gen": gens[peak_i], "f_base_at_peak": generations[peak_i]["mean_f_base"],
+        "peak": best[peak_i],
+        "final": best[-1],
+        "mean": float(np.mean(best)),
+        "std": float(np.std(best)),
+        "peak_gen": gens[peak_i],
+        "f_base_at_peak": generations[peak_i]["mean_f_base"],
         "slope_1_50": slope([y for _, y in early], [x for x, _ in early]) if len(early) >= 2 else float("nan"),
         "rolling_std_20": float(rs.mean()) if len(rs) else float("nan"),
-        "corr_rl_best": pearson(avg_rl, best), "corr_rl_mean": pearson(avg_rl, mean_fit),
+        "corr_rl_best": pearson(avg_rl, best),
+        "corr_rl_mean": pearson(avg_rl, mean_fit),
         "mean_population_fitness": float(np.mean(mean_fit)),
         "mean_population_std": float(np.mean([g["std_fitness"] for g in generations])),
-        "final_best_f_base": generations[-1]["best_f_base"], "peak_best_f_base": generations[peak_i]["best_f_base"],
+        "final_best_f_base": generations[-1]["best_f_base"],
+        "peak_best_f_base": generations[peak_i]["best_f_base"],
         "generations": gens[-1],
     }
 
@@ -145,13 +154,23 @@ def comparison(treated: Sequence[float], baseline: Sequence[float]) -> dict[str,
     u, p = mann_whitney(treated, baseline)
     diff, dlo, dhi = bootstrap_difference(treated, baseline)
     rel, lo, hi = bootstrap_relative_improvement(treated, baseline)
-    return {"U": u, "p": p, "A12": vargha_delaney_a12(treated, baseline), "difference": diff,
-            "difference_ci95": [dlo, dhi], "relative_change": rel, "relative_change_ci95": [lo, hi],
-            "n": [len(treated), len(baseline)]}
+    return {
+        "U": u,
+        "p": p,
+        "A12": vargha_delaney_a12(treated, baseline),
+        "difference": diff,
+        "difference_ci95": [dlo, dhi],
+        "relative_change": rel,
+        "relative_change_ci95": [lo, hi],
+        "n": [len(treated), len(baseline)],
+    }
 
 
-def cross_seed(values: Mapping[str, Mapping[str, Sequence[float]]], seeds: Mapping[str, Sequence[int]],
-               baselines: Mapping[str, str | None]) -> dict[str, Any]:
+def cross_seed(
+    values: Mapping[str, Mapping[str, Sequence[float]]],
+    seeds: Mapping[str, Sequence[int]],
+    baselines: Mapping[str, str | None],
+) -> dict[str, Any]:
     """Statistics over seeds of groups of runs: ``values[group][measure]`` holds one value per seed (seeds
     ``seeds[group]``). ``groups``: per group its ``seeds`` and per measure its :func:`summary`; ``comparisons``:
     every group whose ``baselines[group]`` is not None, against that group, per measure (:func:`comparison`)."""
@@ -161,8 +180,10 @@ def cross_seed(values: Mapping[str, Mapping[str, Sequence[float]]], seeds: Mappi
     for name, by_measure in values.items():
         base = baselines.get(name)
         if base is not None:
-            out["comparisons"][name] = {"baseline": base, "measures": {
-                k: comparison(v, values[base][k]) for k, v in by_measure.items()}}
+            out["comparisons"][name] = {
+                "baseline": base,
+                "measures": {k: comparison(v, values[base][k]) for k, v in by_measure.items()},
+            }
     return out
 
 

@@ -22,8 +22,13 @@ from bt_gp.config import Config
 from .heldout import score_tree
 
 SETTINGS: dict[str, dict[str, Any]] = {
-    "walls": {"scenario": "walls"}, "walls12": {"scenario": "walls12"}, "melee8x8": {"scenario": "melee8x8"},
-    "focus": {"opponent": "focus"}, "hold": {"opponent": "hold"}, "random_start": {"random_start": True}}
+    "walls": {"scenario": "walls"},
+    "walls12": {"scenario": "walls12"},
+    "melee8x8": {"scenario": "melee8x8"},
+    "focus": {"opponent": "focus"},
+    "hold": {"opponent": "hold"},
+    "random_start": {"random_start": True},
+}
 
 
 def transfer_configs(config: Config) -> dict[str, Config]:
@@ -43,6 +48,10 @@ def transfer_scores(args: tuple[str, Config, int]) -> dict[str, dict[str, Any]]:
     out = {}
     for name, moved in transfer_configs(config).items():
         s = score_tree(tree, moved, config.seed, episodes)
-        out[name] = {"episodes": episodes, "f_base_mean": s["f_base_mean"], "f_base_ci95": s["f_base_ci95"],
-                     "win_rate": s["win_rate"]}
+        out[name] = {
+            "episodes": episodes,
+            "f_base_mean": s["f_base_mean"],
+            "f_base_ci95": s["f_base_ci95"],
+            "win_rate": s["win_rate"],
+        }
     return out

@@ -80,5 +80,9 @@ def vector_parallel_env(num_envs: int, **kwargs: Any) -> TacticalVectorParallelE
 
 if "MicroRTS/Tactical-v0" not in gymnasium.registry:
     # max_episode_steps is the default max_cycles: the env truncates there itself (one step = one cycle)
-    gymnasium.register(id="MicroRTS/Tactical-v0", entry_point="microrts_env.envs.gym_env:TacticalEnv",
-                       vector_entry_point="microrts_env.envs.vector:TacticalVectorEnv", max_episode_steps=3000)
+    gymnasium.register(
+        id="MicroRTS/Tactical-v0",
+        entry_point="microrts_env.envs.gym_env:TacticalEnv",
+        vector_entry_point="microrts_env.envs.vector:TacticalVectorEnv",
+        max_episode_steps=3000,
+    )

@@ -54,7 +54,9 @@ def test_probability_of_improvement_interval_over_two_arms():
 
 
 def test_normalise_maps_each_setting_on_its_reference_range():
-    assert normalise({"a": [0, 5, 10], "b": [-2]}, {"a": 0, "b": -4}, {"a": 10, "b": 0}) == \
-        {"a": [0.0, 0.5, 1.0], "b": [0.5]}
+    assert normalise({"a": [0, 5, 10], "b": [-2]}, {"a": 0, "b": -4}, {"a": 10, "b": 0}) == {
+        "a": [0.0, 0.5, 1.0],
+        "b": [0.5],
+    }
     with pytest.raises(ValueError, match="reference range must be positive"):
         normalise({"a": [1]}, {"a": 1}, {"a": 1})

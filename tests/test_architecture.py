@@ -39,7 +39,7 @@ def _imported(path: Path) -> set[str]:
 
 @pytest.mark.parametrize("floor", FLOORS)
 def test_imports_point_down_the_floors(floor):
-    above = set(FLOORS[FLOORS.index(floor) + 1:])
+    above = set(FLOORS[FLOORS.index(floor) + 1 :])
     wrong = {str(p.relative_to(ROOT)): sorted(_imported(p) & above) for p in _modules(floor) if _imported(p) & above}
     assert not wrong, f"{floor} imports a floor above it: {wrong}"
 
@@ -51,8 +51,12 @@ def test_the_fused_path_does_not_import_the_env_api_shim():
 
 def test_kernels_take_a_state_record_not_its_arrays():
     """A kernel that needs two or more of the game's arrays takes the ``State`` record instead."""
-    loose = [f"{p.relative_to(ROOT)}:{fn.lineno} {fn.name}" for p in _modules("microrts_env", "bt_gp")
-             for fn in _functions(p) if _is_kernel(fn) and len(STATE_ARRAYS & {a.arg for a in fn.args.args}) >= 2]
+    loose = [
+        f"{p.relative_to(ROOT)}:{fn.lineno} {fn.name}"
+        for p in _modules("microrts_env", "bt_gp")
+        for fn in _functions(p)
+        if _is_kernel(fn) and len(STATE_ARRAYS & {a.arg for a in fn.args.args}) >= 2
+    ]
     assert not loose, f"kernels taking loose state arrays: {loose}"
 
 

@@ -28,16 +28,23 @@ def metrics(*frames) -> dict:
 
 def test_heavy_front_and_ranged_behind():
     light, base = (1, LT, 10, 10, 1, IDLE, 0), (1, B, 14, 14, 1, IDLE, 0)
-    m = metrics(f((0, H, 3, 3, 1, IDLE, 0), (0, R, 2, 2, 1, IDLE, 0), light, base),
-                f((0, H, 3, 3, 1, IDLE, 0), (0, R, 2, 2, 1, IDLE, 0), light, base),  # d_R 16, d_H 14: front, +2
-                f((0, H, 1, 1, 1, IDLE, 0), (0, R, 2, 2, 1, IDLE, 0), light, base),  # d_R 16, d_H 18: -2
-                f((0, H, 1, 1, 1, IDLE, 0), (0, R, 2, 2, 0, IDLE, 0), light, base))  # the Ranged died: not counted
+    m = metrics(
+        f((0, H, 3, 3, 1, IDLE, 0), (0, R, 2, 2, 1, IDLE, 0), light, base),
+        f((0, H, 3, 3, 1, IDLE, 0), (0, R, 2, 2, 1, IDLE, 0), light, base),  # d_R 16, d_H 14: front, +2
+        f((0, H, 1, 1, 1, IDLE, 0), (0, R, 2, 2, 1, IDLE, 0), light, base),  # d_R 16, d_H 18: -2
+        f((0, H, 1, 1, 1, IDLE, 0), (0, R, 2, 2, 0, IDLE, 0), light, base),
+    )  # the Ranged died: not counted
     assert m["heavy_front_fraction"] == 0.5 and m["ranged_behind_distance"] == 0.0
 
 
 def test_the_enemy_is_the_one_closest_to_the_ranged_first_on_ties_and_never_a_building():
-    units = f((0, H, 2, 4, 1, IDLE, 0), (0, R, 2, 2, 1, IDLE, 0), (1, B, 2, 3, 1, IDLE, 0),
-              (1, LT, 2, 5, 1, IDLE, 0), (1, LT, 5, 2, 1, IDLE, 0))
+    units = f(
+        (0, H, 2, 4, 1, IDLE, 0),
+        (0, R, 2, 2, 1, IDLE, 0),
+        (1, B, 2, 3, 1, IDLE, 0),
+        (1, LT, 2, 5, 1, IDLE, 0),
+        (1, LT, 5, 2, 1, IDLE, 0),
+    )
     # both Lights are 3 from the Ranged; the first (2,5) is 1 from the Heavy: 3 - 1 = +2 (the other would give -2)
     m = metrics(units, units)
     assert m["heavy_front_fraction"] == 1.0 and m["ranged_behind_distance"] == 2.0
@@ -50,13 +57,17 @@ def test_idle_fraction_counts_waits_and_cycles_without_an_action():
     def frames(*steps):
         return [f((0, R, 2, 2, 1, a, 0), (1, LT, 9, 9, alive, IDLE, 0)) for a, alive in steps]
 
-    m = metrics(*frames((IDLE, 1),
-                        (NONE, 1),  # t1: waits
-                        (MOVE, 1),  # t2: moves
-                        (IDLE, 1),  # t3: the move completed at the end of t3: moving
-                        (IDLE, 1),  # t4: no action at all: waiting
-                        (NONE, 0),  # t5: waits; the enemy dies in t5 but lived at its start: counted
-                        (NONE, 0)))  # t6: no enemy at the start: not counted
+    m = metrics(
+        *frames(
+            (IDLE, 1),
+            (NONE, 1),  # t1: waits
+            (MOVE, 1),  # t2: moves
+            (IDLE, 1),  # t3: the move completed at the end of t3: moving
+            (IDLE, 1),  # t4: no action at all: waiting
+            (NONE, 0),  # t5: waits; the enemy dies in t5 but lived at its start: counted
+            (NONE, 0),
+        )
+    )  # t6: no enemy at the start: not counted
     assert m["idle_fraction"] == pytest.approx(3 / 5)
     assert m["heavy_front_fraction"] is None and m["ranged_behind_distance"] is None  # no Heavy
 
@@ -65,8 +76,10 @@ def test_order_switch_rate_per_100_unit_cycles():
     aa_none, aa_attack, aa_idle, aa_near = L.AA_NONE, L.AA_ATTACK, L.AA_IDLE, L.AA_MOVE_NEAR
     a = [aa_none, aa_attack, aa_attack, aa_idle, aa_idle]
     b = [(aa_none, 1), (aa_none, 1), (aa_near, 1), (aa_near, 0), (aa_near, 0)]
-    frames = [f((0, H, 3, 3, 1, IDLE, a[t]), (0, R, 2, 2, b[t][1], IDLE, b[t][0]), (1, LT, 9, 9, 1, IDLE, 0))
-              for t in range(5)]
+    frames = [
+        f((0, H, 3, 3, 1, IDLE, a[t]), (0, R, 2, 2, b[t][1], IDLE, b[t][0]), (1, LT, 9, 9, 1, IDLE, 0))
+        for t in range(5)
+    ]
     # the Heavy: 4 cycles, switches at t1 and t3; the Ranged: alive at both ends of t1, t2 only, a switch at t2
     assert metrics(*frames)["order_switch_rate"] == pytest.approx(100 * 3 / 6)
 

@@ -9,10 +9,41 @@ import pytest
 from deap import gp
 
 from bt_gp import BTController, BTSyntaxError, GateConfig
-from bt_gp.gate import (CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IDLE, CX_IN_RANGE, CX_MTCA, CX_STATE, FAILURE,
-                        LG_KEY, LG_NODE, LG_OUTCOME, LG_Q_SEL, LG_STATUS, LG_THETA, LOG_FIELDS, MTCA_ADJACENT, MTCA_GO,
-                        MTCA_NO_ALLY, N_CONTEXT, N_KEYS, N_STATES, OUT_BLOCK, OUT_FALLBACK, OUT_UNGATED, RUNNING,
-                        SUCCESS, THRESHOLDS, context_from_features, gated_terminal, td_update_keys, threshold, tick)
+from bt_gp.gate import (
+    CX_ALLY2,
+    CX_BUILDING,
+    CX_DETECTED,
+    CX_ENEMY,
+    CX_IDLE,
+    CX_IN_RANGE,
+    CX_MTCA,
+    CX_STATE,
+    FAILURE,
+    LG_KEY,
+    LG_NODE,
+    LG_OUTCOME,
+    LG_Q_SEL,
+    LG_STATUS,
+    LG_THETA,
+    LOG_FIELDS,
+    MTCA_ADJACENT,
+    MTCA_GO,
+    MTCA_NO_ALLY,
+    N_CONTEXT,
+    N_KEYS,
+    N_STATES,
+    OUT_BLOCK,
+    OUT_FALLBACK,
+    OUT_UNGATED,
+    RUNNING,
+    SUCCESS,
+    THRESHOLDS,
+    context_from_features,
+    gated_terminal,
+    td_update_keys,
+    threshold,
+    tick,
+)
 from bt_gp.nodes import KEYS, compile_tree, height, parse, to_dot, to_mermaid, to_string, to_text
 from bt_gp.primitives import make_pset
 from microrts_env.engine.prng import seed_words
@@ -50,15 +81,18 @@ def test_deap_strings_round_trip():
     assert (len(parse(text)), height(text)) == (len(tree), tree.height) == (8, 2)
 
 
-@pytest.mark.parametrize("text,message", [
-    ("Selector2(ACE)", "Selector2 at position 0 needs 2 children"),
-    ("Selector2(ACE, ACB, MTCA)", "takes exactly 2 children"),
-    ("Attack(ACE, ACB)", "unknown BT node 'Attack'"),
-    ("ACE ACB", "trailing text"),
-    ("Sequence3(ACE, CFE", "needs 3 children"),
-    ("", "unexpected end"),
-    ("ACE; rm", "unexpected character ';'"),
-])
+@pytest.mark.parametrize(
+    "text,message",
+    [
+        ("Selector2(ACE)", "Selector2 at position 0 needs 2 children"),
+        ("Selector2(ACE, ACB, MTCA)", "takes exactly 2 children"),
+        ("Attack(ACE, ACB)", "unknown BT node 'Attack'"),
+        ("ACE ACB", "trailing text"),
+        ("Sequence3(ACE, CFE", "needs 3 children"),
+        ("", "unexpected end"),
+        ("ACE; rm", "unexpected character ';'"),
+    ],
+)
 def test_malformed_strings_are_rejected(text, message):
     with pytest.raises(BTSyntaxError, match=message):
         parse(text)
@@ -66,9 +100,13 @@ def test_malformed_strings_are_rejected(text, message):
 
 def test_exports():
     text = "Selector2(Sequence2(CFE, ACE), MTCA)"
-    assert to_text(text).splitlines() == ["? Selector", "  -> Sequence", "    CFE: an enemy unit exists?",
-                                          "    ACE: attack the closest enemy unit",
-                                          "  MTCA: move toward the closest ally"]
+    assert to_text(text).splitlines() == [
+        "? Selector",
+        "  -> Sequence",
+        "    CFE: an enemy unit exists?",
+        "    ACE: attack the closest enemy unit",
+        "  MTCA: move toward the closest ally",
+    ]
     dot = to_dot(text)
     assert dot.startswith("digraph BT {") and dot.count(" -> n") == 4
     assert "n0 -> n1;" in dot and "n0 -> n4;" in dot
@@ -77,22 +115,25 @@ def test_exports():
 
 
 # ---- tick semantics (gate off) ---------------------------------------------------------------------------------------
-@pytest.mark.parametrize("tree,c,expected", [
-    ("ACE", ctx(), (ACE, K["ACE"])),
-    ("ACE", ctx(enemy=0), (-1, -1)),  # cannot apply: FAILURE, no order
-    ("Selector2(ACE, ACB)", ctx(enemy=0), (ACB, K["ACB"])),
-    ("Selector2(ACE, ACB)", ctx(enemy=0, building=0), (-1, -1)),
-    ("Sequence2(CFE, ACE)", ctx(enemy=0), (-1, -1)),
-    ("Sequence2(CFA, ACE)", ctx(ally2=1), (ACE, K["ACE"])),
-    ("Sequence2(CFA, ACE)", ctx(ally2=0), (-1, -1)),
-    ("Sequence2(MTCA, ACE)", ctx(mtca=MTCA_ADJACENT), (ACE, K["ACE"])),  # next to the ally: SUCCESS, go on
-    ("Sequence2(MTCA, ACE)", ctx(mtca=MTCA_GO), (MTCA, K["MTCA"])),  # RUNNING ends the tick
-    ("Selector2(MTCA, IDLE)", ctx(mtca=MTCA_NO_ALLY), (IDLE, K["IDLE"])),
-    ("Selector2(MTCA, IDLE)", ctx(mtca=MTCA_ADJACENT), (-1, -1)),  # SUCCESS without an order: the unit waits
-    ("Sequence3(CFE, CFB, Selector2(CFA, ACB))", ctx(), (ACB, K["ACB"])),
-    ("Selector3(Sequence2(CFB, CFE), ACE, ACB)", ctx(), (-1, -1)),  # the first child succeeds with no order
-    ("Selector3(Sequence3(CFB, CFA, ACE), Sequence2(CFE, IDLE), ACB)", ctx(), (IDLE, K["IDLE"])),
-])
+@pytest.mark.parametrize(
+    "tree,c,expected",
+    [
+        ("ACE", ctx(), (ACE, K["ACE"])),
+        ("ACE", ctx(enemy=0), (-1, -1)),  # cannot apply: FAILURE, no order
+        ("Selector2(ACE, ACB)", ctx(enemy=0), (ACB, K["ACB"])),
+        ("Selector2(ACE, ACB)", ctx(enemy=0, building=0), (-1, -1)),
+        ("Sequence2(CFE, ACE)", ctx(enemy=0), (-1, -1)),
+        ("Sequence2(CFA, ACE)", ctx(ally2=1), (ACE, K["ACE"])),
+        ("Sequence2(CFA, ACE)", ctx(ally2=0), (-1, -1)),
+        ("Sequence2(MTCA, ACE)", ctx(mtca=MTCA_ADJACENT), (ACE, K["ACE"])),  # next to the ally: SUCCESS, go on
+        ("Sequence2(MTCA, ACE)", ctx(mtca=MTCA_GO), (MTCA, K["MTCA"])),  # RUNNING ends the tick
+        ("Selector2(MTCA, IDLE)", ctx(mtca=MTCA_NO_ALLY), (IDLE, K["IDLE"])),
+        ("Selector2(MTCA, IDLE)", ctx(mtca=MTCA_ADJACENT), (-1, -1)),  # SUCCESS without an order: the unit waits
+        ("Sequence3(CFE, CFB, Selector2(CFA, ACB))", ctx(), (ACB, K["ACB"])),
+        ("Selector3(Sequence2(CFB, CFE), ACE, ACB)", ctx(), (-1, -1)),  # the first child succeeds with no order
+        ("Selector3(Sequence3(CFB, CFA, ACE), Sequence2(CFE, IDLE), ACB)", ctx(), (IDLE, K["IDLE"])),
+    ],
+)
 def test_tick_semantics(tree, c, expected):
     assert run(tree, c) == expected
 
@@ -113,8 +154,10 @@ def test_gate_passes_when_q_sel_reaches_theta():
 def test_gate_blocks_without_enemy_detected():
     q = q_table(5, ACE=1.0, ACB=0.5)  # 0.5 < 0.78: cancelled, no enemy in sight -> FAILURE
     assert run("ACB", ctx(state=5, detected=0), q, gate=True) == (-1, -1)
-    assert run("Selector2(ACB, IDLE)", ctx(state=5, detected=0), q_table(5, ACE=1.0, IDLE=0.9), gate=True) == \
-        (IDLE, K["IDLE"])
+    assert run("Selector2(ACB, IDLE)", ctx(state=5, detected=0), q_table(5, ACE=1.0, IDLE=0.9), gate=True) == (
+        IDLE,
+        K["IDLE"],
+    )
 
 
 @pytest.mark.parametrize("in_range,expected", [(1, (ACE, K["ACE"])), (0, (MTCA, K["MTCA"]))])
@@ -132,8 +175,9 @@ def test_fallback_also_follows_a_failing_terminal():
 def test_exploration_runs_a_blocked_terminal():
     q = q_table(5, ACE=1.0, ACB=0.5)
     assert run("ACB", ctx(state=5), q, gate=True, epsilon=1.0) == (ACB, K["ACB"])
-    hits = [run("ACB", ctx(state=5), q, gate=True, epsilon=0.3, seed=3 + 1000 * i) == (ACB, K["ACB"])
-            for i in range(200)]
+    hits = [
+        run("ACB", ctx(state=5), q, gate=True, epsilon=0.3, seed=3 + 1000 * i) == (ACB, K["ACB"]) for i in range(200)
+    ]
     assert 0.15 < np.mean(hits) < 0.45
 
 
@@ -190,8 +234,15 @@ def test_context_from_features():
     context_from_features(f, 16, 16, c)
     # b_hp 1, b_enemy 1, b_inRange 1, b_allyDist 1 (distance 4), b_base 1
     assert c[CX_STATE] == (((1 * 2 + 1) * 2 + 1) * 3 + 1) * 2 + 1
-    assert (c[CX_ENEMY], c[CX_ALLY2], c[CX_BUILDING], c[CX_MTCA], c[CX_DETECTED], c[CX_IN_RANGE], c[CX_IDLE]) == \
-        (1, 0, 1, MTCA_GO, 1, 1, 1)
+    assert (c[CX_ENEMY], c[CX_ALLY2], c[CX_BUILDING], c[CX_MTCA], c[CX_DETECTED], c[CX_IN_RANGE], c[CX_IDLE]) == (
+        1,
+        0,
+        1,
+        MTCA_GO,
+        1,
+        1,
+        1,
+    )
 
 
 def test_scored_trees_height_and_codes_match_deap_and_the_parser():
@@ -208,14 +259,17 @@ def test_scored_trees_height_and_codes_match_deap_and_the_parser():
         assert np.array_equal(compile_tree(ind.codes()), compile_tree(str(ind)))
 
 
-@pytest.mark.parametrize("codes,message", [
-    ([7, 0], "lacks children"),  # Selector2 with one child
-    ([0, 1], "not exactly one tree"),
-    ([11], "not a list of node codes"),
-    ([0.0], "not a list of node codes"),
-    ([[7, 0, 1]], "not a list of node codes"),
-    ([], "not exactly one tree"),
-])
+@pytest.mark.parametrize(
+    "codes,message",
+    [
+        ([7, 0], "lacks children"),  # Selector2 with one child
+        ([0, 1], "not exactly one tree"),
+        ([11], "not a list of node codes"),
+        ([0.0], "not a list of node codes"),
+        ([[7, 0, 1]], "not a list of node codes"),
+        ([], "not exactly one tree"),
+    ],
+)
 @pytest.mark.parametrize("reader", [compile_tree, height, to_string])
 def test_malformed_code_lists_are_rejected(codes, message, reader):
     with pytest.raises(BTSyntaxError, match=message):
@@ -229,8 +283,9 @@ GUARDED = "Selector2(Sequence2(CFE, ACE), ACB)"  # nodes: 0 Selector2, 1 Sequenc
 def tick_mask(tree, c, q, **readings):
     """(action, credit mask as key names, decision log rows) of one gated tick without exploration."""
     log = np.zeros((2 * len(parse(tree)), LOG_FIELDS))
-    a, mask, n = tick(compile_tree(tree), c, q, c[CX_STATE], GateConfig(epsilon=0.0, **readings).params(),
-                      seed_words(0), log)
+    a, mask, n = tick(
+        compile_tree(tree), c, q, c[CX_STATE], GateConfig(epsilon=0.0, **readings).params(), seed_words(0), log
+    )
     return int(a), {KEYS[k] for k in range(N_KEYS) if (mask >> k) & 1}, log[:n]
 
 
@@ -240,8 +295,7 @@ def test_credit_readings_with_an_empty_table(credit, expected):
     assert tick_mask(GUARDED, ctx(state=5), q_table(5), credit=credit)[:2] == (ACE, expected)
 
 
-@pytest.mark.parametrize("credit,expected", [("decider", {"MTCA"}), ("nominated", {"CFE", "MTCA"}),
-                                             ("last", {"CFE"})])
+@pytest.mark.parametrize("credit,expected", [("decider", {"MTCA"}), ("nominated", {"CFE", "MTCA"}), ("last", {"CFE"})])
 def test_credit_readings_when_the_fallback_decides(credit, expected):
     # Q(s, ACE) = 1: theta 0.78 blocks CFE (q_sel 0); an enemy detected out of range: the fallback MTCA
     q = q_table(5, ACE=1.0)
@@ -275,15 +329,21 @@ def test_decision_log_of_a_tick():
     q = q_table(5, ACE=1.0)
     _, _, log = tick_mask(GUARDED, ctx(state=5, detected=1), q)
     rows = [(int(r[LG_NODE]), int(r[LG_STATUS]), int(r[LG_KEY]), int(r[LG_OUTCOME])) for r in log]
-    assert rows == [(0, RUNNING, -1, OUT_UNGATED),  # Selector2: returns RUNNING (the order ends the tick)
-                    (1, RUNNING, -1, OUT_UNGATED),  # Sequence2
-                    (2, FAILURE, K["CFE"], OUT_BLOCK),  # CFE judged: q_sel 0 < theta 0.78
-                    (2, RUNNING, K["MTCA"], OUT_FALLBACK)]  # the fallback MTCA issues the order
+    assert rows == [
+        (0, RUNNING, -1, OUT_UNGATED),  # Selector2: returns RUNNING (the order ends the tick)
+        (1, RUNNING, -1, OUT_UNGATED),  # Sequence2
+        (2, FAILURE, K["CFE"], OUT_BLOCK),  # CFE judged: q_sel 0 < theta 0.78
+        (2, RUNNING, K["MTCA"], OUT_FALLBACK),
+    ]  # the fallback MTCA issues the order
     assert log[2, LG_Q_SEL] == 0.0 and log[2, LG_THETA] == pytest.approx(0.78)
     # a tick without an order: the Sequence fails, the Selector tries ACB (blocked), both fail
     _, _, log = tick_mask(GUARDED, ctx(state=5), q)
-    assert [(int(r[LG_NODE]), int(r[LG_STATUS])) for r in log] == [(0, FAILURE), (1, FAILURE), (2, FAILURE),
-                                                                   (4, FAILURE)]
+    assert [(int(r[LG_NODE]), int(r[LG_STATUS])) for r in log] == [
+        (0, FAILURE),
+        (1, FAILURE),
+        (2, FAILURE),
+        (4, FAILURE),
+    ]
 
 
 class _ScriptedEnv:
@@ -315,12 +375,14 @@ class _ScriptedEnv:
         self.t += 1
         dead = self.t == len(self.rewards)
         tally = {"cycle": self.t, "hp": [0, 1], "damage_dealt": [0, 4], "kills": [0, 1], "winner": 2 if dead else 0}
-        info = {"reward_components": dict.fromkeys(COMPONENT_NAMES, 0.0) | {"self_damage": r},
-                "alive": not dead, "game": tally}
+        info = {
+            "reward_components": dict.fromkeys(COMPONENT_NAMES, 0.0) | {"self_damage": r},
+            "alive": not dead,
+            "game": tally,
+        }
         if dead:
             self.agents = []
-        return ({"heavy_0": self._obs(True)}, {"heavy_0": r}, {"heavy_0": dead}, {"heavy_0": False},
-                {"heavy_0": info})
+        return ({"heavy_0": self._obs(True)}, {"heavy_0": r}, {"heavy_0": dead}, {"heavy_0": False}, {"heavy_0": info})
 
 
 def test_a_dying_unit_gets_a_terminal_update():

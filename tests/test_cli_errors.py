@@ -26,12 +26,22 @@ def bad(tmp_path_factory) -> dict[str, Path]:
         "malformed.toml": "population = [1,\n",
         "unknown_key.toml": "populaton = 10\n",
         "env_not_table.toml": "env = 3\n",
-        "off_map.json": json.dumps({"width": 4, "height": 4, "units": [{"player": 0, "type": "Heavy", "x": 9,
-                                                                         "y": 1}]}),
-        "unknown_type.json": json.dumps({"width": 4, "height": 4, "units": [{"player": 0, "type": "Dragon", "x": 1,
-                                                                              "y": 1}]}),
-        "shared_cell.json": json.dumps({"width": 4, "height": 4, "units": [
-            {"player": 0, "type": "Heavy", "x": 1, "y": 1}, {"player": 1, "type": "Light", "x": 1, "y": 1}]}),
+        "off_map.json": json.dumps(
+            {"width": 4, "height": 4, "units": [{"player": 0, "type": "Heavy", "x": 9, "y": 1}]}
+        ),
+        "unknown_type.json": json.dumps(
+            {"width": 4, "height": 4, "units": [{"player": 0, "type": "Dragon", "x": 1, "y": 1}]}
+        ),
+        "shared_cell.json": json.dumps(
+            {
+                "width": 4,
+                "height": 4,
+                "units": [
+                    {"player": 0, "type": "Heavy", "x": 1, "y": 1},
+                    {"player": 1, "type": "Light", "x": 1, "y": 1},
+                ],
+            }
+        ),
         "broken.xml": "<rts.PhysicalGameState width='4' height='4'><terrain>",
         "wrong_root.xml": "<map/>",
         "not_a_trace.jsonl": '{"hello": 1}\n',
@@ -45,8 +55,16 @@ def bad(tmp_path_factory) -> dict[str, Path]:
     run.mkdir()
     cfg = Config.from_dict({"population": 4, "generations": 1, "elites": 1, "backend": "serial"})
     (run / "config.toml").write_text(cfg.to_toml())
-    row = {"gen": 0, "best_fitness": 1.0, "mean_fitness": 1.0, "std_fitness": 0.0, "mean_f_base": 1.0,
-           "best_f_base": 1.0, "mean_total_reward": 0.0, "best_tree": "Selector2(ACE, ACB)"}
+    row = {
+        "gen": 0,
+        "best_fitness": 1.0,
+        "mean_fitness": 1.0,
+        "std_fitness": 0.0,
+        "mean_f_base": 1.0,
+        "best_f_base": 1.0,
+        "mean_total_reward": 0.0,
+        "best_tree": "Selector2(ACE, ACB)",
+    }
     (run / "generations.jsonl").write_text(json.dumps(row) + "\n" + '{"gen": 1, "best_fi')  # killed mid-line
     (run / "best.json").write_text("{not json")
     bad_tree = d / "bad_tree"
@@ -78,8 +96,10 @@ CASES = [
     (["evolve", "--config", "{unknown_key.toml}"], "unknown config key(s) populaton"),
     (["evolve", "--config", "{env_not_table.toml}"], "env must be a table"),
     (["evolve", "--config", QUICK, "--set", "env.scenario=nope"], "env.scenario: scenario file not found: nope"),
-    (["evolve", "--config", QUICK, "--set", "env.scenario={off_map.json}"],
-     "off_map.json': unit 0 (Heavy at 9,1) is off the 4x4 map"),
+    (
+        ["evolve", "--config", QUICK, "--set", "env.scenario={off_map.json}"],
+        "off_map.json': unit 0 (Heavy at 9,1) is off the 4x4 map",
+    ),
     (["evolve", "--config", QUICK, "--set", "env.scenario={unknown_type.json}"], "Dragon"),
     (["evolve", "--config", QUICK, "--set", "env.scenario={shared_cell.json}"], "shares its cell"),
     (["evolve", "--config", QUICK, "--set", "env.scenario={broken.xml}"], "bad XML"),
@@ -106,8 +126,10 @@ CASES = [
     (["replicate", "--config", QUICK, "--set", "lam=-1", "--out", "{out}"], "lam must be >= 0"),
     (["sweep", "--lambdas", "0,x", "--out", "{out}"], "bad number list"),
     (["factorial", "--arms", "gp_only,nope", "--out", "{out}"], "unknown arm(s) nope"),
-    (["factorial", "--set", "env.scenario=walls99", "--out", "{out}"],
-     "env.scenario: scenario file not found: walls99 (not a file, nor a shipped"),
+    (
+        ["factorial", "--set", "env.scenario=walls99", "--out", "{out}"],
+        "env.scenario: scenario file not found: walls99 (not a file, nor a shipped",
+    ),
     (["reproduce", "--quick", "--seeds", "0", "--out", "{out}"], "must be at least 1"),
     (["reproduce", "--quick", "--jobs", "-2", "--out", "{out}"], "must be a non-negative integer"),
     (["scenario-search", "--only", "nope", "--out", "{out}"], "unknown candidate(s) nope"),
@@ -154,8 +176,11 @@ TRACE_CASES = [
 
 
 def _fill(argv: list[str], bad: dict[str, Path]) -> list[str]:
-    names = {**{k: str(v) for k, v in bad.items()}, "missing": str(bad["empty"].parent / "missing.toml"),
-             "out": _out(bad)}
+    names = {
+        **{k: str(v) for k, v in bad.items()},
+        "missing": str(bad["empty"].parent / "missing.toml"),
+        "out": _out(bad),
+    }
     out = []
     for a in argv:
         for k, v in names.items():
@@ -195,16 +220,32 @@ def test_trace_cli_rejects_bad_input_in_one_line(argv, fragment, bad, capsys):
 def test_enough_bad_inputs_are_driven():
     assert len(CASES) + len(TRACE_CASES) >= 30
     commands = {c[0][0] for c in CASES}
-    assert commands >= {"evolve", "reproduce", "replicate", "sweep", "factorial", "scenario-search",
-                        "gate-readings", "report", "replay", "bench"}
+    assert commands >= {
+        "evolve",
+        "reproduce",
+        "replicate",
+        "sweep",
+        "factorial",
+        "scenario-search",
+        "gate-readings",
+        "report",
+        "replay",
+        "bench",
+    }
 
 
-@pytest.mark.parametrize("argv,fragment", [
-    (["-m", "experiments", "evolve", "--config", QUICK, "--set", "env.scenario=nope", "--out", "{out}"],
-     "env.scenario: scenario file not found: nope (not a file, nor a shipped scenario: default, walls"),
-    (["-m", "experiments", "report", "{empty}"], "no run directories"),
-    (["-m", "microrts_env.trace", "{not_a_trace.jsonl}"], "trace header"),
-], ids=["evolve", "report", "trace"])
+@pytest.mark.parametrize(
+    "argv,fragment",
+    [
+        (
+            ["-m", "experiments", "evolve", "--config", QUICK, "--set", "env.scenario=nope", "--out", "{out}"],
+            "env.scenario: scenario file not found: nope (not a file, nor a shipped scenario: default, walls",
+        ),
+        (["-m", "experiments", "report", "{empty}"], "no run directories"),
+        (["-m", "microrts_env.trace", "{not_a_trace.jsonl}"], "trace header"),
+    ],
+    ids=["evolve", "report", "trace"],
+)
 def test_real_processes_print_one_line_and_exit_2(argv, fragment, bad):
     r = subprocess.run([sys.executable, *_fill(argv, bad)], capture_output=True, text=True, timeout=300)
     _check_one_line(r.returncode, r.stderr, fragment)

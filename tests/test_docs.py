@@ -13,14 +13,29 @@ from pathlib import Path
 
 ROOT = Path(__file__).parents[1]
 PACKAGES = ("microrts_env", "bt_gp", "experiments")
-USER_PAGES = [ROOT / "README.md", ROOT / "CONTRIBUTING.md", *sorted((ROOT / "docs").glob("*.md")),
-              *sorted((ROOT / "docs").glob("api/*.md")), *sorted((ROOT / "docs" / "results").glob("*/README.md"))]
+USER_PAGES = [
+    ROOT / "README.md",
+    ROOT / "CONTRIBUTING.md",
+    *sorted((ROOT / "docs").glob("*.md")),
+    *sorted((ROOT / "docs").glob("api/*.md")),
+    *sorted((ROOT / "docs" / "results").glob("*/README.md")),
+]
 
 
 def test_site_builds_strictly(tmp_path):
     env = dict(os.environ, NO_MKDOCS_2_WARNING="1")  # mkdocstrings reads the sources of this checkout (mkdocs.yml)
-    command = [sys.executable, "-m", "mkdocs", "build", "--strict", "--quiet", "-f", str(ROOT / "mkdocs.yml"),
-               "-d", str(tmp_path / "site")]
+    command = [
+        sys.executable,
+        "-m",
+        "mkdocs",
+        "build",
+        "--strict",
+        "--quiet",
+        "-f",
+        str(ROOT / "mkdocs.yml"),
+        "-d",
+        str(tmp_path / "site"),
+    ]
     done = subprocess.run(command, cwd=ROOT, env=env, capture_output=True, text=True, timeout=600, check=False)
     assert done.returncode == 0, done.stderr[-3000:]
     api = (tmp_path / "site" / "api" / "envs" / "index.html").read_text()
@@ -41,8 +56,11 @@ def public_modules() -> set[str]:
 
 
 def test_every_public_module_has_an_api_page():
-    directives = {m for page in (ROOT / "docs" / "api").glob("*.md")
-                  for m in re.findall(r"^::: ([\w.]+)", page.read_text(), flags=re.MULTILINE)}
+    directives = {
+        m
+        for page in (ROOT / "docs" / "api").glob("*.md")
+        for m in re.findall(r"^::: ([\w.]+)", page.read_text(), flags=re.MULTILINE)
+    }
     missing = sorted(public_modules() - directives)
     assert not missing, f"add '::: NAME' lines to the subpackage's page under docs/api/ for: {', '.join(missing)}"
 
@@ -71,5 +89,7 @@ def test_sphinx_roles_resolve_as_python_would():
     assert roles.resolve(env, "trace_lines") == "microrts_env.envs.parallel.TacticalParallelEnv.trace_lines"
     assert roles.resolve(env, "nowhere.x") == "nowhere.x"
     text = roles.rewrite(env, "See :class:`~microrts_env.engine.game.Game` and :func:`nowhere()`::\n\n    code")
-    assert text == ('See <autoref identifier="microrts_env.engine.game.Game" optional><code>Game</code></autoref> '
-                    'and <autoref identifier="nowhere" optional><code>nowhere</code></autoref>:\n\n    code')
+    assert text == (
+        'See <autoref identifier="microrts_env.engine.game.Game" optional><code>Game</code></autoref> '
+        'and <autoref identifier="nowhere" optional><code>nowhere</code></autoref>:\n\n    code'
+    )

@@ -15,8 +15,9 @@ from microrts_env.envs.observations import FEATURE_NAMES
 from microrts_env.envs.rewards import COMPONENT_NAMES
 
 
-@pytest.mark.parametrize("kw", [{}, {"action_mode": "primitive"}, {"obs_type": "grid"},
-                                {"random_start": True, "opponent": "hold"}])
+@pytest.mark.parametrize(
+    "kw", [{}, {"action_mode": "primitive"}, {"obs_type": "grid"}, {"random_start": True, "opponent": "hold"}]
+)
 def test_parallel_api(kw):
     parallel_api_test(microrts_env.parallel_env(**kw), num_cycles=300)
 
@@ -26,8 +27,15 @@ def test_parallel_seed(kw):
     parallel_seed_test(lambda: microrts_env.parallel_env(**kw))
 
 
-@pytest.mark.parametrize("kw", [{}, {"obs_type": "grid", "opponent": "hold"}, {"action_mode": "primitive"},
-                                {"random_start": True, "partial_obs": True, "opponent": "focus", "flat_obs": True}])
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {},
+        {"obs_type": "grid", "opponent": "hold"},
+        {"action_mode": "primitive"},
+        {"random_start": True, "partial_obs": True, "opponent": "focus", "flat_obs": True},
+    ],
+)
 def test_one_compiled_step_equals_its_phases(kw):
     """A step is one compiled call that skips the players' orders while nobody can act and rewrites only the time
     feature when nothing happened; with a trace recorder it runs phase by phase, skipping nothing: the same
@@ -55,8 +63,9 @@ def test_aec_api():
 
 def test_same_seed_same_everything_for_500_steps():
     def run():
-        e = microrts_env.parallel_env(scenario=microrts_env.Scenario.default().with_utt(3), random_start=True,
-                                      max_cycles=400)
+        e = microrts_env.parallel_env(
+            scenario=microrts_env.Scenario.default().with_utt(3), random_start=True, max_cycles=400
+        )
         rng = np.random.default_rng(5)
         log = [e.reset(seed=11)]
         for _ in range(500):
@@ -124,21 +133,48 @@ def test_reward_components_by_hand():
     for a in ("heavy_0", "ranged_0"):
         c = _components(infos, a)
         # spacing (distance 2), formation (the Light is 3 from the Ranged, 1 from the Heavy), 2 enemies alive
-        assert c == pytest.approx({"local_damage": 0, "team_damage": 0, "self_damage": 0, "spacing": 0.05,
-                                   "formation": 0.05, "idle": 0, "kill": 0, "time_pressure": -0.001})
+        assert c == pytest.approx(
+            {
+                "local_damage": 0,
+                "team_damage": 0,
+                "self_damage": 0,
+                "spacing": 0.05,
+                "formation": 0.05,
+                "idle": 0,
+                "kill": 0,
+                "time_pressure": -0.001,
+            }
+        )
         assert rewards[a] == pytest.approx(sum(c.values()))
     for _ in range(4):
         _, rewards, _, _, infos = env.step({})
     assert env.game.state.time == 5
     assert _components(infos, "heavy_0") == pytest.approx(
-        {"local_damage": 4.0, "team_damage": 0, "self_damage": -2.0, "spacing": 0.05, "formation": 0.0,
-         "idle": 0, "kill": 0.5, "time_pressure": -0.0005})
+        {
+            "local_damage": 4.0,
+            "team_damage": 0,
+            "self_damage": -2.0,
+            "spacing": 0.05,
+            "formation": 0.0,
+            "idle": 0,
+            "kill": 0.5,
+            "time_pressure": -0.0005,
+        }
+    )
     # the Base (4,4) is now the enemy closest to the Ranged, and the Ranged is the closer one: no formation bonus
     assert _components(infos, "ranged_0") == pytest.approx(
-        {"local_damage": 0, "team_damage": 1.0, "self_damage": 0, "spacing": 0.05, "formation": 0.0,
-         "idle": 0, "kill": 0.5, "time_pressure": -0.0005})
-    assert infos["heavy_0"]["game"] == {"cycle": 5, "hp": [3, 10], "damage_dealt": [4, 2], "kills": [1, 0],
-                                        "winner": 0}
+        {
+            "local_damage": 0,
+            "team_damage": 1.0,
+            "self_damage": 0,
+            "spacing": 0.05,
+            "formation": 0.0,
+            "idle": 0,
+            "kill": 0.5,
+            "time_pressure": -0.0005,
+        }
+    )
+    assert infos["heavy_0"]["game"] == {"cycle": 5, "hp": [3, 10], "damage_dealt": [4, 2], "kills": [1, 0], "winner": 0}
 
 
 def test_idle_penalty_and_no_ally_terms():
@@ -147,8 +183,17 @@ def test_idle_penalty_and_no_ally_terms():
     _, _, _, _, infos = env.step({"heavy_0": 3})  # IDLE, nothing in range -> waits NONE(10)
     assert infos["heavy_0"]["action_result"] == "issued"
     assert _components(infos, "heavy_0") == pytest.approx(
-        {"local_damage": 0, "team_damage": 0, "self_damage": 0, "spacing": 0, "formation": 0, "idle": -0.05,
-         "kill": 0, "time_pressure": -0.0005})
+        {
+            "local_damage": 0,
+            "team_damage": 0,
+            "self_damage": 0,
+            "spacing": 0,
+            "formation": 0,
+            "idle": -0.05,
+            "kill": 0,
+            "time_pressure": -0.0005,
+        }
+    )
     _, _, _, _, infos = env.step({"heavy_0": 0})
     assert infos["heavy_0"]["action_result"] == "ignored_busy"
 
@@ -219,14 +264,17 @@ def test_render_modes():
     assert tuple(frame[3 * 16 + 8, 3 * 16 + 8]) == (40, 90, 230)  # the Heavy is drawn in Blue
 
 
-@pytest.mark.parametrize("kw,message", [
-    ({"opponent": "turtle"}, "unknown opponent 'turtle'"),
-    ({"action_mode": "macro"}, "unknown action_mode 'macro'"),
-    ({"obs_type": "pixels"}, "unknown obs_type 'pixels'"),
-    ({"render_mode": "pixels"}, "unknown render_mode 'pixels'"),
-    ({"reward_weights": {"greed": 1.0}}, "unknown reward component 'greed'"),
-    ({"max_cycles": 0}, "max_cycles must be a positive integer"),
-])
+@pytest.mark.parametrize(
+    "kw,message",
+    [
+        ({"opponent": "turtle"}, "unknown opponent 'turtle'"),
+        ({"action_mode": "macro"}, "unknown action_mode 'macro'"),
+        ({"obs_type": "pixels"}, "unknown obs_type 'pixels'"),
+        ({"render_mode": "pixels"}, "unknown render_mode 'pixels'"),
+        ({"reward_weights": {"greed": 1.0}}, "unknown reward component 'greed'"),
+        ({"max_cycles": 0}, "max_cycles must be a positive integer"),
+    ],
+)
 def test_bad_arguments(kw, message):
     with pytest.raises(ValueError, match=message):
         microrts_env.parallel_env(**kw)
@@ -246,12 +294,22 @@ def test_bad_actions():
 
 
 def test_named_scenarios():
-    for name, (w, n_units, n_walls) in {"default": (16, 7, 0), "walls": (16, 7, 12), "walls12": (12, 5, 6),
-                                         "melee8x8": (8, 12, 0)}.items():
+    for name, (w, n_units, n_walls) in {
+        "default": (16, 7, 0),
+        "walls": (16, 7, 12),
+        "walls12": (12, 5, 6),
+        "melee8x8": (8, 12, 0),
+    }.items():
         env = microrts_env.parallel_env(scenario=name)
         assert (env.scenario.width, len(env.scenario.units), len(env.scenario.walls)) == (w, n_units, n_walls)
     assert microrts_env.parallel_env(scenario="melee8x8").possible_agents == [
-        "light_0", "light_1", "heavy_0", "heavy_1", "ranged_0", "ranged_1"]
+        "light_0",
+        "light_1",
+        "heavy_0",
+        "heavy_1",
+        "ranged_0",
+        "ranged_1",
+    ]
     with pytest.raises(microrts_env.ScenarioError, match="scenario file not found"):
         microrts_env.parallel_env(scenario="mountains")
 

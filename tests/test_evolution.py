@@ -19,8 +19,15 @@ import microrts_env
 from bt_gp import BTController, Config, ConfigError, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.evolution import run
 
-SMALL = {"population": 8, "generations": 4, "elites": 2, "seed": 3, "checkpoint_every": 2, "backend": "serial",
-         "env": {"max_cycles": 400}}
+SMALL = {
+    "population": 8,
+    "generations": 4,
+    "elites": 2,
+    "seed": 3,
+    "checkpoint_every": 2,
+    "backend": "serial",
+    "env": {"max_cycles": 400},
+}
 
 
 def small(**over) -> Config:
@@ -95,9 +102,23 @@ def test_evolution_improves_on_the_initial_best(tmp_path):
 
 def test_log_rows_have_the_documented_keys(tmp_path):
     run(small(generations=1), tmp_path / "r")
-    keys = {"gen", "best_fitness", "mean_fitness", "std_fitness", "min_fitness", "best_f_base", "mean_f_base",
-            "mean_total_reward", "best_total_reward", "mean_size", "max_size", "mean_height", "evaluations",
-            "wall_s", "best_tree"}
+    keys = {
+        "gen",
+        "best_fitness",
+        "mean_fitness",
+        "std_fitness",
+        "min_fitness",
+        "best_f_base",
+        "mean_f_base",
+        "mean_total_reward",
+        "best_total_reward",
+        "mean_size",
+        "max_size",
+        "mean_height",
+        "evaluations",
+        "wall_s",
+        "best_tree",
+    }
     for r in read_jsonl(tmp_path / "r" / "generations.jsonl"):
         assert keys <= set(r)
 
@@ -147,16 +168,20 @@ def test_hard_kill_and_cli_resume_equals_uninterrupted(tmp_path):
     cfg.write_text(small(generations=6, checkpoint_every=1).to_toml())
     cmd = [sys.executable, "-m", "experiments", "evolve", "--config", str(cfg), "--no-progress"]
     subprocess.run(cmd + ["--out", str(tmp_path / "full")], check=True, capture_output=True)
-    proc = subprocess.Popen(cmd + ["--out", str(tmp_path / "cut")], stdout=subprocess.DEVNULL,
-                            stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        cmd + ["--out", str(tmp_path / "cut")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+    )
     log = tmp_path / "cut" / "generations.jsonl"
     deadline = time.time() + 120
     while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 3):
         time.sleep(0.02)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--resume", str(tmp_path / "cut"),
-                        "--no-progress"], capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments", "evolve", "--resume", str(tmp_path / "cut"), "--no-progress"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert rows(tmp_path / "cut") == rows(tmp_path / "full")
 
@@ -164,9 +189,22 @@ def test_hard_kill_and_cli_resume_equals_uninterrupted(tmp_path):
 def test_sigint_on_the_cli_checkpoints(tmp_path):
     cfg = tmp_path / "c.toml"
     cfg.write_text(small(generations=40, checkpoint_every=100).to_toml())
-    proc = subprocess.Popen([sys.executable, "-m", "experiments", "evolve", "--config", str(cfg), "--out",
-                             str(tmp_path / "r"), "--no-progress"], stderr=subprocess.PIPE, text=True,
-                            env=dict(os.environ))
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "evolve",
+            "--config",
+            str(cfg),
+            "--out",
+            str(tmp_path / "r"),
+            "--no-progress",
+        ],
+        stderr=subprocess.PIPE,
+        text=True,
+        env=dict(os.environ),
+    )
     log = tmp_path / "r" / "generations.jsonl"
     deadline = time.time() + 120
     while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 2):
@@ -178,18 +216,21 @@ def test_sigint_on_the_cli_checkpoints(tmp_path):
     assert json.loads((tmp_path / "r" / "checkpoint.json").read_text())["generation"] == done
 
 
-@pytest.mark.parametrize("over,message", [
-    ({"populaton": 10}, "unknown config key(s) populaton"),
-    ({"population": -5}, "population must be >= 2"),
-    ({"rl": {"epsilon": 1.5}}, "rl.epsilon must be in [0, 1]"),
-    ({"rl": {"threshold": "median"}}, "rl.threshold must be one of"),
-    ({"rl": {"eps": 0.1}}, "unknown config key(s) rl.eps"),
-    ({"lam": "big"}, "lam must be float"),
-    ({"crossover": 0.8, "mutation": 0.4}, "summing to <= 1"),
-    ({"env": {"opponent": "kite"}}, "env.opponent: unknown opponent 'kite'"),
-    ({"env": {"reward_weights": {"greed": 1}}}, "env.reward_weights: unknown reward component 'greed'"),
-    ({"backend": "gpu"}, "backend must be serial, process or ray"),
-])
+@pytest.mark.parametrize(
+    "over,message",
+    [
+        ({"populaton": 10}, "unknown config key(s) populaton"),
+        ({"population": -5}, "population must be >= 2"),
+        ({"rl": {"epsilon": 1.5}}, "rl.epsilon must be in [0, 1]"),
+        ({"rl": {"threshold": "median"}}, "rl.threshold must be one of"),
+        ({"rl": {"eps": 0.1}}, "unknown config key(s) rl.eps"),
+        ({"lam": "big"}, "lam must be float"),
+        ({"crossover": 0.8, "mutation": 0.4}, "summing to <= 1"),
+        ({"env": {"opponent": "kite"}}, "env.opponent: unknown opponent 'kite'"),
+        ({"env": {"reward_weights": {"greed": 1}}}, "env.reward_weights: unknown reward component 'greed'"),
+        ({"backend": "gpu"}, "backend must be serial, process or ray"),
+    ],
+)
 def test_bad_configs_are_rejected(over, message):
     with pytest.raises(ConfigError) as e:
         Config.from_dict(over)
@@ -197,11 +238,39 @@ def test_bad_configs_are_rejected(over, message):
 
 
 def test_cli_reports_bad_config_without_traceback(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--config", "experiments/configs/quick.toml",
-                        "--set", "population=-1", "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "evolve",
+            "--config",
+            "experiments/configs/quick.toml",
+            "--set",
+            "population=-1",
+            "--out",
+            str(tmp_path / "x"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "population must be >= 2" in r.stderr and "Traceback" not in r.stderr
-    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--config", "experiments/configs/quick.toml",
-                        "--set", "rl.alhpa=0.2", "--out", str(tmp_path / "x")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "evolve",
+            "--config",
+            "experiments/configs/quick.toml",
+            "--set",
+            "rl.alhpa=0.2",
+            "--out",
+            str(tmp_path / "x"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "rl.alhpa" in r.stderr
 
 

@@ -18,8 +18,17 @@ from experiments.cli import parse_seeds
 from experiments.groups import find_baseline, group_runs, load_runs
 from experiments.report import write_report
 from experiments.runs import RunSpec, finished, run_all
-from experiments.stats import (bootstrap_difference, bootstrap_relative_improvement, mann_whitney, mean_ci, pearson,
-                               rolling_std, slope, table4, vargha_delaney_a12)
+from experiments.stats import (
+    bootstrap_difference,
+    bootstrap_relative_improvement,
+    mann_whitney,
+    mean_ci,
+    pearson,
+    rolling_std,
+    slope,
+    table4,
+    vargha_delaney_a12,
+)
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -69,8 +78,18 @@ def test_mean_ci_and_bootstrap():
 
 
 def _rows(best, mean_tr=None):
-    return [{"gen": g, "best_fitness": b, "mean_fitness": b - 5, "std_fitness": 2.0, "mean_f_base": 10.0 + g,
-             "best_f_base": b - 1, "mean_total_reward": (mean_tr or best)[g]} for g, b in enumerate(best)]
+    return [
+        {
+            "gen": g,
+            "best_fitness": b,
+            "mean_fitness": b - 5,
+            "std_fitness": 2.0,
+            "mean_f_base": 10.0 + g,
+            "best_f_base": b - 1,
+            "mean_total_reward": (mean_tr or best)[g],
+        }
+        for g, b in enumerate(best)
+    ]
 
 
 def test_table4_on_a_synthetic_log():
@@ -88,14 +107,36 @@ def _fake_run(path, lam, rl, seed, best, **settings):
     from bt_gp import Config
 
     path.mkdir(parents=True)
-    cfg = Config.from_dict({"lam": lam, "seed": seed, "generations": len(best) - 1, "rl": {"enabled": rl},
-                            **settings})
+    cfg = Config.from_dict({"lam": lam, "seed": seed, "generations": len(best) - 1, "rl": {"enabled": rl}, **settings})
     (path / "config.toml").write_text(cfg.to_toml())
-    rows = [dict(r, min_fitness=0, best_total_reward=0, mean_size=3, max_size=3, mean_height=1,
-                 evaluations=g, wall_s=0, best_tree="Selector2(ACE, ACB)") for g, r in enumerate(_rows(best))]
+    rows = [
+        dict(
+            r,
+            min_fitness=0,
+            best_total_reward=0,
+            mean_size=3,
+            max_size=3,
+            mean_height=1,
+            evaluations=g,
+            wall_s=0,
+            best_tree="Selector2(ACE, ACB)",
+        )
+        for g, r in enumerate(_rows(best))
+    ]
     (path / "generations.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
-    (path / "best.json").write_text(json.dumps({"tree": "Selector2(ACE, ACB)", "fitness": max(best), "f_base": 1,
-                                                "total_reward": 2, "generation": 1, "size": 3, "height": 1}))
+    (path / "best.json").write_text(
+        json.dumps(
+            {
+                "tree": "Selector2(ACE, ACB)",
+                "fitness": max(best),
+                "f_base": 1,
+                "total_reward": 2,
+                "generation": 1,
+                "size": 3,
+                "height": 1,
+            }
+        )
+    )
 
 
 def test_report_groups_seeds_and_compares_with_gp_only(tmp_path):
@@ -115,10 +156,24 @@ def test_report_groups_seeds_and_compares_with_gp_only(tmp_path):
     held = json.loads((tmp_path / "heldout.json").read_text())
     assert len(held) == 6 and {h["run"] for h in held} == {f"gp_{k}_s{s}" for k in ("only", "rl") for s in (1, 2, 3)}
     for h in held:
-        assert {"run", "config", "seed", "tree", "episodes", "f_base_mean", "f_base_std", "fitness_mean",
-                "win_rate"} <= set(h)
-        assert (h["tree"], h["episodes"], h["f_base_mean"], h["f_base_std"], h["win_rate"]) == \
-            ("Selector2(ACE, ACB)", 5, 25.0, 0.0, 1.0)
+        assert {
+            "run",
+            "config",
+            "seed",
+            "tree",
+            "episodes",
+            "f_base_mean",
+            "f_base_std",
+            "fitness_mean",
+            "win_rate",
+        } <= set(h)
+        assert (h["tree"], h["episodes"], h["f_base_mean"], h["f_base_std"], h["win_rate"]) == (
+            "Selector2(ACE, ACB)",
+            5,
+            25.0,
+            0.0,
+            1.0,
+        )
         assert [p["gen"] for p in h["curve"]] == [0, 9, 18, 27, 29]
     only = [h for h in held if h["config"] == "GP-only"]
     assert all(h["length_mean"] == 314 and h["fitness_mean"] == 25.0 for h in only)
@@ -166,32 +221,97 @@ def test_replicate_skips_finished_seeds(tmp_path):
     run_all(specs, progress=False)
     assert (tmp_path / "r1" / "generations.jsonl").stat().st_mtime_ns == before  # untouched
     assert finished(specs[1])
-    r = subprocess.run([sys.executable, "-m", "experiments", "replicate", "--config",
-                        str(tmp_path / "r1" / "config.toml"), "--seeds", "1..2", "--out", str(tmp_path / "rep"),
-                        "--no-progress"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "replicate",
+            "--config",
+            str(tmp_path / "r1" / "config.toml"),
+            "--seeds",
+            "1..2",
+            "--out",
+            str(tmp_path / "rep"),
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
-    r2 = subprocess.run([sys.executable, "-m", "experiments", "replicate", "--config",
-                         str(tmp_path / "r1" / "config.toml"), "--seeds", "1..2", "--out", str(tmp_path / "rep")],
-                        capture_output=True, text=True)
+    r2 = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "replicate",
+            "--config",
+            str(tmp_path / "r1" / "config.toml"),
+            "--seeds",
+            "1..2",
+            "--out",
+            str(tmp_path / "rep"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r2.stderr.count("already finished, skipped") == 2
 
 
 def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     out = tmp_path / "rq"
-    r = subprocess.run([sys.executable, "-m", "experiments", "reproduce", "--quick", "--seeds", "2", "--out",
-                        str(out), "--no-progress"], capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "reproduce",
+            "--quick",
+            "--seeds",
+            "2",
+            "--out",
+            str(out),
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
-    assert {p.name for p in out.iterdir()} >= {"gp_only_s1", "gp_rl_s2", "report.md", "table4.md", "stats.json",
-                                              "heldout.json", "fig2_best.png", "fig3_mean.png", "fig4_rl.png",
-                                              "fig5_heldout_f_base.png"}
+    assert {p.name for p in out.iterdir()} >= {
+        "gp_only_s1",
+        "gp_rl_s2",
+        "report.md",
+        "table4.md",
+        "stats.json",
+        "heldout.json",
+        "fig2_best.png",
+        "fig3_mean.png",
+        "fig4_rl.png",
+        "fig5_heldout_f_base.png",
+    }
     report = (out / "report.md").read_text()
     assert "GP-only" in report and "GP+RL (lambda=0.3)" in report and "## What evolution saw: Table 4" in report
     assert "On fresh episodes, GP+RL (lambda=0.3)" in report
     assert confirm_heldout(out / "heldout.json") == 4  # an independent re-play agrees with every held-out mean
     gif = tmp_path / "best.gif"
-    r = subprocess.run([sys.executable, "-m", "experiments", "replay", str(out / "gp_rl_s1"), "--gif", str(gif),
-                        "--trace", str(tmp_path / "t.jsonl"), "--html", str(tmp_path / "r.html")],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "replay",
+            str(out / "gp_rl_s1"),
+            "--gif",
+            str(gif),
+            "--trace",
+            str(tmp_path / "t.jsonl"),
+            "--html",
+            str(tmp_path / "r.html"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert gif.read_bytes()[:6] == b"GIF89a"
     from PIL import Image
@@ -207,24 +327,42 @@ def test_reproduce_quick_end_to_end_and_replay(tmp_path):
 
 
 def test_bench_quick_prints_every_documented_figure():
-    r = subprocess.run([sys.executable, "-m", "experiments", "bench", "--quick"], capture_output=True, text=True,
-                       timeout=600)
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments", "bench", "--quick"], capture_output=True, text=True, timeout=600
+    )
     assert r.returncode == 0, r.stderr
     rows = [json.loads(line) for line in r.stdout.splitlines()]
     names = {row["name"] for row in rows}
-    assert names >= {"engine_games_per_s", "engine_cycles_per_s", "env_steps_per_s", "eval_gp_api_per_s",
-                     "eval_gprl_api_per_s", "eval_gp_fused_per_s", "eval_gprl_fused_per_s", "generation_wall_s",
-                     "eval_gprl_evolved_cycles_per_s", "eval_gp_evolved_cycles_per_s",
-                     "engine_reference_games_per_s", "eval_dqn_evolved_cycles_per_s", "eval_dqn_vs_tabular",
-                     "eval_ac_evolved_cycles_per_s", "eval_ac_vs_tabular", "run_eval_share", "run_generations_per_s",
-                     "vec_env_steps_per_s", "vec_env_vs_single"}
+    assert names >= {
+        "engine_games_per_s",
+        "engine_cycles_per_s",
+        "env_steps_per_s",
+        "eval_gp_api_per_s",
+        "eval_gprl_api_per_s",
+        "eval_gp_fused_per_s",
+        "eval_gprl_fused_per_s",
+        "generation_wall_s",
+        "eval_gprl_evolved_cycles_per_s",
+        "eval_gp_evolved_cycles_per_s",
+        "engine_reference_games_per_s",
+        "eval_dqn_evolved_cycles_per_s",
+        "eval_dqn_vs_tabular",
+        "eval_ac_evolved_cycles_per_s",
+        "eval_ac_vs_tabular",
+        "run_eval_share",
+        "run_generations_per_s",
+        "vec_env_steps_per_s",
+        "vec_env_vs_single",
+    }
     assert all(row["value"] > 0 and isinstance(row["unit"], str) for row in rows)
     share = next(row["value"] for row in rows if row["name"] == "run_eval_share")
     assert share < 1
 
 
-@pytest.mark.skipif(shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
-                    reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)")
+@pytest.mark.skipif(
+    shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
+    reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)",
+)
 def test_java_engine_plays_our_rush_game():
     from experiments.bench import java_engine_rate, rush_game
 
@@ -259,17 +397,38 @@ def test_sweep_runs_each_lambda_and_reports(tmp_path):
     from bt_gp import Config
 
     base = tmp_path / "base.toml"
-    base.write_text(Config.from_dict({"population": 6, "generations": 2, "elites": 1, "backend": "serial",
-                                      "env": {"max_cycles": 300}}).to_toml())
+    base.write_text(
+        Config.from_dict(
+            {"population": 6, "generations": 2, "elites": 1, "backend": "serial", "env": {"max_cycles": 300}}
+        ).to_toml()
+    )
     out = tmp_path / "sweep"
-    r = subprocess.run([sys.executable, "-m", "experiments", "sweep", "--config", str(base), "--lambdas", "0,0.5",
-                        "--seeds", "1", "--out", str(out), "--no-progress"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "sweep",
+            "--config",
+            str(base),
+            "--lambdas",
+            "0,0.5",
+            "--seeds",
+            "1",
+            "--out",
+            str(out),
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 0, r.stderr
     assert {p.name for p in out.iterdir() if p.is_dir()} == {"lam0_s1", "lam0.5_s1"}
     groups = json.loads((out / "stats.json").read_text())["heldout"]["groups"]
     assert set(groups) == {"GP+RL (lambda=0)", "GP+RL (lambda=0.5)"}  # the sweep keeps the gate on
-    bad = subprocess.run([sys.executable, "-m", "experiments", "sweep", "--lambdas", "0,x"], capture_output=True,
-                         text=True)
+    bad = subprocess.run(
+        [sys.executable, "-m", "experiments", "sweep", "--lambdas", "0,x"], capture_output=True, text=True
+    )
     assert bad.returncode == 2 and "bad number list" in bad.stderr
 
 
@@ -279,19 +438,32 @@ def test_runs_side_by_side_equal_runs_one_by_one(tmp_path):
 
     cfg = {"population": 6, "generations": 3, "elites": 1, "env": {"max_cycles": 300}}
     for jobs in (1, 2):
-        specs = [RunSpec(f"s{s}", Config.from_dict(dict(cfg, seed=s, backend="process" if jobs == 2 else "serial")),
-                         tmp_path / f"j{jobs}" / f"r{s}") for s in (1, 2, 3)]
+        specs = [
+            RunSpec(
+                f"s{s}",
+                Config.from_dict(dict(cfg, seed=s, backend="process" if jobs == 2 else "serial")),
+                tmp_path / f"j{jobs}" / f"r{s}",
+            )
+            for s in (1, 2, 3)
+        ]
         run_all(specs, progress=jobs == 2, jobs=jobs)
     for s in (1, 2, 3):
-        logs = [[{k: v for k, v in json.loads(line).items() if k != "wall_s"}
-                 for line in (tmp_path / f"j{jobs}" / f"r{s}" / "generations.jsonl").read_text().splitlines()]
-                for jobs in (1, 2)]
+        logs = [
+            [
+                {k: v for k, v in json.loads(line).items() if k != "wall_s"}
+                for line in (tmp_path / f"j{jobs}" / f"r{s}" / "generations.jsonl").read_text().splitlines()
+            ]
+            for jobs in (1, 2)
+        ]
         assert logs[0] == logs[1] and len(logs[0]) == 4
 
 
 def test_bad_jobs_is_a_clear_error(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "experiments", "reproduce", "--quick", "--jobs", "-2", "--out",
-                        str(tmp_path)], capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments", "reproduce", "--quick", "--jobs", "-2", "--out", str(tmp_path)],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "--jobs: must be a non-negative integer" in r.stderr
 
 
@@ -301,9 +473,27 @@ def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tm
     import signal
     import time
 
-    cmd = [sys.executable, "-m", "experiments", "replicate", "--config", "experiments/configs/quick.toml", "--set",
-           "generations=2000", "--set", "population=10", "--set", "elites=1", "--seeds", "1..2", "--jobs", "2",
-           "--out", str(tmp_path), "--no-progress"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "experiments",
+        "replicate",
+        "--config",
+        "experiments/configs/quick.toml",
+        "--set",
+        "generations=2000",
+        "--set",
+        "population=10",
+        "--set",
+        "elites=1",
+        "--seeds",
+        "1..2",
+        "--jobs",
+        "2",
+        "--out",
+        str(tmp_path),
+        "--no-progress",
+    ]
     p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     logs = [tmp_path / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
     deadline = time.time() + 120
@@ -318,8 +508,11 @@ def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tm
         assert json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
 
 
-RESULTS = [p for p in sorted((Path(__file__).parent.parent / "docs" / "results").glob("**/heldout.json"))
-           if any(e["tree"] for e in json.loads(p.read_text()))]  # the BTs' (not the PPO baseline's)
+RESULTS = [
+    p
+    for p in sorted((Path(__file__).parent.parent / "docs" / "results").glob("**/heldout.json"))
+    if any(e["tree"] for e in json.loads(p.read_text()))
+]  # the BTs' (not the PPO baseline's)
 
 
 @pytest.mark.parametrize("path", RESULTS, ids=[str(p.parent.name) for p in RESULTS])
@@ -331,25 +524,68 @@ def test_recorded_heldout_scores_are_confirmed_by_an_independent_replay(path):
 def test_gate_readings_smoke(tmp_path):
     """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the old
     reading (only the order-deciding key learns) breaks the guarded rush (docs/protocol.md)."""
-    r = subprocess.run([sys.executable, "-m", "experiments", "gate-readings", "--out", str(tmp_path), "--seeds", "1",
-                        "--generations", "1", "--episodes", "2", "--trees", "2", "--tree-episodes", "2", "--jobs",
-                        "1"], capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "gate-readings",
+            "--out",
+            str(tmp_path),
+            "--seeds",
+            "1",
+            "--generations",
+            "1",
+            "--episodes",
+            "2",
+            "--trees",
+            "2",
+            "--tree-episodes",
+            "2",
+            "--jobs",
+            "1",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     data = json.loads((tmp_path / "readings.json").read_text())
     assert len(data["fixed"]) == 13 and len(data["runs"]) == 13
     off = data["fixed"][0]
     assert off["reading"] is None and (off["guarded_rush"], off["rush"]) == (25.0, 25.0)
-    old = next(f for f in data["fixed"] if f["reading"] == {"credit": "decider", "gate_conditions": True,
-                                                             "fallback": "failure"})
+    old = next(
+        f
+        for f in data["fixed"]
+        if f["reading"] == {"credit": "decider", "gate_conditions": True, "fallback": "failure"}
+    )
     assert old["guarded_rush"] < 25.0 and old["rush"] == 25.0
     assert "| gate off (GP-only) | 25.00 | 25.00 |" in (tmp_path / "readings.md").read_text()
 
 
 def test_gate_pilot_smoke(tmp_path):
     """Every variant is scored on both scenarios; the gate off leaves both rushes at the Java trace's F_base 25."""
-    r = subprocess.run([sys.executable, "-m", "experiments", "gate-pilot", "--out", str(tmp_path), "--episodes", "2",
-                        "--trees", "1", "--tree-episodes", "2", "--jobs", "1"], capture_output=True, text=True,
-                       timeout=900)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "gate-pilot",
+            "--out",
+            str(tmp_path),
+            "--episodes",
+            "2",
+            "--trees",
+            "1",
+            "--tree-episodes",
+            "2",
+            "--jobs",
+            "1",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=900,
+    )
     assert r.returncode == 0, r.stderr
     from experiments.gate_pilot import SCENARIOS, VARIANTS
 
@@ -360,8 +596,15 @@ def test_gate_pilot_smoke(tmp_path):
     assert (off["guarded_rush"], off["rush"]) == (25.0, 25.0) and off["cycles_per_s"] > 0
 
 
-@pytest.mark.parametrize("name", ["tabular", "dqn", "dqn inputs=context layers=0 optimizer=sgd lr=0.1",
-                                  "actor_critic inputs=context layers=0 optimizer=sgd lr=0.1"])
+@pytest.mark.parametrize(
+    "name",
+    [
+        "tabular",
+        "dqn",
+        "dqn inputs=context layers=0 optimizer=sgd lr=0.1",
+        "actor_critic inputs=context layers=0 optimizer=sgd lr=0.1",
+    ],
+)
 def test_recorded_gate_pilot_reproduces(name):
     """docs/results/gate_pilot: a variant's recorded held-out scores of the first random trees come back float for
     float (the same trees, seeds and settings through the public evaluation API)."""
@@ -373,5 +616,7 @@ def test_recorded_gate_pilot_reproduces(name):
     n = data["command"]["tree_episodes"]
     for scenario in ("default", "heavies_near"):
         config = variant_config(settings, scenario)
-        for tree, recorded in list(zip(data["trees"], data["results"][name][scenario]["random_trees"]))[:3]:
+        for tree, recorded in list(zip(data["trees"], data["results"][name][scenario]["random_trees"], strict=True))[
+            :3
+        ]:
             assert float(np.mean([e.f_base for e in heldout_evaluations(tree, config, 0, n)])) == recorded

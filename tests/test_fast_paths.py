@@ -30,12 +30,15 @@ GOLDEN_CONFIGS = {
     "gp_rl": Config(lam=0.3),
     "gp_rl_decider_k3_carry": Config(lam=0.3, episodes=3, rl=GateConfig(credit="decider", carry_q=True)),
     "gp_rl_per_tick_k2": Config(lam=0.3, episodes=2, total_reward="per_tick"),
-    "v3_random_start_hold": Config(lam=0.3, episodes=2, env=EnvConfig(utt=3, random_start=True, opponent="hold",
-                                                                      max_cycles=800)),
-    "walls_focus_fog": Config(lam=0.3, env=EnvConfig(scenario="walls", opponent="focus", partial_obs=True,
-                                                     max_cycles=1500)),
-    "heavies_near_gp": Config(lam=0.0, episodes=3, rl=GateConfig(enabled=False),
-                              env=EnvConfig(scenario="heavies_near")),
+    "v3_random_start_hold": Config(
+        lam=0.3, episodes=2, env=EnvConfig(utt=3, random_start=True, opponent="hold", max_cycles=800)
+    ),
+    "walls_focus_fog": Config(
+        lam=0.3, env=EnvConfig(scenario="walls", opponent="focus", partial_obs=True, max_cycles=1500)
+    ),
+    "heavies_near_gp": Config(
+        lam=0.0, episodes=3, rl=GateConfig(enabled=False), env=EnvConfig(scenario="heavies_near")
+    ),
 }
 
 
@@ -61,8 +64,7 @@ def test_evaluations_recorded_before_the_throughput_work_are_unchanged():
 
 
 @settings(max_examples=80, deadline=None)
-@given(scenarios(), st.sampled_from(L.SCRIPTED_POLICIES), st.integers(0, 60), st.booleans(),
-       st.integers(0, 2**31 - 1))
+@given(scenarios(), st.sampled_from(L.SCRIPTED_POLICIES), st.integers(0, 60), st.booleans(), st.integers(0, 2**31 - 1))
 def test_unit_context_equals_the_feature_route(scenario, p1, cycles, fog, seed):
     """After a random stretch of a random game (walls, buildings, busy, damaged and dead units; fog on or off),
     every unit's one-pass context equals ``context_from_features`` of its observation's feature vector."""
@@ -99,10 +101,15 @@ def _random_trees(n: int, seed: int) -> list[str]:
     return [str(ind) for ind in bt_gp.toolbox().population(n)]
 
 
-@pytest.mark.parametrize("env", [{}, {"scenario": "walls", "opponent": "focus", "partial_obs": True,
-                                      "max_cycles": 1200},
-                                 {"utt": 3, "random_start": True, "max_cycles": 800}],
-                         ids=["default", "walls-focus-fog", "v3-random-start"])
+@pytest.mark.parametrize(
+    "env",
+    [
+        {},
+        {"scenario": "walls", "opponent": "focus", "partial_obs": True, "max_cycles": 1200},
+        {"utt": 3, "random_start": True, "max_cycles": 800},
+    ],
+    ids=["default", "walls-focus-fog", "v3-random-start"],
+)
 @pytest.mark.parametrize("carry_q", [False, True])
 def test_k_episodes_in_one_call_equal_env_api_episodes(env, carry_q):
     """``play_many`` over five seeds equals five env-API episodes of ``BTController`` (the Q-table zeroed before
@@ -117,8 +124,14 @@ def test_k_episodes_in_one_call_equal_env_api_episodes(env, carry_q):
         for k, seed in enumerate(seeds):
             a = controller.play(api_env, seed)  # a new controller starts from zeros; carry_q keeps its table
             b = episode_result(rows[k])
-            assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == \
-                (a.f_base, a.total_reward, a.components, a.length, a.winner, a.potential)
+            assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == (
+                a.f_base,
+                a.total_reward,
+                a.components,
+                a.length,
+                a.winner,
+                a.potential,
+            )
         assert (fused.q == controller.q).all()
 
 

@@ -31,8 +31,9 @@ from bt_gp.nodes import parse
 from bt_gp.seeds import derive_seed
 from experiments.runs import RunsFailed, RunSpec, finished, run_all
 
-forked = pytest.mark.skipif(multiprocessing.get_start_method() != "fork",
-                            reason="the injected faults reach pool workers by fork")
+forked = pytest.mark.skipif(
+    multiprocessing.get_start_method() != "fork", reason="the injected faults reach pool workers by fork"
+)
 
 
 def _serial_rows(tmp_path: Path, config: Config, name: str = "serial") -> list[dict]:
@@ -42,6 +43,7 @@ def _serial_rows(tmp_path: Path, config: Config, name: str = "serial") -> list[d
 
 def _kill_when_written(pidfile: Path, timeout: float = 120) -> threading.Thread:
     """A watcher thread that SIGKILLs the pid written to ``pidfile`` as soon as it appears."""
+
     def watch() -> None:
         deadline = time.time() + timeout
         while not pidfile.exists() and time.time() < deadline:
@@ -82,16 +84,21 @@ def test_worker_pool_charges_a_death_to_the_item_in_hand_and_keeps_the_rest():
 
 # ---- process backend ------------------------------------------------------------------------------------------
 
+
 def _worker_pids(parent: int) -> list[int]:
     """The pool workers of process ``parent``: its children running its own command line (forked)."""
+
     def cmdline(pid: int | str) -> bytes:
         return Path(f"/proc/{pid}/cmdline").read_bytes()
 
     out = []
     for d in Path("/proc").iterdir():
         try:
-            if d.name.isdigit() and int((d / "stat").read_text().rsplit(")", 1)[1].split()[1]) == parent \
-                    and cmdline(d.name) == cmdline(parent):
+            if (
+                d.name.isdigit()
+                and int((d / "stat").read_text().rsplit(")", 1)[1].split()[1]) == parent
+                and cmdline(d.name) == cmdline(parent)
+            ):
                 out.append(int(d.name))
         except (OSError, IndexError):
             continue
@@ -102,9 +109,26 @@ def test_cli_run_survives_a_killed_process_worker(tmp_path):
     """kill -9 one pool worker of ``evolve --backend process`` mid-run: exit 0, the serial run's log."""
     config = small(generations=30, population=16, checkpoint_every=5, env={"max_cycles": 3000})
     (tmp_path / "c.toml").write_text(config.to_toml())
-    proc = subprocess.Popen([sys.executable, "-m", "experiments", "evolve", "--config", str(tmp_path / "c.toml"),
-                             "--backend", "process", "--set", "workers=2", "--out", str(tmp_path / "cut"),
-                             "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "evolve",
+            "--config",
+            str(tmp_path / "c.toml"),
+            "--backend",
+            "process",
+            "--set",
+            "workers=2",
+            "--out",
+            str(tmp_path / "cut"),
+            "--no-progress",
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+    )
     log = tmp_path / "cut" / "generations.jsonl"
     deadline = time.time() + 120
     while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 3):
@@ -185,9 +209,24 @@ def test_cli_names_the_crashing_job_in_one_line_and_exits_1(tmp_path):
     config = small(worker_retries=1)
     (tmp_path / "c.toml").write_text(config.to_toml())
     seed = derive_seed(config.seed, 1, 3)
-    r = subprocess.run([sys.executable, "-c", CRASHING_CLI, "--config", str(tmp_path / "c.toml"), "--backend",
-                        "process", "--out", str(tmp_path / "r"), "--no-progress"], capture_output=True, text=True,
-                       env=dict(os.environ, CRASH_SEED=str(seed)), timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-c",
+            CRASHING_CLI,
+            "--config",
+            str(tmp_path / "c.toml"),
+            "--backend",
+            "process",
+            "--out",
+            str(tmp_path / "r"),
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, CRASH_SEED=str(seed)),
+        timeout=300,
+    )
     assert r.returncode == 1 and "Traceback" not in r.stderr
     line = r.stderr.strip()
     assert "\n" not in line and line.startswith("error: evaluating ") and f"with seed {seed} " in line
@@ -202,6 +241,7 @@ def test_worker_retries_is_validated():
 
 
 # ---- Ray -------------------------------------------------------------------------------------------------------
+
 
 @pytest.fixture(scope="module")
 def local_ray():
@@ -241,13 +281,17 @@ def test_ray_job_that_always_kills_its_worker_is_named(tmp_path, monkeypatch, lo
         return [evaluate_job(job) for job in jobs]
 
     monkeypatch.setattr(bt_gp.backends, "evaluate_jobs", crash)
-    with pytest.raises(WorkerCrashError, match=rf"^evaluating \S.* with seed {seed} \(run seed 3\) killed its Ray "
-                                               r"worker 3 times \(WorkerCrashedError\)$"):
+    with pytest.raises(
+        WorkerCrashError,
+        match=rf"^evaluating \S.* with seed {seed} \(run seed 3\) killed its Ray "
+        r"worker 3 times \(WorkerCrashedError\)$",
+    ):
         run(config, tmp_path / "r")
     assert json.loads((tmp_path / "r" / "checkpoint.json").read_text())["generation"] == 0
 
 
 # ---- campaigns -------------------------------------------------------------------------------------------------
+
 
 def _specs(tmp_path: Path, names=("a", "b", "c"), **over) -> list[RunSpec]:
     return [RunSpec(n, small(seed=s, backend="process", **over), tmp_path / n) for s, n in enumerate(names, 1)]
@@ -308,9 +352,24 @@ def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_pa
     base = tmp_path / "base.toml"
     base.write_text(small().to_toml())
     run(small(seed=2, lam=0.5), tmp_path / "rep" / "base_s2")  # seed 2's folder already holds another run
-    r = subprocess.run([sys.executable, "-m", "experiments", "replicate", "--config", str(base), "--seeds", "1..3",
-                        "--out", str(tmp_path / "rep"), "--no-progress"], capture_output=True, text=True,
-                       timeout=300)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "replicate",
+            "--config",
+            str(base),
+            "--seeds",
+            "1..3",
+            "--out",
+            str(tmp_path / "rep"),
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert "1 run(s) failed:" in r.stderr and "base seed 2" in r.stderr and "differs from the given config" in r.stderr
     assert f"python -m experiments evolve --resume {tmp_path / 'rep' / 'base_s2'}" in r.stderr
@@ -321,10 +380,31 @@ def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_pa
 
 def test_campaign_workers_stop_checkpointed_when_the_driver_is_killed(tmp_path):
     """kill -9 the campaign's driver: its workers end their runs at the next generation instead of running on."""
-    proc = subprocess.Popen([sys.executable, "-m", "experiments", "replicate", "--config",
-                             "experiments/configs/quick.toml", "--set", "generations=2000", "--set", "population=10",
-                             "--set", "elites=1", "--seeds", "1..2", "--jobs", "2", "--out", str(tmp_path),
-                             "--no-progress"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    proc = subprocess.Popen(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "replicate",
+            "--config",
+            "experiments/configs/quick.toml",
+            "--set",
+            "generations=2000",
+            "--set",
+            "population=10",
+            "--set",
+            "elites=1",
+            "--seeds",
+            "1..2",
+            "--jobs",
+            "2",
+            "--out",
+            str(tmp_path),
+            "--no-progress",
+        ],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+    )
     logs = [tmp_path / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
     deadline = time.time() + 120
     while not all(log.exists() and log.read_text().count("\n") >= 3 for log in logs) and time.time() < deadline:
@@ -348,5 +428,4 @@ def test_a_crash_message_names_the_job_of_a_lamarckian_run_too():
 
     config = Config(seed=4)
     assert _job_text(([0], config, 9)) == "ACE with seed 9 (run seed 4)"
-    assert _job_text(("Selector2(ACE, ACB)", config, 9, (0.0,) * 504)) == \
-        "Selector2(ACE, ACB) with seed 9 (run seed 4)"
+    assert _job_text(("Selector2(ACE, ACB)", config, 9, (0.0,) * 504)) == "Selector2(ACE, ACB) with seed 9 (run seed 4)"

@@ -18,8 +18,7 @@ from microrts_env.engine.scenario import read_trace_header
 ENVS = {
     "default": {},
     "v3-random-start-hold": {"scenario": Scenario.default().with_utt(3), "opponent": "hold", "random_start": True},
-    "walls": {"scenario": Scenario.from_trace(next(p for p in TRACES if p.name.startswith("s10"))),
-              "max_cycles": 600},
+    "walls": {"scenario": Scenario.from_trace(next(p for p in TRACES if p.name.startswith("s10"))), "max_cycles": 600},
     "weights": {"reward_weights": {"idle": -0.5, "kill": 2.0}, "max_cycles": 800},
     "walls-focus-fog": {"scenario": "walls", "opponent": "focus", "partial_obs": True, "max_cycles": 1500},
     "java-v3-random-start": {"utt": 3, "rng": "java", "random_start": True, "max_cycles": 800},
@@ -35,11 +34,17 @@ def random_trees(n: int, seed: int) -> list[str]:
 
 
 @pytest.mark.parametrize("env_name", list(ENVS))
-@pytest.mark.parametrize("gate", [GateConfig(enabled=False), GateConfig(), GateConfig(threshold="relative",
-                                                                                      epsilon=0.3),
-                                  GateConfig(credit="decider"), GateConfig(credit="last", gate_conditions=False,
-                                                                           fallback="cancel")],
-                         ids=["gp", "gprl", "gprl-relative", "gprl-decider", "gprl-last-ungated-cancel"])
+@pytest.mark.parametrize(
+    "gate",
+    [
+        GateConfig(enabled=False),
+        GateConfig(),
+        GateConfig(threshold="relative", epsilon=0.3),
+        GateConfig(credit="decider"),
+        GateConfig(credit="last", gate_conditions=False, fallback="cancel"),
+    ],
+    ids=["gp", "gprl", "gprl-relative", "gprl-decider", "gprl-last-ungated-cancel"],
+)
 def test_fused_equals_env_api_on_random_trees(env_name, gate):
     spec = EpisodeSpec(**ENVS[env_name])
     env = make_env(spec)
@@ -47,8 +52,13 @@ def test_fused_equals_env_api_on_random_trees(env_name, gate):
     for i, tree in enumerate(random_trees(12, seed=len(env_name))):
         a = BTController(tree, gate).play(env, seed=1000 + i)
         b = fused.play(tree, gate, seed=1000 + i)
-        assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == \
-            (a.f_base, a.total_reward, a.components, a.length, a.winner), tree
+        assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == (
+            a.f_base,
+            a.total_reward,
+            a.components,
+            a.length,
+            a.winner,
+        ), tree
 
 
 def test_evaluate_tree_same_on_both_paths():
@@ -64,8 +74,14 @@ def test_reference_traces_through_the_fused_engine(path):
     h = read_trace_header(path)
     summary = read_jsonl(path)[-1]
     seeded = h["seed"] >= 0  # MicroRTS's seeded java.util.Random draws (TRACE_FORMAT.md)
-    g = Game(Scenario.from_trace(path), h["p0"], h["p1"], h["max_cycles"], h["seed"] if seeded else None,
-             rng="java" if seeded else "fast").run()
+    g = Game(
+        Scenario.from_trace(path),
+        h["p0"],
+        h["p1"],
+        h["max_cycles"],
+        h["seed"] if seeded else None,
+        rng="java" if seeded else "fast",
+    ).run()
     s = g.state
     assert (s.time, g.over, g.winner()) == (summary["cycles"], summary["gameover"], summary["winner"])
     assert [s.team_hp(0), s.team_hp(1)] == summary["hp"]
@@ -97,7 +113,14 @@ def test_fused_episodes_are_the_same_compiled_and_interpreted():
     import sys
 
     trees = random_trees(4, seed=5)
-    runs = [subprocess.run([sys.executable, "-c", _INTERPRETED_EPISODES, json.dumps(trees)], check=True,
-                           capture_output=True, text=True, env=dict(os.environ, MICRORTS_JIT=jit)).stdout
-            for jit in ("1", "0")]
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", _INTERPRETED_EPISODES, json.dumps(trees)],
+            check=True,
+            capture_output=True,
+            text=True,
+            env=dict(os.environ, MICRORTS_JIT=jit),
+        ).stdout
+        for jit in ("1", "0")
+    ]
     assert json.loads(runs[0]) == json.loads(runs[1]) and len(json.loads(runs[0])) == 8

@@ -22,8 +22,10 @@ SMALL = ["generations=40", "population=30", "elites=3", "seed=1", "checkpoint_ev
 RUNS = {  # name -> (config file, overrides): GP-only (with a size limit), GP+RL, Lamarckian
     "gp_only": ("paper_gp_only.toml", SMALL + ["max_size=25"]),
     "gp_rl": ("paper.toml", SMALL),
-    "lamarck": ("paper.toml", ["generations=30", "population=20", "elites=2", "seed=2", "checkpoint_every=7",
-                               "rl.inherit_q=true"]),
+    "lamarck": (
+        "paper.toml",
+        ["generations=30", "population=20", "elites=2", "seed=2", "checkpoint_every=7", "rl.inherit_q=true"],
+    ),
 }
 FILES = ("generations.jsonl", "generations.csv", "best.json", "checkpoint.json")
 _JSON_WALL = re.compile(r'"wall_s": [^,}]+')

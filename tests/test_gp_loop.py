@@ -89,10 +89,20 @@ def every_list_change(tree: gp.PrimitiveTree) -> None:
     """Each list method that changes the nodes, with the codes cached before it and checked after it (the tree is
     not one tree in between; it is the same tree at the end)."""
     nodes = list(tree)
-    changes = (lambda: tree.pop(), lambda: tree.append(nodes[-1]), lambda: tree.insert(0, nodes[0]),
-               lambda: tree.__delitem__(0), lambda: tree.remove(tree[-1]), lambda: tree.extend(nodes[-1:]),
-               lambda: tree.__iadd__(nodes[:1]), lambda: tree.__imul__(2), lambda: tree.reverse(),
-               lambda: tree.sort(key=id), lambda: tree.clear(), lambda: tree.extend(nodes))
+    changes = (
+        lambda: tree.pop(),
+        lambda: tree.append(nodes[-1]),
+        lambda: tree.insert(0, nodes[0]),
+        lambda: tree.__delitem__(0),
+        lambda: tree.remove(tree[-1]),
+        lambda: tree.extend(nodes[-1:]),
+        lambda: tree.__iadd__(nodes[:1]),
+        lambda: tree.__imul__(2),
+        lambda: tree.reverse(),
+        lambda: tree.sort(key=id),
+        lambda: tree.clear(),
+        lambda: tree.extend(nodes),
+    )
     for change in changes:
         tree.codes()
         change()
@@ -110,7 +120,7 @@ def test_copies_share_the_scores_and_own_their_fitness_and_nodes():
         del clone.fitness.values
         assert tree.fitness.valid and not clone.fitness.valid
         assert clone.note == tree.note and clone.note is not tree.note  # deep-copied, as DEAP would
-        clone[0:len(clone)] = [PSET.mapping["ACE"]]
+        clone[0 : len(clone)] = [PSET.mapping["ACE"]]
         assert str(clone) == "ACE" and len(tree) > 1
 
 
@@ -122,8 +132,11 @@ class _Shifted:
 
 
 @settings(max_examples=300, deadline=None)
-@given(st.lists(st.one_of(st.floats(-1e6, 1e6), st.sampled_from([-3.0, 0.0, 1.5, 7.25])), min_size=1, max_size=60),
-       st.integers(1, 120), st.integers(0, 2**32 - 1))
+@given(
+    st.lists(st.one_of(st.floats(-1e6, 1e6), st.sampled_from([-3.0, 0.0, 1.5, 7.25])), min_size=1, max_size=60),
+    st.integers(1, 120),
+    st.integers(0, 2**32 - 1),
+)
 def test_sus_picks_what_deap_picks(fits, k, seed):
     """``sus_shifted`` equals ``tools.selStochasticUniversalSampling`` on ``F - min F + 1e-6`` (ties, negative and
     large values included), and leaves ``random`` in the same state."""
@@ -132,8 +145,9 @@ def test_sus_picks_what_deap_picks(fits, k, seed):
     random.seed(seed)
     try:
         index = {id(ind): i for i, ind in enumerate(individuals)}
-        want = [index[id(ind)] for ind in
-                tools.selStochasticUniversalSampling(individuals, k, fit_attr="shifted_fitness")]
+        want = [
+            index[id(ind)] for ind in tools.selStochasticUniversalSampling(individuals, k, fit_attr="shifted_fitness")
+        ]
     except IndexError:  # DEAP's scan can run past the last individual by rounding: ours stops at the last
         return
     after = random.random()
@@ -181,8 +195,9 @@ def test_seeds_outside_the_kernel_range_come_from_numpy():
 
 
 def test_a_run_times_its_evaluation_calls(tmp_path):
-    config = bt_gp.Config(population=10, generations=3, elites=1, backend="serial", seed=4,
-                          env=bt_gp.EnvConfig(max_cycles=300))
+    config = bt_gp.Config(
+        population=10, generations=3, elites=1, backend="serial", seed=4, env=bt_gp.EnvConfig(max_cycles=300)
+    )
     start = time.perf_counter()
     result = run(config, tmp_path / "r")
     assert 0 < result.evaluation_s < time.perf_counter() - start
@@ -201,8 +216,15 @@ def test_background_files_are_written_in_order_and_failures_raised(tmp_path):
 def test_the_checkpoint_never_lags_the_log_by_more_than_a_generation(tmp_path):
     """Checkpoints are written in the background, but the previous generation's is on disk before a generation is
     logged: a run killed at any moment resumes from at most one generation back."""
-    config = bt_gp.Config(population=8, generations=6, elites=1, backend="serial", seed=5, checkpoint_every=1,
-                          env=bt_gp.EnvConfig(max_cycles=300))
+    config = bt_gp.Config(
+        population=8,
+        generations=6,
+        elites=1,
+        backend="serial",
+        seed=5,
+        checkpoint_every=1,
+        env=bt_gp.EnvConfig(max_cycles=300),
+    )
     seen = []
 
     def progress(row, total):

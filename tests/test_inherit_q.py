@@ -70,8 +70,11 @@ def test_an_inherited_table_continues_the_parents_episode():
         assert tuple(fused.q.ravel().tolist()) == parent.q_table
         child = evaluate_tree(tree, lamarck(), 8, q0=parent.q_table)
         continued = fused.play(tree, LAMARCK, derive_seed(8, 0), reset_q=False)
-        assert (child.f_base, child.total_reward, child.length) == \
-            (continued.f_base, continued.total_reward, continued.length)
+        assert (child.f_base, child.total_reward, child.length) == (
+            continued.f_base,
+            continued.total_reward,
+            continued.length,
+        )
         assert child.q_table == tuple(fused.q.ravel().tolist())
         fresh = evaluate_tree(tree, lamarck(), 8)
         differs += (fresh.total_reward, fresh.q_table) != (child.total_reward, child.q_table)

@@ -29,8 +29,10 @@ from experiments.crosscheck import (
 from microrts_env import Scenario
 from microrts_env.engine.scenario import read_trace_header
 
-needs_java = pytest.mark.skipif(shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
-                                reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)")
+needs_java = pytest.mark.skipif(
+    shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
+    reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)",
+)
 
 
 @needs_java
@@ -44,8 +46,9 @@ def test_the_harness_writes_the_reference_traces(tmp_path):
         h = read_trace_header(path)
         xml = tmp_path / f"{path.stem}.xml"
         xml.write_text(Scenario.from_trace(path).to_xml())
-        jobs.append(Job(path.name, xml, Scenario.from_trace(path), h["p0"], h["p1"], h["pf"], h["max_cycles"],
-                        h["seed"]))
+        jobs.append(
+            Job(path.name, xml, Scenario.from_trace(path), h["p0"], h["p1"], h["pf"], h["max_cycles"], h["seed"])
+        )
     for j, path, out in zip(jobs, TRACES, java_traces(jar, tmp_path, jobs, tmp_path), strict=True):
         assert first_difference(read_trace(out), read_trace(path)) is None, j.name
 
@@ -56,19 +59,27 @@ def test_java_engine_writes_our_traces():
     maps = os.environ.get("MICRORTS_MAPS")
     result = crosscheck(os.environ["MICRORTS_JAR"], maps, 18, 24, seed, max_cycles=600)
     shown = json.dumps(result["differences"][:1])[:3000]
-    assert not result["differences"], (f"{len(result['differences'])} games differ "
-                                       f"(MICRORTS_CROSSCHECK_SEED={seed}): {shown}")
+    assert not result["differences"], (
+        f"{len(result['differences'])} games differ (MICRORTS_CROSSCHECK_SEED={seed}): {shown}"
+    )
     assert result["games"] == result["identical"] == 24 + (18 if maps else 0)
     if maps:
         assert result["maps"] == 18 and list(result["refused"]) == ["melee4x4Mixed2.xml"]
 
 
 def test_crosscheck_cli_errors_are_one_line(tmp_path):
-    r = subprocess.run([sys.executable, "-m", "experiments", "crosscheck", "--microrts-jar", str(tmp_path / "x.jar")],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments", "crosscheck", "--microrts-jar", str(tmp_path / "x.jar")],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 1 and "x.jar' is not a readable file" in r.stderr and "Traceback" not in r.stderr
-    r = subprocess.run([sys.executable, "-m", "experiments", "crosscheck", "--microrts-jar", "j", "--random", "-1"],
-                       capture_output=True, text=True, env=dict(os.environ, MICRORTS_JAR=""))
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments", "crosscheck", "--microrts-jar", "j", "--random", "-1"],
+        capture_output=True,
+        text=True,
+        env=dict(os.environ, MICRORTS_JAR=""),
+    )
     assert r.returncode == 2 and "must be >= 0" in r.stderr
 
 

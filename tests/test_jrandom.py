@@ -54,9 +54,9 @@ JAVA_NEXT_INT = {
     (-1, 7): [3, 6, 4, 6, 6, 4, 6, 2],
     (-1, 1 << 30): [288774956, 471976112, 13174789, 588447719, 710907802, 645099219, 447147238, 428732739],
     (-1, 2000000011): [577549913, 943952225, 26349579, 1176895439, 1421815604, 1290198438, 894294477, 857465478],
-    (-2**63, 2): [1, 1, 0, 1, 1, 0, 1, 0],
-    (-2**63, 3): [0, 1, 1, 2, 2, 2, 2, 0],
-    (-2**63, 7): [5, 2, 4, 2, 4, 0, 2, 1],
+    (-(2**63), 2): [1, 1, 0, 1, 1, 0, 1, 0],
+    (-(2**63), 3): [0, 1, 1, 2, 2, 2, 2, 0],
+    (-(2**63), 7): [5, 2, 4, 2, 4, 0, 2, 1],
 }
 
 
@@ -74,11 +74,13 @@ def test_next_int_is_java_util_random(seed, bound):
 def test_the_rejection_loop_runs_in_the_recorded_sequences():
     """For bound 2000000011 some of the recorded draws needed a second ``next(31)``: the state after eight draws
     is not the state after eight steps of the generator."""
+
     def after_steps(seed, n):
         s = initial_state(seed)
         for _ in range(n):
             s = (s * 0x5DEECE66D + 0xB) % 2**48
         return s
+
     rejected = [seed for seed in (0, 1, 2, 42, -1) if _draws(seed, [2000000011] * 8)[1] != after_steps(seed, 8)]
     assert rejected and all(_draws(seed, [7] * 8)[1] == after_steps(seed, 8) for seed in (0, 1, 2, 42, -1))
 
@@ -86,14 +88,15 @@ def test_the_rejection_loop_runs_in_the_recorded_sequences():
 def test_streams_follow_the_harness_seed_convention():
     """Seed S: ``UnitAction.r = new Random(S)``, ``GameState.r = new Random(S + 1)`` in Java long arithmetic."""
     assert list(stream_states(41)) == [initial_state(41), initial_state(42)]
-    assert list(stream_states(2**63 - 1)) == [initial_state(2**63 - 1), initial_state(-2**63)]
-    assert java_long(2**63) == -2**63 and java_long(-1) == -1
+    assert list(stream_states(2**63 - 1)) == [initial_state(2**63 - 1), initial_state(-(2**63))]
+    assert java_long(2**63) == -(2**63) and java_long(-1) == -1
     fresh = stream_states(None)
     assert fresh.dtype == np.int64 and fresh.shape == (2,) and fresh.min() >= 0 and fresh.max() < 2**48
 
 
-@pytest.mark.parametrize("seed,message", [(1.5, "integer seed"), (True, "integer seed"), ([1, 2], "integer seed"),
-                                          (2**63, "Java long")])
+@pytest.mark.parametrize(
+    "seed,message", [(1.5, "integer seed"), (True, "integer seed"), ([1, 2], "integer seed"), (2**63, "Java long")]
+)
 def test_bad_java_seeds_are_clear_errors(seed, message):
     with pytest.raises(ValueError, match=message):
         stream_states(seed)
@@ -115,8 +118,13 @@ for line in sys.stdin:
 @pytest.fixture(scope="module")
 def interpreted():
     """A ``MICRORTS_JIT=0`` process answering ``[seed, bounds]`` lines with its draws and final state."""
-    p = subprocess.Popen([sys.executable, "-c", _INTERPRETED], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                         text=True, env=dict(os.environ, MICRORTS_JIT="0"))
+    p = subprocess.Popen(
+        [sys.executable, "-c", _INTERPRETED],
+        stdin=subprocess.PIPE,
+        stdout=subprocess.PIPE,
+        text=True,
+        env=dict(os.environ, MICRORTS_JIT="0"),
+    )
 
     def ask(seed: int, bounds: list[int]) -> tuple[list[int], int]:
         p.stdin.write(json.dumps([seed, bounds]) + "\n")
@@ -130,7 +138,7 @@ def interpreted():
 
 
 @settings(max_examples=200, deadline=None)
-@given(seed=st.integers(-2**63, 2**63 - 1), bounds=st.lists(st.integers(1, 2**31 - 1), min_size=1, max_size=30))
+@given(seed=st.integers(-(2**63), 2**63 - 1), bounds=st.lists(st.integers(1, 2**31 - 1), min_size=1, max_size=30))
 def test_compiled_and_interpreted_draws_agree(interpreted, seed, bounds):
     assert _jit.JIT_ENABLED  # this process runs the compiled kernels
     assert _draws(seed, bounds) == interpreted(seed, bounds)
@@ -139,12 +147,12 @@ def test_compiled_and_interpreted_draws_agree(interpreted, seed, bounds):
 def test_the_generator_is_part_of_the_state_and_reset_reseeds_it():
     sc = tiny(3, 1, (0, "Light", 0, 0), (1, "Light", 2, 0))
     state = GameState.from_scenario(sc, seed=5, rng="java")
-    assert state.rng == "java" and list(state.glob[L.G_JAVA_RNG:L.G_JAVA_RNG + 2]) == list(stream_states(5))
+    assert state.rng == "java" and list(state.glob[L.G_JAVA_RNG : L.G_JAVA_RNG + 2]) == list(stream_states(5))
     state.glob[L.G_JAVA_RNG] = 0
     state.reset(5)
-    assert state.rng == "java" and list(state.glob[L.G_JAVA_RNG:L.G_JAVA_RNG + 2]) == list(stream_states(5))
+    assert state.rng == "java" and list(state.glob[L.G_JAVA_RNG : L.G_JAVA_RNG + 2]) == list(stream_states(5))
     fast = GameState.from_scenario(sc, seed=5)
-    assert fast.rng == "fast" and not fast.glob[L.G_JAVA_RNG:L.G_JAVA_RNG + 2].any()
+    assert fast.rng == "fast" and not fast.glob[L.G_JAVA_RNG : L.G_JAVA_RNG + 2].any()
     with pytest.raises(ValueError, match="unknown generator rng='numpy'"):
         GameState.from_scenario(sc, rng="numpy")
     with pytest.raises(ValueError, match="integer seed"):
@@ -191,7 +199,7 @@ def test_the_episode_spec_chooses_the_generator():
     header = env.trace_lines()[0]["scenario"]
     glob = env.game.state.glob
     assert env.game.state.rng == "java" and "rng" not in header
-    assert list(glob[L.G_JAVA_RNG:L.G_JAVA_RNG + 2]) == list(stream_states(header["seed"]))
+    assert list(glob[L.G_JAVA_RNG : L.G_JAVA_RNG + 2]) == list(stream_states(header["seed"]))
     fast = microrts_env.parallel_env(record_trace=True)
     fast.reset(seed=3)
     assert fast.game.state.rng == "fast" and fast.trace_lines()[0]["scenario"]["rng"] == "fast"

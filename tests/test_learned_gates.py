@@ -4,6 +4,7 @@ any backend), the Lamarckian arm's weights, and the settings' errors."""
 
 from __future__ import annotations
 
+import itertools
 import json
 import random
 import subprocess
@@ -28,13 +29,17 @@ from microrts_env.engine.prng import seed_words
 from microrts_env.envs.observations import FEATURE_NAMES, N_FEATURES
 
 K = {name: i for i, name in enumerate(KEYS)}
-LEARNED = {"dqn": GateConfig(kind="dqn"), "actor_critic": GateConfig(kind="actor_critic"),
-           "dqn-replay-target-sgd": GateConfig(kind="dqn", replay=64, batch=4, target_period=25, optimizer="sgd",
-                                               inputs="all", hidden=8, layers=2),
-           "dqn-local-hidden-adam": GateConfig(kind="dqn", inputs="local", layers=1, hidden=16, lr=0.01,
-                                               optimizer="adam"),
-           "actor_critic-local-hidden-adam": GateConfig(kind="actor_critic", inputs="local", layers=1, hidden=16,
-                                                        lr=0.01, optimizer="adam", epsilon=0.3)}
+LEARNED = {
+    "dqn": GateConfig(kind="dqn"),
+    "actor_critic": GateConfig(kind="actor_critic"),
+    "dqn-replay-target-sgd": GateConfig(
+        kind="dqn", replay=64, batch=4, target_period=25, optimizer="sgd", inputs="all", hidden=8, layers=2
+    ),
+    "dqn-local-hidden-adam": GateConfig(kind="dqn", inputs="local", layers=1, hidden=16, lr=0.01, optimizer="adam"),
+    "actor_critic-local-hidden-adam": GateConfig(
+        kind="actor_critic", inputs="local", layers=1, hidden=16, lr=0.01, optimizer="adam", epsilon=0.3
+    ),
+}
 """The defaults of each kind (linear over the context features, SGD) and networks with hidden layers, Adam, a
 replay buffer and a target network."""
 
@@ -46,11 +51,11 @@ def torch_nets(learner, weights: np.ndarray) -> list[torch.nn.Sequential]:
     for row in range(2 if learner.kind == K_ACTOR_CRITIC else 1):
         sizes = learner.sizes[row]
         layers = []
-        for a, b in zip(sizes[:-1], sizes[1:]):
+        for a, b in itertools.pairwise(sizes):
             lin = torch.nn.Linear(int(a), int(b)).double()
             with torch.no_grad():
-                lin.weight.copy_(torch.from_numpy(weights[off:off + a * b].reshape(a, b).T.copy()))
-                lin.bias.copy_(torch.from_numpy(weights[off + a * b:off + a * b + b].copy()))
+                lin.weight.copy_(torch.from_numpy(weights[off : off + a * b].reshape(a, b).T.copy()))
+                lin.bias.copy_(torch.from_numpy(weights[off + a * b : off + a * b + b].copy()))
             off += a * b + b
             layers += [lin, torch.nn.ReLU()]
         nets.append(torch.nn.Sequential(*layers[:-1]))
@@ -83,7 +88,7 @@ def random_learner(gate: GateConfig, rng: np.random.Generator):
 def test_forward_gradient_and_adam_step_equal_torch_autograd(kind, layers, hidden, inputs, terminal):
     rng = np.random.default_rng(layers * 10 + hidden)
     gate = GateConfig(kind=kind, layers=layers, hidden=hidden, inputs=inputs, lr=0.003, optimizer="adam", gamma=0.9)
-    for trial in range(5):
+    for _ in range(5):
         learner, features = random_learner(gate, rng)
         x = torch.from_numpy(features.astype(np.float64)[:, learner.inputs])
         nets = torch_nets(learner, learner.weights.copy())
@@ -122,7 +127,7 @@ def test_backward_accumulates_scaled_gradients():
     grads = []
     for row, scale in ((0, 1.0), (0, 0.5)):
         learner.grad[:] = 0.0
-        learner.acts[0, :learner.xs.shape[1]] = learner.xs[row]
+        learner.acts[0, : learner.xs.shape[1]] = learner.xs[row]
         top = forward(learner.weights, 0, learner.sizes, 0, learner.acts)
         learner.delta[0, :N_KEYS] = np.arange(N_KEYS) - learner.acts[top, :N_KEYS]
         backward(learner.weights, 0, learner.sizes, 0, learner.acts, learner.delta, learner.grad, scale)
@@ -152,7 +157,7 @@ def test_dqn_single_update_by_hand():
     gate, learner = linear_learner("dqn")
     learn(learner, gate.params(), 0, 1 << K["ACE"], 2.0, 0, False, seed_words(0))
     w = learner.weights
-    W, b = w[:8 * N_KEYS].reshape(8, N_KEYS), w[8 * N_KEYS:]
+    W, b = w[: 8 * N_KEYS].reshape(8, N_KEYS), w[8 * N_KEYS :]
     assert b[K["ACE"]] == 1.0 and W[0, K["ACE"]] == 0.5 and W[1, K["ACE"]] == 1.0
     assert np.count_nonzero(w) == 3
     network_values(learner)
@@ -179,7 +184,7 @@ def test_actor_critic_single_update_by_hand():
     learn(learner, gate.params(), 0, mask, 2.0, 0, True, seed_words(0))
     w = learner.weights
     n_actor = 8 * N_KEYS + N_KEYS
-    b_pi, critic = w[8 * N_KEYS:n_actor], w[n_actor:]
+    b_pi, critic = w[8 * N_KEYS : n_actor], w[n_actor:]
     assert critic[8] == 1.0 and critic[0] == 0.5 and critic[1] == 1.0 and np.count_nonzero(critic) == 3
     for k in range(N_KEYS):
         assert b_pi[k] == pytest.approx(5 / 7 if k in (K["ACE"], K["CFE"]) else -2 / 7, abs=1e-15)
@@ -197,7 +202,7 @@ def test_replay_waits_for_a_batch_and_refreshes_the_target():
     start_episode(learner, rng, True, True)
     start = learner.weights.copy()
     learner.xs[:] = 0.3
-    for t in range(2):
+    for _ in range(2):
         learn(learner, gate.params(), 0, 1, 1.0, 0, False, rng)
     assert (learner.weights == start).all() and learner.counts[C_FILLED] == 2 and learner.counts[C_UPDATES] == 0
     learn(learner, gate.params(), 0, 1, 1.0, 0, False, rng)
@@ -217,8 +222,14 @@ def test_fused_equals_env_api_with_learned_gates(env_name, gate_name):
         controller = BTController(tree, gate)
         a = controller.play(env, seed=2000 + i)
         b = fused.play(tree, gate, seed=2000 + i)
-        assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == \
-            (a.f_base, a.total_reward, a.components, a.length, a.winner, a.potential), tree
+        assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == (
+            a.f_base,
+            a.total_reward,
+            a.components,
+            a.length,
+            a.winner,
+            a.potential,
+        ), tree
         assert fused.weights.tobytes() == controller.weights.tobytes()
 
 
@@ -265,9 +276,16 @@ print(json.dumps(out))
 
 def test_learned_episodes_are_the_same_compiled_and_interpreted():
     trees = random_trees(2, seed=8)
-    runs = [subprocess.run([sys.executable, "-c", _INTERPRETED_LEARNED, json.dumps(trees)], check=True,
-                           capture_output=True, text=True, env={**__import__("os").environ, "MICRORTS_JIT": jit}).stdout
-            for jit in ("1", "0")]
+    runs = [
+        subprocess.run(
+            [sys.executable, "-c", _INTERPRETED_LEARNED, json.dumps(trees)],
+            check=True,
+            capture_output=True,
+            text=True,
+            env={**__import__("os").environ, "MICRORTS_JIT": jit},
+        ).stdout
+        for jit in ("1", "0")
+    ]
     assert json.loads(runs[0]) == json.loads(runs[1]) and len(json.loads(runs[0])) == 6
 
 
@@ -282,7 +300,7 @@ def test_an_evaluation_depends_on_its_tree_and_seed_alone(kind):
     serial = SerialBackend().map(jobs)
     shuffled = list(range(len(jobs)))
     random.Random(4).shuffle(shuffled)
-    again = dict(zip(shuffled, SerialBackend().map([jobs[i] for i in shuffled])))
+    again = dict(zip(shuffled, SerialBackend().map([jobs[i] for i in shuffled]), strict=True))
     pool = ProcessBackend(workers=2)
     try:
         parallel = pool.map(jobs)
@@ -308,8 +326,11 @@ def test_inherited_weights_continue_the_parents_episode(kind):
     assert tuple(fused.weights.tolist()) == parent.q_table
     child = evaluate_tree(tree, config, 8, q0=parent.q_table)
     continued = fused.play(tree, gate, derive_seed(8, 0), reset_q=False)
-    assert (child.f_base, child.total_reward, child.length) == \
-        (continued.f_base, continued.total_reward, continued.length)
+    assert (child.f_base, child.total_reward, child.length) == (
+        continued.f_base,
+        continued.total_reward,
+        continued.length,
+    )
     assert child.q_table == tuple(fused.weights.tolist())
     assert child == evaluate_tree(tree, config.replace(fused=False), 8, q0=parent.q_table)
     with pytest.raises(ValueError, match=f"weights of a {kind} gate with these settings are {gate.n_weights()}"):
@@ -317,19 +338,22 @@ def test_inherited_weights_continue_the_parents_episode(kind):
 
 
 # ---- settings ---------------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("rl,message", [
-    ({"kind": "ppo"}, "rl.kind must be one of ('tabular', 'dqn', 'actor_critic'), got 'ppo'"),
-    ({"kind": "dqn", "inputs": "pixels"}, "rl.inputs must be one of ('all', 'local', 'context')"),
-    ({"kind": "dqn", "hidden": 0}, "rl.hidden must be in [1, 1024], got 0"),
-    ({"kind": "dqn", "layers": 9}, "rl.layers must be in [0, 4], got 9"),
-    ({"kind": "dqn", "lr": 0.0}, "rl.lr must be in (0, 1], got 0.0"),
-    ({"kind": "dqn", "optimizer": "rmsprop"}, "rl.optimizer must be one of ('sgd', 'adam')"),
-    ({"kind": "dqn", "replay": -1}, "rl.replay must be in [0, 100000]"),
-    ({"kind": "dqn", "batch": 0}, "rl.batch must be in [1, 1024], got 0"),
-    ({"kind": "dqn", "target_period": -5}, "rl.target_period must be >= 0"),
-    ({"kind": "actor_critic", "replay": 100}, "rl.replay and rl.target_period apply to rl.kind = \"dqn\" only"),
-    ({"kind": "dqn", "hidden": 1.5}, "rl.hidden must be int, got 1.5"),
-])
+@pytest.mark.parametrize(
+    "rl,message",
+    [
+        ({"kind": "ppo"}, "rl.kind must be one of ('tabular', 'dqn', 'actor_critic'), got 'ppo'"),
+        ({"kind": "dqn", "inputs": "pixels"}, "rl.inputs must be one of ('all', 'local', 'context')"),
+        ({"kind": "dqn", "hidden": 0}, "rl.hidden must be in [1, 1024], got 0"),
+        ({"kind": "dqn", "layers": 9}, "rl.layers must be in [0, 4], got 9"),
+        ({"kind": "dqn", "lr": 0.0}, "rl.lr must be in (0, 1], got 0.0"),
+        ({"kind": "dqn", "optimizer": "rmsprop"}, "rl.optimizer must be one of ('sgd', 'adam')"),
+        ({"kind": "dqn", "replay": -1}, "rl.replay must be in [0, 100000]"),
+        ({"kind": "dqn", "batch": 0}, "rl.batch must be in [1, 1024], got 0"),
+        ({"kind": "dqn", "target_period": -5}, "rl.target_period must be >= 0"),
+        ({"kind": "actor_critic", "replay": 100}, 'rl.replay and rl.target_period apply to rl.kind = "dqn" only'),
+        ({"kind": "dqn", "hidden": 1.5}, "rl.hidden must be int, got 1.5"),
+    ],
+)
 def test_bad_learned_gate_settings_are_clear_errors(rl, message):
     with pytest.raises(ConfigError) as e:
         Config.from_dict({"rl": rl})
@@ -342,12 +366,46 @@ def test_kind_is_a_toml_key_and_a_set_override(tmp_path):
         assert c.rl.kind == kind and Config.from_dict(json.loads(json.dumps(c.to_dict()))) == c
         (tmp_path / "c.toml").write_text(c.to_toml())
         assert Config.from_toml(tmp_path / "c.toml") == c
-    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--config", "experiments/configs/quick.toml",
-                        "--set", "rl.kind=actor_critic", "--set", "generations=1", "--set", "population=6",
-                        "--set", "elites=1", "--set", "backend=serial", "--out", str(tmp_path / "run"),
-                        "--no-progress"], capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "evolve",
+            "--config",
+            "experiments/configs/quick.toml",
+            "--set",
+            "rl.kind=actor_critic",
+            "--set",
+            "generations=1",
+            "--set",
+            "population=6",
+            "--set",
+            "elites=1",
+            "--set",
+            "backend=serial",
+            "--out",
+            str(tmp_path / "run"),
+            "--no-progress",
+        ],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
     assert Config.from_toml(tmp_path / "run" / "config.toml").rl.kind == "actor_critic"
-    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--config", "experiments/configs/quick.toml",
-                        "--set", "rl.kind=deep"], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "experiments",
+            "evolve",
+            "--config",
+            "experiments/configs/quick.toml",
+            "--set",
+            "rl.kind=deep",
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "rl.kind must be one of" in r.stderr and "Traceback" not in r.stderr

@@ -34,8 +34,9 @@ with DirLock(sys.argv[1]):
 @contextlib.contextmanager
 def held_by_another_process(folder: Path):
     """A process that holds ``folder``'s lock until the block ends (then releases it); yields its pid."""
-    p = subprocess.Popen([sys.executable, "-c", HOLD, str(folder)], stdin=subprocess.PIPE, stdout=subprocess.PIPE,
-                         text=True)
+    p = subprocess.Popen(
+        [sys.executable, "-c", HOLD, str(folder)], stdin=subprocess.PIPE, stdout=subprocess.PIPE, text=True
+    )
     try:
         assert p.stdout.readline().strip() == "locked"
         yield p.pid
@@ -62,14 +63,31 @@ def _the_one_line(stderr: str) -> str:
 
 
 def _evolve(*args: str, **kw) -> subprocess.Popen:
-    return subprocess.Popen([sys.executable, "-m", "experiments", "evolve", *args, "--no-progress"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, **kw)
+    return subprocess.Popen(
+        [sys.executable, "-m", "experiments", "evolve", *args, "--no-progress"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        **kw,
+    )
 
 
 def test_two_evolve_commands_started_together_one_writes_the_other_exits_2_naming_it(tmp_path):
     out = tmp_path / "run"
-    long = ["--config", QUICK, "--set", "generations=5000", "--set", "population=10", "--set", "elites=1",
-            "--backend", "serial", "--out", str(out)]
+    long = [
+        "--config",
+        QUICK,
+        "--set",
+        "generations=5000",
+        "--set",
+        "population=10",
+        "--set",
+        "elites=1",
+        "--backend",
+        "serial",
+        "--out",
+        str(out),
+    ]
     procs = {seed: _evolve(*long, "--seed", str(seed), start_new_session=True) for seed in (1, 2)}
     deadline = time.time() + 300
     while all(p.poll() is None for p in procs.values()):
@@ -80,8 +98,9 @@ def test_two_evolve_commands_started_together_one_writes_the_other_exits_2_namin
     _, err = procs[loser_seed].communicate()
     line = _the_one_line(err)
     assert procs[loser_seed].returncode == 2
-    assert line.startswith(f"error: run directory {out} is being written by pid {winner.pid} on host "
-                           f"{socket.gethostname()} since ")
+    assert line.startswith(
+        f"error: run directory {out} is being written by pid {winner.pid} on host {socket.gethostname()} since "
+    )
     assert f"--seed {winner_seed}" in line and line.endswith("; wait for it to end, or write elsewhere")
     _wait_for_rows(out, 3, winner)
     os.killpg(winner.pid, signal.SIGINT)  # Ctrl-C: the winner checkpoints and stops
@@ -96,8 +115,18 @@ def test_two_evolve_commands_started_together_one_writes_the_other_exits_2_namin
 
 
 def test_kill_9_then_resume_takes_the_stale_lock_over_and_finishes_the_same_run(tmp_path):
-    cfg = Config.from_toml(QUICK, ["generations=40", "population=12", "elites=2", "checkpoint_every=1", "seed=5",
-                                   'backend="process"', "workers=2"])
+    cfg = Config.from_toml(
+        QUICK,
+        [
+            "generations=40",
+            "population=12",
+            "elites=2",
+            "checkpoint_every=1",
+            "seed=5",
+            'backend="process"',
+            "workers=2",
+        ],
+    )
     (tmp_path / "c.toml").write_text(cfg.to_toml())
     out = tmp_path / "run"
     victim = _evolve("--config", str(tmp_path / "c.toml"), "--out", str(out))
@@ -105,11 +134,17 @@ def test_kill_9_then_resume_takes_the_stale_lock_over_and_finishes_the_same_run(
     victim.kill()  # SIGKILL the driver alone; its evaluation workers notice and end on their own
     victim.wait()
     assert (out / LOCK_FILE).exists() and Holder.parse((out / LOCK_FILE).read_text()).pid == victim.pid
-    r = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--resume", str(out), "--no-progress"],
-                       capture_output=True, text=True, timeout=600)
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments", "evolve", "--resume", str(out), "--no-progress"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
     assert r.returncode == 0, r.stderr
-    assert _the_one_line(r.stderr) .startswith(f"warning: taking over the lock of run directory {out}: its holder, "
-                                               f"pid {victim.pid} on host {socket.gethostname()} since ")
+    assert _the_one_line(r.stderr).startswith(
+        f"warning: taking over the lock of run directory {out}: its holder, "
+        f"pid {victim.pid} on host {socket.gethostname()} since "
+    )
     assert r.stderr.strip().endswith(", is gone")
     run(cfg.replace(backend="serial"), tmp_path / "reference")
     assert _rows(out) == _rows(tmp_path / "reference")
@@ -124,8 +159,9 @@ def test_a_lock_left_by_a_machine_that_went_down_is_taken_over_with_a_warning(tm
     with caplog.at_level(logging.WARNING, logger="bt_gp.dirlock"):
         run(cfg, out)
     [message] = [r.getMessage() for r in caplog.records if r.name == "bt_gp.dirlock"]
-    assert message.startswith(f"taking over the lock of run directory {out}: its holder, pid 4242 on host "
-                              "node-that-rebooted since ")
+    assert message.startswith(
+        f"taking over the lock of run directory {out}: its holder, pid 4242 on host node-that-rebooted since "
+    )
     assert message.endswith("(python -m experiments evolve), is gone")
     assert len(rundir.read_rows(out)) == 2 and not (out / LOCK_FILE).exists()
 
@@ -151,13 +187,29 @@ def test_a_lock_is_reentrant_in_its_process_and_not_inherited_by_forked_children
 def test_a_campaign_refuses_a_folder_another_process_writes_and_its_workers_lock_their_runs(tmp_path):
     base = tmp_path / "base.toml"
     base.write_text(Config.from_dict({"population": 4, "generations": 1, "elites": 1}).to_toml())
-    cmd = [sys.executable, "-m", "experiments", "replicate", "--config", str(base), "--seeds", "1..3",
-           "--test-episodes", "2", "--behaviour-episodes", "2", "--jobs", "2", "--no-progress"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "experiments",
+        "replicate",
+        "--config",
+        str(base),
+        "--seeds",
+        "1..3",
+        "--test-episodes",
+        "2",
+        "--behaviour-episodes",
+        "2",
+        "--jobs",
+        "2",
+        "--no-progress",
+    ]
     with held_by_another_process(tmp_path / "rep") as pid:
         r = subprocess.run(cmd + ["--out", str(tmp_path / "rep")], capture_output=True, text=True, timeout=300)
         assert r.returncode == 2
-        assert _the_one_line(r.stderr).startswith(f"error: campaign folder {tmp_path / 'rep'} is being written by pid "
-                                                  f"{pid} on host ")
+        assert _the_one_line(r.stderr).startswith(
+            f"error: campaign folder {tmp_path / 'rep'} is being written by pid {pid} on host "
+        )
     assert [p.name for p in (tmp_path / "rep").iterdir()] == []  # untouched (the holder's lock file went with it)
     with held_by_another_process(tmp_path / "rep2" / "base_s2") as pid:  # one run of the campaign is taken
         r = subprocess.run(cmd + ["--out", str(tmp_path / "rep2")], capture_output=True, text=True, timeout=300)
@@ -176,8 +228,18 @@ def _fake_campaign(folder: Path, seeds=(1, 2, 3)) -> None:
         _fake_run(folder / f"gp_rl_s{s}", 0.3, True, s, [12.0 + s] * 30)
 
 
-REPORT_FILES = ("heldout.json", "behaviour.json", "transfer.json", "table4.md", "stats.json", "fig2_best.png",
-                "fig5_heldout_f_base.png", "fig3_mean.png", "fig4_rl.png", "report.md")
+REPORT_FILES = (
+    "heldout.json",
+    "behaviour.json",
+    "transfer.json",
+    "table4.md",
+    "stats.json",
+    "fig2_best.png",
+    "fig5_heldout_f_base.png",
+    "fig3_mean.png",
+    "fig4_rl.png",
+    "report.md",
+)
 
 
 def _snapshot(folder: Path) -> dict[str, bytes]:
@@ -188,14 +250,27 @@ def test_a_report_refuses_a_run_or_an_output_folder_another_process_writes(tmp_p
     from experiments.report import write_report
 
     _fake_campaign(tmp_path / "c", seeds=(1,))
-    with (held_by_another_process(tmp_path / "c" / "gp_rl_s1") as pid,
-          pytest.raises(rundir.RunDirError, match=rf"gp_rl_s1 is being written by pid {pid} on host .*; report "
-                                                  "it once that run has ended$")):
+    with (
+        held_by_another_process(tmp_path / "c" / "gp_rl_s1") as pid,
+        pytest.raises(
+            rundir.RunDirError,
+            match=rf"gp_rl_s1 is being written by pid {pid} on host .*; report "
+            "it once that run has ended$",
+        ),
+    ):
         write_report([tmp_path / "c"], test_episodes=2, curve_points=1, behaviour_episodes=1, transfer_episodes=2)
-    with (held_by_another_process(tmp_path / "out") as pid,
-          pytest.raises(DirLockedError, match=rf"^report folder {tmp_path / 'out'} is being written by pid {pid}")):
-        write_report([tmp_path / "c"], tmp_path / "out", test_episodes=2, curve_points=1, behaviour_episodes=1,
-                     transfer_episodes=2)
+    with (
+        held_by_another_process(tmp_path / "out") as pid,
+        pytest.raises(DirLockedError, match=rf"^report folder {tmp_path / 'out'} is being written by pid {pid}"),
+    ):
+        write_report(
+            [tmp_path / "c"],
+            tmp_path / "out",
+            test_episodes=2,
+            curve_points=1,
+            behaviour_episodes=1,
+            transfer_episodes=2,
+        )
     assert not any(p.name in REPORT_FILES for p in tmp_path.glob("**/*"))
 
 
@@ -227,14 +302,28 @@ def test_a_report_failing_while_it_writes_leaves_the_previous_report_intact(tmp_
 
 def test_a_report_killed_halfway_leaves_the_previous_report_intact(tmp_path):
     _fake_campaign(tmp_path, seeds=(1, 2))
-    cmd = [sys.executable, "-m", "experiments", "report", str(tmp_path), "--behaviour-episodes", "1",
-           "--transfer-episodes", "2"]
-    r = subprocess.run(cmd + ["--test-episodes", "2", "--curve-points", "1"], capture_output=True, text=True,
-                       timeout=600)
+    cmd = [
+        sys.executable,
+        "-m",
+        "experiments",
+        "report",
+        str(tmp_path),
+        "--behaviour-episodes",
+        "1",
+        "--transfer-episodes",
+        "2",
+    ]
+    r = subprocess.run(
+        cmd + ["--test-episodes", "2", "--curve-points", "1"], capture_output=True, text=True, timeout=600
+    )
     assert r.returncode == 0, r.stderr
     before = _snapshot(tmp_path)
-    p = subprocess.Popen(cmd + ["--test-episodes", "400", "--curve-points", "20"], stdout=subprocess.DEVNULL,
-                         stderr=subprocess.DEVNULL, start_new_session=True)
+    p = subprocess.Popen(
+        cmd + ["--test-episodes", "400", "--curve-points", "20"],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        start_new_session=True,
+    )
     deadline = time.time() + 300
     while not (tmp_path / LOCK_FILE).exists():  # it has loaded the runs and started computing
         assert p.poll() is None and time.time() < deadline
@@ -244,8 +333,9 @@ def test_a_report_killed_halfway_leaves_the_previous_report_intact(tmp_path):
     p.wait()
     after = _snapshot(tmp_path)
     assert after.pop(LOCK_FILE) and after == before
-    r = subprocess.run(cmd + ["--test-episodes", "3", "--curve-points", "1"], capture_output=True, text=True,
-                       timeout=600)
+    r = subprocess.run(
+        cmd + ["--test-episodes", "3", "--curve-points", "1"], capture_output=True, text=True, timeout=600
+    )
     assert r.returncode == 0 and f"pid {p.pid}" in r.stderr and "is gone" in r.stderr, r.stderr
     assert _snapshot(tmp_path)["heldout.json"] != before["heldout.json"]
     assert json.loads((tmp_path / "heldout.json").read_text())[0]["episodes"] == 3
@@ -256,19 +346,28 @@ def test_ray_backend_run_holds_its_lock_and_is_resumed_after_kill_9(tmp_path):
     is resumed (serially, which changes no result) and continues exactly as an uninterrupted run would have."""
     pytest.importorskip("ray")
     out = tmp_path / "run"
-    cfg = Config.from_toml(QUICK, ["generations=100000", "population=12", "elites=2", "checkpoint_every=10", "seed=7",
-                                   'backend="ray"'])
+    cfg = Config.from_toml(
+        QUICK, ["generations=100000", "population=12", "elites=2", "checkpoint_every=10", "seed=7", 'backend="ray"']
+    )
     (tmp_path / "c.toml").write_text(cfg.to_toml())
     victim = _evolve("--config", str(tmp_path / "c.toml"), "--out", str(out), start_new_session=True)
     _wait_for_rows(out, 12, victim, timeout=600)  # a checkpoint (generation 10) is written
-    second = subprocess.run([sys.executable, "-m", "experiments", "evolve", "--resume", str(out), "--no-progress"],
-                            capture_output=True, text=True, timeout=300)
+    second = subprocess.run(
+        [sys.executable, "-m", "experiments", "evolve", "--resume", str(out), "--no-progress"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
     assert second.returncode == 2 and f"is being written by pid {victim.pid}" in _the_one_line(second.stderr)
     os.killpg(victim.pid, signal.SIGKILL)  # the driver and the local Ray it started
     victim.wait()
-    resumed = subprocess.Popen([sys.executable, "-m", "experiments", "evolve", "--resume", str(out), "--backend",
-                                "serial", "--no-progress"], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-                               start_new_session=True)
+    resumed = subprocess.Popen(
+        [sys.executable, "-m", "experiments", "evolve", "--resume", str(out), "--backend", "serial", "--no-progress"],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,
+    )
     logged = len(rundir.read_rows(out))
     _wait_for_rows(out, logged + 20, resumed)
     os.killpg(resumed.pid, signal.SIGINT)

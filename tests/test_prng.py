@@ -56,8 +56,11 @@ def test_v3_trace_is_the_same_compiled_and_interpreted(tmp_path):
     outs = []
     for jit in ("1", "0"):
         out = tmp_path / f"v3_{jit}.jsonl"
-        subprocess.run([sys.executable, "-m", "microrts_env.trace", str(ref), "--utt", "3", "--seed", "4",
-                        "--out", str(out)], check=True, env=dict(os.environ, MICRORTS_JIT=jit))
+        subprocess.run(
+            [sys.executable, "-m", "microrts_env.trace", str(ref), "--utt", "3", "--seed", "4", "--out", str(out)],
+            check=True,
+            env=dict(os.environ, MICRORTS_JIT=jit),
+        )
         outs.append(out.read_bytes())
     assert outs[0] == outs[1]
     assert json.loads(outs[0].splitlines()[0])["scenario"]["utt"] == 3

@@ -23,7 +23,7 @@ def scenarios(draw):
     for i, c in enumerate(cells[:n_units]):
         player = i % 2 if i < 2 else draw(st.integers(0, 1))
         units.append(UnitSpec(player, draw(st.sampled_from(TYPES)), c % w, c // w))
-    walls = [(c % w, c // w) for c in cells[n_units:n_units + n_walls]]
+    walls = [(c % w, c // w) for c in cells[n_units : n_units + n_walls]]
     return Scenario(w, h, tuple(units), tuple(walls), draw(st.integers(1, 3)), draw(st.integers(1, 3)))
 
 
@@ -40,8 +40,13 @@ def occupancy_ok(game: Game) -> None:
 
 
 @settings(max_examples=60, deadline=None)
-@given(scenarios(), st.sampled_from(L.SCRIPTED_POLICIES), st.sampled_from(L.SCRIPTED_POLICIES),
-       st.integers(0, 2**31 - 1), st.sampled_from(L.PF_NAMES))
+@given(
+    scenarios(),
+    st.sampled_from(L.SCRIPTED_POLICIES),
+    st.sampled_from(L.SCRIPTED_POLICIES),
+    st.integers(0, 2**31 - 1),
+    st.sampled_from(L.PF_NAMES),
+)
 def test_invariants_hold_every_cycle(scenario, p0, p1, seed, pf):
     game = Game(scenario, p0, p1, max_cycles=250, seed=seed, pathfinder=pf)
     s = game.state

@@ -10,8 +10,11 @@ import pytest
 
 ROOT = Path(__file__).parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
-BLOCKS = [(page.relative_to(ROOT).as_posix(), i, code) for page in PAGES
-          for i, code in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.DOTALL))]
+BLOCKS = [
+    (page.relative_to(ROOT).as_posix(), i, code)
+    for page in PAGES
+    for i, code in enumerate(re.findall(r"```python\n(.*?)```", page.read_text(), flags=re.DOTALL))
+]
 
 
 @pytest.mark.parametrize("page,index,code", BLOCKS, ids=[f"{page}:block{i}" for page, i, _ in BLOCKS])

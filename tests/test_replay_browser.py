@@ -20,11 +20,20 @@ from conftest import DATA, make_bt_run, page_payload, read_jsonl
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="needs Playwright (pip install -e '.[test]')")
 CHROMIUM = os.environ.get("CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(CHROMIUM is None, reason="no Chromium binary (apt-get install chromium, or set "
-                                                         "$CHROMIUM); .ci/run installs it")
+pytestmark = pytest.mark.skipif(
+    CHROMIUM is None, reason="no Chromium binary (apt-get install chromium, or set $CHROMIUM); .ci/run installs it"
+)
 # as the machine notes say: no background traffic, no first-run work, no GPU, no sandbox (root)
-FLAGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-quic", "--no-first-run",
-         "--disable-background-networking", "--disable-component-update", "--disable-sync"]
+FLAGS = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--disable-quic",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--disable-component-update",
+    "--disable-sync",
+]
 REF = DATA / "s1_default_utt1.jsonl"
 
 
@@ -39,8 +48,9 @@ def browser():
 @pytest.fixture(scope="module")
 def trace_page(tmp_path_factory):
     out = tmp_path_factory.mktemp("trace_page") / "s1.html"
-    r = subprocess.run([sys.executable, "-m", "microrts_env.trace", str(REF), "--html", str(out)],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "microrts_env.trace", str(REF), "--html", str(out)], capture_output=True, text=True
+    )
     assert r.returncode == 0, r.stderr
     return out
 
@@ -69,8 +79,10 @@ class Opened:
 
 
 def units_of(line: dict) -> list[dict]:
-    return [{"id": u["id"], "player": u["p"], "type": u["type"], "x": u["x"], "y": u["y"], "hp": u["hp"]}
-            for u in line["units"]]
+    return [
+        {"id": u["id"], "player": u["p"], "type": u["type"], "x": u["x"], "y": u["y"], "hp": u["hp"]}
+        for u in line["units"]
+    ]
 
 
 def test_trace_page_seeks_plays_and_answers_keys(browser, trace_page, tmp_path):
@@ -139,8 +151,10 @@ def test_bt_page_highlights_the_ticked_nodes_and_stays_fast(browser, bt_run, tmp
 
         Image.open(shot).convert("RGB").quantize(256).save(os.environ["REPLAY_SCREENSHOT"], optimize=True)
     # every cycle of the 3000-cycle episode, rendered in full (board, units, tree, chart): well under a frame each
-    ms = view.js("() => { const t0 = performance.now(); for (let t = 0; t <= window.replay.cycles; t++) "
-                 "window.replay.seek(t); return (performance.now() - t0) / (window.replay.cycles + 1); }")
+    ms = view.js(
+        "() => { const t0 = performance.now(); for (let t = 0; t <= window.replay.cycles; t++) "
+        "window.replay.seek(t); return (performance.now() - t0) / (window.replay.cycles + 1); }"
+    )
     print(f"\n3000-cycle page: {path.stat().st_size / 1024:.0f} KiB, {ms:.2f} ms per seek")
     assert ms < 16
     # playing at 500 cycles/s keeps up: about a second of play covers most of the 500 cycles
@@ -165,7 +179,8 @@ def test_learned_gate_chips_show_the_value_and_the_threshold(browser, tmp_path):
     gates = mine[0]["gate"]
     assert gates and all(g["kind"] == "dqn" and isinstance(g["q_sel"], float | int) and "theta" in g for g in gates)
     chips = view.page.locator("#bt-tree .gate").all_inner_texts()
-    assert len(chips) == len(gates) and all(f" Q {g['q_sel']:.3f} theta {g['theta']:.3f}" in c
-                                            for c, g in zip(chips, gates))
+    assert len(chips) == len(gates) and all(
+        f" Q {g['q_sel']:.3f} theta {g['theta']:.3f}" in c for c, g in zip(chips, gates, strict=True)
+    )
     assert "(DQN gate on)" in view.page.inner_text("#bt-string")
     view.clean()

@@ -22,12 +22,16 @@ def decode_units(data: dict) -> list[list[dict]]:
     cur: dict[int, list] = {}
     out = []
     for f in data["frames"]:
-        for i in (f[1] if len(f) > 1 else []):
+        for i in f[1] if len(f) > 1 else []:
             del cur[i]
-        for c in (f[0] if f else []):
+        for c in f[0] if f else []:
             cur[c[0]] = c[1:]
-        out.append([{"id": i, "p": static[i][1], "type": types[static[i][2]], "x": s[0], "y": s[1], "hp": s[2]}
-                    for i, s in cur.items()])
+        out.append(
+            [
+                {"id": i, "p": static[i][1], "type": types[static[i][2]], "x": s[0], "y": s[1], "hp": s[2]}
+                for i, s in cur.items()
+            ]
+        )
     return out
 
 
@@ -57,8 +61,12 @@ def test_bad_traces_are_clear_errors():
         page_data(lines[:2] + [{"hello": 1}])
     with pytest.raises(PageError, match="rewards of unit 0"):
         page_data(lines, rewards={"names": ["a"], "units": [{"unit_id": 0, "agent": "heavy_0", "terms": [[0.0]]}]})
-    bad = {"tree": "ACE", "gate": False, "nodes": [{"label": "ACE", "depth": 0, "kind": "actuator"}],
-           "decisions": [{"cycle": 0, "unit_id": 0, "nodes": [3], "status": ["running"], "gate": []}]}
+    bad = {
+        "tree": "ACE",
+        "gate": False,
+        "nodes": [{"label": "ACE", "depth": 0, "kind": "actuator"}],
+        "decisions": [{"cycle": 0, "unit_id": 0, "nodes": [3], "status": ["running"], "gate": []}],
+    }
     with pytest.raises(PageError, match="does not fit the tree"):
         page_data(lines, bt=bad)
 
@@ -73,39 +81,67 @@ def test_page_is_one_file_with_the_data_inline_and_no_external_reference():
 def test_trace_cli_writes_pages_replayed_and_as_is(tmp_path):
     ref = DATA / "s1_default_utt1.jsonl"
     for extra, name in (([], "replayed.html"), (["--as-is"], "as_is.html")):
-        r = subprocess.run([sys.executable, "-m", "microrts_env.trace", str(ref), "--html", str(tmp_path / name)]
-                           + extra, capture_output=True, text=True)
+        r = subprocess.run(
+            [sys.executable, "-m", "microrts_env.trace", str(ref), "--html", str(tmp_path / name)] + extra,
+            capture_output=True,
+            text=True,
+        )
         assert r.returncode == 0 and r.stdout == "", r.stderr
     # the engine reproduces the reference trace, so both pages show the same game
     replayed, as_is = (page_payload((tmp_path / n).read_text()) for n in ("replayed.html", "as_is.html"))
     assert {k: v for k, v in replayed.items() if k != "title"} == {k: v for k, v in as_is.items() if k != "title"}
-    r = subprocess.run([sys.executable, "-m", "microrts_env.trace", "default", "--as-is", "--html", "x.html"],
-                       capture_output=True, text=True)
+    r = subprocess.run(
+        [sys.executable, "-m", "microrts_env.trace", "default", "--as-is", "--html", "x.html"],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "--as-is needs a .jsonl trace" in r.stderr
     (tmp_path / "broken.jsonl").write_text('{"scenario": {}}\nnot json\n')
-    r = subprocess.run([sys.executable, "-m", "microrts_env.trace", str(tmp_path / "broken.jsonl"), "--as-is",
-                        "--html", str(tmp_path / "b.html")], capture_output=True, text=True)
+    r = subprocess.run(
+        [
+            sys.executable,
+            "-m",
+            "microrts_env.trace",
+            str(tmp_path / "broken.jsonl"),
+            "--as-is",
+            "--html",
+            str(tmp_path / "b.html"),
+        ],
+        capture_output=True,
+        text=True,
+    )
     assert r.returncode == 2 and "not a readable JSONL trace" in r.stderr
 
 
 def test_tick_decision_folds_the_fallback_into_its_node():
     # Selector2(ACB, MTCA) at the root: node 1 (ACB) blocked by the gate, the fallback MTCA runs; the root returns
-    rows = np.array([[0, 2, -1, -1, 0.0, 0.0],
-                     [1, 1, 1, 2, -0.1, 0.3],
-                     [1, 2, 2, 3, -0.1, 0.3]])
+    rows = np.array([[0, 2, -1, -1, 0.0, 0.0], [1, 1, 1, 2, -0.1, 0.3], [1, 2, 2, 3, -0.1, 0.3]])
     d = tick_decision(12, 0, rows)
-    assert d == {"cycle": 12, "unit_id": 0, "nodes": [0, 1], "status": ["running", "running"],
-                 "gate": [{"node": 1, "key": "ACB", "outcome": "block", "q_sel": -0.1, "theta": 0.3,
-                           "status": "failure"},
-                          {"node": 1, "key": "MTCA", "outcome": "fallback", "q_sel": -0.1, "theta": 0.3,
-                           "status": "running"}]}
+    assert d == {
+        "cycle": 12,
+        "unit_id": 0,
+        "nodes": [0, 1],
+        "status": ["running", "running"],
+        "gate": [
+            {"node": 1, "key": "ACB", "outcome": "block", "q_sel": -0.1, "theta": 0.3, "status": "failure"},
+            {"node": 1, "key": "MTCA", "outcome": "fallback", "q_sel": -0.1, "theta": 0.3, "status": "running"},
+        ],
+    }
 
 
 def test_tree_nodes_follow_to_text_in_prefix_order():
     nodes = tree_nodes(BT_TREE)
     assert [n["depth"] for n in nodes] == [0, 1, 2, 2, 1, 2, 2, 1]
-    assert [n["kind"] for n in nodes] == ["control", "control", "condition", "actuator", "control", "condition",
-                                          "actuator", "actuator"]
+    assert [n["kind"] for n in nodes] == [
+        "control",
+        "control",
+        "condition",
+        "actuator",
+        "control",
+        "condition",
+        "actuator",
+        "actuator",
+    ]
     assert nodes[0]["label"] == "? Selector" and nodes[3]["label"].startswith("ACE:")
 
 
@@ -131,7 +167,7 @@ def test_learned_gate_pages_show_their_values_and_thresholds(tmp_path, kind):
     judged = [g for *_, gate in data["bt"]["ticks"] for g in gate]
     assert judged
     outcomes = data["bt"]["tables"]["outcomes"]
-    for node, key, outcome, value, theta, status in judged:
+    for _node, _key, outcome, value, theta, _status in judged:
         if kind == "actor_critic":
             assert 0 <= value <= 1 and 0 < theta < 1  # theta: 0.78 times the likeliest key's probability
         if outcomes[outcome] == "block":
@@ -150,8 +186,10 @@ def test_gp_only_page_has_ticks_but_no_gate_judgements(tmp_path):
 
 def test_replay_cli_rejects_bad_input(tmp_path, bt_run):
     run_dir = bt_run[0]
-    cases = [([str(tmp_path)], "has no config.toml: not a run directory"),
-             ([str(run_dir), "--seed", "-3", "--html", "x.html"], "argument --seed: must be a non-negative integer")]
+    cases = [
+        ([str(tmp_path)], "has no config.toml: not a run directory"),
+        ([str(run_dir), "--seed", "-3", "--html", "x.html"], "argument --seed: must be a non-negative integer"),
+    ]
     (tmp_path / "r2").mkdir()
     (tmp_path / "r2" / "best.json").write_text('{"tree": "Selector2(ACE"}')
     (tmp_path / "r2" / "config.toml").write_text((run_dir / "config.toml").read_text())

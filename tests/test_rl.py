@@ -20,8 +20,10 @@ import microrts_env
 from microrts_env.envs.parallel import GRID_PLANES
 
 ID = "MicroRTS/Tactical-v0"
-MODES = [{"action_mode": a, "obs_type": o, "flat_obs": f}
-         for a, o, f in itertools.product(("tactical", "primitive"), ("vector", "grid"), (False, True))]
+MODES = [
+    {"action_mode": a, "obs_type": o, "flat_obs": f}
+    for a, o, f in itertools.product(("tactical", "primitive"), ("vector", "grid"), (False, True))
+]
 MODE_IDS = [f"{m['action_mode']}-{m['obs_type']}{'-flat' if m['flat_obs'] else ''}" for m in MODES]
 ENEMY = GRID_PLANES.index("owner_enemy")
 
@@ -50,6 +52,7 @@ def test_gymnasium_check_env(kw):
 
 def test_performance_benchmark_samples_with_masks(capsys):
     from pettingzoo.test import performance_benchmark
+
     performance_benchmark(microrts_env.env())  # raises on a mask without a legal action
     assert "turns per second" in capsys.readouterr().out
 
@@ -69,7 +72,8 @@ def test_every_mask_offers_an_action_and_black_death_keeps_agents(mode):
             if not infos[a]["alive"]:
                 assert mask.sum() == 1 and not obs[a]["observation"].any()
         obs, rewards, terms, _, infos = env.step(
-            {a: rng.choice(np.flatnonzero(obs[a]["action_mask"])) for a in env.agents})
+            {a: rng.choice(np.flatnonzero(obs[a]["action_mask"])) for a in env.agents}
+        )
         dead = [a for a in rewards if not infos[a]["alive"]]
         deaths = max(deaths, len(dead))
         for a in dead:
@@ -87,8 +91,9 @@ def test_info_keys_and_types_are_the_same_on_every_step():
     assert "episode" not in info and set(info["game"]) == {"cycle", "hp", "damage_dealt", "kills", "winner"}
     done = False
     while not done:
-        _, _, term, trunc, info = env.step(env.action_space.sample(mask=tuple(env.unwrapped.action_masks().reshape(
-            2, 4).astype(np.int8))))
+        _, _, term, trunc, info = env.step(
+            env.action_space.sample(mask=tuple(env.unwrapped.action_masks().reshape(2, 4).astype(np.int8)))
+        )
         assert layout(info) == first
         done = term or trunc
     par = microrts_env.parallel_env(flat_obs=True)
@@ -189,7 +194,8 @@ def test_record_episode_statistics_single():
 @pytest.mark.parametrize("mode", ["sync", "async"])
 def test_make_vec_through_many_episode_ends(mode):
     envs = gymnasium.wrappers.vector.RecordEpisodeStatistics(
-        gymnasium.make_vec(ID, num_envs=3, vectorization_mode=mode, max_cycles=40, opponent="idle"))
+        gymnasium.make_vec(ID, num_envs=3, vectorization_mode=mode, max_cycles=40, opponent="idle")
+    )
     obs, infos = envs.reset(seed=3)
     ends = 0
     for _ in range(130):
@@ -216,6 +222,7 @@ def test_make_vec_winner_blue_is_not_zero():
 
 def test_normalize_observation_and_supersuit_wrappers():
     import supersuit as ss
+
     env = gymnasium.wrappers.NormalizeObservation(gymnasium.make(ID, flat_obs=True))
     env.reset(seed=0)
     env.step(env.action_space.sample())
@@ -229,9 +236,11 @@ def test_normalize_observation_and_supersuit_wrappers():
 def test_sb3_ppo_with_make_vec_env(flat):
     from stable_baselines3 import PPO
     from stable_baselines3.common.env_util import make_vec_env
+
     envs = make_vec_env(ID, n_envs=2, seed=0, env_kwargs={"max_cycles": 60, "flat_obs": flat})
-    model = PPO("MlpPolicy" if flat else "MultiInputPolicy", envs, n_steps=64, batch_size=64, n_epochs=1,
-                device="cpu", seed=0)
+    model = PPO(
+        "MlpPolicy" if flat else "MultiInputPolicy", envs, n_steps=64, batch_size=64, n_epochs=1, device="cpu", seed=0
+    )
     model.learn(256)
     assert len(model.ep_info_buffer) >= 4 and all(ep["l"] <= 60 for ep in model.ep_info_buffer)
 
@@ -240,6 +249,7 @@ def test_maskable_ppo_uses_action_masks():
     from sb3_contrib import MaskablePPO
     from sb3_contrib.common.maskable.utils import get_action_masks, is_masking_supported
     from stable_baselines3.common.env_util import make_vec_env
+
     envs = make_vec_env(ID, n_envs=2, seed=0, env_kwargs={"max_cycles": 60, "flat_obs": True})
     assert is_masking_supported(envs)
     envs.reset()
@@ -253,6 +263,7 @@ def test_maskable_ppo_uses_action_masks():
 def test_supersuit_to_sb3_recipe():
     import supersuit as ss
     from stable_baselines3 import PPO
+
     env = microrts_env.parallel_env(max_cycles=60, flat_obs=True, black_death=True)
     env.reset(seed=0)
     env = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), 2, num_cpus=1, base_class="stable_baselines3")
@@ -266,11 +277,16 @@ def test_supersuit_to_sb3_recipe():
 EXAMPLES = Path(__file__).parents[1] / "examples"
 
 
-@pytest.mark.parametrize("cmd", [["maskable_ppo.py", "--timesteps", "4096", "--heldout", "2"],
-                                 ["cleanrl_ppo.py", "--total-timesteps", "4096"],
-                                 ["supersuit_sb3.py", "--timesteps", "4096"]], ids=lambda c: c[0])
+@pytest.mark.parametrize(
+    "cmd",
+    [
+        ["maskable_ppo.py", "--timesteps", "4096", "--heldout", "2"],
+        ["cleanrl_ppo.py", "--total-timesteps", "4096"],
+        ["supersuit_sb3.py", "--timesteps", "4096"],
+    ],
+    ids=lambda c: c[0],
+)
 def test_examples_run(cmd):
-    r = subprocess.run([sys.executable, str(EXAMPLES / cmd[0]), *cmd[1:]], capture_output=True, text=True,
-                       timeout=600)
+    r = subprocess.run([sys.executable, str(EXAMPLES / cmd[0]), *cmd[1:]], capture_output=True, text=True, timeout=600)
     assert r.returncode == 0, r.stderr[-3000:]
     assert r.stdout.strip()

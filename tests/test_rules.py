@@ -24,17 +24,34 @@ def step(game: Game, p0=(), p1=()) -> None:
     game.cycle()
 
 
-@pytest.mark.parametrize("dx,dy,ok", [(3, 0, True), (0, 3, True), (2, 2, True), (1, 2, True), (2, 1, True),
-                                      (1, 1, True), (1, 0, True), (0, -3, True), (-2, -2, True), (3, 1, False),
-                                      (1, 3, False), (2, 3, False), (3, 2, False), (3, 3, False)])
+@pytest.mark.parametrize(
+    "dx,dy,ok",
+    [
+        (3, 0, True),
+        (0, 3, True),
+        (2, 2, True),
+        (1, 2, True),
+        (2, 1, True),
+        (1, 1, True),
+        (1, 0, True),
+        (0, -3, True),
+        (-2, -2, True),
+        (3, 1, False),
+        (1, 3, False),
+        (2, 3, False),
+        (3, 2, False),
+        (3, 3, False),
+    ],
+)
 def test_ranged_attack_range_is_squared_euclidean(dx, dy, ok):
     g = raw_game(tiny(7, 7, (0, "Ranged", 3, 3), (1, "Light", 3 + dx, 3 + dy)))
     s = g.state
     assert bool(can_execute(s.arrays, 0, ATTACK, 0, 3 + dx, 3 + dy)) == ok
 
 
-@pytest.mark.parametrize("dx,dy,ok", [(1, 0, True), (0, 1, True), (-1, 0, True), (0, -1, True), (1, 1, False),
-                                      (2, 0, False)])
+@pytest.mark.parametrize(
+    "dx,dy,ok", [(1, 0, True), (0, 1, True), (-1, 0, True), (0, -1, True), (1, 1, False), (2, 0, False)]
+)
 def test_melee_attacks_only_orthogonal_neighbours(dx, dy, ok):
     g = raw_game(tiny(5, 5, (0, "Light", 2, 2), (1, "Light", 2 + dx, 2 + dy)))
     s = g.state

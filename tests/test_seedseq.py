@@ -105,8 +105,12 @@ def test_engine_seed_equals_gymnasium(seed):
     assert engine_seed_kernel(seed, new_scratch()) == gymnasium_engine_seed(seed)
 
 
-BOUNDS = st.one_of(st.sampled_from([1, 2, 3, 25, 2**31, 2**32 - 1, 2**32, 2**32 + 1, 2**62, 2**62 + 1, 2**63 - 1]),
-                   st.integers(1, 64), st.integers(1, 2**32), st.integers(1, 2**63 - 1))
+BOUNDS = st.one_of(
+    st.sampled_from([1, 2, 3, 25, 2**31, 2**32 - 1, 2**32, 2**32 + 1, 2**62, 2**62 + 1, 2**63 - 1]),
+    st.integers(1, 64),
+    st.integers(1, 2**32),
+    st.integers(1, 2**63 - 1),
+)
 
 
 @SETTINGS
@@ -130,8 +134,10 @@ def test_load_generator_takes_pcg64_only():
 def test_an_int_hashes_as_the_sequence_of_that_int():
     """numpy coerces ``5`` and ``[5]`` to the same words, so ``entropy_values`` may treat an int as a sequence."""
     for v in (0, 5, 2**32 + 3, 2**63 - 1):
-        assert (np.random.SeedSequence(v).generate_state(4).tolist()
-                == np.random.SeedSequence([v]).generate_state(4).tolist())
+        assert (
+            np.random.SeedSequence(v).generate_state(4).tolist()
+            == np.random.SeedSequence([v]).generate_state(4).tolist()
+        )
         assert entropy_values(v).tolist() == entropy_values([v]).tolist() == [v]
 
 
@@ -197,8 +203,14 @@ def test_kernels_interpreted_give_the_same_answers():
     entropy = [[0], [5], [2**63 - 1, 2**32], [1, 2**32 - 1, 2**62, 7], [2**33 + 1] * 5]
     seeds = [0, 1, 2**32, 8_123_456_789_012_345_678, 2**63 - 1]
     cases = {"entropy": entropy, "seeds": seeds, "draws": EDGE_DRAWS}
-    run = subprocess.run([sys.executable, "-c", INTERPRETED], input=json.dumps(cases), capture_output=True,
-                         text=True, check=True, env=dict(os.environ, MICRORTS_JIT="0"))
+    run = subprocess.run(
+        [sys.executable, "-c", INTERPRETED],
+        input=json.dumps(cases),
+        capture_output=True,
+        text=True,
+        check=True,
+        env=dict(os.environ, MICRORTS_JIT="0"),
+    )
     got = json.loads(run.stdout)
     assert got["derive"] == [numpy_derive_seed(v) for v in entropy]
     assert got["words"] == [numpy_seed_words(v).tolist() for v in entropy]
@@ -208,9 +220,22 @@ def test_kernels_interpreted_give_the_same_answers():
     assert got["zero_fix"] == [1, 0, 0, 0]
 
 
-@pytest.mark.parametrize("seed", [2**63, 2**64 + 5, [3, 2**63], [3, 2**70], np.int64(5), [np.uint32(5), 1],
-                                  np.array([5, 1], dtype=np.uint32), [True, 2], True, list(range(MAX_VALUES + 1)),
-                                  range(3)])
+@pytest.mark.parametrize(
+    "seed",
+    [
+        2**63,
+        2**64 + 5,
+        [3, 2**63],
+        [3, 2**70],
+        np.int64(5),
+        [np.uint32(5), 1],
+        np.array([5, 1], dtype=np.uint32),
+        [True, 2],
+        True,
+        list(range(MAX_VALUES + 1)),
+        range(3),
+    ],
+)
 def test_other_seeds_take_numpys_path(seed):
     assert entropy_values(seed) is None
     assert seed_words(seed).tolist() == numpy_seed_words(seed).tolist()

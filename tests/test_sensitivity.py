@@ -17,8 +17,22 @@ def test_every_value_is_one_arm_and_the_paper_values_one_shared_arm(tmp_path):
     specs = sensitivity_specs(list(VALUES), [1, 2], PAPER, [], tmp_path)
     names = sorted({s.out.name.rsplit("_s", 1)[0] for s in specs})
     # 15 values, of which the paper's alpha 0.1, gamma 0.9, epsilon 0.1 and factor 0.78 are one arm: 12 arms
-    assert names == sorted([BASE, "alpha0.01", "alpha0.05", "alpha0.3", "gamma0.5", "gamma0.99", "epsilon0",
-                            "epsilon0.05", "epsilon0.2", "theta_factor0.5", "theta_factor0.9", "theta_factor1"])
+    assert names == sorted(
+        [
+            BASE,
+            "alpha0.01",
+            "alpha0.05",
+            "alpha0.3",
+            "gamma0.5",
+            "gamma0.99",
+            "epsilon0",
+            "epsilon0.05",
+            "epsilon0.2",
+            "theta_factor0.5",
+            "theta_factor0.9",
+            "theta_factor1",
+        ]
+    )
     assert len(specs) == 12 * 2
     by_name = {s.out.name: s.config for s in specs}
     assert by_name["alpha0.01_s2"].rl.alpha == 0.01 and by_name["alpha0.01_s2"].seed == 2
@@ -50,15 +64,21 @@ def test_cli_bad_input_is_one_line(capsys, tmp_path):
 
 def test_rows_come_from_the_heldout_entries_with_the_base_arm_in_every_curve():
     base = Config.from_toml(PAPER)
-    heldout = [{"run": f"{arm}_s{s}", "f_base_mean": 10.0 * i + s, "win_rate": s / 10}
-               for i, arm in enumerate([BASE, "gamma0.5", "gamma0.99", "alpha0.01", "alpha0.05", "alpha0.3"])
-               for s in (1, 2)]
+    heldout = [
+        {"run": f"{arm}_s{s}", "f_base_mean": 10.0 * i + s, "win_rate": s / 10}
+        for i, arm in enumerate([BASE, "gamma0.5", "gamma0.99", "alpha0.01", "alpha0.05", "alpha0.3"])
+        for s in (1, 2)
+    ]
     rows = sensitivity_rows(["gamma", "alpha"], [1, 2], base, heldout)
     assert [(r["param"], r["value"], r["run"]) for r in rows[:6]] == [
-        ("gamma", 0.5, "gamma0.5_s1"), ("gamma", 0.5, "gamma0.5_s2"), ("gamma", 0.9, "base_s1"),
-        ("gamma", 0.9, "base_s2"), ("gamma", 0.99, "gamma0.99_s1"), ("gamma", 0.99, "gamma0.99_s2")]
-    assert rows[2] == {"param": "gamma", "value": 0.9, "run": "base_s1", "seed": 1, "f_base_mean": 1.0,
-                       "win_rate": 0.1}
+        ("gamma", 0.5, "gamma0.5_s1"),
+        ("gamma", 0.5, "gamma0.5_s2"),
+        ("gamma", 0.9, "base_s1"),
+        ("gamma", 0.9, "base_s2"),
+        ("gamma", 0.99, "gamma0.99_s1"),
+        ("gamma", 0.99, "gamma0.99_s2"),
+    ]
+    assert rows[2] == {"param": "gamma", "value": 0.9, "run": "base_s1", "seed": 1, "f_base_mean": 1.0, "win_rate": 0.1}
     assert [r["run"] for r in rows if r["param"] == "alpha" and r["value"] == 0.1] == ["base_s1", "base_s2"]
     assert len(rows) == 2 * (3 + 4)
     png = sensitivity_figure("alpha", rows, 0.1)

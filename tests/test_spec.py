@@ -40,25 +40,31 @@ def test_every_face_takes_its_defaults_from_the_spec():
     assert gymnasium.make("MicroRTS/Tactical-v0").unwrapped.episode_spec == EpisodeSpec()
 
 
-@pytest.mark.parametrize("changes,field,message", [
-    ({"opponent": "turtle"}, "opponent", "unknown opponent 'turtle'"),
-    ({"max_cycles": 0}, "max_cycles", "max_cycles must be a positive integer, got 0"),
-    ({"max_cycles": 2.5}, "max_cycles", "max_cycles must be an integer, got 2.5"),
-    ({"max_cycles": True}, "max_cycles", "max_cycles must be an integer, got True"),
-    ({"utt": 4}, "utt", "utt must be 0 (the scenario's own table), 1, 2 or 3, got 4"),
-    ({"start_jitter": -1}, "start_jitter", "start_jitter must be a non-negative integer, got -1"),
-    ({"random_start": "yes"}, "random_start", "random_start must be a bool, got 'yes'"),
-    ({"reward_weights": {"greed": 1.0}}, "reward_weights", "unknown reward component 'greed'"),
-    ({"reward_weights": {"idle": float("nan")}}, "reward_weights", "the reward weight of 'idle' must be a finite"),
-    ({"reward_weights": [("idle", 1.0)]}, "reward_weights", "reward_weights must map component names to numbers"),
-    ({"action_mode": "macro"}, "action_mode", "unknown action_mode 'macro'"),
-    ({"opponents": ("rush", "kite")}, "opponents", "opponents must be scripted policy names"),
-    ({"opponents": "rush"}, "opponents", "opponents must be scripted policy names"),
-    ({"obs_type": "pixels"}, "obs_type", "unknown obs_type 'pixels'"),
-    ({"pathfinder": "dijkstra"}, "pathfinder", "unknown pathfinder 'dijkstra'"),
-    ({"scenario": Scenario(4, 4, (UnitSpec(0, "Base", 0, 0), UnitSpec(1, "Light", 3, 3)))}, "scenario",
-     "no mobile unit"),
-])
+@pytest.mark.parametrize(
+    "changes,field,message",
+    [
+        ({"opponent": "turtle"}, "opponent", "unknown opponent 'turtle'"),
+        ({"max_cycles": 0}, "max_cycles", "max_cycles must be a positive integer, got 0"),
+        ({"max_cycles": 2.5}, "max_cycles", "max_cycles must be an integer, got 2.5"),
+        ({"max_cycles": True}, "max_cycles", "max_cycles must be an integer, got True"),
+        ({"utt": 4}, "utt", "utt must be 0 (the scenario's own table), 1, 2 or 3, got 4"),
+        ({"start_jitter": -1}, "start_jitter", "start_jitter must be a non-negative integer, got -1"),
+        ({"random_start": "yes"}, "random_start", "random_start must be a bool, got 'yes'"),
+        ({"reward_weights": {"greed": 1.0}}, "reward_weights", "unknown reward component 'greed'"),
+        ({"reward_weights": {"idle": float("nan")}}, "reward_weights", "the reward weight of 'idle' must be a finite"),
+        ({"reward_weights": [("idle", 1.0)]}, "reward_weights", "reward_weights must map component names to numbers"),
+        ({"action_mode": "macro"}, "action_mode", "unknown action_mode 'macro'"),
+        ({"opponents": ("rush", "kite")}, "opponents", "opponents must be scripted policy names"),
+        ({"opponents": "rush"}, "opponents", "opponents must be scripted policy names"),
+        ({"obs_type": "pixels"}, "obs_type", "unknown obs_type 'pixels'"),
+        ({"pathfinder": "dijkstra"}, "pathfinder", "unknown pathfinder 'dijkstra'"),
+        (
+            {"scenario": Scenario(4, 4, (UnitSpec(0, "Base", 0, 0), UnitSpec(1, "Light", 3, 3)))},
+            "scenario",
+            "no mobile unit",
+        ),
+    ],
+)
 def test_bad_settings_name_their_field(changes, field, message):
     with pytest.raises(SpecError, match=message.replace("(", r"\(").replace(")", r"\)")) as e:
         EpisodeSpec(**changes)
@@ -104,8 +110,9 @@ def test_deterministic_means_no_random_start_no_random_damage_no_random_conflict
     assert EpisodeSpec().deterministic()
     assert not EpisodeSpec(random_start=True).deterministic()
     assert not EpisodeSpec(utt=3).deterministic()
-    assert not EpisodeSpec(scenario=Scenario.default().__class__(**{**Scenario.default().__dict__,
-                                                                    "conflict": 2})).deterministic()
+    assert not EpisodeSpec(
+        scenario=Scenario.default().__class__(**{**Scenario.default().__dict__, "conflict": 2})
+    ).deterministic()
 
 
 def test_spec_and_keywords_do_not_mix_and_the_fused_path_needs_what_it_plays():

@@ -25,15 +25,24 @@ def test_factorial_arms_are_the_paper_configs_and_their_crossings(tmp_path):
     assert specs["gp_only_s2"].same_run(Config.from_toml(CONFIGS / "paper_gp_only.toml", ["seed=2"]))
     assert specs["gp_rl_s1"].same_run(Config.from_toml(CONFIGS / "paper.toml", ["seed=1"]))
     grid = {(c.rl.enabled, c.lam, c.rl.inherit_q) for name, c in specs.items() if name.split("_s")[0] in ARMS}
-    assert grid == {(False, 0.0, False), (False, 0.3, False), (True, 0.0, False), (True, 0.3, False),
-                    (True, 0.3, True)}
-    assert {(specs[f"lam{x}_s1"].lam, specs[f"lam{x}_s1"].rl.enabled) for x in ("0.1", "0.2", "0.5")} == \
-        {(0.1, True), (0.2, True), (0.5, True)}
-    learned = {name.split("_s")[0]: (c.rl.kind, c.lam, c.rl.inherit_q) for name, c in specs.items()
-               if c.rl.enabled and c.rl.learned}
-    assert learned == {"dqn": ("dqn", 0.3, False), "dqn_gate": ("dqn", 0.0, False),
-                       "actor_critic": ("actor_critic", 0.3, False), "actor_critic_gate": ("actor_critic", 0.0, False),
-                       "dqn_lamarck": ("dqn", 0.3, True)}
+    assert grid == {(False, 0.0, False), (False, 0.3, False), (True, 0.0, False), (True, 0.3, False), (True, 0.3, True)}
+    assert {(specs[f"lam{x}_s1"].lam, specs[f"lam{x}_s1"].rl.enabled) for x in ("0.1", "0.2", "0.5")} == {
+        (0.1, True),
+        (0.2, True),
+        (0.5, True),
+    }
+    learned = {
+        name.split("_s")[0]: (c.rl.kind, c.lam, c.rl.inherit_q)
+        for name, c in specs.items()
+        if c.rl.enabled and c.rl.learned
+    }
+    assert learned == {
+        "dqn": ("dqn", 0.3, False),
+        "dqn_gate": ("dqn", 0.0, False),
+        "actor_critic": ("actor_critic", 0.3, False),
+        "actor_critic_gate": ("actor_critic", 0.0, False),
+        "dqn_lamarck": ("dqn", 0.3, True),
+    }
     assert specs["dqn_s1"].same_run(Config.from_toml(CONFIGS / "paper.toml", ["seed=1", "rl.kind=dqn"]))
     assert set(DEFAULT_ARMS) == {"gp_only", "shaped", "gate", "gp_rl", "lamarck"}  # the tabular factorial
     moved = factorial_specs([1], ["gp_only"], False, ["env.scenario=walls12"], tmp_path)
@@ -60,17 +69,49 @@ def test_factor_words():
 
 def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path):
     out = tmp_path / "f"
-    cmd = [sys.executable, "-m", "experiments", "factorial", "--seeds", "1..2", "--arms", "gp_only,gp_rl,lamarck",
-           "--set", "generations=2", "--set", "population=8", "--set", "elites=2", "--set", "env.max_cycles=300",
-           "--out", str(out), "--no-progress", "--test-episodes", "3", "--behaviour-episodes", "2", "--jobs", "1"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "experiments",
+        "factorial",
+        "--seeds",
+        "1..2",
+        "--arms",
+        "gp_only,gp_rl,lamarck",
+        "--set",
+        "generations=2",
+        "--set",
+        "population=8",
+        "--set",
+        "elites=2",
+        "--set",
+        "env.max_cycles=300",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--test-episodes",
+        "3",
+        "--behaviour-episodes",
+        "2",
+        "--jobs",
+        "1",
+    ]
     r = subprocess.run(cmd, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     runs = {f"{a}_s{s}" for a in ("gp_only", "gp_rl", "lamarck") for s in (1, 2)}
     behaviour = json.loads((out / "behaviour.json").read_text())
     assert {b["run"] for b in behaviour} == runs
     for b in behaviour:
-        assert set(b) == {"run", "config", "seed", "episodes", "heavy_front_fraction", "ranged_behind_distance",
-                          "idle_fraction", "order_switch_rate"}
+        assert set(b) == {
+            "run",
+            "config",
+            "seed",
+            "episodes",
+            "heavy_front_fraction",
+            "ranged_behind_distance",
+            "idle_fraction",
+            "order_switch_rate",
+        }
     transfer = json.loads((out / "transfer.json").read_text())
     assert {(t["run"], t["setting"]) for t in transfer} == {(r, s) for r in runs for s in SETTINGS}
     assert all({"run", "config", "seed", "setting", "f_base_mean", "win_rate"} <= set(t) for t in transfer)
@@ -109,8 +150,29 @@ def test_scenario_search_family_and_selection(tmp_path):
     assert not judge({"rush": 25, "initial": 25, "early": 25, "late": 25}, 2.0)["kept"]  # the rush is optimal
     assert not judge({"rush": 10, "initial": 21, "early": 21, "late": 22}, 2.0)["kept"]  # no room to learn
     names = "L4-base-corner-v1,L2-nobase-spread-v2"
-    assert main(["--out", str(tmp_path), "--generations", "2", "--population", "8", "--episodes", "2", "--only",
-                 names, "--set", "env.max_cycles=400", "--set", "elites=2", "--jobs", "1"]) == 0
+    assert (
+        main(
+            [
+                "--out",
+                str(tmp_path),
+                "--generations",
+                "2",
+                "--population",
+                "8",
+                "--episodes",
+                "2",
+                "--only",
+                names,
+                "--set",
+                "env.max_cycles=400",
+                "--set",
+                "elites=2",
+                "--jobs",
+                "1",
+            ]
+        )
+        == 0
+    )
     data = json.loads((tmp_path / "search.json").read_text())
     by_name = {e["name"]: e for e in data["candidates"]}
     assert set(by_name) == set(names.split(","))
@@ -145,11 +207,14 @@ def test_the_report_says_which_factor_moves_only_the_training_fitness(tmp_path):
     for s in (1, 2, 3):
         _fake_run(tmp_path / f"gp_only_s{s}", 0.0, False, s, [10.0] * 4)
         _fake_run(tmp_path / f"shaped_s{s}", 0.3, False, s, [14.0] * 4)
-    md = write_report([tmp_path], test_episodes=2, curve_points=1, behaviour_episodes=1,
-                      transfer_episodes=2).read_text()
-    assert ("- lambda 0.3 (lambda=0.3, gate off vs GP-only) does not move the held-out F_base (+0.00, 95% CI "
-            "[+0.00, +0.00]); it raises the logged final best fitness (+4.00, 95% CI [+4.00, +4.00]): it moves only "
-            "the training fitness.") in md
+    md = write_report(
+        [tmp_path], test_episodes=2, curve_points=1, behaviour_episodes=1, transfer_episodes=2
+    ).read_text()
+    assert (
+        "- lambda 0.3 (lambda=0.3, gate off vs GP-only) does not move the held-out F_base (+0.00, 95% CI "
+        "[+0.00, +0.00]); it raises the logged final best fitness (+4.00, 95% CI [+4.00, +4.00]): it moves only "
+        "the training fitness."
+    ) in md
     assert "In short, what each change moves: only the training fitness: lambda 0.3." in md
 
 
@@ -157,9 +222,33 @@ def test_factorial_learned_arms_end_to_end(tmp_path):
     """The learned gates' arms evolve, re-play and report through the same command; a Lamarckian DQN run's final
     weights (``best.json``) re-play its inherited held-out numbers."""
     out = tmp_path / "f"
-    cmd = [sys.executable, "-m", "experiments", "factorial", "--seeds", "1", "--arms",
-           "dqn,actor_critic_gate,dqn_lamarck", "--set", "generations=2", "--set", "population=8", "--set", "elites=2", "--set", "env.max_cycles=300",
-           "--out", str(out), "--no-progress", "--test-episodes", "3", "--behaviour-episodes", "2", "--jobs", "1"]
+    cmd = [
+        sys.executable,
+        "-m",
+        "experiments",
+        "factorial",
+        "--seeds",
+        "1",
+        "--arms",
+        "dqn,actor_critic_gate,dqn_lamarck",
+        "--set",
+        "generations=2",
+        "--set",
+        "population=8",
+        "--set",
+        "elites=2",
+        "--set",
+        "env.max_cycles=300",
+        "--out",
+        str(out),
+        "--no-progress",
+        "--test-episodes",
+        "3",
+        "--behaviour-episodes",
+        "2",
+        "--jobs",
+        "1",
+    ]
     r = subprocess.run(cmd, capture_output=True, text=True)
     assert r.returncode == 0, r.stderr
     md = (out / "report.md").read_text()

@@ -70,8 +70,11 @@ def masked_actions(rng: np.random.Generator, masks: np.ndarray, uniform: float =
 
 def rows_of(infos: dict, rows: np.ndarray) -> dict:
     """The entries of the games ``rows`` (a mask) of a batched info dict, ``_key`` masks left out."""
-    return {k: rows_of(v, rows) if isinstance(v, dict) else np.asarray(v)[rows] for k, v in infos.items()
-            if not k.startswith("_")}
+    return {
+        k: rows_of(v, rows) if isinstance(v, dict) else np.asarray(v)[rows]
+        for k, v in infos.items()
+        if not k.startswith("_")
+    }
 
 
 def single_envs(n: int, autoreset_mode=AutoresetMode.NEXT_STEP, **kw) -> SyncVectorEnv:
@@ -135,10 +138,16 @@ def test_same_step_autoreset_equals_single_envs(kw):
     assert finals >= 6
 
 
-@pytest.mark.parametrize("kw", [{}, {"obs_type": "grid", "partial_obs": True},
-                                {"action_mode": "primitive", "random_start": True, "flat_obs": True},
-                                {"scenario": "melee8x8", "opponent": "hold"},
-                                {"opponents": ("hold", "focus", "rush"), "rng": "java", "utt": 3}])
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {},
+        {"obs_type": "grid", "partial_obs": True},
+        {"action_mode": "primitive", "random_start": True, "flat_obs": True},
+        {"scenario": "melee8x8", "opponent": "hold"},
+        {"opponents": ("hold", "focus", "rush"), "rng": "java", "utt": 3},
+    ],
+)
 def test_vector_parallel_env_equals_parallel_envs(kw):
     """Row i * n_units + k is agent k of game i of N ``parallel_env(black_death=True)``, next-step autoreset."""
     n = 3
@@ -152,13 +161,19 @@ def test_vector_parallel_env_equals_parallel_envs(kw):
     def check(got_obs, got_infos, i, ref_obs, ref_infos, where):
         for k, a in enumerate(agents):
             r = i * n_units + k
-            assert_same({key: v[r] for key, v in got_obs.items()} if isinstance(got_obs, dict) else got_obs[r],
-                        ref_obs[a], f"{where} obs {a}")
+            assert_same(
+                {key: v[r] for key, v in got_obs.items()} if isinstance(got_obs, dict) else got_obs[r],
+                ref_obs[a],
+                f"{where} obs {a}",
+            )
             ref = ref_infos[a]
             assert got_infos["alive"][r] == ref["alive"] and got_infos["unit_id"][r] == ref["unit_id"], where
             assert got_infos["action_result"][r] == ref["action_result"], where
-            assert_same({c: got_infos["reward_components"][c][r] for c in ref["reward_components"]},
-                        ref["reward_components"], f"{where} components {a}")
+            assert_same(
+                {c: got_infos["reward_components"][c][r] for c in ref["reward_components"]},
+                ref["reward_components"],
+                f"{where} components {a}",
+            )
             assert_same({g: got_infos["game"][g][r] for g in ref["game"]}, ref["game"], f"{where} game {a}")
             if "action_mask" in ref:
                 assert_same(got_infos["action_mask"][r], ref["action_mask"], f"{where} mask {a}")
@@ -180,7 +195,8 @@ def test_vector_parallel_env_equals_parallel_envs(kw):
                 ended[i] = False
                 continue
             ref_obs, ref_rew, ref_term, ref_trunc, ref_infos = env.step(
-                {a: int(actions[i * n_units + k]) for k, a in enumerate(agents)})
+                {a: int(actions[i * n_units + k]) for k, a in enumerate(agents)}
+            )
             check(obs, infos, i, ref_obs, ref_infos, f"step {t} game {i}")
             assert rewards[rows].tolist() == [ref_rew[a] for a in agents]
             assert term[rows].tolist() == [ref_term[a] for a in agents]
@@ -231,8 +247,12 @@ def test_seeds_follow_gymnasium():
     obs, _ = envs.reset(seed=[7, None, 9])
     assert starts(obs)[0] == single.reset(seed=7)[0][:, 5:7].tolist()
     assert starts(obs)[2] == single.reset(seed=9)[0][:, 5:7].tolist()
-    for bad, message in ((-1, "non-negative integer"), (1.5, "non-negative integer"), ("3", "non-negative integer"),
-                         ([1, 2], "2 seeds for 3 games")):
+    for bad, message in (
+        (-1, "non-negative integer"),
+        (1.5, "non-negative integer"),
+        ("3", "non-negative integer"),
+        ([1, 2], "2 seeds for 3 games"),
+    ):
         with pytest.raises(ValueError, match=message):
             envs.reset(seed=bad)
 
@@ -243,11 +263,14 @@ def test_bad_input_raises_clear_errors():
     with pytest.raises(RuntimeError, match="before reset"):
         envs.step(np.zeros((4, 2), dtype=np.int64))
     envs.reset(seed=0)
-    for bad, message in ((np.zeros((4, 2)), "must be integers"), (np.zeros((4, 2), dtype=bool), "must be integers"),
-                         (np.zeros((4, 3), dtype=np.int64), r"must have shape \(4, 2\)"),
-                         (np.zeros(8, dtype=np.int64), r"must have shape \(4, 2\)"),
-                         (np.full((4, 2), 4), r"every action must be in 0\.\.3"),
-                         (np.full((4, 2), -1), r"every action must be in 0\.\.3")):
+    for bad, message in (
+        (np.zeros((4, 2)), "must be integers"),
+        (np.zeros((4, 2), dtype=bool), "must be integers"),
+        (np.zeros((4, 3), dtype=np.int64), r"must have shape \(4, 2\)"),
+        (np.zeros(8, dtype=np.int64), r"must have shape \(4, 2\)"),
+        (np.full((4, 2), 4), r"every action must be in 0\.\.3"),
+        (np.full((4, 2), -1), r"every action must be in 0\.\.3"),
+    ):
         with pytest.raises(ValueError, match=message):
             envs.step(bad)
     envs.step([[0, 1]] * 4)  # lists are integer arrays
@@ -282,8 +305,12 @@ def test_close_releases_everything():
     assert len(envs.render()) == 8 and envs.render()[0].startswith("t=0")
     envs.close()
     assert envs.closed and envs._core is None
-    for call in (lambda: envs.reset(seed=0), lambda: envs.step(np.zeros((8, 2), dtype=np.int64)), envs.action_masks,
-                 envs.render):
+    for call in (
+        lambda: envs.reset(seed=0),
+        lambda: envs.step(np.zeros((8, 2), dtype=np.int64)),
+        envs.action_masks,
+        envs.render,
+    ):
         with pytest.raises(RuntimeError, match="closed"):
             call()
     envs.close()  # closing twice is fine
@@ -308,15 +335,24 @@ print(h.hexdigest())
 """
 
 
-@pytest.mark.parametrize("kw", [{"max_cycles": 50, "random_start": True, "opponents": ["rush", "focus", "hold"],
-                                 "rng": "java", "utt": 3},
-                                {"max_cycles": 40, "obs_type": "grid", "action_mode": "primitive",
-                                 "autoreset_mode": "SameStep"}])
+@pytest.mark.parametrize(
+    "kw",
+    [
+        {"max_cycles": 50, "random_start": True, "opponents": ["rush", "focus", "hold"], "rng": "java", "utt": 3},
+        {"max_cycles": 40, "obs_type": "grid", "action_mode": "primitive", "autoreset_mode": "SameStep"},
+    ],
+)
 def test_interpreted_equals_compiled(kw):
     digests = {}
     for jit in ("0", "1"):
-        r = subprocess.run([sys.executable, "-c", RUN, json.dumps(kw)], capture_output=True, text=True, check=True,
-                           env=dict(os.environ, MICRORTS_JIT=jit), timeout=900)
+        r = subprocess.run(
+            [sys.executable, "-c", RUN, json.dumps(kw)],
+            capture_output=True,
+            text=True,
+            check=True,
+            env=dict(os.environ, MICRORTS_JIT=jit),
+            timeout=900,
+        )
         digests[jit] = r.stdout.strip()
     assert digests["0"] == digests["1"]
 
@@ -332,23 +368,38 @@ def random_scenario(rng: np.random.Generator) -> dict:
     units = []
     for k, c in enumerate(cells[:n_units]):
         player = 0 if k < 2 else int(rng.integers(0, 2))
-        kind = ["Worker", "Light", "Heavy", "Ranged"][int(rng.integers(4))] if player == 0 or rng.random() < 0.8 \
+        kind = (
+            ["Worker", "Light", "Heavy", "Ranged"][int(rng.integers(4))]
+            if player == 0 or rng.random() < 0.8
             else ["Base", "Barracks"][int(rng.integers(2))]
+        )
         units.append({"player": player, "type": kind, "x": int(c % w), "y": int(c // w)})
-    walls = [[int(c % w), int(c // w)] for c in cells[n_units:n_units + n_walls]]
-    return {"width": w, "height": h, "units": units, "walls": walls, "utt_version": int(rng.integers(1, 4)),
-            "conflict": int(rng.integers(1, 4))}
+    walls = [[int(c % w), int(c // w)] for c in cells[n_units : n_units + n_walls]]
+    return {
+        "width": w,
+        "height": h,
+        "units": units,
+        "walls": walls,
+        "utt_version": int(rng.integers(1, 4)),
+        "conflict": int(rng.integers(1, 4)),
+    }
 
 
 def soak(games: int, steps: int, seed: int) -> int:
     """Random batched steps (uniform over the action space) of ``games`` random scenarios with random settings:
     every observation in its space, every mask offering the no-op; returns the episode ends seen."""
     rng = np.random.default_rng(seed)
-    kw = {"scenario": random_scenario(rng), "opponent": str(rng.choice(["rush", "hold", "idle", "focus"])),
-          "max_cycles": int(rng.integers(20, 400)), "random_start": bool(rng.random() < 0.5),
-          "partial_obs": bool(rng.random() < 0.5), "action_mode": str(rng.choice(["tactical", "primitive"])),
-          "obs_type": str(rng.choice(["vector", "grid"])), "flat_obs": bool(rng.random() < 0.5),
-          "rng": str(rng.choice(["fast", "java"]))}
+    kw = {
+        "scenario": random_scenario(rng),
+        "opponent": str(rng.choice(["rush", "hold", "idle", "focus"])),
+        "max_cycles": int(rng.integers(20, 400)),
+        "random_start": bool(rng.random() < 0.5),
+        "partial_obs": bool(rng.random() < 0.5),
+        "action_mode": str(rng.choice(["tactical", "primitive"])),
+        "obs_type": str(rng.choice(["vector", "grid"])),
+        "flat_obs": bool(rng.random() < 0.5),
+        "rng": str(rng.choice(["fast", "java"])),
+    }
     if rng.random() < 0.3:
         kw["opponents"] = tuple(rng.choice(["rush", "hold", "idle", "focus"], int(rng.integers(1, 4))).tolist())
     make = microrts_env.vector_env if rng.random() < 0.5 else microrts_env.vector_parallel_env
@@ -438,8 +489,9 @@ def test_puffer_env_native_and_serial():
         episodes += infos
     assert len(episodes) >= 6 and all(e["episode_length"] <= 60 for e in episodes)
     assert all(set(e) == {"episode_return", "episode_length", "f_base", "win"} for e in episodes)
-    serial = pufferlib.vector.make(puffer_env, env_kwargs={"num_envs": 3, "max_cycles": 40},
-                                   backend=pufferlib.vector.Serial, num_envs=2)
+    serial = pufferlib.vector.make(
+        puffer_env, env_kwargs={"num_envs": 3, "max_cycles": 40}, backend=pufferlib.vector.Serial, num_envs=2
+    )
     serial.async_reset(7)
     first = serial.recv()[0].copy()
     assert first.shape == (12, 30)

@@ -24,8 +24,9 @@ def test_packages_report_the_pyproject_version():
 
 def test_cli_reports_the_version():
     for flag in ("--version", "-V"):
-        out = subprocess.run([sys.executable, "-m", "experiments", flag], capture_output=True, text=True, check=True,
-                             cwd=ROOT).stdout
+        out = subprocess.run(
+            [sys.executable, "-m", "experiments", flag], capture_output=True, text=True, check=True, cwd=ROOT
+        ).stdout
         assert out == f"microrts-bt-gp {VERSION}\n"
 
 

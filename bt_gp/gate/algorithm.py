@@ -35,8 +35,13 @@ N_PARAMS = 9
 LG_NODE, LG_STATUS, LG_KEY, LG_OUTCOME, LG_Q_SEL, LG_THETA = range(6)
 LOG_FIELDS = 6
 OUT_UNGATED, OUT_EXPLORE, OUT_PASS, OUT_BLOCK, OUT_FALLBACK = -1, 0, 1, 2, 3
-OUTCOME_NAMES = {OUT_UNGATED: "ungated", OUT_EXPLORE: "explore", OUT_PASS: "pass", OUT_BLOCK: "block",
-                 OUT_FALLBACK: "fallback"}
+OUTCOME_NAMES = {
+    OUT_UNGATED: "ungated",
+    OUT_EXPLORE: "explore",
+    OUT_PASS: "pass",
+    OUT_BLOCK: "block",
+    OUT_FALLBACK: "fallback",
+}
 
 
 @leaf_kernel
@@ -88,8 +93,17 @@ def _log(log: np.ndarray, n: int, node: int, status: int, key: int, outcome: int
 
 
 @kernel
-def gated_terminal(code: int, node: int, ctx: np.ndarray, values: np.ndarray, row: int, p: np.ndarray,
-                   rng: np.ndarray, log: np.ndarray, n_log: int) -> tuple:
+def gated_terminal(
+    code: int,
+    node: int,
+    ctx: np.ndarray,
+    values: np.ndarray,
+    row: int,
+    p: np.ndarray,
+    rng: np.ndarray,
+    log: np.ndarray,
+    n_log: int,
+) -> tuple:
     """Algorithm 1 for the BT-nominated terminal ``code`` (node ``node`` of the tree): (status, action, deciding
     key, whether the gate judged it, new log count). Without the gate (or for a condition when
     ``gate_conditions`` is off) the terminal simply executes. With it, the terminal runs if ``rand() < epsilon``
@@ -127,8 +141,9 @@ def gated_terminal(code: int, node: int, ctx: np.ndarray, values: np.ndarray, ro
 
 
 @kernel
-def tick(tree: np.ndarray, ctx: np.ndarray, values: np.ndarray, row: int, p: np.ndarray, rng: np.ndarray,
-         log: np.ndarray) -> tuple:
+def tick(
+    tree: np.ndarray, ctx: np.ndarray, values: np.ndarray, row: int, p: np.ndarray, rng: np.ndarray, log: np.ndarray
+) -> tuple:
     """Tick a compiled tree (``nodes.compile_tree``) once for an idle unit in context ``ctx``, with gate parameters
     ``p`` (``GateConfig.params()``) and the unit's key values ``values[row]`` (the Q-table and the state
     ``ctx[CX_STATE]`` for the tabular gate): (tactical action or -1, credit mask, rows written to ``log``).

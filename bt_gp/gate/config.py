@@ -9,8 +9,22 @@ import numpy as np
 
 from microrts_env.envs.observations import FEATURE_NAMES
 
-from .algorithm import (CREDITS, FALLBACKS, N_KEYS, N_PARAMS, P_ALPHA, P_CREDIT, P_ENABLED, P_EPSILON, P_FACTOR,
-                        P_FALLBACK, P_GAMMA, P_GATE_CONDITIONS, P_THRESHOLD, THRESHOLDS)
+from .algorithm import (
+    CREDITS,
+    FALLBACKS,
+    N_KEYS,
+    N_PARAMS,
+    P_ALPHA,
+    P_CREDIT,
+    P_ENABLED,
+    P_EPSILON,
+    P_FACTOR,
+    P_FALLBACK,
+    P_GAMMA,
+    P_GATE_CONDITIONS,
+    P_THRESHOLD,
+    THRESHOLDS,
+)
 from .context import N_STATES
 from .mlp import OPTIMIZERS
 
@@ -20,8 +34,16 @@ KINDS = ("tabular", "dqn", "actor_critic")
 INPUTS = {
     "all": FEATURE_NAMES,
     "local": tuple(n for n in FEATURE_NAMES if n not in ("x", "y", "busy", "time_ratio")),
-    "context": ("hp_ratio", "enemy0_exists", "enemy0_in_range", "ally_exists", "ally_dx", "ally_dy",
-                "building_exists", "enemy_in_sight"),
+    "context": (
+        "hp_ratio",
+        "enemy0_exists",
+        "enemy0_in_range",
+        "ally_exists",
+        "ally_dx",
+        "ally_dy",
+        "building_exists",
+        "enemy_in_sight",
+    ),
 }
 """The learned gates' input sets (``rl.inputs``), subsets of the unit's observation (``FEATURE_NAMES``): ``all``
 30 features; ``local`` the 26 that describe the unit and its surroundings (all but the absolute position, the busy
@@ -146,6 +168,8 @@ class GateConfig:
         if self.target_period < 0:
             problems.append(f"rl.target_period must be >= 0 (0 = no target network), got {self.target_period}")
         if self.kind != "dqn" and (self.replay or self.target_period):
-            problems.append(f"rl.replay and rl.target_period apply to rl.kind = \"dqn\" only, got rl.kind = "
-                            f"{self.kind!r} with replay {self.replay}, target_period {self.target_period}")
+            problems.append(
+                f'rl.replay and rl.target_period apply to rl.kind = "dqn" only, got rl.kind = '
+                f"{self.kind!r} with replay {self.replay}, target_period {self.target_period}"
+            )
         return problems

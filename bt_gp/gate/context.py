@@ -13,8 +13,20 @@ import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
 from microrts_env.engine.abstraction import in_sight, is_building, visible_to
-from microrts_env.engine.layout import (A_IDLE, G_FOG, G_N, T_CAN_MOVE, T_HP, U_A_TYPE, U_ALIVE, U_HP, U_PLAYER, U_TYPE,
-                                        U_X, U_Y)
+from microrts_env.engine.layout import (
+    A_IDLE,
+    G_FOG,
+    G_N,
+    T_CAN_MOVE,
+    T_HP,
+    U_A_TYPE,
+    U_ALIVE,
+    U_HP,
+    U_PLAYER,
+    U_TYPE,
+    U_X,
+    U_Y,
+)
 from microrts_env.engine.state import State
 from microrts_env.envs.observations import in_range_of
 
@@ -27,12 +39,22 @@ MTCA_NO_ALLY, MTCA_ADJACENT, MTCA_GO = 0, 1, 2
 
 # feature indices (microrts_env.envs.observations.FEATURE_NAMES)
 _F_HP, _F_BUSY, _F_ENEMY, _F_IN_RANGE, _F_ALLY, _F_ALLY_DX, _F_ALLY_DY, _F_BUILDING, _F_SIGHT = (
-    4, 7, 8, 12, 18, 19, 20, 22, 29)
+    4,
+    7,
+    8,
+    12,
+    18,
+    19,
+    20,
+    22,
+    29,
+)
 
 
 @leaf_kernel
-def _context(b_hp: int, detected: int, in_range: int, ally_d: int, building: int, enemy: int, idle: int,
-             out: np.ndarray) -> None:
+def _context(
+    b_hp: int, detected: int, in_range: int, ally_d: int, building: int, enemy: int, idle: int, out: np.ndarray
+) -> None:
     """Fill ``out`` from the gate-state buckets and flags (``ally_d``: Manhattan distance to the nearest ally,
     ``1 << 20`` for none)."""
     b_ally = 0 if ally_d <= 2 else (1 if ally_d <= 5 else 2)
@@ -51,11 +73,19 @@ def context_from_features(f: np.ndarray, w: int, h: int, out: np.ndarray) -> Non
     """Fill the context vector ``out`` from a unit's feature vector ``f`` on a ``w`` x ``h`` board."""
     d = 1 << 20
     if f[_F_ALLY] > 0.5:
-        d = int(round(abs(f[_F_ALLY_DX] * w))) + int(round(abs(f[_F_ALLY_DY] * h)))
+        d = int(round(abs(f[_F_ALLY_DX] * w))) + int(round(abs(f[_F_ALLY_DY] * h)))  # noqa: RUF046 - numba
     hp = f[_F_HP]
     b_hp = 0 if hp < 0.33 else (1 if hp < 0.66 else 2)
-    _context(b_hp, 1 if f[_F_SIGHT] > 0.5 else 0, 1 if f[_F_IN_RANGE] > 0.5 else 0, d,
-             1 if f[_F_BUILDING] > 0.5 else 0, 1 if f[_F_ENEMY] > 0.5 else 0, 1 if f[_F_BUSY] < 0.5 else 0, out)
+    _context(
+        b_hp,
+        1 if f[_F_SIGHT] > 0.5 else 0,
+        1 if f[_F_IN_RANGE] > 0.5 else 0,
+        d,
+        1 if f[_F_BUILDING] > 0.5 else 0,
+        1 if f[_F_ENEMY] > 0.5 else 0,
+        1 if f[_F_BUSY] < 0.5 else 0,
+        out,
+    )
 
 
 @kernel
@@ -98,5 +128,6 @@ def unit_context(s: State, u: int, out: np.ndarray) -> None:
     hp100 = 100 * units[u, U_HP]
     full = utt[units[u, U_TYPE], T_HP]
     b_hp = 0 if hp100 < 33 * full else (1 if hp100 < 66 * full else 2)
-    _context(b_hp, detected, in_range, ally_d, building, 1 if e0 >= 0 else 0,
-             1 if units[u, U_A_TYPE] == A_IDLE else 0, out)
+    _context(
+        b_hp, detected, in_range, ally_d, building, 1 if e0 >= 0 else 0, 1 if units[u, U_A_TYPE] == A_IDLE else 0, out
+    )

@@ -111,19 +111,42 @@ def new_learner(gate: GateConfig) -> Learner:
     width = int(sizes.max())
     inputs = np.array([FEATURE_NAMES.index(f) for f in gate.input_features()] if learned else [], dtype=np.int64)
     f64 = np.float64
-    return Learner(KINDS.index(gate.kind), np.zeros((rows, N_KEYS), f64), np.zeros((rows, N_KEYS), f64), inputs,
-                   sizes, np.zeros(n, f64), np.zeros(n, f64), np.zeros(n, f64), np.zeros(n, f64), np.zeros(n, f64),
-                   np.zeros(n, f64), np.zeros((sizes.shape[1], width), f64), np.zeros((2, width), f64),
-                   np.zeros((2, n_in), f64), np.zeros((1, N_KEYS), f64), np.zeros((cap, n_in), f64),
-                   np.zeros((cap, n_in), f64), np.zeros(cap, f64), np.zeros(cap, np.int64), np.zeros(cap, np.int64),
-                   np.zeros(N_COUNTS, np.int64), np.ones(2, f64), **learning_settings(gate))
+    return Learner(
+        KINDS.index(gate.kind),
+        np.zeros((rows, N_KEYS), f64),
+        np.zeros((rows, N_KEYS), f64),
+        inputs,
+        sizes,
+        np.zeros(n, f64),
+        np.zeros(n, f64),
+        np.zeros(n, f64),
+        np.zeros(n, f64),
+        np.zeros(n, f64),
+        np.zeros(n, f64),
+        np.zeros((sizes.shape[1], width), f64),
+        np.zeros((2, width), f64),
+        np.zeros((2, n_in), f64),
+        np.zeros((1, N_KEYS), f64),
+        np.zeros((cap, n_in), f64),
+        np.zeros((cap, n_in), f64),
+        np.zeros(cap, f64),
+        np.zeros(cap, np.int64),
+        np.zeros(cap, np.int64),
+        np.zeros(N_COUNTS, np.int64),
+        np.ones(2, f64),
+        **learning_settings(gate),
+    )
 
 
 def learning_settings(gate: GateConfig) -> dict:
     """A learner's scalar fields for ``gate`` (``Learner._replace(**learning_settings(gate))`` re-uses the arrays of
     a learner of the same shape with another gate's learning rate, optimiser, batch and target period)."""
-    return {"lr": float(gate.lr), "optimizer": OPTIMIZERS.index(gate.optimizer), "batch": int(gate.batch),
-            "target_period": int(gate.target_period)}
+    return {
+        "lr": float(gate.lr),
+        "optimizer": OPTIMIZERS.index(gate.optimizer),
+        "batch": int(gate.batch),
+        "target_period": int(gate.target_period),
+    }
 
 
 def final_values(learner: Learner) -> np.ndarray:
@@ -293,8 +316,9 @@ def _actor_critic_gradient(lr: Learner, gamma: float, mask: int, reward: float, 
 
 
 @leaf_kernel
-def learn(lr: Learner, p: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, terminal: bool,
-          rng: np.ndarray) -> None:
+def learn(
+    lr: Learner, p: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, terminal: bool, rng: np.ndarray
+) -> None:
     """Learn from one unit's tick: it was in state ``s_prev`` (tabular; a learned gate's inputs are in ``xs``),
     its tick credited the keys of ``mask``, it received ``reward`` and is now in ``s_now`` (``terminal``: it died
     or the game is over). The table's TD(0) update with ``alpha``, or one optimiser step of the networks

@@ -82,8 +82,16 @@ def forward(w: np.ndarray, off: int, sizes: np.ndarray, row: int, acts: np.ndarr
 
 
 @leaf_kernel
-def backward(w: np.ndarray, off: int, sizes: np.ndarray, row: int, acts: np.ndarray, delta: np.ndarray,
-             grad: np.ndarray, scale: float) -> None:
+def backward(
+    w: np.ndarray,
+    off: int,
+    sizes: np.ndarray,
+    row: int,
+    acts: np.ndarray,
+    delta: np.ndarray,
+    grad: np.ndarray,
+    scale: float,
+) -> None:
     """Backpropagation through network ``row`` after :func:`forward` filled ``acts``: with ``delta[0]`` holding
     the loss's gradient with respect to the outputs, adds ``scale`` times the gradient with respect to every
     parameter to ``grad`` (same layout as ``w``); ``delta`` is overwritten."""
@@ -118,8 +126,9 @@ def backward(w: np.ndarray, off: int, sizes: np.ndarray, row: int, acts: np.ndar
 
 
 @leaf_kernel
-def optimizer_step(w: np.ndarray, grad: np.ndarray, m: np.ndarray, v: np.ndarray, powers: np.ndarray, lr: float,
-                   optimizer: int) -> None:
+def optimizer_step(
+    w: np.ndarray, grad: np.ndarray, m: np.ndarray, v: np.ndarray, powers: np.ndarray, lr: float, optimizer: int
+) -> None:
     """One descent step on every parameter: SGD (``w -= lr * grad``) or Adam (moments ``m`` and ``v``, and
     ``powers`` = [beta1^t, beta2^t] of the steps before this one, 1 before the first: torch.optim.Adam's update
     without weight decay). The powers are running products, the same floats compiled and interpreted."""

@@ -10,8 +10,9 @@ from .algorithm import N_KEYS
 
 
 @leaf_kernel
-def td_update_keys(q: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, alpha: float, gamma: float,
-                   terminal: bool) -> None:
+def td_update_keys(
+    q: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, alpha: float, gamma: float, terminal: bool
+) -> None:
     """Eq. 7 for every key whose bit is set in ``mask``, all against the same target ``r + gamma * max_a'
     Q(s', a')`` (taken before any of them changes); ``terminal`` (the unit died, or the game is over): target
     ``r``, no bootstrap."""
@@ -25,4 +26,3 @@ def td_update_keys(q: np.ndarray, s_prev: int, mask: int, reward: float, s_now: 
     for k in range(N_KEYS):
         if (mask >> k) & 1:
             q[s_prev, k] += alpha * (target - q[s_prev, k])
-

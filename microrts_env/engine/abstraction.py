@@ -176,16 +176,29 @@ def _move_allowed(s: State, u: int, direction: int) -> bool:
     """``GameState.isUnitActionAllowed`` for a move: destination inside, no wall, no unit, not reserved."""
     grid, glob = s.grid, s.glob
     c = move_target(s, u, direction)
-    return (c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
-            and not marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c))
+    return (
+        c >= 0
+        and grid[GR_TERRAIN, c] == 0
+        and grid[GR_OCC, c] < 0
+        and not marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c)
+    )
 
 
 @kernel
 def _approach(s: State, u: int, target: int, sq_range: int) -> int:
     """One pathfinder step of ``u`` towards a cell within ``sq_range`` of ``target``'s cell, if allowed, else -1."""
     units, grid, glob = s.units, s.grid, s.glob
-    d = find_path(grid, glob[G_PF], glob[G_W], glob[G_H], units[u, U_X], units[u, U_Y], units[target, U_X],
-                  units[target, U_Y], sq_range)
+    d = find_path(
+        grid,
+        glob[G_PF],
+        glob[G_W],
+        glob[G_H],
+        units[u, U_X],
+        units[u, U_Y],
+        units[target, U_X],
+        units[target, U_Y],
+        sq_range,
+    )
     if d >= 0 and _move_allowed(s, u, d):
         return d
     return -1
@@ -241,8 +254,12 @@ def fill_with_nones(s: State, p: int) -> None:
     for k in range(n):
         units[pa[p, k, PA_UNIT], U_MARK] = 1
     for u in range(glob[G_N]):
-        if (units[u, U_ALIVE] == 1 and units[u, U_PLAYER] == p and units[u, U_A_TYPE] == A_IDLE
-                and units[u, U_MARK] == 0):
+        if (
+            units[u, U_ALIVE] == 1
+            and units[u, U_PLAYER] == p
+            and units[u, U_A_TYPE] == A_IDLE
+            and units[u, U_MARK] == 0
+        ):
             pa[p, n, PA_UNIT] = u
             pa[p, n, PA_TYPE] = A_NONE
             pa[p, n, PA_PARAM] = NONE_DURATION
@@ -348,4 +365,3 @@ def player_action(s: State, p: int, policy: int) -> None:
         return
     scripted_orders(s, p, policy)
     translate_actions(s, p)
-

@@ -75,8 +75,17 @@ class Game:
             the Java engine seeded by the convention of the reference traces; ``microrts_env.engine.jrandom``).
     """
 
-    def __init__(self, scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: int = 3000,
-                 seed: int | None = None, pathfinder: str = "astar", fog: bool = False, rng: str = "fast") -> None:
+    def __init__(
+        self,
+        scenario: Scenario,
+        p0: str = "rush",
+        p1: str = "rush",
+        max_cycles: int = 3000,
+        seed: int | None = None,
+        pathfinder: str = "astar",
+        fog: bool = False,
+        rng: str = "fast",
+    ) -> None:
         if not isinstance(max_cycles, int) or max_cycles < 0:
             raise ValueError(f"max_cycles must be a non-negative integer, got {max_cycles!r}")
         self.policies = (policy_id(p0), policy_id(p1))

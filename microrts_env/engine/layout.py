@@ -21,8 +21,22 @@ N_TYPES = 7
 TYPE_NAMES = ("Resource", "Base", "Barracks", "Worker", "Light", "Heavy", "Ranged")
 
 # ---- unit-type table columns ---------------------------------------------------------------------------------
-(T_HP, T_MIN_DMG, T_MAX_DMG, T_RANGE, T_MOVE_TIME, T_ATTACK_TIME, T_SIGHT, T_CAN_MOVE, T_CAN_ATTACK,
- T_CAN_HARVEST, T_IS_RESOURCE, T_IS_STOCKPILE, T_COST, T_PRODUCE_TIME) = range(14)
+(
+    T_HP,
+    T_MIN_DMG,
+    T_MAX_DMG,
+    T_RANGE,
+    T_MOVE_TIME,
+    T_ATTACK_TIME,
+    T_SIGHT,
+    T_CAN_MOVE,
+    T_CAN_ATTACK,
+    T_CAN_HARVEST,
+    T_IS_RESOURCE,
+    T_IS_STOCKPILE,
+    T_COST,
+    T_PRODUCE_TIME,
+) = range(14)
 T_FIELDS = 14
 
 # ---- unit action types (UnitAction.java:29-59) and directions (:68-100) --------------------------------------
@@ -43,10 +57,33 @@ R_NONE, R_CONFLICT, R_ILLEGAL = 0, 1, 2
 REPLACED_NAMES = (None, "conflict", "illegal")
 
 # ---- unit columns -----------------------------------------------------------------------------------------------
-(U_ID, U_PLAYER, U_TYPE, U_X, U_Y, U_HP, U_ALIVE, U_HP0,
- U_A_TYPE, U_A_PARAM, U_A_X, U_A_Y, U_A_START, U_A_SEQ,
- U_AA_TYPE, U_AA_TARGET, U_AA_RANGE, U_AA_SEQ,
- U_I_TYPE, U_I_PARAM, U_I_X, U_I_Y, U_I_REASON, U_I_TIME, U_MARK) = range(25)
+(
+    U_ID,
+    U_PLAYER,
+    U_TYPE,
+    U_X,
+    U_Y,
+    U_HP,
+    U_ALIVE,
+    U_HP0,
+    U_A_TYPE,
+    U_A_PARAM,
+    U_A_X,
+    U_A_Y,
+    U_A_START,
+    U_A_SEQ,
+    U_AA_TYPE,
+    U_AA_TARGET,
+    U_AA_RANGE,
+    U_AA_SEQ,
+    U_I_TYPE,
+    U_I_PARAM,
+    U_I_X,
+    U_I_Y,
+    U_I_REASON,
+    U_I_TIME,
+    U_MARK,
+) = range(25)
 U_FIELDS = 25
 
 # ---- grid planes ------------------------------------------------------------------------------------------------

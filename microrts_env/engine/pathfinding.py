@@ -56,8 +56,7 @@ def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
 
 
 @kernel
-def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int,
-            sq_range: int) -> int:
+def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
     """The shared search loop over the open entries ``GR_OPEN`` / ``GR_PARENT`` (cell, parent cell), appended as
     cells are opened (each cell at most once): BFS pops them in order (FIFO); A* pops what ``AStarPathFinding``'s
     array pops.
@@ -106,12 +105,20 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
         y = pos // w
         if (x - tx) * (x - tx) + (y - ty) * (y - ty) <= sq_range:
             return _first_step(grid, w, pos)
-        for c, ok, hc in ((pos - w, y > 0, abs(x - tx) + abs(y - 1 - ty)),
-                          (pos + 1, x < w - 1, abs(x + 1 - tx) + abs(y - ty)),
-                          (pos + w, y < h - 1, abs(x - tx) + abs(y + 1 - ty)),
-                          (pos - 1, x > 0, abs(x - 1 - tx) + abs(y - ty))):  # up, right, down, left
-            if (ok and grid[GR_SEEN, c] != seen and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
-                    and grid[GR_RESERVED, c] != reserved and grid[GR_RU, c] != claimed):
+        for c, ok, hc in (
+            (pos - w, y > 0, abs(x - tx) + abs(y - 1 - ty)),
+            (pos + 1, x < w - 1, abs(x + 1 - tx) + abs(y - ty)),
+            (pos + w, y < h - 1, abs(x - tx) + abs(y + 1 - ty)),
+            (pos - 1, x > 0, abs(x - 1 - tx) + abs(y - ty)),
+        ):  # up, right, down, left
+            if (
+                ok
+                and grid[GR_SEEN, c] != seen
+                and grid[GR_TERRAIN, c] == 0
+                and grid[GR_OCC, c] < 0
+                and grid[GR_RESERVED, c] != reserved
+                and grid[GR_RU, c] != claimed
+            ):
                 grid[GR_SEEN, c] = seen
                 grid[GR_OPEN, n] = c
                 grid[GR_PARENT, n] = pos
@@ -140,8 +147,7 @@ def bfs(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq
 
 
 @kernel
-def find_path(grid: np.ndarray, pf: int, w: int, h: int, sx: int, sy: int, tx: int, ty: int,
-              sq_range: int) -> int:
+def find_path(grid: np.ndarray, pf: int, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
     """Direction of the first step from (sx, sy) towards a cell within ``sq_range`` of (tx, ty), or -1."""
     if pf == PF_BFS:
         return bfs(grid, w, h, sx, sy, tx, ty, sq_range)

@@ -228,8 +228,9 @@ def issue(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
                 d_new = action_eta(s, u, atype, param)
                 d = min(d_old, d_new)
                 if cancel_old:
-                    _assign_intent(s, v, units[v, U_A_TYPE], units[v, U_A_PARAM], units[v, U_A_X],
-                                   units[v, U_A_Y], R_CONFLICT)
+                    _assign_intent(
+                        s, v, units[v, U_A_TYPE], units[v, U_A_PARAM], units[v, U_A_X], units[v, U_A_Y], R_CONFLICT
+                    )
                     units[v, U_A_TYPE] = A_NONE
                     units[v, U_A_PARAM] = d
                 if cancel_new:

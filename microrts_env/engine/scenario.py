@@ -24,9 +24,13 @@ if TYPE_CHECKING:
     import numpy as np
 
 CONFLICT_POLICIES = {1: "CANCEL_BOTH", 2: "CANCEL_RANDOM", 3: "CANCEL_ALTERNATING"}
-NAMED_SCENARIOS = {"walls": "scenarios/walls16.json", "walls12": "scenarios/walls12.json",
-                   "melee8x8": "melee8x8Mixed6.xml", "walls_l2": "scenarios/walls_l2.json",
-                   "heavies_near": "scenarios/heavies_near.json"}
+NAMED_SCENARIOS = {
+    "walls": "scenarios/walls16.json",
+    "walls12": "scenarios/walls12.json",
+    "melee8x8": "melee8x8Mixed6.xml",
+    "walls_l2": "scenarios/walls_l2.json",
+    "heavies_near": "scenarios/heavies_near.json",
+}
 
 
 class ScenarioError(ValueError):
@@ -71,8 +75,9 @@ class Scenario:
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "units", tuple(self.units))
-        object.__setattr__(self, "walls", tuple(sorted({(int(x), int(y)) for x, y in self.walls},
-                                                      key=lambda c: (c[1], c[0]))))
+        object.__setattr__(
+            self, "walls", tuple(sorted({(int(x), int(y)) for x, y in self.walls}, key=lambda c: (c[1], c[0])))
+        )
         self._validate()
 
     # ---- validation --------------------------------------------------------------------------------------------
@@ -86,8 +91,10 @@ class Scenario:
         except ValueError as e:
             raise ScenarioError(str(e)) from None
         if self.conflict not in CONFLICT_POLICIES:
-            raise ScenarioError(f"unknown move-conflict policy {self.conflict!r}; expected one of "
-                                f"{sorted(CONFLICT_POLICIES)} ({', '.join(CONFLICT_POLICIES.values())})")
+            raise ScenarioError(
+                f"unknown move-conflict policy {self.conflict!r}; expected one of "
+                f"{sorted(CONFLICT_POLICIES)} ({', '.join(CONFLICT_POLICIES.values())})"
+            )
         for x, y in self.walls:
             if not (0 <= x < self.width and 0 <= y < self.height):
                 raise ScenarioError(f"wall ({x},{y}) is off the {self.width}x{self.height} map")
@@ -141,8 +148,9 @@ class Scenario:
         return cls.default_layout()
 
     @classmethod
-    def default_layout(cls, width: int = 16, height: int = 16, lights: int = 4, base: bool = True,
-                       utt_version: int = 1) -> Scenario:
+    def default_layout(
+        cls, width: int = 16, height: int = 16, lights: int = 4, base: bool = True, utt_version: int = 1
+    ) -> Scenario:
         """The reference-trace layout: Blue Heavy (3,3) and Ranged (2,2); Red Lights at ``x = W-3 - i//4``,
         ``y = H-6 + i%4``; optionally a Red Base at ``(W-2, H-2)`` (TRACE_FORMAT.md, "Default layout")."""
         if lights < 0:
@@ -170,8 +178,15 @@ class Scenario:
                 raise ScenarioError(f"unit {i} must be a mapping, got {type(u).__name__}")
             _check_keys(u, {"player", "type", "x", "y", "hp", "id"}, {"player", "type", "x", "y"}, f"unit {i}")
             specs.append(UnitSpec(u["player"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id")))
-        return cls(d["width"], d["height"], tuple(specs), _walls(d.get("walls", ())),
-                   d.get("utt_version", 1), d.get("conflict", 1), d.get("map_file"))
+        return cls(
+            d["width"],
+            d["height"],
+            tuple(specs),
+            _walls(d.get("walls", ())),
+            d.get("utt_version", 1),
+            d.get("conflict", 1),
+            d.get("map_file"),
+        )
 
     @classmethod
     def from_json(cls, path: str | os.PathLike[str]) -> Scenario:
@@ -202,11 +217,20 @@ class Scenario:
         specs = []
         for i, el in enumerate([] if units_el is None else units_el):
             if el.get("type") is None:
-                raise ScenarioError(f"{path}: unit {i} <{el.tag}> has no type attribute (an old map format that "
-                                    f"MicroRTS's Unit.fromXML does not read; write <rts.units.Unit type=...>)")
-            specs.append(UnitSpec(_int_attr(el, "player", path), el.get("type", "?"), _int_attr(el, "x", path),
-                                  _int_attr(el, "y", path), _int_attr(el, "hitpoints", path),
-                                  _int_attr(el, "ID", path)))
+                raise ScenarioError(
+                    f"{path}: unit {i} <{el.tag}> has no type attribute (an old map format that "
+                    f"MicroRTS's Unit.fromXML does not read; write <rts.units.Unit type=...>)"
+                )
+            specs.append(
+                UnitSpec(
+                    _int_attr(el, "player", path),
+                    el.get("type", "?"),
+                    _int_attr(el, "x", path),
+                    _int_attr(el, "y", path),
+                    _int_attr(el, "hitpoints", path),
+                    _int_attr(el, "ID", path),
+                )
+            )
         return cls(width, height, tuple(specs), tuple(walls), utt_version, 1, str(path))
 
     @classmethod
@@ -218,10 +242,18 @@ class Scenario:
     def from_trace_header(cls, header: Mapping[str, Any]) -> Scenario:
         """Build from a trace header's ``"scenario"`` object."""
         try:
-            specs = tuple(UnitSpec(u["p"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id"))
-                          for u in header["units"])
-            return cls(header["w"], header["h"], specs, _walls(header.get("walls", ())), header.get("utt", 1),
-                       header.get("conflict", 1), header.get("map"))
+            specs = tuple(
+                UnitSpec(u["p"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id")) for u in header["units"]
+            )
+            return cls(
+                header["w"],
+                header["h"],
+                specs,
+                _walls(header.get("walls", ())),
+                header.get("utt", 1),
+                header.get("conflict", 1),
+                header.get("map"),
+            )
         except (KeyError, TypeError) as e:
             raise ScenarioError(f"malformed trace header: missing or bad field {e}") from None
 
@@ -237,8 +269,10 @@ class Scenario:
         if name == "default":
             return cls.default()
         if name not in NAMED_SCENARIOS:
-            raise ScenarioError(f"unknown scenario name {name!r}; expected a file path or one of "
-                                f"{', '.join(['default', *NAMED_SCENARIOS])}")
+            raise ScenarioError(
+                f"unknown scenario name {name!r}; expected a file path or one of "
+                f"{', '.join(['default', *NAMED_SCENARIOS])}"
+            )
         path = resources.files("microrts_env").joinpath("data", *NAMED_SCENARIOS[name].split("/"))
         with resources.as_file(path) as p:
             return cls.load(p)
@@ -258,8 +292,10 @@ class Scenario:
         if isinstance(source, (str, os.PathLike)):
             path = Path(source)
             if not path.is_file():
-                raise ScenarioError(f"scenario file not found: {path} (not a file, nor a shipped scenario: "
-                                    f"{', '.join(['default', *NAMED_SCENARIOS])})")
+                raise ScenarioError(
+                    f"scenario file not found: {path} (not a file, nor a shipped scenario: "
+                    f"{', '.join(['default', *NAMED_SCENARIOS])})"
+                )
             suffix = path.suffix.lower()
             if suffix == ".xml":
                 return cls.from_xml(path)
@@ -281,8 +317,14 @@ class Scenario:
             if u.id is not None:
                 d["id"] = u.id
             units.append(d)
-        out: dict[str, Any] = {"width": self.width, "height": self.height, "utt_version": self.utt_version,
-                               "conflict": self.conflict, "units": units, "walls": [list(w) for w in self.walls]}
+        out: dict[str, Any] = {
+            "width": self.width,
+            "height": self.height,
+            "utt_version": self.utt_version,
+            "conflict": self.conflict,
+            "units": units,
+            "walls": [list(w) for w in self.walls],
+        }
         if self.map_file is not None:
             out["map_file"] = self.map_file
         return out
@@ -294,11 +336,15 @@ class Scenario:
         walls = set(self.walls)
         terrain = "".join("1" if (x, y) in walls else "0" for y in range(self.height) for x in range(self.width))
         players = "".join(f'<rts.Player ID="{p}" resources="0"></rts.Player>' for p in (0, 1))
-        units = "".join(f'<rts.units.Unit type="{u.type}" ID="{uid}" player="{u.player}" x="{u.x}" y="{u.y}" '
-                        f'resources="0" hitpoints="{hp}"></rts.units.Unit>'
-                        for u, uid, hp in zip(self.units, self.unit_ids(), self.unit_hp(), strict=True))
-        return (f'<rts.PhysicalGameState width="{self.width}" height="{self.height}"><terrain>{terrain}</terrain>'
-                f"<players>{players}</players><units>{units}</units></rts.PhysicalGameState>\n")
+        units = "".join(
+            f'<rts.units.Unit type="{u.type}" ID="{uid}" player="{u.player}" x="{u.x}" y="{u.y}" '
+            f'resources="0" hitpoints="{hp}"></rts.units.Unit>'
+            for u, uid, hp in zip(self.units, self.unit_ids(), self.unit_hp(), strict=True)
+        )
+        return (
+            f'<rts.PhysicalGameState width="{self.width}" height="{self.height}"><terrain>{terrain}</terrain>'
+            f"<players>{players}</players><units>{units}</units></rts.PhysicalGameState>\n"
+        )
 
     def jittered(self, rng: np.random.Generator, radius: int = 2) -> Scenario:
         """The same units, each moved (in unit-list order) to a random free cell within Chebyshev distance
@@ -310,14 +356,18 @@ class Scenario:
         moved = []
         for u in self.units:
             taken.discard((u.x, u.y))
-            options = [(x, y) for y in range(max(0, u.y - radius), min(self.height, u.y + radius + 1))
-                       for x in range(max(0, u.x - radius), min(self.width, u.x + radius + 1))
-                       if (x, y) not in walls and (x, y) not in taken]
+            options = [
+                (x, y)
+                for y in range(max(0, u.y - radius), min(self.height, u.y + radius + 1))
+                for x in range(max(0, u.x - radius), min(self.width, u.x + radius + 1))
+                if (x, y) not in walls and (x, y) not in taken
+            ]
             x, y = options[int(rng.integers(len(options)))]  # never empty: the unit's own cell is free
             taken.add((x, y))
             moved.append(UnitSpec(u.player, u.type, x, y, u.hp, u.id))
-        return Scenario(self.width, self.height, tuple(moved), self.walls, self.utt_version, self.conflict,
-                        self.map_file)
+        return Scenario(
+            self.width, self.height, tuple(moved), self.walls, self.utt_version, self.conflict, self.map_file
+        )
 
     def with_utt(self, utt_version: int) -> Scenario:
         """The same layout under another unit-type table (given hit points are kept, as MicroRTS does)."""
@@ -331,7 +381,7 @@ def read_trace_header(path: str | os.PathLike[str]) -> dict[str, Any]:
     try:
         header = json.loads(first)["scenario"]
     except (json.JSONDecodeError, KeyError, TypeError):
-        raise ScenarioError(f"{path}: first line is not a trace header {{\"scenario\": ...}}") from None
+        raise ScenarioError(f'{path}: first line is not a trace header {{"scenario": ...}}') from None
     if not isinstance(header, dict):
         raise ScenarioError(f"{path}: trace header 'scenario' must be an object")
     return header
@@ -349,7 +399,7 @@ def decode_terrain(text: str, cells: int, where: str = "terrain") -> str:
             j = i + 1
             while j < len(text) and text[j].isdigit():
                 j += 1
-            out.append(("0" if c == "A" else "1") * (int(text[i + 1:j]) if j > i + 1 else 1))
+            out.append(("0" if c == "A" else "1") * (int(text[i + 1 : j]) if j > i + 1 else 1))
             i = j
         text = "".join(out)
     if len(text) != cells:

@@ -148,8 +148,9 @@ def _generate_state(s: np.ndarray, n_words: int, out: np.ndarray, o: int) -> Non
 
 
 @kernel
-def generate_state_kernel(values: np.ndarray, n: int, n_words: int, out: np.ndarray, o: int,
-                          scratch: np.ndarray) -> None:
+def generate_state_kernel(
+    values: np.ndarray, n: int, n_words: int, out: np.ndarray, o: int, scratch: np.ndarray
+) -> None:
     """``numpy.random.SeedSequence([int(v) for v in values[:n]]).generate_state(n_words, np.uint32)`` into
     ``out[o:o+n_words]`` (int64 values in [0, 2**32)). ``values[:n]`` in [0, 2**63), ``n <= MAX_VALUES``."""
     _seed_pool(values, n, scratch)
@@ -303,7 +304,7 @@ GENERATOR_WORDS = SCRATCH_WORDS + 2
 
 def _limbs(value: int, out: np.ndarray, a: int) -> None:
     """``out[a:a+8]`` = the 16-bit limbs of the 128-bit ``value``, least significant first."""
-    out[a:a + 8] = [(value >> (16 * k)) & _M16 for k in range(8)]
+    out[a : a + 8] = [(value >> (16 * k)) & _M16 for k in range(8)]
 
 
 def _from_limbs(g: np.ndarray, a: int) -> int:
@@ -326,8 +327,12 @@ def load_generator(rng: np.random.Generator, out: np.ndarray) -> None:
 
 def generator_state(g: np.ndarray) -> dict:
     """The ``bit_generator.state`` dict of numpy's PCG64 that the generator array ``g`` holds."""
-    return {"bit_generator": "PCG64", "state": {"state": _from_limbs(g, _STATE), "inc": _from_limbs(g, _INC)},
-            "has_uint32": int(g[_HAS32]), "uinteger": int(g[_U32])}
+    return {
+        "bit_generator": "PCG64",
+        "state": {"state": _from_limbs(g, _STATE), "inc": _from_limbs(g, _INC)},
+        "has_uint32": int(g[_HAS32]),
+        "uinteger": int(g[_U32]),
+    }
 
 
 @leaf_kernel

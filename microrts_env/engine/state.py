@@ -71,9 +71,9 @@ class GameState:
         ``microrts_env.engine.prng.seed_words(seed)``, the java one as MicroRTS's ``UnitAction.r = new Random(seed)``
         and ``GameState.r = new Random(seed + 1)`` (``seed`` a Java long)."""
         if self.glob[L.G_RNG_KIND] == L.RNG_JAVA:
-            self.glob[L.G_JAVA_RNG:L.G_JAVA_RNG + N_STREAMS] = stream_states(seed)
+            self.glob[L.G_JAVA_RNG : L.G_JAVA_RNG + N_STREAMS] = stream_states(seed)
         else:
-            self.glob[L.G_RNG:L.G_RNG + N_WORDS] = seed_words(seed)
+            self.glob[L.G_RNG : L.G_RNG + N_WORDS] = seed_words(seed)
 
     @property
     def rng(self) -> str:
@@ -81,8 +81,14 @@ class GameState:
         return L.RNG_NAMES[int(self.glob[L.G_RNG_KIND])]
 
     @classmethod
-    def from_scenario(cls, scenario: Scenario, seed: int | None = None, pathfinder: str = "astar",
-                      fog: bool = False, rng: str = "fast") -> GameState:
+    def from_scenario(
+        cls,
+        scenario: Scenario,
+        seed: int | None = None,
+        pathfinder: str = "astar",
+        fog: bool = False,
+        rng: str = "fast",
+    ) -> GameState:
         """A fresh state at time 0. ``seed`` seeds the engine's generator ``rng``: ``"fast"`` (xoshiro128**, the
         default) or ``"java"`` (MicroRTS's ``java.util.Random`` draws, see :meth:`seed`); ``fog`` limits player
         0's targeting and features to the enemies its units can see (partial observability)."""

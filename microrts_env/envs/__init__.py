@@ -11,14 +11,14 @@ from .spec import EpisodeSpec, SpecError
 from .vector import TacticalVectorEnv, TacticalVectorParallelEnv
 
 __all__ = [
-           "WINNER_BLUE",
-           "WINNER_DRAW",
-           "WINNER_NONE",
-           "WINNER_RED",
-           "EpisodeSpec",
-           "SpecError",
-           "TacticalEnv",
-           "TacticalParallelEnv",
-           "TacticalVectorEnv",
-           "TacticalVectorParallelEnv",
+    "WINNER_BLUE",
+    "WINNER_DRAW",
+    "WINNER_NONE",
+    "WINNER_RED",
+    "EpisodeSpec",
+    "SpecError",
+    "TacticalEnv",
+    "TacticalParallelEnv",
+    "TacticalVectorEnv",
+    "TacticalVectorParallelEnv",
 ]

@@ -81,8 +81,11 @@ class BatchSetup(NamedTuple):
     scratch: np.ndarray
 
 
-@record(split={name: 1 for name in ("units", "grid", "glob", "pa", "events", "order", "actions", "hp", "waiting",
-                                    "generators")})
+@record(
+    split={
+        name: 1 for name in ("units", "grid", "glob", "pa", "events", "order", "actions", "hp", "waiting", "generators")
+    }
+)
 class Games(NamedTuple):
     """The games' state and inputs, game i in row i: the :class:`~microrts_env.engine.state.State` arrays
     (``units``, ``grid``, ``glob``, ``pa``, ``events``), the :class:`~microrts_env.envs.step.StepBuffers` inputs and
@@ -130,8 +133,19 @@ def _game(g: Games, b: BatchSetup, i: int) -> State:
 
 @leaf_kernel
 def _buffers(g: Games, o: Outputs, i: int) -> StepBuffers:
-    return StepBuffers(g.order[i], g.actions[i], o.obs[i], o.masks[i], o.components[i], o.rewards[i], o.results[i],
-                       o.tallies[i], o.alive[i], g.hp[i], g.waiting[i])
+    return StepBuffers(
+        g.order[i],
+        g.actions[i],
+        o.obs[i],
+        o.masks[i],
+        o.components[i],
+        o.rewards[i],
+        o.results[i],
+        o.tallies[i],
+        o.alive[i],
+        g.hp[i],
+        g.waiting[i],
+    )
 
 
 @leaf_kernel
@@ -280,13 +294,18 @@ def _batch(n: int, a: np.ndarray) -> np.ndarray:
 def outputs(num_envs: int, spec: EpisodeSpec, obs_kind: int) -> Outputs:
     """Zeroed :class:`Outputs` of ``num_envs`` games of ``spec`` (``num_envs`` may be 0: an unused ``final``)."""
     n_agents, n_units = len(spec.agents()), len(spec.game_scenario.units)
-    return Outputs(np.zeros((num_envs, *obs_rows(spec, obs_kind)), dtype=np.float32),
-                   np.zeros((num_envs, n_agents, n_actions(spec)), dtype=np.int8),
-                   np.zeros((num_envs, n_units, 8)), np.zeros((num_envs, n_agents)),
-                   np.zeros((num_envs, n_agents), dtype=np.int64),
-                   np.zeros((num_envs, TALLY_FIELDS), dtype=np.int64),
-                   np.zeros((num_envs, n_agents), dtype=np.int64), np.zeros(num_envs), np.zeros(num_envs, dtype=bool),
-                   np.zeros(num_envs, dtype=bool))
+    return Outputs(
+        np.zeros((num_envs, *obs_rows(spec, obs_kind)), dtype=np.float32),
+        np.zeros((num_envs, n_agents, n_actions(spec)), dtype=np.int8),
+        np.zeros((num_envs, n_units, 8)),
+        np.zeros((num_envs, n_agents)),
+        np.zeros((num_envs, n_agents), dtype=np.int64),
+        np.zeros((num_envs, TALLY_FIELDS), dtype=np.int64),
+        np.zeros((num_envs, n_agents), dtype=np.int64),
+        np.zeros(num_envs),
+        np.zeros(num_envs, dtype=bool),
+        np.zeros(num_envs, dtype=bool),
+    )
 
 
 def check_num_envs(num_envs: Any) -> int:
@@ -317,29 +336,51 @@ class BatchCore:
             elements, e.g. a PufferLib buffer); None: one of its own.
     """
 
-    def __init__(self, spec: EpisodeSpec, num_envs: int, obs_kind: int, *, team: bool, same_step: bool,
-                 time_limit: int | None, obs: np.ndarray | None = None) -> None:
+    def __init__(
+        self,
+        spec: EpisodeSpec,
+        num_envs: int,
+        obs_kind: int,
+        *,
+        team: bool,
+        same_step: bool,
+        time_limit: int | None,
+        obs: np.ndarray | None = None,
+    ) -> None:
         if not spec.scripted:
-            raise ValueError("the vector envs step every game in compiled code, so Red must be a scripted policy by "
-                             f"name ({', '.join(SCRIPTED_POLICIES)}) or a list of them (opponents), not a Python "
-                             "callable")
+            raise ValueError(
+                "the vector envs step every game in compiled code, so Red must be a scripted policy by "
+                f"name ({', '.join(SCRIPTED_POLICIES)}) or a list of them (opponents), not a Python "
+                "callable"
+            )
         self.spec, self.num_envs = spec, check_num_envs(num_envs)
-        start = GameState.from_scenario(spec.game_scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs,
-                                        rng=spec.rng).initial
+        start = GameState.from_scenario(
+            spec.game_scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs, rng=spec.rng
+        ).initial
         n = self.num_envs
         n_agents = len(spec.agents())
-        self.games = Games(_batch(n, start.units), _batch(n, start.grid), _batch(n, start.glob), _batch(n, start.pa),
-                           _batch(n, start.events), _batch(n, np.arange(n_agents, dtype=np.int64)),
-                           np.zeros((n, n_agents), dtype=np.int64), np.zeros((n, len(start.units)), dtype=np.int64),
-                           np.zeros((n, len(start.units)), dtype=np.int64),
-                           np.zeros((n, GENERATOR_WORDS), dtype=np.int64),
-                           np.full(n, policy_id(red_policy(spec.opponent)), dtype=np.int64), np.zeros(n, dtype=bool))
+        self.games = Games(
+            _batch(n, start.units),
+            _batch(n, start.grid),
+            _batch(n, start.glob),
+            _batch(n, start.pa),
+            _batch(n, start.events),
+            _batch(n, np.arange(n_agents, dtype=np.int64)),
+            np.zeros((n, n_agents), dtype=np.int64),
+            np.zeros((n, len(start.units)), dtype=np.int64),
+            np.zeros((n, len(start.units)), dtype=np.int64),
+            np.zeros((n, GENERATOR_WORDS), dtype=np.int64),
+            np.full(n, policy_id(red_policy(spec.opponent)), dtype=np.int64),
+            np.zeros(n, dtype=bool),
+        )
         self.out = outputs(n, spec, obs_kind)
         if obs is not None:
             size = self.out.obs.size
             if obs.dtype != np.float32 or not obs.flags.c_contiguous or not obs.flags.writeable or obs.size != size:
-                raise ValueError(f"the observation buffer must be a writeable C-contiguous float32 array of {size} "
-                                 f"elements, got {obs.dtype} {obs.shape}")
+                raise ValueError(
+                    f"the observation buffer must be a writeable C-contiguous float32 array of {size} "
+                    f"elements, got {obs.dtype} {obs.shape}"
+                )
             self.out = self.out._replace(obs=obs.reshape(self.out.obs.shape))
         self.final = outputs(n if same_step else 0, spec, obs_kind)
         params = np.zeros(B_FIELDS, dtype=np.int64)
@@ -347,8 +388,16 @@ class BatchCore:
         params[B_TIME_LIMIT] = time_limit or 0
         params[B_TEAM], params[B_SAME_STEP] = team, same_step
         opponents = np.array([policy_id(name) for name in spec.opponents], dtype=np.int64)
-        self.batch = BatchSetup(start.units.copy(), start.grid.copy(), start.glob.copy(), start.utt, params,
-                                opponents, np.zeros(1, dtype=np.int64), np.zeros(SCRATCH_WORDS, dtype=np.int64))
+        self.batch = BatchSetup(
+            start.units.copy(),
+            start.grid.copy(),
+            start.glob.copy(),
+            start.utt,
+            params,
+            opponents,
+            np.zeros(1, dtype=np.int64),
+            np.zeros(SCRATCH_WORDS, dtype=np.int64),
+        )
         self.setup = step_setup(spec, obs_kind)
         self._reset = specialise(reset_games, self.games, self.out, self.batch, self.setup)
         self._step = specialise(step_games, self.games, self.out, self.final, self.batch, self.setup)
@@ -382,8 +431,9 @@ class BatchCore:
     def state(self, i: int) -> GameState:
         """Game i as a :class:`GameState` over its rows (for rendering; the arrays are shared, not copied)."""
         g = self.games
-        return GameState(self.spec.game_scenario, State(g.units[i], g.grid[i], g.glob[i], self.batch.utt, g.pa[i],
-                                                         g.events[i]))
+        return GameState(
+            self.spec.game_scenario, State(g.units[i], g.grid[i], g.glob[i], self.batch.utt, g.pa[i], g.events[i])
+        )
 
 
 def _seed_int(seed: Any) -> int:

@@ -92,8 +92,11 @@ def step_setup(spec: EpisodeSpec, obs_kind: int) -> StepSetup:
 
 def obs_rows(spec: EpisodeSpec, obs_kind: int) -> tuple[int, int]:
     """The ``(rows, size)`` of a game's observation buffer."""
-    size = N_FEATURES if obs_kind == OBS_FEATURES else spec.game_scenario.width * spec.game_scenario.height * len(
-        GRID_PLANES)
+    size = (
+        N_FEATURES
+        if obs_kind == OBS_FEATURES
+        else spec.game_scenario.width * spec.game_scenario.height * len(GRID_PLANES)
+    )
     return (1 if obs_kind == OBS_TEAM_GRID else len(spec.agents())), size
 
 
@@ -108,8 +111,13 @@ def feature_space(spec: EpisodeSpec) -> spaces.Box:
     the largest scenario hp over the type's full hp (the MicroRTS maps give some units more)."""
     scenario = spec.game_scenario
     table = unit_type_table(scenario.utt_version)
-    ratio = max([1.0] + [h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
-                         for u, h in zip(scenario.units, scenario.unit_hp(), strict=True)])
+    ratio = max(
+        [1.0]
+        + [
+            h / table[L.TYPE_NAMES.index(u.type), L.T_HP]
+            for u, h in zip(scenario.units, scenario.unit_hp(), strict=True)
+        ]
+    )
     low = np.full(N_FEATURES, -1.0, dtype=np.float32)
     high = np.ones(N_FEATURES, dtype=np.float32)
     for i, name in enumerate(FEATURE_NAMES):
@@ -167,14 +175,23 @@ class EnvCore:
         self.spec = spec
         self.obs_kind = obs_kind
         self.record_trace = bool(record_trace)
-        self.game = Game(spec.game_scenario, blue_policy(spec), red_policy(spec.opponent), spec.max_cycles, None,
-                         spec.pathfinder, spec.partial_obs, spec.rng)
+        self.game = Game(
+            spec.game_scenario,
+            blue_policy(spec),
+            red_policy(spec.opponent),
+            spec.max_cycles,
+            None,
+            spec.pathfinder,
+            spec.partial_obs,
+            spec.rng,
+        )
         self.agent_units = spec.agents()
         self.names = list(self.agent_units)
         self.unit_ids = [int(self.game.state.units[u, L.U_ID]) for u in self.agent_units.values()]
         self.setup = step_setup(spec, obs_kind)
-        self.buffers = new_buffers(len(spec.game_scenario.units), len(self.names), n_actions(spec),
-                                   obs_rows(spec, obs_kind))
+        self.buffers = new_buffers(
+            len(spec.game_scenario.units), len(self.names), n_actions(spec), obs_rows(spec, obs_kind)
+        )
         self.np_random, _ = seeding.np_random(None)
         self.trace: list[dict[str, Any]] = []
         self._writer: TraceWriter | None = None
@@ -193,14 +210,29 @@ class EnvCore:
         self.setup.params[P_P1] = policy_id(red)
         if spec.random_start:
             scenario = spec.game_scenario.jittered(self.np_random, spec.start_jitter)
-            self.game = Game(scenario, blue_policy(spec), red, spec.max_cycles, engine_seed, spec.pathfinder,
-                             spec.partial_obs, spec.rng)
+            self.game = Game(
+                scenario,
+                blue_policy(spec),
+                red,
+                spec.max_cycles,
+                engine_seed,
+                spec.pathfinder,
+                spec.partial_obs,
+                spec.rng,
+            )
         else:
             self.game.reset(engine_seed)
             self.game.policies = (self.game.policies[0], policy_id(red))
         if self.record_trace:
-            header = trace_header(self.game.state.scenario, blue_policy(spec), red, spec.pathfinder,
-                                  spec.max_cycles, engine_seed, spec.rng)
+            header = trace_header(
+                self.game.state.scenario,
+                blue_policy(spec),
+                red,
+                spec.pathfinder,
+                spec.max_cycles,
+                engine_seed,
+                spec.rng,
+            )
             self._writer = TraceWriter(self.game, header)
             self.trace = [header]
         observe_reset(self.game.state.arrays, self.setup, self.buffers)

@@ -66,11 +66,20 @@ class TacticalEnv(gym.Env):
     metadata: dict[str, Any] = {"render_modes": ["human", "ansi", "rgb_array"], "render_fps": 10}  # noqa: RUF012
     action_space: spaces.MultiDiscrete
 
-    def __init__(self, *, render_mode: str | None = None, flat_obs: bool = False, record_trace: bool = False,
-                 episode_spec: EpisodeSpec | None = None, **fields: Any) -> None:
+    def __init__(
+        self,
+        *,
+        render_mode: str | None = None,
+        flat_obs: bool = False,
+        record_trace: bool = False,
+        episode_spec: EpisodeSpec | None = None,
+        **fields: Any,
+    ) -> None:
         if "black_death" in fields:
-            raise TypeError("black_death is a parallel_env option; TacticalEnv always keeps a dead unit's row "
-                            "(zero features, no-op mask)")
+            raise TypeError(
+                "black_death is a parallel_env option; TacticalEnv always keeps a dead unit's row "
+                "(zero features, no-op mask)"
+            )
         spec = resolve_spec(episode_spec, fields)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
@@ -127,8 +136,10 @@ class TacticalEnv(gym.Env):
             raise RuntimeError("step() called on a finished episode; call reset() first")
         a = np.asarray(action)
         if a.dtype.kind not in "iu":
-            raise ValueError(f"action {action!r} is not integer-valued (dtype {a.dtype}); expected "
-                             f"{len(self.possible_agents)} integers, one per unit of {self.possible_agents}")
+            raise ValueError(
+                f"action {action!r} is not integer-valued (dtype {a.dtype}); expected "
+                f"{len(self.possible_agents)} integers, one per unit of {self.possible_agents}"
+            )
         if a.shape != self.action_space.shape or not np.all((a >= 0) & (a < self.action_space.nvec)):
             raise ValueError(f"action {action!r} is outside {self.action_space}")
         f = self._core.buffers
@@ -156,7 +167,8 @@ class TacticalEnv(gym.Env):
         info: dict[str, Any] = {
             "game": game_info(f.tallies.tolist()),
             "reward_components": {a: dict(zip(COMPONENT_NAMES, components[units[a]], strict=True)) for a in names},
-            "action_result": {a: RESULT_NAMES[results[k]] for k, a in enumerate(names)}}
+            "action_result": {a: RESULT_NAMES[results[k]] for k, a in enumerate(names)},
+        }
         if self.flat_obs:
             info["action_mask"] = f.masks.copy()
         return info

@@ -37,22 +37,67 @@ from .actions import closest_ally, manhattan
 
 N_FEATURES = 30
 FEATURE_NAMES = (
-    "is_worker", "is_light", "is_heavy", "is_ranged", "hp_ratio", "x", "y", "busy",
-    "enemy0_exists", "enemy0_dx", "enemy0_dy", "enemy0_hp_ratio", "enemy0_in_range",
-    "enemy1_exists", "enemy1_dx", "enemy1_dy", "enemy1_hp_ratio", "enemy1_in_range",
-    "ally_exists", "ally_dx", "ally_dy", "ally_hp_ratio",
-    "building_exists", "building_dx", "building_dy", "building_hp_ratio",
-    "enemies_alive_ratio", "allies_alive_ratio", "time_ratio", "enemy_in_sight",
+    "is_worker",
+    "is_light",
+    "is_heavy",
+    "is_ranged",
+    "hp_ratio",
+    "x",
+    "y",
+    "busy",
+    "enemy0_exists",
+    "enemy0_dx",
+    "enemy0_dy",
+    "enemy0_hp_ratio",
+    "enemy0_in_range",
+    "enemy1_exists",
+    "enemy1_dx",
+    "enemy1_dy",
+    "enemy1_hp_ratio",
+    "enemy1_in_range",
+    "ally_exists",
+    "ally_dx",
+    "ally_dy",
+    "ally_hp_ratio",
+    "building_exists",
+    "building_dx",
+    "building_dy",
+    "building_hp_ratio",
+    "enemies_alive_ratio",
+    "allies_alive_ratio",
+    "time_ratio",
+    "enemy_in_sight",
 )
 TIME_FEATURE = FEATURE_NAMES.index("time_ratio")
-GRID_PLANES = ("hp_0", "hp_1", "hp_2", "hp_3", "hp_4plus", "owner_none", "owner_self", "owner_enemy",
-               "type_none", "type_resource", "type_base", "type_barracks", "type_worker", "type_light",
-               "type_heavy", "type_ranged", "action_idle", "action_move", "action_wait", "action_attack",
-               "wall", "this_unit")
+GRID_PLANES = (
+    "hp_0",
+    "hp_1",
+    "hp_2",
+    "hp_3",
+    "hp_4plus",
+    "owner_none",
+    "owner_self",
+    "owner_enemy",
+    "type_none",
+    "type_resource",
+    "type_base",
+    "type_barracks",
+    "type_worker",
+    "type_light",
+    "type_heavy",
+    "type_ranged",
+    "action_idle",
+    "action_move",
+    "action_wait",
+    "action_attack",
+    "wall",
+    "this_unit",
+)
 """The one-hot planes of ``obs_type="grid"`` (gym-microrts style; written by ``step.board_planes``)."""
 N_GRID_PLANES = len(GRID_PLANES)
-PLANE_OWNER, PLANE_TYPE, PLANE_ACTION, PLANE_WALL, PLANE_SELF = (GRID_PLANES.index(p) for p in (
-    "owner_none", "type_none", "action_idle", "wall", "this_unit"))
+PLANE_OWNER, PLANE_TYPE, PLANE_ACTION, PLANE_WALL, PLANE_SELF = (
+    GRID_PLANES.index(p) for p in ("owner_none", "type_none", "action_idle", "wall", "this_unit")
+)
 
 
 @leaf_kernel
@@ -84,15 +129,21 @@ def enemy_in_sight(s: State, u: int) -> bool:
     """An enemy non-building unit within ``u``'s sight radius."""
     units, glob = s.units, s.glob
     for v in range(glob[G_N]):
-        if (units[v, U_ALIVE] == 1 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != units[u, U_PLAYER]
-                and not is_building(units[v, U_TYPE]) and in_sight(s, u, v)):
+        if (
+            units[v, U_ALIVE] == 1
+            and units[v, U_PLAYER] >= 0
+            and units[v, U_PLAYER] != units[u, U_PLAYER]
+            and not is_building(units[v, U_TYPE])
+            and in_sight(s, u, v)
+        ):
             return True
     return False
 
 
 @kernel
-def unit_features(s: State, u: int, w: int, h: int, n_enemy0: int, n_ally0: int, max_cycles: int,
-                  out: np.ndarray) -> None:
+def unit_features(
+    s: State, u: int, w: int, h: int, n_enemy0: int, n_ally0: int, max_cycles: int, out: np.ndarray
+) -> None:
     """The float32 feature vector of unit ``u`` (``FEATURE_NAMES``) into ``out``; all zero for a dead unit.
 
     Distances are relative offsets divided by the board width/height; "enemy" means enemy non-building units,

@@ -49,9 +49,13 @@ __all__ = [
 def game_info(tallies: list[int]) -> dict[str, Any]:
     """``info["game"]`` from a step's ``tallies`` (``step.TL_*``, as a list): ``cycle``, ``hp`` / ``damage_dealt`` /
     ``kills`` [Blue, Red], ``winner``."""
-    return {"cycle": tallies[TL_CYCLE], "hp": tallies[TL_HP:TL_HP + 2],
-            "damage_dealt": tallies[TL_DAMAGE:TL_DAMAGE + 2], "kills": tallies[TL_KILLS:TL_KILLS + 2],
-            "winner": tallies[TL_WINNER]}
+    return {
+        "cycle": tallies[TL_CYCLE],
+        "hp": tallies[TL_HP : TL_HP + 2],
+        "damage_dealt": tallies[TL_DAMAGE : TL_DAMAGE + 2],
+        "kills": tallies[TL_KILLS : TL_KILLS + 2],
+        "winner": tallies[TL_WINNER],
+    }
 
 
 class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ships no type information
@@ -145,24 +149,53 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     * v0: initial version.
     """
 
-    metadata: dict[str, Any] = {"render_modes": ["human", "ansi", "rgb_array"],  # noqa: RUF012 - as PettingZoo types it
-                                "name": "microrts_tactical_v0", "render_fps": 10, "is_parallelizable": True}
+    metadata: dict[str, Any] = {  # noqa: RUF012 - a plain class dict, as PettingZoo types it
+        "render_modes": ["human", "ansi", "rgb_array"],
+        "name": "microrts_tactical_v0",
+        "render_fps": 10,
+        "is_parallelizable": True,
+    }
 
-    def __init__(self, scenario: ScenarioSource = None, *,
-                 opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
-                 opponents: Sequence[str] = EpisodeSpec.opponents, max_cycles: int = EpisodeSpec.max_cycles,
-                 action_mode: str = EpisodeSpec.action_mode, reward_weights: Mapping[str, float] | None = None,
-                 render_mode: str | None = None, obs_type: str = EpisodeSpec.obs_type,
-                 random_start: bool = EpisodeSpec.random_start, start_jitter: int = EpisodeSpec.start_jitter,
-                 pathfinder: str = EpisodeSpec.pathfinder, record_trace: bool = False,
-                 partial_obs: bool = EpisodeSpec.partial_obs, flat_obs: bool = False, black_death: bool = False,
-                 utt: int = EpisodeSpec.utt, rng: str = EpisodeSpec.rng,
-                 episode_spec: EpisodeSpec | None = None) -> None:
-        spec = resolve_spec(episode_spec, {
-            "scenario": scenario, "opponent": opponent, "opponents": opponents, "max_cycles": max_cycles, "utt": utt,
-            "random_start": random_start, "start_jitter": start_jitter, "partial_obs": partial_obs,
-            "reward_weights": reward_weights, "action_mode": action_mode, "obs_type": obs_type,
-            "pathfinder": pathfinder, "rng": rng})
+    def __init__(
+        self,
+        scenario: ScenarioSource = None,
+        *,
+        opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
+        opponents: Sequence[str] = EpisodeSpec.opponents,
+        max_cycles: int = EpisodeSpec.max_cycles,
+        action_mode: str = EpisodeSpec.action_mode,
+        reward_weights: Mapping[str, float] | None = None,
+        render_mode: str | None = None,
+        obs_type: str = EpisodeSpec.obs_type,
+        random_start: bool = EpisodeSpec.random_start,
+        start_jitter: int = EpisodeSpec.start_jitter,
+        pathfinder: str = EpisodeSpec.pathfinder,
+        record_trace: bool = False,
+        partial_obs: bool = EpisodeSpec.partial_obs,
+        flat_obs: bool = False,
+        black_death: bool = False,
+        utt: int = EpisodeSpec.utt,
+        rng: str = EpisodeSpec.rng,
+        episode_spec: EpisodeSpec | None = None,
+    ) -> None:
+        spec = resolve_spec(
+            episode_spec,
+            {
+                "scenario": scenario,
+                "opponent": opponent,
+                "opponents": opponents,
+                "max_cycles": max_cycles,
+                "utt": utt,
+                "random_start": random_start,
+                "start_jitter": start_jitter,
+                "partial_obs": partial_obs,
+                "reward_weights": reward_weights,
+                "action_mode": action_mode,
+                "obs_type": obs_type,
+                "pathfinder": pathfinder,
+                "rng": rng,
+            },
+        )
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
         self.episode_spec = spec
@@ -199,8 +232,9 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         return self._action_spaces[agent]
 
     # ---- API -------------------------------------------------------------------------------------------------------
-    def reset(self, seed: int | None = None,
-              options: dict[str, Any] | None = None) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
+    def reset(
+        self, seed: int | None = None, options: dict[str, Any] | None = None
+    ) -> tuple[dict[str, Any], dict[str, dict[str, Any]]]:
         """Start a new episode; ``seed`` seeds, in this order, the engine's PRNG, the episode's opponent (with
         ``opponents``) and the start positions (``random_start``)."""
         self._core.reset(seed)
@@ -209,8 +243,9 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
             self.render()
         return self._observations(self.agents), self._infos(self.agents)
 
-    def step(self, actions: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, float], dict[str, bool],
-                                                        dict[str, bool], dict[str, dict[str, Any]]]:
+    def step(
+        self, actions: Mapping[str, Any]
+    ) -> tuple[dict[str, Any], dict[str, float], dict[str, bool], dict[str, bool], dict[str, dict[str, Any]]]:
         """Advance one game cycle with the given actions of (some of) the live agents (actions of agents that left
         the episode are ignored)."""
         live = self.agents
@@ -259,8 +294,10 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
                 raise TypeError
             index = operator.index(action)
         except TypeError:
-            raise ValueError(f"action {action!r} of agent {agent!r} is not an integer ({type(action).__name__}); "
-                             f"expected an int in 0..{n - 1}") from None
+            raise ValueError(
+                f"action {action!r} of agent {agent!r} is not an integer ({type(action).__name__}); "
+                f"expected an int in 0..{n - 1}"
+            ) from None
         if not 0 <= index < n:
             raise ValueError(f"action {action!r} of agent {agent!r} is outside Discrete({n})")
         return index
@@ -299,8 +336,13 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
             row = components[unit_of[a]]
             if last[k][0] != row:  # the same terms as the step before keep their dict
                 last[k] = (row, dict(zip(COMPONENT_NAMES, row, strict=True)))
-            info = {"unit_id": unit_ids[k], "alive": alive[k] == 1, "reward_components": last[k][1],
-                    "action_result": RESULT_NAMES[results[k]], "game": dict(game)}
+            info = {
+                "unit_id": unit_ids[k],
+                "alive": alive[k] == 1,
+                "reward_components": last[k][1],
+                "action_result": RESULT_NAMES[results[k]],
+                "game": dict(game),
+            }
             if masks is not None:
                 info["action_mask"] = masks[k]
             infos[a] = info

@@ -37,8 +37,16 @@ class TacticalPufferEnv(pufferlib.PufferEnv):
     with ``s + i``), and the :class:`~microrts_env.envs.spec.EpisodeSpec` fields or ``episode_spec``.
     """
 
-    def __init__(self, num_envs: int = 1, buf: dict | None = None, seed: int | None = 0, *,
-                 episode_spec: Any = None, render_mode: str | None = None, **fields: Any) -> None:
+    def __init__(
+        self,
+        num_envs: int = 1,
+        buf: dict | None = None,
+        seed: int | None = 0,
+        *,
+        episode_spec: Any = None,
+        render_mode: str | None = None,
+        **fields: Any,
+    ) -> None:
         spec = resolve_spec(episode_spec, fields)
         n_games, n_agents = check_num_envs(num_envs), len(spec.agents())
         self.single_observation_space = grid_space(spec) if spec.obs_type == "grid" else feature_space(spec)
@@ -48,8 +56,7 @@ class TacticalPufferEnv(pufferlib.PufferEnv):
         self.episode_spec = spec
         kind = OBS_AGENT_GRIDS if spec.obs_type == "grid" else OBS_FEATURES
         super().__init__(buf)
-        self._core = BatchCore(spec, n_games, kind, team=False, same_step=True, time_limit=None,
-                               obs=self.observations)
+        self._core = BatchCore(spec, n_games, kind, team=False, same_step=True, time_limit=None, obs=self.observations)
         self._n_agents = n_agents
         self._seed = seed
         self._returns = np.zeros(self._core.num_envs)
@@ -83,8 +90,14 @@ class TacticalPufferEnv(pufferlib.PufferEnv):
         for i in np.flatnonzero(ended):
             t = final.tallies[i]
             f_base = (t[TL_HP] - t[TL_HP + 1]) + (t[TL_DAMAGE] - t[TL_DAMAGE + 1])
-            infos.append({"episode_return": float(self._returns[i]), "episode_length": int(t[TL_CYCLE]),
-                          "f_base": float(f_base), "win": float(t[TL_WINNER] == WINNER_BLUE)})
+            infos.append(
+                {
+                    "episode_return": float(self._returns[i]),
+                    "episode_length": int(t[TL_CYCLE]),
+                    "f_base": float(f_base),
+                    "win": float(t[TL_WINNER] == WINNER_BLUE),
+                }
+            )
             self._returns[i] = 0.0
         return self.observations, self.rewards, self.terminals, self.truncations, infos
 

@@ -26,8 +26,10 @@ def ansi(state: GameState) -> str:
         c = _LETTERS[u[L.U_TYPE]]
         rows[u[L.U_Y]][u[L.U_X]] = c.lower() if u[L.U_PLAYER] == 1 else c
         act = "idle" if u[L.U_A_TYPE] == L.A_IDLE else L.ACTION_NAMES[u[L.U_A_TYPE]]
-        lines.append(f"  {L.TYPE_NAMES[u[L.U_TYPE]]:<8} id={u[L.U_ID]:<3} p={u[L.U_PLAYER]:>2} "
-                     f"({u[L.U_X]},{u[L.U_Y]}) hp={u[L.U_HP]} {act}")
+        lines.append(
+            f"  {L.TYPE_NAMES[u[L.U_TYPE]]:<8} id={u[L.U_ID]:<3} p={u[L.U_PLAYER]:>2} "
+            f"({u[L.U_X]},{u[L.U_Y]}) hp={u[L.U_HP]} {act}"
+        )
     board = "\n".join("".join(r) for r in rows)
     return f"t={state.time}\n{board}\n" + "\n".join(lines) + "\n"
 
@@ -42,7 +44,7 @@ def rgb_array(state: GameState, cell: int = 16) -> np.ndarray:
     img[:, ::cell] = _GRIDLINE
     walls = state.grid[L.GR_TERRAIN, : w * h].reshape(h, w)
     for y, x in zip(*np.nonzero(walls), strict=True):
-        img[y * cell:(y + 1) * cell, x * cell:(x + 1) * cell] = _WALL
+        img[y * cell : (y + 1) * cell, x * cell : (x + 1) * cell] = _WALL
     yy, xx = np.mgrid[0:cell, 0:cell]
     centre = (cell - 1) / 2
     for i in state.alive():
@@ -53,12 +55,12 @@ def rgb_array(state: GameState, cell: int = 16) -> np.ndarray:
         else:
             margin = {L.BASE: 1, L.BARRACKS: 1, L.HEAVY: 2, L.LIGHT: 4, L.WORKER: 5, L.RESOURCE: 3}[t]
             shape = (yy >= margin) & (yy < cell - margin) & (xx >= margin) & (xx < cell - margin)
-        patch = img[u[L.U_Y] * cell:(u[L.U_Y] + 1) * cell, u[L.U_X] * cell:(u[L.U_X] + 1) * cell]
+        patch = img[u[L.U_Y] * cell : (u[L.U_Y] + 1) * cell, u[L.U_X] * cell : (u[L.U_X] + 1) * cell]
         patch[shape] = _OWNER_RGB[int(u[L.U_PLAYER])]
         full = max(int(state.utt[t, L.T_HP]), int(u[L.U_HP0]), 1)
         bar = round((cell - 2) * max(int(u[L.U_HP]), 0) / full)
-        patch[1:3, 1:cell - 1] = (60, 60, 60)
-        patch[1:3, 1:1 + bar] = (40, 200, 60)
+        patch[1:3, 1 : cell - 1] = (60, 60, 60)
+        patch[1:3, 1 : 1 + bar] = (40, 200, 60)
     return img
 
 

@@ -26,16 +26,41 @@ from ..engine.state import State
 from .actions import manhattan
 
 # ---- reward components (DESIGN.md "Reward (Table 2)"), columns of the component array ---------------------------
-(RC_LOCAL_DAMAGE, RC_TEAM_DAMAGE, RC_SELF_DAMAGE, RC_SPACING, RC_FORMATION, RC_IDLE, RC_KILL,
- RC_TIME_PRESSURE) = range(8)
+(RC_LOCAL_DAMAGE, RC_TEAM_DAMAGE, RC_SELF_DAMAGE, RC_SPACING, RC_FORMATION, RC_IDLE, RC_KILL, RC_TIME_PRESSURE) = range(
+    8
+)
 N_COMPONENTS = 8
-COMPONENT_NAMES = ("local_damage", "team_damage", "self_damage", "spacing", "formation", "idle", "kill",
-                   "time_pressure")
+COMPONENT_NAMES = (
+    "local_damage",
+    "team_damage",
+    "self_damage",
+    "spacing",
+    "formation",
+    "idle",
+    "kill",
+    "time_pressure",
+)
 
-DEFAULT_REWARD_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.25, "self_damage": -1.0, "spacing": 0.05,
-                          "formation": 0.05, "idle": -0.05, "kill": 0.5, "time_pressure": -0.0005}
-FBASE_WEIGHTS = {"local_damage": 1.0, "team_damage": 0.0, "self_damage": -1.0, "spacing": 0.0, "formation": 0.0,
-                 "idle": 0.0, "kill": 0.0, "time_pressure": 0.0}
+DEFAULT_REWARD_WEIGHTS = {
+    "local_damage": 1.0,
+    "team_damage": 0.25,
+    "self_damage": -1.0,
+    "spacing": 0.05,
+    "formation": 0.05,
+    "idle": -0.05,
+    "kill": 0.5,
+    "time_pressure": -0.0005,
+}
+FBASE_WEIGHTS = {
+    "local_damage": 1.0,
+    "team_damage": 0.0,
+    "self_damage": -1.0,
+    "spacing": 0.0,
+    "formation": 0.0,
+    "idle": 0.0,
+    "kill": 0.0,
+    "time_pressure": 0.0,
+}
 """Weights under which an episode's team return is ``damage_Blue - damage_Red`` (hp actually removed), so that
 ``F_base = hp0_Blue - hp0_Red + 2 * return``: the training reward of the deep-RL baselines."""
 KILL_RADIUS = 3  # Manhattan distance within which a destroyed enemy earns the kill bonus
@@ -110,8 +135,13 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
         kills = 0
         if died:
             for v in range(n):
-                if (hp[v] > 0 and units[v, U_ALIVE] == 0 and units[v, U_PLAYER] >= 0 and units[v, U_PLAYER] != p
-                        and manhattan(units, u, v) <= KILL_RADIUS):
+                if (
+                    hp[v] > 0
+                    and units[v, U_ALIVE] == 0
+                    and units[v, U_PLAYER] >= 0
+                    and units[v, U_PLAYER] != p
+                    and manhattan(units, u, v) <= KILL_RADIUS
+                ):
                     kills += 1
         out[u, RC_KILL] = kills
         out[u, RC_TIME_PRESSURE] = enemies_now
@@ -129,8 +159,9 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
 
 
 @kernel
-def still_tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights: np.ndarray,
-                       out: np.ndarray) -> None:
+def still_tick_rewards(
+    s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray
+) -> None:
     """:func:`tick_rewards` of a tick that changed no unit (its cycle executed no move and no attack, or it was
     a skipped quiet tick), given ``out`` as the previous :func:`tick_rewards` or :func:`still_tick_rewards`
     left it on these same positions, hit points and living units. Spacing and formation depend on those alone

@@ -34,8 +34,10 @@ class TacticalSB3VecEnv(VecEnv):
         if not isinstance(envs, (TacticalVectorEnv, TacticalVectorParallelEnv)):
             raise TypeError(f"to_sb3 wraps microrts_env.vector_env / vector_parallel_env, got {type(envs).__name__}")
         if envs.autoreset_mode != AutoresetMode.SAME_STEP:
-            raise ValueError("SB3 resets a finished env within the step: build the vector env with "
-                             f"autoreset_mode='SameStep' (it has {envs.autoreset_mode.value})")
+            raise ValueError(
+                "SB3 resets a finished env within the step: build the vector env with "
+                f"autoreset_mode='SameStep' (it has {envs.autoreset_mode.value})"
+            )
         self.envs = envs
         super().__init__(envs.num_envs, envs.single_observation_space, envs.single_action_space)
         self._actions: np.ndarray | None = None
@@ -61,10 +63,11 @@ class TacticalSB3VecEnv(VecEnv):
         if dones.any():
             game = infos["final_info"]["game"]
             for i in np.flatnonzero(dones):
-                info_list[i] = {"terminal_observation": infos["final_obs"][i],
-                                "TimeLimit.truncated": bool(truncated[i] and not terminated[i]),
-                                "game": {k: game[k][i].tolist() for k in ("cycle", "hp", "damage_dealt", "kills",
-                                                                          "winner")}}
+                info_list[i] = {
+                    "terminal_observation": infos["final_obs"][i],
+                    "TimeLimit.truncated": bool(truncated[i] and not terminated[i]),
+                    "game": {k: game[k][i].tolist() for k in ("cycle", "hp", "damage_dealt", "kills", "winner")},
+                }
         return obs, rewards.astype(np.float32), dones, info_list
 
     def close(self) -> None:
@@ -77,8 +80,9 @@ class TacticalSB3VecEnv(VecEnv):
     def set_attr(self, attr_name: str, value: Any, indices: VecEnvIndices = None) -> None:
         setattr(self.envs, attr_name, value)
 
-    def env_method(self, method_name: str, *method_args: Any, indices: VecEnvIndices = None,
-                   **method_kwargs: Any) -> list[Any]:
+    def env_method(
+        self, method_name: str, *method_args: Any, indices: VecEnvIndices = None, **method_kwargs: Any
+    ) -> list[Any]:
         index = list(self._get_indices(indices))
         if method_name == MASK_METHOD:
             masks = self.envs.action_masks().reshape(self.num_envs, -1)
@@ -97,4 +101,4 @@ class TacticalSB3VecEnv(VecEnv):
         """SB3's seeds are per env; over agent rows, a game takes the seed of its first row."""
         if seeds is None or isinstance(self.envs, TacticalVectorEnv):
             return seeds
-        return seeds[::len(self.envs.possible_agents)]
+        return seeds[:: len(self.envs.possible_agents)]

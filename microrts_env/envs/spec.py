@@ -99,20 +99,38 @@ class EpisodeSpec:
     if TYPE_CHECKING:  # what the generated constructor accepts (it loads ``scenario``, makes ``opponents`` a tuple),
         # with the settings after ``scenario`` typed keyword-only, as every caller passes them
 
-        def __init__(self, scenario: ScenarioSource = ..., *, opponent: str | ScriptedPolicy = ...,
-                     opponents: Sequence[str] = ..., max_cycles: int = ..., utt: int = ..., random_start: bool = ...,
-                     start_jitter: int = ..., partial_obs: bool = ..., reward_weights: Mapping[str, float] = ...,
-                     action_mode: str = ..., obs_type: str = ..., pathfinder: str = ..., rng: str = ...) -> None: ...
+        def __init__(
+            self,
+            scenario: ScenarioSource = ...,
+            *,
+            opponent: str | ScriptedPolicy = ...,
+            opponents: Sequence[str] = ...,
+            max_cycles: int = ...,
+            utt: int = ...,
+            random_start: bool = ...,
+            start_jitter: int = ...,
+            partial_obs: bool = ...,
+            reward_weights: Mapping[str, float] = ...,
+            action_mode: str = ...,
+            obs_type: str = ...,
+            pathfinder: str = ...,
+            rng: str = ...,
+        ) -> None: ...
 
     def __post_init__(self) -> None:
         set_ = functools.partial(object.__setattr__, self)
         set_("scenario", Scenario.load(self.scenario))
         if not (callable(self.opponent) or self.opponent in L.SCRIPTED_POLICIES):
-            raise SpecError("opponent", f"unknown opponent {self.opponent!r}; expected one of "
-                            f"{', '.join(L.SCRIPTED_POLICIES)} or a callable (game, player) -> None")
+            raise SpecError(
+                "opponent",
+                f"unknown opponent {self.opponent!r}; expected one of "
+                f"{', '.join(L.SCRIPTED_POLICIES)} or a callable (game, player) -> None",
+            )
         if isinstance(self.opponents, str) or not all(o in L.SCRIPTED_POLICIES for o in self.opponents):
-            raise SpecError("opponents", f"opponents must be scripted policy names ({', '.join(L.SCRIPTED_POLICIES)}), "
-                            f"got {self.opponents!r}")
+            raise SpecError(
+                "opponents",
+                f"opponents must be scripted policy names ({', '.join(L.SCRIPTED_POLICIES)}), got {self.opponents!r}",
+            )
         set_("opponents", tuple(self.opponents))
         set_("max_cycles", _integer("max_cycles", self.max_cycles, 1))
         set_("utt", _integer("utt", self.utt, 0))
@@ -124,8 +142,12 @@ class EpisodeSpec:
                 raise SpecError(name, f"{name} must be a bool, got {getattr(self, name)!r}")
             set_(name, bool(getattr(self, name)))
         set_("reward_weights", MappingProxyType(_weights(self.reward_weights)))
-        for name, options in (("action_mode", ACTION_MODES), ("obs_type", OBS_TYPES), ("pathfinder", L.PF_NAMES),
-                              ("rng", L.RNG_NAMES)):
+        for name, options in (
+            ("action_mode", ACTION_MODES),
+            ("obs_type", OBS_TYPES),
+            ("pathfinder", L.PF_NAMES),
+            ("rng", L.RNG_NAMES),
+        ):
             if getattr(self, name) not in options:
                 raise SpecError(name, f"unknown {name} {getattr(self, name)!r}; expected one of {', '.join(options)}")
         if not self.agents():
@@ -186,8 +208,12 @@ class EpisodeSpec:
         random start, one opponent, a unit table without random damage (v1/v2) and a move-conflict policy without
         draws."""
         scenario = self.game_scenario
-        return (not self.random_start and len(set(self.opponents)) <= 1 and scenario.utt_version != 3
-                and scenario.conflict != CANCEL_RANDOM)
+        return (
+            not self.random_start
+            and len(set(self.opponents)) <= 1
+            and scenario.utt_version != 3
+            and scenario.conflict != CANCEL_RANDOM
+        )
 
     def replace(self, **changes: Any) -> EpisodeSpec:
         """A copy with some fields changed (validated)."""
@@ -204,8 +230,9 @@ def resolve_spec(episode_spec: EpisodeSpec | None, fields: Mapping[str, Any]) ->
     fields). A TypeError names an unknown keyword, or a field given a value of its own beside ``episode_spec``."""
     unknown = sorted(set(fields) - set(SPEC_FIELDS))
     if unknown:
-        raise TypeError(f"unknown keyword argument(s) {', '.join(unknown)}; the episode's keywords are "
-                        f"{', '.join(SPEC_FIELDS)}")
+        raise TypeError(
+            f"unknown keyword argument(s) {', '.join(unknown)}; the episode's keywords are {', '.join(SPEC_FIELDS)}"
+        )
     if episode_spec is None:
         return EpisodeSpec(**fields)
     if not isinstance(episode_spec, EpisodeSpec):
@@ -243,10 +270,14 @@ def _weights(overrides: Mapping[str, Any] | None) -> dict[str, float]:
         raise SpecError("reward_weights", f"reward_weights must map component names to numbers, got {overrides!r}")
     for name, value in overrides.items():
         if name not in weights:
-            raise SpecError("reward_weights", f"unknown reward component {name!r}; expected some of "
-                            f"{', '.join(COMPONENT_NAMES)}")
-        if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)) \
-                or not np.isfinite(value):
+            raise SpecError(
+                "reward_weights", f"unknown reward component {name!r}; expected some of {', '.join(COMPONENT_NAMES)}"
+            )
+        if (
+            isinstance(value, (bool, np.bool_))
+            or not isinstance(value, (int, float, np.integer, np.floating))
+            or not np.isfinite(value)
+        ):
             raise SpecError("reward_weights", f"the reward weight of {name!r} must be a finite number, got {value!r}")
         weights[name] = float(value)
     return weights

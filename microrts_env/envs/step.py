@@ -56,7 +56,16 @@ or one board of the whole team (``obs[0]``, every living agent's cell marked; al
 
 # ---- StepBuffers.tallies: the game's running tallies and how the step ended -----------------------------------
 (TL_CYCLE, TL_HP, TL_DAMAGE, TL_KILLS, TL_WINNER, TL_OVER, TL_TRUNCATED, TL_TERMINATED, TL_SCORED) = (
-    0, 1, 3, 5, 7, 8, 9, 10, 11)
+    0,
+    1,
+    3,
+    5,
+    7,
+    8,
+    9,
+    10,
+    11,
+)
 TALLY_FIELDS = 12
 """``TL_CYCLE`` the time; ``TL_HP`` / ``TL_DAMAGE`` / ``TL_KILLS`` pairs [Blue, Red] (team hp on the board, hp
 actually removed, kills); ``TL_WINNER`` the ``info["game"]["winner"]`` code; ``TL_OVER`` game over;
@@ -66,7 +75,6 @@ actually removed, kills); ``TL_WINNER`` the ``info["game"]["winner"]`` code; ``T
 WINNER_NONE, WINNER_BLUE, WINNER_RED, WINNER_DRAW = 0, 1, 2, -1
 """``info["game"]["winner"]``: 0 while the game runs (so gymnasium's zero-filled vector infos read as "no result
 yet"), 1 Blue (player 0) won, 2 Red (player 1) won, -1 a draw or a time-out."""
-
 
 
 @record
@@ -118,11 +126,19 @@ class StepBuffers(NamedTuple):
 
 def new_buffers(n_units: int, n_agents: int, n_actions: int, obs_shape: tuple[int, int]) -> StepBuffers:
     """Zeroed :class:`StepBuffers` for one game (``obs_shape``: ``(rows, size)``), actions in agent order."""
-    return StepBuffers(np.arange(n_agents, dtype=np.int64), np.full(n_agents, -1, dtype=np.int64),
-                       np.zeros(obs_shape, dtype=np.float32), np.zeros((n_agents, n_actions), dtype=np.int8),
-                       np.zeros((n_units, N_COMPONENTS)), np.zeros(n_agents), np.zeros(n_agents, dtype=np.int64),
-                       np.zeros(TALLY_FIELDS, dtype=np.int64), np.zeros(n_agents, dtype=np.int64),
-                       np.zeros(n_units, dtype=np.int64), np.zeros(n_units, dtype=np.int64))
+    return StepBuffers(
+        np.arange(n_agents, dtype=np.int64),
+        np.full(n_agents, -1, dtype=np.int64),
+        np.zeros(obs_shape, dtype=np.float32),
+        np.zeros((n_agents, n_actions), dtype=np.int8),
+        np.zeros((n_units, N_COMPONENTS)),
+        np.zeros(n_agents),
+        np.zeros(n_agents, dtype=np.int64),
+        np.zeros(TALLY_FIELDS, dtype=np.int64),
+        np.zeros(n_agents, dtype=np.int64),
+        np.zeros(n_units, dtype=np.int64),
+        np.zeros(n_units, dtype=np.int64),
+    )
 
 
 # ---- the phases of a step -------------------------------------------------------------------------------------

@@ -9,8 +9,8 @@ of every game, as PufferLib flattens multi-agent envs. Both are ``gymnasium.vect
 import microrts_env
 
 envs = microrts_env.vector_env(1024, opponent="rush", flat_obs=True)
-obs, infos = envs.reset(seed=0)                      # game i is seeded with 0 + i
-masks = envs.action_masks()                          # bool (1024, 8)
+obs, infos = envs.reset(seed=0)  # game i is seeded with 0 + i
+masks = envs.action_masks()  # bool (1024, 8)
 obs, rewards, terminations, truncations, infos = envs.step(envs.action_space.sample())
 ```
 """
@@ -49,8 +49,10 @@ def _autoreset(value: Any) -> AutoresetMode:
     except ValueError:
         mode = None
     if mode not in AUTORESET_MODES:
-        raise ValueError(f"autoreset_mode must be one of {', '.join(m.value for m in AUTORESET_MODES)} "
-                         f"(gymnasium.vector.AutoresetMode), got {value!r}")
+        raise ValueError(
+            f"autoreset_mode must be one of {', '.join(m.value for m in AUTORESET_MODES)} "
+            f"(gymnasium.vector.AutoresetMode), got {value!r}"
+        )
     return mode
 
 
@@ -81,18 +83,36 @@ class _BatchedEnv(VectorEnv):
     _mask_shape: tuple[int, ...]  # the shape of action_masks()
     _present: np.ndarray  # every row present: the ``_key`` masks of the infos
 
-    def __init__(self, num_envs: int, obs_kind: int, *, flat_obs: bool, autoreset_mode: Any,
-                 max_episode_steps: int | None, render_mode: str | None, episode_spec: EpisodeSpec | None,
-                 fields: dict[str, Any]) -> None:
+    def __init__(
+        self,
+        num_envs: int,
+        obs_kind: int,
+        *,
+        flat_obs: bool,
+        autoreset_mode: Any,
+        max_episode_steps: int | None,
+        render_mode: str | None,
+        episode_spec: EpisodeSpec | None,
+        fields: dict[str, Any],
+    ) -> None:
         spec = resolve_spec(episode_spec, fields)
         mode = _autoreset(autoreset_mode)
-        if max_episode_steps is not None and (isinstance(max_episode_steps, bool) or not isinstance(
-                max_episode_steps, (int, np.integer)) or max_episode_steps < 1):
+        if max_episode_steps is not None and (
+            isinstance(max_episode_steps, bool)
+            or not isinstance(max_episode_steps, (int, np.integer))
+            or max_episode_steps < 1
+        ):
             raise ValueError(f"max_episode_steps must be a positive integer or None, got {max_episode_steps!r}")
         if render_mode is not None and render_mode not in self.render_modes:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.render_modes}")
-        self._core = BatchCore(spec, num_envs, obs_kind, team=self._team, same_step=mode == AutoresetMode.SAME_STEP,
-                               time_limit=max_episode_steps)
+        self._core = BatchCore(
+            spec,
+            num_envs,
+            obs_kind,
+            team=self._team,
+            same_step=mode == AutoresetMode.SAME_STEP,
+            time_limit=max_episode_steps,
+        )
         self.episode_spec, self.flat_obs, self.render_mode = spec, bool(flat_obs), render_mode
         self.max_episode_steps = max_episode_steps
         self.metadata = {"autoreset_mode": mode, "render_modes": list(self.render_modes), "render_fps": 10}
@@ -126,16 +146,22 @@ class _BatchedEnv(VectorEnv):
         infos = self._infos(o, self._present)
         if self.autoreset_mode == AutoresetMode.SAME_STEP:
             self._add_final(infos, o)
-        return self._observation(o), self._rewards(o), self._per_row(o.terminations), self._per_row(o.truncations), \
-            infos
+        return (
+            self._observation(o),
+            self._rewards(o),
+            self._per_row(o.terminations),
+            self._per_row(o.truncations),
+            infos,
+        )
 
     def _check_actions(self, actions: Any) -> np.ndarray:
         a = np.asarray(actions)
         if a.dtype.kind not in "iu":
             raise ValueError(f"actions must be integers, got dtype {a.dtype}")
         if a.shape != self.action_space.shape:
-            raise ValueError(f"actions must have shape {self.action_space.shape} ({self._shape_meaning}), "
-                             f"got {a.shape}")
+            raise ValueError(
+                f"actions must have shape {self.action_space.shape} ({self._shape_meaning}), got {a.shape}"
+            )
         low, high = int(a.min()), int(a.max())
         if low < 0 or high >= self.n_actions:
             raise ValueError(f"every action must be in 0..{self.n_actions - 1}, got values from {low} to {high}")
@@ -258,16 +284,34 @@ class TacticalVectorEnv(_BatchedEnv):
     _rows_per_game = 1
     _shape_meaning = "games, units"
 
-    def __init__(self, num_envs: int = 1, *, flat_obs: bool = False,
-                 autoreset_mode: Any = AutoresetMode.NEXT_STEP, max_episode_steps: int | None = None,
-                 render_mode: str | None = None, episode_spec: EpisodeSpec | None = None, **fields: Any) -> None:
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        flat_obs: bool = False,
+        autoreset_mode: Any = AutoresetMode.NEXT_STEP,
+        max_episode_steps: int | None = None,
+        render_mode: str | None = None,
+        episode_spec: EpisodeSpec | None = None,
+        **fields: Any,
+    ) -> None:
         if "black_death" in fields:
-            raise TypeError("black_death is a parallel_env option; the vector env keeps a dead unit's row (zero "
-                            "features, no-op mask), as MicroRTS/Tactical-v0 does")
+            raise TypeError(
+                "black_death is a parallel_env option; the vector env keeps a dead unit's row (zero "
+                "features, no-op mask), as MicroRTS/Tactical-v0 does"
+            )
         spec = resolve_spec(episode_spec, fields)
         kind = OBS_TEAM_GRID if spec.obs_type == "grid" else OBS_FEATURES
-        super().__init__(num_envs, kind, flat_obs=flat_obs, autoreset_mode=autoreset_mode,
-                         max_episode_steps=max_episode_steps, render_mode=render_mode, episode_spec=spec, fields={})
+        super().__init__(
+            num_envs,
+            kind,
+            flat_obs=flat_obs,
+            autoreset_mode=autoreset_mode,
+            max_episode_steps=max_episode_steps,
+            render_mode=render_mode,
+            episode_spec=spec,
+            fields={},
+        )
         n = self._core.num_envs
         self.num_envs = n
         self.single_action_space = spaces.MultiDiscrete([self.n_actions] * len(self.possible_agents))
@@ -288,12 +332,24 @@ class TacticalVectorEnv(_BatchedEnv):
 
     def _infos(self, o: Outputs, present: np.ndarray) -> dict[str, Any]:
         t = o.tallies
-        game = _with_masks({"cycle": t[:, TL_CYCLE].copy(), "hp": t[:, TL_HP:TL_HP + 2].copy(),
-                            "damage_dealt": t[:, TL_DAMAGE:TL_DAMAGE + 2].copy(),
-                            "kills": t[:, TL_KILLS:TL_KILLS + 2].copy(), "winner": t[:, TL_WINNER].copy()}, present)
+        game = _with_masks(
+            {
+                "cycle": t[:, TL_CYCLE].copy(),
+                "hp": t[:, TL_HP : TL_HP + 2].copy(),
+                "damage_dealt": t[:, TL_DAMAGE : TL_DAMAGE + 2].copy(),
+                "kills": t[:, TL_KILLS : TL_KILLS + 2].copy(),
+                "winner": t[:, TL_WINNER].copy(),
+            },
+            present,
+        )
         terms = o.components[:, self._agent_units].transpose(1, 2, 0).copy()  # [agent, term, game]
-        components = _with_masks({a: _with_masks(dict(zip(COMPONENT_NAMES, terms[k], strict=True)), present)
-                                  for k, a in enumerate(self.possible_agents)}, present)
+        components = _with_masks(
+            {
+                a: _with_masks(dict(zip(COMPONENT_NAMES, terms[k], strict=True)), present)
+                for k, a in enumerate(self.possible_agents)
+            },
+            present,
+        )
         results = _with_masks({a: _RESULTS[o.results[:, k]] for k, a in enumerate(self.possible_agents)}, present)
         infos: dict[str, Any] = {"game": game, "reward_components": components, "action_result": results}
         if self.flat_obs:
@@ -343,15 +399,31 @@ class TacticalVectorParallelEnv(_BatchedEnv):
     _team = False
     _shape_meaning = "games * units"
 
-    def __init__(self, num_envs: int = 1, *, flat_obs: bool = False,
-                 autoreset_mode: Any = AutoresetMode.NEXT_STEP, max_episode_steps: int | None = None,
-                 render_mode: str | None = None, episode_spec: EpisodeSpec | None = None, **fields: Any) -> None:
+    def __init__(
+        self,
+        num_envs: int = 1,
+        *,
+        flat_obs: bool = False,
+        autoreset_mode: Any = AutoresetMode.NEXT_STEP,
+        max_episode_steps: int | None = None,
+        render_mode: str | None = None,
+        episode_spec: EpisodeSpec | None = None,
+        **fields: Any,
+    ) -> None:
         if "black_death" in fields:
             raise TypeError("black_death is always on in the per-unit vector env (a dead unit keeps its row)")
         spec = resolve_spec(episode_spec, fields)
         kind = OBS_AGENT_GRIDS if spec.obs_type == "grid" else OBS_FEATURES
-        super().__init__(num_envs, kind, flat_obs=flat_obs, autoreset_mode=autoreset_mode,
-                         max_episode_steps=max_episode_steps, render_mode=render_mode, episode_spec=spec, fields={})
+        super().__init__(
+            num_envs,
+            kind,
+            flat_obs=flat_obs,
+            autoreset_mode=autoreset_mode,
+            max_episode_steps=max_episode_steps,
+            render_mode=render_mode,
+            episode_spec=spec,
+            fields={},
+        )
         n_agents = len(self.possible_agents)
         self._rows_per_game = n_agents
         rows = self._core.num_envs * n_agents
@@ -378,13 +450,24 @@ class TacticalVectorParallelEnv(_BatchedEnv):
     def _infos(self, o: Outputs, present: np.ndarray) -> dict[str, Any]:
         n_agents = self._rows_per_game
         t = np.repeat(o.tallies, n_agents, axis=0)
-        game = _with_masks({"cycle": t[:, TL_CYCLE], "hp": t[:, TL_HP:TL_HP + 2],
-                            "damage_dealt": t[:, TL_DAMAGE:TL_DAMAGE + 2], "kills": t[:, TL_KILLS:TL_KILLS + 2],
-                            "winner": t[:, TL_WINNER]}, present)
+        game = _with_masks(
+            {
+                "cycle": t[:, TL_CYCLE],
+                "hp": t[:, TL_HP : TL_HP + 2],
+                "damage_dealt": t[:, TL_DAMAGE : TL_DAMAGE + 2],
+                "kills": t[:, TL_KILLS : TL_KILLS + 2],
+                "winner": t[:, TL_WINNER],
+            },
+            present,
+        )
         terms = o.components[:, self._agent_units].reshape(-1, len(COMPONENT_NAMES)).T.copy()  # [term, row]
-        infos = {"alive": o.alive.reshape(-1) == 1, "unit_id": self._unit_ids.copy(), "game": game,
-                 "reward_components": _with_masks(dict(zip(COMPONENT_NAMES, terms, strict=True)), present),
-                 "action_result": _RESULTS[o.results.reshape(-1)]}
+        infos = {
+            "alive": o.alive.reshape(-1) == 1,
+            "unit_id": self._unit_ids.copy(),
+            "game": game,
+            "reward_components": _with_masks(dict(zip(COMPONENT_NAMES, terms, strict=True)), present),
+            "action_result": _RESULTS[o.results.reshape(-1)],
+        }
         if self.flat_obs:
             infos["action_mask"] = o.masks.reshape(self._mask_shape).copy()
         return _with_masks(infos, present)

@@ -64,8 +64,14 @@ class TraceWriter:
         """The trace object of unit ``i`` at the current time."""
         s = self.game.state
         u = s.units[i]
-        d: dict[str, Any] = {"id": int(u[L.U_ID]), "p": int(u[L.U_PLAYER]), "type": L.TYPE_NAMES[u[L.U_TYPE]],
-                             "x": int(u[L.U_X]), "y": int(u[L.U_Y]), "hp": int(u[L.U_HP])}
+        d: dict[str, Any] = {
+            "id": int(u[L.U_ID]),
+            "p": int(u[L.U_PLAYER]),
+            "type": L.TYPE_NAMES[u[L.U_TYPE]],
+            "x": int(u[L.U_X]),
+            "y": int(u[L.U_Y]),
+            "hp": int(u[L.U_HP]),
+        }
         atype = int(u[L.U_A_TYPE])
         if atype == L.A_IDLE:
             d["act"] = None
@@ -104,16 +110,28 @@ class TraceWriter:
         for k in range(int(s.glob[L.G_N_EVENTS])):
             e = s.events[k]
             by = int(e[L.E_BY])
-            ev: dict[str, Any] = {"ev": "attack", "by": int(u[by, L.U_ID]), "p": int(u[by, L.U_PLAYER]),
-                                  "at": [int(e[L.E_X]), int(e[L.E_Y])], "attacker_alive": bool(e[L.E_ATTACKER_ALIVE])}
+            ev: dict[str, Any] = {
+                "ev": "attack",
+                "by": int(u[by, L.U_ID]),
+                "p": int(u[by, L.U_PLAYER]),
+                "at": [int(e[L.E_X]), int(e[L.E_Y])],
+                "attacker_alive": bool(e[L.E_ATTACKER_ALIVE]),
+            }
             v = int(e[L.E_VICTIM])
             if v < 0:
                 ev["victim"] = None
             else:
-                ev.update({"victim": int(u[v, L.U_ID]), "vp": int(u[v, L.U_PLAYER]),
-                           "vtype": L.TYPE_NAMES[u[v, L.U_TYPE]], "hp_before": int(e[L.E_HP_BEFORE]),
-                           "hp_after": int(e[L.E_HP_AFTER]), "dmg": int(e[L.E_DMG]),
-                           "killed": bool(e[L.E_HP_AFTER] <= 0)})
+                ev.update(
+                    {
+                        "victim": int(u[v, L.U_ID]),
+                        "vp": int(u[v, L.U_PLAYER]),
+                        "vtype": L.TYPE_NAMES[u[v, L.U_TYPE]],
+                        "hp_before": int(e[L.E_HP_BEFORE]),
+                        "hp_after": int(e[L.E_HP_AFTER]),
+                        "dmg": int(e[L.E_DMG]),
+                        "killed": bool(e[L.E_HP_AFTER] <= 0),
+                    }
+                )
             events.append(ev)
         now = self._snapshot()
         for i, pos in now.items():
@@ -128,38 +146,65 @@ class TraceWriter:
         s = self.game.state
         u = s.units
         alive = u[:, L.U_ALIVE] == 1
-        taken = [int((u[:, L.U_HP0] - np.where(alive, u[:, L.U_HP], 0))[u[:, L.U_PLAYER] == p].sum())
-                 for p in (0, 1)]
-        return {"summary": True, "cycles": s.time, "gameover": self.game.over, "winner": self.game.winner(),
-                "hp": [s.team_hp(0), s.team_hp(1)],
-                "units_alive": [int((alive & (u[:, L.U_PLAYER] == p)).sum()) for p in (0, 1)],
-                "damage_dealt": s.tally(L.G_DAMAGE), "damage_dealt_raw": s.tally(L.G_DAMAGE_RAW),
-                "damage_taken": taken, "attacks_completed": s.tally(L.G_ATTACKS), "attacks_hit": s.tally(L.G_HITS),
-                "attacks_completed_by_dead_attacker": s.tally(L.G_DEAD_ATTACKS), "kills": s.tally(L.G_KILLS),
-                "friendly_fire_hits": s.tally(L.G_FRIENDLY), "intended_moves_cancelled": s.tally(L.G_CANCELLED),
-                "intents_replaced_other": s.tally(L.G_ILLEGAL)}
+        taken = [int((u[:, L.U_HP0] - np.where(alive, u[:, L.U_HP], 0))[u[:, L.U_PLAYER] == p].sum()) for p in (0, 1)]
+        return {
+            "summary": True,
+            "cycles": s.time,
+            "gameover": self.game.over,
+            "winner": self.game.winner(),
+            "hp": [s.team_hp(0), s.team_hp(1)],
+            "units_alive": [int((alive & (u[:, L.U_PLAYER] == p)).sum()) for p in (0, 1)],
+            "damage_dealt": s.tally(L.G_DAMAGE),
+            "damage_dealt_raw": s.tally(L.G_DAMAGE_RAW),
+            "damage_taken": taken,
+            "attacks_completed": s.tally(L.G_ATTACKS),
+            "attacks_hit": s.tally(L.G_HITS),
+            "attacks_completed_by_dead_attacker": s.tally(L.G_DEAD_ATTACKS),
+            "kills": s.tally(L.G_KILLS),
+            "friendly_fire_hits": s.tally(L.G_FRIENDLY),
+            "intended_moves_cancelled": s.tally(L.G_CANCELLED),
+            "intents_replaced_other": s.tally(L.G_ILLEGAL),
+        }
 
 
-def trace_header(scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int, seed: int | None,
-                 rng: str = "fast") -> dict:
+def trace_header(
+    scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int, seed: int | None, rng: str = "fast"
+) -> dict:
     """The ``{"scenario": ...}`` header object of TRACE_FORMAT.md. A seed there means MicroRTS's seeded
     ``java.util.Random`` draws; a seeded game of the fast generator says so with ``"rng": "fast"``."""
-    h: dict[str, Any] = {"w": scenario.width, "h": scenario.height, "utt": scenario.utt_version,
-                         "conflict": scenario.conflict, "p0": p0, "p1": p1, "pf": pf, "max_cycles": max_cycles,
-                         "seed": -1 if seed is None else seed}
+    h: dict[str, Any] = {
+        "w": scenario.width,
+        "h": scenario.height,
+        "utt": scenario.utt_version,
+        "conflict": scenario.conflict,
+        "p0": p0,
+        "p1": p1,
+        "pf": pf,
+        "max_cycles": max_cycles,
+        "seed": -1 if seed is None else seed,
+    }
     if seed is not None and rng == "fast":
         h["rng"] = rng
     if scenario.map_file is not None:
         h["map"] = scenario.map_file
-    h["units"] = [{"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp}
-                  for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp(), strict=True)]
+    h["units"] = [
+        {"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp}
+        for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp(), strict=True)
+    ]
     if scenario.walls:
         h["walls"] = [list(w) for w in scenario.walls]
     return {"scenario": h}
 
 
-def record(scenario: Scenario, p0: str = "rush", p1: str = "rush", max_cycles: int = 3000,
-           seed: int | None = None, pathfinder: str = "astar", rng: str = "fast") -> Iterator[dict[str, Any]]:
+def record(
+    scenario: Scenario,
+    p0: str = "rush",
+    p1: str = "rush",
+    max_cycles: int = 3000,
+    seed: int | None = None,
+    pathfinder: str = "astar",
+    rng: str = "fast",
+) -> Iterator[dict[str, Any]]:
     """Play a game and yield its trace objects: header, one line per cycle, the final line, the summary.
     ``rng`` is the engine's generator (``Game``'s): ``java`` plays the seeded games of the Java engine."""
     game = Game(scenario, p0, p1, max_cycles, seed, pathfinder, rng=rng)
@@ -217,13 +262,20 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--max-cycles", type=int, help="cycle cap (default 3000)")
     ap.add_argument("--utt", type=int, choices=(1, 2, 3), help="unit-type table version")
     ap.add_argument("--seed", type=int, help="engine seed (v3 damage, CANCEL_RANDOM); -1 for none")
-    ap.add_argument("--rng", choices=L.RNG_NAMES, help="the engine's generator: fast (default) or java "
-                    "(MicroRTS's java.util.Random draws; the default for a trace whose header has a seed >= 0)")
+    ap.add_argument(
+        "--rng",
+        choices=L.RNG_NAMES,
+        help="the engine's generator: fast (default) or java "
+        "(MicroRTS's java.util.Random draws; the default for a trace whose header has a seed >= 0)",
+    )
     ap.add_argument("--pf", choices=L.PF_NAMES, help="pathfinder (default astar)")
     ap.add_argument("--out", help="output file (default stdout, unless --html is given)")
     ap.add_argument("--html", help="write an interactive replay page (one self-contained HTML file) here")
-    ap.add_argument("--as-is", action="store_true", help="with a .jsonl SCENARIO and --html: show that file's own "
-                    "lines, not a re-play of its header")
+    ap.add_argument(
+        "--as-is",
+        action="store_true",
+        help="with a .jsonl SCENARIO and --html: show that file's own lines, not a re-play of its header",
+    )
     args = ap.parse_args(argv)
     try:
         return _run(ap, args)
@@ -239,8 +291,14 @@ def _run(ap: argparse.ArgumentParser, args: argparse.Namespace) -> int:
             ap.error("--as-is needs a .jsonl trace as SCENARIO and --html")
         _write_page(args.html, _read_trace(args.scenario, ap), Path(args.scenario).name, ap)
         return 0
-    defaults: dict[str, Any] = {"p0": "rush", "p1": "rush", "max_cycles": 3000, "seed": -1, "pf": "astar",
-                                "rng": "fast"}
+    defaults: dict[str, Any] = {
+        "p0": "rush",
+        "p1": "rush",
+        "max_cycles": 3000,
+        "seed": -1,
+        "pf": "astar",
+        "rng": "fast",
+    }
     try:
         if args.scenario == "default":
             scenario = Scenario.default()
@@ -261,8 +319,9 @@ def _run(ap: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     seed = None if opts["seed"] == -1 else opts["seed"]
     if opts["rng"] not in L.RNG_NAMES:
         ap.error(f"unknown generator rng={opts['rng']!r} in the trace header; expected one of {L.RNG_NAMES}")
-    lines: Iterable[dict[str, Any]] = record(scenario, opts["p0"], opts["p1"], opts["max_cycles"], seed, opts["pf"],
-                                             opts["rng"])
+    lines: Iterable[dict[str, Any]] = record(
+        scenario, opts["p0"], opts["p1"], opts["max_cycles"], seed, opts["pf"], opts["rng"]
+    )
     if args.html:
         lines = list(lines)
         _write_page(args.html, lines, f"{args.scenario}: {opts['p0']} vs {opts['p1']}", ap)
@@ -275,4 +334,3 @@ def _run(ap: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     else:
         write_trace(lines, sys.stdout)
     return 0
-

@@ -62,8 +62,19 @@ def _unit_state(u: Mapping[str, Any], acts: _Table, aas: _Table, dirs: _Table, r
         a = dirs(u.get("dir"))
     elif "tx" in u:
         a, b = u["tx"], u["ty"]
-    return [u["x"], u["y"], u["hp"], acts(act), a, b, u.get("start", -1), u.get("end", -1), aas(u.get("aa")),
-            u.get("tgt", -1), reasons(u.get("replaced"))]
+    return [
+        u["x"],
+        u["y"],
+        u["hp"],
+        acts(act),
+        a,
+        b,
+        u.get("start", -1),
+        u.get("end", -1),
+        aas(u.get("aa")),
+        u.get("tgt", -1),
+        reasons(u.get("replaced")),
+    ]
 
 
 def _split(lines: Iterable[Mapping[str, Any]]) -> tuple[dict, list[Mapping], dict | None]:
@@ -78,7 +89,7 @@ def _split(lines: Iterable[Mapping[str, Any]]) -> tuple[dict, list[Mapping], dic
         else:
             raise PageError(f"not a trace line: {json.dumps(obj)[:80]}")
     if header is None:
-        raise PageError("the trace has no header line ({\"scenario\": ...})")
+        raise PageError('the trace has no header line ({"scenario": ...})')
     if not cycles:
         raise PageError("the trace has no cycle line")
     for k, line in enumerate(cycles):
@@ -121,9 +132,19 @@ def _board(header: dict, cycles: list[Mapping]) -> dict:
                 hp[u["p"]] += u["hp"]
         f_base.append(hp[0] - hp[1] + damage[0] - damage[1])
         prev = now
-    return {"units": list(units.values()), "frames": frames, "events": events, "fbase": f_base,
-            "tables": {"types": types.names, "acts": acts.names, "aas": aas.names, "dirs": dirs.names,
-                       "reasons": reasons.names}}
+    return {
+        "units": list(units.values()),
+        "frames": frames,
+        "events": events,
+        "fbase": f_base,
+        "tables": {
+            "types": types.names,
+            "acts": acts.names,
+            "aas": aas.names,
+            "dirs": dirs.names,
+            "reasons": reasons.names,
+        },
+    }
 
 
 def _change_points(values: Sequence[float]) -> list[float]:
@@ -144,8 +165,10 @@ def _rewards(rewards: Mapping[str, Any], cycles: int) -> dict:
     for u in rewards["units"]:
         rows = [list(r) for r in u["terms"]]
         if len(rows) != cycles + 1 or any(len(r) != len(names) for r in rows):
-            raise PageError(f"rewards of unit {u['unit_id']}: expected {cycles + 1} rows of {len(names)} terms, got "
-                            f"{len(rows)} rows")
+            raise PageError(
+                f"rewards of unit {u['unit_id']}: expected {cycles + 1} rows of {len(names)} terms, got "
+                f"{len(rows)} rows"
+            )
         units.append([u["unit_id"], u["agent"], [_change_points([r[k] for r in rows]) for k in range(len(names))]])
     return {"names": names, "units": units}
 
@@ -159,26 +182,51 @@ def _bt(bt: Mapping[str, Any], cycles: int) -> dict:
             raise PageError(f"a decision at cycle {d['cycle']} lies outside the trace (0..{cycles})")
         bad = [n for n in d["nodes"] + [g["node"] for g in d["gate"]] if not 0 <= n < len(nodes)]
         if bad or len(d["status"]) != len(d["nodes"]):
-            raise PageError(f"decision of unit {d['unit_id']} at cycle {d['cycle']} does not fit the tree "
-                            f"({len(nodes)} nodes)")
+            raise PageError(
+                f"decision of unit {d['unit_id']} at cycle {d['cycle']} does not fit the tree ({len(nodes)} nodes)"
+            )
         flat = [x for n, s in zip(d["nodes"], d["status"], strict=True) for x in (n, statuses(s))]
-        gate = [[g["node"], keys(g["key"]), outcomes(g["outcome"]), round(g["q_sel"], 4), round(g["theta"], 4),
-                 statuses(g["status"])] for g in d["gate"]]
+        gate = [
+            [
+                g["node"],
+                keys(g["key"]),
+                outcomes(g["outcome"]),
+                round(g["q_sel"], 4),
+                round(g["theta"], 4),
+                statuses(g["status"]),
+            ]
+            for g in d["gate"]
+        ]
         ticks.append([d["cycle"], d["unit_id"], flat, gate])
-    return {"tree": bt["tree"], "gate": bool(bt["gate"]), "kind": str(bt.get("kind", "tabular")),
-            "nodes": [[n["depth"], n["label"], n["kind"]] for n in nodes],
-            "ticks": ticks, "tables": {"statuses": statuses.names, "keys": keys.names, "outcomes": outcomes.names}}
+    return {
+        "tree": bt["tree"],
+        "gate": bool(bt["gate"]),
+        "kind": str(bt.get("kind", "tabular")),
+        "nodes": [[n["depth"], n["label"], n["kind"]] for n in nodes],
+        "ticks": ticks,
+        "tables": {"statuses": statuses.names, "keys": keys.names, "outcomes": outcomes.names},
+    }
 
 
-def page_data(lines: Iterable[Mapping[str, Any]], bt: Mapping[str, Any] | None = None,
-              rewards: Mapping[str, Any] | None = None, title: str = "MicroRTS replay") -> dict:
+def page_data(
+    lines: Iterable[Mapping[str, Any]],
+    bt: Mapping[str, Any] | None = None,
+    rewards: Mapping[str, Any] | None = None,
+    title: str = "MicroRTS replay",
+) -> dict:
     """The page's data object (what :func:`replay_page` embeds) from trace objects and the optional panels."""
     header, cycles, summary = _split(lines)
     last = len(cycles) - 1
-    data: dict[str, Any] = {"v": 1, "title": title, "w": header["w"], "h": header["h"],
-                            "walls": header.get("walls", []), "cycles": last, "summary": summary,
-                            "header": {k: header[k] for k in ("p0", "p1", "utt", "max_cycles", "seed", "map")
-                                       if k in header}}
+    data: dict[str, Any] = {
+        "v": 1,
+        "title": title,
+        "w": header["w"],
+        "h": header["h"],
+        "walls": header.get("walls", []),
+        "cycles": last,
+        "summary": summary,
+        "header": {k: header[k] for k in ("p0", "p1", "utt", "max_cycles", "seed", "map") if k in header},
+    }
     data.update(_board(header, cycles))
     try:
         if rewards is not None:
@@ -194,13 +242,21 @@ def _asset(name: str) -> str:
     return resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
 
 
-def replay_page(lines: Iterable[Mapping[str, Any]], bt: Mapping[str, Any] | None = None,
-                rewards: Mapping[str, Any] | None = None, title: str = "MicroRTS replay") -> str:
+def replay_page(
+    lines: Iterable[Mapping[str, Any]],
+    bt: Mapping[str, Any] | None = None,
+    rewards: Mapping[str, Any] | None = None,
+    title: str = "MicroRTS replay",
+) -> str:
     """One self-contained HTML page replaying the trace objects ``lines`` (header, cycle lines with the final one,
     optional summary), with a BT panel and reward chart when ``bt`` / ``rewards`` are given (module docstring)."""
     data = json.dumps(page_data(lines, bt, rewards, title), separators=(",", ":")).replace("<", "\\u003c")
     page = _asset("replay.html")
-    for key, value in (("TITLE", html.escape(title)), ("STYLE", _asset("replay.css")), ("DATA", data),
-                       ("SCRIPT", _asset("replay.js"))):
+    for key, value in (
+        ("TITLE", html.escape(title)),
+        ("STYLE", _asset("replay.css")),
+        ("DATA", data),
+        ("SCRIPT", _asset("replay.js")),
+    ):
         page = page.replace(f"/*@{key}@*/", value, 1)
     return page
