@@ -4,7 +4,8 @@ it was not evolved on.
 Each setting changes the run's ``[env]`` (everything else, the episode cap included, stays the run's):
 :data:`SETTINGS` = ``walls`` (a wall across the map with a two-cell gap), ``walls12`` (12x12, Heavy + Ranged vs 3
 Lights), ``melee8x8`` (MicroRTS's 6-v-6 map: Blue has 2 Lights, 2 Heavies, 2 Rangeds), opponents ``focus`` (every
-Red unit attacks the weakest Blue unit) and ``hold`` (MicroRTS Idle: attack in range, never move), and
+Red unit attacks the weakest Blue unit) and ``hold`` (MicroRTS Idle: attack in range, never move), each in every
+episode (a run evolved on an ``opponents`` list meets that one opponent only), and
 ``random_start`` (start cells jittered per episode). A setting that leaves the run's env unchanged (the run was
 evolved on it) is skipped.
 
@@ -25,8 +26,8 @@ SETTINGS: dict[str, dict[str, Any]] = {
     "walls": {"scenario": "walls"},
     "walls12": {"scenario": "walls12"},
     "melee8x8": {"scenario": "melee8x8"},
-    "focus": {"opponent": "focus"},
-    "hold": {"opponent": "hold"},
+    "focus": {"opponent": "focus", "opponents": []},  # one opponent in every episode, also for a varied run
+    "hold": {"opponent": "hold", "opponents": []},
     "random_start": {"random_start": True},
 }
 

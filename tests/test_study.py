@@ -56,6 +56,11 @@ def test_transfer_skips_the_runs_own_setting():
     walls = transfer_configs(Config.from_dict({"env": {"scenario": "walls", "random_start": True}}))
     assert set(walls) == set(SETTINGS) - {"walls", "random_start"}
     assert walls["hold"].env.scenario == "walls" and walls["hold"].env.opponent == "hold"
+    # a run evolved on an opponents list meets the transfer opponent in every episode
+    varied = transfer_configs(Config.from_toml(CONFIGS / "varied.toml"))
+    assert set(varied) == set(SETTINGS) - {"random_start"}
+    assert (varied["focus"].env.opponent, varied["focus"].env.opponents) == ("focus", [])
+    assert varied["focus"].env.spec().opponents == () and varied["walls"].env.opponents == ["rush", "focus", "hold"]
 
 
 def test_factor_words():
