@@ -127,8 +127,8 @@ class Scratch(NamedTuple):
     totals: np.ndarray
     """float64 [N_COMPONENTS]: the episode's component sums."""
     potential: np.ndarray
-    """float64 [2]: the potential of the episode's first scored tick and of its latest (:func:`_note_potential`;
-    NaN before the first)."""
+    """float64 [2]: the potential (:func:`_potential`) of the episode's first scored tick (NaN before it) and of its
+    last."""
     gate_rng: np.ndarray
     """int64 [N_WORDS]: the gate's PRNG words."""
     no_log: np.ndarray
@@ -251,17 +251,15 @@ def _decide(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Learner
 
 
 @leaf_kernel
-def _note_potential(setup: Setup, w: Scratch) -> None:
-    """A scored tick's potential (the state terms spacing + formation of ``w.comps``, summed over the live agents
-    in agent order, as ``BTController.play`` sums them) becomes the latest, and the first if there was none."""
+def _potential(setup: Setup, w: Scratch) -> float:
+    """The potential of the tick whose terms ``w.comps`` holds: spacing + formation summed over the agents in agent
+    order, as ``BTController.play`` sums them over the agents it rewards (the rows of units not alive when the tick
+    started are zeros, so they add nothing)."""
     phi = 0.0
     for i in range(setup.agents.shape[0]):
-        if w.work[i, W_ACTIVE] == 1:
-            u = setup.agents[i]
-            phi += w.comps[u, RC_SPACING] + w.comps[u, RC_FORMATION]
-    if np.isnan(w.potential[0]):
-        w.potential[0] = phi
-    w.potential[1] = phi
+        u = setup.agents[i]
+        phi += w.comps[u, RC_SPACING] + w.comps[u, RC_FORMATION]
+    return phi
 
 
 @leaf_kernel
@@ -278,8 +276,8 @@ def _quiet_stretch(
     rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
     for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
         w.rewards[i] = unit_reward(w.comps, setup.agents[i]) if _credited(p, w, i) else 0.0
-    if end > glob[L.G_TIME]:
-        _note_potential(setup, w)
+    if end > glob[L.G_TIME] and np.isnan(w.potential[0]):
+        w.potential[0] = _potential(setup, w)
     learned = lr.kind != K_TABULAR
     for t in range(glob[L.G_TIME], end):
         for i in range(n_agents):
@@ -321,7 +319,8 @@ def _learn(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, epoch
     terminal, without bootstrap, when its unit died or the game is over)."""
     work = w.work
     learned = lr.kind != K_TABULAR
-    _note_potential(setup, w)
+    if np.isnan(w.potential[0]):
+        w.potential[0] = _potential(setup, w)
     for i in range(setup.agents.shape[0]):
         if work[i, W_ACTIVE] == 0:
             continue
@@ -417,6 +416,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Le
         rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
         _learn(s, setup, p, lr, w, epoch, over)
         remaining -= _retire(s, setup, w, over or glob[L.G_TIME] >= setup.max_cycles)
+    w.potential[1] = _potential(setup, w)  # w.comps holds the last tick's terms
     total = 0.0
     for c in range(N_COMPONENTS):
         total += w.totals[c]
