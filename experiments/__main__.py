@@ -4,7 +4,8 @@ Commands: ``evolve`` (one run), ``reproduce`` (the paper's GP-only vs GP+RL comp
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``factorial`` (gate x lambda and the Lamarckian
 arm), ``sensitivity`` (the gate's alpha, gamma, epsilon and threshold factor one at a time), ``scenario-search`` (a
 documented search for a scenario where GP has room to learn), ``report`` (Table 4, figures, statistics from run
-logs), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
+logs), ``aggregate`` (arms compared across training settings: IQM and probability of improvement with
+stratified bootstrap intervals), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
 ``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading), ``gate-pilot``
 (the evidence behind the learned gates' default settings), ``crosscheck`` (the engine against the real Java
 MicroRTS engine, trace line for line). ``--version`` prints the distribution's version.
@@ -31,6 +32,7 @@ COMMANDS = {
     "gate-pilot": "experiments.gate_pilot",
     "crosscheck": "experiments.crosscheck",
     "sensitivity": "experiments.sensitivity:sensitivity",
+    "aggregate": "experiments.across_settings",
 }
 
 
