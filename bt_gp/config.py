@@ -30,6 +30,8 @@ if TYPE_CHECKING:
     from _typeshed import DataclassInstance
 
 _D = TypeVar("_D", bound="DataclassInstance")  # a config table's dataclass
+GATE_OFF = GateConfig(enabled=False)
+"""The gate of GP-only episodes (:meth:`Config.gate`): one object, so evaluators prepare it once per process."""
 
 
 class ConfigError(ValueError):
@@ -190,7 +192,7 @@ class Config:
 
     def gate(self) -> GateConfig:
         """The gate an episode plays with: ``rl``, or a plain disabled gate for GP-only (``rl.enabled`` false)."""
-        return self.rl if self.rl.enabled else GateConfig(enabled=False)
+        return self.rl if self.rl.enabled else GATE_OFF
 
     def deterministic(self) -> bool:
         """Whether an evaluation depends on nothing but the tree: the gate is off (no exploration draws) and

@@ -603,10 +603,30 @@ class FusedEvaluator:
         self.scratch = Scratch.new(len(sc.units), len(agents))
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self._learners: dict[object, Learner] = {}
+        self._gate: GateConfig | None = None  # the gate of the last call, and what it plays with:
+        self._learner_args: tuple = ()  # its learner as the entry kernel takes it
+        self._params = np.zeros(0)  # its parameter vector
+        self._start_zero = False  # whether that learner's start table is known to be all zeros
         self.learner = self._learner(GateConfig())
         self.q = self.learner.table
         self._no_seeds = np.zeros(0, dtype=np.int64)
         self._per_episode = spec.random_start or bool(spec.opponents)  # drawn in Python from each episode's seed
+
+    def _prepare(self, gate: GateConfig, q0: np.ndarray | None) -> None:
+        """Make ``gate``'s learner the current one, starting episodes from ``q0`` (:func:`set_start`). What a gate
+        plays with is kept from the last call with the same gate object, and a start table already all zeros is
+        not cleared again: an evolution run calls this with one gate and no ``q0`` for every evaluation."""
+        if gate is not self._gate:
+            self.learner = self._learner(gate)
+            self._learner_args = tuple(self.learner)
+            self._params = gate.params()
+            self._gate = gate
+            self._start_zero = False
+        if q0 is not None or not self._start_zero:
+            set_start(self.learner, q0)
+            self._start_zero = q0 is None
+        if self.learner.kind != K_TABULAR:
+            self._start_zero = False  # a learned gate's start is redrawn or set by every call
 
     def _learner(self, gate: GateConfig) -> Learner:
         """The learner of ``gate``: one per shape of learned state, reused (every tabular gate plays on the table
@@ -687,16 +707,15 @@ class FusedEvaluator:
         call, ``plan.episodes``), or None: each episode's opponent and random start drawn here from its seed, as the
         env's reset draws them (engine seed, opponent, start), and played in its own call."""
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
-        self.learner = learner = self._learner(gate)
-        set_start(learner, q0)
-        plan = plan._replace(draw=q0 is None)
-        params = gate.params()
+        self._prepare(gate, q0)
+        params, learner_args = self._params, self._learner_args
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
-        if words is not None:
-            s0, s, setup, scratch = self._plain
-            play_episodes_entry(s0, s, setup, compiled, params, (words, *plan[1:]), tuple(learner), out, scratch)
-            return out
         s0, s, setup, scratch = self._plain
+        if words is not None:
+            plain_plan = (words, plan.eval_seeds, plan.episodes, plan.share, plan.keep_first, q0 is None)
+            play_episodes_entry(s0, s, setup, compiled, params, plain_plan, learner_args, out, scratch)
+            return out
+        plan = plan._replace(draw=q0 is None)
         for k, seed in enumerate(seeds):
             np_random, engine_seed = episode_rng(seed)
             if self.spec.opponents:
@@ -720,7 +739,7 @@ class FusedEvaluator:
                 share=1,
                 keep_first=plan.keep_first or k % plan.share != 0,
             )
-            play_episodes_entry(s0, s, setup, compiled, params, tuple(one), tuple(learner), out[k : k + 1], scratch)
+            play_episodes_entry(s0, s, setup, compiled, params, tuple(one), learner_args, out[k : k + 1], scratch)
         return out
 
     def play(

@@ -124,3 +124,20 @@ def test_fused_episodes_are_the_same_compiled_and_interpreted():
         for jit in ("1", "0")
     ]
     assert json.loads(runs[0]) == json.loads(runs[1]) and len(json.loads(runs[0])) == 8
+
+
+def test_a_start_table_does_not_outlive_its_call():
+    """The evaluator keeps what a gate plays with between calls; a call's start table must not reach the next
+    call that starts from zeros, with the same gate object or an equal one."""
+    import numpy as np
+
+    from bt_gp.gate import N_KEYS, N_STATES
+
+    tree, gate = "Selector2(Sequence2(CFE, ACE), ACB)", GateConfig()
+    fresh = FusedEvaluator(EpisodeSpec()).play_many(tree, gate, [3, 4])
+    fused = FusedEvaluator(EpisodeSpec())
+    blocked = fused.play_many(tree, gate, [3, 4], np.full((N_STATES, N_KEYS), -5.0))
+    assert not np.array_equal(blocked, fresh)  # every key below theta: the gate blocks, another game
+    assert np.array_equal(fused.play_many(tree, gate, [3, 4]), fresh)
+    fused.play_many(tree, gate, [3, 4], np.full((N_STATES, N_KEYS), -5.0))
+    assert np.array_equal(fused.play_many(tree, GateConfig(), [3, 4]), fresh)
