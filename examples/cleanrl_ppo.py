@@ -31,6 +31,7 @@ from torch.distributions import Categorical
 
 import microrts_env
 from bt_gp.seeds import derive_seed, heldout_seed
+from experiments.policy_heldout import heldout_record, save_record
 from microrts_env.envs.rewards import FBASE_WEIGHTS
 
 ENV_ID = "MicroRTS/Tactical-v0"
@@ -211,31 +212,19 @@ def main() -> None:
         return
 
     games = heldout(agent, args.seed, args.heldout, args.opponent)
-    scores = np.array([(g["hp"][0] - g["hp"][1]) + (g["damage_dealt"][0] - g["damage_dealt"][1]) for g in games])
-    result = {
-        "config": "CleanRL PPO (vector env)",
-        "seed": args.seed,
-        "tree": None,
-        "episodes": len(games),
-        "f_base_mean": float(scores.mean()),
-        "f_base_std": float(scores.std()),
-        "fitness_mean": float(scores.mean()),
-        "win_rate": float(np.mean([g["winner"] == microrts_env.WINNER_BLUE for g in games])),
-        "length_mean": float(np.mean([g["cycle"] for g in games])),
-        "train_steps": global_step,
-        "train_wall_s": round(train_wall_s, 1),
-        "train_steps_per_s": round(global_step / train_wall_s),
-    }
+    result = heldout_record(
+        "CleanRL PPO (vector env)",
+        args.seed,
+        games,
+        train_steps=global_step,
+        train_wall_s=round(train_wall_s, 1),
+        train_steps_per_s=round(global_step / train_wall_s),
+    )
     print(json.dumps(result))
     if args.out:
         out = Path(args.out)
-        out.mkdir(parents=True, exist_ok=True)
+        save_record(out, result)
         torch.save(agent.state_dict(), out / "agent.pt")
-        (out / "result.json").write_text(json.dumps(result, indent=1) + "\n")
-        table = out.parent / "heldout.json"
-        rows = json.loads(table.read_text()) if table.exists() else []
-        rows = [r for r in rows if r["run"] != out.name] + [{"run": out.name, **result}]
-        table.write_text(json.dumps(sorted(rows, key=lambda r: r["seed"]), indent=1) + "\n")
 
 
 if __name__ == "__main__":

@@ -21,21 +21,15 @@ import time
 from pathlib import Path
 
 import gymnasium
-import numpy as np
 import torch
 from sb3_contrib import MaskablePPO
 from stable_baselines3.common.env_util import make_vec_env
 
-import microrts_env
 from bt_gp.seeds import derive_seed, heldout_seed
+from experiments.policy_heldout import heldout_record, save_record
 from microrts_env.envs.rewards import FBASE_WEIGHTS
 
 ENV_ID = "MicroRTS/Tactical-v0"
-
-
-def f_base(game: dict) -> float:
-    """``(hp_Blue - hp_Red) + (damage_Blue - damage_Red)`` from ``info["game"]``."""
-    return float((game["hp"][0] - game["hp"][1]) + (game["damage_dealt"][0] - game["damage_dealt"][1]))
 
 
 def heldout(model: MaskablePPO, seed: int, episodes: int, opponent: str) -> list[dict]:
@@ -86,29 +80,17 @@ def main() -> None:
     envs.close()
 
     games = heldout(model, args.seed, args.heldout, args.opponent)
-    scores = np.array([f_base(g) for g in games])
-    result = {
-        "config": "MaskablePPO",
-        "seed": args.seed,
-        "tree": None,
-        "episodes": len(games),
-        "f_base_mean": float(scores.mean()),
-        "f_base_std": float(scores.std()),
-        "fitness_mean": float(scores.mean()),
-        "win_rate": float(np.mean([g["winner"] == microrts_env.WINNER_BLUE for g in games])),
-        "length_mean": float(np.mean([g["cycle"] for g in games])),
-        "train_steps": int(model.num_timesteps),
-        "train_wall_s": round(train_wall_s, 1),
-    }
+    result = heldout_record(
+        "MaskablePPO",
+        args.seed,
+        games,
+        train_steps=int(model.num_timesteps),
+        train_wall_s=round(train_wall_s, 1),
+    )
     print(json.dumps(result))
     if args.out is not None:
-        args.out.mkdir(parents=True, exist_ok=True)
+        save_record(args.out, result)
         model.save(args.out / "model.zip")
-        (args.out / "result.json").write_text(json.dumps(result, indent=1) + "\n")
-        table = args.out.parent / "heldout.json"
-        rows = json.loads(table.read_text()) if table.exists() else []
-        rows = [r for r in rows if r["run"] != args.out.name] + [{"run": args.out.name, **result}]
-        table.write_text(json.dumps(sorted(rows, key=lambda r: r["seed"]), indent=1) + "\n")
 
 
 if __name__ == "__main__":

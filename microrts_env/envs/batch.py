@@ -308,17 +308,22 @@ def outputs(num_envs: int, spec: EpisodeSpec, obs_kind: int) -> Outputs:
     )
 
 
+def _integer_at_least(value: Any, low: int, what: str) -> int:
+    """``value`` as an int >= ``low`` (a bool is not one), else a ValueError ``"<what>, got <value>"``."""
+    try:
+        if isinstance(value, (bool, np.bool_)):
+            raise TypeError
+        n = operator.index(value)
+    except TypeError:
+        raise ValueError(f"{what}, got {value!r}") from None
+    if n < low:
+        raise ValueError(f"{what}, got {n}")
+    return n
+
+
 def check_num_envs(num_envs: Any) -> int:
     """``num_envs`` as an int >= 1, else a ValueError saying why."""
-    try:
-        if isinstance(num_envs, (bool, np.bool_)):
-            raise TypeError
-        n = operator.index(num_envs)
-    except TypeError:
-        raise ValueError(f"num_envs must be a positive integer, got {num_envs!r}") from None
-    if n < 1:
-        raise ValueError(f"num_envs must be a positive integer, got {n}")
-    return n
+    return _integer_at_least(num_envs, 1, "num_envs must be a positive integer")
 
 
 class BatchCore:
@@ -437,12 +442,4 @@ class BatchCore:
 
 
 def _seed_int(seed: Any) -> int:
-    try:
-        if isinstance(seed, (bool, np.bool_)):
-            raise TypeError
-        value = operator.index(seed)
-    except TypeError:
-        raise ValueError(f"a seed must be a non-negative integer or None, got {seed!r}") from None
-    if value < 0:
-        raise ValueError(f"a seed must be a non-negative integer or None, got {value}")
-    return value
+    return _integer_at_least(seed, 0, "a seed must be a non-negative integer or None")

@@ -83,19 +83,24 @@ class _BatchedEnv(VectorEnv):
     _mask_shape: tuple[int, ...]  # the shape of action_masks()
     _present: np.ndarray  # every row present: the ``_key`` masks of the infos
 
+    _grid_kind: int  # the observation kind of obs_type "grid" (features otherwise)
+    _black_death: str  # why the face refuses the parallel env's black_death option
+
     def __init__(
         self,
-        num_envs: int,
-        obs_kind: int,
+        num_envs: int = 1,
         *,
-        flat_obs: bool,
-        autoreset_mode: Any,
-        max_episode_steps: int | None,
-        render_mode: str | None,
-        episode_spec: EpisodeSpec | None,
-        fields: dict[str, Any],
+        flat_obs: bool = False,
+        autoreset_mode: Any = AutoresetMode.NEXT_STEP,
+        max_episode_steps: int | None = None,
+        render_mode: str | None = None,
+        episode_spec: EpisodeSpec | None = None,
+        **fields: Any,
     ) -> None:
+        if "black_death" in fields:
+            raise TypeError(self._black_death)
         spec = resolve_spec(episode_spec, fields)
+        obs_kind = self._grid_kind if spec.obs_type == "grid" else OBS_FEATURES
         mode = _autoreset(autoreset_mode)
         if max_episode_steps is not None and (
             isinstance(max_episode_steps, bool)
@@ -119,6 +124,12 @@ class _BatchedEnv(VectorEnv):
         self.possible_agents = list(spec.agents())
         self.n_actions = n_actions(spec)
         self._started = False
+        self._agent_units = np.array(self._core.setup.agents)
+        self._make_spaces(spec)
+
+    def _make_spaces(self, spec: EpisodeSpec) -> None:
+        """Set the face's ``num_envs``, spaces, observation and mask shapes and ``_present``."""
+        raise NotImplementedError
 
     render_modes = ("ansi", "rgb_array")
 
@@ -283,35 +294,13 @@ class TacticalVectorEnv(_BatchedEnv):
     _team = True
     _rows_per_game = 1
     _shape_meaning = "games, units"
+    _grid_kind = OBS_TEAM_GRID
+    _black_death = (
+        "black_death is a parallel_env option; the vector env keeps a dead unit's row (zero features, no-op mask), "
+        "as MicroRTS/Tactical-v0 does"
+    )
 
-    def __init__(
-        self,
-        num_envs: int = 1,
-        *,
-        flat_obs: bool = False,
-        autoreset_mode: Any = AutoresetMode.NEXT_STEP,
-        max_episode_steps: int | None = None,
-        render_mode: str | None = None,
-        episode_spec: EpisodeSpec | None = None,
-        **fields: Any,
-    ) -> None:
-        if "black_death" in fields:
-            raise TypeError(
-                "black_death is a parallel_env option; the vector env keeps a dead unit's row (zero "
-                "features, no-op mask), as MicroRTS/Tactical-v0 does"
-            )
-        spec = resolve_spec(episode_spec, fields)
-        kind = OBS_TEAM_GRID if spec.obs_type == "grid" else OBS_FEATURES
-        super().__init__(
-            num_envs,
-            kind,
-            flat_obs=flat_obs,
-            autoreset_mode=autoreset_mode,
-            max_episode_steps=max_episode_steps,
-            render_mode=render_mode,
-            episode_spec=spec,
-            fields={},
-        )
+    def _make_spaces(self, spec: EpisodeSpec) -> None:
         n = self._core.num_envs
         self.num_envs = n
         self.single_action_space = spaces.MultiDiscrete([self.n_actions] * len(self.possible_agents))
@@ -321,7 +310,6 @@ class TacticalVectorEnv(_BatchedEnv):
         self._obs_shape = (n, *team_observation_box(spec).shape)
         self._mask_shape = (n, len(self.possible_agents) * self.n_actions)
         self._present = _present(n)
-        self._agent_units = np.array(self._core.setup.agents)
 
     def _observation(self, o: Outputs) -> Any:
         obs = o.obs.reshape(self._obs_shape).copy()
@@ -398,32 +386,10 @@ class TacticalVectorParallelEnv(_BatchedEnv):
 
     _team = False
     _shape_meaning = "games * units"
+    _grid_kind = OBS_AGENT_GRIDS
+    _black_death = "black_death is always on in the per-unit vector env (a dead unit keeps its row)"
 
-    def __init__(
-        self,
-        num_envs: int = 1,
-        *,
-        flat_obs: bool = False,
-        autoreset_mode: Any = AutoresetMode.NEXT_STEP,
-        max_episode_steps: int | None = None,
-        render_mode: str | None = None,
-        episode_spec: EpisodeSpec | None = None,
-        **fields: Any,
-    ) -> None:
-        if "black_death" in fields:
-            raise TypeError("black_death is always on in the per-unit vector env (a dead unit keeps its row)")
-        spec = resolve_spec(episode_spec, fields)
-        kind = OBS_AGENT_GRIDS if spec.obs_type == "grid" else OBS_FEATURES
-        super().__init__(
-            num_envs,
-            kind,
-            flat_obs=flat_obs,
-            autoreset_mode=autoreset_mode,
-            max_episode_steps=max_episode_steps,
-            render_mode=render_mode,
-            episode_spec=spec,
-            fields={},
-        )
+    def _make_spaces(self, spec: EpisodeSpec) -> None:
         n_agents = len(self.possible_agents)
         self._rows_per_game = n_agents
         rows = self._core.num_envs * n_agents
@@ -436,7 +402,6 @@ class TacticalVectorParallelEnv(_BatchedEnv):
         self._obs_shape = (rows, *agent_observation_box(spec).shape)
         self._mask_shape = (rows, self.n_actions)
         self._present = _present(rows)
-        self._agent_units = np.array(self._core.setup.agents)
         unit_ids = self._core.games.units[0, self._agent_units, U_ID]
         self._unit_ids = np.tile(unit_ids.astype(np.int64), self.num_games)
 
