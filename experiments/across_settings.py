@@ -1,11 +1,12 @@
 """``python -m experiments aggregate``: arms compared across training settings, from the held-out scores of
 recorded campaigns, with the estimators of :mod:`experiments.aggregate` (Agarwal et al. 2021).
 
-    python -m experiments aggregate --setting NAME=DIR [--setting NAME=DIR ...] [--arms A,B,...]
+    python -m experiments aggregate --setting NAME=DIR[,DIR...] [--setting ...] [--arms A,B,...]
         [--baseline gp_only] [--reps 2000] [--seed 0] --out OUT
 
 Each ``DIR`` is a campaign folder whose report has been written (its ``heldout.json``: one entry per run, the
-run's final best re-played on fresh episodes). A run's arm is its folder name without the ``_sSEED`` suffix
+run's final best re-played on fresh episodes); several folders of one setting pool their arms (an arm may be in
+only one of them). A run's arm is its folder name without the ``_sSEED`` suffix
 (``gate_s3`` is a run of arm ``gate``), as every campaign names its runs. A run's score is its held-out mean
 F_base, normalised on its setting by the range F_base can take there: with ``H`` the hit points both teams start
 with, F_base lies in ``[-H, H]`` (from Blue wiped out with Red unharmed to Red wiped out with Blue unharmed; the
@@ -23,7 +24,7 @@ from __future__ import annotations
 import argparse
 import json
 import re
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
@@ -43,12 +44,15 @@ def arm_of(run: str) -> str:
     return _SEED_SUFFIX.sub("", run)
 
 
-def setting_arg(text: str) -> tuple[str, Path]:
-    """``NAME=DIR`` of ``--setting``."""
-    name, sep, folder = text.partition("=")
-    if not sep or not name.strip() or not folder.strip():
-        raise argparse.ArgumentTypeError(f"expected NAME=DIR (e.g. heavies_near=runs/heavies_near), got {text!r}")
-    return name.strip(), Path(folder.strip())
+def setting_arg(text: str) -> tuple[str, list[Path]]:
+    """``NAME=DIR[,DIR...]`` of ``--setting``."""
+    name, sep, folders = text.partition("=")
+    paths = [Path(f.strip()) for f in folders.split(",") if f.strip()]
+    if not sep or not name.strip() or not paths:
+        raise argparse.ArgumentTypeError(
+            f"expected NAME=DIR[,DIR...] (e.g. heavies_near=runs/heavies_near), got {text!r}"
+        )
+    return name.strip(), paths
 
 
 def hp_range(run_dir: Path) -> int:
@@ -59,26 +63,34 @@ def hp_range(run_dir: Path) -> int:
     return sum(hp for u, hp in zip(scenario.units, scenario.unit_hp(), strict=True) if u.player in (0, 1))
 
 
-def read_setting(name: str, folder: Path) -> dict[str, Any]:
+def read_setting(name: str, folders: Sequence[Path]) -> dict[str, Any]:
     """One setting: ``{"dir", "hp_range", "f_base": {arm: [held-out mean F_base per run, by seed]}}`` from the
-    folder's ``heldout.json``; :class:`ConfigError` if the report is missing or the runs disagree on ``H``."""
-    path = folder / HELDOUT
-    if not path.is_file():
-        raise ConfigError(
-            f"setting {name}: {path} does not exist; write the report first (python -m experiments report {folder})"
-        )
-    try:
-        entries = json.loads(path.read_text())
-        runs = sorted((entry["seed"], entry["run"], float(entry["f_base_mean"])) for entry in entries)
-    except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
-        raise ConfigError(f"setting {name}: {path} is not a report's heldout.json ({e})") from None
-    ranges = {hp_range(folder / run) for _, run, _ in runs}
-    if len(ranges) != 1:
-        raise ConfigError(f"setting {name}: the runs of {folder} start with different hit points {sorted(ranges)}")
+    ``heldout.json`` of each of ``folders`` (campaigns run on that setting; ``dir`` names them, comma-separated);
+    :class:`ConfigError` if a report is missing, an arm is in two of the folders, or the runs disagree on ``H``."""
     f_base: dict[str, list[float]] = {}
-    for _, run, value in runs:
-        f_base.setdefault(arm_of(run), []).append(value)
-    return {"dir": str(folder), "hp_range": ranges.pop(), "f_base": f_base}
+    found_in: dict[str, Path] = {}
+    ranges: set[int] = set()
+    for folder in folders:
+        path = folder / HELDOUT
+        if not path.is_file():
+            raise ConfigError(
+                f"setting {name}: {path} does not exist; write the report first (python -m experiments report {folder})"
+            )
+        try:
+            entries = json.loads(path.read_text())
+            runs = sorted((entry["seed"], entry["run"], float(entry["f_base_mean"])) for entry in entries)
+        except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
+            raise ConfigError(f"setting {name}: {path} is not a report's heldout.json ({e})") from None
+        ranges |= {hp_range(folder / run) for _, run, _ in runs}
+        for arm in {arm_of(run) for _, run, _ in runs}:
+            if arm in found_in:
+                raise ConfigError(f"setting {name}: arm {arm} is in both {found_in[arm]} and {folder}")
+            found_in[arm] = folder
+        for _, run, value in runs:
+            f_base.setdefault(arm_of(run), []).append(value)
+    if len(ranges) != 1:
+        raise ConfigError(f"setting {name}: the runs start with different hit points {sorted(ranges)}")
+    return {"dir": ",".join(map(str, folders)), "hp_range": ranges.pop(), "f_base": f_base}
 
 
 def normalised(settings: Mapping[str, Mapping[str, Any]], arm: str) -> dict[str, list[float]]:
@@ -180,8 +192,8 @@ def main(argv: list[str]) -> int:
         action="append",
         type=setting_arg,
         required=True,
-        metavar="NAME=DIR",
-        help="a training setting and the campaign folder (with its report) that was run on it; repeat per setting",
+        metavar="NAME=DIR[,DIR...]",
+        help="a training setting and the campaign folders (with their reports) run on it; repeat per setting",
     )
     ap.add_argument("--arms", default="", help="comma-separated arms to compare (default: those in every setting)")
     ap.add_argument("--baseline", default="gp_only", help="the arm every other is compared with (default gp_only)")

@@ -39,8 +39,8 @@ def test_the_hit_point_range_is_both_teams_starting_hp(tmp_path):
 
 
 def test_scores_and_probabilities_worked_by_hand(tmp_path):
-    a = read_setting("a", _campaign(tmp_path / "a", "default", {"gp_only": [1.0, 1.0], "gate": [2.0, 1.0]}))
-    b = read_setting("b", _campaign(tmp_path / "b", "default", {"gp_only": [0.0, 4.0], "gate": [-31.0, 31.0]}))
+    a = read_setting("a", [_campaign(tmp_path / "a", "default", {"gp_only": [1.0, 1.0], "gate": [2.0, 1.0]})])
+    b = read_setting("b", [_campaign(tmp_path / "b", "default", {"gp_only": [0.0, 4.0], "gate": [-31.0, 31.0]})])
     assert a["f_base"] == {"gp_only": [1.0, 1.0], "gate": [2.0, 1.0]} and a["hp_range"] == 31
     out = aggregate({"a": a, "b": b}, ["gate"], "gp_only", reps=200, seed=0)
     gate = out["arms"]["gate"]
@@ -53,6 +53,14 @@ def test_scores_and_probabilities_worked_by_hand(tmp_path):
     low, high = gate["p_improvement"][1:]
     assert 0 <= low <= 0.625 <= high <= 1
     assert "p_improvement" not in out["arms"]["gp_only"]
+
+
+def test_folders_of_one_setting_pool_their_arms(tmp_path):
+    first = _campaign(tmp_path / "first", "heavies_near", {"gp_only": [1.0, 2.0]})
+    second = _campaign(tmp_path / "second", "heavies_near", {"dqn": [3.0, 4.0], "gate": [0.0, 5.0]})
+    setting = read_setting("h", [first, second])
+    assert setting["f_base"] == {"gp_only": [1.0, 2.0], "dqn": [3.0, 4.0], "gate": [0.0, 5.0]}
+    assert setting["hp_range"] == 23 and setting["dir"] == f"{first},{second}"
 
 
 def test_the_command_writes_json_and_markdown_and_names_a_missing_arm(tmp_path, capsys):
@@ -80,6 +88,8 @@ def test_the_command_writes_json_and_markdown_and_names_a_missing_arm(tmp_path, 
         (["--setting", "a={broken}"], "is not a report's heldout.json"),
         (["--setting", "a={good}", "--setting", "a={good}"], "a setting is named twice"),
         (["--setting", "a={good}", "--reps", "0"], "must be at least 1"),
+        (["--setting", "a={good},{good}"], "arm gate is in both"),
+        (["--setting", "a={good},{heavies}"], "the runs start with different hit points [23, 31]"),
     ],
 )
 def test_bad_input_is_one_line_and_writes_nothing(extra, fragment, tmp_path, capsys):
@@ -87,7 +97,8 @@ def test_bad_input_is_one_line_and_writes_nothing(extra, fragment, tmp_path, cap
     (tmp_path / "broken").mkdir()
     (tmp_path / "broken" / "heldout.json").write_text('[{"run": "gate_s1"}]')
     _campaign(tmp_path / "good", "default", {"gp_only": [1.0], "gate": [2.0]})
-    names = {k: str(tmp_path / k) for k in ("empty", "broken", "good")}
+    _campaign(tmp_path / "heavies", "heavies_near", {"dqn": [1.0]})
+    names = {k: str(tmp_path / k) for k in ("empty", "broken", "good", "heavies")}
     argv = ["aggregate", *(a.format(**names) for a in extra), "--out", str(tmp_path / "never")]
     try:
         code = experiments_main.main(argv)
@@ -101,7 +112,9 @@ def test_bad_input_is_one_line_and_writes_nothing(extra, fragment, tmp_path, cap
 def test_the_recorded_aggregate_recomputes_from_the_recorded_reports(monkeypatch):
     recorded = json.loads((RECORDED / "aggregate.json").read_text())
     monkeypatch.chdir(ROOT)  # the recorded folders are relative to the checkout
-    settings = {name: read_setting(name, Path(s["dir"])) for name, s in recorded["settings"].items()}
+    settings = {
+        name: read_setting(name, [Path(d) for d in s["dir"].split(",")]) for name, s in recorded["settings"].items()
+    }
     arms = [a for a in recorded["arms"] if a != recorded["baseline"]]
     boot = recorded["bootstrap"]
     again = aggregate(settings, arms, recorded["baseline"], boot["reps"], boot["seed"])
