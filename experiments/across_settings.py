@@ -82,7 +82,7 @@ def read_setting(name: str, folders: Sequence[Path]) -> dict[str, Any]:
         except (json.JSONDecodeError, KeyError, TypeError, ValueError) as e:
             raise ConfigError(f"setting {name}: {path} is not a report's heldout.json ({e})") from None
         ranges |= {hp_range(folder / run) for _, run, _ in runs}
-        for arm in {arm_of(run) for _, run, _ in runs}:
+        for arm in sorted({arm_of(run) for _, run, _ in runs}):
             if arm in found_in:
                 raise ConfigError(f"setting {name}: arm {arm} is in both {found_in[arm]} and {folder}")
             found_in[arm] = folder
