@@ -10,8 +10,8 @@ values form one arm, ``base``, which every parameter's curve shares (run folders
 ``PARAMVALUE_sSEED``, e.g. ``alpha0.01_s3``). Finished runs are skipped and interrupted ones resumed, as in every
 campaign. Beside the report (``heldout.json``: 100 fresh episodes per final best by default), ``sensitivity.json``
 holds one object per run and parameter: ``param``, ``value``, ``run``, ``seed``, ``f_base_mean``, ``win_rate`` (the
-held-out ones); ``sensitivity_PARAM.png`` plots the held-out F_base against the value, the mean over seeds with its
-95% t-interval.
+held-out ones); ``sensitivity.md`` tabulates each value against the base arm; ``sensitivity_PARAM.png`` plots the
+held-out F_base against the value, the mean over seeds with its 95% t-interval.
 """
 
 from __future__ import annotations
@@ -29,7 +29,7 @@ from . import cli
 from .campaigns import CONFIGS, add_campaign_options, finish, overrides
 from .cli import seeds_arg
 from .runs import RunSpec
-from .stats import mean_ci
+from .stats import comparison, mean_ci
 
 VALUES = {
     "alpha": (0.01, 0.05, 0.1, 0.3),
@@ -121,11 +121,52 @@ def sensitivity_figure(param: str, rows: list[dict[str, Any]], paper_value: floa
     return buf.getvalue()
 
 
+def sensitivity_markdown(params: list[str], rows: list[dict[str, Any]], base: Config) -> str:
+    """``sensitivity.md``: per parameter and value, the held-out F_base over seeds (mean and 95% t-interval), the
+    mean win rate, and each value against the base config's (``stats.comparison``: the difference of means with
+    its bootstrap 95% CI, Mann-Whitney p, Vargha-Delaney A12)."""
+    lines = [
+        "# Sensitivity of the gate's parameters",
+        "",
+        (
+            "Held-out F_base of each run's final best, over seeds; each value against the base config's, whose "
+            "runs every parameter's table shares."
+        ),
+    ]
+    for param in params:
+        ref = getattr(base.rl, param)
+        base_scores = [r["f_base_mean"] for r in rows if r["param"] == param and r["value"] == ref]
+        lines += [
+            "",
+            f"## rl.{param}",
+            "",
+            "| value | seeds | held-out F_base [95% CI] | win rate | against the base [bootstrap 95% CI] | p | A12 |",
+            "|---|---|---|---|---|---|---|",
+        ]
+        for value in VALUES[param]:
+            sel = [r for r in rows if r["param"] == param and r["value"] == value]
+            scores = [r["f_base_mean"] for r in sel]
+            m, lo, hi = mean_ci(scores)
+            win = sum(r["win_rate"] for r in sel) / len(sel)
+            cells = f"| {value:g} | {len(sel)} | {m:.2f} [{lo:.2f}, {hi:.2f}] | {win:.2f} |"
+            if value == ref:
+                lines.append(f"{cells} (base) | | |")
+                continue
+            c = comparison(scores, base_scores)
+            d_lo, d_hi = c["difference_ci95"]
+            lines.append(f"{cells} {c['difference']:+.2f} [{d_lo:+.2f}, {d_hi:+.2f}] | {c['p']:.3g} | {c['A12']:.2f} |")
+    return "\n".join(lines) + "\n"
+
+
 def write_sensitivity(out: Path, params: list[str], seeds: list[int], base: Config) -> None:
-    """``sensitivity.json`` and the figures, from ``out/heldout.json`` (written by the report), atomically."""
+    """``sensitivity.json``, ``sensitivity.md`` and the figures, from ``out/heldout.json`` (written by the report),
+    atomically."""
     heldout = json.loads((out / "heldout.json").read_text())
     rows = sensitivity_rows(params, seeds, base, heldout)
-    files: dict[str, str | bytes] = {"sensitivity.json": json.dumps(rows, indent=1) + "\n"}
+    files: dict[str, str | bytes] = {
+        "sensitivity.json": json.dumps(rows, indent=1) + "\n",
+        "sensitivity.md": sensitivity_markdown(params, rows, base),
+    }
     for param in params:
         files[f"sensitivity_{param}.png"] = sensitivity_figure(param, rows, getattr(base.rl, param))
     rundir.write_all_atomic(out, files)

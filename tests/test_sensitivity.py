@@ -8,7 +8,15 @@ import pytest
 
 from bt_gp.config import Config, ConfigError
 from experiments.__main__ import main
-from experiments.sensitivity import BASE, VALUES, run_name, sensitivity_figure, sensitivity_rows, sensitivity_specs
+from experiments.sensitivity import (
+    BASE,
+    VALUES,
+    run_name,
+    sensitivity_figure,
+    sensitivity_markdown,
+    sensitivity_rows,
+    sensitivity_specs,
+)
 
 PAPER = Path("experiments/configs/paper.toml")
 
@@ -83,6 +91,11 @@ def test_rows_come_from_the_heldout_entries_with_the_base_arm_in_every_curve():
     assert len(rows) == 2 * (3 + 4)
     png = sensitivity_figure("alpha", rows, 0.1)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
+    text = sensitivity_markdown(["gamma", "alpha"], rows, base)
+    # gamma 0.5: 11 and 12 against the base's 1 and 2: +10.00, resampled means 9 to 11, every pair above (A12 1)
+    assert "| 0.5 | 2 | 11.50 [" in text and "+10.00 [+9.00, +11.00] | " in text and "| 1.00 |" in text
+    assert "| 0.9 | 2 | 1.50 [" in text and "(base)" in text
+    assert text.count("## rl.") == 2
 
 
 def test_run_names():
