@@ -119,9 +119,11 @@ def label(config: Config) -> str:
         if config.rl.learned:
             extras.append(f"{config.rl.kind} gate")
         network = ("inputs", "hidden", "layers", "lr", "optimizer", "replay", "batch", "target_period")
+        learning = ("alpha", "gamma", "epsilon", "theta_factor")
         extras += [
-            f"{k} {getattr(config.rl, k)}"
-            for k in ("credit", "gate_conditions", "fallback", "threshold") + (network if config.rl.learned else ())
+            f"{k} {getattr(config.rl, k):g}" if k in learning else f"{k} {getattr(config.rl, k)}"
+            for k in ("credit", "gate_conditions", "fallback", "threshold", *learning)
+            + (network if config.rl.learned else ())
             if getattr(config.rl, k) != getattr(defaults, k)
         ]
     if config.total_reward != "sum":

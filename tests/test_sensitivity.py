@@ -103,3 +103,14 @@ def test_run_names():
     assert run_name("epsilon", 0.1, base) == BASE
     assert run_name("epsilon", 0.0, base) == "epsilon0"
     assert run_name("theta_factor", 1.0, base) == "theta_factor1"
+
+
+def test_a_moved_gate_parameter_names_its_report_group():
+    """The report's groups of a sensitivity campaign differ only in one ``rl`` parameter: the label names it."""
+    from experiments.groups import label
+
+    assert label(Config.from_toml(PAPER, ["lam=0"])) == "GP+RL (lambda=0) [elites re-scored]"
+    assert label(Config.from_toml(PAPER, ["lam=0", "rl.epsilon=0.2"])).endswith("[elites re-scored, epsilon 0.2]")
+    assert label(Config.from_toml(PAPER, ["rl.theta_factor=1.0"])).endswith("theta_factor 1]")
+    assert "alpha 0.01" in label(Config.from_toml(PAPER, ["rl.alpha=0.01"]))
+    assert "gamma 0.5" in label(Config.from_toml(PAPER, ["rl.gamma=0.5"]))
