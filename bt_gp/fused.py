@@ -606,7 +606,7 @@ class FusedEvaluator:
         self._gate: GateConfig | None = None  # the gate of the last call, and what it plays with:
         self._learner_args: tuple = ()  # its learner as the entry kernel takes it
         self._params = np.zeros(0)  # its parameter vector
-        self._start_zero = False  # whether that learner's start table is known to be all zeros
+        self._start_zero = False  # whether that learner is a table whose start table is known to be all zeros
         self.learner = self._learner(GateConfig())
         self.q = self.learner.table
         self._no_seeds = np.zeros(0, dtype=np.int64)
@@ -624,9 +624,7 @@ class FusedEvaluator:
             self._start_zero = False
         if q0 is not None or not self._start_zero:
             set_start(self.learner, q0)
-            self._start_zero = q0 is None
-        if self.learner.kind != K_TABULAR:
-            self._start_zero = False  # a learned gate's start is redrawn or set by every call
+            self._start_zero = q0 is None and self.learner.kind == K_TABULAR  # a learned gate draws its start
 
     def _learner(self, gate: GateConfig) -> Learner:
         """The learner of ``gate``: one per shape of learned state, reused (every tabular gate plays on the table

@@ -34,6 +34,7 @@ from bt_gp.dirlock import DirLock
 
 from . import cli
 from .aggregate import aggregate_iqm, normalise, probability_of_improvement, stratified_bootstrap_ci
+from .sections import comparison_verb
 
 HELDOUT = "heldout.json"
 _SEED_SUFFIX = re.compile(r"_s\d+$")
@@ -176,9 +177,9 @@ def markdown(result: Mapping[str, Any]) -> str:
         if arm == baseline:
             continue
         p, low, high = row["p_improvement"]
-        verdict = "beats" if low > 0.5 else "loses to" if high < 0.5 else "is not distinguishable from"
+        verb = comparison_verb(low, high, 0.5)
         lines.append(
-            f"On fresh episodes of these {len(names)} settings, {arm} {verdict} {baseline}: a run of {arm} scores "
+            f"On fresh episodes of these {len(names)} settings, {arm} {verb} {baseline}: a run of {arm} scores "
             f"above a run of {baseline} with probability {p:.2f} [{low:.2f}, {high:.2f}]."
         )
     return "\n".join(lines) + "\n"

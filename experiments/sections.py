@@ -127,18 +127,24 @@ def cross_seed_tables(stats: dict[str, Any], measures: dict[str, str]) -> str:
     return "\n".join(lines) + "\n"
 
 
+def comparison_verb(low: float, high: float, even: float = 0.0) -> str:
+    """How an arm compares with its baseline when an interval ``[low, high]`` of a statistic lies above ``even``
+    (``"beats"``), below it (``"loses to"``) or around it (``"is not distinguishable from"``): ``even`` is 0 for a
+    difference of means, 0.5 for a probability of improvement."""
+    if low > even:
+        return "beats"
+    if high < even:
+        return "loses to"
+    return "is not distinguishable from"
+
+
 def verdict(name: str, c: dict[str, Any], groups: dict[str, list[Run]]) -> str:
     """One plain sentence on the held-out F_base of group ``name`` against its baseline (comparison ``c``)."""
     m = c["measures"]["f_base_mean"]
     a = np.mean([r.value("f_base_mean") for r in groups[name]])
     b = np.mean([r.value("f_base_mean") for r in groups[c["baseline"]]])
     lo, hi = m["difference_ci95"]
-    if lo > 0:
-        verb = "beats"
-    elif hi < 0:
-        verb = "loses to"
-    else:
-        verb = "is not distinguishable from"
+    verb = comparison_verb(lo, hi)
     return (
         f"On fresh episodes, {name} {verb} {c['baseline']}: held-out F_base {a:.2f} vs {b:.2f}, a difference "
         f"of {m['difference']:+.2f} (bootstrap 95% CI [{lo:+.2f}, {hi:+.2f}]; Mann-Whitney p = {m['p']:.3g}, "
