@@ -221,30 +221,39 @@ def _credited(p: np.ndarray, w: Scratch, i: int) -> bool:
 
 
 @leaf_kernel
-def _decide(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Learner, w: Scratch, epoch: int) -> None:
+def _decide(
+    s: State,
+    setup: Setup,
+    tree: np.ndarray,
+    p: np.ndarray,
+    table: np.ndarray,
+    net: Learner | None,
+    w: Scratch,
+    epoch: int,
+) -> None:
     """Every live agent whose unit is idle ticks the tree (the shim's loop over ``env.agents``): its action goes
     to ``work[i, W_ACTION]`` (-1 for none), its credited keys to ``W_PREV_KEYS``; every agent a TD update will
-    need has its state in ``W_PREV_STATE`` (a learned gate: its features in ``w.prev_feats[i]``)."""
+    need has its state in ``W_PREV_STATE`` (a learned gate ``net``: its features in ``w.prev_feats[i]``; None: the
+    tabular gate reads ``table``)."""
     work = w.work
-    learned = lr.kind != K_TABULAR
     for i in range(setup.agents.shape[0]):
         work[i, W_ACTION] = -1
         u = setup.agents[i]
         if work[i, W_ACTIVE] == 0 or not (s.units[u, L.U_A_TYPE] == L.A_IDLE or _credited(p, w, i)):
             continue  # busy, and no TD update needs its state: the shim computes a context that nothing uses
         _agent_context(s, w, u, i, epoch)
-        if learned:
+        if net is not None:
             _agent_features(s, setup, w, u, i, epoch)
             for k in range(N_FEATURES):
                 w.prev_feats[i, k] = w.feats[i, k]
         if w.ctx[CX_IDLE] == 1:
-            if not learned:
-                a, mask, _ = tick(tree, w.ctx, lr.table, w.ctx[CX_STATE], p, w.gate_rng, w.no_log)
+            if net is None:
+                a, mask, _ = tick(tree, w.ctx, table, w.ctx[CX_STATE], p, w.gate_rng, w.no_log)
             else:
                 if p[P_ENABLED] != 0.0:
-                    gather(lr, w.feats, i, 0)
-                    network_values(lr)
-                a, mask, _ = tick(tree, w.ctx, lr.out, 0, p, w.gate_rng, w.no_log)
+                    gather(net, w.feats, i, 0)
+                    network_values(net)
+                a, mask, _ = tick(tree, w.ctx, net.out, 0, p, w.gate_rng, w.no_log)
             work[i, W_PREV_KEYS] = mask
             work[i, W_ACTION] = a
         work[i, W_PREV_STATE] = w.ctx[CX_STATE]
@@ -264,7 +273,15 @@ def _potential(setup: Setup, w: Scratch) -> float:
 
 @leaf_kernel
 def _quiet_stretch(
-    s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, end: int, epoch: int, rewards_epoch: int
+    s: State,
+    setup: Setup,
+    p: np.ndarray,
+    table: np.ndarray,
+    net: Learner | None,
+    w: Scratch,
+    end: int,
+    epoch: int,
+    rewards_epoch: int,
 ) -> int:
     """Ticks ``time`` .. ``end - 1`` in which nobody decides and nothing completes: every tick has the same reward,
     added (and learned from) tick by tick; time jumps to ``end``. Returns the epoch of the reward terms. Only the
@@ -278,7 +295,6 @@ def _quiet_stretch(
         w.rewards[i] = unit_reward(w.comps, setup.agents[i]) if _credited(p, w, i) else 0.0
     if end > glob[L.G_TIME] and np.isnan(w.potential[0]):
         w.potential[0] = _potential(setup, w)
-    learned = lr.kind != K_TABULAR
     for t in range(glob[L.G_TIME], end):
         for i in range(n_agents):
             if work[i, W_ACTIVE] == 1:
@@ -287,11 +303,11 @@ def _quiet_stretch(
                     w.totals[c] += w.comps[u, c]
                 if _credited(p, w, i):
                     s_prev = work[i, W_PREV_STATE]
-                    if learned:
-                        gather(lr, w.prev_feats, i, 0)
+                    if net is not None:
+                        gather(net, w.prev_feats, i, 0)
                         w.prev_feats[i, _F_TIME] = (t + 1) / max(setup.max_cycles, 1)
-                        gather(lr, w.prev_feats, i, 1)
-                    learn(lr, p, s_prev, work[i, W_PREV_KEYS], w.rewards[i], s_prev, False, w.gate_rng)
+                        gather(net, w.prev_feats, i, 1)
+                    learn(table, net, p, s_prev, work[i, W_PREV_KEYS], w.rewards[i], s_prev, False, w.gate_rng)
     glob[L.G_TIME] = end
     return rewards_epoch
 
@@ -314,11 +330,12 @@ def _step(s: State, setup: Setup, w: Scratch, red_acts: bool) -> bool:
 
 
 @leaf_kernel
-def _learn(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, epoch: int, over: bool) -> None:
+def _learn(
+    s: State, setup: Setup, p: np.ndarray, table: np.ndarray, net: Learner | None, w: Scratch, epoch: int, over: bool
+) -> None:
     """After a cycle: every live agent's reward is tallied and its credited keys are learned from it (TD(0);
     terminal, without bootstrap, when its unit died or the game is over)."""
     work = w.work
-    learned = lr.kind != K_TABULAR
     if np.isnan(w.potential[0]):
         w.potential[0] = _potential(setup, w)
     for i in range(setup.agents.shape[0]):
@@ -330,19 +347,19 @@ def _learn(s: State, setup: Setup, p: np.ndarray, lr: Learner, w: Scratch, epoch
         if not _credited(p, w, i):
             continue
         r = unit_reward(w.comps, u)
-        if learned:
-            gather(lr, w.prev_feats, i, 0)
+        if net is not None:
+            gather(net, w.prev_feats, i, 0)
         if s.units[u, L.U_ALIVE] == 1 and not over:
-            if learned:
+            if net is not None:
                 _agent_features(s, setup, w, u, i, epoch)
-                gather(lr, w.feats, i, 1)
+                gather(net, w.feats, i, 1)
                 s_now = 0
             else:
                 _agent_context(s, w, u, i, epoch)
                 s_now = w.ctx[CX_STATE]
-            learn(lr, p, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, s_now, False, w.gate_rng)
+            learn(table, net, p, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, s_now, False, w.gate_rng)
         else:
-            learn(lr, p, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, True, w.gate_rng)
+            learn(table, net, p, work[i, W_PREV_STATE], work[i, W_PREV_KEYS], r, 0, True, w.gate_rng)
 
 
 @leaf_kernel
@@ -371,10 +388,14 @@ def f_base(s: State) -> int:
 
 
 @kernel
-def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Learner, w: Scratch) -> tuple:
+def play_episode(
+    s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, table: np.ndarray, net: Learner | None, w: Scratch
+) -> tuple:
     """Play one episode from the state given (time 0) to its end with gate parameters ``p``
-    (``GateConfig.params()``) and the gate's values from ``lr`` (as they stand: :func:`play_episodes` starts
-    them); component sums go to ``w.totals``. Returns (f_base, total reward, cycles, winner).
+    (``GateConfig.params()``) and the gate's values as they stand (:func:`play_episodes` starts them): the
+    learned gate ``net``'s, or with ``net`` None the tabular gate's Q-table ``table``; component sums go to
+    ``w.totals``. Returns (f_base, total reward, cycles, winner). Compiled, the two are separate
+    specialisations: a tabular episode carries none of the networks' code.
 
     The shim's loop (every live agent's idle unit ticks the tree; the env steps; every agent is rewarded and its
     credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that
@@ -398,7 +419,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Le
     rewards_epoch = -1  # the epoch w.comps was last computed from scratch in
     remaining = n_agents
     while remaining > 0:
-        _decide(s, setup, tree, p, lr, w, epoch)
+        _decide(s, setup, tree, p, table, net, w, epoch)
         t = glob[L.G_TIME]
         t_next = next_event_time(s)
         if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
@@ -406,7 +427,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Le
             glob[L.G_PA_N + 1] = 0
         if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
             end = min(t_next - 1, setup.max_cycles)
-            rewards_epoch = _quiet_stretch(s, setup, p, lr, w, end, epoch, rewards_epoch)
+            rewards_epoch = _quiet_stretch(s, setup, p, table, net, w, end, epoch, rewards_epoch)
             if end >= setup.max_cycles:
                 break
             continue
@@ -414,7 +435,7 @@ def play_episode(s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, lr: Le
         if glob[L.G_N_MOVES] > 0 or glob[L.G_N_EVENTS] > 0:
             epoch += 1
         rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
-        _learn(s, setup, p, lr, w, epoch, over)
+        _learn(s, setup, p, table, net, w, epoch, over)
         remaining -= _retire(s, setup, w, over or glob[L.G_TIME] >= setup.max_cycles)
     w.potential[1] = _potential(setup, w)  # w.comps holds the last tick's terms
     total = 0.0
@@ -508,7 +529,10 @@ def play_episodes(
             for j in range(N_STREAMS):
                 s.glob[L.G_JAVA_RNG + j] = plan.words[WORDS * k + J_WORDS + j]
         start_episode(lr, w.gate_rng, k % plan.share == 0 and not (k == 0 and plan.keep_first), plan.draw)
-        f, total, length, won = play_episode(s, setup, tree, p, lr, w)
+        if lr.kind == K_TABULAR:
+            f, total, length, won = play_episode(s, setup, tree, p, lr.table, None, w)
+        else:
+            f, total, length, won = play_episode(s, setup, tree, p, lr.table, lr, w)
         out[k, R_F_BASE] = f
         out[k, R_TOTAL] = total
         out[k, R_LENGTH] = length

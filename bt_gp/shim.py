@@ -89,6 +89,7 @@ class BTController:
             set_start(lr, q0)
         start_episode(lr, rng, not keep, q0 is None)
         learned = lr.kind != K_TABULAR
+        net = lr if learned else None  # learn's tabular update for None
         w, h = env.scenario.width, env.scenario.height
         g = self.gate
         ctx = self._ctx
@@ -141,7 +142,7 @@ class BTController:
                         else:
                             context_from_features(features, w, h, ctx)
                             s_now = int(ctx[CX_STATE])
-                    learn(lr, self._params, prev_state[agent], prev_keys[agent], r, s_now, terminal, rng)
+                    learn(lr.table, net, self._params, prev_state[agent], prev_keys[agent], r, s_now, terminal, rng)
         ep = next(iter(infos.values()))["game"]
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
         # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine

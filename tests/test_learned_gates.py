@@ -113,7 +113,7 @@ def test_forward_gradient_and_adam_step_equal_torch_autograd(kind, layers, hidde
         opt = torch.optim.Adam(params, lr=0.003)
         opt.zero_grad()
         loss.backward()
-        learn(learner, gate.params(), 0, mask, reward, 0, terminal, seed_words(0))
+        learn(learner.table, learner, gate.params(), 0, mask, reward, 0, terminal, seed_words(0))
         np.testing.assert_allclose(learner.grad, flat(nets, "grad"), rtol=1e-10, atol=1e-12)
         opt.step()
         np.testing.assert_allclose(learner.weights, flat(nets), rtol=1e-10, atol=1e-12)
@@ -155,7 +155,7 @@ def test_dqn_single_update_by_hand():
     y = 2 + 0.9 * max Q(x') = 2; dL/dQ_ACE = 0 - 2 = -2, so SGD (lr 0.5) moves b_ACE by +1.0, W[hp, ACE] by
     +0.5 and W[enemy, ACE] by +1.0; nothing else moves, and Q(x, ACE) = 1 + 0.25 + 1 = 2.25 afterwards."""
     gate, learner = linear_learner("dqn")
-    learn(learner, gate.params(), 0, 1 << K["ACE"], 2.0, 0, False, seed_words(0))
+    learn(learner.table, learner, gate.params(), 0, 1 << K["ACE"], 2.0, 0, False, seed_words(0))
     w = learner.weights
     W, b = w[: 8 * N_KEYS].reshape(8, N_KEYS), w[8 * N_KEYS :]
     assert b[K["ACE"]] == 1.0 and W[0, K["ACE"]] == 0.5 and W[1, K["ACE"]] == 1.0
@@ -168,7 +168,7 @@ def test_dqn_single_adam_update_moves_each_credited_weight_by_lr():
     """Adam's first step is lr * g / (|g| + eps) per weight (bias-corrected moments are g and g^2): 0.5 minus
     1e-8-sized terms for the three weights with a gradient, nothing for the others."""
     gate, learner = linear_learner("dqn", "adam")
-    learn(learner, gate.params(), 0, 1 << K["ACE"], 2.0, 0, True, seed_words(0))
+    learn(learner.table, learner, gate.params(), 0, 1 << K["ACE"], 2.0, 0, True, seed_words(0))
     moved = learner.weights[np.flatnonzero(learner.weights)]
     np.testing.assert_allclose(moved, 0.5, rtol=1e-7)
     assert len(moved) == 3
@@ -181,7 +181,7 @@ def test_actor_critic_single_update_by_hand():
     5/7, every other key's falls by 0.5 * 2 * 2/7; afterwards ACE and CFE are the likeliest keys."""
     gate, learner = linear_learner("actor_critic")
     mask = 1 << K["ACE"] | 1 << K["CFE"]
-    learn(learner, gate.params(), 0, mask, 2.0, 0, True, seed_words(0))
+    learn(learner.table, learner, gate.params(), 0, mask, 2.0, 0, True, seed_words(0))
     w = learner.weights
     n_actor = 8 * N_KEYS + N_KEYS
     b_pi, critic = w[8 * N_KEYS : n_actor], w[n_actor:]
@@ -203,11 +203,11 @@ def test_replay_waits_for_a_batch_and_refreshes_the_target():
     start = learner.weights.copy()
     learner.xs[:] = 0.3
     for _ in range(2):
-        learn(learner, gate.params(), 0, 1, 1.0, 0, False, rng)
+        learn(learner.table, learner, gate.params(), 0, 1, 1.0, 0, False, rng)
     assert (learner.weights == start).all() and learner.counts[C_FILLED] == 2 and learner.counts[C_UPDATES] == 0
-    learn(learner, gate.params(), 0, 1, 1.0, 0, False, rng)
+    learn(learner.table, learner, gate.params(), 0, 1, 1.0, 0, False, rng)
     assert learner.counts[C_UPDATES] == 1 and (learner.target == start).all() and (learner.weights != start).any()
-    learn(learner, gate.params(), 0, 1, 1.0, 0, False, rng)
+    learn(learner.table, learner, gate.params(), 0, 1, 1.0, 0, False, rng)
     assert learner.counts[C_UPDATES] == 2 and (learner.target == learner.weights).all()
 
 

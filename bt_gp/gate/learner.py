@@ -317,16 +317,25 @@ def _actor_critic_gradient(lr: Learner, gamma: float, mask: int, reward: float, 
 
 @leaf_kernel
 def learn(
-    lr: Learner, p: np.ndarray, s_prev: int, mask: int, reward: float, s_now: int, terminal: bool, rng: np.ndarray
+    table: np.ndarray,
+    net: Learner | None,
+    p: np.ndarray,
+    s_prev: int,
+    mask: int,
+    reward: float,
+    s_now: int,
+    terminal: bool,
+    rng: np.ndarray,
 ) -> None:
     """Learn from one unit's tick: it was in state ``s_prev`` (tabular; a learned gate's inputs are in ``xs``),
     its tick credited the keys of ``mask``, it received ``reward`` and is now in ``s_now`` (``terminal``: it died
-    or the game is over). The table's TD(0) update with ``alpha``, or one optimiser step of the networks
-    (:func:`network_learn`)."""
-    if lr.kind == K_TABULAR:
-        td_update_keys(lr.table, s_prev, mask, reward, s_now, p[P_ALPHA], p[P_GAMMA], terminal)
+    or the game is over). With ``net`` None (the tabular gate) the TD(0) update of ``table`` with ``alpha``, else
+    one optimiser step of the learned gate ``net``'s networks (:func:`network_learn`). Compiled, a None ``net``
+    prunes the networks' code from the caller (numba drops branches on ``is None`` of a None argument)."""
+    if net is None:
+        td_update_keys(table, s_prev, mask, reward, s_now, p[P_ALPHA], p[P_GAMMA], terminal)
     else:
-        network_learn(lr, p, mask, reward, terminal, rng)
+        network_learn(net, p, mask, reward, terminal, rng)
 
 
 @kernel
