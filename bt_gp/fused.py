@@ -29,7 +29,7 @@ from microrts_env.engine.rules import cycle, next_event_time, winner
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
 from microrts_env.engine.state import GameState, State
 from microrts_env.envs.actions import apply_tactical
-from microrts_env.envs.observations import N_FEATURES, unit_features
+from microrts_env.envs.observations import BUSY_FEATURE, N_FEATURES, TIME_FEATURE, unit_features
 from microrts_env.envs.rewards import (
     COMPONENT_NAMES,
     N_COMPONENTS,
@@ -63,7 +63,6 @@ from .seeds import derive_seed
 
 W_ACTIVE, W_ACTION, W_PREV_STATE, W_PREV_KEYS, W_EPOCH, W_FEATURES_EPOCH = range(6)  # columns of Scratch.work
 W_FIELDS = 6
-_F_BUSY, _F_TIME = 7, 28  # the observation features that change without a move or an attack (FEATURE_NAMES)
 
 
 @record
@@ -193,8 +192,8 @@ def _agent_features(s: State, setup: Setup, w: Scratch, u: int, i: int, epoch: i
     this ``epoch`` are kept with those two refreshed."""
     f = w.feats
     if w.work[i, W_FEATURES_EPOCH] == epoch:
-        f[i, _F_BUSY] = 0.0 if s.units[u, L.U_A_TYPE] == L.A_IDLE else 1.0
-        f[i, _F_TIME] = s.glob[L.G_TIME] / max(setup.max_cycles, 1)
+        f[i, BUSY_FEATURE] = 0.0 if s.units[u, L.U_A_TYPE] == L.A_IDLE else 1.0
+        f[i, TIME_FEATURE] = s.glob[L.G_TIME] / max(setup.max_cycles, 1)
         return
     unit_features(s, u, setup.width, setup.height, setup.n_enemy0, setup.n_ally0, setup.max_cycles, w.feat)
     for k in range(N_FEATURES):
@@ -305,7 +304,7 @@ def _quiet_stretch(
                     s_prev = work[i, W_PREV_STATE]
                     if net is not None:
                         gather(net, w.prev_feats, i, 0)
-                        w.prev_feats[i, _F_TIME] = (t + 1) / max(setup.max_cycles, 1)
+                        w.prev_feats[i, TIME_FEATURE] = (t + 1) / max(setup.max_cycles, 1)
                         gather(net, w.prev_feats, i, 1)
                     learn(table, net, p, s_prev, work[i, W_PREV_KEYS], w.rewards[i], s_prev, False, w.gate_rng)
     glob[L.G_TIME] = end

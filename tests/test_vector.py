@@ -18,8 +18,10 @@ import pytest
 from gymnasium.vector import AutoresetMode, SyncVectorEnv
 
 import microrts_env
+from microrts_env.engine.layout import G_N_EVENTS, G_N_MOVES
+from microrts_env.engine.state import State
 from microrts_env.envs.actions import RESULT_NAMES
-from microrts_env.envs.step import P_NOOP
+from microrts_env.envs.step import P_NOOP, TL_OVER, new_buffers, observe
 from microrts_env.envs.vector import TacticalVectorEnv, TacticalVectorParallelEnv
 
 ID = "MicroRTS/Tactical-v0"
@@ -421,6 +423,31 @@ def test_random_batched_steps_over_random_scenarios_raise_nothing():
     games, per_run = 16, 250
     ends = sum(soak(games, per_run, seed) for seed in range(max(1, steps // (games * per_run))))
     assert ends > 0
+
+
+@pytest.mark.parametrize("kw", CONFIGS, ids=CONFIG_IDS)
+def test_step_outputs_equal_observations_from_scratch(kw):
+    """After every step, each game's observation and masks equal what ``step.observe`` computes from the game's
+    state alone: the step's shortcuts (a cycle in which only time passed, or in which nobody moved or was hit) keep
+    only what such a cycle cannot change. Many steps of the batch take each shortcut (counted from the engine's
+    move and attack tallies)."""
+    n, steps = 4, 300
+    envs = microrts_env.vector_env(n, max_cycles=120, **kw)
+    core = envs.unwrapped._core
+    envs.reset(seed=3)
+    rng = np.random.default_rng(8)
+    still = 0
+    for t in range(steps):
+        envs.step(masked_actions(rng, envs.action_masks().reshape(n, len(envs.possible_agents), -1)))
+        for i in range(n):
+            state = State(*(a[i] for a in core.games[:3]), core.batch.utt, core.games.pa[i], core.games.events[i])
+            fresh = new_buffers(core.games.units.shape[1], *core.out.masks.shape[1:], core.out.obs.shape[1:])
+            observe(state, core.setup, fresh, bool(core.out.tallies[i, TL_OVER]))
+            assert np.array_equal(fresh.obs, core.out.obs[i]), f"step {t} game {i}: observation"
+            assert np.array_equal(fresh.masks, core.out.masks[i]), f"step {t} game {i}: masks"
+            still += int(core.games.glob[i, G_N_MOVES] == 0 and core.games.glob[i, G_N_EVENTS] == 0)
+    assert still >= steps * n // 4
+    envs.close()
 
 
 # ---- adapters, with the real libraries -----------------------------------------------------------------------------

@@ -69,6 +69,8 @@ FEATURE_NAMES = (
     "enemy_in_sight",
 )
 TIME_FEATURE = FEATURE_NAMES.index("time_ratio")
+BUSY_FEATURE = FEATURE_NAMES.index("busy")
+"""The two features that change in a cycle that moves and hits nobody (positions, hit points and living units stay)."""
 GRID_PLANES = (
     "hp_0",
     "hp_1",

@@ -44,7 +44,7 @@ from ..engine.layout import (
 from ..engine.rules import can_execute, cycle, next_event_time, winner
 from ..engine.state import State
 from .actions import DEAD, IGNORED_BUSY, ISSUED, NO_ACTION, PRIMITIVE_WINDOW, apply_tactical, tactical_mask
-from .observations import N_GRID_PLANES, PLANE_SELF, TIME_FEATURE, board_planes, fill, unit_features
+from .observations import BUSY_FEATURE, N_GRID_PLANES, PLANE_SELF, TIME_FEATURE, board_planes, fill, unit_features
 from .rewards import N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards, unit_reward
 
 # ---- StepSetup.params: the episode's constants ---------------------------------------------------------------
@@ -232,12 +232,35 @@ def _observe_time(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> Non
                 f.obs[k][TIME_FEATURE] = ratio
 
 
+@leaf_kernel
+def _observe_still(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> None:
+    """:func:`observe` after a cycle that moved and hit nobody, for tactical actions and feature observations:
+    positions, hit points and living units are those of the step before (``rules.cycle`` counts every move and
+    every attack), so of a living agent's features only its busy flag and the time change, and its mask (which
+    reads positions, living units and its own idleness) only when its busy flag did."""
+    _tallies(s, setup, f, over)
+    ratio = s.glob[G_TIME] / max(setup.params[P_MAX_CYCLES], 1)
+    noop = setup.params[P_NOOP]
+    for k in range(len(setup.agents)):
+        if f.alive[k] == 0:
+            continue
+        u = setup.agents[k]
+        row = f.obs[k]
+        busy = 0.0 if s.units[u, U_A_TYPE] == A_IDLE else 1.0
+        if row[BUSY_FEATURE] != busy:
+            tactical_mask(s, u, f.masks[k])
+            f.masks[k][noop] = 1
+            row[BUSY_FEATURE] = busy
+        row[TIME_FEATURE] = ratio
+
+
 @kernel
 def step(s: State, setup: StepSetup, f: StepBuffers) -> bool:
     """One env step: :func:`apply_actions`, both players' orders, :func:`run_cycle`, :func:`score`,
     :func:`observe`; returns game over. While no unit can act (``rules.next_event_time``), the players' orders
     change nothing and are skipped, as ``engine.game.play`` skips them; when the cycle then completes nothing
-    either, only the time moves, and only the time feature is rewritten."""
+    either, only the time moves, and only the time feature is rewritten; when it moves and hits nobody, only what
+    idleness and time change is (:func:`_observe_still`)."""
     now = s.glob[G_TIME]
     t_next = next_event_time(s)
     apply_actions(s, setup, f)
@@ -248,8 +271,11 @@ def step(s: State, setup: StepSetup, f: StepBuffers) -> bool:
         give_orders(s, setup.params[P_P0], setup.params[P_P1])
     over = run_cycle(s, f)
     score(s, setup, f)
+    p = setup.params
     if t_next > now + 1:
         _observe_time(s, setup, f, over)
+    elif s.glob[G_N_MOVES] == 0 and s.glob[G_N_EVENTS] == 0 and p[P_PRIMITIVE] == 0 and p[P_OBS] == OBS_FEATURES:
+        _observe_still(s, setup, f, over)
     else:
         observe(s, setup, f, over)
     return over
