@@ -92,6 +92,15 @@ def sensitivity_rows(
     return rows
 
 
+def seeds_per_value(param: str, rows: list[dict[str, Any]]) -> str:
+    """How many seeds each value of ``param`` has among ``rows``: ``"10 seeds"``, or ``"8-10 seeds"`` when the
+    values have different counts."""
+    values = {r["value"] for r in rows if r["param"] == param}
+    counts = [sum(r["param"] == param and r["value"] == v for r in rows) for v in values]
+    low, high = min(counts), max(counts)
+    return f"{low} seed{'s' if high != 1 else ''}" if low == high else f"{low}-{high} seeds"
+
+
 def sensitivity_figure(param: str, rows: list[dict[str, Any]], paper_value: float) -> bytes:
     """PNG: the held-out F_base of the runs of ``param`` against its value, the mean over seeds with its 95%
     t-interval (``stats.mean_ci``), the base config's value marked."""
@@ -112,7 +121,7 @@ def sensitivity_figure(param: str, rows: list[dict[str, Any]], paper_value: floa
     ax.set(
         xlabel=f"rl.{param}",
         ylabel="held-out F_base of the final best",
-        title=f"Sensitivity to rl.{param} ({len(rows) // len(values)} seeds per value, 95% CI)",
+        title=f"Sensitivity to rl.{param} ({seeds_per_value(param, rows)} per value, 95% CI)",
     )
     fig.tight_layout()
     buf = io.BytesIO()

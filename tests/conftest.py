@@ -47,8 +47,10 @@ def advance(game: Game, cycles: int) -> None:
 def confirm_heldout(heldout_json: Path, replays: int = 40) -> int:
     """Re-play every tree of a ``heldout.json`` with the public API alone (``bt_gp.evaluate_tree`` with the run's
     ``config.toml``, on seeds other than the held-out ones) and check that its F_base mean agrees with the
-    recorded one within sampling error (4 standard errors of the difference); returns how many were checked.
-    Entries without a tree (a deep-RL baseline's) are left out."""
+    recorded one within sampling error (4 standard errors of the difference, from the two samples' pooled
+    variance: under agreement both come from one distribution, and a few replays of a tree that wins most games
+    but not all can show almost no spread); returns how many were checked. Entries without a tree (a deep-RL
+    baseline's) are left out."""
     import numpy as np
 
     from bt_gp import Config, evaluate_tree
@@ -57,7 +59,9 @@ def confirm_heldout(heldout_json: Path, replays: int = 40) -> int:
     for e in entries:
         config = Config.from_toml(heldout_json.parent / e["run"] / "config.toml")
         f_base = [evaluate_tree(e["tree"], config, 987_654_321 + k).f_base for k in range(replays)]
-        se = np.sqrt(np.var(f_base, ddof=1) / replays + e["f_base_std"] ** 2 / e["episodes"])
+        n = e["episodes"]
+        pooled = ((replays - 1) * np.var(f_base, ddof=1) + (n - 1) * e["f_base_std"] ** 2) / (replays + n - 2)
+        se = np.sqrt(pooled * (1 / replays + 1 / n))
         assert abs(np.mean(f_base) - e["f_base_mean"]) <= 4 * se + 1e-9, (e["run"], np.mean(f_base), e)
     return len(entries)
 

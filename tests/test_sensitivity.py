@@ -12,6 +12,7 @@ from experiments.sensitivity import (
     BASE,
     VALUES,
     run_name,
+    seeds_per_value,
     sensitivity_figure,
     sensitivity_markdown,
     sensitivity_rows,
@@ -89,6 +90,8 @@ def test_rows_come_from_the_heldout_entries_with_the_base_arm_in_every_curve():
     assert rows[2] == {"param": "gamma", "value": 0.9, "run": "base_s1", "seed": 1, "f_base_mean": 1.0, "win_rate": 0.1}
     assert [r["run"] for r in rows if r["param"] == "alpha" and r["value"] == 0.1] == ["base_s1", "base_s2"]
     assert len(rows) == 2 * (3 + 4)
+    assert seeds_per_value("alpha", rows) == seeds_per_value("gamma", rows) == "2 seeds"  # not 14 rows / 4 values
+    assert seeds_per_value("alpha", rows[:-1]) == "1-2 seeds" and seeds_per_value("alpha", rows[:8]) == "2 seeds"
     png = sensitivity_figure("alpha", rows, 0.1)
     assert png[:8] == b"\x89PNG\r\n\x1a\n"
     text = sensitivity_markdown(["gamma", "alpha"], rows, base)
