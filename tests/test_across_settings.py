@@ -109,8 +109,9 @@ def test_bad_input_is_one_line_and_writes_nothing(extra, fragment, tmp_path, cap
     assert not (tmp_path / "never").exists()
 
 
-def test_the_recorded_aggregate_recomputes_from_the_recorded_reports(monkeypatch):
-    recorded = json.loads((RECORDED / "aggregate.json").read_text())
+@pytest.mark.parametrize("folder", ["aggregate", "aggregate_learned"])
+def test_the_recorded_aggregate_recomputes_from_the_recorded_reports(monkeypatch, folder):
+    recorded = json.loads((RECORDED.parent / folder / "aggregate.json").read_text())
     monkeypatch.chdir(ROOT)  # the recorded folders are relative to the checkout
     settings = {
         name: read_setting(name, [Path(d) for d in s["dir"].split(",")]) for name, s in recorded["settings"].items()
