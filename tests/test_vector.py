@@ -429,8 +429,8 @@ def test_random_batched_steps_over_random_scenarios_raise_nothing():
 def test_step_outputs_equal_observations_from_scratch(kw):
     """After every step, each game's observation and masks equal what ``step.observe`` computes from the game's
     state alone: the step's shortcuts (a cycle in which only time passed, or in which nobody moved or was hit) keep
-    only what such a cycle cannot change. Many steps of the batch take each shortcut (counted from the engine's
-    move and attack tallies)."""
+    only what such a cycle cannot change. Many steps of the batch run a cycle that moved and hit nobody (counted
+    from the engine's move and attack tallies), so the shortcuts are exercised."""
     n, steps = 4, 300
     envs = microrts_env.vector_env(n, max_cycles=120, **kw)
     core = envs.unwrapped._core

@@ -237,21 +237,19 @@ def _observe_still(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> No
     """:func:`observe` after a cycle that moved and hit nobody, for tactical actions and feature observations:
     positions, hit points and living units are those of the step before (``rules.cycle`` counts every move and
     every attack), so of a living agent's features only its busy flag and the time change, and its mask (which
-    reads positions, living units and its own idleness) only when its busy flag did."""
-    _tallies(s, setup, f, over)
-    ratio = s.glob[G_TIME] / max(setup.params[P_MAX_CYCLES], 1)
+    reads positions, living units and its own idleness) only when its busy flag did: :func:`_observe_time`, then
+    the busy flags."""
+    _observe_time(s, setup, f, over)
     noop = setup.params[P_NOOP]
     for k in range(len(setup.agents)):
         if f.alive[k] == 0:
             continue
         u = setup.agents[k]
-        row = f.obs[k]
         busy = 0.0 if s.units[u, U_A_TYPE] == A_IDLE else 1.0
-        if row[BUSY_FEATURE] != busy:
+        if f.obs[k][BUSY_FEATURE] != busy:
             tactical_mask(s, u, f.masks[k])
             f.masks[k][noop] = 1
-            row[BUSY_FEATURE] = busy
-        row[TIME_FEATURE] = ratio
+            f.obs[k][BUSY_FEATURE] = busy
 
 
 @kernel
