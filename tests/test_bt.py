@@ -44,6 +44,7 @@ from bt_gp.gate import (
     threshold,
     tick,
 )
+from bt_gp.gate.algorithm import row_threshold
 from bt_gp.nodes import KEYS, compile_tree, height, parse, to_dot, to_mermaid, to_string, to_text
 from bt_gp.primitives import make_pset
 from microrts_env.engine.prng import seed_words
@@ -190,6 +191,17 @@ def test_all_negative_q_quirk_and_relative_threshold():
     assert threshold(-1.0, 0.78, 1) == pytest.approx(-1.22)
     assert run("ACE", ctx(state=5), q, gate=True, mode=1) == (ACE, K["ACE"])
     assert run("ACB", ctx(state=5), q, gate=True, mode=1) == (-1, -1)
+
+
+def test_row_threshold_by_hand():
+    q = np.zeros((N_STATES, N_KEYS))
+    q[3, :] = [0.1, 0.4, -0.2, 0.9, 0.3, 0.2, -1.0]  # best key in the middle of the row
+    paper = GateConfig(theta_factor=0.5).params()
+    assert row_threshold(q, 3, paper) == pytest.approx(0.45)
+    q[4, :] = -np.arange(1.0, 8.0)  # every value negative: best -1.0
+    assert row_threshold(q, 4, paper) == pytest.approx(-0.5)
+    relative = GateConfig(theta_factor=0.5, threshold="relative").params()
+    assert row_threshold(q, 4, relative) == pytest.approx(-1.5)
 
 
 def test_gated_terminal_statuses():

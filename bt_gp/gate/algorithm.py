@@ -111,16 +111,40 @@ def gated_terminal(
     best value); the fallback ACE (enemy in range) or MTCA runs instead when an enemy is detected and
     the terminal FAILED (``fallback = "failure"``, Algorithm 1 lines 11-14) or the gate cancelled it
     (``"cancel"``, the paper's prose). Each judgement and fallback is a row of ``log`` (``LOG_FIELDS``)."""
+    return _gated(code, node, ctx, values, row, row_threshold(values, row, p), p, rng, log, n_log)
+
+
+@leaf_kernel
+def row_threshold(values: np.ndarray, row: int, p: np.ndarray) -> float:
+    """Algorithm 1's theta for the key values ``values[row]``: :func:`threshold` of the row's best value, with the
+    gate parameters ``p``."""
+    q_max = values[row, 0]
+    for k in range(1, N_KEYS):
+        if values[row, k] > q_max:
+            q_max = values[row, k]
+    return threshold(q_max, p[P_FACTOR], int(p[P_THRESHOLD]))
+
+
+@leaf_kernel
+def _gated(
+    code: int,
+    node: int,
+    ctx: np.ndarray,
+    values: np.ndarray,
+    row: int,
+    theta: float,
+    p: np.ndarray,
+    rng: np.ndarray,
+    log: np.ndarray,
+    n_log: int,
+) -> tuple:
+    """:func:`gated_terminal` with the row's threshold ``theta`` given (:func:`row_threshold`: a tick reads one row
+    of values, which nothing changes while it runs, so it computes theta once)."""
     key = KEY_OF_CODE[code]
     if p[P_ENABLED] == 0.0 or (code >= CFE and p[P_GATE_CONDITIONS] == 0.0):
         status, action = execute_terminal(code, ctx)
         n_log = _log(log, n_log, node, status, key, OUT_UNGATED, 0.0, 0.0)
         return status, action, key, False, n_log
-    q_max = values[row, 0]
-    for k in range(1, N_KEYS):
-        if values[row, k] > q_max:
-            q_max = values[row, k]
-    theta = threshold(q_max, p[P_FACTOR], int(p[P_THRESHOLD]))
     q_sel = values[row, key]
     explore = uniform(rng, 0) < p[P_EPSILON]
     status = FAILURE
@@ -162,9 +186,10 @@ def tick(
     nominated = 0
     last = -1
     n_log = 0
+    theta = row_threshold(values, row, p) if p[P_ENABLED] != 0.0 else 0.0
     code = tree[0, 0]
     if ARITY[code] == 0:
-        ret, action, key, judged, n_log = gated_terminal(code, 0, ctx, values, row, p, rng, log, n_log)
+        ret, action, key, judged, n_log = _gated(code, 0, ctx, values, row, theta, p, rng, log, n_log)
         if judged:
             nominated = 1 << KEY_OF_CODE[code]
             last = KEY_OF_CODE[code]
@@ -190,7 +215,7 @@ def tick(
             tree[NEXT, top] = tree[1, c]
             child = tree[0, c]
             if ARITY[child] == 0:
-                ret, action, key, judged, n_log = gated_terminal(child, c, ctx, values, row, p, rng, log, n_log)
+                ret, action, key, judged, n_log = _gated(child, c, ctx, values, row, theta, p, rng, log, n_log)
                 if judged:
                     nominated |= 1 << KEY_OF_CODE[child]
                     last = KEY_OF_CODE[child]
