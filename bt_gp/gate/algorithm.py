@@ -164,7 +164,7 @@ def _gated(
     return status, action, key, True, n_log
 
 
-@kernel
+@leaf_kernel
 def tick(
     tree: np.ndarray, ctx: np.ndarray, values: np.ndarray, row: int, p: np.ndarray, rng: np.ndarray, log: np.ndarray
 ) -> tuple:

@@ -88,7 +88,7 @@ def context_from_features(f: np.ndarray, w: int, h: int, out: np.ndarray) -> Non
     )
 
 
-@kernel
+@leaf_kernel
 def unit_context(s: State, u: int, out: np.ndarray) -> None:
     """The context of unit ``u`` straight from the packed state, in one pass over the units: the same vector as
     ``context_from_features(observations.unit_features(...))`` (the env observation's route; the tests check they

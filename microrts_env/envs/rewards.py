@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._jit import kernel, leaf_kernel
+from .._jit import leaf_kernel
 from ..engine.abstraction import closest_enemy
 from ..engine.layout import (
     A_NONE,
@@ -66,7 +66,7 @@ FBASE_WEIGHTS = {
 KILL_RADIUS = 3  # Manhattan distance within which a destroyed enemy earns the kill bonus
 
 
-@kernel
+@leaf_kernel
 def snapshot_tick(s: State, hp: np.ndarray, waiting: np.ndarray) -> None:
     """Before ``cycle()``: remember every unit's hp and whether its current order is a wait (NONE)."""
     units, glob = s.units, s.glob
@@ -75,7 +75,7 @@ def snapshot_tick(s: State, hp: np.ndarray, waiting: np.ndarray) -> None:
         waiting[u] = 1 if units[u, U_ALIVE] == 1 and units[u, U_A_TYPE] == A_NONE else 0
 
 
-@kernel
+@leaf_kernel
 def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray) -> None:
     """Weighted Table 2 components of the tick that just ran, for every unit of player ``p`` that was alive when
     it started (``hp[u] > 0`` in the :func:`snapshot_tick` taken before ``cycle()``), into ``out[u, RC_*]`` (the
@@ -158,7 +158,7 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
             out[u, c] *= weights[c]
 
 
-@kernel
+@leaf_kernel
 def still_tick_rewards(
     s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray
 ) -> None:
