@@ -56,7 +56,7 @@ from .gate import (
     tick,
     unit_context,
 )
-from .gate.learner import gather, learn, learning_settings, network_values, start_episode
+from .gate.learner import gather, learn, learning_settings, network_values, reset_table, start_episode
 from .nodes import compile_tree
 from .results import EpisodeResult
 from .seeds import derive_seed
@@ -501,17 +501,22 @@ def play_episodes(
     tree: np.ndarray,
     p: np.ndarray,
     plan: Schedule,
-    lr: Learner,
+    table: np.ndarray,
+    table0: np.ndarray,
+    net: Learner | None,
     out: np.ndarray,
     w: Scratch,
 ) -> None:
-    """Play ``out.shape[0]`` episodes of one tree in one call. Episode k starts from ``s0``'s units, grid and glob
-    (copied into ``s``'s; they may be the same arrays) with the PRNG words ``plan.words[WORDS k : WORDS (k + 1)]``
+    """Play ``out.shape[0]`` episodes of one tree in one call, with the tabular gate's Q-table ``table`` (and its
+    start ``table0``) or, given ``net``, that learned gate (``table`` is then a placeholder). Episode k starts from
+    ``s0``'s units, grid and glob (copied into ``s``'s; they may be the same arrays) with the PRNG words
+    ``plan.words[WORDS k : WORDS (k + 1)]``
     (:func:`episode_words`: the engine's fast generator, the gate's, the engine's java generator), derived here
     first when ``plan.episodes > 0`` (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes
-    share what the gate learns: the first of each run starts afresh (``learner.start_episode``: the start table, or
-    weights drawn from its gate stream if ``plan.draw``, else the start weights; episode 0 continues what ``lr``
-    holds if ``plan.keep_first``), the others continue what the one before ended with. Row k of ``out`` gets
+    share what the gate learns: the first of each run starts afresh (``table0``; a learned gate
+    ``learner.start_episode``: weights drawn from its gate stream if ``plan.draw``, else its start weights;
+    episode 0 continues what the gate holds if ``plan.keep_first``), the others continue what the one before ended
+    with. Compiled, a None ``net`` is a specialisation without the networks' code. Row k of ``out`` gets
     (f_base, total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order, the change of
     the state terms' potential: ``EpisodeResult.potential``)."""
     if plan.episodes > 0:
@@ -527,11 +532,14 @@ def play_episodes(
         if s.glob[L.G_RNG_KIND] == L.RNG_JAVA:
             for j in range(N_STREAMS):
                 s.glob[L.G_JAVA_RNG + j] = plan.words[WORDS * k + J_WORDS + j]
-        start_episode(lr, w.gate_rng, k % plan.share == 0 and not (k == 0 and plan.keep_first), plan.draw)
-        if lr.kind == K_TABULAR:
-            f, total, length, won = play_episode(s, setup, tree, p, lr.table, None, w)
+        reset = k % plan.share == 0 and not (k == 0 and plan.keep_first)
+        if net is None:
+            if reset:
+                reset_table(table, table0)
+            f, total, length, won = play_episode(s, setup, tree, p, table, None, w)
         else:
-            f, total, length, won = play_episode(s, setup, tree, p, lr.table, lr, w)
+            start_episode(net, w.gate_rng, reset, plan.draw)
+            f, total, length, won = play_episode(s, setup, tree, p, table, net, w)
         out[k, R_F_BASE] = f
         out[k, R_TOTAL] = total
         out[k, R_LENGTH] = length
@@ -549,15 +557,22 @@ def play_episodes_entry(
     tree: np.ndarray,
     p: np.ndarray,
     plan: tuple,
-    lr: tuple,
+    table: np.ndarray,
+    table0: np.ndarray,
+    lr: tuple | None,
     out: np.ndarray,
     w: tuple,
 ) -> None:
     """:func:`play_episodes` as Python calls it: each record (``State``, ``Setup``, ``Schedule``, ``Learner``,
-    ``Scratch``) given as the plain tuple of its fields, named again here. Numba types a plain tuple of arrays in
-    its C fast path and a named tuple in Python (about 1 us per record of a few arrays), which is most of the cost
-    of calling a kernel with records from Python."""
-    play_episodes(State(*s0), State(*s), Setup(*setup), tree, p, Schedule(*plan), Learner(*lr), out, Scratch(*w))
+    ``Scratch``) given as the plain tuple of its fields, named again here; ``lr`` None for the tabular gate, which
+    then passes only its two tables. Numba types a plain tuple of arrays in its C fast path and a named tuple in
+    Python (about 1 us per record of a few arrays), and unboxes every array of every call (the learner's 21 arrays
+    about 2 us), which is most of the cost of calling a kernel with records from Python."""
+    first, second, both, schedule, scratch = State(*s0), State(*s), Setup(*setup), Schedule(*plan), Scratch(*w)
+    if lr is None:
+        play_episodes(first, second, both, tree, p, schedule, table, table0, None, out, scratch)
+    else:
+        play_episodes(first, second, both, tree, p, schedule, table, table0, Learner(*lr), out, scratch)
 
 
 def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
@@ -627,7 +642,7 @@ class FusedEvaluator:
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self._learners: dict[object, Learner] = {}
         self._gate: GateConfig | None = None  # the gate of the last call, and what it plays with:
-        self._learner_args: tuple = ()  # its learner as the entry kernel takes it
+        self._learner_args: tuple | None = None  # its learner as the entry kernel takes it (None: a table)
         self._params = np.zeros(0)  # its parameter vector
         self._start_zero = False  # whether that learner is a table whose start table is known to be all zeros
         self.learner = self._learner(GateConfig())
@@ -641,7 +656,7 @@ class FusedEvaluator:
         not cleared again: an evolution run calls this with one gate and no ``q0`` for every evaluation."""
         if gate is not self._gate:
             self.learner = self._learner(gate)
-            self._learner_args = tuple(self.learner)
+            self._learner_args = None if self.learner.kind == K_TABULAR else tuple(self.learner)
             self._params = gate.params()
             self._gate = gate
             self._start_zero = False
@@ -730,11 +745,12 @@ class FusedEvaluator:
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         self._prepare(gate, q0)
         params, learner_args = self._params, self._learner_args
+        tables = (self.learner.table, self.learner.table0)
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         s0, s, setup, scratch = self._plain
         if words is not None:
             plain_plan = (words, plan.eval_seeds, plan.episodes, plan.share, plan.keep_first, q0 is None)
-            play_episodes_entry(s0, s, setup, compiled, params, plain_plan, learner_args, out, scratch)
+            play_episodes_entry(s0, s, setup, compiled, params, plain_plan, *tables, learner_args, out, scratch)
             return out
         plan = plan._replace(draw=q0 is None)
         for k, seed in enumerate(seeds):
@@ -760,7 +776,9 @@ class FusedEvaluator:
                 share=1,
                 keep_first=plan.keep_first or k % plan.share != 0,
             )
-            play_episodes_entry(s0, s, setup, compiled, params, tuple(one), learner_args, out[k : k + 1], scratch)
+            play_episodes_entry(
+                s0, s, setup, compiled, params, tuple(one), *tables, learner_args, out[k : k + 1], scratch
+            )
         return out
 
     def play(

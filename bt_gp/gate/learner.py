@@ -163,6 +163,14 @@ def set_start(learner: Learner, values: np.ndarray | None) -> None:
         learner.start[:] = np.ravel(values)
 
 
+@leaf_kernel
+def reset_table(table: np.ndarray, table0: np.ndarray) -> None:
+    """``table[:] = table0`` (two [N_STATES, N_KEYS] float64 arrays): a tabular episode that starts afresh."""
+    for s in range(table.shape[0]):
+        for k in range(N_KEYS):
+            table[s, k] = table0[s, k]
+
+
 @kernel
 def start_episode(lr: Learner, rng: np.ndarray, reset: bool, draw: bool) -> None:
     """An episode starts: with ``reset`` the table is set to ``table0``, or the weights are drawn from the PRNG
@@ -171,9 +179,7 @@ def start_episode(lr: Learner, rng: np.ndarray, reset: bool, draw: bool) -> None
     target network equals its weights."""
     if lr.kind == K_TABULAR:
         if reset:
-            for s in range(lr.table.shape[0]):
-                for k in range(N_KEYS):
-                    lr.table[s, k] = lr.table0[s, k]
+            reset_table(lr.table, lr.table0)
         return
     n = lr.weights.shape[0]
     if reset and draw:
