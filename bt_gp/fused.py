@@ -510,15 +510,14 @@ def play_episodes(
     """Play ``out.shape[0]`` episodes of one tree in one call, with the tabular gate's Q-table ``table`` (and its
     start ``table0``) or, given ``net``, that learned gate (``table`` is then a placeholder). Episode k starts from
     ``s0``'s units, grid and glob (copied into ``s``'s; they may be the same arrays) with the PRNG words
-    ``plan.words[WORDS k : WORDS (k + 1)]``
-    (:func:`episode_words`: the engine's fast generator, the gate's, the engine's java generator), derived here
-    first when ``plan.episodes > 0`` (:func:`evaluation_words_kernel`). Runs of ``plan.share`` consecutive episodes
-    share what the gate learns: the first of each run starts afresh (``table0``; a learned gate
-    ``learner.start_episode``: weights drawn from its gate stream if ``plan.draw``, else its start weights;
-    episode 0 continues what the gate holds if ``plan.keep_first``), the others continue what the one before ended
-    with. Compiled, a None ``net`` is a specialisation without the networks' code. Row k of ``out`` gets
-    (f_base, total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES`` order, the change of
-    the state terms' potential: ``EpisodeResult.potential``)."""
+    ``plan.words[WORDS k : WORDS (k + 1)]`` (:func:`episode_words`: the engine's fast generator, the gate's, the
+    engine's java generator), derived here first when ``plan.episodes > 0`` (:func:`evaluation_words_kernel`).
+    Runs of ``plan.share`` consecutive episodes share what the gate learns: the first of each run starts afresh
+    (``table0``; a learned gate ``learner.start_episode``: weights drawn from its gate stream if ``plan.draw``,
+    else its start weights; episode 0 continues what the gate holds if ``plan.keep_first``), the others continue
+    what the one before ended with. Compiled, a None ``net`` is a specialisation without the networks' code. Row k
+    of ``out`` gets (f_base, total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES``
+    order, the change of the state terms' potential: ``EpisodeResult.potential``)."""
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
