@@ -6,7 +6,8 @@ arm), ``sensitivity`` (the gate's alpha, gamma, epsilon and threshold factor one
 documented search for a scenario where GP has room to learn), ``report`` (Table 4, figures, statistics from run
 logs), ``aggregate`` (arms compared across training settings: IQM and probability of improvement with
 stratified bootstrap intervals), ``replay`` (watch a run's best BT: GIF, trace, interactive HTML page),
-``bench`` (speed figures), ``gate-readings`` (the evidence behind the gate's default reading), ``gate-pilot``
+``bench`` (speed figures), ``profile`` (where the compiled kernels' time goes, sampled with Linux ``perf``),
+``gate-readings`` (the evidence behind the gate's default reading), ``gate-pilot``
 (the evidence behind the learned gates' default settings), ``crosscheck`` (the engine against the real Java
 MicroRTS engine, trace line for line). ``--version`` prints the distribution's version.
 
@@ -28,6 +29,7 @@ COMMANDS = {
     "report": "experiments.report",
     "replay": "experiments.replay",
     "bench": "experiments.bench",
+    "profile": "experiments.profile",
     "gate-readings": "experiments.gate_readings",
     "gate-pilot": "experiments.gate_pilot",
     "crosscheck": "experiments.crosscheck",

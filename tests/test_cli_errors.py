@@ -156,6 +156,10 @@ CASES = [
     # bench
     (["bench", "--microrts-jar", "{missing}"], "is not a readable file"),
     (["bench", "--fast"], "unrecognized arguments: --fast"),
+    # profile
+    (["profile", "nope"], "invalid choice: 'nope'"),
+    (["profile", "engine", "--seconds", "0"], "--seconds must be > 0"),
+    (["profile", "engine", "--top", "0"], "must be at least 1"),
     (["teleport"], "unknown command 'teleport'"),
 ]
 TRACE_CASES = [
