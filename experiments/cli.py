@@ -256,9 +256,9 @@ class CampaignProgress:
         self.stream.write(f"\r{spec.name}: failed: {message}\033[K\n")
         self.stream.flush()
 
-    def update(self, spec: Any, row: dict[str, Any], total: int) -> None:
-        """A generation of ``spec`` was logged (``row`` as in generations.jsonl)."""
-        self.done += 1
+    def update(self, spec: Any, row: dict[str, Any], total: int, generations: int = 1) -> None:
+        """``generations`` generations of ``spec`` were logged, the last of them ``row`` (as in generations.jsonl)."""
+        self.done += generations
         self.running[spec.name] = f"{spec.name} gen {row['gen']}/{total} best {row['best_fitness']:.2f}"
         if row["gen"] == total:
             del self.running[spec.name]

@@ -6,6 +6,7 @@ import dataclasses
 import multiprocessing
 import os
 import shlex
+import time
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -69,6 +70,10 @@ def _one_line(e: BaseException) -> str:
 
 
 _EVENTS: Any = None  # in a campaign worker: the queue its progress rows go to
+PROGRESS_INTERVAL_S = 0.1
+"""A campaign worker sends a run's progress at most this often (and its last generation always), with the number
+of generations the row stands for: the driver reads the queue about every 0.2 s, and a worker blocked on a full
+queue would never see that its driver is gone."""
 
 
 def _init_worker(events: Any) -> None:
@@ -85,11 +90,18 @@ def _run_in_worker(task: tuple[int, RunSpec]) -> None:
     i, spec = task
     config = dataclasses.replace(spec.config, backend="serial")
     driver = os.getppid()
+    unsent = 0
+    last = time.perf_counter()
 
     def progress(row: dict[str, Any], total: int) -> None:
+        nonlocal unsent, last
         if os.getppid() != driver:
             raise KeyboardInterrupt
-        _EVENTS.put((i, row, total))
+        unsent += 1
+        now = time.perf_counter()
+        if row["gen"] == total or now - last >= PROGRESS_INTERVAL_S:
+            _EVENTS.put((i, row, total, unsent))
+            unsent, last = 0, now
 
     run(config, spec.out, resume=rundir.has_checkpoint(spec.out), progress=progress)
 
@@ -134,7 +146,7 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
 
 def _side_by_side(todo: list[RunSpec], jobs: int, bar: CampaignProgress | None) -> list[Any]:
     """Play ``todo`` in a :class:`bt_gp.backends.WorkerPool` of ``jobs`` campaign workers, passing their progress
-    rows on (a worker blocks when nobody reads them); each run's outcome (None or its exception)."""
+    rows on (at most one per run every ``PROGRESS_INTERVAL_S``); each run's outcome (None or its exception)."""
     events = multiprocessing.SimpleQueue()  # put() writes at once, so a run's rows arrive before its task ends
     stop = DeferredInterrupt()
     pool = WorkerPool(_run_in_worker, jobs, max(s.config.worker_retries for s in todo), _init_worker, (events,))
@@ -148,6 +160,6 @@ def _side_by_side(todo: list[RunSpec], jobs: int, bar: CampaignProgress | None) 
 
 def _drain(events: Any, todo: list[RunSpec], bar: CampaignProgress | None) -> None:
     while not events.empty():
-        i, row, total = events.get()
+        i, row, total, generations = events.get()
         if bar:
-            bar.update(todo[i], row, total)
+            bar.update(todo[i], row, total, generations)

@@ -422,6 +422,26 @@ def test_campaign_workers_stop_checkpointed_when_the_driver_is_killed(tmp_path):
         assert logged < 2001 and json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
 
 
+def test_a_campaign_worker_sends_progress_rows_sparingly_and_counts_every_generation(tmp_path, monkeypatch):
+    """A worker sends at most one row per PROGRESS_INTERVAL_S (a full queue would block it past its driver's death)
+    and always the last generation; the counts it sends add up to every generation logged."""
+    sent = []
+
+    class Queue:
+        def put(self, item):
+            sent.append(item)
+
+    monkeypatch.setattr(experiments.runs, "PROGRESS_INTERVAL_S", 3600.0)  # nothing but the last generation
+    experiments.runs._init_worker(Queue())
+    config = Config.from_toml("experiments/configs/quick.toml", ["generations=30", "population=10", "elites=1"])
+    experiments.runs._run_in_worker((5, RunSpec("q", config, tmp_path / "q")))
+    assert [(i, row["gen"], total, n) for i, row, total, n in sent] == [(5, 30, 30, 31)]
+    monkeypatch.setattr(experiments.runs, "PROGRESS_INTERVAL_S", 0.0)  # every generation
+    sent.clear()
+    experiments.runs._run_in_worker((2, RunSpec("q", config, tmp_path / "r")))
+    assert [(row["gen"], n) for _, row, _, n in sent] == [(g, 1) for g in range(31)]
+
+
 def test_a_crash_message_names_the_job_of_a_lamarckian_run_too():
     """Lamarckian jobs carry a fourth element (the start Q-table); the message still names tree and seeds."""
     from bt_gp.backends import _job_text
