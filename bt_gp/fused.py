@@ -567,11 +567,11 @@ def play_episodes_entry(
     then passes only its two tables. Numba types a plain tuple of arrays in its C fast path and a named tuple in
     Python (about 1 us per record of a few arrays), and unboxes every array of every call (the learner's 21 arrays
     about 2 us), which is most of the cost of calling a kernel with records from Python."""
-    first, second, both, schedule, scratch = State(*s0), State(*s), Setup(*setup), Schedule(*plan), Scratch(*w)
+    start, state, shared, schedule, scratch = State(*s0), State(*s), Setup(*setup), Schedule(*plan), Scratch(*w)
     if lr is None:
-        play_episodes(first, second, both, tree, p, schedule, table, table0, None, out, scratch)
+        play_episodes(start, state, shared, tree, p, schedule, table, table0, None, out, scratch)
     else:
-        play_episodes(first, second, both, tree, p, schedule, table, table0, Learner(*lr), out, scratch)
+        play_episodes(start, state, shared, tree, p, schedule, table, table0, Learner(*lr), out, scratch)
 
 
 def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
@@ -641,10 +641,15 @@ class FusedEvaluator:
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self._learners: dict[object, Learner] = {}
         self._gate: GateConfig | None = None  # the gate of the last call, and what it plays with:
-        self._learner_args: tuple | None = None  # its learner as the entry kernel takes it (None: a table)
         self._params = np.zeros(0)  # its parameter vector
         self._start_zero = False  # whether that learner is a table whose start table is known to be all zeros
         self.learner = self._learner(GateConfig())
+        # its learner as the entry kernel takes it: the table, the start table, the record (None for a table)
+        self._learner_args: tuple[np.ndarray, np.ndarray, tuple | None] = (
+            self.learner.table,
+            self.learner.table0,
+            None,
+        )
         self.q = self.learner.table
         self._no_seeds = np.zeros(0, dtype=np.int64)
         self._per_episode = spec.random_start or bool(spec.opponents)  # drawn in Python from each episode's seed
@@ -655,7 +660,8 @@ class FusedEvaluator:
         not cleared again: an evolution run calls this with one gate and no ``q0`` for every evaluation."""
         if gate is not self._gate:
             self.learner = self._learner(gate)
-            self._learner_args = None if self.learner.kind == K_TABULAR else tuple(self.learner)
+            record = None if self.learner.kind == K_TABULAR else tuple(self.learner)
+            self._learner_args = (self.learner.table, self.learner.table0, record)
             self._params = gate.params()
             self._gate = gate
             self._start_zero = False
@@ -744,12 +750,11 @@ class FusedEvaluator:
         compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
         self._prepare(gate, q0)
         params, learner_args = self._params, self._learner_args
-        tables = (self.learner.table, self.learner.table0)
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         s0, s, setup, scratch = self._plain
         if words is not None:
             plain_plan = (words, plan.eval_seeds, plan.episodes, plan.share, plan.keep_first, q0 is None)
-            play_episodes_entry(s0, s, setup, compiled, params, plain_plan, *tables, learner_args, out, scratch)
+            play_episodes_entry(s0, s, setup, compiled, params, plain_plan, *learner_args, out, scratch)
             return out
         plan = plan._replace(draw=q0 is None)
         for k, seed in enumerate(seeds):
@@ -775,9 +780,7 @@ class FusedEvaluator:
                 share=1,
                 keep_first=plan.keep_first or k % plan.share != 0,
             )
-            play_episodes_entry(
-                s0, s, setup, compiled, params, tuple(one), *tables, learner_args, out[k : k + 1], scratch
-            )
+            play_episodes_entry(s0, s, setup, compiled, params, tuple(one), *learner_args, out[k : k + 1], scratch)
         return out
 
     def play(

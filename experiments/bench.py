@@ -42,6 +42,7 @@ import tempfile
 import time
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -127,6 +128,21 @@ def java_engine_rate(jar: str | os.PathLike, seconds: float) -> dict:
     return json.loads(lines[-1])
 
 
+def random_legal_actions(num_envs: int, rng: np.random.Generator) -> tuple[Any, Callable[[], np.ndarray]]:
+    """(``vector_env(num_envs)`` reset with seed 0, a call that draws from ``rng`` a random legal action per unit of
+    every game from the batch's current masks: int64 [num_envs, n_agents])."""
+    import microrts_env
+
+    envs = microrts_env.vector_env(num_envs)
+    envs.reset(seed=0)
+    shape = (num_envs, len(envs.possible_agents), envs.n_actions)
+
+    def legal() -> np.ndarray:
+        return (rng.random(shape) * envs.action_masks().reshape(shape)).argmax(-1)
+
+    return envs, legal
+
+
 def env_rates(seconds: float, num_envs: int = 1024, slice_s: float = 0.2) -> tuple[float, float]:
     """(``env_steps_per_s``, ``vec_env_steps_per_s``) on the default scenario, measured in alternating slices of
     ``slice_s`` seconds so that both see the same machine. The single env is the PettingZoo parallel env with
@@ -139,14 +155,8 @@ def env_rates(seconds: float, num_envs: int = 1024, slice_s: float = 0.2) -> tup
     env.reset(seed=0)
     env.step(dict.fromkeys(env.agents, 0))  # compile / warm up
     env.reset(seed=0)
-    envs = microrts_env.vector_env(num_envs)
-    envs.reset(seed=0)
-    shape = (num_envs, len(envs.possible_agents), envs.n_actions)
     rng = np.random.default_rng(0)
-
-    def legal() -> np.ndarray:
-        return (rng.random(shape) * envs.action_masks().reshape(shape)).argmax(-1)
-
+    envs, legal = random_legal_actions(num_envs, rng)
     envs.step(legal())  # warm up
     single = [0, 0.0]
     vector = [0, 0.0]

@@ -1,7 +1,7 @@
 """Profiles of the compiled kernels: ``python -m experiments profile WORKLOAD [--seconds S] [--top N]`` samples this
 process with Linux ``perf`` while one core plays WORKLOAD, and prints each compiled function's share of the samples
-under its Python name (``microrts_env.engine.pathfinding._search``), then the share outside the kernels (the
-interpreter, numba's dispatch, numpy).
+under its Python name (``microrts_env.engine.pathfinding._search``, or the symbol of the interpreter, numba's
+dispatch or numpy), after the share of all samples inside the compiled kernels.
 
 Workloads: ``gprl`` / ``gp`` (``bt_gp.evaluate_tree`` on the bench's evolved trees, GP+RL / GP-only), ``engine``
 (the engine's default game, rush against rush) and ``vec`` (``vector_env(1024)`` stepped with random legal
@@ -107,15 +107,10 @@ def _workload(name: str) -> Callable[[], object]:
         return bench.evolved_evaluations(name == "gprl")
     import numpy as np
 
-    import microrts_env
-
-    envs = microrts_env.vector_env(1024)
-    envs.reset(seed=0)
-    shape = (1024, len(envs.possible_agents), envs.n_actions)
-    rng = np.random.default_rng(0)
+    envs, legal = bench.random_legal_actions(1024, np.random.default_rng(0))
 
     def step() -> object:
-        return envs.step((rng.random(shape) * envs.action_masks().reshape(shape)).argmax(-1))
+        return envs.step(legal())
 
     step()
     return step
