@@ -26,9 +26,10 @@ _COMPILED_MAX = 4096
 
 def _compiled(tree: str | Sequence[int]) -> np.ndarray:
     """``compile_tree(tree)``, cached per tree in this process (a population evaluates the same tree many
-    times). The array is shared: its scratch rows are only used during one tick, and a process ticks one tree at
-    a time."""
-    key = tree if isinstance(tree, str) else tuple(tree)
+    times; a string or ``bytes`` of codes, as evolution sends them, is its own key, other code sequences are keyed
+    as a tuple). The array is shared: its scratch rows are only used during one tick, and a process ticks one tree
+    at a time."""
+    key = tree if isinstance(tree, (str, bytes)) else tuple(tree)
     compiled = _COMPILED.get(key)
     if compiled is None:
         if len(_COMPILED) >= _COMPILED_MAX:

@@ -13,14 +13,14 @@ The kernels take records (``typing.NamedTuple`` s of arrays and scalars): the ga
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-from typing import NamedTuple
+from collections.abc import Callable, Sequence
+from typing import Any, NamedTuple
 
 import numpy as np
 from gymnasium.utils import seeding
 
 from microrts_env import EpisodeSpec
-from microrts_env._jit import kernel, leaf_kernel, record
+from microrts_env._jit import kernel, leaf_kernel, record, specialise
 from microrts_env.engine import layout as L
 from microrts_env.engine.game import give_orders, policy_id
 from microrts_env.engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER, N_STREAMS, stream_states
@@ -640,6 +640,9 @@ class FusedEvaluator:
         self.scratch = Scratch.new(len(sc.units), len(agents))
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self._learners: dict[object, Learner] = {}
+        # play_episodes_entry compiled for the argument types of each shape of learner (:meth:`_play`)
+        self._entries: dict[object, Callable[..., None]] = {}
+        self._shape: object = None  # the shape of the current learner
         self._gate: GateConfig | None = None  # the gate of the last call, and what it plays with:
         self._params = np.zeros(0)  # its parameter vector
         self._start_zero = False  # whether that learner is a table whose start table is known to be all zeros
@@ -652,6 +655,9 @@ class FusedEvaluator:
         )
         self.q = self.learner.table
         self._no_seeds = np.zeros(0, dtype=np.int64)
+        # the PRNG words and seed of one evaluation of one episode (the evolution's call), reused call after call
+        self._one_words = np.empty(WORDS, dtype=np.int64)
+        self._one_seed = np.empty(1, dtype=np.int64)
         self._per_episode = spec.random_start or bool(spec.opponents)  # drawn in Python from each episode's seed
 
     def _prepare(self, gate: GateConfig, q0: np.ndarray | None) -> None:
@@ -659,6 +665,7 @@ class FusedEvaluator:
         plays with is kept from the last call with the same gate object, and a start table already all zeros is
         not cleared again: an evolution run calls this with one gate and no ``q0`` for every evaluation."""
         if gate is not self._gate:
+            self._shape = _learner_shape(gate)
             self.learner = self._learner(gate)
             record = None if self.learner.kind == K_TABULAR else tuple(self.learner)
             self._learner_args = (self.learner.table, self.learner.table0, record)
@@ -672,7 +679,7 @@ class FusedEvaluator:
     def _learner(self, gate: GateConfig) -> Learner:
         """The learner of ``gate``: one per shape of learned state, reused (every tabular gate plays on the table
         ``self.q``), with ``gate``'s learning settings."""
-        shape = (gate.kind, gate.inputs, gate.hidden, gate.layers, gate.replay) if gate.learned else "tabular"
+        shape = _learner_shape(gate)
         learner = self._learners.get(shape)
         if learner is None:
             learner = self._learners[shape] = new_learner(gate)
@@ -709,7 +716,7 @@ class FusedEvaluator:
 
     def _schedule(self, share: int, keep_first: bool) -> Schedule:
         """A schedule of given PRNG words (filled in by :meth:`_run`)."""
-        return Schedule(self._no_seeds, self._no_seeds, 0, share, keep_first, True)
+        return Schedule(self._no_seeds, self._no_seeds, 0, share, bool(keep_first), True)
 
     def play_evaluations(
         self,
@@ -730,9 +737,13 @@ class FusedEvaluator:
             words = None if self._per_episode else episodes_words(seeds)
             return self._run(tree, gate, seeds, words, self._schedule(share, False), q0)
         n = len(eval_seeds) * episodes
-        plan = Schedule(
-            np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share, False, True
-        )
+        if n == 1:
+            self._one_seed[0] = eval_seeds[0]
+            plan = Schedule(self._one_words, self._one_seed, 1, 1, False, True)
+        else:
+            plan = Schedule(
+                np.empty(n * WORDS, dtype=np.int64), np.array(eval_seeds, dtype=np.int64), episodes, share, False, True
+            )
         return self._run(tree, gate, range(n), plan.words, plan, q0)
 
     def _run(
@@ -747,14 +758,14 @@ class FusedEvaluator:
         """The episodes of ``seeds`` as ``plan`` schedules them, their flat PRNG ``words`` given (or derived in the
         call, ``plan.episodes``), or None: each episode's opponent and random start drawn here from its seed, as the
         env's reset draws them (engine seed, opponent, start), and played in its own call."""
-        compiled = tree if isinstance(tree, np.ndarray) else compile_tree(tree)
+        compiled = _checked_tree(tree) if isinstance(tree, np.ndarray) else compile_tree(tree)
         self._prepare(gate, q0)
         params, learner_args = self._params, self._learner_args
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         s0, s, setup, scratch = self._plain
         if words is not None:
             plain_plan = (words, plan.eval_seeds, plan.episodes, plan.share, plan.keep_first, q0 is None)
-            play_episodes_entry(s0, s, setup, compiled, params, plain_plan, *learner_args, out, scratch)
+            self._play(s0, s, setup, compiled, params, plain_plan, *learner_args, out, scratch)
             return out
         plan = plan._replace(draw=q0 is None)
         for k, seed in enumerate(seeds):
@@ -780,8 +791,18 @@ class FusedEvaluator:
                 share=1,
                 keep_first=plan.keep_first or k % plan.share != 0,
             )
-            play_episodes_entry(s0, s, setup, compiled, params, tuple(one), *learner_args, out[k : k + 1], scratch)
+            self._play(s0, s, setup, compiled, params, tuple(one), *learner_args, out[k : k + 1], scratch)
         return out
+
+    def _play(self, *args: Any) -> None:
+        """``play_episodes_entry(*args)`` through its entry point for the argument types of the current learner's
+        shape, compiled (or loaded) on the first call with that shape: numba's dispatch would type all the
+        records' arrays on every call (about 1 us). Every argument but the tree is built here, its types fixed by
+        the learner's shape, and the tree is checked (:func:`_checked_tree`)."""
+        entry = self._entries.get(self._shape)
+        if entry is None:
+            entry = self._entries[self._shape] = specialise(play_episodes_entry, *args)
+        entry(*args)
 
     def play(
         self,
@@ -795,6 +816,23 @@ class FusedEvaluator:
         same). With ``reset_q`` the episode starts from ``q0`` (as in :meth:`play_many`), else it continues what
         the previous episode with this gate ended with; :attr:`weights` holds what this one ended with."""
         return episode_result(self.play_many(tree, gate, [seed], q0, continue_q=not reset_q)[0])
+
+
+def _learner_shape(gate: GateConfig) -> object:
+    """What a learner's arrays depend on: ``"tabular"``, or a learned gate's kind, inputs, width, depth and replay."""
+    return (gate.kind, gate.inputs, gate.hidden, gate.layers, gate.replay) if gate.learned else "tabular"
+
+
+def _checked_tree(tree: np.ndarray) -> np.ndarray:
+    """``tree`` if it is a compiled tree as ``nodes.compile_tree`` makes it (a writable C-contiguous int64 array
+    of 6 rows), else a ValueError that says what it is."""
+    if tree.dtype != np.int64 or tree.ndim != 2 or tree.shape[0] != 6 or tree.shape[1] == 0:
+        raise ValueError(
+            f"a compiled tree is nodes.compile_tree's int64 array of shape (6, n), got {tree.dtype} {tree.shape}"
+        )
+    if not (tree.flags.c_contiguous and tree.flags.writeable):
+        raise ValueError("a compiled tree must be a writable C-contiguous array (ticking uses its scratch rows)")
+    return tree
 
 
 def episode_result(row: np.ndarray) -> EpisodeResult:

@@ -211,14 +211,14 @@ EVOLVED_WORKLOAD = Path(__file__).with_name("bench_workload.json")
 def evolved_evaluations(gate: bool, kind: str = "tabular") -> Callable[[], tuple[int, int]]:
     """A runner of ``bt_gp.evaluate_tree`` (one core, fused path, one episode per call, a fresh seed each call) on
     the evolved workload shipped with the bench (``bench_workload.json``: the best trees of a recorded paper
-    campaign, sent as node codes as the evolution jobs are), GP+RL (the paper's lambda and a gate of ``kind``
-    with its default settings; the GP+RL trees for every kind) or GP-only: each call returns (1, the episode's
-    cycles). Beside ``engine_game``, the per-cycle cost of BT ticking, the gate, contexts, rewards and the
-    per-call Python on trees evolution actually produces."""
+    campaign, sent as the evolution jobs send them, ``bytes`` of node codes as ``ScoredTree.codes`` gives them),
+    GP+RL (the paper's lambda and a gate of ``kind`` with its default settings; the GP+RL trees for every kind)
+    or GP-only: each call returns (1, the episode's cycles). Beside ``engine_game``, the per-cycle cost of BT
+    ticking, the gate, contexts, rewards and the per-call Python on trees evolution actually produces."""
     from bt_gp import Config, GateConfig, evaluate_tree
     from bt_gp.nodes import parse
 
-    trees = [parse(t) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]
+    trees = [bytes(parse(t)) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]
     config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate, kind=kind))
     evaluate_tree(trees[0], config, 0)  # compile / warm up
     count = itertools.count(1)

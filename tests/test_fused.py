@@ -9,7 +9,7 @@ from conftest import TRACES, read_jsonl
 
 import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree
-from bt_gp.fused import FusedEvaluator
+from bt_gp.fused import R_FIELDS, FusedEvaluator
 from bt_gp.shim import BTController, make_env
 from microrts_env import EpisodeSpec, Game, Scenario
 from microrts_env.engine import layout as L
@@ -91,7 +91,7 @@ def test_reference_traces_through_the_fused_engine(path):
 _INTERPRETED_EPISODES = """
 import json, sys
 from bt_gp import GateConfig
-from bt_gp.fused import FusedEvaluator
+from bt_gp.fused import R_FIELDS, FusedEvaluator
 from microrts_env import EpisodeSpec, Scenario
 trees = json.loads(sys.argv[1])
 out = []
@@ -141,3 +141,54 @@ def test_a_start_table_does_not_outlive_its_call():
     assert np.array_equal(fused.play_many(tree, gate, [3, 4]), fresh)
     fused.play_many(tree, gate, [3, 4], np.full((N_STATES, N_KEYS), -5.0))
     assert np.array_equal(fused.play_many(tree, GateConfig(), [3, 4]), fresh)
+
+
+def test_every_form_of_a_tree_scores_the_same():
+    """A tree given as its string, its codes as a list, a tuple or ``bytes`` (what evolution sends), or compiled,
+    is the same evaluation (each form is its own cache key)."""
+    from bt_gp.nodes import compile_tree, parse
+
+    config = Config(lam=0.3, env=EnvConfig(max_cycles=800))
+    for tree in random_trees(4, seed=21):
+        codes = parse(tree)
+        forms = [tree, codes, tuple(codes), bytes(codes)]
+        first = evaluate_tree(tree, config, 9)
+        assert all(evaluate_tree(form, config, 9) == first for form in forms[1:]), tree
+        fused = FusedEvaluator(config.env.spec())
+        rows = [fused.play_many(form, config.gate(), [4, 5]).tolist() for form in [*forms, compile_tree(tree)]]
+        assert all(r == rows[0] for r in rows[1:]), tree
+
+
+def test_a_malformed_compiled_tree_is_refused():
+    import numpy as np
+
+    from bt_gp.nodes import compile_tree
+
+    fused = FusedEvaluator(EpisodeSpec(max_cycles=200))
+    good = compile_tree("Selector2(ACE, MTCA)")
+    readonly = good.copy()
+    readonly.flags.writeable = False
+    for bad, message in [
+        (good.astype(np.int32), "int64 array of shape"),
+        (good[:5], "int64 array of shape"),
+        (np.zeros((6, 0), dtype=np.int64), "int64 array of shape"),
+        (np.asfortranarray(good), "C-contiguous"),
+        (readonly, "writable"),
+    ]:
+        with pytest.raises(ValueError, match=message):
+            fused.play_many(bad, GateConfig(), [1])
+    assert fused.play_many(good, GateConfig(), [1]).shape == (1, R_FIELDS)
+
+
+def test_one_evaluator_switching_gates_plays_each_gate_as_a_fresh_one():
+    """An evaluator compiles its kernel's entry point for the argument types of each gate it is given; switching
+    between tabular and learned gates (whose arguments differ) must give each gate's own numbers."""
+    import numpy as np
+
+    tree = "Selector3(Sequence2(CFE, ACE), MTCA, ACB)"
+    spec = EpisodeSpec(max_cycles=600)
+    gates = [GateConfig(), GateConfig(kind="dqn"), GateConfig(enabled=False), GateConfig(kind="actor_critic")]
+    shared = FusedEvaluator(spec)
+    for gate in gates + gates[::-1]:
+        alone = FusedEvaluator(spec).play_many(tree, gate, [7, 8, 9])
+        assert np.array_equal(shared.play_many(tree, gate, [7, 8, 9]), alone), gate.kind
