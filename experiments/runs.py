@@ -6,6 +6,8 @@ import dataclasses
 import multiprocessing
 import os
 import shlex
+import signal
+import threading
 import time
 from dataclasses import dataclass
 from pathlib import Path
@@ -70,23 +72,49 @@ def _one_line(e: BaseException) -> str:
 
 
 _EVENTS: Any = None  # in a campaign worker: the queue its progress rows go to
+_SENDING = False  # in a campaign worker: whether its main thread is putting a row on the queue
 PROGRESS_INTERVAL_S = 0.1
 """A campaign worker sends a run's progress at most this often (and its last generation always), with the number
-of generations the row stands for: the driver reads the queue about every 0.2 s, and a worker blocked on a full
-queue would never see that its driver is gone."""
+of generations the row stands for: the driver reads the queue about every 0.2 s, so the queue seldom fills."""
+WATCH_INTERVAL_S = 0.5
+"""How often a campaign worker's watchdog thread checks that the campaign's driver is alive."""
 
 
 def _init_worker(events: Any) -> None:
     """A campaign worker sends its runs' progress rows to ``events`` (Ctrl-C is deferred by ``run`` during a run,
-    ignored between runs)."""
+    ignored between runs), and a watchdog thread stops a send that blocks after the driver died
+    (:func:`_watch_driver`)."""
     global _EVENTS
     _EVENTS = events
+    signal.signal(signal.SIGUSR1, _interrupt_send)
+    threading.Thread(target=_watch_driver, args=(os.getppid(),), name="driver-watchdog", daemon=True).start()
+
+
+def _interrupt_send(signum: int, frame: Any) -> None:
+    """SIGUSR1 in a campaign worker: a progress row being sent is abandoned with KeyboardInterrupt (the run then
+    stops as when it finds its driver gone, at its last generation, checkpointed)."""
+    if _SENDING:
+        raise KeyboardInterrupt
+
+
+def _watch_driver(driver: int) -> None:
+    """Once the worker's parent ``driver`` is gone, signal the main thread every ``WATCH_INTERVAL_S`` until the
+    worker ends. A worker blocked on a full queue (the driver stalled before it died) never reaches its own check,
+    and gets no end of file: it and its siblings hold the queue's read end."""
+    while os.getppid() == driver:
+        time.sleep(WATCH_INTERVAL_S)
+    main = threading.main_thread().ident
+    assert main is not None  # the main thread has started: it started this one
+    while True:
+        signal.pthread_kill(main, signal.SIGUSR1)
+        time.sleep(WATCH_INTERVAL_S)
 
 
 def _run_in_worker(task: tuple[int, RunSpec]) -> None:
     """One whole run in a campaign worker process, evaluated serially there (same results on every backend); it
     resumes from its checkpoint if it has one (after a worker that died, too). If the campaign's driver is gone
-    (killed), the run stops at its next generation, checkpointed, instead of running on unseen."""
+    (killed), the run stops at its next generation, checkpointed, instead of running on unseen; a worker blocked
+    sending progress to a driver that died stops within ``WATCH_INTERVAL_S``."""
     i, spec = task
     config = dataclasses.replace(spec.config, backend="serial")
     driver = os.getppid()
@@ -94,13 +122,18 @@ def _run_in_worker(task: tuple[int, RunSpec]) -> None:
     last = time.perf_counter()
 
     def progress(row: dict[str, Any], total: int) -> None:
+        global _SENDING
         nonlocal unsent, last
         if os.getppid() != driver:
             raise KeyboardInterrupt
         unsent += 1
         now = time.perf_counter()
         if row["gen"] == total or now - last >= PROGRESS_INTERVAL_S:
-            _EVENTS.put((i, row, total, unsent))
+            _SENDING = True
+            try:
+                _EVENTS.put((i, row, total, unsent))
+            finally:
+                _SENDING = False
             unsent, last = 0, now
 
     run(config, spec.out, resume=rundir.has_checkpoint(spec.out), progress=progress)

@@ -422,6 +422,55 @@ def test_campaign_workers_stop_checkpointed_when_the_driver_is_killed(tmp_path):
         assert logged < 2001 and json.loads((log.parent / "checkpoint.json").read_text())["generation"] == logged - 1
 
 
+_STALLED_DRIVER = """
+import sys
+from pathlib import Path
+
+import experiments.runs as runs
+from bt_gp import Config
+
+runs.PROGRESS_INTERVAL_S = 0.0  # a row every generation (the workers are forked: they see this)
+runs._drain = lambda *args: None  # a driver that never reads its progress queue: the pipe fills
+config = Config.from_toml("experiments/configs/quick.toml", ["generations=100000", "population=10", "elites=1"])
+specs = [runs.RunSpec(f"q{s}", config.replace(seed=s), Path(sys.argv[1]) / f"q{s}") for s in (1, 2)]
+runs.run_all(specs, progress=False, jobs=2)
+"""
+
+
+def test_campaign_workers_blocked_on_a_full_progress_queue_stop_when_the_driver_is_killed(tmp_path):
+    """A driver that stalls (its progress queue full, both workers blocked sending a row) and is then killed: the
+    workers still stop, their runs checkpointed at their last logged generation."""
+    proc = subprocess.Popen([sys.executable, "-c", _STALLED_DRIVER, str(tmp_path)], stderr=subprocess.DEVNULL)
+    logs = [tmp_path / f"q{s}" / "generations.jsonl" for s in (1, 2)]
+
+    def lines() -> list[int]:
+        return [log.read_text().count("\n") if log.exists() else 0 for log in logs]
+
+    deadline, seen = time.time() + 180, [-1, -1]
+    while time.time() < deadline:  # until both logs stop growing: both workers are blocked on the full queue
+        time.sleep(1.0)
+        now = lines()
+        if now == seen and min(now) > 0:
+            break
+        seen = now
+    assert now == seen and min(now) > 0, f"the workers never blocked: {now} lines logged"
+    workers = _worker_pids(proc.pid)
+    assert len(workers) == 2
+    proc.kill()
+    proc.wait()
+    try:
+        deadline = time.time() + 30
+        while any(Path(f"/proc/{pid}").exists() for pid in workers) and time.time() < deadline:
+            time.sleep(0.05)
+        assert not any(Path(f"/proc/{pid}").exists() for pid in workers)
+    finally:
+        for pid in workers:
+            if Path(f"/proc/{pid}").exists():
+                os.kill(pid, signal.SIGKILL)
+    for log in logs:
+        assert json.loads((log.parent / "checkpoint.json").read_text())["generation"] == log.read_text().count("\n") - 1
+
+
 def test_a_campaign_worker_sends_progress_rows_sparingly_and_counts_every_generation(tmp_path, monkeypatch):
     """A worker sends at most one row per PROGRESS_INTERVAL_S (a full queue would block it past its driver's death)
     and always the last generation; the counts it sends add up to every generation logged."""
@@ -432,7 +481,7 @@ def test_a_campaign_worker_sends_progress_rows_sparingly_and_counts_every_genera
             sent.append(item)
 
     monkeypatch.setattr(experiments.runs, "PROGRESS_INTERVAL_S", 3600.0)  # nothing but the last generation
-    experiments.runs._init_worker(Queue())
+    monkeypatch.setattr(experiments.runs, "_EVENTS", Queue())
     config = Config.from_toml("experiments/configs/quick.toml", ["generations=30", "population=10", "elites=1"])
     experiments.runs._run_in_worker((5, RunSpec("q", config, tmp_path / "q")))
     assert [(i, row["gen"], total, n) for i, row, total, n in sent] == [(5, 30, 30, 31)]
