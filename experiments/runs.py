@@ -86,8 +86,9 @@ def _init_worker(events: Any) -> None:
     (:func:`_watch_driver`)."""
     global _EVENTS
     _EVENTS = events
-    signal.signal(signal.SIGUSR1, _interrupt_send)
-    threading.Thread(target=_watch_driver, args=(os.getppid(),), name="driver-watchdog", daemon=True).start()
+    if hasattr(signal, "pthread_kill"):  # POSIX; elsewhere a worker relies on its check at each generation
+        signal.signal(signal.SIGUSR1, _interrupt_send)
+        threading.Thread(target=_watch_driver, args=(os.getppid(),), name="driver-watchdog", daemon=True).start()
 
 
 def _interrupt_send(signum: int, frame: Any) -> None:
