@@ -91,7 +91,7 @@ def test_reference_traces_through_the_fused_engine(path):
 _INTERPRETED_EPISODES = """
 import json, sys
 from bt_gp import GateConfig
-from bt_gp.fused import R_FIELDS, FusedEvaluator
+from bt_gp.fused import FusedEvaluator
 from microrts_env import EpisodeSpec, Scenario
 trees = json.loads(sys.argv[1])
 out = []
