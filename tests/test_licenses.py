@@ -4,6 +4,7 @@ files it ships, and a NOTICE naming each of those files, checked against MicroRT
 from __future__ import annotations
 
 import os
+import re
 import tomllib
 from pathlib import Path
 
@@ -21,6 +22,13 @@ def test_the_licence_files_exist_and_are_the_licences_the_expression_names():
     assert (ROOT / "LICENSE").read_text().startswith("MIT License\n")
     gpl = (ROOT / "LICENSE-MicroRTS").read_text().split("\n")
     assert gpl[0].strip() == "GNU GENERAL PUBLIC LICENSE" and gpl[1].strip() == "Version 3, 29 June 2007"
+
+
+def test_the_citation_file_names_the_same_licences():
+    text = (ROOT / "CITATION.cff").read_text(encoding="utf-8")
+    block = re.search(r"^license:\n((?:  - .+\n)+)", text, flags=re.MULTILINE)
+    assert block is not None
+    assert " AND ".join(line.removeprefix("  - ") for line in block.group(1).splitlines()) == PROJECT["license"]
 
 
 def test_every_microrts_file_shipped_is_named_in_the_notice():

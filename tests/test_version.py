@@ -35,6 +35,11 @@ def test_changelog_newest_entry_is_the_version():
     assert headings and headings[0] == VERSION
 
 
+def test_citation_file_gives_the_version():
+    versions = re.findall(r"^version: (\S+)$", (ROOT / "CITATION.cff").read_text(encoding="utf-8"), flags=re.MULTILINE)
+    assert versions == [VERSION]
+
+
 def _package(tmp_path: Path, pyproject: str | None) -> Path:
     package = tmp_path / "microrts_env"
     package.mkdir()
