@@ -3,7 +3,8 @@ process with Linux ``perf`` while one core plays WORKLOAD, and prints each compi
 under its Python name (``microrts_env.engine.pathfinding._search``, or the symbol of the interpreter, numba's
 dispatch or numpy), after the share of all samples inside the compiled kernels.
 
-Workloads: ``gprl`` / ``gp`` (``bt_gp.evaluate_tree`` on the bench's evolved trees, GP+RL / GP-only), ``engine``
+Workloads: ``gprl`` / ``gp`` (``bt_gp.evaluate_tree`` on the bench's evolved trees, GP+RL / GP-only), ``dqn`` /
+``ac`` (the same GP+RL evaluations with the DQN or the actor-critic gate at its default settings), ``engine``
 (the engine's default game, rush against rush) and ``vec`` (``vector_env(1024)`` stepped with random legal
 actions, drawn in the loop). A share counts the samples inside a function's own code, not its callees'; kernels
 compiled as leaf kernels are inlined into their callers and count there.
@@ -31,7 +32,8 @@ from pathlib import Path
 
 from . import cli
 
-WORKLOADS = ("gprl", "gp", "engine", "vec")
+WORKLOADS = ("gprl", "gp", "dqn", "ac", "engine", "vec")
+_GATE_KINDS = {"gprl": "tabular", "dqn": "dqn", "ac": "actor_critic"}  # the GP+RL workloads' gates
 _NAME = re.compile(r"(\d+)")
 
 
@@ -103,8 +105,10 @@ def _workload(name: str) -> Callable[[], object]:
 
     if name == "engine":
         return bench.engine_game()
-    if name in ("gprl", "gp"):
-        return bench.evolved_evaluations(name == "gprl")
+    if name == "gp":
+        return bench.evolved_evaluations(False)
+    if name in _GATE_KINDS:
+        return bench.evolved_evaluations(True, _GATE_KINDS[name])
     import numpy as np
 
     envs, legal = bench.random_legal_actions(1024, np.random.default_rng(0))

@@ -82,3 +82,17 @@ def test_a_real_profile_of_the_engine_names_its_kernels():
     assert kernels > 50  # the engine's game is compiled code
     names = [row.split(None, 1)[1] for row in rows]
     assert "microrts_env.engine.pathfinding._search" in names[:3]  # A* is most of a game (docs/performance.md)
+
+
+@pytest.mark.skipif(not _perf_works(), reason="needs Linux perf with the right to profile (apt-get install linux-perf)")
+def test_a_real_profile_of_the_dqn_gate_names_its_optimiser_step():
+    r = subprocess.run(
+        [sys.executable, "-m", "experiments", "profile", "dqn", "--seconds", "1", "--top", "8"],
+        capture_output=True,
+        text=True,
+        timeout=600,
+    )
+    assert r.returncode == 0, r.stderr
+    names = [row.split(None, 1)[1] for row in r.stdout.splitlines()[1:]]
+    # a network's optimiser step is the largest share of a DQN-gated evaluation (docs/performance.md)
+    assert "bt_gp.gate.learner.network_learn" in names[:2]
