@@ -68,31 +68,33 @@ def _perf_works() -> bool:
     return r.returncode == 0
 
 
-@pytest.mark.skipif(not _perf_works(), reason="needs Linux perf with the right to profile (apt-get install linux-perf)")
-def test_a_real_profile_of_the_engine_names_its_kernels():
-    r = subprocess.run(
-        [sys.executable, "-m", "experiments", "profile", "engine", "--seconds", "1", "--top", "8"],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
-    assert r.returncode == 0, r.stderr
-    head, *rows = r.stdout.splitlines()
-    kernels = float(head.split("compiled kernels ")[1].split("%")[0])
-    assert kernels > 50  # the engine's game is compiled code
-    names = [row.split(None, 1)[1] for row in rows]
-    assert "microrts_env.engine.pathfinding._search" in names[:3]  # A* is most of a game (docs/performance.md)
+needs_perf = pytest.mark.skipif(
+    not _perf_works(), reason="needs Linux perf with the right to profile (apt-get install linux-perf)"
+)
 
 
-@pytest.mark.skipif(not _perf_works(), reason="needs Linux perf with the right to profile (apt-get install linux-perf)")
-def test_a_real_profile_of_the_dqn_gate_names_its_optimiser_step():
+def _real_profile(workload: str) -> tuple[float, list[str]]:
+    """(the compiled kernels' share of the samples in %, the top 8 functions' names) of a 1 s profile."""
     r = subprocess.run(
-        [sys.executable, "-m", "experiments", "profile", "dqn", "--seconds", "1", "--top", "8"],
+        [sys.executable, "-m", "experiments", "profile", workload, "--seconds", "1", "--top", "8"],
         capture_output=True,
         text=True,
         timeout=600,
     )
     assert r.returncode == 0, r.stderr
-    names = [row.split(None, 1)[1] for row in r.stdout.splitlines()[1:]]
+    head, *rows = r.stdout.splitlines()
+    return float(head.split("compiled kernels ")[1].split("%")[0]), [row.split(None, 1)[1] for row in rows]
+
+
+@needs_perf
+def test_a_real_profile_of_the_engine_names_its_kernels():
+    kernels, names = _real_profile("engine")
+    assert kernels > 50  # the engine's game is compiled code
+    assert "microrts_env.engine.pathfinding._search" in names[:3]  # A* is most of a game (docs/performance.md)
+
+
+@needs_perf
+def test_a_real_profile_of_the_dqn_gate_names_its_optimiser_step():
+    _, names = _real_profile("dqn")
     # a network's optimiser step is the largest share of a DQN-gated evaluation (docs/performance.md)
     assert "bt_gp.gate.learner.network_learn" in names[:2]
