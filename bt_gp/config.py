@@ -24,7 +24,9 @@ from typing import TYPE_CHECKING, Any, TypeVar
 
 from microrts_env import EpisodeSpec, ScenarioError, SpecError
 
-from .gate import CREDITS, FALLBACKS, THRESHOLDS, GateConfig
+from .gate import GateConfig
+from .tables import ConfigError as ConfigError
+from .tables import coerce, normalise
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -32,10 +34,6 @@ if TYPE_CHECKING:
 _D = TypeVar("_D", bound="DataclassInstance")  # a config table's dataclass
 GATE_OFF = GateConfig(enabled=False)
 """The gate of GP-only episodes (:meth:`Config.gate`): one object, so evaluators prepare it once per process."""
-
-
-class ConfigError(ValueError):
-    """A configuration is invalid (the message names the key)."""
 
 
 def _spec_default(name: str) -> Any:
@@ -152,6 +150,7 @@ class Config:
     rl: GateConfig = field(default_factory=GateConfig)
 
     def __post_init__(self) -> None:
+        normalise(self, "")
         _validate(self)
 
     # ---- I/O ---------------------------------------------------------------------------------------------------
@@ -223,40 +222,11 @@ def _build(cls: type[_D], data: Mapping[str, Any], prefix: str) -> _D:
         if factory is not dataclasses.MISSING and dataclasses.is_dataclass(factory):
             kwargs[name] = _build(factory, value, key + ".")
             continue
-        kwargs[name] = _coerce(key, value, f)
+        kwargs[name] = coerce(key, value, f)
     try:
         return cls(**kwargs)
     except TypeError as e:
         raise ConfigError(str(e)) from None
-
-
-def _coerce(key: str, value: Any, f: dataclasses.Field[Any]) -> Any:
-    if f.default is not dataclasses.MISSING:
-        default = f.default
-    else:
-        assert f.default_factory is not dataclasses.MISSING  # every field of the config tables has a default
-        default = f.default_factory()
-    kind = type(default)
-    if kind is bool:
-        if isinstance(value, bool):
-            return value
-    elif kind is int:
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-    elif kind is float:
-        if isinstance(value, (int, float)) and not isinstance(value, bool):
-            return float(value)
-    elif kind is str:
-        if isinstance(value, str):
-            return value
-    elif kind is dict:
-        if isinstance(value, Mapping):
-            return dict(value)
-    elif kind is list:
-        if isinstance(value, list) and all(isinstance(v, str) for v in value):
-            return list(value)
-        raise ConfigError(f"{key} must be a list of strings, got {value!r}")
-    raise ConfigError(f"{key} must be {kind.__name__}, got {value!r}")
 
 
 def _set_dotted(data: dict[str, Any], item: str) -> None:
@@ -289,7 +259,7 @@ def _validate(c: Config) -> None:
         c.total_reward in TOTAL_REWARDS,
         f"total_reward must be one of {', '.join(map(repr, TOTAL_REWARDS))}, got {c.total_reward!r}",
     )
-    _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be >= 0, got {c.lam}")
+    _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be a finite number >= 0, got {c.lam}")
     _check(
         0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,
         f"crossover and mutation must be probabilities summing to <= 1, got {c.crossover} + {c.mutation}",
@@ -309,20 +279,6 @@ def _validate(c: Config) -> None:
     _check(c.workers >= 0, f"workers must be >= 0 (0 = all cores), got {c.workers}")
     _check(c.worker_retries >= 0, f"worker_retries must be >= 0, got {c.worker_retries}")
     c.env.spec()  # validates the [env] table (ConfigError naming the key)
-    r = c.rl
-    _check(0 <= r.alpha <= 1, f"rl.alpha must be in [0, 1], got {r.alpha}")
-    _check(0 <= r.gamma <= 1, f"rl.gamma must be in [0, 1], got {r.gamma}")
-    _check(0 <= r.epsilon <= 1, f"rl.epsilon must be in [0, 1], got {r.epsilon}")
-    _check(0 <= r.theta_factor <= 1, f"rl.theta_factor must be in [0, 1], got {r.theta_factor}")
-    _check(r.threshold in THRESHOLDS, f"rl.threshold must be one of {THRESHOLDS}, got {r.threshold!r}")
-    _check(r.credit in CREDITS, f"rl.credit must be one of {CREDITS}, got {r.credit!r}")
-    _check(r.fallback in FALLBACKS, f"rl.fallback must be one of {FALLBACKS}, got {r.fallback!r}")
-    _check(
-        r.enabled or not r.inherit_q,
-        "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate off there is no Q-table to inherit",
-    )
-    problems = r.validate()
-    _check(not problems, "; ".join(problems))
 
 
 def _toml_value(v: Any) -> str:

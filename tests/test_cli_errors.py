@@ -123,7 +123,7 @@ CASES = [
     # campaigns
     (["replicate", "--config", "{missing}", "--out", "{out}"], "config file not found"),
     (["replicate", "--config", QUICK, "--seeds", "5..1", "--out", "{out}"], "bad seed list '5..1'"),
-    (["replicate", "--config", QUICK, "--set", "lam=-1", "--out", "{out}"], "lam must be >= 0"),
+    (["replicate", "--config", QUICK, "--set", "lam=-1", "--out", "{out}"], "lam must be a finite number >= 0"),
     (["sweep", "--lambdas", "0,x", "--out", "{out}"], "bad number list"),
     (["factorial", "--arms", "gp_only,nope", "--out", "{out}"], "unknown arm(s) nope"),
     (

@@ -287,6 +287,8 @@ def test_bad_actions():
         env.step({"heavy_0": 7})
     with pytest.raises(ValueError, match="unknown agent 'light_0'"):
         env.step({"light_0": 0})
+    with pytest.raises(ValueError, match="actions must be a dict of agent name -> action, got list"):
+        env.step([0, 0])
     g = gymnasium.make("MicroRTS/Tactical-v0")
     g.reset(seed=0)
     with pytest.raises(ValueError, match="outside MultiDiscrete"):

@@ -5,10 +5,12 @@ from __future__ import annotations
 import dataclasses
 import json
 import os
+import re
 import signal
 import subprocess
 import sys
 import time
+import tomllib
 
 import numpy as np
 import pytest
@@ -16,7 +18,7 @@ from conftest import DATA, read_jsonl
 
 import bt_gp
 import microrts_env
-from bt_gp import BTController, Config, ConfigError, EnvConfig, GateConfig, evaluate_tree
+from bt_gp import BTController, Config, ConfigError, EnvConfig, GateConfig, evaluate_tree, heldout_evaluations
 from bt_gp.evolution import run
 
 SMALL = {
@@ -235,6 +237,60 @@ def test_bad_configs_are_rejected(over, message):
     with pytest.raises(ConfigError) as e:
         Config.from_dict(over)
     assert message in str(e.value)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"lam": "x"}, "lam must be float, got 'x'"),
+        ({"population": "10"}, "population must be int, got '10'"),
+        ({"population": 10.0}, "population must be int, got 10.0"),
+        ({"seed": True}, "seed must be int, got True"),
+        ({"rl": {"alpha": 0.1}}, "rl must be GateConfig, got {'alpha': 0.1}"),
+        ({"env": None}, "env must be EnvConfig, got None"),
+        ({"lam": float("nan")}, "lam must be a finite number >= 0, got nan"),
+    ],
+)
+def test_configs_built_in_python_are_type_checked(kwargs, message):
+    with pytest.raises(ConfigError) as e:
+        Config(**kwargs)
+    assert str(e.value) == message
+
+
+def test_a_gate_config_checks_itself_where_it_is_made():
+    """``BTController(tree, gate)`` and ``FusedEvaluator`` take a ``GateConfig`` without a ``Config`` around it."""
+    with pytest.raises(ConfigError, match=r"^rl\.alpha must be float, got '0\.1'$"):
+        GateConfig(alpha="0.1")
+    with pytest.raises(ConfigError, match=r"^rl.alpha must be in \[0, 1\], got 2.0; rl.credit must be one of"):
+        GateConfig(alpha=2.0, credit="all")
+    with pytest.raises(ConfigError, match=r"^rl\.kind must be one of"):
+        GateConfig(kind="sarsa")
+    with pytest.raises(ConfigError, match=r"^rl\.inherit_q = true needs the gate on"):
+        dataclasses.replace(GateConfig(enabled=False), inherit_q=True)
+
+
+def test_numpy_numbers_in_a_config_are_held_as_python_numbers_and_write_back_as_toml():
+    """A lambda from ``np.linspace`` or a seed from ``np.arange`` is the plain number it stands for: the run's
+    ``config.toml`` must read back (``repr(np.float64(0.3))`` is ``np.float64(0.3)``, not TOML)."""
+    gate = GateConfig(alpha=np.float32(0.25), hidden=np.int64(8))
+    config = Config(lam=np.float64(0.3), seed=np.int64(7), rl=gate)
+    types = (type(config.lam), type(config.seed), type(config.rl.alpha), type(config.rl.hidden))
+    assert types == (float, int, float, int)
+    assert (config.lam, config.seed, config.rl.alpha, config.rl.hidden) == (0.3, 7, 0.25, 8)
+    assert Config.from_dict(tomllib.loads(config.to_toml())) == config
+    assert type(Config(lam=0).lam) is float  # an int for a float field, as from TOML
+
+
+def test_evaluations_refuse_bad_seeds_and_episode_counts():
+    for seed in (-1, "a", 1.5, True):
+        with pytest.raises(ValueError, match=f"seed must be a non-negative integer, got {re.escape(repr(seed))}"):
+            evaluate_tree("ACE", Config(), seed)
+    assert evaluate_tree("ACE", Config(), np.int64(3)) == evaluate_tree("ACE", Config(), 3)
+    with pytest.raises(ValueError, match="run_seed must be a non-negative integer, got -2"):
+        heldout_evaluations("ACE", Config(), run_seed=-2, episodes=2)
+    for episodes in (0, -1, 2.0):
+        with pytest.raises(ValueError, match=f"episodes must be a positive integer, got {episodes!r}"):
+            heldout_evaluations("ACE", Config(), run_seed=0, episodes=episodes)
 
 
 def test_cli_reports_bad_config_without_traceback(tmp_path):

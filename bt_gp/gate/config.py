@@ -9,6 +9,7 @@ import numpy as np
 
 from microrts_env.envs.observations import FEATURE_NAMES
 
+from ..tables import ConfigError, normalise
 from .algorithm import (
     CREDITS,
     FALLBACKS,
@@ -146,9 +147,27 @@ class GateConfig:
         s = self.sizes()
         return int(sum(s[r, k] * s[r, k + 1] + s[r, k + 1] for r in range(2) for k in range(s.shape[1] - 1)))
 
+    def __post_init__(self) -> None:
+        normalise(self, "rl.")
+        problems = self.validate()
+        if problems:
+            raise ConfigError("; ".join(problems))
+
     def validate(self) -> list[str]:
-        """Every problem of the learned-gate settings, as ``rl.KEY`` messages (empty when they are fine)."""
+        """Every problem of the settings, as ``rl.KEY`` messages (empty when they are fine): a ``GateConfig``
+        with any raises :class:`~bt_gp.tables.ConfigError` when it is made."""
         problems = []
+        for key in ("alpha", "gamma", "epsilon", "theta_factor"):
+            if not 0 <= getattr(self, key) <= 1:
+                problems.append(f"rl.{key} must be in [0, 1], got {getattr(self, key)}")
+        for key, allowed in (("threshold", THRESHOLDS), ("credit", CREDITS), ("fallback", FALLBACKS)):
+            if getattr(self, key) not in allowed:
+                problems.append(f"rl.{key} must be one of {allowed}, got {getattr(self, key)!r}")
+        if self.inherit_q and not self.enabled:
+            problems.append(
+                "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate off there is no Q-table "
+                "to inherit"
+            )
         if self.kind not in KINDS:
             problems.append(f"rl.kind must be one of {KINDS}, got {self.kind!r}")
         if self.inputs not in INPUTS:

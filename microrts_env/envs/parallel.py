@@ -251,6 +251,8 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         live = self.agents
         if not live:
             raise RuntimeError("step() called on a finished episode; call reset() first")
+        if not isinstance(actions, Mapping):
+            raise ValueError(f"actions must be a dict of agent name -> action, got {type(actions).__name__}")
         index, n = self._index, len(self.possible_agents)
         given = [-1] * n
         order = []
