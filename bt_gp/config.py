@@ -204,6 +204,16 @@ class Config:
         return self.run_identity() == other.run_identity()
 
 
+def checked_config(config: Any) -> Config:
+    """``config`` itself if it is a :class:`Config`, else a TypeError that says how to make one."""
+    if not isinstance(config, Config):
+        raise TypeError(
+            f"config must be a bt_gp.Config, got {type(config).__name__} "
+            "(make one with Config(...), Config.from_dict or Config.from_toml)"
+        )
+    return config
+
+
 def _build(cls: type[_D], data: Mapping[str, Any], prefix: str) -> _D:
     if not isinstance(data, Mapping):
         raise ConfigError(f"{prefix.rstrip('.') or 'config'} must be a table, got {data!r}")

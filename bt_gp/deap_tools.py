@@ -22,7 +22,7 @@ from typing import Any
 import numpy as np
 from deap import base, gp, tools
 
-from .config import Config
+from .config import Config, checked_config
 from .fitness import evaluate_tree
 from .primitives import ensure_creator_classes, make_pset
 from .seeds import derive_seed
@@ -63,7 +63,7 @@ def fresh_seed() -> int:
 
 def toolbox(config: Config | None = None) -> base.Toolbox:
     """A DEAP toolbox for ``config`` (default: the paper's settings)."""
-    config = config or Config()
+    config = Config() if config is None else checked_config(config)
     pset = make_pset()
     _, individual_cls = ensure_creator_classes()
     tb = base.Toolbox()

@@ -35,7 +35,7 @@ from deap import algorithms, gp
 
 from . import rundir
 from .backends import WorkerCrashError, make_backend
-from .config import Config, ConfigError
+from .config import Config, ConfigError, checked_config
 from .deap_tools import sus_shifted
 from .deap_tools import toolbox as make_toolbox
 from .dirlock import DirLock
@@ -312,7 +312,7 @@ def run(
     job that kills its worker too often (``worker_retries``) raises the backend's :class:`WorkerCrashError` with
     the checkpoint at the last finished generation. While it runs it holds the directory's lock: a second writer
     meanwhile gets :class:`bt_gp.dirlock.DirLockedError` and changes nothing."""
-    out = Path(out)
+    config, out = checked_config(config), Path(out)
     if resume and not out.is_dir():
         raise rundir.RunDirError(f"nothing to resume: {out} does not exist")
     with DirLock(out, f"run directory {out}"):

@@ -12,7 +12,7 @@ import numpy as np
 
 from microrts_env.envs.rewards import COMPONENT_NAMES
 
-from .config import Config, EnvConfig
+from .config import Config, EnvConfig, checked_config
 from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_POTENTIAL, R_TOTAL, R_WINNER, FusedEvaluator
 from .gate import N_KEYS, N_STATES, GateConfig
 from .nodes import compile_tree, to_string
@@ -76,7 +76,7 @@ def evaluate_tree(
     weights (:func:`start_table`; None: zeros, or weights drawn from each episode's gate stream; with
     ``rl.carry_q`` only the first does, the others continue); with ``rl.inherit_q`` the result carries what the
     last episode ended with (``Evaluation.q_table``)."""
-    seed = checked_seed(seed)
+    config, seed = checked_config(config), checked_seed(seed)
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
     compiled = _compiled(tree)
@@ -162,7 +162,7 @@ def heldout_evaluations(
     public API; ``q0``: the Q-table every episode starts from, zeros if None), all played in one compiled call. A
     deterministic config (:meth:`Config.deterministic`) plays one and repeats it. With ``rl.inherit_q`` each
     episode is its own call, so that each evaluation carries the table its own episode ended with."""
-    run_seed = checked_seed(run_seed, "run_seed")
+    config, run_seed = checked_config(config), checked_seed(run_seed, "run_seed")
     if isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral) or episodes < 1:
         raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
     one = config.replace(episodes=1, rl=dataclasses.replace(config.rl, carry_q=False))

@@ -293,6 +293,19 @@ def test_evaluations_refuse_bad_seeds_and_episode_counts():
             heldout_evaluations("ACE", Config(), run_seed=0, episodes=episodes)
 
 
+def test_the_entry_points_refuse_a_config_that_is_not_one(tmp_path):
+    message = r"^config must be a bt_gp.Config, got dict \(make one with Config\(...\), Config.from_dict"
+    for call in (
+        lambda: evaluate_tree("ACE", {"lam": 0.3}, 0),
+        lambda: heldout_evaluations("ACE", {"lam": 0.3}, run_seed=0),
+        lambda: bt_gp.toolbox({"lam": 0.3}),
+        lambda: run({"lam": 0.3}, tmp_path / "run"),
+    ):
+        with pytest.raises(TypeError, match=message):
+            call()
+    assert not (tmp_path / "run").exists()
+
+
 def test_cli_reports_bad_config_without_traceback(tmp_path):
     r = subprocess.run(
         [
