@@ -273,11 +273,22 @@ def test_render_modes():
         ({"render_mode": "pixels"}, "unknown render_mode 'pixels'"),
         ({"reward_weights": {"greed": 1.0}}, "unknown reward component 'greed'"),
         ({"max_cycles": 0}, "max_cycles must be a positive integer"),
+        ({"record_trace": "episode.jsonl"}, "record_trace must be a bool, got 'episode.jsonl'"),
+        ({"flat_obs": 1}, "flat_obs must be a bool, got 1"),
+        ({"black_death": "yes"}, "black_death must be a bool, got 'yes'"),
     ],
 )
 def test_bad_arguments(kw, message):
     with pytest.raises(ValueError, match=message):
         microrts_env.parallel_env(**kw)
+
+
+def test_the_gymnasium_and_vector_envs_take_only_bools_for_flags():
+    with pytest.raises(ValueError, match="flat_obs must be a bool, got 'yes'"):
+        gymnasium.make("MicroRTS/Tactical-v0", flat_obs="yes")
+    with pytest.raises(ValueError, match="flat_obs must be a bool, got 0"):
+        microrts_env.vector_env(2, flat_obs=0)
+    assert microrts_env.parallel_env(flat_obs=np.bool_(True)).flat_obs is True
 
 
 def test_bad_actions():

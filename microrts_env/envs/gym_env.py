@@ -14,7 +14,7 @@ from .actions import RESULT_NAMES
 from .core import NOOP_ACTIONS, EnvCore, n_actions, team_observation_box, team_observation_space
 from .parallel import game_info
 from .rewards import COMPONENT_NAMES
-from .spec import EpisodeSpec, resolve_spec
+from .spec import EpisodeSpec, checked_flag, resolve_spec
 from .step import OBS_FEATURES, OBS_TEAM_GRID, TL_TERMINATED, TL_TRUNCATED
 
 
@@ -84,7 +84,7 @@ class TacticalEnv(gym.Env):
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
         self.render_mode = render_mode
-        self.flat_obs = bool(flat_obs)
+        self.flat_obs = checked_flag("flat_obs", flat_obs)
         grid = spec.obs_type == "grid"
         self._core = EnvCore(spec, OBS_TEAM_GRID if grid else OBS_FEATURES, record_trace)
         self.noop_action = NOOP_ACTIONS[spec.action_mode]

@@ -16,7 +16,7 @@ from .actions import N_PRIMITIVE, RESULT_NAMES
 from .core import NOOP_ACTIONS, EnvCore, agent_observation_box, agent_observation_space, grid_space, n_actions
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
-from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, resolve_spec
+from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, checked_flag, resolve_spec
 from .step import (
     OBS_AGENT_GRIDS,
     OBS_FEATURES,
@@ -203,7 +203,11 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         self.action_mode, self.obs_type, self.render_mode = spec.action_mode, spec.obs_type, render_mode
         self.random_start, self.start_jitter, self.pathfinder = spec.random_start, spec.start_jitter, spec.pathfinder
         self.partial_obs, self.reward_weights = spec.partial_obs, dict(spec.reward_weights)
-        self.record_trace, self.flat_obs, self.black_death = bool(record_trace), bool(flat_obs), bool(black_death)
+        self.record_trace, self.flat_obs, self.black_death = (
+            checked_flag("record_trace", record_trace),
+            checked_flag("flat_obs", flat_obs),
+            checked_flag("black_death", black_death),
+        )
         self.noop_action = NOOP_ACTIONS[spec.action_mode]
         self._core = EnvCore(spec, OBS_FEATURES if spec.obs_type == "vector" else OBS_AGENT_GRIDS, record_trace)
         self._agent_unit = self._core.agent_units

@@ -46,7 +46,8 @@ CANCEL_RANDOM = next(k for k, v in CONFLICT_POLICIES.items() if v == "CANCEL_RAN
 
 
 class SpecError(ValueError):
-    """An episode setting is invalid: ``field`` is the :class:`EpisodeSpec` field, the message says why."""
+    """An episode setting is invalid: ``field`` is the :class:`EpisodeSpec` field (or the env keyword), the message
+    says why."""
 
     def __init__(self, field_name: str, message: str) -> None:
         super().__init__(message)
@@ -138,9 +139,7 @@ class EpisodeSpec:
             raise SpecError("utt", f"utt must be 0 (the scenario's own table), 1, 2 or 3, got {self.utt}")
         set_("start_jitter", _integer("start_jitter", self.start_jitter, 0))
         for name in ("random_start", "partial_obs"):
-            if not isinstance(getattr(self, name), (bool, np.bool_)):
-                raise SpecError(name, f"{name} must be a bool, got {getattr(self, name)!r}")
-            set_(name, bool(getattr(self, name)))
+            set_(name, checked_flag(name, getattr(self, name)))
         set_("reward_weights", MappingProxyType(_weights(self.reward_weights)))
         for name, options in (
             ("action_mode", ACTION_MODES),
@@ -246,6 +245,14 @@ def resolve_spec(episode_spec: EpisodeSpec | None, fields: Mapping[str, Any]) ->
 def _from_fields(fields: dict[str, Any]) -> EpisodeSpec:
     """Unpickle an :class:`EpisodeSpec` (its ``__reduce__``)."""
     return EpisodeSpec(**fields)
+
+
+def checked_flag(name: str, value: Any) -> bool:
+    """``value`` as a bool (a Python or numpy bool; not a number or a string), else a :class:`SpecError` naming the
+    keyword ``name``."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise SpecError(name, f"{name} must be a bool, got {value!r}")
+    return bool(value)
 
 
 def _integer(name: str, value: Any, low: int) -> int:

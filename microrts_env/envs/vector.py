@@ -36,7 +36,7 @@ from .core import (
     team_observation_space,
 )
 from .rewards import COMPONENT_NAMES
-from .spec import EpisodeSpec, resolve_spec
+from .spec import EpisodeSpec, checked_flag, resolve_spec
 from .step import OBS_AGENT_GRIDS, OBS_FEATURES, OBS_TEAM_GRID, TL_CYCLE, TL_DAMAGE, TL_HP, TL_KILLS, TL_WINNER
 
 AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
@@ -118,7 +118,7 @@ class _BatchedEnv(VectorEnv):
             same_step=mode == AutoresetMode.SAME_STEP,
             time_limit=max_episode_steps,
         )
-        self.episode_spec, self.flat_obs, self.render_mode = spec, bool(flat_obs), render_mode
+        self.episode_spec, self.flat_obs, self.render_mode = spec, checked_flag("flat_obs", flat_obs), render_mode
         self.max_episode_steps = max_episode_steps
         self.metadata = {"autoreset_mode": mode, "render_modes": list(self.render_modes), "render_fps": 10}
         self.possible_agents = list(spec.agents())
