@@ -11,6 +11,7 @@ import secrets
 import shutil
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from conftest import TRACES
@@ -51,6 +52,36 @@ def test_the_harness_writes_the_reference_traces(tmp_path):
         )
     for j, path, out in zip(jobs, TRACES, java_traces(jar, tmp_path, jobs, tmp_path), strict=True):
         assert first_difference(read_trace(out), read_trace(path)) is None, j.name
+
+
+UTT_DUMP = """
+import rts.units.UnitTypeTable;
+import java.io.StringWriter;
+public class UttDump {
+    public static void main(String[] args) throws Exception {
+        StringWriter out = new StringWriter();
+        new UnitTypeTable(Integer.parseInt(args[0])).toJSON(out);
+        System.out.print(out);
+    }
+}
+"""
+
+
+@needs_java
+def test_the_shipped_unit_tables_are_the_ones_microrts_writes(tmp_path):
+    """``microrts_env/data/utt_v{1,2,3}.json`` (NOTICE) are byte for byte ``new UnitTypeTable(v).toJSON()``."""
+    source = tmp_path / "UttDump.java"
+    source.write_text(UTT_DUMP)
+    data = Path(__file__).parents[1] / "microrts_env" / "data"
+    for version in (1, 2, 3):
+        java = subprocess.run(
+            ["java", "-cp", os.environ["MICRORTS_JAR"], str(source), str(version)],
+            capture_output=True,
+            text=True,
+            check=True,
+            timeout=120,
+        ).stdout
+        assert java == (data / f"utt_v{version}.json").read_text(), f"utt_v{version}.json"
 
 
 @needs_java
