@@ -81,8 +81,33 @@ def toolbox(config: Config | None = None) -> base.Toolbox:
         if config.max_size:
             tb.decorate(op, gp.staticLimit(key=len, max_value=config.max_size))
     tb.register("select", sel_sus_shifted)
+    tb.register("evaluate", Evaluate(config))
+    return tb
 
-    def evaluate(individual: gp.PrimitiveTree, seed: int | None = None) -> tuple[float]:
+
+class Evaluate:
+    """``toolbox.evaluate(individual, seed=None) -> (F,)`` under ``config``: plays ``individual`` (fresh episodes
+    unless given a ``seed``, :func:`fresh_seed`), stores its full scores and the seed that replays them in
+    ``individual.evaluation`` and, with ``rl.inherit_q``, starts from and replaces ``individual.q_table``.
+
+    It pickles, so DEAP's parallel pattern works: ``toolbox.register("map", pool.map)`` with a
+    ``multiprocessing.Pool`` (or SCOOP's ``futures.map``). A pool's map sends back only the fitness, so the
+    individuals in the main process then have no ``evaluation``; and a Lamarckian config (``rl.inherit_q``) is
+    refused in another process than the toolbox's, since the Q-table an evaluation ends with could not reach the
+    individual that must inherit it (``bt_gp.evolution.run``'s process backend hands it on)."""
+
+    def __init__(self, config: Config) -> None:
+        self.config = config
+        self.home = os.getpid()  # the process whose individuals a Lamarckian evaluation may update
+
+    def __call__(self, individual: gp.PrimitiveTree, seed: int | None = None) -> tuple[float]:
+        config = self.config
+        if config.rl.inherit_q and os.getpid() != self.home:
+            raise RuntimeError(
+                "rl.inherit_q: toolbox.evaluate ran in another process than its toolbox (a pool's map?), where the "
+                "Q-table it ends with cannot reach the individual; evaluate in the toolbox's process, or run "
+                "bt_gp.evolution.run with backend = 'process'"
+            )
         if seed is None:
             seed = fresh_seed()
         scores = evaluate_tree(str(individual), config, seed, getattr(individual, "q_table", None)).to_dict()
@@ -90,6 +115,3 @@ def toolbox(config: Config | None = None) -> base.Toolbox:
             individual.q_table = tuple(scores.pop("q_table"))
         individual.evaluation = scores
         return (scores["fitness"],)
-
-    tb.register("evaluate", evaluate)
-    return tb

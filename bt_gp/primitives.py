@@ -154,3 +154,6 @@ def ensure_creator_classes() -> tuple[type, type[ScoredTree]]:
     if not hasattr(creator, "BTIndividual"):
         creator.create("BTIndividual", ScoredTree, fitness=creator.FitnessBT, evaluation=None, q_table=None)
     return creator.FitnessBT, creator.BTIndividual
+
+
+ensure_creator_classes()  # at import, as DEAP asks: a process started by "spawn" unpickles individuals by these names

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
+import multiprocessing
 import os
 import re
 import signal
@@ -438,3 +439,32 @@ def test_toolbox_evaluate_plays_fresh_episodes_unless_given_a_seed():
     assert ind.evaluation["seed"] == first  # random.seed makes a script reproducible
     a = tb.evaluate(ind, seed=11)
     assert tb.evaluate(ind, seed=11) == a and ind.evaluation["seed"] == 11
+
+
+@pytest.mark.parametrize("start", ["fork", "spawn"])
+def test_toolbox_evaluate_runs_in_a_multiprocessing_pool(start):
+    """DEAP's parallel pattern, ``toolbox.register("map", pool.map)``: the evaluator and the individuals pickle
+    (under "spawn" the workers import bt_gp afresh and find the creator classes), a seeded evaluation scores the
+    same as in the main process, and fresh ones differ between workers."""
+    import random as pyrandom
+
+    pyrandom.seed(3)
+    tb = bt_gp.toolbox(Config(lam=0.3, env=bt_gp.EnvConfig(max_cycles=300, random_start=True)))
+    pop = tb.population(6)
+    here = [tb.evaluate(tb.clone(ind), seed=k) for k, ind in enumerate(pop)]
+    with multiprocessing.get_context(start).Pool(2) as pool:
+        there = pool.starmap(tb.evaluate, [(ind, k) for k, ind in enumerate(pop)])
+        tb.register("map", pool.map)
+        fresh = tb.map(tb.evaluate, [pop[0]] * 6)
+    assert there == here
+    assert len(set(fresh)) > 1  # fresh random starts, not one seed in every worker
+
+
+def test_a_lamarckian_toolbox_refuses_to_evaluate_in_another_process():
+    tb = bt_gp.toolbox(Config(rl=GateConfig(inherit_q=True), env=bt_gp.EnvConfig(max_cycles=100)))
+    pop = tb.population(2)
+    refused = r"^rl\.inherit_q: toolbox\.evaluate ran in another process than its toolbox"
+    with multiprocessing.get_context("fork").Pool(1) as pool, pytest.raises(RuntimeError, match=refused):
+        pool.map(tb.evaluate, pop)
+    tb.evaluate(pop[0], seed=1)  # in the toolbox's own process it hands the table on
+    assert len(pop[0].q_table) == bt_gp.GateConfig().n_weights()
