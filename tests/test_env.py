@@ -3,6 +3,9 @@ reference traces through the env API, and clear errors."""
 
 from __future__ import annotations
 
+import copy
+import pickle
+
 import gymnasium
 import numpy as np
 import pytest
@@ -350,3 +353,27 @@ def test_focus_opponent_targets_the_weakest_unit():
     env.step(dict.fromkeys(env.agents, 3))
     lights = [u for u in env.trace_lines()[1]["units"] if u["type"] == "Light"]
     assert lights and all(u["tgt"] == 1 for u in lights)  # the 1-hp Ranged (id 1), not the closer Heavy
+
+
+@pytest.mark.parametrize("copy_of", ["pickle", "deepcopy"])
+def test_an_env_copied_mid_episode_plays_on_as_the_original(copy_of):
+    """A pickled or deep-copied env (a checkpoint, a copy sent to another process) continues the same game: the
+    compiled step's entry point is left out of the pickle and made again."""
+    clone = (lambda env: pickle.loads(pickle.dumps(env))) if copy_of == "pickle" else copy.deepcopy
+    gym = gymnasium.make("MicroRTS/Tactical-v0", opponent="rush")
+    gym.reset(seed=3)
+    par = microrts_env.parallel_env(opponent="rush")
+    par.reset(seed=3)
+    for _ in range(20):
+        gym.step([0, 2])
+        par.step({"heavy_0": 0, "ranged_0": 2})
+    gym2, par2 = clone(gym), clone(par)
+    for _ in range(400):
+        a, b = gym.step([1, 0]), gym2.step([1, 0])
+        assert np.array_equal(a[0]["observation"], b[0]["observation"]) and a[1:4] == b[1:4]
+        if a[2] or a[3]:
+            break
+    while par.agents:
+        actions = dict.fromkeys(par.agents, 1)
+        assert par.step(actions)[1] == par2.step(actions)[1]
+    assert not par2.agents

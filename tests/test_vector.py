@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import json
 import os
+import pickle
 import subprocess
 import sys
 
@@ -260,6 +261,25 @@ def test_seeds_follow_gymnasium():
 
 
 # ---- bad input, close -----------------------------------------------------------------------------------------------
+def test_a_pickled_vector_env_plays_on_as_the_original():
+    """A pickled batch (a checkpoint; a copy for another process) continues every game: the compiled reset and step
+    entry points are left out of the pickle and made again."""
+    envs = microrts_env.vector_env(4, random_start=True)
+    envs.reset(seed=5)
+    rng = np.random.default_rng(0)
+    actions = [rng.integers(0, 4, size=(4, 2)) for _ in range(300)]
+    for a in actions[:30]:
+        envs.step(a)
+    copy = pickle.loads(pickle.dumps(envs))
+    for a in actions[30:]:
+        mine, theirs = envs.step(a), copy.step(a)
+        assert np.array_equal(mine[0]["observation"], theirs[0]["observation"])
+        for k in (1, 2, 3):
+            assert np.array_equal(mine[k], theirs[k])
+    envs.close()
+    copy.close()
+
+
 def test_bad_input_raises_clear_errors():
     envs = microrts_env.vector_env(4)
     with pytest.raises(RuntimeError, match="before reset"):

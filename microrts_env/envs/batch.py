@@ -10,7 +10,9 @@ drives the kernels.
 
 from __future__ import annotations
 
+import functools
 import operator
+from collections.abc import Callable
 from typing import Any, NamedTuple
 
 import numpy as np
@@ -404,9 +406,21 @@ class BatchCore:
             np.zeros(SCRATCH_WORDS, dtype=np.int64),
         )
         self.setup = step_setup(spec, obs_kind)
-        self._reset = specialise(reset_games, self.games, self.out, self.batch, self.setup)
-        self._step = specialise(step_games, self.games, self.out, self.final, self.batch, self.setup)
         self._seeded = False
+
+    @functools.cached_property
+    def _reset(self) -> Callable[[Games, Outputs, BatchSetup, StepSetup], None]:
+        """:func:`reset_games` compiled for this batch's record types (no per-call type dispatch)."""
+        return specialise(reset_games, self.games, self.out, self.batch, self.setup)
+
+    @functools.cached_property
+    def _step(self) -> Callable[[Games, Outputs, Outputs, BatchSetup, StepSetup], None]:
+        """:func:`step_games` compiled for this batch's record types."""
+        return specialise(step_games, self.games, self.out, self.final, self.batch, self.setup)
+
+    def __getstate__(self) -> dict[str, Any]:
+        """What pickles: all but the compiled entry points, which do not pickle and are made again when next used."""
+        return {k: v for k, v in self.__dict__.items() if k not in ("_reset", "_step")}
 
     def reset(self, seed: SeedArg = None) -> None:
         """Reset every game; ``seed`` (:data:`SeedArg`) reseeds the generators of the games it names."""

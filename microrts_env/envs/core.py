@@ -242,6 +242,11 @@ class EnvCore:
         """:func:`~microrts_env.envs.step.step` for this game's record types (no per-call type dispatch)."""
         return specialise(step, self.game.state.arrays, self.setup, self.buffers)
 
+    def __getstate__(self) -> dict[str, Any]:
+        """What pickles (a copy for another process, a checkpoint): all but the compiled entry point ``_step``, which
+        does not pickle and is made again at the next step."""
+        return {k: v for k, v in self.__dict__.items() if k != "_step"}
+
     def play(self) -> None:
         """One env step on ``buffers.actions`` (``game.over`` is updated)."""
         s, setup, f = self.game.state.arrays, self.setup, self.buffers
