@@ -288,7 +288,7 @@ def _validate(c: Config) -> None:
     _check(c.backend in ("serial", "process", "ray"), f"backend must be serial, process or ray, got {c.backend!r}")
     _check(c.workers >= 0, f"workers must be >= 0 (0 = all cores), got {c.workers}")
     _check(c.worker_retries >= 0, f"worker_retries must be >= 0, got {c.worker_retries}")
-    c.env.spec()  # validates the [env] table (ConfigError naming the key)
+    c.env.spec()  # validates the [env] table (ConfigError naming the key); the [rl] table validates itself
 
 
 def _toml_value(v: Any) -> str:
