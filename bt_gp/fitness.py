@@ -4,13 +4,13 @@ episodes, minus an optional size penalty. Every evaluation is a pure function of
 from __future__ import annotations
 
 import dataclasses
-import numbers
 from collections.abc import Sequence
 from typing import Any
 
 import numpy as np
 
 from microrts_env.envs.rewards import COMPONENT_NAMES
+from microrts_env.envs.spec import checked_integer
 
 from .config import Config, EnvConfig, checked_config
 from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_POTENTIAL, R_TOTAL, R_WINNER, FusedEvaluator
@@ -163,8 +163,7 @@ def heldout_evaluations(
     deterministic config (:meth:`Config.deterministic`) plays one and repeats it. With ``rl.inherit_q`` each
     episode is its own call, so that each evaluation carries the table its own episode ended with."""
     config, run_seed = checked_config(config), checked_seed(run_seed, "run_seed")
-    if isinstance(episodes, bool) or not isinstance(episodes, numbers.Integral) or episodes < 1:
-        raise ValueError(f"episodes must be a positive integer, got {episodes!r}")
+    episodes = checked_integer(episodes, 1, "episodes must be a positive integer")
     one = config.replace(episodes=1, rl=dataclasses.replace(config.rl, carry_q=False))
     if config.rl.inherit_q:
         return [evaluate_tree(tree, one, heldout_seed(run_seed, k), q0) for k in range(episodes)]

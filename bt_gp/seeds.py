@@ -3,7 +3,6 @@
 
 from __future__ import annotations
 
-import numbers
 from collections.abc import Sequence
 from typing import Any
 
@@ -11,13 +10,12 @@ import numpy as np
 
 from microrts_env._jit import kernel
 from microrts_env.engine.seedseq import derive_seed_kernel, entropy_values, kernel_int, new_scratch
+from microrts_env.envs.spec import checked_integer
 
 
 def checked_seed(value: Any, what: str = "seed") -> int:
     """``value`` as a seed: an integer >= 0 (a numpy integer too, not a bool), else a ValueError naming ``what``."""
-    if isinstance(value, numbers.Integral) and not isinstance(value, (bool, np.bool_)) and int(value) >= 0:
-        return int(value)
-    raise ValueError(f"{what} must be a non-negative integer, got {value!r}")
+    return checked_integer(value, 0, f"{what} must be a non-negative integer")
 
 
 def derive_seed(*parts: int) -> int:

@@ -11,7 +11,6 @@ drives the kernels.
 from __future__ import annotations
 
 import functools
-import operator
 from collections.abc import Callable
 from typing import Any, NamedTuple
 
@@ -39,7 +38,7 @@ from ..engine.prng import seed_words_kernel
 from ..engine.seedseq import GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
 from ..engine.state import GameState, State
 from .core import ENGINE_SEEDS, n_actions, obs_rows, red_policy, step_setup
-from .spec import EpisodeSpec
+from .spec import EpisodeSpec, checked_integer
 from .step import (
     P_P1,
     TALLY_FIELDS,
@@ -310,22 +309,9 @@ def outputs(num_envs: int, spec: EpisodeSpec, obs_kind: int) -> Outputs:
     )
 
 
-def _integer_at_least(value: Any, low: int, what: str) -> int:
-    """``value`` as an int >= ``low`` (a bool is not one), else a ValueError ``"<what>, got <value>"``."""
-    try:
-        if isinstance(value, (bool, np.bool_)):
-            raise TypeError
-        n = operator.index(value)
-    except TypeError:
-        raise ValueError(f"{what}, got {value!r}") from None
-    if n < low:
-        raise ValueError(f"{what}, got {n}")
-    return n
-
-
 def check_num_envs(num_envs: Any) -> int:
     """``num_envs`` as an int >= 1, else a ValueError saying why."""
-    return _integer_at_least(num_envs, 1, "num_envs must be a positive integer")
+    return checked_integer(num_envs, 1, "num_envs must be a positive integer")
 
 
 class BatchCore:
@@ -456,4 +442,4 @@ class BatchCore:
 
 
 def _seed_int(seed: Any) -> int:
-    return _integer_at_least(seed, 0, "a seed must be a non-negative integer or None")
+    return checked_integer(seed, 0, "a seed must be a non-negative integer or None")

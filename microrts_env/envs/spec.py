@@ -255,6 +255,20 @@ def checked_flag(name: str, value: Any) -> bool:
     return bool(value)
 
 
+def checked_integer(value: Any, low: int, what: str) -> int:
+    """``value`` as an int >= ``low`` (a Python or numpy integer; a bool is not one), else a ValueError
+    ``"<what>, got <value>"`` (``what`` says what was expected: ``"num_envs must be a positive integer"``)."""
+    try:
+        if isinstance(value, (bool, np.bool_)):
+            raise TypeError
+        n = operator.index(value)
+    except TypeError:
+        raise ValueError(f"{what}, got {value!r}") from None
+    if n < low:
+        raise ValueError(f"{what}, got {n}")
+    return n
+
+
 def _integer(name: str, value: Any, low: int) -> int:
     """``value`` as an int >= ``low`` (Python or numpy integers; not bools), else a :class:`SpecError`."""
     try:
