@@ -1,5 +1,6 @@
-"""The distribution says what it is licensed under: the project's MIT licence, MicroRTS's GPL-3.0 for the MicroRTS
-files it ships, and a NOTICE naming each of those files, checked against MicroRTS's own maps."""
+"""The distribution says what it is licensed under: the GPL-3.0 (``GPL-3.0-only``, as MicroRTS) for the whole package,
+in pyproject.toml, LICENSE, CITATION.cff and the README, and a NOTICE naming each MicroRTS file it ships, checked
+against MicroRTS's own maps."""
 
 from __future__ import annotations
 
@@ -16,19 +17,21 @@ PROJECT = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]
 NOTICE = (ROOT / "NOTICE").read_text()
 
 
-def test_the_licence_files_exist_and_are_the_licences_the_expression_names():
-    assert PROJECT["license"] == "MIT AND GPL-3.0-only"
-    assert PROJECT["license-files"] == ["LICENSE", "LICENSE-MicroRTS", "NOTICE"]
-    assert (ROOT / "LICENSE").read_text().startswith("MIT License\n")
-    gpl = (ROOT / "LICENSE-MicroRTS").read_text().split("\n")
+def test_the_licence_files_exist_and_are_the_licence_the_expression_names():
+    assert PROJECT["license"] == "GPL-3.0-only"
+    assert PROJECT["license-files"] == ["LICENSE", "NOTICE"]
+    gpl = (ROOT / "LICENSE").read_text().split("\n")
     assert gpl[0].strip() == "GNU GENERAL PUBLIC LICENSE" and gpl[1].strip() == "Version 3, 29 June 2007"
+    assert not (ROOT / "LICENSE-MicroRTS").exists()  # one licence for all of it: no second licence file
+    assert "GPL-3.0-only" in NOTICE and re.search(r"\bMIT\b", NOTICE) is None
 
 
-def test_the_citation_file_names_the_same_licences():
+def test_the_citation_file_and_the_readme_name_the_same_licence():
     text = (ROOT / "CITATION.cff").read_text(encoding="utf-8")
-    block = re.search(r"^license:\n((?:  - .+\n)+)", text, flags=re.MULTILINE)
-    assert block is not None
-    assert " AND ".join(line.removeprefix("  - ") for line in block.group(1).splitlines()) == PROJECT["license"]
+    assert re.findall(r"^license: (.+)$", text, flags=re.MULTILINE) == [PROJECT["license"]]
+    readme = (ROOT / "README.md").read_text(encoding="utf-8")
+    assert re.findall(r"^License: (\S+) \(\[LICENSE\]\(LICENSE\)\)", readme, flags=re.MULTILINE) == [PROJECT["license"]]
+    assert re.search(r"\bMIT\b", readme) is None
 
 
 def test_every_microrts_file_shipped_is_named_in_the_notice():

@@ -30,9 +30,12 @@ def test_cli_reports_the_version():
         assert out == f"microrts-bt-gp {VERSION}\n"
 
 
-def test_changelog_newest_entry_is_the_version():
+def test_changelog_newest_version_entry_is_the_version():
+    """The newest versioned entry is pyproject.toml's version; an ``[Unreleased]`` entry above it may collect what the
+    next release will say (Keep a Changelog)."""
     headings = re.findall(r"^## \[([^\]]+)\]", (ROOT / "CHANGELOG.md").read_text(), flags=re.MULTILINE)
-    assert headings and headings[0] == VERSION
+    versions = headings[1:] if headings[:1] == ["Unreleased"] else headings
+    assert versions and versions[0] == VERSION
 
 
 def test_citation_file_gives_the_version():
