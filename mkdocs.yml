@@ -51,6 +51,8 @@ nav:
   - Results: results.md
   - Performance: performance.md
   - Protocol: protocol.md
+  - MicroRTS rules: rules.md
+  - Trace format: trace-format.md
   - API reference:
       - api/index.md
       - microrts_env: api/microrts_env.md

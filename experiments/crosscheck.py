@@ -3,13 +3,13 @@
 
 Each game is played twice: by this engine (``microrts_env.trace.record``, with ``rng="java"`` for a seeded game) and
 by MicroRTS itself through ``experiments/java/MicroRTSTrace.java`` (compiled against the jar into a temporary
-directory), which writes the same trace format (TRACE_FORMAT.md) from the real classes; the two traces must be
+directory), which writes the same trace format (docs/trace-format.md) from the real classes; the two traces must be
 equal line for line. Games: the shipped maps of ``--maps`` (MicroRTS's ``maps/``) of at most 32x32 cells that
 :meth:`Scenario.from_xml` accepts (all, or ``--sample K`` of them drawn at random), then ``--random`` random scenarios
 (Workers, Lights, Heavies, Ranged, Bases, Barracks and Resources on walled maps, 100-600 cycles). Game ``k`` takes the
 ``(k0 + k)``-th policy pair of rush / hold / idle and the ``(k0 + k)``-th of v1, v2, v3, v1 + CANCEL_RANDOM,
 v3 + CANCEL_RANDOM, v2 + CANCEL_ALTERNATING (``k0`` drawn from ``--seed``), A* or (one in four) BFS; a v3 or
-CANCEL_RANDOM game gets a seed from ``--seed`` (the harness convention of TRACE_FORMAT.md). ``--all`` plays every
+CANCEL_RANDOM game gets a seed from ``--seed`` (the harness convention of docs/trace-format.md). ``--all`` plays every
 shipped map under every policy pair and table instead.
 Prints one JSON line per game that differs and a closing line ``{"games", "identical", "maps", "refused": {map:
 reason}, "seed"}``; exits 1 if a game differs.

@@ -1,6 +1,7 @@
 """The documentation: the MkDocs site builds with ``--strict`` (every cross-reference and link resolves), every
 public module has an API page, and the user-facing pages stay guides (README.md at most 250 lines, no internal
-issue numbers). The Python examples of README.md and docs/*.md are run by tests/test_readme.py."""
+issue numbers), and the code cites only specs the repository holds (docs/). The Python examples of README.md and
+docs/*.md are run by tests/test_readme.py."""
 
 from __future__ import annotations
 
@@ -93,3 +94,41 @@ def test_sphinx_roles_resolve_as_python_would():
         'See <autoref identifier="microrts_env.engine.game.Game" optional><code>Game</code></autoref> '
         'and <autoref identifier="nowhere" optional><code>nowhere</code></autoref>:\n\n    code'
     )
+
+
+SOURCE_SUFFIXES = {".py", ".java", ".js", ".html", ".css", ".toml"}
+OUTSIDE_SPECS = re.compile(r"\b(?:DESIGN|RULES|TRACE_FORMAT)\.md\b|\.\./shared\b")
+DOCS_PAGE = re.compile(r"\bdocs/[\w./-]+\.md\b")
+
+
+def _sources(folders: tuple[str, ...]) -> list[Path]:
+    this_file = Path(__file__).resolve()
+    return [
+        path
+        for folder in folders
+        for path in sorted((ROOT / folder).rglob("*"))
+        if path.suffix in SOURCE_SUFFIXES and path.is_file() and path.resolve() != this_file
+    ]
+
+
+def test_the_code_cites_no_spec_outside_the_repository():
+    """Docstrings and comments cite the specs in docs/ (rules.md, trace-format.md, ...), not notes the package
+    does not contain."""
+    found = [
+        f"{path.relative_to(ROOT)}:{n}: {match.group(0)}"
+        for path in _sources((*PACKAGES, "tests", "examples"))
+        for n, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+        for match in OUTSIDE_SPECS.finditer(line)
+    ]
+    assert not found, "cite the matching page of docs/ instead:\n" + "\n".join(found)
+
+
+def test_every_docs_page_the_code_cites_exists():
+    cited = {
+        (match.group(0), path.relative_to(ROOT))
+        for path in _sources((*PACKAGES, "tests", "examples"))
+        for match in DOCS_PAGE.finditer(path.read_text(encoding="utf-8"))
+    }
+    assert cited  # the code does cite its specs
+    missing = sorted(f"{source}: {page}" for page, source in cited if not (ROOT / page).is_file())
+    assert not missing, "cited pages that do not exist:\n" + "\n".join(missing)

@@ -73,7 +73,7 @@ def test_reference_traces_through_the_fused_engine(path):
     """``Game.run`` (one compiled call, skipping idle stretches) ends where the Java game ended."""
     h = read_trace_header(path)
     summary = read_jsonl(path)[-1]
-    seeded = h["seed"] >= 0  # MicroRTS's seeded java.util.Random draws (TRACE_FORMAT.md)
+    seeded = h["seed"] >= 0  # MicroRTS's seeded java.util.Random draws (docs/trace-format.md)
     g = Game(
         Scenario.from_trace(path),
         h["p0"],

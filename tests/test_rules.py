@@ -1,4 +1,4 @@
-"""Hand-worked MicroRTS rule cases (RULES.md), each checked against the numbers worked out by hand."""
+"""Hand-worked MicroRTS rule cases (docs/rules.md), each checked against the numbers worked out by hand."""
 
 from __future__ import annotations
 

@@ -1,6 +1,6 @@
 """Every reference trace of the Java engine is reproduced line for line, compiled and interpreted, API and CLI.
 
-``tests/data/s*.jsonl`` are the shared reference traces (TRACE_FORMAT.md); ``tests/data/java_*.jsonl`` were written
+``tests/data/s*.jsonl`` are the shared reference traces (docs/trace-format.md); ``tests/data/java_*.jsonl`` were written
 by the real engine (gym-microrts 0.4.3's ``microrts.jar``) through ``experiments/java/MicroRTSTrace.java``, which
 reproduces every shared reference trace: Workers under ``hold`` next to Resources on ``maps/4x4/basesWorkers4x4.xml``
 and a random walled map, and seeded v3 / CANCEL_RANDOM games (a header seed >= 0 means ``rng="java"``).

@@ -2,9 +2,10 @@
 with the paper's 72-state index, computed from the unit's env observation (the feature vector of
 ``microrts_env.envs.observations``) or, on the fused path, straight from the packed state (the same vector).
 
-Gate state (DESIGN.md): ``b_hp`` (hp ratio < 0.33 -> 0, < 0.66 -> 1, else 2), ``b_enemy`` (an enemy unit within sight
-radius), ``b_inRange`` (the closest enemy unit within attack range), ``b_allyDist`` (nearest ally at Manhattan
-distance <= 2 -> 0, <= 5 -> 1, farther or none -> 2), ``b_base`` (an enemy building exists): 3*2*2*3*2 = 72 states.
+Gate state (docs/evolution.md): ``b_hp`` (hp ratio < 0.33 -> 0, < 0.66 -> 1, else 2), ``b_enemy`` (an enemy unit
+within sight radius), ``b_inRange`` (the closest enemy unit within attack range), ``b_allyDist`` (nearest ally at
+Manhattan distance <= 2 -> 0, <= 5 -> 1, farther or none -> 2), ``b_base`` (an enemy building exists): 3*2*2*3*2 = 72
+states.
 """
 
 from __future__ import annotations

@@ -1,5 +1,5 @@
 // Plays a game in the real Java MicroRTS engine and writes it in this project's trace format
-// (microrts_env/trace, TRACE_FORMAT.md): the Java side of the cross-check in tests/test_java_crosscheck.py.
+// (microrts_env/trace, docs/trace-format.md): the Java side of the cross-check in tests/test_java_crosscheck.py.
 //
 // Build and run (the jar is not in this repository; pass its path):
 //   javac -cp microrts.jar -d OUT MicroRTSTrace.java
@@ -92,7 +92,7 @@ public class MicroRTSTrace {
         }
     }
 
-    /** The combat part of LightRush (TRACE_FORMAT.md "rush"). */
+    /** The combat part of LightRush (docs/rules.md, "The policies"). */
     static class ClosestRush extends AbstractionLayerAI {
         ClosestRush(PathFinding pf) { super(pf); }
 

@@ -1,4 +1,4 @@
-"""The AbstractionLayerAI machinery (``src/ai/abstraction/``, RULES.md section 7) and the scripted policies.
+"""The AbstractionLayerAI machinery (``src/ai/abstraction/``, docs/rules.md) and the scripted policies.
 
 Each unit has at most one abstract action (Attack a unit, Idle, or MoveNear a unit), kept in insertion order as
 ``AbstractionLayerAI.actions`` (a LinkedHashMap) does: giving a unit a new abstract action keeps its place, an entry

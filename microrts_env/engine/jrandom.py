@@ -1,11 +1,11 @@
 """``java.util.Random`` exactly, as kernels over a state slot of an int64 array, and the engine's choice of generator.
 
-MicroRTS draws its randomness from two static ``java.util.Random`` objects (RULES.md sections 4.2 and 5.2):
+MicroRTS draws its randomness from two static ``java.util.Random`` objects (docs/rules.md, "Randomness and seeding"):
 ``UnitAction.r`` for v3 damage (``min + r.nextInt(max - min + 1)`` per attack that hits) and ``GameState.r`` for
 CANCEL_RANDOM conflicts (``r.nextInt(2) == 0`` cancels the new order, else the old one). With the engine's
 generator set to ``java`` (``glob[G_RNG_KIND] == RNG_JAVA``), the two 48-bit states live in
 ``glob[G_JAVA_RNG + JR_DAMAGE]`` and ``glob[G_JAVA_RNG + JR_CONFLICT]`` and are seeded by the harness convention of
-TRACE_FORMAT.md: seed ``S`` gives ``new Random(S)`` and ``new Random(S + 1)``. The default ``fast`` generator
+docs/trace-format.md: seed ``S`` gives ``new Random(S)`` and ``new Random(S + 1)``. The default ``fast`` generator
 (xoshiro128**, :mod:`microrts_env.engine.prng`) is unchanged.
 
 The generator is the 48-bit linear congruential one of the ``java.util.Random`` specification:

@@ -1,4 +1,4 @@
-"""MicroRTS pathfinders: the exact ``AStarPathFinding`` (RULES.md section 7.3) and ``BFSPathFinding``.
+"""MicroRTS pathfinders: the exact ``AStarPathFinding`` (docs/rules.md, "A* pathfinding") and ``BFSPathFinding``.
 
 Both search the 4-connected grid from the unit's cell for the first *popped* cell within squared Euclidean distance
 ``range**2`` of the target cell, expanding neighbours in the order up, right, down, left, and return the direction of

@@ -1,4 +1,4 @@
-"""The MicroRTS game cycle: ``issueSafe`` / ``issue`` / ``cycle`` and game over (RULES.md sections 3-5).
+"""The MicroRTS game cycle: ``issueSafe`` / ``issue`` / ``cycle`` and game over (docs/rules.md).
 
 Plain functions over the packed arrays of :mod:`microrts_env.engine.layout`, written in the subset of Python that numba
 compiles. Each function cites the Java it mirrors (Farama-Foundation/MicroRTS, ``src/rts/GameState.java`` and

@@ -144,7 +144,7 @@ class Scenario:
     # ---- constructors ---------------------------------------------------------------------------------------------
     @classmethod
     def default(cls) -> Scenario:
-        """The paper scenario of DESIGN.md: 16x16 plain, Blue Heavy (3,3) + Ranged (2,2), 4 Red Lights, a Red Base."""
+        """The paper scenario (docs/envs.md): 16x16 plain, Blue Heavy (3,3) + Ranged (2,2), 4 Red Lights, a Red Base."""
         return cls.default_layout()
 
     @classmethod
@@ -152,7 +152,7 @@ class Scenario:
         cls, width: int = 16, height: int = 16, lights: int = 4, base: bool = True, utt_version: int = 1
     ) -> Scenario:
         """The reference-trace layout: Blue Heavy (3,3) and Ranged (2,2); Red Lights at ``x = W-3 - i//4``,
-        ``y = H-6 + i%4``; optionally a Red Base at ``(W-2, H-2)`` (TRACE_FORMAT.md, "Default layout")."""
+        ``y = H-6 + i%4``; optionally a Red Base at ``(W-2, H-2)`` (docs/trace-format.md, "The default layout")."""
         if lights < 0:
             raise ScenarioError(f"lights must be >= 0, got {lights}")
         units = [UnitSpec(0, "Heavy", 3, 3), UnitSpec(0, "Ranged", 2, 2)]
@@ -235,7 +235,7 @@ class Scenario:
 
     @classmethod
     def from_trace(cls, path: str | os.PathLike[str]) -> Scenario:
-        """Read the scenario from the header line of a reference trace (TRACE_FORMAT.md)."""
+        """Read the scenario from the header line of a reference trace (docs/trace-format.md)."""
         return cls.from_trace_header(read_trace_header(path))
 
     @classmethod

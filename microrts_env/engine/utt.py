@@ -1,6 +1,6 @@
 """MicroRTS unit-type tables (``UnitTypeTable`` versions 1, 2 and 3) as packed arrays.
 
-The tables are the JSON printed from the real Java classes (RULES.md section 1.2), shipped in ``data/``.
+The tables are the JSON printed from the real Java classes (docs/rules.md, "The tables"), shipped in ``data/``.
 """
 
 from __future__ import annotations

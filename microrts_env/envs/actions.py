@@ -27,7 +27,7 @@ from ..engine.layout import (
 )
 from ..engine.state import State
 
-# ---- tactical actions (ids fixed by DESIGN.md) -----------------------------------------------------------------
+# ---- tactical actions (ids fixed by docs/envs.md, "PettingZoo": Actions) ---------------------------------------
 ACE, ACB, MTCA, IDLE = 0, 1, 2, 3
 TACTICAL_NAMES = ("ACE", "ACB", "MTCA", "IDLE")
 N_TACTICAL = 4

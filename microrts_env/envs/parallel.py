@@ -142,7 +142,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     engine's generator, ``"java"`` for MicroRTS's own seeded draws); or all of them at once as
     ``episode_spec`` (an ``EpisodeSpec``, instead of those keywords). How the episode is
     presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset and step, ``"ansi"``,
-    ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a TRACE_FORMAT.md trace
+    ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a docs/trace-format.md trace
     of the current episode, see :meth:`trace_lines`).
 
     ## Version History
@@ -367,7 +367,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         return planes
 
     def trace_lines(self) -> list[dict[str, Any]]:
-        """The current episode in TRACE_FORMAT.md (``record_trace=True``): header, a line per cycle, and once the
+        """The current episode in docs/trace-format.md (``record_trace=True``): header, a line per cycle, and once the
         episode ended the final line and the summary. Write them with :func:`microrts_env.trace.write_trace`."""
         if not self.record_trace:
             raise RuntimeError("trace_lines() needs record_trace=True")

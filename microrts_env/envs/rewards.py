@@ -25,7 +25,7 @@ from ..engine.layout import (
 from ..engine.state import State
 from .actions import manhattan
 
-# ---- reward components (DESIGN.md "Reward (Table 2)"), columns of the component array ---------------------------
+# ---- reward components (Table 2, docs/envs.md "PettingZoo": Rewards), columns of the component array ------------
 (RC_LOCAL_DAMAGE, RC_TEAM_DAMAGE, RC_SELF_DAMAGE, RC_SPACING, RC_FORMATION, RC_IDLE, RC_KILL, RC_TIME_PRESSURE) = range(
     8
 )

@@ -1,4 +1,4 @@
-"""Trace recorder and CLI: writes games in the JSONL format of the reference traces (TRACE_FORMAT.md).
+"""Trace recorder and CLI: writes games in the JSONL format of the reference traces (docs/trace-format.md).
 
 Usage::
 
@@ -170,7 +170,7 @@ class TraceWriter:
 def trace_header(
     scenario: Scenario, p0: str, p1: str, pf: str, max_cycles: int, seed: int | None, rng: str = "fast"
 ) -> dict:
-    """The ``{"scenario": ...}`` header object of TRACE_FORMAT.md. A seed there means MicroRTS's seeded
+    """The ``{"scenario": ...}`` header object of docs/trace-format.md. A seed there means MicroRTS's seeded
     ``java.util.Random`` draws; a seeded game of the fast generator says so with ``"rng": "fast"``."""
     h: dict[str, Any] = {
         "w": scenario.width,
@@ -308,7 +308,7 @@ def _run(ap: argparse.ArgumentParser, args: argparse.Namespace) -> int:
                 header = read_trace_header(args.scenario)
                 defaults.update({k: header[k] for k in defaults if k in header})
                 if "rng" not in header and isinstance(header.get("seed"), int) and header["seed"] >= 0:
-                    defaults["rng"] = "java"  # the reference traces' convention (TRACE_FORMAT.md)
+                    defaults["rng"] = "java"  # the reference traces' convention (docs/trace-format.md, "Seeds")
         if args.utt is not None:
             scenario = scenario.with_utt(args.utt)
     except (ScenarioError, OSError) as e:

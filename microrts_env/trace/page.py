@@ -1,5 +1,5 @@
 """The interactive replay page: one self-contained HTML file (script, style and data inline, no network request)
-that replays a trace (TRACE_FORMAT.md) on a canvas, optionally with a behaviour-tree panel and per-unit reward
+that replays a trace (docs/trace-format.md) on a canvas, optionally with a behaviour-tree panel and per-unit reward
 terms supplied by the caller (``experiments.replay`` adds them for an evolved BT; this module knows nothing of
 BTs beyond the payload below).
 
