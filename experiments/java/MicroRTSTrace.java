@@ -9,7 +9,7 @@
 //
 // Policies: rush (every idle own unit with canAttack && !canHarvest attacks the closest enemy, Manhattan distance,
 // first in unit-list order on ties: the combat part of LightRush), hold (MicroRTS's Idle abstract action for every
-// own unit whose type canAttack) and idle (ai.PassiveAI). The game loop is rts.Game.start's. A seed S >= 0 sets
+// own unit whose type canAttack) and idle (ai.PassiveAI). The game loop: docs/rules.md. A seed S >= 0 sets
 // UnitAction.r = new Random(S) (v3 damage), GameState.r = new Random(S + 1) (CANCEL_RANDOM) and
 // Sampler.generator = new Random(S + 2) before the game; -1 leaves them unseeded.
 

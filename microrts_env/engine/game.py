@@ -1,4 +1,4 @@
-"""The standard MicroRTS game loop (``rts.Game.start``, docs/rules.md "The game loop") over a :class:`GameState`.
+"""The standard MicroRTS game loop (docs/rules.md, "The game loop") over a :class:`GameState`.
 
 Every cycle both players decide on the *same* state, then player 0's orders are issued, then player 1's, then
 ``cycle()`` runs. :func:`play` is the same loop fused into one kernel (no Python between cycles).

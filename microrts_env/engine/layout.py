@@ -15,7 +15,7 @@ Arrays (see :class:`microrts_env.engine.state.GameState`):
 * ``events``  int32 ``[max_events, E_FIELDS]``: attack executions of the last ``cycle()`` in engine order.
 """
 
-# ---- unit types (ids in MicroRTS creation order, UnitTypeTable.java:295-298) ----------------------------------
+# ---- unit types (ids in MicroRTS creation order, UnitTypeTable.java:292-295) ----------------------------------
 RESOURCE, BASE, BARRACKS, WORKER, LIGHT, HEAVY, RANGED = 0, 1, 2, 3, 4, 5, 6
 N_TYPES = 7
 TYPE_NAMES = ("Resource", "Base", "Barracks", "Worker", "Light", "Heavy", "Ranged")
@@ -39,7 +39,7 @@ TYPE_NAMES = ("Resource", "Base", "Barracks", "Worker", "Light", "Heavy", "Range
 ) = range(14)
 T_FIELDS = 14
 
-# ---- unit action types (UnitAction.java:29-59) and directions (:68-100) --------------------------------------
+# ---- unit action types (UnitAction.java:30-60) and directions (:69-101) --------------------------------------
 A_IDLE = -1  # no assignment (the unit is idle and may take an order)
 A_NONE, A_MOVE, A_HARVEST, A_RETURN, A_PRODUCE, A_ATTACK = 0, 1, 2, 3, 4, 5
 ACTION_NAMES = ("wait", "move", "harvest", "return", "produce", "attack_location")

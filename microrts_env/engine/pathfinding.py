@@ -136,7 +136,7 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
 
 @kernel
 def astar(grid: np.ndarray, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
-    """``AStarPathFinding.findPathToPositionInRange`` (AStarPathFinding.java:52-79, runAStar :175-295)."""
+    """``AStarPathFinding.findPathToPositionInRange`` (AStarPathFinding.java:50-182)."""
     return _search(grid, False, w, h, sx, sy, tx, ty, sq_range)
 
 

@@ -1,7 +1,7 @@
 """The MicroRTS game cycle: ``issueSafe`` / ``issue`` / ``cycle`` and game over (docs/rules.md).
 
 Plain functions over the packed arrays of :mod:`microrts_env.engine.layout`, written in the subset of Python that numba
-compiles. Each function cites the Java it mirrors (Farama-Foundation/MicroRTS, ``src/rts/GameState.java`` and
+compiles. Each function cites the Java it mirrors (gym-microrts 0.4.3, ``src/rts/GameState.java`` and
 ``src/rts/UnitAction.java``). Times are game cycles.
 """
 
@@ -143,7 +143,7 @@ def reserved_cell(s: State, u: int, atype: int, param: int) -> int:
 @leaf_kernel
 def in_attack_range(s: State, u: int, x: int, y: int) -> bool:
     """Whether cell (x, y) is in unit ``u``'s attack range: orthogonal neighbours for range 1, squared
-    Euclidean distance ``<= range**2`` otherwise (``Unit.getUnitActions``, Unit.java:409-436)."""
+    Euclidean distance ``<= range**2`` otherwise (``Unit.getUnitActions``, Unit.java:369-386)."""
     units, utt = s.units, s.utt
     dx = x - units[u, U_X]
     dy = y - units[u, U_Y]
@@ -192,7 +192,7 @@ def _assign(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
 
 @kernel
 def issue(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
-    """``GameState.issue`` for one (unit, action) pair (GameState.java:249-328).
+    """``GameState.issue`` for one (unit, action) pair (GameState.java:226-304).
 
     A move into a cell that another move reserves is a conflict. Both issued this cycle: resolved by the
     move-conflict policy, the loser(s) getting NONE(min ETA) (CANCEL_BOTH cancels both). Against an older
@@ -264,7 +264,7 @@ def _assign_intent(s: State, u: int, atype: int, param: int, x: int, y: int, rea
 
 @kernel
 def issue_safe(s: State, p: int) -> None:
-    """``GameState.issueSafe`` of player ``p``'s PlayerAction (GameState.java:338-408): an action the unit cannot
+    """``GameState.issueSafe`` of player ``p``'s PlayerAction (GameState.java:314-376): an action the unit cannot
     execute becomes NONE of the same duration, then every pair is issued in list order."""
     glob, pa = s.glob, s.pa
     for k in range(glob[G_PA_N + p]):
@@ -292,7 +292,7 @@ def _kill(s: State, v: int) -> None:
 
 @kernel
 def _execute_attack(s: State, u: int, x: int, y: int) -> None:
-    """``UnitAction.execute`` for ATTACK_LOCATION (UnitAction.java:360-376): whoever stands in the target cell now
+    """``UnitAction.execute`` for ATTACK_LOCATION (UnitAction.java:395-411): whoever stands in the target cell now
     takes the damage (a miss if nobody); v3 draws ``min + U{0..max-min}`` from the engine's generator
     (``jrandom.engine_randint``)."""
     units, grid, glob, utt, events = s.units, s.grid, s.glob, s.utt, s.events
@@ -335,7 +335,7 @@ def _execute_attack(s: State, u: int, x: int, y: int) -> None:
 
 @kernel
 def cycle(s: State) -> bool:
-    """``GameState.cycle`` (GameState.java:553-571): advance time by one, then execute every assignment with
+    """``GameState.cycle`` (GameState.java:531-549): advance time by one, then execute every assignment with
     ``start + ETA <= time`` in issue order, even those of units killed earlier in the same cycle.
     Records attack executions in ``events``; returns whether the game is over."""
     units, grid, glob = s.units, s.grid, s.glob
