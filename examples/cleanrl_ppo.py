@@ -31,7 +31,7 @@ from torch.distributions import Categorical
 
 import microrts_env
 from bt_gp.seeds import derive_seed, heldout_seed
-from experiments.policy_heldout import heldout_record, save_record
+from experiments.analysis.policy_heldout import heldout_record, save_record
 from microrts_env.envs.rewards import FBASE_WEIGHTS
 
 ENV_ID = "MicroRTS/Tactical-v0"

@@ -26,7 +26,7 @@ from sb3_contrib import MaskablePPO
 from stable_baselines3.common.env_util import make_vec_env
 
 from bt_gp.seeds import derive_seed, heldout_seed
-from experiments.policy_heldout import heldout_record, save_record
+from experiments.analysis.policy_heldout import heldout_record, save_record
 from microrts_env.envs.rewards import FBASE_WEIGHTS
 
 ENV_ID = "MicroRTS/Tactical-v0"

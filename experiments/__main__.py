@@ -20,21 +20,21 @@ from __future__ import annotations
 import sys
 
 COMMANDS = {
-    "evolve": "experiments.evolve",
+    "evolve": "experiments.commands.evolve",
     "reproduce": "experiments.campaigns:reproduce",
     "replicate": "experiments.campaigns:replicate",
     "sweep": "experiments.campaigns:sweep",
     "factorial": "experiments.campaigns:factorial",
-    "scenario-search": "experiments.scenario_search",
-    "report": "experiments.report",
-    "replay": "experiments.replay",
-    "bench": "experiments.bench",
-    "profile": "experiments.profile",
-    "gate-readings": "experiments.gate_readings",
-    "gate-pilot": "experiments.gate_pilot",
-    "crosscheck": "experiments.crosscheck",
-    "sensitivity": "experiments.sensitivity:sensitivity",
-    "aggregate": "experiments.across_settings",
+    "scenario-search": "experiments.commands.scenario_search",
+    "report": "experiments.commands.report",
+    "replay": "experiments.commands.replay",
+    "bench": "experiments.commands.bench",
+    "profile": "experiments.commands.profile",
+    "gate-readings": "experiments.commands.gate_readings",
+    "gate-pilot": "experiments.commands.gate_pilot",
+    "crosscheck": "experiments.commands.crosscheck",
+    "sensitivity": "experiments.commands.sensitivity:sensitivity",
+    "aggregate": "experiments.commands.aggregate",
 }
 
 

@@ -30,7 +30,7 @@ from bt_gp.dirlock import DirLock
 
 from . import cli
 from .cli import episodes_arg, floats_arg, positive_arg, seeds_arg
-from .report import write_report
+from .commands.report import write_report
 from .runs import RunsFailed, RunSpec, run_all
 
 CONFIGS = Path(__file__).parent / "configs"

@@ -78,7 +78,7 @@ def make_bt_run(run_dir: Path, tree: str, overrides: list[str] | None = None) ->
     """A run directory of quick.toml (with ``overrides``) whose best.json holds ``tree`` scored by
     ``evaluate_tree``, and its replay page: ``(run_dir, page path, best)``."""
     from bt_gp import Config, evaluate_tree
-    from experiments.replay import replay
+    from experiments.commands.replay import replay
 
     config = Config.from_toml(Path(__file__).parents[1] / "experiments" / "configs" / "quick.toml", overrides)
     best = {"tree": tree, **evaluate_tree(tree, config, 7).to_dict()}

@@ -11,7 +11,7 @@ import pytest
 
 import experiments.__main__ as experiments_main
 from bt_gp import Config
-from experiments.across_settings import aggregate, hp_range, read_setting
+from experiments.commands.aggregate import aggregate, hp_range, read_setting
 
 ROOT = Path(__file__).resolve().parents[1]
 RECORDED = ROOT / "docs" / "results" / "aggregate"

@@ -5,7 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from experiments.aggregate import aggregate_iqm, iqm, normalise, probability_of_improvement, stratified_bootstrap_ci
+from experiments.analysis.estimators import (
+    aggregate_iqm,
+    iqm,
+    normalise,
+    probability_of_improvement,
+    stratified_bootstrap_ci,
+)
 
 
 def test_iqm_drops_a_quarter_at_each_end():

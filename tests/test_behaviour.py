@@ -1,5 +1,5 @@
-"""Behaviour metrics (experiments.behaviour): hand-worked frames for each metric, and the held-out episodes they
-are measured on are the held-out episodes of heldout.json."""
+"""Behaviour metrics (experiments.analysis.behaviour): hand-worked frames for each metric, and the held-out episodes
+they are measured on are the held-out episodes of heldout.json."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 
 from bt_gp import Config, EnvConfig, GateConfig, heldout_evaluations
 from bt_gp.seeds import heldout_seed
-from experiments.behaviour import Counts, episode_frames, tree_behaviour
+from experiments.analysis.behaviour import Counts, episode_frames, tree_behaviour
 from microrts_env.engine import layout as L
 
 H, R, LT, B = (L.TYPE_NAMES.index(n) for n in ("Heavy", "Ranged", "Light", "Base"))

@@ -14,11 +14,8 @@ import pytest
 from conftest import confirm_heldout, page_payload
 from scipy import stats as sps
 
-from experiments.cli import parse_seeds
-from experiments.groups import find_baseline, group_runs, load_runs
-from experiments.report import write_report
-from experiments.runs import RunSpec, finished, run_all
-from experiments.stats import (
+from experiments.analysis.groups import find_baseline, group_runs, load_runs
+from experiments.analysis.stats import (
     bootstrap_difference,
     bootstrap_relative_improvement,
     mann_whitney,
@@ -29,6 +26,9 @@ from experiments.stats import (
     table4,
     vargha_delaney_a12,
 )
+from experiments.cli import parse_seeds
+from experiments.commands.report import write_report
+from experiments.runs import RunSpec, finished, run_all
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -364,7 +364,7 @@ def test_bench_quick_prints_every_documented_figure():
     reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)",
 )
 def test_java_engine_plays_our_rush_game():
-    from experiments.bench import java_engine_rate, rush_game
+    from experiments.commands.bench import java_engine_rate, rush_game
 
     java = java_engine_rate(os.environ["MICRORTS_JAR"], 0.2)
     assert (java["cycles"], java["winner"]) == (314, 0) == rush_game()
@@ -372,7 +372,7 @@ def test_java_engine_plays_our_rush_game():
 
 
 def test_an_unreadable_microrts_jar_is_a_clear_error(tmp_path):
-    from experiments.bench import java_engine_rate
+    from experiments.commands.bench import java_engine_rate
 
     with pytest.raises(SystemExit, match="is not a readable file"):
         java_engine_rate(tmp_path / "missing.jar", 0.1)
@@ -587,7 +587,7 @@ def test_gate_pilot_smoke(tmp_path):
         timeout=900,
     )
     assert r.returncode == 0, r.stderr
-    from experiments.gate_pilot import SCENARIOS, VARIANTS
+    from experiments.commands.gate_pilot import SCENARIOS, VARIANTS
 
     data = json.loads((tmp_path / "pilot.json").read_text())
     assert [v["name"] for v in data["variants"]] == [name for name, _ in VARIANTS]
@@ -609,7 +609,7 @@ def test_recorded_gate_pilot_reproduces(name):
     """docs/results/gate_pilot: a variant's recorded held-out scores of the first random trees come back float for
     float (the same trees, seeds and settings through the public evaluation API)."""
     from bt_gp.fitness import heldout_evaluations
-    from experiments.gate_pilot import variant_config
+    from experiments.commands.gate_pilot import variant_config
 
     data = json.loads((Path(__file__).parents[1] / "docs" / "results" / "gate_pilot" / "pilot.json").read_text())
     settings = next(v["rl"] for v in data["variants"] if v["name"] == name)

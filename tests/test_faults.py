@@ -190,7 +190,7 @@ def test_a_job_that_always_kills_its_worker_stops_the_run_naming_tree_and_seed(t
 CRASHING_CLI = """
 import os, signal, sys
 import bt_gp.backends
-from experiments.evolve import main
+from experiments.commands.evolve import main
 
 evaluate_job, seed = bt_gp.backends.evaluate_job, int(os.environ["CRASH_SEED"])
 

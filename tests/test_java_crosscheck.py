@@ -1,7 +1,7 @@
-"""A fresh cross-check against the real Java MicroRTS engine (``experiments.crosscheck``): shipped maps and random
-scenarios, rush / hold / idle, v1 / v2 / seeded v3 / seeded CANCEL_RANDOM / CANCEL_ALTERNATING, A* / BFS, traces
-compared line for line. Needs a JDK and ``MICRORTS_JAR`` (and ``MICRORTS_MAPS`` for the shipped maps); ``.ci/run``
-provides them. The games differ from run to run (``MICRORTS_CROSSCHECK_SEED`` replays a run)."""
+"""A fresh cross-check against the real Java MicroRTS engine (``experiments.commands.crosscheck``): shipped maps and
+random scenarios, rush / hold / idle, v1 / v2 / seeded v3 / seeded CANCEL_RANDOM / CANCEL_ALTERNATING, A* / BFS,
+traces compared line for line. Needs a JDK and ``MICRORTS_JAR`` (and ``MICRORTS_MAPS`` for the shipped maps);
+``.ci/run`` provides them. The games differ from run to run (``MICRORTS_CROSSCHECK_SEED`` replays a run)."""
 
 from __future__ import annotations
 
@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 from conftest import TRACES
 
-from experiments.crosscheck import (
+from experiments.commands.crosscheck import (
     POLICY_PAIRS,
     TABLES,
     Job,

@@ -247,7 +247,7 @@ def _snapshot(folder: Path) -> dict[str, bytes]:
 
 
 def test_a_report_refuses_a_run_or_an_output_folder_another_process_writes(tmp_path):
-    from experiments.report import write_report
+    from experiments.commands.report import write_report
 
     _fake_campaign(tmp_path / "c", seeds=(1,))
     with (
@@ -275,7 +275,7 @@ def test_a_report_refuses_a_run_or_an_output_folder_another_process_writes(tmp_p
 
 
 def test_a_report_failing_while_it_writes_leaves_the_previous_report_intact(tmp_path, monkeypatch):
-    from experiments.report import write_report
+    from experiments.commands.report import write_report
 
     _fake_campaign(tmp_path)
     kw = {"curve_points": 3, "behaviour_episodes": 1, "transfer_episodes": 2}

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from conftest import BT_TREE, DATA, TRACES, make_bt_run, page_payload, read_jsonl
 
-from experiments.replay import tick_decision, tree_nodes
+from experiments.commands.replay import tick_decision, tree_nodes
 from microrts_env.trace.page import PageError, page_data, replay_page
 
 

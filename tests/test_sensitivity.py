@@ -1,4 +1,4 @@
-"""The sensitivity campaign's runs, its sensitivity.json rows and figures (experiments.sensitivity)."""
+"""The sensitivity campaign's runs, its sensitivity.json rows and figures (experiments.commands.sensitivity)."""
 
 from __future__ import annotations
 
@@ -8,7 +8,7 @@ import pytest
 
 from bt_gp.config import Config, ConfigError
 from experiments.__main__ import main
-from experiments.sensitivity import (
+from experiments.commands.sensitivity import (
     BASE,
     VALUES,
     run_name,
@@ -110,7 +110,7 @@ def test_run_names():
 
 def test_a_moved_gate_parameter_names_its_report_group():
     """The report's groups of a sensitivity campaign differ only in one ``rl`` parameter: the label names it."""
-    from experiments.groups import label
+    from experiments.analysis.groups import label
 
     assert label(Config.from_toml(PAPER, ["lam=0"])) == "GP+RL (lambda=0) [elites re-scored]"
     assert label(Config.from_toml(PAPER, ["lam=0", "rl.epsilon=0.2"])).endswith("[elites re-scored, epsilon 0.2]")

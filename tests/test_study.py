@@ -12,10 +12,10 @@ import pytest
 
 from bt_gp import Config, ConfigError, evaluate_tree
 from bt_gp.seeds import heldout_seed
+from experiments.analysis.heldout import final_table
+from experiments.analysis.sections import factor
+from experiments.analysis.transfer import SETTINGS, transfer_configs
 from experiments.campaigns import ARMS, CONFIGS, DEFAULT_ARMS, factorial_specs
-from experiments.heldout import final_table
-from experiments.sections import factor
-from experiments.transfer import SETTINGS, transfer_configs
 from microrts_env import Scenario
 
 
@@ -143,7 +143,7 @@ def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path
 
 
 def test_scenario_search_family_and_selection(tmp_path):
-    from experiments.scenario_search import COMPOSITIONS, LAYOUTS, candidates, judge, main, max_f_base
+    from experiments.commands.scenario_search import COMPOSITIONS, LAYOUTS, candidates, judge, main, max_f_base
 
     family = candidates()
     assert len(family) == len(COMPOSITIONS) * 2 * len(LAYOUTS) * 2  # every candidate is a valid Scenario
@@ -190,7 +190,7 @@ def test_scenario_search_family_and_selection(tmp_path):
 
 
 def test_the_shipped_scenario_is_the_recorded_searchs_choice():
-    from experiments.scenario_search import candidate
+    from experiments.commands.scenario_search import candidate
 
     results = Path(__file__).parents[1] / "docs/results/scenario_search"
     record = json.loads((results / "search.json").read_text())
@@ -207,7 +207,7 @@ def test_the_report_says_which_factor_moves_only_the_training_fitness(tmp_path):
     best fitness of the lambda-0.3 arm is 4 higher in each seed."""
     from test_experiments import _fake_run
 
-    from experiments.report import write_report
+    from experiments.commands.report import write_report
 
     for s in (1, 2, 3):
         _fake_run(tmp_path / f"gp_only_s{s}", 0.0, False, s, [10.0] * 4)

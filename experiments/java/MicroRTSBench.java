@@ -1,4 +1,4 @@
-// Speed of the Java MicroRTS engine on our default scenario, LightRush vs LightRush (experiments/bench.py).
+// Speed of the Java MicroRTS engine on our default scenario, LightRush vs LightRush (experiments/commands/bench.py).
 //
 // Build and run (the jar is not in this repository; pass its path):
 //   javac -cp microrts.jar -d OUT MicroRTSBench.java && java -cp microrts.jar:OUT MicroRTSBench SECONDS

@@ -1,6 +1,6 @@
 """The interactive replay page: one self-contained HTML file (script, style and data inline, no network request)
 that replays a trace (TRACE_FORMAT.md) on a canvas, optionally with a behaviour-tree panel and per-unit reward
-terms supplied by the caller (``experiments.replay`` adds them for an evolved BT; this module knows nothing of
+terms supplied by the caller (``experiments.commands.replay`` adds them for an evolved BT; this module knows nothing of
 BTs beyond the payload below).
 
 The page exposes ``window.replay`` with ``cycles`` (the trace's last time T: cycles 0..T can be shown, T being the

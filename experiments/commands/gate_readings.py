@@ -33,9 +33,9 @@ from bt_gp.evolution import run
 from bt_gp.gate import CREDITS, FALLBACKS
 from bt_gp.rundir import write_all_atomic
 
-from . import cli
-from .cli import episodes_arg, positive_arg
-from .heldout import parallel_map, score_tree
+from .. import cli
+from ..analysis.heldout import parallel_map, score_tree
+from ..cli import episodes_arg, positive_arg
 
 GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
 RUSH = "Selector2(ACE, ACB)"

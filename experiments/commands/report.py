@@ -4,16 +4,16 @@ Figures 2-5 and cross-seed statistics.
 Training numbers come from the run logs (``config.toml``, ``generations.jsonl``, ``best.json``): they are what
 evolution saw, one noisy episode per evaluation, and the logged best is the best of many draws. Every reported
 comparison is made on held-out numbers instead: each run's final best tree re-played on M fresh episodes
-(``experiments.heldout``, written to ``heldout.json``), and Figure 2's dashed curves re-score the best of every K-th
-generation the same way.
+(``experiments.analysis.heldout``, written to ``heldout.json``), and Figure 2's dashed curves re-score the best of
+every K-th generation the same way.
 
 Runs are grouped by configuration (everything but the seed and the backend); a group's curves are the mean over
 its seeds with a 95% band. Each group is compared with the GP-only group (lambda 0, gate off) of the same
 protocol, scenario, opponent and env settings: Mann-Whitney U, Vargha-Delaney A12, the difference of means and
 (only against a clearly positive baseline) the relative change, both with bootstrap 95% CIs; a Lamarckian group
 (``rl.inherit_q``) also with its Baldwinian twin. The same statistics are given for the behaviour metrics of the
-final bests (``experiments.behaviour``, ``behaviour.json``) and for their held-out F_base on settings they were
-not evolved on (``experiments.transfer``, ``transfer.json``), and the report says which factor (gate, lambda,
+final bests (``experiments.analysis.behaviour``, ``behaviour.json``) and for their held-out F_base on settings they were
+not evolved on (``experiments.analysis.transfer``, ``transfer.json``), and the report says which factor (gate, lambda,
 inheritance) moves the held-out F_base and which only moves the training fitness.
 
 The report holds its output folder's lock while it computes (``bt_gp.dirlock``) and writes its files only at the
@@ -30,11 +30,11 @@ from bt_gp.config import ConfigError
 from bt_gp.dirlock import DirLock
 from bt_gp.rundir import RunDirError, write_all_atomic
 
-from . import cli, sections
-from .behaviour import behaviour_entry
-from .cli import episodes_arg, positive_arg
-from .figures import figures
-from .groups import (
+from .. import cli
+from ..analysis import sections
+from ..analysis.behaviour import behaviour_entry
+from ..analysis.figures import figures
+from ..analysis.groups import (
     BEHAVIOUR_MEASURES,
     HELDOUT_MEASURES,
     TRAINING_MEASURES,
@@ -45,8 +45,9 @@ from .groups import (
     transfer_families,
     transfer_measures,
 )
-from .heldout import parallel_map, score_runs
-from .transfer import transfer_scores
+from ..analysis.heldout import parallel_map, score_runs
+from ..analysis.transfer import transfer_scores
+from ..cli import episodes_arg, positive_arg
 
 
 def write_report(

@@ -1,7 +1,7 @@
 """The report's Markdown: Table 4 of the paper (``table4.md``) and the sections of ``report.md`` (runs, protocol,
 held-out results with the comparisons and which factor moves what, behaviour, transfer, Table 4, figures, the
-best tree of each configuration), written from the runs and their statistics (:mod:`experiments.groups`,
-:mod:`experiments.stats`); nothing here computes a number that is not shown."""
+best tree of each configuration), written from the runs and their statistics (:mod:`experiments.analysis.groups`,
+:mod:`experiments.analysis.stats`); nothing here computes a number that is not shown."""
 
 from __future__ import annotations
 
@@ -419,8 +419,8 @@ def report(
         "## Behaviour of the final bests",
         "",
         f"Measured on the first {behaviour_episodes} held-out episodes of each final best through the env API "
-        "(`behaviour.json`; definitions in `experiments/behaviour.py`): the share of cycles the Heavy is closer "
-        "than the Ranged to the enemy nearest the Ranged; how many cells farther from that enemy the Ranged "
+        "(`behaviour.json`; definitions in `experiments/analysis/behaviour.py`): the share of cycles the Heavy is "
+        "closer than the Ranged to the enemy nearest the Ranged; how many cells farther from that enemy the Ranged "
         "stands than the Heavy; the share of Blue unit-cycles spent waiting while an enemy lives; changes of "
         "order kind (Attack, Idle, MoveNear, none) per 100 unit-cycles.",
         "",

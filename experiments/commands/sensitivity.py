@@ -25,11 +25,11 @@ from bt_gp import rundir
 from bt_gp.config import Config, ConfigError
 from bt_gp.dirlock import DirLock
 
-from . import cli
-from .campaigns import CONFIGS, add_campaign_options, finish, overrides
-from .cli import seeds_arg
-from .runs import RunSpec
-from .stats import comparison, mean_ci
+from .. import cli
+from ..analysis.stats import comparison, mean_ci
+from ..campaigns import CONFIGS, add_campaign_options, finish, overrides
+from ..cli import seeds_arg
+from ..runs import RunSpec
 
 VALUES = {
     "alpha": (0.01, 0.05, 0.1, 0.3),

@@ -194,7 +194,7 @@ def cross_seed(
     measures: dict[str, str],
     against: Callable[[str, dict[str, list[Run]]], str | None] = find_baseline,
 ) -> dict[str, Any]:
-    """:func:`experiments.stats.cross_seed` of ``groups`` on ``measures`` (:meth:`Run.value`), every group
+    """:func:`experiments.analysis.stats.cross_seed` of ``groups`` on ``measures`` (:meth:`Run.value`), every group
     compared with the group ``against`` names (default its GP-only baseline, :func:`find_baseline`)."""
     values = {name: {k: [r.value(k) for r in runs] for k in measures} for name, runs in groups.items()}
     seeds = {name: [r.config.seed for r in runs] for name, runs in groups.items()}

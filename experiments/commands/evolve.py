@@ -19,7 +19,7 @@ from bt_gp.backends import WorkerCrashError
 from bt_gp.config import Config
 from bt_gp.evolution import run
 
-from . import cli
+from .. import cli
 
 
 def build_parser() -> cli.Parser:

@@ -33,9 +33,9 @@ from bt_gp.dirlock import DirLock
 from bt_gp.fitness import heldout_evaluations
 from bt_gp.rundir import write_all_atomic
 
-from . import cli
-from .cli import episodes_arg, positive_arg
-from .heldout import parallel_map
+from .. import cli
+from ..analysis.heldout import parallel_map
+from ..cli import episodes_arg, positive_arg
 
 GUARDED_RUSH = "Selector2(Sequence2(CFE, ACE), ACB)"
 RUSH = "Selector2(ACE, ACB)"

@@ -30,7 +30,7 @@ from collections import defaultdict
 from collections.abc import Callable
 from pathlib import Path
 
-from . import cli
+from .. import cli
 
 WORKLOADS = ("gprl", "gp", "dqn", "ac", "engine", "vec")
 _GATE_KINDS = {"gprl": "tabular", "dqn": "dqn", "ac": "actor_critic"}  # the GP+RL workloads' gates

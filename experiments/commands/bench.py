@@ -48,7 +48,7 @@ import numpy as np
 
 from microrts_env import Game, Scenario
 
-from . import cli
+from .. import cli
 
 
 def engine_game() -> Callable[[], tuple[int, int]]:
@@ -84,7 +84,7 @@ def interleaved_rates(
     return {name: (items / t, cycles / t) for name, (items, cycles, t) in done.items()}
 
 
-JAVA_BENCH = Path(__file__).with_name("java") / "MicroRTSBench.java"
+JAVA_BENCH = Path(__file__).parents[1] / "java" / "MicroRTSBench.java"
 
 
 def rush_game() -> tuple[int, int]:
@@ -205,7 +205,7 @@ def eval_rate(trees: list[str], gate: bool, backend: str, fused: bool) -> tuple[
     return len(trees) / elapsed, elapsed
 
 
-EVOLVED_WORKLOAD = Path(__file__).with_name("bench_workload.json")
+EVOLVED_WORKLOAD = Path(__file__).parents[1] / "bench_workload.json"
 
 
 def evolved_evaluations(gate: bool, kind: str = "tabular") -> Callable[[], tuple[int, int]]:
@@ -230,7 +230,7 @@ def evolved_evaluations(gate: bool, kind: str = "tabular") -> Callable[[], tuple
     return evaluate
 
 
-PAPER_CONFIG = Path(__file__).with_name("configs") / "paper.toml"
+PAPER_CONFIG = Path(__file__).parents[1] / "configs" / "paper.toml"
 
 
 def paper_run(generations: int) -> tuple[float, float]:

@@ -37,7 +37,7 @@ from microrts_env.engine.layout import T_HP
 from microrts_env.engine.utt import type_id, unit_type_table
 from microrts_env.trace import record
 
-HARNESS = Path(__file__).with_name("java") / "MicroRTSTrace.java"
+HARNESS = Path(__file__).parents[1] / "java" / "MicroRTSTrace.java"
 MAX_MAP_CELLS = 32 * 32
 BATCH = 64  # games per JVM
 POLICIES = ("rush", "hold", "idle")

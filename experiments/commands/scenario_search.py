@@ -6,7 +6,7 @@ initial population and no gate-off tree does better), so the paper's GP-only cur
 22 at its peak) cannot be reproduced there. This command measures a family of MicroRTS-legal candidates
 (:func:`candidates`: the Red units' number and kinds, a Red Base or not, four start layouts, unit tables v1 and
 v2; Blue is always the paper's Heavy (3,3) and Ranged (2,2) on 16x16, against the ``rush`` opponent), each with
-cheap GP-only measurements, all held-out (``experiments.heldout.score_tree``):
+cheap GP-only measurements, all held-out (``experiments.analysis.heldout.score_tree``):
 
 - ``rush``: the rush-equivalent tree ``Selector2(ACE, ACB)``;
 - ``initial``: the best tree of a random initial population of ``--population`` (100) trees, i.e. generation 0
@@ -43,10 +43,10 @@ from bt_gp.rundir import write_all_atomic, write_atomic
 from microrts_env import Scenario
 from microrts_env.engine.scenario import UnitSpec
 
-from . import cli
-from .campaigns import CONFIGS
-from .cli import episodes_arg, positive_arg, seeds_arg
-from .heldout import parallel_map, score_tree
+from .. import cli
+from ..analysis.heldout import parallel_map, score_tree
+from ..campaigns import CONFIGS
+from ..cli import episodes_arg, positive_arg, seeds_arg
 
 RUSH = "Selector2(ACE, ACB)"
 PAPER_EARLY, PAPER_LATE = 19.0, 22.0  # the paper's GP-only best fitness at generation 2 and at its peak (1444)

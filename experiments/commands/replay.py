@@ -33,7 +33,7 @@ from microrts_env.envs.rewards import COMPONENT_NAMES
 from microrts_env.trace import write_trace
 from microrts_env.trace.page import replay_page
 
-from . import cli
+from .. import cli
 
 
 class _InfoRecorder:

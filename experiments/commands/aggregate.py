@@ -1,5 +1,5 @@
 """``python -m experiments aggregate``: arms compared across training settings, from the held-out scores of
-recorded campaigns, with the estimators of :mod:`experiments.aggregate` (Agarwal et al. 2021).
+recorded campaigns, with the estimators of :mod:`experiments.analysis.estimators` (Agarwal et al. 2021).
 
     python -m experiments aggregate --setting NAME=DIR[,DIR...] [--setting ...] [--arms A,B,...]
         [--baseline gp_only] [--reps 2000] [--seed 0] --out OUT
@@ -32,9 +32,9 @@ from bt_gp import rundir
 from bt_gp.config import ConfigError
 from bt_gp.dirlock import DirLock
 
-from . import cli
-from .aggregate import aggregate_iqm, normalise, probability_of_improvement, stratified_bootstrap_ci
-from .sections import comparison_verb
+from .. import cli
+from ..analysis.estimators import aggregate_iqm, normalise, probability_of_improvement, stratified_bootstrap_ci
+from ..analysis.sections import comparison_verb
 
 HELDOUT = "heldout.json"
 _SEED_SUFFIX = re.compile(r"_s\d+$")

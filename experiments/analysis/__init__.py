@@ -1,0 +1,1 @@
+"""The library the commands share: run groups, held-out scores, statistics, estimators, report sections, figures."""
