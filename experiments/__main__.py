@@ -19,23 +19,30 @@ from __future__ import annotations
 
 import sys
 
-COMMANDS = {
-    "evolve": "experiments.commands.evolve",
-    "reproduce": "experiments.campaigns:reproduce",
-    "replicate": "experiments.campaigns:replicate",
-    "sweep": "experiments.campaigns:sweep",
-    "factorial": "experiments.campaigns:factorial",
-    "scenario-search": "experiments.commands.scenario_search",
-    "report": "experiments.commands.report",
-    "replay": "experiments.commands.replay",
-    "bench": "experiments.commands.bench",
-    "profile": "experiments.commands.profile",
-    "gate-readings": "experiments.commands.gate_readings",
-    "gate-pilot": "experiments.commands.gate_pilot",
-    "crosscheck": "experiments.commands.crosscheck",
-    "sensitivity": "experiments.commands.sensitivity:sensitivity",
-    "aggregate": "experiments.commands.aggregate",
-}
+COMMANDS = (
+    "evolve",
+    "reproduce",
+    "replicate",
+    "sweep",
+    "factorial",
+    "scenario-search",
+    "report",
+    "replay",
+    "bench",
+    "profile",
+    "gate-readings",
+    "gate-pilot",
+    "crosscheck",
+    "sensitivity",
+    "aggregate",
+)
+"""The commands, in the order ``--help`` lists them; command ``NAME`` is ``main`` of
+``experiments.commands.NAME`` (``-`` written ``_``)."""
+
+
+def command_module(name: str) -> str:
+    """The module of command ``name``: ``scenario-search`` is ``experiments.commands.scenario_search``."""
+    return "experiments.commands." + name.replace("-", "_")
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -54,8 +61,7 @@ def main(argv: list[str] | None = None) -> int:
         return 0
     import importlib
 
-    module, _, func = COMMANDS[argv[0]].partition(":")
-    return getattr(importlib.import_module(module), func or "main")(argv[1:])
+    return importlib.import_module(command_module(argv[0])).main(argv[1:])
 
 
 if __name__ == "__main__":

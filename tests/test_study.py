@@ -15,7 +15,8 @@ from bt_gp.seeds import heldout_seed
 from experiments.analysis.heldout import final_table
 from experiments.analysis.sections import factor
 from experiments.analysis.transfer import SETTINGS, transfer_configs
-from experiments.campaigns import ARMS, CONFIGS, DEFAULT_ARMS, factorial_specs
+from experiments.campaigns import CONFIGS
+from experiments.commands.factorial import ARMS, DEFAULT_ARMS, factorial_specs
 from microrts_env import Scenario
 
 

@@ -182,7 +182,7 @@ def write_sensitivity(out: Path, params: list[str], seeds: list[int], base: Conf
 
 
 @cli.command
-def sensitivity(argv: list[str]) -> int:
+def main(argv: list[str]) -> int:
     ap = cli.parser("sensitivity", "The gate's parameters one at a time, then the report and sensitivity.json.")
     ap.add_argument("--config", default=str(CONFIGS / "paper.toml"), help="base TOML config (gate on)")
     ap.add_argument(
