@@ -1,5 +1,5 @@
-"""``python -m microrts_env.trace``: see :mod:`microrts_env.trace`."""
+"""``python -m microrts_env.trace``: see :mod:`microrts_env.trace.cli`."""
 
-from . import main
+from .cli import main
 
 raise SystemExit(main())

@@ -30,7 +30,7 @@ import html
 import json
 from collections.abc import Iterable, Mapping, Sequence
 from importlib import resources
-from typing import Any
+from typing import Any, TypedDict, Unpack
 
 
 class PageError(ValueError):
@@ -208,6 +208,15 @@ def _bt(bt: Mapping[str, Any], cycles: int) -> dict:
     }
 
 
+class Panels(TypedDict, total=False):
+    """The optional arguments of :func:`page_data` and :func:`replay_page`: the panels (payloads in the module
+    docstring) and the page's title (default ``"MicroRTS replay"``)."""
+
+    bt: Mapping[str, Any] | None
+    rewards: Mapping[str, Any] | None
+    title: str
+
+
 def page_data(
     lines: Iterable[Mapping[str, Any]],
     bt: Mapping[str, Any] | None = None,
@@ -242,20 +251,17 @@ def _asset(name: str) -> str:
     return resources.files(__package__).joinpath(name).read_text(encoding="utf-8")
 
 
-def replay_page(
-    lines: Iterable[Mapping[str, Any]],
-    bt: Mapping[str, Any] | None = None,
-    rewards: Mapping[str, Any] | None = None,
-    title: str = "MicroRTS replay",
-) -> str:
+def replay_page(lines: Iterable[Mapping[str, Any]], **panels: Unpack[Panels]) -> str:
     """One self-contained HTML page replaying the trace objects ``lines`` (header, cycle lines with the final one,
-    optional summary), with a BT panel and reward chart when ``bt`` / ``rewards`` are given (module docstring)."""
-    data = json.dumps(page_data(lines, bt, rewards, title), separators=(",", ":")).replace("<", "\\u003c")
+    optional summary), with a BT panel and reward chart when ``bt`` / ``rewards`` are given and the page's
+    ``title`` (the :class:`Panels` of :func:`page_data`; module docstring)."""
+    data = page_data(lines, **panels)
+    script = json.dumps(data, separators=(",", ":")).replace("<", "\\u003c")
     page = _asset("replay.html")
     for key, value in (
-        ("TITLE", html.escape(title)),
+        ("TITLE", html.escape(data["title"])),
         ("STYLE", _asset("replay.css")),
-        ("DATA", data),
+        ("DATA", script),
         ("SCRIPT", _asset("replay.js")),
     ):
         page = page.replace(f"/*@{key}@*/", value, 1)
