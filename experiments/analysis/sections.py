@@ -363,22 +363,10 @@ def best_trees(groups: dict[str, list[Run]]) -> list[str]:
     return md
 
 
-def report(
-    groups: dict[str, list[Run]],
-    stats: dict[str, Any],
-    transfer_stats: dict[tuple[str, ...], Any],
-    figures: list[str],
-    test_episodes: int,
-    behaviour_episodes: int,
-    transfer_episodes: int,
-) -> str:
-    """``report.md`` from the grouped runs, ``stats.json``'s content (its transfer statistics by their settings in
-    ``transfer_stats``) and the figures' file names."""
-    heldout_stats, training_stats = stats["heldout"], stats["training"]
-    lamarck_stats = stats["lamarckian_vs_baldwinian"]
+def _runs_and_protocol(groups: dict[str, list[Run]], test_episodes: int) -> list[str]:
+    """The title, the runs of each configuration and the protocol section."""
     n_runs = sum(len(rs) for rs in groups.values())
-    verdicts = [verdict(name, c, groups) for name, c in heldout_stats["comparisons"].items()]
-    md = [
+    return [
         "# Report: GP-only vs GP+RL behaviour-tree evolution",
         "",
         f"Runs: {n_runs} in {len(groups)} configuration(s): "
@@ -396,6 +384,15 @@ def report(
         "explores), and the best of a generation is the best of a hundred such draws, so logged numbers "
         "overstate what a tree does.",
         "",
+    ]
+
+
+def _heldout_results(groups: dict[str, list[Run]], stats: dict[str, Any], test_episodes: int) -> list[str]:
+    """The held-out results: each comparison's verdict, the table, the cross-seed statistics (and the Lamarckian
+    arms' against their Baldwinian twins), and which factor moves what."""
+    heldout_stats, lamarck_stats = stats["heldout"], stats["lamarckian_vs_baldwinian"]
+    verdicts = [verdict(name, c, groups) for name, c in heldout_stats["comparisons"].items()]
+    return [
         "## Held-out results",
         "",
         *(v + "\n" for v in verdicts),
@@ -415,7 +412,18 @@ def report(
         "episodes; the logged final best fitness is what evolution selected on (with lambda > 0 it includes "
         "lambda * totalReward).",
         "",
-        factors(groups, heldout_stats, training_stats, lamarck_stats),
+        factors(groups, heldout_stats, stats["training"], lamarck_stats),
+    ]
+
+
+def _behaviour_and_transfer(
+    stats: dict[str, Any],
+    transfer_stats: dict[tuple[str, ...], Any],
+    behaviour_episodes: int,
+    transfer_episodes: int,
+) -> list[str]:
+    """The behaviour of the final bests and their transfer to settings they were not evolved on."""
+    return [
         "## Behaviour of the final bests",
         "",
         f"Measured on the first {behaviour_episodes} held-out episodes of each final best through the env API "
@@ -431,6 +439,12 @@ def report(
         f"(`transfer.json`; {', '.join(SETTINGS)}; a setting equal to the run's own is skipped).",
         "",
         transfer(transfer_stats),
+    ]
+
+
+def _training(groups: dict[str, list[Run]], stats: dict[str, Any]) -> list[str]:
+    """What evolution saw: Table 4 of the training episodes and its cross-seed statistics."""
+    return [
         "## What evolution saw: Table 4 (training episodes)",
         "",
         "Generation 0 is the initial population. Peak/Final/Mean/Std are over the best-fitness trajectory as "
@@ -441,7 +455,26 @@ def report(
         table4(groups),
         "### Across seeds (training numbers, for comparison with the paper only)",
         "",
-        cross_seed_tables(training_stats, TRAINING_MEASURES),
+        cross_seed_tables(stats["training"], TRAINING_MEASURES),
+    ]
+
+
+def report(
+    groups: dict[str, list[Run]],
+    stats: dict[str, Any],
+    transfer_stats: dict[tuple[str, ...], Any],
+    figures: list[str],
+    test_episodes: int,
+    behaviour_episodes: int,
+    transfer_episodes: int,
+) -> str:
+    """``report.md`` from the grouped runs, ``stats.json``'s content (its transfer statistics by their settings in
+    ``transfer_stats``) and the figures' file names."""
+    md = [
+        *_runs_and_protocol(groups, test_episodes),
+        *_heldout_results(groups, stats, test_episodes),
+        *_behaviour_and_transfer(stats, transfer_stats, behaviour_episodes, transfer_episodes),
+        *_training(groups, stats),
         "## Figures",
         "",
     ]

@@ -253,6 +253,71 @@ def _emit(name: str, value: float, unit: str) -> None:
     print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}), flush=True)
 
 
+def _runners(engine_only: bool) -> dict[str, Callable[[], tuple[int, int]]]:
+    """The workloads measured interleaved: the engine's game and, unless ``engine_only``, the evolved evaluations
+    (GP+RL, GP-only, the DQN and the actor-critic gate)."""
+    runners = {"engine": engine_game()}
+    if not engine_only:
+        runners.update(
+            gprl=evolved_evaluations(True),
+            gp=evolved_evaluations(False),
+            dqn=evolved_evaluations(True, "dqn"),
+            ac=evolved_evaluations(True, "actor_critic"),
+        )
+    return runners
+
+
+def _java_figures(jar: str, seconds: float, games: float) -> None:
+    """The Java engine's rates on the same game (which must end as ours does) and our speed-up over it."""
+    java = java_engine_rate(jar, seconds)
+    ours = rush_game()
+    if (java["cycles"], java["winner"]) != ours:
+        raise SystemExit(
+            f"bench: the Java game ended at cycle {java['cycles']} with winner {java['winner']}, "
+            f"ours at cycle {ours[0]} with winner {ours[1]}: not the same game"
+        )
+    _emit("java_engine_games_per_s", java["games_per_s"], "games/s")
+    _emit("java_engine_cycles_per_s", java["cycles_per_s"], "cycles/s")
+    _emit("engine_speedup_vs_java", games / java["games_per_s"], "x")
+
+
+def _evolved_figures(rates: dict[str, tuple[float, float]], cycles: float) -> None:
+    """The evolved evaluations' cycles/s, against the engine's (tabular gates) or the tabular gate's (learned)."""
+    for label in ("gprl", "gp"):
+        _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
+        _emit(f"eval_{label}_evolved_vs_engine", rates[label][1] / cycles, "x")
+    for label in ("dqn", "ac"):
+        _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
+        _emit(f"eval_{label}_vs_tabular", rates[label][1] / rates["gprl"][1], "x")
+
+
+def _evaluation_figures(quick: bool, ray: bool) -> None:
+    """Evaluations/s of the initial population, fused and through the env API, on every backend, and the wall time
+    of a generation of 100 on the process backend."""
+    trees = initial_trees(20 if quick else 100)
+    backends = ["serial", "process"] + (["ray"] if ray else [])
+    for path, fused, pool in (("fused", True, trees * (1 if quick else 5)), ("api", False, trees)):
+        for backend in backends:
+            suffix = "" if backend == "serial" else f"_{backend}"
+            for gate, label in ((False, "gp"), (True, "gprl")):
+                rate, wall = eval_rate(pool, gate, backend, fused)
+                _emit(f"eval_{label}_{path}{suffix}_per_s", rate, "evaluations/s")
+                if backend == "process" and gate and fused:
+                    _emit("generation_wall_s", wall * 100 / len(pool), "s")
+
+
+def _reference_engine_figures(quick: bool) -> None:
+    """The engine's figures of the interpreted source (``MICRORTS_JIT=0``), measured in a subprocess, renamed
+    ``engine_reference_*``."""
+    env = dict(os.environ, MICRORTS_JIT="0")
+    cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only", "--microrts-jar="]  # no Java run there
+    cmd += ["--quick"] if quick else []
+    out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        row = json.loads(line)
+        _emit(row["name"].replace("engine_", "engine_reference_"), row["value"], row["unit"])
+
+
 @cli.command
 def main(argv: list[str]) -> int:
     ap = cli.parser("bench", __doc__)
@@ -269,59 +334,22 @@ def main(argv: list[str]) -> int:
     if args.microrts_jar and not (os.path.isfile(args.microrts_jar) and os.access(args.microrts_jar, os.R_OK)):
         ap.error(f"--microrts-jar: {args.microrts_jar!r} is not a readable file")
     seconds = 1.0 if args.quick else 5.0
-    runners = {"engine": engine_game()}
-    if not args.engine_only:
-        runners.update(
-            gprl=evolved_evaluations(True),
-            gp=evolved_evaluations(False),
-            dqn=evolved_evaluations(True, "dqn"),
-            ac=evolved_evaluations(True, "actor_critic"),
-        )
-    rates = interleaved_rates(runners, seconds)
+    rates = interleaved_rates(_runners(args.engine_only), seconds)
     games, cycles = rates["engine"]
     _emit("engine_games_per_s", games, "games/s")
     _emit("engine_cycles_per_s", cycles, "cycles/s")
     if args.microrts_jar:
-        java = java_engine_rate(args.microrts_jar, seconds)
-        ours = rush_game()
-        if (java["cycles"], java["winner"]) != ours:
-            raise SystemExit(
-                f"bench: the Java game ended at cycle {java['cycles']} with winner {java['winner']}, "
-                f"ours at cycle {ours[0]} with winner {ours[1]}: not the same game"
-            )
-        _emit("java_engine_games_per_s", java["games_per_s"], "games/s")
-        _emit("java_engine_cycles_per_s", java["cycles_per_s"], "cycles/s")
-        _emit("engine_speedup_vs_java", games / java["games_per_s"], "x")
+        _java_figures(args.microrts_jar, seconds, games)
     if args.engine_only:
         return 0
-    for label in ("gprl", "gp"):
-        _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
-        _emit(f"eval_{label}_evolved_vs_engine", rates[label][1] / cycles, "x")
-    for label in ("dqn", "ac"):
-        _emit(f"eval_{label}_evolved_cycles_per_s", rates[label][1], "cycles/s")
-        _emit(f"eval_{label}_vs_tabular", rates[label][1] / rates["gprl"][1], "x")
+    _evolved_figures(rates, cycles)
     single, vector = env_rates(seconds)
     _emit("env_steps_per_s", single, "steps/s")
     _emit("vec_env_steps_per_s", vector, "steps/s")
     _emit("vec_env_vs_single", vector / single, "x")
-    trees = initial_trees(20 if args.quick else 100)
-    backends = ["serial", "process"] + (["ray"] if args.ray else [])
-    for path, fused, pool in (("fused", True, trees * (1 if args.quick else 5)), ("api", False, trees)):
-        for backend in backends:
-            suffix = "" if backend == "serial" else f"_{backend}"
-            for gate, label in ((False, "gp"), (True, "gprl")):
-                rate, wall = eval_rate(pool, gate, backend, fused)
-                _emit(f"eval_{label}_{path}{suffix}_per_s", rate, "evaluations/s")
-                if backend == "process" and gate and fused:
-                    _emit("generation_wall_s", wall * 100 / len(pool), "s")
+    _evaluation_figures(args.quick, args.ray)
     share, generations_per_s = paper_run(30 if args.quick else 300)
     _emit("run_eval_share", share, "fraction")
     _emit("run_generations_per_s", generations_per_s, "generations/s")
-    env = dict(os.environ, MICRORTS_JIT="0")
-    cmd = [sys.executable, "-m", "experiments", "bench", "--engine-only", "--microrts-jar="]  # no Java run there
-    cmd += ["--quick"] if args.quick else []
-    out = subprocess.run(cmd, env=env, check=True, capture_output=True, text=True).stdout
-    for line in out.splitlines():
-        row = json.loads(line)
-        _emit(row["name"].replace("engine_", "engine_reference_"), row["value"], row["unit"])
+    _reference_engine_figures(args.quick)
     return 0

@@ -12,19 +12,8 @@ from typing import Any
 
 import numpy as np
 
+from bt_gp import gate as G
 from bt_gp import rundir
-from bt_gp.gate import (
-    LG_KEY,
-    LG_NODE,
-    LG_OUTCOME,
-    LG_Q_SEL,
-    LG_STATUS,
-    LG_THETA,
-    OUT_FALLBACK,
-    OUT_UNGATED,
-    OUTCOME_NAMES,
-    STATUS_NAMES,
-)
 from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
 from bt_gp.seeds import derive_seed
 from bt_gp.shim import BTController
@@ -72,30 +61,90 @@ def tree_nodes(tree: str) -> list[dict[str, Any]]:
 
 
 def tick_decision(cycle: int, unit_id: int, rows: np.ndarray) -> dict[str, Any]:
-    """One tick's decision log (``gate.LOG_FIELDS`` rows) as the page's decision: the nodes visited in tick order
+    """One tick's decision log (``bt_gp.gate.LOG_FIELDS`` rows) as the page's decision: the nodes visited in tick order
     with the status each returned (a fallback's status is its nominated node's), and every gate judgement."""
     nodes: list[int] = []
     status: list[str] = []
     gate: list[dict[str, Any]] = []
     for row in rows:
-        node, st, outcome = int(row[LG_NODE]), STATUS_NAMES[int(row[LG_STATUS])], int(row[LG_OUTCOME])
-        if outcome == OUT_FALLBACK:
+        node, st, outcome = int(row[G.LG_NODE]), G.STATUS_NAMES[int(row[G.LG_STATUS])], int(row[G.LG_OUTCOME])
+        if outcome == G.OUT_FALLBACK:
             status[nodes.index(node)] = st
         else:
             nodes.append(node)
             status.append(st)
-        if outcome != OUT_UNGATED:
+        if outcome != G.OUT_UNGATED:
             gate.append(
                 {
                     "node": node,
-                    "key": KEYS[int(row[LG_KEY])],
-                    "outcome": OUTCOME_NAMES[outcome],
-                    "q_sel": float(row[LG_Q_SEL]),
-                    "theta": float(row[LG_THETA]),
+                    "key": KEYS[int(row[G.LG_KEY])],
+                    "outcome": G.OUTCOME_NAMES[outcome],
+                    "q_sel": float(row[G.LG_Q_SEL]),
+                    "theta": float(row[G.LG_THETA]),
                     "status": st,
                 }
             )
     return {"cycle": cycle, "unit_id": unit_id, "nodes": nodes, "status": status, "gate": gate}
+
+
+class _Observer:
+    """What a replay keeps of its episode, from ``BTController.play``'s observer and decision callbacks: the GIF
+    frames (every ``every`` cycles, and the last), each agent's unit id and reward terms by cycle, and every tick's
+    decision (:func:`tick_decision`)."""
+
+    def __init__(self, env: _InfoRecorder, gif: bool, every: int) -> None:
+        self.env, self.gif, self.every = env, gif, every
+        self.frames: list[np.ndarray] = []
+        self.unit_of: dict[str, int] = {}
+        self.terms: dict[str, dict[int, list[float]]] = {}
+        self.decided: list[dict[str, Any]] = []
+
+    def observe(self, e: _InfoRecorder) -> None:
+        now = e.game.state.time
+        if self.gif and (now % self.every == 0 or not e.agents):
+            self.frames.append(e.render())
+        for agent, info in e.infos.items():
+            self.unit_of.setdefault(agent, info["unit_id"])
+            self.terms.setdefault(agent, {})[now] = [info["reward_components"][c] for c in COMPONENT_NAMES]
+
+    def decisions(self, agent: str, rows: np.ndarray) -> None:
+        self.decided.append(tick_decision(self.env.game.state.time, self.unit_of[agent], rows))
+
+    def rewards(self, length: int) -> dict[str, Any]:
+        """The page's reward panel: every agent's terms at cycles 0..``length`` (zeros before its first)."""
+        zero = [0.0] * len(COMPONENT_NAMES)
+        return {
+            "names": list(COMPONENT_NAMES),
+            "units": [
+                {"unit_id": self.unit_of[a], "agent": a, "terms": [by_cycle.get(t, zero) for t in range(length + 1)]}
+                for a, by_cycle in self.terms.items()
+            ],
+        }
+
+
+def _best_tree(run_dir: Path) -> dict[str, Any]:
+    """The run's ``best.json``; a tree that does not parse raises :class:`bt_gp.rundir.RunDirError`."""
+    best = rundir.read_best(run_dir)
+    try:
+        parse(best["tree"])
+    except BTSyntaxError as e:
+        raise rundir.RunDirError(f"{run_dir / rundir.BEST}: bad tree: {e}") from None
+    return best
+
+
+def _write_gif(path: Path, frames: list[np.ndarray]) -> None:
+    from PIL import Image
+
+    images = [Image.fromarray(f) for f in frames]
+    buf = io.BytesIO()
+    images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=60, loop=0, optimize=True)
+    rundir.write_atomic(path, buf.getvalue())
+
+
+def _write_trace(path: Path, lines: Any) -> None:
+    text = io.StringIO()
+    write_trace(lines, text)
+    rundir.write_atomic(path, text.getvalue())
 
 
 def replay(
@@ -112,64 +161,33 @@ def replay(
     valid tree, raises :class:`bt_gp.rundir.RunDirError`."""
     run_dir = Path(run_dir)
     config = rundir.read_config(run_dir)
-    best = rundir.read_best(run_dir)
-    try:
-        parse(best["tree"])
-    except BTSyntaxError as e:
-        raise rundir.RunDirError(f"{run_dir / rundir.BEST}: bad tree: {e}") from None
+    best = _best_tree(run_dir)
     record = trace is not None or html is not None
     env = _InfoRecorder(parallel_env(episode_spec=config.env.spec(), render_mode="rgb_array", record_trace=record))
-    frames = []
-    unit_of: dict[str, int] = {}
-    terms: dict[str, dict[int, list[float]]] = {}
-    decided: list[dict[str, Any]] = []
-
-    def observe(e: _InfoRecorder) -> None:
-        now = e.game.state.time
-        if gif is not None and (now % every == 0 or not e.agents):
-            frames.append(e.render())
-        for agent, info in e.infos.items():
-            unit_of.setdefault(agent, info["unit_id"])
-            terms.setdefault(agent, {})[now] = [info["reward_components"][c] for c in COMPONENT_NAMES]
-
-    def decisions(agent: str, rows: np.ndarray) -> None:
-        decided.append(tick_decision(env.game.state.time, unit_of[agent], rows))
-
+    seen = _Observer(env, gif is not None, every)
     gate = config.gate()
     if seed is None:
         seed = derive_seed(best.get("seed", 0), 0)
     result = BTController(best["tree"], gate).play(
-        env, seed, observer=observe, decisions=decisions if html is not None else None
+        env, seed, observer=seen.observe, decisions=seen.decisions if html is not None else None
     )
     if gif is not None:
-        from PIL import Image
-
-        images = [Image.fromarray(f) for f in frames]
-        buf = io.BytesIO()
-        images[0].save(buf, format="GIF", save_all=True, append_images=images[1:], duration=60, loop=0, optimize=True)
-        rundir.write_atomic(Path(gif), buf.getvalue())
+        _write_gif(Path(gif), seen.frames)
     if trace is not None:
-        text = io.StringIO()
-        write_trace(env.trace_lines(), text)
-        rundir.write_atomic(Path(trace), text.getvalue())
+        _write_trace(Path(trace), env.trace_lines())
     if html is not None:
-        zero = [0.0] * len(COMPONENT_NAMES)
-        rewards = {
-            "names": list(COMPONENT_NAMES),
-            "units": [
-                {"unit_id": unit_of[a], "agent": a, "terms": [by_cycle.get(t, zero) for t in range(result.length + 1)]}
-                for a, by_cycle in terms.items()
-            ],
-        }
         bt = {
             "tree": best["tree"],
             "gate": gate.enabled,
             "kind": gate.kind,
             "nodes": tree_nodes(best["tree"]),
-            "decisions": decided,
+            "decisions": seen.decided,
         }
         page = replay_page(
-            env.trace_lines(), bt=bt, rewards=rewards, title=f"{run_dir.name}: best BT, episode seed {seed}"
+            env.trace_lines(),
+            bt=bt,
+            rewards=seen.rewards(result.length),
+            title=f"{run_dir.name}: best BT, episode seed {seed}",
         )
         rundir.write_atomic(Path(html), page)
     return {
@@ -178,7 +196,7 @@ def replay(
         "total_reward": result.total_reward,
         "length": result.length,
         "winner": result.winner,
-        "frames": len(frames),
+        "frames": len(seen.frames),
         "seed": seed,
     }
 

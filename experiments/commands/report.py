@@ -25,6 +25,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 from bt_gp.config import ConfigError
 from bt_gp.dirlock import DirLock
@@ -38,6 +39,7 @@ from ..analysis.groups import (
     BEHAVIOUR_MEASURES,
     HELDOUT_MEASURES,
     TRAINING_MEASURES,
+    Run,
     baldwinian_twin,
     cross_seed,
     group_runs,
@@ -48,6 +50,64 @@ from ..analysis.groups import (
 from ..analysis.heldout import parallel_map, score_runs
 from ..analysis.transfer import transfer_scores
 from ..cli import episodes_arg, positive_arg
+
+
+def _score_finals(
+    ordered: list[tuple[str, Run]], out: Path, test_episodes: int, curve_points: int, jobs: int
+) -> list[dict[str, Any]]:
+    """``heldout.json``'s entries of the runs of ``ordered`` (``(group, run)`` pairs), each also kept as its run's
+    ``heldout``."""
+    entries = score_runs(
+        [(r.path, r.config, r.rows) for _, r in ordered],
+        out,
+        [n for n, _ in ordered],
+        test_episodes,
+        curve_points,
+        jobs,
+    )
+    for (_, r), entry in zip(ordered, entries, strict=True):
+        r.heldout = entry
+    return entries
+
+
+def _measure_finals(
+    ordered: list[tuple[str, Run]],
+    entries: list[dict[str, Any]],
+    behaviour_episodes: int,
+    transfer_episodes: int,
+    jobs: int,
+) -> tuple[list[dict[str, Any]], list[dict[str, Any]]]:
+    """``behaviour.json``'s and ``transfer.json``'s objects of the final bests of ``ordered``, each run's also kept
+    as its ``behaviour`` and ``transfer``."""
+    finals = [(r.heldout["tree"], r.config) for _, r in ordered]
+    behaviour = parallel_map(behaviour_entry, [(t, c, behaviour_episodes) for t, c in finals], jobs)
+    transfer = parallel_map(transfer_scores, [(t, c, transfer_episodes) for t, c in finals], jobs)
+    behaviour_json, transfer_json = [], []
+    for (name, r), entry, b, t in zip(ordered, entries, behaviour, transfer, strict=True):
+        r.behaviour, r.transfer = b, t
+        who = {"run": entry["run"], "config": name, "seed": r.config.seed}
+        behaviour_json.append({**who, **b})
+        transfer_json += [{**who, "setting": s, **v} for s, v in t.items()]
+    return behaviour_json, transfer_json
+
+
+def _statistics(groups: dict[str, list[Run]]) -> tuple[dict[str, Any], dict[tuple[str, ...], Any]]:
+    """``stats.json``'s content, and its transfer statistics by their settings."""
+    transfer_stats = {
+        settings: cross_seed(family, transfer_measures(settings))
+        for settings, family in transfer_families(groups).items()
+    }
+    stats = {
+        "heldout": cross_seed(groups, HELDOUT_MEASURES),
+        "training": cross_seed(groups, TRAINING_MEASURES),
+        "lamarckian_vs_baldwinian": cross_seed(groups, HELDOUT_MEASURES, against=baldwinian_twin),
+        "behaviour": cross_seed(groups, BEHAVIOUR_MEASURES),
+        "transfer": {", ".join(settings): st for settings, st in transfer_stats.items()},
+        "table4": {
+            name: [dict(r.metrics, seed=r.config.seed, run=str(r.path)) for r in rs] for name, rs in groups.items()
+        },
+    }
+    return stats, transfer_stats
 
 
 def write_report(
@@ -74,39 +134,9 @@ def write_report(
     with DirLock(out, f"report folder {out}"):
         groups = group_runs(runs)
         ordered = [(name, r) for name, rs in groups.items() for r in rs]
-        entries = score_runs(
-            [(r.path, r.config, r.rows) for _, r in ordered],
-            out,
-            [n for n, _ in ordered],
-            test_episodes,
-            curve_points,
-            jobs,
-        )
-        for (_, r), entry in zip(ordered, entries, strict=True):
-            r.heldout = entry
-        finals = [(r.heldout["tree"], r.config) for _, r in ordered]
-        behaviour = parallel_map(behaviour_entry, [(t, c, behaviour_episodes) for t, c in finals], jobs)
-        transfer = parallel_map(transfer_scores, [(t, c, transfer_episodes) for t, c in finals], jobs)
-        behaviour_json, transfer_json = [], []
-        for (name, r), entry, b, t in zip(ordered, entries, behaviour, transfer, strict=True):
-            r.behaviour, r.transfer = b, t
-            who = {"run": entry["run"], "config": name, "seed": r.config.seed}
-            behaviour_json.append({**who, **b})
-            transfer_json += [{**who, "setting": s, **v} for s, v in t.items()]
-        transfer_stats = {
-            settings: cross_seed(family, transfer_measures(settings))
-            for settings, family in transfer_families(groups).items()
-        }
-        stats = {
-            "heldout": cross_seed(groups, HELDOUT_MEASURES),
-            "training": cross_seed(groups, TRAINING_MEASURES),
-            "lamarckian_vs_baldwinian": cross_seed(groups, HELDOUT_MEASURES, against=baldwinian_twin),
-            "behaviour": cross_seed(groups, BEHAVIOUR_MEASURES),
-            "transfer": {", ".join(settings): st for settings, st in transfer_stats.items()},
-            "table4": {
-                name: [dict(r.metrics, seed=r.config.seed, run=str(r.path)) for r in rs] for name, rs in groups.items()
-            },
-        }
+        entries = _score_finals(ordered, out, test_episodes, curve_points, jobs)
+        behaviour_json, transfer_json = _measure_finals(ordered, entries, behaviour_episodes, transfer_episodes, jobs)
+        stats, transfer_stats = _statistics(groups)
         pngs = figures(groups)
         md = sections.report(
             groups, stats, transfer_stats, list(pngs), test_episodes, behaviour_episodes, transfer_episodes
