@@ -157,22 +157,6 @@ def _markdown(results: dict[str, dict[str, dict]], args: argparse.Namespace, wal
     return "\n".join(lines)
 
 
-@cli.command
-def main(argv: list[str]) -> int:
-    ap = cli.parser("gate-pilot", __doc__)
-    cli.add_jobs(ap)
-    ap.add_argument("--out", default="runs/gate_pilot", help="output directory")
-    ap.add_argument("--episodes", type=episodes_arg, default=100, help="held-out episodes per rush")
-    ap.add_argument("--trees", type=positive_arg, default=100, help="random initial trees")
-    ap.add_argument("--tree-episodes", type=episodes_arg, default=5, help="held-out episodes per random tree")
-    args = ap.parse_args(argv)
-    out = Path(args.out)
-    with DirLock(out, f"output folder {out}"):
-        _measure(args, out)
-    print(f"written: {out / 'pilot.md'}")
-    return cli.EXIT_OK
-
-
 def _measure(args: argparse.Namespace, out: Path) -> None:
     random.seed(1)
     trees = [str(t) for t in bt_gp.toolbox().population(args.trees)]
@@ -193,3 +177,19 @@ def _measure(args: argparse.Namespace, out: Path) -> None:
         "command": vars(args),
     }
     write_all_atomic(out, {"pilot.json": json.dumps(data, indent=2), "pilot.md": _markdown(results, args, wall)})
+
+
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("gate-pilot", __doc__)
+    cli.add_jobs(ap)
+    ap.add_argument("--out", default="runs/gate_pilot", help="output directory")
+    ap.add_argument("--episodes", type=episodes_arg, default=100, help="held-out episodes per rush")
+    ap.add_argument("--trees", type=positive_arg, default=100, help="random initial trees")
+    ap.add_argument("--tree-episodes", type=episodes_arg, default=5, help="held-out episodes per random tree")
+    args = ap.parse_args(argv)
+    out = Path(args.out)
+    with DirLock(out, f"output folder {out}"):
+        _measure(args, out)
+    print(f"written: {out / 'pilot.md'}")
+    return cli.EXIT_OK

@@ -151,27 +151,6 @@ def _markdown(fixed: list[dict], runs: list[dict], off: dict, args: argparse.Nam
     return "\n".join(lines) + "\n"
 
 
-@cli.command
-def main(argv: list[str]) -> int:
-    ap = cli.parser("gate-readings", __doc__)
-    cli.add_jobs(ap)
-    ap.add_argument("--out", default="runs/gate_readings", help="output directory")
-    ap.add_argument("--seeds", default="1..3", help="seeds of the short runs (A..B or a comma list)")
-    ap.add_argument("--generations", type=positive_arg, default=200, help="generations of each short run")
-    ap.add_argument(
-        "--episodes", type=episodes_arg, default=100, help="held-out episodes per fixed tree and final best"
-    )
-    ap.add_argument("--trees", type=positive_arg, default=100, help="random initial trees")
-    ap.add_argument("--tree-episodes", type=episodes_arg, default=10, help="held-out episodes per random tree")
-    args = ap.parse_args(argv)
-    seeds = cli.parse_seeds(args.seeds)  # the command line keeps its text (readings.json records it)
-    out = Path(args.out)
-    with DirLock(out, f"output folder {out}"):
-        _measure(args, seeds, out)
-    print(f"written: {out / 'readings.md'}")
-    return cli.EXIT_OK
-
-
 def _measure(args: argparse.Namespace, seeds: list[int], out: Path) -> None:
     random.seed(1)
     trees = [str(t) for t in bt_gp.toolbox().population(args.trees)]
@@ -197,3 +176,24 @@ def _measure(args: argparse.Namespace, seeds: list[int], out: Path) -> None:
     }
     md = _markdown(fixed, runs, off, args) + f"\nWall time: {data['wall_s']:.0f} s.\n"
     write_all_atomic(out, {"readings.json": json.dumps(data, indent=2), "readings.md": md})
+
+
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = cli.parser("gate-readings", __doc__)
+    cli.add_jobs(ap)
+    ap.add_argument("--out", default="runs/gate_readings", help="output directory")
+    ap.add_argument("--seeds", default="1..3", help="seeds of the short runs (A..B or a comma list)")
+    ap.add_argument("--generations", type=positive_arg, default=200, help="generations of each short run")
+    ap.add_argument(
+        "--episodes", type=episodes_arg, default=100, help="held-out episodes per fixed tree and final best"
+    )
+    ap.add_argument("--trees", type=positive_arg, default=100, help="random initial trees")
+    ap.add_argument("--tree-episodes", type=episodes_arg, default=10, help="held-out episodes per random tree")
+    args = ap.parse_args(argv)
+    seeds = cli.parse_seeds(args.seeds)  # the command line keeps its text (readings.json records it)
+    out = Path(args.out)
+    with DirLock(out, f"output folder {out}"):
+        _measure(args, seeds, out)
+    print(f"written: {out / 'readings.md'}")
+    return cli.EXIT_OK
