@@ -25,11 +25,11 @@ from bt_gp import rundir
 from bt_gp.config import Config, ConfigError
 from bt_gp.dirlock import DirLock
 
-from . import cli
-from .campaigns import CONFIGS, add_campaign_options, finish, overrides
-from .cli import seeds_arg
-from .runs import RunSpec
-from .stats import comparison, mean_ci
+from .. import cli
+from ..analysis.stats import comparison, mean_ci
+from ..campaigns import CONFIGS, add_campaign_options, finish, overrides
+from ..cli import seeds_arg
+from ..runs import RunSpec
 
 VALUES = {
     "alpha": (0.01, 0.05, 0.1, 0.3),
@@ -182,7 +182,7 @@ def write_sensitivity(out: Path, params: list[str], seeds: list[int], base: Conf
 
 
 @cli.command
-def sensitivity(argv: list[str]) -> int:
+def main(argv: list[str]) -> int:
     ap = cli.parser("sensitivity", "The gate's parameters one at a time, then the report and sensitivity.json.")
     ap.add_argument("--config", default=str(CONFIGS / "paper.toml"), help="base TOML config (gate on)")
     ap.add_argument(
