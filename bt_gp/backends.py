@@ -25,6 +25,9 @@ from .config import Config, ConfigError
 from .fitness import evaluate_job
 from .nodes import to_string
 
+BACKENDS = ("serial", "process", "ray")
+"""The backends' names, ``Config.backend``'s choices (:func:`make_backend` builds the one named)."""
+
 Job = tuple  # (tree string or node codes, Config, seed[, start Q-table])
 
 

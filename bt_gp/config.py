@@ -20,13 +20,14 @@ import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING, Any, TypeVar
+from typing import TYPE_CHECKING, Any, ClassVar, TypeVar
 
 from microrts_env import EpisodeSpec, ScenarioError, SpecError
+from microrts_env.validation import Problems, bounds_problem
 
+from .config_values import ConfigError as ConfigError
+from .config_values import coerce, normalise
 from .gate import GateConfig
-from .tables import ConfigError as ConfigError
-from .tables import coerce, normalise
 
 if TYPE_CHECKING:
     from _typeshed import DataclassInstance
@@ -35,33 +36,52 @@ _D = TypeVar("_D", bound="DataclassInstance")  # a config table's dataclass
 GATE_OFF = GateConfig(enabled=False)
 """The gate of GP-only episodes (:meth:`Config.gate`): one object, so evaluators prepare it once per process."""
 
+SPEC_ONLY = ("action_mode", "obs_type", "pathfinder")
+"""The :class:`~microrts_env.EpisodeSpec` fields the ``[env]`` table leaves out: a BT's episodes are played with
+the tactical actuators, the feature vector and A*, the spec's defaults."""
+TOML_DEFAULTS: dict[str, Any] = {"scenario": "default", "opponents": list, "reward_weights": dict}
+"""The ``[env]`` defaults written as TOML values where the spec's default is not one (a loaded ``Scenario``, a
+tuple, a read-only mapping); a type (``list``, ``dict``) means a fresh empty one. Every other default is the
+spec's own."""
 
-def _spec_default(name: str) -> Any:
-    """The default of ``EpisodeSpec`` field ``name``: the TOML view's defaults are the spec's."""
-    return EpisodeSpec.__dataclass_fields__[name].default
+
+def _env_fields() -> list[tuple[str, type, Any]]:
+    """The ``[env]`` table's fields, ``(name, type, dataclasses.field)``: the spec's fields in their order (but
+    :data:`SPEC_ONLY`), typed and defaulted as TOML values."""
+    fields = []
+    for f in dataclasses.fields(EpisodeSpec):
+        if f.name in SPEC_ONLY:
+            continue
+        default = TOML_DEFAULTS.get(f.name, f.default)
+        if isinstance(default, type):
+            fields.append((f.name, default, field(default_factory=default)))
+        else:
+            fields.append((f.name, type(default), field(default=default)))
+    return fields
 
 
-@dataclass(frozen=True)
-class EnvConfig:
-    """The ``[env]`` table: the TOML view of a ``microrts_env.EpisodeSpec`` (:meth:`spec`), whose fields it names,
-    with TOML-typed values: ``scenario`` (``default``, a shipped name such as ``walls``, or a path to a scenario JSON
-    / XML map / trace), ``opponent`` (``rush``, ``hold``, ``idle``, ``focus``), ``max_cycles`` (the paper's cap,
-    3000), ``opponents`` (a list of those: each episode draws one from its seed; empty = ``opponent``), ``utt``
-    (0 = the scenario's own table), ``random_start`` / ``start_jitter`` (start positions drawn per
-    episode), ``partial_obs`` (Blue sees only within its sight radii), ``reward_weights`` (Table 2 overrides),
-    ``rng`` (the engine's generator of v3 damage and CANCEL_RANDOM: ``fast`` or MicroRTS's ``java``). Defaults and
-    validation are the spec's."""
+if TYPE_CHECKING:
 
-    scenario: str = "default"
-    opponent: str = _spec_default("opponent")
-    opponents: list[str] = field(default_factory=list)
-    max_cycles: int = _spec_default("max_cycles")
-    utt: int = _spec_default("utt")
-    random_start: bool = _spec_default("random_start")
-    start_jitter: int = _spec_default("start_jitter")
-    partial_obs: bool = _spec_default("partial_obs")
-    reward_weights: dict[str, float] = field(default_factory=dict)
-    rng: str = _spec_default("rng")
+    class _EnvFields:
+        """What the type checker sees of the fields, which are built from ``EpisodeSpec`` at run time."""
+
+        __dataclass_fields__: ClassVar[dict[str, dataclasses.Field[Any]]]
+
+        def __init__(self, **fields: Any) -> None: ...
+        def __getattr__(self, name: str) -> Any: ...
+
+else:
+    _EnvFields = dataclasses.make_dataclass(
+        "_EnvFields", _env_fields(), frozen=True, namespace={"__module__": __name__}
+    )
+
+
+class EnvConfig(_EnvFields):
+    """The ``[env]`` table: the TOML view of a ``microrts_env.EpisodeSpec`` (:meth:`spec`), whose fields (but
+    :data:`SPEC_ONLY`) it has, in their order, with TOML-typed values: ``scenario`` a string (``default``, a shipped
+    name such as ``walls``, or a path to a scenario JSON / XML map / trace), ``opponent`` a scripted policy's name,
+    ``opponents`` a list of them, ``reward_weights`` a table of Table 2 overrides. Meanings, defaults and validation
+    are the spec's (``EpisodeSpec``'s docstring)."""
 
     @functools.cached_property
     def key(self) -> str:
@@ -70,7 +90,7 @@ class EnvConfig:
 
     def spec(self) -> EpisodeSpec:
         """The episode these settings define (built and validated once; the scenario is loaded then). Raises
-        :class:`ConfigError` naming the ``env.`` key of an invalid setting."""
+        :class:`ConfigError` naming the ``env.`` key of every invalid setting."""
         return self._spec
 
     def __getstate__(self) -> dict[str, Any]:
@@ -80,20 +100,9 @@ class EnvConfig:
     @functools.cached_property
     def _spec(self) -> EpisodeSpec:
         try:
-            return EpisodeSpec(
-                scenario=self.scenario,
-                opponent=self.opponent,
-                opponents=tuple(self.opponents),
-                max_cycles=self.max_cycles,
-                utt=self.utt,
-                random_start=self.random_start,
-                start_jitter=self.start_jitter,
-                partial_obs=self.partial_obs,
-                reward_weights=self.reward_weights,
-                rng=self.rng,
-            )
+            return EpisodeSpec(**{f.name: getattr(self, f.name) for f in dataclasses.fields(self)})
         except SpecError as e:
-            raise ConfigError(f"env.{e.field}: {e}") from None
+            raise ConfigError("; ".join(f"env.{name}: {message}" for name, message in e.problems)) from None
         except ScenarioError as e:  # named by its path when the message does not
             where = "env.scenario" if self.scenario in str(e) else f"env.scenario = {self.scenario!r}"
             raise ConfigError(f"{where}: {e}") from None
@@ -105,49 +114,63 @@ TOTAL_REWARDS = ("sum", "per_tick", "potential")  # the readings of what lambda 
 @dataclass(frozen=True)
 class Config:
     """One evolution run. Defaults reproduce the paper (Table 3): N 100, G 2000, pc 0.6, pm 0.4, 10 elites, tree
-    height limit 6, lambda 0.3 with the gate on.
-
-    ``total_reward``: what lambda multiplies, ``"sum"`` (the paper: the episode's reward summed over units and ticks),
-    ``"per_tick"`` (that sum divided by the episode's length in cycles) or ``"potential"`` (the sum with the state
-    terms, spacing and formation, replaced by potential-based shaping after Ng, Harada and Russell 1999: their per-tick
-    sums give way to Phi(last tick) - Phi(first tick), Phi being a tick's weighted spacing + formation, so holding a
-    formation pays nothing per tick and a BT cannot raise its fitness by prolonging the game; the event terms and the
-    per-tick costs, idle and time pressure, stay summed); ``init_min``/``init_max``: heights of ramped half-and-half;
-    ``mut_max``: height of the subtrees subtree mutation grows; ``episodes``: episodes per evaluation (their mean is the
-    fitness); ``reevaluate_elites``: evaluate elites again each generation (fresh seeds) instead of keeping their
-    fitness; ``size_penalty``: F is reduced by this much per node (bloat control); ``max_size``: a static size limit on
-    offspring (0 = none); ``checkpoint_every``: generations between checkpoints; ``fused``: evaluate on the compiled
-    one-call episode path (same results as the env API, much faster; false = through ``microrts_env.parallel_env``);
-    ``backend``: ``serial``, ``process`` or ``ray``; ``workers``: processes for ``process`` (0 = all cores);
-    ``ray_address``: cluster for ``ray`` ("" = local); ``worker_retries``: how many times a job is played again after
-    its worker died (``process`` and ``ray``; and a campaign's run after its campaign worker died) before the run stops
-    with an error naming it.
-    """
+    height limit 6, lambda 0.3 with the gate on. Each field's docstring says what it sets."""
 
     population: int = 100
+    """N, the population size (>= 2)."""
     generations: int = 2000
+    """G: generations after generation 0, the evaluated initial population."""
     lam: float = 0.3
+    """lambda in F = F_base + lambda * totalReward (>= 0)."""
     total_reward: str = "sum"
+    """What lambda multiplies: ``"sum"`` (the paper: the episode's reward summed over units and ticks),
+    ``"per_tick"`` (that sum divided by the episode's length in cycles) or ``"potential"`` (the sum with the state
+    terms, spacing and formation, replaced by potential-based shaping after Ng, Harada and Russell 1999: their
+    per-tick sums give way to Phi(last tick) - Phi(first tick), Phi being a tick's weighted spacing + formation, so
+    holding a formation pays nothing per tick and a BT cannot raise its fitness by prolonging the game; the event
+    terms and the per-tick costs, idle and time pressure, stay summed)."""
     seed: int = 0
+    """The run seed every episode's and every generation's seed derives from (>= 0)."""
     crossover: float = 0.6
+    """pc, the probability of subtree crossover (``crossover + mutation <= 1``)."""
     mutation: float = 0.4
+    """pm, the probability of subtree mutation."""
     elites: int = 10
+    """The best individuals kept unchanged each generation (< population)."""
     height_limit: int = 6
+    """The tree height limit of offspring."""
     init_min: int = 1
+    """The smallest height of ramped half-and-half's initial trees."""
     init_max: int = 4
+    """The largest height of ramped half-and-half's initial trees (<= height_limit)."""
     mut_max: int = 2
+    """The height of the subtrees subtree mutation grows."""
     episodes: int = 1
+    """Episodes per evaluation (their mean is the fitness)."""
     reevaluate_elites: bool = False
+    """Evaluate elites again each generation (fresh seeds) instead of keeping their fitness."""
     size_penalty: float = 0.0
+    """F is reduced by this much per node (bloat control)."""
     max_size: int = 0
+    """A static size limit on offspring (0 = none)."""
     checkpoint_every: int = 10
+    """Generations between checkpoints."""
     fused: bool = True
+    """Evaluate on the compiled one-call episode path (same results as the env API, much faster; false = through
+    ``microrts_env.parallel_env``)."""
     backend: str = "process"
+    """Where evaluations run: one of ``bt_gp.backends.BACKENDS`` (``serial``, ``process``, ``ray``)."""
     workers: int = 0
+    """Processes of the ``process`` backend (0 = all cores)."""
     ray_address: str = ""
+    """The cluster of the ``ray`` backend ("" = local)."""
     worker_retries: int = 3
+    """How many times a job is played again after its worker died (``process`` and ``ray``; and a campaign's run
+    after its campaign worker died) before the run stops with an error naming it."""
     env: EnvConfig = field(default_factory=EnvConfig)
+    """The ``[env]`` table: the episode."""
     rl: GateConfig = field(default_factory=GateConfig)
+    """The ``[rl]`` table: the gate."""
 
     def __post_init__(self) -> None:
         normalise(self, "")
@@ -215,24 +238,32 @@ def checked_config(config: Any) -> Config:
 
 
 def _build(cls: type[_D], data: Mapping[str, Any], prefix: str) -> _D:
+    """The table ``cls`` from the mapping ``data`` (its keys named ``prefix`` + key in messages): one
+    :class:`ConfigError` lists every unknown key and every value of the wrong type, in this table and below."""
     if not isinstance(data, Mapping):
         raise ConfigError(f"{prefix.rstrip('.') or 'config'} must be a table, got {data!r}")
     fields = {f.name: f for f in dataclasses.fields(cls)}
+    problems = Problems()
     unknown = sorted(set(data) - set(fields))
     if unknown:
-        raise ConfigError(
+        problems.add(
             f"unknown config key(s) {', '.join(prefix + k for k in unknown)}; "
             f"valid keys{' in [' + prefix.rstrip('.') + ']' if prefix else ''}: {', '.join(fields)}"
         )
     kwargs = {}
     for name, value in data.items():
-        f = fields[name]
-        key = prefix + name
-        factory = f.default_factory
-        if factory is not dataclasses.MISSING and dataclasses.is_dataclass(factory):
-            kwargs[name] = _build(factory, value, key + ".")
+        if name not in fields:
             continue
-        kwargs[name] = coerce(key, value, f)
+        f, key = fields[name], prefix + name
+        factory = f.default_factory
+        try:
+            if factory is not dataclasses.MISSING and dataclasses.is_dataclass(factory):
+                kwargs[name] = _build(factory, value, key + ".")
+            else:
+                kwargs[name] = coerce(key, value, f)
+        except ConfigError as e:
+            problems.add(str(e), key)
+    problems.raise_if_any(ConfigError)
     try:
         return cls(**kwargs)
     except TypeError as e:
@@ -256,39 +287,44 @@ def _set_dotted(data: dict[str, Any], item: str) -> None:
     node[parts[-1]] = value
 
 
-def _check(ok: bool, message: str) -> None:
-    if not ok:
-        raise ConfigError(message)
-
-
 def _validate(c: Config) -> None:
-    _check(c.population >= 2, f"population must be >= 2, got {c.population}")
-    _check(0 <= c.generations < 10**9, f"generations must be in [0, 10**9), got {c.generations}")
-    _check(c.seed >= 0, f"seed must be >= 0, got {c.seed}")
-    _check(
+    """Raise one :class:`ConfigError` naming every top-level setting out of its range, and every ``[env]`` one (the
+    ``[rl]`` table validates itself when it is made)."""
+    problems = Problems()
+    problems.add(bounds_problem("population", c.population, 2))
+    problems.check(0 <= c.generations < 10**9, f"generations must be in [0, 10**9), got {c.generations}")
+    problems.add(bounds_problem("seed", c.seed, 0))
+    problems.check(
         c.total_reward in TOTAL_REWARDS,
         f"total_reward must be one of {', '.join(map(repr, TOTAL_REWARDS))}, got {c.total_reward!r}",
     )
-    _check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be a finite number >= 0, got {c.lam}")
-    _check(
+    problems.check(math.isfinite(c.lam) and c.lam >= 0, f"lam must be a finite number >= 0, got {c.lam}")
+    problems.check(
         0 <= c.crossover <= 1 and 0 <= c.mutation <= 1 and c.crossover + c.mutation <= 1,
         f"crossover and mutation must be probabilities summing to <= 1, got {c.crossover} + {c.mutation}",
     )
-    _check(0 <= c.elites < c.population, f"elites must be in [0, population), got {c.elites}")
-    _check(c.height_limit >= 1, f"height_limit must be >= 1, got {c.height_limit}")
-    _check(
+    problems.check(0 <= c.elites < c.population, f"elites must be in [0, population), got {c.elites}")
+    problems.add(bounds_problem("height_limit", c.height_limit, 1))
+    problems.check(
         1 <= c.init_min <= c.init_max <= c.height_limit,
         f"need 1 <= init_min <= init_max <= height_limit, got {c.init_min}, {c.init_max}, {c.height_limit}",
     )
-    _check(0 <= c.mut_max <= c.height_limit, f"mut_max must be in [0, height_limit], got {c.mut_max}")
-    _check(c.episodes >= 1, f"episodes must be >= 1, got {c.episodes}")
-    _check(c.size_penalty >= 0, f"size_penalty must be >= 0, got {c.size_penalty}")
-    _check(c.max_size >= 0, f"max_size must be >= 0 (0 = no limit), got {c.max_size}")
-    _check(c.checkpoint_every >= 1, f"checkpoint_every must be >= 1, got {c.checkpoint_every}")
-    _check(c.backend in ("serial", "process", "ray"), f"backend must be serial, process or ray, got {c.backend!r}")
-    _check(c.workers >= 0, f"workers must be >= 0 (0 = all cores), got {c.workers}")
-    _check(c.worker_retries >= 0, f"worker_retries must be >= 0, got {c.worker_retries}")
-    c.env.spec()  # validates the [env] table (ConfigError naming the key); the [rl] table validates itself
+    problems.check(0 <= c.mut_max <= c.height_limit, f"mut_max must be in [0, height_limit], got {c.mut_max}")
+    problems.add(bounds_problem("episodes", c.episodes, 1))
+    problems.add(bounds_problem("size_penalty", c.size_penalty, 0))
+    problems.add(bounds_problem("max_size", c.max_size, 0, note=" (0 = no limit)"))
+    problems.add(bounds_problem("checkpoint_every", c.checkpoint_every, 1))
+    from .backends import BACKENDS  # imported here: the backends import this module
+
+    names = f"{', '.join(BACKENDS[:-1])} or {BACKENDS[-1]}"
+    problems.check(c.backend in BACKENDS, f"backend must be {names}, got {c.backend!r}")
+    problems.add(bounds_problem("workers", c.workers, 0, note=" (0 = all cores)"))
+    problems.add(bounds_problem("worker_retries", c.worker_retries, 0))
+    try:
+        c.env.spec()
+    except ConfigError as e:
+        problems.add(str(e), "env")
+    problems.raise_if_any(ConfigError)
 
 
 def _toml_value(v: Any) -> str:

@@ -10,7 +10,7 @@ from typing import Any
 import numpy as np
 
 from microrts_env.envs.rewards import COMPONENT_NAMES
-from microrts_env.envs.spec import checked_integer
+from microrts_env.validation import checked_integer
 
 from .config import Config, EnvConfig, checked_config
 from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_POTENTIAL, R_TOTAL, R_WINNER, FusedEvaluator

@@ -10,7 +10,7 @@ import numpy as np
 
 from microrts_env._jit import kernel
 from microrts_env.engine.seedseq import derive_seed_kernel, entropy_values, kernel_int, new_scratch
-from microrts_env.envs.spec import checked_integer
+from microrts_env.validation import checked_integer
 
 
 def checked_seed(value: Any, what: str = "seed") -> int:

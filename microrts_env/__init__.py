@@ -17,36 +17,18 @@ import gymnasium
 from pettingzoo import AECEnv
 from pettingzoo.utils import parallel_to_aec, wrappers
 
+from . import envs
 from ._version import __version__
 from .engine import Game, GameState, Scenario, ScenarioError, UnitSpec
-from .envs import (
-    WINNER_BLUE,
-    WINNER_DRAW,
-    WINNER_NONE,
-    WINNER_RED,
-    EpisodeSpec,
-    SpecError,
-    TacticalEnv,
-    TacticalParallelEnv,
-    TacticalVectorEnv,
-    TacticalVectorParallelEnv,
-)
+from .envs import *  # noqa: F403  (the env faces, EpisodeSpec, SpecError and the winner codes: envs.__all__)
+from .envs import TacticalParallelEnv, TacticalVectorEnv, TacticalVectorParallelEnv
+from .envs.spec import MAX_CYCLES
 
 __all__ = [
-    "WINNER_BLUE",
-    "WINNER_DRAW",
-    "WINNER_NONE",
-    "WINNER_RED",
-    "EpisodeSpec",
     "Game",
     "GameState",
     "Scenario",
     "ScenarioError",
-    "SpecError",
-    "TacticalEnv",
-    "TacticalParallelEnv",
-    "TacticalVectorEnv",
-    "TacticalVectorParallelEnv",
     "UnitSpec",
     "__version__",
     "env",
@@ -54,6 +36,7 @@ __all__ = [
     "vector_env",
     "vector_parallel_env",
 ]
+__all__ += envs.__all__
 
 
 def parallel_env(**kwargs: Any) -> TacticalParallelEnv:
@@ -79,10 +62,10 @@ def vector_parallel_env(num_envs: int, **kwargs: Any) -> TacticalVectorParallelE
 
 
 if "MicroRTS/Tactical-v0" not in gymnasium.registry:
-    # max_episode_steps is the default max_cycles: the env truncates there itself (one step = one cycle)
+    # max_episode_steps is EpisodeSpec's default max_cycles: the env truncates there itself (one step = one cycle)
     gymnasium.register(
         id="MicroRTS/Tactical-v0",
         entry_point="microrts_env.envs.gym_env:TacticalEnv",
         vector_entry_point="microrts_env.envs.vector:TacticalVectorEnv",
-        max_episode_steps=3000,
+        max_episode_steps=MAX_CYCLES,
     )

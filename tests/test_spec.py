@@ -7,13 +7,27 @@ import inspect
 import pickle
 
 import gymnasium
+import numpy as np
 import pytest
 
 import microrts_env
 from bt_gp import Config, ConfigError, EnvConfig
 from bt_gp.fused import FusedEvaluator
-from microrts_env import EpisodeSpec, Scenario, ScenarioError, SpecError, TacticalParallelEnv, UnitSpec
+from microrts_env import (
+    EpisodeSpec,
+    Game,
+    Scenario,
+    ScenarioError,
+    SpecError,
+    TacticalEnv,
+    TacticalParallelEnv,
+    TacticalVectorEnv,
+    TacticalVectorParallelEnv,
+    UnitSpec,
+)
 from microrts_env.envs.rewards import DEFAULT_REWARD_WEIGHTS
+from microrts_env.envs.spec import SPEC_FIELDS
+from microrts_env.validation import as_integer, checked_integer
 
 
 def test_the_defaults_are_the_papers_setting():
@@ -25,19 +39,68 @@ def test_the_defaults_are_the_papers_setting():
     assert spec.agents() == {"heavy_0": 0, "ranged_0": 1}  # Scenario.default() lists the Heavy, then the Ranged
 
 
-def test_every_face_takes_its_defaults_from_the_spec():
-    """The env constructor's keyword defaults and the TOML view's defaults are the spec's, not copies of them."""
-    fields = {f.name: f for f in dataclasses.fields(EpisodeSpec)}
-    params = inspect.signature(TacticalParallelEnv.__init__).parameters
-    for name, f in fields.items():
-        if f.default is not dataclasses.MISSING:
-            assert params[name].default == f.default, name
+FACES = [TacticalParallelEnv, TacticalEnv, TacticalVectorEnv, TacticalVectorParallelEnv]
+
+
+@pytest.mark.parametrize("face", FACES, ids=lambda face: face.__name__)
+def test_every_face_takes_the_spec_fields_without_restating_them(face):
+    """An env constructor names none of the spec's fields (but ``scenario``, which may come first): it takes them
+    as ``**fields``, checked by ``EpisodeSpec``, and an unknown keyword is a TypeError naming it and listing the
+    fields."""
+    params = inspect.signature(face.__init__).parameters
+    assert set(params) & set(SPEC_FIELDS) <= {"scenario"}
+    assert any(p.kind is inspect.Parameter.VAR_KEYWORD for p in params.values())
+    args = (2,) if "Vector" in face.__name__ else ()
+    assert face(*args, max_cycles=10).episode_spec == EpisodeSpec(max_cycles=10)
+    with pytest.raises(
+        TypeError, match=r"unknown keyword argument\(s\) max_cycle; the episode's keywords are scenario, "
+    ):
+        face(*args, max_cycle=10)
+
+
+def test_the_toml_view_has_the_spec_fields_and_defaults():
+    """``EnvConfig``'s fields are the spec's (but those a BT's episodes fix), in the spec's order, defaulting to the
+    spec's defaults (as TOML values); a default config builds the default episode."""
+    spec_fields = {f.name: f for f in dataclasses.fields(EpisodeSpec)}
+    names = [f.name for f in dataclasses.fields(EnvConfig)]
+    assert names == [n for n in SPEC_FIELDS if n not in ("action_mode", "obs_type", "pathfinder")]
     for f in dataclasses.fields(EnvConfig):
-        if f.name in fields and f.default is not dataclasses.MISSING and f.name != "scenario":
-            assert f.default == fields[f.name].default, f.name
+        if f.default is not dataclasses.MISSING and f.name != "scenario":
+            assert f.default == spec_fields[f.name].default, f.name
+    assert EnvConfig().spec() == EpisodeSpec()
     env = microrts_env.parallel_env()
-    assert env.episode_spec == EpisodeSpec() and env.max_cycles == 3000
+    assert env.episode_spec == EpisodeSpec() and env.max_cycles == EpisodeSpec().max_cycles
     assert gymnasium.make("MicroRTS/Tactical-v0").unwrapped.episode_spec == EpisodeSpec()
+
+
+def test_one_error_names_every_bad_field():
+    with pytest.raises(SpecError) as e:
+        EpisodeSpec(max_cycles=0, utt=7, random_start=1, rng="mersenne")
+    assert [f for f, _ in e.value.problems] == ["max_cycles", "utt", "random_start", "rng"]
+    assert e.value.field == "max_cycles" and str(e.value) == "; ".join(m for _, m in e.value.problems)
+    with pytest.raises(ConfigError) as c:
+        Config.from_dict({"population": 1, "elites": 0, "seed": -1, "env": {"max_cycles": 0, "opponent": "kite"}})
+    assert str(c.value) == (
+        "population must be >= 2, got 1; seed must be >= 0, got -1; env.opponent: unknown opponent 'kite'; expected "
+        "one of rush, hold, idle, focus or a callable (game, player) -> None; env.max_cycles: max_cycles must be a "
+        "positive integer, got 0"
+    )
+    with pytest.raises(ConfigError, match=r"^population must be int, got '2'; rl\.alpha must be float, got 'x'$"):
+        Config.from_dict({"population": "2", "rl": {"alpha": "x"}})
+
+
+@pytest.mark.parametrize("flag", [True, False, np.bool_(True)])
+def test_a_bool_is_never_an_integer(flag):
+    """``True`` is an ``int`` to Python; no integer setting takes it."""
+    assert as_integer(flag) is None
+    with pytest.raises(ValueError, match="must be a non-negative integer"):
+        checked_integer(flag, 0, "n must be a non-negative integer")
+    with pytest.raises(ValueError, match="max_cycles must be a non-negative integer"):
+        Game(Scenario.default(), max_cycles=flag)
+    with pytest.raises(SpecError, match="must be an integer"):
+        EpisodeSpec(start_jitter=flag)
+    with pytest.raises(ConfigError, match="must be int"):
+        Config(population=flag)
 
 
 @pytest.mark.parametrize(

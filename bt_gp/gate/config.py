@@ -2,30 +2,17 @@
 
 from __future__ import annotations
 
+import dataclasses
 import functools
 from dataclasses import dataclass
 
 import numpy as np
 
 from microrts_env.envs.observations import FEATURE_NAMES
+from microrts_env.validation import Problems, bounds_problem
 
-from ..tables import ConfigError, normalise
-from .algorithm import (
-    CREDITS,
-    FALLBACKS,
-    N_KEYS,
-    N_PARAMS,
-    P_ALPHA,
-    P_CREDIT,
-    P_ENABLED,
-    P_EPSILON,
-    P_FACTOR,
-    P_FALLBACK,
-    P_GAMMA,
-    P_GATE_CONDITIONS,
-    P_THRESHOLD,
-    THRESHOLDS,
-)
+from ..config_values import ConfigError, normalise
+from . import algorithm as alg
 from .context import N_STATES
 from .mlp import OPTIMIZERS
 
@@ -112,16 +99,16 @@ class GateConfig:
 
     @functools.cached_property
     def _params(self) -> np.ndarray:
-        p = np.zeros(N_PARAMS, dtype=np.float64)
-        p[P_ENABLED] = self.enabled
-        p[P_EPSILON] = self.epsilon
-        p[P_FACTOR] = self.theta_factor
-        p[P_THRESHOLD] = THRESHOLDS.index(self.threshold)
-        p[P_CREDIT] = CREDITS.index(self.credit)
-        p[P_GATE_CONDITIONS] = self.gate_conditions
-        p[P_FALLBACK] = FALLBACKS.index(self.fallback)
-        p[P_ALPHA] = self.alpha
-        p[P_GAMMA] = self.gamma
+        p = np.zeros(alg.N_PARAMS, dtype=np.float64)
+        p[alg.P_ENABLED] = self.enabled
+        p[alg.P_EPSILON] = self.epsilon
+        p[alg.P_FACTOR] = self.theta_factor
+        p[alg.P_THRESHOLD] = alg.THRESHOLDS.index(self.threshold)
+        p[alg.P_CREDIT] = alg.CREDITS.index(self.credit)
+        p[alg.P_GATE_CONDITIONS] = self.gate_conditions
+        p[alg.P_FALLBACK] = alg.FALLBACKS.index(self.fallback)
+        p[alg.P_ALPHA] = self.alpha
+        p[alg.P_GAMMA] = self.gamma
         return p
 
     def input_features(self) -> tuple[str, ...]:
@@ -134,7 +121,7 @@ class GateConfig:
         output; zeros for ``dqn``, no network)."""
         n_in = len(self.input_features())
         rows = np.zeros((2, self.layers + 2), dtype=np.int64)
-        rows[0] = [n_in] + [self.hidden] * self.layers + [N_KEYS]
+        rows[0] = [n_in] + [self.hidden] * self.layers + [alg.N_KEYS]
         if self.kind == "actor_critic":
             rows[1] = [n_in] + [self.hidden] * self.layers + [1]
         return rows
@@ -143,7 +130,7 @@ class GateConfig:
         """How many values a gate's learned state has (what ``rl.inherit_q`` hands on): the table's
         ``N_STATES * N_KEYS`` or the networks' parameter count."""
         if not self.learned:
-            return N_STATES * N_KEYS
+            return N_STATES * alg.N_KEYS
         s = self.sizes()
         return int(sum(s[r, k] * s[r, k + 1] + s[r, k + 1] for r in range(2) for k in range(s.shape[1] - 1)))
 
@@ -154,41 +141,48 @@ class GateConfig:
             raise ConfigError("; ".join(problems))
 
     def validate(self) -> list[str]:
-        """Every problem of the settings, as ``rl.KEY`` messages (empty when they are fine): a ``GateConfig``
-        with any raises :class:`~bt_gp.tables.ConfigError` when it is made."""
-        problems = []
-        for key in ("alpha", "gamma", "epsilon", "theta_factor"):
-            if not 0 <= getattr(self, key) <= 1:
-                problems.append(f"rl.{key} must be in [0, 1], got {getattr(self, key)}")
-        for key, allowed in (("threshold", THRESHOLDS), ("credit", CREDITS), ("fallback", FALLBACKS)):
-            if getattr(self, key) not in allowed:
-                problems.append(f"rl.{key} must be one of {allowed}, got {getattr(self, key)!r}")
-        if self.inherit_q and not self.enabled:
-            problems.append(
-                "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate off there is no Q-table "
-                "to inherit"
-            )
-        if self.kind not in KINDS:
-            problems.append(f"rl.kind must be one of {KINDS}, got {self.kind!r}")
-        if self.inputs not in INPUTS:
-            problems.append(f"rl.inputs must be one of {tuple(INPUTS)}, got {self.inputs!r}")
-        if not 1 <= self.hidden <= 1024:
-            problems.append(f"rl.hidden must be in [1, 1024], got {self.hidden}")
-        if not 0 <= self.layers <= 4:
-            problems.append(f"rl.layers must be in [0, 4], got {self.layers}")
-        if not 0 < self.lr <= 1:
-            problems.append(f"rl.lr must be in (0, 1], got {self.lr}")
-        if self.optimizer not in OPTIMIZERS:
-            problems.append(f"rl.optimizer must be one of {OPTIMIZERS}, got {self.optimizer!r}")
-        if not 0 <= self.replay <= 100_000:
-            problems.append(f"rl.replay must be in [0, 100000] (0 = online updates), got {self.replay}")
-        if not 1 <= self.batch <= 1024:
-            problems.append(f"rl.batch must be in [1, 1024], got {self.batch}")
-        if self.target_period < 0:
-            problems.append(f"rl.target_period must be >= 0 (0 = no target network), got {self.target_period}")
-        if self.kind != "dqn" and (self.replay or self.target_period):
-            problems.append(
-                f'rl.replay and rl.target_period apply to rl.kind = "dqn" only, got rl.kind = '
-                f"{self.kind!r} with replay {self.replay}, target_period {self.target_period}"
-            )
-        return problems
+        """Every problem of the settings, as ``rl.KEY`` messages in field order (empty when they are fine): a
+        ``GateConfig`` with any raises one :class:`~bt_gp.config_values.ConfigError` naming them all when it is
+        made."""
+        problems = Problems()
+        for f in dataclasses.fields(self):
+            key, value = f"rl.{f.name}", getattr(self, f.name)
+            if f.name in _BOUNDS:
+                problems.add(bounds_problem(key, value, *_BOUNDS[f.name]))
+            elif f.name in _CHOICES:
+                problems.check(value in _CHOICES[f.name], f"{key} must be one of {_CHOICES[f.name]}, got {value!r}")
+        problems.check(0 < self.lr <= 1, f"rl.lr must be in (0, 1], got {self.lr}")
+        problems.check(
+            self.enabled or not self.inherit_q,
+            "rl.inherit_q = true needs the gate on (rl.enabled = true): with the gate off there is no Q-table "
+            "to inherit",
+        )
+        problems.check(
+            self.kind == "dqn" or not (self.replay or self.target_period),
+            f'rl.replay and rl.target_period apply to rl.kind = "dqn" only, got rl.kind = '
+            f"{self.kind!r} with replay {self.replay}, target_period {self.target_period}",
+        )
+        return problems.messages()
+
+
+_BOUNDS: dict[str, tuple[float, float | None, str]] = {
+    "alpha": (0, 1, ""),
+    "gamma": (0, 1, ""),
+    "epsilon": (0, 1, ""),
+    "theta_factor": (0, 1, ""),
+    "hidden": (1, 1024, ""),
+    "layers": (0, 4, ""),
+    "replay": (0, 100_000, " (0 = online updates)"),
+    "batch": (1, 1024, ""),
+    "target_period": (0, None, " (0 = no target network)"),
+}
+"""The numeric settings' ranges ``(low, high or None, note)`` (:func:`~microrts_env.validation.bounds_problem`)."""
+_CHOICES = {
+    "threshold": alg.THRESHOLDS,
+    "credit": alg.CREDITS,
+    "fallback": alg.FALLBACKS,
+    "kind": KINDS,
+    "inputs": tuple(INPUTS),
+    "optimizer": OPTIMIZERS,
+}
+"""The settings that name one of a few choices, and those choices."""

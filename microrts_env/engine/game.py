@@ -7,6 +7,7 @@ Every cycle both players decide on the *same* state, then player 0's orders are 
 from __future__ import annotations
 
 from .._jit import kernel
+from ..validation import checked_integer
 from . import layout as L
 from .abstraction import player_action, set_abstract_action
 from .rules import cycle, game_over, issue_safe, next_event_time, winner
@@ -66,7 +67,8 @@ class Game:
         scenario: the layout.
         p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``external`` (abstract actions set by the caller, then
             translated by the abstraction layer) or ``raw`` (unit actions set with :meth:`set_actions`).
-        max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1).
+        max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1); by default
+            the episode's, ``microrts_env.envs.spec.MAX_CYCLES``.
         seed: seed of the engine's generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.
         pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
         fog: partial observability for player 0's targeting and features (see ``GameState.from_scenario``).
@@ -80,16 +82,18 @@ class Game:
         scenario: Scenario,
         p0: str = "rush",
         p1: str = "rush",
-        max_cycles: int = 3000,
+        max_cycles: int | None = None,
         seed: int | None = None,
         pathfinder: str = "astar",
         fog: bool = False,
         rng: str = "fast",
     ) -> None:
-        if not isinstance(max_cycles, int) or max_cycles < 0:
-            raise ValueError(f"max_cycles must be a non-negative integer, got {max_cycles!r}")
+        if max_cycles is None:  # the episode default, EpisodeSpec's: read from the floor above when a game is made
+            from ..envs.spec import MAX_CYCLES
+
+            max_cycles = MAX_CYCLES
         self.policies = (policy_id(p0), policy_id(p1))
-        self.max_cycles = max_cycles
+        self.max_cycles = checked_integer(max_cycles, 0, "max_cycles must be a non-negative integer")
         self.state = GameState.from_scenario(scenario, seed=seed, pathfinder=pathfinder, fog=fog, rng=rng)
         self.over = False
 

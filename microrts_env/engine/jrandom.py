@@ -21,6 +21,7 @@ import secrets
 import numpy as np
 
 from .._jit import leaf_kernel
+from ..validation import as_integer
 from .layout import G_JAVA_RNG, G_RNG, G_RNG_KIND, RNG_JAVA
 from .prng import integers
 
@@ -49,7 +50,7 @@ def stream_states(seed: int | None) -> np.ndarray:
     ``S`` (a Java long), or of two fresh seeds from OS entropy for ``None``."""
     if seed is None:
         seed = java_long(secrets.randbits(64))
-    elif isinstance(seed, (bool, np.bool_)) or not isinstance(seed, (int, np.integer)):
+    elif as_integer(seed) is None:
         raise ValueError(f"the java generator takes an integer seed (a Java long), got {seed!r}")
     elif not _LONG_MIN <= int(seed) <= _LONG_MAX:
         raise ValueError(f"the java generator's seed must be a Java long in [-2**63, 2**63), got {seed}")

@@ -37,8 +37,9 @@ from ..engine.layout import (
 from ..engine.prng import seed_words_kernel
 from ..engine.seedseq import GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
 from ..engine.state import GameState, State
+from ..validation import checked_integer
 from .core import ENGINE_SEEDS, n_actions, obs_rows, red_policy, step_setup
-from .spec import EpisodeSpec, checked_integer
+from .spec import EpisodeSpec
 from .step import (
     P_P1,
     TALLY_FIELDS,

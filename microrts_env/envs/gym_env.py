@@ -9,12 +9,13 @@ import numpy as np
 from gymnasium import spaces
 
 from ..engine.game import Game
+from ..validation import checked_flag
 from . import render as viewer
 from .actions import RESULT_NAMES
 from .core import NOOP_ACTIONS, EnvCore, n_actions, team_observation_box, team_observation_space
 from .parallel import game_info
 from .rewards import COMPONENT_NAMES
-from .spec import EpisodeSpec, checked_flag, resolve_spec
+from .spec import EpisodeSpec, resolve_spec
 from .step import OBS_FEATURES, OBS_TEAM_GRID, TL_TERMINATED, TL_TRUNCATED
 
 
@@ -52,7 +53,8 @@ class TacticalEnv(gym.Env):
 
     ## Episode End
     Terminated at game over or when every Blue unit is dead; truncated at ``max_cycles`` (registered as the spec's
-    ``max_episode_steps``, 3000; with ``gymnasium.make(..., max_cycles=N)`` pass ``max_episode_steps=N`` too).
+    ``max_episode_steps``, the default :data:`~microrts_env.envs.spec.MAX_CYCLES`; with
+    ``gymnasium.make(..., max_cycles=N)`` pass ``max_episode_steps=N`` too).
 
     ## Arguments
     Every keyword of :class:`~microrts_env.envs.parallel.TacticalParallelEnv` (the fields of

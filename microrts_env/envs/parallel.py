@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-import operator
-from collections.abc import Mapping, Sequence
+from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
@@ -11,12 +10,13 @@ from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
 from ..engine.game import Game
+from ..validation import as_integer, checked_flag
 from . import render as viewer
 from .actions import N_PRIMITIVE, RESULT_NAMES
 from .core import NOOP_ACTIONS, EnvCore, agent_observation_box, agent_observation_space, grid_space, n_actions
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
-from .spec import EpisodeSpec, ScenarioSource, ScriptedPolicy, checked_flag, resolve_spec
+from .spec import EpisodeSpec, ScenarioSource, resolve_spec
 from .step import (
     OBS_AGENT_GRIDS,
     OBS_FEATURES,
@@ -128,22 +128,15 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     ``alive`` False, not terminated before the others), as SuperSuit's vector conversion needs.
 
     ## Arguments
-    The episode's settings are the fields of :class:`~microrts_env.envs.spec.EpisodeSpec` (their defaults and
-    validation live there): ``scenario`` (a :class:`Scenario`, a dict, a path to a scenario JSON / MicroRTS XML map
-    / trace, or a shipped scenario's name: ``default`` (the paper scenario), ``walls``, ``walls12``, ``melee8x8``,
-    ``heavies_near``, ``walls_l2``), ``opponent`` (``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` (focus fire on
-    the weakest Blue unit) or a :data:`~microrts_env.envs.spec.ScriptedPolicy` callable), ``opponents`` (scripted
-    names: each episode draws its opponent from them), ``max_cycles`` (3000),
-    ``utt`` (0: the scenario's own unit table; 1, 2, 3), ``random_start`` (False), ``start_jitter`` (2),
-    ``partial_obs`` (False: Blue sees, targets and observes only enemies within its units' sight radii, as MicroRTS
-    partial observability; the scripted Red team and the reward terms keep the full state), ``reward_weights`` (a
-    partial dict of component weights), ``action_mode`` (``"tactical"`` / ``"primitive"``), ``obs_type``
-    (``"vector"`` / ``"grid"``), ``pathfinder`` (``"astar"`` / ``"bfs"``), ``rng`` (``"fast"`` / ``"java"``: the
-    engine's generator, ``"java"`` for MicroRTS's own seeded draws); or all of them at once as
-    ``episode_spec`` (an ``EpisodeSpec``, instead of those keywords). How the episode is
-    presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset and step, ``"ansi"``,
-    ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a TRACE_FORMAT.md trace
-    of the current episode, see :meth:`trace_lines`).
+    The episode's settings are keyword arguments named as the fields of
+    :class:`~microrts_env.envs.spec.EpisodeSpec`, whose docstring gives each one's meaning, default and check
+    (``scenario`` may also come first, positionally: a :class:`Scenario`, a dict, a path to a scenario JSON /
+    MicroRTS XML map / trace, or a shipped scenario's name such as ``walls``); an invalid value raises
+    :class:`~microrts_env.envs.spec.SpecError` naming every field at fault, an unknown keyword a ``TypeError`` that
+    lists the valid ones. Or all of them at once as ``episode_spec`` (an ``EpisodeSpec``, instead of those
+    keywords). How the episode is presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset
+    and step, ``"ansi"``, ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a
+    TRACE_FORMAT.md trace of the current episode, see :meth:`trace_lines`).
 
     ## Version History
     * v0: initial version.
@@ -160,42 +153,14 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         self,
         scenario: ScenarioSource = None,
         *,
-        opponent: str | ScriptedPolicy = EpisodeSpec.opponent,
-        opponents: Sequence[str] = EpisodeSpec.opponents,
-        max_cycles: int = EpisodeSpec.max_cycles,
-        action_mode: str = EpisodeSpec.action_mode,
-        reward_weights: Mapping[str, float] | None = None,
         render_mode: str | None = None,
-        obs_type: str = EpisodeSpec.obs_type,
-        random_start: bool = EpisodeSpec.random_start,
-        start_jitter: int = EpisodeSpec.start_jitter,
-        pathfinder: str = EpisodeSpec.pathfinder,
-        record_trace: bool = False,
-        partial_obs: bool = EpisodeSpec.partial_obs,
         flat_obs: bool = False,
         black_death: bool = False,
-        utt: int = EpisodeSpec.utt,
-        rng: str = EpisodeSpec.rng,
+        record_trace: bool = False,
         episode_spec: EpisodeSpec | None = None,
+        **fields: Any,
     ) -> None:
-        spec = resolve_spec(
-            episode_spec,
-            {
-                "scenario": scenario,
-                "opponent": opponent,
-                "opponents": opponents,
-                "max_cycles": max_cycles,
-                "utt": utt,
-                "random_start": random_start,
-                "start_jitter": start_jitter,
-                "partial_obs": partial_obs,
-                "reward_weights": reward_weights,
-                "action_mode": action_mode,
-                "obs_type": obs_type,
-                "pathfinder": pathfinder,
-                "rng": rng,
-            },
-        )
+        spec = resolve_spec(episode_spec, fields if scenario is None else {"scenario": scenario, **fields})
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
         self.episode_spec = spec
@@ -295,15 +260,12 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     def _action_index(self, agent: str, action: Any) -> int:
         """``action`` as an int in the agent's space: Python / numpy / torch integer scalars are accepted."""
         n = self._action_spaces[agent].n
-        try:
-            if isinstance(action, (bool, np.bool_)):
-                raise TypeError
-            index = operator.index(action)
-        except TypeError:
+        index = as_integer(action)
+        if index is None:
             raise ValueError(
                 f"action {action!r} of agent {agent!r} is not an integer ({type(action).__name__}); "
                 f"expected an int in 0..{n - 1}"
-            ) from None
+            )
         if not 0 <= index < n:
             raise ValueError(f"action {action!r} of agent {agent!r} is outside Discrete({n})")
         return index

@@ -14,7 +14,6 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-import operator
 import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
@@ -26,6 +25,7 @@ import numpy as np
 from ..engine import layout as L
 from ..engine.scenario import CONFLICT_POLICIES, Scenario
 from ..engine.utt import VERSIONS, type_id, unit_type_table
+from ..validation import Problems, as_integer, choice_problem, flag_problem, integer_problem, is_number
 from .rewards import COMPONENT_NAMES, DEFAULT_REWARD_WEIGHTS
 
 if TYPE_CHECKING:
@@ -46,12 +46,19 @@ CANCEL_RANDOM = next(k for k, v in CONFLICT_POLICIES.items() if v == "CANCEL_RAN
 
 
 class SpecError(ValueError):
-    """An episode setting is invalid: ``field`` is the :class:`EpisodeSpec` field (or the env keyword), the message
-    says why."""
+    """Episode settings are invalid: ``problems`` holds a ``(field, message)`` pair per problem found, in field
+    order (every field is checked before one error is raised); ``field`` is the first one's :class:`EpisodeSpec`
+    field (or env keyword), and the message joins the messages with ``"; "``."""
 
-    def __init__(self, field_name: str, message: str) -> None:
-        super().__init__(message)
-        self.field = field_name
+    def __init__(self, problems: Sequence[tuple[str, str]]) -> None:
+        super().__init__("; ".join(message for _, message in problems))
+        self.problems = tuple(problems)
+        self.field = self.problems[0][0]
+
+
+MAX_CYCLES = 3000
+"""The paper's cycle cap, :attr:`EpisodeSpec.max_cycles`'s default: the one place it is written (the engine's
+``Game``, the trace recorder, the Gymnasium registration and the CLIs read it from here)."""
 
 
 @dataclass(frozen=True)
@@ -86,7 +93,7 @@ class EpisodeSpec:
     scenario: Scenario = field(default_factory=Scenario.default)
     opponent: str | ScriptedPolicy = "rush"
     opponents: tuple[str, ...] = ()
-    max_cycles: int = 3000
+    max_cycles: int = MAX_CYCLES
     utt: int = 0
     random_start: bool = False
     start_jitter: int = 2
@@ -121,36 +128,45 @@ class EpisodeSpec:
     def __post_init__(self) -> None:
         set_ = functools.partial(object.__setattr__, self)
         set_("scenario", Scenario.load(self.scenario))
+        problems = Problems()
         if not (callable(self.opponent) or self.opponent in L.SCRIPTED_POLICIES):
-            raise SpecError(
-                "opponent",
+            problems.add(
                 f"unknown opponent {self.opponent!r}; expected one of "
                 f"{', '.join(L.SCRIPTED_POLICIES)} or a callable (game, player) -> None",
+                "opponent",
             )
         if isinstance(self.opponents, str) or not all(o in L.SCRIPTED_POLICIES for o in self.opponents):
-            raise SpecError(
-                "opponents",
+            problems.add(
                 f"opponents must be scripted policy names ({', '.join(L.SCRIPTED_POLICIES)}), got {self.opponents!r}",
+                "opponents",
             )
-        set_("opponents", tuple(self.opponents))
-        set_("max_cycles", _integer("max_cycles", self.max_cycles, 1))
-        set_("utt", _integer("utt", self.utt, 0))
-        if self.utt not in (0, *VERSIONS):
-            raise SpecError("utt", f"utt must be 0 (the scenario's own table), 1, 2 or 3, got {self.utt}")
-        set_("start_jitter", _integer("start_jitter", self.start_jitter, 0))
+        else:
+            set_("opponents", tuple(self.opponents))
+        for name, low in (("max_cycles", 1), ("utt", 0), ("start_jitter", 0)):
+            problems.add(integer_problem(name, getattr(self, name), low), name)
+        utt = as_integer(self.utt)
+        if utt is not None and utt >= 0:
+            table = f"utt must be 0 (the scenario's own table), 1, 2 or 3, got {utt}"
+            problems.check(utt in (0, *VERSIONS), table, "utt")
         for name in ("random_start", "partial_obs"):
-            set_(name, checked_flag(name, getattr(self, name)))
-        set_("reward_weights", MappingProxyType(_weights(self.reward_weights)))
+            problems.add(flag_problem(name, getattr(self, name)), name)
+        weights = _weights(self.reward_weights, problems)
         for name, options in (
             ("action_mode", ACTION_MODES),
             ("obs_type", OBS_TYPES),
             ("pathfinder", L.PF_NAMES),
             ("rng", L.RNG_NAMES),
         ):
-            if getattr(self, name) not in options:
-                raise SpecError(name, f"unknown {name} {getattr(self, name)!r}; expected one of {', '.join(options)}")
+            problems.add(choice_problem(name, getattr(self, name), options), name)
+        if problems:
+            raise SpecError(problems.found)
+        for name in ("max_cycles", "utt", "start_jitter"):
+            set_(name, as_integer(getattr(self, name)))
+        for name in ("random_start", "partial_obs"):
+            set_(name, bool(getattr(self, name)))
+        set_("reward_weights", MappingProxyType(weights))
         if not self.agents():
-            raise SpecError("scenario", "the scenario gives Blue (player 0) no mobile unit to control")
+            raise SpecError([("scenario", "the scenario gives Blue (player 0) no mobile unit to control")])
 
     def __hash__(self) -> int:  # the generated hash fails on the (read-only) reward_weights mapping
         values = (getattr(self, f.name) for f in dataclasses.fields(self))
@@ -220,13 +236,13 @@ class EpisodeSpec:
 
 
 SPEC_FIELDS = tuple(f.name for f in dataclasses.fields(EpisodeSpec))
-_UNSET = {f.name: None if f.default is dataclasses.MISSING else f.default for f in dataclasses.fields(EpisodeSpec)}
-"""Each field's value that means "not given": its default (``None`` for ``scenario`` and ``reward_weights``)."""
+"""The names of the episode's settings, in field order: the keywords every env face takes for them."""
 
 
 def resolve_spec(episode_spec: EpisodeSpec | None, fields: Mapping[str, Any]) -> EpisodeSpec:
     """The spec an env face is given: ``episode_spec``, or one built from the keyword ``fields`` (:class:`EpisodeSpec`
-    fields). A TypeError names an unknown keyword, or a field given a value of its own beside ``episode_spec``."""
+    fields, checked there). A TypeError names an unknown keyword and lists the valid ones, or names the fields given
+    beside ``episode_spec``."""
     unknown = sorted(set(fields) - set(SPEC_FIELDS))
     if unknown:
         raise TypeError(
@@ -236,9 +252,8 @@ def resolve_spec(episode_spec: EpisodeSpec | None, fields: Mapping[str, Any]) ->
         return EpisodeSpec(**fields)
     if not isinstance(episode_spec, EpisodeSpec):
         raise TypeError(f"episode_spec must be an EpisodeSpec, got {type(episode_spec).__name__}")
-    clash = [k for k, v in fields.items() if v is not _UNSET[k] and v != _UNSET[k]]
-    if clash:
-        raise TypeError(f"give the episode either as episode_spec or as keywords, not both: {', '.join(clash)}")
+    if fields:
+        raise TypeError(f"give the episode either as episode_spec or as keywords, not both: {', '.join(fields)}")
     return episode_spec
 
 
@@ -247,58 +262,22 @@ def _from_fields(fields: dict[str, Any]) -> EpisodeSpec:
     return EpisodeSpec(**fields)
 
 
-def checked_flag(name: str, value: Any) -> bool:
-    """``value`` as a bool (a Python or numpy bool; not a number or a string), else a :class:`SpecError` naming the
-    keyword ``name``."""
-    if not isinstance(value, (bool, np.bool_)):
-        raise SpecError(name, f"{name} must be a bool, got {value!r}")
-    return bool(value)
-
-
-def checked_integer(value: Any, low: int, what: str) -> int:
-    """``value`` as an int >= ``low`` (a Python or numpy integer; a bool is not one), else a ValueError
-    ``"<what>, got <value>"`` (``what`` says what was expected: ``"num_envs must be a positive integer"``)."""
-    try:
-        if isinstance(value, (bool, np.bool_)):
-            raise TypeError
-        n = operator.index(value)
-    except TypeError:
-        raise ValueError(f"{what}, got {value!r}") from None
-    if n < low:
-        raise ValueError(f"{what}, got {n}")
-    return n
-
-
-def _integer(name: str, value: Any, low: int) -> int:
-    """``value`` as an int >= ``low`` (Python or numpy integers; not bools), else a :class:`SpecError`."""
-    try:
-        if isinstance(value, (bool, np.bool_)):
-            raise TypeError
-        number = operator.index(value)
-    except TypeError:
-        raise SpecError(name, f"{name} must be an integer, got {value!r}") from None
-    if number < low:
-        raise SpecError(name, f"{name} must be a {'positive' if low == 1 else 'non-negative'} integer, got {number}")
-    return number
-
-
-def _weights(overrides: Mapping[str, Any] | None) -> dict[str, float]:
-    """The full reward weights: the defaults with ``overrides`` (component name -> finite number) applied."""
+def _weights(overrides: Mapping[str, Any] | None, problems: Problems) -> dict[str, float]:
+    """The full reward weights: the defaults with ``overrides`` (component name -> finite number) applied; what is
+    wrong with them goes to ``problems``."""
     weights = dict(DEFAULT_REWARD_WEIGHTS)
     if overrides is None:
         return weights
     if not isinstance(overrides, Mapping):
-        raise SpecError("reward_weights", f"reward_weights must map component names to numbers, got {overrides!r}")
+        problems.add(f"reward_weights must map component names to numbers, got {overrides!r}", "reward_weights")
+        return weights
     for name, value in overrides.items():
         if name not in weights:
-            raise SpecError(
-                "reward_weights", f"unknown reward component {name!r}; expected some of {', '.join(COMPONENT_NAMES)}"
+            problems.add(
+                f"unknown reward component {name!r}; expected some of {', '.join(COMPONENT_NAMES)}", "reward_weights"
             )
-        if (
-            isinstance(value, (bool, np.bool_))
-            or not isinstance(value, (int, float, np.integer, np.floating))
-            or not np.isfinite(value)
-        ):
-            raise SpecError("reward_weights", f"the reward weight of {name!r} must be a finite number, got {value!r}")
-        weights[name] = float(value)
+        elif not (is_number(value) and np.isfinite(value)):
+            problems.add(f"the reward weight of {name!r} must be a finite number, got {value!r}", "reward_weights")
+        else:
+            weights[name] = float(value)
     return weights

@@ -25,6 +25,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from gymnasium.vector.utils import batch_space
 
 from ..engine.layout import U_ID
+from ..validation import checked_flag, checked_integer
 from . import render as viewer
 from .actions import RESULT_NAMES
 from .batch import BatchCore, Outputs
@@ -36,7 +37,7 @@ from .core import (
     team_observation_space,
 )
 from .rewards import COMPONENT_NAMES
-from .spec import EpisodeSpec, checked_flag, resolve_spec
+from .spec import EpisodeSpec, resolve_spec
 from .step import OBS_AGENT_GRIDS, OBS_FEATURES, OBS_TEAM_GRID, TL_CYCLE, TL_DAMAGE, TL_HP, TL_KILLS, TL_WINNER
 
 AUTORESET_MODES = (AutoresetMode.NEXT_STEP, AutoresetMode.SAME_STEP)
@@ -102,12 +103,10 @@ class _BatchedEnv(VectorEnv):
         spec = resolve_spec(episode_spec, fields)
         obs_kind = self._grid_kind if spec.obs_type == "grid" else OBS_FEATURES
         mode = _autoreset(autoreset_mode)
-        if max_episode_steps is not None and (
-            isinstance(max_episode_steps, bool)
-            or not isinstance(max_episode_steps, (int, np.integer))
-            or max_episode_steps < 1
-        ):
-            raise ValueError(f"max_episode_steps must be a positive integer or None, got {max_episode_steps!r}")
+        if max_episode_steps is not None:
+            max_episode_steps = checked_integer(
+                max_episode_steps, 1, "max_episode_steps must be a positive integer or None"
+            )
         if render_mode is not None and render_mode not in self.render_modes:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.render_modes}")
         self._core = BatchCore(
@@ -276,7 +275,8 @@ class TacticalVectorEnv(_BatchedEnv):
     ## Episode End
     As the single env (terminated at game over or when every Blue unit is dead, truncated at ``max_cycles``), and
     also truncated after ``max_episode_steps`` steps when given (what Gymnasium's ``TimeLimit`` does;
-    ``gymnasium.make_vec`` passes the registered 3000). ``metadata["autoreset_mode"]``: ``NEXT_STEP`` (default,
+    ``gymnasium.make_vec`` passes the registered default, :data:`~microrts_env.envs.spec.MAX_CYCLES`).
+    ``metadata["autoreset_mode"]``: ``NEXT_STEP`` (default,
     Gymnasium's): the step after a game ended resets it, ignoring its actions, with reward 0, not terminated, not
     truncated; ``SAME_STEP``: a game is reset in the step that ends it, its last observation and infos in
     ``infos["final_obs"]`` / ``infos["final_info"]``.

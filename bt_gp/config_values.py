@@ -1,15 +1,16 @@
-"""The rules every configuration table follows (:class:`~bt_gp.config.Config`, its ``[env]`` table
+"""The values a configuration table holds (:class:`~bt_gp.config.Config`, its ``[env]`` table
 :class:`~bt_gp.config.EnvConfig` and its ``[rl]`` table :class:`~bt_gp.gate.GateConfig`): a field's value has its
-default's type, read from TOML or given in Python, and a table that breaks a rule raises :class:`ConfigError`."""
+default's type, read from TOML or given in Python, and a table with values of other types raises one
+:class:`ConfigError` naming each of them (the checks of what counts as an integer or a bool are
+:mod:`microrts_env.validation`'s)."""
 
 from __future__ import annotations
 
 import dataclasses
-import numbers
 from collections.abc import Mapping
 from typing import Any, TypeVar
 
-import numpy as np
+from microrts_env.validation import Problems, as_integer, is_flag, is_number
 
 T = TypeVar("T")
 
@@ -28,15 +29,14 @@ def coerce(key: str, value: Any, f: dataclasses.Field[Any]) -> Any:
         assert f.default_factory is not dataclasses.MISSING  # every field of the config tables has a default
         default = f.default_factory()
     kind = type(default)
-    flag = isinstance(value, (bool, np.bool_))
     if kind is bool:
-        if flag:
+        if is_flag(value):
             return bool(value)
     elif kind is int:
-        if isinstance(value, numbers.Integral) and not flag:
-            return int(value)
+        if as_integer(value) is not None:
+            return as_integer(value)
     elif kind is float:
-        if isinstance(value, numbers.Real) and not flag:
+        if is_number(value):
             return float(value)
     elif kind is str:
         if isinstance(value, str):
@@ -65,13 +65,18 @@ def _field_value(obj: Any, f: dataclasses.Field[Any], prefix: str) -> Any:
 
 def changed_fields(obj: Any, prefix: str) -> dict[str, Any]:
     """``{name: plain value}`` of the fields of the table ``obj`` whose :func:`coerce`-d value is of another type
-    (a numpy number, an int given for a float) or a new sub-table; a ConfigError names a field of the wrong type.
-    A copy of a dict or list field of the same value is not a change."""
-    changes = {}
+    (a numpy number, an int given for a float) or a new sub-table; one ConfigError names every field of the wrong
+    type. A copy of a dict or list field of the same value is not a change."""
+    changes, problems = {}, Problems()
     for f in dataclasses.fields(obj):
-        value, fixed = getattr(obj, f.name), _field_value(obj, f, prefix)
+        try:
+            value, fixed = getattr(obj, f.name), _field_value(obj, f, prefix)
+        except ConfigError as e:
+            problems.add(str(e), prefix + f.name)
+            continue
         if fixed is not value and (type(fixed) is not type(value) or dataclasses.is_dataclass(fixed)):
             changes[f.name] = fixed
+    problems.raise_if_any(ConfigError)
     return changes
 
 
