@@ -47,6 +47,7 @@ from typing import Any
 import numpy as np
 
 from microrts_env import Game, Scenario
+from microrts_env.envs.spec import MAX_CYCLES
 
 from . import cli
 
@@ -54,7 +55,7 @@ from . import cli
 def engine_game() -> Callable[[], tuple[int, int]]:
     """A runner of the default scenario rush vs rush (replayed from reset with a new seed each call, one compiled
     call per game): each call plays a game and returns (games, cycles) = (1, its length)."""
-    game = Game(Scenario.default(), "rush", "rush", max_cycles=3000, seed=0)
+    game = Game(Scenario.default(), "rush", "rush", max_cycles=MAX_CYCLES, seed=0)
     game.run()  # compile / warm up
     count = itertools.count()
 
@@ -88,8 +89,9 @@ JAVA_BENCH = Path(__file__).with_name("java") / "MicroRTSBench.java"
 
 
 def rush_game() -> tuple[int, int]:
-    """(end cycle, winner) of our engine's default scenario rush vs rush, max 3000 cycles."""
-    game = Game(Scenario.default(), "rush", "rush", max_cycles=3000, seed=0).run()
+    """(end cycle, winner) of our engine's default scenario rush vs rush, capped at the episode default
+    ``MAX_CYCLES``."""
+    game = Game(Scenario.default(), "rush", "rush", max_cycles=MAX_CYCLES, seed=0).run()
     return int(game.state.time), int(game.winner())
 
 

@@ -19,6 +19,7 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
+from bt_gp.backends import BACKENDS
 from bt_gp.config import ConfigError
 from bt_gp.dirlock import DirLockedError
 from bt_gp.nodes import BTSyntaxError
@@ -29,7 +30,6 @@ EXIT_OK, EXIT_FAILED, EXIT_USAGE, EXIT_INTERRUPTED = 0, 1, 2, 130
 """Exit statuses: done; some work failed (a run crashed; the others finished); a user error; Ctrl-C."""
 USER_ERRORS = (ConfigError, ScenarioError, BTSyntaxError, PageError, DirLockedError, OSError)
 """What a user's input can cause; anything else is a bug and keeps its traceback."""
-BACKENDS = ("serial", "process", "ray")
 
 
 def one_line(e: BaseException) -> str:

@@ -35,6 +35,7 @@ import numpy as np
 from microrts_env import Scenario, ScenarioError, UnitSpec
 from microrts_env.engine.layout import T_HP
 from microrts_env.engine.utt import type_id, unit_type_table
+from microrts_env.envs.spec import MAX_CYCLES
 from microrts_env.trace import record
 
 HARNESS = Path(__file__).with_name("java") / "MicroRTSTrace.java"
@@ -232,7 +233,7 @@ def make_jobs(
     seed: int,
     work_dir: Path,
     all_settings: bool = False,
-    max_cycles: int = 3000,
+    max_cycles: int = MAX_CYCLES,
 ) -> tuple[list[Job], int, dict[str, str]]:
     """The games of a cross-check (see the module docstring): ``n_maps`` shipped maps drawn at random (``None``:
     all), then ``n_random`` random scenarios (written to ``work_dir``); also returns the number of shipped maps
@@ -268,7 +269,7 @@ def crosscheck(
     n_random: int,
     seed: int,
     all_settings: bool = False,
-    max_cycles: int = 3000,
+    max_cycles: int = MAX_CYCLES,
 ) -> dict[str, Any]:
     """Play the cross-check's games (:func:`make_jobs`) in both engines; returns ``{"games", "identical", "maps",
     "refused", "seed", "differences": [{"game", "line", "ours", "java"}, ...]}``."""
@@ -313,7 +314,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("--random", type=int, default=24, metavar="N", help="random scenarios (default 24)")
     ap.add_argument("--seed", type=int, default=0, help="seed of the settings and random scenarios (default 0)")
     ap.add_argument("--all", action="store_true", help="every shipped map under every setting")
-    ap.add_argument("--max-cycles", type=int, default=3000, help="cycle cap of the shipped maps' games")
+    ap.add_argument("--max-cycles", type=int, default=MAX_CYCLES, help="cycle cap of the shipped maps' games")
     args = ap.parse_args(argv)
     if not args.microrts_jar:
         ap.error("no MicroRTS jar: pass --microrts-jar or set MICRORTS_JAR")

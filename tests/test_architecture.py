@@ -60,14 +60,35 @@ def test_kernels_take_a_state_record_not_its_arrays():
     assert not loose, f"kernels taking loose state arrays: {loose}"
 
 
+def _typing_stubs(path: Path) -> set[tuple[str, int]]:
+    """The (name, line) of the functions under an ``if TYPE_CHECKING:`` block: signatures for the type checker (such as
+    ``EpisodeSpec``'s spelled-out ``__init__``), not code that runs."""
+    blocks = [
+        n
+        for n in ast.walk(ast.parse(path.read_text()))
+        if isinstance(n, ast.If) and isinstance(n.test, ast.Name) and n.test.id == "TYPE_CHECKING"
+    ]
+    return {
+        (fn.name, fn.lineno)
+        for block in blocks
+        for stmt in block.body
+        for fn in ast.walk(stmt)
+        if isinstance(fn, ast.FunctionDef)
+    }
+
+
 def test_no_signature_is_a_long_list():
-    """No compiled kernel takes more than 12 parameters; no Python function more than 12 positional ones
-    (keyword-only options aside)."""
+    """No function takes more than 12 parameters of any kind, keyword-only ones included (``self``, ``cls`` and
+    ``*args`` / ``**kwargs`` aside; typing stubs aside): a longer list is a record (a kernel's ``State``, a config)
+    or an ``EpisodeSpec``."""
     long = []
     for p in _modules(*FLOORS):
+        stubs = _typing_stubs(p)
         for fn in _functions(p):
-            positional = [a.arg for a in fn.args.posonlyargs + fn.args.args if a.arg not in ("self", "cls")]
-            counted = positional + [a.arg for a in fn.args.kwonlyargs] if _is_kernel(fn) else positional
+            if (fn.name, fn.lineno) in stubs:
+                continue
+            named = [a.arg for a in fn.args.posonlyargs + fn.args.args + fn.args.kwonlyargs]
+            counted = [a for a in named if a not in ("self", "cls")]
             if len(counted) > MAX_PARAMETERS:
                 long.append(f"{p.relative_to(ROOT)}:{fn.lineno} {fn.name} ({len(counted)})")
     assert not long, f"signatures over {MAX_PARAMETERS} parameters: {long}"
@@ -80,3 +101,65 @@ def test_the_checks_see_what_they_check():
     assert _is_kernel(cycle) and [a.arg for a in cycle.args.args] == ["s"]
     assert sum(_is_kernel(fn) for p in _modules("microrts_env", "bt_gp") for fn in _functions(p)) > 60
     assert "microrts_env" in _imported(ROOT / "bt_gp" / "fused.py")
+
+
+# ---- one home per rule: the episode defaults, the backend names, the checks of settings (issue 35, item 1-2) -------
+def _constants(path: Path) -> list[ast.Constant]:
+    return [n for n in ast.walk(ast.parse(path.read_text())) if isinstance(n, ast.Constant)]
+
+
+def test_the_cycle_default_is_written_once_in_the_spec():
+    """The 3000-cycle default is ``EpisodeSpec``'s (``spec.MAX_CYCLES``): the literal is in no other module, and the
+    engine's ``Game``, the Gymnasium registration and the trace recorder read it from there."""
+    import inspect
+
+    import gymnasium
+
+    from microrts_env import EpisodeSpec, Game, Scenario
+    from microrts_env.envs.spec import MAX_CYCLES
+    from microrts_env.trace import record
+
+    written = [
+        f"{p.relative_to(ROOT)}:{c.lineno}"
+        for p in _modules(*FLOORS)
+        for c in _constants(p)
+        if type(c.value) is int and c.value == MAX_CYCLES
+    ]
+    assert written == [f"microrts_env/envs/spec.py:{_line_of(ROOT / 'microrts_env/envs/spec.py', 'MAX_CYCLES = ')}"]
+    assert EpisodeSpec().max_cycles == MAX_CYCLES == Game(Scenario.default()).max_cycles
+    assert gymnasium.spec("MicroRTS/Tactical-v0").max_episode_steps == MAX_CYCLES
+    assert inspect.signature(record).parameters["max_cycles"].default == MAX_CYCLES
+
+
+def _line_of(path: Path, text: str) -> int:
+    return next(k for k, line in enumerate(path.read_text().splitlines(), 1) if line.startswith(text))
+
+
+def test_the_backend_names_are_written_once_in_the_backends_module():
+    """No module but ``bt_gp/backends.py`` spells the backends' names as a collection (``BACKENDS`` is their home;
+    the config's check and the CLI's choices read it)."""
+    from bt_gp.backends import BACKENDS
+
+    spelled = [
+        f"{p.relative_to(ROOT)}:{n.lineno}"
+        for p in _modules(*FLOORS)
+        for n in ast.walk(ast.parse(p.read_text()))
+        if isinstance(n, (ast.Tuple, ast.List, ast.Set))
+        and {e.value for e in n.elts if isinstance(e, ast.Constant)} >= set(BACKENDS)
+    ]
+    assert spelled == [f"bt_gp/backends.py:{_line_of(ROOT / 'bt_gp/backends.py', 'BACKENDS = ')}"]
+
+
+def test_integers_and_flags_are_told_apart_only_in_the_checking_module():
+    """What counts as an integer (not a bool) or a flag is decided in ``microrts_env/validation.py`` alone: no other
+    module names numpy's bool or calls ``operator.index`` / ``numbers.Integral``."""
+    decided = [
+        f"{p.relative_to(ROOT)}:{n.lineno}"
+        for p in _modules(*FLOORS)
+        if p != ROOT / "microrts_env" / "validation.py"
+        for n in ast.walk(ast.parse(p.read_text()))
+        if isinstance(n, ast.Attribute)
+        and isinstance(n.value, ast.Name)
+        and (n.value.id, n.attr) in {("np", "bool_"), ("operator", "index"), ("numbers", "Integral")}
+    ]
+    assert not decided, f"integer / flag checks outside microrts_env.validation: {decided}"

@@ -27,6 +27,7 @@ from ..engine import layout as L
 from ..engine.game import Game
 from ..engine.rules import action_eta
 from ..engine.scenario import Scenario, ScenarioError, read_trace_header
+from ..envs.spec import MAX_CYCLES
 
 
 def _dumps(obj: Any) -> str:
@@ -200,7 +201,7 @@ def record(
     scenario: Scenario,
     p0: str = "rush",
     p1: str = "rush",
-    max_cycles: int = 3000,
+    max_cycles: int = MAX_CYCLES,
     seed: int | None = None,
     pathfinder: str = "astar",
     rng: str = "fast",
@@ -259,7 +260,7 @@ def main(argv: list[str] | None = None) -> int:
     ap.add_argument("scenario", help="scenario .json, MicroRTS .xml map, reference trace .jsonl, or 'default'")
     ap.add_argument("--p0", choices=L.SCRIPTED_POLICIES, help="player 0 policy (default rush)")
     ap.add_argument("--p1", choices=L.SCRIPTED_POLICIES, help="player 1 policy (default rush)")
-    ap.add_argument("--max-cycles", type=int, help="cycle cap (default 3000)")
+    ap.add_argument("--max-cycles", type=int, help=f"cycle cap (default {MAX_CYCLES})")
     ap.add_argument("--utt", type=int, choices=(1, 2, 3), help="unit-type table version")
     ap.add_argument("--seed", type=int, help="engine seed (v3 damage, CANCEL_RANDOM); -1 for none")
     ap.add_argument(
@@ -294,7 +295,7 @@ def _run(ap: argparse.ArgumentParser, args: argparse.Namespace) -> int:
     defaults: dict[str, Any] = {
         "p0": "rush",
         "p1": "rush",
-        "max_cycles": 3000,
+        "max_cycles": MAX_CYCLES,
         "seed": -1,
         "pf": "astar",
         "rng": "fast",
