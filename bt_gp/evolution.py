@@ -26,7 +26,7 @@ import signal
 import threading
 import time
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -267,16 +267,15 @@ def _saved(ind: Any, **extra: Any) -> dict[str, Any]:
     return {"tree": str(ind), **extra, "evaluation": ind.evaluation, **_table(ind)}
 
 
-def _checkpoint(
-    files: _FileWriter, out: Path, gen: int, pop: list, best: Any, best_gen: int, evaluations: int, wall: float
-) -> None:
+def _checkpoint(files: _FileWriter, out: Path, standing: _Standing, wall: float) -> None:
+    """Write the checkpoint of ``standing`` (``wall``: the run's wall seconds so far)."""
     data = {
         "version": CHECKPOINT_VERSION,
-        "generation": gen,
-        "evaluations": evaluations,
+        "generation": standing.generation,
+        "evaluations": standing.evaluations,
         "wall_s": wall,
-        "population": [_saved(ind) for ind in pop],
-        "best": _saved(best, generation=best_gen),
+        "population": [_saved(ind) for ind in standing.pop],
+        "best": _saved(standing.best, generation=standing.best_gen),
     }
     files.write(out / rundir.CHECKPOINT, rundir.checkpoint_json(data))
 
@@ -319,83 +318,137 @@ def run(
         return _run(config, out, resume, progress)
 
 
+@dataclass
+class _Standing:
+    """Where a run stands after its last finished generation (what a checkpoint holds): ``generation`` (-1 before
+    generation 0), the population ``pop`` (individuals carry ``.evaluation``) and its fitnesses ``fits``, the best
+    individual so far and its generation, the evaluations so far, and the wall seconds of the calls before this one
+    (``wall0``, a resumed run's)."""
+
+    generation: int = -1
+    pop: list = field(default_factory=list)
+    fits: list[float] = field(default_factory=list)
+    best: Any = None
+    best_gen: int = 0
+    evaluations: int = 0
+    wall0: float = 0.0
+
+
+def _resumed(config: Config, out: Path, pset: gp.PrimitiveSet) -> _Standing:
+    """The standing in ``out``'s checkpoint; a ConfigError when its ``config.toml`` describes another run."""
+    data = rundir.read_checkpoint(out)
+    if not rundir.read_config(out).same_run(config):
+        raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
+    pop = [_individual(p["tree"], p["evaluation"], pset, p.get("q_table")) for p in data["population"]]
+    best = data["best"]
+    return _Standing(
+        generation=data["generation"],
+        pop=pop,
+        fits=[ind.evaluation["fitness"] for ind in pop],
+        best=_individual(best["tree"], best["evaluation"], pset, best.get("q_table")),
+        best_gen=best["generation"],
+        evaluations=data["evaluations"],
+        wall0=data["wall_s"],
+    )
+
+
+def _offspring(tb: Any, config: Config, gen: int, standing: _Standing) -> list:
+    """Generation ``gen``'s individuals before evaluation: the initial population for 0, else the ``elites`` best of
+    ``standing`` (cleared for re-evaluation with ``reevaluate_elites``) and ``varOr`` offspring of SUS-selected
+    parents; Python's ``random`` is reseeded from ``(seed, gen)`` first."""
+    random.seed(derive_seed(config.seed, gen, _INIT if gen == 0 else _VARY))
+    if gen == 0:
+        return tb.population(config.population)
+    pop, fits = standing.pop, standing.fits
+    elites = [tb.clone(pop[i]) for i in _ranked(fits)[: config.elites]]
+    if config.reevaluate_elites:
+        for ind in elites:
+            del ind.fitness.values
+    parents = [pop[i] for i in sus_shifted(fits, config.population - config.elites).tolist()]  # select
+    return elites + algorithms.varOr(parents, tb, config.population - config.elites, config.crossover, config.mutation)
+
+
+@dataclass
+class _Loop:
+    """What every generation of one :func:`run` call uses: the toolbox, the config, the backend, the file writer
+    and logs of the run directory ``out``, the clock's origin ``t0`` (``time.perf_counter()`` at the run's wall
+    second 0), whether evaluations may be served from the previous generation's (``cached``), and the seconds spent
+    in the backend so far (``evaluation_s``)."""
+
+    tb: Any
+    config: Config
+    backend: Any
+    files: _FileWriter
+    logs: _Logs
+    out: Path
+    t0: float
+    cached: bool
+    evaluation_s: float = 0.0
+
+    def wall(self) -> float:
+        """The run's wall seconds so far."""
+        return time.perf_counter() - self.t0
+
+
 def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, Any], int], None] | None) -> RunResult:
+    """:func:`run` in the locked directory ``out``: a new run (its ``config.toml`` written first), or the run of the
+    checkpoint there (``resume``, or a directory that already holds this very run)."""
+    if not resume and rundir.has_checkpoint(out):
+        if not ((out / rundir.CONFIG).exists() and rundir.read_config(out).same_run(config)):
+            raise ConfigError(f"{out} already holds a run with another config; use another --out")
+        resume = True  # the same run: continue (or just report) it
     tb = make_toolbox(config)
     if resume:
-        data = rundir.read_checkpoint(out)
-        saved = rundir.read_config(out)
-        if not saved.same_run(config):
-            raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
-        start = data["generation"]
-        pop = [_individual(p["tree"], p["evaluation"], tb.pset, p.get("q_table")) for p in data["population"]]
-        best = _individual(data["best"]["tree"], data["best"]["evaluation"], tb.pset, data["best"].get("q_table"))
-        best_gen, evaluations, wall0 = data["best"]["generation"], data["evaluations"], data["wall_s"]
-        logs = _Logs(out, keep_until=start)
+        standing = _resumed(config, out, tb.pset)
     else:
-        if rundir.has_checkpoint(out):
-            same = (out / rundir.CONFIG).exists() and rundir.read_config(out).same_run(config)
-            if not same:
-                raise ConfigError(f"{out} already holds a run with another config; use another --out")
-            return _run(config, out, True, progress)  # the same run: continue (or just report) it
         rundir.write_config(out, config)
-        logs = _Logs(out, keep_until=None)
-        start = -1
-        best, best_gen, evaluations, wall0 = None, 0, 0, 0.0
-        pop = []
-    backend = make_backend(config)
-    cached = config.deterministic()  # evaluations that the previous generation's can stand for
-    fits = [ind.evaluation["fitness"] for ind in pop]
-    evaluation_s = 0.0
-    t0 = time.perf_counter() - wall0
-    done_gen = checkpointed = start
-    files = _FileWriter()  # best.json and checkpoints
-    stop = DeferredInterrupt()
+        standing = _Standing()
+    logs = _Logs(out, keep_until=standing.generation if resume else None)
+    backend, files, stop = make_backend(config), _FileWriter(), DeferredInterrupt()
+    loop = _Loop(tb, config, backend, files, logs, out, time.perf_counter() - standing.wall0, config.deterministic())
+    checkpointed = standing.generation
     try:
-        for gen in range(start + 1, config.generations + 1):
-            earlier = files.given  # the files of the earlier generations
-            random.seed(derive_seed(config.seed, gen, _INIT if gen == 0 else _VARY))
-            if gen == 0:
-                new = tb.population(config.population)
-            else:
-                elites = [tb.clone(pop[i]) for i in _ranked(fits)[: config.elites]]
-                if config.reevaluate_elites:
-                    for ind in elites:
-                        del ind.fitness.values
-                parents = [pop[i] for i in sus_shifted(fits, config.population - config.elites).tolist()]  # select
-                new = elites + algorithms.varOr(
-                    parents, tb, config.population - config.elites, config.crossover, config.mutation
-                )
-            n_new, hits, spent = _evaluate(new, gen, config, backend, pop if cached else None)
-            evaluation_s += spent
-            n_evals = evaluations + n_new
-            fits = [ind.evaluation["fitness"] for ind in new]
-            champion = new[_first_best(fits)]
-            if best is None or champion.evaluation["fitness"] > best.evaluation["fitness"]:
-                best, best_gen = tb.clone(champion), gen
-                _write_best(files, out, best, best_gen)
-            row = _row(gen, new, fits, n_evals, time.perf_counter() - t0)
-            row["cache_hits"] = hits
-            pop, evaluations = new, n_evals
-            files.wait(earlier)  # on disk before this generation is logged, as if written at once
-            logs.append(row)
+        for gen in range(standing.generation + 1, config.generations + 1):
+            row = _generation(loop, gen, standing)
             if gen % config.checkpoint_every == 0 or gen == config.generations:
-                _checkpoint(files, out, gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
+                _checkpoint(files, out, standing, loop.wall())
                 checkpointed = gen
-            done_gen = gen
             if progress:
                 progress(row, config.generations)
             if stop.requested:
                 raise KeyboardInterrupt
     except (KeyboardInterrupt, WorkerCrashError):
-        if done_gen > checkpointed:  # keep every finished generation
-            _checkpoint(files, out, done_gen, pop, best, best_gen, evaluations, time.perf_counter() - t0)
+        if standing.generation > checkpointed:  # keep every finished generation
+            _checkpoint(files, out, standing, loop.wall())
         raise
     finally:
         stop.restore()
         logs.close()
         backend.close()
         files.close()
-    return RunResult(pop, best, best_gen, logs.rows, evaluation_s)
+    return RunResult(standing.pop, standing.best, standing.best_gen, logs.rows, loop.evaluation_s)
+
+
+def _generation(loop: _Loop, gen: int, standing: _Standing) -> dict[str, Any]:
+    """Play generation ``gen`` and return its log row: vary, evaluate (through the cache of identical trees when
+    ``loop.cached``), write ``best.json`` when the champion beats the best so far, log the row once the earlier
+    generations' files are on disk, and move ``standing`` on to ``gen``."""
+    earlier = loop.files.given  # the files of the earlier generations
+    new = _offspring(loop.tb, loop.config, gen, standing)
+    n_new, hits, spent = _evaluate(new, gen, loop.config, loop.backend, standing.pop if loop.cached else None)
+    loop.evaluation_s += spent
+    fits = [ind.evaluation["fitness"] for ind in new]
+    champion = new[_first_best(fits)]
+    if standing.best is None or champion.evaluation["fitness"] > standing.best.evaluation["fitness"]:
+        standing.best, standing.best_gen = loop.tb.clone(champion), gen
+        _write_best(loop.files, loop.out, standing.best, standing.best_gen)
+    evaluations = standing.evaluations + n_new
+    row = _row(gen, new, fits, evaluations, loop.wall())
+    row["cache_hits"] = hits
+    loop.files.wait(earlier)  # on disk before this generation is logged, as if written at once
+    loop.logs.append(row)
+    standing.generation, standing.pop, standing.fits, standing.evaluations = gen, new, fits, evaluations
+    return row
 
 
 class DeferredInterrupt:
