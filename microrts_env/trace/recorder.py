@@ -15,8 +15,11 @@ from ..engine import layout as L
 from ..engine.game import Game
 from ..engine.rules import action_eta
 from ..engine.scenario import Scenario
+from ..envs.spec import MAX_CYCLES
 
-GAME_DEFAULTS: dict[str, Any] = {name: p.default for name, p in inspect.signature(Game).parameters.items()}
+GAME_DEFAULTS: dict[str, Any] = {name: p.default for name, p in inspect.signature(Game).parameters.items()} | {
+    "max_cycles": MAX_CYCLES  # Game's None: the episode default
+}
 """:class:`Game`'s arguments and their defaults: the recorder's and the CLI's defaults are the engine's."""
 
 
