@@ -3,6 +3,11 @@
 from __future__ import annotations
 
 import json
+import os
+import shutil
+import subprocess
+import sys
+import time
 from pathlib import Path
 
 import pytest
@@ -11,6 +16,13 @@ from microrts_env import Game, Scenario, UnitSpec
 
 DATA = Path(__file__).parent / "data"
 TRACES = sorted(DATA.glob("*.jsonl"))
+
+
+def needs_java(test):
+    """Mark ``test`` ``java`` (it runs the real MicroRTS engine) and skip it without a JDK and ``MICRORTS_JAR``."""
+    no_java = shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR")
+    skip = pytest.mark.skipif(no_java, reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)")
+    return pytest.mark.java(skip(test))
 
 
 def read_jsonl(path: Path) -> list[dict]:
@@ -42,6 +54,79 @@ def advance(game: Game, cycles: int) -> None:
         game.set_actions(1, [])
         game.give_orders()
         game.cycle()
+
+
+def command(module: str, *args: object, **kwargs) -> subprocess.CompletedProcess[str]:
+    """``python -m module args...`` in a new process (each argument as a string, so paths pass as they are), its
+    output captured as text; ``kwargs`` go to :func:`subprocess.run` (``timeout`` in seconds, ``env``, ``check``)."""
+    argv = [sys.executable, "-m", module, *map(str, args)]
+    return subprocess.run(argv, capture_output=True, text=True, check=kwargs.pop("check", False), **kwargs)
+
+
+@pytest.fixture
+def run_command():
+    """:func:`command`: ``run_command("experiments", "evolve", "--config", path)`` is the finished process."""
+    return command
+
+
+def compiled_and_interpreted(code: str, *args: str) -> list[str]:
+    """The standard output of ``python -c code args`` with the kernels compiled (``MICRORTS_JIT=1``) and run by the
+    interpreter (``MICRORTS_JIT=0``), in that order; a failing process fails the test."""
+    return [
+        subprocess.run(
+            [sys.executable, "-c", code, *args],
+            check=True,
+            capture_output=True,
+            text=True,
+            env=dict(os.environ, MICRORTS_JIT=jit),
+        ).stdout
+        for jit in ("1", "0")
+    ]
+
+
+def result_fields(result) -> tuple:
+    """What two evaluation paths must agree on in an ``EpisodeResult``: F_base, total reward, its components,
+    length, winner and the potential."""
+    return (result.f_base, result.total_reward, result.components, result.length, result.winner, result.potential)
+
+
+def maskable_ppo(envs, n_envs: int, n_steps: int):
+    """sb3-contrib's ``MaskablePPO`` on the SB3 ``envs`` (``n_envs`` games), after checking that it finds their
+    action masks and that every action applies at reset."""
+    from sb3_contrib import MaskablePPO
+    from sb3_contrib.common.maskable.utils import get_action_masks, is_masking_supported
+
+    assert is_masking_supported(envs)
+    envs.reset()
+    masks = get_action_masks(envs)
+    assert masks.shape == (n_envs, 8) and masks.dtype == bool and masks.all()
+    return MaskablePPO("MlpPolicy", envs, n_steps=n_steps, batch_size=64, n_epochs=1, device="cpu", seed=0)
+
+
+def start_command(module: str, *args: object, **popen) -> subprocess.Popen:
+    """``python -m module args...`` started in a new process (each argument as a string); ``popen`` go to
+    :class:`subprocess.Popen`."""
+    return subprocess.Popen([sys.executable, "-m", module, *map(str, args)], **popen)
+
+
+def wait_for_lines(*paths: Path, lines: int, seconds: float = 120) -> None:
+    """Return once every file of ``paths`` holds at least ``lines`` lines, or after ``seconds``."""
+    deadline = time.time() + seconds
+    while not all(p.exists() and p.read_text().count("\n") >= lines for p in paths) and time.time() < deadline:
+        time.sleep(0.02)
+
+
+LONG_CAMPAIGN = ["replicate", "--config", "experiments/configs/quick.toml", "--seeds", "1..2", "--jobs", "2"]
+LONG_CAMPAIGN += ["--set", "generations=2000", "--set", "population=10", "--set", "elites=1", "--no-progress"]
+
+
+def start_long_campaign(out: Path, **popen) -> tuple[subprocess.Popen, list[Path]]:
+    """Start ``experiments replicate`` of two 2000-generation quick.toml runs on two workers into ``out``; returns the
+    process and the runs' ``generations.jsonl`` once both hold 3 generations (or 120 s have passed)."""
+    proc = start_command("experiments", *LONG_CAMPAIGN, "--out", out, **popen)
+    logs = [out / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
+    wait_for_lines(*logs, lines=3)
+    return proc, logs
 
 
 def confirm_heldout(heldout_json: Path, replays: int = 40) -> int:

@@ -9,13 +9,11 @@ import os
 import re
 import signal
 import subprocess
-import sys
-import time
 import tomllib
 
 import numpy as np
 import pytest
-from conftest import DATA, read_jsonl
+from conftest import DATA, read_jsonl, start_command, wait_for_lines
 
 import bt_gp
 import microrts_env
@@ -165,26 +163,18 @@ def test_interrupt_and_resume_equals_uninterrupted(tmp_path):
     assert a == b
 
 
-def test_hard_kill_and_cli_resume_equals_uninterrupted(tmp_path):
+def test_hard_kill_and_cli_resume_equals_uninterrupted(tmp_path, run_command):
     """SIGKILL the CLI mid-run (no handler runs), resume from the last periodic checkpoint."""
     cfg = tmp_path / "c.toml"
     cfg.write_text(small(generations=6, checkpoint_every=1).to_toml())
-    cmd = [sys.executable, "-m", "experiments", "evolve", "--config", str(cfg), "--no-progress"]
-    subprocess.run(cmd + ["--out", str(tmp_path / "full")], check=True, capture_output=True)
-    proc = subprocess.Popen(
-        cmd + ["--out", str(tmp_path / "cut")], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
-    )
-    log = tmp_path / "cut" / "generations.jsonl"
-    deadline = time.time() + 120
-    while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 3):
-        time.sleep(0.02)
+    evolve = ["evolve", "--config", cfg, "--no-progress"]
+    run_command("experiments", *evolve, "--out", tmp_path / "full", check=True)
+    quiet = {"stdout": subprocess.DEVNULL, "stderr": subprocess.DEVNULL}
+    proc = start_command("experiments", *evolve, "--out", tmp_path / "cut", **quiet)
+    wait_for_lines(tmp_path / "cut" / "generations.jsonl", lines=3)
     proc.send_signal(signal.SIGKILL)
     proc.wait()
-    r = subprocess.run(
-        [sys.executable, "-m", "experiments", "evolve", "--resume", str(tmp_path / "cut"), "--no-progress"],
-        capture_output=True,
-        text=True,
-    )
+    r = run_command("experiments", "evolve", "--resume", tmp_path / "cut", "--no-progress")
     assert r.returncode == 0, r.stderr
     assert rows(tmp_path / "cut") == rows(tmp_path / "full")
 
@@ -192,26 +182,10 @@ def test_hard_kill_and_cli_resume_equals_uninterrupted(tmp_path):
 def test_sigint_on_the_cli_checkpoints(tmp_path):
     cfg = tmp_path / "c.toml"
     cfg.write_text(small(generations=40, checkpoint_every=100).to_toml())
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "evolve",
-            "--config",
-            str(cfg),
-            "--out",
-            str(tmp_path / "r"),
-            "--no-progress",
-        ],
-        stderr=subprocess.PIPE,
-        text=True,
-        env=dict(os.environ),
-    )
+    evolve = ["evolve", "--config", cfg, "--out", tmp_path / "r", "--no-progress"]
+    proc = start_command("experiments", *evolve, stderr=subprocess.PIPE, text=True, env=dict(os.environ))
     log = tmp_path / "r" / "generations.jsonl"
-    deadline = time.time() + 120
-    while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 2):
-        time.sleep(0.02)
+    wait_for_lines(log, lines=2)
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=120)
     assert proc.returncode == 130 and "--resume" in err
@@ -307,40 +281,11 @@ def test_the_entry_points_refuse_a_config_that_is_not_one(tmp_path):
     assert not (tmp_path / "run").exists()
 
 
-def test_cli_reports_bad_config_without_traceback(tmp_path):
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "evolve",
-            "--config",
-            "experiments/configs/quick.toml",
-            "--set",
-            "population=-1",
-            "--out",
-            str(tmp_path / "x"),
-        ],
-        capture_output=True,
-        text=True,
-    )
+def test_cli_reports_bad_config_without_traceback(tmp_path, run_command):
+    evolve = ["evolve", "--config", "experiments/configs/quick.toml", "--out", tmp_path / "x"]
+    r = run_command("experiments", *evolve, "--set", "population=-1")
     assert r.returncode == 2 and "population must be >= 2" in r.stderr and "Traceback" not in r.stderr
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "evolve",
-            "--config",
-            "experiments/configs/quick.toml",
-            "--set",
-            "rl.alhpa=0.2",
-            "--out",
-            str(tmp_path / "x"),
-        ],
-        capture_output=True,
-        text=True,
-    )
+    r = run_command("experiments", *evolve, "--set", "rl.alhpa=0.2")
     assert r.returncode == 2 and "rl.alhpa" in r.stderr
 
 
@@ -359,8 +304,8 @@ def test_toolbox_supports_a_plain_deap_loop():
     assert len(tb.select(pop, 4)) == 4
 
 
-def test_deap_example_script_runs():
-    r = subprocess.run([sys.executable, "-m", "experiments.deap_example", "2", "8"], capture_output=True, text=True)
+def test_deap_example_script_runs(run_command):
+    r = run_command("experiments.deap_example", "2", "8")
     assert r.returncode == 0, r.stderr
     assert "best F =" in r.stdout and "gen" in r.stdout
 

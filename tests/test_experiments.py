@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import confirm_heldout, page_payload
+from conftest import confirm_heldout, needs_java, page_payload, start_long_campaign
 from scipy import stats as sps
 
 from experiments.cli import parse_seeds
@@ -210,7 +209,7 @@ def test_parse_seeds():
         parse_seeds("5..1")
 
 
-def test_replicate_skips_finished_seeds(tmp_path):
+def test_replicate_skips_finished_seeds(tmp_path, run_command):
     from bt_gp import Config
 
     cfg = {"population": 6, "generations": 2, "elites": 1, "backend": "serial", "env": {"max_cycles": 300}}
@@ -221,40 +220,10 @@ def test_replicate_skips_finished_seeds(tmp_path):
     run_all(specs, progress=False)
     assert (tmp_path / "r1" / "generations.jsonl").stat().st_mtime_ns == before  # untouched
     assert finished(specs[1])
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "replicate",
-            "--config",
-            str(tmp_path / "r1" / "config.toml"),
-            "--seeds",
-            "1..2",
-            "--out",
-            str(tmp_path / "rep"),
-            "--no-progress",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    replicate = ["replicate", "--config", tmp_path / "r1" / "config.toml", "--seeds", "1..2", "--out", tmp_path / "rep"]
+    r = run_command("experiments", *replicate, "--no-progress")
     assert r.returncode == 0, r.stderr
-    r2 = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "replicate",
-            "--config",
-            str(tmp_path / "r1" / "config.toml"),
-            "--seeds",
-            "1..2",
-            "--out",
-            str(tmp_path / "rep"),
-        ],
-        capture_output=True,
-        text=True,
-    )
+    r2 = run_command("experiments", *replicate)
     assert r2.stderr.count("already finished, skipped") == 2
 
 
@@ -359,10 +328,7 @@ def test_bench_quick_prints_every_documented_figure():
     assert share < 1
 
 
-@pytest.mark.skipif(
-    shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
-    reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)",
-)
+@needs_java
 def test_java_engine_plays_our_rush_game():
     from experiments.bench import java_engine_rate, rush_game
 
@@ -471,34 +437,10 @@ def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tm
     """SIGINT to the process group (a terminal's Ctrl-C): each running run ends its generation and checkpoints it."""
     import os
     import signal
-    import time
 
-    cmd = [
-        sys.executable,
-        "-m",
-        "experiments",
-        "replicate",
-        "--config",
-        "experiments/configs/quick.toml",
-        "--set",
-        "generations=2000",
-        "--set",
-        "population=10",
-        "--set",
-        "elites=1",
-        "--seeds",
-        "1..2",
-        "--jobs",
-        "2",
-        "--out",
-        str(tmp_path),
-        "--no-progress",
-    ]
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
-    logs = [tmp_path / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
-    deadline = time.time() + 120
-    while not all(log.exists() and log.read_text().count("\n") >= 3 for log in logs) and time.time() < deadline:
-        time.sleep(0.2)
+    p, logs = start_long_campaign(
+        tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
     os.killpg(p.pid, signal.SIGINT)
     _, err = p.communicate(timeout=120)
     assert p.returncode == 130 and "re-run the same command to continue" in err
@@ -521,33 +463,12 @@ def test_recorded_heldout_scores_are_confirmed_by_an_independent_replay(path):
     assert confirm_heldout(path, replays=20) >= 1
 
 
-def test_gate_readings_smoke(tmp_path):
+def test_gate_readings_smoke(tmp_path, run_command):
     """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the old
     reading (only the order-deciding key learns) breaks the guarded rush (docs/protocol.md)."""
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "gate-readings",
-            "--out",
-            str(tmp_path),
-            "--seeds",
-            "1",
-            "--generations",
-            "1",
-            "--episodes",
-            "2",
-            "--trees",
-            "2",
-            "--tree-episodes",
-            "2",
-            "--jobs",
-            "1",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
+    small = ["--episodes", "2", "--trees", "2", "--tree-episodes", "2", "--jobs", "1"]
+    r = run_command(
+        "experiments", "gate-readings", "--out", tmp_path, "--seeds", "1", "--generations", "1", *small, timeout=600
     )
     assert r.returncode == 0, r.stderr
     data = json.loads((tmp_path / "readings.json").read_text())
@@ -563,29 +484,10 @@ def test_gate_readings_smoke(tmp_path):
     assert "| gate off (GP-only) | 25.00 | 25.00 |" in (tmp_path / "readings.md").read_text()
 
 
-def test_gate_pilot_smoke(tmp_path):
+def test_gate_pilot_smoke(tmp_path, run_command):
     """Every variant is scored on both scenarios; the gate off leaves both rushes at the Java trace's F_base 25."""
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "gate-pilot",
-            "--out",
-            str(tmp_path),
-            "--episodes",
-            "2",
-            "--trees",
-            "1",
-            "--tree-episodes",
-            "2",
-            "--jobs",
-            "1",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+    small = ["--episodes", "2", "--trees", "1", "--tree-episodes", "2", "--jobs", "1"]
+    r = run_command("experiments", "gate-pilot", "--out", tmp_path, *small, timeout=900)
     assert r.returncode == 0, r.stderr
     from experiments.gate_pilot import SCENARIOS, VARIANTS
 

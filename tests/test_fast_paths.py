@@ -9,6 +9,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import result_fields
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from test_properties import scenarios
@@ -124,14 +125,7 @@ def test_k_episodes_in_one_call_equal_env_api_episodes(env, carry_q):
         for k, seed in enumerate(seeds):
             a = controller.play(api_env, seed)  # a new controller starts from zeros; carry_q keeps its table
             b = episode_result(rows[k])
-            assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == (
-                a.f_base,
-                a.total_reward,
-                a.components,
-                a.length,
-                a.winner,
-                a.potential,
-            )
+            assert result_fields(b) == result_fields(a)
         assert (fused.q == controller.q).all()
 
 

@@ -19,6 +19,7 @@ import time
 from pathlib import Path
 
 import pytest
+from conftest import start_command, start_long_campaign, wait_for_lines
 from test_evolution import rows, small
 
 import bt_gp.backends
@@ -109,30 +110,11 @@ def test_cli_run_survives_a_killed_process_worker(tmp_path):
     """kill -9 one pool worker of ``evolve --backend process`` mid-run: exit 0, the serial run's log."""
     config = small(generations=30, population=16, checkpoint_every=5, env={"max_cycles": 3000})
     (tmp_path / "c.toml").write_text(config.to_toml())
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "evolve",
-            "--config",
-            str(tmp_path / "c.toml"),
-            "--backend",
-            "process",
-            "--set",
-            "workers=2",
-            "--out",
-            str(tmp_path / "cut"),
-            "--no-progress",
-        ],
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-        text=True,
-    )
+    evolve = ["evolve", "--config", tmp_path / "c.toml", "--backend", "process", "--set", "workers=2"]
+    pipes = {"stdout": subprocess.PIPE, "stderr": subprocess.PIPE, "text": True}
+    proc = start_command("experiments", *evolve, "--out", tmp_path / "cut", "--no-progress", **pipes)
     log = tmp_path / "cut" / "generations.jsonl"
-    deadline = time.time() + 120
-    while time.time() < deadline and (not log.exists() or log.read_text().count("\n") < 3):
-        time.sleep(0.01)
+    wait_for_lines(log, lines=3)
     victims = _worker_pids(proc.pid)
     assert victims and proc.poll() is None
     os.kill(victims[0], signal.SIGKILL)
@@ -348,28 +330,12 @@ def test_campaign_finishes_the_other_runs_when_one_kills_its_worker_every_time(t
     assert finished(specs[0]) and finished(specs[2]) and not finished(specs[1])
 
 
-def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_path):
+def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_path, run_command):
     base = tmp_path / "base.toml"
     base.write_text(small().to_toml())
     run(small(seed=2, lam=0.5), tmp_path / "rep" / "base_s2")  # seed 2's folder already holds another run
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "replicate",
-            "--config",
-            str(base),
-            "--seeds",
-            "1..3",
-            "--out",
-            str(tmp_path / "rep"),
-            "--no-progress",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=300,
-    )
+    replicate = ["replicate", "--config", base, "--seeds", "1..3", "--out", tmp_path / "rep", "--no-progress"]
+    r = run_command("experiments", *replicate, timeout=300)
     assert r.returncode == 1 and "Traceback" not in r.stderr
     assert "1 run(s) failed:" in r.stderr and "base seed 2" in r.stderr and "differs from the given config" in r.stderr
     assert f"python -m experiments evolve --resume {tmp_path / 'rep' / 'base_s2'}" in r.stderr
@@ -380,35 +346,7 @@ def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_pa
 
 def test_campaign_workers_stop_checkpointed_when_the_driver_is_killed(tmp_path):
     """kill -9 the campaign's driver: its workers end their runs at the next generation instead of running on."""
-    proc = subprocess.Popen(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "replicate",
-            "--config",
-            "experiments/configs/quick.toml",
-            "--set",
-            "generations=2000",
-            "--set",
-            "population=10",
-            "--set",
-            "elites=1",
-            "--seeds",
-            "1..2",
-            "--jobs",
-            "2",
-            "--out",
-            str(tmp_path),
-            "--no-progress",
-        ],
-        stdout=subprocess.DEVNULL,
-        stderr=subprocess.DEVNULL,
-    )
-    logs = [tmp_path / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
-    deadline = time.time() + 120
-    while not all(log.exists() and log.read_text().count("\n") >= 3 for log in logs) and time.time() < deadline:
-        time.sleep(0.05)
+    proc, logs = start_long_campaign(tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     workers = _worker_pids(proc.pid)
     assert len(workers) == 2
     proc.kill()

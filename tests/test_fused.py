@@ -5,7 +5,7 @@ from __future__ import annotations
 import random
 
 import pytest
-from conftest import TRACES, read_jsonl
+from conftest import TRACES, compiled_and_interpreted, read_jsonl
 
 import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree
@@ -108,21 +108,8 @@ def test_fused_episodes_are_the_same_compiled_and_interpreted():
     """The whole fused episode (engine, v3 damage, fog, features, gate draws, TD updates, rewards) run by the
     pure-Python reference interpreter gives exactly the compiled numbers."""
     import json
-    import os
-    import subprocess
-    import sys
 
-    trees = random_trees(4, seed=5)
-    runs = [
-        subprocess.run(
-            [sys.executable, "-c", _INTERPRETED_EPISODES, json.dumps(trees)],
-            check=True,
-            capture_output=True,
-            text=True,
-            env=dict(os.environ, MICRORTS_JIT=jit),
-        ).stdout
-        for jit in ("1", "0")
-    ]
+    runs = compiled_and_interpreted(_INTERPRETED_EPISODES, json.dumps(random_trees(4, seed=5)))
     assert json.loads(runs[0]) == json.loads(runs[1]) and len(json.loads(runs[0])) == 8
 
 

@@ -8,13 +8,11 @@ from __future__ import annotations
 import json
 import os
 import secrets
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
-import pytest
-from conftest import TRACES
+from conftest import TRACES, needs_java
 
 from experiments.crosscheck import (
     POLICY_PAIRS,
@@ -29,11 +27,6 @@ from experiments.crosscheck import (
 )
 from microrts_env import Scenario
 from microrts_env.engine.scenario import read_trace_header
-
-needs_java = pytest.mark.skipif(
-    shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
-    reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)",
-)
 
 
 @needs_java

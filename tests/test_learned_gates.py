@@ -7,12 +7,11 @@ from __future__ import annotations
 import itertools
 import json
 import random
-import subprocess
-import sys
 
 import numpy as np
 import pytest
 import torch
+from conftest import compiled_and_interpreted, result_fields
 from test_fused import ENVS, random_trees
 
 from bt_gp import Config, ConfigError, EnvConfig, GateConfig, evaluate_tree
@@ -222,14 +221,7 @@ def test_fused_equals_env_api_with_learned_gates(env_name, gate_name):
         controller = BTController(tree, gate)
         a = controller.play(env, seed=2000 + i)
         b = fused.play(tree, gate, seed=2000 + i)
-        assert (b.f_base, b.total_reward, b.components, b.length, b.winner, b.potential) == (
-            a.f_base,
-            a.total_reward,
-            a.components,
-            a.length,
-            a.winner,
-            a.potential,
-        ), tree
+        assert result_fields(b) == result_fields(a), tree
         assert fused.weights.tobytes() == controller.weights.tobytes()
 
 
@@ -275,17 +267,7 @@ print(json.dumps(out))
 
 
 def test_learned_episodes_are_the_same_compiled_and_interpreted():
-    trees = random_trees(2, seed=8)
-    runs = [
-        subprocess.run(
-            [sys.executable, "-c", _INTERPRETED_LEARNED, json.dumps(trees)],
-            check=True,
-            capture_output=True,
-            text=True,
-            env={**__import__("os").environ, "MICRORTS_JIT": jit},
-        ).stdout
-        for jit in ("1", "0")
-    ]
+    runs = compiled_and_interpreted(_INTERPRETED_LEARNED, json.dumps(random_trees(2, seed=8)))
     assert json.loads(runs[0]) == json.loads(runs[1]) and len(json.loads(runs[0])) == 6
 
 
@@ -360,52 +342,17 @@ def test_bad_learned_gate_settings_are_clear_errors(rl, message):
     assert message in str(e.value) and "\n" not in str(e.value)
 
 
-def test_kind_is_a_toml_key_and_a_set_override(tmp_path):
+def test_kind_is_a_toml_key_and_a_set_override(tmp_path, run_command):
     for kind in KINDS:
         c = Config.from_toml("experiments/configs/paper.toml", [f"rl.kind={kind}"])
         assert c.rl.kind == kind and Config.from_dict(json.loads(json.dumps(c.to_dict()))) == c
         (tmp_path / "c.toml").write_text(c.to_toml())
         assert Config.from_toml(tmp_path / "c.toml") == c
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "evolve",
-            "--config",
-            "experiments/configs/quick.toml",
-            "--set",
-            "rl.kind=actor_critic",
-            "--set",
-            "generations=1",
-            "--set",
-            "population=6",
-            "--set",
-            "elites=1",
-            "--set",
-            "backend=serial",
-            "--out",
-            str(tmp_path / "run"),
-            "--no-progress",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
-    )
+    evolve = ["evolve", "--config", "experiments/configs/quick.toml"]
+    one_generation = ["--set", "generations=1", "--set", "population=6", "--set", "elites=1", "--set", "backend=serial"]
+    out = ["--out", tmp_path / "run", "--no-progress"]
+    r = run_command("experiments", *evolve, "--set", "rl.kind=actor_critic", *one_generation, *out, timeout=600)
     assert r.returncode == 0, r.stderr
     assert Config.from_toml(tmp_path / "run" / "config.toml").rl.kind == "actor_critic"
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "evolve",
-            "--config",
-            "experiments/configs/quick.toml",
-            "--set",
-            "rl.kind=deep",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    r = run_command("experiments", *evolve, "--set", "rl.kind=deep")
     assert r.returncode == 2 and "rl.kind must be one of" in r.stderr and "Traceback" not in r.stderr

@@ -184,35 +184,20 @@ def test_a_lock_is_reentrant_in_its_process_and_not_inherited_by_forked_children
     assert not (tmp_path / LOCK_FILE).exists()
 
 
-def test_a_campaign_refuses_a_folder_another_process_writes_and_its_workers_lock_their_runs(tmp_path):
+def test_a_campaign_refuses_a_folder_another_process_writes_and_its_workers_lock_their_runs(tmp_path, run_command):
     base = tmp_path / "base.toml"
     base.write_text(Config.from_dict({"population": 4, "generations": 1, "elites": 1}).to_toml())
-    cmd = [
-        sys.executable,
-        "-m",
-        "experiments",
-        "replicate",
-        "--config",
-        str(base),
-        "--seeds",
-        "1..3",
-        "--test-episodes",
-        "2",
-        "--behaviour-episodes",
-        "2",
-        "--jobs",
-        "2",
-        "--no-progress",
-    ]
+    replicate = ["replicate", "--config", base, "--seeds", "1..3", "--jobs", "2", "--no-progress"]
+    replicate += ["--test-episodes", "2", "--behaviour-episodes", "2"]
     with held_by_another_process(tmp_path / "rep") as pid:
-        r = subprocess.run(cmd + ["--out", str(tmp_path / "rep")], capture_output=True, text=True, timeout=300)
+        r = run_command("experiments", *replicate, "--out", tmp_path / "rep", timeout=300)
         assert r.returncode == 2
         assert _the_one_line(r.stderr).startswith(
             f"error: campaign folder {tmp_path / 'rep'} is being written by pid {pid} on host "
         )
     assert [p.name for p in (tmp_path / "rep").iterdir()] == []  # untouched (the holder's lock file went with it)
     with held_by_another_process(tmp_path / "rep2" / "base_s2") as pid:  # one run of the campaign is taken
-        r = subprocess.run(cmd + ["--out", str(tmp_path / "rep2")], capture_output=True, text=True, timeout=300)
+        r = run_command("experiments", *replicate, "--out", tmp_path / "rep2", timeout=300)
     assert r.returncode == 1 and "1 run(s) failed:" in r.stderr and "Traceback" not in r.stderr
     assert f"base seed 2 ({tmp_path / 'rep2' / 'base_s2'}): DirLockedError: run directory" in r.stderr
     assert f"is being written by pid {pid}" in r.stderr

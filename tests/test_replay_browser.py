@@ -20,9 +20,12 @@ from conftest import DATA, make_bt_run, page_payload, read_jsonl
 
 sync_api = pytest.importorskip("playwright.sync_api", reason="needs Playwright (pip install -e '.[test]')")
 CHROMIUM = os.environ.get("CHROMIUM") or shutil.which("chromium") or shutil.which("chromium-browser")
-pytestmark = pytest.mark.skipif(
-    CHROMIUM is None, reason="no Chromium binary (apt-get install chromium, or set $CHROMIUM); .ci/run installs it"
-)
+pytestmark = [
+    pytest.mark.browser,
+    pytest.mark.skipif(
+        CHROMIUM is None, reason="no Chromium binary (apt-get install chromium, or set $CHROMIUM); .ci/run installs it"
+    ),
+]
 # as the machine notes say: no background traffic, no first-run work, no GPU, no sandbox (root)
 FLAGS = [
     "--headless",

@@ -12,7 +12,7 @@ import gymnasium
 import numpy as np
 import pytest
 import torch
-from conftest import tiny
+from conftest import maskable_ppo, tiny
 from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test, render_test, state_test
 
@@ -246,16 +246,10 @@ def test_sb3_ppo_with_make_vec_env(flat):
 
 
 def test_maskable_ppo_uses_action_masks():
-    from sb3_contrib import MaskablePPO
-    from sb3_contrib.common.maskable.utils import get_action_masks, is_masking_supported
     from stable_baselines3.common.env_util import make_vec_env
 
     envs = make_vec_env(ID, n_envs=2, seed=0, env_kwargs={"max_cycles": 60, "flat_obs": True})
-    assert is_masking_supported(envs)
-    envs.reset()
-    masks = get_action_masks(envs)
-    assert masks.shape == (2, 8) and masks.dtype == bool and masks.all()  # at reset every action applies
-    model = MaskablePPO("MlpPolicy", envs, n_steps=64, batch_size=64, n_epochs=1, device="cpu", seed=0)
+    model = maskable_ppo(envs, n_envs=2, n_steps=64)
     model.learn(256)
     assert len(model.ep_info_buffer) >= 4
 

@@ -4,8 +4,6 @@ the factor words)."""
 from __future__ import annotations
 
 import json
-import subprocess
-import sys
 from pathlib import Path
 
 import pytest
@@ -72,36 +70,16 @@ def test_factor_words():
     assert factor(lamarck, rl) == "Lamarckian inheritance"
 
 
-def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path):
+# two generations of eight trees on 300-cycle episodes, 3 held-out and 2 behaviour episodes, one campaign worker
+SMALL_FACTORIAL = ["--set", "generations=2", "--set", "population=8", "--set", "elites=2"]
+SMALL_FACTORIAL += ["--set", "env.max_cycles=300", "--no-progress", "--test-episodes", "3"]
+SMALL_FACTORIAL += ["--behaviour-episodes", "2", "--jobs", "1"]
+
+
+def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path, run_command):
     out = tmp_path / "f"
-    cmd = [
-        sys.executable,
-        "-m",
-        "experiments",
-        "factorial",
-        "--seeds",
-        "1..2",
-        "--arms",
-        "gp_only,gp_rl,lamarck",
-        "--set",
-        "generations=2",
-        "--set",
-        "population=8",
-        "--set",
-        "elites=2",
-        "--set",
-        "env.max_cycles=300",
-        "--out",
-        str(out),
-        "--no-progress",
-        "--test-episodes",
-        "3",
-        "--behaviour-episodes",
-        "2",
-        "--jobs",
-        "1",
-    ]
-    r = subprocess.run(cmd, capture_output=True, text=True)
+    cmd = ["factorial", "--seeds", "1..2", "--arms", "gp_only,gp_rl,lamarck", *SMALL_FACTORIAL, "--out", out]
+    r = run_command("experiments", *cmd)
     assert r.returncode == 0, r.stderr
     runs = {f"{a}_s{s}" for a in ("gp_only", "gp_rl", "lamarck") for s in (1, 2)}
     behaviour = json.loads((out / "behaviour.json").read_text())
@@ -137,7 +115,7 @@ def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path
     replays = [evaluate_tree(lam["tree"], cfg, heldout_seed(2, k), q0=table).fitness for k in range(3)]
     assert lam["inherited"]["fitness_mean"] == pytest.approx(sum(replays) / 3)
     logs = {r: (out / r / "generations.jsonl").stat().st_mtime_ns for r in runs}
-    again = subprocess.run(cmd, capture_output=True, text=True)
+    again = run_command("experiments", *cmd)
     assert again.returncode == 0, again.stderr
     assert {r: (out / r / "generations.jsonl").stat().st_mtime_ns for r in runs} == logs  # finished: not re-run
 
@@ -223,38 +201,12 @@ def test_the_report_says_which_factor_moves_only_the_training_fitness(tmp_path):
     assert "In short, what each change moves: only the training fitness: lambda 0.3." in md
 
 
-def test_factorial_learned_arms_end_to_end(tmp_path):
+def test_factorial_learned_arms_end_to_end(tmp_path, run_command):
     """The learned gates' arms evolve, re-play and report through the same command; a Lamarckian DQN run's final
     weights (``best.json``) re-play its inherited held-out numbers."""
     out = tmp_path / "f"
-    cmd = [
-        sys.executable,
-        "-m",
-        "experiments",
-        "factorial",
-        "--seeds",
-        "1",
-        "--arms",
-        "dqn,actor_critic_gate,dqn_lamarck",
-        "--set",
-        "generations=2",
-        "--set",
-        "population=8",
-        "--set",
-        "elites=2",
-        "--set",
-        "env.max_cycles=300",
-        "--out",
-        str(out),
-        "--no-progress",
-        "--test-episodes",
-        "3",
-        "--behaviour-episodes",
-        "2",
-        "--jobs",
-        "1",
-    ]
-    r = subprocess.run(cmd, capture_output=True, text=True)
+    cmd = ["factorial", "--seeds", "1", "--arms", "dqn,actor_critic_gate,dqn_lamarck", *SMALL_FACTORIAL, "--out", out]
+    r = run_command("experiments", *cmd)
     assert r.returncode == 0, r.stderr
     md = (out / "report.md").read_text()
     assert "the dqn gate over the context features (linear, sgd at lr 0.1, online)" in md

@@ -472,19 +472,14 @@ def test_step_outputs_equal_observations_from_scratch(kw):
 
 # ---- adapters, with the real libraries -----------------------------------------------------------------------------
 def test_to_sb3_with_maskable_ppo_and_ppo():
-    from sb3_contrib import MaskablePPO
-    from sb3_contrib.common.maskable.utils import get_action_masks, is_masking_supported
+    from conftest import maskable_ppo
     from stable_baselines3 import PPO
     from stable_baselines3.common.vec_env import VecMonitor
 
     from microrts_env.vector import to_sb3
 
     envs = VecMonitor(to_sb3(microrts_env.vector_env(8, flat_obs=True, max_cycles=60, autoreset_mode="SameStep")))
-    assert is_masking_supported(envs)
-    envs.reset()
-    masks = get_action_masks(envs)
-    assert masks.shape == (8, 8) and masks.dtype == bool and masks.all()  # at reset every action applies
-    model = MaskablePPO("MlpPolicy", envs, n_steps=32, batch_size=64, n_epochs=1, device="cpu", seed=0)
+    model = maskable_ppo(envs, n_envs=8, n_steps=32)
     model.learn(1024)
     assert len(model.ep_info_buffer) >= 8 and all(ep["l"] <= 60 for ep in model.ep_info_buffer)
     envs.close()
