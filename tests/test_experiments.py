@@ -464,8 +464,8 @@ def test_recorded_heldout_scores_are_confirmed_by_an_independent_replay(path):
 
 
 def test_gate_readings_smoke(tmp_path, run_command):
-    """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the old
-    reading (only the order-deciding key learns) breaks the guarded rush (docs/protocol.md)."""
+    """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the reading
+    in which only the order-deciding key learns (credit ``decider``) breaks the guarded rush (docs/protocol.md)."""
     small = ["--episodes", "2", "--trees", "2", "--tree-episodes", "2", "--jobs", "1"]
     r = run_command(
         "experiments", "gate-readings", "--out", tmp_path, "--seeds", "1", "--generations", "1", *small, timeout=600
@@ -475,12 +475,12 @@ def test_gate_readings_smoke(tmp_path, run_command):
     assert len(data["fixed"]) == 13 and len(data["runs"]) == 13
     off = data["fixed"][0]
     assert off["reading"] is None and (off["guarded_rush"], off["rush"]) == (25.0, 25.0)
-    old = next(
+    decider = next(
         f
         for f in data["fixed"]
         if f["reading"] == {"credit": "decider", "gate_conditions": True, "fallback": "failure"}
     )
-    assert old["guarded_rush"] < 25.0 and old["rush"] == 25.0
+    assert decider["guarded_rush"] < 25.0 and decider["rush"] == 25.0
     assert "| gate off (GP-only) | 25.00 | 25.00 |" in (tmp_path / "readings.md").read_text()
 
 

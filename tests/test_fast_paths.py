@@ -1,5 +1,6 @@
-"""The throughput work changed no number: recorded evaluations of the code before it, the one-pass gate context
-against the observation's feature route, and k episodes in one compiled call against one env-API episode each."""
+"""The compiled fast paths give the recorded numbers: recorded evaluations (``tests/data/golden_evaluations.json``)
+float for float, the one-pass gate context against the observation's feature route, and k episodes in one compiled
+call against one env-API episode each."""
 
 from __future__ import annotations
 
@@ -47,11 +48,11 @@ def _plain(x: object) -> object:
     return json.loads(json.dumps(x))
 
 
-def test_evaluations_recorded_before_the_throughput_work_are_unchanged():
+def test_evaluations_equal_the_recorded_ones_float_for_float():
     """84 evaluations and 14 four-episode held-out re-plays (random and evolved trees; GP-only, GP+RL, other credit
     readings, k episodes with a carried table, per-tick totals, v3 damage with random starts, fog on walls against
-    focus fire, heavies_near) recorded with the code of commit bbd517f, before seeding, contexts, rewards and
-    episodes moved into compiled calls: every field is equal, float for float."""
+    focus fire, heavies_near) recorded in ``tests/data/golden_evaluations.json``: every field is equal, float for
+    float."""
     golden = json.loads(GOLDEN.read_text())
     trees = golden["trees"]
     for e in golden["evaluations"]:

@@ -1,6 +1,5 @@
-"""Short evolution runs recorded before the GP loop's overhead work (``tests/data/golden_runs``) are reproduced byte
-for byte, except ``wall_s``, on every backend: ``generations.jsonl``, ``generations.csv``, ``best.json`` and
-``checkpoint.json``.
+"""Short recorded evolution runs (``tests/data/golden_runs``) are reproduced byte for byte, except ``wall_s``, on
+every backend: ``generations.jsonl``, ``generations.csv``, ``best.json`` and ``checkpoint.json``.
 
 Re-record (only when a change of the logs is intended): ``PYTHONPATH=. python tests/test_golden_runs.py``.
 """

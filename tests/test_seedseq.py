@@ -38,12 +38,13 @@ EDGE_DRAWS = [0, 1, 2**63 - 1, 2**63, 2**63 + 1, 2**64 - 1]
 
 
 def numpy_derive_seed(values: list[int]) -> int:
-    """``bt_gp.fitness.derive_seed`` as it was: numpy's SeedSequence."""
+    """What ``bt_gp.seeds.derive_seed`` must equal: numpy's SeedSequence's first 64-bit word, shifted to 63 bits."""
     return int(np.random.SeedSequence(values).generate_state(1, np.uint64)[0] >> np.uint64(1))
 
 
 def numpy_seed_words(seed) -> np.ndarray:
-    """``microrts_env.engine.prng.seed_words`` as it was: numpy's SeedSequence."""
+    """What ``microrts_env.engine.prng.seed_words`` must equal: numpy's SeedSequence's first four 32-bit words (all
+    zero made ``[1, 0, 0, 0]``)."""
     words = np.random.SeedSequence(seed).generate_state(4, np.uint32).astype(np.int64)
     if not words.any():
         words[0] = 1
@@ -260,7 +261,7 @@ def test_derive_seed_of_other_parts_equals_numpy(parts):
     assert derive_seed(*parts) == numpy_derive_seed([int(p) for p in parts])
 
 
-def test_derive_seed_of_a_negative_part_raises_as_before():
+def test_derive_seed_of_a_negative_part_raises_as_numpy_does():
     with pytest.raises(ValueError, match="expected non-negative integer"):
         numpy_derive_seed([-1])
     with pytest.raises(ValueError, match="expected non-negative integer"):
