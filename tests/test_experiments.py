@@ -227,6 +227,7 @@ def test_replicate_skips_finished_seeds(tmp_path, run_command):
     assert r2.stderr.count("already finished, skipped") == 2
 
 
+@pytest.mark.slow
 def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     out = tmp_path / "rq"
     r = subprocess.run(
@@ -295,6 +296,7 @@ def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     assert page["fbase"][-1] == best["f_base"] and page["cycles"] == s["cycles"] and page["bt"]["tree"] == best["tree"]
 
 
+@pytest.mark.slow
 def test_bench_quick_prints_every_documented_figure():
     r = subprocess.run(
         [sys.executable, "-m", "experiments", "bench", "--quick"], capture_output=True, text=True, timeout=600
@@ -433,6 +435,7 @@ def test_bad_jobs_is_a_clear_error(tmp_path):
     assert r.returncode == 2 and "--jobs: must be a non-negative integer" in r.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tmp_path):
     """SIGINT to the process group (a terminal's Ctrl-C): each running run ends its generation and checkpoints it."""
     import os
@@ -463,6 +466,7 @@ def test_recorded_heldout_scores_are_confirmed_by_an_independent_replay(path):
     assert confirm_heldout(path, replays=20) >= 1
 
 
+@pytest.mark.slow
 def test_gate_readings_smoke(tmp_path, run_command):
     """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the reading
     in which only the order-deciding key learns (credit ``decider``) breaks the guarded rush (docs/protocol.md)."""
@@ -484,6 +488,7 @@ def test_gate_readings_smoke(tmp_path, run_command):
     assert "| gate off (GP-only) | 25.00 | 25.00 |" in (tmp_path / "readings.md").read_text()
 
 
+@pytest.mark.slow
 def test_gate_pilot_smoke(tmp_path, run_command):
     """Every variant is scored on both scenarios; the gate off leaves both rushes at the Java trace's F_base 25."""
     small = ["--episodes", "2", "--trees", "1", "--tree-episodes", "2", "--jobs", "1"]

@@ -234,6 +234,7 @@ def local_ray():
     ray.shutdown()
 
 
+@pytest.mark.slow
 def test_ray_run_survives_a_killed_ray_worker(tmp_path, monkeypatch, local_ray):
     """The Ray worker running one batch of generation 2 is SIGKILLed from outside; Ray retries the task."""
     config = small(backend="ray")
@@ -253,6 +254,7 @@ def test_ray_run_survives_a_killed_ray_worker(tmp_path, monkeypatch, local_ray):
     assert rows(tmp_path / "cut") == _serial_rows(tmp_path, config)
 
 
+@pytest.mark.slow
 def test_ray_job_that_always_kills_its_worker_is_named(tmp_path, monkeypatch, local_ray):
     config = small(backend="ray", worker_retries=1)
     seed = derive_seed(config.seed, 1, 6)
@@ -344,6 +346,7 @@ def test_campaign_cli_with_a_failing_run_finishes_the_others_and_lists_it(tmp_pa
     assert not (tmp_path / "rep" / "report.md").exists()
 
 
+@pytest.mark.slow
 def test_campaign_workers_stop_checkpointed_when_the_driver_is_killed(tmp_path):
     """kill -9 the campaign's driver: its workers end their runs at the next generation instead of running on."""
     proc, logs = start_long_campaign(tmp_path, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
@@ -375,6 +378,7 @@ runs.run_all(specs, progress=False, jobs=2)
 """
 
 
+@pytest.mark.slow
 def test_campaign_workers_blocked_on_a_full_progress_queue_stop_when_the_driver_is_killed(tmp_path):
     """A driver that stalls (its progress queue full, both workers blocked sending a row) and is then killed: the
     workers still stop, their runs checkpointed at their last logged generation."""

@@ -271,6 +271,7 @@ def test_supersuit_to_sb3_recipe():
 EXAMPLES = Path(__file__).parents[1] / "examples"
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "cmd",
     [

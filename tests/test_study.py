@@ -76,6 +76,7 @@ SMALL_FACTORIAL += ["--set", "env.max_cycles=300", "--no-progress", "--test-epis
 SMALL_FACTORIAL += ["--behaviour-episodes", "2", "--jobs", "1"]
 
 
+@pytest.mark.slow
 def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path, run_command):
     out = tmp_path / "f"
     cmd = ["factorial", "--seeds", "1..2", "--arms", "gp_only,gp_rl,lamarck", *SMALL_FACTORIAL, "--out", out]
@@ -201,6 +202,7 @@ def test_the_report_says_which_factor_moves_only_the_training_fitness(tmp_path):
     assert "In short, what each change moves: only the training fitness: lambda 0.3." in md
 
 
+@pytest.mark.slow
 def test_factorial_learned_arms_end_to_end(tmp_path, run_command):
     """The learned gates' arms evolve, re-play and report through the same command; a Lamarckian DQN run's final
     weights (``best.json``) re-play its inherited held-out numbers."""

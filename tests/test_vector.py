@@ -357,6 +357,7 @@ print(h.hexdigest())
 """
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     "kw",
     [
