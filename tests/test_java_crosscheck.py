@@ -12,7 +12,6 @@ import subprocess
 import sys
 from pathlib import Path
 
-import pytest
 from conftest import TRACES, needs_java
 
 from experiments.crosscheck import (
@@ -78,7 +77,6 @@ def test_the_shipped_unit_tables_are_the_ones_microrts_writes(tmp_path):
         assert java == (data / f"utt_v{version}.json").read_text(), f"utt_v{version}.json"
 
 
-@pytest.mark.slow
 @needs_java
 def test_java_engine_writes_our_traces():
     seed = int(os.environ.get("MICRORTS_CROSSCHECK_SEED") or secrets.randbelow(2**31))

@@ -326,7 +326,6 @@ def test_a_report_killed_halfway_leaves_the_previous_report_intact(tmp_path):
     assert json.loads((tmp_path / "heldout.json").read_text())[0]["episodes"] == 3
 
 
-@pytest.mark.slow
 def test_ray_backend_run_holds_its_lock_and_is_resumed_after_kill_9(tmp_path):
     """A long Ray run: a second writer is refused while it lives; killed with -9 (the driver and its local Ray), it
     is resumed (serially, which changes no result) and continues exactly as an uninterrupted run would have."""

@@ -35,6 +35,7 @@ def test_ruff_format():
     _check("ruff", "format", "--check", "--no-cache", ".")
 
 
+@pytest.mark.slow
 def test_mypy():
     _check("mypy")  # the files and per-module settings are [tool.mypy]'s
 
