@@ -4,14 +4,13 @@ from __future__ import annotations
 
 import json
 import os
-import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import confirm_heldout, page_payload
+from conftest import confirm_heldout, needs_java, page_payload, start_long_campaign
 from scipy import stats as sps
 
 from experiments.analysis.groups import find_baseline, group_runs, load_runs
@@ -210,7 +209,7 @@ def test_parse_seeds():
         parse_seeds("5..1")
 
 
-def test_replicate_skips_finished_seeds(tmp_path):
+def test_replicate_skips_finished_seeds(tmp_path, run_command):
     from bt_gp import Config
 
     cfg = {"population": 6, "generations": 2, "elites": 1, "backend": "serial", "env": {"max_cycles": 300}}
@@ -221,43 +220,14 @@ def test_replicate_skips_finished_seeds(tmp_path):
     run_all(specs, progress=False)
     assert (tmp_path / "r1" / "generations.jsonl").stat().st_mtime_ns == before  # untouched
     assert finished(specs[1])
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "replicate",
-            "--config",
-            str(tmp_path / "r1" / "config.toml"),
-            "--seeds",
-            "1..2",
-            "--out",
-            str(tmp_path / "rep"),
-            "--no-progress",
-        ],
-        capture_output=True,
-        text=True,
-    )
+    replicate = ["replicate", "--config", tmp_path / "r1" / "config.toml", "--seeds", "1..2", "--out", tmp_path / "rep"]
+    r = run_command("experiments", *replicate, "--no-progress")
     assert r.returncode == 0, r.stderr
-    r2 = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "replicate",
-            "--config",
-            str(tmp_path / "r1" / "config.toml"),
-            "--seeds",
-            "1..2",
-            "--out",
-            str(tmp_path / "rep"),
-        ],
-        capture_output=True,
-        text=True,
-    )
+    r2 = run_command("experiments", *replicate)
     assert r2.stderr.count("already finished, skipped") == 2
 
 
+@pytest.mark.slow
 def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     out = tmp_path / "rq"
     r = subprocess.run(
@@ -326,6 +296,7 @@ def test_reproduce_quick_end_to_end_and_replay(tmp_path):
     assert page["fbase"][-1] == best["f_base"] and page["cycles"] == s["cycles"] and page["bt"]["tree"] == best["tree"]
 
 
+@pytest.mark.slow
 def test_bench_quick_prints_every_documented_figure():
     r = subprocess.run(
         [sys.executable, "-m", "experiments", "bench", "--quick"], capture_output=True, text=True, timeout=600
@@ -359,10 +330,7 @@ def test_bench_quick_prints_every_documented_figure():
     assert share < 1
 
 
-@pytest.mark.skipif(
-    shutil.which("javac") is None or not os.environ.get("MICRORTS_JAR"),
-    reason="needs a JDK and MICRORTS_JAR (the path of a MicroRTS microrts.jar)",
-)
+@needs_java
 def test_java_engine_plays_our_rush_game():
     from experiments.commands.bench import java_engine_rate, rush_game
 
@@ -467,38 +435,15 @@ def test_bad_jobs_is_a_clear_error(tmp_path):
     assert r.returncode == 2 and "--jobs: must be a non-negative integer" in r.stderr
 
 
+@pytest.mark.slow
 def test_ctrl_c_stops_a_side_by_side_campaign_keeping_every_logged_generation(tmp_path):
     """SIGINT to the process group (a terminal's Ctrl-C): each running run ends its generation and checkpoints it."""
     import os
     import signal
-    import time
 
-    cmd = [
-        sys.executable,
-        "-m",
-        "experiments",
-        "replicate",
-        "--config",
-        "experiments/configs/quick.toml",
-        "--set",
-        "generations=2000",
-        "--set",
-        "population=10",
-        "--set",
-        "elites=1",
-        "--seeds",
-        "1..2",
-        "--jobs",
-        "2",
-        "--out",
-        str(tmp_path),
-        "--no-progress",
-    ]
-    p = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
-    logs = [tmp_path / f"quick_s{s}" / "generations.jsonl" for s in (1, 2)]
-    deadline = time.time() + 120
-    while not all(log.exists() and log.read_text().count("\n") >= 3 for log in logs) and time.time() < deadline:
-        time.sleep(0.2)
+    p, logs = start_long_campaign(
+        tmp_path, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True
+    )
     os.killpg(p.pid, signal.SIGINT)
     _, err = p.communicate(timeout=120)
     assert p.returncode == 130 and "re-run the same command to continue" in err
@@ -521,71 +466,33 @@ def test_recorded_heldout_scores_are_confirmed_by_an_independent_replay(path):
     assert confirm_heldout(path, replays=20) >= 1
 
 
-def test_gate_readings_smoke(tmp_path):
-    """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the old
-    reading (only the order-deciding key learns) breaks the guarded rush (docs/protocol.md)."""
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "gate-readings",
-            "--out",
-            str(tmp_path),
-            "--seeds",
-            "1",
-            "--generations",
-            "1",
-            "--episodes",
-            "2",
-            "--trees",
-            "2",
-            "--tree-episodes",
-            "2",
-            "--jobs",
-            "1",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=600,
+@pytest.mark.slow
+def test_gate_readings_smoke(tmp_path, run_command):
+    """Every reading is measured; with the gate off both rushes score the Java trace's F_base 25, and the reading
+    in which only the order-deciding key learns (credit ``decider``) breaks the guarded rush (docs/protocol.md)."""
+    small = ["--episodes", "2", "--trees", "2", "--tree-episodes", "2", "--jobs", "1"]
+    r = run_command(
+        "experiments", "gate-readings", "--out", tmp_path, "--seeds", "1", "--generations", "1", *small, timeout=600
     )
     assert r.returncode == 0, r.stderr
     data = json.loads((tmp_path / "readings.json").read_text())
     assert len(data["fixed"]) == 13 and len(data["runs"]) == 13
     off = data["fixed"][0]
     assert off["reading"] is None and (off["guarded_rush"], off["rush"]) == (25.0, 25.0)
-    old = next(
+    decider = next(
         f
         for f in data["fixed"]
         if f["reading"] == {"credit": "decider", "gate_conditions": True, "fallback": "failure"}
     )
-    assert old["guarded_rush"] < 25.0 and old["rush"] == 25.0
+    assert decider["guarded_rush"] < 25.0 and decider["rush"] == 25.0
     assert "| gate off (GP-only) | 25.00 | 25.00 |" in (tmp_path / "readings.md").read_text()
 
 
-def test_gate_pilot_smoke(tmp_path):
+@pytest.mark.slow
+def test_gate_pilot_smoke(tmp_path, run_command):
     """Every variant is scored on both scenarios; the gate off leaves both rushes at the Java trace's F_base 25."""
-    r = subprocess.run(
-        [
-            sys.executable,
-            "-m",
-            "experiments",
-            "gate-pilot",
-            "--out",
-            str(tmp_path),
-            "--episodes",
-            "2",
-            "--trees",
-            "1",
-            "--tree-episodes",
-            "2",
-            "--jobs",
-            "1",
-        ],
-        capture_output=True,
-        text=True,
-        timeout=900,
-    )
+    small = ["--episodes", "2", "--trees", "1", "--tree-episodes", "2", "--jobs", "1"]
+    r = run_command("experiments", "gate-pilot", "--out", tmp_path, *small, timeout=900)
     assert r.returncode == 0, r.stderr
     from experiments.commands.gate_pilot import SCENARIOS, VARIANTS
 
