@@ -9,7 +9,7 @@ import sys
 
 import pytest
 
-from experiments import profile
+from experiments.commands import profile
 from microrts_env import Game, Scenario
 
 
