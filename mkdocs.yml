@@ -50,6 +50,7 @@ nav:
   - Experiments and reports: experiments.md
   - Results: results.md
   - Performance: performance.md
+  - Architecture: architecture.md
   - Protocol: protocol.md
   - API reference:
       - api/index.md

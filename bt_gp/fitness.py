@@ -9,7 +9,7 @@ from typing import Any
 
 import numpy as np
 
-from microrts_env.envs.rewards import COMPONENT_NAMES
+from microrts_env.envs.rewards import COMPONENT_NAMES, potential_shaped
 from microrts_env.envs.spec import checked_integer
 
 from .config import Config, EnvConfig, checked_config
@@ -100,7 +100,7 @@ def _play(
     controller = BTController(to_string(compiled[0].tolist()), gate)
     env = make_env(config.env.spec())
     results = [
-        controller.play(env, derive_seed(s, k), q0=start, keep=k > 0 and gate.carry_q)
+        controller.play(env, derive_seed(s, k), q0=start, carry_q=k > 0 and gate.carry_q)
         for s in eval_seeds
         for k in range(episodes)
     ]
@@ -109,10 +109,6 @@ def _play(
         for r in results
     ]
     return rows, controller.weights
-
-
-_R_SPACING = R_COMPONENTS + COMPONENT_NAMES.index("spacing")  # the state terms' columns in a row
-_R_FORMATION = R_COMPONENTS + COMPONENT_NAMES.index("formation")
 
 
 def _summary(rows: list[list[float]], config: Config, size: int, seed: int, final: np.ndarray) -> Evaluation:
@@ -126,7 +122,7 @@ def _summary(rows: list[list[float]], config: Config, size: int, seed: int, fina
     if config.total_reward == "per_tick":
         shaped = sum(r[R_TOTAL] / max(r[R_LENGTH], 1) for r in rows) / n
     elif config.total_reward == "potential":
-        shaped = sum(r[R_TOTAL] - r[_R_SPACING] - r[_R_FORMATION] + r[R_POTENTIAL] for r in rows) / n
+        shaped = sum(potential_shaped(r[R_TOTAL], r[R_COMPONENTS:R_POTENTIAL], r[R_POTENTIAL]) for r in rows) / n
     fitness = f_base + config.lam * shaped
     if config.size_penalty:
         fitness -= config.size_penalty * size

@@ -22,22 +22,24 @@ from gymnasium.utils import seeding
 from microrts_env import EpisodeSpec
 from microrts_env._jit import kernel, leaf_kernel, record, specialise
 from microrts_env.engine import layout as L
-from microrts_env.engine.game import give_orders, policy_id
-from microrts_env.engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER, N_STREAMS, stream_states
+from microrts_env.engine.game import policy_id
+from microrts_env.engine.jrandom import N_STREAMS, seed_streams, stream_states
+from microrts_env.engine.loop import issue_orders, next_cycle, quiet_end
 from microrts_env.engine.prng import N_WORDS, seed_words, seed_words_kernel
-from microrts_env.engine.rules import cycle, next_event_time, winner
+from microrts_env.engine.rules import cycle, winner
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
-from microrts_env.engine.state import GameState, State
+from microrts_env.engine.state import GameState, State, restore
 from microrts_env.envs.actions import apply_tactical
+from microrts_env.envs.core import draw_engine_seed, episode_start
 from microrts_env.envs.observations import BUSY_FEATURE, N_FEATURES, TIME_FEATURE, unit_features
 from microrts_env.envs.rewards import (
     COMPONENT_NAMES,
     N_COMPONENTS,
-    RC_FORMATION,
-    RC_SPACING,
     snapshot_tick,
+    state_f_base,
     still_tick_rewards,
     tick_rewards,
+    unit_potential,
     unit_reward,
 )
 
@@ -99,8 +101,9 @@ class Schedule(NamedTuple):
     """Episodes per evaluation seed; 0: ``words`` are given."""
     share: int
     """Runs of this many consecutive episodes share a Q-table."""
-    keep_first: bool
-    """Episode 0 continues what the learner holds instead of starting afresh."""
+    carry_q_first: bool
+    """Episode 0 continues what the learner holds (the gate's values carry over from the episode before) instead
+    of starting afresh."""
     draw: bool
     """A learned gate starts afresh from weights drawn from the episode's gate stream (else from its ``start``)."""
 
@@ -260,13 +263,12 @@ def _decide(
 
 @leaf_kernel
 def _potential(setup: Setup, w: Scratch) -> float:
-    """The potential of the tick whose terms ``w.comps`` holds: spacing + formation summed over the agents in agent
-    order, as ``BTController.play`` sums them over the agents it rewards (the rows of units not alive when the tick
-    started are zeros, so they add nothing)."""
+    """The potential of the tick whose terms ``w.comps`` holds: ``rewards.unit_potential`` summed over the agents
+    in agent order, as ``BTController.play`` sums them over the agents it rewards (the rows of units not alive
+    when the tick started are zeros, so they add nothing)."""
     phi = 0.0
     for i in range(setup.agents.shape[0]):
-        u = setup.agents[i]
-        phi += w.comps[u, RC_SPACING] + w.comps[u, RC_FORMATION]
+        phi += unit_potential(w.comps, setup.agents[i])
     return phi
 
 
@@ -312,9 +314,10 @@ def _quiet_stretch(
 
 
 @leaf_kernel
-def _step(s: State, setup: Setup, w: Scratch, red_acts: bool) -> bool:
-    """``env.step``: the agents' actions are applied (idle agents without one get no order), Red gives its
-    orders if it can act (``red_acts``), and the engine runs one cycle; returns game over."""
+def _step(s: State, setup: Setup, w: Scratch, t_next: int) -> bool:
+    """``env.step``: the agents' actions are applied (idle agents without one get no order), the players' orders
+    issued (``engine.loop.issue_orders`` of ``t_next``, ``engine.loop.next_cycle``'s), and the engine runs one
+    cycle; returns game over."""
     work = w.work
     for i in range(setup.agents.shape[0]):
         u = setup.agents[i]
@@ -322,8 +325,7 @@ def _step(s: State, setup: Setup, w: Scratch, red_acts: bool) -> bool:
             apply_tactical(s, u, work[i, W_ACTION])
         elif work[i, W_ACTIVE] == 1 and s.units[u, L.U_A_TYPE] == L.A_IDLE:
             s.units[u, L.U_AA_TYPE] = L.AA_NONE
-    if red_acts:
-        give_orders(s, L.P_EXTERNAL, setup.opponent)
+    issue_orders(s, t_next, L.P_EXTERNAL, setup.opponent)
     snapshot_tick(s, w.hp, w.waiting)
     return cycle(s)
 
@@ -372,20 +374,6 @@ def _retire(s: State, setup: Setup, w: Scratch, done: bool) -> int:
     return left
 
 
-@leaf_kernel
-def f_base(s: State) -> int:
-    """The paper's ``F_base = (Blue hp - Red hp) + (damage dealt by Blue - damage dealt by Red)`` now."""
-    hp0 = 0
-    hp1 = 0
-    for u in range(s.glob[L.G_N]):
-        if s.units[u, L.U_ALIVE] == 1:
-            if s.units[u, L.U_PLAYER] == 0:
-                hp0 += s.units[u, L.U_HP]
-            elif s.units[u, L.U_PLAYER] == 1:
-                hp1 += s.units[u, L.U_HP]
-    return (hp0 - hp1) + (s.glob[L.G_DAMAGE] - s.glob[L.G_DAMAGE + 1])
-
-
 @kernel
 def play_episode(
     s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, table: np.ndarray, net: Learner | None, w: Scratch
@@ -419,18 +407,14 @@ def play_episode(
     remaining = n_agents
     while remaining > 0:
         _decide(s, setup, tree, p, table, net, w, epoch)
-        t = glob[L.G_TIME]
-        t_next = next_event_time(s)
-        if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
-            glob[L.G_PA_N] = 0
-            glob[L.G_PA_N + 1] = 0
-        if t_next > t + 1:  # quiet ticks t .. t_next-2: no decisions, no completions, the same reward each tick
-            end = min(t_next - 1, setup.max_cycles)
+        t_next = next_cycle(s)
+        end = quiet_end(s, t_next, setup.max_cycles)
+        if end >= 0:  # quiet ticks: no decisions, no completions, the same reward each tick
             rewards_epoch = _quiet_stretch(s, setup, p, table, net, w, end, epoch, rewards_epoch)
             if end >= setup.max_cycles:
                 break
             continue
-        over = _step(s, setup, w, t_next < 0)
+        over = _step(s, setup, w, t_next)
         if glob[L.G_N_MOVES] > 0 or glob[L.G_N_EVENTS] > 0:
             epoch += 1
         rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
@@ -440,7 +424,7 @@ def play_episode(
     total = 0.0
     for c in range(N_COMPONENTS):
         total += w.totals[c]
-    return float(f_base(s)), total, glob[L.G_TIME], winner(s)
+    return float(state_f_base(s)), total, glob[L.G_TIME], winner(s)
 
 
 R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of play_episodes' results: the
@@ -450,20 +434,11 @@ J_WORDS = 2 * N_WORDS  # offset of the java generator's states in an episode's w
 WORDS = J_WORDS + N_STREAMS  # an episode's PRNG words: the engine's (fast), the gate's, the engine's (java)
 
 
-@kernel
-def _copy_rows(src: np.ndarray, dst: np.ndarray) -> None:
-    """``dst[:] = src`` for two int32 arrays of the same 2-D shape, element by element (no allocation)."""
-    for i in range(src.shape[0]):
-        for j in range(src.shape[1]):
-            dst[i, j] = src[i, j]
-
-
 @leaf_kernel
 def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scratch: np.ndarray) -> None:
     """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+WORDS]`` (``values`` int64[2])."""
     engine_seed = engine_seed_kernel(seed, scratch)  # in [0, 2**63 - 1): engine_seed + 1 is a Java long too
-    words[o + J_WORDS + JR_DAMAGE] = (engine_seed ^ MULTIPLIER) & MASK  # jrandom.stream_states(engine_seed)
-    words[o + J_WORDS + JR_CONFLICT] = ((engine_seed + 1) ^ MULTIPLIER) & MASK
+    seed_streams(engine_seed, words, o + J_WORDS)  # jrandom.stream_states(engine_seed)
     values[0] = engine_seed
     seed_words_kernel(values, 1, words, o, scratch)
     values[0] = seed
@@ -514,24 +489,21 @@ def play_episodes(
     engine's java generator), derived here first when ``plan.episodes > 0`` (:func:`evaluation_words_kernel`).
     Runs of ``plan.share`` consecutive episodes share what the gate learns: the first of each run starts afresh
     (``table0``; a learned gate ``learner.start_episode``: weights drawn from its gate stream if ``plan.draw``,
-    else its start weights; episode 0 continues what the gate holds if ``plan.keep_first``), the others continue
+    else its start weights; episode 0 continues what the gate holds if ``plan.carry_q_first``), the others continue
     what the one before ended with. Compiled, a None ``net`` is a specialisation without the networks' code. Row k
     of ``out`` gets (f_base, total reward, length in cycles, winner, the component sums in ``COMPONENT_NAMES``
     order, the change of the state terms' potential: ``EpisodeResult.potential``)."""
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
-        _copy_rows(s0.units, s.units)
-        _copy_rows(s0.grid, s.grid)
-        for f in range(s0.glob.shape[0]):
-            s.glob[f] = s0.glob[f]
+        restore(s0, s)
         for j in range(N_WORDS):
             s.glob[L.G_RNG + j] = plan.words[WORDS * k + j]
             w.gate_rng[j] = plan.words[WORDS * k + N_WORDS + j]
         if s.glob[L.G_RNG_KIND] == L.RNG_JAVA:
             for j in range(N_STREAMS):
                 s.glob[L.G_JAVA_RNG + j] = plan.words[WORDS * k + J_WORDS + j]
-        reset = k % plan.share == 0 and not (k == 0 and plan.keep_first)
+        reset = k % plan.share == 0 and not (k == 0 and plan.carry_q_first)
         if net is None:
             if reset:
                 reset_table(table, table0)
@@ -558,32 +530,25 @@ def play_episodes_entry(
     plan: tuple,
     table: np.ndarray,
     table0: np.ndarray,
-    lr: tuple | None,
+    learner: tuple | None,
     out: np.ndarray,
     w: tuple,
 ) -> None:
     """:func:`play_episodes` as Python calls it: each record (``State``, ``Setup``, ``Schedule``, ``Learner``,
-    ``Scratch``) given as the plain tuple of its fields, named again here; ``lr`` None for the tabular gate, which
+    ``Scratch``) given as the plain tuple of its fields, named again here; ``learner`` None for the tabular gate, which
     then passes only its two tables. Numba types a plain tuple of arrays in its C fast path and a named tuple in
     Python (about 1 us per record of a few arrays), and unboxes every array of every call (the learner's 21 arrays
     about 2 us), which is most of the cost of calling a kernel with records from Python."""
     start, state, shared, schedule, scratch = State(*s0), State(*s), Setup(*setup), Schedule(*plan), Scratch(*w)
-    if lr is None:
+    if learner is None:
         play_episodes(start, state, shared, tree, p, schedule, table, table0, None, out, scratch)
     else:
-        play_episodes(start, state, shared, tree, p, schedule, table, table0, Learner(*lr), out, scratch)
-
-
-def episode_rng(seed: int) -> tuple[np.random.Generator, int]:
-    """(the env's ``gymnasium.utils.seeding.np_random(seed)`` generator, the engine seed it draws first with
-    ``integers(2**63 - 1)``); a random start is drawn from the generator after that (``Scenario.jittered``)."""
-    np_random, _ = seeding.np_random(seed)
-    return np_random, int(np_random.integers(2**63 - 1))
+        play_episodes(start, state, shared, tree, p, schedule, table, table0, Learner(*learner), out, scratch)
 
 
 def episode_words(engine_seed: int, seed: int) -> np.ndarray:
     """int64[WORDS], the PRNG words of the episode an env reset with ``seed`` plays: ``seed_words(engine_seed)``
-    (:func:`episode_rng`'s engine seed; the fast generator), the gate's ``seed_words([seed, 1])``
+    (``core.draw_engine_seed``'s engine seed; the fast generator), the gate's ``seed_words([seed, 1])``
     (``BTController.play``'s), then ``jrandom.stream_states(engine_seed)`` (the java generator's)."""
     return np.concatenate([seed_words(engine_seed), seed_words([seed, 1]), stream_states(engine_seed)])
 
@@ -602,7 +567,7 @@ def episodes_words(seeds: Sequence[int]) -> np.ndarray:
         episode_words_kernel(np.array(seeds, dtype=np.int64), words, np.empty(2, dtype=np.int64), new_scratch())
     else:
         for k, seed in enumerate(seeds):
-            words[WORDS * k : WORDS * (k + 1)] = episode_words(episode_rng(seed)[1], seed)
+            words[WORDS * k : WORDS * (k + 1)] = episode_words(draw_engine_seed(seeding.np_random(seed)[0]), seed)
     return words
 
 
@@ -698,7 +663,7 @@ class FusedEvaluator:
         seeds: Sequence[int],
         q0: np.ndarray | None = None,
         carry_q: bool = False,
-        continue_q: bool = False,
+        carry_q_first: bool = False,
     ) -> np.ndarray:
         """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array: any other array is a
         ValueError), episode k seeded as ``BTController.play(env, seeds[k])`` seeds it (so the results are the
@@ -706,17 +671,17 @@ class FusedEvaluator:
         opponent are drawn in Python). Each episode starts from ``q0`` (``gate.n_weights()`` values: a [N_STATES,
         N_KEYS] Q-table, or a learned gate's weights; None: zeros, or weights drawn from the episode's gate
         stream), except that with ``carry_q`` episodes after the first continue what the one before ended with, and
-        with ``continue_q`` the first continues what the last call with this gate ended with; :attr:`weights` (and
+        with ``carry_q_first`` the first continues what the last call with this gate ended with; :attr:`weights` (and
         ``self.q`` for a tabular gate) hold what the last one ended with. Returns float64[len(seeds), R_FIELDS]:
         f_base, total reward, length (cycles), winner (-1 draw), the reward components in ``COMPONENT_NAMES``
         order, then the change of the state terms' potential (``EpisodeResult.potential``)."""
         words = None if self._per_episode else episodes_words(seeds)
         share = max(len(seeds), 1) if carry_q else 1
-        return self._run(tree, gate, seeds, words, self._schedule(share, continue_q), q0)
+        return self._run(tree, gate, seeds, words, self._schedule(share, carry_q_first), q0)
 
-    def _schedule(self, share: int, keep_first: bool) -> Schedule:
+    def _schedule(self, share: int, carry_q_first: bool) -> Schedule:
         """A schedule of given PRNG words (filled in by :meth:`_run`)."""
-        return Schedule(self._no_seeds, self._no_seeds, 0, share, bool(keep_first), True)
+        return Schedule(self._no_seeds, self._no_seeds, 0, share, bool(carry_q_first), True)
 
     def play_evaluations(
         self,
@@ -764,18 +729,16 @@ class FusedEvaluator:
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
         s0, s, setup, scratch = self._plain
         if words is not None:
-            plain_plan = (words, plan.eval_seeds, plan.episodes, plan.share, plan.keep_first, q0 is None)
+            plain_plan = (words, plan.eval_seeds, plan.episodes, plan.share, plan.carry_q_first, q0 is None)
             self._play(s0, s, setup, compiled, params, plain_plan, *learner_args, out, scratch)
             return out
         plan = plan._replace(draw=q0 is None)
         for k, seed in enumerate(seeds):
-            np_random, engine_seed = episode_rng(seed)
+            engine_seed, opponent, scenario = episode_start(self.spec, seeding.np_random(seed)[0])
             if self.spec.opponents:
-                name = self.spec.draw_opponent(np_random)
-                assert isinstance(name, str)  # EpisodeSpec.opponents holds scripted policies' names only
-                setup = tuple(self.setup._replace(opponent=policy_id(name)))
-            if self.spec.random_start:
-                scenario = self.scenario.jittered(np_random, self.spec.start_jitter)
+                assert isinstance(opponent, str)  # EpisodeSpec.opponents holds scripted policies' names only
+                setup = tuple(self.setup._replace(opponent=policy_id(opponent)))
+            if scenario is not None:
                 state = GameState.from_scenario(
                     scenario,
                     seed=engine_seed,
@@ -789,7 +752,7 @@ class FusedEvaluator:
                 eval_seeds=self._no_seeds,
                 episodes=0,
                 share=1,
-                keep_first=plan.keep_first or k % plan.share != 0,
+                carry_q_first=plan.carry_q_first or k % plan.share != 0,
             )
             self._play(s0, s, setup, compiled, params, tuple(one), *learner_args, out[k : k + 1], scratch)
         return out
@@ -809,13 +772,13 @@ class FusedEvaluator:
         tree: str | Sequence[int] | np.ndarray,
         gate: GateConfig,
         seed: int,
-        reset_q: bool = True,
+        carry_q: bool = False,
         q0: np.ndarray | None = None,
     ) -> EpisodeResult:
         """One episode of ``tree``, seeded as ``BTController.play(env, seed)`` seeds it (so the results are the
-        same). With ``reset_q`` the episode starts from ``q0`` (as in :meth:`play_many`), else it continues what
-        the previous episode with this gate ended with; :attr:`weights` holds what this one ended with."""
-        return episode_result(self.play_many(tree, gate, [seed], q0, continue_q=not reset_q)[0])
+        same). With ``carry_q`` the episode continues what the previous episode with this gate ended with, else it
+        starts from ``q0`` (as in :meth:`play_many`); :attr:`weights` holds what this one ended with."""
+        return episode_result(self.play_many(tree, gate, [seed], q0, carry_q_first=carry_q)[0])
 
 
 def _learner_shape(gate: GateConfig) -> object:

@@ -20,12 +20,14 @@ from collections.abc import Sequence
 import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
+from microrts_env.envs.actions import N_TACTICAL, TACTICAL_NAMES
 
-ACE, ACB, MTCA, IDLE, CFE, CFA, CFB, SEL2, SEL3, SEQ2, SEQ3 = range(11)
-NAMES = ("ACE", "ACB", "MTCA", "IDLE", "CFE", "CFA", "CFB", "Selector2", "Selector3", "Sequence2", "Sequence3")
-ARITY = (0, 0, 0, 0, 0, 0, 0, 2, 3, 2, 3)
-ACTUATORS = ("ACE", "ACB", "MTCA", "IDLE")
+# the actuators' codes are the env's tactical action ids (ACE, ACB, MTCA, IDLE), the other nodes' follow them
+CFE, CFA, CFB, SEL2, SEL3, SEQ2, SEQ3 = range(N_TACTICAL, N_TACTICAL + 7)
+ACTUATORS = TACTICAL_NAMES
 CONDITIONS = ("CFE", "CFA", "CFB")
+NAMES = ACTUATORS + CONDITIONS + ("Selector2", "Selector3", "Sequence2", "Sequence3")
+ARITY = (0, 0, 0, 0, 0, 0, 0, 2, 3, 2, 3)
 TERMINALS = ACTUATORS + CONDITIONS
 CONTROLS = ("Selector2", "Selector3", "Sequence2", "Sequence3")
 DESCRIPTIONS = {

@@ -23,7 +23,7 @@ import numpy as np
 import microrts_env
 from microrts_env import EpisodeSpec, TacticalParallelEnv
 from microrts_env.engine.prng import seed_words
-from microrts_env.envs.rewards import COMPONENT_NAMES
+from microrts_env.envs.rewards import COMPONENT_NAMES, game_f_base, potential
 
 from .gate import (
     CX_IDLE,
@@ -72,90 +72,135 @@ class BTController:
         observer: Callable[[Any], None] | None = None,
         decisions: Callable[[str, np.ndarray], None] | None = None,
         q0: np.ndarray | None = None,
-        keep: bool | None = None,
+        carry_q: bool | None = None,
     ) -> EpisodeResult:
         """One episode on ``env`` (a ``microrts_env`` parallel env) reset with ``seed``; the gate's draws come
         from a PRNG seeded with ``[seed, 1]`` (``microrts_env.engine.prng.seed_words``), a learned gate's start
         weights first. ``observer(env)`` is called after the reset and every step; ``decisions(agent, rows)``
         after every tick of the tree, with the tick's decision log (``gate.tick``: one row per node visited and
-        per gate judgement, ``gate.LOG_FIELDS`` columns). With ``keep`` the episode continues what the gate
+        per gate judgement, ``gate.LOG_FIELDS`` columns). With ``carry_q`` the episode continues what the gate
         ended the last one with (default: with ``carry_q``, after the first episode); else it starts from ``q0``
         (``gate.n_weights()`` values) if given, or afresh (a zero table; weights drawn from the gate stream)."""
-        keep = self.gate.carry_q and self._played if keep is None else keep
+        carry_q = self.gate.carry_q and self._played if carry_q is None else carry_q
         self._played = True
         rng = seed_words([seed, 1])
-        lr = self.learner
-        if not keep:
-            set_start(lr, q0)
-        start_episode(lr, rng, not keep, q0 is None)
-        learned = lr.kind != K_TABULAR
-        net = lr if learned else None  # learn's tabular update for None
-        w, h = env.scenario.width, env.scenario.height
-        g = self.gate
-        ctx = self._ctx
+        if not carry_q:
+            set_start(self.learner, q0)
+        start_episode(self.learner, rng, not carry_q, q0 is None)
         obs, _ = env.reset(seed=seed)
         if observer:
             observer(env)
-        prev_state: dict[str, int] = {}
-        prev_obs: dict[str, np.ndarray] = {}  # a learned gate's inputs: each agent's observation as [1, N_FEATURES]
-        prev_keys: dict[str, int] = dict.fromkeys(env.possible_agents, 0)  # credit masks (gate.tick)
+        memory = _Memory(prev_keys=dict.fromkeys(env.possible_agents, 0))
         totals = np.zeros(len(COMPONENT_NAMES))
         phi_first, phi = None, 0.0  # the state terms' potential of the first scored tick and of the latest
         infos: dict[str, Any] = {}
         while env.agents:
-            actions = {}
-            for agent in env.agents:
-                features = obs[agent]["observation"]
-                context_from_features(features, w, h, ctx)
-                prev_obs[agent] = features.reshape(1, -1)
-                if ctx[CX_IDLE] == 1:
-                    if learned and g.enabled:
-                        gather(lr, prev_obs[agent], 0, 0)
-                        network_values(lr)
-                    values, row = (lr.out, 0) if learned else (lr.table, ctx[CX_STATE])
-                    action, mask, n_log = tick(self.compiled, ctx, values, row, self._params, rng, self._log)
-                    prev_keys[agent] = int(mask)
-                    if action >= 0:
-                        actions[agent] = int(action)
-                    if decisions:
-                        decisions(agent, self._log[:n_log].copy())
-                prev_state[agent] = int(ctx[CX_STATE])
+            actions = self._tick_agents(env, obs, rng, memory, decisions)
             obs, rewards, terminations, _, infos = env.step(actions)
             if observer:
                 observer(env)
             phi = 0.0
             for agent in rewards:
-                phi += infos[agent]["reward_components"]["spacing"] + infos[agent]["reward_components"]["formation"]
+                phi += potential(infos[agent]["reward_components"])
             if phi_first is None:
                 phi_first = phi
-            for agent, r in rewards.items():
+            for agent in rewards:
                 totals += [infos[agent]["reward_components"][c] for c in COMPONENT_NAMES]
-                if g.enabled and prev_keys[agent]:
-                    terminal = bool(terminations[agent])  # died, or the game is over: nothing to bootstrap from
-                    s_now = 0
-                    if learned:
-                        gather(lr, prev_obs[agent], 0, 0)
-                    if not terminal:
-                        features = obs[agent]["observation"]
-                        if learned:
-                            gather(lr, features.reshape(1, -1), 0, 1)
-                        else:
-                            context_from_features(features, w, h, ctx)
-                            s_now = int(ctx[CX_STATE])
-                    learn(lr.table, net, self._params, prev_state[agent], prev_keys[agent], r, s_now, terminal, rng)
-        ep = next(iter(infos.values()))["game"]
-        f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
-        # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
-        winner = -1 if ep["winner"] == microrts_env.WINNER_DRAW else ep["winner"] - microrts_env.WINNER_BLUE
-        sums = totals.tolist()
-        return EpisodeResult(
-            float(f_base),
-            float(sum(sums)),
-            dict(zip(COMPONENT_NAMES, sums, strict=True)),
-            int(ep["cycle"]),
-            winner,
-            0.0 if phi_first is None else phi - phi_first,
-        )
+            if self.gate.enabled:
+                self._learn_step(env, obs, rewards, terminations, rng, memory)
+        return _result(next(iter(infos.values()))["game"], totals, 0.0 if phi_first is None else phi - phi_first)
+
+    def _tick_agents(
+        self,
+        env: Any,
+        obs: dict[str, Any],
+        rng: np.ndarray,
+        memory: _Memory,
+        decisions: Callable[[str, np.ndarray], None] | None,
+    ) -> dict[str, int]:
+        """Every live agent whose unit is idle ticks the tree; returns their actions. ``memory`` gets every agent's
+        state (and a learned gate's inputs) and the keys its tick credits, for the TD updates after the step."""
+        learner, ctx = self.learner, self._ctx
+        learned = learner.kind != K_TABULAR
+        w, h = env.scenario.width, env.scenario.height
+        actions = {}
+        for agent in env.agents:
+            features = obs[agent]["observation"]
+            context_from_features(features, w, h, ctx)
+            memory.prev_obs[agent] = features.reshape(1, -1)
+            if ctx[CX_IDLE] == 1:
+                if learned and self.gate.enabled:
+                    gather(learner, memory.prev_obs[agent], 0, 0)
+                    network_values(learner)
+                values, row = (learner.out, 0) if learned else (learner.table, ctx[CX_STATE])
+                action, mask, n_log = tick(self.compiled, ctx, values, row, self._params, rng, self._log)
+                memory.prev_keys[agent] = int(mask)
+                if action >= 0:
+                    actions[agent] = int(action)
+                if decisions:
+                    decisions(agent, self._log[:n_log].copy())
+            memory.prev_state[agent] = int(ctx[CX_STATE])
+        return actions
+
+    def _learn_step(
+        self,
+        env: Any,
+        obs: dict[str, Any],
+        rewards: dict[str, float],
+        terminations: dict[str, bool],
+        rng: np.ndarray,
+        memory: _Memory,
+    ) -> None:
+        """The TD updates after a step: every rewarded agent whose last tick credited some key learns from its
+        reward (terminal, without bootstrap, when its unit died or the game is over)."""
+        learner, ctx = self.learner, self._ctx
+        learned = learner.kind != K_TABULAR
+        net = learner if learned else None  # learn's tabular update for None
+        w, h = env.scenario.width, env.scenario.height
+        for agent, r in rewards.items():
+            if not memory.prev_keys[agent]:
+                continue
+            terminal = bool(terminations[agent])  # died, or the game is over: nothing to bootstrap from
+            s_now = 0
+            if learned:
+                gather(learner, memory.prev_obs[agent], 0, 0)
+            if not terminal:
+                features = obs[agent]["observation"]
+                if learned:
+                    gather(learner, features.reshape(1, -1), 0, 1)
+                else:
+                    context_from_features(features, w, h, ctx)
+                    s_now = int(ctx[CX_STATE])
+            keys = memory.prev_keys[agent]
+            learn(learner.table, net, self._params, memory.prev_state[agent], keys, r, s_now, terminal, rng)
+
+
+@dataclass
+class _Memory:
+    """What :meth:`BTController.play` keeps of each agent's last decision for the TD update after the step."""
+
+    prev_keys: dict[str, int]
+    """The keys its last tick credited (``gate.tick``'s mask)."""
+    prev_state: dict[str, int] = field(default_factory=dict)
+    """Its gate state at the decision."""
+    prev_obs: dict[str, np.ndarray] = field(default_factory=dict)
+    """A learned gate's inputs: its observation as ``[1, N_FEATURES]``."""
+
+
+def _result(game: dict[str, Any], totals: np.ndarray, potential_change: float) -> EpisodeResult:
+    """The :class:`EpisodeResult` of an episode that ended with ``info["game"]`` ``game`` and component sums
+    ``totals``."""
+    # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
+    winner = -1 if game["winner"] == microrts_env.WINNER_DRAW else game["winner"] - microrts_env.WINNER_BLUE
+    sums = totals.tolist()
+    return EpisodeResult(
+        game_f_base(game),
+        float(sum(sums)),
+        dict(zip(COMPONENT_NAMES, sums, strict=True)),
+        int(game["cycle"]),
+        winner,
+        potential_change,
+    )
 
 
 _ENVS: dict[EpisodeSpec, TacticalParallelEnv] = {}

@@ -12,11 +12,7 @@ from typing import Any
 import numpy as np
 
 from microrts_env import WINNER_BLUE
-
-
-def f_base(game: Mapping[str, Any]) -> float:
-    """``(hp_Blue - hp_Red) + (damage_Blue - damage_Red)`` of one game's final tallies (``info["game"]``)."""
-    return float((game["hp"][0] - game["hp"][1]) + (game["damage_dealt"][0] - game["damage_dealt"][1]))
+from microrts_env.envs.rewards import game_f_base
 
 
 def heldout_record(config: str, seed: int, games: Sequence[Mapping[str, Any]], **training: Any) -> dict[str, Any]:
@@ -24,7 +20,7 @@ def heldout_record(config: str, seed: int, games: Sequence[Mapping[str, Any]], *
     ``games``: ``config`` (a label), ``seed``, ``tree`` (None: not a BT), ``episodes``, the F_base mean and
     standard deviation (``fitness_mean`` is the F_base mean: a policy has no shaping term), the win rate, the
     mean length in cycles, then ``training``'s items (e.g. ``train_steps``, ``train_wall_s``)."""
-    scores = np.array([f_base(g) for g in games])
+    scores = np.array([game_f_base(g) for g in games])
     return {
         "config": config,
         "seed": seed,

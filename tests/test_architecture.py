@@ -4,6 +4,8 @@ signature is a long list of positional parameters."""
 from __future__ import annotations
 
 import ast
+import functools
+from collections.abc import Callable
 from pathlib import Path
 
 import pytest
@@ -80,3 +82,119 @@ def test_the_checks_see_what_they_check():
     assert _is_kernel(cycle) and [a.arg for a in cycle.args.args] == ["s"]
     assert sum(_is_kernel(fn) for p in _modules("microrts_env", "bt_gp") for fn in _functions(p)) > 60
     assert "microrts_env" in _imported(ROOT / "bt_gp" / "fused.py")
+
+
+# ---- one home per rule (docs/architecture.md) ------------------------------------------------------------------
+@functools.cache
+def _trees() -> tuple[tuple[str, ast.Module], ...]:
+    """(path relative to the root, parsed module) of every module of the three floors."""
+    return tuple((p.relative_to(ROOT).as_posix(), ast.parse(p.read_text())) for p in _modules(*FLOORS))
+
+
+def _where(found: Callable[[ast.AST], bool]) -> set[str]:
+    """``path:line`` of every node of the three floors for which ``found`` holds."""
+    return {f"{path}:{node.lineno}" for path, tree in _trees() for node in ast.walk(tree) if found(node)}
+
+
+def _outside(home: set[str], places: set[str]) -> list[str]:
+    return sorted(p for p in places if p.split(":")[0] not in home)
+
+
+def _uses(names: set[str]) -> Callable[[ast.AST], bool]:
+    """A node that reads, writes or imports one of ``names`` (attributes included)."""
+
+    def uses(node: ast.AST) -> bool:
+        if isinstance(node, ast.Name):
+            return node.id in names
+        if isinstance(node, ast.Attribute):
+            return node.attr in names
+        return isinstance(node, ast.ImportFrom) and bool(names & {a.name for a in node.names})
+
+    return uses
+
+
+def test_java_random_seeding_lives_in_jrandom():
+    """``java.util.Random``'s multiplier (0x5DEECE66D) and its 48-bit mask, the seeding of a stream among them,
+    are written and read in ``engine/jrandom.py`` only: other modules seed streams with ``jrandom.seed_streams``."""
+    places = _where(_uses({"MULTIPLIER", "MASK"})) | _where(
+        lambda n: isinstance(n, ast.Constant) and n.value == 0x5DEECE66D
+    )
+    wrong = _outside({"microrts_env/engine/jrandom.py"}, places)
+    assert not wrong, wrong
+
+
+def test_the_game_cycle_is_written_once():
+    """Whether anybody can act (``rules.next_event_time``) is asked by the one cycle of ``engine/loop.py`` only;
+    ``engine.game.play``, the env step and the fused evaluator drive that cycle."""
+    wrong = _outside(
+        {"microrts_env/engine/rules.py", "microrts_env/engine/loop.py"}, _where(_uses({"next_event_time"}))
+    )
+    assert not wrong, wrong
+    drivers = {p.split(":")[0] for p in _where(_uses({"next_cycle", "issue_orders"}))}
+    assert {"microrts_env/engine/game.py", "microrts_env/envs/step.py", "bt_gp/fused.py"} <= drivers
+
+
+def _f_base_formula(node: ast.AST) -> bool:
+    """A sum with a difference in it that names hit points and damage."""
+    if not (isinstance(node, ast.BinOp) and isinstance(node.op, ast.Add)):
+        return False
+    text = ast.unparse(node).lower()
+    return (
+        "hp" in text
+        and "dam" in text
+        and any(isinstance(n, ast.BinOp) and isinstance(n.op, ast.Sub) for n in ast.walk(node))
+    )
+
+
+def test_f_base_is_written_in_the_reward_module_only():
+    """Eq. 8, ``(hp_Blue - hp_Red) + (damage_Blue - damage_Red)``, is computed by ``rewards.f_base`` alone: no
+    other module adds a difference of hit points to a difference of damage."""
+    wrong = _outside({"microrts_env/envs/rewards.py"}, _where(_f_base_formula))
+    assert not wrong, wrong
+
+
+def test_the_potential_terms_are_named_in_the_reward_module_only():
+    """The state terms of the potential (spacing and formation) are picked out in ``envs/rewards.py`` only
+    (``POTENTIAL_TERMS``, ``unit_potential``, ``potential``, ``potential_shaped``)."""
+    places = _where(_uses({"RC_SPACING", "RC_FORMATION"})) | _where(
+        lambda n: isinstance(n, ast.Constant) and n.value in ("spacing", "formation")
+    )
+    wrong = _outside({"microrts_env/envs/rewards.py"}, places)
+    assert not wrong, wrong
+
+
+def _assigns(names: set[str]) -> Callable[[ast.AST], bool]:
+    """An assignment to one of ``names``."""
+    return lambda n: (
+        isinstance(n, ast.Assign)
+        and any(isinstance(t, ast.Name) and t.id in names for target in n.targets for t in ast.walk(target))
+    )
+
+
+def test_the_tactical_action_ids_are_defined_in_actions_only():
+    """ACE, ACB, MTCA and IDLE get their ids in ``envs/actions.py`` alone; bt_gp's nodes and gate import them."""
+    wrong = _outside({"microrts_env/envs/actions.py"}, _where(_assigns({"ACE", "ACB", "MTCA", "IDLE"})))
+    assert not wrong, wrong
+
+
+def test_the_engine_seed_range_is_written_once():
+    """The engine seed's range, ``2**63 - 1``, is ``seedseq.ENGINE_SEEDS``: written nowhere else."""
+    places = _where(lambda n: isinstance(n, ast.BinOp) and ast.unparse(n) == "2 ** 63 - 1") | _where(
+        lambda n: isinstance(n, ast.Constant) and n.value == 2**63 - 1
+    )
+    wrong = _outside({"microrts_env/engine/seedseq.py"}, places)
+    assert not wrong, wrong
+
+
+def test_the_reset_order_is_written_once():
+    """A reset's draws (engine seed, opponent, random start) are made in ``core.episode_start`` only: nothing else
+    calls ``draw_opponent`` or ``jittered``."""
+    places = _where(
+        lambda n: (
+            isinstance(n, ast.Call)
+            and isinstance(n.func, ast.Attribute)
+            and n.func.attr in ("draw_opponent", "jittered")
+        )
+    )
+    wrong = _outside({"microrts_env/envs/core.py"}, places)
+    assert not wrong, wrong

@@ -80,7 +80,7 @@ def test_q_table_is_zero_at_each_episode_start():
     started = c.play(env, seed=9, q0=learned)
     assert (kept.f_base, kept.total_reward, kept.length) == (started.f_base, started.total_reward, started.length)
     assert (carried.q == c.q).all()
-    fresh = carried.play(env, seed=9, keep=False)
+    fresh = carried.play(env, seed=9, carry_q=False)
     assert (fresh.f_base, fresh.total_reward) == (first.f_base, first.total_reward)
 
 

@@ -60,7 +60,7 @@ def test_the_table_is_returned_only_with_inherit_q():
 
 def test_an_inherited_table_continues_the_parents_episode():
     """Hand-checkable: starting an evaluation from the table episode 1 ended with is exactly the fused path's
-    second episode without a reset (``reset_q=False``), and the returned table is the one that episode ended
+    second episode without a reset (``carry_q=True``), and the returned table is the one that episode ended
     with. Starting from zeros is a different game for at least one of these trees."""
     fused = FusedEvaluator(ENV)
     differs = 0
@@ -69,7 +69,7 @@ def test_an_inherited_table_continues_the_parents_episode():
         fused.play(tree, LAMARCK, derive_seed(7, 0))
         assert tuple(fused.q.ravel().tolist()) == parent.q_table
         child = evaluate_tree(tree, lamarck(), 8, q0=parent.q_table)
-        continued = fused.play(tree, LAMARCK, derive_seed(8, 0), reset_q=False)
+        continued = fused.play(tree, LAMARCK, derive_seed(8, 0), carry_q=True)
         assert (child.f_base, child.total_reward, child.length) == (
             continued.f_base,
             continued.total_reward,

@@ -325,7 +325,7 @@ def test_inherited_weights_continue_the_parents_episode(kind):
     fused.play(tree, gate, derive_seed(7, 0))
     assert tuple(fused.weights.tolist()) == parent.q_table
     child = evaluate_tree(tree, config, 8, q0=parent.q_table)
-    continued = fused.play(tree, gate, derive_seed(8, 0), reset_q=False)
+    continued = fused.play(tree, gate, derive_seed(8, 0), carry_q=True)
     assert (child.f_base, child.total_reward, child.length) == (
         continued.f_base,
         continued.total_reward,

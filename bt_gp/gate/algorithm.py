@@ -12,8 +12,9 @@ import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
 from microrts_env.engine.prng import uniform
+from microrts_env.envs.actions import ACB, ACE, IDLE, MTCA
 
-from ..nodes import ACB, ACE, ARITY, CFA, CFE, IDLE, KEY_OF_CODE, LEFT, LOGROW, MTCA, NEXT, NODE, SEL2, SEL3
+from ..nodes import ARITY, CFA, CFE, KEY_OF_CODE, LEFT, LOGROW, NEXT, NODE, SEL2, SEL3
 from .context import CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IN_RANGE, CX_MTCA, MTCA_ADJACENT, MTCA_GO
 
 N_KEYS = 7
@@ -165,6 +166,35 @@ def _gated(
 
 
 @leaf_kernel
+def _enter(tree: np.ndarray, sp: int, c: int, log: np.ndarray, n_log: int) -> int:
+    """:func:`tick` enters control node ``c``: pushed as stack entry ``sp`` (its first child next, all its
+    children left) and logged on entry; returns the log's new row count."""
+    tree[NODE, sp] = c
+    tree[NEXT, sp] = c + 1
+    tree[LEFT, sp] = ARITY[tree[0, c]]
+    tree[LOGROW, sp] = n_log
+    return _log(log, n_log, c, -1, -1, OUT_UNGATED, 0.0, 0.0)
+
+
+@leaf_kernel
+def _credit_mask(p: np.ndarray, action: int, key: int, nominated: int, last: int) -> int:
+    """The keys a tick credits (:func:`tick`, ``p[P_CREDIT]``): ``action`` (-1 for none) issued by ``key``, the
+    bit mask of the keys the gate ``nominated``, the ``last`` key it judged (-1 for none)."""
+    credit = int(p[P_CREDIT])
+    mask = 0
+    if credit == CREDIT_LAST:
+        if last >= 0:
+            mask = 1 << last
+    elif action >= 0:
+        mask = 1 << key
+        if credit == CREDIT_NOMINATED:
+            mask |= nominated
+    elif credit == CREDIT_NOMINATED:
+        mask = nominated
+    return mask
+
+
+@leaf_kernel
 def tick(
     tree: np.ndarray, ctx: np.ndarray, values: np.ndarray, row: int, p: np.ndarray, rng: np.ndarray, log: np.ndarray
 ) -> tuple:
@@ -194,11 +224,7 @@ def tick(
             nominated = 1 << KEY_OF_CODE[code]
             last = KEY_OF_CODE[code]
     else:
-        tree[NODE, 0] = 0
-        tree[NEXT, 0] = 1
-        tree[LEFT, 0] = ARITY[code]
-        tree[LOGROW, 0] = n_log
-        n_log = _log(log, n_log, 0, -1, -1, OUT_UNGATED, 0.0, 0.0)
+        n_log = _enter(tree, 0, 0, log, n_log)
         sp = 1
         while sp > 0:
             top = sp - 1
@@ -225,24 +251,9 @@ def tick(
                             log[tree[LOGROW, j], LG_STATUS] = RUNNING
                     break
             else:
-                tree[NODE, sp] = c
-                tree[NEXT, sp] = c + 1
-                tree[LEFT, sp] = ARITY[child]
-                tree[LOGROW, sp] = n_log
-                n_log = _log(log, n_log, c, -1, -1, OUT_UNGATED, 0.0, 0.0)
+                n_log = _enter(tree, sp, c, log, n_log)
                 sp += 1
                 ret = -1
     if ret != RUNNING:
         action = -1
-    credit = int(p[P_CREDIT])
-    mask = 0
-    if credit == CREDIT_LAST:
-        if last >= 0:
-            mask = 1 << last
-    elif action >= 0:
-        mask = 1 << key
-        if credit == CREDIT_NOMINATED:
-            mask |= nominated
-    elif credit == CREDIT_NOMINATED:
-        mask = nominated
-    return action, mask, n_log
+    return action, _credit_mask(p, action, key, nominated, last), n_log

@@ -12,21 +12,8 @@ from __future__ import annotations
 import numpy as np
 
 from microrts_env._jit import kernel, leaf_kernel
+from microrts_env.engine import layout as L
 from microrts_env.engine.abstraction import in_sight, is_building, visible_to
-from microrts_env.engine.layout import (
-    A_IDLE,
-    G_FOG,
-    G_N,
-    T_CAN_MOVE,
-    T_HP,
-    U_A_TYPE,
-    U_ALIVE,
-    U_HP,
-    U_PLAYER,
-    U_TYPE,
-    U_X,
-    U_Y,
-)
 from microrts_env.engine.state import State
 from microrts_env.envs.observations import in_range_of
 
@@ -97,25 +84,25 @@ def unit_context(s: State, u: int, out: np.ndarray) -> None:
     hp buckets compare integers (``100 * hp < 33 * full hp``), which is the float comparison of the feature's
     ratio for any full hp below 10**6; a dead unit gets the context of the all-zero feature vector."""
     units, glob, utt = s.units, s.glob, s.utt
-    if units[u, U_ALIVE] == 0:
+    if units[u, L.U_ALIVE] == 0:
         _context(0, 0, 0, 1 << 20, 0, 0, 1, out)
         return
-    p = units[u, U_PLAYER]
-    fog = glob[G_FOG] == 1 and p == 0
+    p = units[u, L.U_PLAYER]
+    fog = glob[L.G_FOG] == 1 and p == 0
     detected = 0
     building = 0
     e0 = -1
     d0 = 1 << 30
     ally_d = 1 << 20
-    for v in range(glob[G_N]):
-        if units[v, U_ALIVE] == 0 or units[v, U_PLAYER] < 0:
+    for v in range(glob[L.G_N]):
+        if units[v, L.U_ALIVE] == 0 or units[v, L.U_PLAYER] < 0:
             continue
-        d = abs(units[v, U_X] - units[u, U_X]) + abs(units[v, U_Y] - units[u, U_Y])
-        if units[v, U_PLAYER] == p:
-            if v != u and utt[units[v, U_TYPE], T_CAN_MOVE] == 1 and d < ally_d:
+        d = abs(units[v, L.U_X] - units[u, L.U_X]) + abs(units[v, L.U_Y] - units[u, L.U_Y])
+        if units[v, L.U_PLAYER] == p:
+            if v != u and utt[units[v, L.U_TYPE], L.T_CAN_MOVE] == 1 and d < ally_d:
                 ally_d = d
             continue
-        if is_building(units[v, U_TYPE]):
+        if is_building(units[v, L.U_TYPE]):
             if building == 0 and not (fog and not visible_to(s, p, v)):
                 building = 1
             continue
@@ -125,9 +112,8 @@ def unit_context(s: State, u: int, out: np.ndarray) -> None:
             e0 = v
             d0 = d
     in_range = 1 if e0 >= 0 and in_range_of(s, u, e0) else 0
-    hp100 = 100 * units[u, U_HP]
-    full = utt[units[u, U_TYPE], T_HP]
+    hp100 = 100 * units[u, L.U_HP]
+    full = utt[units[u, L.U_TYPE], L.T_HP]
     b_hp = 0 if hp100 < 33 * full else (1 if hp100 < 66 * full else 2)
-    _context(
-        b_hp, detected, in_range, ally_d, building, 1 if e0 >= 0 else 0, 1 if units[u, U_A_TYPE] == A_IDLE else 0, out
-    )
+    idle = 1 if units[u, L.U_A_TYPE] == L.A_IDLE else 0
+    _context(b_hp, detected, in_range, ally_d, building, 1 if e0 >= 0 else 0, idle, out)

@@ -172,48 +172,48 @@ def reset_table(table: np.ndarray, table0: np.ndarray) -> None:
 
 
 @kernel
-def start_episode(lr: Learner, rng: np.ndarray, reset: bool, draw: bool) -> None:
+def start_episode(learner: Learner, rng: np.ndarray, reset: bool, draw: bool) -> None:
     """An episode starts: with ``reset`` the table is set to ``table0``, or the weights are drawn from the PRNG
     words ``rng`` (``draw``: the episode's gate stream, before its first exploration draw) or set to ``start``;
     without it they continue. A learned gate's optimiser state, replay buffer and counters start empty and its
     target network equals its weights."""
-    if lr.kind == K_TABULAR:
+    if learner.kind == K_TABULAR:
         if reset:
-            reset_table(lr.table, lr.table0)
+            reset_table(learner.table, learner.table0)
         return
-    n = lr.weights.shape[0]
+    n = learner.weights.shape[0]
     if reset and draw:
-        init_params(lr.weights, 0, lr.sizes, 0, rng)
-        if lr.kind == K_ACTOR_CRITIC:
-            init_params(lr.weights, n_params(lr.sizes, 0), lr.sizes, 1, rng)
+        init_params(learner.weights, 0, learner.sizes, 0, rng)
+        if learner.kind == K_ACTOR_CRITIC:
+            init_params(learner.weights, n_params(learner.sizes, 0), learner.sizes, 1, rng)
     elif reset:
         for k in range(n):
-            lr.weights[k] = lr.start[k]
+            learner.weights[k] = learner.start[k]
     for k in range(n):
-        lr.target[k] = lr.weights[k]
-        lr.m[k] = 0.0
-        lr.v[k] = 0.0
+        learner.target[k] = learner.weights[k]
+        learner.m[k] = 0.0
+        learner.v[k] = 0.0
     for c in range(N_COUNTS):
-        lr.counts[c] = 0
-    lr.powers[0] = 1.0
-    lr.powers[1] = 1.0
+        learner.counts[c] = 0
+    learner.powers[0] = 1.0
+    learner.powers[1] = 1.0
 
 
 @leaf_kernel
-def gather(lr: Learner, f: np.ndarray, row: int, which: int) -> None:
+def gather(learner: Learner, f: np.ndarray, row: int, which: int) -> None:
     """``xs[which]`` = the network inputs of feature row ``f[row]`` (float32 observation features)."""
-    for j in range(lr.inputs.shape[0]):
-        lr.xs[which, j] = f[row, lr.inputs[j]]
+    for j in range(learner.inputs.shape[0]):
+        learner.xs[which, j] = f[row, learner.inputs[j]]
 
 
 @leaf_kernel
-def _run(lr: Learner, w: np.ndarray, which: int, net: int) -> int:
+def _run(learner: Learner, w: np.ndarray, which: int, net: int) -> int:
     """Network ``net`` (0: Q-network / policy, 1: critic) with parameters ``w`` on ``xs[which]``; the row of
     ``acts`` holding its output."""
-    for j in range(lr.xs.shape[1]):
-        lr.acts[0, j] = lr.xs[which, j]
-    off = 0 if net == 0 else n_params(lr.sizes, 0)
-    return forward(w, off, lr.sizes, net, lr.acts)
+    for j in range(learner.xs.shape[1]):
+        learner.acts[0, j] = learner.xs[which, j]
+    off = 0 if net == 0 else n_params(learner.sizes, 0)
+    return forward(w, off, learner.sizes, net, learner.acts)
 
 
 @leaf_kernel
@@ -233,92 +233,94 @@ def _softmax(acts: np.ndarray, top: int, out: np.ndarray) -> None:
 
 
 @kernel
-def network_values(lr: Learner) -> None:
+def network_values(learner: Learner) -> None:
     """``out[0]`` = the gate's values of the input in ``xs[0]``: the Q-values (dqn) or the policy's
     probabilities (actor_critic)."""
-    top = _run(lr, lr.weights, 0, 0)
-    if lr.kind == K_DQN:
+    top = _run(learner, learner.weights, 0, 0)
+    if learner.kind == K_DQN:
         for k in range(N_KEYS):
-            lr.out[0, k] = lr.acts[top, k]
+            learner.out[0, k] = learner.acts[top, k]
     else:
-        _softmax(lr.acts, top, lr.out)
+        _softmax(learner.acts, top, learner.out)
 
 
 @leaf_kernel
-def _q_gradient(lr: Learner, gamma: float, mask: int, reward: float, terminal: bool, scale: float) -> None:
+def _q_gradient(learner: Learner, gamma: float, mask: int, reward: float, terminal: bool, scale: float) -> None:
     """Add ``scale`` times the gradient of ``1/2 sum_{k in mask} (Q(xs[0], k) - y)^2`` to ``grad``, ``y = reward +
     gamma max_a Q'(xs[1], a)`` (``reward`` if ``terminal``) taken as a constant."""
     y = reward
     if not terminal:
-        top = _run(lr, lr.target if lr.target_period > 0 else lr.weights, 1, 0)
-        best = lr.acts[top, 0]
+        top = _run(learner, learner.target if learner.target_period > 0 else learner.weights, 1, 0)
+        best = learner.acts[top, 0]
         for k in range(1, N_KEYS):
-            if lr.acts[top, k] > best:
-                best = lr.acts[top, k]
+            if learner.acts[top, k] > best:
+                best = learner.acts[top, k]
         y += gamma * best
-    top = _run(lr, lr.weights, 0, 0)
+    top = _run(learner, learner.weights, 0, 0)
     for k in range(N_KEYS):
-        lr.delta[0, k] = lr.acts[top, k] - y if (mask >> k) & 1 else 0.0
-    backward(lr.weights, 0, lr.sizes, 0, lr.acts, lr.delta, lr.grad, scale)
+        learner.delta[0, k] = learner.acts[top, k] - y if (mask >> k) & 1 else 0.0
+    backward(learner.weights, 0, learner.sizes, 0, learner.acts, learner.delta, learner.grad, scale)
 
 
 @leaf_kernel
-def _store(lr: Learner, mask: int, reward: float, terminal: bool) -> int:
+def _store(learner: Learner, mask: int, reward: float, terminal: bool) -> int:
     """Keep the transition in ``xs`` in the replay buffer (the oldest one makes room); how many it holds."""
-    slot = lr.counts[C_NEXT]
-    for c in range(lr.xs.shape[1]):
-        lr.replay_x[slot, c] = lr.xs[0, c]
-        lr.replay_x2[slot, c] = lr.xs[1, c]
-    lr.replay_r[slot] = reward
-    lr.replay_keys[slot] = mask
-    lr.replay_end[slot] = 1 if terminal else 0
-    lr.counts[C_NEXT] = (slot + 1) % lr.replay_r.shape[0]
-    if lr.counts[C_FILLED] < lr.replay_r.shape[0]:
-        lr.counts[C_FILLED] += 1
-    return lr.counts[C_FILLED]
+    slot = learner.counts[C_NEXT]
+    for c in range(learner.xs.shape[1]):
+        learner.replay_x[slot, c] = learner.xs[0, c]
+        learner.replay_x2[slot, c] = learner.xs[1, c]
+    learner.replay_r[slot] = reward
+    learner.replay_keys[slot] = mask
+    learner.replay_end[slot] = 1 if terminal else 0
+    learner.counts[C_NEXT] = (slot + 1) % learner.replay_r.shape[0]
+    if learner.counts[C_FILLED] < learner.replay_r.shape[0]:
+        learner.counts[C_FILLED] += 1
+    return learner.counts[C_FILLED]
 
 
 @leaf_kernel
-def _dqn_gradient(lr: Learner, gamma: float, mask: int, reward: float, terminal: bool, rng: np.ndarray) -> bool:
+def _dqn_gradient(learner: Learner, gamma: float, mask: int, reward: float, terminal: bool, rng: np.ndarray) -> bool:
     """The dqn gate's gradient from the transition in ``xs``: online, or stored and a replay minibatch drawn
     from ``rng``; whether there is one (a buffer holding fewer than ``batch`` transitions gives none)."""
-    if lr.replay_r.shape[0] == 0:
-        _q_gradient(lr, gamma, mask, reward, terminal, 1.0)
+    if learner.replay_r.shape[0] == 0:
+        _q_gradient(learner, gamma, mask, reward, terminal, 1.0)
         return True
-    held = _store(lr, mask, reward, terminal)
-    if held < lr.batch:
+    held = _store(learner, mask, reward, terminal)
+    if held < learner.batch:
         return False
-    for _ in range(lr.batch):
+    for _ in range(learner.batch):
         j = integers(rng, 0, held)
-        for c in range(lr.xs.shape[1]):
-            lr.xs[0, c] = lr.replay_x[j, c]
-            lr.xs[1, c] = lr.replay_x2[j, c]
-        _q_gradient(lr, gamma, lr.replay_keys[j], lr.replay_r[j], lr.replay_end[j] == 1, 1.0 / lr.batch)
+        for c in range(learner.xs.shape[1]):
+            learner.xs[0, c] = learner.replay_x[j, c]
+            learner.xs[1, c] = learner.replay_x2[j, c]
+        _q_gradient(
+            learner, gamma, learner.replay_keys[j], learner.replay_r[j], learner.replay_end[j] == 1, 1.0 / learner.batch
+        )
     return True
 
 
 @leaf_kernel
-def _actor_critic_gradient(lr: Learner, gamma: float, mask: int, reward: float, terminal: bool) -> None:
+def _actor_critic_gradient(learner: Learner, gamma: float, mask: int, reward: float, terminal: bool) -> None:
     """Add the one-step actor-critic gradient of the transition in ``xs`` to ``grad``: the critic's of ``1/2
     delta^2`` and the policy's of ``-delta sum_{k in mask} log pi(k | xs[0])``, ``delta = reward + gamma V(xs[1]) -
     V(xs[0])`` (no bootstrap if ``terminal``) taken as a constant in both."""
-    critic = n_params(lr.sizes, 0)
+    critic = n_params(learner.sizes, 0)
     v_next = 0.0
     if not terminal:
-        top = _run(lr, lr.weights, 1, 1)
-        v_next = lr.acts[top, 0]
-    top = _run(lr, lr.weights, 0, 1)
-    td = reward + gamma * v_next - lr.acts[top, 0]
-    lr.delta[0, 0] = -td
-    backward(lr.weights, critic, lr.sizes, 1, lr.acts, lr.delta, lr.grad, 1.0)
-    top = _run(lr, lr.weights, 0, 0)
-    _softmax(lr.acts, top, lr.out)
+        top = _run(learner, learner.weights, 1, 1)
+        v_next = learner.acts[top, 0]
+    top = _run(learner, learner.weights, 0, 1)
+    td = reward + gamma * v_next - learner.acts[top, 0]
+    learner.delta[0, 0] = -td
+    backward(learner.weights, critic, learner.sizes, 1, learner.acts, learner.delta, learner.grad, 1.0)
+    top = _run(learner, learner.weights, 0, 0)
+    _softmax(learner.acts, top, learner.out)
     credited = 0
     for k in range(N_KEYS):
         credited += (mask >> k) & 1
     for k in range(N_KEYS):
-        lr.delta[0, k] = -td * (((mask >> k) & 1) - credited * lr.out[0, k])
-    backward(lr.weights, 0, lr.sizes, 0, lr.acts, lr.delta, lr.grad, 1.0)
+        learner.delta[0, k] = -td * (((mask >> k) & 1) - credited * learner.out[0, k])
+    backward(learner.weights, 0, learner.sizes, 0, learner.acts, learner.delta, learner.grad, 1.0)
 
 
 @leaf_kernel
@@ -345,18 +347,18 @@ def learn(
 
 
 @kernel
-def network_learn(lr: Learner, p: np.ndarray, mask: int, reward: float, terminal: bool, rng: np.ndarray) -> None:
+def network_learn(learner: Learner, p: np.ndarray, mask: int, reward: float, terminal: bool, rng: np.ndarray) -> None:
     """One optimiser step of a learned gate on the transition in ``xs`` (its keys ``mask``, ``reward``,
     ``terminal``): the dqn or actor-critic gradient, SGD or Adam, then the target network's refresh."""
-    for k in range(lr.grad.shape[0]):
-        lr.grad[k] = 0.0
-    if lr.kind == K_DQN:
-        if not _dqn_gradient(lr, p[P_GAMMA], mask, reward, terminal, rng):
+    for k in range(learner.grad.shape[0]):
+        learner.grad[k] = 0.0
+    if learner.kind == K_DQN:
+        if not _dqn_gradient(learner, p[P_GAMMA], mask, reward, terminal, rng):
             return
     else:
-        _actor_critic_gradient(lr, p[P_GAMMA], mask, reward, terminal)
-    lr.counts[C_UPDATES] += 1
-    optimizer_step(lr.weights, lr.grad, lr.m, lr.v, lr.powers, lr.lr, lr.optimizer)
-    if lr.target_period > 0 and lr.counts[C_UPDATES] % lr.target_period == 0:
-        for k in range(lr.weights.shape[0]):
-            lr.target[k] = lr.weights[k]
+        _actor_critic_gradient(learner, p[P_GAMMA], mask, reward, terminal)
+    learner.counts[C_UPDATES] += 1
+    optimizer_step(learner.weights, learner.grad, learner.m, learner.v, learner.powers, learner.lr, learner.optimizer)
+    if learner.target_period > 0 and learner.counts[C_UPDATES] % learner.target_period == 0:
+        for k in range(learner.weights.shape[0]):
+            learner.target[k] = learner.weights[k]

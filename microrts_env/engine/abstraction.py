@@ -69,18 +69,16 @@ from .layout import (
     U_Y,
 )
 from .pathfinding import find_path
-from .rules import mark, marked, move_target, new_round
+from .rules import insert_in_order, mark, marked, move_target, new_round, put_in_order
 from .state import State
 
 
 @leaf_kernel
 def set_abstract_action(s: State, u: int, aa: int, target: int, sq_range: int) -> None:
-    """``actions.put(u, new AbstractAction(...))``: a unit without an entry goes to the end of the order.
-    ``target`` is a unit index (-1 for Idle); ``sq_range`` the squared goal range of a MoveNear."""
-    units, glob = s.units, s.glob
-    if units[u, U_AA_TYPE] == AA_NONE:
-        units[u, U_AA_SEQ] = glob[G_AA_SEQ]
-        glob[G_AA_SEQ] += 1
+    """``actions.put(u, new AbstractAction(...))`` (``rules.put_in_order``: a unit without an entry goes to the end
+    of the order). ``target`` is a unit index (-1 for Idle); ``sq_range`` the squared goal range of a MoveNear."""
+    units = s.units
+    put_in_order(s, u, units[u, U_AA_TYPE] == AA_NONE, U_AA_SEQ, G_AA_SEQ)
     units[u, U_AA_TYPE] = aa
     units[u, U_AA_TARGET] = target
     units[u, U_AA_RANGE] = sq_range
@@ -281,12 +279,7 @@ def translate_actions(s: State, p: int) -> None:
         if units[u, U_ALIVE] == 0:
             units[u, U_AA_TYPE] = AA_NONE  # the unit is dead: delete its entry
             continue
-        j = n
-        while j > 0 and units[grid[GR_ORDER, j - 1], U_AA_SEQ] > units[u, U_AA_SEQ]:
-            grid[GR_ORDER, j] = grid[GR_ORDER, j - 1]
-            j -= 1
-        grid[GR_ORDER, j] = u
-        n += 1
+        n = insert_in_order(s, n, u, U_AA_SEQ)
     n_desires = 0
     free_ready = False
     for k in range(n):

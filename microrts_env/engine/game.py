@@ -1,15 +1,14 @@
-"""The standard MicroRTS game loop (``rts.Game.start``, RULES.md section 5.1) over a :class:`GameState`.
-
-Every cycle both players decide on the *same* state, then player 0's orders are issued, then player 1's, then
-``cycle()`` runs. :func:`play` is the same loop fused into one kernel (no Python between cycles).
+"""The standard MicroRTS game loop (``rts.Game.start``) over a :class:`GameState`: :class:`Game` plays it cycle by
+cycle from Python or whole in one compiled call (:func:`play`), both through the one cycle of :mod:`.loop`.
 """
 
 from __future__ import annotations
 
 from .._jit import kernel
 from . import layout as L
-from .abstraction import player_action, set_abstract_action
-from .rules import cycle, game_over, issue_safe, next_event_time, winner
+from .abstraction import set_abstract_action
+from .loop import give_orders, issue_orders, next_cycle, quiet_end
+from .rules import cycle, game_over, winner
 from .scenario import Scenario
 from .state import GameState, State
 
@@ -23,31 +22,19 @@ def policy_id(name: str) -> int:
 
 
 @kernel
-def give_orders(s: State, p0: int, p1: int) -> None:
-    """``pa0 = ai0.getAction(0, gs); pa1 = ai1.getAction(1, gs); gs.issueSafe(pa0); gs.issueSafe(pa1)``."""
-    player_action(s, 0, p0)
-    player_action(s, 1, p1)
-    issue_safe(s, 0)
-    issue_safe(s, 1)
-
-
-@kernel
 def play(s: State, p0: int, p1: int, max_cycles: int) -> bool:
-    """Run the loop until game over or ``time == max_cycles``; returns whether the game ended by game over.
-    Stretches of cycles in which nobody can act and nothing completes are jumped over (they change nothing)."""
+    """Run the loop (:mod:`.loop`) until game over or ``time == max_cycles``; returns whether the game ended by game
+    over. Stretches of cycles in which nobody can act and nothing completes are jumped over (they change nothing)."""
     glob = s.glob
     over = False
     while not over and glob[L.G_TIME] < max_cycles:
-        t_next = next_event_time(s)
-        if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions, issueSafe changes nothing
-            glob[L.G_PA_N] = 0
-            glob[L.G_PA_N + 1] = 0
-        if t_next > glob[L.G_TIME] + 1:
-            glob[L.G_TIME] = min(t_next - 1, max_cycles)
+        t_next = next_cycle(s)
+        end = quiet_end(s, t_next, max_cycles)
+        if end >= 0:
+            glob[L.G_TIME] = end
             glob[L.G_N_EVENTS] = 0
             continue
-        if t_next < 0:
-            give_orders(s, p0, p1)
+        issue_orders(s, t_next, p0, p1)
         over = cycle(s)
     return over
 

@@ -34,9 +34,20 @@ N_STREAMS = 2
 _LONG_MIN, _LONG_MAX = -(1 << 63), (1 << 63) - 1
 
 
+@leaf_kernel
 def initial_state(seed: int) -> int:
-    """The 48-bit state of ``new java.util.Random(seed)`` (``seed`` a Java long): ``(seed ^ 0x5DEECE66D) mod 2**48``."""
-    return (int(seed) ^ MULTIPLIER) & MASK
+    """The 48-bit state of ``new java.util.Random(seed)`` (``seed`` a Java long): ``(seed ^ 0x5DEECE66D) mod 2**48``
+    (the same bits from a Python int and from an int64: both xor in two's complement)."""
+    return (seed ^ MULTIPLIER) & MASK
+
+
+@leaf_kernel
+def seed_streams(seed: int, states: np.ndarray, o: int) -> None:
+    """``states[o + JR_DAMAGE]`` and ``states[o + JR_CONFLICT]`` = the states of ``new Random(S)`` and ``new
+    Random(S + 1)`` for a seed ``S`` in ``[-2**63, 2**63 - 1)`` (so that ``S + 1`` is a Java long too):
+    :func:`stream_states` in a kernel."""
+    states[o + JR_DAMAGE] = initial_state(seed)
+    states[o + JR_CONFLICT] = initial_state(seed + 1)
 
 
 def java_long(value: int) -> int:
@@ -54,7 +65,10 @@ def stream_states(seed: int | None) -> np.ndarray:
     elif not _LONG_MIN <= int(seed) <= _LONG_MAX:
         raise ValueError(f"the java generator's seed must be a Java long in [-2**63, 2**63), got {seed}")
     seed = int(seed)
-    return np.array([initial_state(seed), initial_state(java_long(seed + 1))], dtype=np.int64)
+    states = np.empty(N_STREAMS, dtype=np.int64)
+    states[JR_DAMAGE] = initial_state(seed)
+    states[JR_CONFLICT] = initial_state(java_long(seed + 1))
+    return states
 
 
 @leaf_kernel

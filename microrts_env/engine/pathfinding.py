@@ -55,6 +55,18 @@ def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
     return -1
 
 
+
+@leaf_kernel
+def _open_start(grid: np.ndarray, start: int, seen: int, f: int) -> None:
+    """:func:`_search`'s first open entry: the ``start`` cell (its own parent, seen, cost 0), alone on the stack
+    of its ``f``."""
+    grid[GR_OPEN, 0] = start
+    grid[GR_PARENT, 0] = start
+    grid[GR_SEEN, start] = seen
+    grid[GR_COST, start] = 0
+    grid[GR_BUCKET, f] = 0
+    grid[GR_BELOW, 0] = -1
+
 @kernel
 def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:
     """The shared search loop over the open entries ``GR_OPEN`` / ``GR_PARENT`` (cell, parent cell), appended as
@@ -75,15 +87,9 @@ def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: 
     seen = grid[GR_SEEN, cells]
     reserved = grid[GR_RESERVED, cells]
     claimed = grid[GR_RU, cells]
-    start = sx + sy * w
-    grid[GR_OPEN, 0] = start
-    grid[GR_PARENT, 0] = start
-    grid[GR_SEEN, start] = seen
-    grid[GR_COST, start] = 0
     f_min = abs(sx - tx) + abs(sy - ty)  # A*: the lowest f whose stack may be non-empty ...
     f_max = f_min  # ... and the highest f whose stack is initialised
-    grid[GR_BUCKET, f_min] = 0
-    grid[GR_BELOW, 0] = -1
+    _open_start(grid, sx + sy * w, seen, f_min)
     n = 1  # entries opened so far
     head = 0  # BFS: the next entry to pop
     while True:

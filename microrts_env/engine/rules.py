@@ -176,18 +176,37 @@ def can_execute(s: State, u: int, atype: int, param: int, x: int, y: int) -> boo
 
 
 @leaf_kernel
+def put_in_order(s: State, u: int, new: bool, seq: int, counter: int) -> None:
+    """A ``LinkedHashMap.put`` of unit ``u``'s entry: a ``new`` key goes to the end of the insertion order (column
+    ``seq`` of its row gets the next number of ``glob[counter]``), an existing key keeps its place."""
+    if new:
+        s.units[u, seq] = s.glob[counter]
+        s.glob[counter] += 1
+
+
+@leaf_kernel
+def insert_in_order(s: State, n: int, u: int, seq: int) -> int:
+    """Insert unit ``u`` into ``grid[GR_ORDER, :n]``, kept sorted by column ``seq`` of the units' rows (the
+    insertion order of a ``LinkedHashMap``, :func:`put_in_order`); returns ``n + 1``."""
+    units, grid = s.units, s.grid
+    j = n
+    while j > 0 and units[grid[GR_ORDER, j - 1], seq] > units[u, seq]:
+        grid[GR_ORDER, j] = grid[GR_ORDER, j - 1]
+        j -= 1
+    grid[GR_ORDER, j] = u
+    return n + 1
+
+
+@leaf_kernel
 def _assign(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
-    """``unitActions.put(u, new UnitActionAssignment(u, action, time))``: a new key goes to the end of the
-    insertion order, an existing key keeps its place."""
-    units, glob = s.units, s.glob
-    if units[u, U_A_TYPE] == A_IDLE:
-        units[u, U_A_SEQ] = glob[G_SEQ]
-        glob[G_SEQ] += 1
+    """``unitActions.put(u, new UnitActionAssignment(u, action, time))`` (:func:`put_in_order`)."""
+    units = s.units
+    put_in_order(s, u, units[u, U_A_TYPE] == A_IDLE, U_A_SEQ, G_SEQ)
     units[u, U_A_TYPE] = atype
     units[u, U_A_PARAM] = param
     units[u, U_A_X] = x
     units[u, U_A_Y] = y
-    units[u, U_A_START] = glob[G_TIME]
+    units[u, U_A_START] = s.glob[G_TIME]
 
 
 @kernel
@@ -348,13 +367,7 @@ def cycle(s: State) -> bool:
         if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] == A_IDLE:
             continue
         if units[u, U_A_START] + action_eta(s, u, units[u, U_A_TYPE], units[u, U_A_PARAM]) <= time:
-            # insertion sort by issue stamp (LinkedHashMap order)
-            j = n_ready
-            while j > 0 and units[grid[GR_ORDER, j - 1], U_A_SEQ] > units[u, U_A_SEQ]:
-                grid[GR_ORDER, j] = grid[GR_ORDER, j - 1]
-                j -= 1
-            grid[GR_ORDER, j] = u
-            n_ready += 1
+            n_ready = insert_in_order(s, n_ready, u, U_A_SEQ)  # by issue stamp
     moves = 0
     for k in range(n_ready):
         u = grid[GR_ORDER, k]
@@ -403,32 +416,38 @@ def next_event_time(s: State) -> int:
     return t_next
 
 
+COUNT = -1
+"""The ``column`` of :func:`team_totals` that counts units."""
+
+
 @leaf_kernel
-def _alive_counts(s: State) -> tuple:
-    """Number of units owned by player 0 and player 1 (Resources excluded, buildings included)."""
+def team_totals(s: State, column: int) -> tuple:
+    """(player 0's, player 1's) sum of ``units[u, column]`` over the living units each owns (Resources excluded,
+    buildings included); with ``column`` :data:`COUNT`, the number of those units."""
     units, glob = s.units, s.glob
-    c0 = 0
-    c1 = 0
+    t0 = 0
+    t1 = 0
     for u in range(glob[G_N]):
         if units[u, U_ALIVE] == 1:
+            x = 1 if column == COUNT else units[u, column]
             if units[u, U_PLAYER] == 0:
-                c0 += 1
+                t0 += x
             elif units[u, U_PLAYER] == 1:
-                c1 += 1
-    return c0, c1
+                t1 += x
+    return t0, t1
 
 
 @kernel
 def game_over(s: State) -> bool:
     """``PhysicalGameState.gameover``: nobody, or only one player, owns units."""
-    c0, c1 = _alive_counts(s)
+    c0, c1 = team_totals(s, COUNT)
     return c0 == 0 or c1 == 0
 
 
 @kernel
 def winner(s: State) -> int:
     """``PhysicalGameState.winner``: the only player that still owns units, else -1 (draw or time-out)."""
-    c0, c1 = _alive_counts(s)
+    c0, c1 = team_totals(s, COUNT)
     if c0 > 0 and c1 == 0:
         return 0
     if c1 > 0 and c0 == 0:

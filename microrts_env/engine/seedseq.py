@@ -38,9 +38,11 @@ _2_63 = 2**63
 _PCG_MULT = 0x2360ED051FC65DA44385DF649FCCF645  # PCG_DEFAULT_MULTIPLIER_128
 _PCG_MULT_WORDS = tuple((_PCG_MULT >> (32 * k)) & _M32 for k in (3, 2, 1, 0))  # most significant first
 
-_ENGINE_RNG_EXCL = 2**63 - 1
-"""``Generator.integers(2**63 - 1)`` draws from [0, 2**63 - 1): numpy's inclusive ``rng`` is 2**63 - 2."""
-_ENGINE_THRESHOLD = (2**64 - 1 - (_ENGINE_RNG_EXCL - 1)) % _ENGINE_RNG_EXCL
+ENGINE_SEEDS = 2**63 - 1
+"""The range of an episode's engine seed: a reset draws it as ``np_random.integers(ENGINE_SEEDS)``, from
+[0, 2**63 - 1) (numpy's inclusive ``rng`` is 2**63 - 2), so that seed + 1 is a Java long too
+(``jrandom.seed_streams``)."""
+_ENGINE_THRESHOLD = (2**64 - 1 - (ENGINE_SEEDS - 1)) % ENGINE_SEEDS
 """Lemire's rejection threshold ``(UINT64_MAX - rng) % (rng + 1)`` for that range: 2."""
 
 # scratch layout: the pool, then the entropy words (read once, while the pool is mixed) or the generated state
@@ -285,12 +287,12 @@ def _bounded_uint64(s: np.ndarray, rng_excl: int, threshold: int) -> int:
 
 @kernel
 def engine_seed_kernel(seed: int, scratch: np.ndarray) -> int:
-    """``int(gymnasium.utils.seeding.np_random(seed)[0].integers(2**63 - 1))`` for ``seed`` in [0, 2**63): the
-    first draw of ``Generator(PCG64(SeedSequence(seed)))`` from [0, 2**63 - 1), the engine seed of an episode."""
+    """``int(gymnasium.utils.seeding.np_random(seed)[0].integers(ENGINE_SEEDS))`` for ``seed`` in [0, 2**63): the
+    first draw of ``Generator(PCG64(SeedSequence(seed)))`` from [0, ENGINE_SEEDS), the engine seed of an episode."""
     _mix_entropy(scratch, _load_value(seed, scratch, 0))
     _generate_state(scratch, 8, scratch, _WORDS)
     _pcg_seed(scratch)
-    return _bounded_uint64(scratch, _ENGINE_RNG_EXCL, _ENGINE_THRESHOLD)
+    return _bounded_uint64(scratch, ENGINE_SEEDS, _ENGINE_THRESHOLD)
 
 
 # --- a numpy Generator's stream: Generator(PCG64).integers(n), draw after draw --------------------------------

@@ -6,7 +6,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .._jit import record
+from .._jit import leaf_kernel, record
 from . import layout as L
 from .jrandom import N_STREAMS, stream_states
 from .prng import N_WORDS, seed_words
@@ -35,6 +35,30 @@ class State(NamedTuple):
     utt: np.ndarray
     pa: np.ndarray
     events: np.ndarray
+
+
+@leaf_kernel
+def copy_1d(src: np.ndarray, dst: np.ndarray) -> None:
+    """``dst[:] = src`` for two 1-D arrays of the same length, element by element (kernels allocate nothing)."""
+    for c in range(len(src)):
+        dst[c] = src[c]
+
+
+@leaf_kernel
+def copy_2d(src: np.ndarray, dst: np.ndarray) -> None:
+    """``dst[:, :] = src`` for two 2-D arrays of the same shape, element by element."""
+    for r in range(src.shape[0]):
+        for c in range(src.shape[1]):
+            dst[r, c] = src[r, c]
+
+
+@leaf_kernel
+def restore(start: State, s: State) -> None:
+    """The game ``s`` back at ``start`` (a state of the same scenario, e.g. its time 0): its units, grid and glob
+    copied (``pa`` and ``events`` are rewritten every cycle, ``utt`` never)."""
+    copy_2d(start.units, s.units)
+    copy_2d(start.grid, s.grid)
+    copy_1d(start.glob, s.glob)
 
 
 class GameState:

@@ -19,7 +19,7 @@ from gymnasium.utils import seeding
 
 from .._jit import kernel, leaf_kernel, record, specialise
 from ..engine.game import policy_id
-from ..engine.jrandom import JR_CONFLICT, JR_DAMAGE, MASK, MULTIPLIER
+from ..engine.jrandom import seed_streams
 from ..engine.layout import (
     G_H,
     G_JAVA_RNG,
@@ -35,9 +35,9 @@ from ..engine.layout import (
     U_Y,
 )
 from ..engine.prng import seed_words_kernel
-from ..engine.seedseq import GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
-from ..engine.state import GameState, State
-from .core import ENGINE_SEEDS, n_actions, obs_rows, red_policy, step_setup
+from ..engine.seedseq import ENGINE_SEEDS, GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
+from ..engine.state import GameState, State, copy_1d, copy_2d, restore
+from .core import n_actions, obs_rows, red_policy, step_setup
 from .spec import EpisodeSpec, checked_integer
 from .step import (
     P_P1,
@@ -110,20 +110,29 @@ class Games(NamedTuple):
 
 @record(split={"obs": 2, "masks": 2, "components": 1, "rewards": 1, "results": 1, "tallies": 1, "alive": 1})
 class Outputs(NamedTuple):
-    """What a step leaves, game i in row i: the :class:`~microrts_env.envs.step.StepBuffers` outputs (``obs``,
-    ``masks``, ``components``, ``rewards``, ``results``, ``tallies``, ``alive``), the team reward (float64, the sum of
-    the agents' rewards), ``terminations`` and ``truncations`` (bool)."""
+    """What a step leaves, game i in row i: the outputs of game i's
+    :class:`~microrts_env.envs.step.StepBuffers` (the fields of the same names), its team reward and its end flags."""
 
     obs: np.ndarray
+    """float32 ``[num_envs, rows, size]``: the agents' observations."""
     masks: np.ndarray
+    """int8 ``[num_envs, n_agents, n_actions]``: the agents' legal actions."""
     components: np.ndarray
+    """float64 ``[num_envs, n_units, N_COMPONENTS]``: every Blue unit's weighted Table 2 terms of the last tick."""
     rewards: np.ndarray
+    """float64 ``[num_envs, n_agents]``: the agents' rewards."""
     results: np.ndarray
+    """int64 ``[num_envs, n_agents]``: the ``actions.RESULT_NAMES`` codes of the agents' actions."""
     tallies: np.ndarray
+    """int64 ``[num_envs, TALLY_FIELDS]``: the games' ``TL_*`` tallies."""
     alive: np.ndarray
+    """int64 ``[num_envs, n_agents]``: whether each agent's unit is alive."""
     team_rewards: np.ndarray
+    """float64 ``[num_envs]``: the sum of the agents' rewards."""
     terminations: np.ndarray
+    """bool ``[num_envs]``: the episode terminated at this step."""
     truncations: np.ndarray
+    """bool ``[num_envs]``: the episode was truncated at this step."""
 
 
 # ---- kernels -----------------------------------------------------------------------------------------------------
@@ -150,25 +159,10 @@ def _buffers(g: Games, o: Outputs, i: int) -> StepBuffers:
 
 
 @leaf_kernel
-def _copy1(src: np.ndarray, dst: np.ndarray) -> None:
-    """``dst[:] = src`` for two 1-D arrays of the same length."""
-    for c in range(len(src)):
-        dst[c] = src[c]
-
-
-@leaf_kernel
-def _copy2(src: np.ndarray, dst: np.ndarray) -> None:
-    """``dst[:, :] = src`` for two 2-D arrays of the same shape."""
-    for r in range(src.shape[0]):
-        for c in range(src.shape[1]):
-            dst[r, c] = src[r, c]
-
-
-@leaf_kernel
 def _copy_rows(src: np.ndarray, dst: np.ndarray) -> None:
     """``dst[:, :] = src`` for two 2-D arrays of the same shape that kernels index row by row (split fields)."""
     for r in range(len(src)):
-        _copy1(src[r], dst[r])
+        copy_1d(src[r], dst[r])
 
 
 @leaf_kernel
@@ -204,8 +198,7 @@ def _seed_engine(s: State, b: BatchSetup, seed: int) -> None:
     """``GameState.seed(seed)`` for a seed in ``[0, ENGINE_SEEDS)``: the fast generator's words, or the java
     generator's ``new Random(seed)`` / ``new Random(seed + 1)`` states."""
     if s.glob[G_RNG_KIND] == RNG_JAVA:
-        s.glob[G_JAVA_RNG + JR_DAMAGE] = (seed ^ MULTIPLIER) & MASK
-        s.glob[G_JAVA_RNG + JR_CONFLICT] = ((seed + 1) ^ MULTIPLIER) & MASK
+        seed_streams(seed, s.glob, G_JAVA_RNG)
     else:
         b.values[0] = seed
         seed_words_kernel(b.values, 1, s.glob, G_RNG, b.scratch)
@@ -213,13 +206,12 @@ def _seed_engine(s: State, b: BatchSetup, seed: int) -> None:
 
 @leaf_kernel
 def _reset_game(g: Games, o: Outputs, b: BatchSetup, setup: StepSetup, i: int) -> None:
-    """Game i back to time 0 as ``EnvCore.reset`` does with the game's generator: the engine seed drawn, then the
-    opponent (with ``b.opponents``), then the random start, then the engine's generator seeded; its buffers as at
-    a reset. The team reward and the episode-end flags are left to the caller."""
+    """Game i back to time 0 as ``EnvCore.reset`` does with the game's generator: the draws of
+    ``core.episode_start`` in its order (the engine seed, then the opponent with ``b.opponents``, then the random
+    start), then the engine's generator seeded; its buffers as at a reset. The team reward and the episode-end
+    flags are left to the caller."""
     s = _game(g, b, i)
-    _copy2(b.units, s.units)
-    _copy2(b.grid, s.grid)
-    _copy1(b.glob, s.glob)
+    restore(State(b.units, b.grid, b.glob, b.utt, s.pa, s.events), s)
     gen = g.generators[i]
     engine_seed = generator_integers(gen, ENGINE_SEEDS)
     if len(b.opponents) > 0:
@@ -272,13 +264,13 @@ def step_games(g: Games, o: Outputs, final: Outputs, b: BatchSetup, setup: StepS
             continue
         _copy_rows(o.obs[i], final.obs[i])
         _copy_rows(o.masks[i], final.masks[i])
-        _copy2(o.components[i], final.components[i])
-        _copy1(o.rewards[i], final.rewards[i])
-        _copy1(o.results[i], final.results[i])
-        _copy1(o.tallies[i], final.tallies[i])
-        _copy1(o.alive[i], final.alive[i])
+        copy_2d(o.components[i], final.components[i])
+        copy_1d(o.rewards[i], final.rewards[i])
+        copy_1d(o.results[i], final.results[i])
+        copy_1d(o.tallies[i], final.tallies[i])
+        copy_1d(o.alive[i], final.alive[i])
         _reset_game(g, o, b, setup, i)
-        _copy1(final.rewards[i], o.rewards[i])  # the step's rewards are the finished episode's last
+        copy_1d(final.rewards[i], o.rewards[i])  # the step's rewards are the finished episode's last
 
 
 # ---- the Python side ---------------------------------------------------------------------------------------------

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import functools
 from collections.abc import Callable
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 from gymnasium import spaces
@@ -19,12 +19,14 @@ from gymnasium.utils import seeding
 from .._jit import specialise
 from ..engine import layout as L
 from ..engine.game import Game, policy_id
+from ..engine.scenario import Scenario
+from ..engine.seedseq import ENGINE_SEEDS
 from ..engine.state import State
 from ..engine.utt import unit_type_table
 from ..trace import TraceWriter, trace_header
 from .actions import IDLE, N_PRIMITIVE, N_TACTICAL
 from .observations import FEATURE_NAMES, GRID_PLANES, N_FEATURES
-from .spec import EpisodeSpec
+from .spec import EpisodeSpec, ScriptedPolicy
 from .step import (
     OBS_FEATURES,
     OBS_TEAM_GRID,
@@ -54,8 +56,32 @@ NOOP_ACTIONS = {"tactical": IDLE, "primitive": 0}
 unit (and a dead one under ``black_death``) it is the only legal action and it is ignored, so the unit keeps its
 current order; for an idle unit it means what it always means (IDLE: MicroRTS Idle; primitive 0: NONE(1))."""
 
-ENGINE_SEEDS = 2**63 - 1
-"""A reset's engine seed is ``np_random.integers(ENGINE_SEEDS)``."""
+
+class EpisodeStart(NamedTuple):
+    """What a reset draws from the env's generator (:func:`episode_start`)."""
+
+    engine_seed: int
+    """The engine's seed, in ``[0, seedseq.ENGINE_SEEDS)``."""
+    opponent: str | ScriptedPolicy
+    """Red's policy for the episode (``EpisodeSpec.draw_opponent``)."""
+    scenario: Scenario | None
+    """The jittered start (``Scenario.jittered``) with ``random_start``, else None (the spec's scenario)."""
+
+
+def draw_engine_seed(np_random: np.random.Generator) -> int:
+    """A reset's first draw from the env's generator: the engine seed, ``np_random.integers(ENGINE_SEEDS)``."""
+    return int(np_random.integers(ENGINE_SEEDS))
+
+
+def episode_start(spec: EpisodeSpec, np_random: np.random.Generator) -> EpisodeStart:
+    """The draws of a reset from ``np_random`` (``gymnasium.utils.seeding.np_random(seed)``), in their order: the
+    engine seed (:func:`draw_engine_seed`), then the opponent (with ``opponents``), then the random start (with
+    ``random_start``). Every path that plays an env's episode draws them here (the vector envs' compiled resets,
+    ``batch._reset_game``, draw the same numbers in the same order from a copy of the generator)."""
+    engine_seed = draw_engine_seed(np_random)
+    opponent = spec.draw_opponent(np_random)
+    scenario = spec.game_scenario.jittered(np_random, spec.start_jitter) if spec.random_start else None
+    return EpisodeStart(engine_seed, opponent, scenario)
 
 
 def n_actions(spec: EpisodeSpec) -> int:
@@ -203,13 +229,11 @@ class EnvCore:
         spec = self.spec
         if seed is not None:
             self.np_random, _ = seeding.np_random(seed)
-        engine_seed = int(self.np_random.integers(ENGINE_SEEDS))
-        opponent = spec.draw_opponent(self.np_random)
+        engine_seed, opponent, scenario = episode_start(spec, self.np_random)
         red = red_policy(opponent)
         self._opponent_fn = None if isinstance(opponent, str) else opponent
         self.setup.params[P_P1] = policy_id(red)
-        if spec.random_start:
-            scenario = spec.game_scenario.jittered(self.np_random, spec.start_jitter)
+        if scenario is not None:
             self.game = Game(
                 scenario,
                 blue_policy(spec),

@@ -18,6 +18,7 @@ from gymnasium import spaces
 from .actions import DEAD
 from .batch import BatchCore, check_num_envs
 from .core import feature_space, grid_space, n_actions
+from .rewards import f_base
 from .spec import resolve_spec
 from .step import OBS_AGENT_GRIDS, OBS_FEATURES, TL_CYCLE, TL_DAMAGE, TL_HP, TL_WINNER, WINNER_BLUE
 
@@ -89,12 +90,11 @@ class TacticalPufferEnv(pufferlib.PufferEnv):
         infos = []
         for i in np.flatnonzero(ended):
             t = final.tallies[i]
-            f_base = (t[TL_HP] - t[TL_HP + 1]) + (t[TL_DAMAGE] - t[TL_DAMAGE + 1])
             infos.append(
                 {
                     "episode_return": float(self._returns[i]),
                     "episode_length": int(t[TL_CYCLE]),
-                    "f_base": float(f_base),
+                    "f_base": float(f_base(t[TL_HP], t[TL_HP + 1], t[TL_DAMAGE], t[TL_DAMAGE + 1])),
                     "win": float(t[TL_WINNER] == WINNER_BLUE),
                 }
             )

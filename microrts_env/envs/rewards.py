@@ -1,6 +1,9 @@
-"""The paper's Table 2 reward components per unit per tick, as engine kernels."""
+"""The paper's Table 2 reward components per unit per tick, as engine kernels, and the scores built from them:
+``F_base`` (Eq. 8) and the state terms' potential (docs/architecture.md names this module their one home)."""
 
 from __future__ import annotations
+
+from collections.abc import Mapping, Sequence
 
 import numpy as np
 
@@ -12,6 +15,7 @@ from ..engine.layout import (
     E_DMG,
     E_HP_BEFORE,
     E_VICTIM,
+    G_DAMAGE,
     G_N,
     G_N_EVENTS,
     HEAVY,
@@ -22,6 +26,7 @@ from ..engine.layout import (
     U_PLAYER,
     U_TYPE,
 )
+from ..engine.rules import team_totals
 from ..engine.state import State
 from .actions import manhattan
 
@@ -64,6 +69,9 @@ FBASE_WEIGHTS = {
 """Weights under which an episode's team return is ``damage_Blue - damage_Red`` (hp actually removed), so that
 ``F_base = hp0_Blue - hp0_Red + 2 * return``: the training reward of the deep-RL baselines."""
 KILL_RADIUS = 3  # Manhattan distance within which a destroyed enemy earns the kill bonus
+POTENTIAL_TERMS = (RC_SPACING, RC_FORMATION)
+"""The state terms: the components whose weighted sum over a tick's units is the tick's potential Phi (potential-
+based shaping, ``bt_gp.config``'s ``total_reward = "potential"``)."""
 
 
 @leaf_kernel
@@ -73,6 +81,55 @@ def snapshot_tick(s: State, hp: np.ndarray, waiting: np.ndarray) -> None:
     for u in range(glob[G_N]):
         hp[u] = units[u, U_HP] if units[u, U_ALIVE] == 1 else 0
         waiting[u] = 1 if units[u, U_ALIVE] == 1 and units[u, U_A_TYPE] == A_NONE else 0
+
+
+@leaf_kernel
+def _damage_dealt(s: State, p: int, out: np.ndarray) -> int:
+    """:func:`tick_rewards`'s first pass: the rows of ``p``'s units zeroed, then each one's local damage (the hp
+    its attacks of the tick actually removed from enemies) added up; returns the team's damage."""
+    units, glob, events = s.units, s.glob, s.events
+    for u in range(glob[G_N]):
+        if units[u, U_PLAYER] == p:
+            for c in range(N_COMPONENTS):
+                out[u, c] = 0.0
+    team = 0
+    for k in range(glob[G_N_EVENTS]):
+        a = events[k, E_BY]
+        v = events[k, E_VICTIM]
+        if units[a, U_PLAYER] == p and v >= 0 and units[v, U_PLAYER] != p and units[v, U_PLAYER] >= 0:
+            dealt = min(events[k, E_DMG], events[k, E_HP_BEFORE])
+            out[a, RC_LOCAL_DAMAGE] += dealt
+            team += dealt
+    return team
+
+
+@leaf_kernel
+def _kills_near(s: State, hp: np.ndarray, p: int, u: int) -> int:
+    """The enemies of ``p`` destroyed by the tick (alive when it started) within ``KILL_RADIUS`` of unit ``u``."""
+    units = s.units
+    kills = 0
+    for v in range(s.glob[G_N]):
+        if (
+            hp[v] > 0
+            and units[v, U_ALIVE] == 0
+            and units[v, U_PLAYER] >= 0
+            and units[v, U_PLAYER] != p
+            and manhattan(units, u, v) <= KILL_RADIUS
+        ):
+            kills += 1
+    return kills
+
+
+@leaf_kernel
+def _spaced(s: State, p: int, u: int) -> bool:
+    """Whether another living unit of ``p`` stands at Manhattan distance 1 or 2 of unit ``u``."""
+    units = s.units
+    for v in range(s.glob[G_N]):
+        if v != u and units[v, U_ALIVE] == 1 and units[v, U_PLAYER] == p:
+            d = manhattan(units, u, v)
+            if d >= 1 and d <= 2:
+                return True
+    return False
 
 
 @leaf_kernel
@@ -88,20 +145,9 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
     the Ranged is farther than the Heavy from the enemy closest to the Ranged (``p``'s first alive Heavy and
     Ranged).
     """
-    units, glob, events = s.units, s.glob, s.events
-    n = glob[G_N]
-    for u in range(n):
-        if units[u, U_PLAYER] == p:
-            for c in range(N_COMPONENTS):
-                out[u, c] = 0.0
-    team = 0
-    for k in range(glob[G_N_EVENTS]):
-        a = events[k, E_BY]
-        v = events[k, E_VICTIM]
-        if units[a, U_PLAYER] == p and v >= 0 and units[v, U_PLAYER] != p and units[v, U_PLAYER] >= 0:
-            dealt = min(events[k, E_DMG], events[k, E_HP_BEFORE])
-            out[a, RC_LOCAL_DAMAGE] += dealt
-            team += dealt
+    units = s.units
+    n = s.glob[G_N]
+    team = _damage_dealt(s, p, out)
     # one pass: enemies alive before / after the tick, whether one died, p's first alive Heavy and Ranged
     enemies_before = 0
     enemies_now = 0
@@ -132,26 +178,11 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
             continue
         out[u, RC_TEAM_DAMAGE] = team - out[u, RC_LOCAL_DAMAGE]
         out[u, RC_SELF_DAMAGE] = hp[u] - max(units[u, U_HP], 0)  # a dead unit's hp is <= 0
-        kills = 0
-        if died:
-            for v in range(n):
-                if (
-                    hp[v] > 0
-                    and units[v, U_ALIVE] == 0
-                    and units[v, U_PLAYER] >= 0
-                    and units[v, U_PLAYER] != p
-                    and manhattan(units, u, v) <= KILL_RADIUS
-                ):
-                    kills += 1
-        out[u, RC_KILL] = kills
+        out[u, RC_KILL] = _kills_near(s, hp, p, u) if died else 0
         out[u, RC_TIME_PRESSURE] = enemies_now
         if units[u, U_ALIVE] == 1:
-            for v in range(n):
-                if v != u and units[v, U_ALIVE] == 1 and units[v, U_PLAYER] == p:
-                    d = manhattan(units, u, v)
-                    if d >= 1 and d <= 2:
-                        out[u, RC_SPACING] = 1.0
-                        break
+            if _spaced(s, p, u):
+                out[u, RC_SPACING] = 1.0
             out[u, RC_FORMATION] = 1.0 if formation else 0.0
             out[u, RC_IDLE] = 1.0 if waiting[u] == 1 and enemies_before > 0 else 0.0
         for c in range(N_COMPONENTS):
@@ -198,3 +229,50 @@ def unit_reward(components: np.ndarray, u: int) -> float:
     for c in range(N_COMPONENTS):
         total += components[u, c]
     return total
+
+
+@leaf_kernel
+def unit_potential(components: np.ndarray, u: int) -> float:
+    """Unit ``u``'s share of the tick's potential: its weighted state terms (:data:`POTENTIAL_TERMS`) summed in
+    that order."""
+    phi = 0.0
+    for c in POTENTIAL_TERMS:
+        phi += components[u, c]
+    return phi
+
+
+def potential(components: Mapping[str, float]) -> float:
+    """:func:`unit_potential` of one unit's components given by name (``info["reward_components"]``)."""
+    phi = 0.0
+    for c in POTENTIAL_TERMS:
+        phi += components[COMPONENT_NAMES[c]]
+    return phi
+
+
+def potential_shaped(total: float, sums: Sequence[float], change: float) -> float:
+    """An episode's return ``total`` with the per-tick sums of the state terms (``sums``: the episode's component
+    sums in ``COMPONENT_NAMES`` order) replaced by the ``change`` of the potential from its first tick to its last
+    (Ng, Harada and Russell 1999)."""
+    for c in POTENTIAL_TERMS:
+        total -= sums[c]
+    return total + change
+
+
+@leaf_kernel
+def f_base(hp_blue: int, hp_red: int, damage_blue: int, damage_red: int) -> int:
+    """The paper's Eq. 8, ``F_base = (hp_Blue - hp_Red) + (damage_Blue - damage_Red)``: the teams' hit points on
+    the board and the hit points each has actually removed (``info["game"]``'s ``hp`` and ``damage_dealt``)."""
+    return (hp_blue - hp_red) + (damage_blue - damage_red)
+
+
+@leaf_kernel
+def state_f_base(s: State) -> int:
+    """:func:`f_base` of the game now."""
+    hp0, hp1 = team_totals(s, U_HP)
+    return f_base(hp0, hp1, s.glob[G_DAMAGE], s.glob[G_DAMAGE + 1])
+
+
+def game_f_base(game: Mapping) -> float:
+    """:func:`f_base` of a game's tallies as the env reports them (``info["game"]``)."""
+    hp, damage = game["hp"], game["damage_dealt"]
+    return float(f_base(hp[0], hp[1], damage[0], damage[1]))

@@ -12,7 +12,6 @@ from typing import NamedTuple
 import numpy as np
 
 from .._jit import kernel, leaf_kernel, record
-from ..engine.game import give_orders
 from ..engine.layout import (
     A_ATTACK,
     A_IDLE,
@@ -22,7 +21,6 @@ from ..engine.layout import (
     G_DAMAGE,
     G_H,
     G_KILLS,
-    G_N,
     G_N_EVENTS,
     G_N_MOVES,
     G_PA_N,
@@ -37,11 +35,11 @@ from ..engine.layout import (
     U_AA_TYPE,
     U_ALIVE,
     U_HP,
-    U_PLAYER,
     U_X,
     U_Y,
 )
-from ..engine.rules import can_execute, cycle, next_event_time, winner
+from ..engine.loop import issue_orders, next_cycle, quiet_end
+from ..engine.rules import can_execute, cycle, team_totals, winner
 from ..engine.state import State
 from .actions import DEAD, IGNORED_BUSY, ISSUED, NO_ACTION, PRIMITIVE_WINDOW, apply_tactical, tactical_mask
 from .observations import BUSY_FEATURE, N_GRID_PLANES, PLANE_SELF, TIME_FEATURE, board_planes, fill, unit_features
@@ -255,22 +253,18 @@ def _observe_still(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> No
 @kernel
 def step(s: State, setup: StepSetup, f: StepBuffers) -> bool:
     """One env step: :func:`apply_actions`, both players' orders, :func:`run_cycle`, :func:`score`,
-    :func:`observe`; returns game over. While no unit can act (``rules.next_event_time``), the players' orders
-    change nothing and are skipped, as ``engine.game.play`` skips them; when the cycle then completes nothing
-    either, only the time moves, and only the time feature is rewritten; when it moves and hits nobody, only what
-    idleness and time change is (:func:`_observe_still`)."""
-    now = s.glob[G_TIME]
-    t_next = next_event_time(s)
+    :func:`observe`; returns game over. The cycle is the engine's (:mod:`microrts_env.engine.loop`): while no unit
+    can act, the players' orders change nothing and are skipped; when the cycle then completes nothing either (a
+    quiet cycle, which ``engine.game.play`` jumps over), only the time moves, and only the time feature is
+    rewritten; when it moves and hits nobody, only what idleness and time change is (:func:`_observe_still`)."""
+    t_next = next_cycle(s)
+    quiet = quiet_end(s, t_next, setup.params[P_MAX_CYCLES]) >= 0
     apply_actions(s, setup, f)
-    if t_next >= 0:  # nobody can act: getAction gives both players empty PlayerActions
-        s.glob[G_PA_N] = 0
-        s.glob[G_PA_N + 1] = 0
-    else:
-        give_orders(s, setup.params[P_P0], setup.params[P_P1])
+    issue_orders(s, t_next, setup.params[P_P0], setup.params[P_P1])
     over = run_cycle(s, f)
     score(s, setup, f)
     p = setup.params
-    if t_next > now + 1:
+    if quiet:
         _observe_time(s, setup, f, over)
     elif s.glob[G_N_MOVES] == 0 and s.glob[G_N_EVENTS] == 0 and p[P_PRIMITIVE] == 0 and p[P_OBS] == OBS_FEATURES:
         _observe_still(s, setup, f, over)
@@ -296,14 +290,7 @@ def observe_reset(s: State, setup: StepSetup, f: StepBuffers) -> None:
 @leaf_kernel
 def _tallies(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> None:
     units, glob, t = s.units, s.glob, f.tallies
-    hp0 = 0
-    hp1 = 0
-    for u in range(glob[G_N]):
-        if units[u, U_ALIVE] == 1:
-            if units[u, U_PLAYER] == 0:
-                hp0 += units[u, U_HP]
-            elif units[u, U_PLAYER] == 1:
-                hp1 += units[u, U_HP]
+    hp0, hp1 = team_totals(s, U_HP)
     alive = False
     for k in range(len(setup.agents)):
         f.alive[k] = units[setup.agents[k], U_ALIVE]

@@ -32,6 +32,8 @@ from collections.abc import Iterable, Mapping, Sequence
 from importlib import resources
 from typing import Any
 
+from ..envs.rewards import f_base as eq8
+
 
 class PageError(ValueError):
     """The input of :func:`replay_page` is not a usable trace or panel payload (the message says why)."""
@@ -130,7 +132,7 @@ def _board(header: dict, cycles: list[Mapping]) -> dict:
         for u in line["units"]:
             if u["p"] in (0, 1):
                 hp[u["p"]] += u["hp"]
-        f_base.append(hp[0] - hp[1] + damage[0] - damage[1])
+        f_base.append(eq8(hp[0], hp[1], damage[0], damage[1]))
         prev = now
     return {
         "units": list(units.values()),

@@ -1,0 +1,58 @@
+"""One cycle of the MicroRTS game loop (``rts.Game.start``, docs/architecture.md), written once for every loop that
+drives the engine: ``engine.game.play`` (whole games), the env step (``microrts_env.envs.step.step``, one cycle per
+step) and the fused evaluator (``bt_gp.fused.play_episode``, whole BT episodes).
+
+Every cycle both players decide on the *same* state, then player 0's orders are issued, then player 1's, then
+``cycle()`` runs. A loop calls :func:`next_cycle` first (which says whether anybody can act), then, unless it jumps
+over a quiet stretch (:func:`quiet_end`), :func:`issue_orders` and ``rules.cycle``; the loops differ only in what
+they do between these calls (the env and the fused path apply their agents' actions and snapshot the rewards'
+inputs) and over a quiet stretch (the engine jumps, the env steps through it, the fused path adds its reward tick
+by tick).
+"""
+
+from __future__ import annotations
+
+from .._jit import kernel, leaf_kernel
+from .abstraction import player_action
+from .layout import G_PA_N, G_TIME
+from .rules import issue_safe, next_event_time
+from .state import State
+
+
+@kernel
+def give_orders(s: State, p0: int, p1: int) -> None:
+    """``pa0 = ai0.getAction(0, gs); pa1 = ai1.getAction(1, gs); gs.issueSafe(pa0); gs.issueSafe(pa1)`` with the
+    policies ``p0``, ``p1`` (``layout.P_*``)."""
+    player_action(s, 0, p0)
+    player_action(s, 1, p1)
+    issue_safe(s, 0)
+    issue_safe(s, 1)
+
+
+@leaf_kernel
+def next_cycle(s: State) -> int:
+    """The start of a cycle: ``rules.next_event_time`` (-1 when somebody can act, else the time at which the
+    first pending action completes). When nobody can act, ``getAction`` gives both players empty PlayerActions
+    and ``issueSafe`` changes nothing, so both PlayerActions are emptied here and :func:`issue_orders` skips the
+    players' decisions."""
+    t_next = next_event_time(s)
+    if t_next >= 0:
+        s.glob[G_PA_N] = 0
+        s.glob[G_PA_N + 1] = 0
+    return t_next
+
+
+@leaf_kernel
+def quiet_end(s: State, t_next: int, max_cycles: int) -> int:
+    """Given :func:`next_cycle`'s ``t_next``: -1 when the cycle now may complete something, else the time a loop
+    may jump to, ``min(t_next - 1, max_cycles)`` (the cycles ``time .. t_next - 2`` change nothing but the time)."""
+    if t_next > s.glob[G_TIME] + 1:
+        return min(t_next - 1, max_cycles)
+    return -1
+
+
+@leaf_kernel
+def issue_orders(s: State, t_next: int, p0: int, p1: int) -> None:
+    """Given :func:`next_cycle`'s ``t_next``: both players' orders (:func:`give_orders`) if anybody can act."""
+    if t_next < 0:
+        give_orders(s, p0, p1)
