@@ -90,7 +90,8 @@ class BTController:
         obs, _ = env.reset(seed=seed)
         if observer:
             observer(env)
-        memory = _Memory(prev_keys=dict.fromkeys(env.possible_agents, 0))
+        learned = self.learner.kind != K_TABULAR
+        memory = _Memory(learned, env.scenario.width, env.scenario.height, dict.fromkeys(env.possible_agents, 0))
         totals = np.zeros(len(COMPONENT_NAMES))
         phi_first, phi = None, 0.0  # the state terms' potential of the first scored tick and of the latest
         infos: dict[str, Any] = {}
@@ -121,8 +122,7 @@ class BTController:
         """Every live agent whose unit is idle ticks the tree; returns their actions. ``memory`` gets every agent's
         state (and a learned gate's inputs) and the keys its tick credits, for the TD updates after the step."""
         learner, ctx = self.learner, self._ctx
-        learned = learner.kind != K_TABULAR
-        w, h = env.scenario.width, env.scenario.height
+        learned, w, h = memory.learned, memory.width, memory.height
         actions = {}
         for agent in env.agents:
             features = obs[agent]["observation"]
@@ -154,9 +154,8 @@ class BTController:
         """The TD updates after a step: every rewarded agent whose last tick credited some key learns from its
         reward (terminal, without bootstrap, when its unit died or the game is over)."""
         learner, ctx = self.learner, self._ctx
-        learned = learner.kind != K_TABULAR
+        learned, w, h = memory.learned, memory.width, memory.height
         net = learner if learned else None  # learn's tabular update for None
-        w, h = env.scenario.width, env.scenario.height
         for agent, r in rewards.items():
             if not memory.prev_keys[agent]:
                 continue
@@ -177,8 +176,15 @@ class BTController:
 
 @dataclass
 class _Memory:
-    """What :meth:`BTController.play` keeps of each agent's last decision for the TD update after the step."""
+    """What :meth:`BTController.play` keeps through an episode: the gate's kind and the board's size, and each
+    agent's last decision for the TD update after the step."""
 
+    learned: bool
+    """The gate is a learned one (not the tabular gate)."""
+    width: int
+    """The board's width."""
+    height: int
+    """The board's height."""
     prev_keys: dict[str, int]
     """The keys its last tick credited (``gate.tick``'s mask)."""
     prev_state: dict[str, int] = field(default_factory=dict)

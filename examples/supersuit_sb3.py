@@ -17,6 +17,7 @@ import torch
 from stable_baselines3 import PPO
 
 import microrts_env
+from microrts_env.envs.rewards import game_f_base
 
 
 def main() -> None:
@@ -42,8 +43,7 @@ def main() -> None:
         obs, _reward, termination, truncation, info = aec.last()
         aec.step(None if termination or truncation else int(model.predict(obs, deterministic=True)[0]))
     game = info["game"]
-    f_base = (game["hp"][0] - game["hp"][1]) + (game["damage_dealt"][0] - game["damage_dealt"][1])
-    print(f"winner code {game['winner']} after {game['cycle']} cycles, F_base {f_base}")
+    print(f"winner code {game['winner']} after {game['cycle']} cycles, F_base {game_f_base(game):g}")
     aec.close()
 
 

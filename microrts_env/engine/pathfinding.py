@@ -55,7 +55,6 @@ def _first_step(grid: np.ndarray, w: int, goal: int) -> int:
     return -1
 
 
-
 @leaf_kernel
 def _open_start(grid: np.ndarray, start: int, seen: int, f: int) -> None:
     """:func:`_search`'s first open entry: the ``start`` cell (its own parent, seen, cost 0), alone on the stack
@@ -66,6 +65,7 @@ def _open_start(grid: np.ndarray, start: int, seen: int, f: int) -> None:
     grid[GR_COST, start] = 0
     grid[GR_BUCKET, f] = 0
     grid[GR_BELOW, 0] = -1
+
 
 @kernel
 def _search(grid: np.ndarray, fifo: bool, w: int, h: int, sx: int, sy: int, tx: int, ty: int, sq_range: int) -> int:

@@ -72,6 +72,7 @@ KILL_RADIUS = 3  # Manhattan distance within which a destroyed enemy earns the k
 POTENTIAL_TERMS = (RC_SPACING, RC_FORMATION)
 """The state terms: the components whose weighted sum over a tick's units is the tick's potential Phi (potential-
 based shaping, ``bt_gp.config``'s ``total_reward = "potential"``)."""
+_POTENTIAL_NAMES = tuple(COMPONENT_NAMES[c] for c in POTENTIAL_TERMS)
 
 
 @leaf_kernel
@@ -244,8 +245,8 @@ def unit_potential(components: np.ndarray, u: int) -> float:
 def potential(components: Mapping[str, float]) -> float:
     """:func:`unit_potential` of one unit's components given by name (``info["reward_components"]``)."""
     phi = 0.0
-    for c in POTENTIAL_TERMS:
-        phi += components[COMPONENT_NAMES[c]]
+    for name in _POTENTIAL_NAMES:
+        phi += components[name]
     return phi
 
 
