@@ -50,6 +50,7 @@ nav:
   - Experiments and reports: experiments.md
   - Results: results.md
   - Performance: performance.md
+  - Architecture: architecture.md
   - Protocol: protocol.md
   - MicroRTS rules: rules.md
   - Trace format: trace-format.md
