@@ -1,7 +1,7 @@
 """Behaviour trees evolved with DEAP, with the paper's Baldwinian Q-learning gate (or a learned DQN / actor-critic
 gate over the unit's observation, ``rl.kind``).
 
-``bt_gp.primitives.make_pset()`` and ``bt_gp.toolbox(config)`` are all a DEAP script needs; ``bt_gp.evolution.run``
+``bt_gp.primitives.make_pset()`` and ``bt_gp.toolbox(config)`` are all a DEAP script needs; ``bt_gp.runs.evolution.run``
 is the paper's loop with logs, checkpoints and backends.
 """
 
@@ -9,12 +9,12 @@ from microrts_env import __version__
 
 from .config import Config, ConfigError, EnvConfig
 from .deap_tools import toolbox
-from .fitness import evaluate_tree, heldout_evaluations
+from .evaluation.fitness import evaluate_tree, heldout_evaluations
+from .evaluation.results import EpisodeResult, Evaluation
+from .evaluation.seeds import derive_seed, heldout_seed
+from .evaluation.shim import BTController
 from .gate import GateConfig
-from .nodes import BTSyntaxError
-from .results import EpisodeResult, Evaluation
-from .seeds import derive_seed, heldout_seed
-from .shim import BTController
+from .trees.nodes import BTSyntaxError
 
 __all__ = [
     "BTController",

@@ -159,7 +159,7 @@ class Config:
     """Evaluate on the compiled one-call episode path (same results as the env API, much faster; false = through
     ``microrts_env.parallel_env``)."""
     backend: str = "process"
-    """Where evaluations run: one of ``bt_gp.backends.BACKENDS`` (``serial``, ``process``, ``ray``)."""
+    """Where evaluations run: one of ``bt_gp.runs.backends.BACKENDS`` (``serial``, ``process``, ``ray``)."""
     workers: int = 0
     """Processes of the ``process`` backend (0 = all cores)."""
     ray_address: str = ""
@@ -314,7 +314,7 @@ def _validate(c: Config) -> None:
     problems.add(bounds_problem("size_penalty", c.size_penalty, 0))
     problems.add(bounds_problem("max_size", c.max_size, 0, note=" (0 = no limit)"))
     problems.add(bounds_problem("checkpoint_every", c.checkpoint_every, 1))
-    from .backends import BACKENDS  # imported here: the backends import this module
+    from .runs.backends import BACKENDS  # imported here: the backends import this module
 
     names = f"{', '.join(BACKENDS[:-1])} or {BACKENDS[-1]}"
     problems.check(c.backend in BACKENDS, f"backend must be {names}, got {c.backend!r}")

@@ -23,9 +23,9 @@ import numpy as np
 from deap import base, gp, tools
 
 from .config import Config, checked_config
-from .fitness import evaluate_tree
+from .evaluation.fitness import evaluate_tree
+from .evaluation.seeds import derive_seed
 from .primitives import ensure_creator_classes, make_pset
-from .seeds import derive_seed
 
 SHIFT_EPSILON = 1e-6  # the worst individual's shifted fitness
 
@@ -94,7 +94,7 @@ class Evaluate:
     ``multiprocessing.Pool`` (or SCOOP's ``futures.map``). A pool's map sends back only the fitness, so the
     individuals in the main process then have no ``evaluation``; and a Lamarckian config (``rl.inherit_q``) is
     refused in another process than the toolbox's, since the Q-table an evaluation ends with could not reach the
-    individual that must inherit it (``bt_gp.evolution.run``'s process backend hands it on)."""
+    individual that must inherit it (``bt_gp.runs.evolution.run``'s process backend hands it on)."""
 
     def __init__(self, config: Config) -> None:
         self.config = config
@@ -106,7 +106,7 @@ class Evaluate:
             raise RuntimeError(
                 "rl.inherit_q: toolbox.evaluate ran in another process than its toolbox (a pool's map?), where the "
                 "Q-table it ends with cannot reach the individual; evaluate in the toolbox's process, or run "
-                "bt_gp.evolution.run with backend = 'process'"
+                "bt_gp.runs.evolution.run with backend = 'process'"
             )
         if seed is None:
             seed = fresh_seed()

@@ -1,7 +1,7 @@
 """The DEAP primitive set of behaviour trees and the ``creator`` classes.
 
 ``gp.compile(tree, make_pset())`` of an individual returns its BT string (the primitives build strings), which is
-what the simulator-side code (``bt_gp.nodes``) runs; ``gp.PrimitiveTree.from_string(text, pset)`` reads one back.
+what the simulator-side code (``bt_gp.trees.nodes``) runs; ``gp.PrimitiveTree.from_string(text, pset)`` reads one back.
 """
 
 from __future__ import annotations
@@ -13,7 +13,7 @@ from typing import Any
 
 from deap import base, creator, gp
 
-from .nodes import ARITY, CODE_OF, CONTROLS, NAMES, TERMINALS, height, to_string
+from .trees.nodes import ARITY, CODE_OF, CONTROLS, NAMES, TERMINALS, height, to_string
 
 
 def _control(name: str, arity: int):

@@ -30,7 +30,7 @@ import torch.nn as nn
 from torch.distributions import Categorical
 
 import microrts_env
-from bt_gp.seeds import derive_seed, heldout_seed
+from bt_gp.evaluation.seeds import derive_seed, heldout_seed
 from experiments.analysis.policy_heldout import heldout_record, save_record
 from microrts_env.envs.rewards import FBASE_WEIGHTS
 

@@ -25,7 +25,7 @@ import torch
 from sb3_contrib import MaskablePPO
 from stable_baselines3.common.env_util import make_vec_env
 
-from bt_gp.seeds import derive_seed, heldout_seed
+from bt_gp.evaluation.seeds import derive_seed, heldout_seed
 from experiments.analysis.policy_heldout import heldout_record, save_record
 from microrts_env.envs.rewards import FBASE_WEIGHTS
 

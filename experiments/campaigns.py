@@ -5,7 +5,7 @@ plays the runs and writes the report.
 Finished runs are skipped and interrupted ones resumed, so re-running a command continues it. Runs are played side
 by side, one per core (``--jobs``). A run that fails does not stop the others; the campaign then lists the failed
 runs with the commands that resume them, writes no report and exits 1. The report re-plays every run's final best
-on ``--test-episodes`` fresh episodes (``heldout.json``). A campaign holds its folder's lock (``bt_gp.dirlock``)
+on ``--test-episodes`` fresh episodes (``heldout.json``). A campaign holds its folder's lock (``bt_gp.runs.dirlock``)
 until its report is written: a second command writing the same folder exits with status 2 naming it.
 """
 
@@ -15,7 +15,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from bt_gp.dirlock import DirLock
+from bt_gp.runs.dirlock import DirLock
 
 from . import cli
 from .cli import episodes_arg

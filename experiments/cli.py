@@ -19,10 +19,10 @@ import time
 from collections.abc import Callable, Sequence
 from typing import Any, NoReturn
 
-from bt_gp.backends import BACKENDS
 from bt_gp.config import ConfigError
-from bt_gp.dirlock import DirLockedError
-from bt_gp.nodes import BTSyntaxError
+from bt_gp.runs.backends import BACKENDS
+from bt_gp.runs.dirlock import DirLockedError
+from bt_gp.trees.nodes import BTSyntaxError
 from microrts_env.engine.scenario import ScenarioError
 from microrts_env.trace.page import PageError
 
@@ -204,7 +204,7 @@ def _eta(seconds: float) -> str:
 
 
 def progress_bar(stream: Any = sys.stderr) -> Callable[[dict[str, Any], int], None]:
-    """A one-line display of one run (``bt_gp.evolution.run``'s ``progress``): generation, best and mean fitness,
+    """A one-line display of one run (``bt_gp.runs.evolution.run``'s ``progress``): generation, best and mean fitness,
     evaluations, ETA."""
     state: dict[str, float] = {}
 

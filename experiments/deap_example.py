@@ -11,7 +11,7 @@ import numpy
 from deap import algorithms, tools
 
 import bt_gp
-from bt_gp.nodes import to_text
+from bt_gp.trees.nodes import to_text
 
 
 def main(generations: int = 5, population: int = 30, seed: int = 1):

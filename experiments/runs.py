@@ -13,10 +13,10 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-from bt_gp import rundir
-from bt_gp.backends import WorkerPool
 from bt_gp.config import Config
-from bt_gp.evolution import DeferredInterrupt, run
+from bt_gp.runs import rundir
+from bt_gp.runs.backends import WorkerPool
+from bt_gp.runs.evolution import DeferredInterrupt, run
 
 from .cli import CampaignProgress
 
@@ -179,7 +179,7 @@ def run_all(specs: list[RunSpec], progress: bool = True, jobs: int = 0) -> list[
 
 
 def _side_by_side(todo: list[RunSpec], jobs: int, bar: CampaignProgress | None) -> list[Any]:
-    """Play ``todo`` in a :class:`bt_gp.backends.WorkerPool` of ``jobs`` campaign workers, passing their progress
+    """Play ``todo`` in a :class:`bt_gp.runs.backends.WorkerPool` of ``jobs`` campaign workers, passing their progress
     rows on (at most one per run every ``PROGRESS_INTERVAL_S``); each run's outcome (None or its exception)."""
     events = multiprocessing.SimpleQueue()  # put() writes at once, so a run's rows arrive before its task ends
     stop = DeferredInterrupt()

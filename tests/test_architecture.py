@@ -47,7 +47,7 @@ def test_imports_point_down_the_floors(floor):
 
 
 def test_the_fused_path_does_not_import_the_env_api_shim():
-    source = (ROOT / "bt_gp" / "fused.py").read_text()
+    source = (ROOT / "bt_gp" / "evaluation" / "fused.py").read_text()
     assert "shim" not in {n.module for n in ast.walk(ast.parse(source)) if isinstance(n, ast.ImportFrom)}
 
 
@@ -102,7 +102,7 @@ def test_the_checks_see_what_they_check():
     cycle = next(fn for fn in rules if fn.name == "cycle")
     assert _is_kernel(cycle) and [a.arg for a in cycle.args.args] == ["s"]
     assert sum(_is_kernel(fn) for p in _modules("microrts_env", "bt_gp") for fn in _functions(p)) > 60
-    assert "microrts_env" in _imported(ROOT / "bt_gp" / "fused.py")
+    assert "microrts_env" in _imported(ROOT / "bt_gp" / "evaluation" / "fused.py")
 
 
 # ---- one home per rule (docs/architecture.md) ------------------------------------------------------------------
@@ -152,7 +152,7 @@ def test_the_game_cycle_is_written_once():
     )
     assert not wrong, wrong
     drivers = {p.split(":")[0] for p in _where(_uses({"next_cycle", "issue_orders"}))}
-    assert {"microrts_env/engine/game.py", "microrts_env/envs/step.py", "bt_gp/fused.py"} <= drivers
+    assert {"microrts_env/engine/game.py", "microrts_env/envs/step.py", "bt_gp/evaluation/fused.py"} <= drivers
 
 
 def _f_base_formula(node: ast.AST) -> bool:
@@ -254,9 +254,9 @@ def _line_of(path: Path, text: str) -> int:
 
 
 def test_the_backend_names_are_written_once_in_the_backends_module():
-    """No module but ``bt_gp/backends.py`` spells the backends' names as a collection (``BACKENDS`` is their home;
+    """No module but ``bt_gp/runs/backends.py`` spells the backends' names as a collection (``BACKENDS`` is their home;
     the config's check and the CLI's choices read it)."""
-    from bt_gp.backends import BACKENDS
+    from bt_gp.runs.backends import BACKENDS
 
     spelled = [
         f"{p.relative_to(ROOT)}:{n.lineno}"
@@ -265,7 +265,7 @@ def test_the_backend_names_are_written_once_in_the_backends_module():
         if isinstance(n, (ast.Tuple, ast.List, ast.Set))
         and {e.value for e in n.elts if isinstance(e, ast.Constant)} >= set(BACKENDS)
     ]
-    assert spelled == [f"bt_gp/backends.py:{_line_of(ROOT / 'bt_gp/backends.py', 'BACKENDS = ')}"]
+    assert spelled == [f"bt_gp/runs/backends.py:{_line_of(ROOT / 'bt_gp/runs/backends.py', 'BACKENDS = ')}"]
 
 
 def test_integers_and_flags_are_told_apart_only_in_the_checking_module():

@@ -14,7 +14,7 @@ from microrts_env._jit import kernel, leaf_kernel
 from microrts_env.engine.prng import uniform
 from microrts_env.envs.actions import ACB, ACE, IDLE, MTCA
 
-from ..nodes import ARITY, CFA, CFE, KEY_OF_CODE, LEFT, LOGROW, NEXT, NODE, SEL2, SEL3
+from ..trees.nodes import ARITY, CFA, CFE, KEY_OF_CODE, LEFT, LOGROW, NEXT, NODE, SEL2, SEL3
 from .context import CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IN_RANGE, CX_MTCA, MTCA_ADJACENT, MTCA_GO
 
 N_KEYS = 7

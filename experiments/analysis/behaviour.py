@@ -38,8 +38,8 @@ from typing import Any
 import numpy as np
 
 from bt_gp.config import Config
-from bt_gp.seeds import derive_seed, heldout_seed
-from bt_gp.shim import BTController, make_env
+from bt_gp.evaluation.seeds import derive_seed, heldout_seed
+from bt_gp.evaluation.shim import BTController, make_env
 from microrts_env.engine import layout as L
 
 METRICS = ("heavy_front_fraction", "ranged_behind_distance", "idle_fraction", "order_switch_rate")

@@ -15,10 +15,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from bt_gp import rundir
 from bt_gp.config import Config
-from bt_gp.dirlock import holder_of
 from bt_gp.gate import GateConfig
+from bt_gp.runs import rundir
+from bt_gp.runs.dirlock import holder_of
 
 from . import stats
 from .behaviour import METRICS
@@ -79,8 +79,8 @@ class Run:
 
 
 def load_runs(paths: Iterable[str | Path]) -> list[Run]:
-    """Every run directory at or below ``paths`` (``bt_gp.rundir.find``) with at least one logged generation;
-    :class:`bt_gp.rundir.RunDirError` for a path that is not a folder, a broken run directory, or one that a live
+    """Every run directory at or below ``paths`` (``bt_gp.runs.rundir.find``) with at least one logged generation;
+    :class:`bt_gp.runs.rundir.RunDirError` for a path that is not a folder, a broken run directory, or one that a live
     process is still writing (its numbers would not be final)."""
     runs = []
     for d in rundir.find(paths):

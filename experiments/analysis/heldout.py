@@ -1,7 +1,7 @@
 """Held-out scores of evolution runs: every run's final best tree, and the best of every K-th generation (for the
-curves), re-played on fresh episodes from the held-out stream (``bt_gp.fitness.heldout_seed``), which evolution
-never draws from. Training fitness is one noisy episode, and the logged best is the best of many such draws; these
-are the numbers a result is reported with.
+curves), re-played on fresh episodes from the held-out stream (``bt_gp.evaluation.fitness.heldout_seed``), which
+evolution never draws from. Training fitness is one noisy episode, and the logged best is the best of many such draws;
+these are the numbers a result is reported with.
 
 ``heldout.json`` (written by ``python -m experiments report``) holds one object per run: ``run`` (the run folder,
 relative to the file's folder), ``config`` (the group label), ``seed``, ``tree``, ``episodes``, ``f_base_mean``,
@@ -23,9 +23,9 @@ from typing import Any
 
 import numpy as np
 
-from bt_gp import rundir
 from bt_gp.config import Config
-from bt_gp.fitness import heldout_evaluations
+from bt_gp.evaluation.fitness import heldout_evaluations
+from bt_gp.runs import rundir
 
 from .stats import mean_ci
 

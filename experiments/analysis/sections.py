@@ -11,7 +11,7 @@ from typing import Any
 import numpy as np
 
 from bt_gp.config import Config
-from bt_gp.nodes import to_mermaid, to_text
+from bt_gp.trees.nodes import to_mermaid, to_text
 
 from .groups import BEHAVIOUR_MEASURES, HELDOUT_MEASURES, TRAINING_MEASURES, TRANSFER, Run, transfer_measures
 from .stats import direction, mean_ci
@@ -380,8 +380,8 @@ def _runs_and_protocol(groups: dict[str, list[Run]], test_episodes: int) -> list
         protocol(groups),
         "Every comparison below is made on held-out numbers: the final best tree of each run re-played on "
         f"{test_episodes} fresh episodes from a seed stream evolution never draws from "
-        "(`bt_gp.fitness.heldout_seed`). A training fitness is one episode (GP+RL episodes are noisy: the gate "
-        "explores), and the best of a generation is the best of a hundred such draws, so logged numbers "
+        "(`bt_gp.evaluation.fitness.heldout_seed`). A training fitness is one episode (GP+RL episodes are noisy: the "
+        "gate explores), and the best of a generation is the best of a hundred such draws, so logged numbers "
         "overstate what a tree does.",
         "",
     ]

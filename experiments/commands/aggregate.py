@@ -28,9 +28,9 @@ from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import Any
 
-from bt_gp import rundir
 from bt_gp.config import ConfigError
-from bt_gp.dirlock import DirLock
+from bt_gp.runs import rundir
+from bt_gp.runs.dirlock import DirLock
 
 from .. import cli
 from ..analysis.estimators import aggregate_iqm, normalise, probability_of_improvement, stratified_bootstrap_ci

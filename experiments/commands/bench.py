@@ -193,9 +193,9 @@ def initial_trees(n: int, seed: int = 0) -> list[str]:
 def eval_rate(trees: list[str], gate: bool, backend: str, fused: bool) -> tuple[float, float]:
     """(evaluations/s, wall seconds) of scoring ``trees`` (GP+RL if ``gate``) on ``backend``, on the fused path or
     through the env API."""
-    from bt_gp.backends import make_backend
     from bt_gp.config import Config
     from bt_gp.gate import GateConfig
+    from bt_gp.runs.backends import make_backend
 
     config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate), backend=backend, fused=fused)
     pool = make_backend(config)
@@ -218,7 +218,7 @@ def evolved_evaluations(gate: bool, kind: str = "tabular") -> Callable[[], tuple
     or GP-only: each call returns (1, the episode's cycles). Beside ``engine_game``, the per-cycle cost of BT
     ticking, the gate, contexts, rewards and the per-call Python on trees evolution actually produces."""
     from bt_gp import Config, GateConfig, evaluate_tree
-    from bt_gp.nodes import parse
+    from bt_gp.trees.nodes import parse
 
     trees = [bytes(parse(t)) for t in json.loads(EVOLVED_WORKLOAD.read_text())["gprl" if gate else "gp"]]
     config = Config(lam=0.3 if gate else 0.0, rl=GateConfig(enabled=gate, kind=kind))
@@ -240,7 +240,7 @@ def paper_run(generations: int) -> tuple[float, float]:
     (``paper.toml``, seed 1) of ``generations`` generations in a temporary directory, after a one-generation
     warm-up run (compiled kernels loaded)."""
     from bt_gp import Config
-    from bt_gp.evolution import run
+    from bt_gp.runs.evolution import run
 
     config = Config.from_toml(PAPER_CONFIG, ["seed=1", 'backend="serial"', f"generations={generations}"])
     with tempfile.TemporaryDirectory(prefix="microrts_bench_run_") as out:

@@ -6,7 +6,7 @@ python -m experiments evolve --config experiments/configs/paper.toml [--set key=
 ```
 
 The run holds its run directory's lock while it writes there: a second command writing the same directory exits
-with status 2 naming the first (``bt_gp.dirlock``); after a crash, ``--resume DIR`` takes the stale lock over.
+with status 2 naming the first (``bt_gp.runs.dirlock``); after a crash, ``--resume DIR`` takes the stale lock over.
 """
 
 from __future__ import annotations
@@ -14,10 +14,10 @@ from __future__ import annotations
 import sys
 from pathlib import Path
 
-from bt_gp import rundir
-from bt_gp.backends import WorkerCrashError
 from bt_gp.config import Config
-from bt_gp.evolution import run
+from bt_gp.runs import rundir
+from bt_gp.runs.backends import WorkerCrashError
+from bt_gp.runs.evolution import run
 
 from .. import cli
 

@@ -29,9 +29,9 @@ import numpy as np
 
 import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig
-from bt_gp.dirlock import DirLock
-from bt_gp.fitness import heldout_evaluations
-from bt_gp.rundir import write_all_atomic
+from bt_gp.evaluation.fitness import heldout_evaluations
+from bt_gp.runs.dirlock import DirLock
+from bt_gp.runs.rundir import write_all_atomic
 
 from .. import cli
 from ..analysis.heldout import parallel_map

@@ -11,7 +11,7 @@ For every combination of the three readings (3 x 2 x 2), all on held-out episode
    win rate of each run's final best, beside what evolution logged for it.
 
 Writes ``readings.json`` (every number) and ``readings.md`` (the tables) to ``--out``, holding its lock
-(``bt_gp.dirlock``) meanwhile.
+(``bt_gp.runs.dirlock``) meanwhile.
 """
 
 from __future__ import annotations
@@ -28,10 +28,10 @@ import numpy as np
 
 import bt_gp
 from bt_gp import Config, GateConfig
-from bt_gp.dirlock import DirLock
-from bt_gp.evolution import run
 from bt_gp.gate import CREDITS, FALLBACKS
-from bt_gp.rundir import write_all_atomic
+from bt_gp.runs.dirlock import DirLock
+from bt_gp.runs.evolution import run
+from bt_gp.runs.rundir import write_all_atomic
 
 from .. import cli
 from ..analysis.heldout import parallel_map, score_tree

@@ -38,9 +38,9 @@ _NAME = re.compile(r"(\d+)")
 
 
 def python_name(symbol: str) -> str:
-    """The Python name of a numba symbol: ``_ZN5bt_gp5fused12play_episodeB3v87B52...E...`` ->
-    ``bt_gp.fused.play_episode``; a wrapper (``_ZN7cpython...``, ``cfunc._ZN...``) gets `` (wrapper)``. A symbol
-    that is not a numba name is returned as it is."""
+    """The Python name of a numba symbol: ``_ZN5bt_gp10evaluation5fused12play_episodeB3v87B52...E...`` ->
+    ``bt_gp.evaluation.fused.play_episode``; a wrapper (``_ZN7cpython...``, ``cfunc._ZN...``) gets `` (wrapper)``. A
+    symbol that is not a numba name is returned as it is."""
     wrapper = symbol.startswith("cfunc.")
     text = symbol.removeprefix("cfunc.")
     if not text.startswith("_ZN"):

@@ -2,7 +2,7 @@
 [--seed S]``: play the best BT of a run (``best.json``) under the run's config and write an animated GIF, a trace in the
 engine's JSONL format and/or an interactive replay page (the board, the BT with the nodes each unit ticked and
 the gate's decisions, the reward terms), so the Heavy/Ranged roles can be watched and questioned. Each output file is
-written whole (``bt_gp.rundir.write_atomic``)."""
+written whole (``bt_gp.runs.rundir.write_atomic``)."""
 
 from __future__ import annotations
 
@@ -13,10 +13,10 @@ from typing import Any
 import numpy as np
 
 from bt_gp import gate as G
-from bt_gp import rundir
-from bt_gp.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
-from bt_gp.seeds import derive_seed
-from bt_gp.shim import BTController
+from bt_gp.evaluation.seeds import derive_seed
+from bt_gp.evaluation.shim import BTController
+from bt_gp.runs import rundir
+from bt_gp.trees.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
 from microrts_env import parallel_env
 from microrts_env.envs.rewards import COMPONENT_NAMES
 from microrts_env.trace import write_trace
@@ -123,7 +123,7 @@ class _Observer:
 
 
 def _best_tree(run_dir: Path) -> dict[str, Any]:
-    """The run's ``best.json``; a tree that does not parse raises :class:`bt_gp.rundir.RunDirError`."""
+    """The run's ``best.json``; a tree that does not parse raises :class:`bt_gp.runs.rundir.RunDirError`."""
     best = rundir.read_best(run_dir)
     try:
         parse(best["tree"])
@@ -158,7 +158,7 @@ def replay(
     """Play the run's best tree once; returns the episode's scores. Frames are taken every ``every`` cycles.
     By default the episode is the first one of the logged evaluation (same seed), so it replays exactly what
     was scored; ``seed`` plays another. A folder that is not a run directory, or whose ``best.json`` holds no
-    valid tree, raises :class:`bt_gp.rundir.RunDirError`."""
+    valid tree, raises :class:`bt_gp.runs.rundir.RunDirError`."""
     run_dir = Path(run_dir)
     config = rundir.read_config(run_dir)
     best = _best_tree(run_dir)

@@ -16,8 +16,8 @@ final bests (``experiments.analysis.behaviour``, ``behaviour.json``) and for the
 not evolved on (``experiments.analysis.transfer``, ``transfer.json``), and the report says which factor (gate, lambda,
 inheritance) moves the held-out F_base and which only moves the training fitness.
 
-The report holds its output folder's lock while it computes (``bt_gp.dirlock``) and writes its files only at the
-end, all staged before any is replaced (``bt_gp.rundir.write_all_atomic``): a report stopped before then leaves
+The report holds its output folder's lock while it computes (``bt_gp.runs.dirlock``) and writes its files only at the
+end, all staged before any is replaced (``bt_gp.runs.rundir.write_all_atomic``): a report stopped before then leaves
 the previous report's files as they were. It refuses a run directory that a live process is still writing.
 """
 
@@ -28,8 +28,8 @@ from pathlib import Path
 from typing import Any
 
 from bt_gp.config import ConfigError
-from bt_gp.dirlock import DirLock
-from bt_gp.rundir import RunDirError, write_all_atomic
+from bt_gp.runs.dirlock import DirLock
+from bt_gp.runs.rundir import RunDirError, write_all_atomic
 
 from .. import cli
 from ..analysis import sections

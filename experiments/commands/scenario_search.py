@@ -20,7 +20,7 @@ below what the short run reaches (``initial + margin <= late``, ``--margin`` 2 F
 chosen is the closest to the paper's GP-only numbers, by ``|early - 19| + |late - 22|``. With several seeds every
 number is the mean over seeds. Writes ``candidates/NAME.json`` (every candidate scenario), ``runs/`` (the short
 runs, resumable), ``search.json`` (every candidate and its numbers) and ``search.md`` (the table and the
-command) to ``--out``, holding its lock (``bt_gp.dirlock``) meanwhile. Shipping the chosen candidate as a named
+command) to ``--out``, holding its lock (``bt_gp.runs.dirlock``) meanwhile. Shipping the chosen candidate as a named
 scenario is copying its JSON to ``microrts_env/data/scenarios/`` and naming it in
 ``microrts_env.engine.scenario.NAMED_SCENARIOS``.
 """
@@ -37,9 +37,9 @@ from typing import Any
 import numpy as np
 
 from bt_gp.config import Config
-from bt_gp.dirlock import DirLock
-from bt_gp.evolution import run
-from bt_gp.rundir import write_all_atomic, write_atomic
+from bt_gp.runs.dirlock import DirLock
+from bt_gp.runs.evolution import run
+from bt_gp.runs.rundir import write_all_atomic, write_atomic
 from microrts_env import Scenario
 from microrts_env.engine.scenario import UnitSpec
 

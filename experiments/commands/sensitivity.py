@@ -21,9 +21,9 @@ import json
 from pathlib import Path
 from typing import Any
 
-from bt_gp import rundir
 from bt_gp.config import Config, ConfigError
-from bt_gp.dirlock import DirLock
+from bt_gp.runs import rundir
+from bt_gp.runs.dirlock import DirLock
 
 from .. import cli
 from ..analysis.stats import comparison, mean_ci

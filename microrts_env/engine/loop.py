@@ -1,6 +1,6 @@
 """One cycle of the MicroRTS game loop (docs/rules.md, "The game loop"; docs/architecture.md), written once for
 every loop that drives the engine: ``engine.game.play`` (whole games), the env step (``microrts_env.envs.step.step``,
-one cycle per step) and the fused evaluator (``bt_gp.fused.play_episode``, whole BT episodes).
+one cycle per step) and the fused evaluator (``bt_gp.evaluation.fused.play_episode``, whole BT episodes).
 
 Every cycle both players decide on the *same* state, then player 0's orders are issued, then player 1's, then
 ``cycle()`` runs. A loop calls :func:`next_cycle` first (which says whether anybody can act), then, unless it jumps

@@ -161,7 +161,7 @@ def generate_state_kernel(
 
 @kernel
 def derive_seed_kernel(values: np.ndarray, n: int, scratch: np.ndarray) -> int:
-    """``bt_gp.fitness.derive_seed(*values[:n])``: the first ``np.uint64`` word of ``generate_state`` of
+    """``bt_gp.evaluation.fitness.derive_seed(*values[:n])``: the first ``np.uint64`` word of ``generate_state`` of
     ``SeedSequence(values[:n])``, shifted right by one (a seed in [0, 2**63)). ``values[:n]`` in [0, 2**63),
     ``n <= MAX_VALUES``."""
     _seed_pool(values, n, scratch)

@@ -1,0 +1,3 @@
+"""Evolution runs: the paper's loop with its log and checkpoints (:mod:`.evolution`), the backends
+that evaluate a generation (:mod:`.backends`: serial, a process pool, Ray), the run directory's files
+(:mod:`.rundir`) and the one-writer lock on a folder (:mod:`.dirlock`)."""

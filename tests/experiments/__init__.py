@@ -1,0 +1,1 @@
+"""Tests of experiments: the commands, the analysis and the recorded results."""
