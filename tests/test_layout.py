@@ -1,7 +1,7 @@
 """The layout the packages promise: every ``python -m experiments`` command is the module of its name in
 ``experiments/commands/`` and nothing else lives there, and no function of the packages is over 60 lines (its
-docstring aside) or takes more than 12 parameters (typing stubs under ``if TYPE_CHECKING:`` aside, such as
-``EpisodeSpec``'s spelled-out ``__init__``)."""
+docstring aside; typing stubs under ``if TYPE_CHECKING:`` aside). The parameter limit is
+``tests/test_architecture.py``'s."""
 
 from __future__ import annotations
 
@@ -16,7 +16,6 @@ from experiments.__main__ import COMMANDS, command_module
 
 ROOT = Path(__file__).parents[1]
 MAX_LINES = 60
-MAX_PARAMETERS = 12
 
 
 def test_every_command_is_the_module_of_its_name():
@@ -48,39 +47,16 @@ def _lines(f: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
     return n
 
 
-def _parameters(f: ast.FunctionDef | ast.AsyncFunctionDef) -> int:
-    a = f.args
-    return len(a.posonlyargs) + len(a.args) + len(a.kwonlyargs) + (a.vararg is not None) + (a.kwarg is not None)
-
-
 def too_long(folder: str) -> list[str]:
-    """``path:line name (N lines, P parameters)`` of every function under ``folder`` that breaks a limit."""
+    """``path:line name (N lines)`` of every function under ``folder`` over the limit."""
     found = []
     for path in sorted((ROOT / folder).rglob("*.py")):
         for f in _functions(ast.parse(path.read_text(encoding="utf-8"))):
-            lines, parameters = _lines(f), _parameters(f)
-            if lines > MAX_LINES or parameters > MAX_PARAMETERS:
-                where = path.relative_to(ROOT)
-                found.append(f"{where}:{f.lineno} {f.name} ({lines} lines, {parameters} parameters)")
+            if _lines(f) > MAX_LINES:
+                found.append(f"{path.relative_to(ROOT)}:{f.lineno} {f.name} ({_lines(f)} lines)")
     return found
 
 
-OTHER_CHANGES = pytest.mark.xfail(
-    strict=True,
-    reason="functions split by the engine's, the envs' and bt_gp's own changes: pathfinding._search, "
-    "rewards.tick_rewards, BatchCore.__init__, TacticalParallelEnv.__init__, BTController.play, evolution._run, "
-    "the gate's tick",
-)
-
-
-@pytest.mark.parametrize(
-    "folder",
-    [
-        "experiments",
-        "microrts_env/trace",
-        pytest.param("microrts_env", marks=OTHER_CHANGES),
-        pytest.param("bt_gp", marks=OTHER_CHANGES),
-    ],
-)
-def test_no_function_is_over_60_lines_or_12_parameters(folder):
+@pytest.mark.parametrize("folder", ["microrts_env", "bt_gp", "experiments"])
+def test_no_function_is_over_60_lines(folder):
     assert too_long(folder) == []

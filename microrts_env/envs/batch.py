@@ -307,6 +307,37 @@ def check_num_envs(num_envs: Any) -> int:
     return checked_integer(num_envs, 1, "num_envs must be a positive integer")
 
 
+def _games(n: int, start: State, n_agents: int, red: int) -> Games:
+    """``n`` games at ``start`` (a game's initial ``State``), each with ``n_agents`` agents and Red's policy
+    ``red`` (``layout.P_*``); their step counters, seeds and flags zero."""
+    return Games(
+        _batch(n, start.units),
+        _batch(n, start.grid),
+        _batch(n, start.glob),
+        _batch(n, start.pa),
+        _batch(n, start.events),
+        _batch(n, np.arange(n_agents, dtype=np.int64)),
+        np.zeros((n, n_agents), dtype=np.int64),
+        np.zeros((n, len(start.units)), dtype=np.int64),
+        np.zeros((n, len(start.units)), dtype=np.int64),
+        np.zeros((n, GENERATOR_WORDS), dtype=np.int64),
+        np.full(n, red, dtype=np.int64),
+        np.zeros(n, dtype=bool),
+    )
+
+
+def _observation_buffer(obs: np.ndarray, shape: tuple[int, ...]) -> np.ndarray:
+    """A caller's observation buffer viewed as ``shape``; a ValueError unless it is a writeable C-contiguous float32
+    array of that many elements."""
+    size = int(np.prod(shape))
+    if obs.dtype != np.float32 or not obs.flags.c_contiguous or not obs.flags.writeable or obs.size != size:
+        raise ValueError(
+            f"the observation buffer must be a writeable C-contiguous float32 array of {size} "
+            f"elements, got {obs.dtype} {obs.shape}"
+        )
+    return obs.reshape(shape)
+
+
 class BatchCore:
     """``num_envs`` games of ``spec``: the arrays (``games``, ``out``, ``final``) and the compiled reset and step.
 
@@ -344,30 +375,10 @@ class BatchCore:
             spec.game_scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs, rng=spec.rng
         ).initial
         n = self.num_envs
-        n_agents = len(spec.agents())
-        self.games = Games(
-            _batch(n, start.units),
-            _batch(n, start.grid),
-            _batch(n, start.glob),
-            _batch(n, start.pa),
-            _batch(n, start.events),
-            _batch(n, np.arange(n_agents, dtype=np.int64)),
-            np.zeros((n, n_agents), dtype=np.int64),
-            np.zeros((n, len(start.units)), dtype=np.int64),
-            np.zeros((n, len(start.units)), dtype=np.int64),
-            np.zeros((n, GENERATOR_WORDS), dtype=np.int64),
-            np.full(n, policy_id(red_policy(spec.opponent)), dtype=np.int64),
-            np.zeros(n, dtype=bool),
-        )
+        self.games = _games(n, start, len(spec.agents()), policy_id(red_policy(spec.opponent)))
         self.out = outputs(n, spec, obs_kind)
         if obs is not None:
-            size = self.out.obs.size
-            if obs.dtype != np.float32 or not obs.flags.c_contiguous or not obs.flags.writeable or obs.size != size:
-                raise ValueError(
-                    f"the observation buffer must be a writeable C-contiguous float32 array of {size} "
-                    f"elements, got {obs.dtype} {obs.shape}"
-                )
-            self.out = self.out._replace(obs=obs.reshape(self.out.obs.shape))
+            self.out = self.out._replace(obs=_observation_buffer(obs, self.out.obs.shape))
         self.final = outputs(n if same_step else 0, spec, obs_kind)
         params = np.zeros(B_FIELDS, dtype=np.int64)
         params[B_JITTER] = spec.start_jitter if spec.random_start else -1
