@@ -93,15 +93,19 @@ class Game:
     def set_actions(self, player: int, actions: list[tuple[int, int, int, int, int]]) -> None:
         """Set the PlayerAction of a ``raw`` player for the next :meth:`give_orders`: tuples ``(unit index,
         action type, param, x, y)`` with ``layout.A_*`` types (``param`` = direction or wait duration, ``x, y`` =
-        attacked cell). Units left out stay idle; ``issueSafe`` replaces illegal actions by NONE."""
+        attacked cell; ``x`` = the produced type id for a PRODUCE). Units left out stay idle; ``issueSafe``
+        replaces illegal actions by NONE."""
         s = self.state
         if player not in (0, 1):
             raise ValueError(f"player must be 0 or 1, got {player!r}")
         for k, (u, atype, param, x, y) in enumerate(actions):
             if not 0 <= u < len(s.units) or s.units[u, L.U_PLAYER] != player:
                 raise ValueError(f"unit {u} is not a unit of player {player}")
-            if atype not in (L.A_NONE, L.A_MOVE, L.A_ATTACK):
-                raise ValueError(f"action type {atype} is not one of NONE(0), MOVE(1), ATTACK_LOCATION(5)")
+            if atype not in range(len(L.ACTION_NAMES)):
+                raise ValueError(
+                    f"action type {atype} is not one of "
+                    + ", ".join(f"{name}({k})" for k, name in enumerate(L.ACTION_NAMES))
+                )
             s.pa[player, k] = (u, atype, param, x, y)
         s.glob[L.G_PA_N + player] = len(actions)
 

@@ -6,12 +6,14 @@ every row and column of those arrays; nothing here allocates.
 
 Arrays (see :class:`microrts_env.engine.state.GameState`):
 
-* ``units``   int32 ``[n_units, U_FIELDS]``: one row per unit in MicroRTS unit-list order (map-file order).
-* ``grid``    int32 ``[GRID_ROWS, max(width*height + width + height, n_units) + 1]``: per-cell planes, cell index
+* ``units``   int32 ``[capacity, U_FIELDS]``: one row per unit in MicroRTS unit-list order (map-file order, then
+  the produced units in creation order); ``glob[G_N]`` rows are in use, and ``capacity`` is the map's units plus
+  every unit the game's resources could ever pay for (``state.unit_capacity``).
+* ``grid``    int32 ``[GRID_ROWS, max(width*height + width + height, capacity) + 1]``: per-cell planes, cell index
   ``x + y*width`` (the columns past the board hold stamps and A*'s per-f stacks).
 * ``glob``    int64 ``[G_FIELDS]``: scalars (time, counters, per-player tallies).
 * ``utt``     int32 ``[N_TYPES, T_FIELDS]``: the unit-type table.
-* ``pa``      int32 ``[2, n_units, PA_FIELDS]``: the two players' PlayerActions of the current cycle.
+* ``pa``      int32 ``[2, capacity, PA_FIELDS]``: the two players' PlayerActions of the current cycle.
 * ``events``  int32 ``[max_events, E_FIELDS]``: attack executions of the last ``cycle()`` in engine order.
 """
 
@@ -36,8 +38,14 @@ TYPE_NAMES = ("Resource", "Base", "Barracks", "Worker", "Light", "Heavy", "Range
     T_IS_STOCKPILE,
     T_COST,
     T_PRODUCE_TIME,
-) = range(14)
-T_FIELDS = 14
+    T_HARVEST_TIME,
+    T_RETURN_TIME,
+    T_HARVEST_AMOUNT,
+    T_PRODUCES,
+) = range(18)
+T_FIELDS = 18
+# T_PRODUCES is a bit set over type ids (bit t: the type produces type t); UnitType.produces lists the types in
+# increasing id order in every table, so the bits give that list's order too (utt.py checks it).
 
 # ---- unit action types (UnitAction.java:30-60) and directions (:69-101) --------------------------------------
 A_IDLE = -1  # no assignment (the unit is idle and may take an order)
@@ -83,8 +91,12 @@ REPLACED_NAMES = (None, "conflict", "illegal")
     U_I_REASON,
     U_I_TIME,
     U_MARK,
-) = range(25)
-U_FIELDS = 25
+    U_RES,
+    U_BY,
+) = range(27)
+U_FIELDS = 27
+# U_RES: the resources the unit carries (a Worker), holds (a Resource) or 0. U_BY: the index of the unit that
+# produced it (-1 for a unit of the map). A PRODUCE assignment keeps the produced type in U_A_X (U_I_X, PA_X).
 
 # ---- grid planes ------------------------------------------------------------------------------------------------
 # Scratch planes marked with stamps: a cell is marked iff ``grid[row, c] == grid[row, width*height]`` (the current
@@ -126,11 +138,15 @@ G_RNG = 31  # [31, 35): the engine's xoshiro128** words (microrts_env.engine.prn
 G_N_MOVES = 35  # moves executed by the last cycle (with G_N_EVENTS, its attacks: 0 and 0 = it changed no unit)
 G_RNG_KIND = 36  # the engine's generator: RNG_FAST (the G_RNG words) or RNG_JAVA (the G_JAVA_RNG states)
 G_JAVA_RNG = 37  # [37, 39): java.util.Random states of UnitAction.r and GameState.r (microrts_env.engine.jrandom)
-G_FIELDS = 39
+G_RES = 39  # [39, 41): each player's resources (Player.resources)
+G_PRODUCED = 41  # [41, 43): units each player produced
+G_NEXT_ID = 43  # Unit.next_ID: the id the next produced unit takes
+G_N_PRODUCED = 44  # units the last cycle produced (the rows G_N - G_N_PRODUCED .. G_N - 1)
+G_FIELDS = 45
 
 # ---- PlayerAction entries ---------------------------------------------------------------------------------------
-PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)
-PA_FIELDS = 5
+PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)  # PA_PARAM: direction or wait; PA_X, PA_Y: attacked cell,
+PA_FIELDS = 5  # PA_X of a PRODUCE: the produced type
 
 # ---- attack events ------------------------------------------------------------------------------------------------
 (E_BY, E_X, E_Y, E_ATTACKER_ALIVE, E_VICTIM, E_HP_BEFORE, E_HP_AFTER, E_DMG) = range(8)

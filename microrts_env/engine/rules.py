@@ -1,4 +1,5 @@
-"""The MicroRTS game cycle: ``issueSafe`` / ``issue`` / ``cycle`` and game over (docs/rules.md).
+"""The MicroRTS game cycle: ``issueSafe`` / ``issue`` / ``cycle`` and game over (docs/rules.md), the economy's
+actions (harvest, return, produce) included.
 
 Plain functions over the packed arrays of :mod:`microrts_env.engine.layout`, written in the subset of Python that numba
 compiles. Each function cites the Java it mirrors (gym-microrts 0.4.3, ``src/rts/GameState.java`` and
@@ -13,9 +14,12 @@ from .._jit import kernel, leaf_kernel
 from .jrandom import JR_CONFLICT, JR_DAMAGE, engine_randint
 from .layout import (
     A_ATTACK,
+    A_HARVEST,
     A_IDLE,
     A_MOVE,
     A_NONE,
+    A_PRODUCE,
+    A_RETURN,
     AA_ATTACK,
     AA_MOVE_NEAR,
     AA_NONE,
@@ -44,13 +48,18 @@ from .layout import (
     G_N,
     G_N_EVENTS,
     G_N_MOVES,
+    G_N_PRODUCED,
+    G_NEXT_ID,
     G_PA_N,
+    G_PRODUCED,
+    G_RES,
     G_SEQ,
     G_TIME,
     G_W,
     GR_OCC,
     GR_ORDER,
     GR_TERRAIN,
+    N_TYPES,
     PA_PARAM,
     PA_TYPE,
     PA_UNIT,
@@ -60,10 +69,19 @@ from .layout import (
     R_ILLEGAL,
     T_ATTACK_TIME,
     T_CAN_ATTACK,
+    T_CAN_HARVEST,
     T_CAN_MOVE,
+    T_COST,
+    T_HARVEST_AMOUNT,
+    T_HARVEST_TIME,
+    T_HP,
+    T_IS_RESOURCE,
+    T_IS_STOCKPILE,
     T_MAX_DMG,
     T_MIN_DMG,
     T_MOVE_TIME,
+    T_PRODUCE_TIME,
+    T_PRODUCES,
     T_RANGE,
     U_A_PARAM,
     U_A_SEQ,
@@ -74,14 +92,19 @@ from .layout import (
     U_AA_TARGET,
     U_AA_TYPE,
     U_ALIVE,
+    U_BY,
+    U_FIELDS,
     U_HP,
+    U_HP0,
     U_I_PARAM,
     U_I_REASON,
     U_I_TIME,
     U_I_TYPE,
     U_I_X,
     U_I_Y,
+    U_ID,
     U_PLAYER,
+    U_RES,
     U_TYPE,
     U_X,
     U_Y,
@@ -111,14 +134,27 @@ def mark(grid: np.ndarray, row: int, cells: int, c: int) -> None:
 
 
 @leaf_kernel
-def action_eta(s: State, u: int, atype: int, param: int) -> int:
-    """``UnitAction.ETA``: cycles from issue to effect (NONE(d) -> d, MOVE -> moveTime, ATTACK -> attackTime)."""
+def action_eta(s: State, u: int, atype: int, param: int, x: int) -> int:
+    """``UnitAction.ETA`` (UnitAction.java:342-364): cycles from issue to effect. NONE(d) -> d, MOVE and RETURN ->
+    the unit's moveTime, ATTACK -> attackTime, HARVEST -> harvestTime, PRODUCE -> the produced type's (``x``)
+    produceTime."""
     units, utt = s.units, s.utt
-    if atype == A_MOVE:
+    if atype == A_MOVE or atype == A_RETURN:
         return utt[units[u, U_TYPE], T_MOVE_TIME]
     if atype == A_ATTACK:
         return utt[units[u, U_TYPE], T_ATTACK_TIME]
+    if atype == A_HARVEST:
+        return utt[units[u, U_TYPE], T_HARVEST_TIME]
+    if atype == A_PRODUCE:
+        return utt[x, T_PRODUCE_TIME]
     return param
+
+
+@leaf_kernel
+def assignment_eta(s: State, u: int) -> int:
+    """:func:`action_eta` of unit ``u``'s current assignment."""
+    units = s.units
+    return action_eta(s, u, units[u, U_A_TYPE], units[u, U_A_PARAM], units[u, U_A_X])
 
 
 @leaf_kernel
@@ -134,10 +170,29 @@ def move_target(s: State, u: int, direction: int) -> int:
 
 @leaf_kernel
 def reserved_cell(s: State, u: int, atype: int, param: int) -> int:
-    """``UnitAction.resourceUsage``: the cell a MOVE reserves (its destination), else -1."""
-    if atype == A_MOVE:
+    """``UnitAction.resourceUsage`` (UnitAction.java:281-331): the cell a MOVE or a PRODUCE reserves (its
+    destination), else -1."""
+    if atype == A_MOVE or atype == A_PRODUCE:
         return move_target(s, u, param)
     return -1
+
+
+@leaf_kernel
+def reserved_resources(s: State, atype: int, x: int) -> int:
+    """``UnitAction.resourceUsage``: the resources a PRODUCE of type ``x`` reserves for its player (its cost), else
+    0."""
+    if atype == A_PRODUCE:
+        return s.utt[x, T_COST]
+    return 0
+
+
+@leaf_kernel
+def neighbour(s: State, u: int, direction: int) -> int:
+    """The unit in the cell one step from unit ``u`` in ``direction`` (``PhysicalGameState.getUnitAt``), or -1."""
+    c = move_target(s, u, direction)
+    if c < 0:
+        return -1
+    return s.grid[GR_OCC, c]
 
 
 @leaf_kernel
@@ -155,7 +210,10 @@ def in_attack_range(s: State, u: int, x: int, y: int) -> bool:
 
 @kernel
 def can_execute(s: State, u: int, atype: int, param: int, x: int, y: int) -> bool:
-    """``Unit.canExecuteAction``: is the action among the unit's legal actions in the current state?"""
+    """``Unit.canExecuteAction``: is the action among the unit's legal actions in the current state
+    (``Unit.getUnitActions``, Unit.java:335-440)? HARVEST: a harvester carrying nothing, next to a Resource; RETURN: a
+    harvester carrying resources, next to its own stockpile; PRODUCE of type ``x``: a type its producer produces, the
+    player's resources at least its cost, a free cell (no wall, no unit) on the board."""
     units, grid, glob, utt = s.units, s.grid, s.glob, s.utt
     t = units[u, U_TYPE]
     if atype == A_NONE:
@@ -172,6 +230,29 @@ def can_execute(s: State, u: int, atype: int, param: int, x: int, y: int) -> boo
         if v < 0 or units[v, U_PLAYER] < 0 or units[v, U_PLAYER] == units[u, U_PLAYER]:
             return False
         return in_attack_range(s, u, x, y)
+    if param < 0 or param > 3:
+        return False
+    if atype == A_HARVEST or atype == A_RETURN:
+        if utt[t, T_CAN_HARVEST] == 0:
+            return False
+        v = neighbour(s, u, param)
+        if v < 0:
+            return False
+        if atype == A_HARVEST:  # a Worker carrying nothing, next to any Resource
+            return units[u, U_RES] == 0 and utt[units[v, U_TYPE], T_IS_RESOURCE] == 1
+        # a Worker carrying something, next to its own stockpile
+        return (
+            units[u, U_RES] > 0
+            and utt[units[v, U_TYPE], T_IS_STOCKPILE] == 1
+            and units[v, U_PLAYER] == units[u, U_PLAYER]
+        )
+    if atype == A_PRODUCE:
+        if x < 0 or x >= N_TYPES or (utt[t, T_PRODUCES] >> x) & 1 == 0 or units[u, U_PLAYER] < 0:
+            return False
+        if glob[G_RES + units[u, U_PLAYER]] < utt[x, T_COST]:
+            return False
+        c = move_target(s, u, param)
+        return c >= 0 and grid[GR_TERRAIN, c] == 0 and grid[GR_OCC, c] < 0
     return False
 
 
@@ -213,55 +294,65 @@ def _assign(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
 def issue(s: State, u: int, atype: int, param: int, x: int, y: int) -> None:
     """``GameState.issue`` for one (unit, action) pair (GameState.java:226-304).
 
-    A move into a cell that another move reserves is a conflict. Both issued this cycle: resolved by the
-    move-conflict policy, the loser(s) getting NONE(min ETA) (CANCEL_BOTH cancels both). Against an older
-    in-progress move (only a buggy controller does that): the new order becomes NONE(-1), done next cycle.
+    The new action conflicts with an assignment whose ``ResourceUsage`` is not ``consistentWith`` its own
+    (ResourceUsage.java): both reserve the same cell (a MOVE's or a PRODUCE's destination), or both are PRODUCEs of
+    the same player whose costs together exceed the player's resources. The assignments are compared in
+    ``unitActions``' insertion order, each with the new action's original usage (the loop does not stop). One
+    issued this cycle: resolved by the move-conflict policy, the loser(s) getting NONE(min ETA) (CANCEL_BOTH cancels
+    both). An older one (only a buggy controller does that): the new order becomes NONE(-1), done next cycle.
     """
-    units, glob = s.units, s.glob
+    units, grid, glob = s.units, s.grid, s.glob
     cell = reserved_cell(s, u, atype, param)
+    cost = reserved_resources(s, atype, x)
+    p = units[u, U_PLAYER]
     units[u, U_I_TIME] = -1
-    if cell >= 0:
-        # Java compares the new action's original usage with every assignment (the loop does not stop).
-        n = glob[G_N]
-        for v in range(n):
-            if v == u or units[v, U_ALIVE] == 0 or units[v, U_A_TYPE] == A_IDLE:
-                continue
-            if reserved_cell(s, v, units[v, U_A_TYPE], units[v, U_A_PARAM]) != cell:
-                continue
-            if units[v, U_A_START] == glob[G_TIME]:
-                policy = glob[G_CONFLICT]
-                cancel_old = True
-                cancel_new = True
-                if policy == 2:
-                    if engine_randint(glob, JR_CONFLICT, 2) == 0:  # GameState.r.nextInt(2) under rng="java"
-                        cancel_old = False
-                    else:
-                        cancel_new = False
-                elif policy == 3:
-                    if glob[G_CANCEL_COUNTER] % 2 == 0:
-                        cancel_old = False
-                    else:
-                        cancel_new = False
-                    glob[G_CANCEL_COUNTER] += 1
-                d_old = action_eta(s, v, units[v, U_A_TYPE], units[v, U_A_PARAM])
-                d_new = action_eta(s, u, atype, param)
-                d = min(d_old, d_new)
-                if cancel_old:
-                    _assign_intent(
-                        s, v, units[v, U_A_TYPE], units[v, U_A_PARAM], units[v, U_A_X], units[v, U_A_Y], R_CONFLICT
-                    )
-                    units[v, U_A_TYPE] = A_NONE
-                    units[v, U_A_PARAM] = d
-                if cancel_new:
-                    if atype != A_NONE:
-                        _assign_intent(s, u, atype, param, x, y, R_CONFLICT)
-                    atype = A_NONE
-                    param = d
-            else:
+    if cell < 0 and cost == 0:
+        _assign(s, u, atype, param, x, y)
+        return
+    n_conflicts = 0
+    for v in range(glob[G_N]):
+        if v == u or units[v, U_ALIVE] == 0 or units[v, U_A_TYPE] == A_IDLE:
+            continue
+        va, vp = units[v, U_A_TYPE], units[v, U_A_PARAM]
+        clash = cell >= 0 and reserved_cell(s, v, va, vp) == cell
+        if cost > 0 and units[v, U_PLAYER] == p:
+            clash = clash or reserved_resources(s, va, units[v, U_A_X]) + cost > glob[G_RES + p]
+        if clash:
+            n_conflicts = insert_in_order(s, n_conflicts, v, U_A_SEQ)
+    for k in range(n_conflicts):
+        v = grid[GR_ORDER, k]
+        if units[v, U_A_START] == glob[G_TIME]:
+            policy = glob[G_CONFLICT]
+            cancel_old = True
+            cancel_new = True
+            if policy == 2:
+                if engine_randint(glob, JR_CONFLICT, 2) == 0:  # GameState.r.nextInt(2) under rng="java"
+                    cancel_old = False
+                else:
+                    cancel_new = False
+            elif policy == 3:
+                if glob[G_CANCEL_COUNTER] % 2 == 0:
+                    cancel_old = False
+                else:
+                    cancel_new = False
+                glob[G_CANCEL_COUNTER] += 1
+            d = min(assignment_eta(s, v), action_eta(s, u, atype, param, x))
+            if cancel_old:
+                _assign_intent(
+                    s, v, units[v, U_A_TYPE], units[v, U_A_PARAM], units[v, U_A_X], units[v, U_A_Y], R_CONFLICT
+                )
+                units[v, U_A_TYPE] = A_NONE
+                units[v, U_A_PARAM] = d
+            if cancel_new:
                 if atype != A_NONE:
-                    _assign_intent(s, u, atype, param, x, y, R_ILLEGAL)
+                    _assign_intent(s, u, atype, param, x, y, R_CONFLICT)
                 atype = A_NONE
-                param = -1
+                param = d
+        else:
+            if atype != A_NONE:
+                _assign_intent(s, u, atype, param, x, y, R_ILLEGAL)
+            atype = A_NONE
+            param = -1
     _assign(s, u, atype, param, x, y)
 
 
@@ -293,7 +384,7 @@ def issue_safe(s: State, p: int) -> None:
         x = pa[p, k, PA_X]
         y = pa[p, k, PA_Y]
         if not can_execute(s, u, atype, param, x, y):
-            d = action_eta(s, u, atype, param)
+            d = action_eta(s, u, atype, param, x)
             issue(s, u, A_NONE, d, x, y)
             _assign_intent(s, u, atype, param, x, y, R_ILLEGAL)
         else:
@@ -353,6 +444,68 @@ def _execute_attack(s: State, u: int, x: int, y: int) -> None:
 
 
 @kernel
+def _execute_harvest(s: State, u: int, direction: int) -> None:
+    """``UnitAction.execute`` for HARVEST (UnitAction.java:413-439): a harvester carrying nothing takes its
+    harvestAmount from whatever unit stands in the cell now (a Resource, or a unit that stepped into the cell of a
+    Resource gone since the order), which leaves the board when its resources fall to 0 or below. Executed for a
+    harvester killed earlier in the same cycle too, as Java does."""
+    units, utt = s.units, s.utt
+    v = neighbour(s, u, direction)
+    t = units[u, U_TYPE]
+    if v < 0 or utt[t, T_CAN_HARVEST] == 0 or units[u, U_RES] != 0:
+        return
+    amount = utt[t, T_HARVEST_AMOUNT]
+    units[v, U_RES] -= amount
+    if units[v, U_RES] <= 0:
+        _kill(s, v)
+    units[u, U_RES] = amount
+
+
+@kernel
+def _execute_return(s: State, u: int, direction: int) -> None:
+    """``UnitAction.execute`` for RETURN (UnitAction.java:441-467): a unit carrying resources next to a stockpile
+    (any player's, as Java checks only the type) adds them to its player's resources."""
+    units, glob, utt = s.units, s.glob, s.utt
+    v = neighbour(s, u, direction)
+    if v >= 0 and utt[units[v, U_TYPE], T_IS_STOCKPILE] == 1 and units[u, U_RES] > 0:
+        glob[G_RES + units[u, U_PLAYER]] += units[u, U_RES]
+        units[u, U_RES] = 0
+
+
+@kernel
+def _execute_produce(s: State, u: int, direction: int, ptype: int) -> None:
+    """``UnitAction.execute`` for PRODUCE (UnitAction.java:469-497): a new unit of ``ptype`` (full hit points, no
+    resources, the next ``Unit.next_ID``) joins the end of the unit list in the cell of ``direction``, and its
+    player pays the cost. Java executes it for a producer killed earlier in the same cycle too."""
+    units, grid, glob, utt = s.units, s.grid, s.glob, s.utt
+    c = move_target(s, u, direction)
+    n = glob[G_N]
+    if c < 0 or n >= units.shape[0]:  # neither can happen after issueSafe (state.unit_capacity)
+        return
+    p = units[u, U_PLAYER]
+    for f in range(U_FIELDS):
+        units[n, f] = 0
+    units[n, U_ID] = glob[G_NEXT_ID]
+    units[n, U_PLAYER] = p
+    units[n, U_TYPE] = ptype
+    units[n, U_X] = c % glob[G_W]
+    units[n, U_Y] = c // glob[G_W]
+    units[n, U_HP] = utt[ptype, T_HP]
+    units[n, U_HP0] = utt[ptype, T_HP]
+    units[n, U_ALIVE] = 1
+    units[n, U_A_TYPE] = A_IDLE
+    units[n, U_AA_TARGET] = -1
+    units[n, U_I_TIME] = -1
+    units[n, U_BY] = u
+    grid[GR_OCC, c] = n
+    glob[G_N] = n + 1
+    glob[G_NEXT_ID] += 1
+    glob[G_RES + p] -= utt[ptype, T_COST]
+    glob[G_PRODUCED + p] += 1
+    glob[G_N_PRODUCED] += 1
+
+
+@kernel
 def cycle(s: State) -> bool:
     """``GameState.cycle`` (GameState.java:531-549): advance time by one, then execute every assignment with
     ``start + ETA <= time`` in issue order, even those of units killed earlier in the same cycle.
@@ -361,12 +514,13 @@ def cycle(s: State) -> bool:
     glob[G_TIME] += 1
     time = glob[G_TIME]
     glob[G_N_EVENTS] = 0
+    glob[G_N_PRODUCED] = 0
     n = glob[G_N]
     n_ready = 0
     for u in range(n):
         if units[u, U_ALIVE] == 0 or units[u, U_A_TYPE] == A_IDLE:
             continue
-        if units[u, U_A_START] + action_eta(s, u, units[u, U_A_TYPE], units[u, U_A_PARAM]) <= time:
+        if units[u, U_A_START] + assignment_eta(s, u) <= time:
             n_ready = insert_in_order(s, n_ready, u, U_A_SEQ)  # by issue stamp
     moves = 0
     for k in range(n_ready):
@@ -383,6 +537,12 @@ def cycle(s: State) -> bool:
                 grid[GR_OCC, units[u, U_X] + units[u, U_Y] * w] = u
         elif atype == A_ATTACK:
             _execute_attack(s, u, units[u, U_A_X], units[u, U_A_Y])
+        elif atype == A_HARVEST:
+            _execute_harvest(s, u, units[u, U_A_PARAM])
+        elif atype == A_RETURN:
+            _execute_return(s, u, units[u, U_A_PARAM])
+        elif atype == A_PRODUCE:
+            _execute_produce(s, u, units[u, U_A_PARAM], units[u, U_A_X])
     glob[G_N_MOVES] = moves
     return game_over(s)
 
@@ -410,7 +570,7 @@ def next_event_time(s: State) -> int:
         aa = units[u, U_AA_TYPE]
         if (aa == AA_ATTACK or aa == AA_MOVE_NEAR) and units[units[u, U_AA_TARGET], U_ALIVE] == 0:
             return -1
-        t = units[u, U_A_START] + action_eta(s, u, units[u, U_A_TYPE], units[u, U_A_PARAM])
+        t = units[u, U_A_START] + assignment_eta(s, u)
         if t_next < 0 or t < t_next:
             t_next = t
     return t_next

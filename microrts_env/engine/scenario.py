@@ -1,8 +1,9 @@
-"""Scenarios: the initial layout of a tactical MicroRTS game.
+"""Scenarios: the initial layout of a MicroRTS game.
 
 A :class:`Scenario` is a plain, validated, immutable record (map size, unit-type table, units in unit-list order,
-walls). It can be built from a dict or JSON file, from a MicroRTS XML map (``PhysicalGameState`` format, plain or
-run-length terrain, hit points from the file as MicroRTS does), or from the header line of a reference trace.
+walls, the players' and units' resources). It can be built from a dict or JSON file, from a MicroRTS XML map
+(``PhysicalGameState`` format, plain or run-length terrain, hit points and resources from the file as MicroRTS
+does), or from the header line of a reference trace.
 Malformed input raises :class:`ScenarioError` naming the problem.
 """
 
@@ -12,7 +13,7 @@ import json
 import os
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
@@ -39,7 +40,8 @@ class ScenarioError(ValueError):
 
 @dataclass(frozen=True)
 class UnitSpec:
-    """One unit of a scenario: owner (-1 neutral, 0 Blue, 1 Red), type name, cell, optional hp and id.
+    """One unit of a scenario: owner (-1 neutral, 0 Blue, 1 Red), type name, cell, optional hp and id, and the
+    resources it carries (a Worker) or holds (a Resource).
 
     ``hp=None`` means the type's full hit points; ``id=None`` means the position in the unit list.
     """
@@ -50,11 +52,12 @@ class UnitSpec:
     y: int
     hp: int | None = None
     id: int | None = None
+    resources: int = 0
 
 
 @dataclass(frozen=True)
 class Scenario:
-    """A tactical MicroRTS layout. Cell ``(x, y)`` has index ``x + y*width``; ``y`` grows downwards.
+    """A MicroRTS layout. Cell ``(x, y)`` has index ``x + y*width``; ``y`` grows downwards.
 
     Attributes:
         width, height: board size in cells.
@@ -63,6 +66,7 @@ class Scenario:
         utt_version: unit-type table version (1 original, 2 fine-tuned, 3 random damage).
         conflict: move-conflict policy (1 CANCEL_BOTH, 2 CANCEL_RANDOM, 3 CANCEL_ALTERNATING).
         map_file: the MicroRTS map the layout came from, if any (recorded in trace headers).
+        resources: the players' resources at the start, ``(player 0, player 1)`` (``Player.resources``).
     """
 
     width: int
@@ -72,9 +76,11 @@ class Scenario:
     utt_version: int = 1
     conflict: int = 1
     map_file: str | None = field(default=None, compare=False)
+    resources: tuple[int, int] = (0, 0)
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "units", tuple(self.units))
+        object.__setattr__(self, "resources", tuple(self.resources))
         object.__setattr__(
             self, "walls", tuple(sorted({(int(x), int(y)) for x, y in self.walls}, key=lambda c: (c[1], c[0])))
         )
@@ -94,6 +100,10 @@ class Scenario:
             raise ScenarioError(
                 f"unknown move-conflict policy {self.conflict!r}; expected one of "
                 f"{sorted(CONFLICT_POLICIES)} ({', '.join(CONFLICT_POLICIES.values())})"
+            )
+        if len(self.resources) != 2 or not all(_is_count(r) for r in self.resources):
+            raise ScenarioError(
+                f"resources must be two non-negative integers (player 0, player 1), got {self.resources!r}"
             )
         for x, y in self.walls:
             if not (0 <= x < self.width and 0 <= y < self.height):
@@ -126,12 +136,20 @@ class Scenario:
             taken[(u.x, u.y)] = i
             if u.hp is not None and (not isinstance(u.hp, int) or isinstance(u.hp, bool) or u.hp < 1):
                 raise ScenarioError(f"{where}: hp must be a positive integer, got {u.hp!r}")
+            if not _is_count(u.resources):
+                raise ScenarioError(f"{where}: resources must be a non-negative integer, got {u.resources!r}")
             uid = i if u.id is None else u.id
             if not isinstance(uid, int) or isinstance(uid, bool) or uid in ids:
                 raise ScenarioError(f"{where}: id {uid!r} is not a unique integer")
             ids.add(uid)
 
     # ---- derived ---------------------------------------------------------------------------------------------------
+    @property
+    def economy(self) -> bool:
+        """Whether anybody holds resources (a player, or a unit: a Resource's stock or a Worker's load): then the
+        game may harvest and produce, and its traces carry the full-game fields (docs/trace-format.md)."""
+        return any(self.resources) or any(u.resources for u in self.units)
+
     def unit_ids(self) -> list[int]:
         """Engine ids of the units (the file's ids, or list positions)."""
         return [i if u.id is None else u.id for i, u in enumerate(self.units)]
@@ -163,11 +181,11 @@ class Scenario:
 
     @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Scenario:
-        """Build from ``{"width", "height", "units": [{"player", "type", "x", "y", "hp"?, "id"?}], "walls"?,
-        "utt_version"?, "conflict"?, "map_file"?}`` (the format of :meth:`to_dict`)."""
+        """Build from ``{"width", "height", "units": [{"player", "type", "x", "y", "hp"?, "id"?, "resources"?}],
+        "walls"?, "utt_version"?, "conflict"?, "map_file"?, "resources"?}`` (the format of :meth:`to_dict`)."""
         if not isinstance(d, Mapping):
             raise ScenarioError(f"a scenario must be a mapping, got {type(d).__name__}")
-        allowed = {"width", "height", "units", "walls", "utt_version", "conflict", "map_file"}
+        allowed = {"width", "height", "units", "walls", "utt_version", "conflict", "map_file", "resources"}
         _check_keys(d, allowed, {"width", "height", "units"}, "scenario")
         units = d["units"]
         if not isinstance(units, list):
@@ -176,8 +194,12 @@ class Scenario:
         for i, u in enumerate(units):
             if not isinstance(u, Mapping):
                 raise ScenarioError(f"unit {i} must be a mapping, got {type(u).__name__}")
-            _check_keys(u, {"player", "type", "x", "y", "hp", "id"}, {"player", "type", "x", "y"}, f"unit {i}")
-            specs.append(UnitSpec(u["player"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id")))
+            _check_keys(
+                u, {"player", "type", "x", "y", "hp", "id", "resources"}, {"player", "type", "x", "y"}, f"unit {i}"
+            )
+            specs.append(
+                UnitSpec(u["player"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id"), u.get("resources", 0))
+            )
         return cls(
             d["width"],
             d["height"],
@@ -186,6 +208,7 @@ class Scenario:
             d.get("utt_version", 1),
             d.get("conflict", 1),
             d.get("map_file"),
+            _resource_pair(d.get("resources", (0, 0)), "scenario 'resources'"),
         )
 
     @classmethod
@@ -199,8 +222,9 @@ class Scenario:
 
     @classmethod
     def from_xml(cls, path: str | os.PathLike[str], utt_version: int = 1) -> Scenario:
-        """Read a MicroRTS ``PhysicalGameState`` XML map. Unit hit points come from the file (as
-        ``Unit.fromXML`` does), so the shipped melee maps give 4-hp Heavies under every table version."""
+        """Read a MicroRTS ``PhysicalGameState`` XML map. Unit hit points and resources, and the players'
+        resources, come from the file (as ``Unit.fromXML`` and ``Player.fromXML`` do), so the shipped melee maps give
+        4-hp Heavies under every table version."""
         try:
             root = ET.parse(path).getroot()
         except ET.ParseError as e:
@@ -229,9 +253,12 @@ class Scenario:
                     _int_attr(el, "y", path),
                     _int_attr(el, "hitpoints", path),
                     _int_attr(el, "ID", path),
+                    _int_attr(el, "resources", path) if el.get("resources") is not None else 0,
                 )
             )
-        return cls(width, height, tuple(specs), tuple(walls), utt_version, 1, str(path))
+        players = {_int_attr(el, "ID", path): _int_attr(el, "resources", path) for el in root.iter("rts.Player")}
+        stock = (players.get(0, 0), players.get(1, 0))
+        return cls(width, height, tuple(specs), tuple(walls), utt_version, 1, str(path), stock)
 
     @classmethod
     def from_trace(cls, path: str | os.PathLike[str]) -> Scenario:
@@ -243,7 +270,8 @@ class Scenario:
         """Build from a trace header's ``"scenario"`` object."""
         try:
             specs = tuple(
-                UnitSpec(u["p"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id")) for u in header["units"]
+                UnitSpec(u["p"], u["type"], u["x"], u["y"], u.get("hp"), u.get("id"), u.get("r", 0))
+                for u in header["units"]
             )
             return cls(
                 header["w"],
@@ -253,6 +281,7 @@ class Scenario:
                 header.get("utt", 1),
                 header.get("conflict", 1),
                 header.get("map"),
+                _resource_pair(header.get("res", (0, 0)), "trace header 'res'"),
             )
         except (KeyError, TypeError) as e:
             raise ScenarioError(f"malformed trace header: missing or bad field {e}") from None
@@ -316,6 +345,8 @@ class Scenario:
                 d["hp"] = u.hp
             if u.id is not None:
                 d["id"] = u.id
+            if u.resources:
+                d["resources"] = u.resources
             units.append(d)
         out: dict[str, Any] = {
             "width": self.width,
@@ -327,18 +358,20 @@ class Scenario:
         }
         if self.map_file is not None:
             out["map_file"] = self.map_file
+        if any(self.resources):
+            out["resources"] = list(self.resources)
         return out
 
     def to_xml(self) -> str:
         """The layout as a MicroRTS ``PhysicalGameState`` XML map (plain terrain), read back by :meth:`from_xml` and
-        by MicroRTS's ``PhysicalGameState.load``. Every unit's ``ID`` and ``hitpoints`` are written; players' and
-        units' resources are 0 (a scenario has none: the combat engine never harvests or produces)."""
+        by MicroRTS's ``PhysicalGameState.load``. Every unit's ``ID``, ``hitpoints`` and ``resources`` and the players'
+        resources are written."""
         walls = set(self.walls)
         terrain = "".join("1" if (x, y) in walls else "0" for y in range(self.height) for x in range(self.width))
-        players = "".join(f'<rts.Player ID="{p}" resources="0"></rts.Player>' for p in (0, 1))
+        players = "".join(f'<rts.Player ID="{p}" resources="{r}"></rts.Player>' for p, r in enumerate(self.resources))
         units = "".join(
             f'<rts.units.Unit type="{u.type}" ID="{uid}" player="{u.player}" x="{u.x}" y="{u.y}" '
-            f'resources="0" hitpoints="{hp}"></rts.units.Unit>'
+            f'resources="{u.resources}" hitpoints="{hp}"></rts.units.Unit>'
             for u, uid, hp in zip(self.units, self.unit_ids(), self.unit_hp(), strict=True)
         )
         return (
@@ -364,14 +397,12 @@ class Scenario:
             ]
             x, y = options[int(rng.integers(len(options)))]  # never empty: the unit's own cell is free
             taken.add((x, y))
-            moved.append(UnitSpec(u.player, u.type, x, y, u.hp, u.id))
-        return Scenario(
-            self.width, self.height, tuple(moved), self.walls, self.utt_version, self.conflict, self.map_file
-        )
+            moved.append(replace(u, x=x, y=y))
+        return replace(self, units=tuple(moved))
 
     def with_utt(self, utt_version: int) -> Scenario:
         """The same layout under another unit-type table (given hit points are kept, as MicroRTS does)."""
-        return Scenario(self.width, self.height, self.units, self.walls, utt_version, self.conflict, self.map_file)
+        return replace(self, utt_version=utt_version)
 
 
 def read_trace_header(path: str | os.PathLike[str]) -> dict[str, Any]:
@@ -426,6 +457,16 @@ def _walls(walls: Iterable[Any]) -> tuple[tuple[int, int], ...]:
             raise ScenarioError(f"a wall must be [x, y] with integer coordinates, got {w!r}")
         out.append((w[0], w[1]))
     return tuple(out)
+
+
+def _is_count(value: Any) -> bool:
+    return isinstance(value, int) and not isinstance(value, bool) and value >= 0
+
+
+def _resource_pair(value: Any, what: str) -> tuple[int, int]:
+    if not isinstance(value, (list, tuple)) or len(value) != 2:
+        raise ScenarioError(f"{what} must be [player 0, player 1], got {value!r}")
+    return (value[0], value[1])
 
 
 def _int_attr(el: ET.Element, name: str, path: Any) -> int:

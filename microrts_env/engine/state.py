@@ -19,14 +19,15 @@ class State(NamedTuple):
     """The packed arrays of one game: the record every engine kernel takes (``layout`` names their rows and
     columns). Kernels read and write the arrays in place; the record itself is never rebuilt during a game.
 
-    * ``units``  int32 ``[n_units, U_FIELDS]``: one row per unit, in MicroRTS unit-list order.
-    * ``grid``   int32 ``[GRID_ROWS, max(w*h + w + h, n_units) + 1]``: per-cell planes (cell ``x + y*w``) and scratch.
+    * ``units``  int32 ``[capacity, U_FIELDS]``: one row per unit, in MicroRTS unit-list order (``glob[G_N]`` rows in
+      use: the map's units, then the produced ones; :func:`unit_capacity`).
+    * ``grid``   int32 ``[GRID_ROWS, max(w*h + w + h, capacity) + 1]``: per-cell planes (cell ``x + y*w``) and scratch.
     * ``glob``   int64 ``[G_FIELDS]``: the scalars (time, counters, per-player tallies, the generator of v3 damage
       and CANCEL_RANDOM: ``glob[G_RNG_KIND]`` says which, ``glob[G_RNG:G_RNG+4]`` the fast one's words,
       ``glob[G_JAVA_RNG:G_JAVA_RNG+2]`` the java one's states).
     * ``utt``    int32 ``[N_TYPES, T_FIELDS]``: the unit-type table.
-    * ``pa``     int32 ``[2, n_units, PA_FIELDS]``: both players' PlayerActions of the current cycle.
-    * ``events`` int32 ``[n_units, E_FIELDS]``: the attacks the last ``cycle()`` executed, in engine order.
+    * ``pa``     int32 ``[2, capacity, PA_FIELDS]``: both players' PlayerActions of the current cycle.
+    * ``events`` int32 ``[capacity, E_FIELDS]``: the attacks the last ``cycle()`` executed, in engine order.
     """
 
     units: np.ndarray
@@ -35,6 +36,17 @@ class State(NamedTuple):
     utt: np.ndarray
     pa: np.ndarray
     events: np.ndarray
+
+
+def unit_capacity(scenario: Scenario) -> int:
+    """The rows a game of ``scenario`` can ever need: its units plus one per resource in the game (the players'
+    and the units'), since every producible type costs at least 1 and resources are never created."""
+    table = unit_type_table(scenario.utt_version)
+    costs = [int(table[t, L.T_COST]) for t in range(L.N_TYPES) if any(table[:, L.T_PRODUCES] & (1 << t))]
+    if min(costs) < 1:
+        raise ValueError(f"unit-type table v{scenario.utt_version} has a producible type that costs nothing")
+    stock = sum(scenario.resources) + sum(u.resources for u in scenario.units)
+    return len(scenario.units) + stock
 
 
 @leaf_kernel
@@ -121,9 +133,10 @@ class GameState:
         if rng not in L.RNG_NAMES:
             raise ValueError(f"unknown generator rng={rng!r}; expected one of {L.RNG_NAMES}")
         w, h, n = scenario.width, scenario.height, len(scenario.units)
-        units = np.zeros((n, L.U_FIELDS), dtype=np.int32)
+        capacity = unit_capacity(scenario)
+        units = np.zeros((capacity, L.U_FIELDS), dtype=np.int32)
         # columns: the cells, then each stamp plane's current stamp (at index w*h); room for A*'s f up to w*h+w+h
-        grid = np.zeros((L.GRID_ROWS, max(w * h + w + h, n) + 1), dtype=np.int32)
+        grid = np.zeros((L.GRID_ROWS, max(w * h + w + h, capacity) + 1), dtype=np.int32)
         grid[L.GR_OCC, :] = -1
         for x, y in scenario.walls:
             grid[L.GR_TERRAIN, x + y * w] = 1
@@ -136,20 +149,24 @@ class GameState:
             units[i, L.U_HP] = hp
             units[i, L.U_HP0] = hp
             units[i, L.U_ALIVE] = 1
+            units[i, L.U_RES] = spec.resources
             grid[L.GR_OCC, spec.x + spec.y * w] = i
         units[:, L.U_A_TYPE] = L.A_IDLE
         units[:, L.U_AA_TARGET] = -1
         units[:, L.U_I_TIME] = -1
+        units[:, L.U_BY] = -1
         glob = np.zeros(L.G_FIELDS, dtype=np.int64)
+        glob[L.G_RES], glob[L.G_RES + 1] = scenario.resources
+        glob[L.G_NEXT_ID] = max(scenario.unit_ids()) + 1  # Unit.next_ID after the map's units are loaded
         glob[L.G_W], glob[L.G_H], glob[L.G_N] = w, h, n
         glob[L.G_CONFLICT] = scenario.conflict
         glob[L.G_PF] = L.PF_NAMES.index(pathfinder)
         glob[L.G_FOG] = 1 if fog else 0
         glob[L.G_RNG_KIND] = L.RNG_NAMES.index(rng)
         utt = np.array(unit_type_table(scenario.utt_version))
-        pa = np.zeros((2, n, L.PA_FIELDS), dtype=np.int32)
+        pa = np.zeros((2, capacity, L.PA_FIELDS), dtype=np.int32)
         # at most one attack per unit completes in a cycle
-        events = np.zeros((n, L.E_FIELDS), dtype=np.int32)
+        events = np.zeros((capacity, L.E_FIELDS), dtype=np.int32)
         state = cls(scenario, State(units, grid, glob, utt, pa, events))
         state.seed(seed)
         return state

@@ -30,6 +30,9 @@ _COLUMNS = {
     L.T_IS_STOCKPILE: "isStockpile",
     L.T_COST: "cost",
     L.T_PRODUCE_TIME: "produceTime",
+    L.T_HARVEST_TIME: "harvestTime",
+    L.T_RETURN_TIME: "returnTime",
+    L.T_HARVEST_AMOUNT: "harvestAmount",
 }
 
 
@@ -50,6 +53,10 @@ def _table(version: int) -> np.ndarray:
             raise ValueError(f"utt_v{version}.json: type {t['ID']} is {t['name']}, expected {L.TYPE_NAMES[t['ID']]}")
         for col, key in _COLUMNS.items():
             table[t["ID"], col] = int(t[key])
+        produced = [L.TYPE_NAMES.index(name) for name in t["produces"]]
+        if produced != sorted(produced):
+            raise ValueError(f"utt_v{version}.json: {t['name']} produces {t['produces']}, not in type-id order")
+        table[t["ID"], L.T_PRODUCES] = sum(1 << p for p in produced)
     table.setflags(write=False)
     return table
 

@@ -13,7 +13,7 @@ import numpy as np
 
 from ..engine import layout as L
 from ..engine.game import Game
-from ..engine.rules import action_eta
+from ..engine.rules import assignment_eta
 from ..engine.scenario import Scenario
 from ..envs.spec import MAX_CYCLES
 
@@ -31,21 +31,25 @@ def _action_fields(atype: int, param: int, x: int, y: int) -> dict[str, Any]:
     d: dict[str, Any] = {"act": L.ACTION_NAMES[atype]}
     if atype == L.A_NONE:
         d["dur"] = param
-    elif atype == L.A_MOVE:
-        d["dir"] = L.DIRECTION_NAMES[param]
     elif atype == L.A_ATTACK:
         d["tx"], d["ty"] = x, y
+    else:  # move, harvest, return, produce
+        d["dir"] = L.DIRECTION_NAMES[param]
+        if atype == L.A_PRODUCE:
+            d["ptype"] = L.TYPE_NAMES[x]
     return d
 
 
 class TraceWriter:
     """Turns a :class:`Game` into trace lines. ``abstraction`` says whether each player's controller is an
     AbstractionLayerAI (then its units carry ``aa``/``tgt``), as rush, hold and external controllers are; neutral
-    units (Resources) always carry ``"aa": null``."""
+    units (Resources) always carry ``"aa": null``. A game with an economy (the header's ``economy``) writes the
+    full-game fields: the players' resources ``res`` on every line and each unit's ``r``."""
 
     def __init__(self, game: Game, header: dict[str, Any]) -> None:
         self.game = game
         self.header = header
+        self.economy = bool(header["scenario"].get("economy"))
         self.abstraction = tuple(p in (L.P_RUSH, L.P_HOLD, L.P_FOCUS, L.P_EXTERNAL) for p in game.policies)
         self._positions = self._snapshot()
         self._events: list[dict[str, Any]] = []
@@ -66,6 +70,8 @@ class TraceWriter:
             "y": int(u[L.U_Y]),
             "hp": int(u[L.U_HP]),
         }
+        if self.economy:
+            d["r"] = int(u[L.U_RES])
         atype = int(u[L.U_A_TYPE])
         if atype == L.A_IDLE:
             d["act"] = None
@@ -73,7 +79,7 @@ class TraceWriter:
             d.update(_action_fields(atype, int(u[L.U_A_PARAM]), int(u[L.U_A_X]), int(u[L.U_A_Y])))
             start = int(u[L.U_A_START])
             d["start"] = start
-            d["end"] = start + int(action_eta(s.arrays, i, atype, int(u[L.U_A_PARAM])))
+            d["end"] = start + int(assignment_eta(s.arrays, i))
         if not final and u[L.U_I_TIME] == s.time:
             d["intent"] = _action_fields(int(u[L.U_I_TYPE]), int(u[L.U_I_PARAM]), int(u[L.U_I_X]), int(u[L.U_I_Y]))
             d["replaced"] = L.REPLACED_NAMES[u[L.U_I_REASON]]
@@ -92,12 +98,15 @@ class TraceWriter:
         line: dict[str, Any] = {"t": s.time}
         if final:
             line["final"] = True
+        if self.economy:
+            line["res"] = s.tally(L.G_RES)
         line["units"] = [self.unit(int(i), final) for i in s.alive()]
         line["events"] = self._events
         return line
 
     def after_cycle(self) -> None:
-        """Collect the events of the cycle that just ran (attacks in engine order, then moves in list order)."""
+        """Collect the events of the cycle that just ran (attacks in engine order, then the units produced in
+        creation order, then moves in list order)."""
         s = self.game.state
         u = s.units
         events: list[dict[str, Any]] = []
@@ -127,6 +136,17 @@ class TraceWriter:
                     }
                 )
             events.append(ev)
+        n = int(s.glob[L.G_N])
+        for i in range(n - int(s.glob[L.G_N_PRODUCED]), n):
+            events.append(
+                {
+                    "ev": "produce",
+                    "by": int(u[u[i, L.U_BY], L.U_ID]),
+                    "unit": int(u[i, L.U_ID]),
+                    "type": L.TYPE_NAMES[u[i, L.U_TYPE]],
+                    "at": [int(u[i, L.U_X]), int(u[i, L.U_Y])],
+                }
+            )
         now = self._snapshot()
         for i, pos in now.items():
             before = self._positions.get(i)
@@ -138,10 +158,10 @@ class TraceWriter:
     def summary(self) -> dict[str, Any]:
         """The closing summary line; arrays are ``[player 0, player 1]``."""
         s = self.game.state
-        u = s.units
+        u = s.units[: int(s.glob[L.G_N])]
         alive = u[:, L.U_ALIVE] == 1
         taken = [int((u[:, L.U_HP0] - np.where(alive, u[:, L.U_HP], 0))[u[:, L.U_PLAYER] == p].sum()) for p in (0, 1)]
-        return {
+        out = {
             "summary": True,
             "cycles": s.time,
             "gameover": self.game.over,
@@ -159,6 +179,10 @@ class TraceWriter:
             "intended_moves_cancelled": s.tally(L.G_CANCELLED),
             "intents_replaced_other": s.tally(L.G_ILLEGAL),
         }
+        if self.economy:
+            out["res"] = s.tally(L.G_RES)
+            out["produced"] = s.tally(L.G_PRODUCED)
+        return out
 
 
 def trace_header(
@@ -181,8 +205,12 @@ def trace_header(
         h["rng"] = rng
     if scenario.map_file is not None:
         h["map"] = scenario.map_file
+    if scenario.economy:
+        h["economy"] = True
+        h["res"] = list(scenario.resources)
+    extra = (lambda u: {"r": u.resources}) if scenario.economy else (lambda u: {})
     h["units"] = [
-        {"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp}
+        {"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp} | extra(u)
         for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp(), strict=True)
     ]
     if scenario.walls:
