@@ -1,7 +1,8 @@
-// Speed of the Java MicroRTS engine on our default scenario, LightRush vs LightRush (experiments/commands/bench.py).
+// Speed of the Java MicroRTS engine (experiments/commands/bench.py): our default scenario, LightRush vs LightRush, or
+// a full game on a map between two AIs of ai.abstraction (e.g. LightRush vs WorkerRush on basesWorkers16x16.xml).
 //
 // Build and run (the jar is not in this repository; pass its path):
-//   javac -cp microrts.jar -d OUT MicroRTSBench.java && java -cp microrts.jar:OUT MicroRTSBench SECONDS
+//   javac -cp microrts.jar -d OUT MicroRTSBench.java && java -cp microrts.jar:OUT MicroRTSBench SECONDS [MAP P0 P1]
 // Prints one JSON line: {"games_per_s", "cycles_per_s", "cycles": <first game>, "winner": <first game>}.
 
 import ai.abstraction.LightRush;
@@ -31,12 +32,20 @@ public class MicroRTSBench {
         return pgs;
     }
 
-    /** One game from a clone of ``initial`` with fresh AIs (as stock LightRush(utt): LightRush(utt, new
-     *  AStarPathFinding())), the loop of tests/GameVisualSimulationTest.java; returns {cycles, winner}. */
-    static int[] play(PhysicalGameState initial, UnitTypeTable utt) throws Exception {  // AI.getAction throws Exception
+    /** A fresh AI: ai.abstraction.NAME(utt) (their default pathfinder is AStarPathFinding), or, with no name,
+     *  LightRush(utt, new AStarPathFinding()). */
+    static AI ai(String name, UnitTypeTable utt) throws Exception {
+        if (name == null) return new LightRush(utt, new AStarPathFinding());
+        return (AI) Class.forName("ai.abstraction." + name).getConstructor(UnitTypeTable.class).newInstance(utt);
+    }
+
+    /** One game from a clone of ``initial`` with fresh AIs, the loop of tests/GameVisualSimulationTest.java;
+     *  returns {cycles, winner}. Unit.next_ID starts at the map's next id in every game, as in the trace harness. */
+    static int[] play(PhysicalGameState initial, UnitTypeTable utt, String p0, String p1) throws Exception {
+        Unit.next_ID = firstFreeId;
         GameState gs = new GameState(initial.clone(), utt);
-        AI ai0 = new LightRush(utt, new AStarPathFinding());
-        AI ai1 = new LightRush(utt, new AStarPathFinding());
+        AI ai0 = ai(p0, utt);
+        AI ai1 = ai(p1, utt);
         boolean gameover = false;
         do {
             PlayerAction pa0 = ai0.getAction(0, gs);
@@ -48,17 +57,29 @@ public class MicroRTSBench {
         return new int[]{gs.getTime(), gs.winner()};
     }
 
+    static long firstFreeId;
+
     public static void main(String[] args) throws Exception {
         double seconds = args.length > 0 ? Double.parseDouble(args[0]) : 5.0;
         UnitTypeTable utt = new UnitTypeTable(UnitTypeTable.VERSION_ORIGINAL,
                 UnitTypeTable.MOVE_CONFLICT_RESOLUTION_CANCEL_BOTH);
-        PhysicalGameState initial = scenario(utt);
-        int[] first = play(initial, utt);
-        for (int i = 0; i < WARMUP_GAMES; i++) play(initial, utt);  // JIT warm-up
+        String p0 = null, p1 = null;
+        PhysicalGameState initial;
+        if (args.length > 3) {
+            Unit.next_ID = 0;
+            initial = PhysicalGameState.load(args[1], utt);
+            p0 = args[2];
+            p1 = args[3];
+        } else {
+            initial = scenario(utt);
+        }
+        firstFreeId = Unit.next_ID;
+        int[] first = play(initial, utt, p0, p1);
+        for (int i = 0; i < WARMUP_GAMES; i++) play(initial, utt, p0, p1);  // JIT warm-up
         long games = 0, cycles = 0;
         long start = System.nanoTime(), budget = (long) (seconds * 1e9);
         while (System.nanoTime() - start < budget) {
-            cycles += play(initial, utt)[0];
+            cycles += play(initial, utt, p0, p1)[0];
             games++;
         }
         double elapsed = (System.nanoTime() - start) / 1e9;
