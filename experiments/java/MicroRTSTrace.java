@@ -9,14 +9,26 @@
 //
 // Policies: rush (every idle own unit with canAttack && !canHarvest attacks the closest enemy, Manhattan distance,
 // first in unit-list order on ties: the combat part of LightRush), hold (MicroRTS's Idle abstract action for every
-// own unit whose type canAttack) and idle (ai.PassiveAI). The game loop: docs/rules.md. A seed S >= 0 sets
-// UnitAction.r = new Random(S) (v3 damage), GameState.r = new Random(S + 1) (CANCEL_RANDOM) and
-// Sampler.generator = new Random(S + 2) before the game; -1 leaves them unseeded.
-
+// own unit whose type canAttack) and idle (ai.PassiveAI): the tactical policies. Besides them, the full-game AIs
+// MicroRTS ships, by their simple class name (MICRORTS_AIS), built as new X(utt), or new X(utt, new BFSPathFinding())
+// with --pf bfs for the AbstractionLayerAI ones. A game with a full-game AI for either player is a full game: its
+// trace carries the "economy" additions of docs/trace-format.md ("Full games"); a game of two tactical policies
+// writes exactly the tactical format. The game loop: docs/rules.md. Unit.next_ID is set to 0 before each map is
+// loaded, so map units keep their XML ids and produced units take max(id) + 1, + 2, ... in creation order.
+//
+// Seeds: a seed S >= 0 sets, before the game and in this order, UnitAction.r = new Random(S) (v3 damage),
+// GameState.r = new Random(S + 1) (CANCEL_RANDOM) and Sampler.generator = new Random(S + 2) (the one JVM-wide stream
+// of RandomBiasedAI's and RandomBiasedSingleUnitAI's action draws, shared by both players), then, once both AIs are
+// built, player p's AI's own field "Random r" (declared by its class: RandomBiasedAI, RandomBiasedSingleUnitAI and
+// the AbstractionLayerAI family have one) = new Random(S + 3 + p). Of these fields only RandomBiasedSingleUnitAI's
+// is ever drawn from (its choice of the unit to order). -1 leaves every generator unseeded.
 import ai.PassiveAI;
 import ai.abstraction.AbstractAction;
 import ai.abstraction.AbstractionLayerAI;
 import ai.abstraction.Attack;
+import ai.abstraction.Build;
+import ai.abstraction.Harvest;
+import ai.abstraction.Train;
 import ai.abstraction.pathfinding.AStarPathFinding;
 import ai.abstraction.pathfinding.BFSPathFinding;
 import ai.abstraction.pathfinding.PathFinding;
@@ -38,17 +50,34 @@ import rts.PlayerAction;
 import rts.UnitAction;
 import rts.UnitActionAssignment;
 import rts.units.Unit;
+import rts.units.UnitType;
 import rts.units.UnitTypeTable;
 import util.Pair;
 
 public class MicroRTSTrace {
     static final String[] ACTION_NAMES = {"wait", "move", "harvest", "return", "produce", "attack_location"};
     static final String[] DIRECTION_NAMES = {"up", "right", "down", "left"};
+    /** The full-game AIs by simple class name, with their package. */
+    static final Map<String, String> MICRORTS_AIS = new LinkedHashMap<>();
+    static {
+        for (String name : new String[]{"PassiveAI", "RandomAI", "RandomBiasedAI", "RandomBiasedSingleUnitAI"}) {
+            MICRORTS_AIS.put(name, "ai." + name);
+        }
+        for (String kind : new String[]{"Worker", "Light", "Heavy", "Ranged"}) {
+            for (String plan : new String[]{"Rush", "Defense"}) {
+                MICRORTS_AIS.put(kind + plan, "ai.abstraction." + kind + plan);
+            }
+        }
+    }
 
     /** Attacks completed by the current cycle, in engine execution order (filled by TracedAttack.execute). */
     static final List<String> attackEvents = new ArrayList<>();
-    /** Per-player tallies of the attacks, indexed [player]. */
-    static int[] damage, damageRaw, attacks, hits, deadAttacks, kills, friendly;
+    /** Units produced by the current cycle, in creation order (filled by TracedProduce.execute). */
+    static final List<String> produceEvents = new ArrayList<>();
+    /** Every unit of the game with its hit points when it appeared (at load or when produced). */
+    static final Map<Unit, Integer> firstHp = new LinkedHashMap<>();
+    /** Per-player tallies of the attacks and productions, indexed [player]. */
+    static int[] damage, damageRaw, attacks, hits, deadAttacks, kills, friendly, produced;
 
     /** A copy of an ATTACK_LOCATION action (same type, cell, ETA, equality, no reservations) whose execute records
      *  the attack before and after calling the real UnitAction.execute. */
@@ -89,6 +118,25 @@ public class MicroRTSTrace {
                 }
             }
             attackEvents.add(b.toString());
+        }
+    }
+
+    /** A copy of a PRODUCE action (same type, direction, unit type, ETA, equality and reservations) whose execute
+     *  records the unit the real UnitAction.execute appended to the unit list. */
+    static class TracedProduce extends UnitAction {
+        TracedProduce(UnitAction a) {
+            super(UnitAction.TYPE_PRODUCE, a.getDirection(), a.getUnitType());
+        }
+
+        @Override
+        public void execute(Unit u, GameState s) {
+            List<Unit> units = s.getPhysicalGameState().getUnits();
+            super.execute(u, s);
+            Unit made = units.get(units.size() - 1);
+            firstHp.put(made, made.getHitPoints());
+            produced[u.getPlayer()]++;
+            produceEvents.add("{\"ev\":\"produce\",\"by\":" + u.getID() + ",\"unit\":" + made.getID() + ",\"type\":\""
+                    + made.getType().name + "\",\"at\":[" + made.getX() + "," + made.getY() + "]}");
         }
     }
 
@@ -143,7 +191,8 @@ public class MicroRTSTrace {
         public List<ParameterSpecification> getParameters() { return new ArrayList<>(); }
     }
 
-    static AI policy(String name, String pf, UnitTypeTable utt) {
+    /** A tactical policy (rush, hold, idle) or a full-game AI of MICRORTS_AIS. */
+    static AI policy(String name, String pf, UnitTypeTable utt) throws Exception {
         PathFinding finder;
         if (pf.equals("astar")) finder = new AStarPathFinding();
         else if (pf.equals("bfs")) finder = new BFSPathFinding();
@@ -152,7 +201,23 @@ public class MicroRTSTrace {
             case "rush": return new ClosestRush(finder);
             case "hold": return new Hold(finder);
             case "idle": return new PassiveAI(utt);
-            default: throw new IllegalArgumentException("unknown policy " + name);
+            default:
+        }
+        if (!MICRORTS_AIS.containsKey(name)) throw new IllegalArgumentException("unknown policy " + name);
+        Class<?> c = Class.forName(MICRORTS_AIS.get(name));
+        if (pf.equals("bfs") && AbstractionLayerAI.class.isAssignableFrom(c)) {
+            return (AI) c.getConstructor(UnitTypeTable.class, PathFinding.class).newInstance(utt, finder);
+        }
+        return (AI) c.getConstructor(UnitTypeTable.class).newInstance(utt);
+    }
+
+    /** Seeds the AI's own field "Random r", if its class declares one. */
+    static void seedOwnRandom(AI ai, long seed) throws Exception {
+        for (Field f : ai.getClass().getDeclaredFields()) {
+            if (f.getName().equals("r") && f.getType() == Random.class) {
+                f.setAccessible(true);
+                f.set(ai, new Random(seed));
+            }
         }
     }
 
@@ -168,23 +233,26 @@ public class MicroRTSTrace {
         return f.get(o);
     }
 
-    static String actionFields(int type, int param, int x, int y) {
+    static String actionFields(int type, int param, int x, int y, UnitType ptype) {
         StringBuilder b = new StringBuilder("\"act\":\"").append(ACTION_NAMES[type]).append('"');
         if (type == UnitAction.TYPE_NONE) b.append(",\"dur\":").append(param);
-        else if (type == UnitAction.TYPE_MOVE) b.append(",\"dir\":\"").append(DIRECTION_NAMES[param]).append('"');
         else if (type == UnitAction.TYPE_ATTACK_LOCATION) b.append(",\"tx\":").append(x).append(",\"ty\":").append(y);
+        else b.append(",\"dir\":\"").append(DIRECTION_NAMES[param]).append('"');
+        if (type == UnitAction.TYPE_PRODUCE) b.append(",\"ptype\":\"").append(ptype.name).append('"');
         return b.toString();
     }
 
-    static String unitHead(Unit u) {
+    static String unitHead(Unit u, boolean economy) {
         return "{\"id\":" + u.getID() + ",\"p\":" + u.getPlayer() + ",\"type\":\"" + u.getType().name + "\",\"x\":"
-                + u.getX() + ",\"y\":" + u.getY() + ",\"hp\":" + u.getHitPoints();
+                + u.getX() + ",\"y\":" + u.getY() + ",\"hp\":" + u.getHitPoints()
+                + (economy ? ",\"r\":" + u.getResources() : "");
     }
 
     /** A proposed order and why the engine replaced it ("illegal" / "conflict"), or null. */
     static class Proposal {
         final Unit unit;
         final int type, param, x, y;
+        final UnitType ptype;
         final boolean illegal;
         String replaced;
 
@@ -194,6 +262,7 @@ public class MicroRTSTrace {
             param = a.getDirection();
             x = a.getLocationX();
             y = a.getLocationY();
+            ptype = a.getUnitType();
             this.illegal = illegal;
         }
 
@@ -204,12 +273,13 @@ public class MicroRTSTrace {
         }
     }
 
-    /** Wraps the PlayerAction's attacks and records its proposals with issueSafe's legality test. */
+    /** Wraps the PlayerAction's attacks and productions and records its proposals with issueSafe's legality test. */
     static List<Proposal> prepare(PlayerAction pa, GameState gs) {
         PhysicalGameState pgs = gs.getPhysicalGameState();
         List<Proposal> out = new ArrayList<>();
         for (Pair<Unit, UnitAction> p : pa.getActions()) {
             if (p.m_b.getType() == UnitAction.TYPE_ATTACK_LOCATION) p.m_b = new TracedAttack(p.m_b);
+            if (p.m_b.getType() == UnitAction.TYPE_PRODUCE) p.m_b = new TracedProduce(p.m_b);
             boolean illegal = !p.m_a.canExecuteAction(p.m_b, gs);
             for (int pos : p.m_b.resourceUsage(p.m_a, pgs).getPositionsUsed()) {
                 int x = pos % pgs.getWidth(), y = pos / pgs.getWidth();
@@ -222,46 +292,62 @@ public class MicroRTSTrace {
         return out;
     }
 
-    static String unitLine(Unit u, GameState gs, AI[] ais, Proposal intent) throws Exception {
-        StringBuilder b = new StringBuilder(unitHead(u));
+    static String id(Object unit) { return unit == null ? "null" : String.valueOf(((Unit) unit).getID()); }
+
+    /** The "aa" field of a unit of an AbstractionLayerAI and the fields of its abstract action. */
+    static String abstractActionFields(AbstractAction aa) throws Exception {
+        if (aa == null) return ",\"aa\":null";
+        StringBuilder b = new StringBuilder(",\"aa\":\"").append(aa.getClass().getSimpleName()).append('"');
+        if (aa instanceof Attack) {
+            b.append(",\"tgt\":").append(id(getField(aa, Attack.class, "target")));
+        } else if (aa instanceof Harvest) {
+            b.append(",\"tgt\":").append(id(getField(aa, Harvest.class, "target")))
+             .append(",\"base\":").append(id(getField(aa, Harvest.class, "base")));
+        } else if (aa instanceof Train) {
+            b.append(",\"train\":\"").append(((UnitType) getField(aa, Train.class, "type")).name).append('"');
+        } else if (aa instanceof Build) {
+            b.append(",\"build\":\"").append(((UnitType) getField(aa, Build.class, "type")).name)
+             .append("\",\"bx\":").append(getField(aa, Build.class, "x"))
+             .append(",\"by\":").append(getField(aa, Build.class, "y"));
+        }
+        return b.toString();
+    }
+
+    static String unitLine(Unit u, GameState gs, AI[] ais, Proposal intent, boolean economy) throws Exception {
+        StringBuilder b = new StringBuilder(unitHead(u, economy));
         UnitActionAssignment uaa = gs.getActionAssignment(u);
         if (uaa == null) {
             b.append(",\"act\":null");
         } else {
             UnitAction a = uaa.action;
-            b.append(',').append(actionFields(a.getType(), a.getDirection(), a.getLocationX(), a.getLocationY()));
+            b.append(',').append(actionFields(a.getType(), a.getDirection(), a.getLocationX(), a.getLocationY(),
+                    a.getUnitType()));
             b.append(",\"start\":").append(uaa.time).append(",\"end\":").append(uaa.time + a.ETA(u));
         }
         if (intent != null) {
-            b.append(",\"intent\":{").append(actionFields(intent.type, intent.param, intent.x, intent.y))
+            b.append(",\"intent\":{")
+             .append(actionFields(intent.type, intent.param, intent.x, intent.y, intent.ptype))
              .append("},\"replaced\":\"").append(intent.replaced).append('"');
         }
         if (u.getPlayer() < 0) {
             b.append(",\"aa\":null");
         } else if (ais[u.getPlayer()] instanceof AbstractionLayerAI) {
-            AbstractAction aa = ((AbstractionLayerAI) ais[u.getPlayer()]).getAbstractAction(u);
-            if (aa == null) {
-                b.append(",\"aa\":null");
-            } else {
-                b.append(",\"aa\":\"").append(aa.getClass().getSimpleName()).append('"');
-                if (aa instanceof Attack) {
-                    b.append(",\"tgt\":").append(((Unit) getField(aa, Attack.class, "target")).getID());
-                }
-            }
+            b.append(abstractActionFields(((AbstractionLayerAI) ais[u.getPlayer()]).getAbstractAction(u)));
         }
         return b.append('}').toString();
     }
 
-    static String cycleLine(GameState gs, AI[] ais, Map<Unit, Proposal> intents, List<String> events, boolean fin)
-            throws Exception {
+    static String cycleLine(GameState gs, AI[] ais, Map<Unit, Proposal> intents, List<String> events, boolean fin,
+            boolean economy) throws Exception {
         StringBuilder b = new StringBuilder("{\"t\":").append(gs.getTime());
         if (fin) b.append(",\"final\":true");
+        if (economy) b.append(",\"res\":").append(pair(resources(gs.getPhysicalGameState())));
         b.append(",\"units\":[");
         boolean first = true;
         for (Unit u : gs.getPhysicalGameState().getUnits()) {
             if (!first) b.append(',');
             first = false;
-            b.append(unitLine(u, gs, ais, intents.get(u)));
+            b.append(unitLine(u, gs, ais, intents.get(u), economy));
         }
         b.append("],\"events\":[").append(String.join(",", events)).append("]}");
         return b.toString();
@@ -269,35 +355,51 @@ public class MicroRTSTrace {
 
     static String pair(int[] a) { return "[" + a[0] + "," + a[1] + "]"; }
 
-    static void play(Map<String, String> opt, PrintStream out) throws Exception {
-        int version = Integer.parseInt(opt.getOrDefault("utt", "1"));
-        int conflict = Integer.parseInt(opt.getOrDefault("conflict", "1"));
-        String p0 = opt.getOrDefault("p0", "rush"), p1 = opt.getOrDefault("p1", "rush");
-        String pf = opt.getOrDefault("pf", "astar");
-        int maxCycles = Integer.parseInt(opt.getOrDefault("max-cycles", "3000"));
-        long seed = Long.parseLong(opt.getOrDefault("seed", "-1"));
-        UnitTypeTable utt = new UnitTypeTable(version, conflict);
-        PhysicalGameState pgs = PhysicalGameState.load(opt.get("map"), utt);
-        if (seed >= 0) {
-            UnitAction.r = new Random(seed);
-            setStatic(GameState.class, "r", new Random(seed + 1));
-            setStatic(util.Sampler.class, "generator", new Random(seed + 2));
+    static int[] resources(PhysicalGameState pgs) {
+        return new int[]{pgs.getPlayer(0).getResources(), pgs.getPlayer(1).getResources()};
+    }
+
+    /** Seeds MicroRTS's generators and the AIs' own as the header comment says (seed < 0: none). */
+    static void seed(long seed, AI[] ais) throws Exception {
+        if (seed < 0) return;
+        UnitAction.r = new Random(seed);
+        setStatic(GameState.class, "r", new Random(seed + 1));
+        setStatic(util.Sampler.class, "generator", new Random(seed + 2));
+        for (int p = 0; p < 2; p++) seedOwnRandom(ais[p], seed + 3 + p);
+    }
+
+    /** A game's settings, from the command line's options (see the header comment). */
+    static class Settings {
+        final int version, conflict, maxCycles;
+        final String p0, p1, pf, mapName;
+        final long seed;
+        /** A full game: either player is a full-game AI (MICRORTS_AIS). */
+        final boolean economy;
+
+        Settings(Map<String, String> opt) {
+            version = Integer.parseInt(opt.getOrDefault("utt", "1"));
+            conflict = Integer.parseInt(opt.getOrDefault("conflict", "1"));
+            p0 = opt.getOrDefault("p0", "rush");
+            p1 = opt.getOrDefault("p1", "rush");
+            pf = opt.getOrDefault("pf", "astar");
+            maxCycles = Integer.parseInt(opt.getOrDefault("max-cycles", "3000"));
+            seed = Long.parseLong(opt.getOrDefault("seed", "-1"));
+            mapName = opt.get("map-name");
+            economy = MICRORTS_AIS.containsKey(p0) || MICRORTS_AIS.containsKey(p1);
         }
-        damage = new int[2]; damageRaw = new int[2]; attacks = new int[2]; hits = new int[2];
-        deadAttacks = new int[2]; kills = new int[2]; friendly = new int[2];
-        int[] cancelled = new int[2], illegal = new int[2];
-        Map<Unit, Integer> hp0 = new LinkedHashMap<>();
+    }
+
+    static String header(Settings g, PhysicalGameState pgs) {
         StringBuilder h = new StringBuilder("{\"scenario\":{\"w\":").append(pgs.getWidth()).append(",\"h\":")
-                .append(pgs.getHeight()).append(",\"utt\":").append(version).append(",\"conflict\":").append(conflict)
-                .append(",\"p0\":\"").append(p0).append("\",\"p1\":\"").append(p1).append("\",\"pf\":\"").append(pf)
-                .append("\",\"max_cycles\":").append(maxCycles).append(",\"seed\":").append(seed);
-        if (opt.containsKey("map-name")) h.append(",\"map\":\"").append(opt.get("map-name")).append('"');
+                .append(pgs.getHeight()).append(",\"utt\":").append(g.version).append(",\"conflict\":")
+                .append(g.conflict).append(",\"p0\":\"").append(g.p0).append("\",\"p1\":\"").append(g.p1)
+                .append("\",\"pf\":\"").append(g.pf).append("\",\"max_cycles\":").append(g.maxCycles)
+                .append(",\"seed\":").append(g.seed);
+        if (g.mapName != null) h.append(",\"map\":\"").append(g.mapName).append('"');
+        if (g.economy) h.append(",\"economy\":true,\"res\":").append(pair(resources(pgs)));
         h.append(",\"units\":[");
         List<String> parts = new ArrayList<>();
-        for (Unit u : pgs.getUnits()) {
-            parts.add(unitHead(u) + "}");
-            hp0.put(u, u.getHitPoints());
-        }
+        for (Unit u : pgs.getUnits()) parts.add(unitHead(u, g.economy) + "}");
         h.append(String.join(",", parts)).append(']');
         parts.clear();
         for (int y = 0; y < pgs.getHeight(); y++) {
@@ -306,13 +408,28 @@ public class MicroRTSTrace {
             }
         }
         if (!parts.isEmpty()) h.append(",\"walls\":[").append(String.join(",", parts)).append(']');
-        out.println(h.append("}}"));
+        return h.append("}}").toString();
+    }
+
+    static void play(Map<String, String> opt, PrintStream out) throws Exception {
+        Settings g = new Settings(opt);
+        boolean economy = g.economy;
+        UnitTypeTable utt = new UnitTypeTable(g.version, g.conflict);
+        Unit.next_ID = 0;
+        PhysicalGameState pgs = PhysicalGameState.load(opt.get("map"), utt);
+        damage = new int[2]; damageRaw = new int[2]; attacks = new int[2]; hits = new int[2];
+        deadAttacks = new int[2]; kills = new int[2]; friendly = new int[2]; produced = new int[2];
+        int[] cancelled = new int[2], illegal = new int[2];
+        firstHp.clear();
+        for (Unit u : pgs.getUnits()) firstHp.put(u, u.getHitPoints());
+        out.println(header(g, pgs));
 
         GameState gs = new GameState(pgs, utt);
-        AI[] ais = {policy(p0, pf, utt), policy(p1, pf, utt)};
+        AI[] ais = {policy(g.p0, g.pf, utt), policy(g.p1, g.pf, utt)};
+        seed(g.seed, ais);
         List<String> events = new ArrayList<>();
         boolean gameover = false;
-        while (!gameover && gs.getTime() < maxCycles) {
+        while (!gameover && gs.getTime() < g.maxCycles) {
             PlayerAction pa0 = ais[0].getAction(0, gs);
             PlayerAction pa1 = ais[1].getAction(1, gs);
             List<Proposal> proposals = prepare(pa0, gs);
@@ -328,12 +445,14 @@ public class MicroRTSTrace {
                 (p.illegal || older ? illegal : cancelled)[p.unit.getPlayer()]++;
                 intents.put(p.unit, p);
             }
-            out.println(cycleLine(gs, ais, intents, events, false));
+            out.println(cycleLine(gs, ais, intents, events, false, economy));
             Map<Unit, int[]> before = new HashMap<>();
             for (Unit u : gs.getPhysicalGameState().getUnits()) before.put(u, new int[]{u.getX(), u.getY()});
             attackEvents.clear();
+            produceEvents.clear();
             gameover = gs.cycle();
             events = new ArrayList<>(attackEvents);
+            events.addAll(produceEvents);
             for (Unit u : gs.getPhysicalGameState().getUnits()) {
                 int[] from = before.get(u);
                 if (from != null && (from[0] != u.getX() || from[1] != u.getY())) {
@@ -342,10 +461,14 @@ public class MicroRTSTrace {
                 }
             }
         }
-        out.println(cycleLine(gs, ais, new HashMap<>(), events, true));
+        out.println(cycleLine(gs, ais, new HashMap<>(), events, true, economy));
+        out.println(summary(gs, gameover, cancelled, illegal, economy));
+    }
+
+    static String summary(GameState gs, boolean gameover, int[] cancelled, int[] illegal, boolean economy) {
         int[] hp = new int[2], alive = new int[2], taken = new int[2];
         List<Unit> now = gs.getPhysicalGameState().getUnits();
-        for (Map.Entry<Unit, Integer> e : hp0.entrySet()) {
+        for (Map.Entry<Unit, Integer> e : firstHp.entrySet()) {
             Unit u = e.getKey();
             if (u.getPlayer() < 0) continue;
             boolean on = now.contains(u);
@@ -355,13 +478,16 @@ public class MicroRTSTrace {
                 alive[u.getPlayer()]++;
             }
         }
-        out.println("{\"summary\":true,\"cycles\":" + gs.getTime() + ",\"gameover\":" + gameover + ",\"winner\":"
+        return "{\"summary\":true,\"cycles\":" + gs.getTime() + ",\"gameover\":" + gameover + ",\"winner\":"
                 + gs.winner() + ",\"hp\":" + pair(hp) + ",\"units_alive\":" + pair(alive) + ",\"damage_dealt\":"
                 + pair(damage) + ",\"damage_dealt_raw\":" + pair(damageRaw) + ",\"damage_taken\":" + pair(taken)
                 + ",\"attacks_completed\":" + pair(attacks) + ",\"attacks_hit\":" + pair(hits)
                 + ",\"attacks_completed_by_dead_attacker\":" + pair(deadAttacks) + ",\"kills\":" + pair(kills)
                 + ",\"friendly_fire_hits\":" + pair(friendly) + ",\"intended_moves_cancelled\":" + pair(cancelled)
-                + ",\"intents_replaced_other\":" + pair(illegal) + "}");
+                + ",\"intents_replaced_other\":" + pair(illegal)
+                + (economy ? ",\"res\":" + pair(resources(gs.getPhysicalGameState())) + ",\"produced\":"
+                        + pair(produced) : "")
+                + "}";
     }
 
     /** MAP [--key value ...] into a map with the key "map" for MAP. */
