@@ -281,7 +281,8 @@ public class MicroRTSTrace {
             if (p.m_b.getType() == UnitAction.TYPE_ATTACK_LOCATION) p.m_b = new TracedAttack(p.m_b);
             if (p.m_b.getType() == UnitAction.TYPE_PRODUCE) p.m_b = new TracedProduce(p.m_b);
             boolean illegal = !p.m_a.canExecuteAction(p.m_b, gs);
-            for (int pos : p.m_b.resourceUsage(p.m_a, pgs).getPositionsUsed()) {
+            // issueSafe tests the cells of an order it kept only (a Build's produce can name a cell off the map)
+            for (int pos : illegal ? List.<Integer>of() : p.m_b.resourceUsage(p.m_a, pgs).getPositionsUsed()) {
                 int x = pos % pgs.getWidth(), y = pos / pgs.getWidth();
                 if (pgs.getTerrain(x, y) != PhysicalGameState.TERRAIN_NONE || pgs.getUnitAt(x, y) != null) {
                     illegal = true;
