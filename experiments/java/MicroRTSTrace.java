@@ -22,6 +22,7 @@
 // built, player p's AI's own field "Random r" (declared by its class: RandomBiasedAI, RandomBiasedSingleUnitAI and
 // the AbstractionLayerAI family have one) = new Random(S + 3 + p). Of these fields only RandomBiasedSingleUnitAI's
 // is ever drawn from (its choice of the unit to order). -1 leaves every generator unseeded.
+
 import ai.PassiveAI;
 import ai.abstraction.AbstractAction;
 import ai.abstraction.AbstractionLayerAI;
@@ -201,7 +202,7 @@ public class MicroRTSTrace {
             case "rush": return new ClosestRush(finder);
             case "hold": return new Hold(finder);
             case "idle": return new PassiveAI(utt);
-            default:
+            default: break;
         }
         if (!MICRORTS_AIS.containsKey(name)) throw new IllegalArgumentException("unknown policy " + name);
         Class<?> c = Class.forName(MICRORTS_AIS.get(name));
