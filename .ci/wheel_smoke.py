@@ -1,13 +1,15 @@
 """Smoke test of an installed wheel, run by .ci/run from a directory outside the checkout.
 
 ``python wheel_smoke.py CHECKOUT VERSION``: checks that the packages are imported from the installed distribution
-(not from CHECKOUT), that they report VERSION and ship ``py.typed`` and their data files, then plays an env
-episode, evaluates a tree with ``bt_gp.evaluate_tree``, writes a replay page with the trace CLI and runs
-``python -m experiments reproduce --quick``. Any failure exits non-zero with a one-line reason.
+(not from CHECKOUT), that they report VERSION and ship ``py.typed`` and their data files, loads a packaged map, then
+plays an env episode, evaluates a tree with ``bt_gp.evaluate_tree``, writes a replay page and a packaged map's trace
+with the trace CLI and runs ``python -m experiments reproduce --quick``. Any failure exits non-zero with a one-line
+reason.
 """
 
 from __future__ import annotations
 
+import json
 import subprocess
 import sys
 import tempfile
@@ -49,6 +51,11 @@ def main(checkout: str, version: str) -> None:
 
     for name in ("default", *NAMED_SCENARIOS):
         microrts_env.Scenario.named(name)  # every shipped scenario file loads
+    from microrts_env.maps import packaged_maps
+
+    check(len(packaged_maps()) == 99, f"{len(packaged_maps())} packaged maps installed, expected 99")
+    packaged = microrts_env.Scenario.load("maps/16x16/basesWorkers16x16.xml")  # from the package, not the cwd
+    check(packaged.width == 16 and len(packaged.units) == 8, f"maps/16x16/basesWorkers16x16.xml loaded as {packaged}")
     env = microrts_env.parallel_env(opponent="rush", max_cycles=3000)
     observations, infos = env.reset(seed=42)
     while env.agents:
@@ -67,6 +74,9 @@ def main(checkout: str, version: str) -> None:
         check(out == f"microrts-bt-gp {version}\n", f"python -m experiments --version printed {out!r}")
         run("-m", "microrts_env.trace", "default", "--html", "page.html", cwd=work)
         check("window.replay" in (work / "page.html").read_text(), "the replay page lacks its script")
+        trace = run("-m", "microrts_env.trace", "maps/8x8/basesWorkers8x8.xml", "--max-cycles", "5", cwd=work)
+        header = json.loads(trace.splitlines()[0])
+        check(header["scenario"]["map"] == "maps/8x8/basesWorkers8x8.xml", f"the map's trace header is {header}")
         run("-m", "experiments", "reproduce", "--quick", "--no-progress", "--out", "quick", cwd=work)
         check((work / "quick" / "report.md").is_file(), "reproduce --quick wrote no report.md")
     print(f"wheel smoke test passed: microrts-bt-gp {version} on Python {sys.version.split()[0]}")

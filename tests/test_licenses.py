@@ -59,3 +59,12 @@ def test_the_maps_the_notice_calls_unchanged_are_microrts_maps_byte_for_byte():
         name = Path(entry).name
         assert name in originals, f"{name} is not one of MicroRTS's maps"
         assert (ROOT / entry).read_bytes() == originals[name], f"{name} differs from MicroRTS's"
+
+
+def test_the_notice_lists_every_packaged_map():
+    """NOTICE names each file of ``microrts_env/data/maps/`` (MicroRTS's maps of at most 32x32 cells) and their count;
+    tests/microrts_env/test_maps.py checks them byte for byte against the sdist's."""
+    packaged = sorted(p.relative_to(ROOT).as_posix() for p in (DATA / "maps").rglob("*.xml"))
+    block = NOTICE.split("MicroRTS's maps (GPL-3.0", 1)[1].split("\n\n", 1)[0]
+    listed = [line.strip() for line in block.splitlines() if line.startswith("    microrts_env/")]
+    assert listed == packaged and f"{len(packaged)} files" in " ".join(block.split())

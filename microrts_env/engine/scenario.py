@@ -12,11 +12,12 @@ import json
 import os
 import xml.etree.ElementTree as ET
 from collections.abc import Iterable, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from importlib import resources
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+from .. import maps
 from . import layout as L
 from .utt import check_version, type_id, unit_type_table
 
@@ -279,8 +280,10 @@ class Scenario:
 
     @classmethod
     def load(cls, source: Scenario | Mapping[str, Any] | str | os.PathLike[str] | None) -> Scenario:
-        """Accept a Scenario, a dict, ``None`` (the default), a shipped scenario's name (:meth:`named`), or a path
-        to a ``.json`` scenario, a ``.xml`` map or a ``.jsonl`` trace."""
+        """Accept a Scenario, a dict, ``None`` (the default), a shipped scenario's name (:meth:`named`), a packaged
+        MicroRTS map's name (``"maps/8x8/basesWorkers8x8.xml"``, :mod:`microrts_env.maps`; its ``map_file`` is that
+        name), or a path to a ``.json`` scenario, a ``.xml`` map or a ``.jsonl`` trace. A packaged map's name is
+        looked up in the package first, then as a path."""
         if source is None:
             return cls.default()
         if isinstance(source, Scenario):
@@ -290,15 +293,18 @@ class Scenario:
         if isinstance(source, str) and (source == "default" or source in NAMED_SCENARIOS):
             return cls.named(source)
         if isinstance(source, (str, os.PathLike)):
-            path = Path(source)
+            packaged = maps.packaged_map(source)
+            path = Path(source) if packaged is None else packaged
             if not path.is_file():
                 raise ScenarioError(
-                    f"scenario file not found: {path} (not a file, nor a shipped scenario: "
-                    f"{', '.join(['default', *NAMED_SCENARIOS])})"
+                    f"scenario not found: {os.fspath(source)!r} is neither a packaged map (named 'maps/...' after "
+                    f"the files under {maps.MAPS_DIR}) nor a file ({path.resolve()}), nor a shipped scenario: "
+                    f"{', '.join(['default', *NAMED_SCENARIOS])}"
                 )
             suffix = path.suffix.lower()
             if suffix == ".xml":
-                return cls.from_xml(path)
+                scenario = cls.from_xml(path)
+                return scenario if packaged is None else replace(scenario, map_file=os.fspath(source))
             if suffix == ".jsonl":
                 return cls.from_trace(path)
             if suffix == ".json":

@@ -38,7 +38,8 @@ abstract actions to its idle units with ``game.attack(u, target)``, ``game.idle(
 
 ScenarioSource = Scenario | Mapping[str, Any] | str | os.PathLike[str] | None
 """What ``scenario`` accepts: a :class:`Scenario`, a dict, ``None`` (the paper's default), a shipped scenario's
-name, or a path to a scenario JSON, a MicroRTS XML map or a reference trace (``Scenario.load``)."""
+name, a packaged MicroRTS map's name (``"maps/8x8/basesWorkers8x8.xml"``, :mod:`microrts_env.maps`), or a path to a
+scenario JSON, a MicroRTS XML map or a reference trace (``Scenario.load``)."""
 
 ACTION_MODES = ("tactical", "primitive")
 OBS_TYPES = ("vector", "grid")

@@ -5,7 +5,8 @@ Usage::
     python -m microrts_env.trace SCENARIO [--p0 POLICY] [--p1 POLICY] [--max-cycles N] [--utt V]
                                  [--seed S] [--rng fast|java] [--pf astar|bfs] [--out FILE] [--html PAGE] [--as-is]
 
-SCENARIO is a scenario JSON, a MicroRTS XML map, a reference trace (its header supplies ``p0``, ``p1``,
+SCENARIO is a scenario JSON, a MicroRTS XML map (a packaged one by its name, ``maps/8x8/basesWorkers8x8.xml``:
+:mod:`microrts_env.maps`), a reference trace (its header supplies ``p0``, ``p1``,
 ``max_cycles``, ``utt``, ``pf``, ``seed`` unless given, and ``rng``: ``java`` when its seed is >= 0, the convention of
 the Java reference traces, unless the header says ``"rng": "fast"``), or ``default`` (the paper scenario). Options
 left out take :class:`~microrts_env.engine.game.Game`'s defaults.
@@ -58,7 +59,7 @@ def main(argv: list[str] | None = None) -> int:
     """Entry point of ``python -m microrts_env.trace``: a bad scenario, trace, option or output path is one line on
     stderr and exit status 2."""
     ap = _Parser(prog="python -m microrts_env.trace", description=__doc__.split("\n\n")[0])
-    ap.add_argument("scenario", help="scenario .json, MicroRTS .xml map, reference trace .jsonl, or 'default'")
+    ap.add_argument("scenario", help="scenario .json, MicroRTS .xml map (or maps/...), trace .jsonl, or 'default'")
     ap.add_argument("--p0", choices=L.SCRIPTED_POLICIES, help=f"player 0 policy (default {GAME_DEFAULTS['p0']})")
     ap.add_argument("--p1", choices=L.SCRIPTED_POLICIES, help=f"player 1 policy (default {GAME_DEFAULTS['p1']})")
     ap.add_argument("--max-cycles", type=int, help=f"cycle cap (default {GAME_DEFAULTS['max_cycles']})")
