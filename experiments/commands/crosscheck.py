@@ -4,7 +4,8 @@
 Each game is played twice: by this engine (``microrts_env.trace.record``, with ``rng="java"`` for a seeded game) and
 by MicroRTS itself through ``experiments/java/MicroRTSTrace.java`` (compiled against the jar into a temporary
 directory), which writes the same trace format (docs/trace-format.md) from the real classes; the two traces must be
-equal line for line. Games: the shipped maps of ``--maps`` (MicroRTS's ``maps/``) of at most 32x32 cells that
+equal line for line. Games: the shipped maps of ``--maps`` (MicroRTS's ``maps/``; by default ``$MICRORTS_MAPS``, else
+the same maps as the package ships them, :mod:`microrts_env.maps`) of at most 32x32 cells that
 :meth:`Scenario.from_xml` accepts (all, or ``--sample K`` of them drawn at random), then ``--random`` random scenarios
 (Workers, Lights, Heavies, Ranged, Bases, Barracks and Resources on walled maps, 100-600 cycles). Game ``k`` takes the
 ``(k0 + k)``-th policy pair of rush / hold / idle and the ``(k0 + k)``-th of v1, v2, v3, v1 + CANCEL_RANDOM,
@@ -36,6 +37,7 @@ from microrts_env import Scenario, ScenarioError, UnitSpec
 from microrts_env.engine.layout import T_HP
 from microrts_env.engine.utt import type_id, unit_type_table
 from microrts_env.envs.spec import MAX_CYCLES
+from microrts_env.maps import MAPS_DIR
 from microrts_env.trace import record
 
 HARNESS = Path(__file__).parents[1] / "java" / "MicroRTSTrace.java"
@@ -306,9 +308,9 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument(
         "--maps",
-        default=os.environ.get("MICRORTS_MAPS"),
+        default=os.environ.get("MICRORTS_MAPS") or str(MAPS_DIR),
         metavar="DIR",
-        help="MicroRTS's maps/ directory (default: $MICRORTS_MAPS; none: random scenarios only)",
+        help="MicroRTS's maps/ directory (default: $MICRORTS_MAPS, else the packaged maps, microrts_env.maps)",
     )
     ap.add_argument("--sample", type=int, metavar="K", help="play K shipped maps drawn at random (default: all)")
     ap.add_argument("--random", type=int, default=24, metavar="N", help="random scenarios (default 24)")

@@ -12,6 +12,7 @@ import gymnasium
 import pytest
 
 import microrts_env
+from experiments.commands.crosscheck import make_jobs
 from microrts_env import Scenario, ScenarioError
 from microrts_env.maps import MAPS_DIR, map_path, packaged_map, packaged_maps
 from microrts_env.trace import record
@@ -112,3 +113,13 @@ def test_the_envs_take_a_packaged_map_as_scenario():
     gym_env = gymnasium.make("MicroRTS/Tactical-v0", scenario=name)
     gym_env.reset(seed=0)
     assert gym_env.unwrapped.episode_spec.scenario == expected
+
+
+def test_the_crosscheck_plays_the_packaged_maps_as_the_sdists(tmp_path):
+    """The packaged maps, ``crosscheck --maps``'s default without ``MICRORTS_MAPS``, give the cross-check the games
+    the sdist's maps give, map for map."""
+    jobs, n_maps, refused = make_jobs(MAPS_DIR, 5, 0, 7, tmp_path)
+    assert n_maps == 5 and list(refused) == ["melee4x4Mixed2.xml"]
+    sdist_jobs, _, sdist_refused = make_jobs(_sdist_maps(), 5, 0, 7, tmp_path)
+    assert list(sdist_refused) == list(refused)
+    assert [(j.name, j.scenario) for j in jobs] == [(j.name, j.scenario) for j in sdist_jobs]
