@@ -297,9 +297,9 @@ class Scenario:
             path = Path(source) if packaged is None else packaged
             if not path.is_file():
                 raise ScenarioError(
-                    f"scenario not found: {os.fspath(source)!r} is neither a packaged map (named 'maps/...' after "
-                    f"the files under {maps.MAPS_DIR}) nor a file ({path.resolve()}), nor a shipped scenario: "
-                    f"{', '.join(['default', *NAMED_SCENARIOS])}"
+                    f"scenario file not found: {path} (not a file, nor a shipped scenario: "
+                    f"{', '.join(['default', *NAMED_SCENARIOS])}, nor a packaged map, named 'maps/...' after the "
+                    f"files under {maps.MAPS_DIR}; the file looked for: {path.resolve()})"
                 )
             suffix = path.suffix.lower()
             if suffix == ".xml":

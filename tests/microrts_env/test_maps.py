@@ -15,8 +15,7 @@ import microrts_env
 from experiments.commands.crosscheck import make_jobs
 from microrts_env import Scenario, ScenarioError
 from microrts_env.maps import MAPS_DIR, map_path, packaged_map, packaged_maps
-from microrts_env.trace import record
-from tests.helpers import DATA, assert_same_trace, read_jsonl
+from tests.helpers import DATA, assert_same_trace, command, read_jsonl
 
 DATA_XML = Path(__file__).parents[2] / "microrts_env" / "data"
 
@@ -87,7 +86,7 @@ def test_a_map_name_is_the_packaged_map_first_then_a_file(tmp_path, monkeypatch)
 
 def test_a_name_that_is_neither_names_both_places(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(ScenarioError, match="scenario not found") as e:
+    with pytest.raises(ScenarioError, match="scenario file not found: maps/64x64/nowhere.xml") as e:
         Scenario.load("maps/64x64/nowhere.xml")
     assert str(MAPS_DIR) in str(e.value) and str(tmp_path / "maps" / "64x64" / "nowhere.xml") in str(e.value)
     assert packaged_map("maps/64x64/nowhere.xml") is None
@@ -96,12 +95,15 @@ def test_a_name_that_is_neither_names_both_places(tmp_path, monkeypatch):
             map_path(name)
 
 
-def test_a_packaged_map_replays_the_java_reference_trace_by_its_name():
-    """The Java trace of ``maps/4x4/basesWorkers4x4.xml`` (Workers under ``hold`` against ``rush``) is this
-    engine's game of the packaged map, header (``"map"``) included."""
+def test_the_trace_cli_plays_a_packaged_map_as_java_does_by_its_name(tmp_path):
+    """Run from a folder without ``maps/``, the trace CLI's game of ``maps/4x4/basesWorkers4x4.xml`` (Workers under
+    ``hold`` against ``rush``) is the Java reference trace of that map, header (``"map"``) included."""
+    out = tmp_path / "trace.jsonl"
+    args = ("maps/4x4/basesWorkers4x4.xml", "--p0", "hold", "--p1", "rush", "--max-cycles", 80, "--out", out)
+    done = command("microrts_env.trace", *args, cwd=tmp_path, timeout=600)
+    assert done.returncode == 0, done.stderr
     reference = read_jsonl(DATA / "java_basesWorkers4x4_hold_vs_rush_utt1.jsonl")
-    ours = list(record(Scenario.load("maps/4x4/basesWorkers4x4.xml"), "hold", "rush", 80))
-    assert_same_trace(ours, reference, "maps/4x4/basesWorkers4x4.xml")
+    assert_same_trace(read_jsonl(out), reference, "maps/4x4/basesWorkers4x4.xml")
 
 
 def test_the_envs_take_a_packaged_map_as_scenario():
