@@ -86,7 +86,7 @@ def test_a_map_name_is_the_packaged_map_first_then_a_file(tmp_path, monkeypatch)
 
 def test_a_name_that_is_neither_names_both_places(tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)
-    with pytest.raises(ScenarioError, match="scenario file not found: maps/64x64/nowhere.xml") as e:
+    with pytest.raises(ScenarioError, match=r"scenario file not found: maps/64x64/nowhere\.xml") as e:
         Scenario.load("maps/64x64/nowhere.xml")
     assert str(MAPS_DIR) in str(e.value) and str(tmp_path / "maps" / "64x64" / "nowhere.xml") in str(e.value)
     assert packaged_map("maps/64x64/nowhere.xml") is None
