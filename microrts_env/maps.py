@@ -4,7 +4,7 @@ cells, byte for byte, under its path in that directory (``NOTICE`` lists them).
 A packaged map is named as MicroRTS and gym-microrts name it, by its path relative to MicroRTS's root:
 ``"maps/16x16/basesWorkers16x16.xml"`` (always with ``maps/`` and ``/`` separators). :meth:`Scenario.load
 <microrts_env.engine.scenario.Scenario.load>`, and so every ``scenario`` argument and option of the envs and CLIs,
-takes such a name as the packaged map first and only then as a file path (docs/envs.md, "Scenarios").
+takes such a name as the packaged map first and only then as a file path (docs/envs.md, "MicroRTS's maps").
 
 Example::
 
