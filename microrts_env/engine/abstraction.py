@@ -1,6 +1,7 @@
 """The AbstractionLayerAI machinery (``src/ai/abstraction/``, docs/rules.md) and the scripted policies.
 
-Each unit has at most one abstract action (Attack a unit, Idle, or MoveNear a unit), kept in insertion order as
+Each unit has at most one abstract action (Attack a unit, Idle, MoveNear a unit, or the economy's Harvest, Train
+and Build of :mod:`.economy`), kept in insertion order as
 ``AbstractionLayerAI.actions`` (a LinkedHashMap) does: giving a unit a new abstract action keeps its place, an entry
 deleted because its target died is re-inserted at the end. ``translate_actions`` turns them into the player's
 PlayerAction every cycle, and idle units without an order get NONE(10).
@@ -10,40 +11,35 @@ first in unit-list order wins ties) - the combat part of LightRush; ``hold`` = M
 can attack, Workers included (attack the first enemy in range, never move); ``idle`` = PassiveAI (everyone waits);
 ``focus`` = focus fire (every idle Light/Heavy/Ranged attacks the weakest enemy unit, closest on ties; buildings when
 no unit is left, not a MicroRTS script); ``external`` = abstract actions set by the caller (the env), then
-translated; ``raw`` = unit actions set by the caller.
+translated; ``raw`` = unit actions set by the caller. MicroRTS's own AIs (``WorkerRush``, ``LightRush``, ...) are
+:mod:`.strategies`', which also dispatches every policy (``player_action``).
 """
 
 from __future__ import annotations
 
-import numpy as np
-
 from .._jit import kernel, leaf_kernel
+from .economy import build_completed, build_execute, harvest_execute, train_execute
 from .layout import (
     A_ATTACK,
     A_IDLE,
     A_MOVE,
     A_NONE,
     AA_ATTACK,
+    AA_BUILD,
+    AA_HARVEST,
     AA_IDLE,
     AA_MOVE_NEAR,
     AA_NONE,
+    AA_TRAIN,
+    G_AA_CHANGES,
     G_AA_SEQ,
     G_FOG,
-    G_H,
     G_N,
     G_PA_N,
-    G_PF,
-    G_W,
-    GR_OCC,
     GR_ORDER,
-    GR_RESERVED,
-    GR_RU,
-    GR_TERRAIN,
     NONE_DURATION,
     P_FOCUS,
     P_HOLD,
-    P_IDLE,
-    P_RAW,
     P_RUSH,
     PA_PARAM,
     PA_TYPE,
@@ -54,12 +50,16 @@ from .layout import (
     T_CAN_HARVEST,
     T_RANGE,
     T_SIGHT,
-    U_A_PARAM,
     U_A_TYPE,
+    U_AA_BASE,
+    U_AA_DONE,
     U_AA_RANGE,
     U_AA_SEQ,
     U_AA_TARGET,
     U_AA_TYPE,
+    U_AA_UTYPE,
+    U_AA_X,
+    U_AA_Y,
     U_ALIVE,
     U_HP,
     U_MARK,
@@ -68,20 +68,54 @@ from .layout import (
     U_X,
     U_Y,
 )
-from .pathfinding import find_path
-from .rules import insert_in_order, mark, marked, move_target, new_round, put_in_order
+from .reservations import action_allowed, begin_decision, claim_desire, desire_consistent, path_step
+from .rules import insert_in_order, put_in_order
 from .state import State
 
 
 @leaf_kernel
-def set_abstract_action(s: State, u: int, aa: int, target: int, sq_range: int) -> None:
-    """``actions.put(u, new AbstractAction(...))`` (``rules.put_in_order``: a unit without an entry goes to the end
-    of the order). ``target`` is a unit index (-1 for Idle); ``sq_range`` the squared goal range of a MoveNear."""
-    units = s.units
-    put_in_order(s, u, units[u, U_AA_TYPE] == AA_NONE, U_AA_SEQ, G_AA_SEQ)
+def put_abstract_action(s: State, u: int, aa: int, target: int, base: int, utype: int, x: int, y: int) -> None:
+    """``actions.put(u, new AbstractAction(...))`` of any kind (``rules.put_in_order``: a unit without an entry goes
+    to the end of the order, one with an entry keeps its place): ``target`` a unit index (-1 for none), ``base`` a
+    Harvest's stockpile, ``utype`` the type of a Train or Build, (``x``, ``y``) a Build's site. An entry put with new
+    contents (a fresh Train included) counts in ``glob[G_AA_CHANGES]``."""
+    units, glob = s.units, s.glob
+    new = units[u, U_AA_TYPE] == AA_NONE
+    if (
+        new
+        or units[u, U_AA_TYPE] != aa
+        or units[u, U_AA_TARGET] != target
+        or units[u, U_AA_BASE] != base
+        or units[u, U_AA_UTYPE] != utype
+        or units[u, U_AA_X] != x
+        or units[u, U_AA_Y] != y
+        or units[u, U_AA_DONE] != 0
+    ):
+        glob[G_AA_CHANGES] += 1
+    put_in_order(s, u, new, U_AA_SEQ, G_AA_SEQ)
     units[u, U_AA_TYPE] = aa
     units[u, U_AA_TARGET] = target
-    units[u, U_AA_RANGE] = sq_range
+    units[u, U_AA_BASE] = base
+    units[u, U_AA_UTYPE] = utype
+    units[u, U_AA_X] = x
+    units[u, U_AA_Y] = y
+    units[u, U_AA_DONE] = 0
+
+
+@leaf_kernel
+def delete_abstract_action(s: State, u: int) -> None:
+    """``actions.remove(u)``: unit ``u`` loses its abstract action (a change, if it had one)."""
+    if s.units[u, U_AA_TYPE] != AA_NONE:
+        s.units[u, U_AA_TYPE] = AA_NONE
+        s.glob[G_AA_CHANGES] += 1
+
+
+@leaf_kernel
+def set_abstract_action(s: State, u: int, aa: int, target: int, sq_range: int) -> None:
+    """An Attack, Idle or MoveNear for unit ``u`` (:func:`put_abstract_action`): ``target`` is a unit index (-1 for
+    Idle); ``sq_range`` the squared goal range of a MoveNear."""
+    put_abstract_action(s, u, aa, target, -1, -1, 0, 0)
+    s.units[u, U_AA_RANGE] = sq_range
 
 
 @leaf_kernel
@@ -157,47 +191,11 @@ def is_building(t: int) -> bool:
 
 
 @kernel
-def _begin_decision(s: State) -> None:
-    """Before a player's first abstract action executes: ``GR_RESERVED`` = the cells of in-progress moves,
-    ``GR_RU`` empty."""
-    units, grid, glob = s.units, s.grid, s.glob
-    cells = glob[G_W] * glob[G_H]
-    new_round(grid, GR_RESERVED, cells)
-    new_round(grid, GR_RU, cells)
-    for v in range(glob[G_N]):
-        if units[v, U_ALIVE] == 1 and units[v, U_A_TYPE] == A_MOVE:
-            mark(grid, GR_RESERVED, cells, move_target(s, v, units[v, U_A_PARAM]))
-
-
-@leaf_kernel
-def _move_allowed(s: State, u: int, direction: int) -> bool:
-    """``GameState.isUnitActionAllowed`` for a move: destination inside, no wall, no unit, not reserved."""
-    grid, glob = s.grid, s.glob
-    c = move_target(s, u, direction)
-    return (
-        c >= 0
-        and grid[GR_TERRAIN, c] == 0
-        and grid[GR_OCC, c] < 0
-        and not marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c)
-    )
-
-
-@kernel
 def _approach(s: State, u: int, target: int, sq_range: int) -> int:
     """One pathfinder step of ``u`` towards a cell within ``sq_range`` of ``target``'s cell, if allowed, else -1."""
-    units, grid, glob = s.units, s.grid, s.glob
-    d = find_path(
-        grid,
-        glob[G_PF],
-        glob[G_W],
-        glob[G_H],
-        units[u, U_X],
-        units[u, U_Y],
-        units[target, U_X],
-        units[target, U_Y],
-        sq_range,
-    )
-    if d >= 0 and _move_allowed(s, u, d):
+    units = s.units
+    d = path_step(s, u, units[target, U_X], units[target, U_Y], sq_range)
+    if d >= 0 and action_allowed(s, u, A_MOVE, d, 0):
         return d
     return -1
 
@@ -232,15 +230,30 @@ def _execute_abstract(s: State, u: int) -> tuple:
         d = _approach(s, u, units[u, U_AA_TARGET], units[u, U_AA_RANGE])
         if d >= 0:
             return A_MOVE, d, 0, 0
+    elif aa == AA_HARVEST:
+        return harvest_execute(s, u)
+    elif aa == AA_BUILD:
+        return build_execute(s, u)
+    elif aa == AA_TRAIN:
+        units[u, U_AA_DONE] = 1  # completed = true, whatever execute returns (Train.java:77)
+        glob[G_AA_CHANGES] += 1
+        return train_execute(s, u)
     return -1, 0, 0, 0
 
 
 @leaf_kernel
-def _abstract_completed(units: np.ndarray, u: int) -> bool:
-    """``AbstractAction.completed``: an Attack or MoveNear whose target unit is gone; Idle never completes."""
+def _abstract_completed(s: State, u: int) -> bool:
+    """``AbstractAction.completed``: an Attack, MoveNear or Harvest whose target unit is gone (Attack.java:30-34,
+    Harvest.java:40-43), a Train that executed once (Train.java:19-21), a Build whose site holds a unit
+    (``economy.build_completed``); Idle never completes."""
+    units = s.units
     aa = units[u, U_AA_TYPE]
-    if aa == AA_ATTACK or aa == AA_MOVE_NEAR:
+    if aa == AA_ATTACK or aa == AA_MOVE_NEAR or aa == AA_HARVEST:
         return units[units[u, U_AA_TARGET], U_ALIVE] == 0
+    if aa == AA_TRAIN:
+        return units[u, U_AA_DONE] == 1
+    if aa == AA_BUILD:
+        return build_completed(s, u)
     return False
 
 
@@ -270,28 +283,32 @@ def fill_with_nones(s: State, p: int) -> None:
 
 @kernel
 def translate_actions(s: State, p: int) -> None:
-    """``AbstractionLayerAI.translateActions`` (AbstractionLayerAI.java:58-113) into ``pa[p]``."""
+    """``AbstractionLayerAI.translateActions`` (AbstractionLayerAI.java:58-113) into ``pa[p]``: the entries of dead
+    units and completed actions are deleted, every other entry of an idle unit executes in insertion order (its
+    desire's cell blocked for the later ones' searches: ``reservations.claim_desire``), then the desires consistent
+    with the reservations in progress and with each other are kept (``reservations.desire_consistent``) and idle
+    units without one get NONE(10)."""
     units, grid, glob, pa = s.units, s.grid, s.glob, s.pa
     n = 0
     for u in range(glob[G_N]):
         if units[u, U_PLAYER] != p or units[u, U_AA_TYPE] == AA_NONE:
             continue
         if units[u, U_ALIVE] == 0:
-            units[u, U_AA_TYPE] = AA_NONE  # the unit is dead: delete its entry
+            delete_abstract_action(s, u)  # the unit is dead: delete its entry
             continue
         n = insert_in_order(s, n, u, U_AA_SEQ)
     n_desires = 0
-    free_ready = False
+    decision_ready = False
     for k in range(n):
         u = grid[GR_ORDER, k]
-        if _abstract_completed(units, u):
-            units[u, U_AA_TYPE] = AA_NONE
+        if _abstract_completed(s, u):
+            delete_abstract_action(s, u)
             continue
         if units[u, U_A_TYPE] != A_IDLE:
             continue
-        if not free_ready:  # the reservation planes are needed only once some unit decides
-            _begin_decision(s)
-            free_ready = True
+        if not decision_ready:  # the reservation planes are needed only once some unit decides
+            begin_decision(s)
+            decision_ready = True
         atype, param, x, y = _execute_abstract(s, u)
         if atype < 0:
             continue
@@ -301,16 +318,11 @@ def translate_actions(s: State, p: int) -> None:
         pa[p, n_desires, PA_X] = x
         pa[p, n_desires, PA_Y] = y
         n_desires += 1
-        if atype == A_MOVE:
-            mark(grid, GR_RU, glob[G_W] * glob[G_H], move_target(s, u, param))
-    # compose desires that are consistent with the in-progress reservations and each other
+        claim_desire(s, u, atype, param)
     kept = 0
     for k in range(n_desires):
-        if pa[p, k, PA_TYPE] == A_MOVE:
-            c = move_target(s, pa[p, k, PA_UNIT], pa[p, k, PA_PARAM])
-            if marked(grid, GR_RESERVED, glob[G_W] * glob[G_H], c):
-                continue
-            mark(grid, GR_RESERVED, glob[G_W] * glob[G_H], c)
+        if not desire_consistent(s, pa[p, k, PA_UNIT], pa[p, k, PA_TYPE], pa[p, k, PA_PARAM], pa[p, k, PA_X]):
+            continue
         for f in range(5):
             pa[p, kept, f] = pa[p, k, f]
         kept += 1
@@ -343,18 +355,3 @@ def scripted_orders(s: State, p: int, policy: int) -> None:
             v = closest_enemy(s, u, 0, False)
         if v >= 0:
             set_abstract_action(s, u, AA_ATTACK, v, 0)
-
-
-@kernel
-def player_action(s: State, p: int, policy: int) -> None:
-    """``ai.getAction(p, gs)``: the PlayerAction of player ``p`` under ``policy`` into ``pa[p]`` (a ``raw``
-    player's PlayerAction was set by the caller and is left as it is)."""
-    glob = s.glob
-    if policy == P_RAW:
-        return
-    if policy == P_IDLE:
-        glob[G_PA_N + p] = 0
-        fill_with_nones(s, p)
-        return
-    scripted_orders(s, p, policy)
-    translate_actions(s, p)

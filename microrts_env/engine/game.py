@@ -15,11 +15,13 @@ from .state import GameState, State
 
 
 def policy_id(name: str) -> int:
-    """The ``layout.P_*`` code of a policy name (``rush``, ``hold``, ``idle``, ``external``, ``raw``)."""
+    """The ``layout.P_*`` code of a policy name (``rush``, ``hold``, ``idle``, ``external``, ``raw``, ``focus``, or
+    a MicroRTS AI's class name, ``layout.FULL_GAME_AIS``: ``PassiveAI`` is ``idle``)."""
     try:
-        return L.POLICY_NAMES.index(name)
+        return L.POLICY_NAMES.index(L.POLICY_ALIASES.get(name, name))
     except ValueError:
-        raise ValueError(f"unknown policy {name!r}; expected one of {', '.join(L.POLICY_NAMES)}") from None
+        names = ", ".join(L.POLICY_NAMES[: L.P_WORKER_RUSH] + L.FULL_GAME_AIS)
+        raise ValueError(f"unknown policy {name!r}; expected one of {names}") from None
 
 
 @kernel
@@ -52,8 +54,11 @@ class Game:
 
     Args:
         scenario: the layout.
-        p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``external`` (abstract actions set by the caller, then
-            translated by the abstraction layer) or ``raw`` (unit actions set with :meth:`set_actions`).
+        p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``focus``, ``external`` (abstract actions set by the
+            caller, then translated by the abstraction layer), ``raw`` (unit actions set with :meth:`set_actions`),
+            or a MicroRTS AI by class name (``PassiveAI``, ``WorkerRush``, ``LightRush``, ``HeavyRush``,
+            ``RangedRush``, ``WorkerDefense``, ``LightDefense``, ``HeavyDefense``, ``RangedDefense``:
+            ``engine.strategies``), which plays the full game (harvests, trains, builds).
         max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1); by default
             the episode's, ``microrts_env.envs.spec.MAX_CYCLES``.
         seed: seed of the engine's generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.

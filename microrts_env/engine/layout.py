@@ -57,8 +57,8 @@ DX = (0, 1, 0, -1)
 DY = (-1, 0, 1, 0)
 
 # ---- abstract actions of the AbstractionLayerAI ---------------------------------------------------------------
-AA_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR = 0, 1, 2, 3
-AA_NAMES = (None, "Attack", "Idle", "MoveNear")
+AA_NONE, AA_ATTACK, AA_IDLE, AA_MOVE_NEAR, AA_HARVEST, AA_TRAIN, AA_BUILD = 0, 1, 2, 3, 4, 5, 6
+AA_NAMES = (None, "Attack", "Idle", "MoveNear", "Harvest", "Train", "Build")
 
 # ---- why an order was replaced by the engine -------------------------------------------------------------------
 R_NONE, R_CONFLICT, R_ILLEGAL = 0, 1, 2
@@ -93,10 +93,18 @@ REPLACED_NAMES = (None, "conflict", "illegal")
     U_MARK,
     U_RES,
     U_BY,
-) = range(27)
-U_FIELDS = 27
+    U_AA_BASE,
+    U_AA_UTYPE,
+    U_AA_X,
+    U_AA_Y,
+    U_AA_DONE,
+) = range(32)
+U_FIELDS = 32
 # U_RES: the resources the unit carries (a Worker), holds (a Resource) or 0. U_BY: the index of the unit that
 # produced it (-1 for a unit of the map). A PRODUCE assignment keeps the produced type in U_A_X (U_I_X, PA_X).
+# The abstract action's fields: U_AA_TARGET the attacked / moved-to unit or a Harvest's Resource, U_AA_BASE a
+# Harvest's stockpile, U_AA_UTYPE the type a Train or a Build makes, U_AA_X / U_AA_Y a Build's site (x = -1, y = 0
+# when findBuildingPosition found none), U_AA_DONE a Train's ``completed`` flag (set by its first execute).
 
 # ---- grid planes ------------------------------------------------------------------------------------------------
 # Scratch planes marked with stamps: a cell is marked iff ``grid[row, c] == grid[row, width*height]`` (the current
@@ -142,7 +150,10 @@ G_RES = 39  # [39, 41): each player's resources (Player.resources)
 G_PRODUCED = 41  # [41, 43): units each player produced
 G_NEXT_ID = 43  # Unit.next_ID: the id the next produced unit takes
 G_N_PRODUCED = 44  # units the last cycle produced (the rows G_N - G_N_PRODUCED .. G_N - 1)
-G_FIELDS = 45
+G_AA_CHANGES = 45  # changes made to the abstract actions so far (entries put with new contents, deleted, executed)
+G_UNSETTLED = 46  # 1: the next getAction of a full-game AI may change its abstract actions (no quiet-stretch skip)
+G_RESERVED_RES = 47  # [47, 49): resources reserved by PRODUCEs in progress (+ accepted desires), per player
+G_FIELDS = 49
 
 # ---- PlayerAction entries ---------------------------------------------------------------------------------------
 PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)  # PA_PARAM: direction or wait; PA_X, PA_Y: attacked cell,
@@ -154,8 +165,28 @@ E_FIELDS = 8
 
 # ---- policies -------------------------------------------------------------------------------------------------------
 P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL, P_RAW, P_FOCUS = 0, 1, 2, 3, 4, 5
-POLICY_NAMES = ("rush", "hold", "idle", "external", "raw", "focus")
+# MicroRTS's AbstractionLayerAI strategies (src/ai/abstraction/*.java): the full game's scripted AIs
+P_WORKER_RUSH, P_LIGHT_RUSH, P_HEAVY_RUSH, P_RANGED_RUSH = 6, 7, 8, 9
+P_WORKER_DEFENSE, P_LIGHT_DEFENSE, P_HEAVY_DEFENSE, P_RANGED_DEFENSE = 10, 11, 12, 13
+POLICY_NAMES = (
+    "rush",
+    "hold",
+    "idle",
+    "external",
+    "raw",
+    "focus",
+    "WorkerRush",
+    "LightRush",
+    "HeavyRush",
+    "RangedRush",
+    "WorkerDefense",
+    "LightDefense",
+    "HeavyDefense",
+    "RangedDefense",
+)
+POLICY_ALIASES = {"PassiveAI": "idle"}  # MicroRTS's PassiveAI is the idle policy (PassiveAI.java: fillWithNones(10))
 SCRIPTED_POLICIES = ("rush", "hold", "idle", "focus")
+FULL_GAME_AIS = ("PassiveAI",) + POLICY_NAMES[P_WORKER_RUSH:]  # the MicroRTS AIs, by class name
 PF_ASTAR, PF_BFS = 0, 1
 PF_NAMES = ("astar", "bfs")
 RNG_FAST, RNG_JAVA = 0, 1  # the engine's generator (G_RNG_KIND): xoshiro128** or MicroRTS's java.util.Random

@@ -13,16 +13,18 @@ by tick).
 from __future__ import annotations
 
 from .._jit import kernel, leaf_kernel
-from .abstraction import player_action
-from .layout import G_PA_N, G_TIME
+from .layout import G_PA_N, G_TIME, G_UNSETTLED
 from .rules import issue_safe, next_event_time
 from .state import State
+from .strategies import player_action
 
 
 @kernel
 def give_orders(s: State, p0: int, p1: int) -> None:
     """``pa0 = ai0.getAction(0, gs); pa1 = ai1.getAction(1, gs); gs.issueSafe(pa0); gs.issueSafe(pa1)`` with the
-    policies ``p0``, ``p1`` (``layout.P_*``)."""
+    policies ``p0``, ``p1`` (``layout.P_*``). The state counts as settled again unless a full-game AI changes its
+    abstract actions (``strategies.player_action``)."""
+    s.glob[G_UNSETTLED] = 0
     player_action(s, 0, p0)
     player_action(s, 1, p1)
     issue_safe(s, 0)

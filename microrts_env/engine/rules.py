@@ -55,6 +55,7 @@ from .layout import (
     G_RES,
     G_SEQ,
     G_TIME,
+    G_UNSETTLED,
     G_W,
     GR_OCC,
     GR_ORDER,
@@ -551,12 +552,18 @@ def cycle(s: State) -> bool:
 def next_event_time(s: State) -> int:
     """When no player could act now, the time at which the first pending action completes; else -1.
 
-    "Could act" means a unit owned by a player is idle (it would get an order, even a NONE) or an abstract action
-    waits to be deleted because its target died (translateActions would change the insertion order). Until that
+    "Could act" means a unit owned by a player is idle (it would get an order, even a NONE), an abstract action
+    waits to be deleted because its target died (translateActions would change the insertion order), or the state
+    is unsettled (``glob[G_UNSETTLED]``: a full-game AI's last getAction changed its abstract actions, e.g. a
+    Train's completion, a Harvest whose Resource is gone, a Build whose site got a unit, or new orders to busy
+    Workers, so its next getAction may change them again; every action that executes leaves its unit idle, or dead
+    with its entry, so the getAction after a change of the state is never skipped). Until that
     time every cycle is a no-op apart from ``time++``, so a loop may jump to the cycle before it; and while it is
     >= 0 both players' getAction + issueSafe change nothing, so a loop may skip them.
     """
     units, glob = s.units, s.glob
+    if glob[G_UNSETTLED] != 0:
+        return -1
     t_next = -1
     for u in range(glob[G_N]):
         if units[u, U_PLAYER] < 0:

@@ -59,8 +59,9 @@ def main(argv: list[str] | None = None) -> int:
     stderr and exit status 2."""
     ap = _Parser(prog="python -m microrts_env.trace", description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario", help="scenario .json, MicroRTS .xml map, reference trace .jsonl, or 'default'")
-    ap.add_argument("--p0", choices=L.SCRIPTED_POLICIES, help=f"player 0 policy (default {GAME_DEFAULTS['p0']})")
-    ap.add_argument("--p1", choices=L.SCRIPTED_POLICIES, help=f"player 1 policy (default {GAME_DEFAULTS['p1']})")
+    policies = L.SCRIPTED_POLICIES + L.FULL_GAME_AIS
+    ap.add_argument("--p0", choices=policies, help=f"player 0 policy (default {GAME_DEFAULTS['p0']})")
+    ap.add_argument("--p1", choices=policies, help=f"player 1 policy (default {GAME_DEFAULTS['p1']})")
     ap.add_argument("--max-cycles", type=int, help=f"cycle cap (default {GAME_DEFAULTS['max_cycles']})")
     ap.add_argument("--utt", type=int, choices=(1, 2, 3), help="unit-type table version")
     ap.add_argument("--seed", type=int, help="engine seed (v3 damage, CANCEL_RANDOM); -1 for none")

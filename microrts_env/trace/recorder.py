@@ -40,6 +40,20 @@ def _action_fields(atype: int, param: int, x: int, y: int) -> dict[str, Any]:
     return d
 
 
+def _abstract_fields(units: np.ndarray, u: np.ndarray) -> dict[str, Any]:
+    """The fields of unit row ``u``'s abstract action besides its name (docs/trace-format.md)."""
+    aa = int(u[L.U_AA_TYPE])
+    if aa in (L.AA_ATTACK, L.AA_MOVE_NEAR):
+        return {"tgt": int(units[u[L.U_AA_TARGET], L.U_ID])}
+    if aa == L.AA_HARVEST:
+        return {"tgt": int(units[u[L.U_AA_TARGET], L.U_ID]), "base": int(units[u[L.U_AA_BASE], L.U_ID])}
+    if aa == L.AA_TRAIN:
+        return {"train": L.TYPE_NAMES[u[L.U_AA_UTYPE]]}
+    if aa == L.AA_BUILD:
+        return {"build": L.TYPE_NAMES[u[L.U_AA_UTYPE]], "bx": int(u[L.U_AA_X]), "by": int(u[L.U_AA_Y])}
+    return {}
+
+
 class TraceWriter:
     """Turns a :class:`Game` into trace lines. ``abstraction`` says whether each player's controller is an
     AbstractionLayerAI (then its units carry ``aa``/``tgt``), as rush, hold and external controllers are; neutral
@@ -50,7 +64,9 @@ class TraceWriter:
         self.game = game
         self.header = header
         self.economy = bool(header["scenario"].get("economy"))
-        self.abstraction = tuple(p in (L.P_RUSH, L.P_HOLD, L.P_FOCUS, L.P_EXTERNAL) for p in game.policies)
+        self.abstraction = tuple(
+            p in (L.P_RUSH, L.P_HOLD, L.P_FOCUS, L.P_EXTERNAL) or p >= L.P_WORKER_RUSH for p in game.policies
+        )
         self._positions = self._snapshot()
         self._events: list[dict[str, Any]] = []
 
@@ -88,8 +104,7 @@ class TraceWriter:
         elif self.abstraction[u[L.U_PLAYER]]:
             aa = int(u[L.U_AA_TYPE])
             d["aa"] = L.AA_NAMES[aa]
-            if aa in (L.AA_ATTACK, L.AA_MOVE_NEAR):
-                d["tgt"] = int(s.units[u[L.U_AA_TARGET], L.U_ID])
+            d.update(_abstract_fields(s.units, u))
         return d
 
     def cycle_line(self, final: bool = False) -> dict[str, Any]:
