@@ -235,7 +235,7 @@ def _execute_abstract(s: State, u: int) -> tuple:
     elif aa == AA_BUILD:
         return build_execute(s, u)
     elif aa == AA_TRAIN:
-        units[u, U_AA_DONE] = 1  # completed = true, whatever execute returns (Train.java:77)
+        units[u, U_AA_DONE] = 1  # completed = true, whatever execute returns (Train.java:87)
         glob[G_AA_CHANGES] += 1
         return train_execute(s, u)
     return -1, 0, 0, 0
@@ -244,7 +244,7 @@ def _execute_abstract(s: State, u: int) -> tuple:
 @leaf_kernel
 def _abstract_completed(s: State, u: int) -> bool:
     """``AbstractAction.completed``: an Attack, MoveNear or Harvest whose target unit is gone (Attack.java:30-34,
-    Harvest.java:40-43), a Train that executed once (Train.java:19-21), a Build whose site holds a unit
+    Harvest.java:42-45), a Train that executed once (Train.java:29-31), a Build whose site holds a unit
     (``economy.build_completed``); Idle never completes."""
     units = s.units
     aa = units[u, U_AA_TYPE]

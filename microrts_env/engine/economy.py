@@ -45,7 +45,7 @@ from .state import State
 @leaf_kernel
 def direction_to(s: State, u: int, x: int, y: int) -> int:
     """The direction from unit ``u`` to the orthogonally adjacent cell (x, y), or -1 if it is not adjacent (the
-    four tests of Harvest.java:71-78 / Build.java:51-58)."""
+    four tests of Harvest.java:78-85 / Build.java:72-79)."""
     dx = x - s.units[u, U_X]
     dy = y - s.units[u, U_Y]
     if dx == 0 and dy == -1:
@@ -77,7 +77,7 @@ def _go_or_act(s: State, u: int, x: int, y: int, atype: int, ptype: int) -> tupl
 
 @kernel
 def harvest_execute(s: State, u: int) -> tuple:
-    """``Harvest.execute`` (Harvest.java:58-98): a Worker carrying nothing walks next to its Resource and harvests
+    """``Harvest.execute`` (Harvest.java:66-106): a Worker carrying nothing walks next to its Resource and harvests
     it; one carrying resources walks next to its base (where that unit is, or was when it died) and returns them."""
     units = s.units
     v = units[u, U_AA_TARGET] if units[u, U_RES] == 0 else units[u, U_AA_BASE]
@@ -87,14 +87,14 @@ def harvest_execute(s: State, u: int) -> tuple:
 
 @kernel
 def build_execute(s: State, u: int) -> tuple:
-    """``Build.execute`` (Build.java:43-63): walk next to the site, then PRODUCE the building towards it."""
+    """``Build.execute`` (Build.java:60-84): walk next to the site, then PRODUCE the building towards it."""
     units = s.units
     return _go_or_act(s, u, units[u, U_AA_X], units[u, U_AA_Y], A_PRODUCE, units[u, U_AA_UTYPE])
 
 
 @leaf_kernel
 def build_completed(s: State, u: int) -> bool:
-    """``Build.completed`` (Build.java:32-37): any unit stands on the site (never for a site off the board)."""
+    """``Build.completed`` (Build.java:33-38): any unit stands on the site (never for a site off the board)."""
     x, y = s.units[u, U_AA_X], s.units[u, U_AA_Y]
     if x < 0 or y < 0 or x >= s.glob[G_W] or y >= s.glob[G_H]:
         return False
