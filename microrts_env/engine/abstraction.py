@@ -112,10 +112,14 @@ def delete_abstract_action(s: State, u: int) -> None:
 
 @leaf_kernel
 def set_abstract_action(s: State, u: int, aa: int, target: int, sq_range: int) -> None:
-    """An Attack, Idle or MoveNear for unit ``u`` (:func:`put_abstract_action`): ``target`` is a unit index (-1 for
-    Idle); ``sq_range`` the squared goal range of a MoveNear."""
-    put_abstract_action(s, u, aa, target, -1, -1, 0, 0)
-    s.units[u, U_AA_RANGE] = sq_range
+    """An Attack, Idle or MoveNear for unit ``u`` of a tactical or external controller (``rules.put_in_order``, as
+    :func:`put_abstract_action`, without counting the change: only a full-game AI's changes matter to the quiet-stretch
+    skip): ``target`` is a unit index (-1 for Idle); ``sq_range`` the squared goal range of a MoveNear."""
+    units = s.units
+    put_in_order(s, u, units[u, U_AA_TYPE] == AA_NONE, U_AA_SEQ, G_AA_SEQ)
+    units[u, U_AA_TYPE] = aa
+    units[u, U_AA_TARGET] = target
+    units[u, U_AA_RANGE] = sq_range
 
 
 @leaf_kernel
