@@ -69,6 +69,7 @@ from .layout import (
     U_Y,
 )
 from .pathfinding import find_path
+from .random_ai import is_random_ai, random_ai_action
 from .rules import insert_in_order, mark, marked, move_target, new_round, put_in_order
 from .state import State
 
@@ -355,6 +356,9 @@ def player_action(s: State, p: int, policy: int) -> None:
     if policy == P_IDLE:
         glob[G_PA_N + p] = 0
         fill_with_nones(s, p)
+        return
+    if is_random_ai(policy):
+        random_ai_action(s, p, policy)
         return
     scripted_orders(s, p, policy)
     translate_actions(s, p)

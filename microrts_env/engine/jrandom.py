@@ -8,6 +8,13 @@ generator set to ``java`` (``glob[G_RNG_KIND] == RNG_JAVA``), the two 48-bit sta
 docs/trace-format.md: seed ``S`` gives ``new Random(S)`` and ``new Random(S + 1)``. The default ``fast`` generator
 (xoshiro128**, :mod:`microrts_env.engine.prng`) is unchanged.
 
+The random AIs (:mod:`microrts_env.engine.random_ai`) draw from three more streams, in
+``glob[G_JAVA_AI_RNG + JR_SAMPLER]`` and ``glob[G_JAVA_AI_RNG + JR_OWN + p]``: MicroRTS's one JVM-wide
+``util.Sampler.generator`` (``new Random(S + 2)``, shared by both players) and player ``p``'s AI's own field
+``Random r`` (``new Random(S + 3 + p)``, drawn by RandomBiasedSingleUnitAI only), as the harness seeds them. Under
+the ``fast`` generator they draw from the fast generator's one stream instead (:func:`sampler_double`,
+:func:`sampler_int`, :func:`own_int`).
+
 The generator is the 48-bit linear congruential one of the ``java.util.Random`` specification:
 ``seed = (seed * 0x5DEECE66D + 0xB) mod 2**48``, ``next(bits)`` = the top ``bits`` of the new seed. The
 multiplication is split in 24-bit halves so that every intermediate value stays below 2**60: the same source gives
@@ -22,8 +29,8 @@ import numpy as np
 
 from .._jit import leaf_kernel
 from ..validation import as_integer
-from .layout import G_JAVA_RNG, G_RNG, G_RNG_KIND, RNG_JAVA
-from .prng import integers
+from .layout import G_JAVA_AI_RNG, G_JAVA_RNG, G_RNG, G_RNG_KIND, RNG_JAVA
+from .prng import integers, next_u32
 
 MULTIPLIER = 0x5DEECE66D
 ADDEND = 0xB
@@ -32,6 +39,10 @@ _LOW24 = (1 << 24) - 1
 JR_DAMAGE = 0  # UnitAction.r
 JR_CONFLICT = 1  # GameState.r
 N_STREAMS = 2
+JR_SAMPLER = 0  # util.Sampler.generator, at G_JAVA_AI_RNG
+JR_OWN = 1  # player p's AI's own Random r at G_JAVA_AI_RNG + JR_OWN + p
+N_AI_STREAMS = 3
+_DOUBLE_UNIT = 1.0 / (1 << 53)
 _LONG_MIN, _LONG_MAX = -(1 << 63), (1 << 63) - 1
 
 
@@ -56,16 +67,30 @@ def java_long(value: int) -> int:
     return (int(value) - _LONG_MIN) % (1 << 64) + _LONG_MIN
 
 
+def java_seed(seed: int | None) -> int:
+    """``seed`` checked to be a Java long, or a fresh one from OS entropy for ``None``."""
+    if seed is None:
+        return java_long(secrets.randbits(64))
+    if as_integer(seed) is None:
+        raise ValueError(f"the java generator takes an integer seed (a Java long), got {seed!r}")
+    if not _LONG_MIN <= int(seed) <= _LONG_MAX:
+        raise ValueError(f"the java generator's seed must be a Java long in [-2**63, 2**63), got {seed}")
+    return int(seed)
+
+
+def ai_stream_states(seed: int) -> np.ndarray:
+    """int64[N_AI_STREAMS]: the states of ``util.Sampler.generator = new Random(S + 2)`` and of the two players'
+    AIs' own ``r = new Random(S + 3 + p)`` for seed ``S`` (a Java long; the sums wrap as Java's do)."""
+    states = np.empty(N_AI_STREAMS, dtype=np.int64)
+    for k in range(N_AI_STREAMS):
+        states[k] = initial_state(java_long(seed + 2 + k))
+    return states
+
+
 def stream_states(seed: int | None) -> np.ndarray:
     """int64[2]: the states of ``UnitAction.r = new Random(S)`` and ``GameState.r = new Random(S + 1)`` for seed
     ``S`` (a Java long), or of two fresh seeds from OS entropy for ``None``."""
-    if seed is None:
-        seed = java_long(secrets.randbits(64))
-    elif as_integer(seed) is None:
-        raise ValueError(f"the java generator takes an integer seed (a Java long), got {seed!r}")
-    elif not _LONG_MIN <= int(seed) <= _LONG_MAX:
-        raise ValueError(f"the java generator's seed must be a Java long in [-2**63, 2**63), got {seed}")
-    seed = int(seed)
+    seed = java_seed(seed)
     states = np.empty(N_STREAMS, dtype=np.int64)
     states[JR_DAMAGE] = initial_state(seed)
     states[JR_CONFLICT] = initial_state(java_long(seed + 1))
@@ -98,6 +123,42 @@ def next_int(s: np.ndarray, o: int, bound: int) -> int:
         u = next_bits(s, o, 31)
         r = u % bound
     return r
+
+
+@leaf_kernel
+def next_double(s: np.ndarray, o: int) -> float:
+    """``Random.nextDouble()``: ``((next(26) << 27) + next(27)) * 0x1.0p-53``, a multiple of 2**-53 in [0, 1)
+    (exact in a float64: the integer is below 2**53)."""
+    hi = next_bits(s, o, 26)
+    return ((hi << 27) + next_bits(s, o, 27)) * _DOUBLE_UNIT
+
+
+@leaf_kernel
+def sampler_double(glob: np.ndarray) -> float:
+    """``util.Sampler.generator.nextDouble()`` under the java generator; else a float64 in [0, 1) with 53 bits of
+    the fast generator (two 32-bit draws, their top 26 and 27 bits, as Java splits them)."""
+    if glob[G_RNG_KIND] == RNG_JAVA:
+        return next_double(glob, G_JAVA_AI_RNG + JR_SAMPLER)
+    hi = next_u32(glob, G_RNG) >> 6
+    return ((hi << 27) + (next_u32(glob, G_RNG) >> 5)) * _DOUBLE_UNIT
+
+
+@leaf_kernel
+def sampler_int(glob: np.ndarray, n: int) -> int:
+    """A uniform integer in ``[0, n)``: ``util.Sampler.generator.nextInt(n)`` under the java generator, else the
+    fast generator's."""
+    if glob[G_RNG_KIND] == RNG_JAVA:
+        return next_int(glob, G_JAVA_AI_RNG + JR_SAMPLER, n)
+    return integers(glob, G_RNG, n)
+
+
+@leaf_kernel
+def own_int(glob: np.ndarray, p: int, n: int) -> int:
+    """A uniform integer in ``[0, n)``: ``r.nextInt(n)`` of player ``p``'s AI's own ``Random r`` under the java
+    generator, else the fast generator's."""
+    if glob[G_RNG_KIND] == RNG_JAVA:
+        return next_int(glob, G_JAVA_AI_RNG + JR_OWN + p, n)
+    return integers(glob, G_RNG, n)
 
 
 @leaf_kernel

@@ -142,7 +142,9 @@ G_RES = 39  # [39, 41): each player's resources (Player.resources)
 G_PRODUCED = 41  # [41, 43): units each player produced
 G_NEXT_ID = 43  # Unit.next_ID: the id the next produced unit takes
 G_N_PRODUCED = 44  # units the last cycle produced (the rows G_N - G_N_PRODUCED .. G_N - 1)
-G_FIELDS = 45
+# -- the random AIs' generators (microrts_env.engine.random_ai) --
+G_JAVA_AI_RNG = 45  # [45, 48): java.util.Random states of util.Sampler.generator and each player's AI's own r
+G_FIELDS = 48
 
 # ---- PlayerAction entries ---------------------------------------------------------------------------------------
 PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)  # PA_PARAM: direction or wait; PA_X, PA_Y: attacked cell,
@@ -154,8 +156,14 @@ E_FIELDS = 8
 
 # ---- policies -------------------------------------------------------------------------------------------------------
 P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL, P_RAW, P_FOCUS = 0, 1, 2, 3, 4, 5
-POLICY_NAMES = ("rush", "hold", "idle", "external", "raw", "focus")
+POLICY_NAMES: tuple[str, ...] = ("rush", "hold", "idle", "external", "raw", "focus")
 SCRIPTED_POLICIES = ("rush", "hold", "idle", "focus")
+# -- MicroRTS's random AIs (microrts_env.engine.random_ai), by their Java class names; codes after every name above --
+RANDOM_AI_NAMES = ("RandomBiasedAI", "RandomBiasedSingleUnitAI", "RandomAI")
+P_RANDOM_BIASED = len(POLICY_NAMES)
+P_RANDOM_BIASED_SINGLE_UNIT = P_RANDOM_BIASED + 1
+P_RANDOM = P_RANDOM_BIASED + 2
+POLICY_NAMES = POLICY_NAMES + RANDOM_AI_NAMES
 PF_ASTAR, PF_BFS = 0, 1
 PF_NAMES = ("astar", "bfs")
 RNG_FAST, RNG_JAVA = 0, 1  # the engine's generator (G_RNG_KIND): xoshiro128** or MicroRTS's java.util.Random

@@ -8,7 +8,7 @@ import numpy as np
 
 from .._jit import leaf_kernel, record
 from . import layout as L
-from .jrandom import N_STREAMS, stream_states
+from .jrandom import N_AI_STREAMS, N_STREAMS, ai_stream_states, java_seed, stream_states
 from .prng import N_WORDS, seed_words
 from .scenario import Scenario
 from .utt import type_id, unit_type_table
@@ -105,9 +105,12 @@ class GameState:
     def seed(self, seed: int | None) -> None:
         """Seed the engine's generator (``None``: fresh OS entropy): the fast one with
         ``microrts_env.engine.prng.seed_words(seed)``, the java one as MicroRTS's ``UnitAction.r = new Random(seed)``
-        and ``GameState.r = new Random(seed + 1)`` (``seed`` a Java long)."""
+        and ``GameState.r = new Random(seed + 1)``, the random AIs' ``util.Sampler.generator = new Random(seed + 2)``
+        and player ``p``'s AI's own ``r = new Random(seed + 3 + p)`` (``seed`` a Java long)."""
         if self.glob[L.G_RNG_KIND] == L.RNG_JAVA:
+            seed = java_seed(seed)
             self.glob[L.G_JAVA_RNG : L.G_JAVA_RNG + N_STREAMS] = stream_states(seed)
+            self.glob[L.G_JAVA_AI_RNG : L.G_JAVA_AI_RNG + N_AI_STREAMS] = ai_stream_states(seed)
         else:
             self.glob[L.G_RNG : L.G_RNG + N_WORDS] = seed_words(seed)
 
