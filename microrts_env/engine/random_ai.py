@@ -47,8 +47,8 @@ from .rules import mark, marked, new_round, reserved_cell, reserved_resources
 from .state import State
 from .unit_actions import action_at, unit_actions
 
-BIASED_ACTION_WEIGHT = 5.0  # attack, harvest, return (RandomBiasedAI.java:29)
-REGULAR_ACTION_WEIGHT = 1.0  # every other action (:28)
+BIASED_ACTION_WEIGHT = 5.0  # attack, harvest, return (RandomBiasedAI.java:27)
+REGULAR_ACTION_WEIGHT = 1.0  # every other action (:26)
 
 
 @leaf_kernel
@@ -67,15 +67,12 @@ def _ready(s: State, u: int, p: int) -> bool:
 @kernel
 def can_execute_any_action(s: State, p: int) -> bool:
     """``GameState.canExecuteAnyAction(p)`` (GameState.java:384-391): some unit of ``p`` is idle."""
-    for u in range(s.glob[G_N]):
-        if _ready(s, u, p):
-            return True
-    return False
+    return any(_ready(s, u, p) for u in range(s.glob[G_N]))
 
 
 @kernel
 def _base_usage(s: State) -> tuple:
-    """The reserved resources of every assignment in progress (RandomBiasedAI.java:62-68,
+    """The reserved resources of every assignment in progress (RandomBiasedAI.java:58-65,
     PlayerActionGenerator.java:56-62): their cells marked in a new round of ``GR_RESERVED``; returns the resources
     they reserve, (player 0's, player 1's)."""
     units, grid, glob = s.units, s.grid, s.glob
@@ -106,7 +103,7 @@ def _plus(r0: int, r1: int, p: int, amount: int) -> tuple:
 
 @leaf_kernel
 def _resources_consistent(s: State, x0: int, x1: int, y0: int, y1: int) -> bool:
-    """The resource half of ``X.consistentWith(Y, gs)`` (ResourceUsage.java:37-49) for X's and Y's reserved
+    """The resource half of ``X.consistentWith(Y, gs)`` (ResourceUsage.java:31-50) for X's and Y's reserved
     resources (``x0, x1``; ``y0, y1``): a player Y reserves nothing for is skipped, else X's and Y's together must
     not exceed that player's resources (when positive)."""
     glob = s.glob
@@ -129,15 +126,15 @@ def _add(s: State, p: int, k: int, u: int, atype: int, param: int, x: int, y: in
 
 @leaf_kernel
 def _bias(atype: int) -> float:
-    """RandomBiasedAI's weight of an action type (RandomBiasedAI.java:87-95)."""
-    if atype == A_ATTACK or atype == A_HARVEST or atype == A_RETURN:
+    """RandomBiasedAI's weight of an action type (RandomBiasedAI.java:77-87)."""
+    if atype in (A_ATTACK, A_HARVEST, A_RETURN):
         return BIASED_ACTION_WEIGHT
     return REGULAR_ACTION_WEIGHT
 
 
 @kernel
 def weighted_biased(s: State, n: int) -> int:
-    """``Sampler.weighted(distribution)`` (Sampler.java:117-135) over the ``n`` actions of the list in
+    """``Sampler.weighted(distribution)`` (Sampler.java:118-135) over the ``n`` actions of the list in
     ``grid[GR_ORDER]`` weighted by :func:`_bias`: ``tmp = nextDouble() * total``, then the first index whose running
     sum reaches ``tmp``, summed in list order in float64 as Java does (the total is never 0: every weight is >= 1)."""
     total = 0.0
@@ -154,7 +151,7 @@ def weighted_biased(s: State, n: int) -> int:
 
 @kernel
 def _biased_choice(s: State, p: int, u: int, k: int, r0: int, r1: int) -> tuple:
-    """One unit's turn of RandomBiasedAI (RandomBiasedAI.java:73-110): a weighted draw among its legal actions,
+    """One unit's turn of RandomBiasedAI (RandomBiasedAI.java:70-101): a weighted draw among its legal actions,
     kept if its usage is consistent with the PlayerAction's (``ua.resourceUsage.consistentWith(pa's)``, then
     merged), else NONE(10). Appends to ``pa[p]`` at entry ``k``; returns ``(k + 1, r0, r1)``."""
     grid, glob = s.grid, s.glob
@@ -172,7 +169,7 @@ def _biased_choice(s: State, p: int, u: int, k: int, r0: int, r1: int) -> tuple:
 
 @kernel
 def random_biased_ai(s: State, p: int, r0: int, r1: int) -> None:
-    """``RandomBiasedAI.getAction`` after its reservations (RandomBiasedAI.java:70-112): every idle unit of ``p``
+    """``RandomBiasedAI.getAction`` after its reservations (RandomBiasedAI.java:67-106): every idle unit of ``p``
     in unit-list order takes its turn (:func:`_biased_choice`)."""
     k = 0
     for u in range(s.glob[G_N]):
@@ -183,7 +180,7 @@ def random_biased_ai(s: State, p: int, r0: int, r1: int) -> None:
 
 @kernel
 def random_biased_single_unit_ai(s: State, p: int, r0: int, r1: int) -> None:
-    """``RandomBiasedSingleUnitAI.getAction`` after its reservations (RandomBiasedSingleUnitAI.java:70-117): one idle
+    """``RandomBiasedSingleUnitAI.getAction`` after its reservations (RandomBiasedSingleUnitAI.java:67-114): one idle
     unit of ``p`` drawn by the AI's own ``r.nextInt`` takes RandomBiasedAI's turn, then ``fillWithNones(gs, p, 10)``
     gives every other idle unit NONE(10), in unit-list order."""
     glob = s.glob
@@ -207,7 +204,7 @@ def random_biased_single_unit_ai(s: State, p: int, r0: int, r1: int) -> None:
 
 @kernel
 def _uniform_choice(s: State, p: int, u: int, r0: int, r1: int) -> tuple:
-    """One unit's turn of ``PlayerActionGenerator.getRandom`` (PlayerActionGenerator.java:193-211): draw an action
+    """One unit's turn of ``PlayerActionGenerator.getRandom`` (PlayerActionGenerator.java:195-214): draw an action
     uniformly and remove it from the list until one is consistent (``pa's.consistentWith(ua.resourceUsage)``; NONE
     always is). Returns ``(action type, param, x, y, r0, r1)`` with its usage merged."""
     grid, glob = s.grid, s.glob
@@ -229,9 +226,10 @@ def _uniform_choice(s: State, p: int, u: int, r0: int, r1: int) -> tuple:
 
 @kernel
 def random_ai(s: State, p: int, r0: int, r1: int) -> None:
-    """``RandomAI.getAction`` after its reservations (RandomAI.java:44-57): every idle unit of ``p`` in unit-list
-    order takes a uniform consistent action (:func:`_uniform_choice`). Java draws from a fresh unseeded ``Random``
-    per call; the engine draws from the Sampler stream (java generator) or the fast generator."""
+    """``RandomAI.getAction`` after its reservations (RandomAI.java:39-48, PlayerActionGenerator.java:195-214):
+    every idle unit of ``p`` in unit-list order takes a uniform consistent action (:func:`_uniform_choice`). Java
+    draws from a fresh unseeded ``Random`` per call; the engine from the Sampler stream (java generator) or the
+    fast generator."""
     k = 0
     for u in range(s.glob[G_N]):
         if _ready(s, u, p):
