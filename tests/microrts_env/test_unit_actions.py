@@ -3,6 +3,8 @@ the set of actions ``rules.can_execute`` accepts, on random boards in the middle
 
 from __future__ import annotations
 
+from dataclasses import replace
+
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
@@ -10,6 +12,7 @@ from microrts_env import Game, Scenario, UnitSpec
 from microrts_env.engine import layout as L
 from microrts_env.engine.rules import can_execute
 from microrts_env.engine.unit_actions import action_at, unit_actions
+from tests.microrts_env.test_properties import scenarios
 
 NONE10 = (L.A_NONE, 10, 0, 0)
 UP, RIGHT, DOWN, LEFT = L.UP, L.RIGHT, L.DOWN, L.LEFT
@@ -102,26 +105,20 @@ def test_a_base_lists_workers_only_when_paid_and_a_resource_lists_none():
     assert listed(game, 0) == [NONE10]
 
 
-TYPES = ["Worker", "Light", "Heavy", "Ranged", "Base", "Barracks", "Resource"]
-
-
 @st.composite
 def economies(draw):
-    """A small board with any units (Resources holding resources, Workers carrying some), walls and resources."""
-    w = draw(st.integers(2, 7))
-    h = draw(st.integers(2, 7))
-    cells = draw(st.permutations(range(w * h)))
-    n_units = draw(st.integers(2, min(12, w * h - 1)))
-    n_walls = draw(st.integers(0, min(8, w * h - n_units)))
-    units = []
-    for i, c in enumerate(cells[:n_units]):
-        kind = draw(st.sampled_from(TYPES))
-        player = -1 if kind == "Resource" else (i % 2 if i < 2 else draw(st.integers(0, 1)))
-        carried = draw(st.integers(1, 9)) if kind == "Resource" else draw(st.sampled_from([0, 0, 1]))
-        units.append(UnitSpec(player, kind, c % w, c // w, resources=carried if kind in ("Resource", "Worker") else 0))
-    walls = [(c % w, c // w) for c in cells[n_units : n_units + n_walls]]
+    """A random board of ``test_properties.scenarios`` with an economy: some units (not the first two) turned into
+    Resources holding resources, Workers carrying some, and resources for both players."""
+    base = draw(scenarios())
+    units = list(base.units[:2])
+    for u in base.units[2:]:
+        if draw(st.booleans()):
+            u = UnitSpec(-1, "Resource", u.x, u.y, resources=draw(st.integers(1, 9)))
+        elif u.type == "Worker":
+            u = replace(u, resources=draw(st.integers(0, 1)))
+        units.append(u)
     resources = (draw(st.integers(0, 12)), draw(st.integers(0, 12)))
-    return Scenario(w, h, tuple(units), tuple(walls), draw(st.integers(1, 3)), resources=resources)
+    return replace(base, units=tuple(units), resources=resources)
 
 
 def candidates(game: Game, u: int) -> list[tuple[int, int, int, int]]:
