@@ -15,7 +15,8 @@ from .state import GameState, State
 
 
 def policy_id(name: str) -> int:
-    """The ``layout.P_*`` code of a policy name (``rush``, ``hold``, ``idle``, ``external``, ``raw``)."""
+    """The ``layout.P_*`` code of a policy name (``rush``, ``hold``, ``idle``, ``external``, ``raw``, ``focus``, or a
+    random AI's class name, ``layout.RANDOM_AI_NAMES``)."""
     try:
         return L.POLICY_NAMES.index(name)
     except ValueError:
@@ -53,15 +54,19 @@ class Game:
     Args:
         scenario: the layout.
         p0, p1: policy names: ``rush``, ``hold``, ``idle``, ``external`` (abstract actions set by the caller, then
-            translated by the abstraction layer) or ``raw`` (unit actions set with :meth:`set_actions`).
+            translated by the abstraction layer), ``raw`` (unit actions set with :meth:`set_actions`), or MicroRTS's
+            random AIs ``RandomBiasedAI``, ``RandomBiasedSingleUnitAI``, ``RandomAI`` (``engine.random_ai``).
         max_cycles: the cycle cap (MicroRTS stops when ``time == max_cycles``; a time-out has winner -1); by default
             the episode's, ``microrts_env.envs.spec.MAX_CYCLES``.
-        seed: seed of the engine's generator (v3 damage, CANCEL_RANDOM); ``None`` for fresh entropy.
+        seed: seed of the engine's generator (v3 damage, CANCEL_RANDOM, the random AIs' draws); ``None`` for fresh
+            entropy.
         pathfinder: ``astar`` (MicroRTS ``AStarPathFinding``, default) or ``bfs``.
         fog: partial observability for player 0's targeting and features (see ``GameState.from_scenario``).
         rng: the engine's generator: ``fast`` (xoshiro128**, ``microrts_env.engine.prng``; the default) or ``java``
-            (MicroRTS's own draws from ``java.util.Random(seed)`` and ``java.util.Random(seed + 1)``, the games of
-            the Java engine seeded by the convention of the reference traces; ``microrts_env.engine.jrandom``).
+            (MicroRTS's own draws from ``java.util.Random(seed)`` and ``java.util.Random(seed + 1)``, and the random
+            AIs' from ``util.Sampler``'s ``java.util.Random(seed + 2)`` and their own ``java.util.Random(seed + 3 +
+            p)``: the games of the Java engine seeded by the convention of the reference traces;
+            ``microrts_env.engine.jrandom``).
     """
 
     def __init__(

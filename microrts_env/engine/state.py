@@ -24,7 +24,8 @@ class State(NamedTuple):
     * ``grid``   int32 ``[GRID_ROWS, max(w*h + w + h, capacity) + 1]``: per-cell planes (cell ``x + y*w``) and scratch.
     * ``glob``   int64 ``[G_FIELDS]``: the scalars (time, counters, per-player tallies, the generator of v3 damage
       and CANCEL_RANDOM: ``glob[G_RNG_KIND]`` says which, ``glob[G_RNG:G_RNG+4]`` the fast one's words,
-      ``glob[G_JAVA_RNG:G_JAVA_RNG+2]`` the java one's states).
+      ``glob[G_JAVA_RNG:G_JAVA_RNG+2]`` the java one's states, ``glob[G_JAVA_AI_RNG:G_JAVA_AI_RNG+3]`` those of the
+      random AIs' java streams).
     * ``utt``    int32 ``[N_TYPES, T_FIELDS]``: the unit-type table.
     * ``pa``     int32 ``[2, capacity, PA_FIELDS]``: both players' PlayerActions of the current cycle.
     * ``events`` int32 ``[capacity, E_FIELDS]``: the attacks the last ``cycle()`` executed, in engine order.
