@@ -21,7 +21,8 @@ ROOT = Path(__file__).parents[2]
 HARNESS = ROOT / "experiments" / "java" / "MicroRTSTrace.java"
 MAPS = ["8x8/basesWorkers8x8.xml", "16x16/basesWorkers16x16.xml", "8x8/basesWorkers8x8Obstacle.xml"]
 SETTINGS = [(1, 1), (2, 2), (3, 1), (3, 2)]  # (unit table, conflict policy)
-PAIRS = [("RandomBiasedAI", "idle"), ("idle", "RandomBiasedSingleUnitAI"), ("RandomBiasedAI", "RandomBiasedSingleUnitAI")]
+RB, RBSU = "RandomBiasedAI", "RandomBiasedSingleUnitAI"
+PAIRS = [(RB, "idle"), ("idle", RBSU), (RB, RBSU)]
 SEEDS = [0, 7]
 MAX_CYCLES = 1500
 
