@@ -90,7 +90,9 @@ def test_produces_never_reserve_more_than_the_player_has(policy):
 
 @pytest.mark.parametrize("policy", ["RandomBiasedAI", "RandomAI"])
 def test_two_moves_never_reserve_one_cell(policy):
-    # two Workers diagonal to the free cell (1, 1), each with walls elsewhere: both may move there, never together
+    """Two Workers diagonal to the free cell (1, 1), walls elsewhere: each may move there, never both. Java's code
+    gives the first the move with probability 1/2 and the second 1/4 (RandomAI redraws NONE, RandomBiasedAI's
+    inconsistent draw becomes NONE): chi-squared with 2 degrees of freedom."""
     units = (UnitSpec(0, "Worker", 0, 1), UnitSpec(0, "Worker", 1, 0), UnitSpec(1, "Worker", 3, 3))
     game = Game(Scenario(4, 4, units, walls=((0, 0), (0, 2), (2, 0))), seed=5)
     targets = Counter()
@@ -100,8 +102,8 @@ def test_two_moves_never_reserve_one_cell(policy):
             (int(game.state.units[u, L.U_X]) + L.DX[d], int(game.state.units[u, L.U_Y]) + L.DY[d]) for u, d in cells
         }
         assert len(ends) == len(cells)
-        targets[len(cells)] += 1
-    assert targets[1] > 0
+        targets[cells[0][0] if cells else -1] += 1
+    assert chi2.sf(_chi2(targets, {0: 1 / 2, 1: 1 / 4, -1: 1 / 4}, 600), 2) > 1e-3
 
 
 def test_the_single_unit_ai_orders_one_unit_and_gives_the_others_none():
