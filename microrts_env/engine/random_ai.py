@@ -67,7 +67,10 @@ def _ready(s: State, u: int, p: int) -> bool:
 @kernel
 def can_execute_any_action(s: State, p: int) -> bool:
     """``GameState.canExecuteAnyAction(p)`` (GameState.java:384-391): some unit of ``p`` is idle."""
-    return any(_ready(s, u, p) for u in range(s.glob[G_N]))
+    for u in range(s.glob[G_N]):
+        if _ready(s, u, p):
+            return True
+    return False
 
 
 @kernel
@@ -127,7 +130,7 @@ def _add(s: State, p: int, k: int, u: int, atype: int, param: int, x: int, y: in
 @leaf_kernel
 def _bias(atype: int) -> float:
     """RandomBiasedAI's weight of an action type (RandomBiasedAI.java:77-87)."""
-    if atype in (A_ATTACK, A_HARVEST, A_RETURN):
+    if atype == A_ATTACK or atype == A_HARVEST or atype == A_RETURN:
         return BIASED_ACTION_WEIGHT
     return REGULAR_ACTION_WEIGHT
 
