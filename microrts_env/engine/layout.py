@@ -153,7 +153,9 @@ G_N_PRODUCED = 44  # units the last cycle produced (the rows G_N - G_N_PRODUCED 
 G_AA_CHANGES = 45  # changes made to the abstract actions so far (entries put with new contents, deleted, executed)
 G_UNSETTLED = 46  # 1: the next getAction of a full-game AI may change its abstract actions (no quiet-stretch skip)
 G_RESERVED_RES = 47  # [47, 49): resources reserved by PRODUCEs in progress (+ accepted desires), per player
-G_FIELDS = 49
+# -- the random AIs' generators (microrts_env.engine.random_ai) --
+G_JAVA_AI_RNG = 49  # [49, 52): java.util.Random states of util.Sampler.generator and each player's AI's own r
+G_FIELDS = 52
 
 # ---- PlayerAction entries ---------------------------------------------------------------------------------------
 PA_UNIT, PA_TYPE, PA_PARAM, PA_X, PA_Y = range(5)  # PA_PARAM: direction or wait; PA_X, PA_Y: attacked cell,
@@ -168,7 +170,7 @@ P_RUSH, P_HOLD, P_IDLE, P_EXTERNAL, P_RAW, P_FOCUS = 0, 1, 2, 3, 4, 5
 # MicroRTS's AbstractionLayerAI strategies (src/ai/abstraction/*.java): the full game's scripted AIs
 P_WORKER_RUSH, P_LIGHT_RUSH, P_HEAVY_RUSH, P_RANGED_RUSH = 6, 7, 8, 9
 P_WORKER_DEFENSE, P_LIGHT_DEFENSE, P_HEAVY_DEFENSE, P_RANGED_DEFENSE = 10, 11, 12, 13
-POLICY_NAMES = (
+POLICY_NAMES: tuple[str, ...] = (
     "rush",
     "hold",
     "idle",
@@ -186,7 +188,14 @@ POLICY_NAMES = (
 )
 POLICY_ALIASES = {"PassiveAI": "idle"}  # MicroRTS's PassiveAI is the idle policy (PassiveAI.java: fillWithNones(10))
 SCRIPTED_POLICIES = ("rush", "hold", "idle", "focus")
-FULL_GAME_AIS = ("PassiveAI",) + POLICY_NAMES[P_WORKER_RUSH:]  # the MicroRTS AIs, by class name
+# -- MicroRTS's random AIs (microrts_env.engine.random_ai), by their Java class names; codes after every name above --
+RANDOM_AI_NAMES = ("RandomBiasedAI", "RandomBiasedSingleUnitAI", "RandomAI")
+P_RANDOM_BIASED = len(POLICY_NAMES)
+P_RANDOM_BIASED_SINGLE_UNIT = P_RANDOM_BIASED + 1
+P_RANDOM = P_RANDOM_BIASED + 2
+POLICY_NAMES = POLICY_NAMES + RANDOM_AI_NAMES
+FULL_GAME_AIS = ("PassiveAI",) + POLICY_NAMES[P_WORKER_RUSH : P_RANGED_DEFENSE + 1] + RANDOM_AI_NAMES
+"""The MicroRTS AIs, by class name: they play the full game, and their traces carry its fields."""
 PF_ASTAR, PF_BFS = 0, 1
 PF_NAMES = ("astar", "bfs")
 RNG_FAST, RNG_JAVA = 0, 1  # the engine's generator (G_RNG_KIND): xoshiro128** or MicroRTS's java.util.Random

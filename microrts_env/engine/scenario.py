@@ -145,12 +145,6 @@ class Scenario:
             ids.add(uid)
 
     # ---- derived ---------------------------------------------------------------------------------------------------
-    @property
-    def economy(self) -> bool:
-        """Whether anybody holds resources (a player, or a unit: a Resource's stock or a Worker's load): then the
-        game may harvest and produce, and its traces carry the full-game fields (docs/trace-format.md)."""
-        return any(self.resources) or any(u.resources for u in self.units)
-
     def unit_ids(self) -> list[int]:
         """Engine ids of the units (the file's ids, or list positions)."""
         return [i if u.id is None else u.id for i, u in enumerate(self.units)]

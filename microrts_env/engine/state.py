@@ -8,7 +8,7 @@ import numpy as np
 
 from .._jit import leaf_kernel, record
 from . import layout as L
-from .jrandom import N_STREAMS, stream_states
+from .jrandom import N_AI_STREAMS, N_STREAMS, ai_stream_states, java_seed, stream_states
 from .prng import N_WORDS, seed_words
 from .scenario import Scenario
 from .utt import type_id, unit_type_table
@@ -24,7 +24,8 @@ class State(NamedTuple):
     * ``grid``   int32 ``[GRID_ROWS, max(w*h + w + h, capacity) + 1]``: per-cell planes (cell ``x + y*w``) and scratch.
     * ``glob``   int64 ``[G_FIELDS]``: the scalars (time, counters, per-player tallies, the generator of v3 damage
       and CANCEL_RANDOM: ``glob[G_RNG_KIND]`` says which, ``glob[G_RNG:G_RNG+4]`` the fast one's words,
-      ``glob[G_JAVA_RNG:G_JAVA_RNG+2]`` the java one's states).
+      ``glob[G_JAVA_RNG:G_JAVA_RNG+2]`` the java one's states, ``glob[G_JAVA_AI_RNG:G_JAVA_AI_RNG+3]`` those of the
+      random AIs' java streams).
     * ``utt``    int32 ``[N_TYPES, T_FIELDS]``: the unit-type table.
     * ``pa``     int32 ``[2, capacity, PA_FIELDS]``: both players' PlayerActions of the current cycle.
     * ``events`` int32 ``[capacity, E_FIELDS]``: the attacks the last ``cycle()`` executed, in engine order.
@@ -105,9 +106,12 @@ class GameState:
     def seed(self, seed: int | None) -> None:
         """Seed the engine's generator (``None``: fresh OS entropy): the fast one with
         ``microrts_env.engine.prng.seed_words(seed)``, the java one as MicroRTS's ``UnitAction.r = new Random(seed)``
-        and ``GameState.r = new Random(seed + 1)`` (``seed`` a Java long)."""
+        and ``GameState.r = new Random(seed + 1)``, the random AIs' ``util.Sampler.generator = new Random(seed + 2)``
+        and player ``p``'s AI's own ``r = new Random(seed + 3 + p)`` (``seed`` a Java long)."""
         if self.glob[L.G_RNG_KIND] == L.RNG_JAVA:
+            seed = java_seed(seed)
             self.glob[L.G_JAVA_RNG : L.G_JAVA_RNG + N_STREAMS] = stream_states(seed)
+            self.glob[L.G_JAVA_AI_RNG : L.G_JAVA_AI_RNG + N_AI_STREAMS] = ai_stream_states(seed)
         else:
             self.glob[L.G_RNG : L.G_RNG + N_WORDS] = seed_words(seed)
 

@@ -38,6 +38,7 @@ from .layout import (
     P_IDLE,
     P_LIGHT_DEFENSE,
     P_LIGHT_RUSH,
+    P_RANGED_DEFENSE,
     P_RAW,
     P_WORKER_DEFENSE,
     P_WORKER_RUSH,
@@ -58,6 +59,7 @@ from .layout import (
     U_Y,
     WORKER,
 )
+from .random_ai import is_random_ai, random_ai_action
 from .state import State
 
 
@@ -265,11 +267,15 @@ def player_action(s: State, p: int, policy: int) -> None:
         glob[G_PA_N + p] = 0
         fill_with_nones(s, p)
         return
+    if is_random_ai(policy):
+        random_ai_action(s, p, policy)
+        return
     changes = glob[G_AA_CHANGES]
-    if policy >= P_WORKER_RUSH:
+    strategy = P_WORKER_RUSH <= policy <= P_RANGED_DEFENSE
+    if strategy:
         ai_orders(s, p, policy)
     else:
         scripted_orders(s, p, policy)
     translate_actions(s, p)
-    if policy >= P_WORKER_RUSH and glob[G_AA_CHANGES] != changes:
+    if strategy and glob[G_AA_CHANGES] != changes:
         glob[G_UNSETTLED] = 1

@@ -65,7 +65,8 @@ class TraceWriter:
         self.header = header
         self.economy = bool(header["scenario"].get("economy"))
         self.abstraction = tuple(
-            p in (L.P_RUSH, L.P_HOLD, L.P_FOCUS, L.P_EXTERNAL) or p >= L.P_WORKER_RUSH for p in game.policies
+            p in (L.P_RUSH, L.P_HOLD, L.P_FOCUS, L.P_EXTERNAL) or L.P_WORKER_RUSH <= p <= L.P_RANGED_DEFENSE
+            for p in game.policies
         )
         self._positions = self._snapshot()
         self._events: list[dict[str, Any]] = []
@@ -220,12 +221,13 @@ def trace_header(
         h["rng"] = rng
     if scenario.map_file is not None:
         h["map"] = scenario.map_file
-    if scenario.economy:
+    economy = p0 in L.FULL_GAME_AIS or p1 in L.FULL_GAME_AIS
+    if economy:
         h["economy"] = True
         h["res"] = list(scenario.resources)
-    extra = (lambda u: {"r": u.resources}) if scenario.economy else (lambda u: {})
     h["units"] = [
-        {"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp} | extra(u)
+        {"id": uid, "p": u.player, "type": u.type, "x": u.x, "y": u.y, "hp": hp}
+        | ({"r": u.resources} if economy else {})
         for u, uid, hp in zip(scenario.units, scenario.unit_ids(), scenario.unit_hp(), strict=True)
     ]
     if scenario.walls:
