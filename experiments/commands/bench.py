@@ -23,10 +23,16 @@ the compiled episodes and their set-up); the rest is DEAP's variation, selection
 checkpoints. ``run_generations_per_s`` is that run's generations (the initial population is generation 0) per
 second of wall time.
 
+``fullgame_engine_cycles_per_s`` is the compiled engine on a full game, LightRush against WorkerRush on the packaged
+``maps/16x16/basesWorkers16x16.xml`` (v1, CANCEL_BOTH; ``FULL_GAME``), measured interleaved with the engine's
+combat game.
+
 With ``--microrts-jar PATH`` (default: the ``MICRORTS_JAR`` environment variable), the real Java MicroRTS engine plays
-the same game (``experiments/java/MicroRTSBench.java``: LightRush vs LightRush, a JIT warm-up first):
-``java_engine_games_per_s`` / ``java_engine_cycles_per_s`` and ``engine_speedup_vs_java`` (our games/s over Java's),
-right after our engine figures; the bench fails if the Java game does not end at our cycle with our winner.
+the same games (``experiments/java/MicroRTSBench.java``, a JIT warm-up first): the combat game (its LightRush vs
+LightRush is our rush vs rush), ``java_engine_games_per_s`` / ``java_engine_cycles_per_s`` and
+``engine_speedup_vs_java`` (our games/s over Java's), and the full game, ``java_fullgame_cycles_per_s`` and
+``fullgame_speedup_vs_java``, right after our engine figures; the bench fails if a Java game does not end at our
+cycle with our winner.
 """
 
 from __future__ import annotations
@@ -48,6 +54,7 @@ import numpy as np
 
 from microrts_env import Game, Scenario
 from microrts_env.envs.spec import MAX_CYCLES
+from microrts_env.maps import map_path
 
 from .. import cli
 
@@ -61,6 +68,24 @@ def engine_game() -> Callable[[], tuple[int, int]]:
 
     def play() -> tuple[int, int]:
         game.reset(seed=next(count)).run()
+        return 1, int(game.state.time)
+
+    return play
+
+
+FULL_GAME = ("maps/16x16/basesWorkers16x16.xml", "LightRush", "WorkerRush")
+"""The bench's full game: a packaged map and the two AIs (player 0's, player 1's)."""
+
+
+def fullgame_game() -> Callable[[], tuple[int, int]]:
+    """A runner of the full game ``FULL_GAME`` (deterministic: the same game every call, one compiled call each):
+    each call plays it and returns (1, its length)."""
+    name, p0, p1 = FULL_GAME
+    game = Game(Scenario.load(name), p0, p1, max_cycles=MAX_CYCLES, seed=0)
+    game.run()  # compile / warm up
+
+    def play() -> tuple[int, int]:
+        game.reset(seed=0).run()
         return 1, int(game.state.time)
 
     return play
@@ -95,10 +120,18 @@ def rush_game() -> tuple[int, int]:
     return int(game.state.time), int(game.winner())
 
 
-def java_engine_rate(jar: str | os.PathLike, seconds: float) -> dict:
-    """The Java engine on the same game: compiles ``MicroRTSBench.java`` against ``jar`` into a temp dir, runs it for
-    ``seconds`` (after its 2,000 warm-up games) and returns its JSON line, ``{"games_per_s": games/s, "cycles_per_s":
-    cycles/s, "cycles": end cycle of the first game, "winner": its winner}``.
+def full_game() -> tuple[int, int]:
+    """(end cycle, winner) of our engine's full game ``FULL_GAME``."""
+    name, p0, p1 = FULL_GAME
+    game = Game(Scenario.load(name), p0, p1, max_cycles=MAX_CYCLES, seed=0).run()
+    return int(game.state.time), int(game.winner())
+
+
+def java_engine_rate(jar: str | os.PathLike, seconds: float, full: bool = False) -> dict:
+    """The Java engine on the same game (the combat game, or with ``full`` the full game ``FULL_GAME``): compiles
+    ``MicroRTSBench.java`` against ``jar`` into a temp dir, runs it for ``seconds`` (after its 2,000 warm-up games)
+    and returns its JSON line, ``{"games_per_s": games/s, "cycles_per_s": cycles/s, "cycles": end cycle of the
+    first game, "winner": its winner}``.
 
     Raises SystemExit with a one-line message if the jar is unreadable, ``javac``/``java`` are missing or fail."""
     jar = Path(jar)
@@ -107,11 +140,12 @@ def java_engine_rate(jar: str | os.PathLike, seconds: float) -> dict:
     for tool in ("javac", "java"):
         if shutil.which(tool) is None:
             raise SystemExit(f"bench: {tool!r} not found on PATH (a JDK is needed for --microrts-jar)")
+    game = [str(map_path(FULL_GAME[0])), *FULL_GAME[1:]] if full else []
     with tempfile.TemporaryDirectory(prefix="microrts_bench_") as out:
         steps = (
             (["javac", "-cp", str(jar), "-d", out, str(JAVA_BENCH)], "compiling", 300),
             (
-                ["java", "-cp", os.pathsep.join([str(jar), out]), "MicroRTSBench", str(seconds)],
+                ["java", "-cp", os.pathsep.join([str(jar), out]), "MicroRTSBench", str(seconds), *game],
                 "running",
                 seconds + 300,
             ),
@@ -261,6 +295,7 @@ def _runners(engine_only: bool) -> dict[str, Callable[[], tuple[int, int]]]:
     runners = {"engine": engine_game()}
     if not engine_only:
         runners.update(
+            fullgame=fullgame_game(),
             gprl=evolved_evaluations(True),
             gp=evolved_evaluations(False),
             dqn=evolved_evaluations(True, "dqn"),
@@ -269,18 +304,28 @@ def _runners(engine_only: bool) -> dict[str, Callable[[], tuple[int, int]]]:
     return runners
 
 
-def _java_figures(jar: str, seconds: float, games: float) -> None:
-    """The Java engine's rates on the same game (which must end as ours does) and our speed-up over it."""
-    java = java_engine_rate(jar, seconds)
-    ours = rush_game()
+def _java_rate(jar: str, seconds: float, full: bool) -> dict:
+    """The Java engine's rates on our combat game (or ``full`` game), which must end as ours does."""
+    java = java_engine_rate(jar, seconds, full)
+    ours = full_game() if full else rush_game()
     if (java["cycles"], java["winner"]) != ours:
         raise SystemExit(
             f"bench: the Java game ended at cycle {java['cycles']} with winner {java['winner']}, "
             f"ours at cycle {ours[0]} with winner {ours[1]}: not the same game"
         )
+    return java
+
+
+def _java_figures(jar: str, seconds: float, rates: dict[str, tuple[float, float]]) -> None:
+    """The Java engine's rates on the combat game and (if measured) the full game, and our speed-ups over it."""
+    java = _java_rate(jar, seconds, full=False)
     _emit("java_engine_games_per_s", java["games_per_s"], "games/s")
     _emit("java_engine_cycles_per_s", java["cycles_per_s"], "cycles/s")
-    _emit("engine_speedup_vs_java", games / java["games_per_s"], "x")
+    _emit("engine_speedup_vs_java", rates["engine"][0] / java["games_per_s"], "x")
+    if "fullgame" in rates:
+        java = _java_rate(jar, seconds, full=True)
+        _emit("java_fullgame_cycles_per_s", java["cycles_per_s"], "cycles/s")
+        _emit("fullgame_speedup_vs_java", rates["fullgame"][1] / java["cycles_per_s"], "x")
 
 
 def _evolved_figures(rates: dict[str, tuple[float, float]], cycles: float) -> None:
@@ -340,8 +385,10 @@ def main(argv: list[str]) -> int:
     games, cycles = rates["engine"]
     _emit("engine_games_per_s", games, "games/s")
     _emit("engine_cycles_per_s", cycles, "cycles/s")
+    if "fullgame" in rates:
+        _emit("fullgame_engine_cycles_per_s", rates["fullgame"][1], "cycles/s")
     if args.microrts_jar:
-        _java_figures(args.microrts_jar, seconds, games)
+        _java_figures(args.microrts_jar, seconds, rates)
     if args.engine_only:
         return 0
     _evolved_figures(rates, cycles)

@@ -1,5 +1,5 @@
 """The engine against the real Java MicroRTS engine, line for line: ``python -m experiments crosscheck
-[--microrts-jar JAR] [--maps DIR] [--sample K] [--random N] [--seed S] [--all] [--max-cycles N]``.
+[--microrts-jar JAR] [--maps DIR] [--sample K] [--random N] [--full F] [--seed S] [--all] [--max-cycles N]``.
 
 Each game is played twice: by this engine (``microrts_env.trace.record``, with ``rng="java"`` for a seeded game) and
 by MicroRTS itself through ``experiments/java/MicroRTSTrace.java`` (compiled against the jar into a temporary
@@ -10,10 +10,16 @@ the same maps as the package ships them, :mod:`microrts_env.maps`) of at most 32
 (Workers, Lights, Heavies, Ranged, Bases, Barracks and Resources on walled maps, 100-600 cycles). Game ``k`` takes the
 ``(k0 + k)``-th policy pair of rush / hold / idle and the ``(k0 + k)``-th of v1, v2, v3, v1 + CANCEL_RANDOM,
 v3 + CANCEL_RANDOM, v2 + CANCEL_ALTERNATING (``k0`` drawn from ``--seed``), A* or (one in four) BFS; a v3 or
-CANCEL_RANDOM game gets a seed from ``--seed`` (the harness convention of docs/trace-format.md). ``--all`` plays every
-shipped map under every policy pair and table instead.
-Prints one JSON line per game that differs and a closing line ``{"games", "identical", "maps", "refused": {map:
-reason}, "seed"}``; exits 1 if a game differs.
+CANCEL_RANDOM game gets a seed from ``--seed`` (the harness convention of docs/trace-format.md).
+
+Then ``--full`` full games (default: one per ordered pair of the comparable MicroRTS AIs, ``FULL_GAME_PAIRS``) on the
+shipped maps that have a Base and Resources: full game ``k`` takes the ``(f0 + k)``-th AI pair and table (the same
+six as above), a map of a random order, A* or (one in four) BFS, the cycle cap ``--max-cycles``, and a seed when a
+random AI plays or the table draws. ``RandomAI`` is left out: Java draws it from a fresh unseeded generator.
+``--all`` plays every shipped map under every policy pair and table, and every full-game map under every AI pair
+and table, instead.
+Prints one JSON line per game that differs and a closing line ``{"games", "identical", "full_games",
+"full_identical", "maps", "full_maps", "refused": {map: reason}, "seed"}``; exits 1 if a game differs.
 """
 
 from __future__ import annotations
@@ -34,7 +40,7 @@ from typing import Any
 import numpy as np
 
 from microrts_env import Scenario, ScenarioError, UnitSpec
-from microrts_env.engine.layout import T_HP
+from microrts_env.engine.layout import FULL_GAME_AIS, RANDOM_AI_NAMES, T_HP
 from microrts_env.engine.utt import type_id, unit_type_table
 from microrts_env.envs.spec import MAX_CYCLES
 from microrts_env.maps import MAPS_DIR
@@ -164,6 +170,11 @@ def shipped_maps(maps_dir: str | os.PathLike) -> tuple[list[tuple[Path, Scenario
     return ok, refused
 
 
+def full_game_maps(maps: Sequence[tuple[Path, Scenario]]) -> list[tuple[Path, Scenario]]:
+    """The maps of ``maps`` on which a full game can be played: those with a Base and a Resource."""
+    return [(path, s) for path, s in maps if {"Base", "Resource"} <= {u.type for u in s.units}]
+
+
 def random_scenario(rng: np.random.Generator) -> Scenario:
     """A random layout: 3-12 cells a side, up to 15% walls, 1-5 units of each player (Workers, Lights, Heavies,
     Ranged, Bases, Barracks; some with less than full hp) and up to 3 Resources, on distinct free cells, with
@@ -191,19 +202,26 @@ def random_scenario(rng: np.random.Generator) -> Scenario:
 
 
 POLICY_PAIRS = tuple((p0, p1) for p0 in POLICIES for p1 in POLICIES)
+COMPARABLE_AIS = tuple(ai for ai in FULL_GAME_AIS if ai != "RandomAI")  # RandomAI: Java's fresh unseeded Random
+FULL_GAME_PAIRS = tuple((p0, p1) for p0 in COMPARABLE_AIS for p1 in COMPARABLE_AIS)
 # (unit-type table, move-conflict policy): v1, v2, seeded v3, seeded CANCEL_RANDOM (v1 and v3), CANCEL_ALTERNATING
 TABLES = ((1, 1), (2, 1), (3, 1), (1, 2), (3, 2), (2, 3))
 
 
-def settings(k: int, rng: np.random.Generator) -> dict[str, Any]:
+def settings(k: int, rng: np.random.Generator, pairs: Sequence[tuple[str, str]] = POLICY_PAIRS) -> dict[str, Any]:
     """The settings of the ``k``-th game: the ``k``-th policy pair and table / conflict policy of the cycles
-    ``POLICY_PAIRS`` and ``TABLES`` (so that any 18 consecutive games cover them all), A* or (one in four) BFS, and
-    a seed from ``rng`` for a v3 or CANCEL_RANDOM game (-1 otherwise)."""
-    p0, p1 = POLICY_PAIRS[k % len(POLICY_PAIRS)]
+    ``pairs`` and ``TABLES`` (so that any 18 consecutive games of ``POLICY_PAIRS`` cover them all), A* or (one in
+    four) BFS, and a seed from ``rng`` for a game that draws (-1 otherwise)."""
+    p0, p1 = pairs[k % len(pairs)]
     utt, conflict = TABLES[k % len(TABLES)]
     pf = "bfs" if rng.random() < 0.25 else "astar"
-    seed = int(rng.integers(0, 2**62)) if utt == 3 or conflict == 2 else -1
-    return {"p0": p0, "p1": p1, "pf": pf, "utt": utt, "conflict": conflict, "seed": seed}
+    s = {"p0": p0, "p1": p1, "pf": pf, "utt": utt, "conflict": conflict, "seed": -1}
+    return s | {"seed": int(rng.integers(0, 2**62))} if draws(s) else s
+
+
+def draws(s: dict[str, Any]) -> bool:
+    """Whether a game of the settings ``s`` draws random numbers: v3 damage, CANCEL_RANDOM or a random AI."""
+    return s["utt"] == 3 or s["conflict"] == 2 or bool({s["p0"], s["p1"]} & set(RANDOM_AI_NAMES))
 
 
 def job(name: str, path: Path, scenario: Scenario, s: dict[str, Any], max_cycles: int) -> Job:
@@ -213,19 +231,52 @@ def job(name: str, path: Path, scenario: Scenario, s: dict[str, Any], max_cycles
     return Job(label, path, scenario, s["p0"], s["p1"], s["pf"], max_cycles, s["seed"])
 
 
-def every_setting(name: str, path: Path, scenario: Scenario, max_cycles: int, seed: int) -> Iterator[Job]:
-    """Every policy pair under every table / conflict policy of ``TABLES`` with A* (seeded games: ``seed``)."""
+def every_setting(
+    name: str,
+    path: Path,
+    scenario: Scenario,
+    max_cycles: int,
+    seed: int,
+    pairs: Sequence[tuple[str, str]] = POLICY_PAIRS,
+) -> Iterator[Job]:
+    """Every policy pair of ``pairs`` under every table / conflict policy of ``TABLES`` with A* (the games that
+    draw: seeded ``seed``)."""
     for utt, conflict in TABLES:
-        for p0, p1 in POLICY_PAIRS:
-            s = {
-                "p0": p0,
-                "p1": p1,
-                "pf": "astar",
-                "utt": utt,
-                "conflict": conflict,
-                "seed": seed if utt == 3 or conflict == 2 else -1,
-            }
-            yield job(name, path, scenario, s, max_cycles)
+        for p0, p1 in pairs:
+            s = {"p0": p0, "p1": p1, "pf": "astar", "utt": utt, "conflict": conflict, "seed": -1}
+            yield job(name, path, scenario, s | {"seed": seed} if draws(s) else s, max_cycles)
+
+
+def make_full_jobs(
+    maps_dir: str | os.PathLike,
+    n_games: int | None,
+    seed: int,
+    all_settings: bool = False,
+    max_cycles: int = MAX_CYCLES,
+) -> tuple[list[Job], int]:
+    """The full games of a cross-check (see the module docstring): ``n_games`` of them (``None``: one per pair of
+    ``FULL_GAME_PAIRS``) on the full-game maps of ``maps_dir``, or with ``all_settings`` every map under every pair
+    and table; also returns the number of full-game maps."""
+    rng = np.random.default_rng([seed, 1])
+    maps = full_game_maps(shipped_maps(maps_dir)[0])
+    if not maps:
+        return [], 0
+    names = [str(path.relative_to(maps_dir)) for path, _ in maps]
+    if all_settings:
+        jobs = [
+            j
+            for (path, scenario), name in zip(maps, names, strict=True)
+            for j in every_setting(name, path, scenario, max_cycles, seed, FULL_GAME_PAIRS)
+        ]
+        return jobs, len(maps)
+    f0 = int(rng.integers(len(FULL_GAME_PAIRS) * len(TABLES)))
+    order = rng.permutation(len(maps))
+    jobs = []
+    for k in range(len(FULL_GAME_PAIRS) if n_games is None else n_games):
+        m = int(order[k % len(maps)])
+        path, scenario = maps[m]
+        jobs.append(job(names[m], path, scenario, settings(f0 + k, rng, FULL_GAME_PAIRS), max_cycles))
+    return jobs, len(maps)
 
 
 def make_jobs(
@@ -272,12 +323,20 @@ def crosscheck(
     seed: int,
     all_settings: bool = False,
     max_cycles: int = MAX_CYCLES,
+    n_full: int | None = 0,
 ) -> dict[str, Any]:
-    """Play the cross-check's games (:func:`make_jobs`) in both engines; returns ``{"games", "identical", "maps",
-    "refused", "seed", "differences": [{"game", "line", "ours", "java"}, ...]}``."""
+    """Play the cross-check's games (:func:`make_jobs`, then ``n_full`` full games of :func:`make_full_jobs`, whose
+    ``None`` is one per AI pair) in both engines; returns ``{"games", "identical", "full_games", "full_identical",
+    "maps", "full_maps", "refused", "seed", "differences": [{"game", "line", "ours", "java"}, ...]}``."""
     with tempfile.TemporaryDirectory(prefix="microrts_crosscheck_") as tmp:
         work = Path(tmp)
         jobs, played, refused = make_jobs(maps_dir, n_maps, n_random, seed, work, all_settings, max_cycles)
+        full, full_maps = (
+            ([], 0)
+            if maps_dir is None or n_full == 0
+            else make_full_jobs(maps_dir, n_full, seed, all_settings, max_cycles)
+        )
+        jobs += full
         compile_harness(jar, work)
         differences = []
         for start in range(0, len(jobs), BATCH):  # one JVM per batch: its traces wait on disk to be compared
@@ -287,10 +346,14 @@ def crosscheck(
                 if diff is not None:
                     differences.append({"game": j.name, **diff})
                 theirs.unlink()
+    full_names = {j.name for j in full}
     return {
         "games": len(jobs),
         "identical": len(jobs) - len(differences),
+        "full_games": len(full),
+        "full_identical": len(full) - sum(d["game"] in full_names for d in differences),
         "maps": played,
+        "full_maps": full_maps,
         "refused": refused,
         "seed": seed,
         "differences": differences,
@@ -314,15 +377,23 @@ def main(argv: list[str] | None = None) -> int:
     )
     ap.add_argument("--sample", type=int, metavar="K", help="play K shipped maps drawn at random (default: all)")
     ap.add_argument("--random", type=int, default=24, metavar="N", help="random scenarios (default 24)")
+    ap.add_argument(
+        "--full",
+        type=int,
+        metavar="F",
+        help=f"full games between MicroRTS's AIs (default: one per ordered AI pair, {len(FULL_GAME_PAIRS)})",
+    )
     ap.add_argument("--seed", type=int, default=0, help="seed of the settings and random scenarios (default 0)")
     ap.add_argument("--all", action="store_true", help="every shipped map under every setting")
     ap.add_argument("--max-cycles", type=int, default=MAX_CYCLES, help="cycle cap of the shipped maps' games")
     args = ap.parse_args(argv)
     if not args.microrts_jar:
         ap.error("no MicroRTS jar: pass --microrts-jar or set MICRORTS_JAR")
-    if min(args.random, args.max_cycles, args.seed, 0 if args.sample is None else args.sample) < 0:
-        ap.error("--sample, --random, --max-cycles and --seed must be >= 0")
-    result = crosscheck(args.microrts_jar, args.maps, args.sample, args.random, args.seed, args.all, args.max_cycles)
+    if min(args.random, args.max_cycles, args.seed, args.sample or 0, args.full or 0) < 0:
+        ap.error("--sample, --random, --full, --max-cycles and --seed must be >= 0")
+    result = crosscheck(
+        args.microrts_jar, args.maps, args.sample, args.random, args.seed, args.all, args.max_cycles, args.full
+    )
     for d in result.pop("differences"):
         print(json.dumps(d, separators=(",", ":")))
     print(json.dumps(result, separators=(",", ":")))

@@ -13,6 +13,8 @@ import sys
 from pathlib import Path
 
 from experiments.commands.crosscheck import (
+    COMPARABLE_AIS,
+    FULL_GAME_PAIRS,
     POLICY_PAIRS,
     TABLES,
     Job,
@@ -20,11 +22,14 @@ from experiments.commands.crosscheck import (
     crosscheck,
     first_difference,
     java_traces,
+    make_full_jobs,
     make_jobs,
     read_trace,
 )
 from microrts_env import Scenario
+from microrts_env.engine.layout import FULL_GAME_AIS, RANDOM_AI_NAMES
 from microrts_env.engine.scenario import read_trace_header
+from microrts_env.maps import MAPS_DIR
 from tests.helpers import TRACES, needs_java
 
 
@@ -88,6 +93,36 @@ def test_java_engine_writes_our_traces():
     assert result["games"] == result["identical"] == 24 + (18 if maps else 0)
     if maps:
         assert result["maps"] == 18 and list(result["refused"]) == ["melee4x4Mixed2.xml"]
+
+
+@needs_java
+def test_java_engine_plays_our_full_games():
+    """A fresh sample of 12 full games between MicroRTS's AIs (every table, seeded random AIs, A* and BFS) on the
+    maps with a Base and Resources, line for line."""
+    seed = int(os.environ.get("MICRORTS_CROSSCHECK_SEED") or secrets.randbelow(2**31))
+    maps = os.environ.get("MICRORTS_MAPS") or str(MAPS_DIR)
+    result = crosscheck(os.environ["MICRORTS_JAR"], maps, 0, 0, seed, n_full=12)
+    shown = json.dumps(result["differences"][:1])[:3000]
+    assert not result["differences"], (
+        f"{len(result['differences'])} full games differ (MICRORTS_CROSSCHECK_SEED={seed}): {shown}"
+    )
+    assert result["full_games"] == result["full_identical"] == result["games"] == 12
+
+
+def test_the_default_full_games_are_every_ai_pair_on_full_game_maps():
+    """Without Java: the default full games are one per ordered pair of the comparable AIs (every MicroRTS AI but
+    RandomAI), on maps with a Base and a Resource, and exactly the games that draw are seeded."""
+    assert set(COMPARABLE_AIS) == set(FULL_GAME_AIS) - {"RandomAI"}
+    jobs, n_maps = make_full_jobs(MAPS_DIR, None, 3)
+    assert n_maps >= 80 and len(jobs) == len(FULL_GAME_PAIRS) == len(COMPARABLE_AIS) ** 2
+    assert {(j.p0, j.p1) for j in jobs} == set(FULL_GAME_PAIRS)
+    for j in jobs:
+        assert {"Base", "Resource"} <= {u.type for u in j.scenario.units}
+        random_ai = bool({j.p0, j.p1} & set(RANDOM_AI_NAMES))
+        draws = random_ai or j.scenario.utt_version == 3 or j.scenario.conflict == 2
+        assert (j.seed >= 0) == draws, j.name
+    assert len({j.map_path for j in jobs}) == n_maps
+    assert make_full_jobs(MAPS_DIR, None, 3) == (jobs, n_maps) and make_full_jobs(MAPS_DIR, None, 4)[0] != jobs
 
 
 def test_crosscheck_cli_errors_are_one_line(tmp_path):
