@@ -263,7 +263,7 @@ def test_fresh_java_full_games_replay_line_for_line(tmp_path):
     """A few full games of the AIs on the shipped maps, played now in the Java engine by the harness (when it plays
     MicroRTS's AIs) and in this engine, compared line for line."""
     maps = os.environ.get("MICRORTS_MAPS")
-    if "WorkerRush" not in HARNESS.read_text() or not maps:
+    if "ai.abstraction.Harvest" not in HARNESS.read_text() or not maps:  # the full-game harness
         pytest.skip("the harness does not play MicroRTS's AIs, or MICRORTS_MAPS is not set")
     jar = os.environ["MICRORTS_JAR"]
     subprocess.run(["javac", "-cp", jar, "-d", str(tmp_path), str(HARNESS)], check=True)
