@@ -307,6 +307,7 @@ def test_bench_quick_prints_every_documented_figure():
     assert names >= {
         "engine_games_per_s",
         "engine_cycles_per_s",
+        "fullgame_engine_cycles_per_s",
         "env_steps_per_s",
         "eval_gp_api_per_s",
         "eval_gprl_api_per_s",
@@ -337,6 +338,17 @@ def test_java_engine_plays_our_rush_game():
     java = java_engine_rate(os.environ["MICRORTS_JAR"], 0.2)
     assert (java["cycles"], java["winner"]) == (314, 0) == rush_game()
     assert java["games_per_s"] > 0 and java["cycles_per_s"] > 0
+
+
+@needs_java
+def test_java_engine_plays_our_full_game():
+    """The bench's full game (LightRush vs WorkerRush on basesWorkers16x16) ends in Java where it ends in ours:
+    WorkerRush wins at cycle 685."""
+    from experiments.commands.bench import full_game, java_engine_rate
+
+    java = java_engine_rate(os.environ["MICRORTS_JAR"], 0.2, full=True)
+    assert (java["cycles"], java["winner"]) == (685, 1) == full_game()
+    assert java["cycles_per_s"] > 0
 
 
 def test_an_unreadable_microrts_jar_is_a_clear_error(tmp_path):
