@@ -9,6 +9,7 @@ import gzip
 import json
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -19,11 +20,11 @@ from microrts_env.engine.game import Game, policy_id
 from microrts_env.engine.scenario import Scenario, UnitSpec
 from microrts_env.engine.state import GameState
 from microrts_env.trace.recorder import record
-from tests.helpers import assert_same_trace, needs_java
+from tests.helpers import assert_same_trace, needs_java, read_jsonl
 
 FULLGAME = Path(__file__).parents[1] / "data" / "fullgame"
 TRACES = sorted(FULLGAME.glob("*.jsonl.gz"))
-AIS = L.FULL_GAME_AIS
+AIS = ("PassiveAI", *L.POLICY_NAMES[L.P_WORKER_RUSH : L.P_RANGED_DEFENSE + 1])  # the deterministic AIs
 
 
 def scenario(width: int, height: int, *units: tuple, resources: tuple[int, int] = (0, 0)) -> Scenario:
@@ -235,6 +236,17 @@ def test_java_full_games_replay_line_for_line(path):
     """Full games of the real engine (gym-microrts 0.4.3's jar, the full-game harness) reproduce cycle for cycle."""
     ref = _trace(path)
     assert_same_trace(_replay(ref), ref, path.name)
+
+
+def test_the_trace_cli_replays_a_java_full_game_from_its_header(tmp_path):
+    """``python -m microrts_env.trace REF.jsonl`` plays a full game's AIs, map, table and cap from the header of a
+    Java trace and writes the same file."""
+    path = next(p for p in TRACES if p.name.startswith("basesWorkers16x16_v1_c1_LightRush_WorkerRush"))
+    ref = tmp_path / "ref.jsonl"
+    ref.write_bytes(gzip.decompress(path.read_bytes()))
+    out = tmp_path / "ours.jsonl"
+    subprocess.run([sys.executable, "-m", "microrts_env.trace", str(ref), "--out", str(out)], check=True)
+    assert_same_trace(read_jsonl(out), read_jsonl(ref), path.name)
 
 
 @pytest.mark.parametrize("path", TRACES, ids=lambda p: p.name.removesuffix(".jsonl.gz"))
