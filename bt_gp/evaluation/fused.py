@@ -23,14 +23,21 @@ from microrts_env import EpisodeSpec
 from microrts_env._jit import kernel, leaf_kernel, record, specialise
 from microrts_env.engine import layout as L
 from microrts_env.engine.game import policy_id
-from microrts_env.engine.jrandom import N_STREAMS, seed_streams, stream_states
-from microrts_env.engine.loop import issue_orders, next_cycle, quiet_end
+from microrts_env.engine.jrandom import (
+    N_AI_STREAMS,
+    N_STREAMS,
+    ai_stream_states,
+    seed_ai_streams,
+    seed_streams,
+    stream_states,
+)
+from microrts_env.engine.loop import changed_units, issue_orders, next_cycle, quiet_end
 from microrts_env.engine.prng import N_WORDS, seed_words, seed_words_kernel
 from microrts_env.engine.rules import cycle, winner
 from microrts_env.engine.seedseq import derive_seed_kernel, engine_seed_kernel, kernel_int, new_scratch
 from microrts_env.engine.state import GameState, State, restore
 from microrts_env.envs.actions import apply_tactical
-from microrts_env.envs.core import draw_engine_seed, episode_start
+from microrts_env.envs.core import draw_engine_seed, episode_start, initial_enemies
 from microrts_env.envs.observations import BUSY_FEATURE, N_FEATURES, TIME_FEATURE, unit_features
 from microrts_env.envs.rewards import (
     COMPONENT_NAMES,
@@ -42,6 +49,7 @@ from microrts_env.envs.rewards import (
     unit_potential,
     unit_reward,
 )
+from microrts_env.envs.spec import OPPONENT_NAMES
 
 from ..gate import (
     CX_IDLE,
@@ -94,7 +102,7 @@ class Schedule(NamedTuple):
     """Which episodes one :func:`play_episodes` call plays, and how their Q-tables chain."""
 
     words: np.ndarray
-    """int64 flat, 8 per episode: the engine's PRNG words, then the gate's (derived in the call if ``episodes``)."""
+    """int64 flat, ``WORDS`` per episode (:func:`episode_words`; derived in the call if ``episodes``)."""
     eval_seeds: np.ndarray
     """int64: with ``episodes > 0``, episode k is episode ``k % episodes`` of evaluation seed ``k // episodes``."""
     episodes: int
@@ -149,7 +157,8 @@ class Scratch(NamedTuple):
 
     @classmethod
     def new(cls, n_units: int, n_agents: int) -> Scratch:
-        """Zeroed scratch for episodes of ``n_units`` units, ``n_agents`` of them controlled."""
+        """Zeroed scratch for episodes of ``n_units`` unit rows (the state's, ``state.unit_capacity``: the units a
+        full-game opponent produces included), ``n_agents`` of them controlled."""
         return cls(
             np.zeros((n_agents, W_FIELDS), dtype=np.int64),
             np.zeros((n_agents, N_CONTEXT), dtype=np.int64),
@@ -385,10 +394,11 @@ def play_episode(
     specialisations: a tabular episode carries none of the networks' code.
 
     The shim's loop (every live agent's idle unit ticks the tree; the env steps; every agent is rewarded and its
-    credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that
-    moved and hit nobody are reused (an *epoch* counts the cycles that changed a unit), a unit's reward is summed
-    only when a TD update needs it, and stretches in which nobody can act are jumped over with their (constant)
-    reward added tick by tick. ``w.potential`` gets the state terms' potential of the first and the last tick."""
+    credited keys updated), with the work the shim does for nothing left out: contexts and rewards of ticks that changed
+    no unit are reused (an *epoch* counts the cycles that changed one: ``engine.loop.changed_units``), a unit's reward
+    is summed only when a TD update needs it, and stretches in which nobody can act are jumped over with their
+    (constant) reward added tick by tick. ``w.potential`` gets the state terms' potential of the first and the last
+    tick."""
     glob = s.glob
     n_agents = setup.agents.shape[0]
     for i in range(n_agents):
@@ -415,7 +425,7 @@ def play_episode(
                 break
             continue
         over = _step(s, setup, w, t_next)
-        if glob[L.G_N_MOVES] > 0 or glob[L.G_N_EVENTS] > 0:
+        if changed_units(s):
             epoch += 1
         rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
         _learn(s, setup, p, table, net, w, epoch, over)
@@ -431,7 +441,9 @@ R_F_BASE, R_TOTAL, R_LENGTH, R_WINNER, R_COMPONENTS = range(5)  # columns of pla
 R_POTENTIAL = R_COMPONENTS + N_COMPONENTS  # components from R_COMPONENTS on, in COMPONENT_NAMES order, then the
 R_FIELDS = R_POTENTIAL + 1  # change of the state terms' potential (EpisodeResult.potential)
 J_WORDS = 2 * N_WORDS  # offset of the java generator's states in an episode's words
-WORDS = J_WORDS + N_STREAMS  # an episode's PRNG words: the engine's (fast), the gate's, the engine's (java)
+A_WORDS = J_WORDS + N_STREAMS  # offset of the random AIs' java streams in an episode's words
+WORDS = A_WORDS + N_AI_STREAMS  # an episode's PRNG words: the engine's (fast), the gate's, the engine's (java), the
+# random AIs' (java)
 
 
 @leaf_kernel
@@ -439,6 +451,7 @@ def _episode_words(seed: int, words: np.ndarray, o: int, values: np.ndarray, scr
     """:func:`episode_words` of ``seed`` (in [0, 2**63)) into ``words[o:o+WORDS]`` (``values`` int64[2])."""
     engine_seed = engine_seed_kernel(seed, scratch)  # in [0, 2**63 - 1): engine_seed + 1 is a Java long too
     seed_streams(engine_seed, words, o + J_WORDS)  # jrandom.stream_states(engine_seed)
+    seed_ai_streams(engine_seed, words, o + A_WORDS)  # jrandom.ai_stream_states(engine_seed)
     values[0] = engine_seed
     seed_words_kernel(values, 1, words, o, scratch)
     values[0] = seed
@@ -503,6 +516,8 @@ def play_episodes(
         if s.glob[L.G_RNG_KIND] == L.RNG_JAVA:
             for j in range(N_STREAMS):
                 s.glob[L.G_JAVA_RNG + j] = plan.words[WORDS * k + J_WORDS + j]
+            for j in range(N_AI_STREAMS):
+                s.glob[L.G_JAVA_AI_RNG + j] = plan.words[WORDS * k + A_WORDS + j]
         reset = k % plan.share == 0 and not (k == 0 and plan.carry_q_first)
         if net is None:
             if reset:
@@ -549,8 +564,11 @@ def play_episodes_entry(
 def episode_words(engine_seed: int, seed: int) -> np.ndarray:
     """int64[WORDS], the PRNG words of the episode an env reset with ``seed`` plays: ``seed_words(engine_seed)``
     (``core.draw_engine_seed``'s engine seed; the fast generator), the gate's ``seed_words([seed, 1])``
-    (``BTController.play``'s), then ``jrandom.stream_states(engine_seed)`` (the java generator's)."""
-    return np.concatenate([seed_words(engine_seed), seed_words([seed, 1]), stream_states(engine_seed)])
+    (``BTController.play``'s), then ``jrandom.stream_states(engine_seed)`` (the java generator's) and
+    ``jrandom.ai_stream_states(engine_seed)`` (the random AIs' java streams)."""
+    return np.concatenate(
+        [seed_words(engine_seed), seed_words([seed, 1]), stream_states(engine_seed), ai_stream_states(engine_seed)]
+    )
 
 
 def _compiled_seeds(seeds: Sequence[int]) -> bool:
@@ -559,7 +577,7 @@ def _compiled_seeds(seeds: Sequence[int]) -> bool:
 
 
 def episodes_words(seeds: Sequence[int]) -> np.ndarray:
-    """int64[8 len(seeds)], flat: the :func:`episode_words` of episodes without a random start, one after the
+    """int64[WORDS len(seeds)], flat: the :func:`episode_words` of episodes without a random start, one after the
     other, in one compiled call when every seed is an int in [0, 2**63) (the seeds ``derive_seed`` gives), else
     one by one through numpy (the same words, numpy's errors)."""
     words = np.empty(len(seeds) * WORDS, dtype=np.int64)
@@ -587,7 +605,7 @@ class FusedEvaluator:
             raise TypeError(f"a FusedEvaluator is built from an EpisodeSpec, got {type(spec).__name__}")
         if not spec.scripted:
             raise ValueError(
-                f"the fused path needs a scripted opponent ({', '.join(L.SCRIPTED_POLICIES)}); "
+                f"the fused path needs a scripted opponent by name ({', '.join(OPPONENT_NAMES)}); "
                 "a Python opponent plays through the env API (Config.fused = false)"
             )
         if spec.action_mode != "tactical":
@@ -596,13 +614,13 @@ class FusedEvaluator:
         self.scenario = sc = spec.game_scenario
         self.state = GameState.from_scenario(sc, pathfinder=spec.pathfinder, fog=spec.partial_obs, rng=spec.rng)
         agents = np.array(list(spec.agents().values()), dtype=np.int64)
-        n_enemy0 = sum(u.player == 1 and u.type not in ("Base", "Barracks") for u in sc.units)  # as the env counts
+        n_enemy0 = initial_enemies(sc)
         # with spec.opponents the opponent is a placeholder: every episode draws its own
         opponent = policy_id(spec.opponent) if isinstance(spec.opponent, str) else L.P_EXTERNAL
         self.setup = Setup(
             agents, np.array(spec.weights), opponent, spec.max_cycles, sc.width, sc.height, n_enemy0, len(agents)
         )
-        self.scratch = Scratch.new(len(sc.units), len(agents))
+        self.scratch = Scratch.new(self.state.units.shape[0], len(agents))
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
         self._learners: dict[object, Learner] = {}
         # play_episodes_entry compiled for the argument types of each shape of learner (:meth:`_play`)

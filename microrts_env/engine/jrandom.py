@@ -78,12 +78,19 @@ def java_seed(seed: int | None) -> int:
     return int(seed)
 
 
-def ai_stream_states(seed: int) -> np.ndarray:
-    """int64[N_AI_STREAMS]: the states of ``util.Sampler.generator = new Random(S + 2)`` and of the two players'
-    AIs' own ``r = new Random(S + 3 + p)`` for seed ``S`` (a Java long; the sums wrap as Java's do)."""
-    states = np.empty(N_AI_STREAMS, dtype=np.int64)
+@leaf_kernel
+def seed_ai_streams(seed: int, states: np.ndarray, o: int) -> None:
+    """``states[o + JR_SAMPLER]`` and ``states[o + JR_OWN + p]`` = the states of ``util.Sampler.generator = new
+    Random(S + 2)`` and of player ``p``'s AI's own ``r = new Random(S + 3 + p)`` for a seed ``S`` (a Java long;
+    the sums may wrap, as Java's do: only their low 48 bits are kept)."""
     for k in range(N_AI_STREAMS):
-        states[k] = initial_state(java_long(seed + 2 + k))
+        states[o + k] = initial_state(seed + 2 + k)
+
+
+def ai_stream_states(seed: int) -> np.ndarray:
+    """int64[N_AI_STREAMS]: :func:`seed_ai_streams` of seed ``S`` (a Java long) as an array."""
+    states = np.empty(N_AI_STREAMS, dtype=np.int64)
+    seed_ai_streams(seed, states, 0)
     return states
 
 

@@ -13,7 +13,7 @@ by tick).
 from __future__ import annotations
 
 from .._jit import kernel, leaf_kernel
-from .layout import G_PA_N, G_TIME, G_UNSETTLED
+from .layout import G_N_EVENTS, G_N_MOVES, G_N_PRODUCED, G_PA_N, G_TIME, G_UNSETTLED
 from .rules import issue_safe, next_event_time
 from .state import State
 from .strategies import player_action
@@ -58,3 +58,14 @@ def issue_orders(s: State, t_next: int, p0: int, p1: int) -> None:
     """Given :func:`next_cycle`'s ``t_next``: both players' orders (:func:`give_orders`) if anybody can act."""
     if t_next < 0:
         give_orders(s, p0, p1)
+
+
+@leaf_kernel
+def changed_units(s: State) -> bool:
+    """Whether the last ``cycle()`` changed a unit's cell, hit points or presence on the board as the envs'
+    observations, masks and rewards and the gate's contexts read them: it moved a unit, executed an attack or
+    produced a unit (``G_N_MOVES``, ``G_N_EVENTS``, ``G_N_PRODUCED``). A harvest or a return changes only
+    resources, and a Resource that leaves the board belongs to no player, which none of them reads; so after a
+    cycle that changed no unit, what those read of the units is what it was before (the fast paths reuse it)."""
+    glob = s.glob
+    return glob[G_N_MOVES] > 0 or glob[G_N_EVENTS] > 0 or glob[G_N_PRODUCED] > 0

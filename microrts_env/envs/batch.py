@@ -19,9 +19,10 @@ from gymnasium.utils import seeding
 
 from .._jit import kernel, leaf_kernel, record, specialise
 from ..engine.game import policy_id
-from ..engine.jrandom import seed_streams
+from ..engine.jrandom import seed_ai_streams, seed_streams
 from ..engine.layout import (
     G_H,
+    G_JAVA_AI_RNG,
     G_JAVA_RNG,
     G_N,
     G_RNG,
@@ -30,16 +31,15 @@ from ..engine.layout import (
     GR_OCC,
     GR_TERRAIN,
     RNG_JAVA,
-    SCRIPTED_POLICIES,
     U_X,
     U_Y,
 )
 from ..engine.prng import seed_words_kernel
 from ..engine.seedseq import ENGINE_SEEDS, GENERATOR_WORDS, SCRATCH_WORDS, generator_integers, load_generator
-from ..engine.state import GameState, State, copy_1d, copy_2d, restore
+from ..engine.state import GameState, State, copy_1d, copy_2d, restore, unit_capacity
 from ..validation import checked_integer
 from .core import n_actions, obs_rows, red_policy, step_setup
-from .spec import EpisodeSpec
+from .spec import OPPONENT_NAMES, EpisodeSpec
 from .step import (
     P_P1,
     TALLY_FIELDS,
@@ -196,10 +196,12 @@ def _jitter(s: State, gen: np.ndarray, radius: int) -> None:
 
 @leaf_kernel
 def _seed_engine(s: State, b: BatchSetup, seed: int) -> None:
-    """``GameState.seed(seed)`` for a seed in ``[0, ENGINE_SEEDS)``: the fast generator's words, or the java
-    generator's ``new Random(seed)`` / ``new Random(seed + 1)`` states."""
+    """``GameState.seed(seed)`` for a seed in ``[0, ENGINE_SEEDS)``: the fast generator's words (which the random
+    AIs draw from too), or the java generator's ``new Random(seed)`` / ``new Random(seed + 1)`` states and the
+    random AIs' streams (``jrandom.seed_ai_streams``)."""
     if s.glob[G_RNG_KIND] == RNG_JAVA:
         seed_streams(seed, s.glob, G_JAVA_RNG)
+        seed_ai_streams(seed, s.glob, G_JAVA_AI_RNG)
     else:
         b.values[0] = seed
         seed_words_kernel(b.values, 1, s.glob, G_RNG, b.scratch)
@@ -287,7 +289,7 @@ def _batch(n: int, a: np.ndarray) -> np.ndarray:
 
 def outputs(num_envs: int, spec: EpisodeSpec, obs_kind: int) -> Outputs:
     """Zeroed :class:`Outputs` of ``num_envs`` games of ``spec`` (``num_envs`` may be 0: an unused ``final``)."""
-    n_agents, n_units = len(spec.agents()), len(spec.game_scenario.units)
+    n_agents, n_units = len(spec.agents()), unit_capacity(spec.game_scenario)
     return Outputs(
         np.zeros((num_envs, *obs_rows(spec, obs_kind)), dtype=np.float32),
         np.zeros((num_envs, n_agents, n_actions(spec)), dtype=np.int8),
@@ -367,7 +369,7 @@ class BatchCore:
         if not spec.scripted:
             raise ValueError(
                 "the vector envs step every game in compiled code, so Red must be a scripted policy by "
-                f"name ({', '.join(SCRIPTED_POLICIES)}) or a list of them (opponents), not a Python "
+                f"name ({', '.join(OPPONENT_NAMES)}) or a list of them (opponents), not a Python "
                 "callable"
             )
         self.spec, self.num_envs = spec, check_num_envs(num_envs)

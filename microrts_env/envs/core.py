@@ -21,7 +21,7 @@ from ..engine import layout as L
 from ..engine.game import Game, policy_id
 from ..engine.scenario import Scenario
 from ..engine.seedseq import ENGINE_SEEDS
-from ..engine.state import State
+from ..engine.state import State, unit_capacity
 from ..engine.utt import unit_type_table
 from ..trace import TraceWriter, trace_header
 from .actions import IDLE, N_PRIMITIVE, N_TACTICAL
@@ -99,12 +99,17 @@ def red_policy(opponent: str | Callable[..., None]) -> str:
     return opponent if isinstance(opponent, str) else "external"
 
 
+def initial_enemies(scenario: Scenario) -> int:
+    """Red's non-building units at reset: what the observation's ``enemies_alive_ratio`` divides by."""
+    return sum(1 for u in scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
+
+
 def step_setup(spec: EpisodeSpec, obs_kind: int) -> StepSetup:
     """The step kernels' constants of ``spec`` with observations of kind ``obs_kind`` (``step.OBS_*``)."""
     scenario = spec.game_scenario
     params = np.zeros(P_FIELDS, dtype=np.int64)
     params[P_MAX_CYCLES] = spec.max_cycles
-    params[P_N_ENEMY0] = sum(1 for u in scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
+    params[P_N_ENEMY0] = initial_enemies(scenario)
     params[P_N_ALLY0] = len(spec.agents())
     params[P_P0] = policy_id(blue_policy(spec))
     params[P_P1] = policy_id(red_policy(spec.opponent))
@@ -134,8 +139,12 @@ def grid_space(spec: EpisodeSpec) -> spaces.Box:
 
 def feature_space(spec: EpisodeSpec) -> spaces.Box:
     """The Box of one agent's feature vector: offsets in [-1, 1], the rest in [0, 1], except hp ratios, which reach
-    the largest scenario hp over the type's full hp (the MicroRTS maps give some units more)."""
+    the largest scenario hp over the type's full hp (the MicroRTS maps give some units more), and the enemies'
+    alive ratio, which reaches every enemy the game's resources could pay for over the enemies at reset (a
+    full-game opponent produces units; ``state.unit_capacity``)."""
     scenario = spec.game_scenario
+    n_enemy0 = initial_enemies(scenario)
+    enemies = max(1.0, (n_enemy0 + unit_capacity(scenario) - len(scenario.units)) / max(n_enemy0, 1))
     table = unit_type_table(scenario.utt_version)
     ratio = max(
         [1.0]
@@ -149,6 +158,8 @@ def feature_space(spec: EpisodeSpec) -> spaces.Box:
     for i, name in enumerate(FEATURE_NAMES):
         if name.endswith("hp_ratio"):
             high[i] = ratio
+        if name == "enemies_alive_ratio":
+            high[i] = enemies
         if not name.endswith(("_dx", "_dy")):
             low[i] = 0.0
     return spaces.Box(low, high, dtype=np.float32)
@@ -216,7 +227,7 @@ class EnvCore:
         self.unit_ids = [int(self.game.state.units[u, L.U_ID]) for u in self.agent_units.values()]
         self.setup = step_setup(spec, obs_kind)
         self.buffers = new_buffers(
-            len(spec.game_scenario.units), len(self.names), n_actions(spec), obs_rows(spec, obs_kind)
+            self.game.state.units.shape[0], len(self.names), n_actions(spec), obs_rows(spec, obs_kind)
         )
         self.np_random, _ = seeding.np_random(None)
         self.trace: list[dict[str, Any]] = []

@@ -44,6 +44,9 @@ scenario JSON, a MicroRTS XML map or a reference trace (``Scenario.load``)."""
 ACTION_MODES = ("tactical", "primitive")
 OBS_TYPES = ("vector", "grid")
 CANCEL_RANDOM = next(k for k, v in CONFLICT_POLICIES.items() if v == "CANCEL_RANDOM")
+OPPONENT_NAMES = L.SCRIPTED_POLICIES + L.FULL_GAME_AIS
+"""The opponents by name: the tactical policies, then MicroRTS's AIs by class name (``layout.FULL_GAME_AIS``),
+which play the full game as Red (harvest, train, build: docs/envs.md, "Opponents")."""
 
 
 class SpecError(ValueError):
@@ -69,9 +72,15 @@ class EpisodeSpec:
     Fields:
         scenario: the layout (:data:`ScenarioSource`; stored as the loaded :class:`Scenario`). Default: the paper
             scenario, 16x16, Blue Heavy (3,3) and Ranged (2,2) against four rushing Red Lights and a Red Base.
-        opponent: Red's policy: ``"rush"``, ``"hold"``, ``"idle"``, ``"focus"`` or a :data:`ScriptedPolicy`.
-        opponents: scripted policy names; when given, every episode draws its opponent from them (uniformly, from
-            the reset seed: :meth:`draw_opponent`) and ``opponent`` is not used. Empty: always ``opponent``.
+        opponent: Red's policy: ``"rush"``, ``"hold"``, ``"idle"``, ``"focus"``, a MicroRTS AI by class name
+            (``"PassiveAI"``, ``"WorkerRush"``, ``"LightRush"``, ``"HeavyRush"``, ``"RangedRush"``,
+            ``"WorkerDefense"``, ``"LightDefense"``, ``"HeavyDefense"``, ``"RangedDefense"``, ``"RandomBiasedAI"``,
+            ``"RandomBiasedSingleUnitAI"``, ``"RandomAI"``: :data:`OPPONENT_NAMES`), or a :data:`ScriptedPolicy`.
+            A MicroRTS AI plays the full game (it may harvest, train and build); the Blue agents stay the units
+            present at reset.
+        opponents: opponent names (:data:`OPPONENT_NAMES`); when given, every episode draws its opponent from
+            them (uniformly, from the reset seed: :meth:`draw_opponent`) and ``opponent`` is not used. Empty:
+            always ``opponent``.
         max_cycles: the cycle cap (one env step is one cycle; the episode is truncated at the cap), >= 1.
         utt: the unit-type table (1, 2 or 3); ``0`` keeps the scenario's own.
         random_start: move every unit to a random free cell within Chebyshev distance ``start_jitter`` of its
@@ -130,15 +139,15 @@ class EpisodeSpec:
         set_ = functools.partial(object.__setattr__, self)
         set_("scenario", Scenario.load(self.scenario))
         problems = Problems()
-        if not (callable(self.opponent) or self.opponent in L.SCRIPTED_POLICIES):
+        if not (callable(self.opponent) or self.opponent in OPPONENT_NAMES):
             problems.add(
                 f"unknown opponent {self.opponent!r}; expected one of "
-                f"{', '.join(L.SCRIPTED_POLICIES)} or a callable (game, player) -> None",
+                f"{', '.join(OPPONENT_NAMES)} or a callable (game, player) -> None",
                 "opponent",
             )
-        if isinstance(self.opponents, str) or not all(o in L.SCRIPTED_POLICIES for o in self.opponents):
+        if isinstance(self.opponents, str) or not all(o in OPPONENT_NAMES for o in self.opponents):
             problems.add(
-                f"opponents must be scripted policy names ({', '.join(L.SCRIPTED_POLICIES)}), got {self.opponents!r}",
+                f"opponents must be scripted policy names ({', '.join(OPPONENT_NAMES)}), got {self.opponents!r}",
                 "opponents",
             )
         else:
@@ -221,12 +230,14 @@ class EpisodeSpec:
 
     def deterministic(self) -> bool:
         """Whether every episode is the same game whatever its seed, for a controller that draws nothing: no
-        random start, one opponent, a unit table without random damage (v1/v2) and a move-conflict policy without
-        draws."""
+        random start, one opponent that draws nothing (not a random AI, ``layout.RANDOM_AI_NAMES``), a unit table
+        without random damage (v1/v2) and a move-conflict policy without draws."""
         scenario = self.game_scenario
+        opponents = set(self.opponents) if self.opponents else {self.opponent}
         return (
             not self.random_start
-            and len(set(self.opponents)) <= 1
+            and len(opponents) <= 1
+            and not opponents & set(L.RANDOM_AI_NAMES)
             and scenario.utt_version != 3
             and scenario.conflict != CANCEL_RANDOM
         )

@@ -21,8 +21,6 @@ from ..engine.layout import (
     G_DAMAGE,
     G_H,
     G_KILLS,
-    G_N_EVENTS,
-    G_N_MOVES,
     G_PA_N,
     G_TIME,
     G_W,
@@ -38,7 +36,7 @@ from ..engine.layout import (
     U_X,
     U_Y,
 )
-from ..engine.loop import issue_orders, next_cycle, quiet_end
+from ..engine.loop import changed_units, issue_orders, next_cycle, quiet_end
 from ..engine.rules import can_execute, cycle, team_totals, winner
 from ..engine.state import State
 from .actions import DEAD, IGNORED_BUSY, ISSUED, NO_ACTION, PRIMITIVE_WINDOW, apply_tactical, tactical_mask
@@ -101,7 +99,9 @@ class StepBuffers(NamedTuple):
     * ``obs``        float32 ``[rows, size]``: row k the features (30) or board planes (H*W*22, cell-major) of agent
       k; ``OBS_TEAM_GRID`` writes row 0 only.
     * ``masks``      int8 ``[n_agents, n_actions]``: the legal actions of agent k (1 = applies).
-    * ``components`` float64 ``[n_units, N_COMPONENTS]``: every Blue unit's weighted Table 2 terms of the last tick.
+    * ``components`` float64 ``[n_units, N_COMPONENTS]``: every Blue unit's weighted Table 2 terms of the last tick
+      (``n_units`` is the state's unit rows, ``state.unit_capacity``: a full-game opponent adds the units it
+      produces).
     * ``rewards``    float64 ``[n_agents]``: the reward of agent k (its components summed).
     * ``results``    int64 ``[n_agents]``: the ``actions.RESULT_NAMES`` code of agent k's action.
     * ``tallies``    int64 ``[TALLY_FIELDS]``: ``TL_*``.
@@ -193,9 +193,10 @@ def run_cycle(s: State, f: StepBuffers) -> bool:
 @kernel
 def score(s: State, setup: StepSetup, f: StepBuffers) -> None:
     """The Table 2 terms of the tick that just ran (``f.components``) and every agent's reward (``f.rewards``).
-    A tick whose cycle moved and hit nobody keeps the spacing and formation terms of the tick before
-    (:func:`~microrts_env.envs.rewards.still_tick_rewards`, the same numbers)."""
-    if f.tallies[TL_SCORED] == 1 and s.glob[G_N_MOVES] == 0 and s.glob[G_N_EVENTS] == 0:
+    A tick whose cycle changed no unit (``engine.loop.changed_units``: no move, attack or produced unit) keeps the
+    spacing and formation terms of the tick before (:func:`~microrts_env.envs.rewards.still_tick_rewards`, the
+    same numbers)."""
+    if f.tallies[TL_SCORED] == 1 and not changed_units(s):
         still_tick_rewards(s, f.hp, f.waiting, 0, setup.weights, f.components)
     else:
         tick_rewards(s, f.hp, f.waiting, 0, setup.weights, f.components)
@@ -232,11 +233,10 @@ def _observe_time(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> Non
 
 @leaf_kernel
 def _observe_still(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> None:
-    """:func:`observe` after a cycle that moved and hit nobody, for tactical actions and feature observations:
-    positions, hit points and living units are those of the step before (``rules.cycle`` counts every move and
-    every attack), so of a living agent's features only its busy flag and the time change, and its mask (which
-    reads positions, living units and its own idleness) only when its busy flag did: :func:`_observe_time`, then
-    the busy flags."""
+    """:func:`observe` after a cycle that changed no unit, for tactical actions and feature observations: positions, hit
+    points and living units are those of the step before (``engine.loop.changed_units``), so of a living agent's
+    features only its busy flag and the time change, and its mask (which reads positions, living units and its own
+    idleness) only when its busy flag did: :func:`_observe_time`, then the busy flags."""
     _observe_time(s, setup, f, over)
     noop = setup.params[P_NOOP]
     for k in range(len(setup.agents)):
@@ -256,7 +256,7 @@ def step(s: State, setup: StepSetup, f: StepBuffers) -> bool:
     :func:`observe`; returns game over. The cycle is the engine's (:mod:`microrts_env.engine.loop`): while no unit
     can act, the players' orders change nothing and are skipped; when the cycle then completes nothing either (a
     quiet cycle, which ``engine.game.play`` jumps over), only the time moves, and only the time feature is
-    rewritten; when it moves and hits nobody, only what idleness and time change is (:func:`_observe_still`)."""
+    rewritten; when it changes no unit, only what idleness and time change is (:func:`_observe_still`)."""
     t_next = next_cycle(s)
     quiet = quiet_end(s, t_next, setup.params[P_MAX_CYCLES]) >= 0
     apply_actions(s, setup, f)
@@ -266,7 +266,7 @@ def step(s: State, setup: StepSetup, f: StepBuffers) -> bool:
     p = setup.params
     if quiet:
         _observe_time(s, setup, f, over)
-    elif s.glob[G_N_MOVES] == 0 and s.glob[G_N_EVENTS] == 0 and p[P_PRIMITIVE] == 0 and p[P_OBS] == OBS_FEATURES:
+    elif not changed_units(s) and p[P_PRIMITIVE] == 0 and p[P_OBS] == OBS_FEATURES:
         _observe_still(s, setup, f, over)
     else:
         observe(s, setup, f, over)

@@ -82,7 +82,9 @@ def test_one_error_names_every_bad_field():
         Config.from_dict({"population": 1, "elites": 0, "seed": -1, "env": {"max_cycles": 0, "opponent": "kite"}})
     assert str(c.value) == (
         "population must be >= 2, got 1; seed must be >= 0, got -1; env.opponent: unknown opponent 'kite'; expected "
-        "one of rush, hold, idle, focus or a callable (game, player) -> None; env.max_cycles: max_cycles must be a "
+        "one of rush, hold, idle, focus, PassiveAI, WorkerRush, LightRush, HeavyRush, RangedRush, WorkerDefense, "
+        "LightDefense, HeavyDefense, RangedDefense, RandomBiasedAI, RandomBiasedSingleUnitAI, RandomAI or a callable "
+        "(game, player) -> None; env.max_cycles: max_cycles must be a "
         "positive integer, got 0"
     )
     with pytest.raises(ConfigError, match=r"^population must be int, got '2'; rl\.alpha must be float, got 'x'$"):
