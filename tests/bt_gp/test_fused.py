@@ -25,6 +25,19 @@ ENVS = {
     "java-v3": {"utt": 3, "rng": "java", "max_cycles": 800},
     "mixed-opponents": {"opponents": ("rush", "focus", "hold"), "max_cycles": 800},
     "mixed-opponents-random-start": {"opponents": ("rush", "focus", "hold"), "random_start": True, "max_cycles": 800},
+    # MicroRTS's AIs as Red play the full game: they harvest and produce (docs/envs.md, "Opponents")
+    "full-game-LightRush": {"scenario": "maps/16x16/basesWorkers16x16.xml", "opponent": "LightRush", "max_cycles": 800},
+    "full-game-java-RandomBiasedAI": {
+        "scenario": "maps/8x8/basesWorkers8x8.xml",
+        "opponent": "RandomBiasedAI",
+        "rng": "java",
+        "max_cycles": 500,
+    },
+    "full-game-mixed-opponents": {
+        "scenario": "maps/8x8/basesWorkers8x8.xml",
+        "opponents": ("WorkerRush", "RandomAI", "rush"),
+        "max_cycles": 500,
+    },
 }
 
 
@@ -66,6 +79,19 @@ def test_evaluate_tree_same_on_both_paths():
         for rl in (GateConfig(enabled=False), GateConfig(), GateConfig(carry_q=True)):
             c = Config(lam=0.3, episodes=2, rl=rl, env=EnvConfig(max_cycles=1000))
             assert evaluate_tree(tree, c, 5) == evaluate_tree(tree, c.replace(fused=False), 5)
+
+
+def test_evaluate_tree_same_on_both_paths_against_a_full_game_ai():
+    """A fitness against LightRush on a full-game map is the same through the fused path and the env-API shim, and
+    LightRush trains Lights in those episodes."""
+    env = EnvConfig(scenario="maps/16x16/basesWorkers16x16.xml", opponent="LightRush", max_cycles=1500)
+    for tree in random_trees(4, seed=3):
+        for rl in (GateConfig(enabled=False), GateConfig()):
+            c = Config(lam=0.3, episodes=2, rl=rl, env=env)
+            assert evaluate_tree(tree, c, 5) == evaluate_tree(tree, c.replace(fused=False), 5)
+    fused = FusedEvaluator(env.spec())
+    fused.play(random_trees(1, seed=3)[0], GateConfig(), seed=1)
+    assert fused.state.glob[L.G_PRODUCED + 1] > 0
 
 
 @pytest.mark.parametrize("path", TRACES, ids=[p.stem for p in TRACES])
