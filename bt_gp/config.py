@@ -79,9 +79,9 @@ else:
 class EnvConfig(_EnvFields):
     """The ``[env]`` table: the TOML view of a ``microrts_env.EpisodeSpec`` (:meth:`spec`), whose fields (but
     :data:`SPEC_ONLY`) it has, in their order, with TOML-typed values: ``scenario`` a string (``default``, a shipped
-    name such as ``walls``, or a path to a scenario JSON / XML map / trace), ``opponent`` a scripted policy's name,
-    ``opponents`` a list of them, ``reward_weights`` a table of Table 2 overrides. Meanings, defaults and validation
-    are the spec's (``EpisodeSpec``'s docstring)."""
+    name such as ``walls``, or a path to a scenario JSON / XML map / trace), ``opponent`` an opponent's name
+    (``envs.spec.OPPONENT_NAMES``), ``opponents`` a list of them, ``reward_weights`` a table of Table 2 overrides.
+    Meanings, defaults and validation are the spec's (``EpisodeSpec``'s docstring)."""
 
     @functools.cached_property
     def key(self) -> str:
