@@ -12,7 +12,9 @@ from pettingzoo.test import parallel_api_test
 import microrts_env
 from microrts_env import EpisodeSpec
 from microrts_env.engine import layout as L
+from microrts_env.engine.state import State
 from microrts_env.envs.spec import OPPONENT_NAMES, SpecError
+from microrts_env.envs.step import TL_OVER, new_buffers, observe
 from tests.microrts_env.test_vector import assert_same, masked_actions, single_envs
 
 MAP16 = "maps/16x16/basesWorkers16x16.xml"
@@ -114,3 +116,26 @@ def test_the_gymnasium_env_replays_a_random_ai_episode_from_its_seed():
     for t, (a, b) in enumerate(zip(first, again, strict=True)):
         assert_same(a, b, f"step {t}")
     assert [x[2] for x in first[1:]] != [x[2] for x in other[1:]]  # another seed, another game
+
+
+@pytest.mark.parametrize("opponent", ["LightRush", "RandomBiasedSingleUnitAI"])
+def test_step_outputs_equal_observations_from_scratch_while_red_produces(opponent):
+    """The step's shortcuts after a cycle that changed no unit keep the observations and masks right when Red
+    produces units: a produced unit counts as a change (``engine.loop.changed_units``)."""
+    n, steps = 3, 300
+    envs = microrts_env.vector_env(n, scenario=MAP16, opponent=opponent, max_cycles=300)
+    core = envs.unwrapped._core
+    envs.reset(seed=9)
+    rng = np.random.default_rng(4)
+    produced_steps = 0
+    for t in range(steps):
+        envs.step(masked_actions(rng, envs.action_masks().reshape(n, len(envs.possible_agents), -1)))
+        for i in range(n):
+            state = State(*(a[i] for a in core.games[:3]), core.batch.utt, core.games.pa[i], core.games.events[i])
+            fresh = new_buffers(core.games.units.shape[1], *core.out.masks.shape[1:], core.out.obs.shape[1:])
+            observe(state, core.setup, fresh, bool(core.out.tallies[i, TL_OVER]))
+            assert np.array_equal(fresh.obs, core.out.obs[i]), f"step {t} game {i}: observation"
+            assert np.array_equal(fresh.masks, core.out.masks[i]), f"step {t} game {i}: masks"
+            produced_steps += int(core.games.glob[i, L.G_N_PRODUCED] > 0)
+    assert produced_steps > 0
+    envs.close()
