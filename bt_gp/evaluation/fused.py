@@ -754,7 +754,7 @@ class FusedEvaluator:
         for k, seed in enumerate(seeds):
             engine_seed, opponent, scenario = episode_start(self.spec, seeding.np_random(seed)[0])
             if self.spec.opponents:
-                assert isinstance(opponent, str)  # EpisodeSpec.opponents holds scripted policies' names only
+                assert isinstance(opponent, str)  # EpisodeSpec.opponents holds opponent names only
                 setup = tuple(self.setup._replace(opponent=policy_id(opponent)))
             if scenario is not None:
                 state = GameState.from_scenario(
