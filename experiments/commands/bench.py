@@ -77,11 +77,16 @@ FULL_GAME = ("maps/16x16/basesWorkers16x16.xml", "LightRush", "WorkerRush")
 """The bench's full game: a packaged map and the two AIs (player 0's, player 1's)."""
 
 
+def _full_game() -> Game:
+    """A fresh :class:`Game` of ``FULL_GAME``, capped at ``MAX_CYCLES``."""
+    name, p0, p1 = FULL_GAME
+    return Game(Scenario.load(name), p0, p1, max_cycles=MAX_CYCLES, seed=0)
+
+
 def fullgame_game() -> Callable[[], tuple[int, int]]:
     """A runner of the full game ``FULL_GAME`` (deterministic: the same game every call, one compiled call each):
     each call plays it and returns (1, its length)."""
-    name, p0, p1 = FULL_GAME
-    game = Game(Scenario.load(name), p0, p1, max_cycles=MAX_CYCLES, seed=0)
+    game = _full_game()
     game.run()  # compile / warm up
 
     def play() -> tuple[int, int]:
@@ -122,8 +127,7 @@ def rush_game() -> tuple[int, int]:
 
 def full_game() -> tuple[int, int]:
     """(end cycle, winner) of our engine's full game ``FULL_GAME``."""
-    name, p0, p1 = FULL_GAME
-    game = Game(Scenario.load(name), p0, p1, max_cycles=MAX_CYCLES, seed=0).run()
+    game = _full_game().run()
     return int(game.state.time), int(game.winner())
 
 

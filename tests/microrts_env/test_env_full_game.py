@@ -12,10 +12,8 @@ from pettingzoo.test import parallel_api_test
 import microrts_env
 from microrts_env import EpisodeSpec
 from microrts_env.engine import layout as L
-from microrts_env.engine.state import State
 from microrts_env.envs.spec import OPPONENT_NAMES, SpecError
-from microrts_env.envs.step import TL_OVER, new_buffers, observe
-from tests.microrts_env.test_vector import assert_same, masked_actions, single_envs
+from tests.microrts_env.test_vector import assert_same, masked_actions, single_envs, steps_against_fresh_observations
 
 MAP16 = "maps/16x16/basesWorkers16x16.xml"
 MAP8 = "maps/8x8/basesWorkers8x8.xml"
@@ -124,18 +122,9 @@ def test_step_outputs_equal_observations_from_scratch_while_red_produces(opponen
     produces units: a produced unit counts as a change (``engine.loop.changed_units``)."""
     n, steps = 3, 300
     envs = microrts_env.vector_env(n, scenario=MAP16, opponent=opponent, max_cycles=300)
-    core = envs.unwrapped._core
     envs.reset(seed=9)
-    rng = np.random.default_rng(4)
     produced_steps = 0
-    for t in range(steps):
-        envs.step(masked_actions(rng, envs.action_masks().reshape(n, len(envs.possible_agents), -1)))
-        for i in range(n):
-            state = State(*(a[i] for a in core.games[:3]), core.batch.utt, core.games.pa[i], core.games.events[i])
-            fresh = new_buffers(core.games.units.shape[1], *core.out.masks.shape[1:], core.out.obs.shape[1:])
-            observe(state, core.setup, fresh, bool(core.out.tallies[i, TL_OVER]))
-            assert np.array_equal(fresh.obs, core.out.obs[i]), f"step {t} game {i}: observation"
-            assert np.array_equal(fresh.masks, core.out.masks[i]), f"step {t} game {i}: masks"
-            produced_steps += int(core.games.glob[i, L.G_N_PRODUCED] > 0)
+    for glob in steps_against_fresh_observations(envs, steps, np.random.default_rng(4)):
+        produced_steps += int((glob[:, L.G_N_PRODUCED] > 0).sum())
     assert produced_steps > 0
     envs.close()

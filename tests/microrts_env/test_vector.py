@@ -454,10 +454,19 @@ def test_step_outputs_equal_observations_from_scratch(kw):
     from the engine's move and attack tallies), so the shortcuts are exercised."""
     n, steps = 4, 300
     envs = microrts_env.vector_env(n, max_cycles=120, **kw)
-    core = envs.unwrapped._core
     envs.reset(seed=3)
-    rng = np.random.default_rng(8)
     still = 0
+    for glob in steps_against_fresh_observations(envs, steps, np.random.default_rng(8)):
+        still += int(((glob[:, G_N_MOVES] == 0) & (glob[:, G_N_EVENTS] == 0)).sum())
+    assert still >= steps * n // 4
+
+
+def steps_against_fresh_observations(envs, steps: int, rng: np.random.Generator):
+    """Step the vector env ``envs`` ``steps`` times with random legal actions from ``rng``; after each step assert
+    that every game's observation and masks equal what ``step.observe`` computes from the game's state alone, and
+    yield the games' ``glob`` rows ``[num_envs, G_FIELDS]``."""
+    core = envs.unwrapped._core
+    n = envs.num_envs
     for t in range(steps):
         envs.step(masked_actions(rng, envs.action_masks().reshape(n, len(envs.possible_agents), -1)))
         for i in range(n):
@@ -466,8 +475,7 @@ def test_step_outputs_equal_observations_from_scratch(kw):
             observe(state, core.setup, fresh, bool(core.out.tallies[i, TL_OVER]))
             assert np.array_equal(fresh.obs, core.out.obs[i]), f"step {t} game {i}: observation"
             assert np.array_equal(fresh.masks, core.out.masks[i]), f"step {t} game {i}: masks"
-            still += int(core.games.glob[i, G_N_MOVES] == 0 and core.games.glob[i, G_N_EVENTS] == 0)
-    assert still >= steps * n // 4
+        yield core.games.glob
     envs.close()
 
 
