@@ -25,6 +25,7 @@ from typing import Any, NoReturn
 
 from ..engine import layout as L
 from ..engine.scenario import Scenario, ScenarioError, read_trace_header
+from ..envs.spec import OPPONENT_NAMES
 from .recorder import GAME_DEFAULTS, record, write_trace
 
 
@@ -60,7 +61,7 @@ def main(argv: list[str] | None = None) -> int:
     stderr and exit status 2."""
     ap = _Parser(prog="python -m microrts_env.trace", description=__doc__.split("\n\n")[0])
     ap.add_argument("scenario", help="scenario .json, MicroRTS .xml map (or maps/...), trace .jsonl, or 'default'")
-    policies = L.SCRIPTED_POLICIES + L.FULL_GAME_AIS
+    policies = OPPONENT_NAMES  # the scripted policies and MicroRTS's AIs
     ap.add_argument("--p0", choices=policies, help=f"player 0 policy (default {GAME_DEFAULTS['p0']})")
     ap.add_argument("--p1", choices=policies, help=f"player 1 policy (default {GAME_DEFAULTS['p1']})")
     ap.add_argument("--max-cycles", type=int, help=f"cycle cap (default {GAME_DEFAULTS['max_cycles']})")
