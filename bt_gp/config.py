@@ -39,7 +39,7 @@ GATE_OFF = GateConfig(enabled=False)
 SPEC_ONLY = ("action_mode", "obs_type", "pathfinder")
 """The :class:`~microrts_env.EpisodeSpec` fields the ``[env]`` table leaves out: a BT's episodes are played with
 the tactical actuators, the feature vector and A*, the spec's defaults."""
-TOML_DEFAULTS: dict[str, Any] = {"scenario": "default", "opponents": list, "reward_weights": dict}
+TOML_DEFAULTS: dict[str, Any] = {"scenario": "default", "opponents": list, "scenarios": list, "reward_weights": dict}
 """The ``[env]`` defaults written as TOML values where the spec's default is not one (a loaded ``Scenario``, a
 tuple, a read-only mapping); a type (``list``, ``dict``) means a fresh empty one. Every other default is the
 spec's own."""
@@ -80,7 +80,8 @@ class EnvConfig(_EnvFields):
     """The ``[env]`` table: the TOML view of a ``microrts_env.EpisodeSpec`` (:meth:`spec`), whose fields (but
     :data:`SPEC_ONLY`) it has, in their order, with TOML-typed values: ``scenario`` a string (``default``, a shipped
     name such as ``walls``, or a path to a scenario JSON / XML map / trace), ``opponent`` an opponent's name
-    (``envs.spec.OPPONENT_NAMES``), ``opponents`` a list of them, ``reward_weights`` a table of Table 2 overrides.
+    (``envs.spec.OPPONENT_NAMES``), ``opponents`` a list of them, ``scenarios`` a list of layouts (as ``scenario``
+    names them) every episode draws one of, ``reward_weights`` a table of Table 2 overrides.
     Meanings, defaults and validation are the spec's (``EpisodeSpec``'s docstring)."""
 
     @functools.cached_property
@@ -324,6 +325,11 @@ def _validate(c: Config) -> None:
         c.env.spec()
     except ConfigError as e:
         problems.add(str(e), "env")
+    problems.check(
+        not c.rl.oracle_veto or len(c.rl.oracle_veto) == len(c.env.scenarios),
+        f"rl.oracle_veto needs one entry per layout of env.scenarios ({len(c.env.scenarios)}), "
+        f"got {len(c.rl.oracle_veto)}",
+    )
     problems.raise_if_any(ConfigError)
 
 

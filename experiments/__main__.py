@@ -9,7 +9,8 @@ stratified bootstrap intervals), ``replay`` (watch a run's best BT: GIF, trace, 
 ``bench`` (speed figures), ``profile`` (where the compiled kernels' time goes, sampled with Linux ``perf``),
 ``gate-readings`` (the evidence behind the gate's default reading), ``gate-pilot``
 (the evidence behind the learned gates' default settings), ``crosscheck`` (the engine against the real Java
-MicroRTS engine, trace line for line). ``--version`` prints the distribution's version.
+MicroRTS engine, trace line for line), ``positive-control`` (the gate's positive control measured before
+evolution: fixed trees, the oracle gate, the patience gate and the studies' gates). ``--version`` prints the distribution's version.
 
 A user error (a bad option, config key or value, scenario, run directory, a folder another command is writing)
 is one line ``error: ...`` on stderr and exit status 2; see ``experiments.cli``.
@@ -35,6 +36,7 @@ COMMANDS = (
     "crosscheck",
     "sensitivity",
     "aggregate",
+    "positive-control",
 )
 """The commands, in the order ``--help`` lists them; command ``NAME`` is ``main`` of
 ``experiments.commands.NAME`` (``-`` written ``_``)."""

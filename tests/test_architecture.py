@@ -208,13 +208,13 @@ def test_the_engine_seed_range_is_written_once():
 
 
 def test_the_reset_order_is_written_once():
-    """A reset's draws (engine seed, opponent, random start) are made in ``core.episode_start`` only: nothing else
-    calls ``draw_opponent`` or ``jittered``."""
+    """A reset's draws (engine seed, opponent, layout, random start) are made in ``core.episode_start`` only:
+    nothing else calls ``draw_opponent``, ``draw_scenario`` or ``jittered``."""
     places = _where(
         lambda n: (
             isinstance(n, ast.Call)
             and isinstance(n.func, ast.Attribute)
-            and n.func.attr in ("draw_opponent", "jittered")
+            and n.func.attr in ("draw_opponent", "draw_scenario", "jittered")
         )
     )
     wrong = _outside({"microrts_env/envs/core.py"}, places)

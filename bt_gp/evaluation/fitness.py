@@ -49,18 +49,18 @@ def fused_evaluator(env: EnvConfig) -> FusedEvaluator:
 
 def start_table(q0: Sequence[float] | np.ndarray, gate: GateConfig = GateConfig()) -> np.ndarray:
     """What ``gate``'s episodes start from, checked: ``q0`` (given flat, as ``Evaluation.q_table``, or in any
-    shape) as float64, ``gate.n_weights()`` values (a Q-table's ``N_STATES x N_KEYS``, or a learned gate's
-    weights); a clear error for any other size or a non-finite value."""
+    shape) as float64, ``gate.n_weights()`` values (a Q-table's ``N_STATES x N_KEYS``, the patience gate's two rows
+    of ``N_KEYS``, or a learned gate's weights); a clear error for any other size or a non-finite value."""
     q = np.asarray(q0, dtype=np.float64)
     if q.size != gate.n_weights():
-        if gate.learned:
+        if gate.kind != "tabular":
             raise ValueError(
                 f"the weights of a {gate.kind} gate with these settings are {gate.n_weights()} values, got {q.size}"
             )
         raise ValueError(f"a Q-table has {N_STATES} x {N_KEYS} = {N_STATES * N_KEYS} values, got {q.size}")
     if not np.isfinite(q).all():
         raise ValueError("a Q-table must hold finite values" if not gate.learned else "weights must be finite")
-    return q.ravel() if gate.learned else q.reshape(N_STATES, N_KEYS)
+    return q.ravel() if gate.learned else q.reshape(-1, N_KEYS)
 
 
 def evaluate_tree(

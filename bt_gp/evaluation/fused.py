@@ -54,7 +54,6 @@ from microrts_env.envs.spec import OPPONENT_NAMES
 from ..gate import (
     CX_IDLE,
     CX_STATE,
-    K_TABULAR,
     LOG_FIELDS,
     N_CONTEXT,
     P_ENABLED,
@@ -66,7 +65,16 @@ from ..gate import (
     tick,
     unit_context,
 )
-from ..gate.learner import gather, learn, learning_settings, network_values, reset_table, start_episode
+from ..gate.learner import (
+    gather,
+    learn,
+    learning_settings,
+    network_values,
+    reset_table,
+    start_episode,
+    table_kind,
+    table_row,
+)
 from ..trees.nodes import compile_tree
 from .results import EpisodeResult
 from .seeds import derive_seed
@@ -245,7 +253,7 @@ def _decide(
     """Every live agent whose unit is idle ticks the tree (the shim's loop over ``env.agents``): its action goes
     to ``work[i, W_ACTION]`` (-1 for none), its credited keys to ``W_PREV_KEYS``; every agent a TD update will
     need has its state in ``W_PREV_STATE`` (a learned gate ``net``: its features in ``w.prev_feats[i]``; None: the
-    tabular gate reads ``table``)."""
+    tabular or patience gate reads ``table``, ``gate.learner.table_row``)."""
     work = w.work
     for i in range(setup.agents.shape[0]):
         work[i, W_ACTION] = -1
@@ -259,7 +267,7 @@ def _decide(
                 w.prev_feats[i, k] = w.feats[i, k]
         if w.ctx[CX_IDLE] == 1:
             if net is None:
-                a, mask, _ = tick(tree, w.ctx, table, w.ctx[CX_STATE], p, w.gate_rng, w.no_log)
+                a, mask, _ = tick(tree, w.ctx, table, table_row(p, w.ctx[CX_STATE]), p, w.gate_rng, w.no_log)
             else:
                 if p[P_ENABLED] != 0.0:
                     gather(net, w.feats, i, 0)
@@ -622,6 +630,12 @@ class FusedEvaluator:
         )
         self.scratch = Scratch.new(self.state.units.shape[0], len(agents))
         self._plain = (tuple(self.state.initial), tuple(self.state.arrays), tuple(self.setup), tuple(self.scratch))
+        layouts = [self.state] + [
+            GameState.from_scenario(layout, pathfinder=spec.pathfinder, fog=spec.partial_obs, rng=spec.rng)
+            for layout in spec.game_scenarios[1:]
+        ]
+        # each layout's start and state arrays (``spec.scenarios``: the Setup is shared, the layouts' units alike)
+        self._layouts = [(tuple(state.initial), tuple(state.arrays)) for state in layouts]
         self._learners: dict[object, Learner] = {}
         # play_episodes_entry compiled for the argument types of each shape of learner (:meth:`_play`)
         self._entries: dict[object, Callable[..., None]] = {}
@@ -641,7 +655,8 @@ class FusedEvaluator:
         # the PRNG words and seed of one evaluation of one episode (the evolution's call), reused call after call
         self._one_words = np.empty(WORDS, dtype=np.int64)
         self._one_seed = np.empty(1, dtype=np.int64)
-        self._per_episode = spec.random_start or bool(spec.opponents)  # drawn in Python from each episode's seed
+        # drawn in Python from each episode's seed
+        self._per_episode = spec.random_start or bool(spec.opponents) or bool(spec.scenarios)
 
     def _prepare(self, gate: GateConfig, q0: np.ndarray | None) -> None:
         """Make ``gate``'s learner the current one, starting episodes from ``q0`` (:func:`set_start`). What a gate
@@ -650,14 +665,14 @@ class FusedEvaluator:
         if gate is not self._gate:
             self._shape = _learner_shape(gate)
             self.learner = self._learner(gate)
-            record = None if self.learner.kind == K_TABULAR else tuple(self.learner)
+            record = None if table_kind(self.learner.kind) else tuple(self.learner)
             self._learner_args = (self.learner.table, self.learner.table0, record)
             self._params = gate.params()
             self._gate = gate
             self._start_zero = False
         if q0 is not None or not self._start_zero:
             set_start(self.learner, q0)
-            self._start_zero = q0 is None and self.learner.kind == K_TABULAR  # a learned gate draws its start
+            self._start_zero = q0 is None and table_kind(self.learner.kind)  # a learned gate draws its start
 
     def _learner(self, gate: GateConfig) -> Learner:
         """The learner of ``gate``: one per shape of learned state, reused (every tabular gate plays on the table
@@ -685,8 +700,9 @@ class FusedEvaluator:
     ) -> np.ndarray:
         """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array: any other array is a
         ValueError), episode k seeded as ``BTController.play(env, seeds[k])`` seeds it (so the results are the
-        same), in one compiled call (one per episode with ``random_start`` or ``opponents``, whose start and
-        opponent are drawn in Python). Each episode starts from ``q0`` (``gate.n_weights()`` values: a [N_STATES,
+        same), in one compiled call (one per episode with ``random_start``, ``opponents`` or ``scenarios``, whose
+        start, opponent and layout are drawn in Python). An oracle gate (``rl.oracle_veto``) starts each episode
+        from ``gate.oracle_table`` of the layout it drew, whatever ``q0``. Each episode starts from ``q0`` (``gate.n_weights()`` values: a [N_STATES,
         N_KEYS] Q-table, or a learned gate's weights; None: zeros, or weights drawn from the episode's gate
         stream), except that with ``carry_q`` episodes after the first continue what the one before ended with, and
         with ``carry_q_first`` the first continues what the last call with this gate ended with; :attr:`weights` (and
@@ -739,9 +755,14 @@ class FusedEvaluator:
         q0: np.ndarray | None,
     ) -> np.ndarray:
         """The episodes of ``seeds`` as ``plan`` schedules them, their flat PRNG ``words`` given (or derived in the
-        call, ``plan.episodes``), or None: each episode's opponent and random start drawn here from its seed, as the
-        env's reset draws them (engine seed, opponent, start), and played in its own call."""
+        call, ``plan.episodes``), or None: each episode's opponent, layout and random start drawn here from its
+        seed, as the env's reset draws them (engine seed, opponent, layout, start), and played in its own call."""
         compiled = _checked_tree(tree) if isinstance(tree, np.ndarray) else compile_tree(tree)
+        if gate.oracle_veto and len(gate.oracle_veto) != len(self.spec.scenarios):
+            raise ValueError(
+                f"rl.oracle_veto has {len(gate.oracle_veto)} entries for the {len(self.spec.scenarios)} layouts of "
+                "env.scenarios: it needs one per layout"
+            )
         self._prepare(gate, q0)
         params, learner_args = self._params, self._learner_args
         out = np.empty((len(seeds), R_FIELDS), dtype=np.float64)
@@ -752,7 +773,12 @@ class FusedEvaluator:
             return out
         plan = plan._replace(draw=q0 is None)
         for k, seed in enumerate(seeds):
-            engine_seed, opponent, scenario = episode_start(self.spec, seeding.np_random(seed)[0])
+            engine_seed, opponent, scenario, layout = episode_start(self.spec, seeding.np_random(seed)[0])
+            if self.spec.scenarios:
+                s0, s = self._layouts[layout]
+            if gate.oracle_veto:
+                set_start(self.learner, gate.oracle_table(layout))
+                self._start_zero = False
             if self.spec.opponents:
                 assert isinstance(opponent, str)  # EpisodeSpec.opponents holds opponent names only
                 setup = tuple(self.setup._replace(opponent=policy_id(opponent)))
@@ -800,8 +826,9 @@ class FusedEvaluator:
 
 
 def _learner_shape(gate: GateConfig) -> object:
-    """What a learner's arrays depend on: ``"tabular"``, or a learned gate's kind, inputs, width, depth and replay."""
-    return (gate.kind, gate.inputs, gate.hidden, gate.layers, gate.replay) if gate.learned else "tabular"
+    """What a learner's arrays depend on: ``"tabular"`` or ``"patience"``, or a learned gate's kind, inputs, width,
+    depth and replay."""
+    return (gate.kind, gate.inputs, gate.hidden, gate.layers, gate.replay) if gate.learned else gate.kind
 
 
 def _checked_tree(tree: np.ndarray) -> np.ndarray:

@@ -28,7 +28,6 @@ from microrts_env.envs.rewards import COMPONENT_NAMES, game_f_base, potential
 from ..gate import (
     CX_IDLE,
     CX_STATE,
-    K_TABULAR,
     LOG_FIELDS,
     N_CONTEXT,
     GateConfig,
@@ -38,7 +37,7 @@ from ..gate import (
     set_start,
     tick,
 )
-from ..gate.learner import gather, learn, network_values, start_episode
+from ..gate.learner import gather, learn, network_values, start_episode, table_kind, table_row
 from ..trees.nodes import compile_tree
 from .results import EpisodeResult
 
@@ -80,7 +79,9 @@ class BTController:
         after every tick of the tree, with the tick's decision log (``gate.tick``: one row per node visited and
         per gate judgement, ``gate.LOG_FIELDS`` columns). With ``carry_q`` the episode continues what the gate
         ended the last one with (default: with ``carry_q``, after the first episode); else it starts from ``q0``
-        (``gate.n_weights()`` values) if given, or afresh (a zero table; weights drawn from the gate stream)."""
+        (``gate.n_weights()`` values) if given, or afresh (a zero table; weights drawn from the gate stream). An
+        oracle gate (``rl.oracle_veto``) starts from ``gate.oracle_table`` of the layout the env drew
+        (``env.scenario_index``)."""
         carry_q = self.gate.carry_q and self._played if carry_q is None else carry_q
         self._played = True
         rng = seed_words([seed, 1])
@@ -88,9 +89,12 @@ class BTController:
             set_start(self.learner, q0)
         start_episode(self.learner, rng, not carry_q, q0 is None)
         obs, _ = env.reset(seed=seed)
+        if self.gate.oracle_veto:  # the tabular gate's episode start draws nothing: it can be made again
+            set_start(self.learner, self.gate.oracle_table(env.scenario_index))
+            start_episode(self.learner, rng, True, False)
         if observer:
             observer(env)
-        learned = self.learner.kind != K_TABULAR
+        learned = not table_kind(self.learner.kind)
         memory = _Memory(learned, env.scenario.width, env.scenario.height, dict.fromkeys(env.possible_agents, 0))
         totals = np.zeros(len(COMPONENT_NAMES))
         phi_first, phi = None, 0.0  # the state terms' potential of the first scored tick and of the latest
@@ -132,7 +136,7 @@ class BTController:
                 if learned and self.gate.enabled:
                     gather(learner, memory.prev_obs[agent], 0, 0)
                     network_values(learner)
-                values, row = (learner.out, 0) if learned else (learner.table, ctx[CX_STATE])
+                values, row = (learner.out, 0) if learned else (learner.table, table_row(self._params, ctx[CX_STATE]))
                 action, mask, n_log = tick(self.compiled, ctx, values, row, self._params, rng, self._log)
                 memory.prev_keys[agent] = int(mask)
                 if action >= 0:

@@ -4,7 +4,9 @@
 - ``algorithm``: BT ticking with Algorithm 1 on a row of key values (``tick``, ``gated_terminal``);
 - ``tabular``: the paper's Q-table and its TD(0) update;
 - ``mlp``: small networks as engine kernels (forward, backpropagation, SGD / Adam);
-- ``learner``: one record per gate for every kind (tabular, dqn, actor_critic): episode start, values, learning;
+- ``patience``: a hand-written learning gate (the positive control's), a row of values and a count per key;
+- ``learner``: one record per gate for every kind (tabular, dqn, actor_critic, patience): episode start, values,
+  learning;
 - ``config``: :class:`GateConfig`, the ``[rl]`` table.
 
 The names below are the package's public surface (``from bt_gp.gate import GateConfig, tick, ...``).
@@ -42,6 +44,8 @@ from .algorithm import (
     P_FALLBACK,
     P_GAMMA,
     P_GATE_CONDITIONS,
+    P_PATIENCE,
+    P_PROGRESS,
     P_THRESHOLD,
     RUNNING,
     STATUS_NAMES,
@@ -54,7 +58,7 @@ from .algorithm import (
     threshold,
     tick,
 )
-from .config import INPUTS, K_ACTOR_CRITIC, K_DQN, K_TABULAR, KINDS, GateConfig
+from .config import INPUTS, K_ACTOR_CRITIC, K_DQN, K_PATIENCE, K_TABULAR, KINDS, TABLE_KINDS, GateConfig
 from .context import (
     CX_ALLY2,
     CX_BUILDING,
@@ -97,6 +101,7 @@ __all__ = [
     "KINDS",
     "K_ACTOR_CRITIC",
     "K_DQN",
+    "K_PATIENCE",
     "K_TABULAR",
     "LG_KEY",
     "LG_NODE",
@@ -127,10 +132,13 @@ __all__ = [
     "P_FALLBACK",
     "P_GAMMA",
     "P_GATE_CONDITIONS",
+    "P_PATIENCE",
+    "P_PROGRESS",
     "P_THRESHOLD",
     "RUNNING",
     "STATUS_NAMES",
     "SUCCESS",
+    "TABLE_KINDS",
     "THRESHOLDS",
     "THRESHOLD_PAPER",
     "THRESHOLD_RELATIVE",

@@ -29,7 +29,8 @@ FALLBACKS = ("failure", "cancel")
 
 # gate parameter vector (``GateConfig.params()``)
 P_ENABLED, P_EPSILON, P_FACTOR, P_THRESHOLD, P_CREDIT, P_GATE_CONDITIONS, P_FALLBACK, P_ALPHA, P_GAMMA = range(9)
-N_PARAMS = 9
+P_PATIENCE, P_PROGRESS = 9, 10  # the patience gate's (0 for the other kinds: ``learner.table_row``, ``learn``)
+N_PARAMS = 11
 
 # decision log rows (``tick``'s ``log``): node index, status (-1 while a control node runs), gate key (-1 for
 # control nodes), outcome, q_sel and theta (0 unless judged): the nominated key's value and the threshold

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 import functools
-from dataclasses import dataclass
+import math
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -12,12 +13,15 @@ from microrts_env.envs.observations import FEATURE_NAMES
 from microrts_env.validation import Problems, bounds_problem
 
 from ..config_values import ConfigError, normalise
+from ..trees.nodes import ACTUATORS, KEYS
 from . import algorithm as alg
 from .context import N_STATES
 from .mlp import OPTIMIZERS
 
-K_TABULAR, K_DQN, K_ACTOR_CRITIC = 0, 1, 2
-KINDS = ("tabular", "dqn", "actor_critic")
+K_TABULAR, K_DQN, K_ACTOR_CRITIC, K_PATIENCE = 0, 1, 2, 3
+KINDS = ("tabular", "dqn", "actor_critic", "patience")
+TABLE_KINDS = ("tabular", "patience")
+"""The kinds whose values are a table (``Learner.table``), read and updated in compiled code without networks."""
 
 INPUTS = {
     "all": FEATURE_NAMES,
@@ -65,7 +69,20 @@ class GateConfig:
     minibatch of ``batch`` drawn from it; 0 = online, one update on each transition) and ``target_period`` (a
     target network copied from the online one every that many updates; 0 = bootstrap from the online network).
     The defaults (a linear gate over the 8 ``context`` features, SGD at 0.1, online) did best over both kinds and
-    the two scenarios of the pilot on held-out episodes (``docs/results/gate_pilot``)."""
+    the two scenarios of the pilot on held-out episodes (``docs/results/gate_pilot``).
+
+    ``"patience"`` (a hand-written learning gate, ``gate.patience``): one row of 7 values shared by every state and
+    the team, all 0 (pass) at the start of an episode; an actuator key whose orders have spent ``patience``
+    unit-ticks without a tick reward above ``progress`` (damage dealt or a kill; the state terms pay at most 0.1)
+    is set to -1, vetoed for the rest of the episode. It needs ``credit = "decider"`` (the key that issued the
+    unit's order is the one charged); ``alpha`` and ``gamma`` are not used.
+
+    ``oracle_veto`` (an oracle gate, for measuring what a gate could gain): one string per layout of
+    ``env.scenarios``, the actuator keys vetoed when that layout is drawn (comma-separated: ``"ACE"``,
+    ``"ACE,MTCA"``, ``""`` for none). Each episode starts from the constant table with -1 at those keys and 0
+    elsewhere (``oracle_table``), in every state, so Algorithm 1 (theta = 0.78 * 0) passes every other key; it
+    needs the tabular kind, ``alpha = 0`` and ``epsilon = 0`` (the table is never changed nor explored) and neither
+    ``carry_q`` nor ``inherit_q``. Empty: no oracle."""
 
     enabled: bool = True
     alpha: float = 0.1
@@ -87,11 +104,14 @@ class GateConfig:
     replay: int = 0
     batch: int = 16
     target_period: int = 0
+    patience: int = 400
+    progress: float = 0.2
+    oracle_veto: list[str] = field(default_factory=list)
 
     @property
     def learned(self) -> bool:
-        """Whether the gate's values come from a network (``kind`` is not ``"tabular"``)."""
-        return self.kind != "tabular"
+        """Whether the gate's values come from a network (``kind`` is not one of :data:`TABLE_KINDS`)."""
+        return self.kind not in TABLE_KINDS
 
     def params(self) -> np.ndarray:
         """The kernels' parameter vector (``gate.P_*`` indices), built once per config: callers must not modify it."""
@@ -109,7 +129,18 @@ class GateConfig:
         p[alg.P_FALLBACK] = alg.FALLBACKS.index(self.fallback)
         p[alg.P_ALPHA] = self.alpha
         p[alg.P_GAMMA] = self.gamma
+        if self.kind == "patience":
+            p[alg.P_PATIENCE] = self.patience
+            p[alg.P_PROGRESS] = self.progress
         return p
+
+    def oracle_table(self, layout: int) -> np.ndarray:
+        """The table an oracle episode of layout ``layout`` (an index in ``env.scenarios``) starts from: float64
+        [N_STATES, N_KEYS], -1 at the keys ``oracle_veto[layout]`` names, 0 elsewhere."""
+        table = np.zeros((N_STATES, alg.N_KEYS))
+        for key in _veto_keys(self.oracle_veto[layout]):
+            table[:, KEYS.index(key)] = -1.0
+        return table
 
     def input_features(self) -> tuple[str, ...]:
         """The names of the observation features a learned gate reads (``rl.inputs``), in input order."""
@@ -129,6 +160,8 @@ class GateConfig:
     def n_weights(self) -> int:
         """How many values a gate's learned state has (what ``rl.inherit_q`` hands on): the table's
         ``N_STATES * N_KEYS`` or the networks' parameter count."""
+        if self.kind == "patience":
+            return 2 * alg.N_KEYS  # the row of values and the unit-ticks spent per key (``gate.patience``)
         if not self.learned:
             return N_STATES * alg.N_KEYS
         s = self.sizes()
@@ -162,7 +195,31 @@ class GateConfig:
             f'rl.replay and rl.target_period apply to rl.kind = "dqn" only, got rl.kind = '
             f"{self.kind!r} with replay {self.replay}, target_period {self.target_period}",
         )
+        problems.check(
+            self.kind != "patience" or self.credit == "decider",
+            f'rl.kind = "patience" charges the key that issued a unit\'s order: it needs rl.credit = "decider", '
+            f"got {self.credit!r}",
+        )
+        problems.check(self.patience >= 1, f"rl.patience must be >= 1 unit-tick, got {self.patience}")
+        problems.check(math.isfinite(self.progress), f"rl.progress must be a finite number, got {self.progress}")
+        for entry in self.oracle_veto:
+            wrong = [k for k in _veto_keys(entry) if k not in ACTUATORS]
+            problems.check(
+                not wrong, f"rl.oracle_veto names actuator keys ({', '.join(ACTUATORS)}), got {', '.join(wrong)}"
+            )
+        problems.check(
+            not self.oracle_veto
+            or (self.enabled and self.kind == "tabular" and self.alpha == 0 and self.epsilon == 0)
+            and not (self.carry_q or self.inherit_q),
+            "rl.oracle_veto is a fixed table: it needs rl.enabled = true, rl.kind = \"tabular\", rl.alpha = 0, "
+            "rl.epsilon = 0, and neither rl.carry_q nor rl.inherit_q",
+        )
         return problems.messages()
+
+
+def _veto_keys(entry: str) -> list[str]:
+    """The keys of one ``rl.oracle_veto`` entry: comma-separated names, spaces ignored (``""``: none)."""
+    return [k.strip() for k in entry.split(",") if k.strip()]
 
 
 _BOUNDS: dict[str, tuple[float, float | None, str]] = {

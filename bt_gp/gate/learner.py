@@ -15,6 +15,8 @@ tick's transition. The env-API shim and the fused path call exactly these kernel
   ``1/2 delta^2`` (semi-gradient), the policy on ``-delta sum_k log pi(k | x)`` over the credited keys (one-step
   actor-critic). The gate reads ``pi``: a key passes when its probability reaches ``theta_factor`` times the best
   key's (Algorithm 1's rule on the policy's preferences), epsilon exploration and the fallback unchanged.
+- ``patience``: a hand-written learning gate (``gate.patience``): ``table`` holds one row of key values, read in
+  every state, and the unit-ticks each key's orders have spent without progress; a key out of patience is vetoed.
 
 A learned gate's transition is handed over in ``xs``: its row 0 the unit's previous input, row 1 its input now
 (:func:`gather` fills them from float32 feature rows, the env observation's values). Every array is allocated once,
@@ -32,10 +34,11 @@ from microrts_env._jit import kernel, leaf_kernel, record
 from microrts_env.engine.prng import integers
 from microrts_env.envs.observations import FEATURE_NAMES
 
-from .algorithm import N_KEYS, P_ALPHA, P_GAMMA
-from .config import K_ACTOR_CRITIC, K_DQN, K_TABULAR, KINDS, GateConfig
+from .algorithm import N_KEYS, P_ALPHA, P_GAMMA, P_PATIENCE, P_PROGRESS
+from .config import K_ACTOR_CRITIC, K_DQN, K_PATIENCE, K_TABULAR, KINDS, GateConfig
 from .context import N_STATES
 from .mlp import OPTIMIZERS, backward, forward, init_params, n_params, optimizer_step
+from .patience import PATIENCE_ROWS, patience_update
 from .tabular import td_update_keys
 
 C_UPDATES, C_FILLED, C_NEXT = range(3)  # Learner.counts: optimiser steps this episode, replay transitions held,
@@ -47,11 +50,12 @@ class Learner(NamedTuple):
     """The values behind a gate and what it learns with (:func:`new_learner` builds it for a ``GateConfig``)."""
 
     kind: int
-    """``config.K_*``: tabular, dqn or actor_critic."""
+    """``config.K_*``: tabular, dqn, actor_critic or patience."""
     table: np.ndarray
-    """float64 [N_STATES, N_KEYS]: the Q-table (tabular; [0, N_KEYS] otherwise)."""
+    """float64 [N_STATES, N_KEYS]: the Q-table (tabular; patience: [2, N_KEYS], ``gate.patience``; [0, N_KEYS]
+    otherwise)."""
     table0: np.ndarray
-    """float64 [N_STATES, N_KEYS]: the table an episode starts from (tabular)."""
+    """float64, the shape of ``table``: the table an episode starts from (tabular, patience)."""
     inputs: np.ndarray
     """int64 [n_in]: the feature indices (``FEATURE_NAMES``) a network reads, in input order."""
     sizes: np.ndarray
@@ -106,7 +110,7 @@ def new_learner(gate: GateConfig) -> Learner:
     sizes = gate.sizes() if learned else np.zeros((2, 2), dtype=np.int64)
     n_in = int(sizes[0, 0])
     n = gate.n_weights() if learned else 0
-    rows = N_STATES if not learned else 0
+    rows = 0 if learned else PATIENCE_ROWS if gate.kind == "patience" else N_STATES
     cap = gate.replay if learned else 0
     width = int(sizes.max())
     inputs = np.array([FEATURE_NAMES.index(f) for f in gate.input_features()] if learned else [], dtype=np.int64)
@@ -151,16 +155,29 @@ def learning_settings(gate: GateConfig) -> dict:
 
 def final_values(learner: Learner) -> np.ndarray:
     """What the last episode ended with, flat (row-major table, or the weights): ``rl.inherit_q``'s hand-on."""
-    return learner.weights if learner.kind != K_TABULAR else learner.table.ravel()
+    return learner.table.ravel() if table_kind(learner.kind) else learner.weights
 
 
 def set_start(learner: Learner, values: np.ndarray | None) -> None:
     """What an episode that starts afresh starts from: ``values`` (``GateConfig.n_weights()`` floats, any shape),
     or for None a zero table (a learned gate then draws its weights: ``start_episode``)."""
-    if learner.kind == K_TABULAR:
+    if table_kind(learner.kind):
         learner.table0[:] = 0.0 if values is None else np.reshape(values, learner.table0.shape)
     elif values is not None:
         learner.start[:] = np.ravel(values)
+
+
+@leaf_kernel
+def table_kind(kind: int) -> bool:
+    """Whether a learner of kind ``kind`` (``config.K_*``) keeps its values in ``table``: tabular, patience."""
+    return kind == K_TABULAR or kind == K_PATIENCE
+
+
+@leaf_kernel
+def table_row(p: np.ndarray, state: int) -> int:
+    """The row of a table-kind learner's ``table`` the gate reads for a unit in gate state ``state``: that state's
+    (tabular), or 0 in every state (patience: ``p[P_PATIENCE] > 0``)."""
+    return 0 if p[P_PATIENCE] > 0.0 else state
 
 
 @leaf_kernel
@@ -177,7 +194,7 @@ def start_episode(learner: Learner, rng: np.ndarray, reset: bool, draw: bool) ->
     words ``rng`` (``draw``: the episode's gate stream, before its first exploration draw) or set to ``start``;
     without it they continue. A learned gate's optimiser state, replay buffer and counters start empty and its
     target network equals its weights."""
-    if learner.kind == K_TABULAR:
+    if table_kind(learner.kind):
         if reset:
             reset_table(learner.table, learner.table0)
         return
@@ -337,11 +354,15 @@ def learn(
 ) -> None:
     """Learn from one unit's tick: it was in state ``s_prev`` (tabular; a learned gate's inputs are in ``xs``),
     its tick credited the keys of ``mask``, it received ``reward`` and is now in ``s_now`` (``terminal``: it died
-    or the game is over). With ``net`` None (the tabular gate) the TD(0) update of ``table`` with ``alpha``, else
-    one optimiser step of the learned gate ``net``'s networks (:func:`network_learn`). Compiled, a None ``net``
-    prunes the networks' code from the caller (numba drops branches on ``is None`` of a None argument)."""
+    or the game is over). With ``net`` None the TD(0) update of ``table`` with ``alpha`` (the tabular gate) or the
+    patience gate's count (``p[P_PATIENCE] > 0``: :func:`~bt_gp.gate.patience.patience_update`), else one optimiser
+    step of the learned gate ``net``'s networks (:func:`network_learn`). Compiled, a None ``net`` prunes the
+    networks' code from the caller (numba drops branches on ``is None`` of a None argument)."""
     if net is None:
-        td_update_keys(table, s_prev, mask, reward, s_now, p[P_ALPHA], p[P_GAMMA], terminal)
+        if p[P_PATIENCE] > 0.0:
+            patience_update(table, mask, reward, p[P_PATIENCE], p[P_PROGRESS])
+        else:
+            td_update_keys(table, s_prev, mask, reward, s_now, p[P_ALPHA], p[P_GAMMA], terminal)
     else:
         network_learn(net, p, mask, reward, terminal, rng)
 

@@ -32,6 +32,8 @@ NAMED_SCENARIOS = {
     "melee8x8": "melee8x8Mixed6.xml",
     "walls_l2": "scenarios/walls_l2.json",
     "heavies_near": "scenarios/heavies_near.json",
+    "pens_base_open": "scenarios/pens_base_open.json",
+    "pens_units_open": "scenarios/pens_units_open.json",
 }
 
 

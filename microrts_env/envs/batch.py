@@ -66,7 +66,9 @@ step that finished it (its last outputs kept in the ``final`` outputs), 0 to res
 class BatchSetup(NamedTuple):
     """What every game of a batch starts from and how it is reset.
 
-    * ``units``, ``grid``, ``glob``: the scenario's state at time 0 (``GameState.initial``); ``utt`` its unit table.
+    * ``units``, ``grid``, ``glob``: the state at time 0 (``GameState.initial``) of each layout of
+      ``EpisodeSpec.game_scenarios`` (leading axis: the layout; one drawn for each episode when there are several);
+      ``utt`` their unit table.
     * ``params`` int64 ``[B_FIELDS]``: ``B_*``.
     * ``opponents`` int64 ``[n]``: the policies (``layout.P_*``) of ``EpisodeSpec.opponents``, one drawn for each
       episode; empty: every episode plays ``EpisodeSpec.opponent``.
@@ -92,8 +94,9 @@ class Games(NamedTuple):
     """The games' state and inputs, game i in row i: the :class:`~microrts_env.engine.state.State` arrays
     (``units``, ``grid``, ``glob``, ``pa``, ``events``), the :class:`~microrts_env.envs.step.StepBuffers` inputs and
     scratch (``order``, ``actions``, ``hp``, ``waiting``), each game's reset generator (int64
-    ``[seedseq.GENERATOR_WORDS]``), the policy Red plays in its episode (``red``, ``layout.P_*``) and whether it
-    resets at the next step (``needs_reset``, bool)."""
+    ``[seedseq.GENERATOR_WORDS]``), the policy Red plays in its episode (``red``, ``layout.P_*``), whether it
+    resets at the next step (``needs_reset``, bool) and the layout its episode plays (``layout``, an index in
+    ``EpisodeSpec.game_scenarios``)."""
 
     units: np.ndarray
     grid: np.ndarray
@@ -107,6 +110,7 @@ class Games(NamedTuple):
     generators: np.ndarray
     red: np.ndarray
     needs_reset: np.ndarray
+    layout: np.ndarray
 
 
 @record(split={"obs": 2, "masks": 2, "components": 1, "rewards": 1, "results": 1, "tallies": 1, "alive": 1})
@@ -210,15 +214,17 @@ def _seed_engine(s: State, b: BatchSetup, seed: int) -> None:
 @leaf_kernel
 def _reset_game(g: Games, o: Outputs, b: BatchSetup, setup: StepSetup, i: int) -> None:
     """Game i back to time 0 as ``EnvCore.reset`` does with the game's generator: the draws of
-    ``core.episode_start`` in its order (the engine seed, then the opponent with ``b.opponents``, then the random
-    start), then the engine's generator seeded; its buffers as at a reset. The team reward and the episode-end
-    flags are left to the caller."""
+    ``core.episode_start`` in its order (the engine seed, then the opponent with ``b.opponents``, then the layout
+    when ``b.units`` holds several, then the random start), then the engine's generator seeded; its buffers as at a
+    reset. The team reward and the episode-end flags are left to the caller."""
     s = _game(g, b, i)
-    restore(State(b.units, b.grid, b.glob, b.utt, s.pa, s.events), s)
     gen = g.generators[i]
     engine_seed = generator_integers(gen, ENGINE_SEEDS)
     if len(b.opponents) > 0:
         g.red[i] = b.opponents[generator_integers(gen, len(b.opponents))]
+    k = generator_integers(gen, b.units.shape[0])  # one layout: no draw
+    g.layout[i] = k
+    restore(State(b.units[k], b.grid[k], b.glob[k], b.utt, s.pa, s.events), s)
     if b.params[B_JITTER] >= 0:
         _jitter(s, gen, b.params[B_JITTER])
     _seed_engine(s, b, engine_seed)
@@ -325,6 +331,7 @@ def _games(n: int, start: State, n_agents: int, red: int) -> Games:
         np.zeros((n, GENERATOR_WORDS), dtype=np.int64),
         np.full(n, red, dtype=np.int64),
         np.zeros(n, dtype=bool),
+        np.zeros(n, dtype=np.int64),
     )
 
 
@@ -373,9 +380,11 @@ class BatchCore:
                 "callable"
             )
         self.spec, self.num_envs = spec, check_num_envs(num_envs)
-        start = GameState.from_scenario(
-            spec.game_scenario, pathfinder=spec.pathfinder, fog=spec.partial_obs, rng=spec.rng
-        ).initial
+        starts = [
+            GameState.from_scenario(sc, pathfinder=spec.pathfinder, fog=spec.partial_obs, rng=spec.rng).initial
+            for sc in spec.game_scenarios
+        ]
+        start = starts[0]
         n = self.num_envs
         self.games = _games(n, start, len(spec.agents()), policy_id(red_policy(spec.opponent)))
         self.out = outputs(n, spec, obs_kind)
@@ -388,9 +397,9 @@ class BatchCore:
         params[B_TEAM], params[B_SAME_STEP] = team, same_step
         opponents = np.array([policy_id(name) for name in spec.opponents], dtype=np.int64)
         self.batch = BatchSetup(
-            start.units.copy(),
-            start.grid.copy(),
-            start.glob.copy(),
+            np.stack([st.units for st in starts]),
+            np.stack([st.grid for st in starts]),
+            np.stack([st.glob for st in starts]),
             start.utt,
             params,
             opponents,
@@ -443,7 +452,7 @@ class BatchCore:
         """Game i as a :class:`GameState` over its rows (for rendering; the arrays are shared, not copied)."""
         g = self.games
         return GameState(
-            self.spec.game_scenario, State(g.units[i], g.grid[i], g.glob[i], self.batch.utt, g.pa[i], g.events[i])
+            self.spec.game_scenarios[g.layout[i]], State(g.units[i], g.grid[i], g.glob[i], self.batch.utt, g.pa[i], g.events[i])
         )
 
 

@@ -65,7 +65,9 @@ class EpisodeStart(NamedTuple):
     opponent: str | ScriptedPolicy
     """Red's policy for the episode (``EpisodeSpec.draw_opponent``)."""
     scenario: Scenario | None
-    """The jittered start (``Scenario.jittered``) with ``random_start``, else None (the spec's scenario)."""
+    """The jittered start (``Scenario.jittered``) with ``random_start``, else None (the drawn layout as it is)."""
+    scenario_index: int = 0
+    """The episode's layout, an index in ``EpisodeSpec.game_scenarios`` (``EpisodeSpec.draw_scenario``)."""
 
 
 def draw_engine_seed(np_random: np.random.Generator) -> int:
@@ -75,13 +77,14 @@ def draw_engine_seed(np_random: np.random.Generator) -> int:
 
 def episode_start(spec: EpisodeSpec, np_random: np.random.Generator) -> EpisodeStart:
     """The draws of a reset from ``np_random`` (``gymnasium.utils.seeding.np_random(seed)``), in their order: the
-    engine seed (:func:`draw_engine_seed`), then the opponent (with ``opponents``), then the random start (with
-    ``random_start``). Every path that plays an env's episode draws them here (the vector envs' compiled resets,
+    engine seed (:func:`draw_engine_seed`), then the opponent (with ``opponents``), then the layout (with
+    ``scenarios``), then the random start of that layout (with ``random_start``). Every path that plays an env's episode draws them here (the vector envs' compiled resets,
     ``batch._reset_game``, draw the same numbers in the same order from a copy of the generator)."""
     engine_seed = draw_engine_seed(np_random)
     opponent = spec.draw_opponent(np_random)
-    scenario = spec.game_scenario.jittered(np_random, spec.start_jitter) if spec.random_start else None
-    return EpisodeStart(engine_seed, opponent, scenario)
+    index = spec.draw_scenario(np_random)
+    scenario = spec.game_scenarios[index].jittered(np_random, spec.start_jitter) if spec.random_start else None
+    return EpisodeStart(engine_seed, opponent, scenario, index)
 
 
 def n_actions(spec: EpisodeSpec) -> int:
@@ -233,14 +236,18 @@ class EnvCore:
         self.trace: list[dict[str, Any]] = []
         self._writer: TraceWriter | None = None
         self._opponent_fn: Callable[..., None] | None = None
+        self._layouts = {0: self.game}  # a game per layout drawn so far (EpisodeSpec.game_scenarios' index)
+        self.scenario_index = 0
+        """The layout of the current episode, an index in ``EpisodeSpec.game_scenarios``."""
 
     def reset(self, seed: int | None = None) -> None:
         """Start a new episode: ``seed`` (else the generator's next draws) gives, in this order, the engine seed,
-        the episode's opponent (with ``opponents``) and, with ``random_start``, the start positions."""
+        the episode's opponent (with ``opponents``), its layout (with ``scenarios``) and, with ``random_start``, the
+        start positions."""
         spec = self.spec
         if seed is not None:
             self.np_random, _ = seeding.np_random(seed)
-        engine_seed, opponent, scenario = episode_start(spec, self.np_random)
+        engine_seed, opponent, scenario, self.scenario_index = episode_start(spec, self.np_random)
         red = red_policy(opponent)
         self._opponent_fn = None if isinstance(opponent, str) else opponent
         self.setup.params[P_P1] = policy_id(red)
@@ -256,6 +263,7 @@ class EnvCore:
                 spec.rng,
             )
         else:
+            self.game = self._layout_game(self.scenario_index)
             self.game.reset(engine_seed)
             self.game.policies = (self.game.policies[0], policy_id(red))
         if self.record_trace:
@@ -271,6 +279,23 @@ class EnvCore:
             self._writer = TraceWriter(self.game, header)
             self.trace = [header]
         observe_reset(self.game.state.arrays, self.setup, self.buffers)
+
+    def _layout_game(self, index: int) -> Game:
+        """The game of layout ``index`` (``EpisodeSpec.game_scenarios``), built the first time it is drawn."""
+        game = self._layouts.get(index)
+        if game is None:
+            spec = self.spec
+            game = self._layouts[index] = Game(
+                spec.game_scenarios[index],
+                blue_policy(spec),
+                red_policy(spec.opponent),
+                spec.max_cycles,
+                None,
+                spec.pathfinder,
+                spec.partial_obs,
+                spec.rng,
+            )
+        return game
 
     @functools.cached_property
     def _step(self) -> Callable[[State, StepSetup, StepBuffers], bool]:

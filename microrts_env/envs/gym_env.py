@@ -103,6 +103,12 @@ class TacticalEnv(gym.Env):
         return self._core.game
 
     @property
+    def scenario_index(self) -> int:
+        """The layout of the current episode: its index in ``episode_spec.game_scenarios`` (0 without
+        ``scenarios``). For analysis: no observation shows it."""
+        return self._core.scenario_index
+
+    @property
     def episode_spec(self) -> EpisodeSpec:
         """The :class:`~microrts_env.envs.spec.EpisodeSpec` this env plays (its keywords, defaults applied)."""
         return self._core.spec

@@ -192,6 +192,12 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         """The running :class:`~microrts_env.engine.game.Game` (its ``state`` holds the packed arrays)."""
         return self._core.game
 
+    @property
+    def scenario_index(self) -> int:
+        """The layout of the current episode: its index in ``episode_spec.game_scenarios`` (0 without
+        ``scenarios``). For analysis: no observation shows it."""
+        return self._core.scenario_index
+
     def observation_space(self, agent: str) -> spaces.Box | spaces.Dict:
         """The (cached) observation space of ``agent``."""
         return self._observation_spaces[agent]

@@ -81,6 +81,11 @@ class EpisodeSpec:
         opponents: opponent names (:data:`OPPONENT_NAMES`); when given, every episode draws its opponent from
             them (uniformly, from the reset seed: :meth:`draw_opponent`) and ``opponent`` is not used. Empty:
             always ``opponent``.
+        scenarios: layouts (each a :data:`ScenarioSource`; stored as loaded :class:`Scenario` s); when given,
+            every episode draws its layout from them (uniformly, from the reset seed, after the opponent:
+            :meth:`draw_scenario`) and ``scenario`` is not used. They must share their size, unit table, resources and
+            units (owner, type and resources of every unit, in order), so that the agents, spaces and arrays are one thing; unit
+            positions, hit points and walls may differ. Empty: always ``scenario``.
         max_cycles: the cycle cap (one env step is one cycle; the episode is truncated at the cap), >= 1.
         utt: the unit-type table (1, 2 or 3); ``0`` keeps the scenario's own.
         random_start: move every unit to a random free cell within Chebyshev distance ``start_jitter`` of its
@@ -103,6 +108,7 @@ class EpisodeSpec:
     scenario: Scenario = field(default_factory=Scenario.default)
     opponent: str | ScriptedPolicy = "rush"
     opponents: tuple[str, ...] = ()
+    scenarios: tuple[Scenario, ...] = ()
     max_cycles: int = MAX_CYCLES
     utt: int = 0
     random_start: bool = False
@@ -123,6 +129,7 @@ class EpisodeSpec:
             *,
             opponent: str | ScriptedPolicy = ...,
             opponents: Sequence[str] = ...,
+            scenarios: Sequence[ScenarioSource] = ...,
             max_cycles: int = ...,
             utt: int = ...,
             random_start: bool = ...,
@@ -152,6 +159,7 @@ class EpisodeSpec:
             )
         else:
             set_("opponents", tuple(self.opponents))
+        _scenarios(self, problems)
         for name, low in (("max_cycles", 1), ("utt", 0), ("start_jitter", 0)):
             problems.add(integer_problem(name, getattr(self, name), low), name)
         utt = as_integer(self.utt)
@@ -191,8 +199,16 @@ class EpisodeSpec:
     # ---- derived ----------------------------------------------------------------------------------------------
     @functools.cached_property
     def game_scenario(self) -> Scenario:
-        """The scenario the engine plays: ``scenario`` under unit table ``utt`` (unless 0)."""
-        return self.scenario.with_utt(self.utt) if self.utt else self.scenario
+        """The scenario the engine plays: ``scenario`` under unit table ``utt`` (unless 0); with ``scenarios``, the
+        first of :attr:`game_scenarios` (what sizes the agents, spaces and arrays, which all of them share)."""
+        return self.game_scenarios[0]
+
+    @functools.cached_property
+    def game_scenarios(self) -> tuple[Scenario, ...]:
+        """The layouts an episode may play, under unit table ``utt`` (unless 0): ``scenarios``, or ``scenario``
+        alone; :meth:`draw_scenario` gives an episode's index."""
+        played = self.scenarios or (self.scenario,)
+        return tuple(sc.with_utt(self.utt) if self.utt else sc for sc in played)
 
     @functools.cached_property
     def weights(self) -> np.ndarray:
@@ -228,9 +244,16 @@ class EpisodeSpec:
             return self.opponent
         return self.opponents[int(np_random.integers(len(self.opponents)))]
 
+    def draw_scenario(self, np_random: np.random.Generator) -> int:
+        """The index in :attr:`game_scenarios` of an episode's layout: drawn with ``np_random.integers`` (the env's
+        reset generator, right after the opponent) when ``scenarios`` is given, else 0 without drawing anything."""
+        if not self.scenarios:
+            return 0
+        return int(np_random.integers(len(self.scenarios)))
+
     def deterministic(self) -> bool:
         """Whether every episode is the same game whatever its seed, for a controller that draws nothing: no
-        random start, one opponent that draws nothing (not a random AI, ``layout.RANDOM_AI_NAMES``), a unit table
+        random start, one opponent that draws nothing (not a random AI, ``layout.RANDOM_AI_NAMES``), one layout, a unit table
         without random damage (v1/v2) and a move-conflict policy without draws."""
         scenario = self.game_scenario
         opponents = set(self.opponents) if self.opponents else {self.opponent}
@@ -238,6 +261,7 @@ class EpisodeSpec:
             not self.random_start
             and len(opponents) <= 1
             and not opponents & set(L.RANDOM_AI_NAMES)
+            and len(set(self.game_scenarios)) == 1
             and scenario.utt_version != 3
             and scenario.conflict != CANCEL_RANDOM
         )
@@ -272,6 +296,31 @@ def resolve_spec(episode_spec: EpisodeSpec | None, fields: Mapping[str, Any]) ->
 def _from_fields(fields: dict[str, Any]) -> EpisodeSpec:
     """Unpickle an :class:`EpisodeSpec` (its ``__reduce__``)."""
     return EpisodeSpec(**fields)
+
+
+def _scenarios(spec: EpisodeSpec, problems: Problems) -> None:
+    """Load ``spec.scenarios`` (stored as a tuple of :class:`Scenario` s); what is wrong with them goes to
+    ``problems``: not a sequence, or layouts that differ in their size, unit table, resources or units (owner, type
+    and resources, in order). A layout that does not load raises its ``ScenarioError``."""
+    if isinstance(spec.scenarios, (str, Mapping, Scenario)) or not isinstance(spec.scenarios, Sequence):
+        problems.add(
+            f"scenarios must be a list of scenarios (names, paths or dicts), got {spec.scenarios!r}", "scenarios"
+        )
+        return
+    loaded = tuple(Scenario.load(sc) for sc in spec.scenarios)
+    object.__setattr__(spec, "scenarios", loaded)
+
+    def shape(sc: Scenario) -> tuple[Any, ...]:
+        units = tuple((u.player, u.type, u.resources) for u in sc.units)
+        return sc.width, sc.height, sc.utt_version, sc.resources, units
+
+    for k, sc in enumerate(loaded[1:], 1):
+        problems.check(
+            shape(sc) == shape(loaded[0]),
+            "scenarios must share their size, unit table, resources and units (owner, type and resources, in "
+            f"order): scenario {k} differs from scenario 0",
+            "scenarios",
+        )
 
 
 def _weights(overrides: Mapping[str, Any] | None, problems: Problems) -> dict[str, float]:

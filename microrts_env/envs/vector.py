@@ -137,6 +137,12 @@ class _BatchedEnv(VectorEnv):
         """``metadata["autoreset_mode"]``: when a finished game is reset (see the class docstring)."""
         return self.metadata["autoreset_mode"]
 
+    @property
+    def scenario_indices(self) -> np.ndarray:
+        """int64 ``(num_envs,)``: the layout each game's current episode plays, its index in
+        ``episode_spec.game_scenarios`` (zeros without ``scenarios``). For analysis: no observation shows it."""
+        return self._core.games.layout.copy()
+
     # ---- API -------------------------------------------------------------------------------------------------------
     def reset(self, *, seed: Any = None, options: dict | None = None) -> tuple[Any, dict[str, Any]]:
         """Reset every game. ``seed``: an int (game i gets ``seed + i``), a list of ``num_envs`` ints or Nones, or

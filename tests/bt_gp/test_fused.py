@@ -25,6 +25,14 @@ ENVS = {
     "java-v3": {"utt": 3, "rng": "java", "max_cycles": 800},
     "mixed-opponents": {"opponents": ("rush", "focus", "hold"), "max_cycles": 800},
     "mixed-opponents-random-start": {"opponents": ("rush", "focus", "hold"), "random_start": True, "max_cycles": 800},
+    "layouts-random-start": {
+        "scenarios": ("pens_base_open", "pens_units_open"),
+        "opponents": ("rush", "hold"),
+        "random_start": True,
+        "start_jitter": 1,
+        "max_cycles": 600,
+    },
+    "layouts": {"scenarios": ("pens_units_open", "pens_base_open"), "max_cycles": 600},
     # MicroRTS's AIs as Red play the full game: they harvest and produce (docs/envs.md, "Opponents")
     "full-game-LightRush": {"scenario": "maps/16x16/basesWorkers16x16.xml", "opponent": "LightRush", "max_cycles": 800},
     "full-game-java-RandomBiasedAI": {

@@ -123,6 +123,13 @@ def test_a_bool_is_never_an_integer(flag):
         ({"opponents": "rush"}, "opponents", "opponents must be scripted policy names"),
         ({"obs_type": "pixels"}, "obs_type", "unknown obs_type 'pixels'"),
         ({"pathfinder": "dijkstra"}, "pathfinder", "unknown pathfinder 'dijkstra'"),
+        ({"scenarios": "walls"}, "scenarios", "scenarios must be a list of scenarios"),
+        (
+            {"scenarios": ("pens_base_open", "walls")},
+            "scenarios",
+            "scenarios must share their size, unit table, resources and units (owner, type and resources, in order): "
+            "scenario 1 differs from scenario 0",
+        ),
         (
             {"scenario": Scenario(4, 4, (UnitSpec(0, "Base", 0, 0), UnitSpec(1, "Light", 3, 3)))},
             "scenario",
@@ -214,3 +221,37 @@ def test_an_opponent_list_draws_each_episodes_opponent_from_its_seed():
     assert Config.from_dict(__import__("tomllib").loads(config.to_toml())) == config
     with pytest.raises(ConfigError, match=r"env\.opponents must be a list of strings"):
         Config.from_dict({"env": {"opponents": "rush"}})
+
+
+def test_a_scenario_list_draws_each_episodes_layout_after_its_opponent():
+    """Each reset draws one of ``scenarios`` right after the opponent (so the engine seed and the opponent of an
+    episode are those of the same spec without the list), then jitters that layout; the env says which it drew,
+    the same for the same seed, and both turn up. A list of one layout is deterministic and draws nothing."""
+    from gymnasium.utils import seeding
+
+    from microrts_env.envs.core import episode_start
+
+    layouts = ("pens_base_open", "pens_units_open")
+    spec = EpisodeSpec(scenarios=layouts, opponents=("rush", "hold"), random_start=True, start_jitter=1)
+    plain = spec.replace(scenarios=())
+    assert not spec.deterministic() and EpisodeSpec(scenarios=layouts[:1]).deterministic()
+    assert spec.game_scenario == Scenario.named(layouts[0]) and spec.agents() == plain.agents()
+    env = microrts_env.parallel_env(episode_spec=spec)
+    seen = []
+    for seed in range(20):
+        drawn = episode_start(spec, seeding.np_random(seed)[0])
+        before = episode_start(plain, seeding.np_random(seed)[0])
+        assert drawn[:2] == before[:2]  # the engine seed and the opponent did not move
+        env.reset(seed=seed)
+        seen.append(env.scenario_index)
+        assert env.scenario_index == drawn.scenario_index
+        assert env.game.state.scenario == drawn.scenario  # the drawn layout, jittered
+        assert set(drawn.scenario.walls) == set(spec.game_scenarios[env.scenario_index].walls)
+    assert set(seen) == {0, 1}
+    still = microrts_env.parallel_env(scenarios=layouts)
+    for seed in range(6):  # without a random start the drawn layout's own game is reset
+        still.reset(seed=seed)
+        assert still.game.state.scenario == still.episode_spec.game_scenarios[still.scenario_index]
+    config = Config.from_dict({"env": {"scenarios": list(layouts)}})
+    assert config.env.spec().scenarios == tuple(Scenario.named(n) for n in layouts)
+    assert Config.from_dict(__import__("tomllib").loads(config.to_toml())) == config

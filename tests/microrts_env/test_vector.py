@@ -38,6 +38,8 @@ CONFIGS = [
     {"opponents": ("rush", "hold", "idle", "focus"), "random_start": True},
     {"opponents": ("focus", "rush"), "rng": "java", "utt": 3, "partial_obs": True},
     {"scenario": "walls", "rng": "java", "action_mode": "primitive", "obs_type": "grid"},
+    {"scenarios": ("pens_base_open", "pens_units_open"), "opponents": ("rush", "hold"), "random_start": True},
+    {"scenarios": ("pens_units_open", "pens_base_open"), "obs_type": "grid", "partial_obs": True},
 ]
 CONFIG_IDS = ["-".join(f"{k}={v}" for k, v in c.items()) or "default" for c in CONFIGS]
 
@@ -100,8 +102,10 @@ def test_vector_env_equals_single_envs(kw):
     n_units = len(ours.possible_agents)
     ends = 0
     played = []  # the opponents the games' episodes drew
+    layouts = []  # and their layouts
     for t in range(steps):
         played += ours.unwrapped._core.games.red.tolist()
+        layouts += ours.unwrapped.scenario_indices.tolist()
         masks = ours.action_masks().reshape(n, n_units, -1)
         actions = masked_actions(rng, masks)
         got, want = ours.step(actions), theirs.step(actions)
@@ -112,6 +116,7 @@ def test_vector_env_equals_single_envs(kw):
         ends += int((got[2] | got[3]).sum())
     assert ends >= 6  # many episode ends (and so many autoresets) were compared
     assert len(set(played)) == len(set(kw.get("opponents", ()))) or "opponents" not in kw
+    assert set(layouts) == set(range(len(kw.get("scenarios", ())) or 1))
     ours.close()
     theirs.close()
 
@@ -149,6 +154,7 @@ def test_same_step_autoreset_equals_single_envs(kw):
         {"action_mode": "primitive", "random_start": True, "flat_obs": True},
         {"scenario": "melee8x8", "opponent": "hold"},
         {"opponents": ("hold", "focus", "rush"), "rng": "java", "utt": 3},
+        {"scenarios": ("pens_base_open", "pens_units_open"), "random_start": True, "start_jitter": 1},
     ],
 )
 def test_vector_parallel_env_equals_parallel_envs(kw):
