@@ -10,7 +10,8 @@ stratified bootstrap intervals), ``replay`` (watch a run's best BT: GIF, trace, 
 ``gate-readings`` (the evidence behind the gate's default reading), ``gate-pilot``
 (the evidence behind the learned gates' default settings), ``crosscheck`` (the engine against the real Java
 MicroRTS engine, trace line for line), ``positive-control`` (the gate's positive control measured before
-evolution: fixed trees, the oracle gate, the patience gate and the studies' gates). ``--version`` prints the distribution's version.
+evolution: fixed trees, the oracle gate, the patience gate and the studies' gates).
+``--version`` prints the distribution's version.
 
 A user error (a bad option, config key or value, scenario, run directory, a folder another command is writing)
 is one line ``error: ...`` on stderr and exit status 2; see ``experiments.cli``.

@@ -701,14 +701,14 @@ class FusedEvaluator:
         """Episodes of ``tree`` (a BT string, its node codes, or ``nodes.compile_tree``'s array: any other array is a
         ValueError), episode k seeded as ``BTController.play(env, seeds[k])`` seeds it (so the results are the
         same), in one compiled call (one per episode with ``random_start``, ``opponents`` or ``scenarios``, whose
-        start, opponent and layout are drawn in Python). An oracle gate (``rl.oracle_veto``) starts each episode
-        from ``gate.oracle_table`` of the layout it drew, whatever ``q0``. Each episode starts from ``q0`` (``gate.n_weights()`` values: a [N_STATES,
-        N_KEYS] Q-table, or a learned gate's weights; None: zeros, or weights drawn from the episode's gate
-        stream), except that with ``carry_q`` episodes after the first continue what the one before ended with, and
-        with ``carry_q_first`` the first continues what the last call with this gate ended with; :attr:`weights` (and
-        ``self.q`` for a tabular gate) hold what the last one ended with. Returns float64[len(seeds), R_FIELDS]:
-        f_base, total reward, length (cycles), winner (-1 draw), the reward components in ``COMPONENT_NAMES``
-        order, then the change of the state terms' potential (``EpisodeResult.potential``)."""
+        start, opponent and layout are drawn in Python). Each episode starts from ``q0`` (``gate.n_weights()``
+        values: a [N_STATES, N_KEYS] Q-table, or a learned gate's weights; None: zeros, or weights drawn from the
+        episode's gate stream; an oracle gate, ``rl.oracle_veto``, from ``gate.oracle_table`` of the layout the
+        episode drew, whatever ``q0``), except that with ``carry_q`` episodes after the first continue what the
+        one before ended with, and with ``carry_q_first`` the first continues what the last call with this gate ended
+        with; :attr:`weights` (and ``self.q`` for a tabular gate) hold what the last one ended with. Returns
+        float64[len(seeds), R_FIELDS]: f_base, total reward, length (cycles), winner (-1 draw), the reward components in
+        ``COMPONENT_NAMES`` order, then the change of the state terms' potential (``EpisodeResult.potential``)."""
         words = None if self._per_episode else episodes_words(seeds)
         share = max(len(seeds), 1) if carry_q else 1
         return self._run(tree, gate, seeds, words, self._schedule(share, carry_q_first), q0)

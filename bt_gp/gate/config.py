@@ -209,9 +209,14 @@ class GateConfig:
             )
         problems.check(
             not self.oracle_veto
-            or (self.enabled and self.kind == "tabular" and self.alpha == 0 and self.epsilon == 0)
-            and not (self.carry_q or self.inherit_q),
-            "rl.oracle_veto is a fixed table: it needs rl.enabled = true, rl.kind = \"tabular\", rl.alpha = 0, "
+            or (
+                self.enabled
+                and self.kind == "tabular"
+                and self.alpha == 0
+                and self.epsilon == 0
+                and not (self.carry_q or self.inherit_q)
+            ),
+            'rl.oracle_veto is a fixed table: it needs rl.enabled = true, rl.kind = "tabular", rl.alpha = 0, '
             "rl.epsilon = 0, and neither rl.carry_q nor rl.inherit_q",
         )
         return problems.messages()

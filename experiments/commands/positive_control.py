@@ -26,7 +26,6 @@ resampled episodes in every arm). Writes ``controls.json`` (every number, every 
 
 from __future__ import annotations
 
-import argparse
 import dataclasses
 import glob
 import json
@@ -40,6 +39,7 @@ from gymnasium.utils import seeding
 
 from bt_gp import Config, GateConfig
 from bt_gp.evaluation.fitness import heldout_evaluations
+from bt_gp.evaluation.fused import evaluation_seeds
 from bt_gp.evaluation.seeds import heldout_seed
 from bt_gp.runs.dirlock import DirLock
 from bt_gp.runs.rundir import write_all_atomic
@@ -103,14 +103,10 @@ def recorded_trees(patterns: Iterable[str]) -> list[str]:
 
 def episode_layouts(config: Config, run_seed: int, episodes: int) -> np.ndarray:
     """int64 [episodes]: the layout (an index in ``env.scenarios``) of each held-out episode of ``run_seed``, as
-    its reset draws it."""
+    its reset draws it (held-out episode k is the one-episode evaluation of seed ``heldout_seed(run_seed, k)``)."""
     spec = config.env.spec()
-    return np.array(
-        [
-            episode_start(spec, seeding.np_random(heldout_seed(run_seed, k))[0]).scenario_index
-            for k in range(episodes)
-        ]
-    )
+    seeds = evaluation_seeds([heldout_seed(run_seed, k) for k in range(episodes)], 1)
+    return np.array([episode_start(spec, seeding.np_random(seed)[0]).scenario_index for seed in seeds])
 
 
 def f_bases(args: tuple[str, Config, int, int]) -> list[float]:
@@ -150,9 +146,9 @@ def measure(config: Config, trees: Sequence[str], episodes: int, calibration: in
     gp_only = config.replace(rl=GateConfig(enabled=False))
     gates = {name: config.replace(rl=dataclasses.replace(config.rl, **rl)) for name, rl in GATES.items()}
     jobs_list: list[tuple[str, Config, int, int]] = [(t, gp_only, MEASURE_SEED, episodes) for t in trees]
-    for gated in gates.values():
-        jobs_list += [(t, gated, MEASURE_SEED, episodes) for t in HAND_TREES]
-        jobs_list += [(t, gated, CALIBRATION_SEED, calibration) for t in HAND_TREES]
+    for gated in gates.values():  # each hand-written tree on the measured episodes, then on the calibration ones
+        for t in HAND_TREES:
+            jobs_list += [(t, gated, MEASURE_SEED, episodes), (t, gated, CALIBRATION_SEED, calibration)]
     scores = iter(np.array(x) for x in parallel_map(f_bases, jobs_list, jobs))
     fixed = {t: next(scores) for t in trees}
     played = {name: [(next(scores), next(scores)) for _ in HAND_TREES] for name in gates}
@@ -186,7 +182,7 @@ def measure(config: Config, trees: Sequence[str], episodes: int, calibration: in
         }
         if name == "oracle":
             margin = gain
-        elif margin is not None and margin.mean() > 0:
+        elif margin is not None and (margin[idx].mean(axis=1) > 0).all():  # a share of a positive margin only
             shares = gain[idx].mean(axis=1) / margin[idx].mean(axis=1)
             lo, hi = np.percentile(shares, [2.5, 97.5])
             entry["share_of_oracle_margin"] = float(gain.mean() / margin.mean())
@@ -204,19 +200,22 @@ def markdown(results: dict[str, Any], command: str, wall: float) -> str:
     layouts = results["layouts"]
     per = " | ".join(layouts)
     best = results["best_fixed"]
+    drawn = ", ".join(f"{n}: {results['episode_layouts'].count(k)}" for k, n in enumerate(layouts))
     lines = [
         "# The positive control, measured before evolution",
         "",
         f"Command: `{command}` ({wall:.0f} s wall on the shared machine).",
         "",
-        f"{results['episodes']} fresh episodes (the held-out stream of run seed {MEASURE_SEED}), every arm on the "
-        f"same ones; the layouts as the seeds drew them ({', '.join(f'{n}: {results['episode_layouts'].count(k)}' for k, n in enumerate(layouts))}). "
-        f"Each gate's tree is its best hand-written tree on {results['calibration_episodes']} separate episodes. "
-        "Intervals: 95% percentile bootstrap, stratified by layout, paired across arms. The module docstring of "
-        "`experiments/commands/positive_control.py` says what each arm is.",
+        (
+            f"{results['episodes']} fresh episodes (the held-out stream of run seed {MEASURE_SEED}), every arm on "
+            f"the same ones; the layouts as the seeds drew them ({drawn}); F_base means over the episodes. Each "
+            f"gate's tree is its best hand-written tree on {results['calibration_episodes']} separate episodes. "
+            "Intervals: 95% percentile bootstrap, stratified by layout, paired across arms. The module docstring "
+            "of `experiments/commands/positive_control.py` says what each arm is."
+        ),
         "",
         f"| arm | tree | F_base | 95% CI | {per} | gain over best fixed | 95% CI | share of oracle margin | 95% CI |",
-        "|---|---|---|---|" + "---|" * len(layouts) + "---|---|---|---|",
+        ("|---|---|---|---|" + "---|" * len(layouts) + "---|---|---|---|"),
         f"| best fixed tree, gate off ({len(results['fixed'])} trees) | `{best['tree']}` | {_f(best['f_base_mean'])} | "
         f"[{_f(best['f_base_ci95'][0])}, {_f(best['f_base_ci95'][1])}] | "
         + " | ".join(_f(v) for v in best["per_layout"])
@@ -245,7 +244,8 @@ def markdown(results: dict[str, Any], command: str, wall: float) -> str:
         cells = [_f(g["trees"][tree]["f_base_mean"]) for g in results["gates"].values()]
         lines.append(f"| `{tree}` | {_f(off)} | " + " | ".join(cells) + " |")
     ranked = sorted(results["fixed"].items(), key=lambda kv: -kv[1]["f_base_mean"])
-    lines += ["", "## The best fixed trees, gate off", "", f"| tree | F_base | {per} |", "|---|---|" + "---|" * len(layouts)]
+    lines += ["", "## The best fixed trees, gate off", "", f"| tree | F_base | {per} |"]
+    lines.append("|---|---|" + "---|" * len(layouts))
     for tree, s in ranked[:10]:
         lines.append(f"| `{tree}` | {_f(s['f_base_mean'])} | " + " | ".join(_f(v) for v in s["per_layout"]) + " |")
     return "\n".join(lines) + "\n"

@@ -451,9 +451,8 @@ class BatchCore:
     def state(self, i: int) -> GameState:
         """Game i as a :class:`GameState` over its rows (for rendering; the arrays are shared, not copied)."""
         g = self.games
-        return GameState(
-            self.spec.game_scenarios[g.layout[i]], State(g.units[i], g.grid[i], g.glob[i], self.batch.utt, g.pa[i], g.events[i])
-        )
+        state = State(g.units[i], g.grid[i], g.glob[i], self.batch.utt, g.pa[i], g.events[i])
+        return GameState(self.spec.game_scenarios[g.layout[i]], state)
 
 
 def _seed_int(seed: Any) -> int:

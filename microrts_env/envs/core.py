@@ -78,8 +78,9 @@ def draw_engine_seed(np_random: np.random.Generator) -> int:
 def episode_start(spec: EpisodeSpec, np_random: np.random.Generator) -> EpisodeStart:
     """The draws of a reset from ``np_random`` (``gymnasium.utils.seeding.np_random(seed)``), in their order: the
     engine seed (:func:`draw_engine_seed`), then the opponent (with ``opponents``), then the layout (with
-    ``scenarios``), then the random start of that layout (with ``random_start``). Every path that plays an env's episode draws them here (the vector envs' compiled resets,
-    ``batch._reset_game``, draw the same numbers in the same order from a copy of the generator)."""
+    ``scenarios``), then the random start of that layout (with ``random_start``). Every path that plays an env's
+    episode draws them here (the vector envs' compiled resets, ``batch._reset_game``, draw the same numbers in the
+    same order from a copy of the generator)."""
     engine_seed = draw_engine_seed(np_random)
     opponent = spec.draw_opponent(np_random)
     index = spec.draw_scenario(np_random)

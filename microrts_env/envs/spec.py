@@ -83,9 +83,9 @@ class EpisodeSpec:
             always ``opponent``.
         scenarios: layouts (each a :data:`ScenarioSource`; stored as loaded :class:`Scenario` s); when given,
             every episode draws its layout from them (uniformly, from the reset seed, after the opponent:
-            :meth:`draw_scenario`) and ``scenario`` is not used. They must share their size, unit table, resources and
-            units (owner, type and resources of every unit, in order), so that the agents, spaces and arrays are one thing; unit
-            positions, hit points and walls may differ. Empty: always ``scenario``.
+            :meth:`draw_scenario`) and ``scenario`` is not used. They must share their size, unit table,
+            resources and units (owner, type and resources of every unit, in order), so that the agents, spaces
+            and arrays are one thing; unit positions, hit points and walls may differ. Empty: always ``scenario``.
         max_cycles: the cycle cap (one env step is one cycle; the episode is truncated at the cap), >= 1.
         utt: the unit-type table (1, 2 or 3); ``0`` keeps the scenario's own.
         random_start: move every unit to a random free cell within Chebyshev distance ``start_jitter`` of its
@@ -253,8 +253,8 @@ class EpisodeSpec:
 
     def deterministic(self) -> bool:
         """Whether every episode is the same game whatever its seed, for a controller that draws nothing: no
-        random start, one opponent that draws nothing (not a random AI, ``layout.RANDOM_AI_NAMES``), one layout, a unit table
-        without random damage (v1/v2) and a move-conflict policy without draws."""
+        random start, one opponent that draws nothing (not a random AI, ``layout.RANDOM_AI_NAMES``), one layout,
+        a unit table without random damage (v1/v2) and a move-conflict policy without draws."""
         scenario = self.game_scenario
         opponents = set(self.opponents) if self.opponents else {self.opponent}
         return (

@@ -139,8 +139,9 @@ class _BatchedEnv(VectorEnv):
 
     @property
     def scenario_indices(self) -> np.ndarray:
-        """int64 ``(num_envs,)``: the layout each game's current episode plays, its index in
-        ``episode_spec.game_scenarios`` (zeros without ``scenarios``). For analysis: no observation shows it."""
+        """int64, one per game (the parallel face's games hold ``len(possible_agents)`` rows each): the layout each
+        game's current episode plays, its index in ``episode_spec.game_scenarios`` (zeros without ``scenarios``).
+        For analysis: no observation shows it."""
         return self._core.games.layout.copy()
 
     # ---- API -------------------------------------------------------------------------------------------------------

@@ -72,8 +72,8 @@ def test_evaluate_tree_is_the_same_on_both_paths_with_the_control_gates():
     "rl,message",
     [
         ({"kind": "patience"}, 'rl.kind = "patience" charges the key that issued a unit\'s order'),
-        ({"kind": "patience", "credit": "decider", "patience": 0}, "rl.patience must be >= 1"),
-        ({"oracle_veto": ["ACE", ""]}, "rl.oracle_veto is a fixed table"),
+        ({"kind": "patience", "credit": "decider", "patience": 0}, r"rl\.patience must be >= 1"),
+        ({"oracle_veto": ["ACE", ""]}, r"rl\.oracle_veto is a fixed table"),
         ({"alpha": 0.0, "epsilon": 0.0, "oracle_veto": ["CFE", ""]}, r"rl.oracle_veto names actuator keys"),
         ({"alpha": 0.0, "epsilon": 0.0, "oracle_veto": ["ACE"]}, r"one entry per layout of env.scenarios \(2\)"),
     ],
@@ -84,5 +84,5 @@ def test_bad_control_settings_name_their_key(rl, message):
 
 
 def test_an_oracle_needs_a_layout_list():
-    with pytest.raises(ValueError, match="rl.oracle_veto has 2 entries for the 0 layouts"):
+    with pytest.raises(ValueError, match=r"rl\.oracle_veto has 2 entries for the 0 layouts"):
         FusedEvaluator(EpisodeSpec()).play("ACE", ORACLE, seed=1)

@@ -58,14 +58,10 @@ def test_everything_in_the_sealed_pen_is_out_of_range_from_every_reachable_cell(
     for name in PENS:
         sc = Scenario.named(name)
         walls, reachable = set(sc.walls), _reachable(sc)
-        sealed = [
-            u for u in sc.units if u.player == 1 and not set(_cells_near(sc, u.x, u.y, walls)) & reachable
-        ]
+        sealed = [u for u in sc.units if u.player == 1 and not set(_cells_near(sc, u.x, u.y, walls)) & reachable]
         sealed_types[name] = {u.type for u in sealed}
         for u in sealed:
-            d2 = min(
-                (cx - x) ** 2 + (cy - y) ** 2 for cx, cy in _cells_near(sc, u.x, u.y, walls) for x, y in reachable
-            )
+            d2 = min((cx - x) ** 2 + (cy - y) ** 2 for cx, cy in _cells_near(sc, u.x, u.y, walls) for x, y in reachable)
             assert d2 >= 16 > reach**2, (name, u)
         open_red = [u for u in sc.units if u.player == 1 and u not in sealed]
         assert open_red and sealed, name  # one pen open, the other sealed

@@ -127,8 +127,10 @@ def test_a_bool_is_never_an_integer(flag):
         (
             {"scenarios": ("pens_base_open", "walls")},
             "scenarios",
-            "scenarios must share their size, unit table, resources and units (owner, type and resources, in order): "
-            "scenario 1 differs from scenario 0",
+            (
+                "scenarios must share their size, unit table, resources and units (owner, type and resources, in "
+                "order): scenario 1 differs from scenario 0"
+            ),
         ),
         (
             {"scenario": Scenario(4, 4, (UnitSpec(0, "Base", 0, 0), UnitSpec(1, "Light", 3, 3)))},
