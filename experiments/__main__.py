@@ -10,7 +10,9 @@ stratified bootstrap intervals), ``replay`` (watch a run's best BT: GIF, trace, 
 ``gate-readings`` (the evidence behind the gate's default reading), ``gate-pilot``
 (the evidence behind the learned gates' default settings), ``crosscheck`` (the engine against the real Java
 MicroRTS engine, trace line for line), ``positive-control`` (the gate's positive control measured before
-evolution: fixed trees, the oracle gate, the patience gate and the studies' gates).
+evolution: fixed trees, the oracle gate, the patience gate and the studies' gates), ``baldwin`` (the
+Baldwin-effect measures of finished runs: generations to a held-out threshold, the share of runs that reach it,
+the final bests with the gate off).
 ``--version`` prints the distribution's version.
 
 A user error (a bad option, config key or value, scenario, run directory, a folder another command is writing)
@@ -38,6 +40,7 @@ COMMANDS = (
     "sensitivity",
     "aggregate",
     "positive-control",
+    "baldwin",
 )
 """The commands, in the order ``--help`` lists them; command ``NAME`` is ``main`` of
 ``experiments.commands.NAME`` (``-`` written ``_``)."""

@@ -116,8 +116,10 @@ def label(config: Config) -> str:
         extras.append("Lamarckian")
     if config.rl.enabled:
         defaults = GateConfig()
-        if config.rl.learned:
+        if config.rl.kind != "tabular":
             extras.append(f"{config.rl.kind} gate")
+        if config.rl.oracle_veto:
+            extras.append("oracle vetoing " + " / ".join(v or "nothing" for v in config.rl.oracle_veto))
         network = ("inputs", "hidden", "layers", "lr", "optimizer", "replay", "batch", "target_period")
         learning = ("alpha", "gamma", "epsilon", "theta_factor")
         extras += [
@@ -129,7 +131,9 @@ def label(config: Config) -> str:
     if config.total_reward != "sum":
         extras.append(f"reward {config.total_reward}")
     e = config.env
-    if e.scenario != "default":
+    if e.scenarios:
+        extras.append(" or ".join(Path(s).stem for s in e.scenarios))
+    elif e.scenario != "default":
         extras.append(Path(e.scenario).stem)
     if e.opponent != "rush":
         extras.append(f"vs {e.opponent}")

@@ -17,9 +17,10 @@ The setting is ``--config`` (default ``experiments/configs/positive_control.toml
   actor-critic with their defaults.
 
 Every gate plays every hand-written tree; the tree an arm is reported with is its best on ``--calibration``
-separate episodes (the held-out stream of run seed 1). Means are over the episodes (each layout as often as the
-seeds drew it); 95% intervals are percentile bootstraps stratified by layout (episodes resampled within each
-layout); the oracle's margin over the best fixed tree and each learner's share of it are paired (the same
+separate episodes (the held-out stream of run seed 1). A mean weighs the layouts alike (the mean of the layouts'
+means: the setting's expected value, whatever share of each layout the seeds drew; the mean over the episodes is
+kept too); 95% intervals are percentile bootstraps stratified by layout (episodes resampled within each layout); the
+oracle's margin over the best fixed tree and each learner's share of it are paired (the same
 resampled episodes in every arm). Writes ``controls.json`` (every number, every episode's F_base and layout) and
 ``README.md`` (the tables, the command, the wall time) to ``--out``.
 """
@@ -115,30 +116,39 @@ def f_bases(args: tuple[str, Config, int, int]) -> list[float]:
     return [e.f_base for e in heldout_evaluations(tree, config, run_seed, episodes)]
 
 
-def resamples(layouts: np.ndarray, reps: int = BOOTSTRAP, seed: int = 39) -> np.ndarray:
-    """int64 [reps, len(layouts)]: episode indices of stratified bootstrap resamples (each layout's episodes drawn
-    with replacement among that layout's, as many as it has), the same for every arm (paired)."""
-    rng = np.random.default_rng(seed)
-    out = np.empty((reps, len(layouts)), dtype=np.int64)
-    for layout in np.unique(layouts):
-        where = np.flatnonzero(layouts == layout)
-        out[:, where] = where[rng.integers(0, len(where), (reps, len(where)))]
-    return out
+class Strata:
+    """Episodes grouped by their layout: a mean weighs every layout alike (the mean of the layouts' means, what the
+    setting's draw gives in expectation, whatever share of each layout the seeds drew), and its 95% interval is a
+    percentile bootstrap stratified by layout (each layout's episodes drawn with replacement among that layout's,
+    as many as it has), with the same resamples for every arm (paired)."""
 
+    def __init__(self, layouts: np.ndarray, n_layouts: int, reps: int = BOOTSTRAP, seed: int = 39) -> None:
+        rng = np.random.default_rng(seed)
+        self.layouts, self.n_layouts = layouts, n_layouts
+        self.groups = [np.flatnonzero(layouts == k) for k in range(n_layouts) if (layouts == k).any()]
+        self.idx = [where[rng.integers(0, len(where), (reps, len(where)))] for where in self.groups]
 
-def interval(values: np.ndarray, idx: np.ndarray) -> list[float]:
-    """The 95% percentile interval of the mean of ``values`` over the resamples ``idx``."""
-    lo, hi = np.percentile(values[idx].mean(axis=1), [2.5, 97.5])
-    return [float(lo), float(hi)]
+    def mean(self, values: np.ndarray) -> float:
+        """The mean over the layouts of ``values``' mean per layout (the layouts drawn at least once)."""
+        return float(np.mean([values[where].mean() for where in self.groups]))
 
+    def replicates(self, values: np.ndarray) -> np.ndarray:
+        """float64 [reps]: :meth:`mean` of every bootstrap resample of ``values``."""
+        return np.mean([values[idx].mean(axis=1) for idx in self.idx], axis=0)
 
-def summary(values: np.ndarray, layouts: np.ndarray, idx: np.ndarray, n_layouts: int) -> dict[str, Any]:
-    """The mean F_base of one arm's episodes, its interval and its mean per layout."""
-    return {
-        "f_base_mean": float(values.mean()),
-        "f_base_ci95": interval(values, idx),
-        "per_layout": [float(values[layouts == k].mean()) for k in range(n_layouts)],
-    }
+    def interval(self, values: np.ndarray) -> list[float]:
+        """The 95% percentile interval of :meth:`mean` over the resamples."""
+        lo, hi = np.percentile(self.replicates(values), [2.5, 97.5])
+        return [float(lo), float(hi)]
+
+    def summary(self, values: np.ndarray) -> dict[str, Any]:
+        """The mean F_base of one arm's episodes, its interval, its mean per layout and over the episodes."""
+        return {
+            "f_base_mean": self.mean(values),
+            "f_base_ci95": self.interval(values),
+            "per_layout": [float(values[self.layouts == k].mean()) for k in range(self.n_layouts)],
+            "f_base_episode_mean": float(values.mean()),
+        }
 
 
 def measure(config: Config, trees: Sequence[str], episodes: int, calibration: int, jobs: int) -> dict[str, Any]:
@@ -152,40 +162,41 @@ def measure(config: Config, trees: Sequence[str], episodes: int, calibration: in
     scores = iter(np.array(x) for x in parallel_map(f_bases, jobs_list, jobs))
     fixed = {t: next(scores) for t in trees}
     played = {name: [(next(scores), next(scores)) for _ in HAND_TREES] for name in gates}
-    layouts = episode_layouts(config, MEASURE_SEED, episodes)
     n_layouts = len(config.env.scenarios)
-    idx = resamples(layouts)
-    best_fixed = max(fixed, key=lambda t: float(fixed[t].mean()))
+    layouts = episode_layouts(config, MEASURE_SEED, episodes)
+    strata = Strata(layouts, n_layouts)
+    chooser = Strata(episode_layouts(config, CALIBRATION_SEED, calibration), n_layouts, reps=1)
+    best_fixed = max(fixed, key=lambda t: strata.mean(fixed[t]))
     baseline = fixed[best_fixed]
     out: dict[str, Any] = {
         "layouts": list(config.env.scenarios),
         "episodes": episodes,
         "calibration_episodes": calibration,
         "episode_layouts": layouts.tolist(),
-        "best_fixed": {"tree": best_fixed, **summary(baseline, layouts, idx, n_layouts)},
-        "fixed": {t: summary(v, layouts, idx, n_layouts) for t, v in fixed.items()},
+        "best_fixed": {"tree": best_fixed, **strata.summary(baseline)},
+        "fixed": {t: strata.summary(v) for t, v in fixed.items()},
         "gates": {},
     }
     margin = None
     for name, rows in played.items():
-        chosen = max(range(len(HAND_TREES)), key=lambda i: float(rows[i][1].mean()))
+        chosen = max(range(len(HAND_TREES)), key=lambda i: chooser.mean(rows[i][1]))
         values = rows[chosen][0]
         gain = values - baseline
         entry = {
             "rl": GATES[name],
             "tree": HAND_TREES[chosen],
-            **summary(values, layouts, idx, n_layouts),
-            "gain_over_best_fixed": float(gain.mean()),
-            "gain_ci95": interval(gain, idx),
-            "trees": {t: summary(r[0], layouts, idx, n_layouts) for t, r in zip(HAND_TREES, rows, strict=True)},
+            **strata.summary(values),
+            "gain_over_best_fixed": strata.mean(gain),
+            "gain_ci95": strata.interval(gain),
+            "trees": {t: strata.summary(r[0]) for t, r in zip(HAND_TREES, rows, strict=True)},
             "episodes_f_base": values.tolist(),
         }
         if name == "oracle":
             margin = gain
-        elif margin is not None and (margin[idx].mean(axis=1) > 0).all():  # a share of a positive margin only
-            shares = gain[idx].mean(axis=1) / margin[idx].mean(axis=1)
+        elif margin is not None and (strata.replicates(margin) > 0).all():  # a share of a positive margin only
+            shares = strata.replicates(gain) / strata.replicates(margin)
             lo, hi = np.percentile(shares, [2.5, 97.5])
-            entry["share_of_oracle_margin"] = float(gain.mean() / margin.mean())
+            entry["share_of_oracle_margin"] = strata.mean(gain) / strata.mean(margin)
             entry["share_ci95"] = [float(lo), float(hi)]
         out["gates"][name] = entry
     return out
@@ -208,10 +219,10 @@ def markdown(results: dict[str, Any], command: str, wall: float) -> str:
         "",
         (
             f"{results['episodes']} fresh episodes (the held-out stream of run seed {MEASURE_SEED}), every arm on "
-            f"the same ones; the layouts as the seeds drew them ({drawn}); F_base means over the episodes. Each "
-            f"gate's tree is its best hand-written tree on {results['calibration_episodes']} separate episodes. "
-            "Intervals: 95% percentile bootstrap, stratified by layout, paired across arms. The module docstring "
-            "of `experiments/commands/positive_control.py` says what each arm is."
+            f"the same ones; the layouts as the seeds drew them ({drawn}); F_base is the mean of the layouts' "
+            f"means. Each gate's tree is its best hand-written tree on {results['calibration_episodes']} separate "
+            "episodes. Intervals: 95% percentile bootstrap, stratified by layout, paired across arms. The module "
+            "docstring of `experiments/commands/positive_control.py` says what each arm is."
         ),
         "",
         f"| arm | tree | F_base | 95% CI | {per} | gain over best fixed | 95% CI | share of oracle margin | 95% CI |",
