@@ -74,8 +74,9 @@ class GateConfig:
     ``"patience"`` (a hand-written learning gate, ``gate.patience``): one row of 7 values shared by every state and
     the team, all 0 (pass) at the start of an episode; an actuator key whose orders have spent ``patience``
     unit-ticks without a tick reward above ``progress`` (damage dealt or a kill; the state terms pay at most 0.1)
-    is set to -1, vetoed for the rest of the episode. It needs ``credit = "decider"`` (the key that issued the
-    unit's order is the one charged); ``alpha`` and ``gamma`` are not used.
+    is set to -1, vetoed for the rest of the episode. Each unit-tick is charged to the keys the unit's last tick
+    credits: with ``credit = "decider"`` (the rule as designed) the key that issued its order; ``alpha`` and
+    ``gamma`` are not used.
 
     ``oracle_veto`` (an oracle gate, for measuring what a gate could gain): one string per layout of
     ``env.scenarios``, the actuator keys vetoed when that layout is drawn (comma-separated: ``"ACE"``,
@@ -194,11 +195,6 @@ class GateConfig:
             self.kind == "dqn" or not (self.replay or self.target_period),
             f'rl.replay and rl.target_period apply to rl.kind = "dqn" only, got rl.kind = '
             f"{self.kind!r} with replay {self.replay}, target_period {self.target_period}",
-        )
-        problems.check(
-            self.kind != "patience" or self.credit == "decider",
-            f'rl.kind = "patience" charges the key that issued a unit\'s order: it needs rl.credit = "decider", '
-            f"got {self.credit!r}",
         )
         problems.check(self.patience >= 1, f"rl.patience must be >= 1 unit-tick, got {self.patience}")
         problems.check(math.isfinite(self.progress), f"rl.progress must be a finite number, got {self.progress}")

@@ -62,7 +62,7 @@ rule), 0 at game over only (the parallel env's, black death); ``B_SAME_STEP`` 1 
 step that finished it (its last outputs kept in the ``final`` outputs), 0 to reset it at the next step."""
 
 
-@record
+@record(split={"units": 1, "grid": 1, "glob": 1})
 class BatchSetup(NamedTuple):
     """What every game of a batch starts from and how it is reset.
 
@@ -222,7 +222,7 @@ def _reset_game(g: Games, o: Outputs, b: BatchSetup, setup: StepSetup, i: int) -
     engine_seed = generator_integers(gen, ENGINE_SEEDS)
     if len(b.opponents) > 0:
         g.red[i] = b.opponents[generator_integers(gen, len(b.opponents))]
-    k = generator_integers(gen, b.units.shape[0])  # one layout: no draw
+    k = generator_integers(gen, len(b.units))  # one layout: no draw
     g.layout[i] = k
     restore(State(b.units[k], b.grid[k], b.glob[k], b.utt, s.pa, s.events), s)
     if b.params[B_JITTER] >= 0:

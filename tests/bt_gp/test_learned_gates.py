@@ -323,7 +323,7 @@ def test_inherited_weights_continue_the_parents_episode(kind):
 @pytest.mark.parametrize(
     "rl,message",
     [
-        ({"kind": "ppo"}, "rl.kind must be one of ('tabular', 'dqn', 'actor_critic'), got 'ppo'"),
+        ({"kind": "ppo"}, "rl.kind must be one of ('tabular', 'dqn', 'actor_critic', 'patience'), got 'ppo'"),
         ({"kind": "dqn", "inputs": "pixels"}, "rl.inputs must be one of ('all', 'local', 'context')"),
         ({"kind": "dqn", "hidden": 0}, "rl.hidden must be in [1, 1024], got 0"),
         ({"kind": "dqn", "layers": 9}, "rl.layers must be in [0, 4], got 9"),

@@ -71,7 +71,6 @@ def test_evaluate_tree_is_the_same_on_both_paths_with_the_control_gates():
 @pytest.mark.parametrize(
     "rl,message",
     [
-        ({"kind": "patience"}, 'rl.kind = "patience" charges the key that issued a unit\'s order'),
         ({"kind": "patience", "credit": "decider", "patience": 0}, r"rl\.patience must be >= 1"),
         ({"oracle_veto": ["ACE", ""]}, r"rl\.oracle_veto is a fixed table"),
         ({"alpha": 0.0, "epsilon": 0.0, "oracle_veto": ["CFE", ""]}, r"rl.oracle_veto names actuator keys"),

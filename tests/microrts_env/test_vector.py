@@ -369,6 +369,7 @@ print(h.hexdigest())
     [
         {"max_cycles": 50, "random_start": True, "opponents": ["rush", "focus", "hold"], "rng": "java", "utt": 3},
         {"max_cycles": 40, "obs_type": "grid", "action_mode": "primitive", "autoreset_mode": "SameStep"},
+        {"max_cycles": 40, "scenarios": ["pens_base_open", "pens_units_open"], "random_start": True},
     ],
 )
 def test_interpreted_equals_compiled(kw):
