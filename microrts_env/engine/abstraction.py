@@ -262,8 +262,9 @@ def _abstract_completed(s: State, u: int) -> bool:
 
 
 @kernel
-def fill_with_nones(s: State, p: int) -> None:
-    """``PlayerAction.fillWithNones(gs, p, 10)``: every idle unit of ``p`` without an order gets NONE(10)."""
+def fill_with_nones(s: State, p: int, duration: int) -> None:
+    """``PlayerAction.fillWithNones(gs, p, duration)``: every idle unit of ``p`` without an order gets
+    NONE(``duration``) (10 for the AbstractionLayerAI and PassiveAI, 1 for gym-microrts' JNIAI)."""
     units, glob, pa = s.units, s.glob, s.pa
     n = glob[G_PA_N + p]
     for k in range(n):
@@ -277,7 +278,7 @@ def fill_with_nones(s: State, p: int) -> None:
         ):
             pa[p, n, PA_UNIT] = u
             pa[p, n, PA_TYPE] = A_NONE
-            pa[p, n, PA_PARAM] = NONE_DURATION
+            pa[p, n, PA_PARAM] = duration
             pa[p, n, PA_X] = 0
             pa[p, n, PA_Y] = 0
             n += 1
@@ -331,7 +332,7 @@ def translate_actions(s: State, p: int) -> None:
             pa[p, kept, f] = pa[p, k, f]
         kept += 1
     glob[G_PA_N + p] = kept
-    fill_with_nones(s, p)
+    fill_with_nones(s, p, NONE_DURATION)
 
 
 @kernel

@@ -58,7 +58,7 @@ def begin_decision(s: State) -> None:
 
 
 @leaf_kernel
-def _in_progress_resources_allow(s: State, p: int, cost: int) -> bool:
+def in_progress_resources_allow(s: State, p: int, cost: int) -> bool:
     """``ua.resourceUsage().consistentWith(inProgress)`` on resources (ResourceUsage.java:38-47): for each player
     whose PRODUCEs in progress reserve something (a player reserving nothing is skipped, however much ``cost`` is),
     those reservations plus the new action's ``cost`` (player ``p``'s) must not exceed its resources."""
@@ -77,7 +77,7 @@ def _in_progress_resources_allow(s: State, p: int, cost: int) -> bool:
 def action_allowed(s: State, u: int, atype: int, param: int, x: int) -> bool:
     """``GameState.isUnitActionAllowed`` (GameState.java:402-427) for unit ``u``'s MOVE or PRODUCE (of type ``x``):
     a MOVE's destination on the board, no wall, no unit; then the action's cell not among the cells in progress and
-    its cost consistent with the reservations in progress (:func:`_in_progress_resources_allow`). A PRODUCE's cell
+    its cost consistent with the reservations in progress (:func:`in_progress_resources_allow`). A PRODUCE's cell
     itself is not tested for units or walls (issueSafe does that)."""
     grid, glob = s.grid, s.glob
     cells = glob[G_W] * glob[G_H]
@@ -86,7 +86,7 @@ def action_allowed(s: State, u: int, atype: int, param: int, x: int) -> bool:
         return False
     if c >= 0 and marked(grid, GR_RESERVED, cells, c):
         return False
-    return _in_progress_resources_allow(s, s.units[u, U_PLAYER], reserved_resources(s, atype, x))
+    return in_progress_resources_allow(s, s.units[u, U_PLAYER], reserved_resources(s, atype, x))
 
 
 @leaf_kernel

@@ -35,6 +35,7 @@ from .layout import (
     G_UNSETTLED,
     G_W,
     LIGHT,
+    NONE_DURATION,
     P_IDLE,
     P_LIGHT_DEFENSE,
     P_LIGHT_RUSH,
@@ -265,7 +266,7 @@ def player_action(s: State, p: int, policy: int) -> None:
         return
     if policy == P_IDLE:
         glob[G_PA_N + p] = 0
-        fill_with_nones(s, p)
+        fill_with_nones(s, p, NONE_DURATION)
         return
     if is_random_ai(policy):
         random_ai_action(s, p, policy)
