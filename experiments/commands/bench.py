@@ -23,6 +23,12 @@ the compiled episodes and their set-up); the rest is DEAP's variation, selection
 checkpoints. ``run_generations_per_s`` is that run's generations (the initial population is generation 0) per
 second of wall time.
 
+``gridnet_vec_steps_per_s`` is the gridnet vector env (``microrts_env.gridnet.MicroRTSGridModeVecEnv``) on 256
+games of ``maps/16x16/basesWorkers16x16.xml`` against WorkerRush (``GRIDNET``), env-steps/s of ``get_action_mask()``
++ ``step()`` on actions sampled from the masks outside the timed region; with a jar and ``MICRORTS_MAPS``, gym-microrts
+0.4.3's ``JNIGridnetVecClient`` plays the same interleaved (``gridnet_jni_steps_per_s``) and ``gridnet_vec_vs_jni`` is
+their ratio.
+
 ``fullgame_engine_cycles_per_s`` is the compiled engine on a full game, LightRush against WorkerRush on the packaged
 ``maps/16x16/basesWorkers16x16.xml`` (v1, CANCEL_BOTH; ``FULL_GAME``), measured interleaved with the engine's
 combat game.
@@ -289,6 +295,60 @@ def paper_run(generations: int) -> tuple[float, float]:
     return result.evaluation_s / wall, (generations + 1) / wall
 
 
+GRIDNET = ("maps/16x16/basesWorkers16x16.xml", "workerRushAI", 256)
+"""The gridnet figures' workload: (map, bot, games), one agent against the bot in each game."""
+
+
+def gridnet_rates(seconds: float, jni: bool) -> tuple[float, float | None]:
+    """(``gridnet_vec_steps_per_s``, the JNI client's env-steps/s or None) on ``GRIDNET``, one core: each step is
+    ``get_action_mask()`` then ``step()`` on actions sampled from that mask (the sampling not timed). With ``jni``
+    the real ``JNIGridnetVecClient`` (``experiments.gridnet_jni``, 0.4.3's encoding and mask reshaping in numpy) plays
+    the same workload interleaved with ours: one JNI step, then ours until its time catches up."""
+    from microrts_env.gridnet import MicroRTSGridModeVecEnv, microrts_ai
+
+    from ..gridnet_jni import JniVecEnv, sample_actions
+
+    map_name, bot, n = GRIDNET
+    rng = np.random.default_rng(0)
+    envs: dict[str, Any] = {
+        "ours": MicroRTSGridModeVecEnv(0, n, ai2s=[getattr(microrts_ai, bot)] * n, map_path=map_name)
+    }
+    if jni:
+        envs["jni"] = JniVecEnv(0, n, [bot] * n, map_name, 2000)
+    tally = {name: [0, 0.0] for name in envs}
+
+    def one_step(name: str) -> None:
+        env = envs[name]
+        start = time.perf_counter()
+        mask = env.get_action_mask()
+        timed = time.perf_counter() - start
+        actions = sample_actions(mask, env.source_unit_mask, rng)
+        start = time.perf_counter()
+        env.step(actions)
+        tally[name][0] += n
+        tally[name][1] += timed + time.perf_counter() - start
+
+    for env in envs.values():
+        env.reset()
+    one_step("ours")  # compile / warm up
+    tally["ours"] = [0, 0.0]
+    while tally["ours"][1] < seconds:
+        if jni:
+            one_step("jni")
+        while tally["ours"][1] < (tally["jni"][1] if jni else seconds):
+            one_step("ours")
+    rates = {name: steps / t for name, (steps, t) in tally.items()}
+    return rates["ours"], rates.get("jni")
+
+
+def _gridnet_figures(seconds: float, jni: bool) -> None:
+    ours, java = gridnet_rates(seconds, jni)
+    _emit("gridnet_vec_steps_per_s", ours, "steps/s")
+    if java is not None:
+        _emit("gridnet_jni_steps_per_s", java, "steps/s")
+        _emit("gridnet_vec_vs_jni", ours / java, "x")
+
+
 def _emit(name: str, value: float, unit: str) -> None:
     print(json.dumps({"name": name, "value": round(value, 3), "unit": unit}), flush=True)
 
@@ -400,6 +460,7 @@ def main(argv: list[str]) -> int:
     _emit("env_steps_per_s", single, "steps/s")
     _emit("vec_env_steps_per_s", vector, "steps/s")
     _emit("vec_env_vs_single", vector / single, "x")
+    _gridnet_figures(seconds, jni=bool(args.microrts_jar and os.environ.get("MICRORTS_MAPS")))
     _evaluation_figures(args.quick, args.ray)
     share, generations_per_s = paper_run(30 if args.quick else 300)
     _emit("run_eval_share", share, "fraction")

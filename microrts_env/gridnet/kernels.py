@@ -18,6 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .._jit import kernel, leaf_kernel, record
+from ..engine.abstraction import fill_with_nones
 from ..engine.jrandom import N_AI_STREAMS, N_STREAMS
 from ..engine.layout import (
     A_ATTACK,
@@ -34,7 +35,6 @@ from ..engine.layout import (
     G_JAVA_RNG,
     G_N,
     G_PA_N,
-    G_RES,
     G_RESERVED_RES,
     G_RNG,
     G_W,
@@ -64,8 +64,7 @@ from ..engine.loop import give_orders
 from ..engine.prng import N_WORDS
 from ..engine.reservations import begin_decision, in_progress_resources_allow
 from ..engine.rules import can_execute, cycle, issue_safe, mark, marked, new_round, winner
-from ..engine.abstraction import fill_with_nones
-from ..engine.state import State, copy_1d, copy_2d
+from ..engine.state import State, copy_2d
 from ..engine.unit_actions import action_at, unit_actions
 
 # ---- the observation's planes (0.4.3's num_planes: hit points, resources, owner, unit type + 1, action) --------
@@ -411,3 +410,20 @@ def step_games(g: GridGames, b: GridBuffers, n_selfplay: int, max_steps: int) ->
             if done:
                 g.env_steps[f] = 0
             observe(s, f - e, b.obs[f])
+
+
+@kernel
+def first_bad_action(b: GridBuffers) -> int:
+    """The flat index into ``b.actions`` of the first component outside ``0 .. ACTION_NVEC[k] - 1`` among the cells
+    ``b.source`` sends (the only ones 0.4.3 reads), or -1."""
+    cells = len(b.source[0]) if len(b.source) > 0 else 0
+    fields = len(ACTION_NVEC)
+    for e in range(len(b.source)):
+        source, actions = b.source[e], b.actions[e]
+        for c in range(cells):
+            if source[c] != 1:
+                continue
+            for k in range(fields):
+                if actions[c, k] < 0 or actions[c, k] >= ACTION_NVEC[k]:
+                    return (e * cells + c) * fields + k
+    return -1

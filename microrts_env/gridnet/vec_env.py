@@ -10,7 +10,7 @@ import os
 from collections.abc import Callable, Sequence
 from importlib import resources
 from pathlib import Path
-from typing import Any
+from typing import Any, ClassVar
 
 import numpy as np
 from gymnasium import spaces
@@ -31,10 +31,17 @@ from .kernels import (
     N_REWARDS,
     GridBuffers,
     GridGames,
+    first_bad_action,
     mask_games,
     reset_games,
     step_games,
 )
+
+_KERNEL_ARRAY = ("C", "A", "W")
+"""What an array passed to the compiled entry points must be (their types are fixed at the first call)."""
+
+DEFAULT_REWARD_WEIGHT = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 5.0])
+"""0.4.3's default ``reward_weight``: resource gathered 1, combat unit produced 5."""
 
 FRAME_SIZE = 640
 """The side, in pixels, of ``render("rgb_array")``'s frame (0.4.3's Java viewer draws 640x640)."""
@@ -99,7 +106,7 @@ class MicroRTSGridModeVecEnv:
         reward_weight: the weights of the six raw rewards in the step's reward.
     """
 
-    metadata = {"render.modes": ["human", "rgb_array"], "video.frames_per_second": 150}
+    metadata: ClassVar[dict[str, Any]] = {"render.modes": ["human", "rgb_array"], "video.frames_per_second": 150}
 
     def __init__(
         self,
@@ -111,7 +118,7 @@ class MicroRTSGridModeVecEnv:
         frame_skip: int = 0,
         ai2s: Sequence[Callable[..., str] | str] = (),
         map_path: str = "maps/10x10/basesTwoWorkers10x10.xml",
-        reward_weight: np.ndarray = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 5.0]),
+        reward_weight: np.ndarray = DEFAULT_REWARD_WEIGHT,
     ) -> None:
         self.num_selfplay_envs = checked_integer(num_selfplay_envs, 0, "num_selfplay_envs must be an integer >= 0")
         self.num_bot_envs = checked_integer(num_bot_envs, 0, "num_bot_envs must be an integer >= 0")
@@ -119,10 +126,13 @@ class MicroRTSGridModeVecEnv:
         if self.num_envs == 0:
             raise ValueError("num_selfplay_envs + num_bot_envs must be at least 1")
         if self.num_selfplay_envs % 2 != 0:
-            raise ValueError(f"num_selfplay_envs counts players, two per game: it must be even, got {num_selfplay_envs}")
+            raise ValueError(
+                f"num_selfplay_envs counts players, two per game: it must be even, got {num_selfplay_envs}"
+            )
         if self.num_bot_envs != len(ai2s):
-            raise ValueError(f"for each environment, a microrts ai should be provided: {num_bot_envs} bot envs, "
-                             f"{len(ai2s)} ai2s")
+            raise ValueError(
+                f"for each environment, a microrts ai should be provided: {num_bot_envs} bot envs, {len(ai2s)} ai2s"
+            )
         if partial_obs:
             raise NotImplementedError("partial_obs=True (0.4.3's fog of war) is not supported by this env yet")
         self.partial_obs = bool(partial_obs)
@@ -165,6 +175,10 @@ class MicroRTSGridModeVecEnv:
         return specialise(mask_games, self.games, self._buffers, self._n_selfplay_games)
 
     @functools.cached_property
+    def _check(self) -> Callable[[GridBuffers], int]:
+        return specialise(first_bad_action, self._buffers)
+
+    @functools.cached_property
     def _step(self) -> Callable[[GridGames, GridBuffers, int, int], None]:
         return specialise(step_games, self.games, self._buffers, self._n_selfplay_games, self.max_steps)
 
@@ -198,19 +212,22 @@ class MicroRTSGridModeVecEnv:
         if not hasattr(self, "source_unit_mask"):
             raise RuntimeError("call get_action_mask() before step(): it sets source_unit_mask, the cells acted on")
         a = np.asarray(actions)
-        cells = self.height * self.width
-        if a.size != self.num_envs * cells * len(ACTION_NVEC) or not np.issubdtype(a.dtype, np.integer):
+        cells, fields = self.height * self.width, len(ACTION_NVEC)
+        if a.size != self.num_envs * cells * fields or not np.issubdtype(a.dtype, np.integer):
             raise ValueError(
-                f"actions must be {self.num_envs * cells * len(ACTION_NVEC)} integers ({self.num_envs} envs x "
-                f"{cells} cells x {list(ACTION_NVEC)}), got {a.dtype} {a.shape}"
+                f"actions must be {self.num_envs * cells * fields} integers ({self.num_envs} envs x {cells} cells x "
+                f"{list(ACTION_NVEC)}), got {a.dtype} {a.shape}"
             )
-        a = a.reshape(self.num_envs, cells, len(ACTION_NVEC))
-        nvec = np.array(ACTION_NVEC)
-        if (a < 0).any() or (a >= nvec).any():
-            bad = np.argwhere((a < 0) | (a >= nvec))[0]
-            raise ValueError(f"action {tuple(bad)} = {a[tuple(bad)]} is outside 0..{nvec[bad[2]] - 1}")
-        np.copyto(self._buffers.actions, a, casting="unsafe")
-        np.copyto(self._buffers.source, self.source_unit_mask, casting="unsafe")
+        b = self._fresh(
+            actions=np.require(a.reshape(self.num_envs, cells, fields), np.int64, _KERNEL_ARRAY),
+            source=np.require(self.source_unit_mask, np.int32, _KERNEL_ARRAY),
+        )
+        bad = int(self._check(b))
+        if bad >= 0:
+            e, c, k = np.unravel_index(bad, b.actions.shape)
+            raise ValueError(
+                f"env {e}, cell {c}: action component {k} is {b.actions[e, c, k]}, outside 0..{ACTION_NVEC[k] - 1}"
+            )
         self._pending = True
 
     def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, np.ndarray]]]:
