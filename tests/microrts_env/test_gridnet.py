@@ -3,6 +3,8 @@ ends and autoreset, and clear errors for bad input (its equality with 0.4.3's JN
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 
@@ -25,7 +27,7 @@ def test_arrays_and_spaces_are_0_4_3s():
     assert list(env.action_plane_space.nvec) == [6, 4, 4, 4, 4, 7, 49]
     assert env.action_space.shape == (8 * 8 * 7,)
     starts = np.cumsum([0, *env.num_planes])
-    for lo, hi in zip(starts[:-1], starts[1:], strict=True):  # one value per feature and cell
+    for lo, hi in itertools.pairwise(starts):  # one value per feature and cell
         assert (obs[..., lo:hi].sum(-1) == 1).all()
     mask = env.get_action_mask()
     assert mask.shape == (3, 64, 78) and env.source_unit_mask.shape == (3, 64)
@@ -51,7 +53,7 @@ def test_an_episode_ends_after_max_steps_and_restarts_at_once():
     noop = np.zeros((1, 64 * 7), dtype=np.int64)
     for t in range(5):
         env.get_action_mask()
-        obs, _, done, infos = env.step(noop)
+        obs, _, done, _infos = env.step(noop)
         assert done[0] == (t == 4)
     np.testing.assert_array_equal(obs, first)  # the new episode's first observation
     env.reset()  # 0.4.3's reset() keeps the step count of an unfinished episode
@@ -90,7 +92,7 @@ def test_microrts_ai_names_make_the_engine_ais():
 
 
 @pytest.mark.parametrize(
-    ("args", "kwargs", "error", "match"),
+    "args, kwargs, error, match",
     [
         ((0, 0), {}, ValueError, "at least 1"),
         ((1, 0), {}, ValueError, "even"),
