@@ -46,6 +46,7 @@ plugins:
 nav:
   - Home: index.md
   - Environments: envs.md
+  - The gridnet env: gridnet.md
   - Evolution and the gate: evolution.md
   - Experiments and reports: experiments.md
   - Results: results.md
@@ -58,6 +59,7 @@ nav:
       - api/index.md
       - microrts_env: api/microrts_env.md
       - microrts_env.engine: api/engine.md
+      - microrts_env.gridnet: api/gridnet.md
       - microrts_env.envs: api/envs.md
       - microrts_env.trace: api/trace.md
       - bt_gp: api/bt_gp.md

@@ -27,6 +27,8 @@ CASES = (  # (map, self-play envs, bots)
     ("maps/10x10/basesTwoWorkers10x10.xml", 2, ("workerRushAI", "rangedRushAI")),
     ("maps/16x16/basesWorkers16x16.xml", 2, ("heavyRushAI", "workerDefenseAI", "lightDefenseAI")),
     ("maps/8x8/FourBasesWorkers8x8.xml", 2, ("lightRushAI", "rangedDefenseAI")),
+    ("maps/NoWhereToRun9x8.xml", 2, ("workerRushAI", "heavyDefenseAI")),  # walls, not square
+    ("maps/EightBasesWorkers16x12.xml", 2, ("lightRushAI", "passiveAI")),
 )
 CI_STEPS = 300
 LONG_STEPS = 2000
