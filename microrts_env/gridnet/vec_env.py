@@ -37,9 +37,6 @@ from .kernels import (
     step_games,
 )
 
-_KERNEL_ARRAY = ("C", "A", "W")
-"""What an array passed to the compiled entry points must be (their types are fixed at the first call)."""
-
 DEFAULT_REWARD_WEIGHT = np.array([0.0, 1.0, 0.0, 0.0, 0.0, 5.0])
 """0.4.3's default ``reward_weight``: resource gathered 1, combat unit produced 5."""
 
@@ -219,8 +216,9 @@ class MicroRTSGridModeVecEnv:
                 f"{list(ACTION_NVEC)}), got {a.dtype} {a.shape}"
             )
         b = self._fresh(
-            actions=np.require(a.reshape(self.num_envs, cells, fields), np.int64, _KERNEL_ARRAY),
-            source=np.require(self.source_unit_mask, np.int32, _KERNEL_ARRAY),
+            # C-contiguous, aligned, writeable: the compiled entry points' types are fixed at their first call
+            actions=np.require(a.reshape(self.num_envs, cells, fields), np.int64, ("C", "A", "W")),
+            source=np.require(self.source_unit_mask, np.int32, ("C", "A", "W")),
         )
         bad = int(self._check(b))
         if bad >= 0:
