@@ -249,6 +249,13 @@ class MicroRTSGridModeVecEnv:
         self.step_async(ac)
         return self.step_wait()
 
+    def getattr_depth_check(self, name: str, already_found: bool) -> str | None:
+        """What Stable-Baselines3's ``VecEnvWrapper`` asks its env (0.4.3 has it): this class's path if it has
+        attribute ``name`` and a wrapper already found one (the wrapper's would be hidden), else None."""
+        if hasattr(self, name) and already_found:
+            return f"{type(self).__module__}.{type(self).__name__}"
+        return None
+
     def state(self, i: int) -> GameState:
         """Game ``i`` (self-play games first) as a :class:`GameState` over its rows (shared, not copied)."""
         g = self.games

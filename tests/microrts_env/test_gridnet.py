@@ -36,6 +36,8 @@ def test_arrays_and_spaces_are_0_4_3s():
     obs, reward, done, infos = env.step(np.zeros((3, 64 * 7), dtype=np.int64))
     assert reward.shape == (3,) and done.shape == (3,) and done.dtype == bool
     assert [sorted(i) for i in infos] == [["raw_rewards"]] * 3 and infos[0]["raw_rewards"].shape == (6,)
+    assert env.getattr_depth_check("num_envs", True).endswith(".MicroRTSGridModeVecEnv")  # for SB3's wrappers
+    assert env.getattr_depth_check("num_envs", False) is None
 
 
 def test_self_play_players_see_their_own_units_as_owner_1():
