@@ -325,6 +325,7 @@ def test_bench_quick_prints_every_documented_figure():
         "run_generations_per_s",
         "vec_env_steps_per_s",
         "vec_env_vs_single",
+        "gridnet_vec_steps_per_s",
     }
     assert all(row["value"] > 0 and isinstance(row["unit"], str) for row in rows)
     share = next(row["value"] for row in rows if row["name"] == "run_eval_share")
