@@ -44,6 +44,8 @@ def compare(map_path: str, selfplay: int, bots: tuple[str, ...], steps: int, see
     rng = np.random.default_rng(seed)
     episodes = 0
     for t in range(steps):
+        if t == steps // 2:  # a reset mid-episode (0.4.3's keeps the step counts)
+            np.testing.assert_array_equal(ours.reset(), java.reset(), err_msg=f"reset at step {t}")
         mask, java_mask = ours.get_action_mask(), java.get_action_mask()
         np.testing.assert_array_equal(mask, java_mask, err_msg=f"mask at step {t}")
         np.testing.assert_array_equal(ours.source_unit_mask, java.source_unit_mask, err_msg=f"source at step {t}")
