@@ -68,10 +68,16 @@ class JniVecEnv:
         )
         bots = [jpype.JClass(JAVA_AI[a])() if a == "passiveAI" else jpype.JClass(JAVA_AI[a])(utt) for a in ai2s]
         root = str(Path(os.environ["MICRORTS_MAPS"]).parent)
-        self.client = jpype.JClass("tests.JNIGridnetVecClient")(
-            num_selfplay_envs, num_bot_envs, max_steps, rfs, root, map_path,
-            JArray(jpype.JClass("ai.core.AI"))(bots), utt, False,
-        )  # fmt: skip
+        system = jpype.JClass("java.lang.System")
+        stdout = system.out  # the clients print the map path and the reward functions: keep stdout for our output
+        system.setOut(jpype.JClass("java.io.PrintStream")(jpype.JClass("java.io.OutputStream").nullOutputStream()))
+        try:
+            self.client = jpype.JClass("tests.JNIGridnetVecClient")(
+                num_selfplay_envs, num_bot_envs, max_steps, rfs, root, map_path,
+                JArray(jpype.JClass("ai.core.AI"))(bots), utt, False,
+            )  # fmt: skip
+        finally:
+            system.setOut(stdout)
         self.num_envs = num_selfplay_envs + num_bot_envs
         root_el = ET.parse(Path(root) / map_path).getroot()
         self.height, self.width = int(root_el.get("height")), int(root_el.get("width"))
