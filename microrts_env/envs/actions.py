@@ -37,10 +37,24 @@ N_TACTICAL = 4
 PRIMITIVE_WINDOW = 3
 N_PRIMITIVE = 1 + 4 + (2 * PRIMITIVE_WINDOW + 1) ** 2
 
+
+@leaf_kernel
+def board_action(a: int, player: int) -> int:
+    """Primitive action ``a`` of ``player``'s view in the board's frame: Blue's (0) as it is; Red's (1), who sees
+    the board turned by 180 degrees in the two-team env, turned back: move up / right / down / left become down /
+    left / up / right, attacking offset (dx, dy) becomes (-dx, -dy), NONE stays. The map is its own inverse."""
+    if player == 0 or a == 0:
+        return a
+    if a <= 4:
+        return 1 + (a + 1) % 4
+    return N_PRIMITIVE + 4 - a
+
+
 # results of applying an action to a unit (the envs' ``action_result``): apply_tactical returns the first four; the
 # env step adds NO_ACTION (the agent was given none) and DEAD (its unit is dead)
 ISSUED, IGNORED_BUSY, NOT_APPLICABLE, ALREADY_THERE, NO_ACTION, DEAD = 0, 1, 2, 3, 4, 5
 RESULT_NAMES = ("issued", "ignored_busy", "not_applicable", "already_there", "no_action", "dead")
+"""The names of the ``action_result`` codes (``microrts_env.ACTION_RESULTS``): code i is ``RESULT_NAMES[i]``."""
 
 
 @leaf_kernel

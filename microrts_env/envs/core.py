@@ -35,11 +35,13 @@ from .step import (
     P_MAX_CYCLES,
     P_N_ALLY0,
     P_N_ENEMY0,
+    P_N_ENEMY1,
     P_NOOP,
     P_OBS,
     P_P0,
     P_P1,
     P_PRIMITIVE,
+    P_RED_AGENTS,
     StepBuffers,
     StepSetup,
     apply_actions,
@@ -99,6 +101,28 @@ def red_policy(opponent: str | Callable[..., None]) -> str:
     return opponent if isinstance(opponent, str) else "external"
 
 
+def red_engine_policy(spec: EpisodeSpec, opponent: str | Callable[..., None]) -> str:
+    """The engine policy of Red in an episode of ``spec`` against ``opponent``: Blue's (:func:`blue_policy`) when
+    Red's units are agents (``red="agents"``), else :func:`red_policy`."""
+    return blue_policy(spec) if spec.two_teams else red_policy(opponent)
+
+
+def initial_allies(scenario: Scenario) -> int:
+    """Blue's non-building units at reset: what Red's ``enemies_alive_ratio`` divides by in the two-team env."""
+    return sum(1 for u in scenario.units if u.player == 0 and u.type not in ("Base", "Barracks"))
+
+
+def one_team(spec: EpisodeSpec, face: str) -> EpisodeSpec:
+    """``spec``, for a face whose one controller plays Blue (the Gymnasium and vector envs); a ValueError if Red's
+    units are agents too (``red="agents"``: the PettingZoo envs, ``parallel_env`` / ``env``)."""
+    if spec.two_teams:
+        raise ValueError(
+            f"{face} plays Blue against a scripted Red; red='agents' (both teams learn) is an option of the "
+            "PettingZoo envs, microrts_env.parallel_env / microrts_env.env"
+        )
+    return spec
+
+
 def initial_enemies(scenario: Scenario) -> int:
     """Red's non-building units at reset: what the observation's ``enemies_alive_ratio`` divides by."""
     return sum(1 for u in scenario.units if u.player == 1 and u.type not in ("Base", "Barracks"))
@@ -110,13 +134,15 @@ def step_setup(spec: EpisodeSpec, obs_kind: int) -> StepSetup:
     params = np.zeros(P_FIELDS, dtype=np.int64)
     params[P_MAX_CYCLES] = spec.max_cycles
     params[P_N_ENEMY0] = initial_enemies(scenario)
-    params[P_N_ALLY0] = len(spec.agents())
+    params[P_N_ALLY0] = len(spec.team_agents(0))
     params[P_P0] = policy_id(blue_policy(spec))
-    params[P_P1] = policy_id(red_policy(spec.opponent))
+    params[P_P1] = policy_id(red_engine_policy(spec, spec.opponent))
     params[P_PRIMITIVE] = spec.action_mode == "primitive"
     params[P_OBS] = obs_kind
     params[P_NOOP] = NOOP_ACTIONS[spec.action_mode]
     params[P_FOG] = spec.partial_obs
+    params[P_RED_AGENTS] = len(spec.team_agents(1)) if spec.two_teams else 0
+    params[P_N_ENEMY1] = initial_allies(scenario)
     agents = np.array(list(spec.agents().values()), dtype=np.int64)
     return StepSetup(agents, np.array(spec.weights), params)
 
@@ -141,9 +167,10 @@ def feature_space(spec: EpisodeSpec) -> spaces.Box:
     """The Box of one agent's feature vector: offsets in [-1, 1], the rest in [0, 1], except hp ratios, which reach
     the largest scenario hp over the type's full hp (the MicroRTS maps give some units more), and the enemies'
     alive ratio, which reaches every enemy the game's resources could pay for over the enemies at reset (a
-    full-game opponent produces units; ``state.unit_capacity``)."""
+    full-game opponent produces units; ``state.unit_capacity``; in the two-team env over the smaller team at
+    reset, one Box for both teams' agents)."""
     scenario = spec.game_scenario
-    n_enemy0 = initial_enemies(scenario)
+    n_enemy0 = min(initial_enemies(scenario), initial_allies(scenario)) if spec.two_teams else initial_enemies(scenario)
     enemies = max(1.0, (n_enemy0 + unit_capacity(scenario) - len(scenario.units)) / max(n_enemy0, 1))
     table = unit_type_table(scenario.utt_version)
     ratio = max(
@@ -215,7 +242,7 @@ class EnvCore:
         self.game = Game(
             spec.game_scenario,
             blue_policy(spec),
-            red_policy(spec.opponent),
+            red_engine_policy(spec, spec.opponent),
             spec.max_cycles,
             None,
             spec.pathfinder,
@@ -241,7 +268,7 @@ class EnvCore:
         if seed is not None:
             self.np_random, _ = seeding.np_random(seed)
         engine_seed, opponent, scenario = episode_start(spec, self.np_random)
-        red = red_policy(opponent)
+        red = red_engine_policy(spec, opponent)
         self._opponent_fn = None if isinstance(opponent, str) else opponent
         self.setup.params[P_P1] = policy_id(red)
         if scenario is not None:

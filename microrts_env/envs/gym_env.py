@@ -12,8 +12,8 @@ from ..engine.game import Game
 from ..validation import checked_flag
 from . import render as viewer
 from .actions import RESULT_NAMES
-from .core import NOOP_ACTIONS, EnvCore, n_actions, team_observation_box, team_observation_space
-from .parallel import game_info
+from .core import NOOP_ACTIONS, EnvCore, n_actions, one_team, team_observation_box, team_observation_space
+from .infos import game_info
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, resolve_spec
 from .step import OBS_FEATURES, OBS_TEAM_GRID, TL_TERMINATED, TL_TRUNCATED
@@ -82,7 +82,7 @@ class TacticalEnv(gym.Env):
                 "black_death is a parallel_env option; TacticalEnv always keeps a dead unit's row "
                 "(zero features, no-op mask)"
             )
-        spec = resolve_spec(episode_spec, fields)
+        spec = one_team(resolve_spec(episode_spec, fields), type(self).__name__)
         if render_mode is not None and render_mode not in self.metadata["render_modes"]:
             raise ValueError(f"unknown render_mode {render_mode!r}; expected one of {self.metadata['render_modes']}")
         self.render_mode = render_mode

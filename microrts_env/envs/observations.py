@@ -103,17 +103,27 @@ PLANE_OWNER, PLANE_TYPE, PLANE_ACTION, PLANE_WALL, PLANE_SELF = (
 
 
 @leaf_kernel
-def _relative(s: State, u: int, v: int, w: int, h: int, out: np.ndarray, k: int) -> None:
-    """exists, dx/W, dy/H, hp ratio of unit ``v`` seen from ``u`` into ``out[k:k+4]`` (zeros when v < 0)."""
+def _relative(s: State, u: int, v: int, w: int, h: int, sign: int, out: np.ndarray, k: int) -> None:
+    """exists, dx/W, dy/H, hp ratio of unit ``v`` seen from ``u`` into ``out[k:k+4]`` (zeros when v < 0); the
+    offsets times ``sign`` (-1: the board turned by 180 degrees)."""
     units, utt = s.units, s.utt
     if v < 0:
         for i in range(4):
             out[k + i] = 0.0
         return
     out[k] = 1.0
-    out[k + 1] = (units[v, U_X] - units[u, U_X]) / w
-    out[k + 2] = (units[v, U_Y] - units[u, U_Y]) / h
+    out[k + 1] = sign * (units[v, U_X] - units[u, U_X]) / w
+    out[k + 2] = sign * (units[v, U_Y] - units[u, U_Y]) / h
     out[k + 3] = units[v, U_HP] / utt[units[v, U_TYPE], T_HP]
+
+
+@leaf_kernel
+def view_cell(x: int, y: int, w: int, h: int, turned: bool) -> int:
+    """The index ``x + y*W`` of cell (x, y) on a ``w`` x ``h`` board, or of the cell it lands on when the board is
+    turned by 180 degrees (``turned``: Red's view in the two-team env)."""
+    if turned:
+        return (w - 1 - x) + (h - 1 - y) * w
+    return x + y * w
 
 
 @leaf_kernel
@@ -146,10 +156,21 @@ def enemy_in_sight(s: State, u: int) -> bool:
 def unit_features(
     s: State, u: int, w: int, h: int, n_enemy0: int, n_ally0: int, max_cycles: int, out: np.ndarray
 ) -> None:
+    """The float32 feature vector of unit ``u`` (``FEATURE_NAMES``) into ``out``, on the board as it is
+    (:func:`view_features` unturned)."""
+    view_features(s, u, w, h, n_enemy0, n_ally0, max_cycles, False, out)
+
+
+@kernel
+def view_features(
+    s: State, u: int, w: int, h: int, n_enemy0: int, n_ally0: int, max_cycles: int, turned: bool, out: np.ndarray
+) -> None:
     """The float32 feature vector of unit ``u`` (``FEATURE_NAMES``) into ``out``; all zero for a dead unit.
 
     Distances are relative offsets divided by the board width/height; "enemy" means enemy non-building units,
     nearest first (Manhattan, unit-list order on ties); ratios are hp / the type's full hp and alive / initial.
+    ``turned``: on the board turned by 180 degrees (Red's view in the two-team env): the position is that of
+    the cell the unit lands on, the offsets change sign (Blue's features of the same units on the turned board).
     """
     units, glob, utt = s.units, s.glob, s.utt
     for i in range(N_FEATURES):
@@ -162,8 +183,11 @@ def unit_features(
     out[2] = 1.0 if t == HEAVY else 0.0
     out[3] = 1.0 if t == RANGED else 0.0
     out[4] = units[u, U_HP] / utt[t, T_HP]
-    out[5] = units[u, U_X] / max(w - 1, 1)
-    out[6] = units[u, U_Y] / max(h - 1, 1)
+    sign = -1 if turned else 1
+    x = w - 1 - units[u, U_X] if turned else units[u, U_X]
+    y = h - 1 - units[u, U_Y] if turned else units[u, U_Y]
+    out[5] = x / max(w - 1, 1)
+    out[6] = y / max(h - 1, 1)
     out[7] = 0.0 if units[u, U_A_TYPE] == A_IDLE else 1.0
     # two nearest enemy units (only visible ones under partial observability)
     p = units[u, U_PLAYER]
@@ -190,12 +214,12 @@ def unit_features(
             e0, d0 = v, d
         elif d < d1:
             e1, d1 = v, d
-    _relative(s, u, e0, w, h, out, 8)
+    _relative(s, u, e0, w, h, sign, out, 8)
     out[12] = 1.0 if e0 >= 0 and in_range_of(s, u, e0) else 0.0
-    _relative(s, u, e1, w, h, out, 13)
+    _relative(s, u, e1, w, h, sign, out, 13)
     out[17] = 1.0 if e1 >= 0 and in_range_of(s, u, e1) else 0.0
-    _relative(s, u, closest_ally(s, u), w, h, out, 18)
-    _relative(s, u, closest_enemy(s, u, 2, True), w, h, out, 22)
+    _relative(s, u, closest_ally(s, u), w, h, sign, out, 18)
+    _relative(s, u, closest_enemy(s, u, 2, True), w, h, sign, out, 22)
     out[26] = n_enemy / max(n_enemy0, 1)
     out[27] = n_ally / max(n_ally0, 1)
     out[28] = glob[G_TIME] / max(max_cycles, 1)
@@ -210,14 +234,17 @@ def fill(a: np.ndarray, value: float) -> None:
 
 
 @kernel
-def board_planes(s: State, fog: bool, out: np.ndarray) -> None:
+def board_planes(s: State, fog: bool, viewer: int, out: np.ndarray) -> None:
     """The board as ``observations.GRID_PLANES`` one-hot planes into the float32 ``out`` (``H*W*22``, cell-major:
-    plane p of cell ``x + y*W`` at ``(x + y*W)*22 + p``), no agent's own cell marked; with ``fog`` the enemies out
-    of Blue's sight are left off."""
+    plane p of cell ``x + y*W`` at ``(x + y*W)*22 + p``), no agent's own cell marked, seen by player ``viewer``:
+    owners relative to it, and for Red (1) the board turned by 180 degrees (:func:`view_cell`); with ``fog`` the
+    enemies out of Blue's sight are left off."""
     units, grid, glob = s.units, s.grid, s.glob
+    w, h = glob[G_W], glob[G_H]
+    turned = viewer == 1
     fill(out, 0.0)
-    for c in range(glob[G_W] * glob[G_H]):
-        o = c * N_GRID_PLANES
+    for c in range(w * h):
+        o = view_cell(c % w, c // w, w, h, turned) * N_GRID_PLANES
         out[o + PLANE_OWNER] = 1.0
         out[o + PLANE_TYPE] = 1.0
         out[o + PLANE_WALL] = 1.0 if grid[GR_TERRAIN, c] == 1 else 0.0
@@ -227,10 +254,10 @@ def board_planes(s: State, fog: bool, out: np.ndarray) -> None:
         p = units[i, U_PLAYER]
         if fog and p == 1 and not visible_to(s, 0, i):
             continue
-        o = (units[i, U_X] + units[i, U_Y] * glob[G_W]) * N_GRID_PLANES
+        o = view_cell(units[i, U_X], units[i, U_Y], w, h, turned) * N_GRID_PLANES
         out[o + min(max(units[i, U_HP], 0), 4)] = 1.0
         out[o + PLANE_OWNER] = 0.0
-        out[o + PLANE_OWNER + (0 if p < 0 else 1 if p == 0 else 2)] = 1.0
+        out[o + PLANE_OWNER + (0 if p < 0 else 1 if p == viewer else 2)] = 1.0
         out[o + PLANE_TYPE] = 0.0
         out[o + PLANE_TYPE + 1 + units[i, U_TYPE]] = 1.0
         a = units[i, U_A_TYPE]

@@ -14,19 +14,15 @@ from ..validation import as_integer, checked_flag
 from . import render as viewer
 from .actions import N_PRIMITIVE, RESULT_NAMES
 from .core import NOOP_ACTIONS, EnvCore, agent_observation_box, agent_observation_space, grid_space, n_actions
+from .infos import REWARD_KEYS, checked_info_format, flat_game, game_info
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, ScenarioSource, resolve_spec
 from .step import (
     OBS_AGENT_GRIDS,
     OBS_FEATURES,
-    TL_CYCLE,
-    TL_DAMAGE,
-    TL_HP,
-    TL_KILLS,
     TL_OVER,
     TL_TRUNCATED,
-    TL_WINNER,
     WINNER_BLUE,
     WINNER_DRAW,
     WINNER_NONE,
@@ -44,18 +40,6 @@ __all__ = [
     "TacticalParallelEnv",
     "game_info",
 ]
-
-
-def game_info(tallies: list[int]) -> dict[str, Any]:
-    """``info["game"]`` from a step's ``tallies`` (``step.TL_*``, as a list): ``cycle``, ``hp`` / ``damage_dealt`` /
-    ``kills`` [Blue, Red], ``winner``."""
-    return {
-        "cycle": tallies[TL_CYCLE],
-        "hp": tallies[TL_HP : TL_HP + 2],
-        "damage_dealt": tallies[TL_DAMAGE : TL_DAMAGE + 2],
-        "kills": tallies[TL_KILLS : TL_KILLS + 2],
-        "winner": tallies[TL_WINNER],
-    }
 
 
 class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ships no type information
@@ -157,6 +141,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         flat_obs: bool = False,
         black_death: bool = False,
         record_trace: bool = False,
+        info_format: str = "flat",
         episode_spec: EpisodeSpec | None = None,
         **fields: Any,
     ) -> None:
@@ -173,6 +158,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
             checked_flag("flat_obs", flat_obs),
             checked_flag("black_death", black_death),
         )
+        self.info_format = checked_info_format(info_format)
         self.noop_action = NOOP_ACTIONS[spec.action_mode]
         self._core = EnvCore(spec, OBS_FEATURES if spec.obs_type == "vector" else OBS_AGENT_GRIDS, record_trace)
         self._agent_unit = self._core.agent_units
@@ -298,19 +284,20 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         alive, results, components = f.alive.tolist(), f.results.tolist(), f.components.tolist()
         masks = f.masks.copy() if self.flat_obs else None
         unit_ids, last = self._core.unit_ids, self._last_components
+        nested = self.info_format == "nested"
         infos = {}
         for a in agents:
             k = index[a]
             row = components[unit_of[a]]
-            if last[k][0] != row:  # the same terms as the step before keep their dict
-                last[k] = (row, dict(zip(COMPONENT_NAMES, row, strict=True)))
-            info = {
-                "unit_id": unit_ids[k],
-                "alive": alive[k] == 1,
-                "reward_components": last[k][1],
-                "action_result": RESULT_NAMES[results[k]],
-                "game": dict(game),
-            }
+            info: dict[str, Any] = {"unit_id": unit_ids[k], "alive": alive[k] == 1}
+            if nested:
+                if last[k][0] != row:  # the same terms as the step before keep their dict
+                    last[k] = (row, dict(zip(COMPONENT_NAMES, row, strict=True)))
+                info.update(reward_components=last[k][1], action_result=RESULT_NAMES[results[k]], game=dict(game))
+            else:
+                info.update(zip(REWARD_KEYS, row, strict=True))
+                info["action_result"] = results[k]
+                info.update(flat_game(game))
             if masks is not None:
                 info["action_mask"] = masks[k]
             infos[a] = info
@@ -325,7 +312,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     def state(self) -> np.ndarray:
         """A global view: the grid observation planes of the whole board (no agent cell marked)."""
         planes = np.zeros(self.state_space.shape, dtype=np.float32)
-        board_planes(self.game.state.arrays, False, planes.reshape(-1))
+        board_planes(self.game.state.arrays, False, 0, planes.reshape(-1))
         return planes
 
     def trace_lines(self) -> list[dict[str, Any]]:

@@ -17,7 +17,7 @@ from gymnasium import spaces
 
 from .actions import DEAD
 from .batch import BatchCore, check_num_envs
-from .core import feature_space, grid_space, n_actions
+from .core import feature_space, grid_space, n_actions, one_team
 from .rewards import f_base
 from .spec import resolve_spec
 from .step import OBS_AGENT_GRIDS, OBS_FEATURES, TL_CYCLE, TL_DAMAGE, TL_HP, TL_WINNER, WINNER_BLUE
@@ -48,7 +48,7 @@ class TacticalPufferEnv(pufferlib.PufferEnv):
         render_mode: str | None = None,
         **fields: Any,
     ) -> None:
-        spec = resolve_spec(episode_spec, fields)
+        spec = one_team(resolve_spec(episode_spec, fields), type(self).__name__)
         n_games, n_agents = check_num_envs(num_envs), len(spec.agents())
         self.single_observation_space = grid_space(spec) if spec.obs_type == "grid" else feature_space(spec)
         self.single_action_space = spaces.Discrete(n_actions(spec))

@@ -42,6 +42,9 @@ name, a packaged MicroRTS map's name (``"maps/8x8/basesWorkers8x8.xml"``, :mod:`
 scenario JSON, a MicroRTS XML map or a reference trace (``Scenario.load``)."""
 
 ACTION_MODES = ("tactical", "primitive")
+RED_MODES = ("scripted", "agents")
+"""``EpisodeSpec.red``: Red plays a scripted policy (``opponent``), or Red's units are agents too (the two-team
+env)."""
 OBS_TYPES = ("vector", "grid")
 CANCEL_RANDOM = next(k for k, v in CONFLICT_POLICIES.items() if v == "CANCEL_RANDOM")
 OPPONENT_NAMES = L.SCRIPTED_POLICIES + L.FULL_GAME_AIS
@@ -81,6 +84,9 @@ class EpisodeSpec:
         opponents: opponent names (:data:`OPPONENT_NAMES`); when given, every episode draws its opponent from
             them (uniformly, from the reset seed: :meth:`draw_opponent`) and ``opponent`` is not used. Empty:
             always ``opponent``.
+        red: ``"scripted"`` (Red plays ``opponent``) or ``"agents"`` (the two-team env: Red's mobile units are
+            agents too, seeing the board turned by 180 degrees; ``opponent`` and ``opponents`` then have no role
+            and must keep their defaults, and ``partial_obs``, Blue's fog, is not available).
         max_cycles: the cycle cap (one env step is one cycle; the episode is truncated at the cap), >= 1.
         utt: the unit-type table (1, 2 or 3); ``0`` keeps the scenario's own.
         random_start: move every unit to a random free cell within Chebyshev distance ``start_jitter`` of its
@@ -103,6 +109,7 @@ class EpisodeSpec:
     scenario: Scenario = field(default_factory=Scenario.default)
     opponent: str | ScriptedPolicy = "rush"
     opponents: tuple[str, ...] = ()
+    red: str = "scripted"
     max_cycles: int = MAX_CYCLES
     utt: int = 0
     random_start: bool = False
@@ -123,6 +130,7 @@ class EpisodeSpec:
             *,
             opponent: str | ScriptedPolicy = ...,
             opponents: Sequence[str] = ...,
+            red: str = ...,
             max_cycles: int = ...,
             utt: int = ...,
             random_start: bool = ...,
@@ -162,12 +170,16 @@ class EpisodeSpec:
             problems.add(flag_problem(name, getattr(self, name)), name)
         weights = _weights(self.reward_weights, problems)
         for name, options in (
+            ("red", RED_MODES),
             ("action_mode", ACTION_MODES),
             ("obs_type", OBS_TYPES),
             ("pathfinder", L.PF_NAMES),
             ("rng", L.RNG_NAMES),
         ):
             problems.add(choice_problem(name, getattr(self, name), options), name)
+        if self.two_teams:
+            for name in ("opponent", "opponents", "partial_obs"):
+                problems.check(getattr(self, name) == _DEFAULTS[name], _NOT_WITH_RED_AGENTS[name], name)
         if problems:
             raise SpecError(problems.found)
         for name in ("max_cycles", "utt", "start_jitter"):
@@ -175,8 +187,11 @@ class EpisodeSpec:
         for name in ("random_start", "partial_obs"):
             set_(name, bool(getattr(self, name)))
         set_("reward_weights", MappingProxyType(weights))
-        if not self.agents():
-            raise SpecError([("scenario", "the scenario gives Blue (player 0) no mobile unit to control")])
+        for player, team in enumerate(TEAMS[: 2 if self.two_teams else 1]):
+            if not self.team_agents(player):
+                raise SpecError(
+                    [("scenario", f"the scenario gives {team} (player {player}) no mobile unit to control")]
+                )
 
     def __hash__(self) -> int:  # the generated hash fails on the (read-only) reward_weights mapping
         values = (getattr(self, f.name) for f in dataclasses.fields(self))
@@ -201,24 +216,42 @@ class EpisodeSpec:
         w.flags.writeable = False
         return w
 
-    def agents(self) -> dict[str, int]:
-        """The agents: one per Blue (player 0) unit whose type can move, named ``<type>_<k>`` (``heavy_0``,
-        ``ranged_0``, k counting units of the type in unit-list order), mapped to the unit's index in the unit
+    @property
+    def two_teams(self) -> bool:
+        """Whether Red's units are agents too (``red == "agents"``)."""
+        return self.red == "agents"
+
+    def team_agents(self, player: int) -> dict[str, int]:
+        """One agent per unit of ``player`` whose type can move, named ``<type>_<k>`` (``heavy_0``, ``ranged_0``,
+        k counting the player's units of the type in unit-list order), mapped to the unit's index in the unit
         list, in unit-list order."""
         table = unit_type_table(self.game_scenario.utt_version)
         agents: dict[str, int] = {}
         counts: dict[str, int] = {}
         for i, unit in enumerate(self.game_scenario.units):
-            if unit.player == 0 and table[type_id(unit.type), L.T_CAN_MOVE]:
+            if unit.player == player and table[type_id(unit.type), L.T_CAN_MOVE]:
                 k = counts.get(unit.type, 0)
                 counts[unit.type] = k + 1
                 agents[f"{unit.type.lower()}_{k}"] = i
         return agents
 
+    def agents(self) -> dict[str, int]:
+        """The agents mapped to their units' indices in the unit list: Blue's (player 0) :meth:`team_agents`
+        (``heavy_0``, ...), and with ``red="agents"`` Blue's then Red's, each name prefixed by its team
+        (``blue_heavy_0``, ``red_light_0``)."""
+        if not self.two_teams:
+            return self.team_agents(0)
+        return {
+            f"{team.lower()}_{name}": unit
+            for player, team in enumerate(TEAMS)
+            for name, unit in self.team_agents(player).items()
+        }
+
     @property
     def scripted(self) -> bool:
-        """Whether Red plays a scripted policy by name (not a Python callable): what the compiled paths need."""
-        return bool(self.opponents) or isinstance(self.opponent, str)
+        """Whether Red plays a scripted policy by name (not a Python callable, not agents): what the compiled
+        paths need."""
+        return not self.two_teams and (bool(self.opponents) or isinstance(self.opponent, str))
 
     def draw_opponent(self, np_random: np.random.Generator) -> str | ScriptedPolicy:
         """The opponent of an episode: one of ``opponents`` drawn with ``np_random.integers`` (the env's reset
@@ -249,6 +282,14 @@ class EpisodeSpec:
 
 SPEC_FIELDS = tuple(f.name for f in dataclasses.fields(EpisodeSpec))
 """The names of the episode's settings, in field order: the keywords every env face takes for them."""
+TEAMS = ("Blue", "Red")
+"""The teams by player index (player 0 is Blue)."""
+_DEFAULTS = {f.name: f.default for f in dataclasses.fields(EpisodeSpec)}
+_NOT_WITH_RED_AGENTS = {
+    "opponent": "opponent has no role with red='agents' (Red's units are agents); leave it unset",
+    "opponents": "opponents has no role with red='agents' (Red's units are agents); leave it unset",
+    "partial_obs": "partial_obs (Blue's fog) is not available with red='agents'",
+}
 
 
 def resolve_spec(episode_spec: EpisodeSpec | None, fields: Mapping[str, Any]) -> EpisodeSpec:

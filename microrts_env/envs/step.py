@@ -39,13 +39,33 @@ from ..engine.layout import (
 from ..engine.loop import changed_units, issue_orders, next_cycle, quiet_end
 from ..engine.rules import can_execute, cycle, team_totals, winner
 from ..engine.state import State
-from .actions import DEAD, IGNORED_BUSY, ISSUED, NO_ACTION, PRIMITIVE_WINDOW, apply_tactical, tactical_mask
-from .observations import BUSY_FEATURE, N_GRID_PLANES, PLANE_SELF, TIME_FEATURE, board_planes, fill, unit_features
+from .actions import (
+    DEAD,
+    IGNORED_BUSY,
+    ISSUED,
+    NO_ACTION,
+    PRIMITIVE_WINDOW,
+    apply_tactical,
+    board_action,
+    tactical_mask,
+)
+from .observations import (
+    BUSY_FEATURE,
+    N_GRID_PLANES,
+    PLANE_SELF,
+    TIME_FEATURE,
+    board_planes,
+    fill,
+    view_cell,
+    view_features,
+)
 from .rewards import N_COMPONENTS, snapshot_tick, still_tick_rewards, tick_rewards, unit_reward
 
 # ---- StepSetup.params: the episode's constants ---------------------------------------------------------------
-(P_MAX_CYCLES, P_N_ENEMY0, P_N_ALLY0, P_P0, P_P1, P_PRIMITIVE, P_OBS, P_NOOP, P_FOG) = range(9)
-P_FIELDS = 9
+(P_MAX_CYCLES, P_N_ENEMY0, P_N_ALLY0, P_P0, P_P1, P_PRIMITIVE, P_OBS, P_NOOP, P_FOG, P_RED_AGENTS, P_N_ENEMY1) = range(
+    11
+)
+P_FIELDS = 11
 OBS_FEATURES, OBS_AGENT_GRIDS, OBS_TEAM_GRID = 0, 1, 2
 """``P_OBS``: a feature vector per agent (``obs[k]``), the board planes seen by each agent (its own cell marked),
 or one board of the whole team (``obs[0]``, every living agent's cell marked; all zero once none lives)."""
@@ -79,9 +99,11 @@ class StepSetup(NamedTuple):
 
     * ``agents``  int64 ``[n_agents]``: the unit index of each agent, in ``possible_agents`` order.
     * ``weights`` float64 ``[N_COMPONENTS]``: the reward weights (``EpisodeSpec.weights``).
-    * ``params``  int64 ``[P_FIELDS]``: ``P_MAX_CYCLES``, the initial numbers of enemy units and of agents, the
-      two policies (``layout.P_*``), primitive action mode (1) or tactical (0), ``P_OBS`` (``OBS_*``), the no-op
-      action, partial observability (1).
+    * ``params``  int64 ``[P_FIELDS]``: ``P_MAX_CYCLES``, the initial numbers of enemy units and of Blue agents,
+      the two policies (``layout.P_*``), primitive action mode (1) or tactical (0), ``P_OBS`` (``OBS_*``), the
+      no-op action, partial observability (1), ``P_RED_AGENTS`` the number of Red agents (0 unless
+      ``red="agents"``: the last ``P_RED_AGENTS`` agents are Red's, who see the board turned by 180 degrees) and
+      ``P_N_ENEMY1`` Blue's non-building units at reset (Red's initial enemies).
     """
 
     agents: np.ndarray
@@ -140,14 +162,22 @@ def new_buffers(n_units: int, n_agents: int, n_actions: int, obs_shape: tuple[in
 
 
 # ---- the phases of a step -------------------------------------------------------------------------------------
+@leaf_kernel
+def agent_player(setup: StepSetup, k: int) -> int:
+    """The player of agent ``k``: 1 (Red) for the last ``P_RED_AGENTS`` agents, else 0 (Blue)."""
+    return 1 if k >= len(setup.agents) - setup.params[P_RED_AGENTS] else 0
+
+
 @kernel
 def apply_actions(s: State, setup: StepSetup, f: StepBuffers) -> None:
     """Give every living agent its action, in ``f.order``: a tactical action through the abstraction layer
     (:func:`~microrts_env.envs.actions.apply_tactical`; an idle agent given none waits NONE(10)), a primitive one
-    as an entry of player 0's PlayerAction (busy units ignore it). Writes ``f.results``."""
+    (turned into the board's frame for a Red agent: ``actions.board_action``) as an entry of its player's
+    PlayerAction (busy units ignore it). Writes ``f.results``."""
     units, glob, pa = s.units, s.glob, s.pa
     primitive = setup.params[P_PRIMITIVE] == 1
-    n_pa = 0
+    n_pa0 = 0
+    n_pa1 = 0
     for j in range(len(setup.agents)):
         k = f.order[j]
         u = setup.agents[k]
@@ -164,23 +194,31 @@ def apply_actions(s: State, setup: StepSetup, f: StepBuffers) -> None:
             f.results[k] = IGNORED_BUSY
         else:
             f.results[k] = ISSUED
-            pa[0, n_pa, PA_UNIT] = u
-            pa[0, n_pa, PA_X] = 0
-            pa[0, n_pa, PA_Y] = 0
-            if a == 0:
-                pa[0, n_pa, PA_TYPE] = A_NONE
-                pa[0, n_pa, PA_PARAM] = 1
-            elif a <= 4:
-                pa[0, n_pa, PA_TYPE] = A_MOVE
-                pa[0, n_pa, PA_PARAM] = a - 1
+            p = agent_player(setup, k)
+            n_pa = n_pa0 if p == 0 else n_pa1
+            b = board_action(a, p)
+            pa[p, n_pa, PA_UNIT] = u
+            pa[p, n_pa, PA_X] = 0
+            pa[p, n_pa, PA_Y] = 0
+            if b == 0:
+                pa[p, n_pa, PA_TYPE] = A_NONE
+                pa[p, n_pa, PA_PARAM] = 1
+            elif b <= 4:
+                pa[p, n_pa, PA_TYPE] = A_MOVE
+                pa[p, n_pa, PA_PARAM] = b - 1
             else:
-                pa[0, n_pa, PA_TYPE] = A_ATTACK
-                pa[0, n_pa, PA_PARAM] = 0
-                pa[0, n_pa, PA_X] = units[u, U_X] + (a - 5) % 7 - PRIMITIVE_WINDOW
-                pa[0, n_pa, PA_Y] = units[u, U_Y] + (a - 5) // 7 - PRIMITIVE_WINDOW
-            n_pa += 1
+                pa[p, n_pa, PA_TYPE] = A_ATTACK
+                pa[p, n_pa, PA_PARAM] = 0
+                pa[p, n_pa, PA_X] = units[u, U_X] + (b - 5) % 7 - PRIMITIVE_WINDOW
+                pa[p, n_pa, PA_Y] = units[u, U_Y] + (b - 5) // 7 - PRIMITIVE_WINDOW
+            if p == 0:
+                n_pa0 += 1
+            else:
+                n_pa1 += 1
     if primitive:
-        glob[G_PA_N] = n_pa
+        glob[G_PA_N] = n_pa0
+        if setup.params[P_RED_AGENTS] > 0:
+            glob[G_PA_N + 1] = n_pa1
 
 
 @kernel
@@ -192,15 +230,17 @@ def run_cycle(s: State, f: StepBuffers) -> bool:
 
 @kernel
 def score(s: State, setup: StepSetup, f: StepBuffers) -> None:
-    """The Table 2 terms of the tick that just ran (``f.components``) and every agent's reward (``f.rewards``).
-    A tick whose cycle changed no unit (``engine.loop.changed_units``: no move, attack or produced unit) keeps the
-    spacing and formation terms of the tick before (:func:`~microrts_env.envs.rewards.still_tick_rewards`, the
-    same numbers)."""
-    if f.tallies[TL_SCORED] == 1 and not changed_units(s):
-        still_tick_rewards(s, f.hp, f.waiting, 0, setup.weights, f.components)
-    else:
-        tick_rewards(s, f.hp, f.waiting, 0, setup.weights, f.components)
-        f.tallies[TL_SCORED] = 1
+    """The Table 2 terms of the tick that just ran (``f.components``: Blue's units', and Red's too when Red's units
+    are agents) and every agent's reward (``f.rewards``). A tick whose cycle changed no unit
+    (``engine.loop.changed_units``: no move, attack or produced unit) keeps the spacing and formation terms of
+    the tick before (:func:`~microrts_env.envs.rewards.still_tick_rewards`, the same numbers)."""
+    still = f.tallies[TL_SCORED] == 1 and not changed_units(s)
+    for p in range(2 if setup.params[P_RED_AGENTS] > 0 else 1):
+        if still:
+            still_tick_rewards(s, f.hp, f.waiting, p, setup.weights, f.components)
+        else:
+            tick_rewards(s, f.hp, f.waiting, p, setup.weights, f.components)
+    f.tallies[TL_SCORED] = 1
     for k in range(len(setup.agents)):
         f.rewards[k] = unit_reward(f.components, setup.agents[k])
 
@@ -214,7 +254,10 @@ def observe(s: State, setup: StepSetup, f: StepBuffers, over: bool) -> None:
         p = setup.params
         w, h = s.glob[G_W], s.glob[G_H]
         for k in range(len(setup.agents)):
-            unit_features(s, setup.agents[k], w, h, p[P_N_ENEMY0], p[P_N_ALLY0], p[P_MAX_CYCLES], f.obs[k])
+            red = agent_player(setup, k) == 1
+            n_enemy0 = p[P_N_ENEMY1] if red else p[P_N_ENEMY0]
+            n_ally0 = p[P_RED_AGENTS] if red else p[P_N_ALLY0]
+            view_features(s, setup.agents[k], w, h, n_enemy0, n_ally0, p[P_MAX_CYCLES], red, f.obs[k])
     else:
         _grids(s, setup, f)
 
@@ -326,26 +369,41 @@ def _masks(s: State, setup: StepSetup, f: StepBuffers) -> None:
             for a in range(len(mask)):
                 mask[a] = 0
             if units[u, U_ALIVE] == 1 and units[u, U_A_TYPE] == A_IDLE:
-                for d in range(4):
-                    mask[1 + d] = 1 if can_execute(s, u, A_MOVE, d, 0, 0) else 0
-                for c in range(len(mask) - 5):
-                    x = units[u, U_X] + c % 7 - PRIMITIVE_WINDOW
-                    y = units[u, U_Y] + c // 7 - PRIMITIVE_WINDOW
-                    mask[5 + c] = 1 if can_execute(s, u, A_ATTACK, 0, x, y) else 0
+                p = agent_player(setup, k)
+                for a in range(1, len(mask)):  # a in the agent's view, b on the board (actions.board_action)
+                    b = board_action(a, p)
+                    if b <= 4:
+                        mask[a] = 1 if can_execute(s, u, A_MOVE, b - 1, 0, 0) else 0
+                    else:
+                        x = units[u, U_X] + (b - 5) % 7 - PRIMITIVE_WINDOW
+                        y = units[u, U_Y] + (b - 5) // 7 - PRIMITIVE_WINDOW
+                        mask[a] = 1 if can_execute(s, u, A_ATTACK, 0, x, y) else 0
         mask[noop] = 1
 
 
 @leaf_kernel
 def _grids(s: State, setup: StepSetup, f: StepBuffers) -> None:
     """The board planes of :data:`OBS_AGENT_GRIDS` (row k: the board with agent k's cell marked, zeros once its
-    unit is dead) or :data:`OBS_TEAM_GRID` (row 0: the board with every living agent's cell marked, zeros once
-    none lives)."""
+    unit is dead; a Red agent's board turned, :func:`~microrts_env.envs.observations.board_planes`) or
+    :data:`OBS_TEAM_GRID` (row 0: the board with every living agent's cell marked, zeros once none lives)."""
+    n, n_red = len(setup.agents), setup.params[P_RED_AGENTS]
+    _team_grids(s, setup, f, 0, n - n_red)
+    if n_red > 0:
+        _team_grids(s, setup, f, n - n_red, n)
+
+
+@leaf_kernel
+def _team_grids(s: State, setup: StepSetup, f: StepBuffers, first: int, end: int) -> None:
+    """:func:`_grids` of the agents ``first`` to ``end - 1``, all of one team: its board is drawn into row
+    ``first`` and copied to the others."""
     units, glob = s.units, s.glob
-    board = f.obs[0]
-    board_planes(s, setup.params[P_FOG] == 1, board)
+    w, h = glob[G_W], glob[G_H]
+    viewer = agent_player(setup, first)
+    board = f.obs[first]
+    board_planes(s, setup.params[P_FOG] == 1, viewer, board)
     team = setup.params[P_OBS] == OBS_TEAM_GRID
     alive = 0
-    for k in range(len(setup.agents) - 1, -1, -1):  # row 0 (the board) last, after the other rows copied it
+    for k in range(end - 1, first - 1, -1):  # row first (the board) last, after the other rows copied it
         u = setup.agents[k]
         row = board if team else f.obs[k]
         if units[u, U_ALIVE] == 0:
@@ -353,9 +411,9 @@ def _grids(s: State, setup: StepSetup, f: StepBuffers) -> None:
                 fill(row, 0.0)
             continue
         alive += 1
-        if k > 0 and not team:
+        if k > first and not team:
             for c in range(len(row)):
                 row[c] = board[c]
-        row[(units[u, U_X] + units[u, U_Y] * glob[G_W]) * N_GRID_PLANES + PLANE_SELF] = 1.0
+        row[view_cell(units[u, U_X], units[u, U_Y], w, h, viewer == 1) * N_GRID_PLANES + PLANE_SELF] = 1.0
     if team and alive == 0:
         fill(board, 0.0)

@@ -33,9 +33,11 @@ from .core import (
     agent_observation_box,
     agent_observation_space,
     n_actions,
+    one_team,
     team_observation_box,
     team_observation_space,
 )
+from .infos import REWARD_KEYS, checked_info_format, flat_game
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, resolve_spec
 from .step import OBS_AGENT_GRIDS, OBS_FEATURES, OBS_TEAM_GRID, TL_CYCLE, TL_DAMAGE, TL_HP, TL_KILLS, TL_WINNER
@@ -100,7 +102,7 @@ class _BatchedEnv(VectorEnv):
     ) -> None:
         if "black_death" in fields:
             raise TypeError(self._black_death)
-        spec = resolve_spec(episode_spec, fields)
+        spec = one_team(resolve_spec(episode_spec, fields), type(self).__name__)
         obs_kind = self._grid_kind if spec.obs_type == "grid" else OBS_FEATURES
         mode = _autoreset(autoreset_mode)
         if max_episode_steps is not None:
@@ -365,10 +367,13 @@ class TacticalVectorParallelEnv(_BatchedEnv):
     ``obs_type="grid"``, the Box alone with ``flat_obs=True`` (the mask in ``infos["action_mask"]``).
 
     ## Rewards
-    float64 ``(rows,)``: each agent's reward. ``infos`` (one entry per row, every key with its ``_key`` mask):
-    ``alive`` (bool), ``unit_id`` (int64), ``game`` (the game's tallies, repeated on its rows: ``cycle``,
-    ``winner`` ``(rows,)``, ``hp``, ``damage_dealt``, ``kills`` ``(rows, 2)``), ``reward_components[term]``
-    (float64), ``action_result`` (str) and, with ``flat_obs``, ``action_mask``.
+    float64 ``(rows,)``: each agent's reward. ``infos`` holds the parallel env's info keys
+    (:mod:`~microrts_env.envs.infos`), each batched over rows with its ``_key`` mask: ``alive`` (bool),
+    ``unit_id`` (int64), ``reward_<term>`` (float64), ``action_result`` (int64 codes, ``ACTION_RESULTS``), the
+    game's tallies repeated on its rows (``game_cycle``, ``game_winner`` ``(rows,)``, ``game_hp``,
+    ``game_damage_dealt``, ``game_kills`` ``(rows, 2)``) and, with ``flat_obs``, ``action_mask``. With
+    ``info_format="nested"``: ``alive``, ``unit_id``, ``game`` (``cycle``, ``winner``, ``hp``, ...),
+    ``reward_components[term]`` and ``action_result`` (str).
 
     ## Starting State
     As :class:`TacticalVectorEnv` (game i seeded with ``seed + i``).
@@ -378,7 +383,7 @@ class TacticalVectorParallelEnv(_BatchedEnv):
     ``max_episode_steps``); autoreset as :class:`TacticalVectorEnv`, a game's rows together.
 
     ## Arguments
-    As :class:`TacticalVectorEnv`.
+    As :class:`TacticalVectorEnv`, and ``info_format`` (``"flat"``, the default, or ``"nested"``).
 
     ## Version History
     * v0: initial version.
@@ -405,6 +410,10 @@ class TacticalVectorParallelEnv(_BatchedEnv):
         unit_ids = self._core.games.units[0, self._agent_units, U_ID]
         self._unit_ids = np.tile(unit_ids.astype(np.int64), self.num_games)
 
+    def __init__(self, num_envs: int = 1, *, info_format: str = "flat", **kwargs: Any) -> None:
+        self.info_format = checked_info_format(info_format)
+        super().__init__(num_envs, **kwargs)
+
     def _observation(self, o: Outputs) -> Any:
         obs = o.obs.reshape(self._obs_shape).copy()
         return obs if self.flat_obs else {"observation": obs, "action_mask": o.masks.reshape(self._mask_shape).copy()}
@@ -415,24 +424,23 @@ class TacticalVectorParallelEnv(_BatchedEnv):
     def _infos(self, o: Outputs, present: np.ndarray) -> dict[str, Any]:
         n_agents = self._rows_per_game
         t = np.repeat(o.tallies, n_agents, axis=0)
-        game = _with_masks(
-            {
-                "cycle": t[:, TL_CYCLE],
-                "hp": t[:, TL_HP : TL_HP + 2],
-                "damage_dealt": t[:, TL_DAMAGE : TL_DAMAGE + 2],
-                "kills": t[:, TL_KILLS : TL_KILLS + 2],
-                "winner": t[:, TL_WINNER],
-            },
-            present,
-        )
-        terms = o.components[:, self._agent_units].reshape(-1, len(COMPONENT_NAMES)).T.copy()  # [term, row]
-        infos = {
-            "alive": o.alive.reshape(-1) == 1,
-            "unit_id": self._unit_ids.copy(),
-            "game": game,
-            "reward_components": _with_masks(dict(zip(COMPONENT_NAMES, terms, strict=True)), present),
-            "action_result": _RESULTS[o.results.reshape(-1)],
+        game = {
+            "cycle": t[:, TL_CYCLE],
+            "hp": t[:, TL_HP : TL_HP + 2],
+            "damage_dealt": t[:, TL_DAMAGE : TL_DAMAGE + 2],
+            "kills": t[:, TL_KILLS : TL_KILLS + 2],
+            "winner": t[:, TL_WINNER],
         }
+        terms = o.components[:, self._agent_units].reshape(-1, len(COMPONENT_NAMES)).T.copy()  # [term, row]
+        infos: dict[str, Any] = {"alive": o.alive.reshape(-1) == 1, "unit_id": self._unit_ids.copy()}
+        if self.info_format == "nested":
+            infos["game"] = _with_masks(game, present)
+            infos["reward_components"] = _with_masks(dict(zip(COMPONENT_NAMES, terms, strict=True)), present)
+            infos["action_result"] = _RESULTS[o.results.reshape(-1)]
+        else:
+            infos.update(zip(REWARD_KEYS, terms, strict=True))
+            infos["action_result"] = o.results.reshape(-1).copy()
+            infos.update(flat_game(game))
         if self.flat_obs:
             infos["action_mask"] = o.masks.reshape(self._mask_shape).copy()
         return _with_masks(infos, present)

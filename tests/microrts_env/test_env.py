@@ -13,8 +13,8 @@ from gymnasium.utils.env_checker import check_env
 from pettingzoo.test import api_test, parallel_api_test, parallel_seed_test
 
 import microrts_env
+from microrts_env.envs.infos import REWARD_KEYS, game_of, reward_terms
 from microrts_env.envs.observations import FEATURE_NAMES
-from microrts_env.envs.rewards import COMPONENT_NAMES
 from tests.helpers import DATA, assert_same_trace, read_jsonl, tiny
 
 
@@ -113,7 +113,7 @@ def test_blue_playing_ace_reproduces_reference_traces(name):
     f_base = None
     while env.agents:
         _, _, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
-        ep = next(iter(infos.values()))["game"]
+        ep = game_of(next(iter(infos.values())))
         f_base = (ep["hp"][0] - ep["hp"][1]) + (ep["damage_dealt"][0] - ep["damage_dealt"][1])
     ours = env.trace_lines()
     assert_same_trace(ours[1:], ref[1:], name)  # the header differs only in p0 ("external")
@@ -122,7 +122,7 @@ def test_blue_playing_ace_reproduces_reference_traces(name):
 
 
 def _components(infos, agent):
-    return infos[agent]["reward_components"]
+    return reward_terms(infos[agent])
 
 
 def test_reward_components_by_hand():
@@ -177,14 +177,20 @@ def test_reward_components_by_hand():
             "time_pressure": -0.0005,
         }
     )
-    assert infos["heavy_0"]["game"] == {"cycle": 5, "hp": [3, 10], "damage_dealt": [4, 2], "kills": [1, 0], "winner": 0}
+    assert game_of(infos["heavy_0"]) == {
+        "cycle": 5,
+        "hp": [3, 10],
+        "damage_dealt": [4, 2],
+        "kills": [1, 0],
+        "winner": 0,
+    }
 
 
 def test_idle_penalty_and_no_ally_terms():
     env = microrts_env.parallel_env(scenario=tiny(5, 5, (0, "Heavy", 0, 0), (1, "Light", 4, 4)), opponent="idle")
     env.reset(seed=0)
     _, _, _, _, infos = env.step({"heavy_0": 3})  # IDLE, nothing in range -> waits NONE(10)
-    assert infos["heavy_0"]["action_result"] == "issued"
+    assert microrts_env.ACTION_RESULTS[infos["heavy_0"]["action_result"]] == "issued"
     assert _components(infos, "heavy_0") == pytest.approx(
         {
             "local_damage": 0,
@@ -198,16 +204,16 @@ def test_idle_penalty_and_no_ally_terms():
         }
     )
     _, _, _, _, infos = env.step({"heavy_0": 0})
-    assert infos["heavy_0"]["action_result"] == "ignored_busy"
+    assert microrts_env.ACTION_RESULTS[infos["heavy_0"]["action_result"]] == "ignored_busy"
 
 
 def test_reward_weights_override_and_sum():
     env = microrts_env.parallel_env(reward_weights={"spacing": 1.0, "time_pressure": 0.0})
     env.reset(seed=0)
     _, _, _, _, infos = env.step(dict.fromkeys(env.agents, 0))
-    assert infos["heavy_0"]["reward_components"]["spacing"] == 1.0  # Heavy (3,3) and Ranged (2,2): distance 2
-    assert infos["heavy_0"]["reward_components"]["time_pressure"] == 0.0
-    assert set(infos["heavy_0"]["reward_components"]) == set(COMPONENT_NAMES)
+    assert infos["heavy_0"]["reward_spacing"] == 1.0  # Heavy (3,3) and Ranged (2,2): distance 2
+    assert infos["heavy_0"]["reward_time_pressure"] == 0.0
+    assert {k for k in infos["heavy_0"] if k.startswith("reward_")} == set(REWARD_KEYS)
 
 
 def test_dead_agents_leave_and_mask_is_the_noop_while_busy():
@@ -217,7 +223,9 @@ def test_dead_agents_leave_and_mask_is_the_noop_while_busy():
     obs, *_ = env.step(dict.fromkeys(env.agents, 0))
     assert obs["heavy_0"]["action_mask"].tolist() == [0, 0, 0, 1]  # moving for 12 cycles: only the no-op (IDLE)
     _, _, _, _, infos = env.step({"heavy_0": 3, "ranged_0": 3})
-    assert infos["heavy_0"]["action_result"] == "ignored_busy"  # the no-op keeps the move going
+    assert (
+        microrts_env.ACTION_RESULTS[infos["heavy_0"]["action_result"]] == "ignored_busy"
+    )  # the no-op keeps the move going
     seen_death = False
     while env.agents:
         before = list(env.agents)
@@ -235,7 +243,7 @@ def test_truncation_at_max_cycles():
     for _ in range(30):
         _, _, term, trunc, infos = env.step(dict.fromkeys(env.agents, 3))
     assert all(trunc.values()) and not any(term.values()) and env.agents == []
-    assert infos["heavy_0"]["game"]["winner"] == microrts_env.WINNER_DRAW
+    assert infos["heavy_0"]["game_winner"] == microrts_env.WINNER_DRAW
 
 
 def test_custom_scripted_opponent():
@@ -340,7 +348,7 @@ def test_partial_observability_hides_enemies_out_of_sight():
     assert b["heavy_0"]["action_mask"].tolist() == [0, 0, 1, 1]  # no visible enemy unit or building
     assert a["heavy_0"]["observation"][8] == 1 and b["heavy_0"]["observation"][8] == 0
     _, _, _, _, infos = fog.step({"heavy_0": 0, "ranged_0": 0})  # ACE cannot apply: the units wait
-    assert infos["heavy_0"]["action_result"] == "not_applicable"
+    assert microrts_env.ACTION_RESULTS[infos["heavy_0"]["action_result"]] == "not_applicable"
     sc = tiny(6, 1, (0, "Heavy", 0, 0), (1, "Light", 2, 0), (1, "Light", 5, 0))
     near, _ = microrts_env.parallel_env(scenario=sc, partial_obs=True).reset(seed=0)
     f = near["heavy_0"]["observation"]
