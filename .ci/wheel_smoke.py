@@ -61,8 +61,9 @@ def main(checkout: str, version: str) -> None:
     while env.agents:
         actions = {a: 0 if observations[a]["action_mask"][0] else 1 for a in env.agents}
         observations, _, _, _, infos = env.step(actions)
-    game = next(iter(infos.values()))["game"]
-    check((game["winner"], game["cycle"]) == (1, 314), f"env episode ended {game}, expected a Blue win at 314")
+    info = next(iter(infos.values()))
+    game = (info["game_winner"], info["game_cycle"])
+    check(game == (1, 314), f"env episode ended {game} (winner, cycle), expected a Blue win at 314")
 
     gp_only = bt_gp.Config(lam=0.0, rl=bt_gp.GateConfig(enabled=False))
     evaluation = bt_gp.evaluate_tree("Selector2(ACE, ACB)", gp_only, seed=0)

@@ -17,6 +17,7 @@ import torch
 from stable_baselines3 import PPO
 
 import microrts_env
+from microrts_env.envs.infos import game_of
 from microrts_env.envs.rewards import game_f_base
 
 
@@ -42,7 +43,7 @@ def main() -> None:
     for _agent in aec.agent_iter():
         obs, _reward, termination, truncation, info = aec.last()
         aec.step(None if termination or truncation else int(model.predict(obs, deterministic=True)[0]))
-    game = info["game"]
+    game = game_of(info)  # the tallies of the info's game_* keys, as a dict
     print(f"winner code {game['winner']} after {game['cycle']} cycles, F_base {game_f_base(game):g}")
     aec.close()
 

@@ -23,6 +23,7 @@ import numpy as np
 import microrts_env
 from microrts_env import EpisodeSpec, TacticalParallelEnv
 from microrts_env.engine.prng import seed_words
+from microrts_env.envs.infos import REWARD_KEYS, game_of, reward_terms
 from microrts_env.envs.rewards import COMPONENT_NAMES, game_f_base, potential
 
 from ..gate import (
@@ -102,14 +103,14 @@ class BTController:
                 observer(env)
             phi = 0.0
             for agent in rewards:
-                phi += potential(infos[agent]["reward_components"])
+                phi += potential(reward_terms(infos[agent]))
             if phi_first is None:
                 phi_first = phi
             for agent in rewards:
-                totals += [infos[agent]["reward_components"][c] for c in COMPONENT_NAMES]
+                totals += [infos[agent][key] for key in REWARD_KEYS]
             if self.gate.enabled:
                 self._learn_step(env, obs, rewards, terminations, rng, memory)
-        return _result(next(iter(infos.values()))["game"], totals, 0.0 if phi_first is None else phi - phi_first)
+        return _result(game_of(next(iter(infos.values()))), totals, 0.0 if phi_first is None else phi - phi_first)
 
     def _tick_agents(
         self,
@@ -194,9 +195,9 @@ class _Memory:
 
 
 def _result(game: dict[str, Any], totals: np.ndarray, potential_change: float) -> EpisodeResult:
-    """The :class:`EpisodeResult` of an episode that ended with ``info["game"]`` ``game`` and component sums
-    ``totals``."""
-    # info["game"] codes the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
+    """The :class:`EpisodeResult` of an episode that ended with the game tallies ``game`` (``infos.game_of``) and
+    component sums ``totals``."""
+    # the infos code the winner as its player + WINNER_BLUE (WINNER_DRAW a draw); EpisodeResult as the engine
     winner = -1 if game["winner"] == microrts_env.WINNER_DRAW else game["winner"] - microrts_env.WINNER_BLUE
     sums = totals.tolist()
     return EpisodeResult(

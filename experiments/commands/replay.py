@@ -18,6 +18,7 @@ from bt_gp.evaluation.shim import BTController
 from bt_gp.runs import rundir
 from bt_gp.trees.nodes import ARITY, CONDITIONS, KEYS, NAMES, BTSyntaxError, parse, to_text
 from microrts_env import parallel_env
+from microrts_env.envs.infos import REWARD_KEYS
 from microrts_env.envs.rewards import COMPONENT_NAMES
 from microrts_env.trace import write_trace
 from microrts_env.trace.page import replay_page
@@ -105,7 +106,7 @@ class _Observer:
             self.frames.append(e.render())
         for agent, info in e.infos.items():
             self.unit_of.setdefault(agent, info["unit_id"])
-            self.terms.setdefault(agent, {})[now] = [info["reward_components"][c] for c in COMPONENT_NAMES]
+            self.terms.setdefault(agent, {})[now] = [info[key] for key in REWARD_KEYS]
 
     def decisions(self, agent: str, rows: np.ndarray) -> None:
         self.decided.append(tick_decision(self.env.game.state.time, self.unit_of[agent], rows))

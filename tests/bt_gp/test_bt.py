@@ -50,7 +50,7 @@ from bt_gp.trees.nodes import KEYS, compile_tree, height, parse, to_dot, to_merm
 from microrts_env.engine.prng import seed_words
 from microrts_env.envs.actions import ACB, ACE, IDLE, MTCA
 from microrts_env.envs.observations import FEATURE_NAMES
-from microrts_env.envs.rewards import COMPONENT_NAMES
+from microrts_env.envs.infos import REWARD_KEYS, flat_game
 
 K = {name: i for i, name in enumerate(KEYS)}
 
@@ -387,11 +387,7 @@ class _ScriptedEnv:
         self.t += 1
         dead = self.t == len(self.rewards)
         tally = {"cycle": self.t, "hp": [0, 1], "damage_dealt": [0, 4], "kills": [0, 1], "winner": 2 if dead else 0}
-        info = {
-            "reward_components": dict.fromkeys(COMPONENT_NAMES, 0.0) | {"self_damage": r},
-            "alive": not dead,
-            "game": tally,
-        }
+        info = dict.fromkeys(REWARD_KEYS, 0.0) | {"reward_self_damage": r, "alive": not dead} | flat_game(tally)
         if dead:
             self.agents = []
         return ({"heavy_0": self._obs(True)}, {"heavy_0": r}, {"heavy_0": dead}, {"heavy_0": False}, {"heavy_0": info})

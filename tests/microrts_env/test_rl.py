@@ -110,12 +110,12 @@ def test_winner_codes_by_hand():
     blue.reset(seed=0)
     while blue.agents:
         _, _, _, _, infos = blue.step({"heavy_0": 0})
-    assert infos["heavy_0"]["game"]["winner"] == microrts_env.WINNER_BLUE == 1
+    assert infos["heavy_0"]["game_winner"] == microrts_env.WINNER_BLUE == 1
     red = microrts_env.parallel_env(scenario=tiny(3, 1, (0, "Ranged", 0, 0), (1, "Light", 1, 0)))
     red.reset(seed=0)
     while red.agents:
         _, _, _, _, infos = red.step({"ranged_0": 3})
-    assert infos["ranged_0"]["game"]["winner"] == microrts_env.WINNER_RED == 2
+    assert infos["ranged_0"]["game_winner"] == microrts_env.WINNER_RED == 2
 
 
 # ---- actions: lenient where the ecosystem sends odd but valid input, strict otherwise ----------------------------
@@ -123,7 +123,8 @@ def test_action_types():
     env = microrts_env.parallel_env()
     env.reset(seed=0)
     _, _, _, _, infos = env.step({"heavy_0": np.int64(0), "ranged_0": torch.tensor(2)})
-    assert infos["heavy_0"]["action_result"] == infos["ranged_0"]["action_result"] == "issued"
+    issued = microrts_env.ACTION_RESULTS.index("issued")
+    assert infos["heavy_0"]["action_result"] == infos["ranged_0"]["action_result"] == issued
     for bad in (0.7, 1.0, True, "0", None):
         with pytest.raises(ValueError, match="of agent 'heavy_0' is not an integer"):
             env.step({"heavy_0": bad})

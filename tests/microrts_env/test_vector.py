@@ -169,17 +169,9 @@ def test_vector_parallel_env_equals_parallel_envs(kw):
                 ref_obs[a],
                 f"{where} obs {a}",
             )
-            ref = ref_infos[a]
-            assert got_infos["alive"][r] == ref["alive"] and got_infos["unit_id"][r] == ref["unit_id"], where
-            assert got_infos["action_result"][r] == ref["action_result"], where
-            assert_same(
-                {c: got_infos["reward_components"][c][r] for c in ref["reward_components"]},
-                ref["reward_components"],
-                f"{where} components {a}",
-            )
-            assert_same({g: got_infos["game"][g][r] for g in ref["game"]}, ref["game"], f"{where} game {a}")
-            if "action_mask" in ref:
-                assert_same(got_infos["action_mask"][r], ref["action_mask"], f"{where} mask {a}")
+            ref = ref_infos[a]  # every key of the parallel env's (flat) info, and no other but the _key masks
+            assert {k for k in got_infos if not k.startswith("_")} == set(ref), where
+            assert_same({k: v[r] for k, v in got_infos.items() if k in ref}, ref, f"{where} info {a}")
 
     obs, infos = ours.reset(seed=4)
     for i, env in enumerate(theirs):
