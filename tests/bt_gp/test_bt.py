@@ -49,8 +49,8 @@ from bt_gp.primitives import make_pset
 from bt_gp.trees.nodes import KEYS, compile_tree, height, parse, to_dot, to_mermaid, to_string, to_text
 from microrts_env.engine.prng import seed_words
 from microrts_env.envs.actions import ACB, ACE, IDLE, MTCA
-from microrts_env.envs.observations import FEATURE_NAMES
 from microrts_env.envs.infos import REWARD_KEYS, flat_game
+from microrts_env.envs.observations import FEATURE_NAMES
 
 K = {name: i for i, name in enumerate(KEYS)}
 

@@ -50,8 +50,8 @@ def test_a_rush_opponent_plays_the_full_game_and_a_seeded_reset_replays_it():
     assert s.glob[L.G_PRODUCED + 1] > 0 and s.glob[L.G_N] > len(EpisodeSpec(MAP16).game_scenario.units)
     assert s.glob[L.G_PRODUCED] == 0  # Blue (its agents and its Base, which nobody orders) produced nothing
     assert env.possible_agents == agents  # the agents are the units at reset
-    last = next(iter(first[-1][4].values()))
-    assert last["game_hp"].tolist() == [s.team_hp(0), s.team_hp(1)]  # every living unit of a team, produced ones included
+    last = next(iter(first[-1][4].values()))["game_hp"].tolist()
+    assert last == [s.team_hp(0), s.team_hp(1)]  # every living unit of a team, produced ones included
     again, _ = play_parallel(env, seed=7, action_seed=1)
     assert len(again) == len(first)
     for t, (a, b) in enumerate(zip(first, again, strict=True)):

@@ -54,7 +54,7 @@ def test_agent_names_say_the_team_in_the_two_team_env_only():
 
 
 @pytest.mark.parametrize(
-    ("kw", "field"),
+    "kw, field",
     [
         ({"opponent": "focus"}, "opponent"),
         ({"opponents": ("rush", "hold")}, "opponents"),
@@ -98,7 +98,7 @@ def test_pettingzoo_checkers(kw, black_death):
     api_test(microrts_env.env(**kw), num_cycles=100)
 
 
-# ---- Red's view: Blue's, the board turned by 180 degrees -------------------------------------------------------------
+# ---- Red's view: Blue's, the board turned by 180 degrees ------------------------------------------------------------
 def test_board_action_turns_moves_and_attack_offsets_and_is_its_own_inverse():
     assert [board_action(a, 1) for a in range(5)] == [0, 3, 4, 1, 2]  # up <-> down, right <-> left
     attack = 5 + (0 + 3) * 7 + (2 + 3)  # offset (dx, dy) = (2, 0)
@@ -154,13 +154,13 @@ def test_red_observations_equal_blue_ones_in_the_mirrored_game(action_mode, obs_
             assert np.array_equal(game[agent][key], twin[swapped(agent)][key]), (agent, key)
 
 
-# ---- Red's rewards ----------------------------------------------------------------------------------------------------
+# ---- Red's rewards ---------------------------------------------------------------------------------------------------
 def test_red_reward_terms_by_hand():
     """A Red Light next to a 1-hp Blue Heavy attacks it (ACE) while the Heavy is given nothing: the Light removes
     1 hp and kills within distance 3; the Heavy loses 1 hp. Red wins; every agent's terms sum to its reward."""
     env = microrts_env.parallel_env(scenario=tiny(4, 1, (0, "Heavy", 0, 0, 1), (1, "Light", 1, 0)), red="agents")
     env.reset(seed=0)
-    red = {k: 0.0 for k in REWARD_KEYS}
+    red = dict.fromkeys(REWARD_KEYS, 0.0)
     blue = dict(red)
     while env.agents:
         _, rewards, _, _, infos = env.step({"red_light_0": 0})
