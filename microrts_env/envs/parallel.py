@@ -43,13 +43,18 @@ __all__ = [
 
 
 class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ships no type information
-    """MicroRTS tactical combat: Blue units (agents) against a scripted Red team.
+    """MicroRTS tactical combat: Blue units (agents) against a scripted Red team, or against Red units that are
+    agents too (``red="agents"``).
 
     ## Description
     The scenario of *Hybrid GP and Q-Learning for Behavior Tree Evolution in MicroRTS Tactical Scenarios*: by
     default a 16x16 plain map, Blue Heavy (3,3) and Ranged (2,2) against four Red Lights that rush them and a Red
     Base. The simulator follows MicroRTS exactly (durative actions, CANCEL_BOTH move conflicts, cell-targeted attacks,
-    A* pathfinding), and one ``step`` is one game cycle.
+    A* pathfinding), and one ``step`` is one game cycle. The agents are Blue's mobile units (``heavy_0``,
+    ``ranged_0``); with ``red="agents"`` (the two-team env) Red's mobile units are agents too, the names saying the
+    team (``blue_heavy_0``, ``red_light_0``), each Red agent seeing the board turned by 180 degrees (its features'
+    position and offsets, its grid planes, its primitive directions and their masks): what its unit would see as
+    Blue in the game turned by a half turn with the colours swapped, so one policy plays either side.
 
     ## Action Space
     ``action_mode="tactical"`` (default): ``Discrete(4)`` per agent, the paper's actuators, executed through the
@@ -83,7 +88,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
     sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
     style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell; with
-    ``partial_obs`` enemies out of the Blue team's sight are left off). With ``flat_obs=True`` the observation is
+    ``partial_obs`` enemies out of the Blue team's sight are left off; a Red agent's owners are relative to Red). With ``flat_obs=True`` the observation is
     the Box alone and the mask is ``info["action_mask"]`` (also :meth:`action_mask`). ``state()`` is the grid of
     the whole board (everything visible, no own cell), ``state_space`` its Box.
 
@@ -93,13 +98,17 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     per hp lost, spacing +0.05 with an ally at Manhattan distance 1-2, formation +0.05 when the Ranged is farther
     than the Heavy from the enemy closest to the Ranged, idle -0.05 while waiting with enemies alive, kill +0.5 per
     enemy destroyed within distance 3, time pressure -0.0005 per enemy alive), overridable with ``reward_weights``.
-    Every agent's info holds, with the same keys and types on every step: ``unit_id`` (int), ``alive`` (bool),
-    ``reward_components`` (the weighted terms, they sum to the reward), ``action_result`` (str: ``issued``,
-    ``ignored_busy``, ``not_applicable``, ``already_there``, ``no_action``, ``dead``), ``game`` (the running
-    tallies: ``cycle`` int, ``hp`` [Blue, Red], ``damage_dealt`` [Blue, Red] (hp actually removed), ``kills``
-    [Blue, Red], ``winner`` int: :data:`WINNER_NONE` 0 while running, 1 Blue won, 2 Red won, -1 draw or time-out)
-    and, with ``flat_obs``, ``action_mask``. ``F_base = (hp[0] - hp[1]) + (damage_dealt[0] - damage_dealt[1])``.
-    ``info["episode"]`` is left to the RL tools (RecordEpisodeStatistics, SB3's Monitor).
+    A Red agent's terms are scored from Red's side by the same rules. Every agent's info holds numbers and
+    fixed-shape arrays only, with the same keys and types on every step (:mod:`~microrts_env.envs.infos`):
+    ``unit_id`` (int), ``alive`` (bool), ``reward_<term>`` (float, one per term; they sum to the reward),
+    ``action_result`` (an int code named by ``microrts_env.ACTION_RESULTS``: ``issued``, ``ignored_busy``,
+    ``not_applicable``, ``already_there``, ``no_action``, ``dead``), the running tallies ``game_cycle`` (int),
+    ``game_hp``, ``game_damage_dealt`` (hp actually removed), ``game_kills`` (int64 [Blue, Red]), ``game_winner``
+    (int: :data:`WINNER_NONE` 0 while running, 1 Blue won, 2 Red won, -1 draw or time-out) and, with ``flat_obs``,
+    ``action_mask``. ``info_format="nested"`` gives instead ``reward_components`` (term -> float), ``action_result``
+    as its name and ``game`` (``cycle``, ``hp``, ``damage_dealt``, ``kills``, ``winner``).
+    ``F_base = (hp[0] - hp[1]) + (damage_dealt[0] - damage_dealt[1])``. ``info["episode"]`` is left to the RL tools
+    (RecordEpisodeStatistics, SB3's Monitor).
 
     ## Starting State
     The scenario's layout; with ``random_start=True`` each unit is moved to a random free cell within Chebyshev
@@ -120,7 +129,8 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     lists the valid ones. Or all of them at once as ``episode_spec`` (an ``EpisodeSpec``, instead of those
     keywords). How the episode is presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset
     and step, ``"ansi"``, ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a
-    docs/trace-format.md trace of the current episode, see :meth:`trace_lines`).
+    docs/trace-format.md trace of the current episode, see :meth:`trace_lines`), ``info_format`` (``"flat"``, the
+    default, or ``"nested"``).
 
     ## Version History
     * v0: initial version.

@@ -5,6 +5,9 @@ from __future__ import annotations
 
 import dataclasses
 import itertools
+import subprocess
+import sys
+from pathlib import Path
 
 import gymnasium
 import numpy as np
@@ -189,3 +192,28 @@ def test_blue_plays_as_in_the_one_team_env_when_red_agents_play_the_rush():
         for a in rewards1:
             assert rewards1[a] == rewards2[f"blue_{a}"]
             assert infos1[a]["game_hp"].tolist() == infos2[f"blue_{a}"]["game_hp"].tolist()
+
+
+# ---- self-play: one policy for both teams ----------------------------------------------------------------------------
+def test_supersuit_to_sb3_self_play():
+    """PettingZoo's SB3 recipe on the two-team env: SuperSuit's rows are every unit of both teams, one PPO policy."""
+    import supersuit as ss
+    from stable_baselines3 import PPO
+
+    env = microrts_env.parallel_env(red="agents", max_cycles=60, flat_obs=True, black_death=True)
+    env.reset(seed=0)
+    env = ss.concat_vec_envs_v1(ss.pettingzoo_env_to_vec_env_v1(env), 2, num_cpus=1, base_class="stable_baselines3")
+    assert env.num_envs == 2 * 6
+    model = PPO("MlpPolicy", env, n_steps=32, batch_size=64, n_epochs=1, device="cpu")
+    model.learn(768)
+    assert model.num_timesteps >= 768
+    env.close()
+
+
+def test_cleanrl_self_play_example_runs():
+    """examples/selfplay_ppo.py: CleanRL-style masked PPO, one policy for every unit of both teams, over SuperSuit."""
+    example = Path(__file__).parents[2] / "examples" / "selfplay_ppo.py"
+    args = ["--total-timesteps", "1536", "--num-steps", "64", "--max-cycles", "100"]
+    r = subprocess.run([sys.executable, str(example), *args], capture_output=True, text=True, timeout=600)
+    assert r.returncode == 0, r.stderr[-3000:]
+    assert "iteration 2/2" in r.stdout and "team return" in r.stdout
