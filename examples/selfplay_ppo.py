@@ -162,7 +162,8 @@ def main() -> None:
         recent = {team: np.mean(r[-20:]) if r else float("nan") for team, r in team_returns.items()}
         print(
             f"iteration {iteration}/{num_iterations}: SPS={int(global_step / (time.time() - start))} "
-            f"games={len(team_returns['Blue'])} team return (last 20): Blue {recent['Blue']:.2f}, Red {recent['Red']:.2f}",
+            f"games={len(team_returns['Blue'])} team return (last 20): "
+            f"Blue {recent['Blue']:.2f}, Red {recent['Red']:.2f}",
             flush=True,
         )
     envs.close()

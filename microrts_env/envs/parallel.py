@@ -87,10 +87,10 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     board size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
     dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
     sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
-    style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell; with
-    ``partial_obs`` enemies out of the Blue team's sight are left off; a Red agent's owners are relative to Red). With ``flat_obs=True`` the observation is
-    the Box alone and the mask is ``info["action_mask"]`` (also :meth:`action_mask`). ``state()`` is the grid of
-    the whole board (everything visible, no own cell), ``state_space`` its Box.
+    style: hp, owner relative to Blue (to Red for a Red agent), unit type, current action, walls, and the agent's
+    own cell; with ``partial_obs`` enemies out of the Blue team's sight are left off). With ``flat_obs=True`` the
+    observation is the Box alone and the mask is ``info["action_mask"]`` (also :meth:`action_mask`). ``state()`` is
+    the grid of the whole board (everything visible, no own cell, Blue's side), ``state_space`` its Box.
 
     ## Rewards
     Per agent per cycle, the paper's Table 2 terms (``rewards.COMPONENT_NAMES``) with ``DEFAULT_REWARD_WEIGHTS``
