@@ -36,9 +36,9 @@ _D = TypeVar("_D", bound="DataclassInstance")  # a config table's dataclass
 GATE_OFF = GateConfig(enabled=False)
 """The gate of GP-only episodes (:meth:`Config.gate`): one object, so evaluators prepare it once per process."""
 
-SPEC_ONLY = ("action_mode", "obs_type", "pathfinder")
+SPEC_ONLY = ("action_mode", "obs_type", "pathfinder", "red")
 """The :class:`~microrts_env.EpisodeSpec` fields the ``[env]`` table leaves out: a BT's episodes are played with
-the tactical actuators, the feature vector and A*, the spec's defaults."""
+the tactical actuators, the feature vector and A*, against a scripted Red, the spec's defaults."""
 TOML_DEFAULTS: dict[str, Any] = {"scenario": "default", "opponents": list, "reward_weights": dict}
 """The ``[env]`` defaults written as TOML values where the spec's default is not one (a loaded ``Scenario``, a
 tuple, a read-only mapping); a type (``list``, ``dict``) means a fresh empty one. Every other default is the

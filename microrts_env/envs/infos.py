@@ -34,6 +34,8 @@ ACTION_RESULTS = RESULT_NAMES
 ``ignored_busy``, ``not_applicable``, ``already_there``, ``no_action``, ``dead``)."""
 REWARD_KEYS = tuple(f"reward_{name}" for name in COMPONENT_NAMES)
 """The flat infos' reward terms, in ``COMPONENT_NAMES`` order."""
+GAME_KEYS = ("cycle", "hp", "damage_dealt", "kills", "winner")
+"""The game tallies (the flat infos' ``game_<key>``) in :func:`game_info`'s order."""
 GAME_PAIRS = ("hp", "damage_dealt", "kills")
 """The game tallies kept per team, [Blue, Red]; ``cycle`` and ``winner`` are single numbers."""
 
@@ -65,15 +67,17 @@ def flat_game(game: Mapping[str, Any]) -> dict[str, Any]:
     }
 
 
-def game_of(info: Mapping[str, Any]) -> dict[str, Any]:
-    """The :func:`game_info` dict of an agent's info in either format (``info["game"]``, or its ``game_*`` keys)."""
+def game_entries(info: Mapping[str, Any]) -> dict[str, Any]:
+    """The game tallies of an info in either format (one agent's, or a vector env's batched infos) by their nested
+    names (``cycle``, ``hp``, ``damage_dealt``, ``kills``, ``winner``), the values as the info holds them."""
     if "game" in info:
         return dict(info["game"])
-    return {
-        "cycle": int(info["game_cycle"]),
-        **{key: np.asarray(info[f"game_{key}"]).tolist() for key in GAME_PAIRS},
-        "winner": int(info["game_winner"]),
-    }
+    return {key: info[f"game_{key}"] for key in GAME_KEYS}
+
+
+def game_of(info: Mapping[str, Any]) -> dict[str, Any]:
+    """The :func:`game_info` dict (ints, and lists for the pairs) of one agent's info in either format."""
+    return {key: np.asarray(value).tolist() for key, value in game_entries(info).items()}
 
 
 def reward_terms(info: Mapping[str, Any]) -> dict[str, float]:

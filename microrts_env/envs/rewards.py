@@ -243,7 +243,7 @@ def unit_potential(components: np.ndarray, u: int) -> float:
 
 
 def potential(components: Mapping[str, float]) -> float:
-    """:func:`unit_potential` of one unit's components given by name (``info["reward_components"]``)."""
+    """:func:`unit_potential` of one unit's components given by name (``infos.reward_terms(info)``)."""
     phi = 0.0
     for name in _POTENTIAL_NAMES:
         phi += components[name]
@@ -274,6 +274,7 @@ def state_f_base(s: State) -> int:
 
 
 def game_f_base(game: Mapping) -> float:
-    """:func:`f_base` of a game's tallies as the env reports them (``info["game"]``)."""
+    """:func:`f_base` of a game's tallies as the envs report them (the Gymnasium env's ``info["game"]``, a
+    PettingZoo agent's ``infos.game_of(info)``)."""
     hp, damage = game["hp"], game["damage_dealt"]
     return float(f_base(hp[0], hp[1], damage[0], damage[1]))

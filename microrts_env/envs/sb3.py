@@ -15,6 +15,7 @@ from gymnasium.vector import AutoresetMode
 from stable_baselines3.common.vec_env import VecEnv
 from stable_baselines3.common.vec_env.base_vec_env import VecEnvIndices, VecEnvObs, VecEnvStepReturn
 
+from .infos import GAME_KEYS, game_entries
 from .vector import TacticalVectorEnv, TacticalVectorParallelEnv
 
 MASK_METHOD = "action_masks"
@@ -61,12 +62,12 @@ class TacticalSB3VecEnv(VecEnv):
         dones = terminated | truncated
         info_list: list[dict[str, Any]] = [{} for _ in range(self.num_envs)]
         if dones.any():
-            game = infos["final_info"]["game"]
+            game = game_entries(infos["final_info"])
             for i in np.flatnonzero(dones):
                 info_list[i] = {
                     "terminal_observation": infos["final_obs"][i],
                     "TimeLimit.truncated": bool(truncated[i] and not terminated[i]),
-                    "game": {k: game[k][i].tolist() for k in ("cycle", "hp", "damage_dealt", "kills", "winner")},
+                    "game": {k: game[k][i].tolist() for k in GAME_KEYS},
                 }
         return obs, rewards.astype(np.float32), dones, info_list
 

@@ -63,7 +63,7 @@ def test_the_toml_view_has_the_spec_fields_and_defaults():
     spec's defaults (as TOML values); a default config builds the default episode."""
     spec_fields = {f.name: f for f in dataclasses.fields(EpisodeSpec)}
     names = [f.name for f in dataclasses.fields(EnvConfig)]
-    assert names == [n for n in SPEC_FIELDS if n not in ("action_mode", "obs_type", "pathfinder")]
+    assert names == [n for n in SPEC_FIELDS if n not in ("action_mode", "obs_type", "pathfinder", "red")]
     for f in dataclasses.fields(EnvConfig):
         if f.default is not dataclasses.MISSING and f.name != "scenario":
             assert f.default == spec_fields[f.name].default, f.name
