@@ -295,6 +295,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         masks = f.masks.copy() if self.flat_obs else None
         unit_ids, last = self._core.unit_ids, self._last_components
         nested = self.info_format == "nested"
+        flat = {} if nested else flat_game(game)  # the step's game_* entries, shared by its agents' infos
         infos = {}
         for a in agents:
             k = index[a]
@@ -307,7 +308,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
             else:
                 info.update(zip(REWARD_KEYS, row, strict=True))
                 info["action_result"] = results[k]
-                info.update(flat_game(game))
+                info.update(flat)
             if masks is not None:
                 info["action_mask"] = masks[k]
             infos[a] = info
