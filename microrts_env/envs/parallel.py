@@ -14,19 +14,15 @@ from ..validation import as_integer, checked_flag
 from . import render as viewer
 from .actions import N_PRIMITIVE, RESULT_NAMES
 from .core import NOOP_ACTIONS, EnvCore, agent_observation_box, agent_observation_space, grid_space, n_actions
+from .infos import REWARD_KEYS, checked_info_format, flat_game, game_info
 from .observations import GRID_PLANES, board_planes
 from .rewards import COMPONENT_NAMES
 from .spec import EpisodeSpec, ScenarioSource, resolve_spec
 from .step import (
     OBS_AGENT_GRIDS,
     OBS_FEATURES,
-    TL_CYCLE,
-    TL_DAMAGE,
-    TL_HP,
-    TL_KILLS,
     TL_OVER,
     TL_TRUNCATED,
-    TL_WINNER,
     WINNER_BLUE,
     WINNER_DRAW,
     WINNER_NONE,
@@ -46,26 +42,19 @@ __all__ = [
 ]
 
 
-def game_info(tallies: list[int]) -> dict[str, Any]:
-    """``info["game"]`` from a step's ``tallies`` (``step.TL_*``, as a list): ``cycle``, ``hp`` / ``damage_dealt`` /
-    ``kills`` [Blue, Red], ``winner``."""
-    return {
-        "cycle": tallies[TL_CYCLE],
-        "hp": tallies[TL_HP : TL_HP + 2],
-        "damage_dealt": tallies[TL_DAMAGE : TL_DAMAGE + 2],
-        "kills": tallies[TL_KILLS : TL_KILLS + 2],
-        "winner": tallies[TL_WINNER],
-    }
-
-
 class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ships no type information
-    """MicroRTS tactical combat: Blue units (agents) against a scripted Red team.
+    """MicroRTS tactical combat: Blue units (agents) against a scripted Red team, or against Red units that are
+    agents too (``red="agents"``).
 
     ## Description
     The scenario of *Hybrid GP and Q-Learning for Behavior Tree Evolution in MicroRTS Tactical Scenarios*: by
     default a 16x16 plain map, Blue Heavy (3,3) and Ranged (2,2) against four Red Lights that rush them and a Red
     Base. The simulator follows MicroRTS exactly (durative actions, CANCEL_BOTH move conflicts, cell-targeted attacks,
-    A* pathfinding), and one ``step`` is one game cycle.
+    A* pathfinding), and one ``step`` is one game cycle. The agents are Blue's mobile units (``heavy_0``,
+    ``ranged_0``); with ``red="agents"`` (the two-team env) Red's mobile units are agents too, the names saying the
+    team (``blue_heavy_0``, ``red_light_0``), each Red agent seeing the board turned by 180 degrees (its features'
+    position and offsets, its grid planes, its primitive directions and their masks): what its unit would see as
+    Blue in the game turned by a half turn with the colours swapped, so one policy plays either side.
 
     ## Action Space
     ``action_mode="tactical"`` (default): ``Discrete(4)`` per agent, the paper's actuators, executed through the
@@ -98,10 +87,10 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     board size, busy flag; the two nearest enemy units, the nearest ally and the nearest enemy building as exists, dx/W,
     dy/H, hp ratio (+ in range for enemies); enemies and allies alive / initial; time / max_cycles; an enemy within
     sight radius). ``obs_type="grid"``: ``Box((H, W, 22), float32)`` one-hot planes ``GRID_PLANES`` (gym-microrts
-    style: hp, owner relative to Blue, unit type, current action, walls, and the agent's own cell; with
-    ``partial_obs`` enemies out of the Blue team's sight are left off). With ``flat_obs=True`` the observation is
-    the Box alone and the mask is ``info["action_mask"]`` (also :meth:`action_mask`). ``state()`` is the grid of
-    the whole board (everything visible, no own cell), ``state_space`` its Box.
+    style: hp, owner relative to Blue (to Red for a Red agent), unit type, current action, walls, and the agent's
+    own cell; with ``partial_obs`` enemies out of the Blue team's sight are left off). With ``flat_obs=True`` the
+    observation is the Box alone and the mask is ``info["action_mask"]`` (also :meth:`action_mask`). ``state()`` is
+    the grid of the whole board (everything visible, no own cell, Blue's side), ``state_space`` its Box.
 
     ## Rewards
     Per agent per cycle, the paper's Table 2 terms (``rewards.COMPONENT_NAMES``) with ``DEFAULT_REWARD_WEIGHTS``
@@ -109,13 +98,17 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     per hp lost, spacing +0.05 with an ally at Manhattan distance 1-2, formation +0.05 when the Ranged is farther
     than the Heavy from the enemy closest to the Ranged, idle -0.05 while waiting with enemies alive, kill +0.5 per
     enemy destroyed within distance 3, time pressure -0.0005 per enemy alive), overridable with ``reward_weights``.
-    Every agent's info holds, with the same keys and types on every step: ``unit_id`` (int), ``alive`` (bool),
-    ``reward_components`` (the weighted terms, they sum to the reward), ``action_result`` (str: ``issued``,
-    ``ignored_busy``, ``not_applicable``, ``already_there``, ``no_action``, ``dead``), ``game`` (the running
-    tallies: ``cycle`` int, ``hp`` [Blue, Red], ``damage_dealt`` [Blue, Red] (hp actually removed), ``kills``
-    [Blue, Red], ``winner`` int: :data:`WINNER_NONE` 0 while running, 1 Blue won, 2 Red won, -1 draw or time-out)
-    and, with ``flat_obs``, ``action_mask``. ``F_base = (hp[0] - hp[1]) + (damage_dealt[0] - damage_dealt[1])``.
-    ``info["episode"]`` is left to the RL tools (RecordEpisodeStatistics, SB3's Monitor).
+    A Red agent's terms are scored from Red's side by the same rules. Every agent's info holds numbers and
+    fixed-shape arrays only, with the same keys and types on every step (:mod:`~microrts_env.envs.infos`):
+    ``unit_id`` (int), ``alive`` (bool), ``reward_<term>`` (float, one per term; they sum to the reward),
+    ``action_result`` (an int code named by ``microrts_env.ACTION_RESULTS``: ``issued``, ``ignored_busy``,
+    ``not_applicable``, ``already_there``, ``no_action``, ``dead``), the running tallies ``game_cycle`` (int),
+    ``game_hp``, ``game_damage_dealt`` (hp actually removed), ``game_kills`` (int64 [Blue, Red]), ``game_winner``
+    (int: :data:`WINNER_NONE` 0 while running, 1 Blue won, 2 Red won, -1 draw or time-out) and, with ``flat_obs``,
+    ``action_mask``. ``info_format="nested"`` gives instead ``reward_components`` (term -> float), ``action_result``
+    as its name and ``game`` (``cycle``, ``hp``, ``damage_dealt``, ``kills``, ``winner``).
+    ``F_base = (hp[0] - hp[1]) + (damage_dealt[0] - damage_dealt[1])``. ``info["episode"]`` is left to the RL tools
+    (RecordEpisodeStatistics, SB3's Monitor).
 
     ## Starting State
     The scenario's layout; with ``random_start=True`` each unit is moved to a random free cell within Chebyshev
@@ -136,7 +129,8 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     lists the valid ones. Or all of them at once as ``episode_spec`` (an ``EpisodeSpec``, instead of those
     keywords). How the episode is presented: ``render_mode`` (``"human"`` prints the ``ansi`` board at every reset
     and step, ``"ansi"``, ``"rgb_array"``), ``flat_obs`` (False), ``black_death`` (False), ``record_trace`` (keep a
-    docs/trace-format.md trace of the current episode, see :meth:`trace_lines`).
+    docs/trace-format.md trace of the current episode, see :meth:`trace_lines`), ``info_format`` (``"flat"``, the
+    default, or ``"nested"``).
 
     ## Version History
     * v0: initial version.
@@ -157,6 +151,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         flat_obs: bool = False,
         black_death: bool = False,
         record_trace: bool = False,
+        info_format: str = "flat",
         episode_spec: EpisodeSpec | None = None,
         **fields: Any,
     ) -> None:
@@ -173,6 +168,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
             checked_flag("flat_obs", flat_obs),
             checked_flag("black_death", black_death),
         )
+        self.info_format = checked_info_format(info_format)
         self.noop_action = NOOP_ACTIONS[spec.action_mode]
         self._core = EnvCore(spec, OBS_FEATURES if spec.obs_type == "vector" else OBS_AGENT_GRIDS, record_trace)
         self._agent_unit = self._core.agent_units
@@ -304,19 +300,21 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
         alive, results, components = f.alive.tolist(), f.results.tolist(), f.components.tolist()
         masks = f.masks.copy() if self.flat_obs else None
         unit_ids, last = self._core.unit_ids, self._last_components
+        nested = self.info_format == "nested"
+        flat = {} if nested else flat_game(game)  # the step's game_* entries, shared by its agents' infos
         infos = {}
         for a in agents:
             k = index[a]
             row = components[unit_of[a]]
-            if last[k][0] != row:  # the same terms as the step before keep their dict
-                last[k] = (row, dict(zip(COMPONENT_NAMES, row, strict=True)))
-            info = {
-                "unit_id": unit_ids[k],
-                "alive": alive[k] == 1,
-                "reward_components": last[k][1],
-                "action_result": RESULT_NAMES[results[k]],
-                "game": dict(game),
-            }
+            info: dict[str, Any] = {"unit_id": unit_ids[k], "alive": alive[k] == 1}
+            if nested:
+                if last[k][0] != row:  # the same terms as the step before keep their dict
+                    last[k] = (row, dict(zip(COMPONENT_NAMES, row, strict=True)))
+                info.update(reward_components=last[k][1], action_result=RESULT_NAMES[results[k]], game=dict(game))
+            else:
+                info.update(zip(REWARD_KEYS, row, strict=True))
+                info["action_result"] = results[k]
+                info.update(flat)
             if masks is not None:
                 info["action_mask"] = masks[k]
             infos[a] = info
@@ -331,7 +329,7 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     def state(self) -> np.ndarray:
         """A global view: the grid observation planes of the whole board (no agent cell marked)."""
         planes = np.zeros(self.state_space.shape, dtype=np.float32)
-        board_planes(self.game.state.arrays, False, planes.reshape(-1))
+        board_planes(self.game.state.arrays, False, 0, planes.reshape(-1))
         return planes
 
     def trace_lines(self) -> list[dict[str, Any]]:
