@@ -5,8 +5,9 @@ pathfinding, abstraction layer, game loop, PRNG and seeding, scenarios), :mod:`m
 actions, observations and rewards; the PettingZoo and Gymnasium faces; rendering) and :mod:`microrts_env.trace`
 (the trace recorder, its CLI and the replay page).
 
-``import microrts_env`` registers the Gymnasium id ``MicroRTS/Tactical-v0`` (with a vector entry point: the native
-batched :func:`vector_env`). :mod:`microrts_env.vector` holds the vector envs and their adapters to SB3 and PufferLib.
+``import microrts_env`` registers the Gymnasium ids ``MicroRTS/Tactical-v0`` (with a vector entry point: the native
+batched :func:`vector_env`) and ``MicroRTS/Gridnet-v0`` (the full game, :mod:`microrts_env.gridnet`).
+:mod:`microrts_env.vector` holds the vector envs and their adapters to SB3 and PufferLib.
 """
 
 from __future__ import annotations
@@ -68,4 +69,12 @@ if "MicroRTS/Tactical-v0" not in gymnasium.registry:
         entry_point="microrts_env.envs.gym_env:TacticalEnv",
         vector_entry_point="microrts_env.envs.vector:TacticalVectorEnv",
         max_episode_steps=MAX_CYCLES,
+    )
+
+if "MicroRTS/Gridnet-v0" not in gymnasium.registry:
+    # no max_episode_steps: the env truncates itself at its max_steps (2000 by default, as gym-microrts)
+    gymnasium.register(
+        id="MicroRTS/Gridnet-v0",
+        entry_point="microrts_env.gridnet.gym_env:GridnetEnv",
+        vector_entry_point="microrts_env.gridnet.gym_env:GridnetVectorEnv",
     )

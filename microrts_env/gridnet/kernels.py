@@ -8,7 +8,8 @@ one call (docs/gridnet.md).
   the engine's ``unit_actions``);
 * :func:`agent_action` is ``JNIAI.getAction``: ``PlayerAction.fromActionArrays`` then ``fillWithNones(gs, p, 1)``;
 * :func:`issued_rewards` and :func:`win_loss` are 0.4.3's six ``ai/rewardfunction`` terms;
-* :func:`reset_games` and :func:`step_games` are ``JNIGridnetVecClient.reset`` / ``gameStep``.
+* :func:`reset_games` and :func:`step_games` are ``JNIGridnetVecClient.reset`` / ``gameStep`` (the latter also
+  with Gymnasium's NEXT_STEP autoreset, for the Gymnasium and PettingZoo faces).
 """
 
 from __future__ import annotations
@@ -380,16 +381,31 @@ def _agent_turn(g: GridGames, b: GridBuffers, i: int, player: int, e: int) -> No
 
 
 @kernel
-def step_games(g: GridGames, b: GridBuffers, n_selfplay: int, max_steps: int) -> None:
+def step_games(g: GridGames, b: GridBuffers, n_selfplay: int, max_steps: int, next_step: bool) -> None:
     """``JNIGridnetVecClient.gameStep``: one cycle of every game. A self-play game issues player 0's orders before
     player 1 decides (``JNIGridnetClientSelfPlay.gameStep``); a bot game lets the agent (player 0) and the bot
-    (player 1) decide on the same state, then issues both (``JNIGridnetClient.gameStep``). A game whose episode
-    ends (game over, or ``max_steps`` steps since the last episode end) is reset at once: its envs get the new
-    episode's observation with the last step's rewards and ``done``."""
+    (player 1) decide on the same state, then issues both (``JNIGridnetClient.gameStep``). A game's episode ends at
+    game over, or ``max_steps`` steps since the last episode end.
+
+    Without ``next_step`` (0.4.3's autoreset) a game whose episode ends is reset at once: its envs get the new
+    episode's observation with the last step's rewards and ``done``. With ``next_step`` (Gymnasium's NEXT_STEP
+    autoreset, the faces of docs/gridnet.md) its envs get the final observation, and the next call, reading
+    ``b.done`` as the previous call left it, resets the game instead of stepping it: the new episode's observation,
+    zero rewards, ``done`` False."""
     for i in range(len(g.policies)):
         s = _game(g, i)
         e = _env_of(g, n_selfplay, i)
         selfplay = i < n_selfplay
+        last = e + 1 if selfplay else e
+        if next_step and b.done[e]:
+            reset_game(g, i)
+            for f in range(e, last + 1):
+                g.env_steps[f] = 0
+                b.done[f] = False
+                for k in range(N_REWARDS):
+                    b.raw[f, k] = 0.0
+                observe(s, f - e, b.obs[f])
+            continue
         _agent_turn(g, b, i, 0, e)
         if selfplay:
             issue_safe(s, 0)
@@ -398,12 +414,11 @@ def step_games(g: GridGames, b: GridBuffers, n_selfplay: int, max_steps: int) ->
         else:
             give_orders(s, P_RAW, g.policies[i])
         over = cycle(s)
-        last = e + 1 if selfplay else e
         for f in range(e, last + 1):
             win_loss(s, f - e, over, b.raw[f])
             g.env_steps[f] += 1
         done = over or g.env_steps[e] >= max_steps
-        if done:
+        if done and not next_step:
             reset_game(g, i)
         for f in range(e, last + 1):
             b.done[f] = done

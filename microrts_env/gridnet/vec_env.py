@@ -176,8 +176,8 @@ class MicroRTSGridModeVecEnv:
         return specialise(first_bad_action, self._buffers)
 
     @functools.cached_property
-    def _step(self) -> Callable[[GridGames, GridBuffers, int, int], None]:
-        return specialise(step_games, self.games, self._buffers, self._n_selfplay_games, self.max_steps)
+    def _step(self) -> Callable[[GridGames, GridBuffers, int, int, bool], None]:
+        return specialise(step_games, self.games, self._buffers, self._n_selfplay_games, self.max_steps, False)
 
     def _fresh(self, **fields: np.ndarray) -> GridBuffers:
         """The buffers with new output arrays (each call returns arrays of its own, as 0.4.3 does)."""
@@ -220,13 +220,18 @@ class MicroRTSGridModeVecEnv:
             actions=np.require(a.reshape(self.num_envs, cells, fields), np.int64, ("C", "A", "W")),
             source=np.require(self.source_unit_mask, np.int32, ("C", "A", "W")),
         )
+        self.check_actions(b)
+        self._pending = True
+
+    def check_actions(self, b: GridBuffers) -> None:
+        """``ValueError`` naming the first action component of ``b.actions`` outside its range among the cells
+        ``b.source`` sends."""
         bad = int(self._check(b))
         if bad >= 0:
             e, c, k = np.unravel_index(bad, b.actions.shape)
             raise ValueError(
                 f"env {e}, cell {c}: action component {k} is {b.actions[e, c, k]}, outside 0..{ACTION_NVEC[k] - 1}"
             )
-        self._pending = True
 
     def step_wait(self) -> tuple[np.ndarray, np.ndarray, np.ndarray, list[dict[str, np.ndarray]]]:
         """One cycle of every game on the actions of :meth:`step_async`: ``(obs, raw_rewards @ reward_weight, done,
@@ -239,7 +244,7 @@ class MicroRTSGridModeVecEnv:
             raw=np.empty_like(self._buffers.raw),
             done=np.empty_like(self._buffers.done),
         )
-        self._step(self.games, b, self._n_selfplay_games, self.max_steps)
+        self._step(self.games, b, self._n_selfplay_games, self.max_steps, False)
         self._pending = False
         obs = b.obs.reshape(self.num_envs, self.height, self.width, -1)
         return obs, b.raw @ self.reward_weight, b.done, [{"raw_rewards": row} for row in b.raw]
