@@ -90,7 +90,7 @@ class GridCore:
     def action_masks(self) -> np.ndarray:
         """bool ``(num_envs, height*width*78)``: each cell's legal action types and parameters (all False at a cell
         without an idle unit of the env's player), the layout of sb3-contrib's ``MaskablePPO``."""
-        return self.buffers.masks[:, :, 1:].reshape(self.num_envs, -1).astype(bool)
+        return (self.buffers.masks[:, :, 1:] != 0).reshape(self.num_envs, -1)  # one pass, contiguous
 
     def raw_rewards(self) -> np.ndarray:
         """float64 ``(num_envs, 6)``, a copy: the six raw rewards of the last step."""

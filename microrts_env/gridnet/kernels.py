@@ -402,8 +402,9 @@ def step_games(g: GridGames, b: GridBuffers, n_selfplay: int, max_steps: int, ne
             for f in range(e, last + 1):
                 g.env_steps[f] = 0
                 b.done[f] = False
+                raw = b.raw[f]
                 for k in range(N_REWARDS):
-                    b.raw[f, k] = 0.0
+                    raw[k] = 0.0
                 observe(s, f - e, b.obs[f])
             continue
         _agent_turn(g, b, i, 0, e)
