@@ -327,10 +327,15 @@ def protocol(groups: dict[str, list[Run]]) -> str:
                 f"transfer episodes replay the tree alone, {fresh}, like every other arm; the selection-bias "
                 f"list also gives the final bests re-played from their own {kept})"
             )
+        setting = (
+            f"one of the layouts {', '.join(c.env.scenarios)} per episode"
+            if c.env.scenarios
+            else f"{c.env.scenario} scenario"
+        )
         lines.append(
             f"- {name}: N {c.population}, G {rs[0].rows[-1]['gen']}, lambda {c.lam:g}, {gate}, "
             f"{c.episodes} episode{'s' if c.episodes > 1 else ''} per evaluation, elites {elites}; "
-            f"{c.env.scenario} scenario vs {c.env.opponent}, {c.env.max_cycles}-cycle cap."
+            f"{setting} vs {c.env.opponent}, {c.env.max_cycles}-cycle cap."
         )
     return "\n".join(lines) + "\n"
 
