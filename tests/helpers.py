@@ -84,6 +84,19 @@ def result_fields(result) -> tuple:
     return (result.f_base, result.total_reward, result.components, result.length, result.winner, result.potential)
 
 
+def assert_fused_plays_the_env_apis_episodes(spec, gate, trees: list[str], first_seed: int) -> None:
+    """Each tree of ``trees`` played under ``gate`` on ``spec`` by the env-API shim and by the fused evaluator, on
+    seeds ``first_seed``, ``first_seed + 1``, ...: the two episodes agree on :func:`result_fields`."""
+    from bt_gp.evaluation.fused import FusedEvaluator
+    from bt_gp.evaluation.shim import BTController, make_env
+
+    env, fused = make_env(spec), FusedEvaluator(spec)
+    for i, tree in enumerate(trees):
+        a = BTController(tree, gate).play(env, seed=first_seed + i)
+        b = fused.play(tree, gate, seed=first_seed + i)
+        assert result_fields(b) == result_fields(a), tree
+
+
 def maskable_ppo(envs, n_envs: int, n_steps: int):
     """sb3-contrib's ``MaskablePPO`` on the SB3 ``envs`` (``n_envs`` games), after checking that it finds their
     action masks and that every action applies at reset."""

@@ -9,11 +9,10 @@ import pytest
 import bt_gp
 from bt_gp import Config, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.evaluation.fused import R_FIELDS, FusedEvaluator
-from bt_gp.evaluation.shim import BTController, make_env
 from microrts_env import EpisodeSpec, Game, Scenario
 from microrts_env.engine import layout as L
 from microrts_env.engine.scenario import read_trace_header
-from tests.helpers import TRACES, compiled_and_interpreted, read_jsonl
+from tests.helpers import TRACES, assert_fused_plays_the_env_apis_episodes, compiled_and_interpreted, read_jsonl
 
 ENVS = {
     "default": {},
@@ -68,18 +67,7 @@ def random_trees(n: int, seed: int) -> list[str]:
 )
 def test_fused_equals_env_api_on_random_trees(env_name, gate):
     spec = EpisodeSpec(**ENVS[env_name])
-    env = make_env(spec)
-    fused = FusedEvaluator(spec)
-    for i, tree in enumerate(random_trees(12, seed=len(env_name))):
-        a = BTController(tree, gate).play(env, seed=1000 + i)
-        b = fused.play(tree, gate, seed=1000 + i)
-        assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == (
-            a.f_base,
-            a.total_reward,
-            a.components,
-            a.length,
-            a.winner,
-        ), tree
+    assert_fused_plays_the_env_apis_episodes(spec, gate, random_trees(12, seed=len(env_name)), first_seed=1000)
 
 
 def test_evaluate_tree_same_on_both_paths():

@@ -11,8 +11,9 @@ import pytest
 import bt_gp
 from bt_gp import Config, ConfigError, EnvConfig, GateConfig, evaluate_tree
 from bt_gp.evaluation.fused import FusedEvaluator
-from bt_gp.evaluation.shim import BTController, make_env
+from bt_gp.evaluation.shim import make_env
 from microrts_env import EpisodeSpec
+from tests.helpers import assert_fused_plays_the_env_apis_episodes
 
 PENS = ("pens_base_open", "pens_units_open")
 SPEC = EpisodeSpec(scenarios=PENS, random_start=True, start_jitter=1, max_cycles=1000)
@@ -32,17 +33,7 @@ def _trees(n: int) -> list[str]:
     ids=["oracle", "patience", "patience-exploring"],
 )
 def test_the_fused_path_plays_the_env_apis_episodes(gate):
-    env, fused = make_env(SPEC), FusedEvaluator(SPEC)
-    for i, tree in enumerate(_trees(8)):
-        a = BTController(tree, gate).play(env, seed=300 + i)
-        b = fused.play(tree, gate, seed=300 + i)
-        assert (b.f_base, b.total_reward, b.components, b.length, b.winner) == (
-            a.f_base,
-            a.total_reward,
-            a.components,
-            a.length,
-            a.winner,
-        ), tree
+    assert_fused_plays_the_env_apis_episodes(SPEC, gate, _trees(8), first_seed=300)
 
 
 def test_the_oracle_and_the_patience_gate_lift_the_ace_first_tree_in_both_layouts():
