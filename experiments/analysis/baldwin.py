@@ -1,4 +1,4 @@
-"""The Baldwin-effect measures of finished runs (issue 39; after Fontanari and Santos 2017, who measure the effect
+"""The Baldwin-effect measures of finished runs (after Fontanari and Santos 2017, who measure the effect
 by how fast and how often a population reaches the target rather than by its final score alone).
 
 For every run, the best tree of every ``every``-th generation (``generations.jsonl``'s ``best_tree``; the last

@@ -1,5 +1,5 @@
 """``python -m experiments positive-control [--out DIR] [--episodes 100] [--calibration 10] [--config TOML]``: the
-positive control of the gate measured before any evolution (issue 39; docs/results/positive_control).
+positive control of the gate measured before any evolution (docs/results/positive_control).
 
 The setting is ``--config`` (default ``experiments/configs/positive_control.toml``: every episode draws one of the
 ``pens`` layouts, docs/envs.md). Every arm plays the same fresh episodes, the held-out stream of run seed 0
