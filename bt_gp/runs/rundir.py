@@ -18,6 +18,7 @@ or a process killed halfway, sees the old file or the new one.
 
 from __future__ import annotations
 
+import gzip
 import json
 import os
 from collections.abc import Iterable, Mapping
@@ -28,6 +29,7 @@ from ..config import Config, ConfigError
 
 CONFIG = "config.toml"
 ROWS = "generations.jsonl"
+ROWS_ARCHIVED = "generations.jsonl.gz"  # a finished run's log gzipped, as the recorded campaigns commit it
 ROWS_CSV = "generations.csv"
 BEST = "best.json"
 CHECKPOINT = "checkpoint.json"
@@ -67,13 +69,15 @@ def write_all_atomic(folder: Path, files: Mapping[str, str | bytes]) -> None:
 
 
 def find(paths: Iterable[str | Path]) -> list[Path]:
-    """Every folder at or below ``paths`` that holds a ``generations.jsonl`` (sorted, each once; reading one that is
-    no run directory, without ``config.toml``, raises); :class:`RunDirError` for a path that is not a folder."""
+    """Every folder at or below ``paths`` that holds a ``generations.jsonl`` or ``generations.jsonl.gz`` (sorted,
+    each once; reading one that is no run directory, without ``config.toml``, raises); :class:`RunDirError` for a
+    path that is not a folder."""
     found: set[Path] = set()
     for p in map(Path, paths):
         if not p.is_dir():
             raise RunDirError(f"{p}: no such folder" if not p.exists() else f"{p} is a file, not a folder of runs")
-        found.update([p] if (p / ROWS).is_file() else (q.parent for q in p.glob(f"**/{ROWS}")))
+        for name in (ROWS, ROWS_ARCHIVED):
+            found.update([p] if (p / name).is_file() else (q.parent for q in p.glob(f"**/{name}")))
     return sorted(found)
 
 
@@ -104,10 +108,18 @@ def write_config(folder: Path, config: Config) -> None:
 
 
 def read_rows(folder: Path, limit: int | None = None) -> list[dict[str, Any]]:
-    """The logged generations (``generations.jsonl``), or its first ``limit`` rows (a resumed run keeps those: a
-    line cut short by a killed process can only come after them)."""
-    path = _require(folder, ROWS)
-    lines = path.read_text().splitlines()
+    """The logged generations (``generations.jsonl``, else its archived ``generations.jsonl.gz``), or its first
+    ``limit`` rows (a resumed run keeps those: a line cut short by a killed process can only come after them)."""
+    if not (folder / ROWS).is_file() and (folder / ROWS_ARCHIVED).is_file():
+        path = folder / ROWS_ARCHIVED
+        try:
+            text = gzip.decompress(path.read_bytes()).decode()
+        except (OSError, EOFError, UnicodeDecodeError) as e:
+            raise RunDirError(f"{path} is not a gzipped generation log ({e})") from None
+    else:
+        path = _require(folder, ROWS)
+        text = path.read_text()
+    lines = text.splitlines()
     rows = []
     for i, line in enumerate(lines[:limit] if limit is not None else lines):
         if not line.strip():
