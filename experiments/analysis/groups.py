@@ -21,7 +21,7 @@ from bt_gp.runs import rundir
 from bt_gp.runs.dirlock import holder_of
 
 from . import stats
-from .behaviour import METRICS
+from .behaviour import FOCUS_WINDOW, METRICS
 
 TRAINING_MEASURES = {
     "peak": "peak best fitness (paper: +20.2%)",
@@ -42,6 +42,9 @@ BEHAVIOUR_MEASURES = dict(
             "Ranged behind the Heavy (cells)",
             "waiting (share of unit-cycles)",
             "order switches per 100 unit-cycles",
+            "melee units in front of every Ranged (share of unit-cycles)",
+            f"attacks on a target another unit attacked within {FOCUS_WINDOW} cycles (share)",
+            "Blue units' mean distance to their centroid (cells)",
         ),
         strict=True,
     )

@@ -34,7 +34,13 @@ NAMED_SCENARIOS = {
     "heavies_near": "scenarios/heavies_near.json",
     "pens_base_open": "scenarios/pens_base_open.json",
     "pens_units_open": "scenarios/pens_units_open.json",
+    "melee12x12": "maps/12x12/melee12x12Mixed12.xml",
+    "melee14x12": "maps/melee14x12Mixed18.xml",
+    "melee16x16": "maps/16x16/melee16x16Mixed12.xml",
+    "melee24x24": "scenarios/melee24x24.json",
 }
+MELEE_TYPES = ("Light", "Heavy", "Ranged")
+"""The unit types of a MicroRTS ``melee*Mixed*`` map, Blue's columns from the front (``x = 2, 1, 0``)."""
 
 
 class ScenarioError(ValueError):
@@ -177,6 +183,28 @@ class Scenario:
         return cls(width, height, tuple(units), utt_version=utt_version)
 
     @classmethod
+    def melee(cls, width: int, height: int, per_type: int, utt_version: int = 1) -> Scenario:
+        """The layout of MicroRTS's ``melee*Mixed*`` maps at any size: ``per_type`` Lights, Heavies and Rangeds a
+        side (``3 * per_type`` units), full hit points, no walls. Blue's Lights stand in column ``x = 2``, its
+        Heavies in ``x = 1`` and its Rangeds in ``x = 0``, rows ``y = 1 .. per_type``; Red's units are Blue's
+        mirrored through the centre (``(W-1-x, H-1-y)``); unit-list order is Blue's Lights, Heavies, Rangeds, then
+        Red's, each type by increasing ``y``. ``melee(12, 12, 4)``, ``melee(14, 12, 6)`` and ``melee(16, 16, 4)`` are
+        ``maps/12x12/melee12x12Mixed12.xml``, ``maps/melee14x12Mixed18.xml`` and
+        ``maps/16x16/melee16x16Mixed12.xml`` unit for unit (only the engine ids differ)."""
+        if not isinstance(per_type, int) or isinstance(per_type, bool) or per_type < 1:
+            raise ScenarioError(f"per_type must be a positive integer, got {per_type!r}")
+        if height < per_type + 2 or width < 6:
+            raise ScenarioError(
+                f"a melee layout of {per_type} units a type needs width >= 6 and height >= {per_type + 2}, "
+                f"got {width}x{height}"
+            )
+        blue = [(t, 2 - k, y) for k, t in enumerate(MELEE_TYPES) for y in range(1, per_type + 1)]
+        units = [UnitSpec(0, t, x, y) for t, x, y in blue]
+        red = [(t, width - 1 - x, height - 1 - y) for t, x, y in blue]
+        units += [UnitSpec(1, t, x, y) for t, x, y in sorted(red, key=lambda u: (MELEE_TYPES.index(u[0]), u[2]))]
+        return cls(width, height, tuple(units), utt_version=utt_version)
+
+    @classmethod
     def from_dict(cls, d: Mapping[str, Any]) -> Scenario:
         """Build from ``{"width", "height", "units": [{"player", "type", "x", "y", "hp"?, "id"?, "resources"?}],
         "walls"?, "utt_version"?, "conflict"?, "map_file"?, "resources"?}`` (the format of :meth:`to_dict`)."""
@@ -291,7 +319,10 @@ class Scenario:
         ``heavies_near`` (the default Blue units against 2 Red Heavies near the middle and a Red Base, unit table
         v1: the candidate ``H2-base-near-v1`` chosen by ``python -m experiments scenario-search`` at full scale,
         docs/results/scenario_search), ``walls_l2`` (the ``walls`` map, unit table v2, Red 2 Lights and a Base:
-        the small-scale search's pick, not kept at full scale; a scenario where the rush loses)."""
+        the small-scale search's pick, not kept at full scale; a scenario where the rush loses), the large battles
+        ``melee12x12``, ``melee14x12`` and ``melee16x16`` (MicroRTS's ``melee12x12Mixed12.xml``,
+        ``melee14x12Mixed18.xml`` and ``melee16x16Mixed12.xml``: 12, 18 and 12 units a side; their ``map_file`` is the
+        packaged map's name) and ``melee24x24`` (``Scenario.melee(24, 24, 8)``: 24 units a side)."""
         if name == "default":
             return cls.default()
         if name not in NAMED_SCENARIOS:
@@ -299,7 +330,10 @@ class Scenario:
                 f"unknown scenario name {name!r}; expected a file path or one of "
                 f"{', '.join(['default', *NAMED_SCENARIOS])}"
             )
-        path = resources.files("microrts_env").joinpath("data", *NAMED_SCENARIOS[name].split("/"))
+        entry = NAMED_SCENARIOS[name]
+        if maps.packaged_map(entry) is not None:
+            return cls.load(entry)
+        path = resources.files("microrts_env").joinpath("data", *entry.split("/"))
         with resources.as_file(path) as p:
             return cls.load(p)
 

@@ -66,13 +66,20 @@ def manhattan(units: np.ndarray, a: int, b: int) -> int:
 @kernel
 def closest_ally(s: State, u: int) -> int:
     """The closest other mobile unit of ``u``'s player (Manhattan, first in unit-list order on ties), or -1."""
+    return closest_ally_of_type(s, u, -1)
+
+
+@kernel
+def closest_ally_of_type(s: State, u: int, t: int) -> int:
+    """The closest other living mobile unit of ``u``'s player of unit type ``t`` (any type for ``t = -1``;
+    Manhattan, first in unit-list order on ties), or -1."""
     units, glob, utt = s.units, s.glob, s.utt
     best = -1
     best_d = 1 << 30
     for v in range(glob[G_N]):
         if v == u or units[v, U_ALIVE] == 0 or units[v, U_PLAYER] != units[u, U_PLAYER]:
             continue
-        if utt[units[v, U_TYPE], T_CAN_MOVE] == 0:
+        if utt[units[v, U_TYPE], T_CAN_MOVE] == 0 or (t >= 0 and units[v, U_TYPE] != t):
             continue
         d = manhattan(units, u, v)
         if d < best_d:

@@ -7,7 +7,7 @@ from collections.abc import Mapping, Sequence
 
 import numpy as np
 
-from .._jit import leaf_kernel
+from .._jit import kernel, leaf_kernel
 from ..engine.abstraction import closest_enemy
 from ..engine.layout import (
     A_NONE,
@@ -28,7 +28,7 @@ from ..engine.layout import (
 )
 from ..engine.rules import team_totals
 from ..engine.state import State
-from .actions import manhattan
+from .actions import closest_ally_of_type, manhattan
 
 # ---- reward components (Table 2, docs/envs.md "PettingZoo": Rewards), columns of the component array ------------
 (RC_LOCAL_DAMAGE, RC_TEAM_DAMAGE, RC_SELF_DAMAGE, RC_SPACING, RC_FORMATION, RC_IDLE, RC_KILL, RC_TIME_PRESSURE) = range(
@@ -133,6 +133,28 @@ def _spaced(s: State, p: int, u: int) -> bool:
     return False
 
 
+@kernel
+def formation_share(s: State, p: int) -> float:
+    """Table 2's formation condition read for teams: the share of ``p``'s living Rangeds that stand farther than
+    their closest living Heavy from the enemy closest to the Ranged (``closest_enemy``, any enemy unit, buildings
+    included; Manhattan distances, first in unit-list order on ties), or 0 when ``p`` has no living Heavy or
+    Ranged. With one Heavy and one Ranged it is the paper's term: 1 when the Ranged is behind the Heavy, else 0."""
+    units = s.units
+    rangeds = 0
+    covered = 0
+    for r in range(s.glob[G_N]):
+        if units[r, U_ALIVE] == 0 or units[r, U_PLAYER] != p or units[r, U_TYPE] != RANGED:
+            continue
+        h = closest_ally_of_type(s, r, HEAVY)
+        if h < 0:
+            return 0.0
+        rangeds += 1
+        e = closest_enemy(s, r, 0, False)
+        if e >= 0 and manhattan(units, r, e) > manhattan(units, h, e):
+            covered += 1
+    return covered / rangeds if rangeds > 0 else 0.0
+
+
 @leaf_kernel
 def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights: np.ndarray, out: np.ndarray) -> None:
     """Weighted Table 2 components of the tick that just ran, for every unit of player ``p`` that was alive when
@@ -143,37 +165,26 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
     bonus counts enemies destroyed this tick within Manhattan distance 3; spacing, formation and idle are scored
     only for units still alive; the idle penalty applies when the unit's order during the tick was a wait while
     enemy units (buildings included) existed; time pressure counts the enemies alive after the tick; formation:
-    the Ranged is farther than the Heavy from the enemy closest to the Ranged (``p``'s first alive Heavy and
-    Ranged).
+    the share of ``p``'s living Rangeds in formation (:func:`formation_share`), the same for every living unit of
+    ``p``: with one Heavy and one Ranged, 1 when the Ranged is farther than the Heavy from the enemy closest to the
+    Ranged, else 0.
     """
     units = s.units
     n = s.glob[G_N]
     team = _damage_dealt(s, p, out)
-    # one pass: enemies alive before / after the tick, whether one died, p's first alive Heavy and Ranged
+    # one pass: enemies alive before / after the tick, whether one died
     enemies_before = 0
     enemies_now = 0
     died = False
-    heavy = -1
-    ranged = -1
     for v in range(n):
         pv = units[v, U_PLAYER]
-        if pv < 0:
-            continue
-        if pv != p:
+        if pv >= 0 and pv != p:
             if hp[v] > 0:
                 enemies_before += 1
                 died = died or units[v, U_ALIVE] == 0
             if units[v, U_ALIVE] == 1:
                 enemies_now += 1
-        elif units[v, U_ALIVE] == 1:
-            if units[v, U_TYPE] == HEAVY and heavy < 0:
-                heavy = v
-            elif units[v, U_TYPE] == RANGED and ranged < 0:
-                ranged = v
-    formation = False
-    if heavy >= 0 and ranged >= 0:
-        e = closest_enemy(s, ranged, 0, False)
-        formation = e >= 0 and manhattan(units, ranged, e) > manhattan(units, heavy, e)
+    formation = formation_share(s, p)
     for u in range(n):
         if units[u, U_PLAYER] != p or hp[u] <= 0:
             continue
@@ -184,7 +195,7 @@ def tick_rewards(s: State, hp: np.ndarray, waiting: np.ndarray, p: int, weights:
         if units[u, U_ALIVE] == 1:
             if _spaced(s, p, u):
                 out[u, RC_SPACING] = 1.0
-            out[u, RC_FORMATION] = 1.0 if formation else 0.0
+            out[u, RC_FORMATION] = formation
             out[u, RC_IDLE] = 1.0 if waiting[u] == 1 and enemies_before > 0 else 0.0
         for c in range(N_COMPONENTS):
             out[u, c] *= weights[c]

@@ -96,6 +96,9 @@ def test_factorial_end_to_end_is_resumable_and_writes_the_study_outputs(tmp_path
             "ranged_behind_distance",
             "idle_fraction",
             "order_switch_rate",
+            "front_line_fraction",
+            "focus_fire_fraction",
+            "spread_cells",
         }
     transfer = json.loads((out / "transfer.json").read_text())
     assert {(t["run"], t["setting"]) for t in transfer} == {(r, s) for r in runs for s in SETTINGS}
