@@ -16,11 +16,16 @@ For every scenario (default :data:`SCENARIOS`, docs/envs.md "Scenarios") and bot
 
 One JSON object per scenario and arm is printed per line; ``--out`` also writes them to a JSON file (a list). The
 first call in a fresh checkout compiles the kernels: it is played once untimed first.
+
+``--runs DIR...`` measures nothing: it prints (and with ``--out`` writes) :func:`run_cost` of every run directory
+at or below the folders, the cost per generation a campaign's runs logged (``generations.jsonl`` is not kept in the
+repository; this summary is).
 """
 
 from __future__ import annotations
 
 import json
+import statistics
 import tempfile
 import time
 from pathlib import Path
@@ -28,8 +33,8 @@ from typing import Any
 
 from bt_gp import Config
 from bt_gp.evaluation.fitness import heldout_evaluations
+from bt_gp.runs import rundir
 from bt_gp.runs.evolution import run
-from bt_gp.runs.rundir import write_all_atomic
 
 from .. import cli
 from ..campaigns import CONFIGS
@@ -58,11 +63,16 @@ def episode_cost(tree: str, config: Config, episodes: int) -> dict[str, float]:
 
 
 def generation_cost(config: Config) -> list[dict[str, Any]]:
-    """Per generation of a run of ``config`` in a temporary folder: its wall seconds, evaluations, cache hits and
-    the population's mean episode length."""
+    """:func:`generation_costs` of a run of ``config`` played in a temporary folder."""
     with tempfile.TemporaryDirectory() as tmp:
         run(config, Path(tmp) / "run")
-        rows = [json.loads(line) for line in (Path(tmp) / "run" / "generations.jsonl").read_text().splitlines()]
+        return generation_costs(rundir.read_rows(Path(tmp) / "run"))
+
+
+def generation_costs(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """Per generation of a run's log rows (``generations.jsonl``): its wall seconds (the difference of the
+    cumulative ``wall_s``, which a resumed run continues), evaluations, cache hits and the population's mean
+    episode length in cycles."""
     out, wall, evaluations = [], 0.0, 0
     for row in rows:
         out.append(
@@ -76,6 +86,22 @@ def generation_cost(config: Config) -> list[dict[str, Any]]:
         )
         wall, evaluations = row["wall_s"], row["evaluations"]
     return out
+
+
+def run_cost(folder: Path) -> dict[str, Any]:
+    """The cost of a finished or running run directory: its generations logged, total wall seconds, mean and
+    median seconds per generation after generation 0, and the mean over generations of the population's mean
+    episode length in cycles."""
+    costs = generation_costs(rundir.read_rows(folder))
+    later = [c["generation_s"] for c in costs[1:]] or [c["generation_s"] for c in costs]
+    return {
+        "run": str(folder),
+        "generations": costs[-1]["gen"],
+        "wall_s": round(sum(c["generation_s"] for c in costs), 1),
+        "generation_s_mean": round(statistics.fmean(later), 3),
+        "generation_s_median": round(statistics.median(later), 3),
+        "mean_length": round(statistics.fmean(c["mean_length"] for c in costs), 1),
+    }
 
 
 def measure(scenario: str, arm: str, episodes: int, generations: int) -> dict[str, Any]:
@@ -98,7 +124,15 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--episodes", type=episodes_arg, default=20, help="held-out episodes per tree (default 20)")
     ap.add_argument("--generations", type=positive_arg, default=2, help="generations after generation 0 (default 2)")
     ap.add_argument("--out", help="JSON file the figures are written to")
+    ap.add_argument(
+        "--runs",
+        nargs="+",
+        metavar="DIR",
+        help="instead: the cost per generation of the run directories at or below DIR (run_cost), measuring nothing",
+    )
     args = ap.parse_args(argv)
+    if args.runs:
+        return _write([run_cost(folder) for folder in rundir.find(args.runs)], args.out)
     arms = args.arms.split(",")
     unknown = sorted(set(arms) - set(ARMS))
     if unknown:
@@ -108,7 +142,14 @@ def main(argv: list[str]) -> int:
         for arm in arms:
             figures.append(measure(scenario, arm, args.episodes, args.generations))
             print(json.dumps(figures[-1]), flush=True)
-    if args.out:
-        out = Path(args.out)
-        write_all_atomic(out.parent, {out.name: json.dumps(figures, indent=1) + "\n"})
+    return _write(figures, args.out, printed=True)
+
+
+def _write(figures: list[dict[str, Any]], out: str | None, printed: bool = False) -> int:
+    if not printed:
+        for f in figures:
+            print(json.dumps(f))
+    if out:
+        path = Path(out)
+        rundir.write_all_atomic(path.parent, {path.name: json.dumps(figures, indent=1) + "\n"})
     return cli.EXIT_OK
