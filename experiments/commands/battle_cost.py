@@ -5,12 +5,14 @@ For every scenario (default :data:`SCENARIOS`, docs/envs.md "Scenarios") and bot
 ``paper_gp_only.toml``; GP+RL: ``paper.toml``, the tabular gate, lambda 0.3), on the fused path, serial backend
 (one process, one core):
 
-- ``episode_ms``: the wall milliseconds of one held-out episode (``bt_gp.heldout_evaluations`` of ``--episodes``
-  fresh episodes, one compiled call, divided by the episodes it played) of each tree of :data:`TREES`, and that
-  episode's mean length in cycles (``episode_cycles``);
+- ``episode_ms`` and ``episode_cpu_ms``: the wall and CPU milliseconds of one held-out episode
+  (``bt_gp.heldout_evaluations`` of ``--episodes`` fresh episodes, one compiled call, divided by the episodes it
+  played: one for a deterministic config) of each tree of :data:`TREES`, and the episodes' mean length in cycles
+  (``episode_cycles``);
 - ``generation_s``: the wall seconds of each of generations 0 .. ``--generations`` of an ``N = 100`` run of the
   arm's protocol (seed 1, in a temporary folder, ``bt_gp.runs.evolution.run``; the differences of its log's
-  ``wall_s``: evaluation, variation and logs), with the evaluations it made, the cache's hits among them (a
+  ``wall_s``: evaluation, variation and logs) and its CPU seconds (``generation_cpu_s``), with the evaluations it
+  made, the cache's hits among them (a
   deterministic config does not play again a tree the previous generation or an earlier individual played) and the
   population's mean episode length in cycles.
 
@@ -54,19 +56,30 @@ def arm_config(arm: str, scenario: str, population: int = 100, generations: int 
 
 
 def episode_cost(tree: str, config: Config, episodes: int) -> dict[str, float]:
-    """Wall ms per held-out episode of ``tree`` and the episodes' mean length in cycles."""
-    start = time.perf_counter()
+    """Per held-out episode of ``tree``: wall and CPU (this process's, ``time.process_time``) milliseconds, and
+    the episodes' mean length in cycles."""
+    wall, cpu = time.perf_counter(), time.process_time()
     evs = heldout_evaluations(tree, config, config.seed, episodes)
-    wall = time.perf_counter() - start
+    wall, cpu = time.perf_counter() - wall, time.process_time() - cpu
     played = 1 if config.deterministic() else episodes
-    return {"episode_ms": round(1000 * wall / played, 3), "episode_cycles": sum(e.length for e in evs) / len(evs)}
+    return {
+        "episode_ms": round(1000 * wall / played, 3),
+        "episode_cpu_ms": round(1000 * cpu / played, 3),
+        "episode_cycles": sum(e.length for e in evs) / len(evs),
+    }
 
 
 def generation_cost(config: Config) -> list[dict[str, Any]]:
-    """:func:`generation_costs` of a run of ``config`` played in a temporary folder."""
+    """:func:`generation_costs` of a run of ``config`` played in a temporary folder, with each generation's CPU
+    seconds (``generation_cpu_s``: this process's ``time.process_time`` from the previous generation's log row
+    to this one's, the serial backend evaluating in this process), which a loaded machine does not inflate."""
+    marks = [time.process_time()]
     with tempfile.TemporaryDirectory() as tmp:
-        run(config, Path(tmp) / "run")
-        return generation_costs(rundir.read_rows(Path(tmp) / "run"))
+        run(config, Path(tmp) / "run", progress=lambda row, total: marks.append(time.process_time()))
+        costs = generation_costs(rundir.read_rows(Path(tmp) / "run"))
+    for cost, start, end in zip(costs, marks[:-1], marks[1:], strict=True):
+        cost["generation_cpu_s"] = round(end - start, 3)
+    return costs
 
 
 def generation_costs(rows: list[dict[str, Any]]) -> list[dict[str, Any]]:

@@ -96,8 +96,10 @@ class TacticalParallelEnv(ParallelEnv):  # type: ignore[misc]  # PettingZoo ship
     Per agent per cycle, the paper's Table 2 terms (``rewards.COMPONENT_NAMES``) with ``DEFAULT_REWARD_WEIGHTS``
     (local damage +1.0 per hp removed by this unit, team damage +0.25 per hp removed by its allies, self damage -1.0
     per hp lost, spacing +0.05 with an ally at Manhattan distance 1-2, formation +0.05 when the Ranged is farther
-    than the Heavy from the enemy closest to the Ranged, idle -0.05 while waiting with enemies alive, kill +0.5 per
-    enemy destroyed within distance 3, time pressure -0.0005 per enemy alive), overridable with ``reward_weights``.
+    than the Heavy from the enemy closest to the Ranged (with several Rangeds and Heavies, 0.05 times the share of
+    Rangeds farther than their closest Heavy: ``rewards.formation_share``), idle -0.05 while waiting with enemies
+    alive, kill +0.5 per enemy destroyed within distance 3, time pressure -0.0005 per enemy alive), overridable with
+    ``reward_weights``.
     A Red agent's terms are scored from Red's side by the same rules. Every agent's info holds numbers and
     fixed-shape arrays only, with the same keys and types on every step (:mod:`~microrts_env.envs.infos`):
     ``unit_id`` (int), ``alive`` (bool), ``reward_<term>`` (float, one per term; they sum to the reward),
