@@ -7,6 +7,8 @@ from __future__ import annotations
 import gymnasium
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 from pettingzoo.test import parallel_api_test
 
 import microrts_env
@@ -100,3 +102,40 @@ def test_formation_with_one_heavy_and_one_ranged_is_the_papers_term():
         env.reset(seed=0)
         _, _, _, _, infos = env.step({"heavy_0": 3, "ranged_0": 3})
         assert [infos[a]["reward_formation"] for a in ("heavy_0", "ranged_0")] == pytest.approx([want, want])
+
+
+def _formation_by_hand(units: list[tuple[int, str, int, int]]) -> float:
+    """The team reading of the formation term from the unit list alone (docs/envs.md, "Large battles")."""
+
+    def d(a, b):
+        return abs(a[2] - b[2]) + abs(a[3] - b[3])
+
+    heavies = [u for u in units if u[0] == 0 and u[1] == "Heavy"]
+    rangeds = [u for u in units if u[0] == 0 and u[1] == "Ranged"]
+    enemies = [u for u in units if u[0] == 1]
+    if not heavies or not rangeds:
+        return 0.0
+    covered = 0
+    for r in rangeds:
+        h = min(heavies, key=lambda v: d(r, v))  # min keeps the first on ties: unit-list order
+        e = min(enemies, key=lambda v: d(r, v))
+        covered += d(r, e) > d(h, e)
+    return covered / len(rangeds)
+
+
+@settings(max_examples=40, deadline=None)
+@given(
+    st.lists(st.sampled_from(["Heavy", "Ranged", "Light"]), min_size=1, max_size=7),
+    st.lists(st.sampled_from(["Light", "Heavy", "Base"]), min_size=1, max_size=4),
+    st.randoms(use_true_random=False),
+)
+def test_formation_is_the_share_worked_from_the_unit_list(blue, red, rnd):
+    cells = rnd.sample([(x, y) for x in range(9) for y in range(9)], len(blue) + len(red))
+    units = [(0, t, *c) for t, c in zip(blue, cells, strict=False)]
+    units += [(1, t, *c) for t, c in zip(red, cells[len(blue) :], strict=True)]
+    env = microrts_env.parallel_env(scenario=tiny(9, 9, *units), opponent="idle")
+    env.reset(seed=0)
+    _, _, _, _, infos = env.step(dict.fromkeys(env.agents, 3))  # everyone IDLE: nobody moves or is hit this cycle
+    want = 0.05 * _formation_by_hand(units)
+    for agent in env.possible_agents:
+        assert infos[agent]["reward_formation"] == pytest.approx(want), (agent, units)

@@ -34,6 +34,7 @@ CONFIGS = [
     {"action_mode": "primitive", "obs_type": "grid", "partial_obs": True, "flat_obs": True},
     {"scenario": "walls", "random_start": True, "flat_obs": True, "utt": 3},
     {"scenario": "melee8x8", "opponent": "focus", "partial_obs": True},
+    {"scenario": "melee24x24", "random_start": True, "start_jitter": 1},
     {"scenario": "walls12", "opponent": "rush", "utt": 2, "random_start": True, "start_jitter": 1},
     {"opponents": ("rush", "hold", "idle", "focus"), "random_start": True},
     {"opponents": ("focus", "rush"), "rng": "java", "utt": 3, "partial_obs": True},
