@@ -13,6 +13,7 @@ import numpy as np
 from bt_gp.config import Config
 from bt_gp.trees.nodes import to_mermaid, to_text
 
+from .behaviour import FOCUS_WINDOW
 from .groups import BEHAVIOUR_MEASURES, HELDOUT_MEASURES, TRAINING_MEASURES, TRANSFER, Run, transfer_measures
 from .stats import direction, mean_ci
 from .transfer import SETTINGS
@@ -435,7 +436,10 @@ def _behaviour_and_transfer(
         "(`behaviour.json`; definitions in `experiments/analysis/behaviour.py`): the share of cycles the Heavy is "
         "closer than the Ranged to the enemy nearest the Ranged; how many cells farther from that enemy the Ranged "
         "stands than the Heavy; the share of Blue unit-cycles spent waiting while an enemy lives; changes of "
-        "order kind (Attack, Idle, MoveNear, none) per 100 unit-cycles.",
+        "order kind (Attack, Idle, MoveNear, none) per 100 unit-cycles; and, for the team, the share of melee "
+        "unit-cycles in which the unit is closer to the enemy centroid than every Ranged, the share of attacks on "
+        f"a target another Blue unit attacked within {FOCUS_WINDOW} cycles, and the Blue units' mean distance to "
+        "their centroid in cells.",
         "",
         cross_seed_tables(stats["behaviour"], BEHAVIOUR_MEASURES),
         "## Transfer",
