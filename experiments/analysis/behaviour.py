@@ -151,15 +151,15 @@ class Counts:
 
     def _add_attacks(self, first: np.ndarray, attacks: Sequence[np.ndarray]) -> None:
         """The focus-fire counts of one episode's attacks (``first``: its frame 0, for the units' owners)."""
-        blue_hits = [
-            (t, int(a), int(v))
-            for t, rows in enumerate(attacks)
-            for a, v in rows
-            if first[a, PLAYER] == 0 and v >= 0 and first[v, PLAYER] == 1
-        ]
-        for t, a, v in blue_hits:
-            self.attacks += 1
-            self.focused += any(v2 == v and a2 != a and abs(t2 - t) <= FOCUS_WINDOW for t2, a2, v2 in blue_hits)
+        by_victim: dict[int, list[tuple[int, int]]] = {}  # victim -> its Blue attacks (cycle, attacker)
+        for t, rows in enumerate(attacks):
+            for a, v in rows:
+                if first[a, PLAYER] == 0 and v >= 0 and first[v, PLAYER] == 1:
+                    by_victim.setdefault(int(v), []).append((t, int(a)))
+        for hits in by_victim.values():
+            for t, a in hits:
+                self.attacks += 1
+                self.focused += any(a2 != a and abs(t2 - t) <= FOCUS_WINDOW for t2, a2 in hits)
 
     def metrics(self) -> dict[str, float | None]:
         """The metrics (fractions in [0, 1], distances in cells, a rate per 100 unit-cycles; None when no cycle
