@@ -8,7 +8,6 @@ from collections.abc import Callable, Sequence
 
 import numpy as np
 
-from ..engine.state import GameState
 from .kernels import ACTION_NVEC, R_WIN_LOSS
 from .vec_env import DEFAULT_REWARD_WEIGHT, MicroRTSGridModeVecEnv
 
@@ -64,9 +63,7 @@ class GridCore:
         """Every game at time 0, its step count at 0; game i's generators seeded with ``seeds[i]`` (as
         ``GameState.from_scenario(..., seed, rng="java")`` seeds them) or, for None, going on."""
         vec, g, b = self.vec, self.vec.games, self.buffers
-        for i, seed in enumerate(seeds):
-            if seed is not None:
-                g.glob[i][:] = GameState.from_scenario(vec.scenario, seed=seed, rng="java").arrays.glob
+        vec.seed_games(seeds)
         g.env_steps[:] = 0
         b.done[:] = False
         b.raw[:] = 0.0

@@ -184,6 +184,18 @@ class MicroRTSGridModeVecEnv:
         self._buffers = self._buffers._replace(**fields)
         return self._buffers
 
+    def seed_games(self, seeds: Sequence[int | None]) -> None:
+        """Seed game i's generators (a random AI's draws) with ``seeds[i]``, as ``GameState.from_scenario(...,
+        seed, rng="java")`` seeds them, games counted as :meth:`state` counts them (self-play games first); None
+        leaves a game's generators going on. Call it before :meth:`reset`, which starts the games from those
+        generators. Not in 0.4.3, whose random AIs share the JVM's one stream; the constructor seeds game i with i."""
+        if len(seeds) != len(self.games.policies):
+            n = len(self.games.policies)
+            raise ValueError(f"seed_games needs one seed (or None) per game, {n}, got {len(seeds)}")
+        for i, seed in enumerate(seeds):
+            if seed is not None:
+                self.games.glob[i][:] = GameState.from_scenario(self.scenario, seed=seed, rng="java").arrays.glob
+
     # ---- the VecEnv ----------------------------------------------------------------------------------------------
     def reset(self) -> np.ndarray:
         """Every game at time 0; the observations, int32 ``(num_envs, height, width, 27)``."""
