@@ -84,6 +84,26 @@ def test_the_same_actions_replay_the_same_games():
         np.testing.assert_array_equal(a, b)
 
 
+def test_seed_games_seeds_the_random_ais_draws():
+    def run(seeds: list | None) -> list[np.ndarray]:
+        env = _env(selfplay=0, bots=(microrts_ai.randomBiasedAI,) * 2)
+        if seeds is not None:
+            env.seed_games(seeds)
+        out = [env.reset()]
+        for _ in range(80):
+            env.get_action_mask()
+            out.append(env.step(np.zeros((2, 64 * 7), dtype=np.int64))[0])
+        return out
+
+    default, same, reseeded = run(None), run([0, None]), run([7, 1])  # the constructor seeds game i with i
+    for a, b, c in zip(default, same, reseeded, strict=True):
+        np.testing.assert_array_equal(a, b)
+        np.testing.assert_array_equal(a[1], c[1])
+    assert any((a[0] != c[0]).any() for a, c in zip(default, reseeded, strict=True))  # game 0's AI drew otherwise
+    with pytest.raises(ValueError, match="one seed"):
+        _env().seed_games([1, 2, 3])  # two games: one self-play, one bot
+
+
 def test_microrts_ai_names_make_the_engine_ais():
     assert set(AI_CLASSES.values()) <= set(FULL_GAME_AIS)
     assert microrts_ai.randomAI(None) == "RandomBiasedSingleUnitAI" and microrts_ai.workerRushAI() == "WorkerRush"
