@@ -14,19 +14,23 @@ rate. Bot env i plays ``opponents[i % len(opponents)]``.
     python examples/ppo_gridnet.py --resume runs/ppo_gridnet/seed_1      # continue from its last checkpoint
     python examples/ppo_gridnet.py --eval runs/ppo_gridnet/seed_1        # held-out games -> DIR/eval.json
 
-Outputs in ``--out DIR``: ``args.json`` (the run's arguments), ``log.jsonl`` (one line per update: global step,
-steps per second, env / policy / update seconds, finished episodes' return, length and win rate, the losses),
-``checkpoint.pt`` every ``--checkpoint-every`` updates, at the end and at ``--stop-after`` (an update after which
-to stop, to go on later with ``--resume``: a long run split into jobs) (model, optimizer, torch RNG, the games'
-arrays and the rollout's carried state; written to a temporary file, then ``os.replace``), ``agent.pt`` (the final
-model). Every file is loaded with ``torch.load(..., weights_only=True)``. A run is a function of its arguments:
-torch's generator is seeded with ``--seed`` and bot game i's generators (a random AI's draws) with
-``derive_seed(seed, 0, i)``, and ``--resume DIR`` continues a run (with the arguments of ``DIR/args.json``) to the
-same result as an uninterrupted one. ``--eval DIR`` plays ``--eval-games`` fresh games against each AI of
-``--eval-ais`` with the policy *sampled* (``--eval-greedy`` for the argmax): AI a's game k is seeded with
-``heldout_seed(seed, a * eval_games + k)``, a stream the training games never use, and the policy samples from its
-own generator; win / draw / loss rates with 95% Wilson intervals go to ``DIR/eval.json`` (a draw is a game still on
-at ``--eval-max-steps``; a game over without a winner scores as 0.4.3's win/loss reward does, as a loss).
+Outputs in ``--out DIR``: ``args.json`` (the run's arguments); ``log.jsonl``, one line per update (global step,
+steps per second, the wall seconds of the env, the policy's rollout passes and the update, the process's CPU
+seconds, the finished episodes' mean return and length and win rate, per opponent too, the losses);
+``checkpoint.pt`` every ``--checkpoint-every`` updates, at the end and after update ``--stop-after`` (a long run
+split into jobs goes on with ``--resume``), with the model, the optimizer, torch's RNG state, the games' arrays and
+the rollout's carried state, written to a temporary file and then ``os.replace``d; ``agent.pt``, the final model.
+Every file is read with ``torch.load(..., weights_only=True)``. A run is a function of its arguments: torch's
+generator is seeded with ``--seed`` and bot game i's generators (a random AI's draws) with ``derive_seed(seed, 0,
+i)``, and ``--resume DIR`` continues a run (with the arguments of ``DIR/args.json``) to the same result as an
+uninterrupted one (given the same ``--threads``, which torch's float sums depend on).
+
+``--eval DIR`` plays ``--eval-games`` fresh games against each AI of ``--eval-ais`` with the policy *sampled*
+(``--eval-greedy`` for the argmax): AI a's game k is seeded with ``heldout_seed(seed, a * eval_games + k)``, a
+stream the training games never use, and the policy samples from a generator of its own. Against the deterministic
+AIs the games differ only through the policy's samples (a greedy policy would play one game 100 times). Win, draw
+and loss rates with 95% Wilson intervals go to ``DIR/eval.json``; a draw is a game still on at
+``--eval-max-steps``, and a game over without a winner counts, as 0.4.3's win/loss reward has it, as a loss.
 """
 
 from __future__ import annotations
@@ -315,7 +319,7 @@ def train(args: Args) -> Path:
         save_atomic(state, out / "checkpoint.pt")
 
     for update in range(first, num_updates + 1):
-        t_start = time.perf_counter()
+        t_start, cpu_start = time.perf_counter(), time.process_time()
         env_s = policy_s = 0.0
         frac = 1.0 - (update - 1.0) / num_updates if args.anneal_lr else 1.0
         optimizer.param_groups[0]["lr"] = frac * args.learning_rate
@@ -403,6 +407,7 @@ def train(args: Args) -> Path:
             "env_s": round(env_s, 3),
             "policy_s": round(policy_s, 3),
             "update_s": round(t_end - t_update, 3),
+            "cpu_s": round(time.process_time() - cpu_start, 3),
             "episodes": len(returns),
             "episodic_return": float(np.mean(returns)) if returns else None,
             "episodic_length": float(np.mean(lengths)) if lengths else None,

@@ -23,7 +23,7 @@ sys.modules["ppo_gridnet"] = ppo  # dataclasses look their module up there
 SPEC.loader.exec_module(ppo)
 
 MAP = "maps/8x8/basesWorkers8x8.xml"
-TIMING = {"sps", "env_s", "policy_s", "update_s"}  # wall-clock fields: the only ones two equal runs may differ in
+TIMING = {"sps", "env_s", "policy_s", "update_s", "cpu_s"}  # the only fields two equal runs may differ in
 TINY = ["--num-envs", "3", "--num-steps", "32", "--max-steps", "40", "--num-minibatches", "2", "--update-epochs", "2"]
 
 
