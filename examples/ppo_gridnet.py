@@ -193,23 +193,30 @@ def act(
     greedy: bool = False,
 ) -> tuple[torch.Tensor, torch.Tensor, torch.Tensor]:
     """Per-cell masked categoricals: ``(action (B, cells, 7), log-probability (B,), entropy (B,))``, ``action``
-    sampled (or the argmax with ``greedy``) unless given. A component without a legal value at a cell (every cell
-    of no idle agent unit) adds nothing to the log-probability and the entropy; its sampled value is never read."""
-    masked = logits.masked_fill(~mask, -1e8)
-    chosen, logprob, entropy = [], 0.0, 0.0
-    for k, (lg, mk) in enumerate(zip(masked.split(SPLITS, -1), mask.split(SPLITS, -1), strict=True)):
+    sampled (or the argmax with ``greedy``) unless given. Only the cells with a legal value (those of the agent's
+    idle units) are computed; at the others the sampled action is 0 (the env reads none of them). A component
+    without a legal value at a cell adds nothing to the log-probability and the entropy."""
+    b, cells = mask.shape[:2]
+    idx = mask.any(-1).view(-1).nonzero().squeeze(-1)  # the flat (env, cell) indices of the live cells
+    lg_live, mk_live = logits.reshape(b * cells, -1)[idx], mask.reshape(b * cells, -1)[idx]
+    given = None if action is None else action.reshape(b * cells, -1)[idx]
+    chosen = torch.zeros((b * cells, len(SPLITS)), dtype=torch.long)
+    logprob, entropy = torch.zeros(len(idx)), torch.zeros(len(idx))
+    masked = lg_live.masked_fill(~mk_live, -1e8)
+    for k, (lg, mk) in enumerate(zip(masked.split(SPLITS, -1), mk_live.split(SPLITS, -1), strict=True)):
         logp = lg.log_softmax(-1)
-        if action is not None:
-            a = action[..., k]
-        elif greedy:
+        if given is not None:
+            a = given[:, k]
+        elif greedy or len(idx) == 0:
             a = logp.argmax(-1)
         else:
-            a = torch.multinomial(logp.exp().reshape(-1, lg.shape[-1]), 1, generator=generator).view(lg.shape[:-1])
-        live = mk.any(-1)
-        logprob = logprob + (logp.gather(-1, a.unsqueeze(-1)).squeeze(-1) * live).sum(-1)
-        entropy = entropy + (-(logp.exp() * logp).masked_fill(~mk, 0.0)).sum((-1, -2))
-        chosen.append(a)
-    return torch.stack(chosen, -1), logprob, entropy  # type: ignore[return-value]
+            a = torch.multinomial(logp.exp(), 1, generator=generator).squeeze(-1)
+        logprob = logprob + logp.gather(-1, a.unsqueeze(-1)).squeeze(-1) * mk.any(-1)
+        entropy = entropy + (-(logp.exp() * logp).masked_fill(~mk, 0.0)).sum(-1)
+        chosen[idx, k] = a
+    env = idx // cells
+    per_env = (torch.zeros(b).index_add(0, env, logprob), torch.zeros(b).index_add(0, env, entropy))
+    return (chosen.view(b, cells, -1) if action is None else action), *per_env
 
 
 # ---- the env and the run's state ---------------------------------------------------------------------------------
