@@ -476,9 +476,11 @@ def evaluate(
     obs = torch.from_numpy(envs.reset())
     for t in range(1, max_steps + 1):
         mask = torch.from_numpy(envs.get_action_mask()).bool()
+        playing = torch.from_numpy(np.flatnonzero(outcome == 2))  # a finished game's next episode gets no-ops
+        action = torch.zeros((total, *mask.shape[1:2], len(SPLITS)), dtype=torch.long)
         with torch.no_grad():
-            logits, _ = agent(obs)
-            action, _, _ = act(logits, mask, generator=generator, greedy=greedy)
+            logits, _ = agent(obs[playing])
+            action[playing] = act(logits, mask[playing], generator=generator, greedy=greedy)[0]
         obs_np, _, done, infos = envs.step(action.view(total, -1).numpy())
         obs = torch.from_numpy(obs_np)
         for e in np.flatnonzero(done & (outcome == 2)):
