@@ -31,7 +31,7 @@ run() {  # run DIR ARGS...: train DIR (or continue it), then evaluate it
         > "$dir/train.log" 2>&1
     fi
   fi
-  if [ ! -f "$dir/eval.json" ]; then
+  if [ -f "$dir/agent.pt" ] && [ ! -f "$dir/eval.json" ]; then  # a finished run only
     nice -n 10 python "$PPO" --eval "$dir" --eval-games "$EVAL_GAMES" --threads "$THREADS" > "$dir/eval.log" 2>&1
   fi
 }
