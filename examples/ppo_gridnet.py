@@ -116,6 +116,18 @@ def parse_args(argv: list[str] | None = None) -> Args:
         raise ValueError(f"--checkpoint-every must be >= 1, got {args.checkpoint_every}")
     if (args.num_envs * args.num_steps) % args.num_minibatches:
         raise ValueError(f"--num-minibatches {args.num_minibatches} must divide num_envs * num_steps")
+    if args.resume or args.eval:  # the run's own arguments come from DIR/args.json
+        mode, allowed = (
+            ("--resume", {"resume", "threads", "stop_after"}) if args.resume else ("--eval", {"eval", "threads"})
+        )
+        if args.eval:
+            allowed |= {f.name for f in dataclasses.fields(Args) if f.name.startswith("eval_")}
+        given = [
+            f.name for f in dataclasses.fields(Args) if f.name not in allowed and getattr(args, f.name) != f.default
+        ]
+        if given:
+            flags = ", ".join("--" + name.replace("_", "-") for name in given)
+            raise ValueError(f"{mode} DIR reads the run's arguments from DIR/args.json; it does not take {flags}")
     opponents(args.opponents)
     opponents(args.eval_ais)
     reward_weight(args.reward_weight)

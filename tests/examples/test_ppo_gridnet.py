@@ -119,6 +119,10 @@ def test_bad_arguments_are_named(tmp_path):
         ppo.parse_args(["--opponents", "workerRushAI,coacAI"])
     with pytest.raises(ValueError, match="reward-weight"):
         ppo.parse_args(["--reward-weight", "1,2"])
+    with pytest.raises(ValueError, match="--total-timesteps"):
+        ppo.parse_args(["--resume", str(tmp_path), "--total-timesteps", "5"])
+    with pytest.raises(ValueError, match="--map"):
+        ppo.parse_args(["--eval", str(tmp_path), "--eval-games", "5", "--map", "maps/16x16/basesWorkers16x16.xml"])
     (tmp_path / "args.json").write_text(json.dumps({"out": str(tmp_path)}))
     with pytest.raises(FileNotFoundError, match="no checkpoint"):
         ppo.main(["--resume", str(tmp_path)])
