@@ -1,6 +1,6 @@
 """examples/ppo_gridnet.py: the masked per-cell heads against torch's own categoricals, the Wilson interval against
-hand-worked values, a few-update run and its files, a stopped-and-resumed run equal to an uninterrupted one, and
-the held-out evaluation's output."""
+hand-worked values, a few-update run and its files, a stopped-and-resumed run equal to an uninterrupted one, the
+held-out evaluation's output and seeds, the agent on maps of other sizes, and bad arguments."""
 
 from __future__ import annotations
 
@@ -126,3 +126,15 @@ def test_bad_arguments_are_named(tmp_path):
     (tmp_path / "args.json").write_text(json.dumps({"out": str(tmp_path)}))
     with pytest.raises(FileNotFoundError, match="no checkpoint"):
         ppo.main(["--resume", str(tmp_path)])
+
+
+@pytest.mark.parametrize("height, width", [(8, 8), (10, 10), (9, 8), (16, 12)])
+def test_the_agent_fits_any_map_size(height, width):
+    logits, value = ppo.Agent(height, width)(torch.zeros((2, height, width, 27), dtype=torch.uint8))
+    assert logits.shape == (2, height * width, 78) and value.shape == (2,)
+
+
+def test_evaluation_games_are_not_training_games():
+    training = {ppo.derive_seed(seed, 0, i) for seed in (1, 2, 3) for i in range(64)}
+    held_out = {ppo.heldout_seed(seed, k) for seed in (1, 2, 3) for k in range(11 * 100 + 1)}
+    assert not training & held_out
