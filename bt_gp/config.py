@@ -109,6 +109,18 @@ class EnvConfig(_EnvFields):
             raise ConfigError(f"{where}: {e}") from None
 
 
+@dataclass(frozen=True)
+class CoevolutionConfig:
+    """The ``[coevolution]`` table: how ``python -m experiments coevolve`` (``bt_gp.runs.coevolution.run``) picks
+    each individual's opponents. Plain ``evolve`` runs do not read it."""
+
+    opponents: int = 3
+    """k, the opponents each individual plays (>= 1): the other side's best of the previous generation and k - 1
+    drawn from its hall of fame (at generation 0: k drawn from the other side's initial population)."""
+    hall_of_fame: int = 10
+    """How many of a side's latest generation bests its hall of fame keeps (>= 1)."""
+
+
 TOTAL_REWARDS = ("sum", "per_tick", "potential")  # the readings of what lambda multiplies (Config.total_reward)
 
 
@@ -172,6 +184,8 @@ class Config:
     """The ``[env]`` table: the episode."""
     rl: GateConfig = field(default_factory=GateConfig)
     """The ``[rl]`` table: the gate."""
+    coevolution: CoevolutionConfig = field(default_factory=CoevolutionConfig)
+    """The ``[coevolution]`` table: the opponents of a coevolution's individuals."""
 
     def __post_init__(self) -> None:
         normalise(self, "")
@@ -321,6 +335,8 @@ def _validate(c: Config) -> None:
     problems.check(c.backend in BACKENDS, f"backend must be {names}, got {c.backend!r}")
     problems.add(bounds_problem("workers", c.workers, 0, note=" (0 = all cores)"))
     problems.add(bounds_problem("worker_retries", c.worker_retries, 0))
+    problems.add(bounds_problem("coevolution.opponents", c.coevolution.opponents, 1))
+    problems.add(bounds_problem("coevolution.hall_of_fame", c.coevolution.hall_of_fame, 1))
     try:
         c.env.spec()
     except ConfigError as e:

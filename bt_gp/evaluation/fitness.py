@@ -15,7 +15,7 @@ from microrts_env.validation import checked_integer
 from ..config import Config, EnvConfig, checked_config
 from ..gate import N_KEYS, N_STATES, GateConfig
 from ..trees.nodes import compile_tree, to_string
-from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_POTENTIAL, R_TOTAL, R_WINNER, FusedEvaluator
+from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_POTENTIAL, R_TOTAL, R_WINNER, FusedEvaluator, result_row
 from .results import Evaluation
 from .seeds import checked_seed, derive_seed, heldout_seed
 from .shim import BTController, make_env
@@ -104,11 +104,7 @@ def _play(
         for s in eval_seeds
         for k in range(episodes)
     ]
-    rows = [
-        [r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values(), r.potential]
-        for r in results
-    ]
-    return rows, controller.weights
+    return [result_row(r) for r in results], controller.weights
 
 
 def _summary(rows: list[list[float]], config: Config, size: int, seed: int, final: np.ndarray) -> Evaluation:
@@ -175,8 +171,13 @@ def heldout_evaluations(
 
 def evaluate_job(job: tuple[Any, ...]) -> dict[str, Any]:
     """Backend entry point: ``(tree string or node codes, config, seed)``, or with a fourth element, the flat
-    Q-table the episodes start from (``Evaluation.q_table``; None = zeros), ``-> Evaluation.to_dict()`` (plain
-    data crosses processes)."""
+    Q-table the episodes start from (``Evaluation.q_table``; None = zeros), or a coevolution's
+    :class:`~bt_gp.evaluation.pair_fitness.PairJob`, ``-> Evaluation.to_dict()`` (plain data crosses
+    processes)."""
+    from .pair_fitness import PairJob, evaluate_pair_job  # here: that module builds on this one
+
+    if isinstance(job, PairJob):
+        return evaluate_pair_job(job)
     if len(job) not in (3, 4):
         raise ValueError(f"an evaluation job is (tree, config, seed[, q0]), got {len(job)} elements")
     return evaluate_tree(*job).to_dict()

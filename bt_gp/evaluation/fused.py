@@ -103,6 +103,9 @@ class Setup(NamedTuple):
     """Red's non-building units at the start (the observation's enemies-alive ratio)."""
     n_ally0: int
     """Blue's agents (the observation's allies-alive ratio)."""
+    player: int = 0
+    """The player whose units ``agents`` are (0 Blue; 1 Red, whose units a Red tree plays in
+    :mod:`bt_gp.evaluation.pair`): whose Table 2 terms a tick scores."""
 
 
 @record
@@ -227,9 +230,9 @@ def _tick_components(s: State, setup: Setup, w: Scratch, epoch: int, rewards_epo
     ``epoch`` (``rewards.still_tick_rewards``), else computed anew (``rewards.tick_rewards``). Returns the epoch
     the terms were last computed in from scratch."""
     if rewards_epoch == epoch:
-        still_tick_rewards(s, w.hp, w.waiting, 0, setup.weights, w.comps)
+        still_tick_rewards(s, w.hp, w.waiting, setup.player, setup.weights, w.comps)
         return rewards_epoch
-    tick_rewards(s, w.hp, w.waiting, 0, setup.weights, w.comps)
+    tick_rewards(s, w.hp, w.waiting, setup.player, setup.weights, w.comps)
     return epoch
 
 
@@ -331,10 +334,9 @@ def _quiet_stretch(
 
 
 @leaf_kernel
-def _step(s: State, setup: Setup, w: Scratch, t_next: int) -> bool:
-    """``env.step``: the agents' actions are applied (idle agents without one get no order), the players' orders
-    issued (``engine.loop.issue_orders`` of ``t_next``, ``engine.loop.next_cycle``'s), and the engine runs one
-    cycle; returns game over."""
+def apply_actions(s: State, setup: Setup, w: Scratch) -> None:
+    """The agents' actions of the step (``work[i, W_ACTION]``) through the abstraction layer; a live idle agent
+    without one gets no order (it waits NONE(10))."""
     work = w.work
     for i in range(setup.agents.shape[0]):
         u = setup.agents[i]
@@ -342,6 +344,14 @@ def _step(s: State, setup: Setup, w: Scratch, t_next: int) -> bool:
             apply_tactical(s, u, work[i, W_ACTION])
         elif work[i, W_ACTIVE] == 1 and s.units[u, L.U_A_TYPE] == L.A_IDLE:
             s.units[u, L.U_AA_TYPE] = L.AA_NONE
+
+
+@leaf_kernel
+def _step(s: State, setup: Setup, w: Scratch, t_next: int) -> bool:
+    """``env.step``: the agents' actions are applied (idle agents without one get no order), the players' orders
+    issued (``engine.loop.issue_orders`` of ``t_next``, ``engine.loop.next_cycle``'s), and the engine runs one
+    cycle; returns game over."""
+    apply_actions(s, setup, w)
     issue_orders(s, t_next, L.P_EXTERNAL, setup.opponent)
     snapshot_tick(s, w.hp, w.waiting)
     return cycle(s)
@@ -391,6 +401,23 @@ def _retire(s: State, setup: Setup, w: Scratch, done: bool) -> int:
     return left
 
 
+@leaf_kernel
+def begin_episode(setup: Setup, w: Scratch) -> None:
+    """An episode's start in ``w``: every agent active, with no action, state, keys or cached context; the
+    component sums zero, the potentials not yet known."""
+    for i in range(setup.agents.shape[0]):
+        w.work[i, W_ACTIVE] = 1
+        w.work[i, W_ACTION] = -1
+        w.work[i, W_PREV_STATE] = 0
+        w.work[i, W_PREV_KEYS] = 0
+        w.work[i, W_EPOCH] = -1
+        w.work[i, W_FEATURES_EPOCH] = -1
+    for c in range(N_COMPONENTS):
+        w.totals[c] = 0.0
+    w.potential[0] = np.nan
+    w.potential[1] = np.nan
+
+
 @kernel
 def play_episode(
     s: State, setup: Setup, tree: np.ndarray, p: np.ndarray, table: np.ndarray, net: Learner | None, w: Scratch
@@ -409,17 +436,7 @@ def play_episode(
     tick."""
     glob = s.glob
     n_agents = setup.agents.shape[0]
-    for i in range(n_agents):
-        w.work[i, W_ACTIVE] = 1
-        w.work[i, W_ACTION] = -1
-        w.work[i, W_PREV_STATE] = 0
-        w.work[i, W_PREV_KEYS] = 0
-        w.work[i, W_EPOCH] = -1
-        w.work[i, W_FEATURES_EPOCH] = -1
-    for c in range(N_COMPONENTS):
-        w.totals[c] = 0.0
-    w.potential[0] = np.nan
-    w.potential[1] = np.nan
+    begin_episode(setup, w)
     epoch = 0  # cycles so far that moved a unit or executed an attack
     rewards_epoch = -1  # the epoch w.comps was last computed from scratch in
     remaining = n_agents
@@ -489,6 +506,21 @@ def evaluation_words_kernel(
             _episode_words(derive_seed_kernel(values, 2, scratch), words, WORDS * (j * episodes + i), values, scratch)
 
 
+@leaf_kernel
+def start_game(s0: State, s: State, w: Scratch, words: np.ndarray, k: int) -> None:
+    """``s`` = the start ``s0`` with the PRNG words of episode ``k`` of the flat ``words`` (:func:`episode_words`):
+    the engine's generators into ``s``, the gate's into ``w.gate_rng``."""
+    restore(s0, s)
+    for j in range(N_WORDS):
+        s.glob[L.G_RNG + j] = words[WORDS * k + j]
+        w.gate_rng[j] = words[WORDS * k + N_WORDS + j]
+    if s.glob[L.G_RNG_KIND] == L.RNG_JAVA:
+        for j in range(N_STREAMS):
+            s.glob[L.G_JAVA_RNG + j] = words[WORDS * k + J_WORDS + j]
+        for j in range(N_AI_STREAMS):
+            s.glob[L.G_JAVA_AI_RNG + j] = words[WORDS * k + A_WORDS + j]
+
+
 @kernel
 def play_episodes(
     s0: State,
@@ -517,15 +549,7 @@ def play_episodes(
     if plan.episodes > 0:
         evaluation_words_kernel(plan.eval_seeds, plan.episodes, plan.words, w.values, w.seed_scratch)
     for k in range(out.shape[0]):
-        restore(s0, s)
-        for j in range(N_WORDS):
-            s.glob[L.G_RNG + j] = plan.words[WORDS * k + j]
-            w.gate_rng[j] = plan.words[WORDS * k + N_WORDS + j]
-        if s.glob[L.G_RNG_KIND] == L.RNG_JAVA:
-            for j in range(N_STREAMS):
-                s.glob[L.G_JAVA_RNG + j] = plan.words[WORDS * k + J_WORDS + j]
-            for j in range(N_AI_STREAMS):
-                s.glob[L.G_JAVA_AI_RNG + j] = plan.words[WORDS * k + A_WORDS + j]
+        start_game(s0, s, w, plan.words, k)
         reset = k % plan.share == 0 and not (k == 0 and plan.carry_q_first)
         if net is None:
             if reset:
@@ -855,3 +879,10 @@ def episode_result(row: np.ndarray) -> EpisodeResult:
         int(values[R_WINNER]),
         values[R_POTENTIAL],
     )
+
+
+def result_row(result: EpisodeResult) -> list[float]:
+    """The row (``R_*`` columns) of an :class:`~bt_gp.evaluation.results.EpisodeResult`: :func:`episode_result`
+    inverted."""
+    r = result
+    return [r.f_base, r.total_reward, float(r.length), float(r.winner), *r.components.values(), r.potential]

@@ -84,11 +84,7 @@ class BTController:
         oracle gate (``rl.oracle_veto``) starts from ``gate.oracle_table`` of the layout the env drew
         (``env.scenario_index``)."""
         carry_q = self.gate.carry_q and self._played if carry_q is None else carry_q
-        self._played = True
-        rng = seed_words([seed, 1])
-        if not carry_q:
-            set_start(self.learner, q0)
-        start_episode(self.learner, rng, not carry_q, q0 is None)
+        rng = self.begin(seed, q0, carry_q)
         obs, _ = env.reset(seed=seed)
         if self.gate.oracle_veto:  # the tabular gate's episode start draws nothing: it can be made again
             set_start(self.learner, self.gate.oracle_table(env.scenario_index))
@@ -116,6 +112,16 @@ class BTController:
                 self._learn_step(env, obs, rewards, terminations, rng, memory)
         return _result(game_of(next(iter(infos.values()))), totals, 0.0 if phi_first is None else phi - phi_first)
 
+    def begin(self, seed: int, q0: np.ndarray | None = None, carry_q: bool = False, stream: int = 1) -> np.ndarray:
+        """Start the gate's episode reset with ``seed``: its PRNG words ``seed_words([seed, stream])`` (returned),
+        and its values continued (``carry_q``) or started from ``q0`` or afresh, as :meth:`play` says."""
+        self._played = True
+        rng = seed_words([seed, stream])
+        if not carry_q:
+            set_start(self.learner, q0)
+        start_episode(self.learner, rng, not carry_q, q0 is None)
+        return rng
+
     def _tick_agents(
         self,
         env: Any,
@@ -123,13 +129,15 @@ class BTController:
         rng: np.ndarray,
         memory: _Memory,
         decisions: Callable[[str, np.ndarray], None] | None,
+        agents: list[str] | None = None,
     ) -> dict[str, int]:
-        """Every live agent whose unit is idle ticks the tree; returns their actions. ``memory`` gets every agent's
-        state (and a learned gate's inputs) and the keys its tick credits, for the TD updates after the step."""
+        """Every live agent (of ``agents``, default all) whose unit is idle ticks the tree; returns their actions.
+        ``memory`` gets every agent's state (and a learned gate's inputs) and the keys its tick credits, for the TD
+        updates after the step."""
         learner, ctx = self.learner, self._ctx
         learned, w, h = memory.learned, memory.width, memory.height
         actions = {}
-        for agent in env.agents:
+        for agent in env.agents if agents is None else agents:
             features = obs[agent]["observation"]
             context_from_features(features, w, h, ctx)
             memory.prev_obs[agent] = features.reshape(1, -1)

@@ -172,22 +172,25 @@ def _ranked(fits: list[float]) -> list[int]:
 
 class _Logs:
     """Appends rows to ``generations.jsonl`` / ``generations.csv`` (truncated to a checkpoint on resume), each row
-    flushed to the operating system as it is written; :meth:`close` when the run ends."""
+    flushed to the operating system as it is written; :meth:`close` when the run ends. ``keys``: the columns;
+    ``rows_per_generation``: how many rows a generation logs (a coevolution's, one per side)."""
 
-    def __init__(self, out: Path, keep_until: int | None) -> None:
+    def __init__(
+        self, out: Path, keep_until: int | None, keys: tuple[str, ...] = LOG_KEYS, rows_per_generation: int = 1
+    ) -> None:
         jsonl, csv_path = out / rundir.ROWS, out / rundir.ROWS_CSV
         rows: list[dict[str, Any]] = []
         if keep_until is not None and jsonl.exists():
-            rows = rundir.read_rows(out, limit=keep_until + 1)
+            rows = rundir.read_rows(out, limit=(keep_until + 1) * rows_per_generation)
         self.rows = rows
         write_atomic(jsonl, "".join(json.dumps(r) + "\n" for r in rows))
         buf = io.StringIO()
-        writer = csv.DictWriter(buf, fieldnames=LOG_KEYS, lineterminator="\n")
+        writer = csv.DictWriter(buf, fieldnames=keys, lineterminator="\n")
         writer.writeheader()
         writer.writerows(rows)
         write_atomic(csv_path, buf.getvalue())
         self._jsonl, self._csv = open(jsonl, "a"), open(csv_path, "a")  # noqa: SIM115 - open for the whole run
-        self._writer = csv.DictWriter(self._csv, fieldnames=LOG_KEYS, lineterminator="\n")
+        self._writer = csv.DictWriter(self._csv, fieldnames=keys, lineterminator="\n")
 
     def append(self, row: dict[str, Any]) -> None:
         self.rows.append(row)
@@ -352,11 +355,13 @@ def _resumed(config: Config, out: Path, pset: gp.PrimitiveSet) -> _Standing:
     )
 
 
-def _offspring(tb: Any, config: Config, gen: int, standing: _Standing) -> list:
+def _offspring(tb: Any, config: Config, gen: int, standing: Any, side: int | None = None) -> list:
     """Generation ``gen``'s individuals before evaluation: the initial population for 0, else the ``elites`` best of
-    ``standing`` (cleared for re-evaluation with ``reevaluate_elites``) and ``varOr`` offspring of SUS-selected
-    parents; Python's ``random`` is reseeded from ``(seed, gen)`` first."""
-    random.seed(derive_seed(config.seed, gen, _INIT if gen == 0 else _VARY))
+    ``standing`` (its ``pop`` and ``fits``; elites cleared for re-evaluation with ``reevaluate_elites``) and
+    ``varOr`` offspring of SUS-selected parents; Python's ``random`` is reseeded from ``(seed, gen)`` first
+    (a coevolution's ``side``: from ``(seed, gen, side)``)."""
+    parts = (config.seed, gen, _INIT if gen == 0 else _VARY) + (() if side is None else (side,))
+    random.seed(derive_seed(*parts))
     if gen == 0:
         return tb.population(config.population)
     pop, fits = standing.pop, standing.fits

@@ -12,7 +12,9 @@ with status 2 naming the first (``bt_gp.runs.dirlock``); after a crash, ``--resu
 from __future__ import annotations
 
 import sys
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 from bt_gp.config import Config
 from bt_gp.runs import rundir
@@ -22,8 +24,9 @@ from bt_gp.runs.evolution import run
 from .. import cli
 
 
-def build_parser() -> cli.Parser:
-    ap = cli.parser("evolve", "Evolve BTs (paper loop).")
+def build_parser(name: str = "evolve", doc: str = "Evolve BTs (paper loop).") -> cli.Parser:
+    """The parser of ``evolve``, and of commands with its options (``coevolve``)."""
+    ap = cli.parser(name, doc)
     ap.add_argument("--config", help="TOML config (e.g. experiments/configs/paper.toml)")
     cli.add_set(ap)
     ap.add_argument("--seed", type=cli.count_arg, help="run seed (same as --set seed=S)")
@@ -34,10 +37,12 @@ def build_parser() -> cli.Parser:
     return ap
 
 
-@cli.command
-def main(argv: list[str]) -> int:
-    ap = build_parser()
-    args = ap.parse_args(argv)
+def run_command(
+    ap: cli.Parser, args: Any, run_fn: Callable[..., Any], summary: Callable[[Any, Path], str]
+) -> int:
+    """``evolve``'s run with the parsed ``args``: the config (or the resumed run's), ``run_fn(config, out,
+    resume=..., progress=...)``, then ``summary(result, out)`` printed; Ctrl-C and crashed workers end with the
+    command that resumes the run."""
     if args.resume:
         if args.config or args.set or args.seed is not None or args.out:
             ap.error("--resume DIR takes no other run arguments (the run's config.toml is used)")
@@ -51,16 +56,26 @@ def main(argv: list[str]) -> int:
         config = Config.from_toml(args.config, cli.overrides(args.set, seed=args.seed, backend=args.backend))
         out = Path(args.out or f"runs/{Path(args.config).stem}_s{config.seed}")
     try:
-        result = run(config, out, resume=bool(args.resume), progress=None if args.no_progress else cli.progress_bar())
+        result = run_fn(config, out, resume=bool(args.resume), progress=None if args.no_progress else cli.progress_bar())
     except KeyboardInterrupt:
         print(f"\ninterrupted: checkpoint kept in {out}; continue with --resume {out}", file=sys.stderr)
         return cli.EXIT_INTERRUPTED
     except WorkerCrashError as e:
         print(f"\nerror: {e}; every finished generation is checkpointed in {out} (--resume {out})", file=sys.stderr)
         return cli.EXIT_FAILED
+    print(summary(result, out))
+    return cli.EXIT_OK
+
+
+def _summary(result: Any, out: Path) -> str:
     b = result.best.evaluation
-    print(
+    return (
         f"best F {b['fitness']:.3f} (F_base {b['f_base']:.1f}, totalReward {b['total_reward']:.2f}) at generation "
         f"{result.best_gen}: {result.best}\nrun directory: {out}"
     )
-    return cli.EXIT_OK
+
+
+@cli.command
+def main(argv: list[str]) -> int:
+    ap = build_parser()
+    return run_command(ap, ap.parse_args(argv), run, _summary)
