@@ -59,7 +59,6 @@ from .fused import (
     _tick_components,
     apply_actions,
     begin_episode,
-    episode_result,
     episode_words,
     start_game,
 )
@@ -253,8 +252,8 @@ def play_pair_episodes(
 ) -> None:
     """``out.shape[0]`` episodes of the pair, each from ``s0`` with the PRNG words ``words[WORDS k : WORDS (k +
     1)]`` (``fused.episode_words``: Blue's gate stream among them) and Red's gate words ``red_words[N_WORDS k :
-    N_WORDS (k + 1)]``, each side's table (``table_b``, ``table_r``) reset to its start (``table0_b``, ``table0_r``). ``out[k, side]`` gets that
-    side's row (``fused.R_*`` columns) in its own perspective."""
+    N_WORDS (k + 1)]``, each side's table (``table_b``, ``table_r``) reset to its start (``table0_b``,
+    ``table0_r``). ``out[k, side]`` gets that side's row (``fused.R_*`` columns) in its own perspective."""
     for k in range(out.shape[0]):
         start_game(s0, s, wb, words, k)
         for j in range(N_WORDS):
@@ -292,16 +291,17 @@ class FusedPairEvaluator:
         weights = np.array(spec.weights)
         blue = np.array(list(spec.team_agents(0).values()), dtype=np.int64)
         red = np.array(list(spec.team_agents(1).values()), dtype=np.int64)
-        n_ally0 = (initial_enemies(sc), initial_allies(sc))  # each side's enemies at the start
+        n_enemy0 = (initial_enemies(sc), initial_allies(sc))  # each side's enemies at the start
         self.setups = tuple(
-            Setup(agents, weights, L.P_EXTERNAL, spec.max_cycles, sc.width, sc.height, n_ally0[side], len(agents), side)
+            Setup(agents, weights, L.P_EXTERNAL, spec.max_cycles, sc.width, sc.height, n_enemy0[side], len(agents), side)
             for side, agents in enumerate((blue, red))
         )
         n_units = layouts[0].units.shape[0]
         self.scratches = (Scratch.new(n_units, len(blue)), Scratch.new(n_units, len(red)))
         self._per_episode = spec.random_start or bool(spec.scenarios)
         self._gate: GateConfig | None = None
-        self._tables: tuple[np.ndarray, ...] = ()  # Blue's table and start, Red's table and start
+        # Blue's table and its start, Red's table and its start (made for the gate of the first call)
+        self._tables: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = (np.zeros((0, 0)),) * 4
         self._params = np.zeros(0)
 
     def _prepare(self, gate: GateConfig) -> np.ndarray:
@@ -317,7 +317,8 @@ class FusedPairEvaluator:
                 raise ValueError("an oracle gate (rl.oracle_veto) plays against a scripted Red only")
             learner = new_learner(gate)
             assert table_kind(learner.kind)
-            self._tables = tuple(np.zeros(shape) for shape in (learner.table.shape, learner.table0.shape) * 2)
+            table, table0 = learner.table.shape, learner.table0.shape
+            self._tables = (np.zeros(table), np.zeros(table0), np.zeros(table), np.zeros(table0))
             self._params = gate.params()
             self._gate = gate
         return self._params
@@ -332,7 +333,7 @@ class FusedPairEvaluator:
         """The episodes reset with ``seeds`` (as :func:`play_pair` seeds them, so the results are the same), each
         gate afresh: float64[len(seeds), 2, R_FIELDS], ``[k, side]`` side's row of episode k in its own perspective
         (``fused.R_*`` columns: f_base, total reward, length, winner, components, potential)."""
-        trees = [t if isinstance(t, np.ndarray) else compile_tree(t) for t in (blue_tree, red_tree)]
+        tree_b, tree_r = (t if isinstance(t, np.ndarray) else compile_tree(t) for t in (blue_tree, red_tree))
         p = self._prepare(gate)
         out = np.empty((len(seeds), 2, R_FIELDS), dtype=np.float64)
         layout = self._layouts[0]
@@ -343,7 +344,7 @@ class FusedPairEvaluator:
         wb, wr = self.scratches
         if not self._per_episode:
             play_pair_episodes(
-                layout.start, layout.state, blue, red, *trees, p, words, red_words, *self._tables, out, wb, wr
+                layout.start, layout.state, blue, red, tree_b, tree_r, p, words, red_words, *self._tables, out, wb, wr
             )
             return out
         for k, st in enumerate(starts):
@@ -358,7 +359,8 @@ class FusedPairEvaluator:
                 state,
                 blue,
                 red,
-                *trees,
+                tree_b,
+                tree_r,
                 p,
                 words[WORDS * k : WORDS * (k + 1)],
                 red_words[N_WORDS * k : N_WORDS * (k + 1)],
@@ -368,4 +370,3 @@ class FusedPairEvaluator:
                 wr,
             )
         return out
-

@@ -13,7 +13,7 @@ from typing import Any, NamedTuple
 
 import numpy as np
 
-from ..config import Config, EnvConfig, checked_config
+from ..config import Config, ConfigError, EnvConfig, checked_config
 from ..trees.nodes import to_string
 from .fitness import _compiled, _summary
 from .fused import result_row
@@ -36,11 +36,15 @@ def checked_pair_config(config: Any) -> Config:
     rl = config.rl
     if rl.enabled and (rl.inherit_q or rl.carry_q or rl.oracle_veto):
         name = "rl.inherit_q" if rl.inherit_q else "rl.carry_q" if rl.carry_q else "rl.oracle_veto"
-        raise ValueError(f"{name} is not available when two trees play each other: each gate starts every episode afresh")
+        raise ConfigError(
+            f"{name} is not available when two trees play each other: each gate starts every episode afresh"
+        )
     if config.env.partial_obs:
-        raise ValueError("env.partial_obs: the two-team env has no partial observability")
+        raise ConfigError("env.partial_obs: the two-team env has no partial observability")
     if rl.enabled and rl.learned and config.fused:
-        raise ValueError(f"rl.kind = {rl.kind!r}: two trees with a learned gate play through the env API (fused = false)")
+        raise ConfigError(
+            f"rl.kind = {rl.kind!r}: two trees with a learned gate play through the env API (fused = false)"
+        )
     return config
 
 
@@ -73,8 +77,8 @@ def _pair_rows(
         rows = pair_evaluator(config.env).play_many(*trees, gate, seeds)
         return rows[:, 0].tolist(), rows[:, 1].tolist()
     env = make_pair_env(config.env.spec())
-    controllers = [BTController(to_string(t[0].tolist()), gate) for t in trees]
-    results = [play_pair(env, *controllers, s) for s in seeds]
+    blue_bt, red_bt = (BTController(to_string(t[0].tolist()), gate) for t in trees)
+    results = [play_pair(env, blue_bt, red_bt, s) for s in seeds]
     return [result_row(b) for b, _ in results], [result_row(r) for _, r in results]
 
 

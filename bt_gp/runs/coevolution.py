@@ -255,4 +255,3 @@ def final_bests(out: str | Path) -> tuple[str, str]:
     if not isinstance(red, dict) or not isinstance(red.get("tree"), str):
         raise rundir.RunDirError(f"{out}/{rundir.BEST} has no Red tree: not a coevolution's run directory")
     return best["tree"], red["tree"]
-

@@ -47,9 +47,7 @@ def pair_scores(blue: str, red: str, config: Config, episodes: int) -> dict[str,
     seed ``heldout_seed(run seed, k)``), from each side's perspective."""
     one = config.replace(episodes=1)
     pairs = [evaluate_pair(blue, red, one, heldout_seed(config.seed, k)) for k in range(episodes)]
-    return {
-        SIDES[s]: _summary([p[s].f_base for p in pairs], [p[s].wins for p in pairs]) for s in range(len(SIDES))
-    }
+    return {SIDES[s]: _summary([p[s].f_base for p in pairs], [p[s].wins for p in pairs]) for s in range(len(SIDES))}
 
 
 def score_run(out: str | Path, episodes: int = 100) -> dict[str, Any]:

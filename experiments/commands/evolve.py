@@ -37,9 +37,7 @@ def build_parser(name: str = "evolve", doc: str = "Evolve BTs (paper loop).") ->
     return ap
 
 
-def run_command(
-    ap: cli.Parser, args: Any, run_fn: Callable[..., Any], summary: Callable[[Any, Path], str]
-) -> int:
+def run_command(ap: cli.Parser, args: Any, run_fn: Callable[..., Any], summary: Callable[[Any, Path], str]) -> int:
     """``evolve``'s run with the parsed ``args``: the config (or the resumed run's), ``run_fn(config, out,
     resume=..., progress=...)``, then ``summary(result, out)`` printed; Ctrl-C and crashed workers end with the
     command that resumes the run."""
@@ -56,7 +54,9 @@ def run_command(
         config = Config.from_toml(args.config, cli.overrides(args.set, seed=args.seed, backend=args.backend))
         out = Path(args.out or f"runs/{Path(args.config).stem}_s{config.seed}")
     try:
-        result = run_fn(config, out, resume=bool(args.resume), progress=None if args.no_progress else cli.progress_bar())
+        result = run_fn(
+            config, out, resume=bool(args.resume), progress=None if args.no_progress else cli.progress_bar()
+        )
     except KeyboardInterrupt:
         print(f"\ninterrupted: checkpoint kept in {out}; continue with --resume {out}", file=sys.stderr)
         return cli.EXIT_INTERRUPTED
