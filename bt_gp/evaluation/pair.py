@@ -293,7 +293,9 @@ class FusedPairEvaluator:
         red = np.array(list(spec.team_agents(1).values()), dtype=np.int64)
         n_enemy0 = (initial_enemies(sc), initial_allies(sc))  # each side's enemies at the start
         self.setups = tuple(
-            Setup(agents, weights, L.P_EXTERNAL, spec.max_cycles, sc.width, sc.height, n_enemy0[side], len(agents), side)
+            Setup(
+                agents, weights, L.P_EXTERNAL, spec.max_cycles, sc.width, sc.height, n_enemy0[side], len(agents), side
+            )
             for side, agents in enumerate((blue, red))
         )
         n_units = layouts[0].units.shape[0]
