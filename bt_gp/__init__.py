@@ -2,7 +2,8 @@
 gate over the unit's observation, ``rl.kind``).
 
 ``bt_gp.primitives.make_pset()`` and ``bt_gp.toolbox(config)`` are all a DEAP script needs; ``bt_gp.runs.evolution.run``
-is the paper's loop with logs, checkpoints and backends.
+is the paper's loop with logs, checkpoints and backends; ``bt_gp.runs.coevolution.run`` evolves Red's trees
+alongside Blue's, and ``bt_gp.evaluate_pair`` plays two trees against each other.
 """
 
 from microrts_env import __version__
@@ -10,6 +11,7 @@ from microrts_env import __version__
 from .config import Config, ConfigError, EnvConfig
 from .deap_tools import toolbox
 from .evaluation.fitness import evaluate_tree, heldout_evaluations
+from .evaluation.pair_fitness import evaluate_pair
 from .evaluation.results import EpisodeResult, Evaluation
 from .evaluation.seeds import derive_seed, heldout_seed
 from .evaluation.shim import BTController
@@ -27,6 +29,7 @@ __all__ = [
     "GateConfig",
     "__version__",
     "derive_seed",
+    "evaluate_pair",
     "evaluate_tree",
     "heldout_evaluations",
     "heldout_seed",
