@@ -27,7 +27,7 @@ from gymnasium.utils import seeding
 
 import microrts_env
 from microrts_env import EpisodeSpec
-from microrts_env._jit import kernel, leaf_kernel
+from microrts_env._jit import kernel, leaf_kernel, record
 from microrts_env.engine import layout as L
 from microrts_env.engine.loop import changed_units, issue_orders, next_cycle, quiet_end
 from microrts_env.engine.prng import N_WORDS, seed_words
@@ -231,6 +231,24 @@ def _side_row(w: Scratch, f_base: float, length: int, won: int, out: np.ndarray,
     out[k, side, R_POTENTIAL] = 0.0 if np.isnan(w.potential[0]) else w.potential[1] - w.potential[0]
 
 
+@record
+class PairPlan(NamedTuple):
+    """What one :func:`play_pair_episodes` call plays with: the episodes' PRNG words and both sides' tables."""
+
+    words: np.ndarray
+    """int64 flat, ``fused.WORDS`` per episode (``fused.episode_words``: the engine's and Blue's gate stream)."""
+    red_words: np.ndarray
+    """int64 flat, ``N_WORDS`` per episode: Red's gate stream (``seed_words([seed, 2])``)."""
+    table_b: np.ndarray
+    """Blue's Q-table (or patience rows)."""
+    table0_b: np.ndarray
+    """What Blue's table starts every episode from."""
+    table_r: np.ndarray
+    """Red's."""
+    table0_r: np.ndarray
+    """What Red's starts from."""
+
+
 @kernel
 def play_pair_episodes(
     s0: State,
@@ -240,27 +258,21 @@ def play_pair_episodes(
     tree_b: np.ndarray,
     tree_r: np.ndarray,
     p: np.ndarray,
-    words: np.ndarray,
-    red_words: np.ndarray,
-    table_b: np.ndarray,
-    table0_b: np.ndarray,
-    table_r: np.ndarray,
-    table0_r: np.ndarray,
+    plan: PairPlan,
     out: np.ndarray,
     wb: Scratch,
     wr: Scratch,
 ) -> None:
-    """``out.shape[0]`` episodes of the pair, each from ``s0`` with the PRNG words ``words[WORDS k : WORDS (k +
-    1)]`` (``fused.episode_words``: Blue's gate stream among them) and Red's gate words ``red_words[N_WORDS k :
-    N_WORDS (k + 1)]``, each side's table (``table_b``, ``table_r``) reset to its start (``table0_b``,
-    ``table0_r``). ``out[k, side]`` gets that side's row (``fused.R_*`` columns) in its own perspective."""
+    """``out.shape[0]`` episodes of the pair, each from ``s0`` with the PRNG words ``plan.words[WORDS k : WORDS (k
+    + 1)]`` and Red's gate words ``plan.red_words[N_WORDS k : N_WORDS (k + 1)]``, each side's table reset to its
+    start. ``out[k, side]`` gets that side's row (``fused.R_*`` columns) in its own perspective."""
     for k in range(out.shape[0]):
-        start_game(s0, s, wb, words, k)
+        start_game(s0, s, wb, plan.words, k)
         for j in range(N_WORDS):
-            wr.gate_rng[j] = red_words[N_WORDS * k + j]
-        reset_table(table_b, table0_b)
-        reset_table(table_r, table0_r)
-        length, won = play_pair_episode(s, blue, red, tree_b, tree_r, p, table_b, table_r, wb, wr)
+            wr.gate_rng[j] = plan.red_words[N_WORDS * k + j]
+        reset_table(plan.table_b, plan.table0_b)
+        reset_table(plan.table_r, plan.table0_r)
+        length, won = play_pair_episode(s, blue, red, tree_b, tree_r, p, plan.table_b, plan.table_r, wb, wr)
         f = float(state_f_base(s))
         _side_row(wb, f, length, -1 if won < 0 else (0 if won == 0 else 1), out, k, 0)
         _side_row(wr, 0.0 - f, length, -1 if won < 0 else (0 if won == 1 else 1), out, k, 1)
@@ -346,7 +358,17 @@ class FusedPairEvaluator:
         wb, wr = self.scratches
         if not self._per_episode:
             play_pair_episodes(
-                layout.start, layout.state, blue, red, tree_b, tree_r, p, words, red_words, *self._tables, out, wb, wr
+                layout.start,
+                layout.state,
+                blue,
+                red,
+                tree_b,
+                tree_r,
+                p,
+                PairPlan(words, red_words, *self._tables),
+                out,
+                wb,
+                wr,
             )
             return out
         for k, st in enumerate(starts):
@@ -356,19 +378,8 @@ class FusedPairEvaluator:
                     st.scenario, seed=st.engine_seed, pathfinder=self.spec.pathfinder, fog=False, rng=self.spec.rng
                 )
                 start = state = game.arrays
-            play_pair_episodes(
-                start,
-                state,
-                blue,
-                red,
-                tree_b,
-                tree_r,
-                p,
-                words[WORDS * k : WORDS * (k + 1)],
-                red_words[N_WORDS * k : N_WORDS * (k + 1)],
-                *self._tables,
-                out[k : k + 1],
-                wb,
-                wr,
+            one = PairPlan(
+                words[WORDS * k : WORDS * (k + 1)], red_words[N_WORDS * k : N_WORDS * (k + 1)], *self._tables
             )
+            play_pair_episodes(start, state, blue, red, tree_b, tree_r, p, one, out[k : k + 1], wb, wr)
         return out
