@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import json
 
+from bt_gp import evaluate_tree
 from bt_gp.evaluation.pair_fitness import evaluate_pair
 from bt_gp.evaluation.seeds import heldout_seed
 from bt_gp.runs import rundir
@@ -37,6 +38,10 @@ def test_coevolve_runs_resumes_and_scores_its_final_bests(tmp_path, run_command)
     scores = json.loads((out / "coevolution_heldout.json").read_text())
     assert set(scores["scripted"]) == set(SCRIPTED_POLICIES)
     assert all(s["episodes"] == 3 and 0.0 <= s["win_rate"] <= 1.0 for s in scores["scripted"].values())
+    assert {"walls", "walls12", "melee8x8", "focus", "hold", "random_start"} == set(scores["transfer"])
+    # against the rush, Blue's score is the one-team env's held-out score of the tree
+    rush = [evaluate_tree(scores["blue_tree"], rundir.read_config(out), heldout_seed(0, k)).f_base for k in range(3)]
+    assert scores["scripted"]["rush"]["f_base_mean"] == sum(rush) / 3
     # the pair score is the final bests' held-out episodes, each replayable with evaluate_pair
     config = rundir.read_config(out).replace(episodes=1)
     blue, red = scores["blue_tree"], scores["red_tree"]
