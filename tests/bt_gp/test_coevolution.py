@@ -183,11 +183,20 @@ def test_a_run_logs_one_row_per_generation_and_side_and_its_halls_of_fame(tmp_pa
     assert result.sides[0].best.evaluation["seed"] == derive_seed(cfg.seed, 4, 0, fits.index(max(fits)))
 
 
+def _backends() -> list[str]:
+    try:
+        import ray  # noqa: F401
+    except ImportError:
+        return ["process"]
+    return ["process", "ray"]
+
+
 def test_backends_and_resume_give_the_same_run(tmp_path):
     cfg = small()
     run(cfg, tmp_path / "serial")
-    run(small(backend="process", workers=2), tmp_path / "process")
-    assert rows(tmp_path / "process") == rows(tmp_path / "serial")
+    for backend in _backends():
+        run(small(backend=backend, workers=2), tmp_path / backend)
+        assert rows(tmp_path / backend) == rows(tmp_path / "serial"), backend
 
     def stop_at_1(row, total):
         if row["gen"] == 1:
