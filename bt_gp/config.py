@@ -110,6 +110,7 @@ class EnvConfig(_EnvFields):
 
 
 TOTAL_REWARDS = ("sum", "per_tick", "potential")  # the readings of what lambda multiplies (Config.total_reward)
+PRIMITIVE_SETS = ("paper", "fullgame")  # Config.primitives
 
 
 @dataclass(frozen=True)
@@ -159,6 +160,13 @@ class Config:
     fused: bool = True
     """Evaluate on the compiled one-call episode path (same results as the env API, much faster; false = through
     ``microrts_env.parallel_env``)."""
+    primitives: str = "paper"
+    """The primitive set (``PRIMITIVE_SETS``): ``"paper"`` (ACE, ACB, MTCA, IDLE, CFE, CFA, CFB; Blue's units at reset
+    are the env's agents) or ``"fullgame"`` (those and the economy's HARVEST, TRAIN_WORKER, TRAIN_LIGHT, TRAIN_HEAVY,
+    TRAIN_RANGED, BUILD_BARRACKS, BUILD_BASE, HAS_RES, HAS_BARRACKS, ENEMY_STRONGER; every Blue unit, buildings and
+    produced units included, ticks the tree against a MicroRTS AI: ``bt_gp.fullgame``, whose fitness is
+    ``F_base + 100 * (win - loss) + lam * totalReward``; the tabular gate only; ``fused = false`` plays through
+    the ``engine.game.Game`` API instead of one compiled call, with the same results)."""
     backend: str = "process"
     """Where evaluations run: one of ``bt_gp.runs.backends.BACKENDS`` (``serial``, ``process``, ``ray``)."""
     workers: int = 0
@@ -319,6 +327,12 @@ def _validate(c: Config) -> None:
 
     names = f"{', '.join(BACKENDS[:-1])} or {BACKENDS[-1]}"
     problems.check(c.backend in BACKENDS, f"backend must be {names}, got {c.backend!r}")
+    problems.check(
+        c.primitives in PRIMITIVE_SETS,
+        f"primitives must be one of {', '.join(map(repr, PRIMITIVE_SETS))}, got {c.primitives!r}",
+    )
+    if c.primitives == "fullgame":
+        _fullgame_problems(c, problems)
     problems.add(bounds_problem("workers", c.workers, 0, note=" (0 = all cores)"))
     problems.add(bounds_problem("worker_retries", c.worker_retries, 0))
     try:
@@ -331,6 +345,21 @@ def _validate(c: Config) -> None:
         f"got {len(c.rl.oracle_veto)}",
     )
     problems.raise_if_any(ConfigError)
+
+
+def _fullgame_problems(c: Config, problems: Problems) -> None:
+    """What ``primitives = "fullgame"`` does not support (``bt_gp.fullgame``)."""
+    rl = c.rl
+    problems.check(rl.kind == "tabular", f"primitives = 'fullgame' needs rl.kind = 'tabular', got {rl.kind!r}")
+    problems.check(not rl.inherit_q, "primitives = 'fullgame' does not support rl.inherit_q")
+    problems.check(not rl.carry_q, "primitives = 'fullgame' does not support rl.carry_q")
+    problems.check(not rl.oracle_veto, "primitives = 'fullgame' does not support rl.oracle_veto")
+    problems.check(
+        c.total_reward == "sum", f"primitives = 'fullgame' needs total_reward = 'sum', got {c.total_reward!r}"
+    )
+    env = c.env
+    problems.check(not env.scenarios, "primitives = 'fullgame' does not support env.scenarios")
+    problems.check(not env.random_start, "primitives = 'fullgame' does not support env.random_start")
 
 
 def _toml_value(v: Any) -> str:

@@ -64,7 +64,7 @@ def fresh_seed() -> int:
 def toolbox(config: Config | None = None) -> base.Toolbox:
     """A DEAP toolbox for ``config`` (default: the paper's settings)."""
     config = Config() if config is None else checked_config(config)
-    pset = make_pset()
+    pset = make_pset(config.primitives)
     _, individual_cls = ensure_creator_classes()
     tb = base.Toolbox()
     tb.pset = pset

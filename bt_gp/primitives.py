@@ -13,7 +13,7 @@ from typing import Any
 
 from deap import base, creator, gp
 
-from .trees.nodes import ARITY, CODE_OF, CONTROLS, NAMES, TERMINALS, height, to_string
+from .trees.nodes import ARITY, CODE_OF, CONTROLS, FULLGAME_TERMINALS, NAMES, TERMINALS, height, to_string
 
 
 def _control(name: str, arity: int):
@@ -26,13 +26,21 @@ def _control(name: str, arity: int):
     return build
 
 
-def make_pset() -> gp.PrimitiveSet:
-    """Selector2/3 and Sequence2/3 as primitives; ACE, ACB, MTCA, IDLE, CFE, CFA, CFB as terminals."""
+PRIMITIVE_TERMINALS = {"paper": TERMINALS, "fullgame": FULLGAME_TERMINALS}
+"""The terminals of each primitive set (``Config.primitives``)."""
+
+
+def make_pset(primitives: str = "paper") -> gp.PrimitiveSet:
+    """Selector2/3 and Sequence2/3 as primitives; as terminals ACE, ACB, MTCA, IDLE, CFE, CFA, CFB (``"paper"``),
+    and with ``"fullgame"`` also HARVEST, TRAIN_WORKER, TRAIN_LIGHT, TRAIN_HEAVY, TRAIN_RANGED, BUILD_BARRACKS,
+    BUILD_BASE, HAS_RES, HAS_BARRACKS, ENEMY_STRONGER (``bt_gp.fullgame``)."""
+    if primitives not in PRIMITIVE_TERMINALS:
+        raise ValueError(f"primitives must be one of {', '.join(map(repr, PRIMITIVE_TERMINALS))}, got {primitives!r}")
     pset = gp.PrimitiveSet("BT", 0)
     for name in CONTROLS:
         arity = ARITY[NAMES.index(name)]
         pset.addPrimitive(_control(name, arity), arity, name=name)
-    for name in TERMINALS:
+    for name in PRIMITIVE_TERMINALS[primitives]:
         pset.addTerminal(name, name=name)
     return pset
 

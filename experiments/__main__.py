@@ -12,7 +12,8 @@ stratified bootstrap intervals), ``replay`` (watch a run's best BT: GIF, trace, 
 MicroRTS engine, trace line for line), ``positive-control`` (the gate's positive control measured before
 evolution: fixed trees, the oracle gate, the patience gate and the studies' gates), ``baldwin`` (the
 Baldwin-effect measures of finished runs: generations to a held-out threshold, the share of runs that reach it,
-the final bests with the gate off).
+the final bests with the gate off), ``fullgame`` (the full-game BT campaign, GP-only and GP+RL, and its
+held-out win rates against each MicroRTS AI).
 ``--version`` prints the distribution's version.
 
 A user error (a bad option, config key or value, scenario, run directory, a folder another command is writing)
@@ -41,6 +42,7 @@ COMMANDS = (
     "aggregate",
     "positive-control",
     "baldwin",
+    "fullgame",
 )
 """The commands, in the order ``--help`` lists them; command ``NAME`` is ``main`` of
 ``experiments.commands.NAME`` (``-`` written ``_``)."""

@@ -14,7 +14,7 @@ from microrts_env.validation import checked_integer
 
 from ..config import Config, EnvConfig, checked_config
 from ..gate import N_KEYS, N_STATES, GateConfig
-from ..trees.nodes import compile_tree, to_string
+from ..trees.nodes import HARVEST, compile_tree, to_string
 from .fused import R_COMPONENTS, R_F_BASE, R_LENGTH, R_POTENTIAL, R_TOTAL, R_WINNER, FusedEvaluator
 from .results import Evaluation
 from .seeds import checked_seed, derive_seed, heldout_seed
@@ -80,6 +80,16 @@ def evaluate_tree(
     # a deterministic evaluation plays one episode: the others would be the same game
     played = 1 if _deterministic(config) else config.episodes
     compiled = _compiled(tree)
+    if config.primitives == "fullgame":
+        if q0 is not None:
+            raise ValueError("a full-game evaluation starts from a zero Q-table: q0 is not supported")
+        from ..fullgame.evaluation import evaluate_fullgame  # imported here: it imports this package's modules
+
+        return evaluate_fullgame(compiled, config, seed, played)
+    if compiled[0].max() >= HARVEST:
+        raise ValueError(
+            f"{to_string(compiled[0].tolist())!r} has full-game terminals: they need primitives = 'fullgame'"
+        )
     rows, final = _play(compiled, config, [seed], played, q0)
     return _summary(rows * (config.episodes // played), config, compiled.shape[1], seed, final)
 
@@ -156,12 +166,13 @@ def heldout_evaluations(
     """Score ``tree`` on ``episodes`` fresh episodes that evolution never saw: episode k is exactly the one-episode
     ``evaluate_tree(tree, config, heldout_seed(run_seed, k), q0)`` (so any of them can be re-played with the
     public API; ``q0``: the Q-table every episode starts from, zeros if None), all played in one compiled call. A
-    deterministic config (:meth:`Config.deterministic`) plays one and repeats it. With ``rl.inherit_q`` each
-    episode is its own call, so that each evaluation carries the table its own episode ended with."""
+    deterministic config (:meth:`Config.deterministic`) plays one and repeats it. With ``rl.inherit_q``, and in the
+    full game (``primitives = "fullgame"``), each episode is its own call, so that each evaluation carries the
+    table its own episode ended with."""
     config, run_seed = checked_config(config), checked_seed(run_seed, "run_seed")
     episodes = checked_integer(episodes, 1, "episodes must be a positive integer")
     one = config.replace(episodes=1, rl=dataclasses.replace(config.rl, carry_q=False))
-    if config.rl.inherit_q:
+    if config.rl.inherit_q or config.primitives == "fullgame":
         return [evaluate_tree(tree, one, heldout_seed(run_seed, k), q0) for k in range(episodes)]
     seeds = [heldout_seed(run_seed, k) for k in range(1 if _deterministic(config) else episodes)]
     compiled = _compiled(tree)

@@ -39,7 +39,7 @@ from ..gate import (
     tick,
 )
 from ..gate.learner import gather, learn, network_values, start_episode, table_kind, table_row
-from ..trees.nodes import compile_tree
+from ..trees.nodes import HARVEST, compile_tree
 from .results import EpisodeResult
 
 
@@ -53,6 +53,10 @@ class BTController:
 
     def __post_init__(self) -> None:
         self.compiled = compile_tree(self.tree)
+        if self.compiled[0].max() >= HARVEST:
+            raise ValueError(
+                f"{self.tree!r} has full-game terminals, which the tactical env cannot play (bt_gp.fullgame)"
+            )
         self.learner = new_learner(self.gate)
         self.q = self.learner.table
         self._params = self.gate.params()

@@ -14,8 +14,19 @@ from microrts_env._jit import kernel, leaf_kernel
 from microrts_env.engine.prng import uniform
 from microrts_env.envs.actions import ACB, ACE, IDLE, MTCA
 
-from ..trees.nodes import ARITY, CFA, CFE, KEY_OF_CODE, LEFT, LOGROW, NEXT, NODE, SEL2, SEL3
-from .context import CX_ALLY2, CX_BUILDING, CX_DETECTED, CX_ENEMY, CX_IN_RANGE, CX_MTCA, MTCA_ADJACENT, MTCA_GO
+from ..trees.nodes import ARITY, CFA, CFE, HARVEST, HAS_RES, KEY_OF_CODE, LEFT, LOGROW, NEXT, NODE, SEL2, SEL3
+from .context import (
+    CX_ALLY2,
+    CX_BUILDING,
+    CX_DETECTED,
+    CX_ENEMY,
+    CX_FG_BITS,
+    CX_IN_RANGE,
+    CX_MTCA,
+    MTCA_ADJACENT,
+    MTCA_GO,
+    N_CONTEXT_FULLGAME,
+)
 
 N_KEYS = 7
 SUCCESS, FAILURE, RUNNING = 0, 1, 2
@@ -47,14 +58,29 @@ OUTCOME_NAMES = {
 
 
 @leaf_kernel
+def _allowed(ctx: np.ndarray, code: int) -> bool:
+    """Whether the unit's type allows tactical actuator ``code``: always in the paper's context (``N_CONTEXT``
+    fields); in a full-game context (``bt_gp.fullgame.context``) as its bit ``code`` of ``CX_FG_BITS`` says."""
+    return ctx.shape[0] < N_CONTEXT_FULLGAME or (ctx[CX_FG_BITS] >> code) & 1 == 1
+
+
+@leaf_kernel
 def execute_terminal(code: int, ctx: np.ndarray) -> tuple:
-    """(status, tactical action or -1) of a terminal: actuators that issue an order return RUNNING, ones that
-    cannot apply FAILURE, MTCA next to the ally SUCCESS; conditions SUCCESS or FAILURE."""
+    """(status, action or -1) of a terminal: actuators that issue an order return RUNNING and their action (the
+    tactical action id, or a full-game actuator's node code), ones that cannot apply FAILURE, MTCA next to the ally
+    SUCCESS; conditions SUCCESS or FAILURE. A full-game terminal reads its bit of ``CX_FG_BITS`` (the actuator
+    applies, the condition holds) and FAILS in the paper's context, which has no such field."""
+    if code >= HARVEST:
+        if ctx.shape[0] < N_CONTEXT_FULLGAME or (ctx[CX_FG_BITS] >> code) & 1 == 0:
+            return FAILURE, -1
+        return (RUNNING, code) if code < HAS_RES else (SUCCESS, -1)
     if code == ACE:
-        return (RUNNING, ACE) if ctx[CX_ENEMY] == 1 else (FAILURE, -1)
+        return (RUNNING, ACE) if ctx[CX_ENEMY] == 1 and _allowed(ctx, ACE) else (FAILURE, -1)
     if code == ACB:
-        return (RUNNING, ACB) if ctx[CX_BUILDING] == 1 else (FAILURE, -1)
+        return (RUNNING, ACB) if ctx[CX_BUILDING] == 1 and _allowed(ctx, ACB) else (FAILURE, -1)
     if code == MTCA:
+        if not _allowed(ctx, MTCA):
+            return FAILURE, -1
         m = ctx[CX_MTCA]
         if m == MTCA_GO:
             return RUNNING, MTCA
@@ -118,10 +144,10 @@ def gated_terminal(
 
 @leaf_kernel
 def row_threshold(values: np.ndarray, row: int, p: np.ndarray) -> float:
-    """Algorithm 1's theta for the key values ``values[row]``: :func:`threshold` of the row's best value, with the
-    gate parameters ``p``."""
+    """Algorithm 1's theta for the key values ``values[row]`` (one per key: ``N_KEYS``, or the full-game gate's
+    ``len(nodes.FULLGAME_KEYS)``): :func:`threshold` of the row's best value, with the gate parameters ``p``."""
     q_max = values[row, 0]
-    for k in range(1, N_KEYS):
+    for k in range(1, values.shape[1]):
         if values[row, k] > q_max:
             q_max = values[row, k]
     return threshold(q_max, p[P_FACTOR], int(p[P_THRESHOLD]))

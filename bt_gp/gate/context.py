@@ -23,6 +23,10 @@ N_STATES = 72
 # context vector fields
 CX_STATE, CX_ENEMY, CX_ALLY2, CX_BUILDING, CX_MTCA, CX_DETECTED, CX_IN_RANGE, CX_IDLE = range(8)
 N_CONTEXT = 8
+CX_FG_BITS = 8
+"""A full-game context's extra field (``bt_gp.fullgame.context``): bit ``c`` set where terminal code ``c`` applies
+(an actuator: the unit's type allows it, and a full-game one can issue its order now) or holds (a condition)."""
+N_CONTEXT_FULLGAME = 9
 MTCA_NO_ALLY, MTCA_ADJACENT, MTCA_GO = 0, 1, 2
 
 # feature indices (microrts_env.envs.observations.FEATURE_NAMES)

@@ -8,6 +8,12 @@ Node codes (prefix order, one int per node):
 | 4-6 | CFE, CFA, CFB | conditions | 0 |
 | 7, 8 | Selector2, Selector3 | control: first child that does not fail | 2, 3 |
 | 9, 10 | Sequence2, Sequence3 | control: first child that does not succeed | 2, 3 |
+| 11-17 | HARVEST, TRAIN_WORKER, TRAIN_LIGHT, TRAIN_HEAVY, TRAIN_RANGED, BUILD_BARRACKS, BUILD_BASE | full game | 0 |
+| 18-20 | HAS_RES, HAS_BARRACKS, ENEMY_STRONGER | full-game conditions | 0 |
+
+The full-game terminals (codes 11-20, :data:`FULLGAME_TERMINALS`) belong to the full-game primitive set
+(``bt_gp.fullgame``, ``Config.primitives = "fullgame"``); the paper's set, and the paper's Q-table of 7 keys, use
+codes 0-10 only.
 
 A tree is written as its DEAP string, e.g. ``Selector2(Sequence2(CFE, ACE), MTCA)``.
 """
@@ -26,10 +32,27 @@ from microrts_env.envs.actions import N_TACTICAL, TACTICAL_NAMES
 CFE, CFA, CFB, SEL2, SEL3, SEQ2, SEQ3 = range(N_TACTICAL, N_TACTICAL + 7)
 ACTUATORS = TACTICAL_NAMES
 CONDITIONS = ("CFE", "CFA", "CFB")
-NAMES = ACTUATORS + CONDITIONS + ("Selector2", "Selector3", "Sequence2", "Sequence3")
-ARITY = (0, 0, 0, 0, 0, 0, 0, 2, 3, 2, 3)
-TERMINALS = ACTUATORS + CONDITIONS
 CONTROLS = ("Selector2", "Selector3", "Sequence2", "Sequence3")
+# the full-game terminals, after the controls (so that the paper's codes stay what they are)
+FULLGAME_ACTUATORS = (
+    "HARVEST",
+    "TRAIN_WORKER",
+    "TRAIN_LIGHT",
+    "TRAIN_HEAVY",
+    "TRAIN_RANGED",
+    "BUILD_BARRACKS",
+    "BUILD_BASE",
+)
+FULLGAME_CONDITIONS = ("HAS_RES", "HAS_BARRACKS", "ENEMY_STRONGER")
+HARVEST = SEQ3 + 1
+"""The code of the first full-game actuator; actuator k of :data:`FULLGAME_ACTUATORS` is ``HARVEST + k``."""
+HAS_RES = HARVEST + len(FULLGAME_ACTUATORS)
+"""The code of the first full-game condition; condition k of :data:`FULLGAME_CONDITIONS` is ``HAS_RES + k``."""
+NAMES = ACTUATORS + CONDITIONS + CONTROLS + FULLGAME_ACTUATORS + FULLGAME_CONDITIONS
+ARITY = (0, 0, 0, 0, 0, 0, 0, 2, 3, 2, 3) + (0,) * (len(FULLGAME_ACTUATORS) + len(FULLGAME_CONDITIONS))
+TERMINALS = ACTUATORS + CONDITIONS
+FULLGAME_TERMINALS = TERMINALS + FULLGAME_ACTUATORS + FULLGAME_CONDITIONS
+"""The terminals of the full-game primitive set: the paper's seven, then the economy's actuators and conditions."""
 DESCRIPTIONS = {
     "ACE": "attack the closest enemy unit",
     "ACB": "attack the closest enemy building",
@@ -38,10 +61,24 @@ DESCRIPTIONS = {
     "CFE": "an enemy unit exists?",
     "CFA": "an ally within distance 2?",
     "CFB": "an enemy building exists?",
+    "HARVEST": "harvest the closest resource (return it when carrying)",
+    "TRAIN_WORKER": "train a Worker",
+    "TRAIN_LIGHT": "train a Light",
+    "TRAIN_HEAVY": "train a Heavy",
+    "TRAIN_RANGED": "train a Ranged",
+    "BUILD_BARRACKS": "build a Barracks",
+    "BUILD_BASE": "build a Base",
+    "HAS_RES": "resources for the cheapest unit?",
+    "HAS_BARRACKS": "an own Barracks exists?",
+    "ENEMY_STRONGER": "enemy army hp above ours?",
 }
 # Q-learning keys in the paper's Table 1 order (the gate's action set)
 KEYS = ("ACE", "ACB", "MTCA", "CFE", "CFA", "CFB", "IDLE")
-KEY_OF_CODE = (0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1)  # node code -> key, -1 for controls
+FULLGAME_KEYS = KEYS + FULLGAME_ACTUATORS + FULLGAME_CONDITIONS
+"""The full-game gate's keys: the paper's seven, then one per full-game terminal (key ``7 + k`` for code
+``HARVEST + k``)."""
+# node code -> key, -1 for controls
+KEY_OF_CODE = (0, 1, 2, 6, 3, 4, 5, -1, -1, -1, -1) + tuple(range(len(KEYS), len(FULLGAME_KEYS)))
 
 _TOKEN = re.compile(r"\s*(?:([A-Za-z_][A-Za-z0-9_]*|[(),])|(\S))")  # a token, or (group 2) a bad character
 CODE_OF = {name: code for code, name in enumerate(NAMES)}
@@ -328,12 +365,15 @@ def to_text(text: str) -> str:
     return "\n".join(lines)
 
 
+_ALL_CONDITIONS = CONDITIONS + FULLGAME_CONDITIONS
+
+
 def to_dot(text: str, name: str = "BT") -> str:
     """Graphviz DOT source of the tree (controls as boxes, conditions as ellipses, actuators as rounded boxes)."""
     codes = parse(text)
     lines = [f"digraph {name} {{", "  node [fontname=Helvetica];"]
     for i, c in enumerate(codes):
-        shape = "box" if ARITY[c] else ("ellipse" if NAMES[c] in CONDITIONS else "box, style=rounded")
+        shape = "box" if ARITY[c] else ("ellipse" if NAMES[c] in _ALL_CONDITIONS else "box, style=rounded")
         lines.append(f'  n{i} [label="{_label(c)}", shape={shape}];')
     lines += [f"  n{a} -> n{b};" for a, b in _edges(codes)]
     lines.append("}")
@@ -346,6 +386,6 @@ def to_mermaid(text: str) -> str:
     lines = ["flowchart TD"]
     for i, c in enumerate(codes):
         label = _label(c).replace('"', "'")
-        lines.append(f'  n{i}["{label}"]' if ARITY[c] or NAMES[c] in ACTUATORS else f'  n{i}{{"{label}"}}')
+        lines.append(f'  n{i}["{label}"]' if ARITY[c] or NAMES[c] not in _ALL_CONDITIONS else f'  n{i}{{"{label}"}}')
     lines += [f"  n{a} --> n{b}" for a, b in _edges(codes)]
     return "\n".join(lines)

@@ -280,3 +280,14 @@ def player_action(s: State, p: int, policy: int) -> None:
     translate_actions(s, p)
     if strategy and glob[G_AA_CHANGES] != changes:
         glob[G_UNSETTLED] = 1
+
+
+# the AbstractionLayerAI helpers other controllers reuse (bt_gp's full-game actuators give their orders with them)
+harvest_closest = _harvest_closest
+"""``harvest_closest(s, u, p)``: :func:`_harvest_closest`, the Harvest order of the AIs' Workers."""
+build_if_not_already = _build_if_not_already
+"""``build_if_not_already(s, u, t, r0)``: :func:`_build_if_not_already`, the AIs' Build order (the reserved cell)."""
+closest_of = _closest
+"""``closest_of(s, u, p, stockpile)``: :func:`_closest`, the closest Resource or own stockpile of a Worker."""
+count_units = _count
+"""``count_units(s, p, t)``: :func:`_count`, how many units of type ``t`` player ``p`` has."""
