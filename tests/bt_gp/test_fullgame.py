@@ -22,7 +22,8 @@ from bt_gp.fullgame.episode import (
     FullGameEpisodes,
 )
 from bt_gp.fullgame.evaluation import OUTCOME_WEIGHT
-from bt_gp.gate import CX_FG_BITS, GateConfig
+from bt_gp.gate import GateConfig
+from bt_gp.gate.context import CX_FG_BITS
 from bt_gp.primitives import make_pset
 from bt_gp.runs.evolution import run
 from bt_gp.trees.nodes import CODE_OF, FULLGAME_KEYS, FULLGAME_TERMINALS, KEY_OF_CODE, TERMINALS, compile_tree
@@ -174,7 +175,8 @@ def test_the_fitness_and_the_heldout_episodes():
     config = fullgame_config()
     tree = "Selector3(TRAIN_WORKER, Sequence2(HAS_RES, HARVEST), ACE)"
     e = evaluate_tree(tree, config, 5)
-    assert e.fitness == pytest.approx(e.f_base + OUTCOME_WEIGHT * e.components["outcome"])
+    assert config.lam == 0.3  # the default: the gate's total reward counts too
+    assert e.fitness == pytest.approx(e.f_base + OUTCOME_WEIGHT * e.components["outcome"] + 0.3 * e.total_reward)
     assert evaluate_tree(tree, config.replace(fused=False), 5) == e  # the Game-API path: the same numbers
     one = heldout_evaluations(tree, config, 3, episodes=3)
     assert [h.seed for h in one] == [h.seed for h in heldout_evaluations(tree, config, 3, episodes=3)]
