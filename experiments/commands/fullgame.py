@@ -9,11 +9,11 @@ Arm ``gp_rl`` is the config as it is (its gate on), arm ``gp_only`` the same wit
 ``ARM_sSEED`` of the campaign lives in ``DIR/ARM_sSEED``. Runs not yet finished are played (one at a time by
 default; an interrupted one resumes exactly, as every campaign), then every finished run's final best tree
 (``best.json``) is re-played on ``--games`` fresh held-out episodes against each opponent of ``--opponents``
-(episode k seeded ``heldout_seed(run seed, k)``, which evolution never used). ``--report-only`` plays no run and
-scores the finished ones. Written to ``DIR``: ``fullgame_heldout.json`` (one object per run and opponent: ``run``,
-``arm``, ``seed``, ``opponent``, ``tree``, ``games``, ``win_rate``, ``draw_rate``, ``loss_rate``, ``f_base_mean``)
-and ``fullgame_report.md`` (per arm and opponent: the mean win rate over seeds with its 95% t-interval, and the
-gate's difference from GP-only).
+(episode k seeded ``heldout_seed(run seed, k)``, which evolution never used), kept in the run's folder.
+``--report-only`` plays no run and scores the finished ones. Written to ``DIR``: ``fullgame_heldout.json`` (one
+object per run and opponent: ``run``, ``arm``, ``seed``, ``opponent``, ``tree``, ``games``, ``win_rate``,
+``draw_rate``, ``loss_rate``, ``f_base_mean``) and ``fullgame_report.md`` (per arm and opponent: the mean win
+rate over seeds with its 95% t-interval, and the gate's difference from GP-only).
 """
 
 from __future__ import annotations
@@ -87,17 +87,27 @@ def score_against(tree: str, config: Config, opponent: str, games: int) -> dict[
 
 
 def score_runs(specs: list[RunSpec], opponents: list[str], games: int) -> list[dict[str, Any]]:
-    """One held-out entry per finished run and opponent."""
+    """One held-out entry per finished run and opponent. Each run's entries are kept in its folder
+    (``ARM_sSEED/fullgame_heldout.json``, written once per opponent list and game count): a run folder of a
+    checkout, which has no checkpoint (it is not committed), is scored from that file."""
     entries = []
     for spec in specs:
+        path = spec.out / HELDOUT
+        kept = json.loads(path.read_text()) if path.is_file() else None
+        if kept is not None and [e["opponent"] for e in kept] == opponents and all(e["games"] == games for e in kept):
+            entries += kept
+            continue
         if not finished(spec):
             continue
         tree = rundir.read_best(spec.out)["tree"]
         arm = spec.out.name.rsplit("_s", 1)[0]
+        scored = []
         for opponent in opponents:
             entry = {"run": spec.out.name, "arm": arm, "seed": spec.config.seed, "opponent": opponent, "tree": tree}
             entry.update(score_against(tree, spec.config, opponent, games))
-            entries.append(entry)
+            scored.append(entry)
+        rundir.write_atomic(path, json.dumps(scored, indent=1) + "\n")
+        entries += scored
     return entries
 
 
