@@ -276,7 +276,7 @@ def test_scored_trees_height_and_codes_match_deap_and_the_parser():
     [
         ([7, 0], "lacks children"),  # Selector2 with one child
         ([0, 1], "not exactly one tree"),
-        ([11], "not a list of node codes"),
+        ([21], "not a list of node codes"),  # one past the last code (ENEMY_STRONGER, 20)
         ([0.0], "not a list of node codes"),
         ([[7, 0, 1]], "not a list of node codes"),
         ([], "not exactly one tree"),

@@ -4,7 +4,9 @@ to MicroRTS's plain loop through the ``Game`` API, the primitive set, the config
 
 from __future__ import annotations
 
+import json
 import random
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -25,8 +27,10 @@ from bt_gp.fullgame.evaluation import OUTCOME_WEIGHT
 from bt_gp.gate import GateConfig
 from bt_gp.gate.context import CX_FG_BITS
 from bt_gp.primitives import make_pset
+from bt_gp.runs import rundir
 from bt_gp.runs.evolution import run
 from bt_gp.trees.nodes import CODE_OF, FULLGAME_KEYS, FULLGAME_TERMINALS, KEY_OF_CODE, TERMINALS, compile_tree
+from experiments.commands.fullgame import score_against
 from microrts_env import EpisodeSpec
 from microrts_env.engine import layout as L
 from microrts_env.engine.state import GameState
@@ -193,3 +197,20 @@ def test_a_short_fullgame_run_and_its_resume(tmp_path):
     assert [r["best_tree"] for r in again.rows] == [r["best_tree"] for r in first.rows]
     assert [r["best_fitness"] for r in again.rows] == [r["best_fitness"] for r in first.rows]
     assert first.rows[-1]["best_f_base"] == again.rows[-1]["best_f_base"] and R_F_BASE == 0
+
+
+RECORDED = Path(__file__).parents[2] / "docs" / "results" / "fullgame_bt" / "fullgame_heldout.json"
+
+
+@pytest.mark.skipif(not RECORDED.is_file(), reason="no recorded full-game campaign")
+def test_the_recorded_campaigns_win_rates_replay():
+    """docs/results/fullgame_bt: the first recorded entry of each arm and opponent family re-played with the public
+    API from its run's config.toml gives the recorded held-out rates."""
+    entries = json.loads(RECORDED.read_text())
+    picked = {}
+    for e in entries:
+        picked.setdefault((e["arm"], e["opponent"] in ("WorkerRush", "LightRush")), e)
+    for e in picked.values():
+        config = rundir.read_config(RECORDED.parent / e["run"])
+        got = score_against(e["tree"], config, e["opponent"], e["games"])
+        assert got == {k: e[k] for k in got}, e["run"]
