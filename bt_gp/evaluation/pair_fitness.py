@@ -30,8 +30,8 @@ _NO_TABLE = np.zeros(0)
 def checked_pair_config(config: Any) -> Config:
     """``config`` if two trees can be played against each other under it, else a ValueError naming the setting:
     each side's gate starts afresh every episode, so ``rl.inherit_q`` and ``rl.carry_q`` have no meaning here, an
-    oracle gate needs a scripted Red, and the two-team env has no partial observability; a learned gate
-    (``rl.kind`` dqn or actor_critic) needs ``fused = false``."""
+    oracle gate needs a scripted Red, the two-team env has no partial observability and is tactical (the paper's
+    primitives); a learned gate (``rl.kind`` dqn or actor_critic) needs ``fused = false``."""
     config = checked_config(config)
     rl = config.rl
     if rl.enabled and (rl.inherit_q or rl.carry_q or rl.oracle_veto):
@@ -41,6 +41,10 @@ def checked_pair_config(config: Any) -> Config:
         )
     if config.env.partial_obs:
         raise ConfigError("env.partial_obs: the two-team env has no partial observability")
+    if config.primitives != "paper":
+        raise ConfigError(
+            f"primitives = {config.primitives!r}: two trees play each other on the tactical two-team env only"
+        )
     if rl.enabled and rl.learned and config.fused:
         raise ConfigError(
             f"rl.kind = {rl.kind!r}: two trees with a learned gate play through the env API (fused = false)"

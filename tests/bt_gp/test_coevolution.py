@@ -130,6 +130,7 @@ def test_evaluate_against_is_the_mean_over_its_opponents():
         ({"rl": {"inherit_q": True}}, "rl.inherit_q is not available"),
         ({"rl": {"carry_q": True}}, "rl.carry_q is not available"),
         ({"env": {"partial_obs": True}}, "no partial observability"),
+        ({"primitives": "fullgame"}, "tactical two-team env only"),
         ({"rl": {"kind": "dqn"}}, "fused = false"),
     ],
 )
