@@ -29,7 +29,7 @@ import numpy as np
 from gymnasium.utils import seeding
 
 from microrts_env import EpisodeSpec
-from microrts_env._jit import kernel
+from microrts_env._jit import kernel, record
 from microrts_env.engine import layout as L
 from microrts_env.engine.game import Game, policy_id
 from microrts_env.engine.loop import issue_orders, next_cycle, quiet_end
@@ -53,6 +53,7 @@ units on the board before cycle ``t``), the length in cycles, the winner (0 Blue
 Blue's tree ticks, and the units each player produced."""
 
 
+@record
 class Memory(NamedTuple):
     """Per unit row (the state's capacity): what its last decision was, for its next TD update."""
 
@@ -167,15 +168,14 @@ def play_fullgame(
     p: np.ndarray,
     rng: np.ndarray,
     log: np.ndarray,
-    m_state: np.ndarray,
-    m_keys: np.ndarray,
-    m_reward: np.ndarray,
+    m: Memory,
     out: np.ndarray,
 ) -> None:
     """One episode from the state ``s`` (reset and seeded by the caller) against the AI ``opponent``
     (``layout.P_*``), to game over or ``max_cycles``; its result row into ``out``. Quiet stretches (nobody can act,
     nothing completes) are jumped over as ``engine.game.play`` does: they change nothing, so their rewards are 0."""
     glob = s.glob
+    m_state, m_keys, m_reward = m.state, m.keys, m.reward
     for u in range(m_keys.shape[0]):
         m_keys[u] = 0
         m_reward[u] = 0.0
@@ -215,13 +215,11 @@ def play_fullgame_entry(
     p: np.ndarray,
     rng: np.ndarray,
     log: np.ndarray,
-    m_state: np.ndarray,
-    m_keys: np.ndarray,
-    m_reward: np.ndarray,
+    m: tuple,
     out: np.ndarray,
 ) -> None:
-    """:func:`play_fullgame` as Python calls it (the ``State`` as the plain tuple of its arrays)."""
-    play_fullgame(State(*s), opponent, max_cycles, tree, ctx, table, p, rng, log, m_state, m_keys, m_reward, out)
+    """:func:`play_fullgame` as Python calls it (the ``State`` and the ``Memory`` as plain tuples of their arrays)."""
+    play_fullgame(State(*s), opponent, max_cycles, tree, ctx, table, p, rng, log, Memory(*m), out)
 
 
 @kernel
@@ -336,9 +334,7 @@ class FullGameEpisodes:
             gate.params(),
             rng,
             self.log,
-            m.state,
-            m.keys,
-            m.reward,
+            tuple(m),
             out,
         )
         return out
