@@ -1,9 +1,10 @@
-"""Two BTs against each other: Blue's tree plays Blue's units and Red's tree Red's, each with its own per-episode
-gate, on the two-team env (``EpisodeSpec.red = "agents"``), through the env API (:func:`play_pair`, the shim's
-loop over both teams' agents of ``microrts_env.parallel_env(red="agents")``) or on the fused path
-(:class:`FusedPairEvaluator`: one compiled call plays the episodes with the kernels of :mod:`.fused`, the two teams'
-agents each with their own :class:`~.fused.Setup`, :class:`~.fused.Scratch` and Q-table). Both give the same
-numbers (the tests check it on random tree pairs, GP-only and GP+RL).
+"""Two BTs against each other: Blue's tree plays Blue's units and Red's tree Red's, each with its own per-episode gate
+(the two gates' settings may differ: a tree plays with the gate it evolved with), on the two-team env
+(``EpisodeSpec.red = "agents"``), through the env API (:func:`play_pair`, the shim's loop over both teams' agents of
+``microrts_env.parallel_env(red="agents")``) or on the fused path (:class:`FusedPairEvaluator`: one compiled call
+plays the episodes with the kernels of :mod:`.fused`, the two teams' agents each with their own
+:class:`~.fused.Setup`, :class:`~.fused.Scratch` and Q-table). Both give the same numbers (the tests check it on
+random tree pairs, GP-only and GP+RL).
 
 Each side is scored from its own perspective: its ``f_base`` is ``(own hp - other hp) + (own damage - other
 damage)`` (Red's is Blue's negated), its total reward the sum of its own agents' Table 2 rewards (the env scores
@@ -171,17 +172,18 @@ def play_pair_episode(
     red: Setup,
     tree_b: np.ndarray,
     tree_r: np.ndarray,
-    p: np.ndarray,
+    p_b: np.ndarray,
+    p_r: np.ndarray,
     table_b: np.ndarray,
     table_r: np.ndarray,
     wb: Scratch,
     wr: Scratch,
 ) -> tuple:
-    """One episode from the state given (time 0) to its end, Blue's agents ticking ``tree_b`` on ``table_b`` and
-    Red's ``tree_r`` on ``table_r`` (table gates, parameters ``p``); each side's component sums and potentials go
-    to its scratch. ``fused.play_episode``'s loop with both teams' agents in it: both decide, quiet stretches are
-    jumped over for both, else the step, both sides' reward terms and TD updates, and both sides' agents retire.
-    Returns (cycles, winner)."""
+    """One episode from the state given (time 0) to its end, Blue's agents ticking ``tree_b`` on ``table_b`` with the
+    gate parameters ``p_b`` and Red's ``tree_r`` on ``table_r`` with ``p_r`` (table gates); each side's component
+    sums and potentials go to its scratch. ``fused.play_episode``'s loop with both teams' agents in it: both decide,
+    quiet stretches are jumped over for both, else the step, both sides' reward terms and TD updates, and both sides'
+    agents retire. Returns (cycles, winner)."""
     glob = s.glob
     begin_episode(blue, wb)
     begin_episode(red, wr)
@@ -190,15 +192,15 @@ def play_pair_episode(
     epoch_r = -1
     remaining = blue.agents.shape[0] + red.agents.shape[0]
     while remaining > 0:
-        _decide(s, blue, tree_b, p, table_b, None, wb, epoch)
-        _decide(s, red, tree_r, p, table_r, None, wr, epoch)
+        _decide(s, blue, tree_b, p_b, table_b, None, wb, epoch)
+        _decide(s, red, tree_r, p_r, table_r, None, wr, epoch)
         t_next = next_cycle(s)
         end = quiet_end(s, t_next, blue.max_cycles)
         if end >= 0:
             t0 = glob[L.G_TIME]
-            epoch_b = _quiet_stretch(s, blue, p, table_b, None, wb, end, epoch, epoch_b)
+            epoch_b = _quiet_stretch(s, blue, p_b, table_b, None, wb, end, epoch, epoch_b)
             glob[L.G_TIME] = t0  # the stretch again, for Red's agents
-            epoch_r = _quiet_stretch(s, red, p, table_r, None, wr, end, epoch, epoch_r)
+            epoch_r = _quiet_stretch(s, red, p_r, table_r, None, wr, end, epoch, epoch_r)
             if end >= blue.max_cycles:
                 break
             continue
@@ -207,8 +209,8 @@ def play_pair_episode(
             epoch += 1
         epoch_b = _tick_components(s, blue, wb, epoch, epoch_b)
         epoch_r = _tick_components(s, red, wr, epoch, epoch_r)
-        _learn(s, blue, p, table_b, None, wb, epoch, over)
-        _learn(s, red, p, table_r, None, wr, epoch, over)
+        _learn(s, blue, p_b, table_b, None, wb, epoch, over)
+        _learn(s, red, p_r, table_r, None, wr, epoch, over)
         done = over or glob[L.G_TIME] >= blue.max_cycles
         remaining -= _retire(s, blue, wb, done) + _retire(s, red, wr, done)
     wb.potential[1] = _potential(blue, wb)
@@ -257,22 +259,24 @@ def play_pair_episodes(
     red: Setup,
     tree_b: np.ndarray,
     tree_r: np.ndarray,
-    p: np.ndarray,
+    p_b: np.ndarray,
+    p_r: np.ndarray,
     plan: PairPlan,
     out: np.ndarray,
     wb: Scratch,
     wr: Scratch,
 ) -> None:
-    """``out.shape[0]`` episodes of the pair, each from ``s0`` with the PRNG words ``plan.words[WORDS k : WORDS (k
-    + 1)]`` and Red's gate words ``plan.red_words[N_WORDS k : N_WORDS (k + 1)]``, each side's table reset to its
-    start. ``out[k, side]`` gets that side's row (``fused.R_*`` columns) in its own perspective."""
+    """``out.shape[0]`` episodes of the pair, each from ``s0`` with the PRNG words ``plan.words[WORDS k : WORDS (k +
+    1)]`` and Red's gate words ``plan.red_words[N_WORDS k : N_WORDS (k + 1)]``, each side's table reset to its start,
+    Blue's gate playing with the parameters ``p_b`` and Red's with ``p_r``. ``out[k, side]`` gets that side's row
+    (``fused.R_*`` columns) in its own perspective."""
     for k in range(out.shape[0]):
         start_game(s0, s, wb, plan.words, k)
         for j in range(N_WORDS):
             wr.gate_rng[j] = plan.red_words[N_WORDS * k + j]
         reset_table(plan.table_b, plan.table0_b)
         reset_table(plan.table_r, plan.table0_r)
-        length, won = play_pair_episode(s, blue, red, tree_b, tree_r, p, plan.table_b, plan.table_r, wb, wr)
+        length, won = play_pair_episode(s, blue, red, tree_b, tree_r, p_b, p_r, plan.table_b, plan.table_r, wb, wr)
         f = float(state_f_base(s))
         _side_row(wb, f, length, -1 if won < 0 else (0 if won == 0 else 1), out, k, 0)
         _side_row(wr, 0.0 - f, length, -1 if won < 0 else (0 if won == 1 else 1), out, k, 1)
@@ -313,15 +317,18 @@ class FusedPairEvaluator:
         n_units = layouts[0].units.shape[0]
         self.scratches = (Scratch.new(n_units, len(blue)), Scratch.new(n_units, len(red)))
         self._per_episode = spec.random_start or bool(spec.scenarios)
-        self._gate: GateConfig | None = None
-        # Blue's table and its start, Red's table and its start (made for the gate of the first call)
-        self._tables: tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray] = (np.zeros((0, 0)),) * 4
-        self._params = np.zeros(0)
+        # per side: the gate of its last call, and what it plays with (parameters, table, the table's start)
+        self._gates: list[GateConfig | None] = [None, None]
+        self._sides: list[tuple[np.ndarray, np.ndarray, np.ndarray]] = [
+            (np.zeros(0), np.zeros((0, 0)), np.zeros((0, 0)))
+        ] * 2
 
-    def _prepare(self, gate: GateConfig) -> np.ndarray:
-        """The gate's parameters, its two tables (one per side) made for it on a new gate; a ValueError for a gate
-        the fused pair path does not play."""
-        if gate is not self._gate:
+    def _prepare(self, side: int, gate: GateConfig) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """Side ``side``'s gate parameters, table and table start, made for ``gate`` when it is not the gate of the
+        side's last call; a ValueError for a gate the fused pair path does not play."""
+        if not isinstance(gate, GateConfig):
+            raise TypeError(f"a side's gate is a GateConfig, got {type(gate).__name__}")
+        if gate is not self._gates[side]:
             if gate.learned:
                 raise ValueError(
                     f"the fused path plays two trees with a table gate (rl.kind tabular or patience), not {gate.kind}; "
@@ -331,11 +338,9 @@ class FusedPairEvaluator:
                 raise ValueError("an oracle gate (rl.oracle_veto) plays against a scripted Red only")
             learner = new_learner(gate)
             assert table_kind(learner.kind)
-            table, table0 = learner.table.shape, learner.table0.shape
-            self._tables = (np.zeros(table), np.zeros(table0), np.zeros(table), np.zeros(table0))
-            self._params = gate.params()
-            self._gate = gate
-        return self._params
+            self._sides[side] = (gate.params(), np.zeros(learner.table.shape), np.zeros(learner.table0.shape))
+            self._gates[side] = gate
+        return self._sides[side]
 
     def play_many(
         self,
@@ -343,12 +348,17 @@ class FusedPairEvaluator:
         red_tree: str | Sequence[int] | np.ndarray,
         gate: GateConfig,
         seeds: Sequence[int],
+        red_gate: GateConfig | None = None,
     ) -> np.ndarray:
         """The episodes reset with ``seeds`` (as :func:`play_pair` seeds them, so the results are the same), each
-        gate afresh: float64[len(seeds), 2, R_FIELDS], ``[k, side]`` side's row of episode k in its own perspective
-        (``fused.R_*`` columns: f_base, total reward, length, winner, components, potential)."""
+        gate afresh, Blue's tree with ``gate`` and Red's with ``red_gate`` (None: ``gate`` too):
+        float64[len(seeds), 2, R_FIELDS], ``[k, side]`` side's row of episode k in its own perspective (``fused.R_*``
+        columns: f_base, total reward, length, winner, components, potential)."""
         tree_b, tree_r = (t if isinstance(t, np.ndarray) else compile_tree(t) for t in (blue_tree, red_tree))
-        p = self._prepare(gate)
+        (p_b, table_b, table0_b), (p_r, table_r, table0_r) = (
+            self._prepare(side, g) for side, g in enumerate((gate, gate if red_gate is None else red_gate))
+        )
+        tables = (table_b, table0_b, table_r, table0_r)
         out = np.empty((len(seeds), 2, R_FIELDS), dtype=np.float64)
         layout = self._layouts[0]
         starts = [episode_start(self.spec, seeding.np_random(seed)[0]) for seed in seeds]
@@ -356,20 +366,10 @@ class FusedPairEvaluator:
         red_words = np.concatenate([seed_words([seed, GATE_STREAMS[1]]) for seed in seeds])
         blue, red = self.setups
         wb, wr = self.scratches
+        played = (tree_b, tree_r, p_b, p_r)  # the trees and their gates' parameters
         if not self._per_episode:
-            play_pair_episodes(
-                layout.start,
-                layout.state,
-                blue,
-                red,
-                tree_b,
-                tree_r,
-                p,
-                PairPlan(words, red_words, *self._tables),
-                out,
-                wb,
-                wr,
-            )
+            plan = PairPlan(words, red_words, *tables)
+            play_pair_episodes(layout.start, layout.state, blue, red, *played, plan, out, wb, wr)
             return out
         for k, st in enumerate(starts):
             start, state = self._layouts[st.scenario_index]
@@ -378,8 +378,6 @@ class FusedPairEvaluator:
                     st.scenario, seed=st.engine_seed, pathfinder=self.spec.pathfinder, fog=False, rng=self.spec.rng
                 )
                 start = state = game.arrays
-            one = PairPlan(
-                words[WORDS * k : WORDS * (k + 1)], red_words[N_WORDS * k : N_WORDS * (k + 1)], *self._tables
-            )
-            play_pair_episodes(start, state, blue, red, tree_b, tree_r, p, one, out[k : k + 1], wb, wr)
+            one = PairPlan(words[WORDS * k : WORDS * (k + 1)], red_words[N_WORDS * k : N_WORDS * (k + 1)], *tables)
+            play_pair_episodes(start, state, blue, red, *played, one, out[k : k + 1], wb, wr)
         return out

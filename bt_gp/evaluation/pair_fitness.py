@@ -8,6 +8,7 @@ F_base and its own units' total reward, read as ``config.total_reward`` says, as
 
 from __future__ import annotations
 
+import dataclasses
 from collections.abc import Sequence
 from typing import Any, NamedTuple
 
@@ -56,9 +57,10 @@ def pair_evaluator(env: EnvConfig) -> FusedPairEvaluator:
     return fused
 
 
-def _deterministic(config: Config) -> bool:
-    """Whether a pair's episodes are all the same game: the gate is off and the two-team episode draws nothing."""
-    if config.rl.enabled:
+def _deterministic(config: Config, red_config: Config | None = None) -> bool:
+    """Whether a pair's episodes are all the same game: both gates are off (``config``'s, and ``red_config``'s
+    when given) and the two-team episode draws nothing."""
+    if config.rl.enabled or (red_config is not None and red_config.rl.enabled):
         return False
     deterministic = _DETERMINISTIC.get(config.env.key)
     if deterministic is None:
@@ -67,36 +69,64 @@ def _deterministic(config: Config) -> bool:
 
 
 def _pair_rows(
-    blue: str | Sequence[int], red: str | Sequence[int], config: Config, seeds: list[int]
+    blue: str | Sequence[int],
+    red: str | Sequence[int],
+    config: Config,
+    seeds: list[int],
+    red_config: Config | None = None,
 ) -> tuple[list[list[float]], list[list[float]]]:
     """Each side's rows (``fused.R_*`` columns, in its own perspective) of the episodes reset with ``seeds``, on
-    the path ``config.fused`` chooses."""
+    the path ``config.fused`` chooses, Blue's gate ``config.gate()`` and Red's ``(red_config or config).gate()``."""
     gate = config.gate()
+    red_gate = gate if red_config is None else red_config.gate()
     trees = (_compiled(blue), _compiled(red))
     if config.fused:
-        rows = pair_evaluator(config.env).play_many(*trees, gate, seeds)
+        rows = pair_evaluator(config.env).play_many(*trees, gate, seeds, red_gate)
         return rows[:, 0].tolist(), rows[:, 1].tolist()
     env = make_pair_env(config.env.spec())
-    blue_bt, red_bt = (BTController(to_string(t[0].tolist()), gate) for t in trees)
+    blue_bt, red_bt = (BTController(to_string(t[0].tolist()), g) for t, g in zip(trees, (gate, red_gate), strict=True))
     results = [play_pair(env, blue_bt, red_bt, s) for s in seeds]
     return [result_row(b) for b, _ in results], [result_row(r) for _, r in results]
 
 
+def checked_red_config(config: Config, red_config: Any) -> Config:
+    """``red_config`` if Red's tree can play with it against a Blue tree under ``config``: a pair config
+    (:func:`checked_pair_config`) whose two-team episode is ``config``'s, else a ValueError naming what differs."""
+    red_config = checked_pair_config(red_config)
+    ours, theirs = pair_spec(config.env.spec()), pair_spec(red_config.env.spec())
+    if ours != theirs:
+        differ = [f.name for f in dataclasses.fields(ours) if getattr(ours, f.name) != getattr(theirs, f.name)]
+        raise ConfigError(
+            f"Red's config plays another two-team episode than Blue's (they differ in {', '.join(differ)}): "
+            "two trees play each other on one episode"
+        )
+    return red_config
+
+
 def evaluate_pair(
-    blue: str | Sequence[int], red: str | Sequence[int], config: Config, seed: int
+    blue: str | Sequence[int], red: str | Sequence[int], config: Config, seed: int, red_config: Config | None = None
 ) -> tuple[Evaluation, Evaluation]:
     """Play ``config.episodes`` episodes of Blue's tree ``blue`` against Red's tree ``red`` on the two-team
     episode of ``config.env`` (episode k reset with ``derive_seed(seed, k)``, each side's gate afresh) and score
     both: (Blue's :class:`Evaluation`, Red's), each from its own side (``fitness = F_base + lam * totalReward``,
     ``wins`` the fraction that side won), on the fused path (``config.fused``) or through the env API, with the
-    same numbers. A deterministic pair (gate off, a start that draws nothing) plays one episode for all."""
+    same numbers. A deterministic pair (both gates off, a start that draws nothing) plays one episode for all.
+
+    ``red_config`` is Red's own configuration (None: ``config``): Red's tree plays with its gate (``rl``) and its
+    Evaluation uses its ``lam``, ``total_reward`` and ``size_penalty``, so that two trees evolved under different
+    settings each play as they evolved; the episodes (env, ``episodes``, ``fused``) are ``config``'s, and
+    ``red_config`` must describe the same two-team episode (:func:`checked_red_config`)."""
     config, seed = checked_pair_config(config), checked_seed(seed)
-    played = 1 if _deterministic(config) else config.episodes
+    red_config = None if red_config is None else checked_red_config(config, red_config)
+    played = 1 if _deterministic(config, red_config) else config.episodes
     seeds = [derive_seed(seed, k) for k in range(played)]
-    sides = _pair_rows(blue, red, config, seeds)
+    sides = _pair_rows(blue, red, config, seeds, red_config)
     repeat = config.episodes // played
     sizes = (_compiled(blue).shape[1], _compiled(red).shape[1])
-    b, r = (_summary(rows * repeat, config, size, seed, _NO_TABLE) for rows, size in zip(sides, sizes, strict=True))
+    scorers = (config, config if red_config is None else red_config)
+    b, r = (
+        _summary(rows * repeat, c, size, seed, _NO_TABLE) for rows, c, size in zip(sides, scorers, sizes, strict=True)
+    )
     return b, r
 
 

@@ -5,6 +5,7 @@ after an interruption."""
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import random
 
@@ -47,6 +48,62 @@ def test_fused_pair_equals_env_api_on_random_tree_pairs(env_name, gate):
         rows = fused.play_many(blue, red, GATES[gate], [500 + i])
         for side in range(2):
             assert result_fields(episode_result(rows[0, side])) == result_fields(want[side]), (side, blue, red)
+
+
+SIDE_GATES = {
+    "blue-on-red-off": (GateConfig(), GateConfig(enabled=False)),
+    "blue-off-red-on": (GateConfig(enabled=False), GateConfig(epsilon=0.3)),
+    "tabular-patience": (GateConfig(epsilon=0.2), GateConfig(kind="patience")),
+}
+
+
+@pytest.mark.parametrize("gates", list(SIDE_GATES))
+def test_fused_pair_equals_env_api_with_a_gate_per_side(gates):
+    blue_gate, red_gate = SIDE_GATES[gates]
+    spec = EpisodeSpec(red="agents", max_cycles=900)
+    env, fused = make_pair_env(spec), FusedPairEvaluator(spec)
+    trees = random_trees(7, seed=len(gates))
+    for i in range(6):
+        blue, red = trees[i], trees[i + 1]
+        want = play_pair(env, BTController(blue, blue_gate), BTController(red, red_gate), 40 + i)
+        rows = fused.play_many(blue, red, blue_gate, [40 + i], red_gate)
+        for side in range(2):
+            assert result_fields(episode_result(rows[0, side])) == result_fields(want[side]), (side, blue, red)
+        # the side gates are kept apart: swapping them back and forth gives the first numbers again
+        fused.play_many(blue, red, red_gate, [40 + i], blue_gate)
+        assert (fused.play_many(blue, red, blue_gate, [40 + i], red_gate) == rows).all()
+
+
+@pytest.mark.parametrize("fused", [True, False], ids=["fused", "env"])
+def test_a_gate_off_red_plays_as_with_the_gate_off_against_a_gated_blue(fused):
+    """Red's ``ACE`` with its own gate off is the scripted rush (as above), while Blue's tree keeps its gate on:
+    Blue's scores are exactly its one-team scores with the gate on against the rush (the gate draws from Blue's
+    stream ``[seed, 1]`` in both), and Red's Evaluation uses Red's own lambda."""
+    blue_config = Config.from_dict({"lam": 0.3, "fused": fused, "episodes": 2, "env": {"max_cycles": 600}})
+    red_config = Config.from_dict({"lam": 0.7, "fused": fused, "rl": {"enabled": False}, "env": {"max_cycles": 600}})
+    for tree in random_trees(4, seed=11):
+        scripted = evaluate_tree(tree, blue_config, 6)
+        blue, red = evaluate_pair(tree, "ACE", blue_config, 6, red_config)
+        assert (blue.f_base, blue.total_reward, blue.fitness, blue.wins) == (
+            scripted.f_base,
+            scripted.total_reward,
+            scripted.fitness,
+            scripted.wins,
+        )
+        assert red.f_base == -blue.f_base and red.fitness == pytest.approx(red.f_base + 0.7 * red.total_reward)
+        # red_config = config is the default
+        assert evaluate_pair(tree, "ACE", blue_config, 6, blue_config) == evaluate_pair(tree, "ACE", blue_config, 6)
+
+
+def test_a_red_config_of_another_episode_is_refused():
+    blue_config = Config.from_dict({"env": {"max_cycles": 600}})
+    red_config = Config.from_dict({"env": {"scenario": "heavies_near", "max_cycles": 600}})
+    with pytest.raises(ValueError, match=r"another two-team episode than Blue.s .*scenario"):
+        evaluate_pair("ACE", "ACE", blue_config, 1, red_config)
+    # the scripted opponent has no role in the two-team episode: a rush-trained config plays a coevolved one
+    evaluate_pair(
+        "ACE", "ACE", blue_config, 1, blue_config.replace(env=dataclasses.replace(blue_config.env, opponent="hold"))
+    )
 
 
 def test_several_fused_pair_episodes_in_one_call_equal_one_by_one():
