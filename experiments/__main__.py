@@ -1,6 +1,7 @@
 """``python -m experiments COMMAND ...``: the application entry point.
 
-Commands: ``evolve`` (one run), ``coevolve`` (Blue's and Red's BTs evolved against each other), ``reproduce`` (the
+Commands: ``evolve`` (one run), ``coevolve`` (Blue's and Red's BTs evolved against each other),
+``coevolution-report`` (coevolved Blue trees against rush-trained ones, on fresh episodes), ``reproduce`` (the
 paper's GP-only vs GP+RL comparison, then the report),
 ``replicate`` (one config over seeds), ``sweep`` (lambda sweep), ``factorial`` (gate x lambda and the Lamarckian
 arm), ``sensitivity`` (the gate's alpha, gamma, epsilon and threshold factor one at a time), ``scenario-search`` (a
@@ -28,6 +29,7 @@ import sys
 COMMANDS = (
     "evolve",
     "coevolve",
+    "coevolution-report",
     "reproduce",
     "replicate",
     "sweep",

@@ -50,11 +50,14 @@ def scripted_scores(tree: str, config: Config, episodes: int) -> dict[str, dict[
     return out
 
 
-def pair_scores(blue: str, red: str, config: Config, episodes: int) -> dict[str, dict[str, Any]]:
+def pair_scores(
+    blue: str, red: str, config: Config, episodes: int, red_config: Config | None = None
+) -> dict[str, dict[str, Any]]:
     """Blue's tree against Red's on ``episodes`` held-out episodes (episode k: ``evaluate_pair`` of one episode with
-    seed ``heldout_seed(run seed, k)``), from each side's perspective."""
+    seed ``heldout_seed(config.seed, k)``, Red with its own ``red_config``, None: ``config``), from each side's
+    perspective."""
     one = config.replace(episodes=1)
-    pairs = [evaluate_pair(blue, red, one, heldout_seed(config.seed, k)) for k in range(episodes)]
+    pairs = [evaluate_pair(blue, red, one, heldout_seed(config.seed, k), red_config) for k in range(episodes)]
     return {SIDES[s]: _summary([p[s].f_base for p in pairs], [p[s].wins for p in pairs]) for s in range(len(SIDES))}
 
 
