@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import dataclasses
 import json
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -173,8 +173,9 @@ def baseline_key(config: Config) -> str:
     return group_key(config.replace(lam=0.0, total_reward="sum", rl=GateConfig(enabled=False)))
 
 
-def find_baseline(name: str, groups: dict[str, list[Run]]) -> str | None:
-    """The GP-only group to compare group ``name`` with (:func:`baseline_key`), or None."""
+def find_baseline(name: str, groups: Mapping[str, Sequence[Any]]) -> str | None:
+    """The GP-only group to compare group ``name`` with (:func:`baseline_key`), or None; ``groups`` maps names to
+    runs, anything with a ``config`` (:class:`Run`)."""
     want = baseline_key(groups[name][0].config)
     return next(
         (

@@ -16,7 +16,7 @@ from bt_gp.evaluation.seeds import heldout_seed
 from bt_gp.runs import coevolution, evolution, rundir
 from experiments.analysis import stats
 from experiments.analysis.crossplay import FinalBest, final_bests, score_blue, sentence
-from tests.helpers import read_jsonl
+from tests.helpers import command, read_jsonl
 
 SMALL = ["population=6", "generations=2", "elites=1", "env.max_cycles=300"]
 GP_ONLY = ["rl.enabled=false", "lam=0.0"]
@@ -38,9 +38,9 @@ def runs(tmp_path_factory):
 
 
 @pytest.fixture(scope="module")
-def report(runs, run_command):
+def report(runs):
     out = runs / "out"
-    r = run_command(
+    r = command(
         "experiments", "coevolution-report", runs / "coev", "--rush", runs / "rush", "--out", out,
         "--episodes", str(EPISODES), "--jobs", "1",
     )  # fmt: skip
