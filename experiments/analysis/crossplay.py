@@ -106,7 +106,10 @@ def _recorded_final(folder: Path) -> tuple[str, int] | None:
     for where in (folder.parent, folder):
         path = where / HELDOUT
         if path.is_file():
-            entries = json.loads(path.read_text())
+            try:
+                entries = json.loads(path.read_text())
+            except json.JSONDecodeError as e:
+                raise rundir.RunDirError(f"{path} is not valid JSON ({e})") from None
             for e in entries if isinstance(entries, list) else []:
                 if isinstance(e, dict) and (where / str(e.get("run"))).resolve() == folder.resolve():
                     return e["tree"], int(e["generation"])
