@@ -17,7 +17,8 @@ holds the best over the whole run by training fitness, another rule.
 **Measures** (held-out F_base of a run's final Blue best, seeded ``bt_gp.heldout_seed(run seed, k)``, so runs of one
 seed meet the same episodes): ``scripted:NAME`` against each scripted policy (``layout.SCRIPTED_POLICIES``, the
 one-team env, :func:`experiments.analysis.coevolution.scripted_scores`), ``transfer:SETTING`` on each transfer
-setting (:func:`experiments.analysis.transfer.transfer_scores`), and ``crossplay:ARM`` against the final Red bests
+setting (:func:`experiments.analysis.transfer.transfer_scores`; ``focus`` and ``hold``, which only change the
+opponent, are their ``scripted:`` measures), and ``crossplay:ARM`` against the final Red bests
 of coevolved arm ARM (the two-team env, :func:`experiments.analysis.coevolution.pair_scores`, each tree with the
 gate and settings it evolved with, ``evaluate_pair``'s ``red_config``): the mean over that arm's runs, the Blue
 tree's own run left out (its Red evolved with it).
@@ -47,7 +48,7 @@ from .coevolution import pair_scores, scripted_scores
 from .groups import find_baseline, group_key, is_gp_only, label
 from .heldout import parallel_map
 from .sections import comparison_verb
-from .transfer import transfer_scores
+from .transfer import SETTINGS, transfer_scores
 
 COEVOLVED, RUSH = "coevolved", "rush-trained"
 """The two kinds of arm."""
@@ -198,10 +199,12 @@ def score_blue(args: tuple[FinalBest, int, dict[str, list[FinalBest]]]) -> dict[
 
 
 def measures_of(scores: dict[str, Any]) -> dict[str, float]:
-    """A run's held-out F_base per measure (:data:`SCRIPTED`, :data:`TRANSFER`, :data:`CROSSPLAY` + name)."""
+    """A run's held-out F_base per measure (:data:`SCRIPTED`, :data:`TRANSFER`, :data:`CROSSPLAY` + name), rush
+    first; a transfer setting that only changes the opponent (``focus``, ``hold``) is its scripted measure, the same
+    episodes, and is not repeated."""
     return {
         **{SCRIPTED + k: v["f_base_mean"] for k, v in scores["scripted"].items()},
-        **{TRANSFER + k: v["f_base_mean"] for k, v in scores["transfer"].items()},
+        **{TRANSFER + k: v["f_base_mean"] for k, v in scores["transfer"].items() if "opponent" not in SETTINGS[k]},
         **{CROSSPLAY + k: v["f_base_mean"] for k, v in scores["crossplay"].items()},
     }
 
@@ -239,7 +242,7 @@ def comparisons(all_arms: list[Arm], entries: list[dict[str, Any]]) -> dict[str,
     ``coevolved_vs_rush`` (each coevolved arm against the rush-trained arm of the same setting), ``within_coevolved``
     and ``within_rush`` (each arm against the GP-only arm of its kind), each ``stats.cross_seed``'s ``{groups,
     comparisons}``."""
-    common = sorted(set.intersection(*(set(e["measures"]) for e in entries)), key=_measure_order)
+    common = [m for m in entries[0]["measures"] if all(m in e["measures"] for e in entries)]
     values = {a.name: {m: [e["measures"][m] for e in entries if e["arm"] == a.name] for m in common} for a in all_arms}
     seeds = {a.name: [r.config.seed for r in a.runs] for a in all_arms}
     rush = [a for a in all_arms if a.kind == RUSH]
@@ -258,10 +261,6 @@ def comparisons(all_arms: list[Arm], entries: list[dict[str, Any]]) -> dict[str,
     return out
 
 
-def _measure_order(m: str) -> tuple[int, str]:
-    return ([SCRIPTED, TRANSFER, CROSSPLAY].index(m.split(":", 1)[0] + ":"), m)
-
-
 def measure_phrase(measure: str) -> str:
     """How a sentence names a measure: ``against the rush``, ``on walls``, ``against coevolved ... Red``."""
     prefix, name = measure.split(":", 1)
@@ -276,12 +275,15 @@ def sentence(treated: str, baseline: str, comparison: dict[str, Any], means: dic
     """One plain sentence on every measure of ``comparison`` (``stats.cross_seed``'s, ``treated`` against
     ``baseline``; ``means`` the two groups' summaries): per measure the verb
     (:func:`experiments.analysis.sections.comparison_verb` of the difference's bootstrap CI), the difference of
-    held-out F_base with its CI, p and A12."""
+    held-out F_base with its CI, p and A12 (the baseline named in the first clause, ``it`` after)."""
     parts = []
-    for m, c in comparison["measures"].items():
+    for i, (m, c) in enumerate(comparison["measures"].items()):
         lo, hi = c["difference_ci95"]
+        verb = comparison_verb(lo, hi)
+        if i:
+            verb = verb.replace(" from", " from it").replace(" to", " to it") if verb != "beats" else "beats it"
         parts.append(
-            f"{comparison_verb(lo, hi)} {baseline} {measure_phrase(m)} by {c['difference']:+.2f} [{lo:+.2f}, "
+            f"{verb}{'' if i else ' ' + baseline} {measure_phrase(m)} by {c['difference']:+.2f} [{lo:+.2f}, "
             f"{hi:+.2f}] ({means[treated][m]['mean']:.2f} vs {means[baseline][m]['mean']:.2f}, p = {c['p']:.3g}, "
             f"A12 {c['A12']:.2f})"
         )

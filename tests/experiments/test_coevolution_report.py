@@ -69,6 +69,9 @@ def test_scores_are_the_held_out_episodes_of_each_blue_best(runs, report):
     want = statistics.fmean(evaluate_tree(rush["blue_tree"], config, heldout_seed(1, k)).f_base for k in range(3))
     assert rush["measures"]["scripted:rush"] == pytest.approx(want)
     assert {"scripted:hold", "scripted:focus", "transfer:walls", "transfer:random_start"} <= set(rush["measures"])
+    assert "transfer:focus" not in rush["measures"] and rush["transfer"]["focus"] == {
+        k: rush["scripted"]["focus"][k] for k in rush["transfer"]["focus"]
+    }  # the same episodes
     # cross-play: every Red of a coevolved arm, each with its own gate; a coevolved Blue meets no Red of its own run
     cross = rush["crossplay"]["coevolved GP+RL (lambda=0.3)"]
     assert [o["run"] for o in cross["opponents"]] == ["../coev/gp_rl_s1", "../coev/gp_rl_s2"]
