@@ -15,7 +15,8 @@ MicroRTS engine, trace line for line), ``positive-control`` (the gate's positive
 evolution: fixed trees, the oracle gate, the patience gate and the studies' gates), ``baldwin`` (the
 Baldwin-effect measures of finished runs: generations to a held-out threshold, the share of runs that reach it,
 the final bests with the gate off), ``battle-cost`` (what the large battles cost on one core: held-out episodes and
-generations of N 100).
+generations of N 100), ``fullgame`` (the full-game BT campaign, GP-only and GP+RL, and its
+held-out win rates against each MicroRTS AI).
 ``--version`` prints the distribution's version.
 
 A user error (a bad option, config key or value, scenario, run directory, a folder another command is writing)
@@ -47,6 +48,7 @@ COMMANDS = (
     "positive-control",
     "baldwin",
     "battle-cost",
+    "fullgame",
 )
 """The commands, in the order ``--help`` lists them; command ``NAME`` is ``main`` of
 ``experiments.commands.NAME`` (``-`` written ``_``)."""
