@@ -154,14 +154,15 @@ def make_pair_env(spec: EpisodeSpec) -> Any:
 
 # ---- the fused path ---------------------------------------------------------------------------------------------
 @leaf_kernel
-def _step_pair(s: State, blue: Setup, red: Setup, wb: Scratch, wr: Scratch, t_next: int) -> bool:
-    """``env.step`` of the two-team env: Blue's agents' actions, then Red's (``fused.apply_actions``), both
-    players' abstraction-layer orders, the hp snapshot of both sides, one engine cycle; returns game over."""
-    apply_actions(s, blue, wb)
-    apply_actions(s, red, wr)
+def _step_pair(s: State, setups: tuple, scratches: tuple, t_next: int) -> bool:
+    """``env.step`` of the two-team env: Blue's agents' actions, then Red's (``fused.apply_actions``; ``setups`` and
+    ``scratches`` are each side's, Blue's first), both players' abstraction-layer orders, the hp snapshot of both
+    sides, one engine cycle; returns game over."""
+    for side in range(2):
+        apply_actions(s, setups[side], scratches[side])
     issue_orders(s, t_next, L.P_EXTERNAL, L.P_EXTERNAL)
-    snapshot_tick(s, wb.hp, wb.waiting)
-    snapshot_tick(s, wr.hp, wr.waiting)
+    for side in range(2):
+        snapshot_tick(s, scratches[side].hp, scratches[side].waiting)
     return cycle(s)
 
 
@@ -183,38 +184,54 @@ def play_pair_episode(
     gate parameters ``p_b`` and Red's ``tree_r`` on ``table_r`` with ``p_r`` (table gates); each side's component
     sums and potentials go to its scratch. ``fused.play_episode``'s loop with both teams' agents in it: both decide,
     quiet stretches are jumped over for both, else the step, both sides' reward terms and TD updates, and both sides'
-    agents retire. Returns (cycles, winner)."""
+    agents retire. Returns (cycles, winner).
+
+    Each phase loops over the sides (Blue first, as the env API plays them) rather than naming each side's call:
+    ``fused``'s steps are inlined into their callers, so one call site per step keeps this kernel the size of
+    ``fused.play_episode`` (twice the call sites doubled its compile time, most of it LLVM's)."""
     glob = s.glob
-    begin_episode(blue, wb)
-    begin_episode(red, wr)
+    setups, trees, params, tables, scratches = (blue, red), (tree_b, tree_r), (p_b, p_r), (table_b, table_r), (wb, wr)
+    for side in range(2):
+        begin_episode(setups[side], scratches[side])
     epoch = 0
     epoch_b = -1  # the epoch each side's reward terms were last computed from scratch in
     epoch_r = -1
     remaining = blue.agents.shape[0] + red.agents.shape[0]
     while remaining > 0:
-        _decide(s, blue, tree_b, p_b, table_b, None, wb, epoch)
-        _decide(s, red, tree_r, p_r, table_r, None, wr, epoch)
+        for side in range(2):
+            _decide(s, setups[side], trees[side], params[side], tables[side], None, scratches[side], epoch)
         t_next = next_cycle(s)
         end = quiet_end(s, t_next, blue.max_cycles)
         if end >= 0:
             t0 = glob[L.G_TIME]
-            epoch_b = _quiet_stretch(s, blue, p_b, table_b, None, wb, end, epoch, epoch_b)
-            glob[L.G_TIME] = t0  # the stretch again, for Red's agents
-            epoch_r = _quiet_stretch(s, red, p_r, table_r, None, wr, end, epoch, epoch_r)
+            for side in range(2):
+                glob[L.G_TIME] = t0  # each side's stretch from its start
+                last = epoch_r if side else epoch_b
+                w = scratches[side]
+                last = _quiet_stretch(s, setups[side], params[side], tables[side], None, w, end, epoch, last)
+                if side == 0:
+                    epoch_b = last
+                else:
+                    epoch_r = last
             if end >= blue.max_cycles:
                 break
             continue
-        over = _step_pair(s, blue, red, wb, wr, t_next)
+        over = _step_pair(s, setups, scratches, t_next)
         if changed_units(s):
             epoch += 1
-        epoch_b = _tick_components(s, blue, wb, epoch, epoch_b)
-        epoch_r = _tick_components(s, red, wr, epoch, epoch_r)
-        _learn(s, blue, p_b, table_b, None, wb, epoch, over)
-        _learn(s, red, p_r, table_r, None, wr, epoch, over)
+        for side in range(2):
+            last = _tick_components(s, setups[side], scratches[side], epoch, epoch_r if side else epoch_b)
+            if side == 0:
+                epoch_b = last
+            else:
+                epoch_r = last
+        for side in range(2):
+            _learn(s, setups[side], params[side], tables[side], None, scratches[side], epoch, over)
         done = over or glob[L.G_TIME] >= blue.max_cycles
-        remaining -= _retire(s, blue, wb, done) + _retire(s, red, wr, done)
-    wb.potential[1] = _potential(blue, wb)
-    wr.potential[1] = _potential(red, wr)
+        for side in range(2):
+            remaining -= _retire(s, setups[side], scratches[side], done)
+    for side in range(2):
+        scratches[side].potential[1] = _potential(setups[side], scratches[side])
     return glob[L.G_TIME], winner(s)
 
 

@@ -23,12 +23,16 @@ from .strategies import player_action
 def give_orders(s: State, p0: int, p1: int) -> None:
     """``pa0 = ai0.getAction(0, gs); pa1 = ai1.getAction(1, gs); gs.issueSafe(pa0); gs.issueSafe(pa1)`` with the
     policies ``p0``, ``p1`` (``layout.P_*``). The state counts as settled again unless a full-game AI changes its
-    abstract actions (``strategies.player_action``)."""
+    abstract actions (``strategies.player_action``).
+
+    The players are a loop variable, not the constants 0 and 1: numba compiles a kernel called with a constant
+    argument for that constant's literal type, so ``player_action(s, 0, p0)`` and ``player_action(s, 1, p1)`` each
+    compiled every AI's kernels (the strategies, the path-finders) once more."""
     s.glob[G_UNSETTLED] = 0
-    player_action(s, 0, p0)
-    player_action(s, 1, p1)
-    issue_safe(s, 0)
-    issue_safe(s, 1)
+    for p in range(2):
+        player_action(s, p, p1 if p else p0)
+    for p in range(2):
+        issue_safe(s, p)
 
 
 @leaf_kernel
