@@ -357,14 +357,17 @@ def learn(
     or the game is over). With ``net`` None the TD(0) update of ``table`` with ``alpha`` (the tabular gate) or the
     patience gate's count (``p[P_PATIENCE] > 0``: :func:`~bt_gp.gate.patience.patience_update`), else one optimiser
     step of the learned gate ``net``'s networks (:func:`network_learn`). Compiled, a None ``net`` prunes the
-    networks' code from the caller (numba drops branches on ``is None`` of a None argument)."""
+    networks' code from the caller (numba drops branches on ``is None`` of a None argument). Callers pass
+    ``terminal`` as the constant ``True`` or ``False``; ``bool(terminal)`` hands :func:`network_learn` a plain
+    boolean, so that numba compiles it once, not once per literal and once more for calls from Python (three
+    compiles of 28-55 s each on the loaded 2-core machine)."""
     if net is None:
         if p[P_PATIENCE] > 0.0:
             patience_update(table, mask, reward, p[P_PATIENCE], p[P_PROGRESS])
         else:
             td_update_keys(table, s_prev, mask, reward, s_now, p[P_ALPHA], p[P_GAMMA], terminal)
     else:
-        network_learn(net, p, mask, reward, terminal, rng)
+        network_learn(net, p, mask, reward, bool(terminal), rng)
 
 
 @kernel
