@@ -34,7 +34,7 @@ from typing import Any
 
 import numpy as np
 
-from ..config import Config, ConfigError
+from ..config import Config
 from ..deap_tools import toolbox as make_toolbox
 from ..evaluation.pair import SIDES
 from ..evaluation.pair_fitness import PairJob, checked_pair_config
@@ -143,10 +143,8 @@ def _checkpoint(files: _FileWriter, out: Path, standing: _Standing, wall: float)
     files.write(out / rundir.CHECKPOINT, rundir.checkpoint_json(data))
 
 
-def _resumed(config: Config, out: Path, pset: Any) -> _Standing:
-    data = rundir.read_checkpoint(out)
-    if not rundir.read_config(out).same_run(config):
-        raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
+def _resumed(data: dict[str, Any], out: Path, pset: Any) -> _Standing:
+    """The standing a coevolution checkpoint's ``data`` (read from ``out``) holds."""
     if data.get("kind") != "coevolution":
         raise rundir.RunDirError(f"{out}/{rundir.CHECKPOINT} is not a coevolution's checkpoint (resume it with evolve)")
     sides = []
@@ -171,17 +169,10 @@ def _write_best(files: _FileWriter, out: Path, standing: _Standing) -> None:
 def _run(
     config: Config, out: Path, resume: bool, progress: Callable[[dict[str, Any], int], None] | None
 ) -> CoevolutionResult:
-    if not resume and rundir.has_checkpoint(out):
-        if not ((out / rundir.CONFIG).exists() and rundir.read_config(out).same_run(config)):
-            raise ConfigError(f"{out} already holds a run with another config; use another --out")
-        resume = True
+    saved = rundir.begin(out, config, resume)
     tb = make_toolbox(config)
-    if resume:
-        standing = _resumed(config, out, tb.pset)
-    else:
-        rundir.write_config(out, config)
-        standing = _Standing()
-    logs = _Logs(out, standing.generation if resume else None, COEVOLUTION_LOG_KEYS, rows_per_generation=2)
+    standing = _Standing() if saved is None else _resumed(saved, out, tb.pset)
+    logs = _Logs(out, None if saved is None else standing.generation, COEVOLUTION_LOG_KEYS, rows_per_generation=2)
     backend, files, stop = make_backend(config), _FileWriter(), DeferredInterrupt()
     t0 = time.perf_counter() - standing.wall0
     evaluation_s = 0.0

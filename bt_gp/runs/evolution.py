@@ -33,7 +33,7 @@ from typing import Any
 import numpy as np
 from deap import algorithms, gp
 
-from ..config import Config, ConfigError, checked_config
+from ..config import Config, checked_config
 from ..deap_tools import sus_shifted
 from ..deap_tools import toolbox as make_toolbox
 from ..evaluation.seeds import derive_seed, derive_seeds
@@ -337,11 +337,8 @@ class _Standing:
     wall0: float = 0.0
 
 
-def _resumed(config: Config, out: Path, pset: gp.PrimitiveSet) -> _Standing:
-    """The standing in ``out``'s checkpoint; a ConfigError when its ``config.toml`` describes another run."""
-    data = rundir.read_checkpoint(out)
-    if not rundir.read_config(out).same_run(config):
-        raise ConfigError(f"{out}/config.toml differs from the given config; resume with the saved one")
+def _resumed(data: dict[str, Any], pset: gp.PrimitiveSet) -> _Standing:
+    """The standing a checkpoint's ``data`` holds."""
     pop = [_individual(p["tree"], p["evaluation"], pset, p.get("q_table")) for p in data["population"]]
     best = data["best"]
     return _Standing(
@@ -398,17 +395,10 @@ class _Loop:
 def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, Any], int], None] | None) -> RunResult:
     """:func:`run` in the locked directory ``out``: a new run (its ``config.toml`` written first), or the run of the
     checkpoint there (``resume``, or a directory that already holds this very run)."""
-    if not resume and rundir.has_checkpoint(out):
-        if not ((out / rundir.CONFIG).exists() and rundir.read_config(out).same_run(config)):
-            raise ConfigError(f"{out} already holds a run with another config; use another --out")
-        resume = True  # the same run: continue (or just report) it
+    saved = rundir.begin(out, config, resume)
     tb = make_toolbox(config)
-    if resume:
-        standing = _resumed(config, out, tb.pset)
-    else:
-        rundir.write_config(out, config)
-        standing = _Standing()
-    logs = _Logs(out, keep_until=standing.generation if resume else None)
+    standing = _Standing() if saved is None else _resumed(saved, tb.pset)
+    logs = _Logs(out, keep_until=None if saved is None else standing.generation)
     backend, files, stop = make_backend(config), _FileWriter(), DeferredInterrupt()
     loop = _Loop(tb, config, backend, files, logs, out, time.perf_counter() - standing.wall0, config.deterministic())
     checkpointed = standing.generation

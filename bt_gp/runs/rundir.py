@@ -107,6 +107,24 @@ def write_config(folder: Path, config: Config) -> None:
     write_atomic(folder / CONFIG, config.to_toml())
 
 
+def begin(folder: Path, config: Config, resume: bool) -> dict[str, Any] | None:
+    """Start the run of ``config`` in ``folder`` (whose lock the caller holds): the data of the checkpoint it continues
+    from, or None for a new run, whose ``config.toml`` is written here. A run continues with ``resume``, or when
+    ``folder`` already holds a checkpoint of this very run (so repeating a command finishes or just reports it).
+    Raises :class:`bt_gp.config.ConfigError` when ``folder``'s ``config.toml`` describes another run."""
+    if not resume and has_checkpoint(folder):
+        if not ((folder / CONFIG).exists() and read_config(folder).same_run(config)):
+            raise ConfigError(f"{folder} already holds a run with another config; use another --out")
+        resume = True
+    if not resume:
+        write_config(folder, config)
+        return None
+    data = read_checkpoint(folder)
+    if not read_config(folder).same_run(config):
+        raise ConfigError(f"{folder}/{CONFIG} differs from the given config; resume with the saved one")
+    return data
+
+
 def read_rows(folder: Path, limit: int | None = None) -> list[dict[str, Any]]:
     """The logged generations (``generations.jsonl``, else its archived ``generations.jsonl.gz``), or its first
     ``limit`` rows (a resumed run keeps those: a line cut short by a killed process can only come after them)."""

@@ -45,7 +45,6 @@ from .layout import (
     PA_TYPE,
     PA_UNIT,
     PA_X,
-    PA_Y,
     T_CAN_ATTACK,
     T_CAN_HARVEST,
     T_RANGE,
@@ -69,7 +68,7 @@ from .layout import (
     U_Y,
 )
 from .reservations import action_allowed, begin_decision, claim_desire, desire_consistent, path_step
-from .rules import insert_in_order, put_in_order
+from .rules import add_unit_action, insert_in_order, put_in_order
 from .state import State
 
 
@@ -276,12 +275,7 @@ def fill_with_nones(s: State, p: int, duration: int) -> None:
             and units[u, U_A_TYPE] == A_IDLE
             and units[u, U_MARK] == 0
         ):
-            pa[p, n, PA_UNIT] = u
-            pa[p, n, PA_TYPE] = A_NONE
-            pa[p, n, PA_PARAM] = duration
-            pa[p, n, PA_X] = 0
-            pa[p, n, PA_Y] = 0
-            n += 1
+            n = add_unit_action(s, p, n, u, A_NONE, duration, 0, 0)
         units[u, U_MARK] = 0
     glob[G_PA_N + p] = n
 
@@ -317,12 +311,7 @@ def translate_actions(s: State, p: int) -> None:
         atype, param, x, y = _execute_abstract(s, u)
         if atype < 0:
             continue
-        pa[p, n_desires, PA_UNIT] = u
-        pa[p, n_desires, PA_TYPE] = atype
-        pa[p, n_desires, PA_PARAM] = param
-        pa[p, n_desires, PA_X] = x
-        pa[p, n_desires, PA_Y] = y
-        n_desires += 1
+        n_desires = add_unit_action(s, p, n_desires, u, atype, param, x, y)
         claim_desire(s, u, atype, param)
     kept = 0
     for k in range(n_desires):

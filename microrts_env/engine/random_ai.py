@@ -32,18 +32,13 @@ from .layout import (
     P_RANDOM,
     P_RANDOM_BIASED,
     P_RANDOM_BIASED_SINGLE_UNIT,
-    PA_PARAM,
-    PA_TYPE,
-    PA_UNIT,
-    PA_X,
-    PA_Y,
     U_A_PARAM,
     U_A_TYPE,
     U_A_X,
     U_ALIVE,
     U_PLAYER,
 )
-from .rules import mark, marked, new_round, reserved_cell, reserved_resources
+from .rules import add_unit_action, mark, marked, new_round, reserved_cell, reserved_resources
 from .state import State
 from .unit_actions import action_at, unit_actions
 
@@ -116,18 +111,6 @@ def _resources_consistent(s: State, x0: int, x1: int, y0: int, y1: int) -> bool:
 
 
 @leaf_kernel
-def _add(s: State, p: int, k: int, u: int, atype: int, param: int, x: int, y: int) -> int:
-    """``pa.addUnitAction(u, action)`` as entry ``k`` of ``pa[p]``; returns ``k + 1``."""
-    pa = s.pa
-    pa[p, k, PA_UNIT] = u
-    pa[p, k, PA_TYPE] = atype
-    pa[p, k, PA_PARAM] = param
-    pa[p, k, PA_X] = x
-    pa[p, k, PA_Y] = y
-    return k + 1
-
-
-@leaf_kernel
 def _bias(atype: int) -> float:
     """RandomBiasedAI's weight of an action type (RandomBiasedAI.java:77-87)."""
     if atype == A_ATTACK or atype == A_HARVEST or atype == A_RETURN:
@@ -164,10 +147,10 @@ def _biased_choice(s: State, p: int, u: int, k: int, r0: int, r1: int) -> tuple:
     x0, x1 = _plus(0, 0, p, reserved_resources(s, atype, x))
     cells = glob[G_W] * glob[G_H]
     if (c >= 0 and marked(grid, GR_RESERVED, cells, c)) or not _resources_consistent(s, x0, x1, r0, r1):
-        return _add(s, p, k, u, A_NONE, NONE_DURATION, 0, 0), r0, r1
+        return add_unit_action(s, p, k, u, A_NONE, NONE_DURATION, 0, 0), r0, r1
     if c >= 0:
         mark(grid, GR_RESERVED, cells, c)
-    return _add(s, p, k, u, atype, param, x, y), r0 + x0, r1 + x1
+    return add_unit_action(s, p, k, u, atype, param, x, y), r0 + x0, r1 + x1
 
 
 @kernel
@@ -201,7 +184,7 @@ def random_biased_single_unit_ai(s: State, p: int, r0: int, r1: int) -> None:
     k, r0, r1 = _biased_choice(s, p, chosen, 0, r0, r1)
     for u in range(glob[G_N]):
         if u != chosen and _ready(s, u, p):
-            k = _add(s, p, k, u, A_NONE, NONE_DURATION, 0, 0)
+            k = add_unit_action(s, p, k, u, A_NONE, NONE_DURATION, 0, 0)
     glob[G_PA_N + p] = k
 
 
@@ -237,7 +220,7 @@ def random_ai(s: State, p: int, r0: int, r1: int) -> None:
     for u in range(s.glob[G_N]):
         if _ready(s, u, p):
             atype, param, x, y, r0, r1 = _uniform_choice(s, p, u, r0, r1)
-            k = _add(s, p, k, u, atype, param, x, y)
+            k = add_unit_action(s, p, k, u, atype, param, x, y)
     s.glob[G_PA_N + p] = k
 
 

@@ -373,6 +373,19 @@ def _assign_intent(s: State, u: int, atype: int, param: int, x: int, y: int, rea
         glob[G_ILLEGAL + units[u, U_PLAYER]] += 1
 
 
+@leaf_kernel
+def add_unit_action(s: State, p: int, k: int, u: int, atype: int, param: int, x: int, y: int) -> int:
+    """``pa.addUnitAction(u, action)`` (PlayerAction.java) as entry ``k`` of player ``p``'s PlayerAction ``pa[p]``;
+    returns ``k + 1``, the entry count after it. The callers keep the count in ``glob[G_PA_N + p]``."""
+    pa = s.pa
+    pa[p, k, PA_UNIT] = u
+    pa[p, k, PA_TYPE] = atype
+    pa[p, k, PA_PARAM] = param
+    pa[p, k, PA_X] = x
+    pa[p, k, PA_Y] = y
+    return k + 1
+
+
 @kernel
 def issue_safe(s: State, p: int) -> None:
     """``GameState.issueSafe`` of player ``p``'s PlayerAction (GameState.java:314-376): an action the unit cannot

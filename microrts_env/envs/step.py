@@ -24,11 +24,6 @@ from ..engine.layout import (
     G_PA_N,
     G_TIME,
     G_W,
-    PA_PARAM,
-    PA_TYPE,
-    PA_UNIT,
-    PA_X,
-    PA_Y,
     U_A_TYPE,
     U_AA_TYPE,
     U_ALIVE,
@@ -37,7 +32,7 @@ from ..engine.layout import (
     U_Y,
 )
 from ..engine.loop import changed_units, issue_orders, next_cycle, quiet_end
-from ..engine.rules import can_execute, cycle, team_totals, winner
+from ..engine.rules import add_unit_action, can_execute, cycle, team_totals, winner
 from ..engine.state import State
 from .actions import (
     DEAD,
@@ -174,7 +169,7 @@ def apply_actions(s: State, setup: StepSetup, f: StepBuffers) -> None:
     (:func:`~microrts_env.envs.actions.apply_tactical`; an idle agent given none waits NONE(10)), a primitive one
     (turned into the board's frame for a Red agent: ``actions.board_action``) as an entry of its player's
     PlayerAction (busy units ignore it). Writes ``f.results``."""
-    units, glob, pa = s.units, s.glob, s.pa
+    units, glob = s.units, s.glob
     primitive = setup.params[P_PRIMITIVE] == 1
     n_pa0 = 0
     n_pa1 = 0
@@ -195,26 +190,19 @@ def apply_actions(s: State, setup: StepSetup, f: StepBuffers) -> None:
         else:
             f.results[k] = ISSUED
             p = agent_player(setup, k)
-            n_pa = n_pa0 if p == 0 else n_pa1
             b = board_action(a, p)
-            pa[p, n_pa, PA_UNIT] = u
-            pa[p, n_pa, PA_X] = 0
-            pa[p, n_pa, PA_Y] = 0
             if b == 0:
-                pa[p, n_pa, PA_TYPE] = A_NONE
-                pa[p, n_pa, PA_PARAM] = 1
+                atype, param, x, y = A_NONE, 1, 0, 0
             elif b <= 4:
-                pa[p, n_pa, PA_TYPE] = A_MOVE
-                pa[p, n_pa, PA_PARAM] = b - 1
+                atype, param, x, y = A_MOVE, b - 1, 0, 0
             else:
-                pa[p, n_pa, PA_TYPE] = A_ATTACK
-                pa[p, n_pa, PA_PARAM] = 0
-                pa[p, n_pa, PA_X] = units[u, U_X] + (b - 5) % 7 - PRIMITIVE_WINDOW
-                pa[p, n_pa, PA_Y] = units[u, U_Y] + (b - 5) // 7 - PRIMITIVE_WINDOW
+                atype, param = A_ATTACK, 0
+                x = units[u, U_X] + (b - 5) % 7 - PRIMITIVE_WINDOW
+                y = units[u, U_Y] + (b - 5) // 7 - PRIMITIVE_WINDOW
             if p == 0:
-                n_pa0 += 1
+                n_pa0 = add_unit_action(s, p, n_pa0, u, atype, param, x, y)
             else:
-                n_pa1 += 1
+                n_pa1 = add_unit_action(s, p, n_pa1, u, atype, param, x, y)
     if primitive:
         glob[G_PA_N] = n_pa0
         if setup.params[P_RED_AGENTS] > 0:

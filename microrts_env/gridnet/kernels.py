@@ -64,7 +64,7 @@ from ..engine.layout import (
 from ..engine.loop import give_orders
 from ..engine.prng import N_WORDS
 from ..engine.reservations import begin_decision, in_progress_resources_allow
-from ..engine.rules import can_execute, cycle, issue_safe, mark, marked, new_round, winner
+from ..engine.rules import add_unit_action, can_execute, cycle, issue_safe, mark, marked, new_round, winner
 from ..engine.state import State, copy_2d
 from ..engine.unit_actions import action_at, unit_actions
 
@@ -227,7 +227,7 @@ def agent_action(s: State, off: np.ndarray, player: int, actions: np.ndarray, so
     consistentWith``: no shared position, and for each player whose usage is not 0, that usage plus the new cost
     within its resources); otherwise it is dropped and the unit gets NONE(1) like every idle unit left without an
     action. Illegal actions that pass are left to ``issueSafe``."""
-    units, grid, glob, utt, pa = s.units, s.grid, s.glob, s.utt, s.pa
+    units, grid, glob, utt = s.units, s.grid, s.glob, s.utt
     w = glob[G_W]
     cells = w * glob[G_H]
     begin_decision(s)  # GR_RESERVED and G_RESERVED_RES: the usage of the assignments in progress
@@ -261,12 +261,7 @@ def agent_action(s: State, off: np.ndarray, player: int, actions: np.ndarray, so
         if reserves:
             _position_taken(s, off, pos, True)
         glob[G_RESERVED_RES + player] += cost
-        pa[player, n, PA_UNIT] = u
-        pa[player, n, PA_TYPE] = atype
-        pa[player, n, PA_PARAM] = param
-        pa[player, n, PA_X] = x
-        pa[player, n, PA_Y] = y
-        n += 1
+        n = add_unit_action(s, player, n, u, atype, param, x, y)
     glob[G_PA_N + player] = n
     fill_with_nones(s, player, NONE_FILL)
 
