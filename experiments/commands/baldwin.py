@@ -6,7 +6,8 @@ Runs are grouped into arms as the report groups them (``experiments.analysis.gro
 is ``--threshold`` (e.g. 90% of the oracle gate's held-out mean on the positive control,
 ``docs/results/positive_control/controls``), or ``--fraction`` times the mean final held-out F_base of the runs of
 arm ``--threshold-arm`` (e.g. GP-only's on ``heavies_near``; ``--threshold-arm`` takes the name ``baldwin.json``
-gives an arm, such as ``GP-only``).
+gives an arm, such as ``GP-only [elites re-scored, heavies_near]``, or a beginning of it that only one arm's name
+has, such as ``GP-only``).
 """
 
 from __future__ import annotations
@@ -31,7 +32,11 @@ def main(argv: list[str]) -> int:
     ap.add_argument("--out", help="where to write baldwin.json (default: the first DIR)")
     which = ap.add_mutually_exclusive_group(required=True)
     which.add_argument("--threshold", type=float, help="the held-out mean F_base a run must reach")
-    which.add_argument("--threshold-arm", metavar="NAME", help="the arm whose final held-out mean sets it")
+    which.add_argument(
+        "--threshold-arm",
+        metavar="NAME",
+        help="the arm whose final held-out mean sets it (its name, or a beginning only its name has)",
+    )
     ap.add_argument("--fraction", type=float, default=0.9, help="the share of that arm's mean (default 0.9)")
     ap.add_argument("--every", type=positive_arg, default=50, help="re-play every N-th generation (default 50)")
     ap.add_argument("--episodes", type=episodes_arg, default=100, help="held-out episodes per re-play (default 100)")
@@ -41,7 +46,11 @@ def main(argv: list[str]) -> int:
         raise RunDirError(f"no run directories (with generations.jsonl) under {', '.join(args.dirs)}")
     groups = {name: [(r.config, r.rows) for r in rs] for name, rs in group_runs(runs).items()}
     if args.threshold_arm is not None and args.threshold_arm not in groups:
-        return cli.fail(f"no arm {args.threshold_arm!r}; the arms are: {', '.join(groups)}")
+        named = [name for name in groups if name.startswith(args.threshold_arm)]
+        if len(named) != 1:
+            which = "no arm" if not named else "more than one arm begins with"
+            return cli.fail(f"{which} {args.threshold_arm!r}; the arms are: {', '.join(groups)}")
+        args.threshold_arm = named[0]
     out = Path(args.out or args.dirs[0])
     with DirLock(out, f"output folder {out}"):
         result = baldwin(

@@ -64,3 +64,14 @@ def test_the_threshold_can_be_a_share_of_an_arms_final_held_out_mean(tmp_path):
     assert [p["gen"] for p in run["curve"]] == [0, 1]  # generation 0, then the last
     assert result["threshold"] == 0.5 * run["final_heldout"] and result["threshold_arm"] == name
     assert main([str(tmp_path), "--threshold-arm", "nobody", "--jobs", "1"]) == 2
+
+
+def test_the_threshold_arm_may_be_named_by_a_beginning_only_its_name_has(tmp_path, capsys):
+    _run(tmp_path / "gp_only_s1", "gp_only", 1, ["ACB", "ACB"])
+    _run(tmp_path / "patience_s1", "patience", 1, ["ACB", "ACB"])
+    args = ["--fraction", "0.5", "--every", "5", "--episodes", "4", "--jobs", "1"]
+    assert main([str(tmp_path), "--threshold-arm", "GP-only", *args]) == 0
+    result = json.loads((tmp_path / "baldwin.json").read_text())
+    assert result["threshold_arm"] == label(Config.from_toml(CONTROL, ARMS["gp_only"]))
+    assert main([str(tmp_path), "--threshold-arm", "GP", *args]) == 2  # GP-only and GP+RL
+    assert "more than one arm begins with 'GP'" in capsys.readouterr().err
