@@ -112,13 +112,13 @@ def begin(folder: Path, config: Config, resume: bool) -> dict[str, Any] | None:
     from, or None for a new run, whose ``config.toml`` is written here. A run continues with ``resume``, or when
     ``folder`` already holds a checkpoint of this very run (so repeating a command finishes or just reports it).
     Raises :class:`bt_gp.config.ConfigError` when ``folder``'s ``config.toml`` describes another run."""
-    if not resume and has_checkpoint(folder):
+    if not resume:
+        if not has_checkpoint(folder):
+            write_config(folder, config)
+            return None
         if not ((folder / CONFIG).exists() and read_config(folder).same_run(config)):
             raise ConfigError(f"{folder} already holds a run with another config; use another --out")
-        resume = True
-    if not resume:
-        write_config(folder, config)
-        return None
+        return read_checkpoint(folder)
     data = read_checkpoint(folder)
     if not read_config(folder).same_run(config):
         raise ConfigError(f"{folder}/{CONFIG} differs from the given config; resume with the saved one")
