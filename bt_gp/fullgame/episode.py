@@ -70,33 +70,41 @@ class Memory(NamedTuple):
         return cls(np.zeros(capacity, np.int64), np.zeros(capacity, np.int64), np.zeros(capacity, np.float64))
 
 
+@record
+class Controller(NamedTuple):
+    """Blue's BT and its gate in one episode."""
+
+    tree: np.ndarray
+    """int64[6, n]: the compiled tree (``nodes.compile_tree``)."""
+    ctx: np.ndarray
+    """int64: the context a tick reads (``context.new_context``), refilled for each unit."""
+    table: np.ndarray
+    """float64: the gate's Q-table, ``N_STATES`` x ``N_FULLGAME_KEYS``."""
+    p: np.ndarray
+    """float64: the gate's parameters (``GateConfig.params``)."""
+    rng: np.ndarray
+    """int64[4]: the gate's generator words (``prng.seed_words``)."""
+    log: np.ndarray
+    """float64: the gate's decision log (``LOG_FIELDS`` columns; zero rows: no log)."""
+
+
 @kernel
-def blue_decisions(
-    s: State,
-    tree: np.ndarray,
-    ctx: np.ndarray,
-    table: np.ndarray,
-    p: np.ndarray,
-    rng: np.ndarray,
-    log: np.ndarray,
-    m_state: np.ndarray,
-    m_keys: np.ndarray,
-    m_reward: np.ndarray,
-) -> int:
-    """Every Blue unit that can take an order ticks ``tree`` and gets its order (the module's docstring); with the
+def blue_decisions(s: State, c: Controller, m: Memory) -> int:
+    """Every Blue unit that can take an order ticks ``c.tree`` and gets its order (the module's docstring); with the
     gate on, its pending transition learns first, bootstrapping from its state now. Returns the ticks."""
     units, glob = s.units, s.glob
+    table, p, m_state, m_keys, m_reward = c.table, c.p, m.state, m.keys, m.reward
     learning = p[P_ENABLED] != 0.0
     reserved = -1
     n = 0
     for u in range(glob[L.G_N]):
         if units[u, L.U_ALIVE] == 0 or units[u, L.U_PLAYER] != 0 or units[u, L.U_A_TYPE] != L.A_IDLE:
             continue
-        fullgame_context(s, u, ctx)
-        state = ctx[CX_STATE]
+        fullgame_context(s, u, c.ctx)
+        state = c.ctx[CX_STATE]
         if learning and m_keys[u] != 0:
             td_update_keys(table, m_state[u], m_keys[u], m_reward[u], state, p[P_ALPHA], p[P_GAMMA], False)
-        action, mask, _ = tick(tree, ctx, table, state, p, rng, log)
+        action, mask, _ = tick(c.tree, c.ctx, table, state, p, c.rng, c.log)
         m_state[u] = state
         m_keys[u] = mask
         m_reward[u] = 0.0
@@ -120,19 +128,11 @@ def blue_on_board(s: State) -> int:
 
 
 @kernel
-def credit_cycle(
-    s: State,
-    r: float,
-    table: np.ndarray,
-    p: np.ndarray,
-    m_state: np.ndarray,
-    m_keys: np.ndarray,
-    m_reward: np.ndarray,
-    end: bool,
-) -> None:
+def credit_cycle(s: State, r: float, c: Controller, m: Memory, end: bool) -> None:
     """After a cycle whose team reward was ``r``: every pending transition adds it; those of units that died, or
     all of them at the episode's ``end``, learn without bootstrap (gate on) and close."""
     units, glob = s.units, s.glob
+    table, p, m_state, m_keys, m_reward = c.table, c.p, m.state, m.keys, m.reward
     learning = p[P_ENABLED] != 0.0
     for u in range(glob[L.G_N]):
         if m_keys[u] == 0:
@@ -158,27 +158,14 @@ def _result(s: State, out: np.ndarray, total: float, decisions: int) -> None:
 
 
 @kernel
-def play_fullgame(
-    s: State,
-    opponent: int,
-    max_cycles: int,
-    tree: np.ndarray,
-    ctx: np.ndarray,
-    table: np.ndarray,
-    p: np.ndarray,
-    rng: np.ndarray,
-    log: np.ndarray,
-    m: Memory,
-    out: np.ndarray,
-) -> None:
+def play_fullgame(s: State, opponent: int, max_cycles: int, c: Controller, m: Memory, out: np.ndarray) -> None:
     """One episode from the state ``s`` (reset and seeded by the caller) against the AI ``opponent``
     (``layout.P_*``), to game over or ``max_cycles``; its result row into ``out``. Quiet stretches (nobody can act,
     nothing completes) are jumped over as ``engine.game.play`` does: they change nothing, so their rewards are 0."""
     glob = s.glob
-    m_state, m_keys, m_reward = m.state, m.keys, m.reward
-    for u in range(m_keys.shape[0]):
-        m_keys[u] = 0
-        m_reward[u] = 0.0
+    for u in range(m.keys.shape[0]):
+        m.keys[u] = 0
+        m.reward[u] = 0.0
     total = 0.0
     decisions = 0
     f_prev = state_f_base(s)
@@ -191,7 +178,7 @@ def play_fullgame(
             glob[L.G_N_EVENTS] = 0
             continue
         if t_next < 0:
-            decisions += blue_decisions(s, tree, ctx, table, p, rng, log, m_state, m_keys, m_reward)
+            decisions += blue_decisions(s, c, m)
         n_blue = blue_on_board(s)
         issue_orders(s, t_next, L.P_EXTERNAL, opponent)
         over = cycle(s)
@@ -199,59 +186,27 @@ def play_fullgame(
         r = float(f_now - f_prev)
         f_prev = f_now
         total += n_blue * r
-        credit_cycle(s, r, table, p, m_state, m_keys, m_reward, False)
-    credit_cycle(s, 0.0, table, p, m_state, m_keys, m_reward, True)
+        credit_cycle(s, r, c, m, False)
+    credit_cycle(s, 0.0, c, m, True)
     _result(s, out, total, decisions)
 
 
 @kernel
-def play_fullgame_entry(
-    s: tuple,
-    opponent: int,
-    max_cycles: int,
-    tree: np.ndarray,
-    ctx: np.ndarray,
-    table: np.ndarray,
-    p: np.ndarray,
-    rng: np.ndarray,
-    log: np.ndarray,
-    m: tuple,
-    out: np.ndarray,
-) -> None:
-    """:func:`play_fullgame` as Python calls it (the ``State`` and the ``Memory`` as plain tuples of their arrays)."""
-    play_fullgame(State(*s), opponent, max_cycles, tree, ctx, table, p, rng, log, Memory(*m), out)
+def play_fullgame_entry(s: tuple, opponent: int, max_cycles: int, c: tuple, m: tuple, out: np.ndarray) -> None:
+    """:func:`play_fullgame` as Python calls it (the records as plain tuples of their arrays)."""
+    play_fullgame(State(*s), opponent, max_cycles, Controller(*c), Memory(*m), out)
 
 
 @kernel
-def _decisions_entry(
-    s: tuple,
-    tree: np.ndarray,
-    ctx: np.ndarray,
-    table: np.ndarray,
-    p: np.ndarray,
-    rng: np.ndarray,
-    log: np.ndarray,
-    m_state: np.ndarray,
-    m_keys: np.ndarray,
-    m_reward: np.ndarray,
-) -> int:
+def _decisions_entry(s: tuple, c: tuple, m: tuple) -> int:
     """:func:`blue_decisions` as Python calls it."""
-    return blue_decisions(State(*s), tree, ctx, table, p, rng, log, m_state, m_keys, m_reward)
+    return blue_decisions(State(*s), Controller(*c), Memory(*m))
 
 
 @kernel
-def _credit_entry(
-    s: tuple,
-    r: float,
-    table: np.ndarray,
-    p: np.ndarray,
-    m_state: np.ndarray,
-    m_keys: np.ndarray,
-    m_reward: np.ndarray,
-    end: bool,
-) -> None:
+def _credit_entry(s: tuple, r: float, c: tuple, m: tuple, end: bool) -> None:
     """:func:`credit_cycle` as Python calls it."""
-    credit_cycle(State(*s), r, table, p, m_state, m_keys, m_reward, end)
+    credit_cycle(State(*s), r, Controller(*c), Memory(*m), end)
 
 
 @kernel
@@ -320,23 +275,12 @@ class FullGameEpisodes:
         self.table[:] = 0.0
         rng = seed_words([seed, 1])
         out = np.zeros(R_FIELDS, dtype=np.float64)
-        m = self.memory
         if stepwise:
             return play_stepwise(self, tree, gate, engine_seed, opponent, rng)
         self.state.reset(engine_seed)
-        play_fullgame_entry(
-            tuple(self.state.arrays),
-            policy_id(opponent),
-            self.spec.max_cycles,
-            tree,
-            self.ctx,
-            self.table,
-            gate.params(),
-            rng,
-            self.log,
-            tuple(m),
-            out,
-        )
+        c = tuple(Controller(tree, self.ctx, self.table, gate.params(), rng, self.log))
+        s, m = tuple(self.state.arrays), tuple(self.memory)
+        play_fullgame_entry(s, policy_id(opponent), self.spec.max_cycles, c, m, out)
         return out
 
 
@@ -357,13 +301,14 @@ def play_stepwise(
         rng=spec.rng,
     )
     s = tuple(game.state.arrays)
-    m, ctx, table, log, p = episodes.memory, episodes.ctx, episodes.table, episodes.log, gate.params()
-    m.keys[:] = 0
-    m.reward[:] = 0.0
+    c = tuple(Controller(tree, episodes.ctx, episodes.table, gate.params(), rng, episodes.log))
+    episodes.memory.keys[:] = 0
+    episodes.memory.reward[:] = 0.0
+    m = tuple(episodes.memory)
     total, decisions = 0.0, 0
     f_prev = _reading_entry(s)[0]
     while not game.done:
-        decisions += _decisions_entry(s, tree, ctx, table, p, rng, log, m.state, m.keys, m.reward)
+        decisions += _decisions_entry(s, c, m)
         n_blue = _reading_entry(s)[1]
         game.give_orders()
         game.cycle()
@@ -371,8 +316,8 @@ def play_stepwise(
         r = float(f_now - f_prev)
         f_prev = f_now
         total += n_blue * r
-        _credit_entry(s, r, table, p, m.state, m.keys, m.reward, False)
-    _credit_entry(s, 0.0, table, p, m.state, m.keys, m.reward, True)
+        _credit_entry(s, r, c, m, False)
+    _credit_entry(s, 0.0, c, m, True)
     out = np.zeros(R_FIELDS, dtype=np.float64)
     _result_entry(s, out, total, decisions)
     return out
