@@ -150,6 +150,9 @@ class Scratch(NamedTuple):
     potential: np.ndarray
     """float64 [2]: the potential (:func:`_potential`) of the episode's first scored tick (NaN before it) and of its
     last."""
+    rewards_epoch: np.ndarray
+    """int64 [1]: the epoch ``comps`` was last computed in from scratch (-1: not yet in this episode;
+    :func:`_tick_components`)."""
     gate_rng: np.ndarray
     """int64 [N_WORDS]: the gate's PRNG words."""
     no_log: np.ndarray
@@ -180,6 +183,7 @@ class Scratch(NamedTuple):
             np.zeros((n_units, N_COMPONENTS), dtype=np.float64),
             np.zeros(N_COMPONENTS, dtype=np.float64),
             np.full(2, np.nan),
+            np.full(1, -1, dtype=np.int64),
             np.zeros(N_WORDS, dtype=np.int64),
             np.zeros((0, LOG_FIELDS), dtype=np.float64),
             np.zeros((n_agents, N_FEATURES), dtype=np.float32),
@@ -225,15 +229,14 @@ def _agent_features(s: State, setup: Setup, w: Scratch, u: int, i: int, epoch: i
 
 
 @leaf_kernel
-def _tick_components(s: State, setup: Setup, w: Scratch, epoch: int, rewards_epoch: int) -> int:
+def _tick_components(s: State, setup: Setup, w: Scratch, epoch: int) -> None:
     """The tick's reward terms into ``w.comps``: kept from the last full computation if that was in this
-    ``epoch`` (``rewards.still_tick_rewards``), else computed anew (``rewards.tick_rewards``). Returns the epoch
-    the terms were last computed in from scratch."""
-    if rewards_epoch == epoch:
+    ``epoch`` (``w.rewards_epoch``; ``rewards.still_tick_rewards``), else computed anew (``rewards.tick_rewards``)."""
+    if w.rewards_epoch[0] == epoch:
         still_tick_rewards(s, w.hp, w.waiting, setup.player, setup.weights, w.comps)
-        return rewards_epoch
-    tick_rewards(s, w.hp, w.waiting, setup.player, setup.weights, w.comps)
-    return epoch
+    else:
+        tick_rewards(s, w.hp, w.waiting, setup.player, setup.weights, w.comps)
+        w.rewards_epoch[0] = epoch
 
 
 @leaf_kernel
@@ -302,16 +305,15 @@ def _quiet_stretch(
     w: Scratch,
     end: int,
     epoch: int,
-    rewards_epoch: int,
-) -> int:
+) -> None:
     """Ticks ``time`` .. ``end - 1`` in which nobody decides and nothing completes: every tick has the same reward,
-    added (and learned from) tick by tick; time jumps to ``end``. Returns the epoch of the reward terms. Only the
-    time changes in a learned gate's inputs (every unit is busy throughout)."""
+    added (and learned from) tick by tick; time jumps to ``end``. Only the time changes in a learned gate's inputs
+    (every unit is busy throughout)."""
     glob, work = s.glob, w.work
     n_agents = setup.agents.shape[0]
     snapshot_tick(s, w.hp, w.waiting)
     glob[L.G_N_EVENTS] = 0
-    rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
+    _tick_components(s, setup, w, epoch)
     for i in range(n_agents):  # each agent's reward, the same every tick of the stretch
         w.rewards[i] = unit_reward(w.comps, setup.agents[i]) if _credited(p, w, i) else 0.0
     if end > glob[L.G_TIME] and np.isnan(w.potential[0]):
@@ -330,7 +332,6 @@ def _quiet_stretch(
                         gather(net, w.prev_feats, i, 1)
                     learn(table, net, p, s_prev, work[i, W_PREV_KEYS], w.rewards[i], s_prev, False, w.gate_rng)
     glob[L.G_TIME] = end
-    return rewards_epoch
 
 
 @leaf_kernel
@@ -416,6 +417,7 @@ def begin_episode(setup: Setup, w: Scratch) -> None:
         w.totals[c] = 0.0
     w.potential[0] = np.nan
     w.potential[1] = np.nan
+    w.rewards_epoch[0] = -1
 
 
 @kernel
@@ -438,21 +440,20 @@ def play_episode(
     n_agents = setup.agents.shape[0]
     begin_episode(setup, w)
     epoch = 0  # cycles so far that moved a unit or executed an attack
-    rewards_epoch = -1  # the epoch w.comps was last computed from scratch in
     remaining = n_agents
     while remaining > 0:
         _decide(s, setup, tree, p, table, net, w, epoch)
         t_next = next_cycle(s)
         end = quiet_end(s, t_next, setup.max_cycles)
         if end >= 0:  # quiet ticks: no decisions, no completions, the same reward each tick
-            rewards_epoch = _quiet_stretch(s, setup, p, table, net, w, end, epoch, rewards_epoch)
+            _quiet_stretch(s, setup, p, table, net, w, end, epoch)
             if end >= setup.max_cycles:
                 break
             continue
         over = _step(s, setup, w, t_next)
         if changed_units(s):
             epoch += 1
-        rewards_epoch = _tick_components(s, setup, w, epoch, rewards_epoch)
+        _tick_components(s, setup, w, epoch)
         _learn(s, setup, p, table, net, w, epoch, over)
         remaining -= _retire(s, setup, w, over or glob[L.G_TIME] >= setup.max_cycles)
     w.potential[1] = _potential(setup, w)  # w.comps holds the last tick's terms

@@ -194,8 +194,6 @@ def play_pair_episode(
     for side in range(2):
         begin_episode(setups[side], scratches[side])
     epoch = 0
-    epoch_b = -1  # the epoch each side's reward terms were last computed from scratch in
-    epoch_r = -1
     remaining = blue.agents.shape[0] + red.agents.shape[0]
     while remaining > 0:
         for side in range(2):
@@ -206,13 +204,7 @@ def play_pair_episode(
             t0 = glob[L.G_TIME]
             for side in range(2):
                 glob[L.G_TIME] = t0  # each side's stretch from its start
-                last = epoch_r if side else epoch_b
-                w = scratches[side]
-                last = _quiet_stretch(s, setups[side], params[side], tables[side], None, w, end, epoch, last)
-                if side == 0:
-                    epoch_b = last
-                else:
-                    epoch_r = last
+                _quiet_stretch(s, setups[side], params[side], tables[side], None, scratches[side], end, epoch)
             if end >= blue.max_cycles:
                 break
             continue
@@ -220,11 +212,7 @@ def play_pair_episode(
         if changed_units(s):
             epoch += 1
         for side in range(2):
-            last = _tick_components(s, setups[side], scratches[side], epoch, epoch_r if side else epoch_b)
-            if side == 0:
-                epoch_b = last
-            else:
-                epoch_r = last
+            _tick_components(s, setups[side], scratches[side], epoch)
         for side in range(2):
             _learn(s, setups[side], params[side], tables[side], None, scratches[side], epoch, over)
         done = over or glob[L.G_TIME] >= blue.max_cycles
