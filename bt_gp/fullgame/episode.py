@@ -32,7 +32,7 @@ from microrts_env import EpisodeSpec
 from microrts_env._jit import kernel, record
 from microrts_env.engine import layout as L
 from microrts_env.engine.game import Game, policy_id
-from microrts_env.engine.loop import issue_orders, next_cycle, quiet_end
+from microrts_env.engine.loop import issue_orders, jump_to, next_cycle, quiet_end
 from microrts_env.engine.prng import seed_words
 from microrts_env.engine.rules import cycle, winner
 from microrts_env.engine.state import GameState, State
@@ -174,8 +174,7 @@ def play_fullgame(s: State, opponent: int, max_cycles: int, c: Controller, m: Me
         t_next = next_cycle(s)
         end = quiet_end(s, t_next, max_cycles)
         if end >= 0:
-            glob[L.G_TIME] = end
-            glob[L.G_N_EVENTS] = 0
+            jump_to(s, end)
             continue
         if t_next < 0:
             decisions += blue_decisions(s, c, m)

@@ -8,7 +8,7 @@ from .._jit import kernel
 from ..validation import checked_integer
 from . import layout as L
 from .abstraction import set_abstract_action
-from .loop import give_orders, issue_orders, next_cycle, quiet_end
+from .loop import give_orders, issue_orders, jump_to, next_cycle, quiet_end
 from .rules import cycle, game_over, winner
 from .scenario import Scenario
 from .state import GameState, State
@@ -34,8 +34,7 @@ def play(s: State, p0: int, p1: int, max_cycles: int) -> bool:
         t_next = next_cycle(s)
         end = quiet_end(s, t_next, max_cycles)
         if end >= 0:
-            glob[L.G_TIME] = end
-            glob[L.G_N_EVENTS] = 0
+            jump_to(s, end)
             continue
         issue_orders(s, t_next, p0, p1)
         over = cycle(s)

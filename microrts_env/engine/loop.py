@@ -6,8 +6,8 @@ Every cycle both players decide on the *same* state, then player 0's orders are 
 ``cycle()`` runs. A loop calls :func:`next_cycle` first (which says whether anybody can act), then, unless it jumps
 over a quiet stretch (:func:`quiet_end`), :func:`issue_orders` and ``rules.cycle``; the loops differ only in what
 they do between these calls (the env and the fused path apply their agents' actions and snapshot the rewards'
-inputs) and over a quiet stretch (the engine jumps, the env steps through it, the fused path adds its reward tick
-by tick).
+inputs) and over a quiet stretch (the engine and the full-game BT episode jump, :func:`jump_to`; the env steps
+through it; the fused path adds its reward tick by tick).
 """
 
 from __future__ import annotations
@@ -55,6 +55,14 @@ def quiet_end(s: State, t_next: int, max_cycles: int) -> int:
     if t_next > s.glob[G_TIME] + 1:
         return min(t_next - 1, max_cycles)
     return -1
+
+
+@leaf_kernel
+def jump_to(s: State, end: int) -> None:
+    """Jump over a quiet stretch to ``end`` (:func:`quiet_end`'s): the time moves and no attack is executed (the
+    last cycle's ``events`` cleared), all that such a stretch changes."""
+    s.glob[G_TIME] = end
+    s.glob[G_N_EVENTS] = 0
 
 
 @leaf_kernel
