@@ -199,18 +199,26 @@ def test_a_short_fullgame_run_and_its_resume(tmp_path):
     assert first.rows[-1]["best_f_base"] == again.rows[-1]["best_f_base"] and R_F_BASE == 0
 
 
-RECORDED = Path(__file__).parents[2] / "docs" / "results" / "fullgame_bt" / "fullgame_heldout.json"
+RESULTS = Path(__file__).parents[2] / "docs" / "results"
 
 
-@pytest.mark.skipif(not RECORDED.is_file(), reason="no recorded full-game campaign")
-def test_the_recorded_campaigns_win_rates_replay():
-    """docs/results/fullgame_bt: the first recorded entry of each arm and opponent family re-played with the public
-    API from its run's config.toml gives the recorded held-out rates."""
-    entries = json.loads(RECORDED.read_text())
+@pytest.mark.parametrize(
+    "campaign, newest",
+    [("fullgame_bt", False), ("fullgame_bt_g500", True)],
+    ids=["g100-first-runs", "g500-last-runs"],
+)
+def test_the_recorded_campaigns_win_rates_replay(campaign, newest):
+    """docs/results/fullgame_bt (its first recorded entry of each arm and opponent family) and fullgame_bt_g500 (its
+    last, from the runs of seed 10) re-played with the public API from their run's config.toml give the recorded
+    held-out rates."""
+    recorded = RESULTS / campaign / "fullgame_heldout.json"
+    if not recorded.is_file():
+        pytest.skip(f"no recorded full-game campaign {campaign}")
+    entries = json.loads(recorded.read_text())
     picked = {}
-    for e in entries:
+    for e in reversed(entries) if newest else entries:
         picked.setdefault((e["arm"], e["opponent"] in ("WorkerRush", "LightRush")), e)
     for e in picked.values():
-        config = rundir.read_config(RECORDED.parent / e["run"])
+        config = rundir.read_config(recorded.parent / e["run"])
         got = score_against(e["tree"], config, e["opponent"], e["games"])
         assert got == {k: e[k] for k in got}, e["run"]
