@@ -40,7 +40,7 @@ from ..evaluation.pair import SIDES
 from ..evaluation.pair_fitness import PairJob, checked_pair_config
 from ..evaluation.seeds import derive_seed
 from . import rundir
-from .backends import WorkerCrashError, make_backend
+from .backends import make_backend
 from .dirlock import DirLock
 from .evolution import (
     LOG_KEYS,
@@ -51,6 +51,7 @@ from .evolution import (
     _Logs,
     _offspring,
     _row,
+    play_generations,
 )
 from .rundir import CHECKPOINT_VERSION
 
@@ -175,34 +176,29 @@ def _run(
     logs = _Logs(out, None if saved is None else standing.generation, COEVOLUTION_LOG_KEYS, rows_per_generation=2)
     backend, files, stop = make_backend(config), _FileWriter(), DeferredInterrupt()
     t0 = time.perf_counter() - standing.wall0
-    evaluation_s = 0.0
-    checkpointed = standing.generation
-    try:
-        for gen in range(standing.generation + 1, config.generations + 1):
-            earlier = files.given
-            rows, spent = _generation(tb, config, backend, gen, standing, lambda: time.perf_counter() - t0)
-            evaluation_s += spent
-            _write_best(files, out, standing)
-            if gen % config.checkpoint_every == 0 or gen == config.generations:
-                _checkpoint(files, out, standing, time.perf_counter() - t0)
-                checkpointed = gen
-            files.wait(earlier)
-            for row in rows:
-                logs.append(row)
-            if progress:
-                progress(rows[0], config.generations)
-            if stop.requested:
-                raise KeyboardInterrupt
-    except (KeyboardInterrupt, WorkerCrashError):
-        if standing.generation > checkpointed:
-            _checkpoint(files, out, standing, time.perf_counter() - t0)
-        raise
-    finally:
-        stop.restore()
-        logs.close()
-        backend.close()
-        files.close()
-    return CoevolutionResult(standing.sides, logs.rows, evaluation_s)
+    spent = [0.0]  # the seconds in the backend so far
+
+    def generation(gen: int) -> dict[str, Any]:
+        earlier = files.given
+        rows, seconds = _generation(tb, config, backend, gen, standing, lambda: time.perf_counter() - t0)
+        spent[0] += seconds
+        _write_best(files, out, standing)
+        files.wait(earlier)  # on disk before this generation is logged, as if written at once
+        for row in rows:
+            logs.append(row)
+        return rows[0]
+
+    play_generations(
+        config,
+        standing.generation,
+        generation,
+        lambda: _checkpoint(files, out, standing, time.perf_counter() - t0),
+        lambda: standing.generation,
+        progress,
+        stop,
+        (logs, backend, files),
+    )
+    return CoevolutionResult(standing.sides, logs.rows, spent[0])
 
 
 def _generation(

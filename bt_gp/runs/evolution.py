@@ -25,7 +25,7 @@ import random
 import signal
 import threading
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -401,27 +401,54 @@ def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, 
     logs = _Logs(out, keep_until=None if saved is None else standing.generation)
     backend, files, stop = make_backend(config), _FileWriter(), DeferredInterrupt()
     loop = _Loop(tb, config, backend, files, logs, out, time.perf_counter() - standing.wall0, config.deterministic())
-    checkpointed = standing.generation
+    play_generations(
+        config,
+        standing.generation,
+        lambda gen: _generation(loop, gen, standing),
+        lambda: _checkpoint(files, out, standing, loop.wall()),
+        lambda: standing.generation,
+        progress,
+        stop,
+        (logs, backend, files),
+    )
+    return RunResult(standing.pop, standing.best, standing.best_gen, logs.rows, loop.evaluation_s)
+
+
+def play_generations(
+    config: Config,
+    done: int,
+    generation: Callable[[int], dict[str, Any]],
+    checkpoint: Callable[[], None],
+    standing: Callable[[], int],
+    progress: Callable[[dict[str, Any], int], None] | None,
+    stop: DeferredInterrupt,
+    closing: Sequence[Any],
+) -> None:
+    """The generation loop of a run (``evolve`` and ``coevolve`` alike): ``generation(gen)`` plays and logs each
+    generation after ``done`` up to ``config.generations`` and returns its (first) log row for ``progress``;
+    ``checkpoint()`` is written every ``config.checkpoint_every`` generations and at the last. A Ctrl-C
+    (``stop``, seen after the generation in hand is logged) or a crashed worker first checkpoints every finished
+    generation (``standing()``: the generation the run is at), then propagates. At the end, however it comes,
+    ``stop`` is restored and every one of ``closing`` closed, in order."""
+    checkpointed = done
     try:
-        for gen in range(standing.generation + 1, config.generations + 1):
-            row = _generation(loop, gen, standing)
+        for gen in range(done + 1, config.generations + 1):
+            row = generation(gen)
             if gen % config.checkpoint_every == 0 or gen == config.generations:
-                _checkpoint(files, out, standing, loop.wall())
+                checkpoint()
                 checkpointed = gen
             if progress:
                 progress(row, config.generations)
             if stop.requested:
                 raise KeyboardInterrupt
     except (KeyboardInterrupt, WorkerCrashError):
-        if standing.generation > checkpointed:  # keep every finished generation
-            _checkpoint(files, out, standing, loop.wall())
+        if standing() > checkpointed:  # keep every finished generation
+            checkpoint()
         raise
     finally:
         stop.restore()
-        logs.close()
-        backend.close()
-        files.close()
-    return RunResult(standing.pop, standing.best, standing.best_gen, logs.rows, loop.evaluation_s)
+        for resource in closing:
+            resource.close()
 
 
 def _generation(loop: _Loop, gen: int, standing: _Standing) -> dict[str, Any]:
