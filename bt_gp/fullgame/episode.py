@@ -266,28 +266,31 @@ class FullGameEpisodes:
         assert isinstance(opponent, str)  # check_spec: scripted opponents by name
         return engine_seed, opponent
 
+    def controller(self, tree: np.ndarray, gate: GateConfig, rng: np.ndarray) -> tuple:
+        """The :class:`Controller` of an episode of ``tree`` with ``gate`` (its draws from ``rng``), as the plain
+        tuple the kernels' entries take, on this object's context, Q-table and log."""
+        return tuple(Controller(tree, self.ctx, self.table, gate.params(), rng, self.log))
+
     def play(self, tree: np.ndarray, gate: GateConfig, seed: int, stepwise: bool = False) -> np.ndarray:
         """The result row (``R_*``) of one episode of the compiled ``tree`` (``nodes.compile_tree``) with ``gate``
         (its Q-table zero at the start; the gate's draws from ``seed_words([seed, 1])``), in one compiled call, or
         with ``stepwise`` through :func:`play_stepwise`. :attr:`table` holds the Q-table it ended with."""
         engine_seed, opponent = self.start(seed)
         self.table[:] = 0.0
-        rng = seed_words([seed, 1])
-        out = np.zeros(R_FIELDS, dtype=np.float64)
+        c = self.controller(tree, gate, seed_words([seed, 1]))
         if stepwise:
-            return play_stepwise(self, tree, gate, engine_seed, opponent, rng)
+            return play_stepwise(self, c, engine_seed, opponent)
         self.state.reset(engine_seed)
-        c = tuple(Controller(tree, self.ctx, self.table, gate.params(), rng, self.log))
+        out = np.zeros(R_FIELDS, dtype=np.float64)
         s, m = tuple(self.state.arrays), tuple(self.memory)
         play_fullgame_entry(s, policy_id(opponent), self.spec.max_cycles, c, m, out)
         return out
 
 
-def play_stepwise(
-    episodes: FullGameEpisodes, tree: np.ndarray, gate: GateConfig, engine_seed: int, opponent: str, rng: np.ndarray
-) -> np.ndarray:
+def play_stepwise(episodes: FullGameEpisodes, c: tuple, engine_seed: int, opponent: str) -> np.ndarray:
     """One episode through the ``engine.game.Game`` API, MicroRTS's plain loop (every cycle: Blue's decisions, both
-    players' ``getAction`` and ``issueSafe``, ``cycle()``), no quiet stretch jumped over; its result row."""
+    players' ``getAction`` and ``issueSafe``, ``cycle()``), no quiet stretch jumped over; its result row (``c``: the
+    episode's :meth:`FullGameEpisodes.controller`)."""
     spec = episodes.spec
     game = Game(
         spec.game_scenario,
@@ -300,7 +303,6 @@ def play_stepwise(
         rng=spec.rng,
     )
     s = tuple(game.state.arrays)
-    c = tuple(Controller(tree, episodes.ctx, episodes.table, gate.params(), rng, episodes.log))
     episodes.memory.keys[:] = 0
     episodes.memory.reward[:] = 0.0
     m = tuple(episodes.memory)

@@ -176,12 +176,13 @@ def _run(
     logs = _Logs(out, None if saved is None else standing.generation, COEVOLUTION_LOG_KEYS, rows_per_generation=2)
     backend, files, stop = make_backend(config), _FileWriter(), DeferredInterrupt()
     t0 = time.perf_counter() - standing.wall0
-    spent = [0.0]  # the seconds in the backend so far
+    evaluation_s = 0.0  # the seconds in the backend so far
 
     def generation(gen: int) -> dict[str, Any]:
+        nonlocal evaluation_s
         earlier = files.given
         rows, seconds = _generation(tb, config, backend, gen, standing, lambda: time.perf_counter() - t0)
-        spent[0] += seconds
+        evaluation_s += seconds
         _write_best(files, out, standing)
         files.wait(earlier)  # on disk before this generation is logged, as if written at once
         for row in rows:
@@ -190,7 +191,6 @@ def _run(
 
     play_generations(
         config,
-        standing.generation,
         generation,
         lambda: _checkpoint(files, out, standing, time.perf_counter() - t0),
         lambda: standing.generation,
@@ -198,7 +198,7 @@ def _run(
         stop,
         (logs, backend, files),
     )
-    return CoevolutionResult(standing.sides, logs.rows, spent[0])
+    return CoevolutionResult(standing.sides, logs.rows, evaluation_s)
 
 
 def _generation(

@@ -403,7 +403,6 @@ def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, 
     loop = _Loop(tb, config, backend, files, logs, out, time.perf_counter() - standing.wall0, config.deterministic())
     play_generations(
         config,
-        standing.generation,
         lambda gen: _generation(loop, gen, standing),
         lambda: _checkpoint(files, out, standing, loop.wall()),
         lambda: standing.generation,
@@ -416,7 +415,6 @@ def _run(config: Config, out: Path, resume: bool, progress: Callable[[dict[str, 
 
 def play_generations(
     config: Config,
-    done: int,
     generation: Callable[[int], dict[str, Any]],
     checkpoint: Callable[[], None],
     standing: Callable[[], int],
@@ -425,14 +423,14 @@ def play_generations(
     closing: Sequence[Any],
 ) -> None:
     """The generation loop of a run (``evolve`` and ``coevolve`` alike): ``generation(gen)`` plays and logs each
-    generation after ``done`` up to ``config.generations`` and returns its (first) log row for ``progress``;
-    ``checkpoint()`` is written every ``config.checkpoint_every`` generations and at the last. A Ctrl-C
-    (``stop``, seen after the generation in hand is logged) or a crashed worker first checkpoints every finished
-    generation (``standing()``: the generation the run is at), then propagates. At the end, however it comes,
-    ``stop`` is restored and every one of ``closing`` closed, in order."""
-    checkpointed = done
+    generation after the one the run is at (``standing()``) up to ``config.generations`` and returns its (first) log
+    row for ``progress``; ``checkpoint()`` is written every ``config.checkpoint_every`` generations and at the last.
+    A Ctrl-C (``stop``, seen after the generation in hand is logged) or a crashed worker first checkpoints every
+    finished generation, then propagates. At the end, however it comes, ``stop`` is restored and every one of
+    ``closing`` closed, in order."""
+    checkpointed = standing()
     try:
-        for gen in range(done + 1, config.generations + 1):
+        for gen in range(checkpointed + 1, config.generations + 1):
             row = generation(gen)
             if gen % config.checkpoint_every == 0 or gen == config.generations:
                 checkpoint()
