@@ -50,6 +50,7 @@ import torch
 import torch.nn as nn
 
 from bt_gp.evaluation.seeds import derive_seed, heldout_seed
+from experiments.analysis.stats import wilson
 from microrts_env.gridnet import MicroRTSGridModeVecEnv, microrts_ai
 from microrts_env.gridnet.kernels import ACTION_NVEC
 
@@ -61,9 +62,6 @@ GAME_FIELDS = ("units", "grid", "glob", "pa", "events", "off_board", "env_steps"
 
 SPLITS = list(ACTION_NVEC)
 """A cell's action components and their numbers of values: type 6, four directions 4 each, unit type 7, target 49."""
-
-Z95 = 1.959963984540054
-"""The two-sided 95% quantile of the standard normal."""
 
 
 @dataclass
@@ -458,17 +456,6 @@ def train(args: Args) -> Path:
 
 
 # ---- held-out evaluation -----------------------------------------------------------------------------------------
-def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
-    """The Wilson score interval of ``k`` successes in ``n`` trials (95% with the default ``z``)."""
-    if n < 1:
-        raise ValueError(f"a Wilson interval needs n >= 1 trials, got {n}")
-    p = k / n
-    denom = 1.0 + z * z / n
-    centre = (p + z * z / (2 * n)) / denom
-    half = z * math.sqrt(p * (1.0 - p) / n + z * z / (4 * n * n)) / denom
-    return (0.0 if k == 0 else centre - half), (1.0 if k == n else centre + half)  # exact at the ends
-
-
 def evaluate(
     agent: Agent, args: Args, ais: list[str], games: int, max_steps: int, greedy: bool = False
 ) -> dict[str, Any]:

@@ -67,6 +67,21 @@ def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float,
     return m, m - half, m + half
 
 
+def wilson(k: int, n: int, level: float = 0.95) -> tuple[float, float]:
+    """(low, high): the Wilson score interval of ``k`` successes in ``n`` trials, exact at the ends (0 for
+    ``k = 0``, 1 for ``k = n``)."""
+    if n < 1:
+        raise ValueError(f"a Wilson interval needs n >= 1 trials, got {n}")
+    if not 0 <= k <= n:
+        raise ValueError(f"a Wilson interval needs 0 <= k <= n, got k = {k}, n = {n}")
+    z = float(sps.norm.ppf(0.5 + level / 2))
+    p = k / n
+    denom = 1.0 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z * math.sqrt(p * (1.0 - p) / n + z * z / (4 * n * n)) / denom
+    return (0.0 if k == 0 else centre - half), (1.0 if k == n else centre + half)
+
+
 def _bootstrap_means(
     treated: Sequence[float], baseline: Sequence[float], n: int, seed: int
 ) -> tuple[np.ndarray, np.ndarray]:

@@ -1,6 +1,6 @@
-"""examples/ppo_gridnet.py: the masked per-cell heads against torch's own categoricals, the Wilson interval against
-hand-worked values, a few-update run and its files, a stopped-and-resumed run equal to an uninterrupted one, the
-held-out evaluation's output and seeds, the agent on maps of other sizes, and bad arguments."""
+"""examples/ppo_gridnet.py: the masked per-cell heads against torch's own categoricals, a few-update run and its
+files, a stopped-and-resumed run equal to an uninterrupted one, the held-out evaluation's output and seeds, the
+agent on maps of other sizes, and bad arguments."""
 
 from __future__ import annotations
 
@@ -33,15 +33,6 @@ def run(tmp: Path, *extra: str) -> None:
 
 def rows(path: Path) -> list[dict]:
     return [{k: v for k, v in json.loads(line).items() if k not in TIMING} for line in path.read_text().splitlines()]
-
-
-def test_wilson_hand_worked():
-    # Wilson (1927): centre (k + z^2/2) / (n + z^2), half-width z sqrt(k (n - k) / n + z^2 / 4) / (n + z^2)
-    assert ppo.wilson(0, 100) == pytest.approx((0.0, 3.8414588 / 103.8414588), abs=1e-7)
-    assert ppo.wilson(50, 100) == pytest.approx((0.4038315, 0.5961685), abs=1e-6)
-    assert ppo.wilson(100, 100) == pytest.approx((1 - 3.8414588 / 103.8414588, 1.0), abs=1e-7)
-    with pytest.raises(ValueError, match="n >= 1"):
-        ppo.wilson(0, 0)
 
 
 def test_heads_sample_legal_values_with_torchs_log_probabilities():

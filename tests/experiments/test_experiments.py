@@ -23,6 +23,7 @@ from experiments.analysis.stats import (
     slope,
     table4,
     vargha_delaney_a12,
+    wilson,
 )
 from experiments.cli import parse_seeds
 from experiments.commands.report import write_report
@@ -74,6 +75,17 @@ def test_mean_ci_and_bootstrap():
     assert (est, lo, hi) == pytest.approx((0.2, 0.2, 0.2))
     est, lo, hi = bootstrap_relative_improvement([11, 12, 13], [9, 10, 11])
     assert est == pytest.approx(0.2) and lo < 0.2 < hi
+
+
+def test_wilson_hand_worked():
+    # Wilson (1927): centre (k + z^2/2) / (n + z^2), half-width z sqrt(k (n - k) / n + z^2 / 4) / (n + z^2)
+    assert wilson(0, 100) == pytest.approx((0.0, 3.8414588 / 103.8414588), abs=1e-7)
+    assert wilson(50, 100) == pytest.approx((0.4038315, 0.5961685), abs=1e-6)
+    assert wilson(100, 100) == pytest.approx((1 - 3.8414588 / 103.8414588, 1.0), abs=1e-7)
+    with pytest.raises(ValueError, match="n >= 1"):
+        wilson(0, 0)
+    with pytest.raises(ValueError, match="0 <= k <= n"):
+        wilson(5, 4)
 
 
 def _rows(best, mean_tr=None):

@@ -1,0 +1,149 @@
+"""examples/ppo_gridnet_report.py: its tables on hand-made run folders worked by hand, the errors that name bad
+input, and the recorded campaign's README against the tables its own files give."""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import sys
+from pathlib import Path
+
+import pytest
+from scipy import stats as sps
+
+ROOT = Path(__file__).parents[2]
+SPEC = importlib.util.spec_from_file_location("ppo_gridnet_report", ROOT / "examples" / "ppo_gridnet_report.py")
+assert SPEC is not None and SPEC.loader is not None
+rep = importlib.util.module_from_spec(SPEC)
+sys.modules["ppo_gridnet_report"] = rep  # dataclasses look their module up there
+SPEC.loader.exec_module(rep)
+
+ARGS = {"seed": 1, "num_envs": 2, "map": "maps/8x8/basesWorkers8x8.xml", "out": "x", "threads": 1, "eval_games": 4}
+
+
+def make_run(folder: Path, seed: int, log: list[dict], wins: dict[str, tuple[int, int, int]] | None = None) -> Path:
+    """A run folder: ``log`` rows (only the fields the report reads) and, with ``wins``, an eval.json whose AI rows
+    have (wins, draws, losses)."""
+    folder.mkdir(parents=True)
+    (folder / "args.json").write_text(json.dumps({**ARGS, "seed": seed, "out": str(folder)}))
+    (folder / "log.jsonl").write_text("".join(json.dumps(row) + "\n" for row in log))
+    if wins is not None:
+        results = {
+            ai: {"games": w + d + lo, "wins": w, "draws": d, "losses": lo, "win_rate": w / (w + d + lo)}
+            for ai, (w, d, lo) in wins.items()
+        }
+        (folder / "eval.json").write_text(json.dumps({"global_step": log[-1]["global_step"], "results": results}))
+    return folder
+
+
+def row(step: int, sps_: int, cpu: float, episodes: int, ret: float | None, wins: dict[str, list[int]]) -> dict:
+    return {
+        "global_step": step,
+        "sps": sps_,
+        "cpu_s": cpu,
+        "episodes": episodes,
+        "episodic_return": ret,
+        "wins_by_opponent": wins,
+    }
+
+
+@pytest.fixture
+def campaign(tmp_path: Path) -> Path:
+    # two seeds of two updates of 1,000 env steps; seed 2 not evaluated
+    make_run(
+        tmp_path / "8x8_seed_1",
+        1,
+        [
+            row(1000, 500, 1.5, 2, 10.0, {"passiveAI": [1, 1], "workerRushAI": [0, 1]}),
+            row(2000, 1000, 0.5, 1, 40.0, {"passiveAI": [1, 1], "workerRushAI": [0, 0]}),
+        ],
+        {"passiveAI": (4, 0, 0), "workerRushAI": (1, 1, 2)},
+    )
+    make_run(
+        tmp_path / "8x8_seed_2",
+        2,
+        [
+            row(1000, 250, 2.0, 0, None, {"passiveAI": [0, 0], "workerRushAI": [0, 0]}),
+            row(2000, 250, 2.0, 1, 20.0, {"passiveAI": [0, 0], "workerRushAI": [1, 1]}),
+        ],
+    )
+    return tmp_path
+
+
+def test_runs_table_sums_the_updates_own_timings(campaign):
+    lines = rep.runs_table(rep.find_runs([campaign]))
+    # seed 1: 1000/500 + 1000/1000 = 3 s wall, 2 CPU s; seed 2: 8 s wall, 4 CPU s (hours to 2 places: 0.00)
+    assert lines[2] == "| 1 | 2 | 2,000 | 0.00 | 0.00 | 750 | 2,000 steps |"
+    assert lines[3] == "| 2 | 2 | 2,000 | 0.00 | 0.00 | 250 | no |"
+
+
+def test_runs_table_hours(tmp_path):
+    make_run(tmp_path / "r", 1, [row(3_600_000, 1000, 7200.0, 0, None, {"passiveAI": [0, 0]})])
+    assert rep.runs_table(rep.find_runs([tmp_path / "r"]))[2] == "| 1 | 1 | 3,600,000 | 1.00 | 2.00 | 1,000 | no |"
+
+
+def test_curve_pools_seeds_per_block(campaign):
+    runs = rep.find_runs([campaign])
+    one = rep.curve_table(runs, block=1000)
+    # block 0 (steps 1-1000): seed 1's first update; block 1: both seeds' second updates and seed 2's empty first
+    assert one[2] == "| 0-0.001 M | 0.50 (1/2) | 1/1 | 0/1 | 10.0 |"
+    assert one[3] == "| 0.001-0.002 M | 1.00 (2/2) | 1/1 | 1/1 | 30.0 |"
+    both = rep.curve_table(runs, block=2000)
+    # returns weighted by episodes: (2 * 10 + 40 + 20) / 4 = 20
+    assert both[2:] == ["| 0-0.002 M | 0.75 (3/4) | 2/2 | 1/2 | 20.0 |"]
+    with pytest.raises(ValueError, match="--block must be >= 1"):
+        rep.curve_table(runs, block=0)
+
+
+def test_heldout_table_per_seed_mean_and_pooled(tmp_path):
+    log = [row(1000, 500, 1.0, 0, None, {"passiveAI": [0, 0]})]
+    make_run(tmp_path / "a", 1, log, {"workerRushAI": (1, 1, 2)})  # 0.25
+    make_run(tmp_path / "b", 2, log, {"workerRushAI": (3, 0, 1)})  # 0.75
+    lines = rep.heldout_table(rep.find_runs([tmp_path]))
+    half = sps.t.ppf(0.975, 1) * 0.5**0.5 * 0.5 / 2**0.5  # t(1) * sd / sqrt(n), sd of (0.25, 0.75)
+    assert half > 0.5  # so the interval is clipped to [0, 1]
+    low, high = rep.wilson(4, 8)
+    assert lines[0].startswith("| scripted AI | seed 1 | seed 2 | mean over seeds")
+    pooled = f"0.50 (4/8) [{low:.2f}, {high:.2f}]"
+    assert lines[2] == f"| `workerRushAI` | 0.25 | 0.75 | 0.50 [0.00, 1.00] | {pooled} | 1 / 3 |"
+
+
+def test_heldout_table_names_runs_not_evaluated(campaign):
+    lines = rep.heldout_table(rep.find_runs([campaign]))
+    assert lines[-1] == "Not evaluated yet (no eval.json): seeds 2."
+    assert "| `passiveAI` | 1.00 | 1.00 (one seed) | 1.00 (4/4)" in lines[2]
+
+
+def test_report_prints_three_tables(campaign, capsys):
+    rep.main([str(campaign), "--block", "1000"])
+    out = capsys.readouterr().out
+    assert [line for line in out.splitlines() if line.startswith("### ")] == [
+        "### Runs",
+        "### Training curve (finished training episodes per 1,000 env steps, all seeds)",
+        "### Held-out win rates",
+    ]
+
+
+def test_bad_input_is_named(tmp_path, capsys):
+    with pytest.raises(ValueError, match="no run folders"):
+        rep.find_runs([tmp_path])
+    with pytest.raises(SystemExit):
+        rep.main([str(tmp_path)])
+    assert "error: no run folders" in capsys.readouterr().err
+    (tmp_path / "empty").mkdir()
+    (tmp_path / "empty" / "args.json").write_text(json.dumps(ARGS))
+    with pytest.raises(ValueError, match=r"no log\.jsonl"):
+        rep.find_runs([tmp_path / "empty"])
+    (tmp_path / "empty" / "log.jsonl").write_text("\n")
+    with pytest.raises(ValueError, match=r"log\.jsonl is empty"):
+        rep.find_runs([tmp_path / "empty"])
+    log = [row(1000, 500, 1.0, 0, None, {"passiveAI": [0, 0]})]
+    make_run(tmp_path / "c" / "s1", 1, log)
+    make_run(tmp_path / "c" / "s1b", 1, log)
+    with pytest.raises(ValueError, match="two runs share a seed"):
+        rep.find_runs([tmp_path / "c"])
+    d = make_run(tmp_path / "d" / "s2", 2, log)
+    make_run(tmp_path / "d" / "s3", 3, log)
+    (d / "args.json").write_text(json.dumps({**ARGS, "seed": 2, "num_envs": 48}))
+    with pytest.raises(ValueError, match="differ in 'num_envs'"):
+        rep.find_runs([tmp_path / "d"])
