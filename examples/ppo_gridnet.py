@@ -10,7 +10,7 @@ the agent). PPO is CleanRL's: GAE, clipped surrogate and value losses, advantage
 rate. Bot env i plays ``opponents[i % len(opponents)]``.
 
     python examples/ppo_gridnet.py --total-timesteps 3072 --num-envs 4 --num-steps 64 --out runs/smoke  # a smoke run
-    python examples/ppo_gridnet.py --seed 1 --total-timesteps 10000000 --out runs/ppo_gridnet/seed_1
+    python examples/ppo_gridnet.py --seed 1 --total-timesteps 10002432 --out runs/ppo_gridnet/seed_1
     python examples/ppo_gridnet.py --resume runs/ppo_gridnet/seed_1      # continue from its last checkpoint
     python examples/ppo_gridnet.py --eval runs/ppo_gridnet/seed_1        # held-out games -> DIR/eval.json
 
@@ -29,8 +29,9 @@ uninterrupted one (given the same ``--threads``, which torch's float sums depend
 (``--eval-greedy`` for the argmax): AI a's game k is seeded with ``heldout_seed(seed, a * eval_games + k)``, a
 stream the training games never use, and the policy samples from a generator of its own. Against the deterministic
 AIs the games differ only through the policy's samples (a greedy policy would play one game 100 times). Win, draw
-and loss rates with 95% Wilson intervals go to ``DIR/eval.json``; a draw is a game still on at
-``--eval-max-steps``, and a game over without a winner counts, as 0.4.3's win/loss reward has it, as a loss.
+and loss rates with 95% Wilson intervals go to ``DIR/eval.json`` (or to ``--eval-out FILE``, e.g. for a second
+evaluation at another ``--eval-max-steps``); a draw is a game still on at ``--eval-max-steps``, and a game over
+without a winner counts, as 0.4.3's win/loss reward has it, as a loss.
 """
 
 from __future__ import annotations
@@ -96,6 +97,7 @@ class Args:
     eval_ais: str = ALL_AIS
     eval_max_steps: int = 2000
     eval_greedy: bool = False
+    eval_out: str = ""
 
 
 def parse_args(argv: list[str] | None = None) -> Args:
@@ -126,6 +128,8 @@ def parse_args(argv: list[str] | None = None) -> Args:
         if given:
             flags = ", ".join("--" + name.replace("_", "-") for name in given)
             raise ValueError(f"{mode} DIR reads the run's arguments from DIR/args.json; it does not take {flags}")
+    if args.eval_out and not args.eval:
+        raise ValueError("--eval-out FILE is where --eval DIR writes its evaluation: give --eval DIR too")
     opponents(args.opponents)
     opponents(args.eval_ais)
     reward_weight(args.reward_weight)
@@ -506,8 +510,12 @@ def evaluate(
 
 
 def run_eval(args: Args) -> Path:
-    """``--eval DIR``: evaluate DIR's final model (``agent.pt``, else its last checkpoint); writes DIR/eval.json."""
+    """``--eval DIR``: evaluate DIR's final model (``agent.pt``, else its last checkpoint); writes DIR/eval.json
+    (or ``--eval-out FILE``) and returns its path."""
     run = Path(args.eval)
+    target = Path(args.eval_out) if args.eval_out else run / "eval.json"
+    if not target.parent.is_dir():
+        raise FileNotFoundError(f"--eval-out {target}: there is no folder {target.parent} to write it in")
     saved = Args(**{**json.loads((run / "args.json").read_text()), "resume": "", "eval": ""})
     torch.set_num_threads(args.threads)
     path = run / "agent.pt" if (run / "agent.pt").exists() else run / "checkpoint.pt"
@@ -519,10 +527,10 @@ def run_eval(args: Args) -> Path:
     start = time.perf_counter()
     report = evaluate(agent, saved, opponents(args.eval_ais), args.eval_games, args.eval_max_steps, args.eval_greedy)
     report.update(model=path.name, global_step=int(state["global_step"]), wall_s=round(time.perf_counter() - start, 1))
-    write_json(run / "eval.json", report)
+    write_json(target, report)
     for name, r in report["results"].items():
         print(f"{name}: win {r['win_rate']:.2f} draw {r['draw_rate']:.2f} loss {r['loss_rate']:.2f}", flush=True)
-    return run / "eval.json"
+    return target
 
 
 def main(argv: list[str] | None = None) -> None:

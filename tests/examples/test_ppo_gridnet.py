@@ -100,9 +100,13 @@ def test_eval_writes_rates_and_intervals(tmp_path):
             lo, hi = r[f"{label}_ci95"]
             assert lo <= r[f"{label}_rate"] <= hi
     assert report["results"]["workerRushAI"]["losses"] >= 1  # an untrained policy does not stop the rush
-    ppo.main(["--eval", str(tmp_path), "--eval-games", "2", "--eval-ais", "passiveAI", "--eval-max-steps", "1"])
-    one_step = json.loads((tmp_path / "eval.json").read_text())["results"]["passiveAI"]
-    assert one_step["draws"] == 2  # no game ends in its first cycle
+    one = tmp_path / "eval_1_step.json"
+    ppo.main(
+        ["--eval", str(tmp_path), "--eval-games", "2", "--eval-ais", "passiveAI", "--eval-max-steps", "1"]
+        + ["--eval-out", str(one)]
+    )
+    assert json.loads(one.read_text())["results"]["passiveAI"]["draws"] == 2  # no game ends in its first cycle
+    assert json.loads((tmp_path / "eval.json").read_text()) == report  # the first evaluation is kept
 
 
 def test_bad_arguments_are_named(tmp_path):
@@ -114,6 +118,10 @@ def test_bad_arguments_are_named(tmp_path):
         ppo.parse_args(["--resume", str(tmp_path), "--total-timesteps", "5"])
     with pytest.raises(ValueError, match="--map"):
         ppo.parse_args(["--eval", str(tmp_path), "--eval-games", "5", "--map", "maps/16x16/basesWorkers16x16.xml"])
+    with pytest.raises(ValueError, match="give --eval DIR too"):
+        ppo.parse_args(["--eval-out", str(tmp_path / "e.json")])
+    with pytest.raises(FileNotFoundError, match="no folder"):
+        ppo.main(["--eval", str(tmp_path), "--eval-out", str(tmp_path / "missing" / "e.json")])
     (tmp_path / "args.json").write_text(json.dumps({"out": str(tmp_path)}))
     with pytest.raises(FileNotFoundError, match="no checkpoint"):
         ppo.main(["--resume", str(tmp_path)])

@@ -147,3 +147,34 @@ def test_bad_input_is_named(tmp_path, capsys):
     (d / "args.json").write_text(json.dumps({**ARGS, "seed": 2, "num_envs": 48}))
     with pytest.raises(ValueError, match="differ in 'num_envs'"):
         rep.find_runs([tmp_path / "d"])
+
+
+def test_recorded_campaign():
+    """docs/results/ppo_gridnet: three seeds of at least 10 M env steps on 8x8, a finished one's final model
+    evaluated on 100 held-out games against every scripted AI, an unfinished one's checkpoint at its log's last
+    update; and its README holding the tables its files give."""
+    import torch
+
+    from microrts_env.gridnet.microrts_ai import AI_CLASSES
+
+    folder = ROOT / "docs" / "results" / "ppo_gridnet"
+    runs = rep.find_runs([folder])
+    assert [r.seed for r in runs] == [1, 2, 3]
+    for r in runs:
+        assert r.args["map"] == "maps/8x8/basesWorkers8x8.xml" and r.args["total_timesteps"] >= 10_000_000
+        batch = r.args["num_envs"] * r.args["num_steps"]
+        assert [row["global_step"] for row in r.log] == [batch * (u + 1) for u in range(len(r.log))]
+        if not (r.path / "agent.pt").exists():  # still training: the checkpoint the campaign script continues from
+            saved = torch.load(r.path / "checkpoint.pt", weights_only=True)
+            assert saved["update"] == len(r.log) and r.heldout is None
+            continue
+        saved = torch.load(r.path / "agent.pt", weights_only=True)
+        assert saved["global_step"] == r.log[-1]["global_step"] == (r.args["total_timesteps"] // batch) * batch
+        assert r.heldout is not None and r.heldout["global_step"] == saved["global_step"]
+        assert r.heldout["model"] == "agent.pt" and r.heldout["policy"] == "sampled"
+        assert list(r.heldout["results"]) == list(AI_CLASSES)
+        for row in r.heldout["results"].values():
+            assert row["games"] == 100 and row["wins"] + row["draws"] + row["losses"] == 100
+    readme = (folder / "README.md").read_text()
+    missing = [line for line in rep.report(runs).splitlines() if line.startswith("|") and line not in readme]
+    assert not missing, "README.md lacks these lines of the report's tables:\n" + "\n".join(missing)
