@@ -15,10 +15,12 @@ Each run folder is one of ``examples/ppo_gridnet.py``'s (``args.json``, ``log.js
 
     python examples/ppo_gridnet_report.py docs/results/ppo_gridnet        # every */args.json below the folder
     python examples/ppo_gridnet_report.py runs/a runs/b --block 2000000   # named run folders
+    python examples/ppo_gridnet_report.py runs/ppo_gridnet --heldout eval_3000.json  # another evaluation's file
 
-A run without ``eval.json`` is reported in the runs and curve tables and left out of the held-out one (the report
-says which). Runs that differ in an argument other than ``seed``, ``out``, ``resume``, ``threads``, ``stop_after``
-and the evaluation's own are refused, naming the argument.
+``--heldout NAME`` reads each run's held-out games from ``NAME`` (one that ``examples/ppo_gridnet.py --eval DIR
+--eval-out DIR/NAME`` wrote) instead of ``eval.json``. A run without that file is reported in the runs and curve
+tables and left out of the held-out one (the report says which). Runs that differ in an argument other than
+``seed``, ``out``, ``resume``, ``threads``, ``stop_after`` and the evaluation's own are refused, naming the argument.
 """
 
 from __future__ import annotations
@@ -40,7 +42,8 @@ PER_RUN = {"seed", "out", "resume", "threads", "stop_after", "eval"}
 
 @dataclass(frozen=True)
 class Run:
-    """One run folder: its arguments, its ``log.jsonl`` rows (one per update) and its ``eval.json`` (or None)."""
+    """One run folder: its arguments, its ``log.jsonl`` rows (one per update) and its held-out evaluation (or
+    None)."""
 
     path: Path
     args: dict[str, Any]
@@ -52,8 +55,9 @@ class Run:
         return int(self.args["seed"])
 
 
-def load_run(path: Path) -> Run:
-    """Read a run folder; ``ValueError`` naming the folder when ``args.json`` or ``log.jsonl`` is missing or empty."""
+def load_run(path: Path, heldout: str = "eval.json") -> Run:
+    """Read a run folder, its held-out evaluation from ``path / heldout``; ``ValueError`` naming the folder when
+    ``args.json`` or ``log.jsonl`` is missing or empty."""
     if not (path / "args.json").is_file():
         raise ValueError(f"{path}: not a run folder of examples/ppo_gridnet.py (no args.json)")
     if not (path / "log.jsonl").is_file():
@@ -61,19 +65,20 @@ def load_run(path: Path) -> Run:
     log = [json.loads(line) for line in (path / "log.jsonl").read_text().splitlines() if line.strip()]
     if not log:
         raise ValueError(f"{path}: log.jsonl is empty (the run has not finished an update)")
-    heldout = json.loads((path / "eval.json").read_text()) if (path / "eval.json").is_file() else None
-    return Run(path, json.loads((path / "args.json").read_text()), log, heldout)
+    games = json.loads((path / heldout).read_text()) if (path / heldout).is_file() else None
+    return Run(path, json.loads((path / "args.json").read_text()), log, games)
 
 
-def find_runs(paths: Sequence[Path]) -> list[Run]:
-    """The runs of ``paths`` (run folders, or folders searched for ``*/args.json``), sorted by seed; ``ValueError``
-    when there are none, when two share a seed, or when they differ in a training argument."""
+def find_runs(paths: Sequence[Path], heldout: str = "eval.json") -> list[Run]:
+    """The runs of ``paths`` (run folders, or folders searched for ``*/args.json``), sorted by seed, each with its
+    held-out evaluation read from the file ``heldout``; ``ValueError`` when there are none, when two share a seed,
+    or when they differ in a training argument."""
     folders: list[Path] = []
     for p in paths:
         folders += [p] if (p / "args.json").is_file() else sorted(a.parent for a in p.glob("*/args.json"))
     if not folders:
         raise ValueError(f"no run folders (with an args.json) in {', '.join(map(str, paths))}")
-    runs = sorted((load_run(f) for f in folders), key=lambda r: r.seed)
+    runs = sorted((load_run(f, heldout) for f in folders), key=lambda r: r.seed)
     seeds = [r.seed for r in runs]
     if len(set(seeds)) < len(seeds):
         raise ValueError(f"two runs share a seed: {seeds}")
@@ -115,7 +120,8 @@ def runs_table(runs: Sequence[Run]) -> list[str]:
 
 def curve_table(runs: Sequence[Run], block: int = 1_000_000) -> list[str]:
     """The finished training episodes of each block of ``block`` env steps (an update counts in the block its last
-    step falls in), pooled over the runs: wins / games per opponent, the win rate and the episodes' mean return."""
+    step falls in; the last block ends at the longest run's last step), pooled over the runs: wins / games per
+    opponent, the win rate and the episodes' mean return."""
     if block < 1:
         raise ValueError(f"--block must be >= 1 env steps, got {block}")
     names = list(runs[0].log[0]["wins_by_opponent"])
@@ -132,24 +138,24 @@ def curve_table(runs: Sequence[Run], block: int = 1_000_000) -> list[str]:
         f"| env steps | win rate | {' | '.join(names)} | mean return |",
         "|---|---|" + "---|" * len(names) + "---|",
     ]
+    end = max(r.log[-1]["global_step"] for r in runs)
     for i in sorted(blocks):
         b = blocks[i]
         won, played = sum(k for k, _ in b["wins"].values()), sum(g for _, g in b["wins"].values())
         cells = " | ".join(f"{k}/{g}" for k, g in b["wins"].values())
         ret = f"{statistics.fmean(b['ret']):.1f}" if b["ret"] else "-"
-        lines.append(
-            f"| {i * block / 1e6:g}-{(i + 1) * block / 1e6:g} M | {_rate(won, played)} ({won}/{played}) | {cells} "
-            f"| {ret} |"
-        )
+        steps = f"{i * block / 1e6:g}-{min((i + 1) * block, end) / 1e6:g} M"
+        lines.append(f"| {steps} | {_rate(won, played)} ({won}/{played}) | {cells} | {ret} |")
     return lines
 
 
-def heldout_table(runs: Sequence[Run]) -> list[str]:
+def heldout_table(runs: Sequence[Run], heldout: str = "eval.json") -> list[str]:
     """Per scripted AI: each evaluated seed's held-out win rate, their mean with its Student-t 95% interval, and the
-    games pooled over the seeds (win rate with its 95% Wilson interval, draws and losses)."""
+    games pooled over the seeds (win rate with its 95% Wilson interval, draws and losses); ``heldout`` is the file
+    the runs' evaluations were read from, named when a run lacks it."""
     done = [r for r in runs if r.heldout]
     if not done:
-        return ["No run has an eval.json yet."]
+        return [f"No run has an {heldout} yet."]
     ais = list(done[0].heldout["results"])  # type: ignore[index]
     head = " | ".join(f"seed {r.seed}" for r in done)
     lines = [
@@ -171,16 +177,17 @@ def heldout_table(runs: Sequence[Run]) -> list[str]:
     missing = [r.seed for r in runs if not r.heldout]
     if missing:
         lines.append("")
-        lines.append(f"Not evaluated yet (no eval.json): seeds {', '.join(map(str, missing))}.")
+        lines.append(f"Not evaluated yet (no {heldout}): seeds {', '.join(map(str, missing))}.")
     return lines
 
 
-def report(runs: Sequence[Run], block: int = 1_000_000) -> str:
-    """The three tables, each under a heading, as one Markdown text."""
+def report(runs: Sequence[Run], block: int = 1_000_000, heldout: str = "eval.json") -> str:
+    """The three tables, each under a heading, as one Markdown text; a held-out file other than ``eval.json`` is
+    named in its table's heading."""
     parts = [
         ("Runs", runs_table(runs)),
         (f"Training curve (finished training episodes per {block:,} env steps, all seeds)", curve_table(runs, block)),
-        ("Held-out win rates", heldout_table(runs)),
+        ("Held-out win rates" + ("" if heldout == "eval.json" else f" ({heldout})"), heldout_table(runs, heldout)),
     ]
     return "\n\n".join(f"### {title}\n\n" + "\n".join(lines) for title, lines in parts) + "\n"
 
@@ -189,9 +196,10 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("paths", nargs="+", type=Path, help="run folders, or folders holding them")
     ap.add_argument("--block", type=int, default=1_000_000, help="env steps per row of the training curve")
+    ap.add_argument("--heldout", default="eval.json", help="the held-out evaluation's file name in each run folder")
     args = ap.parse_args(argv)
     try:
-        text = report(find_runs(args.paths), args.block)
+        text = report(find_runs(args.paths, args.heldout), args.block, args.heldout)
     except ValueError as e:
         ap.exit(2, f"{ap.prog}: error: {e}\n")
     sys.stdout.write(text)

@@ -95,6 +95,23 @@ def test_curve_pools_seeds_per_block(campaign):
         rep.curve_table(runs, block=0)
 
 
+def test_curve_last_block_ends_at_the_last_step(tmp_path):
+    wins = {"passiveAI": [1, 1]}
+    make_run(tmp_path / "r", 1, [row(600, 500, 1.0, 1, 5.0, wins), row(1200, 500, 1.0, 1, 5.0, wins)])
+    lines = rep.curve_table(rep.find_runs([tmp_path / "r"]), block=1000)
+    assert [line.split(" | ")[0] for line in lines[2:]] == ["| 0-0.001 M", "| 0.001-0.0012 M"]
+
+
+def test_heldout_file_can_be_named(campaign, capsys):
+    other = {"workerRushAI": {"games": 4, "wins": 3, "draws": 0, "losses": 1, "win_rate": 0.75}}
+    (campaign / "8x8_seed_2" / "eval_3000.json").write_text(json.dumps({"global_step": 2000, "results": other}))
+    rep.main([str(campaign), "--heldout", "eval_3000.json"])
+    out = capsys.readouterr().out
+    assert "### Held-out win rates (eval_3000.json)" in out
+    assert "| `workerRushAI` | 0.75 | 0.75 (one seed) | 0.75 (3/4)" in out
+    assert "Not evaluated yet (no eval_3000.json): seeds 1." in out
+
+
 def test_heldout_table_per_seed_mean_and_pooled(tmp_path):
     log = [row(1000, 500, 1.0, 0, None, {"passiveAI": [0, 0]})]
     make_run(tmp_path / "a", 1, log, {"workerRushAI": (1, 1, 2)})  # 0.25
@@ -150,9 +167,9 @@ def test_bad_input_is_named(tmp_path, capsys):
 
 
 def test_recorded_campaign():
-    """docs/results/ppo_gridnet: three seeds of at least 10 M env steps on 8x8, a finished one's final model
-    evaluated on 100 held-out games against every scripted AI, an unfinished one's checkpoint at its log's last
-    update; and its README holding the tables its files give."""
+    """docs/results/ppo_gridnet: three seeds of at least 10 M env steps on 8x8, each final model evaluated on 100
+    held-out games against every scripted AI to 2,000 steps and to 3,000, and its README holding the tables its files
+    give."""
     import torch
 
     from microrts_env.gridnet.microrts_ai import AI_CLASSES
@@ -164,10 +181,7 @@ def test_recorded_campaign():
         assert r.args["map"] == "maps/8x8/basesWorkers8x8.xml" and r.args["total_timesteps"] >= 10_000_000
         batch = r.args["num_envs"] * r.args["num_steps"]
         assert [row["global_step"] for row in r.log] == [batch * (u + 1) for u in range(len(r.log))]
-        if not (r.path / "agent.pt").exists():  # still training: the checkpoint the campaign script continues from
-            saved = torch.load(r.path / "checkpoint.pt", weights_only=True)
-            assert saved["update"] == len(r.log) and r.heldout is None
-            continue
+        assert not (r.path / "checkpoint.pt").exists(), "a finished run's checkpoint is not kept"
         saved = torch.load(r.path / "agent.pt", weights_only=True)
         assert saved["global_step"] == r.log[-1]["global_step"] == (r.args["total_timesteps"] // batch) * batch
         assert r.heldout is not None and r.heldout["global_step"] == saved["global_step"]
@@ -175,6 +189,12 @@ def test_recorded_campaign():
         assert list(r.heldout["results"]) == list(AI_CLASSES)
         for row in r.heldout["results"].values():
             assert row["games"] == 100 and row["wins"] + row["draws"] + row["losses"] == 100
+    longer = rep.find_runs([folder], heldout="eval_3000.json")  # the same games played on to 3,000 steps
+    for r, r3000 in zip(runs, longer, strict=True):
+        assert r3000.heldout["max_steps"] == 3000 and r3000.heldout["global_step"] == r.heldout["global_step"]
+        for ai, row in r3000.heldout["results"].items():
+            assert row["games"] == 100 and row["wins"] >= r.heldout["results"][ai]["wins"]  # a win stays a win
     readme = (folder / "README.md").read_text()
-    missing = [line for line in rep.report(runs).splitlines() if line.startswith("|") and line not in readme]
+    tables = rep.report(runs) + "\n".join(rep.heldout_table(longer, "eval_3000.json"))
+    missing = [line for line in tables.splitlines() if line.startswith("|") and line not in readme]
     assert not missing, "README.md lacks these lines of the report's tables:\n" + "\n".join(missing)
