@@ -65,14 +65,21 @@ def load_run(path: Path, heldout: str = "eval.json") -> Run:
     log = [json.loads(line) for line in (path / "log.jsonl").read_text().splitlines() if line.strip()]
     if not log:
         raise ValueError(f"{path}: log.jsonl is empty (the run has not finished an update)")
-    games = json.loads((path / heldout).read_text()) if (path / heldout).is_file() else None
+    games = None
+    if (path / heldout).is_file():
+        try:
+            games = json.loads((path / heldout).read_text())
+        except json.JSONDecodeError as e:
+            raise ValueError(f"{path / heldout}: not a held-out evaluation of examples/ppo_gridnet.py ({e})") from e
     return Run(path, json.loads((path / "args.json").read_text()), log, games)
 
 
 def find_runs(paths: Sequence[Path], heldout: str = "eval.json") -> list[Run]:
     """The runs of ``paths`` (run folders, or folders searched for ``*/args.json``), sorted by seed, each with its
-    held-out evaluation read from the file ``heldout``; ``ValueError`` when there are none, when two share a seed,
-    or when they differ in a training argument."""
+    held-out evaluation read from the file ``heldout`` (a file name, not a path); ``ValueError`` when there are
+    none, when two share a seed, when they differ in a training argument, or when a held-out file is not JSON."""
+    if Path(heldout).name != heldout or heldout in ("", ".", ".."):
+        raise ValueError(f"--heldout takes the name of a file in each run folder, got {heldout!r}")
     folders: list[Path] = []
     for p in paths:
         folders += [p] if (p / "args.json").is_file() else sorted(a.parent for a in p.glob("*/args.json"))

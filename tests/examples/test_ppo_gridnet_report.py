@@ -110,6 +110,12 @@ def test_heldout_file_can_be_named(campaign, capsys):
     assert "### Held-out win rates (eval_3000.json)" in out
     assert "| `workerRushAI` | 0.75 | 0.75 (one seed) | 0.75 (3/4)" in out
     assert "Not evaluated yet (no eval_3000.json): seeds 1." in out
+    for bad in ("../eval.json", "sub/eval.json", ".."):
+        with pytest.raises(ValueError, match="--heldout takes the name of a file"):
+            rep.find_runs([campaign], heldout=bad)
+    (campaign / "8x8_seed_1" / "eval_3000.json").write_text("{not json")
+    with pytest.raises(ValueError, match=r"eval_3000\.json: not a held-out evaluation"):
+        rep.find_runs([campaign], heldout="eval_3000.json")
 
 
 def test_heldout_table_per_seed_mean_and_pooled(tmp_path):
