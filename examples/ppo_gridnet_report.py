@@ -36,6 +36,8 @@ from typing import Any
 
 from experiments.analysis.stats import mean_ci, wilson
 
+HELDOUT = "eval.json"
+"""The held-out evaluation's file in a run folder, as ``examples/ppo_gridnet.py --eval DIR`` writes it."""
 PER_RUN = {"seed", "out", "resume", "threads", "stop_after", "eval"}
 """``args.json`` fields allowed to differ between the runs of one campaign (besides the ``eval_*`` ones)."""
 
@@ -55,7 +57,7 @@ class Run:
         return int(self.args["seed"])
 
 
-def load_run(path: Path, heldout: str = "eval.json") -> Run:
+def load_run(path: Path, heldout: str = HELDOUT) -> Run:
     """Read a run folder, its held-out evaluation from ``path / heldout``; ``ValueError`` naming the folder when
     ``args.json`` or ``log.jsonl`` is missing or empty."""
     if not (path / "args.json").is_file():
@@ -74,7 +76,7 @@ def load_run(path: Path, heldout: str = "eval.json") -> Run:
     return Run(path, json.loads((path / "args.json").read_text()), log, games)
 
 
-def find_runs(paths: Sequence[Path], heldout: str = "eval.json") -> list[Run]:
+def find_runs(paths: Sequence[Path], heldout: str = HELDOUT) -> list[Run]:
     """The runs of ``paths`` (run folders, or folders searched for ``*/args.json``), sorted by seed, each with its
     held-out evaluation read from the file ``heldout`` (a file name, not a path); ``ValueError`` when there are
     none, when two share a seed, when they differ in a training argument, or when a held-out file is not JSON."""
@@ -156,7 +158,7 @@ def curve_table(runs: Sequence[Run], block: int = 1_000_000) -> list[str]:
     return lines
 
 
-def heldout_table(runs: Sequence[Run], heldout: str = "eval.json") -> list[str]:
+def heldout_table(runs: Sequence[Run], heldout: str = HELDOUT) -> list[str]:
     """Per scripted AI: each evaluated seed's held-out win rate, their mean with its Student-t 95% interval, and the
     games pooled over the seeds (win rate with its 95% Wilson interval, draws and losses); ``heldout`` is the file
     the runs' evaluations were read from, named when a run lacks it."""
@@ -188,13 +190,13 @@ def heldout_table(runs: Sequence[Run], heldout: str = "eval.json") -> list[str]:
     return lines
 
 
-def report(runs: Sequence[Run], block: int = 1_000_000, heldout: str = "eval.json") -> str:
+def report(runs: Sequence[Run], block: int = 1_000_000, heldout: str = HELDOUT) -> str:
     """The three tables, each under a heading, as one Markdown text; a held-out file other than ``eval.json`` is
     named in its table's heading."""
     parts = [
         ("Runs", runs_table(runs)),
         (f"Training curve (finished training episodes per {block:,} env steps, all seeds)", curve_table(runs, block)),
-        ("Held-out win rates" + ("" if heldout == "eval.json" else f" ({heldout})"), heldout_table(runs, heldout)),
+        ("Held-out win rates" + ("" if heldout == HELDOUT else f" ({heldout})"), heldout_table(runs, heldout)),
     ]
     return "\n\n".join(f"### {title}\n\n" + "\n".join(lines) for title, lines in parts) + "\n"
 
@@ -203,7 +205,7 @@ def main(argv: list[str] | None = None) -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("paths", nargs="+", type=Path, help="run folders, or folders holding them")
     ap.add_argument("--block", type=int, default=1_000_000, help="env steps per row of the training curve")
-    ap.add_argument("--heldout", default="eval.json", help="the held-out evaluation's file name in each run folder")
+    ap.add_argument("--heldout", default=HELDOUT, help="the held-out evaluation's file name in each run folder")
     args = ap.parse_args(argv)
     try:
         text = report(find_runs(args.paths, args.heldout), args.block, args.heldout)
